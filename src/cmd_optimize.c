@@ -32,12 +32,16 @@ static void usage(FILE *f)
         "                       [--quiet] [--controller-template FILE] [--duration 5]\n"
         "                       [--stop-window 100] [--stop-rel 0.001] [--onset 0.5]\n"
         "                       [--model DIR] [--contact DIR] [--posture FILE]\n"
-        "                       [--rtol 1e-4] [--atol 1e-5] [--space gains|log]\n\n"
+        "                       [--rtol 1e-4] [--atol 1e-5] [--space gains|log]\n"
+        "                       [--delay-feedback 0.04] [--delay-transmission 0.04]\n"
+        "                       [--stop-stood N]\n\n"
         "CMA-ES (lambda candidates per generation, initial step sigma, bound gain >= 0) over\n"
         "the 22 PD gains (kp, kd of the 11 muscle groups) minimising J = 10000 J_fail + J_pos\n"
         "(Eqs 9-12) of a DURATION-second run whose floor translates 3 cm in 200 ms in\n"
         "direction DEG (0 rightward, 90 forward, 270 backward) at ONSET s, with the u_ff of\n"
-        "FILE (a params/uff file) and the full delays tau_fb = tau_trans = 0.04 s.\n\n"
+        "FILE (a params/uff file) and the delays tau_fb, tau_trans (default the paper's\n"
+        "40 + 40 ms; smaller ones for the stages of a delay continuation, see\n"
+        "scripts/delay_continuation.sh).\n\n"
         "--space log: CMA-ES searches z = ln(gain / start gain) (start z = 0, sigma in log\n"
         "units) instead of the gains themselves (the paper's setting, default), for\n"
         "gains of very different scales; no bound is needed then.\n\n"
@@ -51,11 +55,12 @@ static void usage(FILE *f)
         "(temp file, fsync, rename), then history.tsv, best.txt (+ groups.txt) and\n"
         "record.txt. --resume continues from the checkpoint (a fresh start if there is none)\n"
         "and ends exactly where an uninterrupted run ends; it refuses a corrupted checkpoint\n"
-        "or one made with other settings (max-iter, stop-window, stop-rel and jobs may\n"
+        "or one made with other settings (max-iter, stop-window, stop-rel, stop-stood and jobs may\n"
         "differ). Without --resume an existing checkpoint is never overwritten.\n\n"
         "Stops at --max-iter generations; or when the best candidate stands and the best J\n"
         "improved by less than STOP-REL (relative) over the last STOP-WINDOW generations\n"
-        "(0 disables); or at a CMA-ES termination criterion (tolfun, tolx, ...).\n"
+        "(0 disables); or, with --stop-stood N > 0, once the best candidate has stood for N\n"
+        "generations; or at a CMA-ES termination criterion (tolfun, tolx, ...).\n"
         "SIGINT/SIGTERM: no new candidate starts, the generation is abandoned, the last\n"
         "checkpoint stays valid; exit status 128 + the signal number.\n\n"
         "Progress on stderr, one line per generation (--quiet: none).\n"
@@ -94,6 +99,7 @@ int cmd_optimize(int argc, char **argv)
     const char *posture = "params/posture/quiet_stance.txt";
     double direction = 0, lambda = 18, sigma = 0.005, max_iter = 1500, jobs = 0, duration = 5;
     double stop_window = 100, stop_rel = 0.001, onset = 0.5, rtol = 1e-4, atol = 1e-5;
+    double tau_fb = STANCE_OPT_TAU_FB, tau_trans = STANCE_OPT_TAU_TRANS, stop_stood = 0;
     unsigned long long seed = 1;
     int have_dir = 0, resume = 0, quiet = 0, log_space = 0, i, status = STANCE_EXIT_INPUT, rc;
     char err[STANCE_ERR_MAX], outbuf[600], stem[200], settings[2400];
@@ -137,6 +143,9 @@ int cmd_optimize(int argc, char **argv)
         else if (!strcmp(a, "--onset")) num = &onset;
         else if (!strcmp(a, "--rtol")) num = &rtol;
         else if (!strcmp(a, "--atol")) num = &atol;
+        else if (!strcmp(a, "--delay-feedback")) num = &tau_fb;
+        else if (!strcmp(a, "--delay-transmission")) num = &tau_trans;
+        else if (!strcmp(a, "--stop-stood")) num = &stop_stood;
         else if (strcmp(a, "--seed")) {
             fprintf(stderr, WHO ": unknown option '%s'\n", a);
             usage(stderr);
@@ -174,10 +183,12 @@ int cmd_optimize(int argc, char **argv)
         || max_iter != (long)max_iter || jobs < 0 || jobs > 1024 || jobs != (int)jobs
         || !(sigma > 0) || !(duration > 0) || stop_window < 0 || stop_window > 1e8
         || stop_window != (int)stop_window || !(stop_rel >= 0) || !(onset >= 0)
-        || !(rtol > 0) || !(atol > 0)) {
+        || !(rtol > 0) || !(atol > 0) || !(tau_fb >= 0 && tau_fb <= 1)
+        || !(tau_trans >= 0 && tau_trans <= 1) || stop_stood < 0 || stop_stood > 1e8
+        || stop_stood != (int)stop_stood) {
         fprintf(stderr, WHO ": bad value: need integers lambda >= 2, max-iter >= 0, jobs >= 0 "
-                "(0: all processors), stop-window >= 0; sigma, duration, rtol, atol > 0; "
-                "stop-rel, onset >= 0\n");
+                "(0: all processors), stop-window >= 0, stop-stood >= 0; sigma, duration, "
+                "rtol, atol > 0; stop-rel, onset >= 0; delays in [0, 1] s\n");
         return STANCE_EXIT_USAGE;
     }
     if (!out) {
@@ -204,8 +215,8 @@ int cmd_optimize(int argc, char **argv)
         fprintf(stderr, WHO ": %s\n", err);
         goto done;
     }
-    base->tau_fb = STANCE_OPT_TAU_FB;
-    base->tau_trans = STANCE_OPT_TAU_TRANS;
+    base->tau_fb = tau_fb;
+    base->tau_trans = tau_trans;
     stance_sim_settings_default(&st);
     st.duration = duration;
     st.perturbed = 1;
@@ -224,6 +235,7 @@ int cmd_optimize(int argc, char **argv)
     cfg->max_iter = (long)max_iter;
     cfg->stop_window = (int)stop_window;
     cfg->stop_rel = stop_rel;
+    cfg->stop_stood = (int)stop_stood;
     cfg->jobs = jobs > 0 ? (int)jobs : stance_cpu_count();
     cfg->out_dir = out;
     cfg->resume = resume;

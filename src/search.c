@@ -1169,6 +1169,15 @@ static void stop_check(const stance_opt_config *c, const opt_state *st, const st
             return;
         }
     }
+    if (c->stop_stood > 0 && st->ngen >= c->stop_stood) {
+        long g, n = 0;
+        for (g = st->ngen - 1; g >= 0 && st->hist[g].best_ever_stood; g--) n++;
+        if (n >= c->stop_stood) {
+            snprintf(reason, len, "stood (the best candidate has stood for %d generations)",
+                     c->stop_stood);
+            return;
+        }
+    }
     mask = st->ngen > 0 ? stance_cmaes_stop(es) & ~(STANCE_CMAES_STOP_MAXITER | STANCE_CMAES_STOP_MAXEVALS) : 0;
     if (mask) {
         char names[200];
@@ -1208,8 +1217,8 @@ int stance_optimize(const stance_opt_config *c, stance_opt_summary *sum,
     if (!c->sim || !c->out_dir || !c->out_dir[0]) { set_err(err, errlen, "no problem or no output folder"); return STANCE_OPT_ERROR; }
     if (lambda < 2) { set_err(err, errlen, "lambda must be >= 2, got %d", lambda); return STANCE_OPT_ERROR; }
     if (!(c->sigma0 > 0) || !isfinite(c->sigma0)) { set_err(err, errlen, "sigma must be > 0"); return STANCE_OPT_ERROR; }
-    if (c->max_iter < 0 || c->stop_window < 0 || !(c->stop_rel >= 0)) {
-        set_err(err, errlen, "max-iter, stop-window and stop-rel must be >= 0");
+    if (c->max_iter < 0 || c->stop_window < 0 || !(c->stop_rel >= 0) || c->stop_stood < 0) {
+        set_err(err, errlen, "max-iter, stop-window, stop-rel and stop-stood must be >= 0");
         return STANCE_OPT_ERROR;
     }
     if (c->jobs < 1) { set_err(err, errlen, "jobs must be >= 1"); return STANCE_OPT_ERROR; }

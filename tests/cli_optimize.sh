@@ -28,6 +28,9 @@ Q="--uff $U --direction 300 --duration 0.3 --onset 0.1 --lambda 4 --seed 3"
 "$S" optimize $Q --lambda x >"$T/o" 2>&1; [ $? -eq 2 ] && ok || bad "bad number: exit 2"
 "$S" optimize $Q --lambda 1 >"$T/o" 2>&1; [ $? -eq 2 ] && ok || bad "lambda 1: exit 2"
 "$S" uff-candidates --step 0 >"$T/o" 2>&1; [ $? -eq 2 ] && ok || bad "uff-candidates --step 0: exit 2"
+"$S" optimize $Q --delay-feedback -0.01 >"$T/o" 2>&1; [ $? -eq 2 ] && grep -q "delays" "$T/o" && ok || bad "negative delay: exit 2 + message"
+"$S" optimize $Q --delay-transmission x >"$T/o" 2>&1; [ $? -eq 2 ] && ok || bad "bad delay number: exit 2"
+"$S" optimize $Q --stop-stood 1.5 >"$T/o" 2>&1; [ $? -eq 2 ] && ok || bad "fractional stop-stood: exit 2"
 "$S" optimize --uff "$T/missing.txt" --direction 0 --out "$T/m" >"$T/o" 2>&1; [ $? -eq 1 ] && grep -q "missing.txt" "$T/o" && ok || bad "missing u_ff file: exit 1 naming it"
 
 # three generations: the files, progress lines
@@ -50,6 +53,11 @@ grep -q "^generations 3$" "$T/a/record.txt" && grep -q "^evaluations 12$" "$T/a/
 jr=$(awk '$1 == "best_j" { printf "%.6g", $2 }' "$T/a/record.txt")
 js=$(awk '{ for (i = 1; i < NF; i++) if ($i == "j") printf "%.6g", $(i + 1) }' "$T/sim")
 [ -n "$jr" ] && [ "$jr" = "$js" ] && ok || bad "best.txt J: simulate $js, record $jr"
+# the default delays are the paper's; --delay-* reach the controller and the settings hash
+grep -q "^delay_feedback  *0.04" "$T/a/best.txt" && grep -q "tau_fb 0.04 tau_trans 0.04" "$T/a/record.txt" && ok || bad "default delays 0.04 in best.txt and record.txt"
+"$S" optimize $Q --max-iter 1 --delay-feedback 0.01 --delay-transmission 0.02 --quiet --out "$T/dl" >"$T/o" 2>&1 && ok || bad "optimize with delays: $(cat "$T/o")"
+grep -q "^delay_feedback  *0.01" "$T/dl/best.txt" && grep -q "^delay_transmission  *0.02" "$T/dl/best.txt" && grep -q "tau_fb 0.01 tau_trans 0.02" "$T/dl/record.txt" && ok || bad "delays in best.txt and record.txt"
+"$S" optimize $Q --max-iter 2 --delay-feedback 0.02 --delay-transmission 0.02 --resume --quiet --out "$T/dl" >"$T/o" 2>&1; [ $? -eq 1 ] && grep -q "different settings" "$T/o" && ok || bad "other delays refuse the checkpoint: $(cat "$T/o")"
 "$S" optimize $Q --max-iter 3 --quiet --out "$T/a" >"$T/o" 2>&1; [ $? -eq 1 ] && grep -q "exists" "$T/o" && ok || bad "existing checkpoint without --resume: exit 1: $(cat "$T/o")"
 "$S" optimize $Q --max-iter 3 --quiet --resume --out "$T/a" >"$T/o" 2>&1 && [ ! -s "$T/o" ] && ok || bad "--quiet resume of a finished run: silent exit 0: $(cat "$T/o")"
 
@@ -109,5 +117,25 @@ else
     [ $rc -eq 0 ] && ok || bad "uff-candidates 1 s: exit $rc"   # the model learnt to stand
 fi
 
+# scripts/delay_continuation.sh: two rungs on a short problem; stage 1 stops once its best
+# stood for 1 generation, stage 2 (the last) at its max-iter; the final best.txt has the
+# last rung's delays; re-running returns the same result at once (finished stages)
+C="--uff $U --direction 300 --template params/controller/default.txt --lambda 4 --jobs 2"
+sh scripts/delay_continuation.sh $C --out "$T/cont" --delays "0 0.005" --stage-max-iter 3 \
+    --stop-stood 1 --final-max-iter 2 -- --duration 0.3 --onset 0.1 --seed 3 >"$T/o" 2>&1; rc=$?
+[ $rc -eq 0 ] && ok || bad "delay_continuation: exit $rc: $(cat "$T/o")"
+grep -q "^stop_reason stood" "$T/cont/stage_1_tau0/record.txt" && ok || bad "stage 1 stops on --stop-stood"
+grep -q "^stop_reason max-iter (2 generations)" "$T/cont/stage_2_tau0.005/record.txt" && ok || bad "last stage runs to its max-iter"
+grep -q "^delay_feedback  *0.005" "$T/cont/best.txt" && [ -s "$T/cont/groups.txt" ] && ok || bad "final best.txt with the last delays"
+grep -q "controller-template $T/cont/stage_1_tau0/best.txt" "$T/cont/stage_2_tau0.005/record.txt" && ok || bad "stage 2 starts from stage 1's best"
+cp "$T/cont/best.txt" "$T/best1.txt"
+sh scripts/delay_continuation.sh $C --out "$T/cont" --delays "0 0.005" --stage-max-iter 3 \
+    --stop-stood 1 --final-max-iter 2 -- --duration 0.3 --onset 0.1 --seed 3 >"$T/o2" 2>&1 \
+    && cmp -s "$T/cont/best.txt" "$T/best1.txt" && cmp -s "$T/o" "$T/o2" && ok || bad "re-running a finished ladder changes nothing"
+# a rung where nothing stands ends the ladder: exit 1 and a message naming the stage
+sh scripts/delay_continuation.sh $C --out "$T/cont2" --delays "0.2" --final-max-iter 1 \
+    -- --duration 1.5 --onset 0.1 --seed 3 >"$T/o" 2>&1; rc=$?
+[ $rc -eq 1 ] && grep -q "stage 1 (tau 0.2 s) found no standing candidate" "$T/o" && ok || bad "no standing rung: exit 1 + message: rc $rc $(cat "$T/o")"
+sh scripts/delay_continuation.sh --uff $U --out "$T/x" >"$T/o" 2>&1; [ $? -eq 2 ] && ok || bad "delay_continuation without --direction: exit 2"
 echo "cli_optimize: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

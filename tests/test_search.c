@@ -285,6 +285,80 @@ static void test_resume(const stance_world *w, const char *root)
     free(base);
 }
 
+/* --stop-stood: an intermediate stage of a delay continuation ends once the best
+ * candidate has stood for N generations; the history must show exactly that */
+static void test_stop_stood(const stance_world *w, const char *root)
+{
+    char err[STANCE_ERR_MAX], a[300], p[600], line[600];
+    stance_controller *base = calloc(1, sizeof *base);
+    stance_opt_config *cfg = calloc(1, sizeof *cfg);
+    stance_opt_summary sa;
+    stance_sim_settings st;
+    stance_sim *sim;
+    FILE *f;
+    int rc, rows = 0, stood_rows = 0;
+
+    snprintf(a, sizeof a, "%s/stood", root);
+    /* the shipped zero-delay controller: it stands (tests/cli_reproduce.sh) */
+    if (stance_controller_load("params/controller/default.txt", w->m, base, err, sizeof err)) {
+        CHECK_MSG(0, "%s", err);
+        free(cfg); free(base);
+        return;
+    }
+    stance_sim_settings_default(&st);
+    st.duration = 0.3;
+    st.direction_deg = 270;
+    st.onset = 0.05;
+    sim = stance_world_sim(w, base, &st, err, sizeof err);
+    CHECK_MSG(sim != NULL, "%s", err);
+    if (!sim) { free(cfg); free(base); return; }
+    stance_opt_config_default(cfg);
+    cfg->sim = sim;
+    cfg->lambda = 6;
+    cfg->seed = 3;
+    cfg->stop_window = 0;
+    cfg->stop_stood = 2;
+    memcpy(cfg->x0, base->kp, sizeof base->kp);
+    memcpy(cfg->x0 + STANCE_NGROUP, base->kd, sizeof base->kd);
+    cfg->max_iter = 8;
+    cfg->jobs = 2;
+    cfg->out_dir = a;
+    cfg->settings = "test_search stop-stood";
+    rc = stance_optimize(cfg, &sa, err, sizeof err);
+    CHECK_MSG(rc == STANCE_OPT_STOPPED, "%s", err);
+    CHECK_MSG(strncmp(sa.stop_reason, "stood", 5) == 0, "stop reason '%s'", sa.stop_reason);
+    CHECK_MSG(sa.best_stood == 1, "best J %g T_fall %g after %ld generations", sa.best_j,
+              sa.best_t_fall, sa.generations);
+    /* history.tsv: the last 2 rows have best_ever_stood 1 and the one before (if any) 0 */
+    snprintf(p, sizeof p, "%s/history.tsv", a);
+    f = fopen(p, "r");
+    CHECK(f != NULL);
+    if (f) {
+        int last_stood[16], n = 0;
+        while (fgets(line, sizeof line, f)) {
+            char *t = line;
+            int col;
+            if (rows++ == 0) continue;   /* header */
+            for (col = 0; col < 8 && t; col++) { t = strchr(t, '\t'); if (t) t++; }
+            if (t && n < 16) { last_stood[n] = atoi(t); stood_rows += last_stood[n]; n++; }
+        }
+        fclose(f);
+        CHECK_MSG(n == sa.generations && n >= 2, "%d rows, %ld generations", n, sa.generations);
+        if (n >= 2) CHECK(last_stood[n - 1] == 1 && last_stood[n - 2] == 1);
+        if (n >= 3) CHECK(last_stood[n - 3] == 0);
+        CHECK(stood_rows == 2);
+    }
+    /* a negative value is refused */
+    cfg->stop_stood = -1;
+    cfg->resume = 1;
+    rc = stance_optimize(cfg, &sa, err, sizeof err);
+    CHECK_MSG(rc == STANCE_OPT_ERROR && strstr(err, "stop-stood"), "%s", err);
+    rm_dir(a);
+    free(sim);
+    free(cfg);
+    free(base);
+}
+
 /* ------------------------------------------------------------ mirror */
 
 #define MAXS 64
@@ -494,6 +568,7 @@ int main(void)
     test_threads(w);
     test_mirror(w);
     test_resume(w, root);
+    test_stop_stood(w, root);
     rmdir(root);
     stance_world_free(w);
     return check_report("test_search");

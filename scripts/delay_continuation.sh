@@ -1,0 +1,90 @@
+#!/bin/sh
+# Delay continuation for one (u_ff, direction): optimise the 22 PD gains at a ladder of
+# growing delays tau_fb = tau_trans = d_1 < d_2 < ... < d_n (the last one the paper's
+# 0.04 s), each stage starting from the best gains of the one before.
+#
+# Why: started from gains that stand without delay, CMA-ES at the full 40 + 40 ms sees
+# only candidates that fall within a second; J is then a function of the fall time
+# alone, which tells it little about where the standing gains are (session 1: 437
+# generations, 7866 simulations, no candidate stood). A small delay step keeps the
+# previous stage's best standing or nearly so, and the search only has to follow it.
+#
+# Every stage is a `stance optimize --resume` into OUT/stage_K_tauD/, so the whole ladder
+# is resumable: re-running the same command continues the interrupted stage (finished
+# stages return at once). An intermediate stage stops once its best candidate has
+# stood for STOP_STOOD generations (or at STAGE_MAX_ITER); the last stage uses the
+# paper's criterion (stands, and best J improved < 0.1 % over 100 generations) up to
+# FINAL_MAX_ITER. The final controller is OUT/best.txt (a copy of the last stage's).
+#
+# usage: sh scripts/delay_continuation.sh --uff FILE --direction DEG --out DIR
+#            [--template FILE] [--delays "0.005 0.01 ... 0.04"] [--jobs N]
+#            [--sigma 0.2] [--lambda 18] [--stage-max-iter 100] [--stop-stood 5]
+#            [--final-max-iter 1500] [--bin bin/stance] [-- EXTRA OPTIMIZE OPTIONS]
+#   --template FILE   gains of stage 1 (default params/controller/default.txt, which
+#                     stands without delay)
+# exit status: 0 the last stage finished and its best candidate stands; 1 a stage
+# ended without a standing candidate (the ladder stops there: say so) or bad input;
+# 128+N interrupted.
+set -e
+uff=""; dir=""; out=""
+template=params/controller/default.txt
+delays="0.005 0.01 0.015 0.02 0.025 0.03 0.035 0.04"
+jobs=0; sigma=0.2; lambda=18; stage_max=100; stop_stood=5; final_max=1500
+bin=bin/stance; extra=""
+while [ $# -gt 0 ]; do
+    case $1 in
+    --uff) uff=$2; shift 2 ;;
+    --direction) dir=$2; shift 2 ;;
+    --out) out=$2; shift 2 ;;
+    --template) template=$2; shift 2 ;;
+    --delays) delays=$2; shift 2 ;;
+    --jobs) jobs=$2; shift 2 ;;
+    --sigma) sigma=$2; shift 2 ;;
+    --lambda) lambda=$2; shift 2 ;;
+    --stage-max-iter) stage_max=$2; shift 2 ;;
+    --stop-stood) stop_stood=$2; shift 2 ;;
+    --final-max-iter) final_max=$2; shift 2 ;;
+    --bin) bin=$2; shift 2 ;;
+    --) shift; extra="$*"; break ;;
+    -h|--help) sed -n '2,/^set -e/p' "$0" | sed 's/^# \{0,1\}//; /^set -e/d'; exit 0 ;;
+    *) echo "delay_continuation.sh: unknown option $1" >&2; exit 2 ;;
+    esac
+done
+[ -n "$uff" ] && [ -n "$dir" ] && [ -n "$out" ] || {
+    echo "delay_continuation.sh: --uff FILE, --direction DEG and --out DIR are required" >&2; exit 2; }
+[ -f "$uff" ] || { echo "delay_continuation.sh: $uff: no such file" >&2; exit 1; }
+[ -f "$template" ] || { echo "delay_continuation.sh: $template: no such file" >&2; exit 1; }
+mkdir -p "$out"
+n=$(echo $delays | wc -w)
+k=0
+prev=$template
+for d in $delays; do
+    k=$((k + 1))
+    stage=$out/stage_${k}_tau$d
+    if [ $k -eq $n ]; then
+        limits="--max-iter $final_max"
+    else
+        limits="--max-iter $stage_max --stop-stood $stop_stood"
+    fi
+    set +e
+    # shellcheck disable=SC2086
+    "$bin" optimize --uff "$uff" --direction "$dir" --controller-template "$prev" \
+        --delay-feedback "$d" --delay-transmission "$d" --space log --sigma "$sigma" \
+        --lambda "$lambda" --jobs "$jobs" --out "$stage" --resume --quiet $limits $extra
+    rc=$?
+    set -e
+    [ $rc -eq 0 ] || exit $rc
+    stood=$(awk '$1 == "best_stood" { print $2 }' "$stage/record.txt")
+    j=$(awk '$1 == "best_j" { print $2 }' "$stage/record.txt")
+    g=$(awk '$1 == "generations" { print $2 }' "$stage/record.txt")
+    echo "stage $k tau $d: $g generations, best J $j, stood $stood"
+    if [ "$stood" != 1 ]; then
+        echo "delay_continuation.sh: stage $k (tau $d s) found no standing candidate" >&2
+        exit 1
+    fi
+    prev=$stage/best.txt
+done
+cp "$prev" "$out/best.txt.tmp"
+cp "$(dirname "$prev")/groups.txt" "$out/groups.txt"
+mv "$out/best.txt.tmp" "$out/best.txt"
+echo "done: $out/best.txt"
