@@ -11,8 +11,8 @@
 #
 # Every stage is a `stance optimize --resume` into OUT/stage_K_tauD/, so the whole ladder
 # is resumable: re-running the same command continues the interrupted stage (finished
-# stages return at once). An intermediate stage stops once its best candidate has
-# stood for STOP_STOOD generations (or at STAGE_MAX_ITER); the last stage uses the
+# stages return at once). An intermediate stage stops once at least half its candidates
+# stood in each of STOP_STOOD generations (or at STAGE_MAX_ITER); the last stage uses the
 # paper's criterion (stands, and best J improved < 0.1 % over 100 generations) up to
 # FINAL_MAX_ITER. The final controller is OUT/best.txt (a copy of the last stage's).
 #

@@ -1171,10 +1171,13 @@ static void stop_check(const stance_opt_config *c, const opt_state *st, const st
     }
     if (c->stop_stood > 0 && st->ngen >= c->stop_stood) {
         long g, n = 0;
-        for (g = st->ngen - 1; g >= 0 && st->hist[g].best_ever_stood; g--) n++;
+        /* half the population, not just the best candidate: the search distribution
+         * itself must sit in the standing region, so that the next rung starts from a
+         * robust point rather than from one lucky candidate */
+        for (g = st->ngen - 1; g >= 0 && 2 * (long)st->hist[g].nstood >= c->lambda; g--) n++;
         if (n >= c->stop_stood) {
-            snprintf(reason, len, "stood (the best candidate has stood for %d generations)",
-                     c->stop_stood);
+            snprintf(reason, len, "stood (at least half the candidates stood in each of the "
+                     "last %d generations)", c->stop_stood);
             return;
         }
     }

@@ -329,24 +329,26 @@ static void test_stop_stood(const stance_world *w, const char *root)
     CHECK_MSG(strncmp(sa.stop_reason, "stood", 5) == 0, "stop reason '%s'", sa.stop_reason);
     CHECK_MSG(sa.best_stood == 1, "best J %g T_fall %g after %ld generations", sa.best_j,
               sa.best_t_fall, sa.generations);
-    /* history.tsv: the last 2 rows have best_ever_stood 1 and the one before (if any) 0 */
+    /* history.tsv: in the last 2 rows at least half of the 6 candidates stood (column
+     * "stood"), in the row before (if any) fewer */
     snprintf(p, sizeof p, "%s/history.tsv", a);
     f = fopen(p, "r");
     CHECK(f != NULL);
     if (f) {
-        int last_stood[16], n = 0;
+        int nst[16], n = 0;
         while (fgets(line, sizeof line, f)) {
             char *t = line;
             int col;
             if (rows++ == 0) continue;   /* header */
-            for (col = 0; col < 8 && t; col++) { t = strchr(t, '\t'); if (t) t++; }
-            if (t && n < 16) { last_stood[n] = atoi(t); stood_rows += last_stood[n]; n++; }
+            for (col = 0; col < 6 && t; col++) { t = strchr(t, '\t'); if (t) t++; }
+            if (t && n < 16) nst[n++] = atoi(t);
         }
         fclose(f);
         CHECK_MSG(n == sa.generations && n >= 2, "%d rows, %ld generations", n, sa.generations);
-        if (n >= 2) CHECK(last_stood[n - 1] == 1 && last_stood[n - 2] == 1);
-        if (n >= 3) CHECK(last_stood[n - 3] == 0);
-        CHECK(stood_rows == 2);
+        if (n >= 2) CHECK(nst[n - 1] >= 3 && nst[n - 2] >= 3);
+        if (n >= 3) CHECK(nst[n - 3] < 3);
+        for (stood_rows = 0; stood_rows < n && nst[stood_rows] < 3; stood_rows++) {}
+        CHECK(stood_rows == n - 2);
     }
     /* a negative value is refused */
     cfg->stop_stood = -1;

@@ -75,8 +75,8 @@
  *   converged   the best-ever candidate stood and over the last stop_window generations
  *               the best-ever J improved by less than stop_rel relative:
  *               best_ever_j[G - w] - best_ever_j[G] <= stop_rel |best_ever_j[G - w]|
- *   stood       (stop_stood = N > 0) the best-ever candidate stood after each of the last
- *               N generations
+ *   stood       (stop_stood = N > 0) at least half the candidates stood in each of the
+ *               last N generations
  *   cmaes: ...  one of CMA-ES's own termination criteria (tolfun, tolx, tolupsigma,
  *               condition, noeffectaxis, noeffectcoord, numeric; cmaes.h)
  *   interrupted the cancel flag was raised (not a stop: resume continues). */
@@ -193,7 +193,7 @@ typedef struct stance_opt_config {
     long     max_iter;               /* generations [1500]                              */
     int      stop_window;            /* [100]; 0: no convergence test                   */
     double   stop_rel;               /* [0.001]                                         */
-    int      stop_stood;             /* [0]; N > 0: stop once the best-ever candidate has
+    int      stop_stood;             /* [0]; N > 0: stop once at least half the candidates
                                         stood in each of the last N generations (for the
                                         intermediate stages of a delay continuation)     */
     int      jobs;                   /* threads [1]                                     */
