@@ -12,10 +12,10 @@
 # scripts/merge_study.sh reads. Everything is resumable: re-run the same command after an
 # interruption; finished directions return at once.
 #
-# usage: sh scripts/study_delayed.sh --uff FILE [--root params/study/delayed]
+# usage: sh scripts/study_delayed.sh --uff FILE [--root params/study]
 #            [--directions "270 300 330 0 30 60 90"] [--jobs N] [-- EXTRA OPTIMIZE OPTIONS]
 set -e
-uff=""; root=params/study/delayed; dirs="270 300 330 0 30 60 90"; jobs=0; extra=""
+uff=""; root=params/study; dirs="270 300 330 0 30 60 90"; jobs=0; extra=""
 while [ $# -gt 0 ]; do
     case $1 in
     --uff) uff=$2; shift 2 ;;

@@ -1102,9 +1102,35 @@ static int write_best(const char *path, const stance_opt_config *c, const opt_st
     return rc;
 }
 
+/* totals over the invocations before this one, read back from record.txt on resume */
+typedef struct { double wall, core; } opt_totals;
+
+/* record.txt of an earlier invocation: its totals (older records without totals: their
+ * wall_time_s, the only invocation they knew of); none or unreadable: zeros */
+static opt_totals read_prior_totals(const char *path)
+{
+    opt_totals t = { 0, 0 };
+    double wall = 0, jobs = 1, v;
+    int have_total = 0, have_core = 0;
+    char line[4400], key[64];
+    FILE *f = fopen(path, "r");
+    if (!f) return t;
+    while (fgets(line, sizeof line, f)) {
+        if (sscanf(line, "%63s %lf", key, &v) != 2 || !isfinite(v) || v < 0) continue;
+        if (!strcmp(key, "wall_time_total_s")) { t.wall = v; have_total = 1; }
+        else if (!strcmp(key, "core_time_total_s")) { t.core = v; have_core = 1; }
+        else if (!strcmp(key, "wall_time_s")) wall = v;
+        else if (!strcmp(key, "jobs")) jobs = v;
+    }
+    fclose(f);
+    if (!have_total) t.wall = wall;
+    if (!have_core) t.core = wall * jobs;
+    return t;
+}
+
 static int write_record(const char *path, const stance_opt_config *c, const opt_state *st,
                         uint64_t hash, long resumed_from, const char *reason, double wall,
-                        char *err, size_t errlen)
+                        opt_totals prior, char *err, size_t errlen)
 {
     char tmp[4200];
     struct utsname u;
@@ -1120,6 +1146,10 @@ static int write_record(const char *path, const stance_opt_config *c, const opt_
     fprintf(f, "best_generation %u\n", (unsigned)st->best_gen);
     fprintf(f, "stop_reason %s\n", reason);
     fprintf(f, "wall_time_s %.3f\n", wall);
+    /* compute spent on this optimisation over all its invocations (resumes): wall clock
+     * and wall x threads; the time of abandoned generations is not counted */
+    fprintf(f, "wall_time_total_s %.3f\n", prior.wall + wall);
+    fprintf(f, "core_time_total_s %.3f\n", prior.core + wall * c->jobs);
     fprintf(f, "resumed_from %ld\n", resumed_from);
     fprintf(f, "jobs %d\n", c->jobs);
     if (uname(&u) == 0)
@@ -1210,6 +1240,7 @@ int stance_optimize(const stance_opt_config *c, stance_opt_summary *sum,
     char reason[200] = "", e[STANCE_ERR_MAX];
     uint64_t hash;
     long resumed_from = 0, gen_session = 0;
+    opt_totals prior = { 0, 0 };
     int i, k, status = STANCE_OPT_ERROR, lambda = c->lambda;
     struct stat sb;
 
@@ -1260,6 +1291,7 @@ int stance_optimize(const stance_opt_config *c, stance_opt_summary *sum,
         }
         if (ckpt_read(path.ckpt, &st, hash, lambda, es, err, errlen)) goto done;
         resumed_from = st.ngen;
+        prior = read_prior_totals(path.record);
         if (c->progress)
             fprintf(c->progress, "resuming %s at generation %ld (%ld evaluations, best J %.6g)\n",
                     path.ckpt, st.ngen, st.evals, st.best_j);
@@ -1336,7 +1368,7 @@ int stance_optimize(const stance_opt_config *c, stance_opt_summary *sum,
             || write_history(path.hist, &st, err, errlen)
             || write_best(path.best, c, &st, err, errlen)
             || write_record(path.record, c, &st, hash, resumed_from, "running",
-                            wall_now() - t0, err, errlen))
+                            wall_now() - t0, prior, err, errlen))
             goto done;
         if (c->progress) {
             double el = wall_now() - t0, per = el / (double)gen_session;
@@ -1359,7 +1391,7 @@ int stance_optimize(const stance_opt_config *c, stance_opt_summary *sum,
     if (st.ngen > 0 || status == STANCE_OPT_STOPPED) {
         if (st.ngen == 0 && write_history(path.hist, &st, err, errlen)) { status = STANCE_OPT_ERROR; goto done; }
         if (write_record(path.record, c, &st, hash, resumed_from, reason, wall_now() - t0,
-                         err, errlen)) {
+                         prior, err, errlen)) {
             status = STANCE_OPT_ERROR;
             goto done;
         }

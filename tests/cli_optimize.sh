@@ -73,10 +73,19 @@ wait $pid; rc=$?
 grep -q "interrupted by signal 15 (SIGTERM).*--resume" "$T/eb" && ok || bad "SIGTERM message: $(tail -n 1 "$T/eb")"
 grep -q "^stop_reason interrupted" "$T/b/record.txt" && ok || bad "record.txt says interrupted"
 g=$(awk '$1 == "generations" { print $2 }' "$T/b/record.txt")
+w1=$(awk '$1 == "wall_time_total_s" { print $2 }' "$T/b/record.txt")
+c1=$(awk '$1 == "core_time_total_s" { print $2 }' "$T/b/record.txt")
 [ -n "$g" ] && [ "$g" -ge 1 ] && [ "$g" -lt $N ] && ok || bad "killed after 1..$((N - 1)) generations (got $g)"
 "$S" optimize $Q --max-iter $N --jobs 2 --resume --quiet --out "$T/b" 2>"$T/e"; rc=$?
 [ $rc -eq 0 ] && ok || bad "--resume after SIGTERM: exit $rc: $(cat "$T/e")"
 grep -q "^resumed_from $g$" "$T/b/record.txt" && ok || bad "record.txt resumed_from $g"
+# compute totals add up over invocations: total = first invocation's + this one's (wall);
+# cores: first x 1 thread + this x 2 threads
+awk -v w1="$w1" -v c1="$c1" '$1 == "wall_time_s" { w = $2 } $1 == "wall_time_total_s" { t = $2 }
+    $1 == "core_time_total_s" { c = $2 }
+    END { d = t - (w1 + w); e = c - (c1 + 2 * w); if (d < 0) d = -d; if (e < 0) e = -e
+          exit !(w1 > 0 && w > 0 && c1 == w1 && d < 0.002 && e < 0.003) }' "$T/b/record.txt" \
+    && ok || bad "wall/core totals over two invocations: $(grep time "$T/b/record.txt" | tr '\n' ' ') (first $w1 $c1)"
 "$S" optimize $Q --max-iter $N --jobs 2 --quiet --out "$T/c" 2>"$T/e" && ok || bad "straight run: $(cat "$T/e")"
 for f in checkpoint.bin history.tsv best.txt groups.txt; do
     cmp -s "$T/b/$f" "$T/c/$f" && ok || bad "$f: killed + resumed differs from straight"
