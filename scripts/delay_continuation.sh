@@ -12,9 +12,10 @@
 # Every stage is a `stance optimize --resume` into OUT/stage_K_tauD/, so the whole ladder
 # is resumable: re-running the same command continues the interrupted stage (finished
 # stages return at once). An intermediate stage stops once at least half its candidates
-# stood in each of STOP_STOOD generations (or at STAGE_MAX_ITER); the last stage uses the
-# paper's criterion (stands, and best J improved < 0.1 % over 100 generations) up to
-# FINAL_MAX_ITER. The final controller is OUT/best.txt (a copy of the last stage's).
+# stood in each of STOP_STOOD generations (or at STAGE_MAX_ITER; EXTRA options cannot
+# change these two, and its convergence test is off); the last stage uses the paper's
+# criterion (stands, and best J improved < 0.1 % over --stop-window generations, 100
+# unless EXTRA says otherwise) up to FINAL_MAX_ITER. The final controller is OUT/best.txt (a copy of the last stage's).
 #
 # usage: sh scripts/delay_continuation.sh --uff FILE --direction DEG --out DIR
 #            [--template FILE] [--delays "0.005 0.01 ... 0.04"] [--jobs N]
@@ -61,16 +62,20 @@ prev=$template
 for d in $delays; do
     k=$((k + 1))
     stage=$out/stage_${k}_tau$d
+    # the last rung: EXTRA may override its limits; an intermediate rung: only the
+    # stand criterion ends it early (no convergence test: a rung that has converged
+    # onto one lucky standing candidate is no start for the next)
     if [ $k -eq $n ]; then
-        limits="--max-iter $final_max"
+        first_opts="--max-iter $final_max"; last_opts=""
     else
-        limits="--max-iter $stage_max --stop-stood $stop_stood"
+        first_opts=""; last_opts="--max-iter $stage_max --stop-stood $stop_stood --stop-window 0"
     fi
     set +e
     # shellcheck disable=SC2086
     "$bin" optimize --uff "$uff" --direction "$dir" --controller-template "$prev" \
         --delay-feedback "$d" --delay-transmission "$d" --space log --sigma "$sigma" \
-        --lambda "$lambda" --jobs "$jobs" --out "$stage" --resume --quiet $limits $extra
+        --lambda "$lambda" --jobs "$jobs" --out "$stage" --resume --quiet $first_opts $extra \
+        $last_opts
     rc=$?
     set -e
     [ $rc -eq 0 ] || exit $rc
