@@ -40,8 +40,8 @@
  * same non-zero terms in the same order and agree bit for bit. */
 #include "stance/contact.h"
 #include "stance/spatial.h"
+#include "stance/textline.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -65,132 +65,31 @@ static void set_err(char *err, size_t errlen, const char *fmt, ...)
 
 /* ------------------------------------------------------------------ line reader */
 
-typedef struct {
-    FILE  *f;
-    char   path[CT_PATHBUF];
-    char  *buf;
-    size_t cap;
-    int    line;
-    int    ntok;                 /* tokens on the line, keyword included (may exceed CT_MAXTOK) */
-    char  *tok[CT_MAXTOK];
-    char  *err;
-    size_t errlen;
-} ct_reader;
-
-/* "PATH:LINE: message"; returns -1 */
-static int fail_at(ct_reader *r, int line, const char *fmt, ...)
+/* a contact or mesh file: eight tokens a line; paths longer than the buffers the mesh
+ * paths are built in are refused */
+static int rd_open(stance_tl_reader *r, const char *path, char *err, size_t errlen)
 {
-    va_list ap;
-    int k;
-    if (!r->err || r->errlen == 0) return -1;
-    k = snprintf(r->err, r->errlen, "%s:%d: ", r->path, line < 1 ? 1 : line);
-    if (k >= 0 && (size_t)k < r->errlen) {
-        va_start(ap, fmt);
-        vsnprintf(r->err + k, r->errlen - (size_t)k, fmt, ap);
-        va_end(ap);
-    }
-    return -1;
-}
-
-#define RFAIL(r, ...) fail_at((r), (r)->line, __VA_ARGS__)
-
-static int rd_open(ct_reader *r, const char *path, char *err, size_t errlen)
-{
-    size_t n = strlen(path);
-    memset(r, 0, sizeof *r);
-    r->err = err;
-    r->errlen = errlen;
-    if (n >= sizeof r->path) {
+    if (strlen(path) >= CT_PATHBUF) {
         set_err(err, errlen, "%.64s...: path too long", path);
         return -1;
     }
-    memcpy(r->path, path, n + 1);
-    r->f = fopen(path, "r");
-    if (!r->f) {
-        set_err(err, errlen, "%s: cannot open: %s", path, strerror(errno));
-        return -1;
-    }
-    return 0;
-}
-
-static void rd_close(ct_reader *r)
-{
-    if (r->f) fclose(r->f);
-    free(r->buf);
-    r->f = NULL;
-    r->buf = NULL;
-}
-
-/* next non-blank line, tokenized: 1; end of file: 0; error: -1 */
-static int rd_next(ct_reader *r)
-{
-    for (;;) {
-        ssize_t n = getline(&r->buf, &r->cap, r->f);
-        char *s, *hash;
-        if (n < 0) {
-            if (ferror(r->f)) return RFAIL(r, "read error: %s", strerror(errno));
-            return 0;
-        }
-        r->line++;
-        if (strlen(r->buf) != (size_t)n) return RFAIL(r, "line contains a NUL byte");
-        hash = strchr(r->buf, '#');
-        if (hash) *hash = '\0';
-        r->ntok = 0;
-        s = r->buf;
-        for (;;) {
-            s += strspn(s, " \t\r\n\v\f");
-            if (*s == '\0') break;
-            if (r->ntok < CT_MAXTOK) r->tok[r->ntok] = s;
-            r->ntok++;
-            s += strcspn(s, " \t\r\n\v\f");
-            if (*s == '\0') break;
-            *s++ = '\0';
-        }
-        if (r->ntok > 0) return 1;
-    }
-}
-
-/* exactly n fields after the keyword */
-static int arity(ct_reader *r, int n, const char *fields)
-{
-    if (r->ntok - 1 == n) return 0;
-    return RFAIL(r, "%s: expected %d field%s (%s %s), got %d", r->tok[0], n, n == 1 ? "" : "s",
-                 r->tok[0], fields, r->ntok - 1);
-}
-
-static int tok_num(ct_reader *r, int i, const char *what, double *v)
-{
-    const char *s = r->tok[i];
-    char *end;
-    double x;
-    if (strspn(s, "0123456789+-.eE") != strlen(s)) {
-        int nonfin = strstr(s, "nan") || strstr(s, "NAN") || strstr(s, "NaN")
-                     || strstr(s, "inf") || strstr(s, "INF") || strstr(s, "Inf");
-        return RFAIL(r, "%s: %s: expected a finite decimal number, got \"%s\"%s", r->tok[0],
-                     what, s, nonfin ? " (not finite)" : "");
-    }
-    errno = 0;
-    x = strtod(s, &end);
-    if (end == s || *end != '\0')
-        return RFAIL(r, "%s: %s: expected a number, got \"%s\"", r->tok[0], what, s);
-    if (!isfinite(x))
-        return RFAIL(r, "%s: %s: \"%s\" is not a finite number", r->tok[0], what, s);
-    *v = x;
-    return 0;
+    return stance_tl_open(r, path, CT_MAXTOK, STANCE_TL_FINITE_WORD | STANCE_TL_NONFINITE_NOTE,
+                          err, errlen);
 }
 
 /* a vertex index: decimal digits only, < limit */
-static int tok_index(ct_reader *r, int i, int limit, int *v)
+static int tok_index(stance_tl_reader *r, int i, int limit, int *v)
 {
     const char *s = r->tok[i];
     size_t n = strlen(s), k;
     long x = 0;
     if (n == 0 || n > 9 || strspn(s, "0123456789") != n)
-        return RFAIL(r, "%s: expected a vertex index (0, 1, 2, ...), got \"%s\"", r->tok[0], s);
+        return stance_tl_fail(r, "%s: expected a vertex index (0, 1, 2, ...), got \"%s\"",
+                              r->tok[0], s);
     for (k = 0; k < n; k++) x = 10 * x + (s[k] - '0');
     if (x >= limit)
-        return RFAIL(r, "%s: vertex index %ld out of range (%d vertices listed above this line)",
-                     r->tok[0], x, limit);
+        return stance_tl_fail(r, "%s: vertex index %ld out of range (%d vertices listed "
+                              "above this line)", r->tok[0], x, limit);
     *v = (int)x;
     return 0;
 }
@@ -210,10 +109,10 @@ static const char *name_problem(const char *s)
     return NULL;
 }
 
-static int tok_name(ct_reader *r, int i, char out[STANCE_NAME_MAX])
+static int tok_name(stance_tl_reader *r, int i, char out[STANCE_NAME_MAX])
 {
     const char *why = name_problem(r->tok[i]);
-    if (why) return RFAIL(r, "%s: name \"%s\" %s", r->tok[0], r->tok[i], why);
+    if (why) return stance_tl_fail(r, "%s: name \"%s\" %s", r->tok[0], r->tok[i], why);
     memcpy(out, r->tok[i], strlen(r->tok[i]) + 1);
     return 0;
 }
@@ -421,7 +320,8 @@ int stance_mesh_mirror(const stance_mesh *src, const char *name, const char *bod
 
 /* parse one mesh file into m (raw fields); *mirror_of gets the file of a `mirror` line
  * ("" if none). Returns 0 or -1. */
-static int mesh_parse(ct_reader *r, stance_mesh *m, char *mirror_of, size_t mlen, int *mirror_line)
+static int mesh_parse(stance_tl_reader *r, stance_mesh *m, char *mirror_of, size_t mlen,
+                      int *mirror_line)
 {
     static const char *const xyz[3] = { "X", "Y", "Z" };
     static const char *const place_what[6] = { "X", "Y", "Z", "OX", "OY", "OZ" };
@@ -433,75 +333,79 @@ static int mesh_parse(ct_reader *r, stance_mesh *m, char *mirror_of, size_t mlen
     m->nface = 0;
     m->mirrored = 0;
     m->name[0] = m->body[0] = '\0';
-    while ((rc = rd_next(r)) == 1) {
+    while ((rc = stance_tl_next(r)) == 1) {
         const char *kw = r->tok[0];
         if (strcmp(kw, "name") == 0) {
-            if (arity(r, 1, "NAME")) return -1;
-            if (line_name) return RFAIL(r, "name: duplicate (first given at line %d)", line_name);
+            if (stance_tl_arity(r, 1, "NAME")) return -1;
+            if (line_name) return stance_tl_fail(r, "name: duplicate (first given at line %d)", line_name);
             if (tok_name(r, 1, m->name)) return -1;
             line_name = r->line;
         } else if (strcmp(kw, "body") == 0) {
-            if (arity(r, 1, "BODY")) return -1;
-            if (line_body) return RFAIL(r, "body: duplicate (first given at line %d)", line_body);
+            if (stance_tl_arity(r, 1, "BODY")) return -1;
+            if (line_body) return stance_tl_fail(r, "body: duplicate (first given at line %d)", line_body);
             if (tok_name(r, 1, m->body)) return -1;
             line_body = r->line;
         } else if (strcmp(kw, "placement") == 0) {
-            if (arity(r, 6, "X Y Z OX OY OZ")) return -1;
+            if (stance_tl_arity(r, 6, "X Y Z OX OY OZ")) return -1;
             if (line_place)
-                return RFAIL(r, "placement: duplicate (first given at line %d)", line_place);
+                return stance_tl_fail(r, "placement: duplicate (first given at line %d)",
+                                      line_place);
             if (line_mirror)
-                return RFAIL(r, "placement: not allowed with mirror (line %d): the placement is mirrored from that file", line_mirror);
+                return stance_tl_fail(r, "placement: not allowed with mirror (line %d): the placement is mirrored from that file", line_mirror);
             if (m->nvert > 0)
-                return RFAIL(r, "placement: must come before the vertex lines");
+                return stance_tl_fail(r, "placement: must come before the vertex lines");
             for (j = 0; j < 6; j++)
-                if (tok_num(r, 1 + j, place_what[j], place + j)) return -1;
+                if (stance_tl_num(r, 1 + j, place_what[j], place + j)) return -1;
             stance_rot_xyz(place + 3, Rp);   /* X-Y-Z body-fixed, as joint frames */
             line_place = r->line;
         } else if (strcmp(kw, "mirror") == 0) {
-            if (arity(r, 1, "FILE")) return -1;
-            if (line_mirror) return RFAIL(r, "mirror: duplicate (first given at line %d)", line_mirror);
+            if (stance_tl_arity(r, 1, "FILE")) return -1;
+            if (line_mirror) return stance_tl_fail(r, "mirror: duplicate (first given at line %d)", line_mirror);
             if (line_place || line_first)
-                return RFAIL(r, "mirror: a mirrored mesh has no placement, vertex or face lines of its own");
-            if (strlen(r->tok[1]) >= mlen) return RFAIL(r, "mirror: file name too long");
+                return stance_tl_fail(r, "mirror: a mirrored mesh has no placement, vertex or face lines of its own");
+            if (strlen(r->tok[1]) >= mlen) return stance_tl_fail(r, "mirror: file name too long");
             memcpy(mirror_of, r->tok[1], strlen(r->tok[1]) + 1);
             line_mirror = r->line;
         } else if (strcmp(kw, "vertex") == 0) {
             double x[3], y[3];
-            if (arity(r, 3, "X Y Z")) return -1;
+            if (stance_tl_arity(r, 3, "X Y Z")) return -1;
             if (line_mirror)
-                return RFAIL(r, "vertex: not allowed with mirror (line %d)", line_mirror);
-            if (!line_place) return RFAIL(r, "vertex: expected a placement line before the vertices");
-            if (m->nface > 0) return RFAIL(r, "vertex: vertices must all come before the faces");
+                return stance_tl_fail(r, "vertex: not allowed with mirror (line %d)", line_mirror);
+            if (!line_place) return stance_tl_fail(r, "vertex: expected a placement line before the vertices");
+            if (m->nface > 0)
+                return stance_tl_fail(r, "vertex: vertices must all come before the faces");
             if (m->nvert >= STANCE_MESH_MAX_VERT)
-                return RFAIL(r, "vertex: too many vertices (%d max)", STANCE_MESH_MAX_VERT);
+                return stance_tl_fail(r, "vertex: too many vertices (%d max)",
+                                      STANCE_MESH_MAX_VERT);
             for (j = 0; j < 3; j++)
-                if (tok_num(r, 1 + j, xyz[j], x + j)) return -1;
+                if (stance_tl_num(r, 1 + j, xyz[j], x + j)) return -1;
             m3_mulv(Rp, x, y);
             for (j = 0; j < 3; j++) m->vert[m->nvert][j] = y[j] + place[j];
             m->nvert++;
             if (!line_first) line_first = r->line;
         } else if (strcmp(kw, "face") == 0) {
             const char *why;
-            if (arity(r, 3, "I J K")) return -1;
-            if (line_mirror) return RFAIL(r, "face: not allowed with mirror (line %d)", line_mirror);
+            if (stance_tl_arity(r, 3, "I J K")) return -1;
+            if (line_mirror) return stance_tl_fail(r, "face: not allowed with mirror (line %d)", line_mirror);
             if (m->nface >= STANCE_MESH_MAX_FACE)
-                return RFAIL(r, "face: too many faces (%d max)", STANCE_MESH_MAX_FACE);
+                return stance_tl_fail(r, "face: too many faces (%d max)", STANCE_MESH_MAX_FACE);
             for (j = 0; j < 3; j++)
                 if (tok_index(r, 1 + j, m->nvert, &m->face_vert[m->nface][j])) return -1;
-            if ((why = face_problem(m, m->nface)) != NULL) return RFAIL(r, "face: %s", why);
+            if ((why = face_problem(m, m->nface)) != NULL)
+                return stance_tl_fail(r, "face: %s", why);
             m->nface++;
             if (!line_first) line_first = r->line;
         } else {
-            return RFAIL(r, "unknown keyword \"%s\" (expected name, body, placement, mirror, vertex or face)", kw);
+            return stance_tl_fail(r, "unknown keyword \"%s\" (expected name, body, placement, mirror, vertex or face)", kw);
         }
     }
     if (rc < 0) return -1;
-    if (!line_name) return RFAIL(r, "end of file: expected a name line");
-    if (!line_body) return RFAIL(r, "end of file: expected a body line");
+    if (!line_name) return stance_tl_fail(r, "end of file: expected a name line");
+    if (!line_body) return stance_tl_fail(r, "end of file: expected a body line");
     if (!line_mirror) {
-        if (!line_place) return RFAIL(r, "end of file: expected a placement line");
-        if (m->nvert < 3) return RFAIL(r, "end of file: expected at least 3 vertex lines, got %d", m->nvert);
-        if (m->nface < 1) return RFAIL(r, "end of file: expected at least 1 face line");
+        if (!line_place) return stance_tl_fail(r, "end of file: expected a placement line");
+        if (m->nvert < 3) return stance_tl_fail(r, "end of file: expected at least 3 vertex lines, got %d", m->nvert);
+        if (m->nface < 1) return stance_tl_fail(r, "end of file: expected at least 1 face line");
     }
     *mirror_line = line_mirror;
     for (j = 0; j < 3; j++) {
@@ -513,7 +417,7 @@ static int mesh_parse(ct_reader *r, stance_mesh *m, char *mirror_of, size_t mlen
 
 int stance_mesh_load(const char *path, stance_mesh *m, char *err, size_t errlen)
 {
-    ct_reader r;
+    stance_tl_reader r;
     char mirror_of[CT_PATHBUF], other[CT_PATHBUF];
     stance_mesh *src;
     int rc, mline = 0;
@@ -526,24 +430,24 @@ int stance_mesh_load(const char *path, stance_mesh *m, char *err, size_t errlen)
             snprintf(tmp, sizeof tmp, "%s", err ? err : "");
             set_err(err, errlen, "%s: %s", path, tmp);
         }
-        rd_close(&r);
+        stance_tl_close(&r);
         return rc;
     }
-    if (rc) { rd_close(&r); return -1; }
+    if (rc) { stance_tl_close(&r); return -1; }
     /* a mirror: load the other file (which must not itself be a mirror) */
     if (sibling_path(other, sizeof other, path, mirror_of)) {
-        rc = fail_at(&r, mline, "mirror: path too long");
-        rd_close(&r);
+        rc = stance_tl_fail_at(&r, mline, "mirror: path too long");
+        stance_tl_close(&r);
         return rc;
     }
     src = malloc(sizeof *src);
     if (!src) {
         set_err(err, errlen, "%s: out of memory", path);
-        rd_close(&r);
+        stance_tl_close(&r);
         return -1;
     }
     {
-        ct_reader r2;
+        stance_tl_reader r2;
         char name[STANCE_NAME_MAX], body[STANCE_NAME_MAX], mm[CT_PATHBUF], inner[STANCE_ERR_MAX];
         int mline2 = 0;
         memcpy(name, m->name, sizeof name);
@@ -553,15 +457,15 @@ int stance_mesh_load(const char *path, stance_mesh *m, char *err, size_t errlen)
         if (rc == 0) {
             rc = mesh_parse(&r2, src, mm, sizeof mm, &mline2);
             if (rc == 0 && mm[0] != '\0')
-                rc = fail_at(&r2, r2.line, "is itself a mirror (chains are not allowed)");
+                rc = stance_tl_fail_at(&r2, r2.line, "is itself a mirror (chains are not allowed)");
             if (rc == 0) rc = stance_mesh_finalize(src, inner, sizeof inner);
             if (rc == 0) rc = stance_mesh_mirror(src, name, body, m, inner, sizeof inner);
-            rd_close(&r2);
+            stance_tl_close(&r2);
         }
-        if (rc) fail_at(&r, mline, "mirror %s: %s", mirror_of, inner);
+        if (rc) stance_tl_fail_at(&r, mline, "mirror %s: %s", mirror_of, inner);
     }
     free(src);
-    rd_close(&r);
+    stance_tl_close(&r);
     return rc;
 }
 
@@ -591,7 +495,7 @@ stance_contact *stance_contact_load(const char *dir, char *err, size_t errlen)
     static const char *const nm[6] = { "stiffness", "dissipation", "static_friction",
                                        "dynamic_friction", "viscous_friction", "transition_velocity" };
     static const char *const what[6] = { "K", "C", "MU_S", "MU_D", "MU_V", "V" };
-    ct_reader r;
+    stance_tl_reader r;
     char path[CT_PATHBUF], mfile[STANCE_CONTACT_MAX_MESH][CT_PATHBUF];
     int mline[STANCE_CONTACT_MAX_MESH], seen[6] = { 0, 0, 0, 0, 0, 0 }, rc, i, nmesh = 0;
     double val[6] = { 0, 0, 0, 0, 0, 0 };
@@ -600,39 +504,42 @@ stance_contact *stance_contact_load(const char *dir, char *err, size_t errlen)
     int k = snprintf(path, sizeof path, "%s%scontact.txt", dir, (n > 0 && dir[n - 1] == '/') ? "" : "/");
     if (k < 0 || (size_t)k >= sizeof path) { set_err(err, errlen, "%s: path too long", dir); return NULL; }
     if (rd_open(&r, path, err, errlen)) return NULL;
-    while ((rc = rd_next(&r)) == 1) {
+    while ((rc = stance_tl_next(&r)) == 1) {
         const char *kw = r.tok[0];
         for (i = 0; i < 6; i++)
             if (strcmp(kw, nm[i]) == 0) break;
         if (i < 6) {
-            if (arity(&r, 1, what[i])) goto fail;
-            if (seen[i]) { RFAIL(&r, "%s: duplicate (first given at line %d)", kw, seen[i]); goto fail; }
-            if (tok_num(&r, 1, what[i], val + i)) goto fail;
+            if (stance_tl_arity(&r, 1, what[i])) goto fail;
+            if (seen[i]) { stance_tl_fail(&r, "%s: duplicate (first given at line %d)", kw, seen[i]); goto fail; }
+            if (stance_tl_num(&r, 1, what[i], val + i)) goto fail;
             if (val[i] < 0.0 || ((i == 0 || i == 5) && !(val[i] > 0.0))) {
-                RFAIL(&r, "%s: expected a value %s 0, got %s", kw, (i == 0 || i == 5) ? ">" : ">=", r.tok[1]);
+                stance_tl_fail(&r, "%s: expected a value %s 0, got %s", kw, (i == 0 || i == 5) ? ">" : ">=", r.tok[1]);
                 goto fail;
             }
             seen[i] = r.line;
         } else if (strcmp(kw, "mesh") == 0) {
-            if (arity(&r, 1, "FILE")) goto fail;
+            if (stance_tl_arity(&r, 1, "FILE")) goto fail;
             if (nmesh >= STANCE_CONTACT_MAX_MESH) {
-                RFAIL(&r, "mesh: too many meshes (%d max)", STANCE_CONTACT_MAX_MESH);
+                stance_tl_fail(&r, "mesh: too many meshes (%d max)", STANCE_CONTACT_MAX_MESH);
                 goto fail;
             }
             if (sibling_path(mfile[nmesh], CT_PATHBUF, path, r.tok[1])) {
-                RFAIL(&r, "mesh: path too long");
+                stance_tl_fail(&r, "mesh: path too long");
                 goto fail;
             }
             mline[nmesh++] = r.line;
         } else {
-            RFAIL(&r, "unknown keyword \"%s\" (expected stiffness, dissipation, static_friction, dynamic_friction, viscous_friction, transition_velocity or mesh)", kw);
+            stance_tl_fail(&r, "unknown keyword \"%s\" (expected stiffness, dissipation, static_friction, dynamic_friction, viscous_friction, transition_velocity or mesh)", kw);
             goto fail;
         }
     }
     if (rc < 0) goto fail;
     for (i = 0; i < 6; i++)
-        if (!seen[i]) { RFAIL(&r, "end of file: expected a %s line", nm[i]); goto fail; }
-    if (nmesh == 0) { RFAIL(&r, "end of file: expected at least one mesh line"); goto fail; }
+        if (!seen[i]) { stance_tl_fail(&r, "end of file: expected a %s line", nm[i]); goto fail; }
+    if (nmesh == 0) {
+        stance_tl_fail(&r, "end of file: expected at least one mesh line");
+        goto fail;
+    }
     c = malloc(sizeof *c);
     if (!c) { set_err(err, errlen, "%s: out of memory", path); goto fail; }
     c->par.stiffness = val[0];
@@ -647,22 +554,22 @@ stance_contact *stance_contact_load(const char *dir, char *err, size_t errlen)
         if (stance_mesh_load(mfile[i], &c->mesh[i], err, errlen)) {
             char tmp[STANCE_ERR_MAX];
             snprintf(tmp, sizeof tmp, "%s", err ? err : "");
-            fail_at(&r, mline[i], "mesh: %s", tmp);
+            stance_tl_fail_at(&r, mline[i], "mesh: %s", tmp);
             free(c);
             goto fail;
         }
         for (j = 0; j < i; j++)
             if (strcmp(c->mesh[j].name, c->mesh[i].name) == 0) {
-                fail_at(&r, mline[i], "mesh: duplicate mesh name \"%s\" (also at line %d)",
-                        c->mesh[i].name, mline[j]);
+                stance_tl_fail_at(&r, mline[i], "mesh: duplicate mesh name \"%s\" "
+                                  "(also at line %d)", c->mesh[i].name, mline[j]);
                 free(c);
                 goto fail;
             }
     }
-    rd_close(&r);
+    stance_tl_close(&r);
     return c;
 fail:
-    rd_close(&r);
+    stance_tl_close(&r);
     return NULL;
 }
 

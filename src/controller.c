@@ -3,7 +3,6 @@
  * "Controller"), Eqs 1–3 and muscle mirroring. */
 #include "stance/controller.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -11,6 +10,7 @@
 #include <string.h>
 
 #include "stance/path.h"
+#include "stance/textline.h"
 
 const char *const stance_group_name[STANCE_NGROUP] = {
     "lumbar_extensor", "lumbar_flexor", "hip_extensor", "hip_flexor",
@@ -40,140 +40,42 @@ static void set_err(char *err, size_t errlen, const char *fmt, ...)
 #define CT_PATHBUF 1024
 #define CT_MAXTOK  8
 
-typedef struct {
-    FILE  *f;
-    char   path[CT_PATHBUF];
-    char  *buf;
-    size_t cap;
-    int    line;                  /* current line number (last line read at EOF)   */
-    int    ntok;                  /* tokens on the line, keyword included          */
-    char  *tok[CT_MAXTOK];
-    char  *err;
-    size_t errlen;
-} ct_reader;
-
-/* "PATH:LINE: message"; returns -1 */
-static int ct_fail(ct_reader *r, const char *fmt, ...)
+/* a controller, groups or u_ff file: eight tokens a line; paths longer than the buffers
+ * the files named inside are joined in are refused */
+static int ct_open(stance_tl_reader *r, const char *path, char *err, size_t errlen)
 {
-    va_list ap;
-    int k;
-    if (!r->err || r->errlen == 0) return -1;
-    k = snprintf(r->err, r->errlen, "%s:%d: ", r->path, r->line < 1 ? 1 : r->line);
-    if (k >= 0 && (size_t)k < r->errlen) {
-        va_start(ap, fmt);
-        vsnprintf(r->err + k, r->errlen - (size_t)k, fmt, ap);
-        va_end(ap);
-    }
-    return -1;
-}
-
-static int ct_open(ct_reader *r, const char *path, char *err, size_t errlen)
-{
-    memset(r, 0, sizeof *r);
-    r->err = err;
-    r->errlen = errlen;
-    if (strlen(path) >= sizeof r->path) {
+    if (strlen(path) >= CT_PATHBUF) {
         set_err(err, errlen, "%s: path too long", path);
         return -1;
     }
-    memcpy(r->path, path, strlen(path) + 1);
-    r->f = fopen(path, "r");
-    if (!r->f) {
-        set_err(err, errlen, "%s: cannot open: %s", path, strerror(errno));
-        return -1;
-    }
-    return 0;
-}
-
-static void ct_close(ct_reader *r)
-{
-    if (r->f) fclose(r->f);
-    free(r->buf);
-    r->f = NULL;
-    r->buf = NULL;
-}
-
-/* next line with tokens: 1; end of file: 0; error: -1 */
-static int ct_next(ct_reader *r)
-{
-    for (;;) {
-        ssize_t n = getline(&r->buf, &r->cap, r->f);
-        char *s, *hash;
-        if (n < 0) {
-            if (ferror(r->f)) return ct_fail(r, "read error: %s", strerror(errno));
-            return 0;
-        }
-        r->line++;
-        if (strlen(r->buf) != (size_t)n) return ct_fail(r, "line contains a NUL byte");
-        hash = strchr(r->buf, '#');
-        if (hash) *hash = '\0';
-        r->ntok = 0;
-        s = r->buf;
-        for (;;) {
-            s += strspn(s, " \t\r\n\v\f");
-            if (*s == '\0') break;
-            if (r->ntok < CT_MAXTOK) r->tok[r->ntok] = s;
-            r->ntok++;
-            s += strcspn(s, " \t\r\n\v\f");
-            if (*s == '\0') break;
-            *s++ = '\0';
-        }
-        if (r->ntok > 0) return 1;
-    }
-}
-
-/* exactly n fields after the keyword */
-static int ct_arity(ct_reader *r, int n, const char *fields)
-{
-    if (r->ntok - 1 == n) return 0;
-    return ct_fail(r, "%s: expected %d field%s (%s %s), got %d", r->tok[0], n,
-                   n == 1 ? "" : "s", r->tok[0], fields, r->ntok - 1);
-}
-
-/* a finite decimal number (no hexadecimal, nan, inf) */
-static int ct_num(ct_reader *r, int i, const char *what, double *v)
-{
-    const char *s = r->tok[i];
-    char *end;
-    double x;
-    if (strspn(s, "0123456789+-.eE") != strlen(s))
-        return ct_fail(r, "%s: %s: expected a finite decimal number, got \"%s\"", r->tok[0],
-                       what, s);
-    errno = 0;
-    x = strtod(s, &end);
-    if (end == s || *end != '\0')
-        return ct_fail(r, "%s: %s: expected a number, got \"%s\"", r->tok[0], what, s);
-    if (!isfinite(x))
-        return ct_fail(r, "%s: %s: \"%s\" is not a finite number", r->tok[0], what, s);
-    *v = x;
-    return 0;
+    return stance_tl_open(r, path, CT_MAXTOK, STANCE_TL_FINITE_WORD, err, errlen);
 }
 
 /* a number in [lo, hi] */
-static int ct_num_in(ct_reader *r, int i, const char *what, double lo, double hi, double *v)
+static int ct_num_in(stance_tl_reader *r, int i, const char *what, double lo, double hi, double *v)
 {
-    if (ct_num(r, i, what, v)) return -1;
+    if (stance_tl_num(r, i, what, v)) return -1;
     if (*v < lo || *v > hi) {
         if (hi == HUGE_VAL)
-            return ct_fail(r, "%s: %s: expected a value >= %g, got %s", r->tok[0], what, lo,
-                           r->tok[i]);
-        return ct_fail(r, "%s: %s: expected a value in [%g, %g], got %s", r->tok[0], what, lo,
-                       hi, r->tok[i]);
+            return stance_tl_fail(r, "%s: %s: expected a value >= %g, got %s", r->tok[0], what, lo,
+                                  r->tok[i]);
+        return stance_tl_fail(r, "%s: %s: expected a value in [%g, %g], got %s", r->tok[0], what,
+                              lo, hi, r->tok[i]);
     }
     return 0;
 }
 
 /* names: at most STANCE_NAME_MAX - 1 bytes of letters, digits, _ . - */
-static int ct_name(ct_reader *r, int i, const char *what)
+static int ct_name(stance_tl_reader *r, int i, const char *what)
 {
     const char *s = r->tok[i];
     size_t n = strlen(s);
     if (n >= STANCE_NAME_MAX)
-        return ct_fail(r, "%s: %s \"%s\" is longer than %d bytes", r->tok[0], what, s,
-                       STANCE_NAME_MAX - 1);
+        return stance_tl_fail(r, "%s: %s \"%s\" is longer than %d bytes", r->tok[0], what, s,
+                              STANCE_NAME_MAX - 1);
     if (strspn(s, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_.-") != n)
-        return ct_fail(r, "%s: %s \"%s\" has a character other than letters, digits, _ . -",
-                       r->tok[0], what, s);
+        return stance_tl_fail(r, "%s: %s \"%s\" has a character other than letters, digits, _ . -",
+                              r->tok[0], what, s);
     return 0;
 }
 
@@ -219,37 +121,38 @@ typedef struct {
 int stance_groups_load(const char *path, const stance_model *m, int *group,
                        char *err, size_t errlen)
 {
-    ct_reader r;
+    stance_tl_reader r;
     int given[STANCE_MAX_MTU];     /* line that gave each muscle its group; 0 = none */
     int i, rc;
     if (ct_open(&r, path, err, errlen)) return -1;
     memset(given, 0, sizeof given);
-    while ((rc = ct_next(&r)) == 1) {
+    while ((rc = stance_tl_next(&r)) == 1) {
         int idx[2], n, k, g;
         if (strcmp(r.tok[0], "muscle") != 0) {
-            ct_fail(&r, "unknown keyword \"%s\" (expected muscle NAME GROUP)", r.tok[0]);
+            stance_tl_fail(&r, "unknown keyword \"%s\" (expected muscle NAME GROUP)", r.tok[0]);
             goto fail;
         }
-        if (ct_arity(&r, 2, "NAME GROUP") || ct_name(&r, 1, "muscle") || ct_name(&r, 2, "group"))
+        if (stance_tl_arity(&r, 2, "NAME GROUP") || ct_name(&r, 1, "muscle")
+            || ct_name(&r, 2, "group"))
             goto fail;
         n = resolve_muscle(m, r.tok[1], idx);
         if (n == 0) {
-            ct_fail(&r, "muscle: unknown muscle \"%s\" (expected a muscle of model %s, or a "
-                    "type NAME with NAME_r/NAME_l in it)", r.tok[1], m->name);
+            stance_tl_fail(&r, "muscle: unknown muscle \"%s\" (expected a muscle of model %s, or a "
+                           "type NAME with NAME_r/NAME_l in it)", r.tok[1], m->name);
             goto fail;
         }
         g = stance_group_index(r.tok[2]);
         if (g < 0) {
-            ct_fail(&r, "muscle: unknown group \"%s\" (expected one of lumbar_extensor, "
-                    "lumbar_flexor, hip_extensor, hip_flexor, knee_extensor, knee_flexor, "
-                    "ankle_extensor, ankle_flexor, subtalar_evertor, subtalar_invertor, "
-                    "biarticular)", r.tok[2]);
+            stance_tl_fail(&r, "muscle: unknown group \"%s\" (expected one of lumbar_extensor, "
+                           "lumbar_flexor, hip_extensor, hip_flexor, knee_extensor, knee_flexor, "
+                           "ankle_extensor, ankle_flexor, subtalar_evertor, subtalar_invertor, "
+                           "biarticular)", r.tok[2]);
             goto fail;
         }
         for (k = 0; k < n; k++) {
             if (given[idx[k]]) {
-                ct_fail(&r, "muscle: %s already has a group (line %d)", m->mtu_name[idx[k]],
-                        given[idx[k]]);
+                stance_tl_fail(&r, "muscle: %s already has a group (line %d)", m->mtu_name[idx[k]],
+                               given[idx[k]]);
                 goto fail;
             }
             given[idx[k]] = r.line;
@@ -259,14 +162,14 @@ int stance_groups_load(const char *path, const stance_model *m, int *group,
     if (rc < 0) goto fail;
     for (i = 0; i < m->nmtu; i++)
         if (!given[i]) {
-            ct_fail(&r, "end of file: no group for muscle %s (expected muscle NAME GROUP)",
-                    m->mtu_name[i]);
+            stance_tl_fail(&r, "end of file: no group for muscle %s (expected muscle NAME GROUP)",
+                           m->mtu_name[i]);
             goto fail;
         }
-    ct_close(&r);
+    stance_tl_close(&r);
     return 0;
 fail:
-    ct_close(&r);
+    stance_tl_close(&r);
     return -1;
 }
 
@@ -282,20 +185,20 @@ typedef struct {
 
 /* a `uff NAME VALUE` or `uff_all VALUE` line of file number fid; 1 if the line was
  * one of these (0 = another keyword), -1 on error */
-static int uff_line(ct_reader *r, const stance_model *m, uff_set *s, int fid)
+static int uff_line(stance_tl_reader *r, const stance_model *m, uff_set *s, int fid)
 {
     int idx[STANCE_MAX_MTU], n, k;
     double v;
     if (strcmp(r->tok[0], "uff") == 0) {
-        if (ct_arity(r, 2, "NAME VALUE") || ct_name(r, 1, "muscle")
+        if (stance_tl_arity(r, 2, "NAME VALUE") || ct_name(r, 1, "muscle")
             || ct_num_in(r, 2, "VALUE", 0.0, 1.0, &v))
             return -1;
         n = resolve_muscle(m, r->tok[1], idx);
         if (n == 0)
-            return ct_fail(r, "uff: unknown muscle \"%s\" (expected a muscle of model %s, "
-                           "or a type NAME with NAME_r/NAME_l in it)", r->tok[1], m->name);
+            return stance_tl_fail(r, "uff: unknown muscle \"%s\" (expected a muscle of model %s, "
+                                  "or a type NAME with NAME_r/NAME_l in it)", r->tok[1], m->name);
     } else if (strcmp(r->tok[0], "uff_all") == 0) {
-        if (ct_arity(r, 1, "VALUE") || ct_num_in(r, 1, "VALUE", 0.0, 1.0, &v)) return -1;
+        if (stance_tl_arity(r, 1, "VALUE") || ct_num_in(r, 1, "VALUE", 0.0, 1.0, &v)) return -1;
         for (k = 0; k < m->nmtu; k++) idx[k] = k;
         n = m->nmtu;
     } else {
@@ -304,8 +207,8 @@ static int uff_line(ct_reader *r, const stance_model *m, uff_set *s, int fid)
     for (k = 0; k < n; k++) {
         ct_origin *o = &s->from[idx[k]];
         if (o->file >= 0)
-            return ct_fail(r, "%s: muscle %s already has a u_ff (%s:%d)", r->tok[0],
-                           m->mtu_name[idx[k]], s->path[o->file], o->line);
+            return stance_tl_fail(r, "%s: muscle %s already has a u_ff (%s:%d)", r->tok[0],
+                                  m->mtu_name[idx[k]], s->path[o->file], o->line);
         o->file = fid;
         o->line = r->line;
         s->uff[idx[k]] = v;
@@ -321,13 +224,13 @@ static void uff_set_init(uff_set *s)
 }
 
 /* every muscle has a u_ff; else an error at the reader's current (last) line */
-static int uff_complete(ct_reader *r, const stance_model *m, const uff_set *s)
+static int uff_complete(stance_tl_reader *r, const stance_model *m, const uff_set *s)
 {
     int i;
     for (i = 0; i < m->nmtu; i++)
         if (s->from[i].file < 0)
-            return ct_fail(r, "end of file: no u_ff for muscle %s (expected uff NAME VALUE, "
-                           "or uff_all VALUE)", m->mtu_name[i]);
+            return stance_tl_fail(r, "end of file: no u_ff for muscle %s (expected uff NAME VALUE, "
+                                  "or uff_all VALUE)", m->mtu_name[i]);
     return 0;
 }
 
@@ -335,25 +238,25 @@ static int uff_complete(ct_reader *r, const stance_model *m, const uff_set *s)
 static int uff_file_read(const char *path, const stance_model *m, uff_set *s, int fid,
                          int complete, char *err, size_t errlen)
 {
-    ct_reader r;
+    stance_tl_reader r;
     int rc;
     if (ct_open(&r, path, err, errlen)) return -1;
-    memcpy(s->path[fid], r.path, sizeof r.path);
-    while ((rc = ct_next(&r)) == 1) {
+    memcpy(s->path[fid], path, strlen(path) + 1);
+    while ((rc = stance_tl_next(&r)) == 1) {
         int k = uff_line(&r, m, s, fid);
         if (k < 0) goto fail;
         if (k == 0) {
-            ct_fail(&r, "unknown keyword \"%s\" (a u_ff file has only uff NAME VALUE and "
-                    "uff_all VALUE lines)", r.tok[0]);
+            stance_tl_fail(&r, "unknown keyword \"%s\" (a u_ff file has only uff NAME VALUE and "
+                           "uff_all VALUE lines)", r.tok[0]);
             goto fail;
         }
     }
     if (rc < 0) goto fail;
     if (complete && uff_complete(&r, m, s)) goto fail;
-    ct_close(&r);
+    stance_tl_close(&r);
     return 0;
 fail:
-    ct_close(&r);
+    stance_tl_close(&r);
     return -1;
 }
 
@@ -381,7 +284,7 @@ void stance_controller_vmax(const stance_model *m, double *vmax)
 int stance_controller_load(const char *path, const stance_model *m, stance_controller *c,
                            char *err, size_t errlen)
 {
-    ct_reader r;
+    stance_tl_reader r;
     uff_set *s = calloc(1, sizeof *s);
     int gain_line[STANCE_NGROUP];
     int groups_line = 0, fb_line = 0, trans_line = 0, uff_file_line = 0;
@@ -389,11 +292,11 @@ int stance_controller_load(const char *path, const stance_model *m, stance_contr
     if (!s) { set_err(err, errlen, "%s: out of memory", path); return -1; }
     if (ct_open(&r, path, err, errlen)) { free(s); return -1; }
     uff_set_init(s);
-    memcpy(s->path[0], r.path, sizeof r.path);
+    memcpy(s->path[0], path, strlen(path) + 1);
     memset(c, 0, sizeof *c);
     memset(gain_line, 0, sizeof gain_line);
     c->nmtu = m->nmtu;
-    while ((rc = ct_next(&r)) == 1) {
+    while ((rc = stance_tl_next(&r)) == 1) {
         const char *kw = r.tok[0];
         int k = uff_line(&r, m, s, 0);
         if (k < 0) goto fail;
@@ -402,11 +305,11 @@ int stance_controller_load(const char *path, const stance_model *m, stance_contr
             char sub[CT_PATHBUF];
             int is_groups = kw[0] == 'g';
             int *seen = is_groups ? &groups_line : &uff_file_line;
-            if (ct_arity(&r, 1, "PATH")) goto fail;
-            if (*seen) { ct_fail(&r, "%s: given twice (line %d)", kw, *seen); goto fail; }
+            if (stance_tl_arity(&r, 1, "PATH")) goto fail;
+            if (*seen) { stance_tl_fail(&r, "%s: given twice (line %d)", kw, *seen); goto fail; }
             *seen = r.line;
             if (ct_relpath(sub, sizeof sub, r.path, r.tok[1])) {
-                ct_fail(&r, "%s: path too long", kw);
+                stance_tl_fail(&r, "%s: path too long", kw);
                 goto fail;
             }
             if (is_groups) {
@@ -416,17 +319,17 @@ int stance_controller_load(const char *path, const stance_model *m, stance_contr
             }
         } else if (strcmp(kw, "gain") == 0) {
             double kp, kd;
-            if (ct_arity(&r, 3, "GROUP KP KD") || ct_name(&r, 1, "group")) goto fail;
+            if (stance_tl_arity(&r, 3, "GROUP KP KD") || ct_name(&r, 1, "group")) goto fail;
             g = stance_group_index(r.tok[1]);
             if (g < 0) {
-                ct_fail(&r, "gain: unknown group \"%s\" (expected one of lumbar_extensor, "
-                        "lumbar_flexor, hip_extensor, hip_flexor, knee_extensor, knee_flexor, "
-                        "ankle_extensor, ankle_flexor, subtalar_evertor, subtalar_invertor, "
-                        "biarticular)", r.tok[1]);
+                stance_tl_fail(&r, "gain: unknown group \"%s\" (expected one of lumbar_extensor, "
+                               "lumbar_flexor, hip_extensor, hip_flexor, knee_extensor, "
+                               "knee_flexor, ankle_extensor, ankle_flexor, subtalar_evertor, "
+                               "subtalar_invertor, biarticular)", r.tok[1]);
                 goto fail;
             }
             if (gain_line[g]) {
-                ct_fail(&r, "gain: group %s given twice (line %d)", r.tok[1], gain_line[g]);
+                stance_tl_fail(&r, "gain: group %s given twice (line %d)", r.tok[1], gain_line[g]);
                 goto fail;
             }
             if (ct_num_in(&r, 2, "KP", 0.0, HUGE_VAL, &kp)
@@ -439,40 +342,40 @@ int stance_controller_load(const char *path, const stance_model *m, stance_contr
             int is_fb = strcmp(kw, "delay_feedback") == 0;
             int *seen = is_fb ? &fb_line : &trans_line;
             double v;
-            if (ct_arity(&r, 1, "SECONDS")) goto fail;
-            if (*seen) { ct_fail(&r, "%s: given twice (line %d)", kw, *seen); goto fail; }
+            if (stance_tl_arity(&r, 1, "SECONDS")) goto fail;
+            if (*seen) { stance_tl_fail(&r, "%s: given twice (line %d)", kw, *seen); goto fail; }
             if (ct_num_in(&r, 1, "SECONDS", 0.0, HUGE_VAL, &v)) goto fail;
             *seen = r.line;
             if (is_fb) c->tau_fb = v; else c->tau_trans = v;
         } else {
-            ct_fail(&r, "unknown keyword \"%s\" (expected groups, gain, delay_feedback, "
-                    "delay_transmission, uff, uff_all or uff_file)", kw);
+            stance_tl_fail(&r, "unknown keyword \"%s\" (expected groups, gain, delay_feedback, "
+                           "delay_transmission, uff, uff_all or uff_file)", kw);
             goto fail;
         }
     }
     if (rc < 0) goto fail;
     /* everything required, reported at the last line */
-    if (!groups_line) { ct_fail(&r, "end of file: no groups PATH line"); goto fail; }
+    if (!groups_line) { stance_tl_fail(&r, "end of file: no groups PATH line"); goto fail; }
     for (g = 0; g < STANCE_NGROUP; g++)
         if (!gain_line[g]) {
-            ct_fail(&r, "end of file: no gains for group %s (expected gain %s KP KD)",
-                    stance_group_name[g], stance_group_name[g]);
+            stance_tl_fail(&r, "end of file: no gains for group %s (expected gain %s KP KD)",
+                           stance_group_name[g], stance_group_name[g]);
             goto fail;
         }
-    if (!fb_line) { ct_fail(&r, "end of file: no delay_feedback SECONDS line"); goto fail; }
+    if (!fb_line) { stance_tl_fail(&r, "end of file: no delay_feedback SECONDS line"); goto fail; }
     if (!trans_line) {
-        ct_fail(&r, "end of file: no delay_transmission SECONDS line");
+        stance_tl_fail(&r, "end of file: no delay_transmission SECONDS line");
         goto fail;
     }
     if (uff_complete(&r, m, s)) goto fail;
     memcpy(c->uff, s->uff, sizeof c->uff);
     stance_controller_vmax(m, c->vmax);
-    ct_close(&r);
+    stance_tl_close(&r);
     free(s);
     return 0;
 fail:
 fail_quiet:
-    ct_close(&r);
+    stance_tl_close(&r);
     free(s);
     return -1;
 }

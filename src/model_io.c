@@ -17,6 +17,7 @@
 #include "stance/model.h"
 #include "stance/spatial.h"
 #include "stance/spline.h"
+#include "stance/textline.h"
 #include "joint.h"
 
 #include <errno.h>
@@ -597,234 +598,140 @@ int stance_model_finalize(stance_model *m, char *err, size_t errlen)
 
 /* ------------------------------------------------------------------ reader */
 
-typedef struct {
-    FILE  *f;
-    char   path[PATHBUF];
-    char  *buf;
-    size_t cap;
-    int    line;
-    int    ntok;               /* tokens on the line, keyword included; may exceed MAXTOK */
-    char  *tok[MAXTOK];
-    char  *err;
-    size_t errlen;
-} reader;
-
-/* "PATH:LINE: message"; returns -1 */
-static int fail_at(reader *r, int line, const char *fmt, ...)
-{
-    va_list ap;
-    int k;
-    if (!r->err || r->errlen == 0) return -1;
-    k = snprintf(r->err, r->errlen, "%s:%d: ", r->path, line < 1 ? 1 : line);
-    if (k >= 0 && (size_t)k < r->errlen) {
-        va_start(ap, fmt);
-        vsnprintf(r->err + k, r->errlen - (size_t)k, fmt, ap);
-        va_end(ap);
-    }
-    return -1;
-}
-
-#define FAIL(r, ...) fail_at((r), (r)->line, __VA_ARGS__)
-
-/* next non-empty line, tokenized: 1; end of file: 0; read error: -1 */
-static int rd_next(reader *r)
-{
-    for (;;) {
-        ssize_t n = getline(&r->buf, &r->cap, r->f);
-        char *s, *hash;
-        if (n < 0) {
-            if (ferror(r->f)) return FAIL(r, "read error: %s", strerror(errno));
-            return 0;
-        }
-        r->line++;
-        if (strlen(r->buf) != (size_t)n) return FAIL(r, "line contains a NUL byte");
-        hash = strchr(r->buf, '#');
-        if (hash) *hash = '\0';
-        r->ntok = 0;
-        s = r->buf;
-        for (;;) {
-            s += strspn(s, " \t\r\n\v\f");
-            if (*s == '\0') break;
-            if (r->ntok < MAXTOK) r->tok[r->ntok] = s;
-            r->ntok++;
-            s += strcspn(s, " \t\r\n\v\f");
-            if (*s == '\0') break;
-            *s++ = '\0';
-        }
-        if (r->ntok > 0) return 1;
-    }
-}
-
-/* exactly n fields after the keyword */
-static int arity(reader *r, int n, const char *fields)
-{
-    if (r->ntok - 1 == n) return 0;
-    return FAIL(r, "%s: expected %d field%s (%s %s), got %d", r->tok[0], n, n == 1 ? "" : "s",
-                r->tok[0], fields, r->ntok - 1);
-}
-
-static int num(reader *r, int i, const char *what, double *v)
-{
-    const char *s = r->tok[i];
-    char *end;
-    double x;
-    if (strspn(s, "0123456789+-.eE") != strlen(s))
-        return FAIL(r, "%s: %s: expected a decimal number, got \"%s\"%s", r->tok[0], what, s,
-                    (strstr(s, "nan") || strstr(s, "NAN") || strstr(s, "NaN") || strstr(s, "inf")
-                     || strstr(s, "INF") || strstr(s, "Inf")) ? " (not finite)" : "");
-    errno = 0;
-    x = strtod(s, &end);
-    if (end == s || *end != '\0')
-        return FAIL(r, "%s: %s: expected a number, got \"%s\"", r->tok[0], what, s);
-    if (!isfinite(x))
-        return FAIL(r, "%s: %s: \"%s\" is not a finite number", r->tok[0], what, s);
-    *v = x;
-    return 0;
-}
-
-static int nums(reader *r, int i0, int n, const char *const *what, double *v)
+static int nums(stance_tl_reader *r, int i0, int n, const char *const *what, double *v)
 {
     int i;
     for (i = 0; i < n; i++)
-        if (num(r, i0 + i, what[i], v + i)) return -1;
+        if (stance_tl_num(r, i0 + i, what[i], v + i)) return -1;
     return 0;
 }
 
-static int name_tok(reader *r, int i, const char *what, char *out)
+static int name_tok(stance_tl_reader *r, int i, const char *what, char *out)
 {
     const char *why = name_problem(r->tok[i]);
-    if (why) return FAIL(r, "%s: %s \"%s\" %s", r->tok[0], what, r->tok[i], why);
+    if (why) return stance_tl_fail(r, "%s: %s \"%s\" %s", r->tok[0], what, r->tok[i], why);
     memcpy(out, r->tok[i], strlen(r->tok[i]) + 1);
     return 0;
 }
 
-static int rd_open(reader *r, const char *dir, const char *file, int optional, int *absent,
-                   char *err, size_t errlen)
+/* DIR/FILE, joined into path, opened with sixteen tokens a line; an optional file that
+ * does not exist sets *absent */
+static int rd_open(stance_tl_reader *r, char path[PATHBUF], const char *dir, const char *file,
+                   int optional, int *absent, char *err, size_t errlen)
 {
-    memset(r, 0, sizeof *r);
-    r->err = err;
-    r->errlen = errlen;
+    unsigned flags = STANCE_TL_NONFINITE_NOTE | (optional ? STANCE_TL_OPTIONAL : 0u);
+    int rc;
     *absent = 0;
-    if (join_path(r->path, sizeof r->path, dir, "", file, "")) {
+    if (join_path(path, PATHBUF, dir, "", file, "")) {
         set_err(err, errlen, "%s: path too long", dir);
         return -1;
     }
-    r->f = fopen(r->path, "r");
-    if (!r->f) {
-        if (optional && errno == ENOENT) { *absent = 1; return 0; }
-        set_err(err, errlen, "%s: cannot open: %s", r->path, strerror(errno));
-        return -1;
-    }
-    return 0;
-}
-
-static void rd_close(reader *r)
-{
-    if (r->f) fclose(r->f);
-    free(r->buf);
-    r->f = NULL;
-    r->buf = NULL;
+    rc = stance_tl_open(r, path, MAXTOK, flags, err, errlen);
+    if (rc == 1) *absent = 1;
+    return rc < 0 ? -1 : 0;
 }
 
 static const char *const xyz3[3] = { "X", "Y", "Z" };
 
 /* ---- model.txt */
-static int parse_model_txt(reader *r, stance_model *m)
+static int parse_model_txt(stance_tl_reader *r, stance_model *m)
 {
     int k, name_line = 0, grav_line = 0;
-    while ((k = rd_next(r)) > 0) {
+    while ((k = stance_tl_next(r)) > 0) {
         const char *kw = r->tok[0];
         if (strcmp(kw, "name") == 0) {
-            if (arity(r, 1, "NAME")) return -1;
-            if (name_line) return FAIL(r, "name: duplicate (first on line %d)", name_line);
+            if (stance_tl_arity(r, 1, "NAME")) return -1;
+            if (name_line)
+                return stance_tl_fail(r, "name: duplicate (first on line %d)", name_line);
             if (name_tok(r, 1, "NAME", m->name)) return -1;
             name_line = r->line;
         } else if (strcmp(kw, "gravity") == 0) {
             static const char *const g[3] = { "GX", "GY", "GZ" };
-            if (arity(r, 3, "GX GY GZ")) return -1;
-            if (grav_line) return FAIL(r, "gravity: duplicate (first on line %d)", grav_line);
+            if (stance_tl_arity(r, 3, "GX GY GZ")) return -1;
+            if (grav_line)
+                return stance_tl_fail(r, "gravity: duplicate (first on line %d)", grav_line);
             if (nums(r, 1, 3, g, m->gravity)) return -1;
             grav_line = r->line;
         } else {
-            return FAIL(r, "unknown keyword \"%s\" (expected name or gravity)", kw);
+            return stance_tl_fail(r, "unknown keyword \"%s\" (expected name or gravity)", kw);
         }
     }
     if (k < 0) return -1;
-    if (!name_line) return FAIL(r, "end of file: missing the `name NAME` line");
-    if (!grav_line) return FAIL(r, "end of file: missing the `gravity GX GY GZ` line");
+    if (!name_line) return stance_tl_fail(r, "end of file: missing the `name NAME` line");
+    if (!grav_line) return stance_tl_fail(r, "end of file: missing the `gravity GX GY GZ` line");
     return 0;
 }
 
 /* ---- bodies.txt */
-static int parse_bodies(reader *r, stance_model *m)
+static int parse_bodies(stance_tl_reader *r, stance_model *m)
 {
     static const char *const bw[10] = { "MASS", "COMX", "COMY", "COMZ", "IXX", "IYY", "IZZ",
                                         "IXY", "IXZ", "IYZ" };
     int k;
-    while ((k = rd_next(r)) > 0) {
+    while ((k = stance_tl_next(r)) > 0) {
         double v[10];
         const char *why;
         int b = m->nbody;
         if (strcmp(r->tok[0], "body") != 0)
-            return FAIL(r, "unknown keyword \"%s\" (expected body)", r->tok[0]);
-        if (arity(r, 11, "NAME MASS COMX COMY COMZ IXX IYY IZZ IXY IXZ IYZ")) return -1;
+            return stance_tl_fail(r, "unknown keyword \"%s\" (expected body)", r->tok[0]);
+        if (stance_tl_arity(r, 11, "NAME MASS COMX COMY COMZ IXX IYY IZZ IXY IXZ IYZ")) return -1;
         if (b >= STANCE_MAX_BODY)
-            return FAIL(r, "body: too many bodies (capacity STANCE_MAX_BODY = %d, ground "
-                        "included)", STANCE_MAX_BODY);
+            return stance_tl_fail(r, "body: too many bodies (capacity STANCE_MAX_BODY = %d, ground "
+                                  "included)", STANCE_MAX_BODY);
         if (name_tok(r, 1, "NAME", m->body_name[b])) return -1;
         if (strcmp(m->body_name[b], "ground") == 0)
-            return FAIL(r, "body: ground is implicit (body 0) and must not be listed");
+            return stance_tl_fail(r, "body: ground is implicit (body 0) and must not be listed");
         if (stance_body_index(m, m->body_name[b]) >= 0)
-            return FAIL(r, "body: duplicate name \"%s\"", m->body_name[b]);
+            return stance_tl_fail(r, "body: duplicate name \"%s\"", m->body_name[b]);
         if (nums(r, 2, 10, bw, v)) return -1;
-        if (!(v[0] > 0.0)) return FAIL(r, "body: MASS must be > 0, got %s", r->tok[2]);
+        if (!(v[0] > 0.0)) return stance_tl_fail(r, "body: MASS must be > 0, got %s", r->tok[2]);
         m->body_mass[b] = v[0];
         memcpy(m->body_com[b], v + 1, sizeof m->body_com[b]);
         memcpy(m->body_inertia[b], v + 4, sizeof m->body_inertia[b]);
         if ((why = inertia_problem(m->body_inertia[b])) != NULL)
-            return FAIL(r, "body: %s (IXX IYY IZZ IXY IXZ IYZ)", why);
+            return stance_tl_fail(r, "body: %s (IXX IYY IZZ IXY IXZ IYZ)", why);
         m->body_parent[b] = -2;   /* set by joints.txt */
         m->nbody++;
     }
     if (k < 0) return -1;
-    if (m->nbody < 2) return FAIL(r, "end of file: expected at least one `body` line");
+    if (m->nbody < 2) return stance_tl_fail(r, "end of file: expected at least one `body` line");
     return 0;
 }
 
 /* ---- functions.txt */
-static int close_spline(reader *r, stance_model *m, int f, int line)
+static int close_spline(stance_tl_reader *r, stance_model *m, int f, int line)
 {
     if (f >= 0 && m->func_nknot[f] < 2)
-        return fail_at(r, line, "function %s: a spline needs at least 2 knots, has %d",
-                       m->func_name[f], m->func_nknot[f]);
+        return stance_tl_fail_at(r, line, "function %s: a spline needs at least 2 knots, has %d",
+                                 m->func_name[f], m->func_nknot[f]);
     return 0;
 }
 
-static int parse_functions(reader *r, stance_model *m)
+static int parse_functions(stance_tl_reader *r, stance_model *m)
 {
     int k, open = -1, open_line = 0;
-    while ((k = rd_next(r)) > 0) {
+    while ((k = stance_tl_next(r)) > 0) {
         const char *kw = r->tok[0];
         if (strcmp(kw, "function") == 0) {
             int f = m->nfunc, nf = r->ntok - 1;
             const char *t;
             if (nf < 2 || nf > 4)
-                return FAIL(r, "function: expected 2 to 4 fields (function NAME TYPE "
-                            "[VALUES...]), got %d", nf);
+                return stance_tl_fail(r, "function: expected 2 to 4 fields (function NAME TYPE "
+                                      "[VALUES...]), got %d", nf);
             if (close_spline(r, m, open, open_line)) return -1;
             open = -1;
             if (f >= STANCE_MAX_FUNC)
-                return FAIL(r, "function: too many functions (capacity STANCE_MAX_FUNC = %d)",
-                            STANCE_MAX_FUNC);
+                return stance_tl_fail(r, "function: too many functions (capacity "
+                                      "STANCE_MAX_FUNC = %d)", STANCE_MAX_FUNC);
             if (name_tok(r, 1, "NAME", m->func_name[f])) return -1;
             if (stance_func_index(m, m->func_name[f]) >= 0)
-                return FAIL(r, "function: duplicate name \"%s\"", m->func_name[f]);
+                return stance_tl_fail(r, "function: duplicate name \"%s\"", m->func_name[f]);
             t = r->tok[2];
             m->func_a[f] = m->func_b[f] = 0.0;
             m->func_base[f] = -1;
             m->func_knotadr[f] = m->func_nknot[f] = 0;
             if (strcmp(t, "simm_spline") == 0 || strcmp(t, "natural_spline") == 0) {
-                if (arity(r, 2, t[0] == 's' ? "NAME simm_spline" : "NAME natural_spline"))
+                if (stance_tl_arity(r, 2, t[0] == 's' ? "NAME simm_spline" : "NAME natural_spline"))
                     return -1;
                 m->func_type[f] = t[0] == 's' ? STANCE_FN_SIMM_SPLINE : STANCE_FN_NATURAL_SPLINE;
                 m->func_knotadr[f] = m->nknot;
@@ -832,30 +739,31 @@ static int parse_functions(reader *r, stance_model *m)
                 open_line = r->line;
             } else if (strcmp(t, "constant") == 0) {
                 static const char *const w[1] = { "V" };
-                if (arity(r, 3, "NAME constant V") || nums(r, 3, 1, w, &m->func_a[f]))
+                if (stance_tl_arity(r, 3, "NAME constant V") || nums(r, 3, 1, w, &m->func_a[f]))
                     return -1;
                 m->func_type[f] = STANCE_FN_CONSTANT;
             } else if (strcmp(t, "linear") == 0) {
                 static const char *const w[2] = { "A", "B" };
                 double v[2];
-                if (arity(r, 4, "NAME linear A B") || nums(r, 3, 2, w, v)) return -1;
+                if (stance_tl_arity(r, 4, "NAME linear A B") || nums(r, 3, 2, w, v)) return -1;
                 m->func_type[f] = STANCE_FN_LINEAR;
                 m->func_a[f] = v[0];
                 m->func_b[f] = v[1];
             } else if (strcmp(t, "multiplier") == 0) {
                 static const char *const w[1] = { "SCALE" };
                 int base;
-                if (arity(r, 4, "NAME multiplier SCALE BASE") || nums(r, 3, 1, w, &m->func_a[f]))
+                if (stance_tl_arity(r, 4, "NAME multiplier SCALE BASE")
+                    || nums(r, 3, 1, w, &m->func_a[f]))
                     return -1;
                 base = stance_func_index(m, r->tok[4]);
                 if (base < 0)
-                    return FAIL(r, "function: unknown function \"%s\" (BASE must be defined "
-                                "earlier)", r->tok[4]);
+                    return stance_tl_fail(r, "function: unknown function \"%s\" (BASE must be "
+                                          "defined earlier)", r->tok[4]);
                 m->func_type[f] = STANCE_FN_MULTIPLIER;
                 m->func_base[f] = base;
             } else {
-                return FAIL(r, "function: unknown TYPE \"%s\" (expected simm_spline, "
-                            "natural_spline, constant, linear or multiplier)", t);
+                return stance_tl_fail(r, "function: unknown TYPE \"%s\" (expected simm_spline, "
+                                      "natural_spline, constant, linear or multiplier)", t);
             }
             m->nfunc++;
         } else if (strcmp(kw, "knot") == 0) {
@@ -863,22 +771,22 @@ static int parse_functions(reader *r, stance_model *m)
             double v[2];
             int n;
             if (open < 0)
-                return FAIL(r, "knot: no spline open (knots follow a `function NAME "
-                            "simm_spline|natural_spline` line)");
-            if (arity(r, 2, "X Y") || nums(r, 1, 2, w, v)) return -1;
+                return stance_tl_fail(r, "knot: no spline open (knots follow a `function NAME "
+                                      "simm_spline|natural_spline` line)");
+            if (stance_tl_arity(r, 2, "X Y") || nums(r, 1, 2, w, v)) return -1;
             if (m->nknot >= STANCE_MAX_KNOT)
-                return FAIL(r, "knot: too many knots (capacity STANCE_MAX_KNOT = %d)",
-                            STANCE_MAX_KNOT);
+                return stance_tl_fail(r, "knot: too many knots (capacity STANCE_MAX_KNOT = %d)",
+                                      STANCE_MAX_KNOT);
             n = m->func_nknot[open];
             if (n > 0 && !(v[0] > m->knot_x[m->nknot - 1]))
-                return FAIL(r, "knot: X must be strictly increasing (%s after %.17g)",
-                            r->tok[1], m->knot_x[m->nknot - 1]);
+                return stance_tl_fail(r, "knot: X must be strictly increasing (%s after %.17g)",
+                                      r->tok[1], m->knot_x[m->nknot - 1]);
             m->knot_x[m->nknot] = v[0];
             m->knot_y[m->nknot] = v[1];
             m->nknot++;
             m->func_nknot[open]++;
         } else {
-            return FAIL(r, "unknown keyword \"%s\" (expected function or knot)", kw);
+            return stance_tl_fail(r, "unknown keyword \"%s\" (expected function or knot)", kw);
         }
     }
     if (k < 0) return -1;
@@ -894,28 +802,30 @@ typedef struct {
     int ncoord;            /* coordinates of this joint */
 } joint_block;
 
-static int close_joint(reader *r, stance_model *m, joint_block *jb)
+static int close_joint(stance_tl_reader *r, stance_model *m, joint_block *jb)
 {
     int k;
     if (jb->j == 0) return 0;
     if (!jb->pf_line)
-        return fail_at(r, jb->line, "joint %s: missing the parent_frame line", m->jnt_name[jb->j]);
+        return stance_tl_fail_at(r, jb->line, "joint %s: missing the parent_frame line",
+                                 m->jnt_name[jb->j]);
     if (!jb->cf_line)
-        return fail_at(r, jb->line, "joint %s: missing the child_frame line", m->jnt_name[jb->j]);
+        return stance_tl_fail_at(r, jb->line, "joint %s: missing the child_frame line",
+                                 m->jnt_name[jb->j]);
     for (k = 0; k < 6; k++)
         if (!jb->axis_line[k])
-            return fail_at(r, jb->line, "joint %s: missing axis %s (all six axes must appear)",
-                           m->jnt_name[jb->j], axis_name[k]);
+            return stance_tl_fail_at(r, jb->line, "joint %s: missing axis %s (all six axes "
+                                     "must appear)", m->jnt_name[jb->j], axis_name[k]);
     jb->j = 0;
     return 0;
 }
 
-static int new_anon(reader *r, stance_model *m, int type, double a, double b)
+static int new_anon(stance_tl_reader *r, stance_model *m, int type, double a, double b)
 {
     int f = m->nfunc;
     if (f >= STANCE_MAX_FUNC)
-        return FAIL(r, "axis: too many functions (capacity STANCE_MAX_FUNC = %d, inline "
-                    "ones included)", STANCE_MAX_FUNC);
+        return stance_tl_fail(r, "axis: too many functions (capacity STANCE_MAX_FUNC = %d, inline "
+                              "ones included)", STANCE_MAX_FUNC);
     m->func_name[f][0] = '\0';
     m->func_type[f] = type;
     m->func_a[f] = a;
@@ -926,41 +836,41 @@ static int new_anon(reader *r, stance_model *m, int type, double a, double b)
     return f;
 }
 
-static int parse_axis(reader *r, stance_model *m, joint_block *jb)
+static int parse_axis(stance_tl_reader *r, stance_model *m, joint_block *jb)
 {
     static const char *const aw[3] = { "AX", "AY", "AZ" };
     int nf = r->ntok - 1, k, j = jb->j, c = -1, f = -1;
     const char *kind;
     if (nf != 7 && nf != 8)
-        return FAIL(r, "axis: expected 7 or 8 fields (axis NAME AX AY AZ COORD FUNCTION...), "
-                    "got %d", nf);
+        return stance_tl_fail(r, "axis: expected 7 or 8 fields (axis NAME AX AY AZ COORD "
+                              "FUNCTION...), got %d", nf);
     for (k = 0; k < 6; k++)
         if (strcmp(r->tok[1], axis_name[k]) == 0) break;
     if (k == 6)
-        return FAIL(r, "axis: unknown axis NAME \"%s\" (expected rotation1, rotation2, "
-                    "rotation3, translation1, translation2 or translation3)", r->tok[1]);
+        return stance_tl_fail(r, "axis: unknown axis NAME \"%s\" (expected rotation1, rotation2, "
+                              "rotation3, translation1, translation2 or translation3)", r->tok[1]);
     if (jb->axis_line[k])
-        return FAIL(r, "axis: duplicate axis %s (first on line %d)", axis_name[k],
-                    jb->axis_line[k]);
+        return stance_tl_fail(r, "axis: duplicate axis %s (first on line %d)", axis_name[k],
+                              jb->axis_line[k]);
     if (nums(r, 2, 3, aw, m->jnt_axis[j][k])) return -1;
     if (m->jnt_axis[j][k][0] == 0.0 && m->jnt_axis[j][k][1] == 0.0 && m->jnt_axis[j][k][2] == 0.0)
-        return FAIL(r, "axis: the axis (AX AY AZ) must not be zero");
+        return stance_tl_fail(r, "axis: the axis (AX AY AZ) must not be zero");
     if (strcmp(r->tok[5], "-") != 0) {
         c = stance_coord_index(m, r->tok[5]);
         if (c < 0)
-            return FAIL(r, "axis: unknown coordinate \"%s\" (COORD is a coordinate of this "
-                        "joint, listed before the axes, or -)", r->tok[5]);
+            return stance_tl_fail(r, "axis: unknown coordinate \"%s\" (COORD is a coordinate of "
+                                  "this joint, listed before the axes, or -)", r->tok[5]);
         if (m->coord_joint[c] != j)
-            return FAIL(r, "axis: coordinate %s belongs to joint %s, not to %s", r->tok[5],
-                        m->jnt_name[m->coord_joint[c]], m->jnt_name[j]);
+            return stance_tl_fail(r, "axis: coordinate %s belongs to joint %s, not to %s",
+                                  r->tok[5], m->jnt_name[m->coord_joint[c]], m->jnt_name[j]);
     }
     kind = r->tok[6];
     if (strcmp(kind, "constant") == 0) {
         static const char *const w[1] = { "V" };
         double v;
         if (nf != 7)
-            return FAIL(r, "axis: expected 7 fields (axis NAME AX AY AZ COORD constant V), "
-                        "got %d", nf);
+            return stance_tl_fail(r, "axis: expected 7 fields (axis NAME AX AY AZ COORD "
+                                  "constant V), got %d", nf);
         if (nums(r, 7, 1, w, &v)) return -1;
         if (c < 0 && v == 0.0) f = -1;
         else if ((f = new_anon(r, m, STANCE_FN_CONSTANT, v, 0.0)) < 0) return -1;
@@ -968,24 +878,25 @@ static int parse_axis(reader *r, stance_model *m, joint_block *jb)
         static const char *const w[2] = { "SLOPE", "INTERCEPT" };
         double v[2];
         if (nf != 8)
-            return FAIL(r, "axis: expected 8 fields (axis NAME AX AY AZ COORD linear SLOPE "
-                        "INTERCEPT), got %d", nf);
+            return stance_tl_fail(r, "axis: expected 8 fields (axis NAME AX AY AZ COORD linear "
+                                  "SLOPE INTERCEPT), got %d", nf);
         if (c < 0)
-            return FAIL(r, "axis: an axis without coordinate (-) must have a constant function");
+            return stance_tl_fail(r, "axis: an axis without coordinate (-) must have a "
+                                  "constant function");
         if (nums(r, 7, 2, w, v)) return -1;
         if ((f = new_anon(r, m, STANCE_FN_LINEAR, v[0], v[1])) < 0) return -1;
     } else if (strcmp(kind, "function") == 0) {
         if (nf != 7)
-            return FAIL(r, "axis: expected 7 fields (axis NAME AX AY AZ COORD function FNAME), "
-                        "got %d", nf);
+            return stance_tl_fail(r, "axis: expected 7 fields (axis NAME AX AY AZ COORD function "
+                                  "FNAME), got %d", nf);
         f = stance_func_index(m, r->tok[7]);
-        if (f < 0) return FAIL(r, "axis: unknown function \"%s\" (not in functions.txt)", r->tok[7]);
+        if (f < 0) return stance_tl_fail(r, "axis: unknown function \"%s\" (not in functions.txt)", r->tok[7]);
         if (c < 0 && m->func_type[f] != STANCE_FN_CONSTANT)
-            return FAIL(r, "axis: an axis without coordinate (-) must have a constant "
-                        "function, %s is not", r->tok[7]);
+            return stance_tl_fail(r, "axis: an axis without coordinate (-) must have a constant "
+                                  "function, %s is not", r->tok[7]);
     } else {
-        return FAIL(r, "axis: unknown FUNCTION \"%s\" (expected constant V, linear SLOPE "
-                    "INTERCEPT or function FNAME)", kind);
+        return stance_tl_fail(r, "axis: unknown FUNCTION \"%s\" (expected constant V, linear SLOPE "
+                              "INTERCEPT or function FNAME)", kind);
     }
     m->jnt_axis_coord[j][k] = c;
     m->jnt_axis_func[j][k] = f;
@@ -993,29 +904,29 @@ static int parse_axis(reader *r, stance_model *m, joint_block *jb)
     return 0;
 }
 
-static int parse_coordinate(reader *r, stance_model *m, joint_block *jb)
+static int parse_coordinate(stance_tl_reader *r, stance_model *m, joint_block *jb)
 {
     static const char *const cw[4] = { "DEFAULT", "SPEED", "MIN", "MAX" };
     int nf = r->ntok - 1, c = m->ncoord;
     double v[4];
     if (nf != 7 && nf != 8)
-        return FAIL(r, "coordinate: expected 7 or 8 fields (coordinate NAME TYPE DEFAULT SPEED "
-                    "MIN MAX STATE [VALUE]), got %d", nf);
+        return stance_tl_fail(r, "coordinate: expected 7 or 8 fields (coordinate NAME TYPE DEFAULT "
+                              "SPEED MIN MAX STATE [VALUE]), got %d", nf);
     if (c >= STANCE_MAX_COORD)
-        return FAIL(r, "coordinate: too many coordinates (capacity STANCE_MAX_COORD = %d)",
-                    STANCE_MAX_COORD);
+        return stance_tl_fail(r, "coordinate: too many coordinates (capacity "
+                              "STANCE_MAX_COORD = %d)", STANCE_MAX_COORD);
     if (jb->ncoord >= 6)
-        return FAIL(r, "coordinate: a joint has at most 6 coordinates");
+        return stance_tl_fail(r, "coordinate: a joint has at most 6 coordinates");
     if (name_tok(r, 1, "NAME", m->coord_name[c])) return -1;
     if (stance_coord_index(m, m->coord_name[c]) >= 0)
-        return FAIL(r, "coordinate: duplicate name \"%s\"", m->coord_name[c]);
+        return stance_tl_fail(r, "coordinate: duplicate name \"%s\"", m->coord_name[c]);
     if (strcmp(r->tok[2], "rotational") == 0) m->coord_type[c] = STANCE_COORD_ROTATIONAL;
     else if (strcmp(r->tok[2], "translational") == 0) m->coord_type[c] = STANCE_COORD_TRANSLATIONAL;
-    else return FAIL(r, "coordinate: TYPE must be rotational or translational, got \"%s\"",
-                     r->tok[2]);
+    else return stance_tl_fail(r, "coordinate: TYPE must be rotational or "
+                               "translational, got \"%s\"", r->tok[2]);
     if (nums(r, 3, 4, cw, v)) return -1;
     if (!(v[2] <= v[3]))
-        return FAIL(r, "coordinate: range MIN %s > MAX %s", r->tok[5], r->tok[6]);
+        return stance_tl_fail(r, "coordinate: range MIN %s > MAX %s", r->tok[5], r->tok[6]);
     m->coord_default[c] = v[0];
     m->coord_default_speed[c] = v[1];
     m->coord_range[c][0] = v[2];
@@ -1024,13 +935,14 @@ static int parse_coordinate(reader *r, stance_model *m, joint_block *jb)
     if (strcmp(r->tok[7], "free") == 0) {
         m->coord_locked[c] = 0;
         if (nf == 8)
-            return FAIL(r, "coordinate: VALUE is only for locked coordinates (STATE is free)");
+            return stance_tl_fail(r, "coordinate: VALUE is only for locked coordinates "
+                                  "(STATE is free)");
     } else if (strcmp(r->tok[7], "locked") == 0) {
         static const char *const w[1] = { "VALUE" };
         m->coord_locked[c] = 1;
         if (nf == 8 && nums(r, 8, 1, w, &m->coord_lock_value[c])) return -1;
     } else {
-        return FAIL(r, "coordinate: STATE must be free or locked, got \"%s\"", r->tok[7]);
+        return stance_tl_fail(r, "coordinate: STATE must be free or locked, got \"%s\"", r->tok[7]);
     }
     m->coord_joint[c] = jb->j;
     m->coord_dof[c] = -1;
@@ -1039,36 +951,37 @@ static int parse_coordinate(reader *r, stance_model *m, joint_block *jb)
     return 0;
 }
 
-static int parse_joints(reader *r, stance_model *m)
+static int parse_joints(stance_tl_reader *r, stance_model *m)
 {
     joint_block jb;
     int k, njoint = 0;
     memset(&jb, 0, sizeof jb);
-    while ((k = rd_next(r)) > 0) {
+    while ((k = stance_tl_next(r)) > 0) {
         const char *kw = r->tok[0];
         if (strcmp(kw, "joint") == 0) {
             int child, parent, j, a;
-            if (arity(r, 3, "NAME PARENT CHILD")) return -1;
+            if (stance_tl_arity(r, 3, "NAME PARENT CHILD")) return -1;
             if (close_joint(r, m, &jb)) return -1;
             j = njoint + 1;
             if (j >= m->nbody)
-                return FAIL(r, "joint: more joints than bodies (one joint per body of "
-                            "bodies.txt)");
+                return stance_tl_fail(r, "joint: more joints than bodies (one joint per body of "
+                                      "bodies.txt)");
             if (name_tok(r, 1, "NAME", m->jnt_name[j])) return -1;
             if (joint_index(m, j, m->jnt_name[j]) >= 0)
-                return FAIL(r, "joint: duplicate name \"%s\"", m->jnt_name[j]);
+                return stance_tl_fail(r, "joint: duplicate name \"%s\"", m->jnt_name[j]);
             child = stance_body_index(m, r->tok[3]);
-            if (child < 0) return FAIL(r, "joint: CHILD: unknown body \"%s\"", r->tok[3]);
+            if (child < 0) return stance_tl_fail(r, "joint: CHILD: unknown body \"%s\"", r->tok[3]);
             if (child != j)
-                return FAIL(r, "joint: expected the joint of body %s next (one block per body, "
-                            "in the order of bodies.txt), got CHILD %s", m->body_name[j],
-                            r->tok[3]);
+                return stance_tl_fail(r, "joint: expected the joint of body %s next (one block per "
+                                      "body, in the order of bodies.txt), got CHILD %s",
+                                      m->body_name[j], r->tok[3]);
             parent = stance_body_index(m, r->tok[2]);
-            if (parent < 0) return FAIL(r, "joint: PARENT: unknown body \"%s\"", r->tok[2]);
+            if (parent < 0)
+                return stance_tl_fail(r, "joint: PARENT: unknown body \"%s\"", r->tok[2]);
             if (parent >= child)
-                return FAIL(r, "joint: parent body %s is not defined earlier than %s (bodies "
-                            "are listed parents before children; a cycle?)", r->tok[2],
-                            r->tok[3]);
+                return stance_tl_fail(r, "joint: parent body %s is not defined earlier than %s "
+                                      "(bodies are listed parents before children; a cycle?)",
+                                      r->tok[2], r->tok[3]);
             m->body_parent[child] = parent;
             for (a = 0; a < 6; a++) {
                 m->jnt_axis_coord[j][a] = -1;
@@ -1082,30 +995,32 @@ static int parse_joints(reader *r, stance_model *m)
             static const char *const fw[6] = { "X", "Y", "Z", "OX", "OY", "OZ" };
             int isp = kw[0] == 'p', *seen = isp ? &jb.pf_line : &jb.cf_line;
             double v[6];
-            if (jb.j == 0) return FAIL(r, "%s: no open joint (expected a `joint` line first)", kw);
-            if (arity(r, 6, "X Y Z OX OY OZ")) return -1;
-            if (*seen) return FAIL(r, "%s: duplicate (first on line %d)", kw, *seen);
+            if (jb.j == 0)
+                return stance_tl_fail(r, "%s: no open joint (expected a `joint` line first)", kw);
+            if (stance_tl_arity(r, 6, "X Y Z OX OY OZ")) return -1;
+            if (*seen) return stance_tl_fail(r, "%s: duplicate (first on line %d)", kw, *seen);
             if (nums(r, 1, 6, fw, v)) return -1;
             memcpy(isp ? m->jnt_parent_pos[jb.j] : m->jnt_child_pos[jb.j], v, 3 * sizeof(double));
             memcpy(isp ? m->jnt_parent_ori[jb.j] : m->jnt_child_ori[jb.j], v + 3,
                    3 * sizeof(double));
             *seen = r->line;
         } else if (strcmp(kw, "coordinate") == 0) {
-            if (jb.j == 0) return FAIL(r, "coordinate: no open joint (expected a `joint` line first)");
+            if (jb.j == 0) return stance_tl_fail(r, "coordinate: no open joint (expected a `joint` line first)");
             if (parse_coordinate(r, m, &jb)) return -1;
         } else if (strcmp(kw, "axis") == 0) {
-            if (jb.j == 0) return FAIL(r, "axis: no open joint (expected a `joint` line first)");
+            if (jb.j == 0)
+                return stance_tl_fail(r, "axis: no open joint (expected a `joint` line first)");
             if (parse_axis(r, m, &jb)) return -1;
         } else {
-            return FAIL(r, "unknown keyword \"%s\" (expected joint, parent_frame, child_frame, "
-                        "coordinate or axis)", kw);
+            return stance_tl_fail(r, "unknown keyword \"%s\" (expected joint, parent_frame, "
+                                  "child_frame, coordinate or axis)", kw);
         }
     }
     if (k < 0) return -1;
     if (close_joint(r, m, &jb)) return -1;
     if (njoint + 1 < m->nbody)
-        return FAIL(r, "end of file: body %s has no joint (expected one joint block per body "
-                    "of bodies.txt, in order)", m->body_name[njoint + 1]);
+        return stance_tl_fail(r, "end of file: body %s has no joint (expected one joint block per "
+                              "body of bodies.txt, in order)", m->body_name[njoint + 1]);
     return 0;
 }
 
@@ -1117,61 +1032,62 @@ typedef struct {
     int param_line[STANCE_MP_COUNT];
 } muscle_block;
 
-static int close_muscle(reader *r, stance_model *m, muscle_block *mb)
+static int close_muscle(stance_tl_reader *r, stance_model *m, muscle_block *mb)
 {
     int k, i = mb->i;
     if (i < 0) return 0;
     for (k = 0; k < 5; k++)
         if (!mb->core_line[k])
-            return fail_at(r, mb->line, "muscle %s: missing the %s line", m->mtu_name[i],
-                           core_name[k]);
+            return stance_tl_fail_at(r, mb->line, "muscle %s: missing the %s line", m->mtu_name[i],
+                                     core_name[k]);
     if (m->mtu_npath[i] < 2)
-        return fail_at(r, mb->line, "muscle %s: needs at least 2 path points, has %d",
-                       m->mtu_name[i], m->mtu_npath[i]);
+        return stance_tl_fail_at(r, mb->line, "muscle %s: needs at least 2 path points, has %d",
+                                 m->mtu_name[i], m->mtu_npath[i]);
     mb->i = -1;
     return 0;
 }
 
-static int path_body(reader *r, stance_model *m, int p)
+static int path_body(stance_tl_reader *r, stance_model *m, int p)
 {
     int b = stance_body_index(m, r->tok[1]);
-    if (b < 0) return FAIL(r, "%s: BODY: unknown body \"%s\"", r->tok[0], r->tok[1]);
+    if (b < 0) return stance_tl_fail(r, "%s: BODY: unknown body \"%s\"", r->tok[0], r->tok[1]);
     m->path_body[p] = b;
     return 0;
 }
 
-static int path_coord(reader *r, stance_model *m, int t, const char *what, int *c)
+static int path_coord(stance_tl_reader *r, stance_model *m, int t, const char *what, int *c)
 {
     *c = stance_coord_index(m, r->tok[t]);
-    if (*c < 0) return FAIL(r, "%s: %s: unknown coordinate \"%s\"", r->tok[0], what, r->tok[t]);
+    if (*c < 0)
+        return stance_tl_fail(r, "%s: %s: unknown coordinate \"%s\"", r->tok[0], what, r->tok[t]);
     return 0;
 }
 
-static int parse_muscles(reader *r, stance_model *m)
+static int parse_muscles(stance_tl_reader *r, stance_model *m)
 {
     muscle_block mb;
     int k;
     mb.i = -1;
-    while ((k = rd_next(r)) > 0) {
+    while ((k = stance_tl_next(r)) > 0) {
         const char *kw = r->tok[0];
         int i = mb.i, ck, p = m->npath;
         for (ck = 0; ck < 5; ck++)
             if (strcmp(kw, core_name[ck]) == 0) break;
         if (strcmp(kw, "muscle") == 0) {
             int a;
-            if (arity(r, 2, "NAME TYPE")) return -1;
+            if (stance_tl_arity(r, 2, "NAME TYPE")) return -1;
             if (close_muscle(r, m, &mb)) return -1;
             i = m->nmtu;
             if (i >= STANCE_MAX_MTU)
-                return FAIL(r, "muscle: too many muscles (capacity STANCE_MAX_MTU = %d)",
-                            STANCE_MAX_MTU);
+                return stance_tl_fail(r, "muscle: too many muscles (capacity STANCE_MAX_MTU = %d)",
+                                      STANCE_MAX_MTU);
             if (name_tok(r, 1, "NAME", m->mtu_name[i])) return -1;
             if (stance_mtu_index(m, m->mtu_name[i]) >= 0)
-                return FAIL(r, "muscle: duplicate name \"%s\"", m->mtu_name[i]);
+                return stance_tl_fail(r, "muscle: duplicate name \"%s\"", m->mtu_name[i]);
             if (strcmp(r->tok[2], "millard2012") == 0) m->mtu_type[i] = STANCE_MTU_MILLARD2012;
             else if (strcmp(r->tok[2], "thelen2003") == 0) m->mtu_type[i] = STANCE_MTU_THELEN2003;
-            else return FAIL(r, "muscle: TYPE must be millard2012 or thelen2003, got \"%s\"",
-                             r->tok[2]);
+            else return stance_tl_fail(r, "muscle: TYPE must be millard2012 or "
+                                       "thelen2003, got \"%s\"", r->tok[2]);
             for (a = 0; a < STANCE_MP_COUNT; a++) m->mtu_param[i][a] = NAN;
             m->mtu_pathadr[i] = m->npath;
             m->mtu_npath[i] = 0;
@@ -1183,54 +1099,54 @@ static int parse_muscles(reader *r, stance_model *m)
         }
         if (ck == 5 && strcmp(kw, "param") != 0 && strcmp(kw, "point") != 0
             && strcmp(kw, "conditional_point") != 0 && strcmp(kw, "moving_point") != 0)
-            return FAIL(r, "unknown keyword \"%s\" (expected muscle, max_isometric_force, "
-                        "optimal_fiber_length, tendon_slack_length, pennation_angle_at_optimal, "
-                        "max_contraction_velocity, param, point, conditional_point or "
-                        "moving_point)", kw);
-        if (i < 0) return FAIL(r, "%s: no open muscle (expected a `muscle NAME TYPE` line first)", kw);
+            return stance_tl_fail(r, "unknown keyword \"%s\" (expected muscle, "
+                                  "max_isometric_force, optimal_fiber_length, tendon_slack_length, "
+                                  "pennation_angle_at_optimal, max_contraction_velocity, param, "
+                                  "point, conditional_point or moving_point)", kw);
+        if (i < 0) return stance_tl_fail(r, "%s: no open muscle (expected a `muscle NAME TYPE` line first)", kw);
         if (ck < 5) {
             static const char *const w[1] = { "VALUE" };
             double v, *dst[5];
             const char *why;
             dst[0] = &m->mtu_fmax[i]; dst[1] = &m->mtu_lopt[i]; dst[2] = &m->mtu_lts[i];
             dst[3] = &m->mtu_penn[i]; dst[4] = &m->mtu_vmax[i];
-            if (arity(r, 1, "VALUE")) return -1;
+            if (stance_tl_arity(r, 1, "VALUE")) return -1;
             if (mb.core_line[ck])
-                return FAIL(r, "%s: duplicate (first on line %d)", kw, mb.core_line[ck]);
+                return stance_tl_fail(r, "%s: duplicate (first on line %d)", kw, mb.core_line[ck]);
             if (nums(r, 1, 1, w, &v)) return -1;
             if ((why = core_problem(ck, v)) != NULL)
-                return FAIL(r, "%s: %s, got %s", kw, why, r->tok[1]);
+                return stance_tl_fail(r, "%s: %s, got %s", kw, why, r->tok[1]);
             *dst[ck] = v;
             mb.core_line[ck] = r->line;
         } else if (strcmp(kw, "param") == 0) {
             static const char *const w[1] = { "VALUE" };
             int a;
-            if (arity(r, 2, "NAME VALUE")) return -1;
+            if (stance_tl_arity(r, 2, "NAME VALUE")) return -1;
             for (a = 0; a < STANCE_MP_COUNT; a++)
                 if (strcmp(r->tok[1], stance_mtu_param_name[a]) == 0) break;
             if (a == STANCE_MP_COUNT)
-                return FAIL(r, "param: unknown param NAME \"%s\" (see the list in "
-                            "params/README.md)", r->tok[1]);
+                return stance_tl_fail(r, "param: unknown param NAME \"%s\" (see the list in "
+                                      "params/README.md)", r->tok[1]);
             if (mb.param_line[a])
-                return FAIL(r, "param: duplicate %s (first on line %d)", r->tok[1],
-                            mb.param_line[a]);
+                return stance_tl_fail(r, "param: duplicate %s (first on line %d)", r->tok[1],
+                                      mb.param_line[a]);
             if (nums(r, 2, 1, w, &m->mtu_param[i][a])) return -1;
             mb.param_line[a] = r->line;
         } else {
             int t;
             if (strcmp(kw, "point") == 0) {
                 t = STANCE_PATH_FIXED;
-                if (arity(r, 4, "BODY X Y Z")) return -1;
+                if (stance_tl_arity(r, 4, "BODY X Y Z")) return -1;
             } else if (strcmp(kw, "conditional_point") == 0) {
                 t = STANCE_PATH_CONDITIONAL;
-                if (arity(r, 7, "BODY X Y Z COORD MIN MAX")) return -1;
+                if (stance_tl_arity(r, 7, "BODY X Y Z COORD MIN MAX")) return -1;
             } else {
                 t = STANCE_PATH_MOVING;
-                if (arity(r, 7, "BODY CX FX CY FY CZ FZ")) return -1;
+                if (stance_tl_arity(r, 7, "BODY CX FX CY FY CZ FZ")) return -1;
             }
             if (p >= STANCE_MAX_PATH)
-                return FAIL(r, "%s: too many path points (capacity STANCE_MAX_PATH = %d, all "
-                            "muscles together)", kw, STANCE_MAX_PATH);
+                return stance_tl_fail(r, "%s: too many path points (capacity STANCE_MAX_PATH = %d, "
+                                      "all muscles together)", kw, STANCE_MAX_PATH);
             if (path_body(r, m, p)) return -1;
             m->path_type[p] = t;
             m->path_coord[p] = -1;
@@ -1243,7 +1159,7 @@ static int parse_muscles(reader *r, stance_model *m)
                 if (path_coord(r, m, 5, "COORD", &m->path_coord[p])) return -1;
                 if (nums(r, 6, 2, w, m->path_range[p])) return -1;
                 if (!(m->path_range[p][0] <= m->path_range[p][1]))
-                    return FAIL(r, "%s: range MIN %s > MAX %s", kw, r->tok[6], r->tok[7]);
+                    return stance_tl_fail(r, "%s: range MIN %s > MAX %s", kw, r->tok[6], r->tok[7]);
             } else if (t == STANCE_PATH_MOVING) {
                 static const char *const cw[3] = { "CX", "CY", "CZ" };
                 for (ck = 0; ck < 3; ck++) {
@@ -1251,8 +1167,8 @@ static int parse_muscles(reader *r, stance_model *m)
                     if (path_coord(r, m, 2 + 2 * ck, cw[ck], &m->path_mcoord[p][ck])) return -1;
                     f = stance_func_index(m, r->tok[3 + 2 * ck]);
                     if (f < 0)
-                        return FAIL(r, "%s: F%s: unknown function \"%s\" (not in "
-                                    "functions.txt)", kw, xyz3[ck], r->tok[3 + 2 * ck]);
+                        return stance_tl_fail(r, "%s: F%s: unknown function \"%s\" (not in "
+                                              "functions.txt)", kw, xyz3[ck], r->tok[3 + 2 * ck]);
                     m->path_mfunc[p][ck] = f;
                 }
             }
@@ -1264,7 +1180,7 @@ static int parse_muscles(reader *r, stance_model *m)
     return close_muscle(r, m, &mb);
 }
 
-typedef int (*parse_fn)(reader *r, stance_model *m);
+typedef int (*parse_fn)(stance_tl_reader *r, stance_model *m);
 
 stance_model *stance_model_load(const char *dir, char *err, size_t errlen)
 {
@@ -1274,8 +1190,8 @@ stance_model *stance_model_load(const char *dir, char *err, size_t errlen)
     const parse_fn parse[5] = { parse_model_txt, parse_bodies, parse_functions, parse_joints,
                                 parse_muscles };
     stance_model *m = calloc(1, sizeof *m);
-    reader *r = malloc(sizeof *r);
-    char msg[STANCE_ERR_MAX];
+    stance_tl_reader *r = malloc(sizeof *r);
+    char msg[STANCE_ERR_MAX], path[PATHBUF];
     int i;
     if (!m || !r) {
         set_err(err, errlen, "%s: out of memory", dir);
@@ -1288,10 +1204,10 @@ stance_model *stance_model_load(const char *dir, char *err, size_t errlen)
     m->nbody = 1;
     for (i = 0; i < 5; i++) {
         int absent, rc;
-        if (rd_open(r, dir, file[i], optional[i], &absent, err, errlen)) goto fail;
+        if (rd_open(r, path, dir, file[i], optional[i], &absent, err, errlen)) goto fail;
         if (absent) continue;
         rc = parse[i](r, m);
-        rd_close(r);
+        stance_tl_close(r);
         if (rc) goto fail;
     }
     free(r);

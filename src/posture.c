@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "stance/dynamics.h"
+#include "stance/textline.h"
 
 static const double DEG = 3.14159265358979323846 / 180.0;
 
@@ -285,94 +286,90 @@ int stance_posture_find(const stance_model *m, const stance_contact *c,
 
 /* ------------------------------------------------------------------ files */
 
+/* Posture files were read with fgets into a 1024-byte buffer, and the limits that came
+ * with it are kept: a line of 1023 bytes or more, or one with a NUL byte before its
+ * newline, is too long; a NUL byte in an unterminated last line ends that line. */
+#define POSTURE_LINE_MAX 1024
+
+static int line_too_long(const stance_tl_reader *r)
+{
+    int nl = r->len > 0 && r->buf[r->len - 1] == '\n';
+    return r->len - (size_t)nl >= POSTURE_LINE_MAX - 1 || (nl && strlen(r->buf) != r->len);
+}
+
+/* coordinate NAME VALUE (the field widths of the scanf formats are kept too: a longer
+ * token runs on into the next field) */
+static int coordinate_line(stance_tl_reader *r, const stance_model *m, double *q, int *seen)
+{
+    char key[64], name[STANCE_NAME_MAX + 8], vbuf[64], extra[8], *end;
+    double v;
+    int c;
+    if (sscanf(r->buf, "%63s %55s %63s %7s", key, name, vbuf, extra) != 3)
+        return stance_tl_fail(r, "coordinate: expected 2 fields (coordinate NAME VALUE)");
+    v = strtod(vbuf, &end);
+    if (*end || !isfinite(v))
+        return stance_tl_fail(r, "coordinate %s: VALUE must be a finite number, got '%s'", name,
+                              vbuf);
+    c = stance_coord_index(m, name);
+    if (c < 0 || m->coord_dof[c] < 0)
+        return stance_tl_fail(r, "coordinate '%s' is %s", name,
+                              c < 0 ? "not in the model" : "locked in the model");
+    if (seen[m->coord_dof[c]]++) return stance_tl_fail(r, "coordinate '%s' given twice", name);
+    q[m->coord_dof[c]] = v;
+    return 0;
+}
+
+/* floor_height Y */
+static int floor_line(stance_tl_reader *r, double *floor_y, int *have_floor)
+{
+    char key[64], vbuf[64], extra[8], *end;
+    double v;
+    if (sscanf(r->buf, "%63s %63s %7s", key, vbuf, extra) != 2)
+        return stance_tl_fail(r, "floor_height: expected 1 field (floor_height Y)");
+    v = strtod(vbuf, &end);
+    if (*end || !isfinite(v) || (*have_floor)++)
+        return stance_tl_fail(r, "floor_height: %s",
+                              *have_floor > 1 ? "given twice" : "expected a finite number");
+    *floor_y = v;
+    return 0;
+}
+
+/* every line of the file; a read error ends the file, as it did for fgets */
+static int posture_lines(stance_tl_reader *r, const stance_model *m, double *q,
+                         double *floor_y, int *seen, int *have_floor)
+{
+    while (stance_tl_read_line(r) > 0) {
+        char *hash = strchr(r->buf, '#'), key[64];
+        if (line_too_long(r)) return stance_tl_fail(r, "line too long");
+        if (hash) *hash = '\0';
+        if (sscanf(r->buf, "%63s", key) < 1) continue;
+        if (!strcmp(key, "coordinate")) {
+            if (coordinate_line(r, m, q, seen)) return -1;
+        } else if (!strcmp(key, "floor_height")) {
+            if (floor_line(r, floor_y, have_floor)) return -1;
+        } else {
+            return stance_tl_fail(r, "unknown keyword '%s' (expected coordinate or floor_height)",
+                                  key);
+        }
+    }
+    return 0;
+}
+
 int stance_posture_load(const char *path, const stance_model *m, double *q, double *floor_y,
                         char *err, size_t errlen)
 {
-    FILE *f = fopen(path, "r");
-    char line[1024];
-    int seen[STANCE_MAX_COORD], lineno = 0, k, have_floor = 0;
-    if (!f) {
-        snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
-        return -1;
-    }
+    stance_tl_reader r;
+    int seen[STANCE_MAX_COORD], k, have_floor = 0, rc;
+    if (stance_tl_open(&r, path, STANCE_TL_MAXTOK, 0, err, errlen)) return -1;
     memset(seen, 0, sizeof seen);
-    while (fgets(line, sizeof line, f)) {
-        char *hash = strchr(line, '#'), key[64], name[STANCE_NAME_MAX + 8], extra[8];
-        double v;
-        int n;
-        lineno++;
-        if (!strchr(line, '\n') && !feof(f)) {
-            snprintf(err, errlen, "%s:%d: line too long", path, lineno);
-            fclose(f);
-            return -1;
-        }
-        if (hash) *hash = '\0';
-        n = sscanf(line, "%63s", key);
-        if (n < 1) continue;
-        if (!strcmp(key, "coordinate")) {
-            int c;
-            char vbuf[64], *end;
-            if (sscanf(line, "%63s %55s %63s %7s", key, name, vbuf, extra) != 3) {
-                snprintf(err, errlen, "%s:%d: coordinate: expected 2 fields (coordinate NAME VALUE)", path, lineno);
-                fclose(f);
-                return -1;
-            }
-            v = strtod(vbuf, &end);
-            if (*end || !isfinite(v)) {
-                snprintf(err, errlen, "%s:%d: coordinate %s: VALUE must be a finite number, got '%s'",
-                         path, lineno, name, vbuf);
-                fclose(f);
-                return -1;
-            }
-            c = stance_coord_index(m, name);
-            if (c < 0 || m->coord_dof[c] < 0) {
-                snprintf(err, errlen, "%s:%d: coordinate '%s' is %s", path, lineno, name,
-                         c < 0 ? "not in the model" : "locked in the model");
-                fclose(f);
-                return -1;
-            }
-            if (seen[m->coord_dof[c]]++) {
-                snprintf(err, errlen, "%s:%d: coordinate '%s' given twice", path, lineno, name);
-                fclose(f);
-                return -1;
-            }
-            q[m->coord_dof[c]] = v;
-        } else if (!strcmp(key, "floor_height")) {
-            char vbuf[64], *end;
-            if (sscanf(line, "%63s %63s %7s", key, vbuf, extra) != 2) {
-                snprintf(err, errlen, "%s:%d: floor_height: expected 1 field (floor_height Y)", path, lineno);
-                fclose(f);
-                return -1;
-            }
-            v = strtod(vbuf, &end);
-            if (*end || !isfinite(v) || have_floor++) {
-                snprintf(err, errlen, "%s:%d: floor_height: %s", path, lineno,
-                         have_floor > 1 ? "given twice" : "expected a finite number");
-                fclose(f);
-                return -1;
-            }
-            *floor_y = v;
-        } else {
-            snprintf(err, errlen, "%s:%d: unknown keyword '%s' (expected coordinate or floor_height)",
-                     path, lineno, key);
-            fclose(f);
-            return -1;
-        }
-    }
-    fclose(f);
-    for (k = 0; k < m->nq; k++)
-        if (!seen[k]) {
-            snprintf(err, errlen, "%s:%d: end of file: coordinate '%s' missing (every free "
-                     "coordinate is required)", path, lineno > 0 ? lineno : 1,
-                     m->coord_name[m->dof_coord[k]]);
-            return -1;
-        }
-    if (!have_floor) {
-        snprintf(err, errlen, "%s:%d: end of file: floor_height missing", path,
-                 lineno > 0 ? lineno : 1);
-        return -1;
-    }
-    return 0;
+    rc = posture_lines(&r, m, q, floor_y, seen, &have_floor);
+    for (k = 0; rc == 0 && k < m->nq; k++)
+        if (!seen[k])
+            rc = stance_tl_fail(&r, "end of file: coordinate '%s' missing (every free "
+                                "coordinate is required)", m->coord_name[m->dof_coord[k]]);
+    if (rc == 0 && !have_floor) rc = stance_tl_fail(&r, "end of file: floor_height missing");
+    stance_tl_close(&r);
+    return rc;
 }
 
 int stance_posture_write(const char *path, const stance_model *m, const double *q,
