@@ -45,9 +45,34 @@ cmpcsv "$T/eval/table2.csv" "$STUDY/expected_table2.csv" >"$T/d2" && ok || bad "
 for f in fig3b fig5 fig6a; do
     grep -q "</svg>" "$T/eval/$f.svg" && ok || bad "$f.svg written"
 done
-# the paper's study is not there yet: reproduce says so and refuses
-"$S" reproduce --out "$T/r" >"$T/o2" 2>&1; rc=$?
-if [ -d params/study/uff_* ] 2>/dev/null; then ok; else
+# the delayed study (params/study/README.md): reproduce re-simulates every committed
+# controller; the runs and Table 2 equal what was committed (regression, relative 1e-6
+# as above: the runs are deterministic, but chaotic enough that another libm could
+# move them); and the findings the README states hold
+if ls -d params/study/uff_*/ >/dev/null 2>&1; then
+    echo "reproduction check on params/study: the delayed study (40 + 40 ms)"
+    "$S" reproduce --out "$T/r" --jobs 2 --quiet >"$T/o2" 2>"$T/e2" && ok || bad "reproduce (params/study): $(tail -3 "$T/e2")"
+    grep -q "Table 2" "$T/o2" && grep -q "^paper: Simulation" "$T/o2" && ok || bad "reproduce prints the tables beside the paper's"
+    R2=$T/r/runs.csv
+    cmpcsv "$R2" params/study/expected_runs.csv >"$T/d3" && ok || bad "delayed runs.csv vs expected: $(head -3 "$T/d3")"
+    cmpcsv "$T/r/table2.csv" params/study/expected_table2.csv >"$T/d4" && ok || bad "delayed table2.csv vs expected: $(head -3 "$T/d4")"
+    # every direction with a controller (its own or its mirror's) stands
+    awk -F, 'NR > 1 && $4 != "none" { n++; if ($6 != 1) bad++ } END { exit !(n > 0 && bad == 0) }' "$R2" \
+        && ok || bad "a delayed controller falls: $(awk -F, '$4 != "none" && $6 != 1' "$R2" | head -3)"
+    # mirrored directions score the same J where both ran
+    awk -F, 'NR > 1 && $5 == 1 { j[$3] = $10 } END {
+        bad = 0
+        for (d in j) { m = (540 - d) % 360; if (!(m in j)) continue; a = j[d]; b = j[m]
+            r = a - b; if (r < 0) r = -r; if (r > 1e-6 * (a > 0 ? a : -a) + 1e-12) bad = 1 }
+        exit bad }' "$R2" && ok || bad "delayed: J(theta) = J(180 - theta)"
+    for f in fig3b fig5 fig6a; do
+        grep -q "</svg>" "$T/r/$f.svg" && ok || bad "delayed $f.svg written"
+    done
+    # the findings: see params/study/README.md, "Checked by make check"
+    [ -x tests/study_claims.sh ] || [ -f tests/study_claims.sh ] && { sh tests/study_claims.sh "$T/r" && ok || bad "study claims (tests/study_claims.sh)"; }
+else
+    # no delayed study yet: reproduce says so and refuses
+    "$S" reproduce --out "$T/r" >"$T/o2" 2>&1; rc=$?
     [ $rc -eq 1 ] && grep -q "no controllers" "$T/o2" && ok || bad "reproduce without the paper's study: exit $rc, $(head -2 "$T/o2")"
 fi
 echo "cli_reproduce: $pass passed, $fail failed"
