@@ -31,6 +31,8 @@ done
 name=$(basename "$uff" .txt)
 here=$(dirname "$0")
 first=""
+# the last rung of a ladder folder (stage_K_tauD with the largest K)
+last_rung() { ls -d "$1"/stage_* | awk -F/ '{ split($NF, p, "_"); print p[2] "\t" $0 }' | sort -n | tail -n 1 | cut -f2; }
 for d in $dirs; do
     out=$root/$name/$d
     if [ -z "$first" ]; then
@@ -38,7 +40,7 @@ for d in $dirs; do
         sh "$here/delay_continuation.sh" --uff "$uff" --direction "$d" --out "$out" \
             --jobs "$jobs" -- $extra
         first=$out/best.txt
-        last=$(ls -d "$out"/stage_* | sort -t_ -k2 -n | tail -n 1)
+        last=$(last_rung "$out")
     else
         set +e
         # shellcheck disable=SC2086
@@ -58,7 +60,7 @@ for d in $dirs; do
             exit $rc
         fi
         cp "$src/best.txt" "$src/groups.txt" "$out/"
-        last=$(ls -d "$src"/stage_* | sort -t_ -k2 -n | tail -n 1)
+        last=$(last_rung "$src")
     fi
     for f in record.txt history.tsv; do cp "$last/$f" "$out/$f.tmp" && mv "$out/$f.tmp" "$out/$f"; done
     echo "$name $d: $(awk '$1 == "best_j" || $1 == "best_stood" || $1 == "generations" { printf "%s %s  ", $1, $2 }' "$out/record.txt")"
