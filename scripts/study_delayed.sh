@@ -13,15 +13,18 @@
 # interruption; finished directions return at once.
 #
 # usage: sh scripts/study_delayed.sh --uff FILE [--root params/study]
-#            [--directions "270 300 330 0 30 60 90"] [--jobs N] [-- EXTRA OPTIMIZE OPTIONS]
+#            [--directions "270 300 330 0 30 60 90"] [--jobs N]
+#            [--ladder-args "DELAY_CONTINUATION OPTIONS"] [-- EXTRA OPTIMIZE OPTIONS]
+#   --ladder-args  passed to every scripts/delay_continuation.sh call (e.g. "--lambda 8")
 set -e
-uff=""; root=params/study; dirs="270 300 330 0 30 60 90"; jobs=0; extra=""
+uff=""; root=params/study; dirs="270 300 330 0 30 60 90"; jobs=0; extra=""; ladder=""
 while [ $# -gt 0 ]; do
     case $1 in
     --uff) uff=$2; shift 2 ;;
     --root) root=$2; shift 2 ;;
     --directions) dirs=$2; shift 2 ;;
     --jobs) jobs=$2; shift 2 ;;
+    --ladder-args) ladder=$2; shift 2 ;;
     --) shift; extra="$*"; break ;;
     -h|--help) sed -n '2,/^set -e/p' "$0" | sed 's/^# \{0,1\}//; /^set -e/d'; exit 0 ;;
     *) echo "study_delayed.sh: unknown option $1" >&2; exit 2 ;;
@@ -38,14 +41,14 @@ for d in $dirs; do
     if [ -z "$first" ]; then
         # shellcheck disable=SC2086
         sh "$here/delay_continuation.sh" --uff "$uff" --direction "$d" --out "$out" \
-            --jobs "$jobs" -- $extra
+            --jobs "$jobs" $ladder -- $extra
         first=$out/best.txt
         last=$(last_rung "$out")
     else
         set +e
         # shellcheck disable=SC2086
         sh "$here/delay_continuation.sh" --uff "$uff" --direction "$d" --out "$out/from_$(basename "$(dirname "$first")")" \
-            --template "$first" --delays 0.04 --jobs "$jobs" -- $extra
+            --template "$first" --delays 0.04 --jobs "$jobs" $ladder -- $extra
         rc=$?
         set -e
         if [ $rc -eq 0 ]; then
@@ -54,7 +57,7 @@ for d in $dirs; do
             echo "study_delayed.sh: $d deg: the $(basename "$(dirname "$first")") deg gains found nothing standing; full ladder" >&2
             # shellcheck disable=SC2086
             sh "$here/delay_continuation.sh" --uff "$uff" --direction "$d" --out "$out/ladder" \
-                --jobs "$jobs" -- $extra
+                --jobs "$jobs" $ladder -- $extra
             src=$out/ladder
         else
             exit $rc

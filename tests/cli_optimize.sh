@@ -146,5 +146,18 @@ sh scripts/delay_continuation.sh $C --out "$T/cont2" --delays "0.2" --final-max-
     -- --duration 1.5 --onset 0.1 --seed 3 >"$T/o" 2>&1; rc=$?
 [ $rc -eq 1 ] && grep -q "stage 1 (tau 0.2 s) found no standing candidate" "$T/o" && ok || bad "no standing rung: exit 1 + message: rc $rc $(cat "$T/o")"
 sh scripts/delay_continuation.sh --uff $U --out "$T/x" >"$T/o" 2>&1; [ $? -eq 2 ] && ok || bad "delay_continuation without --direction: exit 2"
+# scripts/study_delayed.sh: the first direction by the ladder, the next one rung at 40 ms
+# from its gains; records copied beside best.txt; scripts/study_records.sh sums the rungs
+sh scripts/study_delayed.sh --uff $U --root "$T/study" --directions "300 60" --jobs 2 \
+    --ladder-args "--lambda 4 --stage-max-iter 2 --stop-stood 1 --final-max-iter 1" \
+    -- --duration 0.3 --onset 0.1 --seed 3 >"$T/o" 2>&1; rc=$?
+[ $rc -eq 0 ] && ok || bad "study_delayed: exit $rc: $(tail -3 "$T/o")"
+[ -d "$T/study/zero/300/stage_8_tau0.04" ] && grep -q "^delay_feedback  *0.04" "$T/study/zero/300/best.txt" && ok || bad "300: 8 rungs, final at 40 ms"
+grep -q "controller-template $T/study/zero/300/best.txt" "$T/study/zero/60/record.txt" && grep -q "^delay_transmission  *0.04" "$T/study/zero/60/best.txt" && ok || bad "60 starts from 300's gains at 40 ms"
+cmp -s "$T/study/zero/300/record.txt" "$T/study/zero/300/stage_8_tau0.04/record.txt" && ok || bad "300/record.txt is the last rung's"
+sh scripts/study_records.sh "$T/study" >"$T/rec" 2>&1 && ok || bad "study_records: $(cat "$T/rec")"
+sims=$(find "$T/study" -mindepth 4 -name record.txt | xargs awk '$1 == "evaluations" { s += $2 } END { print s }')
+awk -F '\t' -v s="$sims" '$1 == "zero" && $2 == 300 && $3 == 8 { a = 1 } $1 == "zero" && $2 == 60 && $3 == 1 { b = 1 }
+    $1 == "total" && $5 == s { c = 1 } END { exit !(a && b && c && s > 0) }' "$T/rec" && ok || bad "study_records rows and total ($sims): $(cat "$T/rec")"
 echo "cli_optimize: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
