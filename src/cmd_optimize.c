@@ -34,7 +34,7 @@ static void usage(FILE *f)
         "                       [--model DIR] [--contact DIR] [--posture FILE]\n"
         "                       [--rtol 1e-4] [--atol 1e-5] [--space gains|log]\n"
         "                       [--delay-feedback 0.04] [--delay-transmission 0.04]\n"
-        "                       [--stop-stood N]\n\n"
+        "                       [--stop-stood N] [--robust]\n\n"
         "CMA-ES (lambda candidates per generation, initial step sigma, bound gain >= 0) over\n"
         "the 22 PD gains (kp, kd of the 11 muscle groups) minimising J = 10000 J_fail + J_pos\n"
         "(Eqs 9-12) of a DURATION-second run whose floor translates 3 cm in 200 ms in\n"
@@ -50,6 +50,10 @@ static void usage(FILE *f)
         "params/controller/zero-delay-p2d2.txt: the Eq 8 ratios x P = D = 2, our own ratios\n"
         "for this model (params/controller/README.md; the paper's printed ones are in\n"
         "zero-delay-p2d2-paper.txt).\n\n"
+        "--robust: every candidate also runs with the direction + 1 deg and with rtol and\n"
+        "atol halved, and its J is the worst of the three (stood only if all three stood):\n"
+        "under delays a candidate can 'stand' by a chaotic fluke of one trajectory, which\n"
+        "these variants expose (3x the simulations; not the paper's objective).\n\n"
         "Candidates run on N threads (default: all online processors); results are the same\n"
         "bits for any N. After every generation DIR/checkpoint.bin is replaced atomically\n"
         "(temp file, fsync, rename), then history.tsv, best.txt (+ groups.txt) and\n"
@@ -101,11 +105,11 @@ int cmd_optimize(int argc, char **argv)
     double stop_window = 100, stop_rel = 0.001, onset = 0.5, rtol = 1e-4, atol = 1e-5;
     double tau_fb = STANCE_OPT_TAU_FB, tau_trans = STANCE_OPT_TAU_TRANS, stop_stood = 0;
     unsigned long long seed = 1;
-    int have_dir = 0, resume = 0, quiet = 0, log_space = 0, i, status = STANCE_EXIT_INPUT, rc;
+    int have_dir = 0, resume = 0, quiet = 0, log_space = 0, robust = 0, i, status = STANCE_EXIT_INPUT, rc;
     char err[STANCE_ERR_MAX], outbuf[600], stem[200], settings[2400];
     stance_world *w = NULL;
     stance_controller *base = NULL;
-    stance_sim *sim = NULL;
+    stance_sim *sim = NULL, *var[2] = { NULL, NULL };
     stance_opt_config *cfg = NULL;
     stance_sim_settings st;
     stance_opt_summary sum;
@@ -118,6 +122,7 @@ int cmd_optimize(int argc, char **argv)
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) { usage(stdout); return STANCE_EXIT_OK; }
         if (!strcmp(a, "--resume")) { resume = 1; continue; }
         if (!strcmp(a, "--quiet")) { quiet = 1; continue; }
+        if (!strcmp(a, "--robust")) { robust = 1; continue; }
         if (!strcmp(a, "--space")) {
             if (i + 1 >= argc || (strcmp(argv[i + 1], "gains") && strcmp(argv[i + 1], "log"))) {
                 fprintf(stderr, WHO ": --space: expected gains or log\n");
@@ -227,6 +232,20 @@ int cmd_optimize(int argc, char **argv)
     sim = stance_world_sim(w, base, &st, err, sizeof err);
     if (!sim) { fprintf(stderr, WHO ": %s\n", err); goto done; }
 
+    if (robust) {
+        /* the variants: the direction + 1 deg; half the error tolerances */
+        stance_sim_settings v = st;
+        v.direction_deg = direction + 1.0;
+        var[0] = stance_world_sim(w, base, &v, err, sizeof err);
+        v = st;
+        v.rtol = 0.5 * rtol;
+        v.atol = 0.5 * atol;
+        var[1] = var[0] ? stance_world_sim(w, base, &v, err, sizeof err) : NULL;
+        if (!var[1]) { fprintf(stderr, WHO ": %s\n", err); goto done; }
+        cfg->variant[0] = var[0];
+        cfg->variant[1] = var[1];
+        cfg->nvariant = 2;
+    }
     cfg->sim = sim;
     cfg->lambda = (int)lambda;
     cfg->sigma0 = sigma;
@@ -243,9 +262,10 @@ int cmd_optimize(int argc, char **argv)
     cfg->cancel = &stop_signal;
     snprintf(settings, sizeof settings, "--uff %s --direction %g --lambda %d --sigma %g --seed %llu "
              "--duration %g --onset %g --rtol %g --atol %g --model %s --contact %s --posture %s "
-             "--controller-template %s (start gains, groups); tau_fb %g tau_trans %g",
+             "--controller-template %s (start gains, groups); tau_fb %g tau_trans %g%s",
              uff_file, direction, cfg->lambda, sigma, seed, duration, onset, rtol, atol, model,
-             contact, posture, tmpl, base->tau_fb, base->tau_trans);
+             contact, posture, tmpl, base->tau_fb, base->tau_trans,
+             robust ? "; --robust (worst of: nominal, direction + 1 deg, tolerances / 2)" : "");
     cfg->settings = settings;
 
     /* SIGINT / SIGTERM: stop starting candidates; a second signal acts as usual */
@@ -284,6 +304,8 @@ int cmd_optimize(int argc, char **argv)
     status = STANCE_EXIT_OK;
 done:
     free(cfg);
+    free(var[0]);
+    free(var[1]);
     free(sim);
     free(base);
     stance_world_free(w);

@@ -160,12 +160,15 @@ struct stance_pool {
 /* one job on run r: its own controller and recorder, from the reset state */
 static void run_job(stance_run *r, stance_job *j)
 {
+    const stance_sim *own = r->s;
+    if (j->sim) r->s = j->sim;   /* same sizes and delay: the run's buffers fit */
     r->ctl = j->ctl;
     r->record = j->record;
     r->record_ctx = j->record_ctx;
     stance_run_reset(r);
     j->status = stance_run_simulate(r, &j->res);
     j->done = 1;
+    r->s = own;
     r->ctl = NULL;
     r->record = NULL;
     r->record_ctx = NULL;
@@ -737,21 +740,12 @@ static void fnv_str(fnv *f, const char *s)
     fnv_raw(f, s, strlen(s));
 }
 
-uint64_t stance_opt_settings_hash(const stance_opt_config *c)
+/* the problem a sim poses: model, controller base, posture, perturbation, integrator */
+static void hash_sim(fnv *fp, const stance_sim *s)
 {
-    const stance_sim *s = c->sim;
     const stance_model *m = s->m;
-    fnv f;
+    fnv f = *fp;
     int i;
-    f.h = 14695981039346656037ull;
-    fnv_str(&f, "stance optimize settings v1");
-    fnv_u64(&f, STANCE_OPT_DIM);
-    for (i = 0; i < STANCE_OPT_DIM; i++) fnv_f64(&f, c->x0[i]);
-    if (c->log_space) fnv_str(&f, "log space");
-    fnv_u64(&f, (uint64_t)c->lambda);
-    fnv_f64(&f, c->sigma0);
-    fnv_u64(&f, c->seed);
-    /* the problem */
     fnv_str(&f, m->name);
     fnv_u64(&f, (uint64_t)m->nq);
     fnv_u64(&f, (uint64_t)m->nmtu);
@@ -779,6 +773,28 @@ uint64_t stance_opt_settings_hash(const stance_opt_config *c)
     fnv_f64(&f, s->h);
     fnv_f64(&f, s->hmax);
     fnv_f64(&f, s->output_dt);
+    *fp = f;
+}
+
+uint64_t stance_opt_settings_hash(const stance_opt_config *c)
+{
+    const stance_sim *s = c->sim;
+    fnv f;
+    int i;
+    f.h = 14695981039346656037ull;
+    fnv_str(&f, "stance optimize settings v1");
+    fnv_u64(&f, STANCE_OPT_DIM);
+    for (i = 0; i < STANCE_OPT_DIM; i++) fnv_f64(&f, c->x0[i]);
+    if (c->log_space) fnv_str(&f, "log space");
+    fnv_u64(&f, (uint64_t)c->lambda);
+    fnv_f64(&f, c->sigma0);
+    fnv_u64(&f, c->seed);
+    hash_sim(&f, s);
+    if (c->nvariant > 0) {
+        fnv_str(&f, "robustness variants");
+        fnv_u64(&f, (uint64_t)c->nvariant);
+        for (i = 0; i < c->nvariant; i++) hash_sim(&f, c->variant[i]);
+    }
     return f.h;
 }
 
@@ -1262,6 +1278,18 @@ int stance_optimize(const stance_opt_config *c, stance_opt_summary *sum,
                     "log space)", i, c->x0[i]);
             return STANCE_OPT_ERROR;
         }
+    if (c->nvariant < 0 || c->nvariant > STANCE_OPT_MAXVAR) {
+        set_err(err, errlen, "%d robustness variants: at most %d", c->nvariant, STANCE_OPT_MAXVAR);
+        return STANCE_OPT_ERROR;
+    }
+    for (i = 0; i < c->nvariant; i++) {
+        const stance_sim *v = c->variant[i];
+        if (!v || v->m != c->sim->m || v->ny != c->sim->ny || v->tau != c->sim->tau) {
+            set_err(err, errlen, "robustness variant %d: not a sim of the same model, state and "
+                    "delay", i + 1);
+            return STANCE_OPT_ERROR;
+        }
+    }
     hash = stance_opt_settings_hash(c);
     if (make_paths(c->out_dir, &path, err, errlen) || stance_mkdirs(c->out_dir, err, errlen))
         return STANCE_OPT_ERROR;
@@ -1304,7 +1332,7 @@ int stance_optimize(const stance_opt_config *c, stance_opt_summary *sum,
     F = calloc((size_t)lambda, sizeof *F);
     tmp = calloc((size_t)lambda, sizeof *tmp);
     ctls = calloc((size_t)lambda, sizeof *ctls);
-    jobs = calloc((size_t)lambda, sizeof *jobs);
+    jobs = calloc((size_t)lambda * (size_t)(1 + c->nvariant), sizeof *jobs);
     if (!pool) goto done;
     if (!X || !F || !tmp || !ctls || !jobs) { set_err(err, errlen, "out of memory"); goto done; }
     if (stance_groups_write(path.groups, c->sim->m, c->sim->ctl.group, err, errlen)) goto done;
@@ -1325,13 +1353,26 @@ int stance_optimize(const stance_opt_config *c, stance_opt_summary *sum,
             double g[STANCE_OPT_DIM];
             search_gains(c, X + (size_t)k * STANCE_OPT_DIM, g);
             stance_opt_controller(&c->sim->ctl, g, &ctls[k]);
-            memset(&jobs[k], 0, sizeof jobs[k]);
-            jobs[k].ctl = &ctls[k];
+            /* job k: the nominal run; lambda + v lambda + k: variant v */
+            for (i = 0; i <= c->nvariant; i++) {
+                stance_job *jb = &jobs[(size_t)i * (size_t)lambda + (size_t)k];
+                memset(jb, 0, sizeof *jb);
+                jb->ctl = &ctls[k];
+                jb->sim = i == 0 ? NULL : c->variant[i - 1];
+            }
         }
-        if (stance_pool_run(pool, jobs, lambda, c->cancel, NULL, NULL)) {
+        if (stance_pool_run(pool, jobs, lambda * (1 + c->nvariant), c->cancel, NULL, NULL)) {
             status = STANCE_OPT_INTERRUPTED;
             break;
         }
+        /* the worst of the nominal run and its variants is the candidate's result */
+        for (k = 0; k < lambda; k++)
+            for (i = 1; i <= c->nvariant; i++) {
+                const stance_result *v = &jobs[(size_t)i * (size_t)lambda + (size_t)k].res;
+                int stood = jobs[k].res.stood && v->stood;
+                if (less_j(jobs[k].res.j, v->j)) jobs[k].res = *v;
+                jobs[k].res.stood = stood;
+            }
         for (k = 0; k < lambda; k++) F[k] = jobs[k].res.j;
         if (stance_cmaes_tell(es, F) != STANCE_CMAES_OK) {
             set_err(err, errlen, "CMA-ES refused the costs");
@@ -1342,7 +1383,7 @@ int stance_optimize(const stance_opt_config *c, stance_opt_summary *sum,
         for (k = 1; k < lambda; k++)
             if (less_j(F[k], F[best])) best = k;
         for (k = 0; k < lambda; k++) g.nstood += jobs[k].res.stood ? 1u : 0u;
-        st.evals += lambda;
+        st.evals += lambda * (1 + c->nvariant);
         g.gen = (uint32_t)(st.ngen + 1);
         g.evals = (uint64_t)st.evals;
         g.best_j = F[best];

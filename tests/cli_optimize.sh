@@ -159,5 +159,10 @@ sh scripts/study_records.sh "$T/study" >"$T/rec" 2>&1 && ok || bad "study_record
 sims=$(find "$T/study" -mindepth 4 -name record.txt | xargs awk '$1 == "evaluations" { s += $2 } END { print s }')
 awk -F '\t' -v s="$sims" '$1 == "zero" && $2 == 300 && $3 == 8 { a = 1 } $1 == "zero" && $2 == 60 && $3 == 1 { b = 1 }
     $1 == "total" && $5 == s { c = 1 } END { exit !(a && b && c && s > 0) }' "$T/rec" && ok || bad "study_records rows and total ($sims): $(cat "$T/rec")"
+# --robust: three runs per candidate (nominal, direction + 1 deg, tolerances / 2); a
+# checkpoint made without it is refused
+"$S" optimize $Q --max-iter 1 --robust --quiet --out "$T/rb" >"$T/o" 2>&1 && ok || bad "optimize --robust: $(cat "$T/o")"
+grep -q "^evaluations 12$" "$T/rb/record.txt" && grep -q "settings .*--robust" "$T/rb/record.txt" && ok || bad "--robust: 12 simulations for lambda 4, recorded in the settings"
+"$S" optimize $Q --max-iter 4 --robust --resume --quiet --out "$T/a" >"$T/o" 2>&1; [ $? -eq 1 ] && grep -q "different settings" "$T/o" && ok || bad "--robust refuses a plain checkpoint: $(cat "$T/o")"
 echo "cli_optimize: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -361,6 +361,102 @@ static void test_stop_stood(const stance_world *w, const char *root)
     free(base);
 }
 
+/* robustness variants: a candidate's J is the worst of its nominal run and its runs on
+ * the variant sims, each of which the test re-simulates on its own */
+static void test_variants(const stance_world *w, const char *root)
+{
+    char err[STANCE_ERR_MAX], a[300], p[600];
+    stance_controller *base = calloc(1, sizeof *base), *back = calloc(1, sizeof *back);
+    stance_opt_config *cfg = calloc(1, sizeof *cfg);
+    stance_opt_summary sa;
+    stance_sim_settings st, sv;
+    stance_sim *sim = NULL, *v1 = NULL, *v2 = NULL;
+    uint64_t h_plain, h_var;
+    int rc;
+
+    snprintf(a, sizeof a, "%s/variants", root);
+    eq8_controller(w, 2, 2, 0.03, 0.02, base);
+    stance_sim_settings_default(&st);
+    st.duration = 0.3;
+    st.direction_deg = 300;
+    st.onset = 0.05;
+    sim = stance_world_sim(w, base, &st, err, sizeof err);
+    sv = st;
+    sv.direction_deg = 301;
+    v1 = sim ? stance_world_sim(w, base, &sv, err, sizeof err) : NULL;
+    sv = st;
+    sv.rtol *= 0.5;
+    sv.atol *= 0.5;
+    v2 = v1 ? stance_world_sim(w, base, &sv, err, sizeof err) : NULL;
+    CHECK_MSG(v2 != NULL, "%s", err);
+    if (!v2) goto out;
+    stance_opt_config_default(cfg);
+    cfg->sim = sim;
+    cfg->lambda = 4;
+    cfg->seed = 5;
+    cfg->stop_window = 0;
+    cfg->max_iter = 2;
+    cfg->jobs = 2;
+    cfg->out_dir = a;
+    cfg->settings = "test_search variants";
+    h_plain = stance_opt_settings_hash(cfg);
+    cfg->variant[0] = v1;
+    cfg->variant[1] = v2;
+    cfg->nvariant = 2;
+    h_var = stance_opt_settings_hash(cfg);
+    CHECK(h_plain != h_var);
+    rc = stance_optimize(cfg, &sa, err, sizeof err);
+    CHECK_MSG(rc == STANCE_OPT_STOPPED, "%s", err);
+    CHECK_MSG(sa.evaluations == 2 * 4 * 3, "%ld evaluations", sa.evaluations);
+    /* the best candidate, re-simulated nominally and on each variant: J = the max */
+    snprintf(p, sizeof p, "%s/best.txt", a);
+    if (stance_controller_load(p, w->m, back, err, sizeof err) == 0) {
+        const stance_sim *sims[3];
+        double jmax = -1;
+        int k, all = 1;
+        sims[0] = sim; sims[1] = v1; sims[2] = v2;
+        for (k = 0; k < 3; k++) {
+            stance_run *r = stance_run_create(sims[k]);
+            stance_result res;
+            if (!r) { CHECK(0); continue; }
+            r->ctl = back;
+            stance_run_reset(r);
+            stance_run_simulate(r, &res);
+            if (res.j > jmax) jmax = res.j;
+            all = all && res.stood;
+            stance_run_free(r);
+        }
+        CHECK_MSG(same_bits(jmax, sa.best_j), "max of the three %.17g, recorded %.17g", jmax, sa.best_j);
+        CHECK(all == sa.best_stood);
+    } else {
+        CHECK_MSG(0, "%s", err);
+    }
+    /* a variant of another delay is refused */
+    {
+        stance_controller *c2 = calloc(1, sizeof *c2);
+        stance_sim *bad = NULL;
+        if (c2) {
+            *c2 = *base;
+            c2->tau_fb = c2->tau_trans = 0.01;
+            bad = stance_world_sim(w, c2, &st, err, sizeof err);
+        }
+        cfg->variant[1] = bad;
+        cfg->resume = 1;
+        rc = stance_optimize(cfg, &sa, err, sizeof err);
+        CHECK_MSG(rc == STANCE_OPT_ERROR && strstr(err, "variant 2"), "%s", err);
+        free(bad);
+        free(c2);
+    }
+    rm_dir(a);
+out:
+    free(v2);
+    free(v1);
+    free(sim);
+    free(cfg);
+    free(back);
+    free(base);
+}
+
 /* ------------------------------------------------------------ mirror */
 
 #define MAXS 64
@@ -571,6 +667,7 @@ int main(void)
     test_mirror(w);
     test_resume(w, root);
     test_stop_stood(w, root);
+    test_variants(w, root);
     rmdir(root);
     stance_world_free(w);
     return check_report("test_search");

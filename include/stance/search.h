@@ -92,6 +92,7 @@
 
 #define STANCE_OPT_DIM          (2 * STANCE_NGROUP)   /* kp[11] then kd[11]          */
 #define STANCE_OPT_CKPT_VERSION 1
+#define STANCE_OPT_MAXVAR       4       /* robustness variants per candidate, at most */
 #define STANCE_OPT_TAU_FB       0.04    /* s: the paper's τ_fb ("Neurological time delay") */
 #define STANCE_OPT_TAU_TRANS    0.04    /* s: the paper's τ_trans                           */
 
@@ -146,6 +147,9 @@ stance_sim *stance_world_sim(const stance_world *w, const stance_controller *ctl
 
 typedef struct stance_job {
     /* in */
+    const stance_sim *sim;         /* NULL: the pool's sim; else another sim of the same
+                                      model, state size and delay (a robustness variant:
+                                      other direction, onset or tolerances)             */
     const stance_controller *ctl;  /* the controller of this run; NULL: the sim's     */
     stance_record_fn record;       /* optional recorder (the sim's output_dt applies)  */
     void *record_ctx;
@@ -202,6 +206,13 @@ typedef struct stance_opt_config {
                                         start when there is none)                        */
     FILE    *progress;               /* one line per generation; NULL: quiet            */
     const volatile sig_atomic_t *cancel;  /* NULL: none                                 */
+    /* robustness variants: each candidate also runs on these sims (same model, state
+     * size and delays as sim; e.g. the direction + 1 deg, half the tolerances) and its
+     * cost is the worst: J = max over the nominal and the variants, stood only if it
+     * stood in all. A candidate that stands by a chaotic fluke of one trajectory falls
+     * in a variant. [0: none, the paper's objective]                                   */
+    const stance_sim *variant[STANCE_OPT_MAXVAR];
+    int      nvariant;
     const char *settings;            /* one line describing the settings, written into
                                         best.txt and record.txt (keep it free of
                                         unhashed settings so resumed files match)        */
