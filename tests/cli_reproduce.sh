@@ -1,8 +1,8 @@
 #!/bin/sh
 # The reproduction check of `make check`: evaluates the committed study parameters and
-# asserts what the study found. Until the paper's delayed study exists (issue 7) this is
-# params/study/zero-delay (see its README: zero-delay default controller, u_ff = 0),
-# and it says so. Prints "cli_reproduce: N passed, N failed".
+# asserts what the studies found: params/study/zero-delay (zero-delay default
+# controller, u_ff = 0; its README) and the delayed study in params/study (its README,
+# "Checked by make check"). Prints "cli_reproduce: N passed, N failed".
 cd "$(dirname "$0")/.." || exit 2
 S=${STANCE:-./bin/stance}
 STUDY=params/study/zero-delay
@@ -47,8 +47,8 @@ for f in fig3b fig5 fig6a; do
 done
 # the delayed study (params/study/README.md): reproduce re-simulates every committed
 # controller; the runs and Table 2 equal what was committed (regression, relative 1e-6
-# as above: the runs are deterministic, but chaotic enough that another libm could
-# move them); and the findings the README states hold
+# as above: the runs are deterministic, but chaotic enough that another libm or
+# compiler could move them); and the findings the README states hold
 if ls -d params/study/uff_*/ >/dev/null 2>&1; then
     echo "reproduction check on params/study: the delayed study (40 + 40 ms)"
     "$S" reproduce --out "$T/r" --jobs 2 --quiet >"$T/o2" 2>"$T/e2" && ok || bad "reproduce (params/study): $(tail -3 "$T/e2")"
@@ -56,9 +56,6 @@ if ls -d params/study/uff_*/ >/dev/null 2>&1; then
     R2=$T/r/runs.csv
     cmpcsv "$R2" params/study/expected_runs.csv >"$T/d3" && ok || bad "delayed runs.csv vs expected: $(head -3 "$T/d3")"
     cmpcsv "$T/r/table2.csv" params/study/expected_table2.csv >"$T/d4" && ok || bad "delayed table2.csv vs expected: $(head -3 "$T/d4")"
-    # every direction with a controller (its own or its mirror's) stands
-    awk -F, 'NR > 1 && $4 != "none" { n++; if ($6 != 1) bad++ } END { exit !(n > 0 && bad == 0) }' "$R2" \
-        && ok || bad "a delayed controller falls: $(awk -F, '$4 != "none" && $6 != 1' "$R2" | head -3)"
     # mirrored directions score the same J where both ran
     awk -F, 'NR > 1 && $5 == 1 { j[$3] = $10 } END {
         bad = 0
@@ -68,8 +65,29 @@ if ls -d params/study/uff_*/ >/dev/null 2>&1; then
     for f in fig3b fig5 fig6a; do
         grep -q "</svg>" "$T/r/$f.svg" && ok || bad "delayed $f.svg written"
     done
-    # the findings: see params/study/README.md, "Checked by make check"
-    [ -x tests/study_claims.sh ] || [ -f tests/study_claims.sh ] && { sh tests/study_claims.sh "$T/r" && ok || bad "study claims (tests/study_claims.sh)"; }
+    # the findings (params/study/README.md, "Checked by make check"):
+    # 1. the paper's qualitative claim, which ours shares: passive ankle stiffness alone
+    #    cannot hold the body up (0 < relative stiffness 2K/(m g h) < 1; paper 0.21-0.81)
+    awk -F, 'NR > 1 { n++; if (!($7 > 0 && $7 < 1)) bad++ } END { exit !(n > 0 && bad == 0) }' "$T/r/table2.csv" \
+        && ok || bad "relative ankle stiffness in (0, 1): $(cut -d, -f1,7 "$T/r/table2.csv" | tr '\n' ' ')"
+    # 2. ours, against the paper's procedure: the 270 deg controller the delay ladder
+    #    found stands on the optimizer's own trajectory only (simulate without output
+    #    reproduces the recorded J bit for bit in its printed digits); recording at 10 ms
+    #    (evaluate), a 1 deg change of direction, or half the integrator tolerances, and
+    #    it falls: a chaotic fluke, not a robust stance
+    C270=params/study/uff_p2.70_d2.70/270/best.txt
+    if [ -f "$C270" ]; then
+        "$S" simulate --controller "$C270" --quiet >"$T/f0" 2>&1
+        jr=$(awk '$1 == "best_j" { printf "%.6g", $2 }' params/study/uff_p2.70_d2.70/270/record.txt)
+        js=$(awk '{ for (i = 1; i < NF; i++) if ($i == "j") printf "%.6g", $(i + 1) }' "$T/f0")
+        grep -q "^stood 1 " "$T/f0" && [ "$jr" = "$js" ] && ok || bad "270 deg: the optimizer's run stands with J $jr: $(cut -d' ' -f1-10 "$T/f0")"
+        awk -F, '$1 == "uff_p2.70_d2.70" && $3 == 270 && $6 == 0 && $8 < 5 { f = 1 } END { exit !f }' "$R2" \
+            && ok || bad "270 deg was expected to fall when recorded by evaluate"
+        "$S" simulate --controller "$C270" --direction 271 --quiet >"$T/f1" 2>&1
+        "$S" simulate --controller "$C270" --rtol 5e-5 --atol 5e-6 --quiet >"$T/f2" 2>&1
+        grep -q "^stood 0 " "$T/f1" && grep -q "^stood 0 " "$T/f2" && ok \
+            || bad "the 270 deg controller was expected to fall at 271 deg and at tolerances / 2: $(cut -d' ' -f1-4 "$T/f1") | $(cut -d' ' -f1-4 "$T/f2")"
+    fi
 else
     # no delayed study yet: reproduce says so and refuses
     "$S" reproduce --out "$T/r" >"$T/o2" 2>&1; rc=$?
