@@ -92,7 +92,7 @@ static const double paper_t2[PAPER_T2_N][6] = {   /* ||u_ff||², K, B, I, C, rel
 typedef struct {
     const char *study, *out, *experiment, *model, *contact, *posture;
     double onset, duration, output_dt, rtol, atol;
-    int jobs, quiet;
+    int jobs, quiet, robustness;
 } options;
 
 static void usage_evaluate(FILE *f)
@@ -100,7 +100,8 @@ static void usage_evaluate(FILE *f)
     fprintf(f,
         "usage: stance evaluate STUDY_DIR [--out DIR] [--jobs N] [--experiment FILE]\n"
         "                       [--onset S] [--duration S] [--output-dt S] [--rtol X] [--atol X]\n"
-        "                       [--model DIR] [--contact DIR] [--posture FILE] [--quiet]\n\n"
+        "                       [--model DIR] [--contact DIR] [--posture FILE] [--robustness]\n"
+        "                       [--quiet]\n\n"
         "The evaluation of Kaminishi et al. (2019) on a study folder in the layout of\n"
         "scripts/merge_study.sh: STUDY_DIR/<u_ff name>/<deg>/best.txt, one controller file\n"
         "per u_ff and direction deg = 0, 30, ..., 330; a missing direction is derived from\n"
@@ -134,6 +135,11 @@ static void usage_evaluate(FILE *f)
         "  --output-dt S       recording interval (default 0.001)\n"
         "  --rtol X, --atol X  integrator tolerances (default 1e-4, 1e-5)\n"
         "  --model DIR, --contact DIR, --posture FILE  as stance simulate\n"
+        "  --robustness        run every controller twice more, unrecorded: with the\n"
+        "                      direction + 1 deg and with rtol, atol halved; runs.csv gets\n"
+        "                      stood and t_fall of both and 'robust' (1: all three stood).\n"
+        "                      Under delays a controller can stand on one trajectory only\n"
+        "                      (a chaotic fluke); this tells them apart. 3x the runs.\n"
         "  --quiet             no progress on stderr\n\n"
         "exit status: 0 success, 1 bad input or write error, 2 usage error\n");
 }
@@ -141,14 +147,15 @@ static void usage_evaluate(FILE *f)
 static void usage_reproduce(FILE *f)
 {
     fprintf(f,
-        "usage: stance reproduce [--study DIR] [--out DIR] [--jobs N] [--experiment FILE] [--quiet]\n\n"
+        "usage: stance reproduce [--study DIR] [--out DIR] [--jobs N] [--experiment FILE]\n"
+        "                        [--robustness] [--quiet]\n\n"
         "Runs `stance evaluate params/study` (or --study DIR, e.g. params/study/zero-delay:\n"
         "the study we can run today; default --out evaluation; --experiment\n"
         "defaults to params/experiment/henry1998.txt if that file exists) and prints our\n"
         "Table 1, Fig 6B and Table 2 beside the values printed in Kaminishi et al. (2019),\n"
         "PLoS ONE 14(3): e0212613 (Tables 1 and 2, Fig 6B). If params/study/ holds no\n"
         "controllers yet it says so and exits 1: nothing is compared with numbers that were\n"
-        "not computed.\n\n"
+        "not computed. --robustness: as stance evaluate.\n\n"
         "exit status: 0 success, 1 no study / bad input / write error, 2 usage error\n");
 }
 
@@ -192,6 +199,7 @@ static int parse_options(int argc, char **argv, options *o, int reproduce)
         const char **str = NULL;
         double *num = NULL;
         if (!strcmp(a, "--quiet")) { o->quiet = 1; continue; }
+        if (!strcmp(a, "--robustness")) { o->robustness = 1; continue; }
         if (!strcmp(a, "--out")) str = &o->out;
         else if (!strcmp(a, "--experiment")) str = &o->experiment;
         else if (reproduce && !strcmp(a, "--study")) str = &o->study;
@@ -364,6 +372,8 @@ typedef struct {
     /* result */
     int ran, status;
     stance_result res;
+    int rob_ran;                   /* the robustness variants ran (--robustness)      */
+    stance_result rob[2];          /* direction + 1 deg; tolerances / 2               */
     char err[256];
 } job;
 
@@ -553,6 +563,36 @@ static int record(void *ctx, const stance_run *r)
     return 0;
 }
 
+/* --robustness: the same controller, unrecorded, with the direction + 1 deg and with
+ * half the tolerances (on an allocation failure the variants stay "not run") */
+static void run_variants(job *J)
+{
+    const eval_ctx *E = J->E;
+    int v;
+    for (v = 0; v < 2; v++) {
+        stance_sim_settings st = E->st;
+        stance_sim *sim;
+        stance_run *r;
+        char err[256];
+        st.direction_deg = STANCE_EVAL_DIR_STEP * J->dir + (v == 0 ? 1.0 : 0.0);
+        if (v == 1) {
+            st.rtol *= 0.5;
+            st.atol *= 0.5;
+        }
+        sim = stance_world_sim(E->w, J->ctl, &st, err, sizeof err);
+        r = sim ? stance_run_create(sim) : NULL;
+        if (!r) {
+            free(sim);
+            return;
+        }
+        stance_run_reset(r);
+        stance_run_simulate(r, &J->rob[v]);
+        stance_run_free(r);
+        free(sim);
+    }
+    J->rob_ran = 1;
+}
+
 static void run_job(job *J)
 {
     const eval_ctx *E = J->E;
@@ -577,6 +617,7 @@ static void run_job(job *J)
     J->ran = 1;
     stance_run_free(r);
     free(sim);
+    if (E->o->robustness && !J->status) run_variants(J);
 }
 
 static void *worker(void *arg)
@@ -630,6 +671,9 @@ typedef struct {
     /* runs */
     int    src[MAX_UFF][NDIR], ran[MAX_UFF][NDIR], stood[MAX_UFF][NDIR], blowup[MAX_UFF][NDIR];
     double t_fall[MAX_UFF][NDIR], t_end[MAX_UFF][NDIR], jval[MAX_UFF][NDIR];
+    int    robustness;                     /* --robustness: the columns below exist    */
+    int    rob_ran[MAX_UFF][NDIR], rob_stood[MAX_UFF][NDIR][2];
+    double rob_t_fall[MAX_UFF][NDIR][2];
     double gains[MAX_UFF][NDIR][NGAIN];    /* kp then kd; NaN: no controller           */
 } results;
 
@@ -673,6 +717,12 @@ static int analyse(const eval_ctx *E, results *R)
             R->t_fall[u][k] = J->ran ? J->res.t_fall : NAN;
             R->t_end[u][k] = J->ran ? J->res.t_end : NAN;
             R->jval[u][k] = J->ran ? J->res.j : NAN;
+            R->robustness = E->o->robustness;
+            R->rob_ran[u][k] = J->rob_ran;
+            for (j = 0; j < 2; j++) {
+                R->rob_stood[u][k][j] = J->rob_ran ? J->rob[j].stood : 0;
+                R->rob_t_fall[u][k][j] = J->rob_ran ? J->rob[j].t_fall : NAN;
+            }
             for (j = 0; j < NGAIN; j++)
                 R->gains[u][k][j] = J->ctl ? (j < STANCE_NGROUP ? J->ctl->kp[j] : J->ctl->kd[j - STANCE_NGROUP]) : NAN;
             for (mi = 0; mi < NMUS; mi++) {
@@ -830,7 +880,8 @@ static void write_runs(outdir *od, const results *R)
     FILE *f = out_open(od, "runs.csv", tmp, sizeof tmp, path, sizeof path);
     int u, k;
     if (!f) return;
-    fprintf(f, "uff,uff_norm2,direction,source,ran,stood,blowup,t_fall,t_end,j\n");
+    fprintf(f, "uff,uff_norm2,direction,source,ran,stood,blowup,t_fall,t_end,j%s\n",
+            R->robustness ? ",stood_dir_plus1,t_fall_dir_plus1,stood_tol_half,t_fall_tol_half,robust" : "");
     for (u = 0; u < R->S.nuff; u++)
         for (k = 0; k < NDIR; k++) {
             fprintf(f, "%s,%.10g,%d,%s,%d,%d,%d,", R->S.name[u], R->S.norm2[u], 30 * k,
@@ -841,6 +892,15 @@ static void write_runs(outdir *od, const results *R)
             csvnum(f, R->t_end[u][k]);
             fputc(',', f);
             csvnum(f, R->jval[u][k]);
+            if (R->robustness) {
+                int v, rb = R->rob_ran[u][k] && R->stood[u][k];
+                for (v = 0; v < 2; v++) {
+                    fprintf(f, ",%d,", R->rob_ran[u][k] ? R->rob_stood[u][k][v] : 0);
+                    csvnum(f, R->rob_t_fall[u][k][v]);
+                    rb = rb && R->rob_stood[u][k][v];
+                }
+                fprintf(f, ",%d", rb);
+            }
             fputc('\n', f);
         }
     out_commit(od, f, tmp, path);
@@ -1395,8 +1455,35 @@ done:
 }
 
 /* the text tables on stdout (beside the paper's for reproduce) */
+/* which conditions stand: one letter per u_ff and direction */
+static void print_stance(FILE *f, const results *R)
+{
+    char lab[300];
+    int u, k;
+    fprintf(f, "Stance per direction (Eq 11 over the run: S stood, F fell, - no controller%s)\n",
+            R->robustness ? "; R: stood, and stood again with the direction + 1 deg and with "
+                            "half the tolerances (--robustness)" : "");
+    fprintf(f, "%-34s", "u_ff");
+    for (k = 0; k < NDIR; k++) fprintf(f, " %4d", 30 * k);
+    fprintf(f, "\n");
+    for (u = 0; u < R->S.nuff; u++) {
+        uff_label(R, u, lab, sizeof lab);
+        fprintf(f, "%-34s", lab);
+        for (k = 0; k < NDIR; k++) {
+            const char *c = !R->ran[u][k] ? "-" : !R->stood[u][k] ? "F" : "S";
+            if (R->robustness && R->ran[u][k] && R->stood[u][k] && R->rob_ran[u][k]
+                && R->rob_stood[u][k][0] && R->rob_stood[u][k][1])
+                c = "R";
+            fprintf(f, " %4s", c);
+        }
+        fprintf(f, "\n");
+    }
+    fprintf(f, "\n");
+}
+
 static int print_all(const results *R, int beside_paper)
 {
+    print_stance(stdout, R);
     if (R->have_exp) print_table1(stdout, R, beside_paper);
     else if (beside_paper) {
         print_table1(stdout, R, 1);

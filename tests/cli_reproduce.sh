@@ -45,6 +45,16 @@ cmpcsv "$T/eval/table2.csv" "$STUDY/expected_table2.csv" >"$T/d2" && ok || bad "
 for f in fig3b fig5 fig6a; do
     grep -q "</svg>" "$T/eval/$f.svg" && ok || bad "$f.svg written"
 done
+# --robustness: the zero-delay controller stands in every direction also with the
+# direction + 1 deg and with half the tolerances (it is no fluke); the stance table says R
+"$S" reproduce --study "$STUDY" --out "$T/rob" --jobs 2 --robustness --quiet >"$T/or" 2>"$T/er" && ok || bad "reproduce --robustness: $(tail -2 "$T/er")"
+head -n 1 "$T/rob/runs.csv" | grep -q ",j,stood_dir_plus1,t_fall_dir_plus1,stood_tol_half,t_fall_tol_half,robust$" && ok || bad "runs.csv robustness columns"
+n=$(awk -F, 'NR > 1 && $11 == 1 && $13 == 1 && $15 == 1' "$T/rob/runs.csv" | wc -l)
+[ "$n" -eq 12 ] && ok || bad "zero-delay robust in $n of 12 directions"
+grep -q "^uff_zero (|u_ff|^2 = 0) *\( *R\)\{12\} *$" "$T/or" && ok || bad "stance table: 12 R: $(grep '^uff_zero' "$T/or")"
+awk -F, 'NR == FNR { a[FNR] = $1 FS $2 FS $3 FS $4 FS $5 FS $6 FS $7 FS $8 FS $9 FS $10; next }
+    { if (a[FNR] != $0) bad = 1 } END { exit bad }' "$T/rob/runs.csv" "$R" && ok || bad "--robustness leaves the nominal columns unchanged"
+
 # the delayed study (params/study/README.md): reproduce re-simulates every committed
 # controller; the runs and Table 2 equal what was committed (regression, relative 1e-6
 # as above: the runs are deterministic, but chaotic enough that another libm or
@@ -72,7 +82,7 @@ if ls -d params/study/uff_*/ >/dev/null 2>&1; then
         && ok || bad "relative ankle stiffness in (0, 1): $(cut -d, -f1,7 "$T/r/table2.csv" | tr '\n' ' ')"
     # 2. ours, against the paper's procedure: the 270 deg controller the delay ladder
     #    found stands on the optimizer's own trajectory only (simulate without output
-    #    reproduces the recorded J bit for bit in its printed digits); recording at 10 ms
+    #    reproduces the recorded J bit for bit in its printed digits); recording at 1 ms
     #    (evaluate), a 1 deg change of direction, or half the integrator tolerances, and
     #    it falls: a chaotic fluke, not a robust stance
     C270=params/study/uff_p2.70_d2.70/270/best.txt
