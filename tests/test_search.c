@@ -44,6 +44,17 @@ static void eq8_controller(const stance_world *w, double P, double D, double uff
     c->tau_fb = c->tau_trans = tau_each;
 }
 
+/* a 0.3 s run of the direction dir with onset 0.05 s: the quick problem of these tests */
+static stance_sim *short_sim(const stance_world *w, const stance_controller *c, double dir,
+                             stance_sim_settings *st, char *err, size_t errlen)
+{
+    stance_sim_settings_default(st);
+    st->duration = 0.3;
+    st->direction_deg = dir;
+    st->onset = 0.05;
+    return stance_world_sim(w, c, st, err, errlen);
+}
+
 static int same_bits(double a, double b)
 {
     return memcmp(&a, &b, sizeof a) == 0;
@@ -62,11 +73,7 @@ static void test_threads(const stance_world *w)
     volatile sig_atomic_t cancel = 1;
 
     eq8_controller(w, 2, 2, 0.02, 0.04, base);
-    stance_sim_settings_default(&st);
-    st.duration = 0.3;
-    st.direction_deg = 30;
-    st.onset = 0.05;
-    sim = stance_world_sim(w, base, &st, err, sizeof err);
+    sim = short_sim(w, base, 30, &st, err, sizeof err);
     CHECK_MSG(sim != NULL, "%s", err);
     if (!sim) return;
     for (k = 0; k < NCAND; k++) eq8_controller(w, 1.4 + 0.2 * k, 2.4 - 0.15 * k, 0.01 * k, 0.04, &ctl[k]);
@@ -172,11 +179,7 @@ static void test_resume(const stance_world *w, const char *root)
     snprintf(b, sizeof b, "%s/resumed", root);
     snprintf(c, sizeof c, "%s/other", root);
     eq8_controller(w, 2, 2, 0.03, STANCE_OPT_TAU_FB, base);
-    stance_sim_settings_default(&st);
-    st.duration = 0.3;
-    st.direction_deg = 270;
-    st.onset = 0.05;
-    sim = stance_world_sim(w, base, &st, err, sizeof err);
+    sim = short_sim(w, base, 270, &st, err, sizeof err);
     CHECK_MSG(sim != NULL, "%s", err);
     if (!sim) return;
     stance_opt_config_default(cfg);
@@ -305,11 +308,7 @@ static void test_stop_stood(const stance_world *w, const char *root)
         free(cfg); free(base);
         return;
     }
-    stance_sim_settings_default(&st);
-    st.duration = 0.3;
-    st.direction_deg = 270;
-    st.onset = 0.05;
-    sim = stance_world_sim(w, base, &st, err, sizeof err);
+    sim = short_sim(w, base, 270, &st, err, sizeof err);
     CHECK_MSG(sim != NULL, "%s", err);
     if (!sim) { free(cfg); free(base); return; }
     stance_opt_config_default(cfg);
@@ -376,11 +375,7 @@ static void test_variants(const stance_world *w, const char *root)
 
     snprintf(a, sizeof a, "%s/variants", root);
     eq8_controller(w, 2, 2, 0.03, 0.02, base);
-    stance_sim_settings_default(&st);
-    st.duration = 0.3;
-    st.direction_deg = 300;
-    st.onset = 0.05;
-    sim = stance_world_sim(w, base, &st, err, sizeof err);
+    sim = short_sim(w, base, 300, &st, err, sizeof err);
     sv = st;
     sv.direction_deg = 301;
     v1 = sim ? stance_world_sim(w, base, &sv, err, sizeof err) : NULL;
