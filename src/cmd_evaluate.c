@@ -563,61 +563,61 @@ static int record(void *ctx, const stance_run *r)
     return 0;
 }
 
+/* one run of ctl under settings st, recorded by rec (may be NULL): the run's status
+ * (stance_run_simulate), or RUN_NOT_MADE with a message when the sim or the run cannot
+ * be made */
+#define RUN_NOT_MADE (-100)
+static int run_once(const eval_ctx *E, const stance_controller *ctl, const stance_sim_settings *st,
+                    stance_record_fn rec, void *ctx, stance_result *res, char *err, size_t len)
+{
+    stance_sim *sim = stance_world_sim(E->w, ctl, st, err, len);
+    stance_run *r = sim ? stance_run_create(sim) : NULL;
+    int status;
+    if (!r) {
+        if (sim) snprintf(err, len, "out of memory");
+        free(sim);
+        return RUN_NOT_MADE;
+    }
+    r->record = rec;
+    r->record_ctx = ctx;
+    stance_run_reset(r);
+    status = stance_run_simulate(r, res);
+    stance_run_free(r);
+    free(sim);
+    return status;
+}
+
 /* --robustness: the same controller, unrecorded, with the direction + 1 deg and with
- * half the tolerances (on an allocation failure the variants stay "not run") */
+ * half the tolerances (if one cannot be made the variants stay "not run") */
 static void run_variants(job *J)
 {
-    const eval_ctx *E = J->E;
     int v;
     for (v = 0; v < 2; v++) {
-        stance_sim_settings st = E->st;
-        stance_sim *sim;
-        stance_run *r;
+        stance_sim_settings st = J->E->st;
         char err[256];
         st.direction_deg = STANCE_EVAL_DIR_STEP * J->dir + (v == 0 ? 1.0 : 0.0);
         if (v == 1) {
             st.rtol *= 0.5;
             st.atol *= 0.5;
         }
-        sim = stance_world_sim(E->w, J->ctl, &st, err, sizeof err);
-        r = sim ? stance_run_create(sim) : NULL;
-        if (!r) {
-            free(sim);
+        if (run_once(J->E, J->ctl, &st, NULL, NULL, &J->rob[v], err, sizeof err) == RUN_NOT_MADE)
             return;
-        }
-        stance_run_reset(r);
-        stance_run_simulate(r, &J->rob[v]);
-        stance_run_free(r);
-        free(sim);
     }
     J->rob_ran = 1;
 }
 
 static void run_job(job *J)
 {
-    const eval_ctx *E = J->E;
-    stance_sim_settings st = E->st;
-    stance_sim *sim;
-    stance_run *r;
+    stance_sim_settings st = J->E->st;
     st.direction_deg = STANCE_EVAL_DIR_STEP * J->dir;
-    sim = stance_world_sim(E->w, J->ctl, &st, J->err, sizeof J->err);
-    if (!sim) { J->status = -1; return; }
-    r = stance_run_create(sim);
-    if (!r) {
-        snprintf(J->err, sizeof J->err, "out of memory");
+    J->status = run_once(J->E, J->ctl, &st, record, J, &J->res, J->err, sizeof J->err);
+    if (J->status == RUN_NOT_MADE) {
         J->status = -1;
-        free(sim);
         return;
     }
-    r->record = record;
-    r->record_ctx = J;
-    stance_run_reset(r);
-    J->status = stance_run_simulate(r, &J->res);
     if (J->status) snprintf(J->err, sizeof J->err, "recording failed");
     J->ran = 1;
-    stance_run_free(r);
-    free(sim);
-    if (E->o->robustness && !J->status) run_variants(J);
+    if (J->E->o->robustness && !J->status) run_variants(J);
 }
 
 static void *worker(void *arg)
