@@ -90,7 +90,7 @@ static const double paper_t2[PAPER_T2_N][6] = {   /* ||u_ff||², K, B, I, C, rel
 /* ------------------------------------------------------------ options */
 
 typedef struct {
-    const char *study, *out, *experiment, *model, *contact, *posture;
+    const char *study, *out, *experiment, *model, *limits, *contact, *posture;
     double onset, duration, output_dt, rtol, atol;
     int jobs, quiet, robustness;
 } options;
@@ -100,7 +100,7 @@ static void usage_evaluate(FILE *f)
     fprintf(f,
         "usage: stance evaluate STUDY_DIR [--out DIR] [--jobs N] [--experiment FILE]\n"
         "                       [--onset S] [--duration S] [--output-dt S] [--rtol X] [--atol X]\n"
-        "                       [--model DIR] [--contact DIR] [--posture FILE] [--robustness]\n"
+        "                       [--model DIR] [--limits FILE] [--contact DIR] [--posture FILE] [--robustness]\n"
         "                       [--quiet]\n\n"
         "The evaluation of Kaminishi et al. (2019) on a study folder in the layout of\n"
         "scripts/merge_study.sh: STUDY_DIR/<u_ff name>/<deg>/best.txt, one controller file\n"
@@ -134,7 +134,7 @@ static void usage_evaluate(FILE *f)
         "                      reached onset + 0.27 s (the 270 deg fit: onset + 0.07 s).\n"
         "  --output-dt S       recording interval (default 0.001)\n"
         "  --rtol X, --atol X  integrator tolerances (default 1e-4, 1e-5)\n"
-        "  --model DIR, --contact DIR, --posture FILE  as stance simulate\n"
+        "  --model DIR, --limits FILE, --contact DIR, --posture FILE  as stance simulate\n"
         "  --robustness        run every controller twice more, unrecorded: with the\n"
         "                      direction + 1 deg and with rtol, atol halved; runs.csv gets\n"
         "                      stood and t_fall of both and 'robust' (1: all three stood).\n"
@@ -204,6 +204,7 @@ static int parse_options(int argc, char **argv, options *o, int reproduce)
         else if (!strcmp(a, "--experiment")) str = &o->experiment;
         else if (reproduce && !strcmp(a, "--study")) str = &o->study;
         else if (!reproduce && !strcmp(a, "--model")) str = &o->model;
+        else if (!reproduce && !strcmp(a, "--limits")) str = &o->limits;
         else if (!reproduce && !strcmp(a, "--contact")) str = &o->contact;
         else if (!reproduce && !strcmp(a, "--posture")) str = &o->posture;
         else if (!strcmp(a, "--jobs")) num = &jobs;
@@ -1338,7 +1339,7 @@ static int evaluate(const options *o, results *R, const char *who)
         }
         R->have_exp = 1;
     }
-    w = stance_world_load(o->model, o->contact, o->posture, err, sizeof err);
+    w = stance_world_load(o->model, o->limits, o->contact, o->posture, err, sizeof err);
     if (!w) {
         fprintf(stderr, "%s: %s\n", who, err);
         return STANCE_EXIT_INPUT;

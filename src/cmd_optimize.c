@@ -31,7 +31,7 @@ static void usage(FILE *f)
         "                       [--max-iter 1500] [--seed 1] [--jobs N] [--out DIR] [--resume]\n"
         "                       [--quiet] [--controller-template FILE] [--duration 5]\n"
         "                       [--stop-window 100] [--stop-rel 0.001] [--onset 0.5]\n"
-        "                       [--model DIR] [--contact DIR] [--posture FILE]\n"
+        "                       [--model DIR] [--limits FILE] [--contact DIR] [--posture FILE]\n"
         "                       [--rtol 1e-4] [--atol 1e-5] [--space gains|log]\n"
         "                       [--delay-feedback 0.04] [--delay-transmission 0.04]\n"
         "                       [--stop-stood N] [--robust]\n\n"
@@ -69,7 +69,9 @@ static void usage(FILE *f)
         "checkpoint stays valid; exit status 128 + the signal number.\n\n"
         "Progress on stderr, one line per generation (--quiet: none).\n"
         "Defaults: --out out/optimize-UFFNAME-DEG --model params/model/gait2392_70\n"
-        "--contact params/contact --posture params/posture/quiet_stance.txt\n\n"
+        "--contact params/contact --posture params/posture/quiet_stance.txt; --limits FILE replaces\n"
+        "the model folder's coordinate limits (params/README.md, limits.txt) and is hashed with\n"
+        "the settings\n\n"
         "exit status: 0 stopped, 1 bad input or checkpoint refused or write error, 2 usage\n"
         "error, 128+N interrupted by signal N\n");
 }
@@ -99,7 +101,7 @@ static void file_stem(const char *path, char *buf, size_t len)
 int cmd_optimize(int argc, char **argv)
 {
     const char *uff_file = NULL, *out = NULL, *tmpl = "params/controller/zero-delay-p2d2.txt";
-    const char *model = "params/model/gait2392_70", *contact = "params/contact";
+    const char *model = "params/model/gait2392_70", *contact = "params/contact", *limits = NULL;
     const char *posture = "params/posture/quiet_stance.txt";
     double direction = 0, lambda = 18, sigma = 0.005, max_iter = 1500, jobs = 0, duration = 5;
     double stop_window = 100, stop_rel = 0.001, onset = 0.5, rtol = 1e-4, atol = 1e-5;
@@ -135,6 +137,7 @@ int cmd_optimize(int argc, char **argv)
         else if (!strcmp(a, "--out")) str = &out;
         else if (!strcmp(a, "--controller-template")) str = &tmpl;
         else if (!strcmp(a, "--model")) str = &model;
+        else if (!strcmp(a, "--limits")) str = &limits;
         else if (!strcmp(a, "--contact")) str = &contact;
         else if (!strcmp(a, "--posture")) str = &posture;
         else if (!strcmp(a, "--direction")) { num = &direction; have_dir = 1; }
@@ -203,7 +206,7 @@ int cmd_optimize(int argc, char **argv)
     }
 
     /* the problem: the world, the base controller (u_ff, groups, delays), the sim */
-    w = stance_world_load(model, contact, posture, err, sizeof err);
+    w = stance_world_load(model, limits, contact, posture, err, sizeof err);
     if (!w) { fprintf(stderr, WHO ": %s\n", err); goto done; }
     base = calloc(1, sizeof *base);
     cfg = calloc(1, sizeof *cfg);
@@ -261,9 +264,10 @@ int cmd_optimize(int argc, char **argv)
     cfg->progress = quiet ? NULL : stderr;
     cfg->cancel = &stop_signal;
     snprintf(settings, sizeof settings, "--uff %s --direction %g --lambda %d --sigma %g --seed %llu "
-             "--duration %g --onset %g --rtol %g --atol %g --model %s --contact %s --posture %s "
+             "--duration %g --onset %g --rtol %g --atol %g --model %s%s%s --contact %s --posture %s "
              "--controller-template %s (start gains, groups); tau_fb %g tau_trans %g%s",
              uff_file, direction, cfg->lambda, sigma, seed, duration, onset, rtol, atol, model,
+             limits ? " --limits " : "", limits ? limits : "",
              contact, posture, tmpl, base->tau_fb, base->tau_trans,
              robust ? "; --robust (worst of: nominal, direction + 1 deg, tolerances / 2)" : "");
     cfg->settings = settings;

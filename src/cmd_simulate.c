@@ -67,7 +67,7 @@ static const char *controller_default(void)
 static void usage(FILE *f)
 {
     fprintf(f,
-        "usage: stance simulate [--model DIR] [--contact DIR] [--controller FILE]\n"
+        "usage: stance simulate [--model DIR] [--limits FILE] [--contact DIR] [--controller FILE]\n"
         "                       [--posture FILE] [--direction DEG] [--onset S] [--duration S]\n"
         "                       [--no-perturbation] [--out DIR]\n"
         "                       [--method dopri5|merson|rk4|euler|implicit] [--rtol X] [--atol X]\n"
@@ -78,6 +78,8 @@ static void usage(FILE *f)
         "270 backward) from time ONSET, its muscles driven by the controller. The run ends\n"
         "at DURATION or when the mass center falls below 0.9 m above the floor (Eq 11).\n\n"
         "  --model DIR        model folder (default params/model/gait2392_70)\n"
+        "  --limits FILE      coordinate limits replacing the model folder's (limits.txt\n"
+        "                     format, params/README.md; e.g. params/limits/demers2017.txt)\n"
         "  --contact DIR      foot contact folder (default params/contact)\n"
         "  --controller FILE  controller file: default %s if it\n"
         "                     exists, else %s\n"
@@ -401,7 +403,7 @@ static int make_out_dir(const char *dir)
 /* ------------------------------------------------------------ options */
 
 typedef struct {
-    const char *model, *contact, *controller, *posture, *out;
+    const char *model, *limits, *contact, *controller, *posture, *out;
     double direction, onset, duration, rtol, atol, hmax, step, output_dt;
     int perturb, method, quiet, step_given;
 } options;
@@ -428,6 +430,7 @@ static int parse_options(int argc, char **argv, options *o)
     };
     double *num_dst[8];
     int i, k;
+    o->limits = NULL;
     o->model = "params/model/gait2392_70";
     o->contact = "params/contact";
     o->controller = NULL;
@@ -461,6 +464,7 @@ static int parse_options(int argc, char **argv, options *o)
         if (!strcmp(a, "--no-perturbation")) { o->perturb = 0; continue; }
         if (!strcmp(a, "--quiet")) { o->quiet = 1; continue; }
         if (!strcmp(a, "--model")) str = &o->model;
+        else if (!strcmp(a, "--limits")) str = &o->limits;
         else if (!strcmp(a, "--contact")) str = &o->contact;
         else if (!strcmp(a, "--controller")) str = &o->controller;
         else if (!strcmp(a, "--posture")) str = &o->posture;
@@ -549,6 +553,11 @@ int cmd_simulate(int argc, char **argv)
     /* load and build */
     m = stance_model_load(o.model, err, sizeof err);
     if (!m) { fprintf(stderr, WHO ": %s\n", err); return STANCE_EXIT_INPUT; }
+    if (o.limits && stance_model_load_limits(m, o.limits, err, sizeof err)) {
+        fprintf(stderr, WHO ": %s\n", err);
+        stance_model_free(m);
+        return STANCE_EXIT_INPUT;
+    }
     c = stance_contact_load(o.contact, err, sizeof err);
     if (!c) { fprintf(stderr, WHO ": %s\n", err); goto done; }
     s = calloc(1, sizeof *s);

@@ -29,7 +29,7 @@ static void usage(FILE *f)
     fprintf(f,
         "usage: stance uff-candidates [--out DIR] [--jobs N] [--pmin 1] [--pmax 3] [--step 0.1]\n"
         "                             [--duration 5] [--t1 3] [--count 7] [--gain-scale 1]\n"
-        "                             [--model DIR] [--contact DIR] [--posture FILE]\n"
+        "                             [--model DIR] [--limits FILE] [--contact DIR] [--posture FILE]\n"
         "                             [--ratios FILE] [--rtol 1e-4] [--atol 1e-5] [--quiet]\n\n"
         "u_ff candidates (Eq 7): for every P and D on the grid PMIN, PMIN + STEP, ..., PMAX\n"
         "(21 x 21 = 441 runs by default, on N threads, default all processors), one unperturbed\n"
@@ -84,7 +84,7 @@ static void on_progress(void *ctx, int ndone, int njob)
 
 int cmd_uff_candidates(int argc, char **argv)
 {
-    const char *out = "out/uff-candidates", *model = "params/model/gait2392_70";
+    const char *out = "out/uff-candidates", *model = "params/model/gait2392_70", *limits = NULL;
     const char *contact = "params/contact", *posture = "params/posture/quiet_stance.txt";
     const char *ratios = "params/controller/zero-delay-p2d2.txt";
     double jobs = 0, pmin = 1, pmax = 3, step = 0.1, duration = 5, t1 = 3, count = 7;
@@ -113,6 +113,7 @@ int cmd_uff_candidates(int argc, char **argv)
         if (!strcmp(a, "--quiet")) { quiet = 1; continue; }
         if (!strcmp(a, "--out")) str = &out;
         else if (!strcmp(a, "--model")) str = &model;
+        else if (!strcmp(a, "--limits")) str = &limits;
         else if (!strcmp(a, "--contact")) str = &contact;
         else if (!strcmp(a, "--posture")) str = &posture;
         else if (!strcmp(a, "--ratios")) str = &ratios;
@@ -158,7 +159,7 @@ int cmd_uff_candidates(int argc, char **argv)
     }
     njob = n * n;
 
-    w = stance_world_load(model, contact, posture, err, sizeof err);
+    w = stance_world_load(model, limits, contact, posture, err, sizeof err);
     if (!w) { fprintf(stderr, WHO ": %s\n", err); goto done; }
     base = calloc(1, sizeof *base);
     ctls = calloc((size_t)njob, sizeof *ctls);

@@ -231,6 +231,35 @@ void stance_model_free(stance_model *m)
 
 /* ------------------------------------------------------------------ finalize */
 
+/* the coordinate limits refer to free coordinates and make sense (the importer's path;
+ * the limits.txt reader checks the same line by line) */
+static int check_limits(const stance_model *m, char *err, size_t errlen)
+{
+    int k;
+    for (k = 0; k < m->nlimit; k++) {
+        const char *why = name_problem(m->lim_name[k]);
+        int c = m->lim_coord[k];
+        if (why) {
+            set_err(err, errlen, "limit %d name \"%s\" %s", k, m->lim_name[k], why);
+            return -1;
+        }
+        if (c < 0 || c >= m->ncoord || m->coord_locked[c]) {
+            set_err(err, errlen, "limit %s: its coordinate must exist and be free", m->lim_name[k]);
+            return -1;
+        }
+        if (!(m->lim_lower[k] < m->lim_upper[k]) || !(m->lim_k_lower[k] >= 0.0)
+            || !(m->lim_k_upper[k] >= 0.0) || !(m->lim_damping[k] >= 0.0)
+            || !(m->lim_transition[k] > 0.0) || !isfinite(m->lim_upper[k] - m->lim_lower[k])
+            || !isfinite(m->lim_k_lower[k] + m->lim_k_upper[k] + m->lim_damping[k]
+                         + m->lim_transition[k])) {
+            set_err(err, errlen, "limit %s: expected lower < upper, stiffnesses and damping "
+                    ">= 0, transition > 0, all finite", m->lim_name[k]);
+            return -1;
+        }
+    }
+    return 0;
+}
+
 int stance_model_finalize(stance_model *m, char *err, size_t errlen)
 {
     int b, c, f, k, i, q;
@@ -593,7 +622,7 @@ int stance_model_finalize(stance_model *m, char *err, size_t errlen)
         } else {
             m->body_welded_leaf[b] = 0;
         }
-    return 0;
+    return check_limits(m, err, errlen);
 }
 
 /* ------------------------------------------------------------------ reader */
@@ -1180,15 +1209,107 @@ static int parse_muscles(stance_tl_reader *r, stance_model *m)
     return close_muscle(r, m, &mb);
 }
 
+/* ---- limits.txt: coordinate limit forces, in OpenSim's units (degrees for rotations) */
+
+/* OpenSim's CoordinateLimitForce takes rotations in degrees: the factor from the file's
+ * unit to ours, for a coordinate of type t (lengths, stiffness per length...) */
+static double limit_unit(int t)
+{
+    return t == STANCE_COORD_ROTATIONAL ? 3.14159265358979323846 / 180.0 : 1.0;
+}
+
+static int parse_limit_line(stance_tl_reader *r, stance_model *m)
+{
+    static const char *const lw[6] = { "LOWER", "UPPER", "K_LOWER", "K_UPPER", "DAMPING",
+                                       "TRANSITION" };
+    double v[6], u;
+    int k = m->nlimit, c, j;
+    if (stance_tl_arity(r, 8, "NAME COORD LOWER UPPER K_LOWER K_UPPER DAMPING TRANSITION"))
+        return -1;
+    if (k >= STANCE_MAX_LIMIT)
+        return stance_tl_fail(r, "limit: too many limits (capacity STANCE_MAX_LIMIT = %d)",
+                              STANCE_MAX_LIMIT);
+    if (name_tok(r, 1, "NAME", m->lim_name[k])) return -1;
+    for (j = 0; j < k; j++)
+        if (!strcmp(m->lim_name[j], m->lim_name[k]))
+            return stance_tl_fail(r, "limit: duplicate name \"%s\"", m->lim_name[k]);
+    c = stance_coord_index(m, r->tok[2]);
+    if (c < 0)
+        return stance_tl_fail(r, "limit: unknown coordinate \"%s\" (not in joints.txt)", r->tok[2]);
+    if (m->coord_locked[c])
+        return stance_tl_fail(r, "limit: coordinate \"%s\" is locked (a limit needs a free "
+                              "coordinate)", r->tok[2]);
+    if (nums(r, 3, 6, lw, v)) return -1;
+    if (!(v[0] < v[1]))
+        return stance_tl_fail(r, "limit: LOWER must be < UPPER, got %s and %s", r->tok[3], r->tok[4]);
+    for (j = 2; j < 5; j++)
+        if (!(v[j] >= 0.0))
+            return stance_tl_fail(r, "limit: %s must be >= 0, got %s", lw[j], r->tok[3 + j]);
+    if (!(v[5] > 0.0))
+        return stance_tl_fail(r, "limit: TRANSITION must be > 0, got %s", r->tok[8]);
+    u = limit_unit(m->coord_type[c]);
+    m->lim_coord[k] = c;
+    m->lim_lower[k] = v[0] * u;
+    m->lim_upper[k] = v[1] * u;
+    m->lim_k_lower[k] = v[2] / u;     /* N m per degree -> per rad */
+    m->lim_k_upper[k] = v[3] / u;
+    m->lim_damping[k] = v[4] / u;     /* N m per (degree/s) -> per (rad/s) */
+    m->lim_transition[k] = v[5] * u;
+    m->nlimit++;
+    return 0;
+}
+
+static int parse_limits(stance_tl_reader *r, stance_model *m)
+{
+    int k;
+    m->nlimit = 0;
+    while ((k = stance_tl_next(r)) > 0) {
+        if (strcmp(r->tok[0], "limit") != 0)
+            return stance_tl_fail(r, "unknown keyword \"%s\" (expected limit)", r->tok[0]);
+        if (parse_limit_line(r, m)) return -1;
+    }
+    return k < 0 ? -1 : 0;
+}
+
+int stance_model_load_limits(stance_model *m, const char *path, char *err, size_t errlen)
+{
+    stance_tl_reader *r = malloc(sizeof *r);
+    stance_model *tmp = malloc(sizeof *tmp);
+    int rc = -1;
+    if (!r || !tmp) {
+        set_err(err, errlen, "%s: out of memory", path);
+        goto out;
+    }
+    memcpy(tmp, m, sizeof *tmp);
+    if (stance_tl_open(r, path, MAXTOK, STANCE_TL_NONFINITE_NOTE, err, errlen) < 0) goto out;
+    rc = parse_limits(r, tmp);
+    stance_tl_close(r);
+    if (rc == 0) {
+        m->nlimit = tmp->nlimit;
+        memcpy(m->lim_name, tmp->lim_name, sizeof m->lim_name);
+        memcpy(m->lim_coord, tmp->lim_coord, sizeof m->lim_coord);
+        memcpy(m->lim_lower, tmp->lim_lower, sizeof m->lim_lower);
+        memcpy(m->lim_upper, tmp->lim_upper, sizeof m->lim_upper);
+        memcpy(m->lim_k_lower, tmp->lim_k_lower, sizeof m->lim_k_lower);
+        memcpy(m->lim_k_upper, tmp->lim_k_upper, sizeof m->lim_k_upper);
+        memcpy(m->lim_damping, tmp->lim_damping, sizeof m->lim_damping);
+        memcpy(m->lim_transition, tmp->lim_transition, sizeof m->lim_transition);
+    }
+out:
+    free(r);
+    free(tmp);
+    return rc;
+}
+
 typedef int (*parse_fn)(stance_tl_reader *r, stance_model *m);
 
 stance_model *stance_model_load(const char *dir, char *err, size_t errlen)
 {
-    static const char *const file[5] = { "model.txt", "bodies.txt", "functions.txt",
-                                         "joints.txt", "muscles.txt" };
-    static const int optional[5] = { 0, 0, 1, 0, 1 };
-    const parse_fn parse[5] = { parse_model_txt, parse_bodies, parse_functions, parse_joints,
-                                parse_muscles };
+    static const char *const file[6] = { "model.txt", "bodies.txt", "functions.txt",
+                                         "joints.txt", "muscles.txt", "limits.txt" };
+    static const int optional[6] = { 0, 0, 1, 0, 1, 1 };
+    const parse_fn parse[6] = { parse_model_txt, parse_bodies, parse_functions, parse_joints,
+                                parse_muscles, parse_limits };
     stance_model *m = calloc(1, sizeof *m);
     stance_tl_reader *r = malloc(sizeof *r);
     char msg[STANCE_ERR_MAX], path[PATHBUF];
@@ -1202,7 +1323,7 @@ stance_model *stance_model_load(const char *dir, char *err, size_t errlen)
     memcpy(m->body_name[0], "ground", 7);
     m->body_parent[0] = -1;
     m->nbody = 1;
-    for (i = 0; i < 5; i++) {
+    for (i = 0; i < 6; i++) {
         int absent, rc;
         if (rd_open(r, path, dir, file[i], optional[i], &absent, err, errlen)) goto fail;
         if (absent) continue;
@@ -1471,15 +1592,40 @@ static void write_muscles(writer *w, const stance_model *m)
     }
 }
 
+/* limits.txt, back in OpenSim's units (degrees for rotations) */
+static void write_limits(writer *w, const stance_model *m)
+{
+    int k;
+    wp(w, "#     NAME COORD LOWER UPPER K_LOWER K_UPPER DAMPING TRANSITION\n");
+    for (k = 0; k < m->nlimit; k++) {
+        double u, v[6];
+        if (!ok_index(m->lim_coord[k], m->ncoord)) {
+            if (!w->what) w->what = "a limit's coordinate does not exist";
+            return;
+        }
+        u = limit_unit(m->coord_type[m->lim_coord[k]]);
+        v[0] = m->lim_lower[k] / u;
+        v[1] = m->lim_upper[k] / u;
+        v[2] = m->lim_k_lower[k] * u;
+        v[3] = m->lim_k_upper[k] * u;
+        v[4] = m->lim_damping[k] * u;
+        v[5] = m->lim_transition[k] / u;
+        wp(w, "limit %s %s", m->lim_name[k], m->coord_name[m->lim_coord[k]]);
+        wns(w, v, 6);
+        wp(w, "\n");
+    }
+}
+
 typedef void (*write_fn)(writer *w, const stance_model *m);
 
 int stance_model_write(const stance_model *m, const char *dir, const char *source,
                        char *err, size_t errlen)
 {
-    static const char *const file[5] = { "model.txt", "bodies.txt", "functions.txt",
-                                         "joints.txt", "muscles.txt" };
-    const write_fn body[5] = { write_model_txt, write_bodies, write_functions, write_joints,
-                               write_muscles };
+    static const char *const file[6] = { "model.txt", "bodies.txt", "functions.txt",
+                                         "joints.txt", "muscles.txt", "limits.txt" };
+    const write_fn body[6] = { write_model_txt, write_bodies, write_functions, write_joints,
+                               write_muscles, write_limits };
+    const int nfile = m->nlimit > 0 ? 6 : 5;   /* limits.txt only for a model with limits */
     char tmp[PATHBUF], fin[PATHBUF];
     struct stat st;
     int i, made = 0, rc = -1, fd;
@@ -1487,7 +1633,8 @@ int stance_model_write(const stance_model *m, const char *dir, const char *sourc
     if (m->nbody < 1 || m->nbody > STANCE_MAX_BODY || m->ncoord < 0
         || m->ncoord > STANCE_MAX_COORD || m->nfunc < 0 || m->nfunc > STANCE_MAX_FUNC
         || m->nknot < 0 || m->nknot > STANCE_MAX_KNOT || m->nmtu < 0
-        || m->nmtu > STANCE_MAX_MTU || m->npath < 0 || m->npath > STANCE_MAX_PATH) {
+        || m->nmtu > STANCE_MAX_MTU || m->npath < 0 || m->npath > STANCE_MAX_PATH
+        || m->nlimit < 0 || m->nlimit > STANCE_MAX_LIMIT) {
         set_err(err, errlen, "%s: the model's counts are out of range (not finalized?)", dir);
         return -1;
     }
@@ -1499,7 +1646,7 @@ int stance_model_write(const stance_model *m, const char *dir, const char *sourc
             return -1;
         }
     }
-    for (i = 0; i < 5; i++) {
+    for (i = 0; i < nfile; i++) {
         writer w;
         if (join_path(tmp, sizeof tmp, dir, ".", file[i], ".tmp")) {
             set_err(err, errlen, "%s: path too long", dir);
@@ -1530,7 +1677,7 @@ int stance_model_write(const stance_model *m, const char *dir, const char *sourc
             goto cleanup;
         }
     }
-    for (i = 0; i < 5; i++) {
+    for (i = 0; i < nfile; i++) {
         if (join_path(tmp, sizeof tmp, dir, ".", file[i], ".tmp")
             || join_path(fin, sizeof fin, dir, "", file[i], "")) {
             set_err(err, errlen, "%s: path too long", dir);
@@ -1542,6 +1689,13 @@ int stance_model_write(const stance_model *m, const char *dir, const char *sourc
         }
     }
     made = 0;
+    if (nfile == 5 && join_path(fin, sizeof fin, dir, "", file[5], "") == 0) {
+        /* a folder re-imported without limits must not keep an older limits.txt */
+        if (remove(fin) != 0 && errno != ENOENT) {
+            set_err(err, errlen, "%s: cannot remove: %s", fin, strerror(errno));
+            goto cleanup;
+        }
+    }
     rc = 0;
     /* make the renames durable too (best effort: not every file system syncs a folder) */
     fd = open(dir, O_RDONLY);

@@ -54,14 +54,16 @@ void stance_eq8_paper_gains(double P, double D, double kp[STANCE_NGROUP], double
 
 /* ------------------------------------------------------------ world and sim */
 
-stance_world *stance_world_load(const char *model_dir, const char *contact_dir,
-                                const char *posture_file, char *err, size_t errlen)
+stance_world *stance_world_load(const char *model_dir, const char *limits_file,
+                                const char *contact_dir, const char *posture_file,
+                                char *err, size_t errlen)
 {
     stance_world *w = calloc(1, sizeof *w);
     int i;
     if (!w) { set_err(err, errlen, "out of memory"); return NULL; }
     w->m = stance_model_load(model_dir, err, errlen);
     if (!w->m) goto fail;
+    if (limits_file && stance_model_load_limits(w->m, limits_file, err, errlen)) goto fail;
     w->mus = calloc((size_t)(w->m->nmtu > 0 ? w->m->nmtu : 1), sizeof *w->mus);
     if (!w->mus) { set_err(err, errlen, "out of memory"); goto fail; }
     for (i = 0; i < w->m->nmtu; i++) {
@@ -757,6 +759,19 @@ static void hash_sim(fnv *fp, const stance_sim *s)
     }
     fnv_f64(&f, s->ctl.tau_fb);
     fnv_f64(&f, s->ctl.tau_trans);
+    if (m->nlimit > 0) {   /* only then: checkpoints made before limits existed stay valid */
+        fnv_str(&f, "coordinate limits");
+        fnv_u64(&f, (uint64_t)m->nlimit);
+        for (i = 0; i < m->nlimit; i++) {
+            fnv_u64(&f, (uint64_t)m->lim_coord[i]);
+            fnv_f64(&f, m->lim_lower[i]);
+            fnv_f64(&f, m->lim_upper[i]);
+            fnv_f64(&f, m->lim_k_lower[i]);
+            fnv_f64(&f, m->lim_k_upper[i]);
+            fnv_f64(&f, m->lim_damping[i]);
+            fnv_f64(&f, m->lim_transition[i]);
+        }
+    }
     for (i = 0; i < m->nq; i++) fnv_f64(&f, s->q0[i]);
     fnv_f64(&f, s->floor_y);
     fnv_f64(&f, s->duration);

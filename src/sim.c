@@ -1,5 +1,6 @@
 /* stance — one simulation of the perturbed stance (include/stance/sim.h). */
 #include "stance/sim.h"
+#include "stance/limit.h"
 
 #include "stance/spatial.h"
 
@@ -207,10 +208,12 @@ int stance_sim_deriv(void *ctx, double t, const double *y, double *dydt)
         if (s->lmadr[i] >= 0) dydt[s->lmadr[i]] = r->mo[i].fiber_velocity;
     }
 
-    /* forces on the skeleton: muscles along their paths, the floor under the feet */
+    /* forces on the skeleton: muscles along their paths, the coordinate limits, the floor
+     * under the feet */
     memset(d->fext, 0, sizeof d->fext);
     memset(d->tau, 0, sizeof d->tau);
     stance_paths_apply(m, r->geom, F, d->fext, d->tau);
+    stance_limits_apply(m, d->q, d->qd, d->tau);
     floor_at(s, t, &pl);
     memcpy(r->floor_pos, pl.pos, sizeof pl.pos);
     memcpy(r->floor_vel, pl.vel, sizeof pl.vel);

@@ -43,7 +43,7 @@ static int cmp(const void *a, const void *b)
 int main(void)
 {
     char err[STANCE_ERR_MAX];
-    stance_world *w = stance_world_load("params/model/gait2392_70", "params/contact",
+    stance_world *w = stance_world_load("params/model/gait2392_70", NULL, "params/contact",
                                         "params/posture/quiet_stance.txt", err, sizeof err);
     stance_controller *base = calloc(1, sizeof *base), *ctl = calloc(LAM, sizeof *ctl);
     stance_job *jobs = calloc(LAM, sizeof *jobs);

@@ -22,7 +22,7 @@
 static stance_world *load_world(void)
 {
     char err[STANCE_ERR_MAX];
-    stance_world *w = stance_world_load("params/model/gait2392_70", "params/contact",
+    stance_world *w = stance_world_load("params/model/gait2392_70", NULL, "params/contact",
                                         "params/posture/quiet_stance.txt", err, sizeof err);
     if (!w) fprintf(stderr, "test_search: %s\n", err);
     return w;

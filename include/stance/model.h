@@ -31,6 +31,7 @@
 #define STANCE_MAX_KNOT   8192
 #define STANCE_MAX_MTU    128
 #define STANCE_MAX_PATH   1024   /* path points, all muscles together */
+#define STANCE_MAX_LIMIT  64     /* coordinate limit forces */
 #define STANCE_ERR_MAX    512    /* size of a caller's error buffer that never truncates */
 
 /* kinds of function of one coordinate */
@@ -193,13 +194,34 @@ typedef struct stance_model {
     double path_range[STANCE_MAX_PATH][2];      /* conditional: active range [min, max] */
     int    path_mcoord[STANCE_MAX_PATH][3];     /* moving: coordinate of x, y, z       */
     int    path_mfunc[STANCE_MAX_PATH][3];      /* moving: function of x, y, z         */
+
+    /* coordinate limit forces (OpenSim's CoordinateLimitForce; src/limit.c): a passive
+     * spring-damper on one free coordinate that acts only outside [lower, upper], its
+     * stiffness and damping ramping in smoothly over `transition` beyond each limit.
+     * SI units here (rad, Nm/rad, Nm s/rad or m, N/m, N s/m); limits.txt holds OpenSim's
+     * (degrees for rotations). */
+    int    nlimit;
+    char   lim_name[STANCE_MAX_LIMIT][STANCE_NAME_MAX];
+    int    lim_coord[STANCE_MAX_LIMIT];         /* the coordinate (must be free)       */
+    double lim_lower[STANCE_MAX_LIMIT];         /* the force is zero on [lower, upper] */
+    double lim_upper[STANCE_MAX_LIMIT];
+    double lim_k_lower[STANCE_MAX_LIMIT];       /* stiffness below lower (>= 0)        */
+    double lim_k_upper[STANCE_MAX_LIMIT];       /* stiffness above upper (>= 0)        */
+    double lim_damping[STANCE_MAX_LIMIT];       /* damping outside the range (>= 0)    */
+    double lim_transition[STANCE_MAX_LIMIT];    /* ramp width beyond each limit (> 0)  */
 } stance_model;
 
-/* Load a model folder (bodies.txt, joints.txt, functions.txt, muscles.txt, model.txt).
+/* Load a model folder (bodies.txt, joints.txt, functions.txt, muscles.txt, model.txt,
+ * limits.txt; functions, muscles and limits optional).
  * Returns a heap model (free with stance_model_free) or NULL with a message
  * "FILE:LINE: what was expected" in err. */
 stance_model *stance_model_load(const char *dir, char *err, size_t errlen);
 void          stance_model_free(stance_model *m);
+
+/* Replace the model's coordinate limits by those of a limits file (format of a model
+ * folder's limits.txt; a file with no `limit` line removes them all). Returns 0, or -1
+ * with "FILE:LINE: what was expected" in err (the model is then unchanged). */
+int stance_model_load_limits(stance_model *m, const char *path, char *err, size_t errlen);
 
 /* Write a model as a folder of our text files (creating dir). `source` is a line
  * naming where the numbers come from, written at the top of every file.

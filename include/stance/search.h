@@ -116,9 +116,12 @@ typedef struct stance_world {
     double floor_y;                     /* floor height (m)                            */
 } stance_world;
 
-/* Load model folder, contact folder and posture file. NULL with a message. */
-stance_world *stance_world_load(const char *model_dir, const char *contact_dir,
-                                const char *posture_file, char *err, size_t errlen);
+/* Load model folder, contact folder and posture file; limits_file, if not NULL,
+ * replaces the model folder's coordinate limits (stance_model_load_limits). NULL with
+ * a message. */
+stance_world *stance_world_load(const char *model_dir, const char *limits_file,
+                                const char *contact_dir, const char *posture_file,
+                                char *err, size_t errlen);
 void stance_world_free(stance_world *w);
 
 /* how a sim runs (defaults from stance_sim_settings_default in brackets: those of

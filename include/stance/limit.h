@@ -1,0 +1,30 @@
+/* Coordinate limit forces: the passive torque (or force) that keeps a coordinate inside
+ * its range of motion, as OpenSim's CoordinateLimitForce does (ligaments and bony stops:
+ * the knee's against hyperextension). Parameters live in the model (stance_model lim_*,
+ * loaded from a model folder's limits.txt).
+ *
+ * Beyond the upper limit, with x = q - upper > 0 and the ramp w(x) = smoothstep(x / T)
+ * (3u^2 - 2u^3, u clamped to [0, 1], T the transition):
+ *     tau = -k_upper x w(x) - c qd w(x)
+ * and mirrored below the lower limit; zero in between. The spring part is the gradient
+ * of a potential E (stance_limit_energy), so without damping a limit conserves energy;
+ * tau and dtau/dq are continuous everywhere (the step integrator needs no event). */
+#ifndef STANCE_LIMIT_H
+#define STANCE_LIMIT_H
+
+#include "stance/model.h"
+
+/* generalized force of limit k at coordinate value q and speed qd */
+double stance_limit_force(const stance_model *m, int k, double q, double qd);
+
+/* its potential energy at q (J; zero inside the range) */
+double stance_limit_energy(const stance_model *m, int k, double q);
+
+/* add every limit's generalized force to tau (indexed by dof), q and qd by dof */
+void stance_limits_apply(const stance_model *m, const double *q, const double *qd,
+                         double *tau);
+
+/* total potential energy of the limits at q (by dof) */
+double stance_limits_energy(const stance_model *m, const double *q);
+
+#endif
