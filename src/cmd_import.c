@@ -140,8 +140,8 @@ int cmd_import(int argc, char **argv)
         fprintf(stderr, "stance import: %s\n", err);
         goto done;
     }
-    printf("stance import: %s: %d bodies, %d coordinates (%d free), %d muscles -> %s\n", in,
-            m->nbody - 1, m->ncoord, m->nq, m->nmtu, out);
+    printf("stance import: %s: %d bodies, %d coordinates (%d free), %d muscles, %d coordinate "
+           "limits -> %s\n", in, m->nbody - 1, m->ncoord, m->nq, m->nmtu, m->nlimit, out);
     rc = STANCE_EXIT_OK;
     goto done;
 

@@ -927,58 +927,195 @@ static int is_muscle_element(const char *name)
     return !strcmp(name, "Millard2012EquilibriumMuscle") || !strcmp(name, "Thelen2003Muscle");
 }
 
+/* ------------------------------------------------------ coordinate limits */
+
+/* the seven properties a CoordinateLimitForce must set; after the coordinate, in the
+ * order of a limits.txt line (LOWER UPPER K_LOWER K_UPPER DAMPING TRANSITION) */
+static const char *const limit_props[7] = { "coordinate", "lower_limit", "upper_limit",
+                                            "lower_stiffness", "upper_stiffness", "damping",
+                                            "transition" };
+
+/* OpenSim's CoordinateLimitForce takes rotations in degrees; the factor to ours is the
+ * one src/model_io.c uses for limits.txt, so both paths give the same bits */
+static double limit_unit(int coord_type)
+{
+    return coord_type == STANCE_COORD_ROTATIONAL ? 3.14159265358979323846 / 180.0 : 1.0;
+}
+
+/* Sort the children of a CoordinateLimitForce into prop[7]; *enabled = 0 if
+ * isDisabled (OpenSim 3) is true or appliesForce (OpenSim 4) is false. */
+static int scan_limit(ctx *x, const stance_xml_node *ln, const stance_xml_node *prop[7], int *enabled)
+{
+    const stance_xml_node *k, *dis = NULL, *app = NULL, *cde = NULL;
+    int i, v;
+    for (i = 0; i < 7; i++) prop[i] = NULL;
+    *enabled = 1;
+    for (k = ln->child; k; k = k->next) {
+        for (i = 0; i < 7; i++)
+            if (!strcmp(k->name, limit_props[i])) break;
+        if (i < 7) {
+            if (dup(x, k, prop[i])) return -1;
+            prop[i] = k;
+        } else if (!strcmp(k->name, "isDisabled")) {
+            if (dup(x, k, dis) || get_bool(x, k, &v)) return -1;
+            dis = k;
+            if (v) *enabled = 0;
+        } else if (!strcmp(k->name, "appliesForce")) {
+            if (dup(x, k, app) || get_bool(x, k, &v)) return -1;
+            app = k;
+            if (!v) *enabled = 0;
+        } else if (!strcmp(k->name, "compute_dissipation_energy")) {
+            /* only adds a state that integrates the dissipated power: reporting */
+            if (dup(x, k, cde) || get_bool(x, k, &v)) return -1;
+            cde = k;
+        } else
+            return unsupported(x, k, ln, NULL);
+    }
+    return 0;
+}
+
+/* the limit's values v[6] (OpenSim units, file order of limits.txt), checked */
+static int limit_values(ctx *x, const stance_xml_node *ln, const stance_xml_node *const prop[7], double v[6])
+{
+    char a[160];
+    int i;
+    for (i = 0; i < 6; i++)
+        if (get_nums(x, prop[i + 1], &v[i], 1)) return -1;
+    if (!(v[0] < v[1]))
+        return fail(x, ln, "%s: expected lower_limit < upper_limit, got %.17g and %.17g", desc(ln, a, sizeof a),
+                    v[0], v[1]);
+    for (i = 2; i < 5; i++)
+        if (!(v[i] >= 0.0))
+            return fail(x, prop[i + 1], "%s: <%s>: expected a value >= 0, got %.17g", desc(ln, a, sizeof a),
+                        limit_props[i + 1], v[i]);
+    if (!(v[5] > 0.0))
+        return fail(x, prop[6], "%s: <transition>: expected a value > 0, got %.17g", desc(ln, a, sizeof a), v[5]);
+    return 0;
+}
+
+/* One CoordinateLimitForce into the model's limits. A disabled one is skipped; one on
+ * a locked coordinate (in the file or by --lock) is dropped: locking removes the degree
+ * of freedom it acts on, so it cannot change the motion. */
+static int read_limit(ctx *x, const stance_xml_node *ln)
+{
+    stance_model *m = x->m;
+    const stance_xml_node *prop[7];
+    char cname[STANCE_NAME_MAX + 16], a[160];
+    double v[6], u;
+    int i, c, enabled, k = m->nlimit;
+    if (scan_limit(x, ln, prop, &enabled)) return -1;
+    if (!enabled) return 0;
+    for (i = 0; i < 7; i++)
+        if (need(x, ln, prop[i], limit_props[i])) return -1;
+    if (get_word(x, prop[0], cname, sizeof cname)) return -1;
+    c = stance_coord_index(m, cname);
+    if (c < 0)
+        return fail(x, prop[0], "%s: <coordinate>: expected a coordinate of the JointSet, got '%s'",
+                    desc(ln, a, sizeof a), cname);
+    if (limit_values(x, ln, prop, v)) return -1;
+    if (m->coord_locked[c]) return 0;
+    if (k >= STANCE_MAX_LIMIT)
+        return fail(x, ln, "too many coordinate limits (max %d)", STANCE_MAX_LIMIT);
+    u = limit_unit(m->coord_type[c]);
+    strcpy(m->lim_name[k], stance_xml_attr_get(ln, "name"));
+    m->lim_coord[k] = c;
+    m->lim_lower[k] = v[0] * u;
+    m->lim_upper[k] = v[1] * u;
+    m->lim_k_lower[k] = v[2] / u;     /* N m per degree -> per rad */
+    m->lim_k_upper[k] = v[3] / u;
+    m->lim_damping[k] = v[4] / u;     /* N m per (degree/s) -> per (rad/s) */
+    m->lim_transition[k] = v[5] * u;
+    m->nlimit++;
+    return 0;
+}
+
+/* ------------------------------------------------------------------ forces */
+
+/* the earlier node of list[0..n) named nm, or NULL */
+static const stance_xml_node *find_named(const stance_xml_node *const *list, int n, const char *nm)
+{
+    int i;
+    for (i = 0; i < n; i++)
+        if (!strcmp(stance_xml_attr_get(list[i], "name"), nm)) return list[i];
+    return NULL;
+}
+
+/* append o to the growing list (*list, *n used of *cap) */
+static int push_node(ctx *x, const stance_xml_node ***list, int *n, int *cap, const stance_xml_node *o)
+{
+    if (*n == *cap) {
+        int nc = *cap ? 2 * *cap : 64;
+        const stance_xml_node **nl = realloc((void *)*list, (size_t)nc * sizeof *nl);
+        if (!nl) return fail(x, o, "out of memory");
+        *list = nl;
+        *cap = nc;
+    }
+    (*list)[(*n)++] = o;
+    return 0;
+}
+
+/* One object of the ForceSet: a limit is read at once (coordinates and locks are known
+ * by now); a muscle only joins `mus`, read later in --keep-muscles order. `lims` holds
+ * every limit element seen, skipped ones too, for the duplicate-name check. */
+static int scan_force(ctx *x, const stance_xml_node *fs, const stance_xml_node *o, const stance_xml_node ***mus,
+                      int *nmus, int *capmus, const stance_xml_node ***lims, int *nlims, int *caplims)
+{
+    const char *nm = stance_xml_attr_get(o, "name");
+    const stance_xml_node *first;
+    int limit = !strcmp(o->name, "CoordinateLimitForce");
+    if (!limit && !is_muscle_element(o->name))
+        return unsupported(x, o, fs, "only Millard2012EquilibriumMuscle, Thelen2003Muscle and "
+                                     "CoordinateLimitForce are supported");
+    if (check_name(x, o, nm, limit ? "limit" : "muscle")) return -1;
+    first = limit ? find_named(*lims, *nlims, nm) : find_named(*mus, *nmus, nm);
+    if (first)
+        return fail(x, o, "duplicate %s name '%s' (first at line %d)", limit ? "limit" : "muscle", nm,
+                    first->line);
+    if (!limit) return push_node(x, mus, nmus, capmus, o);
+    if (push_node(x, lims, nlims, caplims, o)) return -1;
+    return read_limit(x, o);
+}
+
+/* the muscles of list[0..n) that --keep-muscles keeps (default all), in its order */
+static int read_kept_muscles(ctx *x, const stance_xml_node *const *list, int n, const stance_osim_options *opt)
+{
+    int i, j;
+    if (!opt || !opt->keep_muscles || opt->nkeep <= 0) {
+        for (i = 0; i < n; i++)
+            if (read_muscle(x, list[i])) return -1;
+        return 0;
+    }
+    for (j = 0; j < opt->nkeep; j++) {
+        const char *want = opt->keep_muscles[j];
+        const stance_xml_node *mn;
+        for (i = 0; i < j; i++)
+            if (!strcmp(opt->keep_muscles[i], want))
+                return fail(x, NULL, "keep-muscles: '%s' is listed twice", want);
+        mn = find_named(list, n, want);
+        if (!mn) return fail(x, NULL, "keep-muscles: no muscle named '%s' in the model", want);
+        if (read_muscle(x, mn)) return -1;
+    }
+    return 0;
+}
+
 static int read_forces(ctx *x, const stance_xml_node *fs, const stance_osim_options *opt)
 {
     const stance_xml_node *k, *o;
-    const stance_xml_node **list = NULL;
-    int n = 0, cap = 0, i, j, rc = -1;
+    const stance_xml_node **mus = NULL, **lims = NULL;
+    int nmus = 0, capmus = 0, nlims = 0, caplims = 0, rc = -1;
     for (k = fs->child; k; k = k->next) {
         if (!strcmp(k->name, "groups")) continue;
-        if (strcmp(k->name, "objects")) return unsupported(x, k, fs, NULL);
-        for (o = k->child; o; o = o->next) {
-            const char *nm = stance_xml_attr_get(o, "name");
-            if (!is_muscle_element(o->name)) {
-                unsupported(x, o, fs, "only Millard2012EquilibriumMuscle and Thelen2003Muscle are supported");
-                goto out;
-            }
-            if (check_name(x, o, nm, "muscle")) goto out;
-            for (i = 0; i < n; i++)
-                if (!strcmp(stance_xml_attr_get(list[i], "name"), nm)) {
-                    fail(x, o, "duplicate muscle name '%s' (first at line %d)", nm, list[i]->line);
-                    goto out;
-                }
-            if (n == cap) {
-                int nc = cap ? 2 * cap : 64;
-                const stance_xml_node **nl = realloc((void *)list, (size_t)nc * sizeof *nl);
-                if (!nl) { fail(x, o, "out of memory"); goto out; }
-                list = nl;
-                cap = nc;
-            }
-            list[n++] = o;
+        if (strcmp(k->name, "objects")) {
+            unsupported(x, k, fs, NULL);
+            goto out;
         }
+        for (o = k->child; o; o = o->next)
+            if (scan_force(x, fs, o, &mus, &nmus, &capmus, &lims, &nlims, &caplims)) goto out;
     }
-    if (opt && opt->keep_muscles && opt->nkeep > 0) {
-        for (j = 0; j < opt->nkeep; j++) {
-            const char *want = opt->keep_muscles[j];
-            for (i = 0; i < j; i++)
-                if (!strcmp(opt->keep_muscles[i], want)) {
-                    fail(x, NULL, "keep-muscles: '%s' is listed twice", want);
-                    goto out;
-                }
-            for (i = 0; i < n; i++)
-                if (!strcmp(stance_xml_attr_get(list[i], "name"), want)) break;
-            if (i == n) {
-                fail(x, NULL, "keep-muscles: no muscle named '%s' in the model", want);
-                goto out;
-            }
-            if (read_muscle(x, list[i])) goto out;
-        }
-    } else
-        for (i = 0; i < n; i++)
-            if (read_muscle(x, list[i])) goto out;
-    rc = 0;
+    rc = read_kept_muscles(x, mus, nmus, opt);
 out:
-    free((void *)list);
+    free((void *)mus);
+    free((void *)lims);
     return rc;
 }
 

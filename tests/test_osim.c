@@ -599,8 +599,8 @@ static void test_tiny_errors(const char *tiny)
         free(t1);
         free(t2);
     }
-    import_bad_insert(tiny, "  </objects><groups /></ForceSet>", "    <CoordinateLimitForce name=\"lim\" />\n",
-                      "<CoordinateLimitForce name=\"lim\">");
+    import_bad_insert(tiny, "  </objects><groups /></ForceSet>", "    <CoordinateActuator name=\"act\" />\n",
+                      "unsupported element <CoordinateActuator name=\"act\"> in <ForceSet");
     import_bad_replace(tiny, "<mass>8</mass>", "<mass_centre>8</mass_centre>", "unsupported element <mass_centre>");
     import_bad_replace(tiny, "<mass>8</mass>", "<mass>8 9</mass>", "<mass>: expected 1 number, got 2");
     import_bad_replace(tiny, "<mass>8</mass>", "<mass>eight</mass>", "<mass>: expected a number, got 'eight'");
@@ -653,6 +653,268 @@ static void test_tiny_errors(const char *tiny)
         CHECK(stance_osim_import("/nonexistent.osim", NULL, m, err, sizeof err) != 0
               && strstr(err, "cannot open") != NULL);
         free(m);
+    }
+}
+
+/* ------------------------------------------------------- coordinate limits */
+
+#define DEG (3.14159265358979323846 / 180.0)   /* as src/model_io.c's limits.txt reader */
+/* |a - b| <= 1e-15 |b|: relative, also for values below 1 */
+#define CHECK_REL15(a, b) \
+    CHECK_MSG(fabs((a) - (b)) <= 1e-15 * fabs(b), "%s = %.17g, expected %.17g", #a, (double)(a), (double)(b))
+
+static const char *const limit_at = "  </objects><groups /></ForceSet>";
+
+/* a CoordinateLimitForce, one property a line (OpenSim's order); `flags` (lines of
+ * isDisabled / appliesForce / ...) first. v: lower upper k_lower k_upper damping transition */
+static char *limit_xml(const char *name, const char *coord, const char *const v[6], const char *flags)
+{
+    char *t = malloc(2048);
+    if (!t) exit(2);
+    snprintf(t, 2048,
+             "    <CoordinateLimitForce name=\"%s\">\n%s"
+             "      <coordinate>%s</coordinate>\n"
+             "      <upper_stiffness>%s</upper_stiffness>\n"
+             "      <upper_limit>%s</upper_limit>\n"
+             "      <lower_stiffness>%s</lower_stiffness>\n"
+             "      <lower_limit>%s</lower_limit>\n"
+             "      <damping>%s</damping>\n"
+             "      <transition>%s</transition>\n"
+             "    </CoordinateLimitForce>\n",
+             name, flags, coord, v[3], v[1], v[2], v[0], v[4], v[5]);
+    return t;
+}
+
+/* tiny with `ins` at the end of its ForceSet (malloc'd) */
+static char *with_forces(const char *tiny, const char *ins)
+{
+    char *both = malloc(strlen(ins) + strlen(limit_at) + 1), *t;
+    if (!both) exit(2);
+    strcpy(both, ins);
+    strcat(both, limit_at);
+    t = replace(tiny, limit_at, both);
+    free(both);
+    return t;
+}
+
+/* the knee stop of DeMers et al. 2017 (KneeLimit_r), in degrees */
+static const char *const knee_v[6] = { "-120", "-5", "10", "20", "0.25", "10" };
+static const char *const tx_v[6] = { "-0.5", "1.5", "2000", "3000", "40", "0.01" };
+
+/* tiny plus: knee_stop (rotational), tx_stop (translational), a disabled one of each
+ * OpenSim flavour, one on hip_flex (locked in the file) */
+static char *limits_model(const char *tiny)
+{
+    char *l[5], all[8192], *t;
+    int i;
+    l[0] = limit_xml("knee_stop", "knee_angle", knee_v,
+                     "      <isDisabled>false</isDisabled>\n"
+                     "      <compute_dissipation_energy>true</compute_dissipation_energy>\n");
+    l[1] = limit_xml("off4", "pelvis_tilt", knee_v, "      <appliesForce>false</appliesForce>\n");
+    l[2] = limit_xml("tx_stop", "pelvis_tx", tx_v, "      <appliesForce>true</appliesForce>\n");
+    l[3] = limit_xml("off3", "knee_angle", knee_v, "      <isDisabled>true</isDisabled>\n");
+    l[4] = limit_xml("hip_stop", "hip_flex", knee_v, "");
+    all[0] = '\0';
+    for (i = 0; i < 5; i++) {
+        strcat(all, l[i]);
+        free(l[i]);
+    }
+    t = with_forces(tiny, all);
+    return t;
+}
+
+static void check_knee_stop(const stance_model *m, int k)
+{
+    CHECK(!strcmp(m->lim_name[k], "knee_stop") && m->lim_coord[k] == stance_coord_index(m, "knee_angle"));
+    CHECK_REL15(m->lim_lower[k], -120 * DEG);
+    CHECK_REL15(m->lim_upper[k], -5 * DEG);
+    CHECK_REL15(m->lim_k_lower[k], 10 / DEG);     /* N m/degree -> N m/rad */
+    CHECK_REL15(m->lim_k_upper[k], 20 / DEG);
+    CHECK_REL15(m->lim_damping[k], 0.25 / DEG);   /* N m/(degree/s) -> N m/(rad/s) */
+    CHECK_REL15(m->lim_transition[k], 10 * DEG);
+}
+
+/* the same limits, to 1e-15 relative */
+static void check_same_limits(const stance_model *a, const stance_model *b)
+{
+    int k;
+    CHECK(a->nlimit == b->nlimit);
+    for (k = 0; k < a->nlimit && k < b->nlimit; k++) {
+        CHECK(!strcmp(a->lim_name[k], b->lim_name[k]) && a->lim_coord[k] == b->lim_coord[k]);
+        CHECK_REL15(a->lim_lower[k], b->lim_lower[k]);
+        CHECK_REL15(a->lim_upper[k], b->lim_upper[k]);
+        CHECK_REL15(a->lim_k_lower[k], b->lim_k_lower[k]);
+        CHECK_REL15(a->lim_k_upper[k], b->lim_k_upper[k]);
+        CHECK_REL15(a->lim_damping[k], b->lim_damping[k]);
+        CHECK_REL15(a->lim_transition[k], b->lim_transition[k]);
+    }
+}
+
+/* import -> stance_model_write -> stance_model_load keeps the limits */
+static void limits_round_trip(const stance_model *m)
+{
+    static const char *const files[6] = { "model.txt", "bodies.txt", "functions.txt", "joints.txt",
+                                           "muscles.txt", "limits.txt" };
+    char out[128], f[256], err[STANCE_ERR_MAX];
+    stance_model *l;
+    int k;
+    path_in_tmp(out, sizeof out, "limits_rt");
+    CHECK_MSG(stance_model_write(m, out, "test_osim limits", err, sizeof err) == 0, "%s", err);
+    l = stance_model_load(out, err, sizeof err);
+    CHECK_MSG(l != NULL, "%s", err);
+    if (l) {
+        check_same_limits(l, m);
+        check_knee_stop(l, 0);
+        stance_model_free(l);
+    }
+    for (k = 0; k < 6; k++) {
+        snprintf(f, sizeof f, "%s/%s", out, files[k]);
+        remove(f);
+    }
+    rmdir(out);
+}
+
+static void test_limits(const char *tiny)
+{
+    stance_model *m = calloc(1, sizeof *m);
+    char err[STANCE_ERR_MAX], *t = limits_model(tiny);
+    const char *lock[] = { "knee_angle" };
+    const char *keep[] = { "m2" };
+    stance_osim_options o;
+    int rc, k;
+
+    rc = import_text(t, NULL, m, err);
+    CHECK_MSG(rc == 0, "%s", err);
+    /* disabled ones skipped, the one on a locked coordinate dropped; file order */
+    CHECK(m->nlimit == 2);
+    if (rc == 0 && m->nlimit == 2) {
+        check_knee_stop(m, 0);
+        k = 1;
+        CHECK(!strcmp(m->lim_name[k], "tx_stop") && m->lim_coord[k] == stance_coord_index(m, "pelvis_tx"));
+        CHECK(m->coord_type[m->lim_coord[k]] == STANCE_COORD_TRANSLATIONAL);
+        /* translational: m, N/m, N/(m/s) are SI already */
+        CHECK(m->lim_lower[k] == -0.5 && m->lim_upper[k] == 1.5 && m->lim_k_lower[k] == 2000
+              && m->lim_k_upper[k] == 3000 && m->lim_damping[k] == 40 && m->lim_transition[k] == 0.01);
+        CHECK(m->nmtu == 2);
+        limits_round_trip(m);
+    }
+    /* --lock removes the degree of freedom, and the limit with it */
+    memset(&o, 0, sizeof o);
+    o.lock = lock;
+    o.nlock = 1;
+    rc = import_text(t, &o, m, err);
+    CHECK_MSG(rc == 0, "%s", err);
+    CHECK(rc == 0 && m->nlimit == 1 && !strcmp(m->lim_name[0], "tx_stop"));
+    /* --keep-muscles filters muscles only */
+    memset(&o, 0, sizeof o);
+    o.keep_muscles = keep;
+    o.nkeep = 1;
+    rc = import_text(t, &o, m, err);
+    CHECK_MSG(rc == 0, "%s", err);
+    CHECK(rc == 0 && m->nmtu == 1 && m->nlimit == 2);
+    free(t);
+    free(m);
+}
+
+/* tiny plus `ins` in its ForceSet fails at the line of `mark` (its first occurrence in
+ * the whole text) naming `what` */
+static void limit_bad(const char *tiny, const char *ins, const char *mark, const char *what)
+{
+    char *t = with_forces(tiny, ins);
+    import_bad(t, line_of(t, mark), what);
+    free(t);
+}
+
+/* a copy of the knee stop with `old` replaced by `new_` (malloc'd) */
+static char *knee_with(const char *old, const char *new_)
+{
+    char *l = limit_xml("knee_stop", "knee_angle", knee_v, ""), *r = replace(l, old, new_);
+    free(l);
+    return r;
+}
+
+static void limit_bad_edit(const char *tiny, const char *old, const char *new_, const char *mark,
+                           const char *what)
+{
+    char *l = knee_with(old, new_);
+    limit_bad(tiny, l, mark, what);
+    free(l);
+}
+
+static void test_limit_errors(const char *tiny)
+{
+    static const char *const el = "<CoordinateLimitForce name=\"knee_stop\">";
+    char many[64 * 1024], *l, *two;
+    int i;
+    /* missing properties: at the element, naming the property */
+    limit_bad_edit(tiny, "      <transition>10</transition>\n", "", el,
+                   "<CoordinateLimitForce name=\"knee_stop\">: missing <transition>");
+    limit_bad_edit(tiny, "      <coordinate>knee_angle</coordinate>\n", "", el, "missing <coordinate>");
+    limit_bad_edit(tiny, "<lower_stiffness>10</lower_stiffness>", "", el, "missing <lower_stiffness>");
+    /* an unknown coordinate, bad values: at the property */
+    limit_bad_edit(tiny, "<coordinate>knee_angle<", "<coordinate>ankle_angle<", "<coordinate>ankle_angle",
+                   "<coordinate>: expected a coordinate of the JointSet, got 'ankle_angle'");
+    limit_bad_edit(tiny, "<upper_limit>-5<", "<upper_limit>-120<", el,
+                   "expected lower_limit < upper_limit, got -120 and -120");
+    limit_bad_edit(tiny, "<upper_stiffness>20<", "<upper_stiffness>-20<", "<upper_stiffness>-20",
+                   "<upper_stiffness>: expected a value >= 0, got -20");
+    limit_bad_edit(tiny, "<lower_stiffness>10<", "<lower_stiffness>-1e-300<", "<lower_stiffness>-1e-300",
+                   "<lower_stiffness>: expected a value >= 0");
+    limit_bad_edit(tiny, "<damping>0.25<", "<damping>-0.25<", "<damping>-0.25",
+                   "<damping>: expected a value >= 0, got -0.25");
+    limit_bad_edit(tiny, "<transition>10<", "<transition>0<", "<transition>0",
+                   "<transition>: expected a value > 0, got 0");
+    limit_bad_edit(tiny, "<transition>10<", "<transition>ten<", "<transition>ten",
+                   "<transition>: expected a number, got 'ten'");
+    limit_bad_edit(tiny, "<damping>0.25<", "<damping>0.25 1<", "<damping>0.25 1",
+                   "<damping>: expected 1 number, got 2");
+    /* unknown and repeated properties, bad flags */
+    limit_bad_edit(tiny, "<damping>0.25</damping>", "<viscosity>0.25</viscosity>", "<viscosity>",
+                   "unsupported element <viscosity> in <CoordinateLimitForce name=\"knee_stop\">");
+    limit_bad_edit(tiny, "<damping>0.25</damping>", "<damping>0.25</damping><damping>1</damping>",
+                   "<damping>0.25", "duplicate <damping>");
+    limit_bad_edit(tiny, "<damping>", "<isDisabled>maybe</isDisabled><damping>", "<isDisabled>",
+                   "<isDisabled>: expected true or false, got 'maybe'");
+    /* a bad name; a name used twice (a disabled one counts) */
+    limit_bad_edit(tiny, "name=\"knee_stop\"", "name=\"knee stop\"", "name=\"knee stop\"",
+                   "limit name 'knee stop': only letters, digits and _ . - are allowed");
+    {
+        char *t, what[128];
+        char *second = limit_xml("knee_stop", "knee_angle", knee_v, "");
+        l = limit_xml("knee_stop", "pelvis_tilt", knee_v, "      <isDisabled>true</isDisabled>\n");
+        two = malloc(strlen(l) + strlen(second) + 1);
+        if (!two) exit(2);
+        strcpy(two, l);
+        strcat(two, second);
+        free(second);
+        t = with_forces(tiny, two);
+        snprintf(what, sizeof what, "duplicate limit name 'knee_stop' (first at line %d)", line_of(t, el));
+        import_bad(t, line_of(t, "knee_stop\">\n      <coordinate>"), what);
+        free(t);
+        free(two);
+        free(l);
+    }
+    /* capacity: STANCE_MAX_LIMIT limits are fine (a disabled one does not count), one
+     * more is an error at its element */
+    many[0] = '\0';
+    for (i = 0; i <= STANCE_MAX_LIMIT + 1; i++) {
+        char name[16];
+        snprintf(name, sizeof name, "l%d", i);
+        l = limit_xml(name, "pelvis_tilt", knee_v, i == 3 ? "      <isDisabled>true</isDisabled>\n" : "");
+        if (i <= STANCE_MAX_LIMIT) strcat(many, l);
+        else {
+            stance_model *m = calloc(1, sizeof *m);
+            char err[STANCE_ERR_MAX], *t = with_forces(tiny, many), last[32], what[64];
+            int rc = import_text(t, NULL, m, err);
+            CHECK_MSG(rc == 0 && m->nlimit == STANCE_MAX_LIMIT, "%s", err);
+            free(t);
+            free(m);
+            strcat(many, l);
+            snprintf(last, sizeof last, "name=\"l%d\"", i);
+            snprintf(what, sizeof what, "too many coordinate limits (max %d)", STANCE_MAX_LIMIT);
+            limit_bad(tiny, many, last, what);
+        }
+        free(l);
     }
 }
 
@@ -810,6 +1072,8 @@ int main(void)
         char *tiny = tiny_text();
         test_tiny(tiny);
         test_tiny_errors(tiny);
+        test_limits(tiny);
+        test_limit_errors(tiny);
         free(tiny);
     }
     test_reference();

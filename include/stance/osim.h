@@ -2,7 +2,8 @@
  *
  * Reads bodies, CustomJoints (SpatialTransform, PhysicalOffsetFrames), coordinates,
  * and Millard2012EquilibriumMuscle / Thelen2003Muscle with their path points
- * (PathPoint, ConditionalPathPoint, MovingPathPoint) into a stance_model, then calls
+ * (PathPoint, ConditionalPathPoint, MovingPathPoint) and CoordinateLimitForces (the
+ * model's coordinate limits, converted to SI) into a stance_model, then calls
  * stance_model_finalize. What is read, what is ignored and what is an error is listed
  * in params/README.md, "OpenSim import rules". */
 #ifndef STANCE_OSIM_H
