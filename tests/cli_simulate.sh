@@ -200,5 +200,20 @@ grep -v '^wall_s \|^sim_per_wall ' "$T/b/summary.txt" >"$T/sb"
 cmp -s "$T/sa" "$T/sb" && ok || bad "summary.txt differs between two identical runs"
 ls -a "$T/a" | grep -q '\.tmp$' && bad "temporary files left in --out" || ok
 
+# ---- --limits: errors name the file and line; a stop the motion never reaches changes no
+# bit; the DeMers knee stop at -5 deg (the posture's knee is at 0) flexes the knee
+"$S" simulate --quiet --duration 0.05 --limits "$T/none.txt" >/dev/null 2>"$T/e"
+[ $? -eq 1 ] && grep -q "$T/none.txt" "$T/e" && ok || bad "--limits missing file: $(cat "$T/e")"
+printf 'limit a knee_angle_r -120 -5 10 20 0.25 10\nlimit b knee_angle_r -120 5 10 20 0.25\n' >"$T/lim_bad.txt"
+"$S" simulate --quiet --duration 0.05 --limits "$T/lim_bad.txt" >/dev/null 2>"$T/e"
+[ $? -eq 1 ] && grep -q "$T/lim_bad.txt:2: limit: expected" "$T/e" && ok || bad "--limits bad line: $(cat "$T/e")"
+printf 'limit far_r knee_angle_r -170 170 10 20 0.25 5\nlimit far_l knee_angle_l -170 170 10 20 0.25 5\n' >"$T/lim_far.txt"
+run lf --direction 270 --limits "$T/lim_far.txt"
+cmp -s "$T/a/states.sto" "$T/lf/states.sto" && ok || bad "a limit never reached changed states.sto"
+run ld --direction 270 --limits params/limits/demers2017.txt
+k0=$(col "$T/a/states.sto" /jointset/knee_r/knee_angle_r/value | tail -1)
+k1=$(col "$T/ld/states.sto" /jointset/knee_r/knee_angle_r/value | tail -1)
+awk -v a="$k0" -v b="$k1" 'BEGIN { exit !(b < a - 0.01) }' && ok || bad "the -5 deg knee stop did not flex the knee: $k0 without, $k1 with"
+
 echo "cli_simulate: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
