@@ -1,0 +1,73 @@
+#!/bin/sh
+# What params/study/knee_limit/README.md states, re-simulated:
+#  - the diagnosis: without a knee stop, at the straight-knee posture, 40 + 40 ms delays
+#    and u_ff uff_p2.70_d2.70 with the zero-delay gains x 0.03 (feedback nearly off), the
+#    knee hyperextends past 0.5 rad (about 30 deg) and the model falls within 1 s;
+#  - the same controller with the DeMers 2017 stops (params/limits/demers2017.txt) and the
+#    knee at the stop (params/posture/knee_limit.txt): the knee stays within its stop's
+#    transition zone (below -5 + 10 deg) however the run ends;
+#  - the uniform start gains stand at 270 deg without delay (J as the README says);
+#  - direct_270/best.txt (40 + 40 ms) stands at 270 deg with its recorded J and falls at
+#    271 deg: a fluke, as the README says.
+# Prints "cli_knee_limit: N passed, N failed".
+cd "$(dirname "$0")/.." || exit 2
+S=${STANCE:-./bin/stance}
+K=params/study/knee_limit
+LIM="--limits params/limits/demers2017.txt --posture params/posture/knee_limit.txt"
+pass=0; fail=0
+T=$(mktemp -d /tmp/stance_cli_knee.XXXXXX) || exit 2
+trap 'rm -rf "$T"' EXIT INT TERM
+ok()  { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAILED: $*" >&2; }
+field() { awk -v k="$1" '{ for (i = 1; i < NF; i++) if ($i == k) { print $(i + 1); exit } }' "$2"; }
+# maxcol STO LABEL: the largest value of that column
+maxcol() {
+    awk -F '\t' -v L="$2" 's == 1 { for (i = 1; i <= NF; i++) if ($i == L) c = i; s = 2; next }
+        s == 2 && c { if (n++ == 0 || $c + 0 > m) m = $c + 0 } $0 == "endheader" { s = 1 }
+        END { if (!n) exit 1; printf "%.6f\n", m }' "$1"
+}
+# scaled SCALE UFF OUT: params/controller/default.txt with its gains x SCALE, the given
+# u_ff file and 40 + 40 ms delays
+scaled() {
+    awk -v s="$1" -v uff="$2" -v dir="$PWD/params/controller" '
+        $1 == "gain" { printf "gain %s %.9g %.9g\n", $2, $3 * s, $4 * s; next }
+        $1 == "delay_feedback" { print "delay_feedback 0.04"; next }
+        $1 == "delay_transmission" { print "delay_transmission 0.04"; next }
+        $1 == "groups" { print "groups " dir "/" $2; next }
+        $1 == "uff_file" { print "uff_file " uff; next }
+        { print }' params/controller/default.txt >"$3"
+}
+KNEE=/jointset/knee_r/knee_angle_r/value
+
+# ---- diagnosis: no stop, straight knee
+scaled 0.03 "$PWD/params/uff/uff_p2.70_d2.70.txt" "$T/c003.txt"
+"$S" simulate --quiet --controller "$T/c003.txt" --out "$T/free" >"$T/r" 2>"$T/e" && ok || bad "no stop: $(cat "$T/e")"
+tf=$(field t_fall "$T/r"); kmax=$(maxcol "$T/free/states.sto" $KNEE)
+awk -v t="$tf" -v k="$kmax" 'BEGIN { exit !(t < 1 && k > 0.5) }' && ok \
+    || bad "without a stop the knee was expected to hyperextend past 0.5 rad and the model to fall within 1 s: t_fall $tf, max knee $kmax"
+
+# ---- the same controller with the stops: the knee stays in the stop's zone
+scaled 0.03 "$PWD/$K/uff/uff_p3.00_d3.00.txt" "$T/c003k.txt"
+"$S" simulate --quiet --controller "$T/c003k.txt" $LIM --out "$T/stop" >"$T/r" 2>"$T/e" && ok || bad "stop: $(cat "$T/e")"
+kmax=$(maxcol "$T/stop/states.sto" $KNEE)
+awk -v k="$kmax" 'BEGIN { exit !(k < 5 * 3.14159265358979 / 180) }' && ok \
+    || bad "with the -5 deg stop (10 deg transition) the knee went to $kmax rad"
+
+# ---- the uniform start gains stand without delay: J 0.806
+"$S" simulate --quiet --controller $K/template_uniform.txt $LIM >"$T/r" 2>"$T/e" && ok || bad "template: $(cat "$T/e")"
+j=$(field j "$T/r")
+[ "$(field stood "$T/r")" = 1 ] && awk -v j="$j" 'BEGIN { exit !(j > 0.805 && j < 0.807) }' && ok \
+    || bad "the uniform template was expected to stand at zero delay with J 0.806: $(cat "$T/r")"
+
+# ---- direct_270: stands at 270 deg with the recorded J, falls at 271 deg
+B=$K/direct_270/best.txt
+jrec=$(sed -n 's/^# J \([^ ]*\) .*/\1/p' $B)
+"$S" simulate --quiet --controller $B $LIM >"$T/r" 2>"$T/e" && ok || bad "direct_270: $(cat "$T/e")"
+j=$(field j "$T/r")
+[ "$(field stood "$T/r")" = 1 ] && awk -v a="$j" -v b="$jrec" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= 1e-6 * b) }' && ok \
+    || bad "direct_270 at 270 deg: expected stood 1 and J $jrec: $(cat "$T/r")"
+"$S" simulate --quiet --controller $B $LIM --direction 271 >"$T/r" 2>"$T/e"
+[ "$(field stood "$T/r")" = 0 ] && ok || bad "direct_270 was expected to fall at 271 deg (a fluke): $(cat "$T/r")"
+
+echo "cli_knee_limit: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
