@@ -1,6 +1,7 @@
 /* stance fd MODEL_DIR STATES_FILE — forward dynamics: the accelerations of the free
  * coordinates for each row of states (values, speeds, generalized forces), by the
- * articulated-body algorithm, gravity included, no external forces. */
+ * articulated-body algorithm, gravity and the model's coordinate limits included, no
+ * external forces. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -9,6 +10,7 @@
 #include "cmd.h"
 #include "motion.h"
 #include "stance/dynamics.h"
+#include "stance/limit.h"
 #include "stance/model.h"
 #include "stance/storage.h"
 
@@ -18,9 +20,9 @@ static void usage(FILE *f)
 {
     fprintf(f,
         "usage: stance fd MODEL_DIR STATES_FILE\n\n"
-        "Forward dynamics of the model in MODEL_DIR (gravity included, no contact or other\n"
-        "external force) for each row of STATES_FILE, an OpenSim Storage .sto/.mot file\n"
-        "with columns:\n"
+        "Forward dynamics of the model in MODEL_DIR (gravity and the folder's coordinate\n"
+        "limits, limits.txt, included; no muscles, contact or other external force) for\n"
+        "each row of STATES_FILE, an OpenSim Storage .sto/.mot file with columns:\n"
         "  COORD        value of a coordinate (rad or m; degrees if inDegrees=yes)\n"
         "  COORD_u      its speed (rad/s or m/s; deg/s if inDegrees=yes)\n"
         "  COORD_force  generalized force on it (N m or N; optional, default 0)\n"
@@ -140,6 +142,7 @@ int cmd_fd(int argc, char **argv)
             if (cspd[c] >= 0) d->qd[dof] = row[cspd[c]] * s;
             if (cfrc[c] >= 0) d->tau[dof] = row[cfrc[c]];
         }
+        stance_limits_apply(m, d->q, d->qd, d->tau);   /* the model's own passive stops */
         if (stance_aba(m, d)) {
             fprintf(stderr, "stance fd: %s: time %.10g (row %d): a joint is singular at "
                     "this pose; the accelerations are undefined\n", pos[1], row[0], r + 1);

@@ -244,6 +244,24 @@ check "fd state paths exits 0" [ "$rc" -eq 0 ]
 checknear "fd radians, state paths" "$T/out" theta_dudt 1 "$th" 1e-10
 checknear "fd slide force" "$T/out" slide_dudt 1 2 1e-10
 
+# a model folder's limits.txt acts in fd: a stop at +-30 deg (3 N m/deg above, 10 deg
+# transition, 0.5 N m/(deg/s)) at theta = 90 deg is 60 deg deep, past the ramp, so its
+# torque is -3 * 60 - 0.5 * theta_u(deg/s): fd with the stop equals fd without it given
+# that torque as theta_force
+mkdir -p "$T/pendlim" && cp "$P"/*.txt "$T/pendlim/"
+printf 'limit stop theta -30 30 2 3 0.5 10\n' >"$T/pendlim/limits.txt"
+printf 's\ninDegrees=yes\nendheader\ntime\ttheta\ttheta_u\tslide\tslide_u\n0\t90\t0\t0.3\t0\n1\t90\t114.59155902616465\t0.3\t0.7\n' >"$T/sl.sto"
+printf 's\ninDegrees=yes\nendheader\ntime\ttheta\ttheta_u\ttheta_force\tslide\tslide_u\n0\t90\t0\t-180\t0.3\t0\n1\t90\t114.59155902616465\t-237.29577951308232\t0.3\t0.7\n' >"$T/sf.sto"
+run "$T/out" "$T/err" $S fd "$T/pendlim" "$T/sl.sto"
+check "fd with limits.txt exits 0" [ "$rc" -eq 0 ]
+run "$T/out2" "$T/err" $S fd "$P" "$T/sf.sto"
+for r in 1 2; do
+    for c in theta_dudt slide_dudt; do
+        v=$(awk -F '\t' -v r=$r -v L=$c 's == 1 { for (i = 1; i <= NF; i++) if ($i == L) k = i; s = 2; next } s == 2 && ++n == r { print $k } $0 == "endheader" { s = 1 }' "$T/out2")
+        checknear "fd: the stop's torque, row $r" "$T/out" $c $r "$v" 1e-9
+    done
+done
+
 # singular joint: b = 90 deg lines rotation3 up with rotation1
 printf 's\ninDegrees=yes\nendheader\ntime\ta\tb\tc\n0\t0\t10\t0\n0.25\t0\t90\t0\n' >"$T/s3.sto"
 run "$T/out" "$T/err" $S fd "$P3" "$T/s3.sto"
