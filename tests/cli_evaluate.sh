@@ -60,6 +60,8 @@ printf 'directions 0 30 60 90 120 150 180 210 240 270 300 330\nESP 1 2 3\n' > "$
 printf 'ESP 1 2 3 4 5 6 7 8 9 10 11 12\n' > "$T/bad_exp2.txt"
 "$S" evaluate "$T/study" $FAST --experiment "$T/bad_exp2.txt" >"$T/o" 2>&1; [ $? -eq 1 ] && grep -q "bad_exp2.txt:1" "$T/o" && ok || bad "experiment values before 'directions': exit 1"
 "$S" evaluate "$T/study" $FAST --out /dev/full >"$T/o" 2>&1; [ $? -eq 1 ] && ok || bad "--out /dev/full: exit 1"
+printf 'limit k knee_angle_r -120 -5 10 20 0.25 10\nlimit k knee_angle_l -120 -5 10 20 0.25 10\n' > "$T/lim_dup.txt"
+"$S" evaluate "$T/study" $FAST --limits "$T/lim_dup.txt" >"$T/o" 2>&1; [ $? -eq 1 ] && grep -q 'lim_dup.txt:2: limit: duplicate name "k"' "$T/o" && ok || bad "evaluate --limits bad file: exit 1 naming file:line ($(cat "$T/o"))"
 # reproduce where there is no params/study: says so, exit 1 (from an empty folder)
 (cd "$T/empty" && "$SA" reproduce >"$T/o" 2>&1); [ $? -eq 1 ] && grep -q "has no controllers yet" "$T/o" && ok || bad "reproduce without a study: exit 1 and says so ($(cat "$T/o"))"
 

@@ -164,5 +164,12 @@ awk -F '\t' -v s="$sims" '$1 == "zero" && $2 == 300 && $3 == 8 { a = 1 } $1 == "
 "$S" optimize $Q --max-iter 1 --robust --quiet --out "$T/rb" >"$T/o" 2>&1 && ok || bad "optimize --robust: $(cat "$T/o")"
 grep -q "^evaluations 12$" "$T/rb/record.txt" && grep -q "settings .*--robust" "$T/rb/record.txt" && ok || bad "--robust: 12 simulations for lambda 4, recorded in the settings"
 "$S" optimize $Q --max-iter 4 --robust --resume --quiet --out "$T/a" >"$T/o" 2>&1; [ $? -eq 1 ] && grep -q "different settings" "$T/o" && ok || bad "--robust refuses a plain checkpoint: $(cat "$T/o")"
+# --limits: recorded in the settings and hashed (a checkpoint made without the stops is
+# refused with them); a bad limits file is a clear error before any simulation
+"$S" optimize $Q --max-iter 4 --limits params/limits/demers2017.txt --resume --quiet --out "$T/a" >"$T/o" 2>&1; [ $? -eq 1 ] && grep -q "different settings" "$T/o" && ok || bad "--limits refuses a checkpoint made without: $(cat "$T/o")"
+"$S" optimize $Q --max-iter 1 --limits params/limits/demers2017.txt --quiet --out "$T/lim" >"$T/o" 2>&1 && grep -q "settings .*--limits params/limits/demers2017.txt" "$T/lim/record.txt" && ok || bad "optimize --limits: $(cat "$T/o")"
+printf 'limit k knee_angle_r -120 -5 10 20 0.25 -1\n' >"$T/lim_bad.txt"
+"$S" uff-candidates --pmin 2 --pmax 2 --duration 0.1 --t1 0.05 --limits "$T/lim_bad.txt" --quiet --out "$T/ulim" >"$T/o" 2>&1; [ $? -eq 1 ] && grep -q "lim_bad.txt:1: limit: TRANSITION must be > 0" "$T/o" && ok || bad "uff-candidates --limits bad file: $(cat "$T/o")"
+"$S" optimize $Q --max-iter 1 --limits "$T/lim_bad.txt" --quiet --out "$T/limbad" >"$T/o" 2>&1; [ $? -eq 1 ] && grep -q "lim_bad.txt:1: limit: TRANSITION must be > 0" "$T/o" && ok || bad "optimize --limits bad file: $(cat "$T/o")"
 echo "cli_optimize: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
