@@ -8,7 +8,10 @@
 #    transition zone (below -5 + 10 deg) however the run ends;
 #  - the uniform start gains stand at 270 deg without delay (J as the README says);
 #  - direct_270/best.txt (40 + 40 ms) stands at 270 deg with its recorded J and falls at
-#    271 deg: a fluke, as the README says.
+#    271 deg: a fluke, as the README says;
+#  - robust_270/best.txt (40 + 40 ms, --robust) stands at 270 deg, 271 deg and with the
+#    tolerances halved, its recorded J the worst of the three; and, as the README says,
+#    falls without the perturbation and with the onset moved to 0.51 s.
 # Prints "cli_knee_limit: N passed, N failed".
 cd "$(dirname "$0")/.." || exit 2
 S=${STANCE:-./bin/stance}
@@ -68,6 +71,22 @@ j=$(field j "$T/r")
     || bad "direct_270 at 270 deg: expected stood 1 and J $jrec: $(cat "$T/r")"
 "$S" simulate --quiet --controller $B $LIM --direction 271 >"$T/r" 2>"$T/e"
 [ "$(field stood "$T/r")" = 0 ] && ok || bad "direct_270 was expected to fall at 271 deg (a fluke): $(cat "$T/r")"
+
+# ---- robust_270: the three runs of --robust stand, J = the worst of them; it falls
+# unperturbed and with the onset 10 ms later
+R=$K/robust_270/best.txt
+jrec=$(sed -n 's/^# J \([^ ]*\) .*/\1/p' $R)
+"$S" simulate --quiet --controller $R $LIM >"$T/r1" 2>"$T/e" && ok || bad "robust_270: $(cat "$T/e")"
+"$S" simulate --quiet --controller $R $LIM --direction 271 >"$T/r2" 2>&1
+"$S" simulate --quiet --controller $R $LIM --rtol 5e-05 --atol 5e-06 >"$T/r3" 2>&1
+st="$(field stood "$T/r1")$(field stood "$T/r2")$(field stood "$T/r3")"
+jmax=$(for f in r1 r2 r3; do field j "$T/$f"; done | awk 'NR == 1 || $1 > m { m = $1 } END { print m }')
+[ "$st" = 111 ] && awk -v a="$jmax" -v b="$jrec" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= 1e-6 * b) }' && ok \
+    || bad "robust_270: expected to stand in all three runs with the worst J $jrec: stood $st, worst J $jmax"
+"$S" simulate --quiet --controller $R $LIM --no-perturbation >"$T/r" 2>&1
+"$S" simulate --quiet --controller $R $LIM --onset 0.51 >"$T/r4" 2>&1
+[ "$(field stood "$T/r")$(field stood "$T/r4")" = 00 ] && ok \
+    || bad "robust_270 was expected to fall unperturbed and with the onset at 0.51 s: $(cat "$T/r") | $(cat "$T/r4")"
 
 echo "cli_knee_limit: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
