@@ -17,6 +17,23 @@ static double ramp_moment(double x, double T)
     return T * T * u * u * u * u * (0.75 - 0.4 * u);
 }
 
+double stance_limit_unit(int coord_type)
+{
+    return coord_type == STANCE_COORD_ROTATIONAL ? 3.14159265358979323846 / 180.0 : 1.0;
+}
+
+void stance_limit_set_opensim(stance_model *m, int k, int c, const double v[6])
+{
+    const double u = stance_limit_unit(m->coord_type[c]);
+    m->lim_coord[k] = c;
+    m->lim_lower[k] = v[0] * u;
+    m->lim_upper[k] = v[1] * u;
+    m->lim_k_lower[k] = v[2] / u;     /* N m per degree -> per rad */
+    m->lim_k_upper[k] = v[3] / u;
+    m->lim_damping[k] = v[4] / u;     /* N m per (degree/s) -> per (rad/s) */
+    m->lim_transition[k] = v[5] * u;
+}
+
 double stance_limit_force(const stance_model *m, int k, double q, double qd)
 {
     const double T = m->lim_transition[k];

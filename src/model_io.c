@@ -14,6 +14,7 @@
  *  - a locked coordinate is always written with its VALUE;
  *  - non-spline functions have func_knotadr = func_nknot = 0, non-multipliers
  *    func_base = -1; unused path fields are -1 (coordinates, functions) or 0. */
+#include "stance/limit.h"
 #include "stance/model.h"
 #include "stance/spatial.h"
 #include "stance/spline.h"
@@ -1211,18 +1212,11 @@ static int parse_muscles(stance_tl_reader *r, stance_model *m)
 
 /* ---- limits.txt: coordinate limit forces, in OpenSim's units (degrees for rotations) */
 
-/* OpenSim's CoordinateLimitForce takes rotations in degrees: the factor from the file's
- * unit to ours, for a coordinate of type t (lengths, stiffness per length...) */
-static double limit_unit(int t)
-{
-    return t == STANCE_COORD_ROTATIONAL ? 3.14159265358979323846 / 180.0 : 1.0;
-}
-
 static int parse_limit_line(stance_tl_reader *r, stance_model *m)
 {
     static const char *const lw[6] = { "LOWER", "UPPER", "K_LOWER", "K_UPPER", "DAMPING",
                                        "TRANSITION" };
-    double v[6], u;
+    double v[6];
     int k = m->nlimit, c, j;
     if (stance_tl_arity(r, 8, "NAME COORD LOWER UPPER K_LOWER K_UPPER DAMPING TRANSITION"))
         return -1;
@@ -1247,14 +1241,7 @@ static int parse_limit_line(stance_tl_reader *r, stance_model *m)
             return stance_tl_fail(r, "limit: %s must be >= 0, got %s", lw[j], r->tok[3 + j]);
     if (!(v[5] > 0.0))
         return stance_tl_fail(r, "limit: TRANSITION must be > 0, got %s", r->tok[8]);
-    u = limit_unit(m->coord_type[c]);
-    m->lim_coord[k] = c;
-    m->lim_lower[k] = v[0] * u;
-    m->lim_upper[k] = v[1] * u;
-    m->lim_k_lower[k] = v[2] / u;     /* N m per degree -> per rad */
-    m->lim_k_upper[k] = v[3] / u;
-    m->lim_damping[k] = v[4] / u;     /* N m per (degree/s) -> per (rad/s) */
-    m->lim_transition[k] = v[5] * u;
+    stance_limit_set_opensim(m, k, c, v);
     m->nlimit++;
     return 0;
 }
@@ -1603,7 +1590,7 @@ static void write_limits(writer *w, const stance_model *m)
             if (!w->what) w->what = "a limit's coordinate does not exist";
             return;
         }
-        u = limit_unit(m->coord_type[m->lim_coord[k]]);
+        u = stance_limit_unit(m->coord_type[m->lim_coord[k]]);
         v[0] = m->lim_lower[k] / u;
         v[1] = m->lim_upper[k] / u;
         v[2] = m->lim_k_lower[k] * u;

@@ -5,6 +5,7 @@
  * (display geometry, documentation, empty sets, analysis-only sets) or an error that
  * names the element and its line: nothing that changes the dynamics is dropped
  * silently. */
+#include "stance/limit.h"
 #include "stance/osim.h"
 
 #include <math.h>
@@ -935,13 +936,6 @@ static const char *const limit_props[7] = { "coordinate", "lower_limit", "upper_
                                             "lower_stiffness", "upper_stiffness", "damping",
                                             "transition" };
 
-/* OpenSim's CoordinateLimitForce takes rotations in degrees; the factor to ours is the
- * one src/model_io.c uses for limits.txt, so both paths give the same bits */
-static double limit_unit(int coord_type)
-{
-    return coord_type == STANCE_COORD_ROTATIONAL ? 3.14159265358979323846 / 180.0 : 1.0;
-}
-
 /* Sort the children of a CoordinateLimitForce into prop[7]; *enabled = 0 if
  * isDisabled (OpenSim 3) is true or appliesForce (OpenSim 4) is false. */
 static int scan_limit(ctx *x, const stance_xml_node *ln, const stance_xml_node *prop[7], int *enabled)
@@ -1001,7 +995,7 @@ static int read_limit(ctx *x, const stance_xml_node *ln)
     stance_model *m = x->m;
     const stance_xml_node *prop[7];
     char cname[STANCE_NAME_MAX + 16], a[160];
-    double v[6], u;
+    double v[6];
     int i, c, enabled, k = m->nlimit;
     if (scan_limit(x, ln, prop, &enabled)) return -1;
     if (!enabled) return 0;
@@ -1016,15 +1010,8 @@ static int read_limit(ctx *x, const stance_xml_node *ln)
     if (m->coord_locked[c]) return 0;
     if (k >= STANCE_MAX_LIMIT)
         return fail(x, ln, "too many coordinate limits (max %d)", STANCE_MAX_LIMIT);
-    u = limit_unit(m->coord_type[c]);
     strcpy(m->lim_name[k], stance_xml_attr_get(ln, "name"));
-    m->lim_coord[k] = c;
-    m->lim_lower[k] = v[0] * u;
-    m->lim_upper[k] = v[1] * u;
-    m->lim_k_lower[k] = v[2] / u;     /* N m per degree -> per rad */
-    m->lim_k_upper[k] = v[3] / u;
-    m->lim_damping[k] = v[4] / u;     /* N m per (degree/s) -> per (rad/s) */
-    m->lim_transition[k] = v[5] * u;
+    stance_limit_set_opensim(m, k, c, v);
     m->nlimit++;
     return 0;
 }

@@ -14,6 +14,14 @@
 
 #include "stance/model.h"
 
+/* OpenSim's CoordinateLimitForce takes rotations in degrees: the factor from its unit
+ * to ours for a coordinate of type coord_type (pi/180 rotational, 1 translational) */
+double stance_limit_unit(int coord_type);
+
+/* set limit k on coordinate c from v = LOWER UPPER K_LOWER K_UPPER DAMPING TRANSITION
+ * in OpenSim's units (limits.txt and .osim share this conversion); values unchecked */
+void stance_limit_set_opensim(stance_model *m, int k, int c, const double v[6]);
+
 /* generalized force of limit k at coordinate value q and speed qd */
 double stance_limit_force(const stance_model *m, int k, double q, double qd);
 
