@@ -88,6 +88,13 @@ int cmd_uff_static(int argc, char **argv)
         const char *a = argv[i];
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) { usage(stdout); return STANCE_EXIT_OK; }
         if (!strcmp(a, "--per-muscle")) { spec.symmetric = 0; continue; }
+        if (strcmp(a, "--model") && strcmp(a, "--contact") && strcmp(a, "--posture")
+            && strcmp(a, "--limits") && strcmp(a, "--near") && strcmp(a, "-o")
+            && strcmp(a, "--min") && strcmp(a, "--max")) {
+            fprintf(stderr, WHO ": unknown option '%s'\n", a);
+            usage(stderr);
+            return STANCE_EXIT_USAGE;
+        }
         if (i + 1 >= argc) {
             fprintf(stderr, WHO ": %s needs a value\n", a);
             usage(stderr);
@@ -103,10 +110,6 @@ int cmd_uff_static(int argc, char **argv)
             if (parse_unit(a, argv[++i], &spec.umin)) return STANCE_EXIT_USAGE;
         } else if (!strcmp(a, "--max")) {
             if (parse_unit(a, argv[++i], &spec.umax)) return STANCE_EXIT_USAGE;
-        } else {
-            fprintf(stderr, WHO ": unknown option '%s'\n", a);
-            usage(stderr);
-            return STANCE_EXIT_USAGE;
         }
     }
     if (!out) {
