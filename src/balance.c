@@ -15,6 +15,7 @@
 
 #define QP_MAX_ITER   200
 #define QP_BISECT     60
+#define QP_STALL      25      /* iterations without progress before giving up */
 #define QP_REG        1e-6    /* weight of the all-variables Hessian added to the free-set one */
 #define QP_PINV_CUT   1e-12   /* eigenvalues below this fraction of the largest are dropped */
 #define DF_STEP       1e-6    /* activation step of dF/du */
@@ -120,7 +121,8 @@ int stance_balance_qp(int n, int mrow, const double *A, const double *b, const d
     double dir[STANCE_BALANCE_MAX_ROW], lt[STANCE_BALANCE_MAX_ROW], rt[STANCE_BALANCE_MAX_ROW];
     double *ut = malloc((size_t)(n > 0 ? n : 1) * sizeof *ut);
     int *fr = malloc((size_t)(n > 0 ? n : 1) * sizeof *fr);
-    int it = 0, ok = -1, j;
+    double best = INFINITY;
+    int it = 0, ok = -1, j, stalled = 0;
     if (!ut || !fr || mrow < 0 || mrow > STANCE_BALANCE_MAX_ROW) {
         free(ut);
         free(fr);
@@ -132,6 +134,10 @@ int stance_balance_qp(int n, int mrow, const double *A, const double *b, const d
         double worst = qp_residual(n, mrow, A, b, u, res), slope = 0.0, alpha;
         int h;
         if (worst <= tol) { ok = 0; break; }
+        /* an infeasible problem: the dual rises without bound along a ray on which u no
+         * longer changes, and the residual stalls */
+        if (worst < best * (1.0 - 1e-9)) { best = worst; stalled = 0; }
+        else if (++stalled >= QP_STALL) break;
         if (!isfinite(worst) || qp_direction(n, mrow, A, w, fr, res, dir)) break;
         for (j = 0; j < mrow; j++) slope += res[j] * dir[j];
         if (!(slope > 0.0)) break;

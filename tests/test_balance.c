@@ -171,6 +171,7 @@ static void test_qp_degenerate(void)
 {
     double A[2 * 3] = { 1, 2, 3, 1, 2, 3 }, b[2] = { 2, 2 }, w[3] = { 1, 1, 1 };
     double lo[3] = { 0, 0, 0 }, hi[3] = { 1, 1, 1 }, u[3], u1[3];
+    int it;
     CHECK(stance_balance_qp(3, 2, A, b, w, NULL, lo, hi, 1e-12, u, NULL, NULL) == 0);
     CHECK(stance_balance_qp(3, 1, A, b, w, NULL, lo, hi, 1e-12, u1, NULL, NULL) == 0);
     CHECK_NEAR(u[0], u1[0], 1e-12);
@@ -179,7 +180,9 @@ static void test_qp_degenerate(void)
     b[1] = 2.5;                             /* the same row asking for another value */
     CHECK(stance_balance_qp(3, 2, A, b, w, NULL, lo, hi, 1e-9, u, NULL, NULL) == -1);
     b[0] = 6.5;                             /* beyond 1 + 2 + 3 with u <= 1 */
-    CHECK(stance_balance_qp(3, 1, A, b, w, NULL, lo, hi, 1e-9, u, NULL, NULL) == -1);
+    CHECK(stance_balance_qp(3, 1, A, b, w, NULL, lo, hi, 1e-9, u, NULL, &it) == -1);
+    CHECK_MSG(it < 50, "an infeasible problem took %d iterations to give up", it);
+    CHECK(u[0] == 1.0 && u[1] == 1.0 && u[2] == 1.0);   /* the nearest the box gets */
     b[0] = 6.0;                             /* exactly the corner u = 1 */
     CHECK(stance_balance_qp(3, 1, A, b, w, NULL, lo, hi, 1e-9, u, NULL, NULL) == 0);
     CHECK(u[0] == 1.0 && u[1] == 1.0 && u[2] == 1.0);
