@@ -392,3 +392,69 @@ done:
     free(d);
     return status;
 }
+
+/* Σ u² over the variables: each right/left pair once when symmetric */
+static double var_sumsq(const stance_balance_spec *spec, const stance_balance_report *rep)
+{
+    return spec->symmetric ? rep->sumsq / 2.0 : rep->sumsq;
+}
+
+/* balanced pattern nearest to c·base; 0 or -1 */
+static int solve_scaled(const stance_world *w, const stance_balance_spec *spec,
+                        const double *base, double c, double *u, stance_balance_report *rep,
+                        char *err, size_t errlen)
+{
+    stance_balance_spec sc = *spec;
+    double ref[STANCE_MAX_MTU];
+    int i;
+    for (i = 0; i < w->m->nmtu; i++) ref[i] = c * base[i];
+    sc.uref = ref;
+    return stance_balance_uff(w, &sc, u, rep, err, errlen);
+}
+
+int stance_balance_uff_norm(const stance_world *w, const stance_balance_spec *spec,
+                            double target, double *u, double *c_out,
+                            stance_balance_report *rep, char *err, size_t errlen)
+{
+    double base[STANCE_MAX_MTU], lo = 0.0, hi = 1.0, nlo, nhi;
+    stance_balance_report r;
+    int i, k;
+    for (i = 0; i < w->m->nmtu; i++) base[i] = spec->uref ? spec->uref[i] : 1.0;
+    if (solve_scaled(w, spec, base, 0.0, u, &r, err, errlen)) return -1;
+    nlo = var_sumsq(spec, &r);
+    if (target < nlo) {
+        set_err(err, errlen, "||u||^2 = %g is below the least a balanced pattern needs (%g)",
+                target, nlo);
+        return -1;
+    }
+    /* grow c until the norm passes the target (or balance becomes impossible) */
+    for (k = 0;; k++) {
+        char e[STANCE_ERR_MAX];
+        if (solve_scaled(w, spec, base, hi, u, &r, e, sizeof e)) {
+            set_err(err, errlen, "||u||^2 = %g is not reached: at reference scale %g: %s",
+                    target, hi, e);
+            return -1;
+        }
+        nhi = var_sumsq(spec, &r);
+        if (nhi >= target) break;
+        if (k == 30) {
+            set_err(err, errlen, "||u||^2 = %g is not reached (%g at reference scale %g)",
+                    target, nhi, hi);
+            return -1;
+        }
+        lo = hi;
+        nlo = nhi;
+        hi *= 2.0;
+    }
+    for (k = 0; k < 60 && hi - lo > 1e-12 * hi; k++) {
+        double mid = 0.5 * (lo + hi), n;
+        if (solve_scaled(w, spec, base, mid, u, &r, err, errlen)) return -1;
+        n = var_sumsq(spec, &r);
+        if (n < target) { lo = mid; nlo = n; } else { hi = mid; nhi = n; }
+    }
+    (void)nlo;
+    (void)nhi;
+    if (solve_scaled(w, spec, base, hi, u, rep ? rep : &r, err, errlen)) return -1;
+    if (c_out) *c_out = hi;
+    return 0;
+}

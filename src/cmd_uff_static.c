@@ -12,7 +12,7 @@
 static void usage(FILE *f)
 {
     fprintf(f,
-        "usage: stance uff-static -o FILE [--near UFF] [--min U] [--max U] [--per-muscle]\n"
+        "usage: stance uff-static -o FILE [--near UFF] [--norm X] [--min U] [--max U] [--per-muscle]\n"
         "                         [--model DIR] [--limits FILE] [--contact DIR] [--posture FILE]\n\n"
         "Static optimisation: the feed-forward activations u_ff whose muscle forces, with every\n"
         "fiber in static equilibrium, hold the posture at rest against gravity, the floor and\n"
@@ -23,6 +23,10 @@ static void usage(FILE *f)
         "which keeps UFF's co-contraction and removes its net torques.\n\n"
         "  -o FILE        the u_ff file to write (params/uff format; accepted by --uff)\n"
         "  --near UFF     reference u_ff (default: all zero)\n"
+        "  --norm X       co-contraction: the balanced pattern nearest to c UFF (or to c\n"
+        "                 times all ones without --near), c found by bisection such that\n"
+        "                 ||u_ff||^2 = X (over the muscle types; over the muscles with\n"
+        "                 --per-muscle)\n"
         "  --min U        lowest activation (default 0; never below a muscle's minimum\n"
         "                 activation, 0.01 in gait2392)\n"
         "  --max U        highest activation (default 1)\n"
@@ -79,7 +83,7 @@ int cmd_uff_static(int argc, char **argv)
     stance_balance_spec spec;
     stance_balance_report rep;
     stance_world *w = NULL;
-    double u[STANCE_MAX_MTU], uref[STANCE_MAX_MTU];
+    double u[STANCE_MAX_MTU], uref[STANCE_MAX_MTU], norm = 0.0, scale = 0.0;
     char err[STANCE_ERR_MAX], line[3][600];
     const char *comment[3];
     int i, status = STANCE_EXIT_INPUT;
@@ -90,7 +94,7 @@ int cmd_uff_static(int argc, char **argv)
         if (!strcmp(a, "--per-muscle")) { spec.symmetric = 0; continue; }
         if (strcmp(a, "--model") && strcmp(a, "--contact") && strcmp(a, "--posture")
             && strcmp(a, "--limits") && strcmp(a, "--near") && strcmp(a, "-o")
-            && strcmp(a, "--min") && strcmp(a, "--max")) {
+            && strcmp(a, "--min") && strcmp(a, "--max") && strcmp(a, "--norm")) {
             fprintf(stderr, WHO ": unknown option '%s'\n", a);
             usage(stderr);
             return STANCE_EXIT_USAGE;
@@ -110,6 +114,13 @@ int cmd_uff_static(int argc, char **argv)
             if (parse_unit(a, argv[++i], &spec.umin)) return STANCE_EXIT_USAGE;
         } else if (!strcmp(a, "--max")) {
             if (parse_unit(a, argv[++i], &spec.umax)) return STANCE_EXIT_USAGE;
+        } else if (!strcmp(a, "--norm")) {
+            char *end;
+            norm = strtod(argv[++i], &end);
+            if (*end || end == argv[i] || !(norm > 0.0 && norm < 1e6)) {
+                fprintf(stderr, WHO ": --norm: expected a positive number, got '%s'\n", argv[i]);
+                return STANCE_EXIT_USAGE;
+            }
         }
     }
     if (!out) {
@@ -130,17 +141,24 @@ int cmd_uff_static(int argc, char **argv)
         }
         spec.uref = uref;
     }
-    if (stance_balance_uff(w, &spec, u, &rep, err, sizeof err)) {
+    if (norm > 0.0 ? stance_balance_uff_norm(w, &spec, norm, u, &scale, &rep, err, sizeof err)
+                   : stance_balance_uff(w, &spec, u, &rep, err, sizeof err)) {
         fprintf(stderr, WHO ": %s\n", err);
         goto done;
     }
     print_report(w, &rep, u, spec.symmetric);
+    if (norm > 0.0) fprintf(stderr, "reference scale c = %.9g\n", scale);
     snprintf(line[0], sizeof line[0], "source: stance uff-static: static balance of %s "
              "(model %s, contact %s%s%s)", posture, model, contact, limits ? ", limits " : "",
              limits ? limits : "");
-    snprintf(line[1], sizeof line[1], "the %s pattern in [%g, %g] whose muscle forces hold the "
-             "posture at rest; %s", near ? "nearest" : "least-squares", spec.umin, spec.umax,
-             near ? near : "reference 0");
+    if (norm > 0.0)
+        snprintf(line[1], sizeof line[1], "the pattern in [%g, %g] whose muscle forces hold the "
+                 "posture at rest nearest to %.9g x %s (--norm %g)", spec.umin, spec.umax, scale,
+                 near ? near : "all ones", norm);
+    else
+        snprintf(line[1], sizeof line[1], "the %s pattern in [%g, %g] whose muscle forces hold "
+                 "the posture at rest; %s", near ? "nearest" : "least-squares", spec.umin,
+                 spec.umax, near ? near : "reference 0");
     snprintf(line[2], sizeof line[2], "||u_ff||^2 = %.6f (sum of squares over the muscle %s); "
              "joint torque residual %.2e N m", spec.symmetric ? rep.sumsq / 2.0 : rep.sumsq,
              spec.symmetric ? "types" : "s", rep.joint_residual);

@@ -27,6 +27,10 @@ expect 2 "unknown option" $S uff-static -o "$T/u.txt" --bogus
 expect 2 "expected a number in \[0, 1\]" $S uff-static -o "$T/u.txt" --min 2
 expect 2 "is above --max" $S uff-static -o "$T/u.txt" --min 0.5 --max 0.2
 expect 2 "needs a value" $S uff-static -o
+expect 2 "expected a positive number" $S uff-static -o "$T/u.txt" --norm -1
+expect 1 "below the least" $S uff-static -o "$T/u.txt" --norm 0.001
+expect 0 "reference scale c" $S uff-static -o "$T/n.txt" --norm 2
+grep -q "^# ||u_ff||^2 = 2.000000 " "$T/n.txt" && ok || bad "--norm 2 wrote $(grep '||u_ff||' "$T/n.txt")"
 expect 1 "$T/nomodel" $S uff-static -o "$T/u.txt" --model "$T/nomodel"
 expect 1 "$T/none.txt" $S uff-static -o "$T/u.txt" --near "$T/none.txt"
 expect 1 "fall short by" $S uff-static -o "$T/u.txt" --max 0.011

@@ -282,6 +282,26 @@ static void test_model(void)
     spec.symmetric = 0;
     CHECK(stance_balance_uff(w, &spec, up, &rep2, err, sizeof err) == 0);
     CHECK(rep2.sumsq <= rep.sumsq + 1e-12);
+    /* a prescribed co-contraction: ||u||^2 over the types as asked, still balanced */
+    spec.symmetric = 1;
+    {
+        double c = 0.0;
+        CHECK_MSG(stance_balance_uff_norm(w, &spec, 2.0, up, &c, &rep2, err, sizeof err) == 0,
+                  "%s", err);
+        CHECK_NEAR(rep2.sumsq / 2.0, 2.0, 1e-6);
+        CHECK(c > 0.0 && rep2.joint_residual <= 1e-6);
+        acc = initial_accel(w, up, &jacc);
+        /* larger forces: the equilibrium solves (1e-10 relative) leave more */
+        CHECK_MSG(acc >= 0 && acc < 1e-4, "max |qdd(0)| = %g at ||u||^2 = 2", acc);
+        spec.uref = eq7;
+        CHECK_MSG(stance_balance_uff_norm(w, &spec, 3.0, up, &c, &rep2, err, sizeof err) == 0,
+                  "%s", err);
+        CHECK_NEAR(rep2.sumsq / 2.0, 3.0, 1e-6);
+        CHECK(c > 1.0);    /* the Eq 7 candidate has 1.44: scaled up */
+        spec.uref = NULL;
+        CHECK(stance_balance_uff_norm(w, &spec, 0.01, up, &c, &rep2, err, sizeof err) == -1);
+        CHECK_MSG(strstr(err, "below the least") != NULL, "%s", err);
+    }
     /* too little activation allowed: an error naming the coordinates */
     spec.symmetric = 1;
     spec.umax = 0.011;

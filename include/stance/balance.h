@@ -88,4 +88,13 @@ void stance_balance_required(const stance_model *m, const stance_contact *c,
 int stance_balance_uff(const stance_world *w, const stance_balance_spec *spec, double *u,
                        stance_balance_report *rep, char *err, size_t errlen);
 
+/* The same with a prescribed co-contraction: the balanced pattern nearest to c·uref
+ * (uref = spec->uref, or all ones if NULL) with c >= 0 chosen by bisection so that
+ * Σ u² over the variables (the muscle types when symmetric) equals target. *c_out (may
+ * be NULL) gets c. Returns 0, or -1 with a message (target outside what balanced
+ * patterns reach). */
+int stance_balance_uff_norm(const stance_world *w, const stance_balance_spec *spec,
+                            double target, double *u, double *c_out,
+                            stance_balance_report *rep, char *err, size_t errlen);
+
 #endif
