@@ -8,6 +8,7 @@
 #include "check.h"
 #include "stance/balance.h"
 #include "stance/controller.h"
+#include "stance/limit.h"
 #include "stance/sim.h"
 
 #define MODEL70 "params/model/gait2392_70"
@@ -228,6 +229,46 @@ static double initial_accel(const stance_world *w, const double *u, double *join
     return worst;
 }
 
+/* the required generalized force, applied with the floor at rest, holds the skeleton
+ * still: forward dynamics by ABA (not the RNEA the requirement came from) */
+static void test_required(void)
+{
+    char err[STANCE_ERR_MAX];
+    stance_world *w = stance_world_load(MODEL70, "params/limits/demers2017.txt", "params/contact",
+                                        "params/posture/knee_limit.txt", err, sizeof err);
+    stance_data *d = calloc(1, sizeof *d);
+    double tau[STANCE_MAX_COORD], lim[STANCE_MAX_COORD], zero[STANCE_MAX_COORD], worst = 0.0, g = 0.0;
+    stance_plane pl;
+    int k;
+    double q[STANCE_MAX_COORD];
+    if (!w || !d) { CHECK_MSG(0, "%s", err); free(d); stance_world_free(w); return; }
+    /* the knees 2 degrees into the stops' transition (at the posture they touch it) */
+    memcpy(q, w->q0, sizeof q);
+    for (k = 0; k < w->m->nq; k++)
+        if (strstr(w->m->coord_name[w->m->dof_coord[k]], "knee_angle")) q[k] += 2.0 * 3.14159265358979323846 / 180.0;
+    stance_balance_required(w->m, w->contact, q, w->floor_y, d, tau);
+    stance_data_init(w->m, d);
+    memcpy(d->q, q, sizeof q);
+    stance_kinematics(w->m, d);
+    memset(d->fext, 0, sizeof d->fext);
+    memset(&pl, 0, sizeof pl);
+    pl.pos[1] = w->floor_y;
+    CHECK(stance_contact_apply(w->m, w->contact, &pl, d, NULL) == 0);
+    memset(lim, 0, sizeof lim);
+    memset(zero, 0, sizeof zero);
+    stance_limits_apply(w->m, q, zero, lim);
+    for (k = 0; k < w->m->nq; k++) {
+        d->tau[k] = tau[k] + lim[k];
+        g += fabs(lim[k]);
+    }
+    CHECK(stance_aba(w->m, d) == 0);
+    for (k = 0; k < w->m->nq; k++) if (fabs(d->qdd[k]) > worst) worst = fabs(d->qdd[k]);
+    CHECK_MSG(worst < 1e-6, "max |qdd| = %g under the required force", worst);
+    CHECK_MSG(g > 1.0, "the bent-back knees should load their stops (sum |tau_lim| = %g)", g);
+    free(d);
+    stance_world_free(w);
+}
+
 static void test_model(void)
 {
     char err[STANCE_ERR_MAX];
@@ -319,6 +360,7 @@ int main(void)
     test_qp_bruteforce();
     test_qp_kkt();
     test_qp_degenerate();
+    test_required();
     test_model();
     return check_report("test_balance");
 }
