@@ -27,9 +27,10 @@
  *
  * The quadratic programme (stance_balance_qp) is solved in its dual: for multipliers
  * λ the minimiser is u_i(λ) = clamp(r_i + (Aᵀλ)_i / w_i, lo_i, hi_i), the dual function
- * is concave and piecewise quadratic, and a semismooth Newton step with a backtracking
- * line search maximises it. Redundant equality rows (the left and right hip of a
- * symmetric pattern) are handled by a pseudo-inverse of the free-set Hessian. */
+ * is concave and piecewise quadratic, and semismooth Newton steps with an exact line
+ * search (bisection on the dual's slope) maximise it. Redundant equality rows (the left
+ * and right hip of a symmetric pattern) are handled by a pseudo-inverse of the free-set
+ * Hessian. An infeasible problem shows as a residual that stops decreasing. */
 #ifndef STANCE_BALANCE_H
 #define STANCE_BALANCE_H
 
