@@ -34,7 +34,7 @@ static void usage(FILE *f)
         "                       [--model DIR] [--limits FILE] [--contact DIR] [--posture FILE]\n"
         "                       [--rtol 1e-4] [--atol 1e-5] [--space gains|log]\n"
         "                       [--delay-feedback 0.04] [--delay-transmission 0.04]\n"
-        "                       [--stop-stood N] [--robust]\n\n"
+        "                       [--stop-stood N] [--robust] [--quiet-stance]\n\n"
         "CMA-ES (lambda candidates per generation, initial step sigma, bound gain >= 0) over\n"
         "the 22 PD gains (kp, kd of the 11 muscle groups) minimising J = 10000 J_fail + J_pos\n"
         "(Eqs 9-12) of a DURATION-second run whose floor translates 3 cm in 200 ms in\n"
@@ -54,6 +54,12 @@ static void usage(FILE *f)
         "atol halved, and its J is the worst of the three (stood only if all three stood):\n"
         "under delays a candidate can 'stand' by a chaotic fluke of one trajectory, which\n"
         "these variants expose (3x the simulations; not the paper's objective).\n\n"
+        "--quiet-stance: every candidate also runs without the perturbation, and its J is\n"
+        "the worst of the runs: the quiet stance must hold by itself. With a u_ff that\n"
+        "balances the posture (stance uff-static) the body starts at rest, so this run\n"
+        "tests the stability of the delayed loop about its equilibrium; a candidate that\n"
+        "stands only in a limit cycle entrained by the translation fails it. Combines with\n"
+        "--robust (not the paper's objective).\n\n"
         "Candidates run on N threads (default: all online processors); results are the same\n"
         "bits for any N. After every generation DIR/checkpoint.bin is replaced atomically\n"
         "(temp file, fsync, rename), then history.tsv, best.txt (+ groups.txt) and\n"
@@ -107,11 +113,11 @@ int cmd_optimize(int argc, char **argv)
     double stop_window = 100, stop_rel = 0.001, onset = 0.5, rtol = 1e-4, atol = 1e-5;
     double tau_fb = STANCE_OPT_TAU_FB, tau_trans = STANCE_OPT_TAU_TRANS, stop_stood = 0;
     unsigned long long seed = 1;
-    int have_dir = 0, resume = 0, quiet = 0, log_space = 0, robust = 0, i, status = STANCE_EXIT_INPUT, rc;
+    int have_dir = 0, resume = 0, quiet = 0, log_space = 0, robust = 0, still = 0, i, status = STANCE_EXIT_INPUT, rc;
     char err[STANCE_ERR_MAX], outbuf[600], stem[200], settings[2400];
     stance_world *w = NULL;
     stance_controller *base = NULL;
-    stance_sim *sim = NULL, *var[2] = { NULL, NULL };
+    stance_sim *sim = NULL, *var[3] = { NULL, NULL, NULL };
     stance_opt_config *cfg = NULL;
     stance_sim_settings st;
     stance_opt_summary sum;
@@ -125,6 +131,7 @@ int cmd_optimize(int argc, char **argv)
         if (!strcmp(a, "--resume")) { resume = 1; continue; }
         if (!strcmp(a, "--quiet")) { quiet = 1; continue; }
         if (!strcmp(a, "--robust")) { robust = 1; continue; }
+        if (!strcmp(a, "--quiet-stance")) { still = 1; continue; }
         if (!strcmp(a, "--space")) {
             if (i + 1 >= argc || (strcmp(argv[i + 1], "gains") && strcmp(argv[i + 1], "log"))) {
                 fprintf(stderr, WHO ": --space: expected gains or log\n");
@@ -249,6 +256,15 @@ int cmd_optimize(int argc, char **argv)
         cfg->variant[1] = var[1];
         cfg->nvariant = 2;
     }
+    if (still) {
+        /* the variant: no translation */
+        stance_sim_settings v = st;
+        v.perturbed = 0;
+        var[cfg->nvariant] = stance_world_sim(w, base, &v, err, sizeof err);
+        if (!var[cfg->nvariant]) { fprintf(stderr, WHO ": %s\n", err); goto done; }
+        cfg->variant[cfg->nvariant] = var[cfg->nvariant];
+        cfg->nvariant++;
+    }
     cfg->sim = sim;
     cfg->lambda = (int)lambda;
     cfg->sigma0 = sigma;
@@ -265,11 +281,12 @@ int cmd_optimize(int argc, char **argv)
     cfg->cancel = &stop_signal;
     snprintf(settings, sizeof settings, "--uff %s --direction %g --lambda %d --sigma %g --seed %llu "
              "--duration %g --onset %g --rtol %g --atol %g --model %s%s%s --contact %s --posture %s "
-             "--controller-template %s (start gains, groups); tau_fb %g tau_trans %g%s",
+             "--controller-template %s (start gains, groups); tau_fb %g tau_trans %g%s%s",
              uff_file, direction, cfg->lambda, sigma, seed, duration, onset, rtol, atol, model,
              limits ? " --limits " : "", limits ? limits : "",
              contact, posture, tmpl, base->tau_fb, base->tau_trans,
-             robust ? "; --robust (worst of: nominal, direction + 1 deg, tolerances / 2)" : "");
+             robust ? "; --robust (worst of: nominal, direction + 1 deg, tolerances / 2)" : "",
+             still ? "; --quiet-stance (and unperturbed)" : "");
     cfg->settings = settings;
 
     /* SIGINT / SIGTERM: stop starting candidates; a second signal acts as usual */
@@ -310,6 +327,7 @@ done:
     free(cfg);
     free(var[0]);
     free(var[1]);
+    free(var[2]);
     free(sim);
     free(base);
     stance_world_free(w);
