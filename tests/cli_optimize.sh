@@ -164,6 +164,17 @@ awk -F '\t' -v s="$sims" '$1 == "zero" && $2 == 300 && $3 == 8 { a = 1 } $1 == "
 "$S" optimize $Q --max-iter 1 --robust --quiet --out "$T/rb" >"$T/o" 2>&1 && ok || bad "optimize --robust: $(cat "$T/o")"
 grep -q "^evaluations 12$" "$T/rb/record.txt" && grep -q "settings .*--robust" "$T/rb/record.txt" && ok || bad "--robust: 12 simulations for lambda 4, recorded in the settings"
 "$S" optimize $Q --max-iter 4 --robust --resume --quiet --out "$T/a" >"$T/o" 2>&1; [ $? -eq 1 ] && grep -q "different settings" "$T/o" && ok || bad "--robust refuses a plain checkpoint: $(cat "$T/o")"
+# --quiet-stance: each candidate also runs unperturbed; J is the worst of the runs, as
+# `stance simulate` finds them with and without the translation
+"$S" optimize $Q --max-iter 1 --quiet-stance --quiet --out "$T/qs" >"$T/o" 2>&1 && ok || bad "optimize --quiet-stance: $(cat "$T/o")"
+grep -q "^evaluations 8$" "$T/qs/record.txt" && grep -q "settings .*--quiet-stance" "$T/qs/record.txt" && ok || bad "--quiet-stance: 8 simulations for lambda 4, recorded in the settings"
+jn=$("$S" simulate --controller "$T/qs/best.txt" --direction 300 --duration 0.3 --onset 0.1 --quiet | awk '{ print $10 }')
+ju=$("$S" simulate --controller "$T/qs/best.txt" --direction 300 --duration 0.3 --onset 0.1 --no-perturbation --quiet | awk '{ print $10 }')
+jb=$(awk '$1 == "best_j" { print $2 }' "$T/qs/record.txt")
+awk -v a="$jn" -v b="$ju" -v j="$jb" 'BEGIN { m = a > b ? a : b; d = j - m; if (d < 0) d = -d; exit !(a != "" && b != "" && a != b && d <= 1e-6 * m) }' \
+    && ok || bad "--quiet-stance: best J $jb is not the worst of nominal $jn and unperturbed $ju"
+"$S" optimize $Q --max-iter 1 --robust --quiet-stance --quiet --out "$T/rqs" >"$T/o" 2>&1 && grep -q "^evaluations 16$" "$T/rqs/record.txt" && ok || bad "--robust --quiet-stance: 16 simulations for lambda 4: $(cat "$T/o")"
+"$S" optimize $Q --max-iter 4 --quiet-stance --resume --quiet --out "$T/a" >"$T/o" 2>&1; [ $? -eq 1 ] && grep -q "different settings" "$T/o" && ok || bad "--quiet-stance refuses a plain checkpoint: $(cat "$T/o")"
 # --limits: recorded in the settings and hashed (a checkpoint made without the stops is
 # refused with them); a bad limits file is a clear error before any simulation
 "$S" optimize $Q --max-iter 4 --limits params/limits/demers2017.txt --resume --quiet --out "$T/a" >"$T/o" 2>&1; [ $? -eq 1 ] && grep -q "different settings" "$T/o" && ok || bad "--limits refuses a checkpoint made without: $(cat "$T/o")"
