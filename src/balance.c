@@ -131,8 +131,7 @@ int stance_balance_qp(int n, int mrow, const double *A, const double *b, const d
     memset(lam, 0, sizeof lam);
     qp_primal(n, mrow, A, w, r, lo, hi, lam, u, fr);
     for (it = 0; it < QP_MAX_ITER; it++) {
-        double worst = qp_residual(n, mrow, A, b, u, res), slope = 0.0, alpha;
-        int h;
+        double worst = qp_residual(n, mrow, A, b, u, res), slope = 0.0;
         if (worst <= tol) { ok = 0; break; }
         /* an infeasible problem: the dual rises without bound along a ray on which u no
          * longer changes, and the residual stalls */
@@ -145,9 +144,9 @@ int stance_balance_qp(int n, int mrow, const double *A, const double *b, const d
          * phi'(alpha) = (b - A u(lam + alpha dir)) . dir decreases; take alpha = 1 if the
          * slope is still >= 0 there, else bisect for its zero (slopes need no
          * differences of large dual values, so this holds to the last digits) */
-        alpha = 1.0;
         if (qp_slope(n, mrow, A, b, w, r, lo, hi, lam, dir, 1.0, lt, ut, fr, rt) < 0.0) {
             double a0 = 0.0, a1 = 1.0;
+            int h;
             for (h = 0; h < QP_BISECT; h++) {
                 double mid = 0.5 * (a0 + a1);
                 if (qp_slope(n, mrow, A, b, w, r, lo, hi, lam, dir, mid, lt, ut, fr, rt) >= 0.0)
@@ -155,9 +154,8 @@ int stance_balance_qp(int n, int mrow, const double *A, const double *b, const d
                 else
                     a1 = mid;
             }
-            alpha = a0;
-            if (!(alpha > 0.0)) break;
-            qp_slope(n, mrow, A, b, w, r, lo, hi, lam, dir, alpha, lt, ut, fr, rt);
+            if (!(a0 > 0.0)) break;
+            qp_slope(n, mrow, A, b, w, r, lo, hi, lam, dir, a0, lt, ut, fr, rt);
         }
         memcpy(lam, lt, (size_t)mrow * sizeof *lam);
         memcpy(u, ut, (size_t)n * sizeof *u);
@@ -314,7 +312,7 @@ int stance_balance_uff(const stance_world *w, const stance_balance_spec *spec, d
                        stance_balance_report *rep, char *err, size_t errlen)
 {
     const stance_model *m = w->m;
-    stance_balance_report local;
+    stance_balance_report local = { 0 };
     stance_balance_report *R = rep ? rep : &local;
     balance_problem P;
     stance_data *d = calloc(1, sizeof *d);
