@@ -11,7 +11,10 @@
 #    271 deg: a fluke, as the README says;
 #  - robust_270/best.txt (40 + 40 ms, --robust) stands at 270 deg, 271 deg and with the
 #    tolerances halved, its recorded J the worst of the three; and, as the README says,
-#    falls without the perturbation and with the onset moved to 0.51 s.
+#    falls without the perturbation and with the onset moved to 0.51 s;
+#  - ladder_n2.01_270's 20 + 20 ms rung (u_ff balanced by stance uff-static, --robust
+#    --quiet-stance) stands in its four runs with the worst J recorded, and is still:
+#    J_pos < 0.01 unperturbed, < 1 at 270 deg; it stands with the onset at 0.51 s too.
 # Prints "cli_knee_limit: N passed, N failed".
 cd "$(dirname "$0")/.." || exit 2
 S=${STANCE:-./bin/stance}
@@ -87,6 +90,24 @@ jmax=$(for f in r1 r2 r3; do field j "$T/$f"; done | awk 'NR == 1 || $1 > m { m 
 "$S" simulate --quiet --controller $R $LIM --onset 0.51 >"$T/r4" 2>&1
 [ "$(field stood "$T/r")$(field stood "$T/r4")" = 00 ] && ok \
     || bad "robust_270 was expected to fall unperturbed and with the onset at 0.51 s: $(cat "$T/r") | $(cat "$T/r4")"
+
+# ---- ladder_n2.01_270, the 20 + 20 ms rung (balanced u_ff, --robust --quiet-stance):
+# all four runs stand, J = the worst of them; a stance, not a swing: unperturbed the
+# joints stay put (J_pos < 0.01 rad s over 5 s) and the translation costs J_pos < 1
+# (robust_270's limit cycle: 8.4); and it stands with the onset 10 ms later
+G=$K/ladder_n2.01_270/stage_3_tau0.02/best.txt
+jrec=$(sed -n 's/^# J \([^ ]*\) .*/\1/p' $G)
+"$S" simulate --quiet --controller $G $LIM >"$T/g1" 2>"$T/e" && ok || bad "ladder 20 ms: $(cat "$T/e")"
+"$S" simulate --quiet --controller $G $LIM --direction 271 >"$T/g2" 2>&1
+"$S" simulate --quiet --controller $G $LIM --rtol 5e-05 --atol 5e-06 >"$T/g3" 2>&1
+"$S" simulate --quiet --controller $G $LIM --no-perturbation >"$T/g4" 2>&1
+"$S" simulate --quiet --controller $G $LIM --onset 0.51 >"$T/g5" 2>&1
+st="$(field stood "$T/g1")$(field stood "$T/g2")$(field stood "$T/g3")$(field stood "$T/g4")$(field stood "$T/g5")"
+jmax=$(for f in g1 g2 g3 g4; do field j "$T/$f"; done | awk 'NR == 1 || $1 > m { m = $1 } END { print m }')
+[ "$st" = 11111 ] && awk -v a="$jmax" -v b="$jrec" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(b != "" && d <= 1e-6 * b) }' && ok \
+    || bad "ladder 20 ms: expected to stand in all five runs with the worst J of four $jrec: stood $st, worst J $jmax"
+awk -v u="$(field j_pos "$T/g4")" -v p="$(field j_pos "$T/g1")" 'BEGIN { exit !(u != "" && u + 0 < 0.01 && p + 0 < 1) }' && ok \
+    || bad "ladder 20 ms: J_pos unperturbed $(field j_pos "$T/g4") (< 0.01 expected), at 270 deg $(field j_pos "$T/g1") (< 1)"
 
 echo "cli_knee_limit: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
