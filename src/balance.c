@@ -218,18 +218,6 @@ static double rest_force(const stance_muscle_params *p, double lmt, double a)
     return o.tendon_force;
 }
 
-/* the joint coordinates: every free one outside the pelvis's joint to ground (the rule
- * of stance_sim_prepare) */
-static int joint_rows(const stance_model *m, int *dof)
-{
-    int b, k, n = 0, pelvis_joint = -1;
-    for (b = 1; b < m->nbody; b++)
-        if (m->body_parent[b] == 0) pelvis_joint = b;
-    for (k = 0; k < m->nq; k++)
-        if (m->coord_joint[m->dof_coord[k]] != pelvis_joint) dof[n++] = k;
-    return n;
-}
-
 /* the problem at the posture, built once */
 typedef struct {
     int    nvar, var[STANCE_MAX_MTU];              /* variable of each muscle       */
@@ -323,7 +311,7 @@ int stance_balance_uff(const stance_world *w, const stance_balance_spec *spec, d
     memset(&P, 0, sizeof P);
     memset(uv, 0, sizeof uv);
     if (!d) { set_err(err, errlen, "out of memory"); return -1; }
-    nrow = R->njoint = joint_rows(m, R->joint_dof);
+    nrow = R->njoint = stance_joint_dofs(m, R->joint_dof);
     if (nrow > STANCE_BALANCE_MAX_ROW) {
         set_err(err, errlen, "%d joint coordinates: at most %d", nrow, STANCE_BALANCE_MAX_ROW);
         goto done;
@@ -414,15 +402,15 @@ int stance_balance_uff_norm(const stance_world *w, const stance_balance_spec *sp
                             double target, double *u, double *c_out,
                             stance_balance_report *rep, char *err, size_t errlen)
 {
-    double base[STANCE_MAX_MTU], lo = 0.0, hi = 1.0, nlo, nhi;
+    double base[STANCE_MAX_MTU], lo = 0.0, hi = 1.0, n;
     stance_balance_report r;
     int i, k;
     for (i = 0; i < w->m->nmtu; i++) base[i] = spec->uref ? spec->uref[i] : 1.0;
     if (solve_scaled(w, spec, base, 0.0, u, &r, err, errlen)) return -1;
-    nlo = var_sumsq(spec, &r);
-    if (target < nlo) {
+    n = var_sumsq(spec, &r);
+    if (target < n) {
         set_err(err, errlen, "||u||^2 = %g is below the least a balanced pattern needs (%g)",
-                target, nlo);
+                target, n);
         return -1;
     }
     /* grow c until the norm passes the target (or balance becomes impossible) */
@@ -433,25 +421,21 @@ int stance_balance_uff_norm(const stance_world *w, const stance_balance_spec *sp
                     target, hi, e);
             return -1;
         }
-        nhi = var_sumsq(spec, &r);
-        if (nhi >= target) break;
+        n = var_sumsq(spec, &r);
+        if (n >= target) break;
         if (k == 30) {
             set_err(err, errlen, "||u||^2 = %g is not reached (%g at reference scale %g)",
-                    target, nhi, hi);
+                    target, n, hi);
             return -1;
         }
         lo = hi;
-        nlo = nhi;
         hi *= 2.0;
     }
     for (k = 0; k < 60 && hi - lo > 1e-12 * hi; k++) {
-        double mid = 0.5 * (lo + hi), n;
+        double mid = 0.5 * (lo + hi);
         if (solve_scaled(w, spec, base, mid, u, &r, err, errlen)) return -1;
-        n = var_sumsq(spec, &r);
-        if (n < target) { lo = mid; nlo = n; } else { hi = mid; nhi = n; }
+        if (var_sumsq(spec, &r) < target) lo = mid; else hi = mid;
     }
-    (void)nlo;
-    (void)nhi;
     if (solve_scaled(w, spec, base, hi, u, rep ? rep : &r, err, errlen)) return -1;
     if (c_out) *c_out = hi;
     return 0;

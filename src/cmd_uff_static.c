@@ -53,7 +53,7 @@ static int parse_unit(const char *opt, const char *s, double *v)
 }
 
 static void print_report(const stance_world *w, const stance_balance_report *rep,
-                         const double *u, int symmetric)
+                         int symmetric)
 {
     const stance_model *m = w->m;
     int j;
@@ -72,7 +72,6 @@ static void print_report(const stance_world *w, const stance_balance_report *rep
             symmetric ? rep->sumsq / 2.0 : rep->sumsq,
             symmetric ? "sum over the muscle types" : "sum over the muscles",
             symmetric ? rep->dist2 / 2.0 : rep->dist2, rep->at_lower, rep->at_upper);
-    (void)u;
 }
 
 int cmd_uff_static(int argc, char **argv)
@@ -146,7 +145,7 @@ int cmd_uff_static(int argc, char **argv)
         fprintf(stderr, WHO ": %s\n", err);
         goto done;
     }
-    print_report(w, &rep, u, spec.symmetric);
+    print_report(w, &rep, spec.symmetric);
     if (norm > 0.0) fprintf(stderr, "reference scale c = %.9g\n", scale);
     snprintf(line[0], sizeof line[0], "source: stance uff-static: static balance of %s "
              "(model %s, contact %s%s%s)", posture, model, contact, limits ? ", limits " : "",

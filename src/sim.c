@@ -13,11 +13,21 @@
 /* smallest step the delay line is sized for; shorter steps only cost capacity */
 #define DELAY_H_SMALL 2e-5
 
+int stance_joint_dofs(const stance_model *m, int *dof)
+{
+    int b, k, n = 0, pelvis_joint = -1;
+    for (b = 1; b < m->nbody; b++)
+        if (m->body_parent[b] == 0) pelvis_joint = b;
+    for (k = 0; k < m->nq; k++)
+        if (m->coord_joint[m->dof_coord[k]] != pelvis_joint) dof[n++] = k;
+    return n;
+}
+
 int stance_sim_prepare(stance_sim *s, char *err, size_t errlen)
 {
     const stance_model *m = s->m;
     stance_data *d;
-    int i, k, pelvis_joint = -1;
+    int i;
     if (s->ctl.nmtu != m->nmtu) {
         snprintf(err, errlen, "the controller is for %d muscles, the model has %d",
                  s->ctl.nmtu, m->nmtu);
@@ -48,13 +58,8 @@ int stance_sim_prepare(stance_sim *s, char *err, size_t errlen)
     }
     s->tau = s->ctl.tau_fb + s->ctl.tau_trans;
     if (s->tau > 0 && (s->hmax <= 0 || s->hmax > s->tau)) s->hmax = s->tau;
-    /* J_pos runs over the joint coordinates: every free one outside the pelvis's joint
-     * to ground */
-    for (i = 1; i < m->nbody; i++)
-        if (m->body_parent[i] == 0) pelvis_joint = i;
-    s->njoint = 0;
-    for (k = 0; k < m->nq; k++)
-        if (m->coord_joint[m->dof_coord[k]] != pelvis_joint) s->joint_dof[s->njoint++] = k;
+    /* J_pos runs over the joint coordinates */
+    s->njoint = stance_joint_dofs(m, s->joint_dof);
     /* L0: the muscle-tendon lengths in the initial posture */
     d = calloc(1, sizeof *d);
     if (!d) {

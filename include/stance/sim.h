@@ -116,6 +116,10 @@ typedef struct stance_run {
  * controller must belong to s->m). Returns 0, or -1 with a message. */
 int stance_sim_prepare(stance_sim *s, char *err, size_t errlen);
 
+/* The joint coordinates: every free coordinate outside the joint of the pelvis (the
+ * body whose parent is ground). dof[] gets their indices in q; returns how many. */
+int stance_joint_dofs(const stance_model *m, int *dof);
+
 /* Allocate a run for s (NULL if out of memory); free with stance_run_free. */
 stance_run *stance_run_create(const stance_sim *s);
 void stance_run_free(stance_run *r);
