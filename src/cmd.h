@@ -20,6 +20,7 @@ int cmd_simulate(int argc, char **argv); /* src/cmd_simulate.c */
 int cmd_optimize(int argc, char **argv); /* src/cmd_optimize.c */
 int cmd_uff_candidates(int argc, char **argv); /* src/cmd_uff.c */
 int cmd_uff_static(int argc, char **argv); /* src/cmd_uff_static.c */
+int cmd_stability(int argc, char **argv); /* src/cmd_stability.c */
 int cmd_evaluate(int argc, char **argv); /* src/cmd_evaluate.c */
 int cmd_reproduce(int argc, char **argv); /* src/cmd_evaluate.c */
 int cmd_cmaes_bench(int argc, char **argv); /* src/cmd_cmaes_bench.c */

@@ -90,6 +90,16 @@ double stance_delay_newest(const stance_delay *d)
     return d->count ? time_at(d, d->count - 1) : -INFINITY;
 }
 
+void stance_delay_scale(stance_delay *d, const double *ref, double s)
+{
+    int k, j;
+    for (k = 0; k < d->count; k++) {
+        double *v = d->v + (size_t)slot(d, k) * (size_t)d->m;
+        for (j = 0; j < d->m; j++) v[j] = ref[j] + s * (v[j] - ref[j]);
+    }
+    for (j = 0; j < d->m; j++) d->v0[j] = ref[j] + s * (d->v0[j] - ref[j]);
+}
+
 int stance_delay_push(stance_delay *d, double t, const double *values)
 {
     int rc = STANCE_DELAY_OK, s;

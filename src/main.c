@@ -21,6 +21,7 @@ static const command commands[] = {
     { "optimize", cmd_optimize, "CMA-ES over the 22 PD gains for one u_ff and direction (parallel, resumable)" },
     { "uff-candidates", cmd_uff_candidates, "u_ff candidates from zero-delay runs on a (P, D) grid (Eq 7)" },
     { "uff-static", cmd_uff_static, "u_ff that holds the posture at rest (static optimisation)" },
+    { "stability", cmd_stability, "growth rate of quiet stance under the delayed loop (linear stability)" },
     { "evaluate", cmd_evaluate, "the paper's measures, Tables 1-2 and Figs 3B, 5, 6 (SVG) from a study folder" },
     { "reproduce", cmd_reproduce, "evaluate params/study/ and print the tables beside the paper's" },
     { "cmaes-bench", cmd_cmaes_bench, "run the built-in CMA-ES on a test function (sphere, ellipsoid, rosenbrock)" },

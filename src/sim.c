@@ -327,21 +327,27 @@ void stance_run_reset(stance_run *r)
     r->noutput = 0;
 }
 
+int stance_run_accept(stance_run *r, double t, const double *y)
+{
+    const stance_sim *s = r->s;
+    r->t = t;
+    if (y != r->y) memcpy(r->y, y, (size_t)s->ny * sizeof *y);
+    /* the delay line (and the objective) need only the kinematics and the muscle paths
+     * at the accepted state; a recorder gets a full evaluation (stance_run_sync) */
+    memcpy(r->d->q, y, (size_t)s->m->nq * sizeof *y);
+    memcpy(r->d->qd, y + s->m->nq, (size_t)s->m->nq * sizeof *y);
+    stance_kinematics(s->m, r->d);
+    stance_paths_eval(s->m, r->d, r->geom, r->lmt, r->vmt);
+    return push_delay(r);
+}
+
 /* after every accepted step: delay line, objective, fall test, recording */
 static int after_step(void *ctx, double t, const double *y)
 {
     stance_run *r = ctx;
     const stance_sim *s = r->s;
     double g, h;
-    r->t = t;
-    if (y != r->y) memcpy(r->y, y, (size_t)s->ny * sizeof *y);
-    /* the delay line and the objective need only the kinematics and the muscle paths
-     * at the accepted state; the recorder (below) gets a full evaluation */
-    memcpy(r->d->q, y, (size_t)s->m->nq * sizeof *y);
-    memcpy(r->d->qd, y + s->m->nq, (size_t)s->m->nq * sizeof *y);
-    stance_kinematics(s->m, r->d);
-    stance_paths_eval(s->m, r->d, r->geom, r->lmt, r->vmt);
-    if (push_delay(r)) return -1;
+    if (stance_run_accept(r, t, y)) return -1;
     /* J_pos by the trapezoidal rule over the accepted steps */
     g = jpos_integrand(s, y);
     r->jpos += 0.5 * (g + r->jpos_prev_integrand) * (t - r->t_prev);

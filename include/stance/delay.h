@@ -105,6 +105,12 @@ void stance_delay_free(stance_delay *d);
 /* forget every sample (a new run) */
 void stance_delay_clear(stance_delay *d);
 
+/* every stored value, and the history before the first sample, moved to
+ * ref + s (value - ref) (ref: m values). Reads are linear in the stored values, so
+ * afterwards every read gives ref + s (what it gave before - ref): the history of a
+ * deviation from ref, scaled (stability.h). */
+void stance_delay_scale(stance_delay *d, const double *ref, double s);
+
 /* store values (m) at time t (after the newest); the first push defines the history
  * before it. Returns STANCE_DELAY_OK, _ERR_ORDER (not stored) or _ERR_OVERFLOW. */
 int stance_delay_push(stance_delay *d, double t, const double *values);

@@ -132,6 +132,11 @@ void stance_run_reset(stance_run *r);
  * or -1 if a recorder failed. */
 int stance_run_simulate(stance_run *r, stance_result *res);
 
+/* Take (t, y) as the run's accepted state after a step: r->t, r->y, the kinematics and
+ * muscle paths of r->d, a sample in the delay line. Returns 0, or -1 if t is not after
+ * the delay line's newest sample. (stance_run_simulate's step hook calls it; so do
+ * other drivers of the run's integrator, e.g. stability.c.) */
+int stance_run_accept(stance_run *r, double t, const double *y);
 /* The derivative at (t, y) (the integrator's callback; ctx = the run). */
 int stance_sim_deriv(void *ctx, double t, const double *y, double *dydt);
 
