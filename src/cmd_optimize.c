@@ -34,7 +34,9 @@ static void usage(FILE *f)
         "                       [--model DIR] [--limits FILE] [--contact DIR] [--posture FILE]\n"
         "                       [--rtol 1e-4] [--atol 1e-5] [--space gains|log]\n"
         "                       [--delay-feedback 0.04] [--delay-transmission 0.04]\n"
-        "                       [--stop-stood N] [--robust] [--quiet-stance]\n\n"
+        "                       [--stop-stood N] [--robust] [--quiet-stance]\n"
+        "                       [--stability W | --stability-only] [--stability-target S]\n"
+        "                       [--stability-duration S]\n\n"
         "CMA-ES (lambda candidates per generation, initial step sigma, bound gain >= 0) over\n"
         "the 22 PD gains (kp, kd of the 11 muscle groups) minimising J = 10000 J_fail + J_pos\n"
         "(Eqs 9-12) of a DURATION-second run whose floor translates 3 cm in 200 ms in\n"
@@ -59,7 +61,17 @@ static void usage(FILE *f)
         "balances the posture (stance uff-static) the body starts at rest, so this run\n"
         "tests the stability of the delayed loop about its equilibrium; a candidate that\n"
         "stands only in a limit cycle entrained by the translation fails it. Combines with\n"
-        "--robust (not the paper's objective).\n\n"
+        "--robust (not the paper's objective).\n\n");
+    fprintf(f,
+        "--stability W: every candidate also gets the growth rate sigma (1/s) of the quiet\n"
+        "stance about its equilibrium (stance stability: the linearised delayed loop, a\n"
+        "--stability-duration S run [4] of a tiny deviation, renormalised), and\n"
+        "J += W max(0, sigma - TARGET); it stands only if also sigma <= TARGET [0].\n"
+        "--stability-only: J = sigma alone, no perturbed run: a search for gains that hold\n"
+        "the posture under the delays, as the start of one that also rejects the\n"
+        "perturbation; 'stands' means sigma <= TARGET. Both need a u_ff that balances the\n"
+        "posture (stance uff-static): checked on the start gains before the search, whose\n"
+        "rate is printed (not the paper's objective).\n\n"
         "Candidates run on N threads (default: all online processors); results are the same\n"
         "bits for any N. After every generation DIR/checkpoint.bin is replaced atomically\n"
         "(temp file, fsync, rename), then history.tsv, best.txt (+ groups.txt) and\n"
@@ -112,9 +124,12 @@ int cmd_optimize(int argc, char **argv)
     double direction = 0, lambda = 18, sigma = 0.005, max_iter = 1500, jobs = 0, duration = 5;
     double stop_window = 100, stop_rel = 0.001, onset = 0.5, rtol = 1e-4, atol = 1e-5;
     double tau_fb = STANCE_OPT_TAU_FB, tau_trans = STANCE_OPT_TAU_TRANS, stop_stood = 0;
+    double stab_weight = 0, stab_target = 0, stab_duration = 4;
+    int stab_only = 0, stab_on = 0;
+    stance_sim *stab_sim = NULL;
     unsigned long long seed = 1;
     int have_dir = 0, resume = 0, quiet = 0, log_space = 0, robust = 0, still = 0, i, status = STANCE_EXIT_INPUT, rc;
-    char err[STANCE_ERR_MAX], outbuf[600], stem[200], settings[2400];
+    char err[STANCE_ERR_MAX], outbuf[600], stem[200], settings[2400], stab_text[200];
     stance_world *w = NULL;
     stance_controller *base = NULL;
     stance_sim *sim = NULL, *var[3] = { NULL, NULL, NULL };
@@ -132,6 +147,7 @@ int cmd_optimize(int argc, char **argv)
         if (!strcmp(a, "--quiet")) { quiet = 1; continue; }
         if (!strcmp(a, "--robust")) { robust = 1; continue; }
         if (!strcmp(a, "--quiet-stance")) { still = 1; continue; }
+        if (!strcmp(a, "--stability-only")) { stab_only = 1; continue; }
         if (!strcmp(a, "--space")) {
             if (i + 1 >= argc || (strcmp(argv[i + 1], "gains") && strcmp(argv[i + 1], "log"))) {
                 fprintf(stderr, WHO ": --space: expected gains or log\n");
@@ -161,6 +177,9 @@ int cmd_optimize(int argc, char **argv)
         else if (!strcmp(a, "--delay-feedback")) num = &tau_fb;
         else if (!strcmp(a, "--delay-transmission")) num = &tau_trans;
         else if (!strcmp(a, "--stop-stood")) num = &stop_stood;
+        else if (!strcmp(a, "--stability")) { num = &stab_weight; stab_on = 1; }
+        else if (!strcmp(a, "--stability-target")) num = &stab_target;
+        else if (!strcmp(a, "--stability-duration")) num = &stab_duration;
         else if (strcmp(a, "--seed")) {
             fprintf(stderr, WHO ": unknown option '%s'\n", a);
             usage(stderr);
@@ -204,6 +223,12 @@ int cmd_optimize(int argc, char **argv)
         fprintf(stderr, WHO ": bad value: need integers lambda >= 2, max-iter >= 0, jobs >= 0 "
                 "(0: all processors), stop-window >= 0, stop-stood >= 0; sigma, duration, "
                 "rtol, atol > 0; stop-rel, onset >= 0; delays in [0, 1] s\n");
+        return STANCE_EXIT_USAGE;
+    }
+    if ((stab_only && stab_on) || !(stab_weight >= 0)
+        || !(stab_duration > 1 && stab_duration <= 100) || (stab_only && (robust || still))) {
+        fprintf(stderr, WHO ": --stability W needs W >= 0, --stability-duration S > 1 s (at "
+                "most 100); --stability-only excludes --stability, --robust and --quiet-stance\n");
         return STANCE_EXIT_USAGE;
     }
     if (!out) {
@@ -265,6 +290,37 @@ int cmd_optimize(int argc, char **argv)
         cfg->variant[cfg->nvariant] = var[cfg->nvariant];
         cfg->nvariant++;
     }
+    if (stab_only || stab_on) {
+        /* the unperturbed sim of the growth rate; the start gains must sit at an
+         * equilibrium (else every candidate would fail the same way: say so now) */
+        stance_sim_settings v = st;
+        stance_run *r0;
+        stance_stability *s0;
+        v.perturbed = 0;
+        stab_sim = stance_world_sim(w, base, &v, err, sizeof err);
+        if (!stab_sim) { fprintf(stderr, WHO ": %s\n", err); goto done; }
+        cfg->stab_mode = stab_only ? 2 : 1;
+        cfg->stab_weight = stab_only ? 0.0 : stab_weight;
+        cfg->stab_target = stab_target;
+        stance_growth_defaults(&cfg->stab_opts);
+        cfg->stab_opts.duration = stab_duration;
+        cfg->stab_sim = stab_sim;
+        r0 = stance_run_create(stab_sim);
+        s0 = malloc(sizeof *s0);
+        if (!r0 || !s0) {
+            fprintf(stderr, WHO ": out of memory\n");
+            stance_run_free(r0);
+            free(s0);
+            goto done;
+        }
+        rc = stance_stability_analyze(r0, &cfg->stab_opts, 1, 1e-3, s0, err, sizeof err);
+        if (!rc && !quiet)
+            fprintf(stderr, WHO ": start gains: growth rate %.4g 1/s (target %g)\n", s0->g.rate,
+                    stab_target);
+        stance_run_free(r0);
+        free(s0);
+        if (rc) { fprintf(stderr, WHO ": %s: %s\n", uff_file, err); goto done; }
+    }
     cfg->sim = sim;
     cfg->lambda = (int)lambda;
     cfg->sigma0 = sigma;
@@ -279,14 +335,21 @@ int cmd_optimize(int argc, char **argv)
     cfg->resume = resume;
     cfg->progress = quiet ? NULL : stderr;
     cfg->cancel = &stop_signal;
+    stab_text[0] = '\0';
+    if (stab_only)
+        snprintf(stab_text, sizeof stab_text, "; --stability-only (J = growth rate of the quiet "
+                 "stance over %g s) --stability-target %g", stab_duration, stab_target);
+    else if (stab_on)
+        snprintf(stab_text, sizeof stab_text, "; --stability %g --stability-target %g "
+                 "--stability-duration %g", stab_weight, stab_target, stab_duration);
     snprintf(settings, sizeof settings, "--uff %s --direction %g --lambda %d --sigma %g --seed %llu "
              "--duration %g --onset %g --rtol %g --atol %g --model %s%s%s --contact %s --posture %s "
-             "--controller-template %s (start gains, groups); tau_fb %g tau_trans %g%s%s",
+             "--controller-template %s (start gains, groups); tau_fb %g tau_trans %g%s%s%s",
              uff_file, direction, cfg->lambda, sigma, seed, duration, onset, rtol, atol, model,
              limits ? " --limits " : "", limits ? limits : "",
              contact, posture, tmpl, base->tau_fb, base->tau_trans,
              robust ? "; --robust (worst of: nominal, direction + 1 deg, tolerances / 2)" : "",
-             still ? "; --quiet-stance (and unperturbed)" : "");
+             still ? "; --quiet-stance (and unperturbed)" : "", stab_text);
     cfg->settings = settings;
 
     /* SIGINT / SIGTERM: stop starting candidates; a second signal acts as usual */
@@ -328,6 +391,7 @@ done:
     free(var[0]);
     free(var[1]);
     free(var[2]);
+    free(stab_sim);
     free(sim);
     free(base);
     stance_world_free(w);

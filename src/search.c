@@ -159,6 +159,26 @@ struct stance_pool {
     void *progress_ctx;
 };
 
+/* a stability job: the growth rate as the job's J */
+static void run_stability_job(stance_run *r, stance_job *j)
+{
+    stance_stability *st = malloc(sizeof *st);
+    char err[STANCE_ERR_MAX];
+    memset(&j->res, 0, sizeof j->res);
+    j->status = 0;
+    j->res.stood = 1;
+    j->res.t_fall = r->s->duration;
+    if (!st || stance_stability_analyze(r, j->stability, 1, 1e-3, st, err, sizeof err)) {
+        j->res.j = STANCE_OPT_RATE_FAILED;
+    } else {
+        j->res.j = st->g.rate;
+        j->res.steps = st->steps;
+        j->res.evaluations = st->evaluations;
+        j->res.wall_s = st->wall_s;
+    }
+    free(st);
+}
+
 /* one job on run r: its own controller and recorder, from the reset state */
 static void run_job(stance_run *r, stance_job *j)
 {
@@ -167,8 +187,12 @@ static void run_job(stance_run *r, stance_job *j)
     r->ctl = j->ctl;
     r->record = j->record;
     r->record_ctx = j->record_ctx;
-    stance_run_reset(r);
-    j->status = stance_run_simulate(r, &j->res);
+    if (j->stability) {
+        run_stability_job(r, j);
+    } else {
+        stance_run_reset(r);
+        j->status = stance_run_simulate(r, &j->res);
+    }
     j->done = 1;
     r->s = own;
     r->ctl = NULL;
@@ -810,6 +834,17 @@ uint64_t stance_opt_settings_hash(const stance_opt_config *c)
         fnv_u64(&f, (uint64_t)c->nvariant);
         for (i = 0; i < c->nvariant; i++) hash_sim(&f, c->variant[i]);
     }
+    if (c->stab_mode) {
+        fnv_str(&f, "stability");
+        fnv_u64(&f, (uint64_t)c->stab_mode);
+        fnv_f64(&f, c->stab_weight);
+        fnv_f64(&f, c->stab_target);
+        fnv_f64(&f, c->stab_opts.eps);
+        fnv_f64(&f, c->stab_opts.segment);
+        fnv_f64(&f, c->stab_opts.duration);
+        fnv_f64(&f, c->stab_opts.transient);
+        hash_sim(&f, c->stab_sim);
+    }
     return f.h;
 }
 
@@ -1270,6 +1305,7 @@ int stance_optimize(const stance_opt_config *c, stance_opt_summary *sum,
     stance_job *jobs = NULL;
     char reason[200] = "", e[STANCE_ERR_MAX];
     uint64_t hash;
+    int nrun;
     long resumed_from = 0, gen_session = 0;
     opt_totals prior = { 0, 0 };
     int i, k, status = STANCE_OPT_ERROR, lambda = c->lambda;
@@ -1302,6 +1338,23 @@ int stance_optimize(const stance_opt_config *c, stance_opt_summary *sum,
         if (!v || v->m != c->sim->m || v->ny != c->sim->ny || v->tau != c->sim->tau) {
             set_err(err, errlen, "robustness variant %d: not a sim of the same model, state and "
                     "delay", i + 1);
+            return STANCE_OPT_ERROR;
+        }
+    }
+    if (c->stab_mode) {
+        const stance_sim *v = c->stab_sim;
+        if (c->stab_mode < 0 || c->stab_mode > 2 || !v || v->m != c->sim->m || v->ny != c->sim->ny
+            || v->tau != c->sim->tau || v->pert.enabled) {
+            set_err(err, errlen, "stability: mode 1 or 2 and an unperturbed sim of the same "
+                    "model, state and delay");
+            return STANCE_OPT_ERROR;
+        }
+        if (c->stab_mode == 2 && c->nvariant) {
+            set_err(err, errlen, "stability alone (mode 2) takes no robustness variants");
+            return STANCE_OPT_ERROR;
+        }
+        if (!(c->stab_weight >= 0) || !isfinite(c->stab_target)) {
+            set_err(err, errlen, "stability: weight >= 0 and a finite target");
             return STANCE_OPT_ERROR;
         }
     }
@@ -1347,7 +1400,8 @@ int stance_optimize(const stance_opt_config *c, stance_opt_summary *sum,
     F = calloc((size_t)lambda, sizeof *F);
     tmp = calloc((size_t)lambda, sizeof *tmp);
     ctls = calloc((size_t)lambda, sizeof *ctls);
-    jobs = calloc((size_t)lambda * (size_t)(1 + c->nvariant), sizeof *jobs);
+    nrun = 1 + c->nvariant + (c->stab_mode == 1);
+    jobs = calloc((size_t)lambda * (size_t)nrun, sizeof *jobs);
     if (!pool) goto done;
     if (!X || !F || !tmp || !ctls || !jobs) { set_err(err, errlen, "out of memory"); goto done; }
     if (stance_groups_write(path.groups, c->sim->m, c->sim->ctl.group, err, errlen)) goto done;
@@ -1368,15 +1422,20 @@ int stance_optimize(const stance_opt_config *c, stance_opt_summary *sum,
             double g[STANCE_OPT_DIM];
             search_gains(c, X + (size_t)k * STANCE_OPT_DIM, g);
             stance_opt_controller(&c->sim->ctl, g, &ctls[k]);
-            /* job k: the nominal run; lambda + v lambda + k: variant v */
-            for (i = 0; i <= c->nvariant; i++) {
+            /* job k: the nominal run (mode 2: the growth rate); lambda + v lambda + k:
+             * variant v; last (mode 1): the growth rate */
+            for (i = 0; i < nrun; i++) {
                 stance_job *jb = &jobs[(size_t)i * (size_t)lambda + (size_t)k];
                 memset(jb, 0, sizeof *jb);
                 jb->ctl = &ctls[k];
-                jb->sim = i == 0 ? NULL : c->variant[i - 1];
+                jb->sim = i == 0 ? NULL : i <= c->nvariant ? c->variant[i - 1] : c->stab_sim;
+                if (c->stab_mode && i == (c->stab_mode == 2 ? 0 : nrun - 1)) {
+                    jb->sim = c->stab_sim;
+                    jb->stability = &c->stab_opts;
+                }
             }
         }
-        if (stance_pool_run(pool, jobs, lambda * (1 + c->nvariant), c->cancel, NULL, NULL)) {
+        if (stance_pool_run(pool, jobs, lambda * nrun, c->cancel, NULL, NULL)) {
             status = STANCE_OPT_INTERRUPTED;
             break;
         }
@@ -1388,6 +1447,13 @@ int stance_optimize(const stance_opt_config *c, stance_opt_summary *sum,
                 if (less_j(jobs[k].res.j, v->j)) jobs[k].res = *v;
                 jobs[k].res.stood = stood;
             }
+        for (k = 0; k < lambda && c->stab_mode; k++) {
+            double rate = c->stab_mode == 2 ? jobs[k].res.j
+                          : jobs[(size_t)(nrun - 1) * (size_t)lambda + (size_t)k].res.j;
+            if (c->stab_mode == 1 && rate > c->stab_target)
+                jobs[k].res.j += c->stab_weight * (rate - c->stab_target);
+            if (!(rate <= c->stab_target)) jobs[k].res.stood = 0;
+        }
         for (k = 0; k < lambda; k++) F[k] = jobs[k].res.j;
         if (stance_cmaes_tell(es, F) != STANCE_CMAES_OK) {
             set_err(err, errlen, "CMA-ES refused the costs");
@@ -1398,7 +1464,7 @@ int stance_optimize(const stance_opt_config *c, stance_opt_summary *sum,
         for (k = 1; k < lambda; k++)
             if (less_j(F[k], F[best])) best = k;
         for (k = 0; k < lambda; k++) g.nstood += jobs[k].res.stood ? 1u : 0u;
-        st.evals += lambda * (1 + c->nvariant);
+        st.evals += lambda * nrun;
         g.gen = (uint32_t)(st.ngen + 1);
         g.evals = (uint64_t)st.evals;
         g.best_j = F[best];

@@ -89,6 +89,7 @@
 #include <stdio.h>
 
 #include "stance/sim.h"
+#include "stance/stability.h"
 
 #define STANCE_OPT_DIM          (2 * STANCE_NGROUP)   /* kp[11] then kd[11]          */
 #define STANCE_OPT_CKPT_VERSION 1
@@ -156,6 +157,11 @@ typedef struct stance_job {
     const stance_controller *ctl;  /* the controller of this run; NULL: the sim's     */
     stance_record_fn record;       /* optional recorder (the sim's output_dt applies)  */
     void *record_ctx;
+    /* non-NULL: not a simulation but the growth rate of the quiet stance
+     * (stance_stability_analyze with these options, seed 1, max residual 1e-3) on sim,
+     * which must then be unperturbed; res.j = the rate (1/s; STANCE_OPT_RATE_FAILED if
+     * the deviation could not be integrated), res.stood = 1                            */
+    const stance_growth_opts *stability;
     /* out */
     int    done;                   /* 1: simulated; 0: not started (cancelled)         */
     int    status;                 /* stance_run_simulate's return (-1: recorder failed) */
@@ -216,12 +222,25 @@ typedef struct stance_opt_config {
      * in a variant. [0: none, the paper's objective]                                   */
     const stance_sim *variant[STANCE_OPT_MAXVAR];
     int      nvariant;
+    /* linear stability (stability.h): every candidate also gets the growth rate sigma
+     * of the quiet stance on stab_sim (unperturbed; same model, state and delays).
+     * stab_mode 1: J += stab_weight max(0, sigma - stab_target), and a candidate stands
+     * only if also sigma <= stab_target; stab_mode 2: J = sigma alone (no other run; no
+     * variants), standing = sigma <= stab_target: a search for gains that hold the
+     * posture, before one for gains that also reject the perturbation. [0: off]        */
+    int      stab_mode;
+    double   stab_weight, stab_target;
+    stance_growth_opts stab_opts;
+    const stance_sim *stab_sim;
     const char *settings;            /* one line describing the settings, written into
                                         best.txt and record.txt (keep it free of
                                         unhashed settings so resumed files match)        */
 } stance_opt_config;
 
 void stance_opt_config_default(stance_opt_config *c);
+
+/* res.j of a stability job whose deviation could not be integrated (a blow-up) */
+#define STANCE_OPT_RATE_FAILED 1000.0
 
 /* return values of stance_optimize */
 enum {
