@@ -65,7 +65,8 @@ static void usage(FILE *f)
     fprintf(f,
         "--stability W: every candidate also gets the growth rate sigma (1/s) of the quiet\n"
         "stance about its equilibrium (stance stability: the linearised delayed loop, a\n"
-        "--stability-duration S run [4] of a tiny deviation, renormalised), and\n"
+        "--stability-duration S run [8] of a tiny deviation, renormalised, the rate\n"
+        "averaged over its second half), and\n"
         "J += W max(0, sigma - TARGET); it stands only if also sigma <= TARGET [0].\n"
         "--stability-only: J = sigma alone, no perturbed run: a search for gains that hold\n"
         "the posture under the delays, as the start of one that also rejects the\n"
@@ -124,7 +125,7 @@ int cmd_optimize(int argc, char **argv)
     double direction = 0, lambda = 18, sigma = 0.005, max_iter = 1500, jobs = 0, duration = 5;
     double stop_window = 100, stop_rel = 0.001, onset = 0.5, rtol = 1e-4, atol = 1e-5;
     double tau_fb = STANCE_OPT_TAU_FB, tau_trans = STANCE_OPT_TAU_TRANS, stop_stood = 0;
-    double stab_weight = 0, stab_target = 0, stab_duration = 4;
+    double stab_weight = 0, stab_target = 0, stab_duration = 8;
     int stab_only = 0, stab_on = 0;
     stance_sim *stab_sim = NULL;
     unsigned long long seed = 1;
@@ -304,6 +305,7 @@ int cmd_optimize(int argc, char **argv)
         cfg->stab_target = stab_target;
         stance_growth_defaults(&cfg->stab_opts);
         cfg->stab_opts.duration = stab_duration;
+        cfg->stab_opts.transient = 0.5 * stab_duration;
         cfg->stab_sim = stab_sim;
         r0 = stance_run_create(stab_sim);
         s0 = malloc(sizeof *s0);

@@ -36,8 +36,8 @@ static void usage(FILE *f)
         "  --posture FILE     default params/posture/quiet_stance.txt\n"
         "  --eps X            deviation size (rad, rad with speeds x 0.1 s) [1e-6]\n"
         "  --segment S        time between renormalisations [0.1]\n"
-        "  --duration S       total time [4]\n"
-        "  --transient S      time before the rate is averaged [1]\n"
+        "  --duration S       total time [8]\n"
+        "  --transient S      time before the rate is averaged [half the duration]\n"
         "  --seed N           seed of the initial deviation (a random velocity) [1]\n"
         "  --max-residual X   largest |qdd| at t = 0 accepted as an equilibrium [1e-3]\n"
         "  --rtol X, --atol X tolerances of a normal run (the deviation's atol is\n"
@@ -121,6 +121,9 @@ static int parse_options(int argc, char **argv, options *o)
             }
         }
     }
+    for (i = 1; i < argc; i++)
+        if (!strcmp(argv[i], "--transient")) break;
+    if (i == argc) o->g.transient = 0.5 * o->g.duration;
     {
         const char *why = NULL;
         if (o->delay != -1.0 && !(o->delay >= 0)) why = "--delay must be >= 0";

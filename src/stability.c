@@ -32,8 +32,8 @@ void stance_growth_defaults(stance_growth_opts *o)
 {
     o->eps = 1e-6;
     o->segment = 0.1;
-    o->duration = 4.0;
-    o->transient = 1.0;
+    o->duration = 8.0;
+    o->transient = 4.0;
 }
 
 int stance_growth_rate(const stance_growth_ops *ops, void *ctx, const stance_growth_opts *o,
@@ -220,7 +220,10 @@ static void setup_integrator(stab_ctx *c, double eps)
     stance_integrator_reset_stats(it);
 }
 
-/* z = eps times a seeded random velocity of the measured coordinates */
+/* z = a seeded random position and velocity of the measured coordinates, of size eps.
+ * Both: a slow mode (the whole body leaning over the ankles) lives mostly in the
+ * positions, and a velocity kick alone excites it so weakly that it takes 5 s to
+ * emerge from the faster ones (session 5). */
 static void initial_deviation(stab_ctx *c, double eps, unsigned long seed)
 {
     uint64_t st = 0x9e3779b97f4a7c15ULL ^ (uint64_t)seed;
@@ -228,9 +231,12 @@ static void initial_deviation(stab_ctx *c, double eps, unsigned long seed)
     double nrm;
     if (!st) st = 1;
     memset(c->z, 0, (size_t)c->ny * sizeof *c->z);
-    for (k = 0; k < c->nmeasured; k++) c->z[c->nq + c->measured[k]] = uniform_pm1(&st);
+    for (k = 0; k < c->nmeasured; k++) {
+        c->z[c->measured[k]] = uniform_pm1(&st);
+        c->z[c->nq + c->measured[k]] = uniform_pm1(&st) / SPEED_WEIGHT;
+    }
     nrm = dev_norm(c);
-    for (k = 0; k < c->nmeasured; k++) c->z[c->nq + c->measured[k]] *= eps / nrm;
+    for (k = 0; k < c->ny; k++) c->z[k] *= eps / nrm;
 }
 
 static int alloc_ctx(stab_ctx *c, stance_run *r)

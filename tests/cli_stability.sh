@@ -29,7 +29,7 @@ expect 2 "unknown option" $S stability --bogus
 expect 2 "needs a value" $S stability --eps
 expect 2 "expected a number" $S stability --eps x
 expect 2 "--eps must be" $S stability --eps 1
-expect 2 "--transient must be" $S stability --transient 5
+expect 2 "--transient must be" $S stability --transient 9
 expect 2 "at most 4096" $S stability --segment 0.0001
 expect 2 "--seed must be" $S stability --seed 1.5
 expect 1 "$T/none.txt" $S stability --controller "$T/none.txt" $W

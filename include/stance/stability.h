@@ -51,9 +51,13 @@ typedef struct stance_growth_ops {
 typedef struct stance_growth_opts {
     double eps;        /* size of the deviation (in the norm of the callbacks) [1e-6]  */
     double segment;    /* time between renormalisations (s) [0.1]                      */
-    double duration;   /* total time (s) [4]                                           */
-    double transient;  /* time before the rate is averaged (s) [1]: the initial
-                          deviation is a mixture of modes, the leading one takes over */
+    double duration;   /* total time (s) [8]                                           */
+    double transient;  /* time before the rate is averaged (s) [4]: the initial
+                          deviation is a mixture of modes, the leading one takes over
+                          at the rate of the gap to the next one, which can be small
+                          (a lean mode at 2.28/s emerged only after 4.5 s over others
+                          at 1.5-2; with 4 s and 1 s CMA-ES learned to exploit the
+                          transient: 0.77 measured, 2.28 true)                       */
 } stance_growth_opts;
 
 typedef struct stance_growth {
