@@ -36,7 +36,7 @@ static void usage(FILE *f)
         "                       [--delay-feedback 0.04] [--delay-transmission 0.04]\n"
         "                       [--stop-stood N] [--robust] [--quiet-stance]\n"
         "                       [--stability W | --stability-only] [--stability-target S]\n"
-        "                       [--stability-duration S]\n\n"
+        "                       [--stability-duration S] [--stability-margin D]\n\n"
         "CMA-ES (lambda candidates per generation, initial step sigma, bound gain >= 0) over\n"
         "the 22 PD gains (kp, kd of the 11 muscle groups) minimising J = 10000 J_fail + J_pos\n"
         "(Eqs 9-12) of a DURATION-second run whose floor translates 3 cm in 200 ms in\n"
@@ -72,7 +72,9 @@ static void usage(FILE *f)
         "the posture under the delays, as the start of one that also rejects the\n"
         "perturbation; 'stands' means sigma <= TARGET. Both need a u_ff that balances the\n"
         "posture (stance uff-static): checked on the start gains before the search, whose\n"
-        "rate is printed (not the paper's objective).\n\n"
+        "rate is printed (not the paper's objective). --stability-margin D: sigma is the\n"
+        "larger of the rates with the delays and with both delays D longer (stable with a\n"
+        "margin, not at the edge of an oscillation a few ms more would set off).\n\n"
         "Candidates run on N threads (default: all online processors); results are the same\n"
         "bits for any N. After every generation DIR/checkpoint.bin is replaced atomically\n"
         "(temp file, fsync, rename), then history.tsv, best.txt (+ groups.txt) and\n"
@@ -125,12 +127,12 @@ int cmd_optimize(int argc, char **argv)
     double direction = 0, lambda = 18, sigma = 0.005, max_iter = 1500, jobs = 0, duration = 5;
     double stop_window = 100, stop_rel = 0.001, onset = 0.5, rtol = 1e-4, atol = 1e-5;
     double tau_fb = STANCE_OPT_TAU_FB, tau_trans = STANCE_OPT_TAU_TRANS, stop_stood = 0;
-    double stab_weight = 0, stab_target = 0, stab_duration = 8;
+    double stab_weight = 0, stab_target = 0, stab_duration = 8, stab_margin = 0;
     int stab_only = 0, stab_on = 0;
-    stance_sim *stab_sim = NULL;
+    stance_sim *stab_sim = NULL, *stab_msim = NULL;
     unsigned long long seed = 1;
     int have_dir = 0, resume = 0, quiet = 0, log_space = 0, robust = 0, still = 0, i, status = STANCE_EXIT_INPUT, rc;
-    char err[STANCE_ERR_MAX], outbuf[600], stem[200], settings[2400], stab_text[200];
+    char err[STANCE_ERR_MAX], outbuf[600], stem[200], settings[2400], stab_text[300], margin_text[100];
     stance_world *w = NULL;
     stance_controller *base = NULL;
     stance_sim *sim = NULL, *var[3] = { NULL, NULL, NULL };
@@ -181,6 +183,7 @@ int cmd_optimize(int argc, char **argv)
         else if (!strcmp(a, "--stability")) { num = &stab_weight; stab_on = 1; }
         else if (!strcmp(a, "--stability-target")) num = &stab_target;
         else if (!strcmp(a, "--stability-duration")) num = &stab_duration;
+        else if (!strcmp(a, "--stability-margin")) num = &stab_margin;
         else if (strcmp(a, "--seed")) {
             fprintf(stderr, WHO ": unknown option '%s'\n", a);
             usage(stderr);
@@ -227,9 +230,12 @@ int cmd_optimize(int argc, char **argv)
         return STANCE_EXIT_USAGE;
     }
     if ((stab_only && stab_on) || !(stab_weight >= 0)
-        || !(stab_duration > 1 && stab_duration <= 100) || (stab_only && (robust || still))) {
+        || !(stab_duration > 1 && stab_duration <= 100) || (stab_only && (robust || still))
+        || !(stab_margin >= 0 && stab_margin <= 0.5) || (stab_margin > 0 && !stab_only && !stab_on)) {
         fprintf(stderr, WHO ": --stability W needs W >= 0, --stability-duration S > 1 s (at "
-                "most 100); --stability-only excludes --stability, --robust and --quiet-stance\n");
+                "most 100), --stability-margin D in [0, 0.5] s with --stability or "
+                "--stability-only; --stability-only excludes --stability, --robust and "
+                "--quiet-stance\n");
         return STANCE_EXIT_USAGE;
     }
     if (!out) {
@@ -307,6 +313,18 @@ int cmd_optimize(int argc, char **argv)
         cfg->stab_opts.duration = stab_duration;
         cfg->stab_opts.transient = 0.5 * stab_duration;
         cfg->stab_sim = stab_sim;
+        if (stab_margin > 0) {
+            /* the same with tau_fb and tau_trans each longer by the margin */
+            stance_controller *mc = malloc(sizeof *mc);
+            if (!mc) { fprintf(stderr, WHO ": out of memory\n"); goto done; }
+            *mc = *base;
+            mc->tau_fb += stab_margin;
+            mc->tau_trans += stab_margin;
+            stab_msim = stance_world_sim(w, mc, &v, err, sizeof err);
+            free(mc);
+            if (!stab_msim) { fprintf(stderr, WHO ": %s\n", err); goto done; }
+            cfg->stab_margin_sim = stab_msim;
+        }
         r0 = stance_run_create(stab_sim);
         s0 = malloc(sizeof *s0);
         if (!r0 || !s0) {
@@ -338,12 +356,16 @@ int cmd_optimize(int argc, char **argv)
     cfg->progress = quiet ? NULL : stderr;
     cfg->cancel = &stop_signal;
     stab_text[0] = '\0';
+    margin_text[0] = '\0';
+    if (stab_margin > 0)
+        snprintf(margin_text, sizeof margin_text, " --stability-margin %g (the larger rate of "
+                 "tau and tau + %g s)", stab_margin, stab_margin);
     if (stab_only)
         snprintf(stab_text, sizeof stab_text, "; --stability-only (J = growth rate of the quiet "
-                 "stance over %g s) --stability-target %g", stab_duration, stab_target);
+                 "stance over %g s) --stability-target %g%s", stab_duration, stab_target, margin_text);
     else if (stab_on)
         snprintf(stab_text, sizeof stab_text, "; --stability %g --stability-target %g "
-                 "--stability-duration %g", stab_weight, stab_target, stab_duration);
+                 "--stability-duration %g%s", stab_weight, stab_target, stab_duration, margin_text);
     snprintf(settings, sizeof settings, "--uff %s --direction %g --lambda %d --sigma %g --seed %llu "
              "--duration %g --onset %g --rtol %g --atol %g --model %s%s%s --contact %s --posture %s "
              "--controller-template %s (start gains, groups); tau_fb %g tau_trans %g%s%s%s",
@@ -394,6 +416,7 @@ done:
     free(var[1]);
     free(var[2]);
     free(stab_sim);
+    free(stab_msim);
     free(sim);
     free(base);
     stance_world_free(w);

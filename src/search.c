@@ -159,16 +159,24 @@ struct stance_pool {
     void *progress_ctx;
 };
 
-/* a stability job: the growth rate as the job's J */
-static void run_stability_job(stance_run *r, stance_job *j)
+/* a stability job: the growth rate as the job's J. A sim of another delay than the
+ * run was made for (the delay margin) needs a delay line of its own: a run of its own,
+ * made for the job (a few MB, against a second of analysis). */
+static void run_stability_job(stance_run *r, const stance_sim *own, stance_job *j)
 {
     stance_stability *st = malloc(sizeof *st);
+    stance_run *tmp = NULL;
     char err[STANCE_ERR_MAX];
     memset(&j->res, 0, sizeof j->res);
     j->status = 0;
     j->res.stood = 1;
     j->res.t_fall = r->s->duration;
-    if (!st || stance_stability_analyze(r, j->stability, 1, 1e-3, st, err, sizeof err)) {
+    if (r->s->tau != own->tau) {
+        tmp = stance_run_create(r->s);
+        if (tmp) tmp->ctl = r->ctl;
+        r = tmp;
+    }
+    if (!st || !r || stance_stability_analyze(r, j->stability, 1, 1e-3, st, err, sizeof err)) {
         j->res.j = STANCE_OPT_RATE_FAILED;
     } else {
         j->res.j = st->g.rate;
@@ -176,6 +184,7 @@ static void run_stability_job(stance_run *r, stance_job *j)
         j->res.evaluations = st->evaluations;
         j->res.wall_s = st->wall_s;
     }
+    stance_run_free(tmp);
     free(st);
 }
 
@@ -188,7 +197,7 @@ static void run_job(stance_run *r, stance_job *j)
     r->record = j->record;
     r->record_ctx = j->record_ctx;
     if (j->stability) {
-        run_stability_job(r, j);
+        run_stability_job(r, own, j);
     } else {
         stance_run_reset(r);
         j->status = stance_run_simulate(r, &j->res);
@@ -844,6 +853,11 @@ uint64_t stance_opt_settings_hash(const stance_opt_config *c)
         fnv_f64(&f, c->stab_opts.duration);
         fnv_f64(&f, c->stab_opts.transient);
         hash_sim(&f, c->stab_sim);
+        if (c->stab_margin_sim) {
+            fnv_str(&f, "delay margin");
+            fnv_f64(&f, c->stab_margin_sim->tau);
+            hash_sim(&f, c->stab_margin_sim);
+        }
     }
     return f.h;
 }
@@ -1305,7 +1319,7 @@ int stance_optimize(const stance_opt_config *c, stance_opt_summary *sum,
     stance_job *jobs = NULL;
     char reason[200] = "", e[STANCE_ERR_MAX];
     uint64_t hash;
-    int nrun;
+    int nrun, stab_slot;
     long resumed_from = 0, gen_session = 0;
     opt_totals prior = { 0, 0 };
     int i, k, status = STANCE_OPT_ERROR, lambda = c->lambda;
@@ -1347,6 +1361,12 @@ int stance_optimize(const stance_opt_config *c, stance_opt_summary *sum,
             || v->tau != c->sim->tau || v->pert.enabled) {
             set_err(err, errlen, "stability: mode 1 or 2 and an unperturbed sim of the same "
                     "model, state and delay");
+            return STANCE_OPT_ERROR;
+        }
+        v = c->stab_margin_sim;
+        if (v && (v->m != c->sim->m || v->ny != c->sim->ny || v->pert.enabled)) {
+            set_err(err, errlen, "stability delay margin: an unperturbed sim of the same model "
+                    "and state");
             return STANCE_OPT_ERROR;
         }
         if (c->stab_mode == 2 && c->nvariant) {
@@ -1400,7 +1420,10 @@ int stance_optimize(const stance_opt_config *c, stance_opt_summary *sum,
     F = calloc((size_t)lambda, sizeof *F);
     tmp = calloc((size_t)lambda, sizeof *tmp);
     ctls = calloc((size_t)lambda, sizeof *ctls);
-    nrun = 1 + c->nvariant + (c->stab_mode == 1);
+    /* runs per candidate: nominal, variants, then (mode 1) the growth rate; mode 2: the
+     * growth rate in the nominal slot; either way the delay-margin rate right after it */
+    nrun = 1 + c->nvariant + (c->stab_mode == 1) + (c->stab_mode && c->stab_margin_sim);
+    stab_slot = c->stab_mode == 2 ? 0 : 1 + c->nvariant;
     jobs = calloc((size_t)lambda * (size_t)nrun, sizeof *jobs);
     if (!pool) goto done;
     if (!X || !F || !tmp || !ctls || !jobs) { set_err(err, errlen, "out of memory"); goto done; }
@@ -1429,8 +1452,8 @@ int stance_optimize(const stance_opt_config *c, stance_opt_summary *sum,
                 memset(jb, 0, sizeof *jb);
                 jb->ctl = &ctls[k];
                 jb->sim = i == 0 ? NULL : i <= c->nvariant ? c->variant[i - 1] : c->stab_sim;
-                if (c->stab_mode && i == (c->stab_mode == 2 ? 0 : nrun - 1)) {
-                    jb->sim = c->stab_sim;
+                if (c->stab_mode && (i == stab_slot || i == stab_slot + 1)) {
+                    jb->sim = i == stab_slot ? c->stab_sim : c->stab_margin_sim;
                     jb->stability = &c->stab_opts;
                 }
             }
@@ -1448,8 +1471,11 @@ int stance_optimize(const stance_opt_config *c, stance_opt_summary *sum,
                 jobs[k].res.stood = stood;
             }
         for (k = 0; k < lambda && c->stab_mode; k++) {
-            double rate = c->stab_mode == 2 ? jobs[k].res.j
-                          : jobs[(size_t)(nrun - 1) * (size_t)lambda + (size_t)k].res.j;
+            double rate = jobs[(size_t)stab_slot * (size_t)lambda + (size_t)k].res.j;
+            if (c->stab_margin_sim) {
+                double rm = jobs[(size_t)(stab_slot + 1) * (size_t)lambda + (size_t)k].res.j;
+                if (less_j(rate, rm)) rate = rm;
+            }
             if (c->stab_mode == 1 && rate > c->stab_target)
                 jobs[k].res.j += c->stab_weight * (rate - c->stab_target);
             if (!(rate <= c->stab_target)) jobs[k].res.stood = 0;

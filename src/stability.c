@@ -108,10 +108,10 @@ static int dev_deriv(void *ctx, double t, const double *z, double *dzdt)
 static int dev_accept(void *ctx, double t, const double *z)
 {
     stab_ctx *c = ctx;
-    int k;
     absolute_state(c, z);
     if (stance_run_accept(c->r, t, c->yabs)) { c->failed = 1; return -1; }
     if (t >= c->t_window) {
+        int k;
         for (k = 0; k < c->nmeasured; k++) {
             double v = z[c->measured[k]];
             int sg = v > 0 ? 1 : v < 0 ? -1 : 0;

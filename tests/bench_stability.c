@@ -18,7 +18,7 @@ int main(void)
     stance_sim_settings st;
     stance_growth_opts o;
     stance_stability *an = malloc(sizeof *an);
-    double delays[2] = { 0.0, 0.04 };
+    const double delays[2] = { 0.0, 0.04 };
     int k, rc = 1;
     if (!w || !an) { fprintf(stderr, "bench_stability: %s\n", w ? "out of memory" : err); goto out; }
     if (stance_controller_load("params/study/knee_limit/template_uniform_k3.txt", w->m, &c, err,

@@ -77,9 +77,8 @@ static double complex rightmost_root(double a, double b, double tau)
     for (i = 0; i <= 40; i++)
         for (j = 0; j <= 40; j++) {
             double complex l = (-4.0 + 0.2 * i) / tau + I * (0.5 * j) / tau;
-            double complex f = 0;
             for (k = 0; k < 100; k++) {
-                double complex e = cexp(-l * tau), df;
+                double complex e = cexp(-l * tau), df, f;
                 f = l - a - b * e;
                 df = 1.0 + b * tau * e;
                 if (cabs(df) < 1e-14) break;
@@ -199,7 +198,7 @@ static void test_delay_scale(void)
 /* ------------------------------------------------------------ the body */
 
 typedef struct {
-    int nq, n, dof[STANCE_MAX_COORD];
+    int nq;
     double t[64], q[64][STANCE_MAX_COORD];
     int nrow;
 } trace;

@@ -232,6 +232,10 @@ typedef struct stance_opt_config {
     double   stab_weight, stab_target;
     stance_growth_opts stab_opts;
     const stance_sim *stab_sim;
+    /* optional: a second unperturbed sim with longer delays; sigma is then the larger of
+     * the two rates (stable with a delay margin, so that the gains are not tuned to the
+     * edge of a fast oscillation that a few ms more delay sets off) [NULL]            */
+    const stance_sim *stab_margin_sim;
     const char *settings;            /* one line describing the settings, written into
                                         best.txt and record.txt (keep it free of
                                         unhashed settings so resumed files match)        */
