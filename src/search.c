@@ -1476,7 +1476,8 @@ int stance_optimize(const stance_opt_config *c, stance_opt_summary *sum,
                 double rm = jobs[(size_t)(stab_slot + 1) * (size_t)lambda + (size_t)k].res.j;
                 if (less_j(rate, rm)) rate = rm;
             }
-            if (c->stab_mode == 1 && rate > c->stab_target)
+            if (c->stab_mode == 2) jobs[k].res.j = rate;
+            else if (rate > c->stab_target)
                 jobs[k].res.j += c->stab_weight * (rate - c->stab_target);
             if (!(rate <= c->stab_target)) jobs[k].res.stood = 0;
         }

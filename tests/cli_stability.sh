@@ -76,13 +76,14 @@ awk -v j="$jb" -v r="$rb" -v n="$jn" 'BEGIN { p = r > 0 ? 100 * r : 0; d = j - (
     && ok || bad "--stability 100: best J $jb is not J $jn + 100 max(0, $rb)"
 grep -q "^best_stood 0$" "$T/sw/record.txt" && ok || bad "--stability: an unstable best candidate (rate $rb > target 0) counted as standing"
 # --stability-margin D: J is the larger rate of the delays and of the delays + D
-"$S" optimize $Q --max-iter 1 --stability-only --stability-duration 2 --stability-margin 0.01 --quiet --out "$T/sm" >"$T/o" 2>&1 && ok || bad "optimize --stability-margin: $(cat "$T/o")"
-grep -q "^evaluations 8$" "$T/sm/record.txt" && grep -q "settings .*--stability-margin 0.01" "$T/sm/record.txt" && ok || bad "--stability-margin: 2 rates per candidate, recorded in the settings"
+"$S" optimize $Q --max-iter 1 --stability-only --stability-duration 2 --stability-margin 0.1 --quiet --out "$T/sm" >"$T/o" 2>&1 && ok || bad "optimize --stability-margin: $(cat "$T/o")"
+grep -q "^evaluations 8$" "$T/sm/record.txt" && grep -q "settings .*--stability-margin 0.1" "$T/sm/record.txt" && ok || bad "--stability-margin: 2 rates per candidate, recorded in the settings"
 jb=$(awk '$1 == "best_j" { print $2 }' "$T/sm/record.txt")
 ra=$($S stability --controller "$T/sm/best.txt" $W --duration 2 --quiet | awk '{ print $2 }')
-rm=$($S stability --controller "$T/sm/best.txt" $W --duration 2 --delay 0.05 --quiet | awk '{ print $2 }')
-awk -v j="$jb" -v a="$ra" -v b="$rm" 'BEGIN { m = a > b ? a : b; d = j - m; if (d < 0) d = -d; exit !(j != "" && a != b && d <= 1e-5 * (m < 0 ? -m : m) + 1e-6) }' \
-    && ok || bad "--stability-margin: best J $jb is not the larger of $ra (40 ms) and $rm (50 ms)"
+rm=$($S stability --controller "$T/sm/best.txt" $W --duration 2 --delay 0.14 --quiet | awk '{ print $2 }')
+# 140 ms is the worse (so J is not just the 40 ms rate), and J is that one
+awk -v j="$jb" -v a="$ra" -v b="$rm" 'BEGIN { d = j - b; if (d < 0) d = -d; exit !(j != "" && b > a + 0.5 && d <= 1e-5 * (b < 0 ? -b : b) + 1e-6) }' \
+    && ok || bad "--stability-margin: best J $jb is not the larger of $ra (40 ms) and $rm (140 ms)"
 expect 2 "stability-margin D" $S optimize $Q --stability-margin 0.01 --out "$T/x"
 # settings are hashed: the checkpoint of one refuses the other
 "$S" optimize $Q --max-iter 3 --stability-only --stability-duration 3 --resume --quiet --out "$T/so" >"$T/o" 2>&1; [ $? -eq 1 ] && grep -q "different settings" "$T/o" && ok || bad "another --stability-duration resumed the checkpoint: $(cat "$T/o")"
