@@ -401,6 +401,5 @@ int main(void)
     test_delay_scale();
     test_body();
     test_errors();
-    printf("%d passed, %d failed\n", check_npass, check_nfail);
-    return check_nfail != 0;
+    return check_report("test_stability");
 }
