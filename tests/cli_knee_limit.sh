@@ -109,5 +109,29 @@ jmax=$(for f in g1 g2 g3 g4; do field j "$T/$f"; done | awk 'NR == 1 || $1 > m {
 awk -v u="$(field j_pos "$T/g4")" -v p="$(field j_pos "$T/g1")" 'BEGIN { exit !(u != "" && u + 0 < 0.01 && p + 0 < 1) }' && ok \
     || bad "ladder 20 ms: J_pos unperturbed $(field j_pos "$T/g4") (< 0.01 expected), at 270 deg $(field j_pos "$T/g1") (< 1)"
 
+# ---- session 5, growth rates (stance stability, 8 s): the 20 ms rung above is slowly
+# unstable (0.5 < sigma < 1.5); the stability ladder's best (stab_ladder/m10s) is, at
+# 20 ms, no worse (sigma < 1.2) and stands unperturbed still; the 30 ms controller of
+# stab_ladder/perturb_30 stands at 270 deg (J = its record's J minus the stability
+# penalty 100 sigma) and at 271 deg, but sigma > 2 (a limit cycle)
+rate() { "$S" stability --quiet $LIM "$@" | awk '{ print $2 }'; }
+rg=$(rate --controller $G)
+awk -v r="$rg" 'BEGIN { exit !(r != "" && r > 0.5 && r < 1.5) }' && ok || bad "ladder 20 ms: growth rate $rg, expected 0.5 .. 1.5"
+M=$K/stab_ladder/m10s/stage_1_tau0.02/best.txt
+rm20=$(rate --controller $M --delay 0.02)
+sed "s/^delay_feedback .*/delay_feedback 0.02/; s/^delay_transmission .*/delay_transmission 0.02/;
+     s#^groups .*#groups $PWD/$(dirname $M)/groups.txt#" $M > "$T/m20.txt"
+"$S" simulate --quiet $LIM --no-perturbation --controller "$T/m20.txt" >"$T/m1" 2>&1
+awk -v r="$rm20" -v s="$(field stood "$T/m1")" -v p="$(field j_pos "$T/m1")" 'BEGIN { exit !(r != "" && r < 1.2 && s == 1 && p + 0 < 0.01) }' && ok \
+    || bad "stab_ladder m10s at 20 ms: rate $rm20 (< 1.2), unperturbed $(cat "$T/m1")"
+P=$K/stab_ladder/perturb_30/best.txt
+rp=$(rate --controller $P)
+jp=$(sed -n 's/^# J \([^ ]*\) .*/\1/p' $P)
+"$S" simulate --quiet --controller $P $LIM >"$T/p1" 2>&1
+"$S" simulate --quiet --controller $P $LIM --direction 271 >"$T/p2" 2>&1
+awk -v r="$rp" -v j="$jp" -v n="$(field j "$T/p1")" -v s="$(field stood "$T/p1")$(field stood "$T/p2")" \
+    'BEGIN { d = j - (n + 100 * r); if (d < 0) d = -d; exit !(r != "" && r > 2 && s == "11" && d <= 1e-5 * j) }' && ok \
+    || bad "perturb_30: rate $rp (> 2), J $jp = J $(field j "$T/p1") + 100 rate, stood at 270/271: $(field stood "$T/p1")$(field stood "$T/p2")"
+
 echo "cli_knee_limit: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
