@@ -11,7 +11,7 @@
 #include "stance/stability.h"
 
 #define WHO "stance stability"
-#define NUM_OPT 10
+#define NUM_OPT 9
 
 static void usage(FILE *f)
 {
@@ -65,9 +65,9 @@ static int parse_options(int argc, char **argv, options *o)
 {
     static const char *const num_opt[NUM_OPT] = {
         "--delay", "--eps", "--segment", "--duration", "--transient", "--seed",
-        "--max-residual", "--rtol", "--atol", "--unused"
+        "--max-residual", "--rtol", "--atol"
     };
-    double *num_dst[NUM_OPT], seed = 1.0, unused = 0.0;
+    double *num_dst[NUM_OPT], seed = 1.0;
     int i, k;
     memset(o, 0, sizeof *o);
     o->model = "params/model/gait2392_70";
@@ -82,7 +82,6 @@ static int parse_options(int argc, char **argv, options *o)
     num_dst[0] = &o->delay; num_dst[1] = &o->g.eps; num_dst[2] = &o->g.segment;
     num_dst[3] = &o->g.duration; num_dst[4] = &o->g.transient; num_dst[5] = &seed;
     num_dst[6] = &o->max_residual; num_dst[7] = &o->rtol; num_dst[8] = &o->atol;
-    num_dst[9] = &unused;
     for (i = 1; i < argc; i++)
         if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
             usage(stdout);
@@ -97,9 +96,9 @@ static int parse_options(int argc, char **argv, options *o)
         else if (!strcmp(a, "--contact")) str = &o->contact;
         else if (!strcmp(a, "--controller")) str = &o->controller;
         else if (!strcmp(a, "--posture")) str = &o->posture;
-        for (k = 0; !str && k < NUM_OPT - 1; k++)
+        for (k = 0; !str && k < NUM_OPT; k++)
             if (!strcmp(a, num_opt[k])) break;
-        if (!str && k == NUM_OPT - 1) {
+        if (!str && k == NUM_OPT) {
             fprintf(stderr, WHO ": %s '%s'\n", a[0] == '-' ? "unknown option" : "unexpected argument", a);
             usage(stderr);
             return STANCE_EXIT_USAGE;

@@ -1451,7 +1451,7 @@ int stance_optimize(const stance_opt_config *c, stance_opt_summary *sum,
                 stance_job *jb = &jobs[(size_t)i * (size_t)lambda + (size_t)k];
                 memset(jb, 0, sizeof *jb);
                 jb->ctl = &ctls[k];
-                jb->sim = i == 0 ? NULL : i <= c->nvariant ? c->variant[i - 1] : c->stab_sim;
+                jb->sim = i == 0 || i > c->nvariant ? NULL : c->variant[i - 1];
                 if (c->stab_mode && (i == stab_slot || i == stab_slot + 1)) {
                     jb->sim = i == stab_slot ? c->stab_sim : c->stab_margin_sim;
                     jb->stability = &c->stab_opts;
