@@ -8,6 +8,10 @@
 #   DEST/<u_ff name>/<deg>/MIRROR                 for 120..240: "mirror of <deg'>"
 #   DEST/<u_ff name>/index.tsv                    direction, source, best_j, best_stood,
 #                                                 generations, stop_reason
+#   DEST/setup.txt                                a copy of ROOT/setup.txt if there is
+#                                                 one: the world (model, limits, contact,
+#                                                 posture) the gains were optimised under,
+#                                                 read by stance evaluate / reproduce
 # Mirroring: the paper optimises 270 300 330 0 30 60 90 and takes 120..240 as mirror
 # images (180 - deg). The controller of the mirrored direction is the same file: the
 # gains belong to groups shared by both sides and u_ff is one value per muscle type,
@@ -66,3 +70,7 @@ for u in "$root"/*/; do
     echo "merge_study.sh: $name -> $dest/$name ($(($(wc -l < "$idx") - 1)) directions)" >&2
 done
 [ $n -gt 0 ] || { echo "merge_study.sh: no <u_ff>/<deg>/best.txt under $root" >&2; exit 1; }
+if [ -f "$root/setup.txt" ]; then
+    cp "$root/setup.txt" "$dest/setup.txt.tmp" && mv "$dest/setup.txt.tmp" "$dest/setup.txt"
+    echo "merge_study.sh: $root/setup.txt -> $dest/setup.txt" >&2
+fi

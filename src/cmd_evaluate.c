@@ -39,6 +39,7 @@
 #include "stance/evaluate.h"
 #include "stance/model.h"
 #include "stance/search.h"
+#include "stance/setup.h"
 #include "stance/sim.h"
 #include "stance/svg.h"
 #include "xml.h"
@@ -93,6 +94,8 @@ typedef struct {
     const char *study, *out, *experiment, *model, *limits, *contact, *posture;
     double onset, duration, output_dt, rtol, atol;
     int jobs, quiet, robustness;
+    int given[STANCE_SETUP_NKEY];  /* --model, --limits, --contact, --posture given      */
+    stance_setup setup;            /* STUDY/setup.txt, if there is one                  */
 } options;
 
 static void usage_evaluate(FILE *f)
@@ -134,7 +137,11 @@ static void usage_evaluate(FILE *f)
         "                      reached onset + 0.27 s (the 270 deg fit: onset + 0.07 s).\n"
         "  --output-dt S       recording interval (default 0.001)\n"
         "  --rtol X, --atol X  integrator tolerances (default 1e-4, 1e-5)\n"
-        "  --model DIR, --limits FILE, --contact DIR, --posture FILE  as stance simulate\n"
+        "  --model DIR, --limits FILE, --contact DIR, --posture FILE  as stance simulate;\n"
+        "                      defaults from STUDY_DIR/setup.txt if there is one (the world\n"
+        "                      the controllers were optimised under: lines `model DIR`,\n"
+        "                      `limits FILE`, `contact DIR`, `posture FILE`, each optional;\n"
+        "                      an option given here replaces its line, with a note)\n"
         "  --robustness        run every controller twice more, unrecorded: with the\n"
         "                      direction + 1 deg and with rtol, atol halved; runs.csv gets\n"
         "                      stood and t_fall of both and 'robust' (1: all three stood).\n"
@@ -155,7 +162,9 @@ static void usage_reproduce(FILE *f)
         "Table 1, Fig 6B and Table 2 beside the values printed in Kaminishi et al. (2019),\n"
         "PLoS ONE 14(3): e0212613 (Tables 1 and 2, Fig 6B). If params/study/ holds no\n"
         "controllers yet it says so and exits 1: nothing is compared with numbers that were\n"
-        "not computed. --robustness: as stance evaluate.\n\n"
+        "not computed. --robustness: as stance evaluate. The world (model, limits,\n"
+        "contact, posture) is STUDY/setup.txt's if there is one (see stance evaluate\n"
+        "--help), else the defaults; the output's first lines name it.\n\n"
         "exit status: 0 success, 1 no study / bad input / write error, 2 usage error\n");
 }
 
@@ -169,6 +178,15 @@ static int parse_num(const char *who, const char *opt, const char *s, double *v)
         return -1;
     }
     return 0;
+}
+
+/* note which of the world's options (model, limits, contact, posture) the command line set */
+static void mark_world_option(options *o, const char **str)
+{
+    if (str == &o->model) o->given[STANCE_SETUP_MODEL] = 1;
+    else if (str == &o->limits) o->given[STANCE_SETUP_LIMITS] = 1;
+    else if (str == &o->contact) o->given[STANCE_SETUP_CONTACT] = 1;
+    else if (str == &o->posture) o->given[STANCE_SETUP_POSTURE] = 1;
 }
 
 /* parse argv (argv[0] the command); reproduce = 1 allows no positional argument.
@@ -230,6 +248,7 @@ static int parse_options(int argc, char **argv, options *o, int reproduce)
         i++;
         if (str) *str = argv[i];
         else if (parse_num(who, a, argv[i], num)) return STANCE_EXIT_USAGE;
+        mark_world_option(o, str);
     }
     if (reproduce && !o->study) o->study = "params/study";
     if (!o->study) {
@@ -411,6 +430,47 @@ static int is_dir(const char *p)
 {
     struct stat sb;
     return stat(p, &sb) == 0 && S_ISDIR(sb.st_mode);
+}
+
+/* STUDY/setup.txt: the world the study's controllers were optimised under, for each
+ * world option the command line left alone (a given option wins, with a note).
+ * Returns -1 to go on, else the exit status. */
+static int apply_setup(options *o, const char *who)
+{
+    char path[4096], err[STANCE_ERR_MAX];
+    const char **slot[STANCE_SETUP_NKEY];
+    int k, st;
+    slot[STANCE_SETUP_MODEL] = &o->model;
+    slot[STANCE_SETUP_LIMITS] = &o->limits;
+    slot[STANCE_SETUP_CONTACT] = &o->contact;
+    slot[STANCE_SETUP_POSTURE] = &o->posture;
+    if (!is_dir(o->study)) return -1;      /* evaluate() says what is wrong with it */
+    if (snprintf(path, sizeof path, "%s/setup.txt", o->study) >= (int)sizeof path) {
+        fprintf(stderr, "%s: %s: study path too long\n", who, o->study);
+        return STANCE_EXIT_INPUT;
+    }
+    st = stance_setup_read(path, &o->setup, err, sizeof err);
+    if (st < 0) {
+        fprintf(stderr, "%s: %s\n", who, err);
+        return STANCE_EXIT_INPUT;
+    }
+    for (k = 0; st == 0 && k < STANCE_SETUP_NKEY; k++) {
+        if (!o->setup.has[k]) continue;
+        if (!o->given[k]) *slot[k] = o->setup.path[k];
+        else if (strcmp(*slot[k], o->setup.path[k]))
+            fprintf(stderr, "%s: note: --%s %s replaces %s of %s\n", who,
+                    stance_setup_key(k), *slot[k], o->setup.path[k], path);
+    }
+    return -1;
+}
+
+/* the world a run uses, one line */
+static void print_world(FILE *f, const options *o)
+{
+    fprintf(f, "world: model %s, limits %s, contact %s, posture %s%s\n", o->model,
+            o->limits ? o->limits : "(the model folder's)", o->contact, o->posture,
+            o->setup.has[0] || o->setup.has[1] || o->setup.has[2] || o->setup.has[3]
+                ? " (study setup.txt)" : "");
 }
 
 static void dir_file(char *buf, size_t len, const char *study_dir, const char *uff, int k)
@@ -1518,6 +1578,12 @@ int cmd_evaluate(int argc, char **argv)
         fprintf(stderr, "stance evaluate: out of memory\n");
         return STANCE_EXIT_INPUT;
     }
+    st = apply_setup(&o, "stance evaluate");
+    if (st >= 0) {
+        free(R);
+        return st;
+    }
+    if (!o.quiet) print_world(stderr, &o);
     st = evaluate(&o, R, "stance evaluate");
     if (st == STANCE_EXIT_OK) st = print_all(R, 0);
     free(R);
@@ -1538,6 +1604,8 @@ int cmd_reproduce(int argc, char **argv)
         return STANCE_EXIT_INPUT;
     }
     if (!o.experiment && is_file(default_exp)) o.experiment = default_exp;
+    st = apply_setup(&o, "stance reproduce");
+    if (st >= 0) return st;
     R = calloc(1, sizeof *R);
     if (!R) {
         fprintf(stderr, "stance reproduce: out of memory\n");
@@ -1546,7 +1614,9 @@ int cmd_reproduce(int argc, char **argv)
     st = evaluate(&o, R, "stance reproduce");
     if (st == STANCE_EXIT_OK) {
         printf("Reproduction of Kaminishi et al. (2019), PLoS ONE 14(3): e0212613, from %s/ "
-               "(files in %s/)\n\n", o.study, o.out);
+               "(files in %s/)\n", o.study, o.out);
+        print_world(stdout, &o);
+        printf("\n");
         st = print_all(R, 1);
     }
     free(R);

@@ -8,7 +8,9 @@
 # similarities without an experiment file, and with a made-up experiment file (written
 # here, never shipped) a similarity of exactly 1 where the experimental vector is the
 # simulated one. Also: --jobs 1 and --jobs 2 give the same bytes; reproduce without a
-# study says so and exits 1.
+# study says so and exits 1; a study's setup.txt sets the world (the same bytes as the
+# options on the command line, which replace its lines with a note; bad lines refused
+# with file:line); scripts/merge_study.sh lays out a study, mirrors and copies setup.txt.
 # Prints "cli_evaluate: N passed, N failed".
 cd "$(dirname "$0")/.." || exit 2
 S=${STANCE:-./bin/stance}
@@ -133,6 +135,48 @@ for f in runs.csv responses.csv table1.csv fig6b.csv table2.csv fig5.csv fig6a.s
     cmp -s "$O3/$f" "$O4/$f" || { same=0; echo "  $f differs" >&2; }
 done
 [ $same -eq 1 ] && ok || bad "--jobs 1 and --jobs 2 write the same files"
+
+# ---- the study's setup.txt: the world its controllers were optimised under
+cp -R "$T/study" "$T/study_s"
+printf '# the world of this study\nposture params/posture/knee_locked.txt\nlimits params/limits/demers2017.txt\n' > "$T/study_s/setup.txt"
+"$S" evaluate "$T/study_s" --duration 0.8 --jobs 2 --out "$T/out_s" >/dev/null 2>"$T/stderr_s"; rc=$?
+[ $rc -eq 0 ] && ok || bad "evaluate with setup.txt: exit $rc ($(tail -n 3 "$T/stderr_s"))"
+grep -q "^world: model params/model/gait2392_70, limits params/limits/demers2017.txt, contact params/contact, posture params/posture/knee_locked.txt (study setup.txt)" "$T/stderr_s" \
+    && ok || bad "evaluate names the world of setup.txt ($(head -n 2 "$T/stderr_s"))"
+"$S" evaluate "$T/study" $FAST --jobs 2 --out "$T/out_x" --posture params/posture/knee_locked.txt --limits params/limits/demers2017.txt >/dev/null 2>&1
+for f in runs.csv responses.csv table2.csv; do
+    cmp -s "$T/out_s/$f" "$T/out_x/$f" && ok || bad "setup.txt gives the same $f as the options on the command line"
+done
+cmp -s "$T/out_s/runs.csv" "$O/runs.csv" && bad "setup.txt's world is not the default one (runs.csv equal)" || ok
+"$S" evaluate "$T/study_s" $FAST --jobs 2 --out "$T/out_o" --posture params/posture/quiet_stance.txt >/dev/null 2>"$T/stderr_o"
+grep -q "note: --posture params/posture/quiet_stance.txt replaces params/posture/knee_locked.txt of $T/study_s/setup.txt" "$T/stderr_o" \
+    && ok || bad "an option given replaces setup.txt's line, with a note ($(cat "$T/stderr_o"))"
+"$S" evaluate "$T/study" $FAST --jobs 2 --out "$T/out_l" --limits params/limits/demers2017.txt >/dev/null 2>&1
+cmp -s "$T/out_o/runs.csv" "$T/out_l/runs.csv" && ok || bad "--posture over setup.txt keeps setup.txt's limits"
+printf 'limits params/limits/demers2017.txt\nposter params/posture/knee_locked.txt\n' > "$T/study_s/setup.txt"
+"$S" evaluate "$T/study_s" $FAST --out "$T/out_b" >"$T/o" 2>&1; [ $? -eq 1 ] && grep -q "study_s/setup.txt:2: unknown key 'poster'" "$T/o" && [ ! -d "$T/out_b" ] \
+    && ok || bad "bad setup.txt: exit 1 naming file:line, nothing written ($(cat "$T/o"))"
+"$S" reproduce --study "$T/study_s" --out "$T/out_b" >"$T/o" 2>&1; [ $? -eq 1 ] && grep -q "setup.txt:2: unknown key" "$T/o" \
+    && ok || bad "reproduce: bad setup.txt: exit 1 naming file:line ($(cat "$T/o"))"
+printf 'posture %s/none.txt\n' "$T" > "$T/study_s/setup.txt"
+"$S" evaluate "$T/study_s" $FAST --out "$T/out_b" >"$T/o" 2>&1; [ $? -eq 1 ] && grep -q "$T/none.txt" "$T/o" \
+    && ok || bad "setup.txt naming a missing posture: exit 1 naming it ($(cat "$T/o"))"
+
+# ---- scripts/merge_study.sh: the layout above, the mirror, setup.txt carried over
+for d in 270 300; do
+    mkdir -p "$T/root/u1/$d"
+    cp "$T/study/aa_high/$d/best.txt" "$T/study/aa_high/$d/groups.txt" "$T/root/u1/$d/"
+    printf 'gen\tbest_j\n1\t5\n' > "$T/root/u1/$d/history.tsv"
+    printf 'best_j 5\nbest_stood 1\ngenerations 1\nstop_reason max-iter\n' > "$T/root/u1/$d/record.txt"
+done
+printf 'posture params/posture/knee_locked.txt\n' > "$T/root/setup.txt"
+sh scripts/merge_study.sh "$T/root" "$T/merged" 2>"$T/o"; rc=$?
+[ $rc -eq 0 ] && cmp -s "$T/root/u1/270/best.txt" "$T/merged/u1/270/best.txt" && [ ! -e "$T/merged/u1/270/MIRROR" ] \
+    && ok || bad "merge_study: exit $rc, best.txt copied, 270 is its own mirror ($(cat "$T/o"))"
+cmp -s "$T/root/u1/300/best.txt" "$T/merged/u1/240/best.txt" && grep -q "^mirror of 300" "$T/merged/u1/240/MIRROR" \
+    && [ ! -e "$T/merged/u1/240/record.txt" ] && ok || bad "merge_study: 240 is the mirror of 300"
+cmp -s "$T/root/setup.txt" "$T/merged/setup.txt" && ok || bad "merge_study: setup.txt copied"
+[ "$(awk -F '\t' '$1 == 270 { print $2, $3, $4 }' "$T/merged/u1/index.tsv")" = "optimized 5 1" ] && ok || bad "merge_study: index.tsv ($(cat "$T/merged/u1/index.tsv"))"
 
 echo "cli_evaluate: $pass passed, $fail failed"
 [ $fail -eq 0 ]

@@ -1,0 +1,37 @@
+/* stance — a study's setup file: the model, coordinate limits, contact and posture its
+ * controllers were optimised under, so that `stance evaluate` and `stance reproduce`
+ * re-simulate them on the same world without the user retyping the options.
+ *
+ * Format (params/README.md, "Study setup"): '#' comments; one line per key, each key at
+ * most once, one value each:
+ *     model   DIR     the model folder         (default params/model/gait2392_70)
+ *     limits  FILE    coordinate limits replacing the model folder's (default: the
+ *                     model folder's own)
+ *     contact DIR     the contact folder       (default params/contact)
+ *     posture FILE    the initial posture      (default params/posture/quiet_stance.txt)
+ * Paths are taken as written, relative to the working directory, as on the command line.
+ * A key that is absent keeps the default. */
+#ifndef STANCE_SETUP_H
+#define STANCE_SETUP_H
+
+#include <stddef.h>
+
+#define STANCE_SETUP_PATH 1024   /* longest path a setup line may hold, NUL included */
+
+enum { STANCE_SETUP_MODEL, STANCE_SETUP_LIMITS, STANCE_SETUP_CONTACT, STANCE_SETUP_POSTURE,
+       STANCE_SETUP_NKEY };
+
+typedef struct {
+    int  has[STANCE_SETUP_NKEY];                     /* the key was given          */
+    int  line[STANCE_SETUP_NKEY];                    /* where (for messages)       */
+    char path[STANCE_SETUP_NKEY][STANCE_SETUP_PATH]; /* its value                  */
+} stance_setup;
+
+/* The key's name in the file ("model", "limits", "contact", "posture"). */
+const char *stance_setup_key(int key);
+
+/* Read a setup file into s. Returns 0; 1 if the file does not exist (s all absent);
+ * -1 with "PATH:LINE: what was expected" in err. */
+int stance_setup_read(const char *path, stance_setup *s, char *err, size_t errlen);
+
+#endif

@@ -1,0 +1,61 @@
+/* A study's setup file (format in include/stance/setup.h). */
+#include "stance/setup.h"
+
+#include <string.h>
+
+#include "stance/textline.h"
+
+static const char *const key_name[STANCE_SETUP_NKEY] = { "model", "limits", "contact",
+                                                          "posture" };
+
+const char *stance_setup_key(int key)
+{
+    return key >= 0 && key < STANCE_SETUP_NKEY ? key_name[key] : "?";
+}
+
+static int key_of(const char *word)
+{
+    int k;
+    for (k = 0; k < STANCE_SETUP_NKEY; k++)
+        if (!strcmp(word, key_name[k])) return k;
+    return -1;
+}
+
+/* one "KEY VALUE" line into s */
+static int read_line(stance_tl_reader *r, stance_setup *s)
+{
+    int k = key_of(r->tok[0]);
+    if (k < 0)
+        return stance_tl_fail(r, "unknown key '%s': expected model, limits, contact or posture",
+                              r->tok[0]);
+    if (s->has[k])
+        return stance_tl_fail(r, "%s given twice (first on line %d)", key_name[k], s->line[k]);
+    if (r->ntok != 2)
+        return stance_tl_fail(r, "%s: expected one path (%s PATH), got %d fields", key_name[k],
+                              key_name[k], r->ntok - 1);
+    if (strlen(r->tok[1]) >= STANCE_SETUP_PATH)
+        return stance_tl_fail(r, "%s: path longer than %d characters", key_name[k],
+                              STANCE_SETUP_PATH - 1);
+    strcpy(s->path[k], r->tok[1]);
+    s->has[k] = 1;
+    s->line[k] = r->line;
+    return 0;
+}
+
+int stance_setup_read(const char *path, stance_setup *s, char *err, size_t errlen)
+{
+    stance_tl_reader r;
+    int st, got;
+    memset(s, 0, sizeof *s);
+    st = stance_tl_open(&r, path, STANCE_TL_MAXTOK, STANCE_TL_OPTIONAL, err, errlen);
+    if (st) {
+        stance_tl_close(&r);
+        return st;
+    }
+    while ((got = stance_tl_next(&r)) == 1)
+        if (read_line(&r, s)) break;
+    st = got == 0 ? 0 : -1;
+    stance_tl_close(&r);
+    if (st) memset(s->has, 0, sizeof s->has);
+    return st;
+}
