@@ -13,6 +13,7 @@
 
 #include "cmd.h"
 #include "stance/search.h"
+#include "stance/stiff.h"
 
 #define WHO "stance optimize"
 
@@ -32,7 +33,8 @@ static void usage(FILE *f)
         "                       [--quiet] [--controller-template FILE] [--duration 5]\n"
         "                       [--stop-window 100] [--stop-rel 0.001] [--onset 0.5]\n"
         "                       [--model DIR] [--limits FILE] [--contact DIR] [--posture FILE]\n"
-        "                       [--rtol 1e-4] [--atol 1e-5] [--space gains|log]\n"
+        "                       [--rtol 1e-4] [--atol 1e-5] [--method dopri5|ros2] [--step S]\n"
+        "                       [--space gains|log]\n"
         "                       [--delay-feedback 0.04] [--delay-transmission 0.04]\n"
         "                       [--stop-stood N] [--robust] [--quiet-stance]\n"
         "                       [--stability W | --stability-only] [--stability-target S]\n"
@@ -52,10 +54,15 @@ static void usage(FILE *f)
         "params/controller/zero-delay-p2d2.txt: the Eq 8 ratios x P = D = 2, our own ratios\n"
         "for this model (params/controller/README.md; the paper's printed ones are in\n"
         "zero-delay-p2d2-paper.txt).\n\n"
+        "--method ros2 [--step 0.001]: the linearly implicit Rosenbrock method with the\n"
+        "floor's stiffness and damping implicit (include/stance/stiff.h), fixed steps of S\n"
+        "instead of DOPRI5's error control: about 2x the simulations per second, at about\n"
+        "0.2-5 %% of J_pos (README, Integration); verify what it finds with DOPRI5.\n\n"
         "--robust: every candidate also runs with the direction + 1 deg and with rtol and\n"
-        "atol halved, and its J is the worst of the three (stood only if all three stood):\n"
-        "under delays a candidate can 'stand' by a chaotic fluke of one trajectory, which\n"
-        "these variants expose (3x the simulations; not the paper's objective).\n\n"
+        "atol halved (ros2: the step halved), and its J is the worst of the three (stood\n"
+        "only if all three stood): under delays a candidate can 'stand' by a chaotic fluke\n"
+        "of one trajectory, which these variants expose (3x the simulations; not the\n"
+        "paper's objective).\n\n"
         "--quiet-stance: every candidate also runs without the perturbation, and its J is\n"
         "the worst of the runs: the quiet stance must hold by itself. With a u_ff that\n"
         "balances the posture (stance uff-static) the body starts at rest, so this run\n"
@@ -128,11 +135,13 @@ int cmd_optimize(int argc, char **argv)
     double stop_window = 100, stop_rel = 0.001, onset = 0.5, rtol = 1e-4, atol = 1e-5;
     double tau_fb = STANCE_OPT_TAU_FB, tau_trans = STANCE_OPT_TAU_TRANS, stop_stood = 0;
     double stab_weight = 0, stab_target = 0, stab_duration = 8, stab_margin = 0;
-    int stab_only = 0, stab_on = 0;
+    int stab_only = 0, stab_on = 0, ros2 = 0;
+    double step = 0;
     stance_sim *stab_sim = NULL, *stab_msim = NULL;
     unsigned long long seed = 1;
     int have_dir = 0, resume = 0, quiet = 0, log_space = 0, robust = 0, still = 0, i, status = STANCE_EXIT_INPUT, rc;
     char err[STANCE_ERR_MAX], outbuf[600], stem[200], settings[2400], stab_text[300], margin_text[100];
+    char method_text[80];
     stance_world *w = NULL;
     stance_controller *base = NULL;
     stance_sim *sim = NULL, *var[3] = { NULL, NULL, NULL };
@@ -151,6 +160,14 @@ int cmd_optimize(int argc, char **argv)
         if (!strcmp(a, "--robust")) { robust = 1; continue; }
         if (!strcmp(a, "--quiet-stance")) { still = 1; continue; }
         if (!strcmp(a, "--stability-only")) { stab_only = 1; continue; }
+        if (!strcmp(a, "--method")) {
+            if (i + 1 >= argc || (strcmp(argv[i + 1], "dopri5") && strcmp(argv[i + 1], "ros2"))) {
+                fprintf(stderr, WHO ": --method: expected dopri5 or ros2\n");
+                return STANCE_EXIT_USAGE;
+            }
+            ros2 = !strcmp(argv[++i], "ros2");
+            continue;
+        }
         if (!strcmp(a, "--space")) {
             if (i + 1 >= argc || (strcmp(argv[i + 1], "gains") && strcmp(argv[i + 1], "log"))) {
                 fprintf(stderr, WHO ": --space: expected gains or log\n");
@@ -177,6 +194,7 @@ int cmd_optimize(int argc, char **argv)
         else if (!strcmp(a, "--onset")) num = &onset;
         else if (!strcmp(a, "--rtol")) num = &rtol;
         else if (!strcmp(a, "--atol")) num = &atol;
+        else if (!strcmp(a, "--step")) num = &step;
         else if (!strcmp(a, "--delay-feedback")) num = &tau_fb;
         else if (!strcmp(a, "--delay-transmission")) num = &tau_trans;
         else if (!strcmp(a, "--stop-stood")) num = &stop_stood;
@@ -229,6 +247,11 @@ int cmd_optimize(int argc, char **argv)
                 "rtol, atol > 0; stop-rel, onset >= 0; delays in [0, 1] s\n");
         return STANCE_EXIT_USAGE;
     }
+    if (ros2 && step == 0) step = STANCE_ROS2_STEP;
+    if (!(step >= 0 && step <= 0.01) || (step > 0 && !ros2)) {
+        fprintf(stderr, WHO ": --step S (in (0, 0.01] s) goes with --method ros2\n");
+        return STANCE_EXIT_USAGE;
+    }
     if ((stab_only && stab_on) || !(stab_weight >= 0)
         || !(stab_duration > 1 && stab_duration <= 100) || (stab_only && (robust || still))
         || !(stab_margin >= 0 && stab_margin <= 0.5) || (stab_margin > 0 && !stab_only && !stab_on)) {
@@ -271,6 +294,10 @@ int cmd_optimize(int argc, char **argv)
     st.onset = onset;
     st.rtol = rtol;
     st.atol = atol;
+    if (ros2) {
+        st.method = STANCE_INT_ROS2;
+        st.h = step;
+    }
     sim = stance_world_sim(w, base, &st, err, sizeof err);
     if (!sim) { fprintf(stderr, WHO ": %s\n", err); goto done; }
 
@@ -282,6 +309,7 @@ int cmd_optimize(int argc, char **argv)
         v = st;
         v.rtol = 0.5 * rtol;
         v.atol = 0.5 * atol;
+        if (ros2) v.h = 0.5 * step;     /* ROS2 steps fixed: half the step */
         var[1] = var[0] ? stance_world_sim(w, base, &v, err, sizeof err) : NULL;
         if (!var[1]) { fprintf(stderr, WHO ": %s\n", err); goto done; }
         cfg->variant[0] = var[0];
@@ -366,10 +394,12 @@ int cmd_optimize(int argc, char **argv)
     else if (stab_on)
         snprintf(stab_text, sizeof stab_text, "; --stability %g --stability-target %g "
                  "--stability-duration %g%s", stab_weight, stab_target, stab_duration, margin_text);
+    if (ros2) snprintf(method_text, sizeof method_text, "--method ros2 --step %g", step);
+    else snprintf(method_text, sizeof method_text, "--rtol %g --atol %g", rtol, atol);
     snprintf(settings, sizeof settings, "--uff %s --direction %g --lambda %d --sigma %g --seed %llu "
-             "--duration %g --onset %g --rtol %g --atol %g --model %s%s%s --contact %s --posture %s "
+             "--duration %g --onset %g %s --model %s%s%s --contact %s --posture %s "
              "--controller-template %s (start gains, groups); tau_fb %g tau_trans %g%s%s%s",
-             uff_file, direction, cfg->lambda, sigma, seed, duration, onset, rtol, atol, model,
+             uff_file, direction, cfg->lambda, sigma, seed, duration, onset, method_text, model,
              limits ? " --limits " : "", limits ? limits : "",
              contact, posture, tmpl, base->tau_fb, base->tau_trans,
              robust ? "; --robust (worst of: nominal, direction + 1 deg, tolerances / 2)" : "",

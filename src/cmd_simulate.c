@@ -33,6 +33,7 @@
 #include "stance/perturb.h"
 #include "stance/posture.h"
 #include "stance/sim.h"
+#include "stance/stiff.h"
 #include "stance/storage.h"
 
 #define WHO "stance simulate"
@@ -70,7 +71,7 @@ static void usage(FILE *f)
         "usage: stance simulate [--model DIR] [--limits FILE] [--contact DIR] [--controller FILE]\n"
         "                       [--posture FILE] [--direction DEG] [--onset S] [--duration S]\n"
         "                       [--no-perturbation] [--out DIR]\n"
-        "                       [--method dopri5|merson|rk4|euler|implicit] [--rtol X] [--atol X]\n"
+        "                       [--method dopri5|merson|ros2|rk4|euler|implicit] [--rtol X] [--atol X]\n"
         "                       [--hmax S] [--step S] [--output-dt S] [--quiet]\n\n"
         "One simulation of the perturbed stance (Kaminishi et al. 2019): the model stands in\n"
         "the posture of the posture file on a floor that translates 3 cm in 200 ms (Eq 6)\n"
@@ -90,12 +91,15 @@ static void usage(FILE *f)
         "  --duration S       simulated time T_simu (default 5)\n"
         "  --no-perturbation  the floor stays put\n"
         "  --method M         dopri5 (default, error-controlled), merson (error-controlled),\n"
+        "                     ros2 (linearly implicit Rosenbrock, order 2, the floor's\n"
+        "                     stiffness and damping implicit; fixed step, default 1 ms:\n"
+        "                     about 2x faster than dopri5, J_pos within 0.2-5 %%),\n"
         "                     rk4 or euler (semi-implicit; both fixed step), implicit\n"
         "                     (semi-implicit Euler with the contact's velocity dependence\n"
         "                     implicit: stable to 4 ms steps but first order)\n"
         "  --rtol X, --atol X error tolerances of dopri5/merson (default 1e-4, 1e-5)\n"
         "  --hmax S           largest step (default: none; always capped at the delay)\n"
-        "  --step S           fixed step of rk4/euler (default 1e-4), first trial step of\n"
+        "  --step S           fixed step of rk4/euler (default 1e-4) and ros2 (1e-3), first trial step of\n"
         "                     dopri5/merson (default 0: automatic)\n"
         "  --output-dt S      recording interval with --out (default 0.01; the integrator\n"
         "                     lands on these times)\n"
@@ -493,8 +497,9 @@ static int parse_options(int argc, char **argv, options *o)
             else if (!strcmp(v, "rk4")) o->method = STANCE_INT_RK4;
             else if (!strcmp(v, "euler")) o->method = STANCE_INT_EULER_SI;
             else if (!strcmp(v, "implicit")) o->method = STANCE_METHOD_IMPLICIT;
+            else if (!strcmp(v, "ros2")) o->method = STANCE_INT_ROS2;
             else {
-                fprintf(stderr, WHO ": --method: expected dopri5, merson, rk4, euler or implicit, got '%s'\n", v);
+                fprintf(stderr, WHO ": --method: expected dopri5, merson, ros2, rk4, euler or implicit, got '%s'\n", v);
                 return STANCE_EXIT_USAGE;
             }
         }
@@ -502,9 +507,9 @@ static int parse_options(int argc, char **argv, options *o)
     if (!o->controller) o->controller = controller_default();
     {
         const int fixed = o->method == STANCE_INT_RK4 || o->method == STANCE_INT_EULER_SI
-                          || o->method == STANCE_METHOD_IMPLICIT;
+                          || o->method == STANCE_METHOD_IMPLICIT || o->method == STANCE_INT_ROS2;
         const char *why = NULL;
-        if (fixed && !o->step_given) o->step = 1e-4;
+        if (fixed && !o->step_given) o->step = o->method == STANCE_INT_ROS2 ? STANCE_ROS2_STEP : 1e-4;
         if (!(o->duration > 0)) why = "--duration must be > 0";
         else if (!(o->onset >= 0)) why = "--onset must be >= 0";
         else if (!(o->rtol > 0)) why = "--rtol must be > 0";

@@ -1,5 +1,6 @@
 /* stance — ODE integration: semi-implicit Euler, RK4, Runge–Kutta–Merson, Dormand–Prince
- * 5(4), with error-controlled step size for the last two. See stance/integrator.h. */
+ * 5(4), the Rosenbrock W-method ROS2, with error-controlled step size for the last
+ * three. See stance/integrator.h. */
 #include <float.h>
 #include <math.h>
 #include <stdlib.h>
@@ -87,7 +88,7 @@ void stance_integrator_reset(stance_integrator *it)
 
 void stance_integrator_reset_stats(stance_integrator *it)
 {
-    it->naccept = it->nreject = it->nfailed_eval = it->nfev = 0;
+    it->naccept = it->nreject = it->nfailed_eval = it->nfev = it->nwprep = 0;
 }
 
 /* ---- evaluation ---------------------------------------------------------------- */
@@ -261,12 +262,59 @@ static int trial_dopri5(stance_integrator *it, double t, const double *y, double
     return 0;
 }
 
+#define ROS2_GAMMA (1.0 + 0.70710678118654752440)   /* 1 + 1/sqrt(2) */
+
+/* W solve in place; a failure counts like a failed evaluation at t */
+static int w_solve(stance_integrator *it, double t, double *v, int *hard)
+{
+    if (!it->w_solve) return 0;
+    if (it->w_solve(it->ctx, v) != 0) {
+        *hard = 0;
+        it->t_fail = t;
+        return STANCE_INT_FAIL_F;
+    }
+    return 0;
+}
+
+/* ROS2 (integrator.h); k[0] = f(t, y) on entry; k[1], k[2] the stages, k[3] df/dt;
+ * error estimate into ytmp */
+static int all_finite(int n, const double *v);
+
+static int trial_ros2(stance_integrator *it, double t, const double *y, double h, int *hard)
+{
+    double **k = it->k, *yt = it->ytmp, *yn = it->ynew, *k1 = k[1], *k2 = k[2], *ft = k[3];
+    const double gh = ROS2_GAMMA * h;
+    size_t bytes = (size_t)it->n * sizeof *y;
+    int i, n = it->n, rc;
+    memset(ft, 0, bytes);
+    if (it->w_prepare && it->w_solve) {
+        it->nwprep++;
+        if (it->w_prepare(it->ctx, t, y, gh, ft) != 0 || !all_finite(n, ft)) {
+            *hard = 0;
+            it->t_fail = t;
+            return STANCE_INT_FAIL_F;
+        }
+    }
+    for (i = 0; i < n; i++) k1[i] = k[0][i] + gh * ft[i];
+    if ((rc = w_solve(it, t, k1, hard))) return rc;
+    for (i = 0; i < n; i++) yt[i] = y[i] + h * k1[i];
+    if ((rc = eval(it, t + h, yt, k2, hard))) return rc;
+    for (i = 0; i < n; i++) k2[i] -= 2.0 * k1[i] + gh * ft[i];
+    if ((rc = w_solve(it, t + h, k2, hard))) return rc;
+    for (i = 0; i < n; i++) {
+        yn[i] = y[i] + h * (1.5 * k1[i] + 0.5 * k2[i]);
+        yt[i] = 0.5 * h * (k1[i] + k2[i]);
+    }
+    return 0;
+}
+
 static int trial(stance_integrator *it, double t, const double *y, double h, int *hard)
 {
     switch (it->method) {
     case STANCE_INT_EULER_SI: return trial_euler_si(it, t, y, h, hard);
     case STANCE_INT_RK4:      return trial_rk4(it, t, y, h, hard);
     case STANCE_INT_MERSON:   return trial_merson(it, t, y, h, hard);
+    case STANCE_INT_ROS2:     return trial_ros2(it, t, y, h, hard);
     default:                  return trial_dopri5(it, t, y, h, hard);
     }
 }
@@ -345,7 +393,8 @@ static int step_fixed(stance_integrator *it, double *t, double *y, double t_limi
      * less than two steps, share it between the two so no sliver step is left */
     if (remain <= h * (1.0 + 1e-8) && remain <= it->hmax) { h = remain; land = 1; }
     else if (remain < 2.0 * h) h = 0.5 * remain;
-    if (it->method == STANCE_INT_MERSON || it->method == STANCE_INT_DOPRI5)
+    if (it->method == STANCE_INT_MERSON || it->method == STANCE_INT_DOPRI5
+        || it->method == STANCE_INT_ROS2)
         if ((rc = first_stage(it, *t, y, &hard))) return fail(it, rc);
     if ((rc = trial(it, *t, y, h, &hard))) return fail(it, rc);
     tn = land ? t_limit : *t + h;
@@ -359,7 +408,8 @@ static int step_fixed(stance_integrator *it, double *t, double *y, double t_limi
 
 static int step_adaptive(stance_integrator *it, double *t, double *y, double t_limit)
 {
-    const int q = it->method == STANCE_INT_MERSON ? 3 : 4;   /* error-estimate order */
+    /* order of the error estimate */
+    const int q = it->method == STANCE_INT_MERSON ? 3 : it->method == STANCE_INT_ROS2 ? 1 : 4;
     const double expo = -1.0 / (q + 1);
     double t0 = *t, hmin, h, remain = t_limit - t0, fac;
     int hard = 0, rc, rejected = 0;
@@ -437,14 +487,15 @@ static int step_adaptive(stance_integrator *it, double *t, double *y, double t_l
 int stance_integrator_step(stance_integrator *it, double *t, double *y, double t_limit)
 {
     it->t_fail = NAN;
-    if (!it->f || it->method < STANCE_INT_EULER_SI || it->method > STANCE_INT_DOPRI5
+    if (!it->f || it->method < STANCE_INT_EULER_SI || it->method > STANCE_INT_ROS2
         || it->npos < 0 || it->npos > it->n || !(t_limit >= *t))
         return fail(it, STANCE_INT_FAIL_ARG);
     if (t_limit == *t) {
         it->status = STANCE_INT_OK;
         return STANCE_INT_OK;
     }
-    if (it->adaptive && (it->method == STANCE_INT_MERSON || it->method == STANCE_INT_DOPRI5))
+    if (it->adaptive && (it->method == STANCE_INT_MERSON || it->method == STANCE_INT_DOPRI5
+                         || it->method == STANCE_INT_ROS2))
         return step_adaptive(it, t, y, t_limit);
     return step_fixed(it, t, y, t_limit);
 }
@@ -520,6 +571,7 @@ const char *stance_integrator_method_name(int method)
     case STANCE_INT_RK4:      return "rk4";
     case STANCE_INT_MERSON:   return "merson";
     case STANCE_INT_DOPRI5:   return "dopri5";
+    case STANCE_INT_ROS2:     return "ros2";
     default:                  return "unknown";
     }
 }

@@ -3,6 +3,7 @@
 #include "stance/limit.h"
 
 #include "stance/spatial.h"
+#include "stance/stiff.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -56,6 +57,13 @@ int stance_sim_prepare(stance_sim *s, char *err, size_t errlen)
         }
         s->method = STANCE_INT_EULER_SI;
     }
+    /* ROS2's first-order error estimate lets the step grow into the explicit terms'
+     * stability limit before it sees trouble (measured, session 6): it runs with a
+     * fixed step, validated by convergence (tests/test_stiff.c) */
+    if (s->method == STANCE_INT_ROS2 && !(s->h > 0)) {
+        snprintf(err, errlen, "ros2 needs a fixed step h > 0");
+        return -1;
+    }
     s->tau = s->ctl.tau_fb + s->ctl.tau_trans;
     if (s->tau > 0 && (s->hmax <= 0 || s->hmax > s->tau)) s->hmax = s->tau;
     /* J_pos runs over the joint coordinates */
@@ -86,7 +94,9 @@ stance_run *stance_run_create(const stance_sim *s)
     r->it = stance_integrator_create(s->ny);
     if (s->tau > 0)
         r->delay = stance_delay_create(2 * s->m->nmtu, stance_delay_capacity(s->tau, DELAY_H_SMALL), s->tau);
-    if (!r->d || !r->geom || !r->y || !r->dydt || !r->it || (s->tau > 0 && !r->delay)) {
+    if (s->method == STANCE_INT_ROS2) r->stiff = stance_stiff_create(s);
+    if (!r->d || !r->geom || !r->y || !r->dydt || !r->it || (s->tau > 0 && !r->delay)
+        || (s->method == STANCE_INT_ROS2 && !r->stiff)) {
         stance_run_free(r);
         return NULL;
     }
@@ -102,6 +112,7 @@ void stance_run_free(stance_run *r)
     free(r->dydt);
     stance_integrator_free(r->it);
     stance_delay_free(r->delay);
+    stance_stiff_free(r->stiff);
     free(r);
 }
 
@@ -396,6 +407,8 @@ int stance_run_simulate(stance_run *r, stance_result *res)
     it->method = s->method;
     it->adaptive = (s->method == STANCE_INT_MERSON || s->method == STANCE_INT_DOPRI5);
     it->f = stance_sim_deriv;
+    it->w_prepare = r->stiff ? stance_stiff_prepare : NULL;
+    it->w_solve = r->stiff ? stance_stiff_solve : NULL;
     it->post_step = after_step;
     it->next_stop = next_stop;
     it->ctx = r;

@@ -20,6 +20,7 @@
 #include "stance/perturb.h"
 #include "stance/posture.h"
 #include "stance/sim.h"
+#include "stance/stiff.h"
 
 #define RUNS 7
 #define MIN_RUN_S 0.02     /* each timed run lasts at least this long */
@@ -178,6 +179,28 @@ int main(void)
            "  after each accepted step, for the delay line): %.3g us of wall time per evaluation\n",
            res.steps, res.rejected, res.evaluations,
            res.evaluations ? 1e6 * res.wall_s / (double)res.evaluations : 0.0);
+
+    /* the same run with ROS2 at its default fixed step (stiff.h) */
+    {
+        stance_run *r2;
+        stance_result res2;
+        s->method = STANCE_INT_ROS2;
+        s->h = STANCE_ROS2_STEP;
+        r2 = stance_run_create(s);
+        if (!r2) { fprintf(stderr, "bench_sim: out of memory\n"); goto done; }
+        stance_run_reset(r2);
+        stance_run_simulate(r2, &res2);
+        printf("  the same with ros2, fixed %g ms steps (the floor implicit): wall %.4g s, %.4g\n"
+               "  simulated s per wall s (%.2fx dopri5); %ld steps, %ld evaluations, %.3g us per step;\n"
+               "  J_pos %.6g vs %.6g, %s\n",
+               1e3 * STANCE_ROS2_STEP, res2.wall_s, res2.wall_s > 0 ? res2.t_end / res2.wall_s : 0.0,
+               res2.wall_s > 0 ? res.wall_s / res2.wall_s : 0.0, res2.steps, res2.evaluations,
+               res2.steps ? 1e6 * res2.wall_s / (double)res2.steps : 0.0, res2.j_pos, res.j_pos,
+               res2.stood ? "stood" : "fell");
+        stance_run_free(r2);
+        s->method = STANCE_INT_DOPRI5;
+        s->h = 0.0;
+    }
 
     /* the stages at the standing state */
     stance_run_reset(r);

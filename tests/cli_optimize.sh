@@ -182,5 +182,20 @@ awk -v a="$jn" -v b="$ju" -v j="$jb" 'BEGIN { m = a > b ? a : b; d = j - m; if (
 printf 'limit k knee_angle_r -120 -5 10 20 0.25 -1\n' >"$T/lim_bad.txt"
 "$S" uff-candidates --pmin 2 --pmax 2 --duration 0.1 --t1 0.05 --limits "$T/lim_bad.txt" --quiet --out "$T/ulim" >"$T/o" 2>&1; [ $? -eq 1 ] && grep -q "lim_bad.txt:1: limit: TRANSITION must be > 0" "$T/o" && ok || bad "uff-candidates --limits bad file: $(cat "$T/o")"
 "$S" optimize $Q --max-iter 1 --limits "$T/lim_bad.txt" --quiet --out "$T/limbad" >"$T/o" 2>&1; [ $? -eq 1 ] && grep -q "lim_bad.txt:1: limit: TRANSITION must be > 0" "$T/o" && ok || bad "optimize --limits bad file: $(cat "$T/o")"
+# --method ros2: fixed steps, named in the settings; best.txt's J reproduced by simulate
+"$S" optimize $Q --step 0.001 >"$T/o" 2>&1; [ $? -eq 2 ] && grep -q "goes with --method ros2" "$T/o" && ok || bad "--step without ros2: exit 2 ($(cat "$T/o"))"
+"$S" optimize $Q --method rk4 >"$T/o" 2>&1; [ $? -eq 2 ] && grep -q "expected dopri5 or ros2" "$T/o" && ok || bad "--method rk4: exit 2"
+"$S" optimize $Q --method ros2 --step 0.02 >"$T/o" 2>&1; [ $? -eq 2 ] && ok || bad "--step 0.02: exit 2"
+"$S" optimize $Q --max-iter 2 --jobs 2 --method ros2 --step 0.002 --quiet --out "$T/ros2" 2>"$T/e"; rc=$?
+[ $rc -eq 0 ] && grep -q -- "--method ros2 --step 0.002" "$T/ros2/best.txt" && ok || bad "optimize --method ros2: exit $rc, settings ($(cat "$T/e"))"
+"$S" simulate --controller "$T/ros2/best.txt" --direction 300 --duration 0.3 --onset 0.1 --method ros2 --step 0.002 >"$T/sim" 2>"$T/e"
+jr=$(awk '$1 == "best_j" { printf "%.6g", $2 }' "$T/ros2/record.txt")
+js=$(awk '{ for (i = 1; i < NF; i++) if ($i == "j") printf "%.6g", $(i + 1) }' "$T/sim")
+st=$(awk '{ for (i = 1; i < NF; i++) if ($i == "steps") print $(i + 1) }' "$T/sim")
+[ -n "$jr" ] && [ "$jr" = "$js" ] && [ "$st" = 150 ] && ok || bad "ros2 best.txt J: simulate $js ($st steps), record $jr"
+cmp -s "$T/ros2/checkpoint.bin" "$T/a/checkpoint.bin" && bad "ros2 and dopri5 searches have the same checkpoint" || ok
+"$S" optimize $Q --max-iter 3 --jobs 2 --method ros2 --step 0.002 --quiet --out "$T/ros2" --resume >"$T/o" 2>&1; [ $? -eq 0 ] && grep -q "^generations 3$" "$T/ros2/record.txt" && ok || bad "ros2 search resumes ($(cat "$T/o"))"
+"$S" optimize $Q --max-iter 4 --jobs 2 --quiet --out "$T/ros2" --resume >"$T/o" 2>&1; [ $? -eq 1 ] && ok || bad "resuming a ros2 search with dopri5 is refused (settings hash): $(cat "$T/o")"
+
 echo "cli_optimize: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

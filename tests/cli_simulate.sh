@@ -215,5 +215,12 @@ k0=$(col "$T/a/states.sto" /jointset/knee_r/knee_angle_r/value | tail -1)
 k1=$(col "$T/ld/states.sto" /jointset/knee_r/knee_angle_r/value | tail -1)
 awk -v a="$k0" -v b="$k1" 'BEGIN { exit !(b < a - 0.01) }' && ok || bad "the -5 deg knee stop did not flex the knee: $k0 without, $k1 with"
 
+# --method ros2: fixed 1 ms steps by default, two evaluations a step, --step 0 refused
+"$S" simulate --method ros2 --step 0 >"$T/o" 2>&1; [ $? -eq 2 ] && grep -q "step must be > 0" "$T/o" && ok || bad "ros2 --step 0: exit 2 ($(cat "$T/o"))"
+"$S" simulate --method ros2 --duration 0.2 --quiet >"$T/o" 2>&1; rc=$?
+[ $rc -eq 0 ] && grep -q "stood 1 .* steps 200 evaluations 40[0-9] " "$T/o" && ok || bad "ros2: 200 steps of 1 ms, ~2 evaluations each: exit $rc ($(cat "$T/o"))"
+"$S" simulate --method ros2 --step 0.0005 --duration 0.2 --quiet >"$T/o2" 2>&1
+grep -q " steps 400 " "$T/o2" && ok || bad "ros2 --step 0.0005: 400 steps ($(cat "$T/o2"))"
+
 echo "cli_simulate: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

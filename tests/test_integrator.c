@@ -7,7 +7,11 @@
  * phase; a NaN, a failing callback and a step-size underflow reported as statuses with
  * their time; bit-identical repeated runs and checkpoint/restore; the post-step hook
  * sees every accepted step; next_stop lands steps exactly; semi-implicit Euler keeps
- * the oscillator's energy bounded where explicit Euler does not. */
+ * the oscillator's energy bounded where explicit Euler does not. ROS2: order 2 with
+ * the exact, half and a wrong-sign Jacobian (a W-method); its stability function in
+ * closed form and L-stability; Prothero–Robinson at lambda h = 1e4 (on the solution with
+ * df/dt, off by O(h) without it, unstable without J); far fewer adaptive steps than
+ * DOPRI5 on a stiff problem; a failing w_prepare retried with h / 4. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -111,6 +115,9 @@ static void test_orders(void)
         { STANCE_INT_DOPRI5, P_DECAY, 5, 5 },
         { STANCE_INT_DOPRI5, P_OSC, 5, 5 },
         { STANCE_INT_DOPRI5, P_KEPLER, 200, 5 },
+        { STANCE_INT_ROS2, P_DECAY, 20, 2 },       /* no W callbacks: W = I */
+        { STANCE_INT_ROS2, P_OSC, 20, 2 },
+        { STANCE_INT_ROS2, P_KEPLER, 400, 2 },
     };
     static const char *pname[] = { "y'=-y", "oscillator", "kepler e=0.5" };
     size_t i;
@@ -579,6 +586,240 @@ static void test_symplectic(void)
            "semi-implicit %.3g\n", drift[0], drift[1]);
 }
 
+/* ---- ROS2 with a Jacobian -------------------------------------------------------- */
+
+/* the W callbacks of the tests: J = jscale times the finite-difference Jacobian of f
+ * (n <= 4), W = I - g J solved by Gaussian elimination with partial pivoting */
+typedef struct {
+    stance_ode_fn f;
+    int n, nprep, fail_prep, no_ft;
+    double jscale, jexact, W[16];   /* jexact != 0: the 1x1 J, exactly */
+} wctx;
+
+static int w_prepare_fd(void *ctx, double t, const double *y, double g, double *ft)
+{
+    wctx *c = ctx;
+    double f0[4], f1[4], yp[4], dt = 1e-7 * (fabs(t) > 1.0 ? fabs(t) : 1.0);
+    int i, j, n = c->n;
+    c->nprep++;
+    if (c->fail_prep > 0) { c->fail_prep--; return 1; }
+    if (c->jexact != 0.0) {
+        c->W[0] = 1.0 - g * c->jexact;
+        return 0;
+    }
+    c->f(NULL, t, y, f0);
+    if (!c->no_ft) {        /* df/dt, central difference */
+        c->f(NULL, t + dt, y, f1);
+        c->f(NULL, t - dt, y, yp);
+        for (i = 0; i < n; i++) ft[i] = (f1[i] - yp[i]) / (2.0 * dt);
+    }
+    for (j = 0; j < n; j++) {
+        double dh = 1e-7 * (fabs(y[j]) > 1.0 ? fabs(y[j]) : 1.0);
+        memcpy(yp, y, (size_t)n * sizeof *y);
+        yp[j] += dh;
+        c->f(NULL, t, yp, f1);
+        for (i = 0; i < n; i++)
+            c->W[n * i + j] = (i == j) - g * c->jscale * (f1[i] - f0[i]) / dh;
+    }
+    return 0;
+}
+
+static int w_solve_ge(void *ctx, double *v)
+{
+    wctx *c = ctx;
+    double A[16];
+    int i, j, k, n = c->n;
+    memcpy(A, c->W, sizeof A);
+    for (k = 0; k < n; k++) {
+        int p = k;
+        for (i = k + 1; i < n; i++) if (fabs(A[n * i + k]) > fabs(A[n * p + k])) p = i;
+        if (A[n * p + k] == 0.0) return 1;
+        if (p != k) {
+            double tmp;
+            for (j = 0; j < n; j++) { tmp = A[n * k + j]; A[n * k + j] = A[n * p + j]; A[n * p + j] = tmp; }
+            tmp = v[k]; v[k] = v[p]; v[p] = tmp;
+        }
+        for (i = k + 1; i < n; i++) {
+            double l = A[n * i + k] / A[n * k + k];
+            for (j = k; j < n; j++) A[n * i + j] -= l * A[n * k + j];
+            v[i] -= l * v[k];
+        }
+    }
+    for (i = n - 1; i >= 0; i--) {
+        double sum = v[i];
+        for (j = i + 1; j < n; j++) sum -= A[n * i + j] * v[j];
+        v[i] = sum / A[n * i + i];
+    }
+    return 0;
+}
+
+/* the derivative callbacks ignore ctx, so the W context can ride on it */
+static int f_kepler_c(void *ctx, double t, const double *y, double *dy)
+{
+    (void)ctx;
+    return f_kepler(NULL, t, y, dy);
+}
+
+static stance_integrator *ros2_create(int n, stance_ode_fn f, wctx *c, double jscale)
+{
+    stance_integrator *it = stance_integrator_create(n);
+    memset(c, 0, sizeof *c);
+    c->f = f;
+    c->n = n;
+    c->jscale = jscale;
+    if (!it) return NULL;
+    it->method = STANCE_INT_ROS2;
+    it->f = f;
+    it->ctx = c;
+    it->w_prepare = w_prepare_fd;
+    it->w_solve = w_solve_ge;
+    return it;
+}
+
+/* Kepler orbit over half a period in nstep fixed steps, J = jscale x the true one */
+static double ros2_kepler_error(double jscale, int nstep)
+{
+    wctx c;
+    stance_integrator *it = ros2_create(4, f_kepler_c, &c, jscale);
+    double y[4], ex[4], t = 0.0, e = 0.0;
+    int k, i, rc = STANCE_INT_OK;
+    if (!it) return NAN;
+    it->adaptive = 0;
+    it->h = PI / nstep;
+    kepler_start(y);
+    kepler_apo(ex);
+    for (k = 0; k < nstep && rc == STANCE_INT_OK; k++) rc = stance_integrator_step(it, &t, y, PI);
+    if (rc != STANCE_INT_OK || c.nprep != nstep) e = NAN;
+    else
+        for (i = 0; i < 4; i++) if (fabs(y[i] - ex[i]) > e) e = fabs(y[i] - ex[i]);
+    stance_integrator_free(it);
+    return e;
+}
+
+/* y' = -lambda (y - cos t) - sin t, y(0) = 1: the solution is cos t for every lambda */
+static double stiff_lambda;
+static int f_prothero(void *ctx, double t, const double *y, double *dy)
+{
+    (void)ctx;
+    dy[0] = -stiff_lambda * (y[0] - cos(t)) - sin(t);
+    return 0;
+}
+
+static void test_ros2(void)
+{
+    static const double scales[] = { 1.0, 0.5, -0.3 };
+    wctx c;
+    stance_integrator *it;
+    double y[1], t, z, R, gam = 1.0 + 1.0 / sqrt(2.0);
+    size_t i;
+    int k, rc;
+
+    /* a W-method: order 2 whatever J is (exact, half of it, of the wrong sign) */
+    for (i = 0; i < sizeof scales / sizeof scales[0]; i++) {
+        double e1 = ros2_kepler_error(scales[i], 400), e2 = ros2_kepler_error(scales[i], 800),
+               e3 = ros2_kepler_error(scales[i], 1600);
+        double p1 = log2(e1 / e2), p2 = log2(e2 / e3);
+        CHECK_MSG(fabs(p1 - 2.0) <= 0.3 && fabs(p2 - 2.0) <= 0.3,
+                  "ros2, J x %g, kepler: orders %.3f %.3f (errors %.3g %.3g %.3g)", scales[i],
+                  p1, p2, e1, e2, e3);
+        printf("order ros2 J x %4.1f kepler N=400,800,1600: errors %.3g %.3g %.3g -> order %.3f %.3f\n",
+               scales[i], e1, e2, e3, p1, p2);
+    }
+
+    /* one step of y' = lambda y with the exact J is the stability function
+     * R(z) = (1 + (1 - 2 gamma) z) / (1 - gamma z)^2 (gamma^2 - 2 gamma + 1/2 = 0): R -> 0
+     * as z -> -inf (L-stable) */
+    for (z = -0.5; z >= -1e8; z *= 10.0) {
+        it = ros2_create(1, f_decay, &c, 1.0);
+        if (!it) { CHECK(0); return; }
+        /* y' = -y with step h = -z and the exact J = -1: one step is R(z) */
+        c.jexact = -1.0;
+        it->adaptive = 0;
+        it->h = -z;
+        y[0] = 1.0;
+        t = 0.0;
+        rc = stance_integrator_step(it, &t, y, -z);
+        R = (1.0 + (1.0 - 2.0 * gam) * z) / ((1.0 - gam * z) * (1.0 - gam * z));
+        CHECK_MSG(rc == STANCE_INT_OK && fabs(y[0] - R) <= 1e-7 * (fabs(R) > 1e-6 ? fabs(R) : 1e-6),
+                  "ros2 stability function at z = %g: %.17g, expected %.17g", z, y[0], R);
+        if (z <= -1e6) CHECK_MSG(fabs(y[0]) < 1e-5, "ros2 not L-stable: R(%g) = %g", z, y[0]);
+        stance_integrator_free(it);
+    }
+
+    /* Prothero–Robinson, lambda = 1e6, to t = 2: fixed h = 0.01 (lambda h = 1e4) stays on
+     * cos t to O(h^2); without df/dt the stiff component is off by O(h); without the
+     * Jacobian the same steps blow up */
+    stiff_lambda = 1e6;
+    for (k = 0; k < 3; k++) {
+        int s;
+        it = ros2_create(1, f_prothero, &c, 1.0);
+        if (!it) { CHECK(0); return; }
+        if (k == 1) c.no_ft = 1;
+        if (k == 2) it->w_prepare = NULL;
+        it->adaptive = 0;
+        it->h = 0.01;
+        y[0] = 1.0;
+        t = 0.0;
+        rc = STANCE_INT_OK;
+        for (s = 0; s < 200 && rc == STANCE_INT_OK; s++) rc = stance_integrator_step(it, &t, y, 2.0);
+        if (k == 0)
+            CHECK_MSG(rc == STANCE_INT_OK && fabs(y[0] - cos(2.0)) < 1e-4,
+                      "ros2 on Prothero-Robinson: y(2) = %.9g, expected %.9g (rc %d)", y[0], cos(2.0), rc);
+        else if (k == 1)
+            CHECK_MSG(rc == STANCE_INT_OK && fabs(y[0] - cos(2.0)) > 1e-3,
+                      "ros2 without df/dt on Prothero-Robinson: y(2) = %.9g, expected off by O(h)", y[0]);
+        else
+            CHECK_MSG(rc != STANCE_INT_OK || !(fabs(y[0] - cos(2.0)) < 1.0),
+                      "ros2 without J stayed on the stiff solution: y(2) = %g", y[0]);
+        stance_integrator_free(it);
+    }
+
+    /* adaptive: the step follows accuracy, not stability (DOPRI5 needs ~lambda steps) */
+    stiff_lambda = 1e4;
+    {
+        long nros, ndp;
+        double eros, edp;
+        it = ros2_create(1, f_prothero, &c, 1.0);
+        if (!it) { CHECK(0); return; }
+        it->rtol = it->atol = 1e-6;
+        y[0] = 1.0;
+        t = 0.0;
+        rc = stance_integrate(it, &t, y, 2.0);
+        nros = it->naccept;
+        eros = fabs(y[0] - cos(2.0));
+        CHECK_MSG(rc == STANCE_INT_OK && eros < 1e-4, "ros2 adaptive: error %g (rc %d)", eros, rc);
+        stance_integrator_free(it);
+        it = stance_integrator_create(1);
+        if (!it) { CHECK(0); return; }
+        it->f = f_prothero;
+        it->rtol = it->atol = 1e-6;
+        y[0] = 1.0;
+        t = 0.0;
+        rc = stance_integrate(it, &t, y, 2.0);
+        ndp = it->naccept;
+        edp = fabs(y[0] - cos(2.0));
+        stance_integrator_free(it);
+        CHECK_MSG(nros * 5 < ndp, "ros2 %ld steps vs dopri5 %ld on a stiff problem", nros, ndp);
+        printf("stiff (lambda 1e4, tol 1e-6, t 0..2): ros2 %ld steps (error %.2g), dopri5 %ld steps (error %.2g)\n",
+               nros, eros, ndp, edp);
+    }
+
+    /* a failing w_prepare is a rejected step, retried with a quarter of h */
+    it = ros2_create(1, f_prothero, &c, 1.0);
+    if (!it) { CHECK(0); return; }
+    stiff_lambda = 10.0;
+    it->h = 0.1;
+    it->rtol = it->atol = 1.0;     /* the error test passes: only the failures cut h */
+    c.fail_prep = 2;
+    y[0] = 1.0;
+    t = 0.0;
+    rc = stance_integrator_step(it, &t, y, 1.0);
+    CHECK_MSG(rc == STANCE_INT_OK && it->nfailed_eval == 2 && fabs(t - 0.1 / 16.0) < 1e-15,
+              "ros2 after 2 failed w_prepare: rc %d, failed %ld, t %g", rc, it->nfailed_eval, t);
+    stance_integrator_free(it);
+    CHECK(strcmp(stance_integrator_method_name(STANCE_INT_ROS2), "ros2") == 0);
+}
+
 int main(void)
 {
     test_orders();
@@ -591,5 +832,6 @@ int main(void)
     test_determinism();
     test_hooks();
     test_symplectic();
+    test_ros2();
     return check_report("test_integrator");
 }

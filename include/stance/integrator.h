@@ -14,7 +14,22 @@
  *                        of the difference to the embedded order-3 result).
  *   STANCE_INT_DOPRI5    Dormand–Prince 5(4): 7 stages, the last one is the first of the
  *                        next step (FSAL), so 6 evaluations per accepted step.
- * MERSON and DOPRI5 are error-controlled when adaptive = 1 (the default for them);
+ *   STANCE_INT_ROS2      the linearly implicit Rosenbrock W-method ROS2 of Verwer, Spee,
+ *                        Blom & Hundsdorfer (1999), gamma = 1 + 1/sqrt(2):
+ *                            W k1 = f(t, y) + gamma h f_t
+ *                            W k2 = f(t + h, y + h k1) - 2 k1 - gamma h f_t
+ *                            W = I - gamma h J,  f_t = df/dt (the autonomous form of
+ *                            the method with t as a state of derivative 1)
+ *                            y_new = y + h (3/2 k1 + 1/2 k2)
+ *                        Order 2 for ANY matrix J (a W-method): J only has to hold the
+ *                        stiff terms, for stability, and may be rough or partial. With
+ *                        the exact Jacobian it is L-stable. 2 evaluations per step, one
+ *                        w_prepare (J at (t, y), W formed and factored) and two w_solve.
+ *                        Error estimate: y_new - (y + h k1) = h/2 (k1 + k2), the
+ *                        difference to the linearly implicit Euler result (order 1).
+ *                        Without the callbacks W = I: an explicit 2-stage method of
+ *                        order 2 (Heun's).
+ * MERSON, DOPRI5 and ROS2 are error-controlled when adaptive = 1 (the default for them);
  * with adaptive = 0 every method steps with the fixed h.
  *
  * Landing. A step never passes the time limit of the call (t_end, or the next time of
@@ -35,7 +50,8 @@
  * MERSON propagates the result it estimates, so its global error grows like
  * (number of steps) x tol (~ tol^0.8). tests/test_integrator.c measures both.
  * Step-size control: h_new = h * clamp(safety * err^(-1/(q+1)), fac_min, fac_max) with
- * q = 3 (MERSON) or 4 (DOPRI5), no growth right after a rejection, hmin <= h <= hmax.
+ * q = 3 (MERSON), 4 (DOPRI5) or 1 (ROS2), no growth right after a rejection,
+ * hmin <= h <= hmax.
  *
  * Memory: the caller owns it. stance_integrator_size(n) bytes (aligned for double,
  * e.g. from malloc) given to stance_integrator_init, or stance_integrator_create/free.
@@ -70,7 +86,8 @@ enum {
     STANCE_INT_EULER_SI = 0,
     STANCE_INT_RK4      = 1,
     STANCE_INT_MERSON   = 2,
-    STANCE_INT_DOPRI5   = 3
+    STANCE_INT_DOPRI5   = 3,
+    STANCE_INT_ROS2     = 4
 };
 
 /* return status of the stepping functions */
@@ -90,6 +107,15 @@ typedef int (*stance_step_hook)(void *ctx, double t, const double *y);
 /* the next time > t at which a step must end exactly (output times, a perturbation
  * onset); a value <= t or INFINITY means no cap */
 typedef double (*stance_stop_fn)(void *ctx, double t);
+/* ROS2: form and factor W = I - g J with J an approximation of df/dy at (t, y) (g =
+ * gamma h), and put into ft (n, zeroed by the caller) df/dt at (t, y) where f depends
+ * on t explicitly through stiff terms (or leave it zero); 0 ok, nonzero: W is singular
+ * or J could not be computed (the step is rejected and retried with h / 4, like a
+ * failed evaluation) */
+typedef int (*stance_w_prepare_fn)(void *ctx, double t, const double *y, double g,
+                                   double *ft);
+/* ROS2: v (n) := W^-1 v, with the W of the last w_prepare; 0 ok, nonzero as above */
+typedef int (*stance_w_solve_fn)(void *ctx, double *v);
 
 typedef struct stance_integrator {
     /* problem (set by the caller after init) */
@@ -98,7 +124,9 @@ typedef struct stance_integrator {
     stance_ode_fn f;          /* derivative callback                                    */
     stance_step_hook post_step;   /* optional, called by stance_integrate               */
     stance_stop_fn next_stop;     /* optional, used by stance_integrate                 */
-    void  *ctx;               /* passed to f, post_step and next_stop                   */
+    void  *ctx;               /* passed to f, post_step, next_stop and the W callbacks  */
+    stance_w_prepare_fn w_prepare;  /* ROS2 (optional, with w_solve): the stiff Jacobian */
+    stance_w_solve_fn   w_solve;
 
     /* step size */
     int    adaptive;          /* 1: error control (MERSON, DOPRI5 only); 0: fixed h     */
@@ -127,6 +155,7 @@ typedef struct stance_integrator {
     long   nreject;           /* rejected trial steps (error test or failed evaluation) */
     long   nfailed_eval;      /* of which rejected for a failed / non-finite evaluation */
     long   nfev;              /* evaluations of f                                       */
+    long   nwprep;            /* ROS2: w_prepare calls                                  */
 
     /* last failure */
     int    status;            /* status of the last call                                */

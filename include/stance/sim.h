@@ -41,7 +41,8 @@ typedef struct stance_sim {
     double floor_y;                         /* floor height at rest (m)             */
     double duration;                        /* T_simu (s)                           */
     /* integration */
-    int    method;                          /* STANCE_INT_*                          */
+    int    method;                          /* STANCE_INT_*; ROS2 steps with the fixed
+                                               h, its stiff terms from stiff.h       */
     double rtol, atol;                      /* error control (adaptive methods)      */
     double h;                               /* fixed step (fixed methods), first step */
     double hmax;                            /* largest step (s), capped at the delay */
@@ -90,6 +91,8 @@ typedef struct stance_run {
     stance_path_geom *geom;
     stance_integrator *it;
     stance_delay *delay;                    /* (L, dL) of every muscle, NULL if τ = 0 */
+    struct stance_stiff *stiff;             /* ROS2's stiff terms (stiff.h), NULL for
+                                               the other methods                     */
     double t;
     double *y;                              /* ny                                    */
     double *dydt;                           /* ny                                    */

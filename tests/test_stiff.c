@@ -1,0 +1,378 @@
+/* Tests of the stiff terms of ROS2 (src/stiff.c) on the 70-muscle model standing on the
+ * translating floor, against independent computations:
+ *  - M against the columns of inverse dynamics (RNEA at qdd = e_j minus at qdd = 0);
+ *  - D and K against central differences of the floor's generalized force Q(q, qd, t),
+ *    itself computed without the Jacobians of stiff.c: the contact wrenches of
+ *    stance_contact_apply put into RNEA (Q = tau(no floor) - tau(floor)). K leaves out
+ *    the change of the Jacobian at a fixed wrench; the test takes that part out of the
+ *    difference quotient the same way (RNEA with the wrenches frozen);
+ *  - df/dt against the difference of Q in time at fixed (q, qd) while the floor
+ *    accelerates;
+ *  - the solve: W k = r checked as the residual of the block system, not the Schur form;
+ *  - ROS2 runs: J_pos converging at order ~2 to the DOPRI5 trajectory (rtol 1e-7), joint
+ *    angles within 1e-3 rad at 1 ms, stable at 2 ms steps where DOPRI5 is held near
+ *    1 ms, and deterministic.
+ * Prints "test_stiff: N passed, N failed". */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "check.h"
+#include "stance/contact.h"
+#include "stance/dynamics.h"
+#include "stance/perturb.h"
+#include "stance/posture.h"
+#include "stance/sim.h"
+#include "stance/stiff.h"
+
+#define MODEL70 "params/model/gait2392_70"
+
+typedef struct {
+    stance_model *m;
+    stance_contact *c;
+    stance_muscle_params *mus;
+    stance_sim *s;
+} fixture;
+
+static int setup(fixture *f, char *err)
+{
+    int i;
+    memset(f, 0, sizeof *f);
+    f->m = stance_model_load(MODEL70, err, STANCE_ERR_MAX);
+    if (!f->m) return -1;
+    f->c = stance_contact_load("params/contact", err, STANCE_ERR_MAX);
+    if (!f->c) return -1;
+    f->mus = calloc((size_t)f->m->nmtu, sizeof *f->mus);
+    f->s = calloc(1, sizeof *f->s);
+    if (!f->mus || !f->s) return -1;
+    for (i = 0; i < f->m->nmtu; i++)
+        if (stance_muscle_params_build(f->m, i, &f->mus[i], err, STANCE_ERR_MAX)) return -1;
+    f->s->m = f->m;
+    f->s->mus = f->mus;
+    f->s->contact = f->c;
+    if (stance_controller_load("params/controller/default.txt", f->m, &f->s->ctl, err,
+                               STANCE_ERR_MAX)) return -1;
+    if (stance_posture_load("params/posture/quiet_stance.txt", f->m, f->s->q0, &f->s->floor_y,
+                            err, STANCE_ERR_MAX)) return -1;
+    stance_perturb_paper(&f->s->pert, 270.0, 0.5);
+    f->s->duration = 0.6;
+    f->s->method = STANCE_INT_DOPRI5;
+    f->s->rtol = 1e-6;
+    f->s->atol = 1e-7;
+    return stance_sim_prepare(f->s, err, STANCE_ERR_MAX);
+}
+
+static void teardown(fixture *f)
+{
+    free(f->s);
+    free(f->mus);
+    stance_contact_free(f->c);
+    stance_model_free(f->m);
+}
+
+/* the floor's generalized force at (q, qd, t) by RNEA; with frozen (non-NULL) the
+ * wrenches are not recomputed but taken from frozen (nbody x 6) */
+static void floor_gen_force(const fixture *f, stance_data *d, const double *q,
+                            const double *qd, double t, const double *frozen, double *Q)
+{
+    const int nq = f->m->nq;
+    double zero[STANCE_MAX_COORD] = { 0 }, t0[STANCE_MAX_COORD], t1[STANCE_MAX_COORD];
+    double pos[3], vel[3];
+    stance_plane pl;
+    int i;
+    memcpy(d->q, q, (size_t)nq * sizeof *q);
+    memcpy(d->qd, qd, (size_t)nq * sizeof *qd);
+    memset(d->fext, 0, sizeof d->fext);
+    stance_kinematics(f->m, d);
+    stance_rnea(f->m, d, zero, t0);
+    stance_perturb_eval(&f->s->pert, t, pos, vel, NULL);
+    pl.pos[0] = pos[0];
+    pl.pos[1] = f->s->floor_y;
+    pl.pos[2] = pos[2];
+    memcpy(pl.vel, vel, sizeof vel);
+    if (frozen) memcpy(d->fext, frozen, sizeof d->fext);
+    else stance_contact_apply(f->m, f->c, &pl, d, NULL);
+    stance_rnea(f->m, d, zero, t1);
+    for (i = 0; i < nq; i++) Q[i] = t0[i] - t1[i];
+}
+
+/* the largest |entry| of an nq x nq matrix */
+static double max_abs(int n, const double *A)
+{
+    double mx = 0;
+    int i;
+    for (i = 0; i < n * n; i++) if (fabs(A[i]) > mx) mx = fabs(A[i]);
+    return mx;
+}
+
+static void test_blocks(fixture *f)
+{
+    const int nq = f->m->nq;
+    stance_run *r = stance_run_create(f->s);
+    stance_stiff *w = stance_stiff_create(f->s);
+    stance_data *d = calloc(1, sizeof *d);
+    stance_result res;
+    double *y, *ft, t, Qp[STANCE_MAX_COORD], Qm[STANCE_MAX_COORD], qp[STANCE_MAX_COORD],
+           qm[STANCE_MAX_COORD], frozen[STANCE_MAX_BODY][6], Gp[STANCE_MAX_COORD],
+           Gm[STANCE_MAX_COORD], Mft[STANCE_MAX_COORD];
+    double errM = 0, errD = 0, errK = 0, errT = 0, maxD, maxK, maxT = 0;
+    const double *M, *K, *D;
+    int i, j;
+    if (!r || !w || !d) { CHECK(0); goto out; }
+    r->stiff = w;
+    /* a state during the translation: the floor accelerating, the body swaying */
+    stance_run_reset(r);
+    f->s->duration = 0.55;
+    CHECK(stance_run_simulate(r, &res) == 0);
+    f->s->duration = 0.6;
+    t = r->t;
+    y = r->y;
+    CHECK_NEAR(t, 0.55, 1e-12);
+    ft = calloc((size_t)f->s->ny, sizeof *ft);
+    if (!ft) { CHECK(0); goto out; }
+    CHECK(stance_stiff_prepare(r, t, y, 1e-3, ft) == 0);
+    M = stance_stiff_mass(w);
+    K = stance_stiff_K(w);
+    D = stance_stiff_D(w);
+    stance_data_init(f->m, d);
+
+    /* M: inverse dynamics columns */
+    for (j = 0; j < nq; j++) {
+        double e[STANCE_MAX_COORD] = { 0 }, zero[STANCE_MAX_COORD] = { 0 }, a1[STANCE_MAX_COORD],
+               a0[STANCE_MAX_COORD];
+        memcpy(d->q, y, (size_t)nq * sizeof *y);
+        memset(d->qd, 0, sizeof d->qd);
+        memset(d->fext, 0, sizeof d->fext);
+        stance_kinematics(f->m, d);
+        e[j] = 1.0;
+        stance_rnea(f->m, d, e, a1);
+        stance_rnea(f->m, d, zero, a0);
+        for (i = 0; i < nq; i++) {
+            double dv = fabs(M[nq * i + j] - (a1[i] - a0[i]));
+            if (dv > errM) errM = dv;
+        }
+    }
+    CHECK_MSG(errM < 1e-9 * max_abs(nq, M), "M vs inverse dynamics: %.3g (max %.3g)", errM,
+              max_abs(nq, M));
+
+    /* D: d Q / d qd by central differences */
+    maxD = max_abs(nq, D);
+    for (j = 0; j < nq; j++) {
+        const double dq = 1e-7;
+        memcpy(qp, y + nq, (size_t)nq * sizeof *qp);
+        memcpy(qm, y + nq, (size_t)nq * sizeof *qm);
+        qp[j] += dq;
+        qm[j] -= dq;
+        floor_gen_force(f, d, y, qp, t, NULL, Qp);
+        floor_gen_force(f, d, y, qm, t, NULL, Qm);
+        for (i = 0; i < nq; i++) {
+            double dv = fabs(D[nq * i + j] - (Qp[i] - Qm[i]) / (2 * dq));
+            if (dv > errD) errD = dv;
+        }
+    }
+    CHECK_MSG(maxD > 100.0 && errD < 1e-4 * maxD, "D vs differences: %.3g (max |D| %.3g)", errD, maxD);
+
+    /* K: d Q / d q, less the Jacobian's own change at the frozen wrenches, at qd = 0
+     * (K also leaves out the change of the twist J(q) qd with q, which vanishes there) */
+    {
+        double *y0 = calloc((size_t)f->s->ny, sizeof *y0);
+        if (!y0) { CHECK(0); goto out; }
+        memcpy(y0, y, (size_t)nq * sizeof *y);
+        CHECK(stance_stiff_prepare(r, t, y0, 1e-3, ft) == 0);
+        free(y0);
+    }
+    maxK = max_abs(nq, K);
+    {
+        stance_plane pl;
+        double pos[3], vel[3];
+        memcpy(d->q, y, (size_t)nq * sizeof *y);
+        memset(d->qd, 0, sizeof d->qd);
+        memset(d->fext, 0, sizeof d->fext);
+        stance_kinematics(f->m, d);
+        stance_perturb_eval(&f->s->pert, t, pos, vel, NULL);
+        pl.pos[0] = pos[0];
+        pl.pos[1] = f->s->floor_y;
+        pl.pos[2] = pos[2];
+        memcpy(pl.vel, vel, sizeof vel);
+        stance_contact_apply(f->m, f->c, &pl, d, NULL);
+        memcpy(frozen, d->fext, sizeof frozen);
+    }
+    for (j = 0; j < nq; j++) {
+        const double dq = 1e-8, zero[STANCE_MAX_COORD] = { 0 };
+        memcpy(qp, y, (size_t)nq * sizeof *qp);
+        memcpy(qm, y, (size_t)nq * sizeof *qm);
+        qp[j] += dq;
+        qm[j] -= dq;
+        floor_gen_force(f, d, qp, zero, t, NULL, Qp);
+        floor_gen_force(f, d, qm, zero, t, NULL, Qm);
+        floor_gen_force(f, d, qp, zero, t, &frozen[0][0], Gp);
+        floor_gen_force(f, d, qm, zero, t, &frozen[0][0], Gm);
+        for (i = 0; i < nq; i++) {
+            double fd = (Qp[i] - Qm[i] - (Gp[i] - Gm[i])) / (2 * dq);
+            double dv = fabs(K[nq * i + j] - fd);
+            if (dv > errK) errK = dv;
+        }
+    }
+    CHECK_MSG(maxK > 1e4 && errK < 1e-4 * maxK, "K vs differences: %.3g (max |K| %.3g)", errK, maxK);
+    CHECK(stance_stiff_prepare(r, t, y, 1e-3, ft) == 0);       /* back to the moving state */
+
+    /* df/dt: M ft = dQ/dt at fixed (q, qd) */
+    {
+        const double dt = 1e-6;
+        floor_gen_force(f, d, y, y + nq, t + dt, NULL, Qp);
+        floor_gen_force(f, d, y, y + nq, t - dt, NULL, Qm);
+        for (i = 0; i < nq; i++) {
+            double s = 0;
+            for (j = 0; j < nq; j++) s += M[nq * i + j] * ft[nq + j];
+            Mft[i] = s;
+            if (fabs(s) > maxT) maxT = fabs(s);
+        }
+        for (i = 0; i < nq; i++) {
+            double dv = fabs(Mft[i] - (Qp[i] - Qm[i]) / (2 * dt));
+            if (dv > errT) errT = dv;
+        }
+        for (i = 0; i < nq; i++) CHECK(ft[i] == 0.0);
+        for (i = 2 * nq; i < f->s->ny; i++) CHECK(ft[i] == 0.0);
+    }
+    CHECK_MSG(maxT > 1.0 && errT < 1e-4 * maxT, "df/dt vs differences: %.3g (max %.3g)", errT, maxT);
+    printf("at t = %.2f s: max |M| %.3g, |D| %.3g, |K| %.3g, |M df/dt| %.3g; errors %.2g %.2g %.2g %.2g\n",
+           t, max_abs(nq, M), maxD, maxK, maxT, errM, errD, errK, errT);
+
+    /* the solve against the block system W k = r, W = I - g J */
+    {
+        const double g = 1.7e-3;
+        double *v = calloc((size_t)f->s->ny, sizeof *v), *rr = calloc((size_t)f->s->ny, sizeof *rr);
+        double res_q = 0, res_v = 0, res_o = 0, scale = 0;
+        unsigned seed = 12345u;
+        if (!v || !rr) { free(v); free(rr); CHECK(0); goto out; }
+        CHECK(stance_stiff_prepare(r, t, y, g, ft) == 0);
+        for (i = 0; i < f->s->ny; i++) {
+            seed = seed * 1103515245u + 12345u;
+            rr[i] = v[i] = (double)(seed >> 8) / 16777216.0 - 0.5;
+        }
+        CHECK(stance_stiff_solve(r, v) == 0);
+        for (i = 0; i < nq; i++) {     /* k_q - g k_qd = r_q */
+            double e = fabs(v[i] - g * v[nq + i] - rr[i]);
+            if (e > res_q) res_q = e;
+        }
+        for (i = 0; i < nq; i++) {     /* M (k_qd - r_qd) - g K k_q - g D k_qd = 0 */
+            double s = 0, sc = 0;
+            for (j = 0; j < nq; j++) {
+                double a = M[nq * i + j] * (v[nq + j] - rr[nq + j]),
+                       b = g * (K[nq * i + j] * v[j] + D[nq * i + j] * v[nq + j]);
+                s += a - b;
+                sc += fabs(M[nq * i + j] * rr[nq + j]) + fabs(b);
+            }
+            if (fabs(s) > res_v) res_v = fabs(s);
+            if (sc > scale) scale = sc;
+        }
+        for (i = 2 * nq; i < f->s->ny; i++)
+            if (fabs(v[i] - rr[i]) > res_o) res_o = fabs(v[i] - rr[i]);
+        CHECK_MSG(res_q < 1e-12 && res_v < 1e-10 * scale && res_o == 0.0,
+                  "W k = r residuals: q %.3g, qd %.3g (scale %.3g), others %.3g", res_q, res_v,
+                  scale, res_o);
+        free(v);
+        free(rr);
+    }
+    free(ft);
+out:
+    if (r) r->stiff = NULL;
+    stance_stiff_free(w);
+    stance_run_free(r);
+    free(d);
+}
+
+/* 1.5 s from rest at 270 deg: the final state of the given method and step */
+static int final_state(fixture *f, int method, double h, double *y, stance_result *res)
+{
+    stance_run *r;
+    int rc;
+    f->s->method = method;
+    f->s->h = h;
+    f->s->duration = 1.5;
+    r = stance_run_create(f->s);
+    if (!r) return -1;
+    stance_run_reset(r);
+    rc = stance_run_simulate(r, res);
+    memcpy(y, r->y, (size_t)f->s->ny * sizeof *y);
+    stance_run_free(r);
+    f->s->method = STANCE_INT_DOPRI5;
+    f->s->h = 0;
+    return rc;
+}
+
+/* the largest joint-angle difference (rad) of two states */
+static double angle_diff(const fixture *f, const double *a, const double *b)
+{
+    double mx = 0;
+    int j;
+    for (j = 0; j < f->s->njoint; j++) {
+        int k = f->s->joint_dof[j];
+        if (fabs(a[k] - b[k]) > mx) mx = fabs(a[k] - b[k]);
+    }
+    return mx;
+}
+
+static void test_runs(fixture *f)
+{
+    const int ny = f->s->ny;
+    double *ref = calloc((size_t)ny, sizeof *ref), *y2 = calloc((size_t)ny, sizeof *y2),
+           *y1 = calloc((size_t)ny, sizeof *y1), *yh = calloc((size_t)ny, sizeof *yh),
+           *again = calloc((size_t)ny, sizeof *again);
+    stance_result rref, r2, r1, rh, ragain, rdp;
+    double e2, e1, eh, j2, j1, jh;
+    if (!ref || !y2 || !y1 || !yh || !again) { CHECK(0); goto out; }
+    f->s->rtol = 1e-7;
+    f->s->atol = 1e-8;
+    CHECK(final_state(f, STANCE_INT_DOPRI5, 0, ref, &rref) == 0);
+    f->s->rtol = 1e-4;
+    f->s->atol = 1e-5;
+    CHECK(final_state(f, STANCE_INT_DOPRI5, 0, yh, &rdp) == 0);
+    CHECK(final_state(f, STANCE_INT_ROS2, 2e-3, y2, &r2) == 0);
+    CHECK(final_state(f, STANCE_INT_ROS2, 1e-3, y1, &r1) == 0);
+    CHECK(final_state(f, STANCE_INT_ROS2, 5e-4, yh, &rh) == 0);
+    CHECK(final_state(f, STANCE_INT_ROS2, 1e-3, again, &ragain) == 0);
+    e2 = angle_diff(f, y2, ref);
+    e1 = angle_diff(f, y1, ref);
+    eh = angle_diff(f, yh, ref);
+    j2 = fabs(r2.j_pos - rref.j_pos);
+    j1 = fabs(r1.j_pos - rref.j_pos);
+    jh = fabs(rh.j_pos - rref.j_pos);
+    printf("ros2 after 1.5 s at 270 deg, h = 2 / 1 / 0.5 ms: J_pos %.6f %.6f %.6f vs %.6f (error ratios "
+           "%.2f, %.2f); largest joint-angle error %.3g %.3g %.3g rad; steps %ld %ld %ld vs DOPRI5 %ld "
+           "(rtol 1e-4)\n", r2.j_pos, r1.j_pos, rh.j_pos, rref.j_pos, j2 / j1, j1 / jh, e2, e1, eh,
+           r2.steps, r1.steps, rh.steps, rdp.steps);
+    CHECK_MSG(r2.stood && r1.stood && rh.stood, "ros2 runs stand: %d %d %d", r2.stood, r1.stood, rh.stood);
+    CHECK_MSG(j2 / j1 > 2.5 && j1 / jh > 2.5, "ros2 J_pos converges at order ~2: ratios %.2f %.2f",
+              j2 / j1, j1 / jh);
+    CHECK_MSG(e2 < 5e-3 && e1 < 1e-3 && eh < 1e-3,
+              "ros2: joint angles within 5e-3 / 1e-3 / 1e-3 rad of the reference (%.3g %.3g %.3g)",
+              e2, e1, eh);
+    CHECK_MSG(fabs(r1.j_pos - rref.j_pos) < 0.05 * rref.j_pos, "ros2 1 ms J_pos %.6f vs %.6f",
+              r1.j_pos, rref.j_pos);
+    CHECK_MSG(r2.steps == 750 && r1.steps == 1500, "fixed steps: %ld %ld", r2.steps, r1.steps);
+    CHECK_MSG(rdp.steps * 4 > 3 * 2 * r2.steps, "DOPRI5's mean step (%ld steps) is below 1.5 ms, "
+              "not the 2 ms ROS2 takes", rdp.steps);
+    CHECK_MSG(memcmp(y1, again, (size_t)ny * sizeof *y1) == 0, "ros2 runs are deterministic");
+out:
+    free(ref);
+    free(y2);
+    free(y1);
+    free(yh);
+    free(again);
+}
+
+int main(void)
+{
+    char err[STANCE_ERR_MAX];
+    fixture f;
+    if (setup(&f, err)) {
+        fprintf(stderr, "test_stiff: setup: %s\n", err);
+        return 1;
+    }
+    test_blocks(&f);
+    test_runs(&f);
+    teardown(&f);
+    return check_report("test_stiff");
+}
