@@ -14,7 +14,9 @@
 #    falls without the perturbation and with the onset moved to 0.51 s;
 #  - ladder_n2.01_270's 20 + 20 ms rung (u_ff balanced by stance uff-static, --robust
 #    --quiet-stance) stands in its four runs with the worst J recorded, and is still:
-#    J_pos < 0.01 unperturbed, < 1 at 270 deg; it stands with the onset at 0.51 s too.
+#    J_pos < 0.01 unperturbed, < 1 at 270 deg; it stands with the onset at 0.51 s too;
+#  - the growth rates of session 5 and the first 40 + 40 ms stance of session 6
+#    (study_40/uff_balanced_n6.39/270), checked in its four runs and its rate.
 # Prints "cli_knee_limit: N passed, N failed".
 cd "$(dirname "$0")/.." || exit 2
 S=${STANCE:-./bin/stance}
@@ -132,6 +134,22 @@ jp=$(sed -n 's/^# J \([^ ]*\) .*/\1/p' $P)
 awk -v r="$rp" -v j="$jp" -v n="$(field j "$T/p1")" -v s="$(field stood "$T/p1")$(field stood "$T/p2")" \
     'BEGIN { d = j - (n + 100 * r); if (d < 0) d = -d; exit !(r != "" && r > 2 && s == "11" && d <= 1e-5 * j) }' && ok \
     || bad "perturb_30: rate $rp (> 2), J $jp = J $(field j "$T/p1") + 100 rate, stood at 270/271: $(field stood "$T/p1")$(field stood "$T/p2")"
+
+# ---- session 6: the first 40 + 40 ms stance (study_40/uff_balanced_n6.39/270, found by
+# optimize --stability 100 from stab_40/n6.39): it stands at 270 and 271 deg, with the
+# tolerances halved and unperturbed (J_pos < 0.01 there); its recorded J is the 270 deg
+# run's J plus 100 sigma, with sigma (a slow 2 Hz knee mode) in 0.5 .. 1.5
+F=$K/study_40/uff_balanced_n6.39/270/best.txt
+rf=$(rate --controller $F)
+jf=$(sed -n 's/^# J \([^ ]*\) .*/\1/p' $F)
+"$S" simulate --quiet --controller $F $LIM >"$T/f1" 2>&1
+"$S" simulate --quiet --controller $F $LIM --direction 271 >"$T/f2" 2>&1
+"$S" simulate --quiet --controller $F $LIM --rtol 5e-5 --atol 5e-6 >"$T/f3" 2>&1
+"$S" simulate --quiet --controller $F $LIM --no-perturbation >"$T/f4" 2>&1
+awk -v r="$rf" -v j="$jf" -v n="$(field j "$T/f1")" -v s="$(field stood "$T/f1")$(field stood "$T/f2")$(field stood "$T/f3")$(field stood "$T/f4")" \
+    -v q="$(field j_pos "$T/f4")" \
+    'BEGIN { d = j - (n + 100 * r); if (d < 0) d = -d; exit !(r != "" && r > 0.5 && r < 1.5 && s == "1111" && q + 0 < 0.01 && d <= 1e-5 * j) }' && ok \
+    || bad "40 ms stance: rate $rf (0.5 .. 1.5), J $jf = J $(field j "$T/f1") + 100 rate, stood 270/271/tol/unperturbed: $(field stood "$T/f1")$(field stood "$T/f2")$(field stood "$T/f3")$(field stood "$T/f4"), J_pos unperturbed $(field j_pos "$T/f4")"
 
 echo "cli_knee_limit: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

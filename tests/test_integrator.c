@@ -705,6 +705,23 @@ static int f_prothero(void *ctx, double t, const double *y, double *dy)
     return 0;
 }
 
+/* Prothero–Robinson from y(0) = 1 to t = 2 at tolerances 1e-6 with it (freed here):
+ * the status, the accepted steps and the final error */
+static int prothero_adaptive(stance_integrator *it, long *nstep, double *err)
+{
+    double y[1] = { 1.0 }, t = 0.0;
+    int rc;
+    *nstep = 0;
+    *err = NAN;
+    if (!it) return STANCE_INT_FAIL_ARG;
+    it->rtol = it->atol = 1e-6;
+    rc = stance_integrate(it, &t, y, 2.0);
+    *nstep = it->naccept;
+    *err = fabs(y[0] - cos(2.0));
+    stance_integrator_free(it);
+    return rc;
+}
+
 static void test_ros2(void)
 {
     static const double scales[] = { 1.0, 0.5, -0.3 };
@@ -780,25 +797,12 @@ static void test_ros2(void)
         long nros, ndp;
         double eros, edp;
         it = ros2_create(1, f_prothero, &c, 1.0);
-        if (!it) { CHECK(0); return; }
-        it->rtol = it->atol = 1e-6;
-        y[0] = 1.0;
-        t = 0.0;
-        rc = stance_integrate(it, &t, y, 2.0);
-        nros = it->naccept;
-        eros = fabs(y[0] - cos(2.0));
+        rc = prothero_adaptive(it, &nros, &eros);
         CHECK_MSG(rc == STANCE_INT_OK && eros < 1e-4, "ros2 adaptive: error %g (rc %d)", eros, rc);
-        stance_integrator_free(it);
         it = stance_integrator_create(1);
-        if (!it) { CHECK(0); return; }
-        it->f = f_prothero;
-        it->rtol = it->atol = 1e-6;
-        y[0] = 1.0;
-        t = 0.0;
-        rc = stance_integrate(it, &t, y, 2.0);
-        ndp = it->naccept;
-        edp = fabs(y[0] - cos(2.0));
-        stance_integrator_free(it);
+        if (it) it->f = f_prothero;
+        rc = prothero_adaptive(it, &ndp, &edp);
+        CHECK(rc == STANCE_INT_OK);
         CHECK_MSG(nros * 5 < ndp, "ros2 %ld steps vs dopri5 %ld on a stiff problem", nros, ndp);
         printf("stiff (lambda 1e4, tol 1e-6, t 0..2): ros2 %ld steps (error %.2g), dopri5 %ld steps (error %.2g)\n",
                nros, eros, ndp, edp);

@@ -10,10 +10,10 @@
 #include <string.h>
 
 #include "check.h"
+#include "world70.h"
 #include "stance/posture.h"
 #include "stance/sim.h"
 
-#define MODEL70 "params/model/gait2392_70"
 
 typedef struct {
     int n;
@@ -39,32 +39,11 @@ static int record(void *ctx, const stance_run *r)
     return 0;
 }
 
-typedef struct {
-    stance_model *m;
-    stance_contact *c;
-    stance_muscle_params *mus;
-    stance_sim *s;
-} fixture;
+typedef world70 fixture;
 
 static int setup(fixture *f, const char *controller, char *err)
 {
-    int i;
-    memset(f, 0, sizeof *f);
-    f->m = stance_model_load(MODEL70, err, STANCE_ERR_MAX);
-    if (!f->m) return -1;
-    f->c = stance_contact_load("params/contact", err, STANCE_ERR_MAX);
-    if (!f->c) return -1;
-    f->mus = calloc((size_t)f->m->nmtu, sizeof *f->mus);
-    f->s = calloc(1, sizeof *f->s);
-    if (!f->mus || !f->s) return -1;
-    for (i = 0; i < f->m->nmtu; i++)
-        if (stance_muscle_params_build(f->m, i, &f->mus[i], err, STANCE_ERR_MAX)) return -1;
-    f->s->m = f->m;
-    f->s->mus = f->mus;
-    f->s->contact = f->c;
-    if (stance_controller_load(controller, f->m, &f->s->ctl, err, STANCE_ERR_MAX)) return -1;
-    if (stance_posture_load("params/posture/quiet_stance.txt", f->m, f->s->q0, &f->s->floor_y,
-                            err, STANCE_ERR_MAX)) return -1;
+    if (world70_load(f, controller, err)) return -1;
     f->s->duration = 1.0;
     f->s->method = STANCE_INT_DOPRI5;
     f->s->rtol = 1e-4;
@@ -76,10 +55,7 @@ static int setup(fixture *f, const char *controller, char *err)
 
 static void teardown(fixture *f)
 {
-    free(f->s);
-    free(f->mus);
-    stance_contact_free(f->c);
-    stance_model_free(f->m);
+    world70_free(f);
 }
 
 /* run with a recorder every dt; returns the result */

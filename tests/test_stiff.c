@@ -19,6 +19,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "world70.h"
 #include "stance/contact.h"
 #include "stance/dynamics.h"
 #include "stance/perturb.h"
@@ -26,35 +27,11 @@
 #include "stance/sim.h"
 #include "stance/stiff.h"
 
-#define MODEL70 "params/model/gait2392_70"
-
-typedef struct {
-    stance_model *m;
-    stance_contact *c;
-    stance_muscle_params *mus;
-    stance_sim *s;
-} fixture;
+typedef world70 fixture;
 
 static int setup(fixture *f, char *err)
 {
-    int i;
-    memset(f, 0, sizeof *f);
-    f->m = stance_model_load(MODEL70, err, STANCE_ERR_MAX);
-    if (!f->m) return -1;
-    f->c = stance_contact_load("params/contact", err, STANCE_ERR_MAX);
-    if (!f->c) return -1;
-    f->mus = calloc((size_t)f->m->nmtu, sizeof *f->mus);
-    f->s = calloc(1, sizeof *f->s);
-    if (!f->mus || !f->s) return -1;
-    for (i = 0; i < f->m->nmtu; i++)
-        if (stance_muscle_params_build(f->m, i, &f->mus[i], err, STANCE_ERR_MAX)) return -1;
-    f->s->m = f->m;
-    f->s->mus = f->mus;
-    f->s->contact = f->c;
-    if (stance_controller_load("params/controller/default.txt", f->m, &f->s->ctl, err,
-                               STANCE_ERR_MAX)) return -1;
-    if (stance_posture_load("params/posture/quiet_stance.txt", f->m, f->s->q0, &f->s->floor_y,
-                            err, STANCE_ERR_MAX)) return -1;
+    if (world70_load(f, "params/controller/default.txt", err)) return -1;
     stance_perturb_paper(&f->s->pert, 270.0, 0.5);
     f->s->duration = 0.6;
     f->s->method = STANCE_INT_DOPRI5;
@@ -65,10 +42,7 @@ static int setup(fixture *f, char *err)
 
 static void teardown(fixture *f)
 {
-    free(f->s);
-    free(f->mus);
-    stance_contact_free(f->c);
-    stance_model_free(f->m);
+    world70_free(f);
 }
 
 /* the floor's generalized force at (q, qd, t) by RNEA; with frozen (non-NULL) the
