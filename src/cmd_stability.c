@@ -9,9 +9,10 @@
 #include "cmd.h"
 #include "stance/search.h"
 #include "stance/stability.h"
+#include "stance/stiff.h"
 
 #define WHO "stance stability"
-#define NUM_OPT 9
+#define NUM_OPT 10
 
 static void usage(FILE *f)
 {
@@ -19,7 +20,8 @@ static void usage(FILE *f)
         "usage: stance stability [--controller FILE] [--delay S] [--model DIR] [--limits FILE]\n"
         "                        [--contact DIR] [--posture FILE] [--eps X] [--segment S]\n"
         "                        [--duration S] [--transient S] [--seed N] [--max-residual X]\n"
-        "                        [--rtol X] [--atol X] [--segments] [--quiet]\n\n"
+        "                        [--rtol X] [--atol X] [--method dopri5|ros2] [--step S]\n"
+        "                        [--segments] [--quiet]\n\n"
         "Linear stability of quiet stance: the growth rate sigma (1/s) of the leading mode of\n"
         "the closed loop (body, muscles, delayed PD feedback) linearised about the initial\n"
         "posture at rest, on a floor that stands still. sigma < 0: small deviations decay as\n"
@@ -42,6 +44,9 @@ static void usage(FILE *f)
         "  --max-residual X   largest |qdd| at t = 0 accepted as an equilibrium [1e-3]\n"
         "  --rtol X, --atol X tolerances of a normal run (the deviation's atol is\n"
         "                     1e-4 eps; rtol is used as is) [1e-4, 1e-5]\n"
+        "  --method ros2      integrate the deviation with ROS2 at fixed steps of --step S\n"
+        "                     [0.001] (the floor implicit; about twice as fast, see\n"
+        "                     README) instead of DOPRI5 with error control on it\n"
         "  --segments         also print the growth rate of every segment\n"
         "  --quiet            no mode table on stderr\n\n"
         "Prints on stdout:\n"
@@ -55,17 +60,17 @@ static void usage(FILE *f)
 
 typedef struct {
     const char *model, *limits, *contact, *controller, *posture;
-    double delay, max_residual, rtol, atol;
+    double delay, max_residual, rtol, atol, step;
     stance_growth_opts g;
     unsigned long seed;
-    int segments, quiet;
+    int segments, quiet, ros2;
 } options;
 
 static int parse_options(int argc, char **argv, options *o)
 {
     static const char *const num_opt[NUM_OPT] = {
         "--delay", "--eps", "--segment", "--duration", "--transient", "--seed",
-        "--max-residual", "--rtol", "--atol"
+        "--max-residual", "--rtol", "--atol", "--step"
     };
     double *num_dst[NUM_OPT], seed = 1.0;
     int i, k;
@@ -82,6 +87,7 @@ static int parse_options(int argc, char **argv, options *o)
     num_dst[0] = &o->delay; num_dst[1] = &o->g.eps; num_dst[2] = &o->g.segment;
     num_dst[3] = &o->g.duration; num_dst[4] = &o->g.transient; num_dst[5] = &seed;
     num_dst[6] = &o->max_residual; num_dst[7] = &o->rtol; num_dst[8] = &o->atol;
+    num_dst[9] = &o->step;
     for (i = 1; i < argc; i++)
         if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
             usage(stdout);
@@ -91,6 +97,14 @@ static int parse_options(int argc, char **argv, options *o)
         const char *a = argv[i], **str = NULL;
         if (!strcmp(a, "--segments")) { o->segments = 1; continue; }
         if (!strcmp(a, "--quiet")) { o->quiet = 1; continue; }
+        if (!strcmp(a, "--method")) {
+            if (i + 1 >= argc || (strcmp(argv[i + 1], "dopri5") && strcmp(argv[i + 1], "ros2"))) {
+                fprintf(stderr, WHO ": --method: expected dopri5 or ros2\n");
+                return STANCE_EXIT_USAGE;
+            }
+            o->ros2 = !strcmp(argv[++i], "ros2");
+            continue;
+        }
         if (!strcmp(a, "--model")) str = &o->model;
         else if (!strcmp(a, "--limits")) str = &o->limits;
         else if (!strcmp(a, "--contact")) str = &o->contact;
@@ -138,12 +152,15 @@ static int parse_options(int argc, char **argv, options *o)
         else if (!(o->max_residual > 0)) why = "--max-residual must be > 0";
         else if (!(o->rtol > 0)) why = "--rtol must be > 0";
         else if (!(o->atol > 0)) why = "--atol must be > 0";
+        else if (!(o->step >= 0 && o->step <= 0.01) || (o->step > 0 && !o->ros2))
+            why = "--step S (in (0, 0.01] s) goes with --method ros2";
         if (why) {
             fprintf(stderr, WHO ": %s\n", why);
             return STANCE_EXIT_USAGE;
         }
     }
     o->seed = (unsigned long)seed;
+    if (o->ros2 && o->step == 0) o->step = STANCE_ROS2_STEP;
     return -1;
 }
 
@@ -191,6 +208,10 @@ int cmd_stability(int argc, char **argv)
     set.duration = o.g.duration;
     set.rtol = o.rtol;
     set.atol = o.atol;
+    if (o.ros2) {
+        set.method = STANCE_INT_ROS2;
+        set.h = o.step;
+    }
     s = stance_world_sim(w, &ctl, &set, err, sizeof err);
     if (!s) { fprintf(stderr, WHO ": %s\n", err); goto done; }
     r = stance_run_create(s);

@@ -1,5 +1,6 @@
 /* stance — growth rate of the standing equilibrium (include/stance/stability.h). */
 #include "stance/stability.h"
+#include "stance/stiff.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -122,6 +123,20 @@ static int dev_accept(void *ctx, double t, const double *z)
     return 0;
 }
 
+/* ROS2 on the deviation: the stiff terms of the run at y_eq + z (stiff.h) */
+static int dev_w_prepare(void *ctx, double t, const double *z, double g, double *ft)
+{
+    stab_ctx *c = ctx;
+    absolute_state(c, z);
+    return stance_stiff_prepare(c->r, t, c->yabs, g, ft);
+}
+
+static int dev_w_solve(void *ctx, double *v)
+{
+    stab_ctx *c = ctx;
+    return stance_stiff_solve(c->r, v);
+}
+
 static int dev_advance(void *ctx, double t_end)
 {
     stab_ctx *c = ctx;
@@ -203,15 +218,20 @@ static void setup_integrator(stab_ctx *c, double eps)
 {
     stance_integrator *it = c->r->it;
     const stance_sim *s = c->s;
-    it->method = STANCE_INT_DOPRI5;
-    it->adaptive = 1;
+    /* the sim's ROS2 (fixed steps, the floor implicit) if it has one, else DOPRI5 with
+     * the error control on z */
+    const int ros2 = s->method == STANCE_INT_ROS2 && c->r->stiff;
+    it->method = ros2 ? STANCE_INT_ROS2 : STANCE_INT_DOPRI5;
+    it->adaptive = !ros2;
+    it->w_prepare = ros2 ? dev_w_prepare : NULL;
+    it->w_solve = ros2 ? dev_w_solve : NULL;
     it->f = dev_deriv;
     it->post_step = dev_accept;
     it->next_stop = NULL;
     it->ctx = c;
     it->rtol = s->rtol;
     it->atol = ATOL_PER_EPS * eps;
-    it->h = 0.0;
+    it->h = ros2 ? s->h : 0.0;
     it->hmax = s->hmax > 0 ? s->hmax : INFINITY;
     it->npos = s->m->nq;
     it->pos_rate_is_vel = 1;

@@ -103,5 +103,30 @@ else
     "$S" reproduce --out "$T/r" >"$T/o2" 2>&1; rc=$?
     [ $rc -eq 1 ] && grep -q "no controllers" "$T/o2" && ok || bad "reproduce without the paper's study: exit $rc, $(head -2 "$T/o2")"
 fi
+# the 40 + 40 ms study on the knee-limit world (params/study/knee_limit/paper_40, its
+# setup.txt naming the stops and the posture; params/study/knee_limit/README.md):
+# reproduce takes the world from setup.txt, the runs and Table 2 equal what was
+# committed (relative 1e-6), and the stance counts the README states hold
+P40=params/study/knee_limit/paper_40
+if [ -f "$P40/setup.txt" ]; then
+    echo "reproduction check on $P40: 40 + 40 ms, DeMers stops, u_ff balanced at the paper's norms"
+    "$S" reproduce --study "$P40" --out "$T/k" --jobs 2 --quiet >"$T/o3" 2>"$T/e3" && ok || bad "reproduce --study $P40: $(tail -3 "$T/e3")"
+    grep -q "^world: .*limits params/limits/demers2017.txt.*posture params/posture/knee_limit.txt (study setup.txt)" "$T/o3" \
+        && ok || bad "reproduce names the study's world: $(grep '^world' "$T/o3")"
+    cmpcsv "$T/k/runs.csv" "$P40/expected_runs.csv" >"$T/d5" && ok || bad "paper_40 runs.csv vs expected: $(head -3 "$T/d5")"
+    cmpcsv "$T/k/table2.csv" "$P40/expected_table2.csv" >"$T/d6" && ok || bad "paper_40 table2.csv vs expected: $(head -3 "$T/d6")"
+    awk -F, 'NR > 1 && $5 == 1 { j[$3] = $10 } END {
+        bad = 0
+        for (d in j) { m = (540 - d) % 360; if (!(m in j)) continue; a = j[d]; b = j[m]
+            r = a - b; if (r < 0) r = -r; if (r > 1e-6 * (a > 0 ? a : -a) + 1e-12) bad = 1 }
+        exit bad }' "$T/k/runs.csv" && ok || bad "paper_40: J(theta) = J(180 - theta)"
+    # the stance count per u_ff the README states (file: u_ff name, directions standing)
+    while read -r name nstood; do
+        case $name in '#'*|'') continue ;; esac
+        n=$(awk -F, -v u="$name" 'NR > 1 && $1 == u && $6 == 1' "$T/k/runs.csv" | wc -l)
+        [ "$n" -eq "$nstood" ] && ok || bad "paper_40 $name: stands in $n directions, README says $nstood"
+    done < "$P40/expected_stood.txt"
+fi
+
 echo "cli_reproduce: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

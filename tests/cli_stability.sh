@@ -57,6 +57,13 @@ awk -v a="$r0" -v b="$r4" 'BEGIN { exit !(a != "" && b != "" && a + 3 < b) }' &&
 # a moving floor is not an option of this command: the floor stands still
 expect 2 "unknown option" $S stability --controller $C $W --direction 270
 
+# --method ros2: the deviation at fixed steps; the rate of the kp 3 controller within 5 %
+# of DOPRI5's, and --step only with it
+r5=$($S stability --controller $C $W --duration 2 --transient 0.5 --quiet --method ros2 | awk '{ print $2 }')
+awk -v a="$r1" -v b="$r5" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(b != "" && d <= 0.05 * a) }' && ok || bad "ros2 rate $r5 vs dopri5 $r1"
+expect 2 "goes with --method ros2" $S stability --controller $C $W --step 0.001
+expect 2 "expected dopri5 or ros2" $S stability --controller $C $W --method rk4
+
 # optimize --stability-only: J is the growth rate of best.txt (stance stability)
 U=$K/uff/uff_balanced_n2.01.txt
 Q="--uff $U --direction 270 --lambda 4 --seed 3 --space log --sigma 0.3 --controller-template $C $W"
