@@ -16,7 +16,7 @@
 #    --quiet-stance) stands in its four runs with the worst J recorded, and is still:
 #    J_pos < 0.01 unperturbed, < 1 at 270 deg; it stands with the onset at 0.51 s too;
 #  - the growth rates of session 5 and the first 40 + 40 ms stance of session 6
-#    (study_40/uff_balanced_n6.39/270), checked in its four runs and its rate.
+#    (stab_40/perturb_40_n6.39), checked in its four runs and its rate.
 # Prints "cli_knee_limit: N passed, N failed".
 cd "$(dirname "$0")/.." || exit 2
 S=${STANCE:-./bin/stance}
@@ -135,11 +135,11 @@ awk -v r="$rp" -v j="$jp" -v n="$(field j "$T/p1")" -v s="$(field stood "$T/p1")
     'BEGIN { d = j - (n + 100 * r); if (d < 0) d = -d; exit !(r != "" && r > 2 && s == "11" && d <= 1e-5 * j) }' && ok \
     || bad "perturb_30: rate $rp (> 2), J $jp = J $(field j "$T/p1") + 100 rate, stood at 270/271: $(field stood "$T/p1")$(field stood "$T/p2")"
 
-# ---- session 6: the first 40 + 40 ms stance (study_40/uff_balanced_n6.39/270, found by
+# ---- session 6: the first 40 + 40 ms stance (stab_40/perturb_40_n6.39, found by
 # optimize --stability 100 from stab_40/n6.39): it stands at 270 and 271 deg, with the
 # tolerances halved and unperturbed (J_pos < 0.01 there); its recorded J is the 270 deg
 # run's J plus 100 sigma, with sigma (a slow 2 Hz knee mode) in 0.5 .. 1.5
-F=$K/study_40/uff_balanced_n6.39/270/best.txt
+F=$K/stab_40/perturb_40_n6.39/best.txt
 rf=$(rate --controller $F)
 jf=$(sed -n 's/^# J \([^ ]*\) .*/\1/p' $F)
 "$S" simulate --quiet --controller $F $LIM >"$T/f1" 2>&1
