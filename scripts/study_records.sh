@@ -2,7 +2,8 @@
 # The optimisation record of a study: one row per (u_ff, direction) that has a final
 # controller (ROOT/<u_ff>/<deg>/record.txt, as written by scripts/study_delayed.sh),
 # summing every optimisation run under ROOT/<u_ff>/<deg>/ (all rungs of its ladders,
-# every record.txt found below it): rungs, generations, simulations, wall time and core
+# every record.txt found below it; a direction without rungs counts its own record.txt
+# as one): rungs, generations, simulations, wall time and core
 # time (wall x threads, over all resumed invocations); then the final rung's best J,
 # whether it stands, its stop reason and the machine. A last row sums the compute.
 #
@@ -20,7 +21,10 @@ for u in "$root"/*/; do
         d=${d%/}
         [ -f "$d/record.txt" ] && [ -f "$d/best.txt" ] || continue
         # all rungs: the record.txt files of the stage folders below this direction
-        sums=$(find "$d" -mindepth 2 -name record.txt | sort | while read -r r; do
+        # (a direction optimised in one run, without rungs, is its own record)
+        recs=$(find "$d" -mindepth 2 -name record.txt | sort)
+        [ -n "$recs" ] || recs=$d/record.txt
+        sums=$(for r in $recs; do
             g=$(val generations "$r"); e=$(val evaluations "$r")
             w=$(val wall_time_total_s "$r"); [ -n "$w" ] || w=$(val wall_time_s "$r")
             c=$(val core_time_total_s "$r")
