@@ -930,7 +930,7 @@ static int hist_push(opt_state *st, const opt_gen *g)
 
 /* paths inside the output folder */
 typedef struct {
-    char ckpt[4200], hist[4200], best[4200], groups[4200], record[4200];
+    char ckpt[4200], hist[4200], best[4200], groups[4200], record[4200], start[4200];
 } opt_paths;
 
 static int make_paths(const char *dir, opt_paths *p, char *err, size_t errlen)
@@ -941,6 +941,7 @@ static int make_paths(const char *dir, opt_paths *p, char *err, size_t errlen)
     snprintf(p->best, sizeof p->best, "%s/best.txt", dir);
     snprintf(p->groups, sizeof p->groups, "%s/groups.txt", dir);
     snprintf(p->record, sizeof p->record, "%s/record.txt", dir);
+    snprintf(p->start, sizeof p->start, "%s/start.txt", dir);
     return 0;
 }
 
@@ -1084,7 +1085,9 @@ static int ckpt_read(const char *path, opt_state *st, uint64_t hash, int lambda,
     if (dim != STANCE_OPT_DIM || lam != (uint32_t)lambda || h != hash) {
         set_err(err, errlen, "%s: the checkpoint was made with different settings "
                 "(dimension %u, lambda %u, settings hash %016llx; these settings: %d, %d, "
-                "%016llx) — resume with the same settings or use another --out", path,
+                "%016llx) — resume with the same settings (if the template file has changed "
+                "since, start.txt beside the checkpoint holds the start gains) or use another "
+                "--out", path,
                 (unsigned)dim, (unsigned)lam, (unsigned long long)h, STANCE_OPT_DIM, lambda,
                 (unsigned long long)hash);
         goto fail;
@@ -1178,6 +1181,27 @@ static int write_best(const char *path, const stance_opt_config *c, const opt_st
     cm[1] = line[1];
     cm[2] = line[2];
     rc = stance_controller_write(path, c->sim->m, ctl, "groups.txt", cm, 3, err, errlen);
+    free(ctl);
+    return rc;
+}
+
+/* start.txt: the controller the run starts from, its gains as they were read from the
+ * template: the template file may change later (another run's best.txt), and a resume
+ * needs the same start (it is hashed) */
+static int write_start(const char *path, const stance_opt_config *c, char *err, size_t errlen)
+{
+    stance_controller *ctl = malloc(sizeof *ctl);
+    const char *cm[2];
+    char line[400];
+    int rc;
+    if (!ctl) { set_err(err, errlen, "out of memory"); return -1; }
+    stance_opt_controller(&c->sim->ctl, c->x0, ctl);
+    cm[0] = "source: stance optimize, the start gains of this run as read from its "
+            "--controller-template (resume with --controller-template DIR/start.txt if that "
+            "file has changed since)";
+    snprintf(line, sizeof line, "settings: %s", c->settings ? c->settings : "-");
+    cm[1] = line;
+    rc = stance_controller_write(path, c->sim->m, ctl, "groups.txt", cm, 2, err, errlen);
     free(ctl);
     return rc;
 }
@@ -1321,6 +1345,7 @@ int stance_optimize(const stance_opt_config *c, stance_opt_summary *sum,
     uint64_t hash;
     int nrun, stab_slot;
     long resumed_from = 0, gen_session = 0;
+    int fresh = 1;                 /* no checkpoint: this invocation starts the run */
     opt_totals prior = { 0, 0 };
     int i, k, status = STANCE_OPT_ERROR, lambda = c->lambda;
     struct stat sb;
@@ -1407,6 +1432,7 @@ int stance_optimize(const stance_opt_config *c, stance_opt_summary *sum,
         }
         if (ckpt_read(path.ckpt, &st, hash, lambda, es, err, errlen)) goto done;
         resumed_from = st.ngen;
+        fresh = 0;
         prior = read_prior_totals(path.record);
         if (c->progress)
             fprintf(c->progress, "resuming %s at generation %ld (%ld evaluations, best J %.6g)\n",
@@ -1428,6 +1454,7 @@ int stance_optimize(const stance_opt_config *c, stance_opt_summary *sum,
     if (!pool) goto done;
     if (!X || !F || !tmp || !ctls || !jobs) { set_err(err, errlen, "out of memory"); goto done; }
     if (stance_groups_write(path.groups, c->sim->m, c->sim->ctl.group, err, errlen)) goto done;
+    if (fresh && write_start(path.start, c, err, errlen)) goto done;
     if (st.ngen > 0
         && (write_history(path.hist, &st, err, errlen) || write_best(path.best, c, &st, err, errlen)))
         goto done;

@@ -197,5 +197,21 @@ cmp -s "$T/ros2/checkpoint.bin" "$T/a/checkpoint.bin" && bad "ros2 and dopri5 se
 "$S" optimize $Q --max-iter 3 --jobs 2 --method ros2 --step 0.002 --quiet --out "$T/ros2" --resume >"$T/o" 2>&1; [ $? -eq 0 ] && grep -q "^generations 3$" "$T/ros2/record.txt" && ok || bad "ros2 search resumes ($(cat "$T/o"))"
 "$S" optimize $Q --max-iter 4 --jobs 2 --quiet --out "$T/ros2" --resume >"$T/o" 2>&1; [ $? -eq 1 ] && ok || bad "resuming a ros2 search with dopri5 is refused (settings hash): $(cat "$T/o")"
 
+# start.txt: the start gains as read when the run began; when the template changes
+# afterwards, a resume is refused with a pointer to it, and resuming from start.txt
+# ends with the same bytes as a run that was never interrupted
+cp "$T/a/best.txt" "$T/tmpl.txt"; cp "$T/a/groups.txt" "$T/groups.txt"
+"$S" optimize $Q --max-iter 3 --jobs 2 --quiet --controller-template "$T/tmpl.txt" --out "$T/st_full" >/dev/null 2>&1
+"$S" optimize $Q --max-iter 2 --jobs 2 --quiet --controller-template "$T/tmpl.txt" --out "$T/st" >/dev/null 2>&1
+[ -s "$T/st/start.txt" ] && grep -q "^# source: stance optimize, the start gains" "$T/st/start.txt" && ok || bad "start.txt written"
+awk '$1 == "gain" { print $2, $3 + 0, $4 + 0 }' "$T/tmpl.txt" > "$T/g1"
+awk '$1 == "gain" { print $2, $3 + 0, $4 + 0 }' "$T/st/start.txt" > "$T/g2"
+cmp -s "$T/g1" "$T/g2" && ok || bad "start.txt has the template's gains: $(diff "$T/g1" "$T/g2" | head -3)"
+sed 's/^\(gain [a-z_]* *\)\([0-9.e+-]*\)/\1 7/' "$T/tmpl.txt" > "$T/tmpl2.txt" && mv "$T/tmpl2.txt" "$T/tmpl.txt"
+"$S" optimize $Q --max-iter 3 --jobs 2 --quiet --controller-template "$T/tmpl.txt" --out "$T/st" --resume >"$T/o" 2>&1; [ $? -eq 1 ] && grep -q "start.txt beside the checkpoint" "$T/o" && ok || bad "changed template: resume refused with a pointer to start.txt ($(cat "$T/o"))"
+"$S" optimize $Q --max-iter 3 --jobs 2 --quiet --controller-template "$T/st/start.txt" --out "$T/st" --resume >"$T/o" 2>&1; [ $? -eq 0 ] && ok || bad "resume from start.txt: $(cat "$T/o")"
+grep -v '^# settings' "$T/st/best.txt" > "$T/b1"; grep -v '^# settings' "$T/st_full/best.txt" > "$T/b2"
+cmp -s "$T/st/checkpoint.bin" "$T/st_full/checkpoint.bin" && cmp -s "$T/b1" "$T/b2" && ok || bad "resumed from start.txt: the same checkpoint and best.txt (but for the settings line naming the template) as the uninterrupted run"
+
 echo "cli_optimize: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -39,6 +39,10 @@
  *                   u_ff inline (one line per muscle type when r = l)
  *   groups.txt      the controller's groups (groups-file format), so the folder is
  *                   self-contained and can be moved
+ *   start.txt       (when the run starts, not on resume) the start controller: the
+ *                   template's gains as read then, with the run's u_ff and delays. The
+ *                   start gains are hashed, so a template that changes later (another
+ *                   run's best.txt) would strand the run; resume from this file instead
  *   record.txt      `key value` lines: generations, evaluations, best_j, best_stood,
  *                   best_t_fall, stop_reason, wall_time_s (this invocation), resumed_from
  *                   (generation, 0 = fresh start), jobs, machine (uname), settings_hash,
