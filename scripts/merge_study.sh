@@ -44,7 +44,7 @@ for u in "$root"/*/; do
         d=${d%/}
         deg=$(basename "$d")
         [ -f "$d/best.txt" ] || { echo "merge_study.sh: $d: no best.txt (not started?), skipped" >&2; continue; }
-        grep -q '^stop_reason \(max-iter\|converged\|cmaes\)' "$d/record.txt" 2>/dev/null \
+        grep -q '^stop_reason \(max-iter\|converged\|cmaes\|stood\)' "$d/record.txt" 2>/dev/null \
             || echo "merge_study.sh: warning: $d has not finished ($(val stop_reason "$d/record.txt"))" >&2
         o="$dest/$name/$deg"
         mkdir -p "$o"
