@@ -2,6 +2,7 @@
  * al. (2019) drawn from our data. Plain fprintf; coordinates in px, y down. */
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "stance/perturb.h"
 #include "stance/svg.h"
@@ -228,6 +229,26 @@ static void radar_points(FILE *f, double cx, double cy, double R, const double *
     }
 }
 
+/* A row label of Fig 6A in the 150 px left margin: a label such as "uff_name
+   (|u_ff|^2 = 6.39)" is too wide for one line (it ran into the first radar), so it is
+   broken before its " (" into a name line and a norm line below it. */
+static void row_label_at(FILE *f, double x, double y, const char *s)
+{
+    const char *br = strstr(s, " (");
+    char name[128];
+    size_t n;
+    if (!br || br == s) {
+        text_at(f, x, y, "start", 12, "rowlabel", s);
+        return;
+    }
+    n = (size_t)(br - s);
+    if (n >= sizeof name) n = sizeof name - 1;
+    memcpy(name, s, n);
+    name[n] = '\0';
+    text_at(f, x, y - 7, "start", 12, "rowlabel", name);
+    text_at(f, x, y + 8, "start", 11, "rowlabel", br + 1);
+}
+
 int stance_svg_fig6(FILE *f, int nrow, const char *const *row_label, int ncol,
                     const char *const *col_label, const double *sim, const double *exp,
                     const double *simil)
@@ -247,7 +268,7 @@ int stance_svg_fig6(FILE *f, int nrow, const char *const *row_label, int ncol,
     for (c = 0; c < ncol; c++)
         text_at(f, left + cw * (c + 0.5), top - 4, "middle", 14, NULL, col_label[c]);
     for (r = 0; r < nrow; r++) {
-        text_at(f, 10, top + ch * (r + 0.5) + 4, "start", 12, NULL, row_label[r]);
+        row_label_at(f, 10, top + ch * (r + 0.5) + 4, row_label[r]);
         for (c = 0; c < ncol; c++) {
             const double cx = left + cw * (c + 0.5), cy = top + ch * r + 20 + R + 12;
             const double *v = sim + ((size_t)r * (size_t)ncol + (size_t)c) * NDIR;

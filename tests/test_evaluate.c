@@ -492,6 +492,33 @@ static void test_svg(void)
         stance_xml_free(root);
         fclose(f);
     }
+    /* a long row label ("name (|u_ff|^2 = x)") is broken into two lines that fit
+       the 150 px margin left of the first radar (at 12 px, a character is at most
+       about 7.5 px wide); a short one stays on one line */
+    {
+        double sim[2 * 12];
+        const char *rows[2] = { "uff_balanced_n6.39 (|u_ff|^2 = 6.39)", "short" };
+        const char *cols[1] = { "c" };
+        const stance_xml_node *t;
+        int nlab = 0, fits = 1;
+        for (i = 0; i < 2 * 12; i++) sim[i] = 0.5;
+        f = tmpfile();
+        if (!f) { CHECK(!"tmpfile"); return; }
+        stance_svg_fig6(f, 2, rows, 1, cols, sim, NULL, NULL);
+        root = parse_svg(f, "fig6 labels");
+        if (root) {
+            for (t = root->child; t; t = t->next) {
+                const char *cl = stance_xml_attr_get(t, "class");
+                if (strcmp(t->name, "text") || !cl || strcmp(cl, "rowlabel")) continue;
+                nlab++;
+                if (atof(stance_xml_attr_get(t, "x")) + 7.5 * (double)strlen(t->text ? t->text : "") > 150) fits = 0;
+            }
+            CHECK(nlab == 3);
+            CHECK(fits);
+        }
+        stance_xml_free(root);
+        fclose(f);
+    }
     /* a radar point lands where the paper draws it: 90° (forward) straight up */
     {
         double sim[12] = { 0 }, cx, cy;
