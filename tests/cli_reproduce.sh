@@ -128,5 +128,39 @@ if [ -f "$P40/setup.txt" ]; then
     done < "$P40/expected_stood.txt"
 fi
 
+# Table 2 for the paper's seven norms (params/study/knee_limit/passive_270, made by
+# scripts/passive_table.sh): one 270 deg controller per balanced u_ff, all with one gain
+# set. With 40 + 40 ms delays no feedback reaches a muscle within the 0-70 ms fit
+# window, so the fit depends on u_ff alone: the same folder with every gain 0 must give
+# the same K, B and relative stiffness (1e-5 relative; the integrator's adaptive steps
+# differ after 80 ms only, but the error control couples them slightly). The runs are
+# cut at 0.8 s (the window ends at 0.57 s): the committed table came from 5 s runs, so
+# the comparison also shows that the fit does not depend on the run's length.
+PS=params/study/knee_limit/passive_270
+if [ -f "$PS/expected_table2.csv" ]; then
+    echo "passive ankle table on $PS: 7 u_ff, 270 deg, 0-70 ms"
+    "$S" evaluate "$PS" --duration 0.8 --out "$T/p" --jobs 2 --quiet >"$T/op" 2>"$T/ep" && ok || bad "evaluate $PS: $(tail -2 "$T/ep")"
+    cmpcsv "$T/p/table2.csv" "$PS/expected_table2.csv" >"$T/d7" && ok || bad "passive_270 table2.csv vs expected: $(head -3 "$T/d7")"
+    # the paper's claims on Table 2: relative stiffness below one for every u_ff, and
+    # ankle stiffness rising with ||u_ff||^2 (ours without the paper's exceptions at
+    # 4.97 and 5.95); ours spans less than the paper's 0.208-0.808 (README: 0.182-0.479)
+    awk -F, 'NR > 1 { n++; if (!($7 > 0 && $7 < 1)) bad = 1; if (n > 1 && !($2 > pn && $3 > pk)) bad = 1; pn = $2; pk = $3 }
+        END { exit bad || n != 7 }' "$T/p/table2.csv" && ok || bad "passive_270: 0 < relative < 1 and K rising with ||u_ff||^2 over 7 u_ff"
+    awk '/^gain/ { $3 = 0; $4 = 0 } { print }' "$PS/uff_balanced_n6.39/270/best.txt" >"$T/zero_gain.txt"
+    cp "$PS/uff_balanced_n6.39/270/groups.txt" "$T/groups.txt"
+    sh scripts/passive_table.sh --setup "$PS/setup.txt" "$T/zero_gain.txt" "$T/pz" \
+        params/study/knee_limit/uff/uff_balanced_n*.txt 2>/dev/null && ok || bad "passive_table.sh with zero gains"
+    "$S" evaluate "$T/pz" --duration 0.8 --out "$T/pze" --jobs 2 --quiet >/dev/null 2>"$T/epz" && ok || bad "evaluate zero gains: $(tail -2 "$T/epz")"
+    awk -F, 'NR == FNR { k[$1] = $3; b[$1] = $4; r[$1] = $7; next }
+        FNR > 1 { n++; if (!($1 in k)) { bad = 1; next }
+          if ((k[$1] - $3)^2 > (1e-5 * $3)^2 || (b[$1] - $4)^2 > (1e-5 * $4)^2 || (r[$1] - $7)^2 > (1e-5 * $7)^2) bad = 1 }
+        END { exit bad || n != 7 }' "$T/p/table2.csv" "$T/pze/table2.csv" \
+        && ok || bad "passive_270: K, B, relative stiffness independent of the gains (zero gains, 1e-5)"
+    # bad input: a u_ff file without uff lines is refused by name
+    printf 'gain x 1 1\n' >"$T/notuff.txt"
+    sh scripts/passive_table.sh "$T/zero_gain.txt" "$T/pbad" "$T/notuff.txt" 2>"$T/epb" && bad "passive_table.sh accepted a file without uff lines" \
+        || { grep -q "notuff.txt: no 'uff' lines" "$T/epb" && ok || bad "passive_table.sh error names the file: $(cat "$T/epb")"; }
+fi
+
 echo "cli_reproduce: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
