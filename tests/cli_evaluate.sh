@@ -178,5 +178,31 @@ cmp -s "$T/root/u1/300/best.txt" "$T/merged/u1/240/best.txt" && grep -q "^mirror
 cmp -s "$T/root/setup.txt" "$T/merged/setup.txt" && ok || bad "merge_study: setup.txt copied"
 [ "$(awk -F '\t' '$1 == 270 { print $2, $3, $4 }' "$T/merged/u1/index.tsv")" = "optimized 5 1" ] && ok || bad "merge_study: index.tsv ($(cat "$T/merged/u1/index.tsv"))"
 
+# ---- scripts/study_jobs.sh --start-from: the next u_ff starts, direction by direction,
+# from a finished one's best (u1 above), through a snapshot that a resume keeps
+cp params/study/knee_limit/uff/uff_balanced_n4.97.txt "$T/u2.txt"
+sh scripts/study_jobs.sh --out "$T/root" --start-from u1 --directions "270 300" "$T/u2.txt" -- --max-iter 5 >"$T/jobs" 2>"$T/o"; rc=$?
+[ $rc -eq 0 ] && [ "$(wc -l < "$T/jobs")" -eq 2 ] \
+    && grep -q -- "--direction 300 --out $T/root/u2/300 --jobs 1 --resume --controller-template $T/root/starts/u1/300/best.txt --max-iter 5$" "$T/jobs" \
+    && ok || bad "study_jobs --start-from: exit $rc, lines: $(cat "$T/jobs") $(cat "$T/o")"
+cmp -s "$T/root/u1/300/groups.txt" "$T/root/starts/u1/300/groups.txt" \
+    && [ "$(grep -v '^groups' "$T/root/starts/u1/300/best.txt")" = "$(grep -v '^groups' "$T/root/u1/300/best.txt")" ] \
+    && grep -q '^groups groups.txt$' "$T/root/starts/u1/300/best.txt" && ok || bad "study_jobs: the snapshot holds the source's controller and groups"
+"$S" simulate --controller "$T/root/starts/u1/270/best.txt" --duration 0.05 --out "$T/snap_sim" >/dev/null 2>"$T/o" \
+    && ok || bad "study_jobs: the snapshot is a controller file simulate reads ($(tail -2 "$T/o"))"
+cp "$T/root/starts/u1/300/best.txt" "$T/snap_before"
+echo "# changed after the snapshot" >> "$T/root/u1/300/best.txt"
+sh scripts/study_jobs.sh --out "$T/root" --start-from u1 --directions 300 "$T/u2.txt" >"$T/jobs2" 2>"$T/o"; rc=$?
+[ $rc -eq 0 ] && cmp -s "$T/snap_before" "$T/root/starts/u1/300/best.txt" && grep -q "kept the snapshot" "$T/o" \
+    && ok || bad "study_jobs: an existing snapshot is kept, with a warning (exit $rc, $(cat "$T/o"))"
+sh scripts/study_jobs.sh --out "$T/root" --start-from u1 --directions 0 "$T/u2.txt" >"$T/jobs3" 2>"$T/o"; rc=$?
+[ $rc -ne 0 ] && grep -q "$T/root/u1/0 has no best.txt" "$T/o" && ok || bad "study_jobs: a direction the source lacks is refused by name (exit $rc, $(cat "$T/o"))"
+sed -i 's/^stop_reason .*/stop_reason running/' "$T/root/u1/270/record.txt"
+rm -rf "$T/root/starts/u1/270"
+sh scripts/study_jobs.sh --out "$T/root" --start-from u1 --directions 270 "$T/u2.txt" >/dev/null 2>"$T/o"; rc=$?
+[ $rc -eq 0 ] && grep -q "u1/270 has not finished" "$T/o" && ok || bad "study_jobs: an unfinished source is a warning (exit $rc, $(cat "$T/o"))"
+sh scripts/study_jobs.sh --out "$T/root" --start-from u1 "$T/u2.txt" -- --controller-template x.txt >/dev/null 2>"$T/o"; rc=$?
+[ $rc -eq 2 ] && grep -q "give one" "$T/o" && ok || bad "study_jobs: --start-from with a template: exit 2 ($rc, $(cat "$T/o"))"
+
 echo "cli_evaluate: $pass passed, $fail failed"
 [ $fail -eq 0 ]
