@@ -120,6 +120,23 @@ if [ -f "$P40/setup.txt" ]; then
         for (d in j) { m = (540 - d) % 360; if (!(m in j)) continue; a = j[d]; b = j[m]
             r = a - b; if (r < 0) r = -r; if (r > 1e-6 * (a > 0 ? a : -a) + 1e-12) bad = 1 }
         exit bad }' "$T/k/runs.csv" && ok || bad "paper_40: J(theta) = J(180 - theta)"
+    # the paper's claims on the muscle responses that ours share, for every u_ff of the
+    # study (fig6b.csv: muscle, u_ff, norm, similarity, max_dir, resultant, half-plane):
+    # TFL responds most to lateral translations (human and paper); RFM to backward ones
+    # (the paper's model; humans: lateral) and ESP to forward ones (human 30 deg, the
+    # paper's model 90); and "even if the body stiffness changes, the trends of the
+    # muscle responses remain unchanged": per muscle, the resultant directions of all
+    # u_ff within 30 deg of each other (ours: within 10)
+    awk -F, 'NR > 1 { n++
+        if ($1 == "TFL" && $7 != "rightward" && $7 != "leftward") bad = 1
+        if ($1 == "RFM" && $7 != "backward") bad = 1
+        if ($1 == "ESP" && $7 != "forward") bad = 1 }
+        END { exit bad || n < 6 }' "$T/k/fig6b.csv" && ok || bad "paper_40: TFL lateral, RFM backward, ESP forward for every u_ff: $(grep -E '^(TFL|RFM|ESP)' "$T/k/fig6b.csv" | tr '\n' ' ')"
+    awk -F, 'NR > 1 { r[$1, ++n[$1]] = $6 }
+        END { for (m in n) for (i = 1; i <= n[m]; i++) for (j = 1; j < i; j++) {
+                d = r[m, i] - r[m, j]; if (d < 0) d = -d; if (d > 180) d = 360 - d
+                if (d > 30) bad = 1 }
+              exit bad }' "$T/k/fig6b.csv" && ok || bad "paper_40: resultant directions of a muscle within 30 deg across u_ff"
     # the stance count per u_ff the README states (file: u_ff name, directions standing)
     while read -r name nstood; do
         case $name in '#'*|'') continue ;; esac
