@@ -137,6 +137,14 @@ if [ -f "$P40/setup.txt" ]; then
                 d = r[m, i] - r[m, j]; if (d < 0) d = -d; if (d > 180) d = 360 - d
                 if (d > 30) bad = 1 }
               exit bad }' "$T/k/fig6b.csv" && ok || bad "paper_40: resultant directions of a muscle within 30 deg across u_ff"
+    # Fig 5, the paper's expectation that ours meets: the P gain of the ankle flexors
+    # (soleus; the muscles a backward translation stretches) is larger for backward
+    # translations (270-330) than for forward ones (30-90): ours 3.4 against 0.5 of the
+    # mean gain, asserted as more than twice. (Its other expectation, a large knee
+    # extensor P for backward translations, ours does not meet: params/study/README.md.)
+    awk -F, '$1 == "p_ankle_flexor" { if ($2 >= 270) { b += $4; nb++ } else if ($2 >= 30 && $2 <= 90) { f += $4; nf++ } }
+        END { exit !(nb == 3 && nf == 3 && b / nb > 2 * f / nf) }' "$T/k/fig5.csv" \
+        && ok || bad "paper_40 Fig 5: p_ankle_flexor backward > 2 x forward: $(grep '^p_ankle_flexor' "$T/k/fig5.csv" | tr '\n' ' ')"
     # the stance count per u_ff the README states (file: u_ff name, directions standing)
     while read -r name nstood; do
         case $name in '#'*|'') continue ;; esac
