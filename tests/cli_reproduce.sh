@@ -139,11 +139,13 @@ if [ -f "$P40/setup.txt" ]; then
               exit bad }' "$T/k/fig6b.csv" && ok || bad "paper_40: resultant directions of a muscle within 30 deg across u_ff"
     # the paper's remark that forward translations are the hard ones ("the projection
     # of the CoM was likely to be beyond the base of support because of the structure
-    # of the feet"): per u_ff, the mean J of 30-90 deg is more than 3 times that of
-    # 270-330 deg (ours: 5-7 against 0.5-0.9)
+    # of the feet"): for every u_ff that stands in all six, the mean J of 30-90 deg is
+    # more than 3 times that of 270-330 deg (ours: 5-7 against 0.5-0.9); and the only
+    # directions that fall at all (4.02: 60 and 90, with the mirror 120) are forward ones
     awk -F, 'NR > 1 && $6 == 1 { if ($3 >= 270) { b[$1] += $10; nb[$1]++ } else if ($3 >= 30 && $3 <= 90) { f[$1] += $10; nf[$1]++ } }
-        END { for (u in nb) { n++; if (nb[u] != 3 || nf[u] != 3 || !(f[u] / 3 > 3 * b[u] / 3)) bad = 1 }
-              exit bad || n < 1 }' "$T/k/runs.csv" && ok || bad "paper_40: J of the forward directions > 3 x J of the backward ones"
+        NR > 1 && $6 != 1 && !($3 >= 30 && $3 <= 150) { bad = 1 }
+        END { for (u in nb) { if (nb[u] != 3 || nf[u] != 3) continue; n++; if (!(f[u] / 3 > 3 * b[u] / 3)) bad = 1 }
+              exit bad || n < 1 }' "$T/k/runs.csv" && ok || bad "paper_40: J of the forward directions > 3 x J of the backward ones, falls only forward"
     # Fig 5, the paper's expectation that ours meets: the P gain of the ankle flexors
     # (soleus; the muscles a backward translation stretches) is larger for backward
     # translations (270-330) than for forward ones (30-90): ours 3.4 against 0.5 of the
