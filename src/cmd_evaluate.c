@@ -1069,6 +1069,7 @@ static void write_table1(outdir *od, const results *R)
 static void print_fig6b(FILE *f, const results *R)
 {
     char b1[64], b2[64], b3[64], lab[300];
+    const int w = uff_label_width(R);
     int mi, u;
     fprintf(f, "Fig 6B. Per muscle and u_ff: cosine similarity (Eq 14%s), direction of maximal\n"
                "integrated activation (Eq 13), resultant direction of the radar vector and the\n"
@@ -1077,10 +1078,10 @@ static void print_fig6b(FILE *f, const results *R)
     for (mi = 0; mi < NMUS; mi++) {
         fprintf(f, "\n%s (%s)\n  published: %s\n", stance_eval_muscle_abbr[mi], stance_eval_muscle_name[mi],
                 published[mi]);
-        fprintf(f, "  %-*s %10s %8s %10s  %s\n", uff_label_width(R), "u_ff", "similarity", "max_dir", "resultant", "half-plane");
+        fprintf(f, "  %-*s %10s %8s %10s  %s\n", w, "u_ff", "similarity", "max_dir", "resultant", "half-plane");
         for (u = 0; u < R->S.nuff; u++) {
             uff_label(R, u, lab, sizeof lab);
-            fprintf(f, "  %-*s %10s %8s %10s  %s\n", uff_label_width(R), lab, num(b1, sizeof b1, "%.3f", R->simil[u][mi]),
+            fprintf(f, "  %-*s %10s %8s %10s  %s\n", w, lab, num(b1, sizeof b1, "%.3f", R->simil[u][mi]),
                     R->maxdir[u][mi] >= 0 ? (snprintf(b2, sizeof b2, "%d", R->maxdir[u][mi]), b2) : "-",
                     num(b3, sizeof b3, "%.1f", R->resdir[u][mi]),
                     R->half[u][mi] >= 0 ? stance_eval_half_name(R->half[u][mi]) : "-");
@@ -1116,18 +1117,19 @@ static void write_fig6b(outdir *od, const results *R)
 static void print_table2(FILE *f, const results *R, int beside_paper)
 {
     char b[7][64], lab[300];
+    const int w = uff_label_width(R);
     int u, j;
     fprintf(f, "Table 2. Passive response of the ankle during 0-70 ms of the 270 deg translation (Eq 19\n"
                "fitted to the restoring torque -T of Eq 18, per ankle, mean of the two sides) and\n"
                "relative stiffness 2K/(m g h) (Eq 16), g = 9.80665\n");
-    fprintf(f, "%-*s %10s %10s %11s %10s %9s %8s %7s %4s\n", uff_label_width(R), "u_ff", "K Nm/deg", "B Nms/deg",
+    fprintf(f, "%-*s %10s %10s %11s %10s %9s %8s %7s %4s\n", w, "u_ff", "K Nm/deg", "B Nms/deg",
             "I Nms2/deg", "C Nm", "relative", "m kg", "h m", "n");
     for (u = 0; u < R->S.nuff; u++) {
         double v[4];
         for (j = 0; j < 4; j++)
             v[j] = 0.5 * (R->kbic[u][0][j] + R->kbic[u][1][j]) * (j < 3 ? DEG : 1.0);
         uff_label(R, u, lab, sizeof lab);
-        fprintf(f, "%-*s %10s %10s %11s %10s %9s %8s %7s %4d\n", uff_label_width(R), lab,
+        fprintf(f, "%-*s %10s %10s %11s %10s %9s %8s %7s %4d\n", w, lab,
                 num(b[0], 64, "%.3g", v[0]), num(b[1], 64, "%.3g", v[1]), num(b[2], 64, "%.3g", v[2]),
                 num(b[3], 64, "%.3g", v[3]), num(b[4], 64, "%.3f", R->rel[u]),
                 num(b[5], 64, "%.2f", R->mass[u]), num(b[6], 64, "%.4f", R->h[u]), R->nfit[u]);
@@ -1135,7 +1137,7 @@ static void print_table2(FILE *f, const results *R, int beside_paper)
     if (beside_paper) {
         fprintf(f, "paper (Kaminishi et al. 2019, Table 2; m = 72.0 kg, h = 0.914 m):\n");
         for (u = 0; u < PAPER_T2_N; u++)
-            fprintf(f, "  |u_ff|^2 = %-*.2f %10.3g %10.3g %11.3g %10.3g %9.3f\n", uff_label_width(R) - 13, paper_t2[u][0],
+            fprintf(f, "  |u_ff|^2 = %-*.2f %10.3g %10.3g %11.3g %10.3g %9.3f\n", w - 13, paper_t2[u][0],
                     paper_t2[u][1], paper_t2[u][2], paper_t2[u][3], paper_t2[u][4], paper_t2[u][5]);
     }
 }
@@ -1534,16 +1536,17 @@ done:
 static void print_stance(FILE *f, const results *R)
 {
     char lab[300];
+    const int w = uff_label_width(R);
     int u, k;
     fprintf(f, "Stance per direction (Eq 11 over the run: S stood, F fell, - no controller%s)\n",
             R->robustness ? "; R: stood, and stood again with the direction + 1 deg and with "
                             "half the tolerances (--robustness)" : "");
-    fprintf(f, "%-*s", uff_label_width(R), "u_ff");
+    fprintf(f, "%-*s", w, "u_ff");
     for (k = 0; k < NDIR; k++) fprintf(f, " %4d", 30 * k);
     fprintf(f, "\n");
     for (u = 0; u < R->S.nuff; u++) {
         uff_label(R, u, lab, sizeof lab);
-        fprintf(f, "%-*s", uff_label_width(R), lab);
+        fprintf(f, "%-*s", w, lab);
         for (k = 0; k < NDIR; k++) {
             const char *c = !R->ran[u][k] ? "-" : !R->stood[u][k] ? "F" : "S";
             if (R->robustness && R->ran[u][k] && R->stood[u][k] && R->rob_ran[u][k]
