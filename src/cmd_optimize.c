@@ -33,6 +33,7 @@ static void usage(FILE *f)
         "                       [--max-iter 1500] [--seed 1] [--jobs N] [--out DIR] [--resume]\n"
         "                       [--quiet] [--controller-template FILE] [--duration 5]\n"
         "                       [--stop-window 100] [--stop-rel 0.001] [--onset 0.5]\n"
+        "                       [--amplitude 0.03] [--rise 0.2]\n"
         "                       [--model DIR] [--limits FILE] [--contact DIR] [--posture FILE]\n"
         "                       [--setup FILE]\n"
         "                       [--rtol 1e-4] [--atol 1e-5] [--method dopri5|ros2] [--step S]\n"
@@ -48,6 +49,9 @@ static void usage(FILE *f)
         "FILE (a params/uff file) and the delays tau_fb, tau_trans (default the paper's\n"
         "40 + 40 ms; smaller ones for the stages of a delay continuation, see\n"
         "scripts/delay_continuation.sh).\n\n"
+        "--amplitude M --rise S: the translation moves M m in S s instead of the paper's\n"
+        "0.03 m in 0.2 s (Eq 6 scaled: peak speed 1.875 M / S), for a continuation in the\n"
+        "perturbation's size (optimise a smaller one, start the paper's from its best).\n\n"
         "--space log: CMA-ES searches z = ln(gain / start gain) (start z = 0, sigma in log\n"
         "units) instead of the gains themselves (the paper's setting, default), for\n"
         "gains of very different scales; no bound is needed then.\n\n"
@@ -139,6 +143,7 @@ int cmd_optimize(int argc, char **argv)
     const char **world[STANCE_SETUP_NKEY];   /* the options a --setup file may fill */
     double direction = 0, lambda = 18, sigma = 0.005, max_iter = 1500, jobs = 0, duration = 5;
     double stop_window = 100, stop_rel = 0.001, onset = 0.5, rtol = 1e-4, atol = 1e-5;
+    double amplitude = STANCE_PERTURB_AMPLITUDE, rise = STANCE_PERTURB_RISE;
     double tau_fb = STANCE_OPT_TAU_FB, tau_trans = STANCE_OPT_TAU_TRANS, stop_stood = 0;
     double stab_weight = 0, stab_target = 0, stab_duration = 8, stab_margin = 0;
     int stab_only = 0, stab_on = 0, ros2 = 0;
@@ -147,7 +152,7 @@ int cmd_optimize(int argc, char **argv)
     unsigned long long seed = 1;
     int have_dir = 0, resume = 0, quiet = 0, log_space = 0, robust = 0, still = 0, i, status = STANCE_EXIT_INPUT, rc;
     char err[STANCE_ERR_MAX], outbuf[600], stem[200], settings[2400], stab_text[300], margin_text[100];
-    char method_text[80];
+    char method_text[80], size_text[80];
     stance_world *w = NULL;
     stance_controller *base = NULL;
     stance_sim *sim = NULL, *var[3] = { NULL, NULL, NULL };
@@ -203,6 +208,8 @@ int cmd_optimize(int argc, char **argv)
         else if (!strcmp(a, "--stop-window")) num = &stop_window;
         else if (!strcmp(a, "--stop-rel")) num = &stop_rel;
         else if (!strcmp(a, "--onset")) num = &onset;
+        else if (!strcmp(a, "--amplitude")) num = &amplitude;
+        else if (!strcmp(a, "--rise")) num = &rise;
         else if (!strcmp(a, "--rtol")) num = &rtol;
         else if (!strcmp(a, "--atol")) num = &atol;
         else if (!strcmp(a, "--step")) num = &step;
@@ -259,10 +266,12 @@ int cmd_optimize(int argc, char **argv)
         || stop_window != (int)stop_window || !(stop_rel >= 0) || !(onset >= 0)
         || !(rtol > 0) || !(atol > 0) || !(tau_fb >= 0 && tau_fb <= 1)
         || !(tau_trans >= 0 && tau_trans <= 1) || stop_stood < 0 || stop_stood > 1e8
-        || stop_stood != (int)stop_stood) {
+        || stop_stood != (int)stop_stood || !(amplitude >= 0 && amplitude <= 1)
+        || !(rise > 0 && rise <= 10)) {
         fprintf(stderr, WHO ": bad value: need integers lambda >= 2, max-iter >= 0, jobs >= 0 "
                 "(0: all processors), stop-window >= 0, stop-stood >= 0; sigma, duration, "
-                "rtol, atol > 0; stop-rel, onset >= 0; delays in [0, 1] s\n");
+                "rtol, atol > 0; stop-rel, onset >= 0; delays in [0, 1] s; amplitude in "
+                "[0, 1] m; rise in (0, 10] s\n");
         return STANCE_EXIT_USAGE;
     }
     if (ros2 && step == 0) step = STANCE_ROS2_STEP;
@@ -310,6 +319,8 @@ int cmd_optimize(int argc, char **argv)
     st.perturbed = 1;
     st.direction_deg = direction;
     st.onset = onset;
+    st.amplitude = amplitude;
+    st.rise = rise;
     st.rtol = rtol;
     st.atol = atol;
     if (ros2) {
@@ -414,10 +425,14 @@ int cmd_optimize(int argc, char **argv)
                  "--stability-duration %g%s", stab_weight, stab_target, stab_duration, margin_text);
     if (ros2) snprintf(method_text, sizeof method_text, "--method ros2 --step %g", step);
     else snprintf(method_text, sizeof method_text, "--rtol %g --atol %g", rtol, atol);
+    /* the translation's size only when it is not the paper's: older records stay as they were */
+    size_text[0] = '\0';
+    if (amplitude != STANCE_PERTURB_AMPLITUDE || rise != STANCE_PERTURB_RISE)
+        snprintf(size_text, sizeof size_text, " --amplitude %g --rise %g", amplitude, rise);
     snprintf(settings, sizeof settings, "--uff %s --direction %g --lambda %d --sigma %g --seed %llu "
-             "--duration %g --onset %g %s --model %s%s%s --contact %s --posture %s "
+             "--duration %g --onset %g%s %s --model %s%s%s --contact %s --posture %s "
              "--controller-template %s (start gains, groups); tau_fb %g tau_trans %g%s%s%s",
-             uff_file, direction, cfg->lambda, sigma, seed, duration, onset, method_text, model,
+             uff_file, direction, cfg->lambda, sigma, seed, duration, onset, size_text, method_text, model,
              limits ? " --limits " : "", limits ? limits : "",
              contact, posture, tmpl, base->tau_fb, base->tau_trans,
              robust ? "; --robust (worst of: nominal, direction + 1 deg, tolerances / 2)" : "",

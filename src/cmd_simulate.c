@@ -71,7 +71,7 @@ static void usage(FILE *f)
     fprintf(f,
         "usage: stance simulate [--model DIR] [--limits FILE] [--contact DIR] [--controller FILE]\n"
         "                       [--posture FILE] [--direction DEG] [--onset S] [--duration S]\n"
-        "                       [--no-perturbation] [--setup FILE] [--out DIR]\n"
+        "                       [--amplitude M] [--rise S] [--no-perturbation] [--setup FILE] [--out DIR]\n"
         "                       [--method dopri5|merson|ros2|rk4|euler|implicit] [--rtol X] [--atol X]\n"
         "                       [--hmax S] [--step S] [--output-dt S] [--quiet]\n\n"
         "One simulation of the perturbed stance (Kaminishi et al. 2019): the model stands in\n"
@@ -92,6 +92,8 @@ static void usage(FILE *f)
         "                     params/study/knee_limit/study_40/setup.txt\n"
         "  --direction DEG    perturbation direction (default 270)\n"
         "  --onset S          perturbation onset (default 0.5)\n"
+        "  --amplitude M      how far the floor moves (default 0.03 m, the paper's)\n"
+        "  --rise S           in how long (default 0.2 s, the paper's; Eq 6 scaled)\n"
         "  --duration S       simulated time T_simu (default 5)\n"
         "  --no-perturbation  the floor stays put\n"
         "  --method M         dopri5 (default, error-controlled), merson (error-controlled),\n"
@@ -133,7 +135,7 @@ static void usage(FILE *f)
         "  summary.txt       `key value` lines: stood t_fall j_fail j_pos j steps rejected\n"
         "                    evaluations muscle_faults blowup integrator_status com_min\n"
         "                    wall_s sim_per_wall direction onset duration perturbation\n"
-        "                    controller posture\n\n"
+        "                    amplitude rise controller posture\n\n"
         "A fall ends the run early; it is a result, not an error. A numerical blow-up (NaN,\n"
         "step-size underflow) is reported on stderr with its time, scored as a fall at the\n"
         "last good time (blowup 1 in summary.txt) and also exits 0.\n\n"
@@ -414,7 +416,7 @@ typedef struct {
     const char *model, *limits, *contact, *controller, *posture, *out, *setup_file;
     stance_setup setup;                /* --setup FILE, read                         */
     int given[STANCE_SETUP_NKEY];      /* --model, --limits, --contact, --posture given */
-    double direction, onset, duration, rtol, atol, hmax, step, output_dt;
+    double direction, onset, duration, rtol, atol, hmax, step, output_dt, amplitude, rise;
     int perturb, method, quiet, step_given;
 } options;
 
@@ -454,9 +456,10 @@ static int parse_options(int argc, char **argv, options *o)
 {
     static const char *const num_opt[] = {
         "--direction", "--onset", "--duration", "--rtol", "--atol", "--hmax", "--step",
-        "--output-dt"
+        "--output-dt", "--amplitude", "--rise"
     };
-    double *num_dst[8];
+    enum { NNUM = sizeof num_opt / sizeof num_opt[0] };
+    double *num_dst[NNUM];
     int i, k;
     o->limits = NULL;
     o->model = "params/model/gait2392_70";
@@ -481,6 +484,9 @@ static int parse_options(int argc, char **argv, options *o)
     num_dst[0] = &o->direction; num_dst[1] = &o->onset; num_dst[2] = &o->duration;
     num_dst[3] = &o->rtol; num_dst[4] = &o->atol; num_dst[5] = &o->hmax;
     num_dst[6] = &o->step; num_dst[7] = &o->output_dt;
+    num_dst[8] = &o->amplitude; num_dst[9] = &o->rise;
+    o->amplitude = STANCE_PERTURB_AMPLITUDE;
+    o->rise = STANCE_PERTURB_RISE;
     for (i = 1; i < argc; i++) {
         const char *a = argv[i];
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
@@ -500,9 +506,9 @@ static int parse_options(int argc, char **argv, options *o)
         else if (!strcmp(a, "--posture")) str = &o->posture;
         else if (!strcmp(a, "--out")) str = &o->out;
         else if (!strcmp(a, "--setup")) str = &o->setup_file;
-        for (k = 0; !str && k < 8; k++)
+        for (k = 0; !str && k < NNUM; k++)
             if (!strcmp(a, num_opt[k])) break;
-        if (!str && k == 8 && strcmp(a, "--method")) {
+        if (!str && k == NNUM && strcmp(a, "--method")) {
             fprintf(stderr, WHO ": %s '%s'\n", a[0] == '-' ? "unknown option" : "unexpected argument", a);
             usage(stderr);
             return STANCE_EXIT_USAGE;
@@ -517,7 +523,7 @@ static int parse_options(int argc, char **argv, options *o)
             *str = argv[i];
             world_slots(o, slot);
             stance_setup_mark_given(slot, o->given, str);
-        } else if (k < 8) {
+        } else if (k < NNUM) {
             if (parse_number(a, argv[i], num_dst[k])) return STANCE_EXIT_USAGE;
             if (k == 6) o->step_given = 1;
         } else {
@@ -543,6 +549,8 @@ static int parse_options(int argc, char **argv, options *o)
         if (fixed && !o->step_given) o->step = o->method == STANCE_INT_ROS2 ? STANCE_ROS2_STEP : 1e-4;
         if (!(o->duration > 0)) why = "--duration must be > 0";
         else if (!(o->onset >= 0)) why = "--onset must be >= 0";
+        else if (!(o->amplitude >= 0 && o->amplitude <= 1)) why = "--amplitude must be in [0, 1] m";
+        else if (!(o->rise > 0 && o->rise <= 10)) why = "--rise must be in (0, 10] s";
         else if (!(o->rtol > 0)) why = "--rtol must be > 0";
         else if (!(o->atol > 0)) why = "--atol must be > 0";
         else if (!(o->hmax >= 0)) why = "--hmax must be >= 0";
@@ -615,7 +623,7 @@ int cmd_simulate(int argc, char **argv)
     s->m = m;
     s->mus = mus;
     s->contact = c;
-    if (o.perturb) stance_perturb_paper(&s->pert, o.direction, o.onset);
+    if (o.perturb) stance_perturb_sized(&s->pert, o.direction, o.onset, o.amplitude, o.rise);
     else memset(&s->pert, 0, sizeof s->pert);
     s->duration = o.duration;
     s->method = o.method == STANCE_METHOD_IMPLICIT ? STANCE_INT_EULER_SI : o.method;
@@ -643,7 +651,9 @@ int cmd_simulate(int argc, char **argv)
         r->record_ctx = &rc;
     }
     if (!o.quiet) {
-        if (o.perturb) snprintf(text, sizeof text, "floor moving at %g s, direction %g deg", o.onset, o.direction);
+        if (o.perturb)
+            snprintf(text, sizeof text, "floor moving %g m in %g s at %g s, direction %g deg",
+                     o.amplitude, o.rise, o.onset, o.direction);
         else snprintf(text, sizeof text, "no perturbation");
         fprintf(stderr, WHO ": controller %s, posture %s, %s, %g s, %s (rtol %g, atol %g)\n",
                 o.controller, o.posture, text, o.duration, stance_integrator_method_name(o.method),
@@ -680,11 +690,11 @@ int cmd_simulate(int argc, char **argv)
                  "rejected %ld\nevaluations %ld\nmuscle_faults %ld\nblowup %d\n"
                  "integrator_status %s\ncom_min %.17g\nwall_s %.6g\nsim_per_wall %.6g\n"
                  "direction %.17g\nonset %.17g\nduration %.17g\nperturbation %d\n"
-                 "controller %s\nposture %s\n",
+                 "amplitude %.17g\nrise %.17g\ncontroller %s\nposture %s\n",
                  res.stood, res.t_fall, res.j_fail, res.j_pos, res.j, res.steps, res.rejected,
                  res.evaluations, res.muscle_faults, res.blowup, stat_tok, res.com_min,
                  res.wall_s, rate, o.direction, o.onset, o.duration, o.perturb,
-                 o.controller, o.posture);
+                 o.amplitude, o.rise, o.controller, o.posture);
         if (write_text(o.out, "summary.txt", text)) goto done;
         sync_dir(o.out);
         if (!o.quiet)

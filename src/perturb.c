@@ -5,11 +5,17 @@
 
 void stance_perturb_paper(stance_perturb *p, double direction_deg, double onset)
 {
+    stance_perturb_sized(p, direction_deg, onset, STANCE_PERTURB_AMPLITUDE, STANCE_PERTURB_RISE);
+}
+
+void stance_perturb_sized(stance_perturb *p, double direction_deg, double onset,
+                          double amplitude, double rise)
+{
     p->enabled = 1;
     p->direction_deg = direction_deg;
     p->onset = onset;
-    p->amplitude = 0.03;
-    p->duration = 0.2;
+    p->amplitude = amplitude;
+    p->duration = rise;
 }
 
 void stance_perturb_eval(const stance_perturb *p, double t, double pos[3], double vel[3],

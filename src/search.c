@@ -98,6 +98,8 @@ void stance_sim_settings_default(stance_sim_settings *st)
     st->perturbed = 1;
     st->direction_deg = 0.0;
     st->onset = 0.5;
+    st->amplitude = STANCE_PERTURB_AMPLITUDE;
+    st->rise = STANCE_PERTURB_RISE;
     st->method = STANCE_INT_DOPRI5;
     st->rtol = 1e-4;
     st->atol = 1e-5;
@@ -115,7 +117,8 @@ stance_sim *stance_world_sim(const stance_world *w, const stance_controller *ctl
     s->mus = w->mus;
     s->contact = w->contact;
     s->ctl = *ctl;
-    if (st->perturbed) stance_perturb_paper(&s->pert, st->direction_deg, st->onset);
+    if (st->perturbed)
+        stance_perturb_sized(&s->pert, st->direction_deg, st->onset, st->amplitude, st->rise);
     else memset(&s->pert, 0, sizeof s->pert);
     memcpy(s->q0, w->q0, sizeof s->q0);
     s->floor_y = w->floor_y;

@@ -192,6 +192,20 @@ awk -v a="$jn" -v b="$ju" -v j="$jb" 'BEGIN { m = a > b ? a : b; d = j - m; if (
     && ok || bad "--quiet-stance: best J $jb is not the worst of nominal $jn and unperturbed $ju"
 "$S" optimize $Q --max-iter 1 --robust --quiet-stance --quiet --out "$T/rqs" >"$T/o" 2>&1 && grep -q "^evaluations 16$" "$T/rqs/record.txt" && ok || bad "--robust --quiet-stance: 16 simulations for lambda 4: $(cat "$T/o")"
 "$S" optimize $Q --max-iter 4 --quiet-stance --resume --quiet --out "$T/a" >"$T/o" 2>&1; [ $? -eq 1 ] && grep -q "different settings" "$T/o" && ok || bad "--quiet-stance refuses a plain checkpoint: $(cat "$T/o")"
+# --amplitude / --rise: the translation's size reaches the runs (best.txt's J is that of
+# `stance simulate` with the same size, not the paper's), the record and the hash; the
+# paper's size given explicitly is the default run (same settings hash)
+"$S" optimize $Q --max-iter 1 --amplitude 0.01 --rise 0.3 --quiet --out "$T/amp" >"$T/o" 2>&1 && grep -q "settings .*--onset 0.1 --amplitude 0.01 --rise 0.3 " "$T/amp/record.txt" && ok || bad "optimize --amplitude: $(cat "$T/o")"
+ja=$("$S" simulate --controller "$T/amp/best.txt" --direction 300 --duration 0.3 --onset 0.1 --amplitude 0.01 --rise 0.3 --quiet | awk '{ print $10 }')
+jp=$("$S" simulate --controller "$T/amp/best.txt" --direction 300 --duration 0.3 --onset 0.1 --quiet | awk '{ print $10 }')
+jb=$(awk '$1 == "best_j" { print $2 }' "$T/amp/record.txt")
+awk -v a="$ja" -v p="$jp" -v j="$jb" 'BEGIN { d = j - a; if (d < 0) d = -d; exit !(a != "" && a != p && d <= 1e-6 * a) }' \
+    && ok || bad "--amplitude 0.01 --rise 0.3: best J $jb, simulate with that size $ja, with the paper's $jp"
+"$S" optimize $Q --max-iter 4 --amplitude 0.01 --rise 0.3 --resume --quiet --out "$T/a" >"$T/o" 2>&1; [ $? -eq 1 ] && grep -q "different settings" "$T/o" && ok || bad "--amplitude refuses a checkpoint of the paper's size: $(cat "$T/o")"
+"$S" optimize $Q --max-iter 1 --amplitude 0.03 --rise 0.2 --quiet --out "$T/amp3" >"$T/o" 2>&1 \
+    && [ "$(grep '^settings_hash' "$T/amp3/record.txt")" = "$(grep '^settings_hash' "$T/a/record.txt")" ] \
+    && ! grep -q -- "--amplitude" "$T/amp3/record.txt" && ok || bad "--amplitude 0.03 --rise 0.2: the default settings hash, not named"
+"$S" optimize $Q --rise -1 >"$T/o" 2>&1; [ $? -eq 2 ] && grep -q "rise in" "$T/o" && ok || bad "negative rise: exit 2"
 # --limits: recorded in the settings and hashed (a checkpoint made without the stops is
 # refused with them); a bad limits file is a clear error before any simulation
 "$S" optimize $Q --max-iter 4 --limits params/limits/demers2017.txt --resume --quiet --out "$T/a" >"$T/o" 2>&1; [ $? -eq 1 ] && grep -q "different settings" "$T/o" && ok || bad "--limits refuses a checkpoint made without: $(cat "$T/o")"

@@ -3,7 +3,9 @@
 # and exit codes, write errors, the output files as Storage tables with the expected
 # columns, summary.txt, and values checked against independent computations —
 #  - platform.sto against Eq 6 computed here (3 cm in 200 ms, 10s^3 - 15s^4 + 6s^5,
-#    direction cos(theta) right (+Z) + sin(theta) forward (+X)) for two directions;
+#    direction cos(theta) right (+Z) + sin(theta) forward (+X)) for two directions, and
+#    scaled for --amplitude 0.012 --rise 0.15 (the paper's size given explicitly must
+#    give the default run's bits);
 #  - the floor's vertical force at t = 0 against the body weight (bodies.txt masses);
 #  - com.sto at t = 0 against `stance fk` of the posture file, and at every row against
 #    `stance fk` of the written states.sto (which `stance fk` reads by its state paths);
@@ -51,6 +53,8 @@ storage_ok() {
 "$S" simulate --duration abc >"$T/o" 2>&1; [ $? -eq 2 ] && ok || bad "non-numeric duration: exit 2"
 "$S" simulate --duration -1 >"$T/o" 2>&1; [ $? -eq 2 ] && ok || bad "negative duration: exit 2"
 "$S" simulate --out >"$T/o" 2>&1; [ $? -eq 2 ] && ok || bad "--out without a value: exit 2"
+"$S" simulate --amplitude -0.01 >"$T/o" 2>&1; [ $? -eq 2 ] && grep -q "amplitude must be" "$T/o" && ok || bad "negative amplitude: exit 2"
+"$S" simulate --rise 0 >"$T/o" 2>&1; [ $? -eq 2 ] && grep -q "rise must be" "$T/o" && ok || bad "zero rise: exit 2"
 printf '# a controller file with a bad second line\nbogus 1 2\n' >"$T/bad_ctl.txt"
 "$S" simulate --controller "$T/bad_ctl.txt" --duration 0.01 >"$T/o" 2>&1; [ $? -eq 1 ] && grep -q "bad_ctl.txt:2" "$T/o" && ok || bad "bad controller: exit 1 naming file:line ($(cat "$T/o"))"
 "$S" simulate --posture "$T/missing.txt" --duration 0.01 >"$T/o" 2>&1; [ $? -eq 1 ] && ok || bad "missing posture: exit 1"
@@ -81,6 +85,8 @@ run a --direction 270
 run b --direction 270
 run c --direction 45
 run d --no-perturbation
+run amp --direction 120 --amplitude 0.012 --rise 0.15
+run paper --direction 270 --amplitude 0.03 --rise 0.2
 
 # ---- files, columns, summary
 nq=$(grep -c '^coordinate ' $P)
@@ -111,7 +117,7 @@ for l in foot_r_ground_force_vx foot_r_ground_force_vy foot_r_ground_force_vz fo
     col "$T/a/contact.sto" "$l" >/dev/null && ok || bad "contact.sto has no column $l"
 done
 for k in stood t_fall j_fail j_pos j steps rejected evaluations muscle_faults blowup integrator_status \
-         com_min wall_s sim_per_wall direction onset duration controller posture; do
+         com_min wall_s sim_per_wall direction onset duration amplitude rise controller posture; do
     grep -q "^$k [^ ]" "$T/a/summary.txt" && ok || bad "summary.txt has no key $k"
 done
 # the stdout line: the format, and the values of summary.txt
@@ -130,13 +136,13 @@ r=$(col "$T/a/com.sto" time | awk -v tf="$(awk '$1 == "t_fall" { print $2 }' "$T
 [ "${r%% *}" = 0 ] && ok || bad "row times: every 0.01 s, then the final time (bad, rows, last: $r)"
 
 # ---- Eq 6: platform displacement and velocity, two directions
-eq6() {  # eq6 DIR THETA_DEG ONSET: worst |error| of platform.sto against Eq 6
+eq6() {  # eq6 DIR THETA_DEG ONSET [AMPLITUDE RISE]: worst |error| of platform.sto against Eq 6
     paste "$(col_file "$1" time)" "$(col_file "$1" platform_x)" "$(col_file "$1" platform_y)" \
           "$(col_file "$1" platform_z)" "$(col_file "$1" platform_vx)" "$(col_file "$1" platform_vz)" |
-    awk -v th="$2" -v t0="$3" '
-        { s = ($1 - t0) / 0.2; if (s < 0) s = 0; if (s > 1) s = 1
-          y = 0.03 * (10 * s^3 - 15 * s^4 + 6 * s^5)
-          v = (s > 0 && s < 1) ? 0.03 * (30 * s^2 - 60 * s^3 + 30 * s^4) / 0.2 : 0
+    awk -v th="$2" -v t0="$3" -v A="${4:-0.03}" -v R="${5:-0.2}" '
+        { s = ($1 - t0) / R; if (s < 0) s = 0; if (s > 1) s = 1
+          y = A * (10 * s^3 - 15 * s^4 + 6 * s^5)
+          v = (s > 0 && s < 1) ? A * (30 * s^2 - 60 * s^3 + 30 * s^4) / R : 0
           a = th * 3.14159265358979323846 / 180
           e[1] = $2 - y * sin(a); e[2] = $3; e[3] = $4 - y * cos(a)
           e[4] = $5 - v * sin(a); e[5] = $6 - v * cos(a)
@@ -149,6 +155,12 @@ for run_dir in a:270 c:45; do
     r=$(eq6 "$T/${run_dir%%:*}" "${run_dir#*:}" 0.02)
     set -- $r
     awk -v w="$1" 'BEGIN { exit !(w < 1e-12) }' && [ "$2" -ge 3 ] && ok || bad "platform.sto vs Eq 6 at ${run_dir#*:} deg: worst $1 m (m/s), $2 rows inside the ramp"
+done
+r=$(eq6 "$T/amp" 120 0.02 0.012 0.15); set -- $r
+awk -v w="$1" 'BEGIN { exit !(w < 1e-12) }' && [ "$2" -ge 3 ] && ok || bad "platform.sto vs Eq 6 scaled to 1.2 cm in 150 ms: worst $1 m (m/s), $2 rows inside the ramp"
+awk '$1 == "amplitude" { a = $2 } $1 == "rise" { r = $2 } END { exit !(a == 0.012 && r == 0.15) }' "$T/amp/summary.txt" && ok || bad "summary.txt: amplitude and rise of run amp"
+for f in states activations controls muscle_forces contact platform com; do
+    cmp -s "$T/a/$f.sto" "$T/paper/$f.sto" && ok || bad "--amplitude 0.03 --rise 0.2: $f.sto differs from the default run"
 done
 n=$(body "$T/d/platform.sto" | tail -n +2 | awk '{ for (i = 2; i <= NF; i++) if ($i != 0) n++ } END { print n + 0 }')
 [ "$n" = 0 ] && ok || bad "--no-perturbation: $n non-zero platform values"

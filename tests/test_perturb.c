@@ -53,6 +53,27 @@ int main(void)
     stance_perturb_paper(&p, 180.0, 0.5);
     stance_perturb_eval(&p, 1.0, pos, vel, acc);
     CHECK_NEAR(pos[2], -0.03, 1e-15);
+    /* another size: A (10 s^3 - 15 s^4 + 6 s^5) with s = (t - onset) / T, so A at the end and
+     * the peak speed 1.875 A / T at the midpoint; the paper's size is the default */
+    stance_perturb_sized(&p, 90.0, 0.25, 0.012, 0.5);
+    stance_perturb_eval(&p, 0.5, pos, vel, acc);
+    CHECK_NEAR(pos[0], 0.006, 1e-15);
+    CHECK_NEAR(vel[0], 1.875 * 0.012 / 0.5, 1e-15);
+    CHECK_NEAR(acc[0], 0.0, 1e-15);
+    stance_perturb_eval(&p, 0.25 + 0.1, pos, vel, acc);
+    {
+        double s1 = 0.2, y = 0.012 * (10 * pow(s1, 3) - 15 * pow(s1, 4) + 6 * pow(s1, 5));
+        CHECK_NEAR(pos[0], y, 1e-16);
+    }
+    stance_perturb_eval(&p, 0.76, pos, vel, acc);
+    CHECK_NEAR(pos[0], 0.012, 1e-16); CHECK_NEAR(vel[0], 0.0, 0.0);
+    {
+        stance_perturb q;
+        stance_perturb_paper(&q, 45.0, 0.5);
+        stance_perturb_sized(&p, 45.0, 0.5, 0.03, 0.2);
+        CHECK(q.amplitude == p.amplitude && q.duration == p.duration && q.onset == p.onset
+              && q.direction_deg == p.direction_deg && q.enabled == p.enabled);
+    }
     /* disabled: the floor stays put */
     p.enabled = 0;
     stance_perturb_eval(&p, 0.6, pos, vel, acc);

@@ -20,6 +20,15 @@ typedef struct stance_perturb {
 /* the paper's translation in direction θ starting at onset */
 void stance_perturb_paper(stance_perturb *p, double direction_deg, double onset);
 
+/* the translation of Eq 6 with another size: amplitude m in rise s (the paper: 0.03 m in
+ * 0.2 s, a peak speed of 1.875 amplitude / rise) */
+void stance_perturb_sized(stance_perturb *p, double direction_deg, double onset,
+                          double amplitude, double rise);
+
+/* STANCE_PERTURB_AMPLITUDE, STANCE_PERTURB_RISE: the paper's size */
+#define STANCE_PERTURB_AMPLITUDE 0.03
+#define STANCE_PERTURB_RISE      0.2
+
 /* floor displacement from its start, velocity and acceleration at time t (ground, m) */
 void stance_perturb_eval(const stance_perturb *p, double t, double pos[3], double vel[3],
                          double acc[3]);

@@ -137,6 +137,8 @@ typedef struct stance_sim_settings {
     double direction_deg;   /* θ [0]                                                   */
     double onset;           /* s: start of the translation [0.5] (the paper gives none;
                                its baseline window needs >= 0.15 s of quiet stance)    */
+    double amplitude;       /* m: size of the translation [0.03, the paper's]          */
+    double rise;            /* s: its duration [0.2, the paper's]                      */
     int    method;          /* STANCE_INT_* [DOPRI5, adaptive]                          */
     double rtol, atol;      /* [1e-4, 1e-5]                                            */
     double h;               /* first trial step [0: automatic]                         */
