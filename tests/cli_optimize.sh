@@ -146,6 +146,19 @@ sh scripts/delay_continuation.sh $C --out "$T/cont2" --delays "0.2" --final-max-
     -- --duration 1.5 --onset 0.1 --seed 3 >"$T/o" 2>&1; rc=$?
 [ $rc -eq 1 ] && grep -q "stage 1 (tau 0.2 s) found no standing candidate" "$T/o" && ok || bad "no standing rung: exit 1 + message: rc $rc $(cat "$T/o")"
 sh scripts/delay_continuation.sh --uff $U --out "$T/x" >"$T/o" 2>&1; [ $? -eq 2 ] && ok || bad "delay_continuation without --direction: exit 2"
+# scripts/continuation.sh --amplitudes: the ladder in the translation's size; stage 1 at
+# 1 cm (named in its settings), the last at the paper's 3 cm from stage 1's best: the
+# settings hash of a direct `optimize` from that best without --amplitude
+sh scripts/continuation.sh $C --out "$T/ampc" --amplitudes "0.01 0.03" --stage-max-iter 2 \
+    --stop-stood 1 --final-max-iter 1 -- --duration 0.3 --onset 0.1 --seed 3 >"$T/o" 2>&1; rc=$?
+[ $rc -eq 0 ] && grep -q "^stage 2 amplitude 0.03: " "$T/o" && ok || bad "continuation --amplitudes: exit $rc: $(cat "$T/o")"
+grep -q "settings .*--amplitude 0.01 --rise 0.2 " "$T/ampc/stage_1_amp0.01/record.txt" \
+    && ! grep -q -- "--amplitude" "$T/ampc/stage_2_amp0.03/record.txt" && ok || bad "amplitude stages: 0.01 named, 0.03 the paper's"
+"$S" optimize --uff $U --direction 300 --controller-template "$T/ampc/stage_1_amp0.01/best.txt" --space log \
+    --sigma 0.2 --lambda 4 --jobs 1 --max-iter 1 --duration 0.3 --onset 0.1 --seed 3 --quiet --out "$T/ampd" >"$T/o" 2>&1 \
+    && [ "$(grep '^settings_hash' "$T/ampd/record.txt")" = "$(grep '^settings_hash' "$T/ampc/stage_2_amp0.03/record.txt")" ] \
+    && ok || bad "stage 2 = optimize from stage 1's best at the paper's size: $(cat "$T/o")"
+sh scripts/continuation.sh $C --out "$T/x" --delays 0.01 --amplitudes 0.01 >"$T/o" 2>&1; [ $? -eq 2 ] && grep -q "not both" "$T/o" && ok || bad "--delays and --amplitudes together: exit 2"
 # scripts/study_delayed.sh: the first direction by the ladder, the next one rung at 40 ms
 # from its gains; records copied beside best.txt; scripts/study_records.sh sums the rungs
 sh scripts/study_delayed.sh --uff $U --root "$T/study" --directions "300 60" --jobs 2 \
