@@ -1,7 +1,8 @@
 #!/bin/sh
-# How robust is a controller that stands? Each controller is re-simulated four ways with
+# How robust is a controller that stands? Each controller is re-simulated five ways with
 # `stance simulate`: as optimised (its direction D), at D + DELTA degrees, with the error
-# tolerances halved (rtol 5e-5, atol 5e-6) and without the perturbation. A stance that
+# tolerances halved (rtol 5e-5, atol 5e-6), without the perturbation and under a third
+# of it (1 cm, --amplitude 0.01; `stance evaluate --robustness` makes the same runs). A stance that
 # survives only the first is a chaotic fluke of its optimisation; the paper's criterion
 # (the mass center above 0.9 m for 5 s) asks only for the first.
 #
@@ -62,12 +63,13 @@ sim() {
     "$S" simulate "$@" --quiet 2>"$out.err" | awk '{ print $2, $4, $10 }' >"$out" || true
     [ -s "$out" ] || echo "error" >"$out"
 }
-# the four runs of a controller optimised for direction D: "TAG OPTIONS" lines
+# the five runs of a controller optimised for direction D: "TAG OPTIONS" lines
 runs_of() {
     echo "nom --direction $1"
     echo "plus --direction $(awk -v a="$1" -v b="$delta" 'BEGIN { print a + b }')"
     echo "tol --direction $1 --rtol 5e-5 --atol 5e-6"
     echo "still --no-perturbation"
+    echo "third --direction $1 --amplitude 0.01"
 }
 # the world of folder DIR: --setup's, else DIR/../../setup.txt if there is one
 setup_of() {
@@ -88,19 +90,19 @@ for dir in "$@"; do
     done <"$T/runs"
 done
 wait
-printf 'dir\tdirection\tstood\tt_fall\tJ\tstood_plus\tt_fall_plus\tstood_tol2\tt_fall_tol2\tstood_unperturbed\tt_fall_unperturbed\n'
+printf 'dir\tdirection\tstood\tt_fall\tJ\tstood_plus\tt_fall_plus\tstood_tol2\tt_fall_tol2\tstood_unperturbed\tt_fall_unperturbed\tstood_third\tt_fall_third\n'
 i=0
 for dir in "$@"; do
     i=$((i + 1))
-    for tag in nom plus tol still; do
+    for tag in nom plus tol still third; do
         if [ "$(cat "$T/$i.$tag")" = error ]; then
             echo "robustness.sh: $dir ($tag): stance simulate failed: $(cat "$T/$i.$tag.err")" >&2
             exit 1
         fi
     done
-    printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$dir" "$(direction_of "$dir")" \
+    printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$dir" "$(direction_of "$dir")" \
         $(cat "$T/$i.nom") $(cut -d' ' -f1-2 "$T/$i.plus") $(cut -d' ' -f1-2 "$T/$i.tol") \
-        $(cut -d' ' -f1-2 "$T/$i.still")
+        $(cut -d' ' -f1-2 "$T/$i.still") $(cut -d' ' -f1-2 "$T/$i.third")
 done | tee "$T/table"
-awk -F '\t' -v d="$delta" '{ n++; a += $3; b += $6; c += $8; e += $10 }
-    END { printf "robustness.sh: of %d: %d stand, %d at +%s deg, %d with halved tolerances, %d unperturbed\n", n, a, b, d, c, e > "/dev/stderr" }' "$T/table"
+awk -F '\t' -v d="$delta" '{ n++; a += $3; b += $6; c += $8; e += $10; g += $12 }
+    END { printf "robustness.sh: of %d: %d stand, %d at +%s deg, %d with halved tolerances, %d unperturbed, %d under 1 cm\n", n, a, b, d, c, e, g > "/dev/stderr" }' "$T/table"

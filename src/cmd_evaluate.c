@@ -144,12 +144,13 @@ static void usage_evaluate(FILE *f)
         "                      the controllers were optimised under: lines `model DIR`,\n"
         "                      `limits FILE`, `contact DIR`, `posture FILE`, each optional;\n"
         "                      an option given here replaces its line, with a note)\n"
-        "  --robustness        run every controller three times more, unrecorded: with the\n"
-        "                      direction + 1 deg, with rtol, atol halved and without the\n"
-        "                      perturbation; runs.csv gets stood and t_fall of each and\n"
-        "                      'robust' (1: the three perturbed runs stood).\n"
+        "  --robustness        run every controller four times more, unrecorded: with the\n"
+        "                      direction + 1 deg, with rtol, atol halved, without the\n"
+        "                      perturbation and with a third of its amplitude (1 cm);\n"
+        "                      runs.csv gets stood and t_fall of each and 'robust' (1: the\n"
+        "                      nominal, +1 deg and halved-tolerance runs stood).\n"
         "                      Under delays a controller can stand on one trajectory only\n"
-        "                      (a chaotic fluke); this tells them apart. 4x the runs.\n"
+        "                      (a chaotic fluke); this tells them apart. 5x the runs.\n"
         "  --quiet             no progress on stderr\n\n"
         "exit status: 0 success, 1 bad input or write error, 2 usage error\n");
 }
@@ -386,6 +387,10 @@ static int experiment_load(const char *path, experiment *e, char *err, size_t er
 
 typedef struct eval_ctx eval_ctx;
 
+/* the --robustness variants of a run: the direction + 1 deg, half the tolerances, no
+ * translation, a third of its amplitude */
+enum { ROB_DIR, ROB_TOL, ROB_STILL, ROB_SMALL, NROB };
+
 typedef struct {
     const eval_ctx *E;
     int uff, dir;                  /* indices                                         */
@@ -403,7 +408,7 @@ typedef struct {
     int ran, status;
     stance_result res;
     int rob_ran;                   /* the robustness variants ran (--robustness)      */
-    stance_result rob[3];          /* direction + 1 deg; tolerances / 2; unperturbed  */
+    stance_result rob[NROB];       /* the ROB_* variants                              */
     char err[256];
 } job;
 
@@ -650,20 +655,21 @@ static int run_once(const eval_ctx *E, const stance_controller *ctl, const stanc
 }
 
 /* --robustness: the same controller, unrecorded, with the direction + 1 deg, with half
- * the tolerances and without the perturbation (if one cannot be made the variants stay
- * "not run") */
+ * the tolerances, without the perturbation and with a third of its amplitude (if one
+ * cannot be made the variants stay "not run") */
 static void run_variants(job *J)
 {
     int v;
-    for (v = 0; v < 3; v++) {
+    for (v = 0; v < NROB; v++) {
         stance_sim_settings st = J->E->st;
         char err[256];
-        st.direction_deg = STANCE_EVAL_DIR_STEP * J->dir + (v == 0 ? 1.0 : 0.0);
-        if (v == 1) {
+        st.direction_deg = STANCE_EVAL_DIR_STEP * J->dir + (v == ROB_DIR ? 1.0 : 0.0);
+        if (v == ROB_TOL) {
             st.rtol *= 0.5;
             st.atol *= 0.5;
         }
-        if (v == 2) st.perturbed = 0;
+        if (v == ROB_STILL) st.perturbed = 0;
+        if (v == ROB_SMALL) st.amplitude /= 3.0;
         if (run_once(J->E, J->ctl, &st, NULL, NULL, &J->rob[v], err, sizeof err) == RUN_NOT_MADE)
             return;
     }
@@ -736,8 +742,8 @@ typedef struct {
     int    src[MAX_UFF][NDIR], ran[MAX_UFF][NDIR], stood[MAX_UFF][NDIR], blowup[MAX_UFF][NDIR];
     double t_fall[MAX_UFF][NDIR], t_end[MAX_UFF][NDIR], jval[MAX_UFF][NDIR];
     int    robustness;                     /* --robustness: the columns below exist    */
-    int    rob_ran[MAX_UFF][NDIR], rob_stood[MAX_UFF][NDIR][3];
-    double rob_t_fall[MAX_UFF][NDIR][3];
+    int    rob_ran[MAX_UFF][NDIR], rob_stood[MAX_UFF][NDIR][NROB];
+    double rob_t_fall[MAX_UFF][NDIR][NROB];
     double gains[MAX_UFF][NDIR][NGAIN];    /* kp then kd; NaN: no controller           */
 } results;
 
@@ -783,7 +789,7 @@ static int analyse(const eval_ctx *E, results *R)
             R->jval[u][k] = J->ran ? J->res.j : NAN;
             R->robustness = E->o->robustness;
             R->rob_ran[u][k] = J->rob_ran;
-            for (j = 0; j < 3; j++) {
+            for (j = 0; j < NROB; j++) {
                 R->rob_stood[u][k][j] = J->rob_ran ? J->rob[j].stood : 0;
                 R->rob_t_fall[u][k][j] = J->rob_ran ? J->rob[j].t_fall : NAN;
             }
@@ -942,14 +948,20 @@ static void uff_label(const results *R, int u, char *buf, size_t len)
 static int robust_at(const results *R, int u, int k)
 {
     return R->robustness && R->ran[u][k] && R->stood[u][k] && R->rob_ran[u][k]
-           && R->rob_stood[u][k][0] && R->rob_stood[u][k][1];
+           && R->rob_stood[u][k][ROB_DIR] && R->rob_stood[u][k][ROB_TOL];
 }
 
-/* --robustness: the run stood, but the same controller fell without the translation */
-static int fell_unperturbed(const results *R, int u, int k)
+/* --robustness: the run stood, but the same controller fell in variant v (ROB_STILL:
+ * without the translation; ROB_SMALL: under a third of it) */
+static int stood_but_fell_in(const results *R, int u, int k, int v)
 {
     return R->robustness && R->ran[u][k] && R->stood[u][k] && R->rob_ran[u][k]
-           && !R->rob_stood[u][k][2];
+           && !R->rob_stood[u][k][v];
+}
+
+static int fell_unperturbed(const results *R, int u, int k)
+{
+    return stood_but_fell_in(R, u, k, ROB_STILL);
 }
 
 /* the row labels of the u_ff, "name (|u_ff|^2 = x)", into rows (malloc'd storage, which
@@ -988,7 +1000,7 @@ static void write_runs(outdir *od, const results *R)
     if (!f) return;
     fprintf(f, "uff,uff_norm2,direction,source,ran,stood,blowup,t_fall,t_end,j%s\n",
             R->robustness ? ",stood_dir_plus1,t_fall_dir_plus1,stood_tol_half,t_fall_tol_half,"
-                            "stood_unperturbed,t_fall_unperturbed,robust" : "");
+                            "stood_unperturbed,t_fall_unperturbed,stood_third,t_fall_third,robust" : "");
     for (u = 0; u < R->S.nuff; u++)
         for (k = 0; k < NDIR; k++) {
             fprintf(f, "%s,%.10g,%d,%s,%d,%d,%d,", R->S.name[u], R->S.norm2[u], 30 * k,
@@ -1001,7 +1013,7 @@ static void write_runs(outdir *od, const results *R)
             csvnum(f, R->jval[u][k]);
             if (R->robustness) {
                 int v;
-                for (v = 0; v < 3; v++) {
+                for (v = 0; v < NROB; v++) {
                     fprintf(f, ",%d,", R->rob_ran[u][k] ? R->rob_stood[u][k][v] : 0);
                     csvnum(f, R->rob_t_fall[u][k][v]);
                 }
@@ -1605,7 +1617,8 @@ static void print_stance(FILE *f, const results *R)
     int u, k;
     fprintf(f, "Stance per direction (Eq 11 over the run: S stood, F fell, - no controller%s)\n",
             R->robustness ? "; R: stood, and stood again with the direction + 1 deg and with "
-                            "half the tolerances (--robustness); u after S or R: fell without the translation" : "");
+                            "half the tolerances (--robustness); after S or R, u: fell without the translation, "
+                            "a: fell under a third of it (1 cm)" : "");
     fprintf(f, "%-*s", w, "u_ff");
     for (k = 0; k < NDIR; k++) fprintf(f, " %4d", 30 * k);
     fprintf(f, "\n");
@@ -1615,7 +1628,8 @@ static void print_stance(FILE *f, const results *R)
         for (k = 0; k < NDIR; k++) {
             char c[4] = "-";
             if (R->ran[u][k]) c[0] = robust_at(R, u, k) ? 'R' : R->stood[u][k] ? 'S' : 'F';
-            if (fell_unperturbed(R, u, k)) strcpy(c + 1, "u");
+            if (fell_unperturbed(R, u, k)) strcat(c, "u");
+            if (stood_but_fell_in(R, u, k, ROB_SMALL)) strcat(c, "a");
             fprintf(f, " %4s", c);
         }
         fprintf(f, "\n");

@@ -50,11 +50,12 @@ n_s=$(grep -o 'class="cell stood"' "$T/eval/stance.svg" | wc -l)
 n_r=$(awk -F, 'NR > 1 && $5 == 1 && $6 == 1' "$R" | wc -l)
 [ "$n_s" -eq "$n_r" ] && [ "$(grep -o 'class="cell ' "$T/eval/stance.svg" | wc -l)" -eq 12 ] && ok || bad "stance.svg: $n_s standing cells of 12, runs.csv $n_r"
 # --robustness: the zero-delay controller stands in every direction also with the
-# direction + 1 deg and with half the tolerances (it is no fluke); the stance table says R
+# direction + 1 deg, with half the tolerances and under a third of the translation (it
+# is no fluke); the stance table says R
 "$S" reproduce --study "$STUDY" --out "$T/rob" --jobs 2 --robustness --quiet >"$T/or" 2>"$T/er" && ok || bad "reproduce --robustness: $(tail -2 "$T/er")"
-head -n 1 "$T/rob/runs.csv" | grep -q ",j,stood_dir_plus1,t_fall_dir_plus1,stood_tol_half,t_fall_tol_half,stood_unperturbed,t_fall_unperturbed,robust$" && ok || bad "runs.csv robustness columns"
-n=$(awk -F, 'NR > 1 && $11 == 1 && $13 == 1 && $15 == 1 && $17 == 1' "$T/rob/runs.csv" | wc -l)
-[ "$n" -eq 12 ] && ok || bad "zero-delay robust and standing unperturbed in $n of 12 directions"
+head -n 1 "$T/rob/runs.csv" | grep -q ",j,stood_dir_plus1,t_fall_dir_plus1,stood_tol_half,t_fall_tol_half,stood_unperturbed,t_fall_unperturbed,stood_third,t_fall_third,robust$" && ok || bad "runs.csv robustness columns"
+n=$(awk -F, 'NR > 1 && $11 == 1 && $13 == 1 && $15 == 1 && $17 == 1 && $19 == 1' "$T/rob/runs.csv" | wc -l)
+[ "$n" -eq 12 ] && ok || bad "zero-delay robust, standing unperturbed and under 1 cm in $n of 12 directions"
 # the unperturbed run does not depend on the direction: with one controller in all 12
 # directions its column is the same in every row, and it is `simulate --no-perturbation`
 awk -F, 'NR > 1 { v[$15 FS $16] = 1 } END { n = 0; for (k in v) n++; exit n != 1 }' "$T/rob/runs.csv" && ok || bad "unperturbed columns equal over the 12 directions"
@@ -215,7 +216,7 @@ if [ -f "$PS/expected_table2.csv" ]; then
 fi
 
 # scripts/robustness.sh on a committed stander (paper_40, 4.02 at 0 deg: stands as
-# optimised, with halved tolerances and unperturbed; falls at 1 deg, 4.34 s): its nominal
+# optimised, with halved tolerances, unperturbed and under 1 cm; falls at 1 deg, 4.34 s): its nominal
 # J is the optimizer's record (computed by `optimize`, not by `simulate`), to 1e-6
 RB=params/study/knee_limit/paper_40/uff_balanced_n4.02/0
 if [ -f "$RB/best.txt" ]; then
@@ -225,12 +226,12 @@ if [ -f "$RB/best.txt" ]; then
     want=$(awk '$1 == "best_j" { print $2 }' "$RB/record.txt")
     awk -F '\t' -v w="$want" 'NR == 2 { d = $5 - w; if (d < 0) d = -d; good = $2 == 0 && $3 == 1 && $4 == 5 && d <= 1e-6 * w }
         END { exit !(good && NR == 3) }' "$T/rb" && ok || bad "robustness.sh: nominal run stands with the recorded J $want ($(cat "$T/rb"))"
-    awk -F '\t' 'NR == 2 { exit !($6 == 0 && $7 > 4.2 && $7 < 4.5 && $8 == 1 && $10 == 1) }' "$T/rb" \
-        && ok || bad "robustness.sh: falls at +1 deg near 4.34 s, stands with halved tolerances and unperturbed ($(cat "$T/rb"))"
+    awk -F '\t' 'NR == 2 { exit !($6 == 0 && $7 > 4.2 && $7 < 4.5 && $8 == 1 && $10 == 1 && $12 == 1 && $13 == 5) }' "$T/rb" \
+        && ok || bad "robustness.sh: falls at +1 deg near 4.34 s, stands with halved tolerances, unperturbed and under 1 cm ($(cat "$T/rb"))"
     # the mirrored folder (MIRROR, named 180) runs at 180 deg and scores 0 deg's J (1e-5)
     awk -F '\t' 'NR == 2 { j = $5 } NR == 3 { d = $5 - j; if (d < 0) d = -d; exit !($2 == 180 && $3 == 1 && d <= 1e-5 * j) }' "$T/rb" \
         && ok || bad "robustness.sh: the mirror 180 of 0 deg stands with its J ($(cat "$T/rb"))"
-    grep -q "of 2: 2 stand, " "$T/erb" && ok || bad "robustness.sh summary: $(cat "$T/erb")"
+    grep -q "of 2: 2 stand, .*, 2 under 1 cm$" "$T/erb" && ok || bad "robustness.sh summary: $(cat "$T/erb")"
     STANCE=$S sh scripts/robustness.sh "$T" >/dev/null 2>"$T/erb2" && bad "robustness.sh accepted a folder without best.txt" \
         || { grep -q "no best.txt" "$T/erb2" && ok || bad "robustness.sh error names the missing best.txt: $(cat "$T/erb2")"; }
     STANCE=$S sh scripts/robustness.sh --jobs 0 "$RB" >/dev/null 2>"$T/erb3"; [ $? -eq 2 ] && grep -q "expected a positive integer" "$T/erb3" && ok || bad "robustness.sh --jobs 0: usage error"
