@@ -127,7 +127,8 @@ static void usage_evaluate(FILE *f)
         "  fig3b.svg           the translation of Eq 6 with the 70-270 ms window\n"
         "  fig6a.svg           radar charts of the six left muscles per u_ff\n"
         "  stance.svg          which directions stood, per u_ff (with --robustness: which\n"
-        "                      also stood at +1 deg and with the tolerances halved)\n\n"
+        "                      also stood at +1 deg and with the tolerances halved; marks\n"
+        "                      u and a: fell without the translation, under a third of it)\n\n"
         "  --experiment FILE   experimental response vectors (format:\n"
         "                      params/experiment/README.md). None is shipped: the human EMG\n"
         "                      tuning curves of Henry et al. 1998 are not available here.\n"
@@ -1268,7 +1269,8 @@ static void write_stance_map(outdir *od, const results *R)
             state[i] = !R->ran[u][k] ? STANCE_SVG_CELL_NONE
                        : !R->stood[u][k] ? STANCE_SVG_CELL_FELL
                        : robust_at(R, u, k) ? STANCE_SVG_CELL_ROBUST : STANCE_SVG_CELL_STOOD;
-            still[i] = fell_unperturbed(R, u, k);
+            still[i] = (fell_unperturbed(R, u, k) ? STANCE_SVG_MARK_STILL : 0)
+                       | (stood_but_fell_in(R, u, k, ROB_SMALL) ? STANCE_SVG_MARK_SMALL : 0);
             tf[i] = R->t_fall[u][k];
             jv[i] = R->jval[u][k];
         }

@@ -356,7 +356,7 @@ static void stance_map_legend(FILE *f, double x, double y, int with_robust)
 }
 
 int stance_svg_stance_map(FILE *f, int nrow, const char *const *row_label, const int *state,
-                          const double *t_fall, const double *j, const int *fell_still,
+                          const double *t_fall, const double *j, const int *marks,
                           int with_robust, const char *title)
 {
     const double cw = 58, chh = 36, left = 150, top = 92;
@@ -391,10 +391,15 @@ int stance_svg_stance_map(FILE *f, int nrow, const char *const *row_label, const
                 fprintf(f, "<text x=\"%.2f\" y=\"%.2f\" text-anchor=\"middle\" font-size=\"11\" "
                            "fill=\"%s\">%s</text>", x + 0.5 * cw, y + 0.5 * chh + 4,
                         sv == STANCE_SVG_CELL_ROBUST ? "#ffffff" : "#000000", buf);
-            if (fell_still && fell_still[i] && sv != STANCE_SVG_CELL_FELL && sv != STANCE_SVG_CELL_NONE)
-                fprintf(f, "<text class=\"still\" x=\"%.2f\" y=\"%.2f\" text-anchor=\"end\" "
-                           "font-size=\"9\" fill=\"%s\">u</text>", x + cw - 4, y + 11,
-                        sv == STANCE_SVG_CELL_ROBUST ? "#ffffff" : "#000000");
+            if (marks && sv != STANCE_SVG_CELL_FELL && sv != STANCE_SVG_CELL_NONE) {
+                const char *ink = sv == STANCE_SVG_CELL_ROBUST ? "#ffffff" : "#000000";
+                if (marks[i] & STANCE_SVG_MARK_STILL)
+                    fprintf(f, "<text class=\"still\" x=\"%.2f\" y=\"%.2f\" text-anchor=\"end\" "
+                               "font-size=\"9\" fill=\"%s\">u</text>", x + cw - 4, y + 11, ink);
+                if (marks[i] & STANCE_SVG_MARK_SMALL)
+                    fprintf(f, "<text class=\"small\" x=\"%.2f\" y=\"%.2f\" text-anchor=\"start\" "
+                               "font-size=\"9\" fill=\"%s\">a</text>", x + 4, y + 11, ink);
+            }
             fprintf(f, "</g>\n");
         }
     }
@@ -402,8 +407,8 @@ int stance_svg_stance_map(FILE *f, int nrow, const char *const *row_label, const
             "Direction of the support surface translation (3 cm in 200 ms, Eq 6): 0\xc2\xb0 rightward, "
             "90\xc2\xb0 forward, 180\xc2\xb0 leftward, 270\xc2\xb0 backward.");
     text_at(f, 10, H - 14, "start", 11, NULL,
-            fell_still ? "Stood: the mass center stayed above 0.9 m for the whole run (Eq 11)."
-                         " u: fell without the translation (a stance the 5 s window hides)."
-                       : "Stood: the mass center stayed above 0.9 m for the whole run (Eq 11).");
+            marks ? "Stood: the mass center stayed above 0.9 m for the whole run (Eq 11)."
+                    " u: fell without the translation; a: fell under a third of it (1 cm)."
+                  : "Stood: the mass center stayed above 0.9 m for the whole run (Eq 11).");
     return doc_close(f);
 }

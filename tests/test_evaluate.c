@@ -598,8 +598,11 @@ static void test_stance_map(void)
     state[2] = state[3] = STANCE_SVG_CELL_FELL;   /* 60, 90 deg of row a */
     tf[3] = 4.5;
     state[13] = STANCE_SVG_CELL_NONE;
-    still[0] = still[20] = 1;
-    still[2] = 1;                                   /* fallen: no mark */
+    still[0] = still[20] = STANCE_SVG_MARK_STILL;
+    still[2] = STANCE_SVG_MARK_STILL | STANCE_SVG_MARK_SMALL;   /* fallen: no mark */
+    still[5] = STANCE_SVG_MARK_SMALL;
+    still[20] |= STANCE_SVG_MARK_SMALL;
+    still[13] = STANCE_SVG_MARK_SMALL;              /* no controller: no mark */
     f = tmpfile();
     if (!f) { CHECK(!"tmpfile"); return; }
     CHECK(stance_svg_stance_map(f, 2, rows, state, tf, j, still, 1, NULL) == 0);
@@ -610,6 +613,7 @@ static void test_stance_map(void)
         CHECK(count_elems(root, "g", "cell robust", NULL, 0) == 11);
         CHECK(count_elems(root, "g", "cell none", NULL, 0) == 1);
         CHECK(count_elems(root, "text", "still", NULL, 0) == 2);
+        CHECK(count_elems(root, "text", "small", NULL, 0) == 2);
         seen = 0;
         t = cell_text(root, 3, &seen);             /* row a, 90 deg: fell at 4.5 s */
         CHECK(t && t->text && !strcmp(t->text, "4.50"));
