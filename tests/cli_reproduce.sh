@@ -179,6 +179,14 @@ if [ -f "$P40/setup.txt" ]; then
         n=$(awk -F, -v u="$name" 'NR > 1 && $1 == u && $6 == 1' "$T/k/runs.csv" | wc -l)
         [ "$n" -eq "$nstood" ] && ok || bad "paper_40 $name: stands in $n directions, README says $nstood"
     done < "$P40/expected_stood.txt"
+    # session 9's finding (params/study/README.md): the 90 deg stander of 6.39 answers the
+    # 3 cm push only (stands at 3 cm, falls under 1 cm and under 1 mm, near 3.2 and
+    # 3.8 s); the 0 deg one stands under 1 cm too
+    sim40() { d40=$1; shift; "$S" simulate --setup "$P40/setup.txt" --controller "$P40/uff_balanced_n6.39/$d40/best.txt" --direction "$d40" --quiet "$@" | awk '{ print $2, $4 }'; }
+    r3=$(sim40 90 --amplitude 0.03); r1=$(sim40 90 --amplitude 0.01); rm=$(sim40 90 --amplitude 0.001); r0=$(sim40 0 --amplitude 0.01)
+    echo "$r3|$r1|$rm|$r0" | awk -F'|' '{ split($1, a, " "); split($2, b, " "); split($3, c, " "); split($4, d, " ")
+        exit !(a[1] == 1 && b[1] == 0 && b[2] > 3.0 && b[2] < 3.4 && c[1] == 0 && c[2] > 3.6 && c[2] < 4.0 && d[1] == 1) }' \
+        && ok || bad "paper_40 6.39: 90 deg stands at 3 cm only, 0 deg under 1 cm too (3 cm, 1 cm, 1 mm at 90; 1 cm at 0: $r3 | $r1 | $rm | $r0)"
 fi
 
 # Table 2 for the paper's seven norms (params/study/knee_limit/passive_270, made by
