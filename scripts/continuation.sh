@@ -24,6 +24,9 @@
 # change these two, and its convergence test is off); the last stage uses the paper's
 # criterion (stands, and best J improved < 0.1 % over --stop-window generations, 100
 # unless EXTRA says otherwise) up to FINAL_MAX_ITER. The final controller is OUT/best.txt (a copy of the last stage's).
+# Re-running with a larger --stage-max-iter continues every intermediate stage that had
+# stopped at the old limit (max-iter is not part of a run's settings hash), not only the
+# stage where the ladder ended.
 #
 # usage: sh scripts/continuation.sh --uff FILE --direction DEG --out DIR
 #            [--template FILE] [--delays "0.005 0.01 ... 0.04" | --amplitudes "A ..."] [--jobs N]
