@@ -24,9 +24,9 @@
 # change these two, and its convergence test is off); the last stage uses the paper's
 # criterion (stands, and best J improved < 0.1 % over --stop-window generations, 100
 # unless EXTRA says otherwise) up to FINAL_MAX_ITER. The final controller is OUT/best.txt (a copy of the last stage's).
-# Re-running with a larger --stage-max-iter continues every intermediate stage that had
-# stopped at the old limit (max-iter is not part of a run's settings hash), not only the
-# stage where the ladder ended.
+# Re-running with a larger --stage-max-iter continues the stage where the ladder ended
+# (max-iter is not part of a run's settings hash); a stage whose successor has started
+# is left as it is (going on would change the start the successor was hashed with).
 #
 # usage: sh scripts/continuation.sh --uff FILE --direction DEG --out DIR
 #            [--template FILE] [--delays "0.005 0.01 ... 0.04" | --amplitudes "A ..."] [--jobs N]
@@ -89,14 +89,28 @@ for d in $ladder; do
     else
         first_opts=""; last_opts="--max-iter $stage_max --stop-stood $stop_stood --stop-window 0"
     fi
-    set +e
-    # shellcheck disable=SC2086
-    "$bin" optimize --uff "$uff" --direction "$dir" --controller-template "$prev" \
-        $knob --space log --sigma "$sigma" \
-        --lambda "$lambda" --jobs "$jobs" --out "$stage" --resume --quiet $first_opts $extra \
-        $last_opts
-    rc=$?
-    set -e
+    # a stage whose successor has started is done: going on with it would change the
+    # best that the successor's checkpoint was started from (and hashed with)
+    next=$(ls -d "$out/stage_$((k + 1))_"* 2>/dev/null | head -n 1)
+    if [ -n "$next" ] && [ -f "$next/checkpoint.bin" ] && [ -f "$stage/record.txt" ]; then
+        rc=0
+    else
+        # a resumed stage starts from the gains it started from (start.txt) if the
+        # previous stage's best has changed since (else its record keeps naming that best)
+        tmpl=$prev
+        if [ -f "$stage/checkpoint.bin" ] && [ -f "$stage/start.txt" ] \
+           && [ "$(grep '^gain ' "$prev")" != "$(grep '^gain ' "$stage/start.txt")" ]; then
+            tmpl=$stage/start.txt
+        fi
+        set +e
+        # shellcheck disable=SC2086
+        "$bin" optimize --uff "$uff" --direction "$dir" --controller-template "$tmpl" \
+            $knob --space log --sigma "$sigma" \
+            --lambda "$lambda" --jobs "$jobs" --out "$stage" --resume --quiet $first_opts $extra \
+            $last_opts
+        rc=$?
+        set -e
+    fi
     [ $rc -eq 0 ] || exit $rc
     stood=$(awk '$1 == "best_stood" { print $2 }' "$stage/record.txt")
     j=$(awk '$1 == "best_j" { print $2 }' "$stage/record.txt")

@@ -159,6 +159,22 @@ grep -q "settings .*--amplitude 0.01 --rise 0.2 " "$T/ampc/stage_1_amp0.01/recor
     && [ "$(grep '^settings_hash' "$T/ampd/record.txt")" = "$(grep '^settings_hash' "$T/ampc/stage_2_amp0.03/record.txt")" ] \
     && ok || bad "stage 2 = optimize from stage 1's best at the paper's size: $(cat "$T/o")"
 sh scripts/continuation.sh $C --out "$T/x" --delays 0.01 --amplitudes 0.01 >"$T/o" 2>&1; [ $? -eq 2 ] && grep -q "not both" "$T/o" && ok || bad "--delays and --amplitudes together: exit 2"
+# re-run with larger limits: stage 1, stopped at its max-iter, is left as it is (its
+# successor started from its best), the last stage goes on from its checkpoint
+sh scripts/continuation.sh $C --out "$T/ampr" --amplitudes "0.01 0.03" --stage-max-iter 1 \
+    --stop-stood 5 --final-max-iter 1 -- --duration 0.3 --onset 0.1 --seed 3 >"$T/o" 2>&1
+cp "$T/ampr/stage_1_amp0.01/best.txt" "$T/ampr_best1"
+sh scripts/continuation.sh $C --out "$T/ampr" --amplitudes "0.01 0.03" --stage-max-iter 3 \
+    --stop-stood 5 --final-max-iter 2 -- --duration 0.3 --onset 0.1 --seed 3 >"$T/o" 2>&1; rc=$?
+[ $rc -eq 0 ] && grep -q "^generations 1$" "$T/ampr/stage_1_amp0.01/record.txt" \
+    && cmp -s "$T/ampr/stage_1_amp0.01/best.txt" "$T/ampr_best1" \
+    && grep -q "^generations 2$" "$T/ampr/stage_2_amp0.03/record.txt" && ok || bad "continuation re-run: stage 1 kept, last stage resumed: exit $rc: $(cat "$T/o")"
+# a stage resumes from the start it was hashed with (its start.txt) even when the best of
+# the stage before has changed since (here: edited by hand)
+sed 's/^gain knee_extensor .*/gain knee_extensor 1.5 0.5/' "$T/ampr_best1" >"$T/ampr/stage_1_amp0.01/best.txt"
+sh scripts/continuation.sh $C --out "$T/ampr" --amplitudes "0.01 0.03" --stage-max-iter 3 \
+    --stop-stood 5 --final-max-iter 3 -- --duration 0.3 --onset 0.1 --seed 3 >"$T/o" 2>&1; rc=$?
+[ $rc -eq 0 ] && grep -q "^generations 3$" "$T/ampr/stage_2_amp0.03/record.txt" && ok || bad "continuation: resume from start.txt after the previous best changed: exit $rc: $(cat "$T/o")"
 # scripts/study_delayed.sh: the first direction by the ladder, the next one rung at 40 ms
 # from its gains; records copied beside best.txt; scripts/study_records.sh sums the rungs
 sh scripts/study_delayed.sh --uff $U --root "$T/study" --directions "300 60" --jobs 2 \
