@@ -1254,7 +1254,7 @@ static void write_stance_map(outdir *od, const results *R)
     char tmp[PATH_LEN + 64], path[PATH_LEN];
     const char *rows[MAX_UFF];
     char (*rl)[300] = uff_labels(R, rows);
-    int state[MAX_UFF * NDIR], still[MAX_UFF * NDIR];
+    int state[MAX_UFF * NDIR], marks[MAX_UFF * NDIR];
     double tf[MAX_UFF * NDIR], jv[MAX_UFF * NDIR];
     FILE *f;
     int u, k;
@@ -1269,14 +1269,14 @@ static void write_stance_map(outdir *od, const results *R)
             state[i] = !R->ran[u][k] ? STANCE_SVG_CELL_NONE
                        : !R->stood[u][k] ? STANCE_SVG_CELL_FELL
                        : robust_at(R, u, k) ? STANCE_SVG_CELL_ROBUST : STANCE_SVG_CELL_STOOD;
-            still[i] = (fell_unperturbed(R, u, k) ? STANCE_SVG_MARK_STILL : 0)
+            marks[i] = (fell_unperturbed(R, u, k) ? STANCE_SVG_MARK_STILL : 0)
                        | (stood_but_fell_in(R, u, k, ROB_SMALL) ? STANCE_SVG_MARK_SMALL : 0);
             tf[i] = R->t_fall[u][k];
             jv[i] = R->jval[u][k];
         }
     f = out_open(od, "stance.svg", tmp, sizeof tmp, path, sizeof path);
     if (f) {
-        stance_svg_stance_map(f, R->S.nuff, rows, state, tf, jv, R->robustness ? still : NULL,
+        stance_svg_stance_map(f, R->S.nuff, rows, state, tf, jv, R->robustness ? marks : NULL,
                               R->robustness, NULL);
         out_commit(od, f, tmp, path);
         if (!od->bad) check_svg(od, path);

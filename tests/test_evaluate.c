@@ -583,7 +583,7 @@ static const stance_xml_node *cell_text(const stance_xml_node *n, int want, int 
 
 static void test_stance_map(void)
 {
-    int state[2 * 12], still[2 * 12], i, seen;
+    int state[2 * 12], marks[2 * 12], i, seen;
     double tf[2 * 12], j[2 * 12];
     const char *rows[2] = { "a (|u_ff|^2 = 1.00)", "b & c" };
     const stance_xml_node *t;
@@ -593,19 +593,19 @@ static void test_stance_map(void)
         state[i] = i < 12 ? STANCE_SVG_CELL_STOOD : STANCE_SVG_CELL_ROBUST;
         tf[i] = 5.0;
         j[i] = 0.5 + i;
-        still[i] = 0;
+        marks[i] = 0;
     }
     state[2] = state[3] = STANCE_SVG_CELL_FELL;   /* 60, 90 deg of row a */
     tf[3] = 4.5;
     state[13] = STANCE_SVG_CELL_NONE;
-    still[0] = still[20] = STANCE_SVG_MARK_STILL;
-    still[2] = STANCE_SVG_MARK_STILL | STANCE_SVG_MARK_SMALL;   /* fallen: no mark */
-    still[5] = STANCE_SVG_MARK_SMALL;
-    still[20] |= STANCE_SVG_MARK_SMALL;
-    still[13] = STANCE_SVG_MARK_SMALL;              /* no controller: no mark */
+    marks[0] = marks[20] = STANCE_SVG_MARK_STILL;
+    marks[2] = STANCE_SVG_MARK_STILL | STANCE_SVG_MARK_SMALL;   /* fallen: no mark */
+    marks[5] = STANCE_SVG_MARK_SMALL;
+    marks[20] |= STANCE_SVG_MARK_SMALL;
+    marks[13] = STANCE_SVG_MARK_SMALL;              /* no controller: no mark */
     f = tmpfile();
     if (!f) { CHECK(!"tmpfile"); return; }
-    CHECK(stance_svg_stance_map(f, 2, rows, state, tf, j, still, 1, NULL) == 0);
+    CHECK(stance_svg_stance_map(f, 2, rows, state, tf, j, marks, 1, NULL) == 0);
     root = parse_svg(f, "stance map");
     if (root) {
         CHECK(count_elems(root, "g", "cell stood", NULL, 0) == 10);
