@@ -107,8 +107,10 @@ static void usage(FILE *f)
         "  --hmax S           largest step (default: none; always capped at the delay)\n"
         "  --step S           fixed step of rk4/euler (default 1e-4) and ros2 (1e-3), first trial step of\n"
         "                     dopri5/merson (default 0: automatic)\n"
-        "  --output-dt S      recording interval with --out (default 0.01; the integrator\n"
-        "                     lands on these times)\n"
+        "  --output-dt S      recording interval with --out (default 0.01). dopri5's rows\n"
+        "                     are interpolated (order 4): the steps, and so the run, are\n"
+        "                     those of the unrecorded run; the fixed-step methods and\n"
+        "                     merson land on these times\n"
         "  --out DIR          write the run there (created if needed; its parent must exist)\n"
         "  --quiet            no notes on stderr (errors and blow-ups are still reported)\n\n",
         default_controller, fallback_controller, controller_default());

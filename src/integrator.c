@@ -26,8 +26,8 @@ static size_t head_bytes(void)
 size_t stance_integrator_size(int n)
 {
     if (n < 1) return 0;
-    /* 7 stages, ytmp, ynew, atol_scale */
-    return head_bytes() + 10 * vec_bytes(n);
+    /* 7 stages, ytmp, ynew, atol_scale, yold */
+    return head_bytes() + 11 * vec_bytes(n);
 }
 
 stance_integrator *stance_integrator_init(void *mem, int n)
@@ -57,11 +57,13 @@ stance_integrator *stance_integrator_init(void *mem, int n)
     it->ytmp = p + (size_t)7 * (size_t)n;
     it->ynew = p + (size_t)8 * (size_t)n;
     it->atol_scale = p + (size_t)9 * (size_t)n;
+    it->yold = p + (size_t)10 * (size_t)n;
     for (i = 0; i < n; i++) it->atol_scale[i] = 1.0;
     it->status = STANCE_INT_OK;
     it->t_fail = NAN;
     it->fsal_valid = 0;
     it->t_fsal = NAN;
+    it->dense_valid = 0;
     return it;
 }
 
@@ -84,6 +86,7 @@ void stance_integrator_reset(stance_integrator *it)
     it->fsal_valid = 0;
     it->t_fsal = NAN;
     it->err_old = 1e-4;
+    it->dense_valid = 0;
 }
 
 void stance_integrator_reset_stats(stance_integrator *it)
@@ -310,6 +313,7 @@ static int trial_ros2(stance_integrator *it, double t, const double *y, double h
 
 static int trial(stance_integrator *it, double t, const double *y, double h, int *hard)
 {
+    it->dense_valid = 0;      /* the stages are about to be overwritten */
     switch (it->method) {
     case STANCE_INT_EULER_SI: return trial_euler_si(it, t, y, h, hard);
     case STANCE_INT_RK4:      return trial_rk4(it, t, y, h, hard);
@@ -324,6 +328,7 @@ static int trial(stance_integrator *it, double t, const double *y, double h, int
 static int fail(stance_integrator *it, int status)
 {
     it->fsal_valid = 0;
+    it->dense_valid = 0;
     it->status = status;
     return status;
 }
@@ -332,16 +337,21 @@ static int fail(stance_integrator *it, int status)
 static void accept(stance_integrator *it, double *t, double *y, double tn)
 {
     int n = it->n;
+    /* the step's start, for the dense output of DOPRI5 */
+    memcpy(it->yold, y, (size_t)n * sizeof *y);
+    it->t_old = *t;
+    it->h_old = tn - *t;
     memcpy(y, it->ynew, (size_t)n * sizeof *y);
     *t = tn;
     it->naccept++;
     if (it->method == STANCE_INT_DOPRI5) {
-        /* FSAL: the last stage is f at the new (t, y) */
+        /* FSAL: the last stage is f at the new (t, y); k[6] keeps the step's first */
         double *s = it->k[0];
         it->k[0] = it->k[6];
         it->k[6] = s;
         it->fsal_valid = 1;
         it->t_fsal = tn;
+        it->dense_valid = 1;
     } else {
         it->fsal_valid = 0;
     }
@@ -521,6 +531,42 @@ int stance_integrate(stance_integrator *it, double *t, double *y, double t_end)
     return STANCE_INT_OK;
 }
 
+/* ---- dense output ---------------------------------------------------------------- */
+
+/* Shampine's (1986) continuous extension of DOPRI5, order 4, in the form of Hairer,
+ * Nørsett & Wanner (Solving ODEs I, II.6): with D = y1 - y0,
+ *     y(t0 + s h) = y0 + s (D + (1-s) (c3 + s (c4 + (1-s) c5)))
+ *     c3 = h k1 - D,  c4 = D - h k7 - c3,  c5 = h (d1 k1 + d3 k3 + ... + d7 k7)
+ * It is exact at both ends and matches f there (c3, c4 make it Hermite at s = 0, 1). */
+#define DP_D1 (-12715105075.0 / 11282082432.0)
+#define DP_D3 (87487479700.0 / 32700410799.0)
+#define DP_D4 (-10690763975.0 / 1880347072.0)
+#define DP_D5 (701980252875.0 / 199316789632.0)
+#define DP_D6 (-1453857185.0 / 822651844.0)
+#define DP_D7 (69997945.0 / 29380423.0)
+
+int stance_integrator_dense(const stance_integrator *it, double t, double *out)
+{
+    /* after accept: k[6] = k1 of the step, k[2..5] = k3..k6, k[0] = k7 = f(t1, y1) */
+    const double *k1 = it->k[6], *k3 = it->k[2], *k4 = it->k[3], *k5 = it->k[4],
+                 *k6 = it->k[5], *k7 = it->k[0], *y0 = it->yold, *y1 = it->ynew;
+    const double h = it->h_old, slack = 1e-9 * h;
+    double s, u;
+    int i;
+    if (!it->dense_valid || !(h > 0.0) || !(t >= it->t_old - slack)
+        || !(t <= it->t_old + h + slack))
+        return -1;
+    s = (t - it->t_old) / h;
+    u = 1.0 - s;
+    for (i = 0; i < it->n; i++) {
+        double d = y1[i] - y0[i], c3 = h * k1[i] - d, c4 = d - h * k7[i] - c3;
+        double c5 = h * (DP_D1 * k1[i] + DP_D3 * k3[i] + DP_D4 * k4[i] + DP_D5 * k5[i]
+                         + DP_D6 * k6[i] + DP_D7 * k7[i]);
+        out[i] = y0[i] + s * (d + u * (c3 + s * (c4 + u * c5)));
+    }
+    return 0;
+}
+
 /* ---- checkpoint ------------------------------------------------------------------ */
 
 size_t stance_integrator_state_len(int n)
@@ -559,6 +605,7 @@ int stance_integrator_restore(stance_integrator *it, const double *s)
     it->err_old = s[9];
     memcpy(it->k[0], s + STATE_HEAD, bytes);
     memcpy(it->ynew, s + STATE_HEAD + it->n, bytes);
+    it->dense_valid = 0;
     it->status = STANCE_INT_OK;
     it->t_fail = NAN;
     return 0;

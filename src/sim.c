@@ -91,11 +91,12 @@ stance_run *stance_run_create(const stance_sim *s)
     r->geom = calloc(1, sizeof *r->geom);
     r->y = calloc((size_t)s->ny, sizeof *r->y);
     r->dydt = calloc((size_t)s->ny, sizeof *r->dydt);
+    r->yout = calloc((size_t)s->ny, sizeof *r->yout);
     r->it = stance_integrator_create(s->ny);
     if (s->tau > 0)
         r->delay = stance_delay_create(2 * s->m->nmtu, stance_delay_capacity(s->tau, DELAY_H_SMALL), s->tau);
     if (s->method == STANCE_INT_ROS2) r->stiff = stance_stiff_create(s);
-    if (!r->d || !r->geom || !r->y || !r->dydt || !r->it || (s->tau > 0 && !r->delay)
+    if (!r->d || !r->geom || !r->y || !r->dydt || !r->yout || !r->it || (s->tau > 0 && !r->delay)
         || (s->method == STANCE_INT_ROS2 && !r->stiff)) {
         stance_run_free(r);
         return NULL;
@@ -110,6 +111,7 @@ void stance_run_free(stance_run *r)
     free(r->geom);
     free(r->y);
     free(r->dydt);
+    free(r->yout);
     stance_integrator_free(r->it);
     stance_delay_free(r->delay);
     stance_stiff_free(r->stiff);
@@ -352,12 +354,55 @@ int stance_run_accept(stance_run *r, double t, const double *y)
     return push_delay(r);
 }
 
+/* Output times are landed on by the steps, except with DOPRI5, whose rows are
+ * interpolated: then the steps, and so the trajectory and J, do not depend on whether
+ * or how often the run is recorded (the optimizer's runs are not recorded). */
+static int dense_output(const stance_run *r)
+{
+    return r->it->method == STANCE_INT_DOPRI5 && r->it->adaptive;
+}
+
+/* one recorded row at (t_out, the state there): the recorder gets a full evaluation
+ * (stance_run_sync); what it costs is not counted in the run's statistics */
+static int record_at(stance_run *r, double t_out, const double *y_out)
+{
+    double t = r->t, *y = r->y;
+    long faults = r->muscle_faults;
+    int rc;
+    r->t = t_out;
+    r->y = (double *)y_out;
+    stance_run_sync(r);
+    rc = r->record(r->record_ctx, r);
+    r->t = t;
+    r->y = y;
+    r->muscle_faults = faults;
+    return rc;
+}
+
+/* the rows due in the step that has just ended at t (at most one when steps land) */
+static int record_outputs(stance_run *r, double t)
+{
+    const stance_sim *s = r->s;
+    while (t >= r->next_output - 1e-12) {
+        const double *yo = r->y;
+        if (r->next_output < t - 1e-12) {
+            if (stance_integrator_dense(r->it, r->next_output, r->yout)) return -1;
+            yo = r->yout;
+        }
+        if (record_at(r, yo == r->y ? t : r->next_output, yo)) return 2;
+        r->noutput++;
+        r->next_output = (double)r->noutput * s->output_dt;
+    }
+    return 0;
+}
+
 /* after every accepted step: delay line, objective, fall test, recording */
 static int after_step(void *ctx, double t, const double *y)
 {
     stance_run *r = ctx;
     const stance_sim *s = r->s;
     double g, h;
+    int rc;
     if (stance_run_accept(r, t, y)) return -1;
     /* J_pos by the trapezoidal rule over the accepted steps */
     g = jpos_integrand(s, y);
@@ -366,12 +411,7 @@ static int after_step(void *ctx, double t, const double *y)
     r->t_prev = t;
     h = stance_run_com_height(r);
     if (h < r->com_min) r->com_min = h;
-    if (r->record && t >= r->next_output - 1e-12) {
-        stance_run_sync(r);
-        if (r->record(r->record_ctx, r)) return 2;
-        r->noutput++;
-        r->next_output = (double)r->noutput * s->output_dt;
-    }
+    if (r->record && (rc = record_outputs(r, t)) != 0) return rc;
     if (h < STANCE_FALL_HEIGHT) {
         r->fell = 1;
         r->t_fall = t;
@@ -385,7 +425,8 @@ static double next_stop(void *ctx, double t)
     const stance_run *r = ctx;
     const stance_sim *s = r->s;
     double stop = INFINITY;
-    if (r->record && s->output_dt > 0 && r->next_output > t) stop = r->next_output;
+    if (r->record && s->output_dt > 0 && r->next_output > t && !dense_output(r))
+        stop = r->next_output;
     if (s->pert.enabled && s->pert.onset > t && s->pert.onset < stop) stop = s->pert.onset;
     return stop;
 }

@@ -22,12 +22,23 @@ R=$T/eval/runs.csv
 # all 12 directions ran and stood
 n=$(awk -F, 'NR > 1 && $5 == 1 && $6 == 1' "$R" | wc -l)
 [ "$n" -eq 12 ] && ok || bad "stood in $n of 12 directions"
-# mirrored directions score the same J
-awk -F, 'NR > 1 { j[$3] = $10 } END {
-    bad = 0
-    for (d = 0; d < 360; d += 30) { m = (540 - d) % 360; a = j[d]; b = j[m]
-        r = a - b; if (r < 0) r = -r; if (r > 1e-6 * (a > 0 ? a : -a) + 1e-12) bad = 1 }
-    exit bad }' "$R" && ok || bad "J(theta) = J(180 - theta)"
+# mirror_check RUNS TOL LABEL: a direction and its mirror 180 - theta (the same
+# controller, mirrored) both stand or both fall; standers' J agree within TOL relative,
+# fallers' fall times within 0.02 s. The two legs' sums run in different orders, so
+# mirrored runs are not bit-identical, and marginal runs part over 5 s.
+mirror_check() {
+    awk -F, -v tol="$2" 'NR > 1 && $5 == 1 { j[$1, $3] = $10; s[$1, $3] = $6; tf[$1, $3] = $8 } END {
+        bad = 0
+        for (k in j) { split(k, p, SUBSEP); m = (540 - p[2]) % 360; q = p[1] SUBSEP m
+            if (!(q in j)) continue
+            if (s[k] != s[q]) { bad = 1; continue }
+            r = j[k] - j[q]; if (r < 0) r = -r; a = j[k] > 0 ? j[k] : -j[k]
+            if (s[k] == 1 && r > tol * a + 1e-12) bad = 1
+            r = tf[k] - tf[q]; if (r < 0) r = -r
+            if (s[k] == 0 && r > 0.02) bad = 1 }
+        exit bad }' "$1" && ok || bad "$3: mirrored directions stand alike, J(theta) = J(180 - theta)"
+}
+mirror_check "$R" 1e-6 "zero-delay"
 # regression: the numbers equal the committed expected values (relative 1e-6)
 cmpcsv() {  # FILE EXPECTED: same labels, numbers within 1e-6 relative
     awk -F, 'NR == FNR { for (i = 1; i <= NF; i++) e[FNR, i] = $i; ne[FNR] = NF; nr = FNR; next }
@@ -75,12 +86,7 @@ if ls -d params/study/uff_*/ >/dev/null 2>&1; then
     R2=$T/r/runs.csv
     cmpcsv "$R2" params/study/expected_runs.csv >"$T/d3" && ok || bad "delayed runs.csv vs expected: $(head -3 "$T/d3")"
     cmpcsv "$T/r/table2.csv" params/study/expected_table2.csv >"$T/d4" && ok || bad "delayed table2.csv vs expected: $(head -3 "$T/d4")"
-    # mirrored directions score the same J where both ran
-    awk -F, 'NR > 1 && $5 == 1 { j[$3] = $10 } END {
-        bad = 0
-        for (d in j) { m = (540 - d) % 360; if (!(m in j)) continue; a = j[d]; b = j[m]
-            r = a - b; if (r < 0) r = -r; if (r > 1e-6 * (a > 0 ? a : -a) + 1e-12) bad = 1 }
-        exit bad }' "$R2" && ok || bad "delayed: J(theta) = J(180 - theta)"
+    mirror_check "$R2" 1e-6 "delayed"
     for f in fig3b fig5 fig6a; do
         grep -q "</svg>" "$T/r/$f.svg" && ok || bad "delayed $f.svg written"
     done
@@ -91,17 +97,18 @@ if ls -d params/study/uff_*/ >/dev/null 2>&1; then
         && ok || bad "relative ankle stiffness in (0, 1): $(cut -d, -f1,7 "$T/r/table2.csv" | tr '\n' ' ')"
     # 2. ours, against the paper's procedure: the 270 deg controller the delay ladder
     #    found stands on the optimizer's own trajectory only (simulate without output
-    #    reproduces the recorded J bit for bit in its printed digits); recording at 1 ms
-    #    (evaluate), a 1 deg change of direction, or half the integrator tolerances, and
-    #    it falls: a chaotic fluke, not a robust stance
+    #    reproduces the recorded J bit for bit in its printed digits, and so does
+    #    evaluate, whose 1 ms rows leave the steps alone); a 1 deg change of direction,
+    #    or half the integrator tolerances, and it falls: a chaotic fluke, not a robust
+    #    stance
     C270=params/study/uff_p2.70_d2.70/270/best.txt
     if [ -f "$C270" ]; then
         "$S" simulate --controller "$C270" --quiet >"$T/f0" 2>&1
         jr=$(awk '$1 == "best_j" { printf "%.6g", $2 }' params/study/uff_p2.70_d2.70/270/record.txt)
         js=$(awk '{ for (i = 1; i < NF; i++) if ($i == "j") printf "%.6g", $(i + 1) }' "$T/f0")
         grep -q "^stood 1 " "$T/f0" && [ "$jr" = "$js" ] && ok || bad "270 deg: the optimizer's run stands with J $jr: $(cut -d' ' -f1-10 "$T/f0")"
-        awk -F, '$1 == "uff_p2.70_d2.70" && $3 == 270 && $6 == 0 && $8 < 5 { f = 1 } END { exit !f }' "$R2" \
-            && ok || bad "270 deg was expected to fall when recorded by evaluate"
+        je=$(awk -F, '$1 == "uff_p2.70_d2.70" && $3 == 270 && $6 == 1 { printf "%.6g", $10 }' "$R2")
+        [ "$je" = "$jr" ] && ok || bad "270 deg: evaluate's J $je, the optimizer's $jr"
         "$S" simulate --controller "$C270" --direction 271 --quiet >"$T/f1" 2>&1
         "$S" simulate --controller "$C270" --rtol 5e-5 --atol 5e-6 --quiet >"$T/f2" 2>&1
         grep -q "^stood 0 " "$T/f1" && grep -q "^stood 0 " "$T/f2" && ok \
@@ -124,11 +131,20 @@ if [ -f "$P40/setup.txt" ]; then
         && ok || bad "reproduce names the study's world: $(grep '^world' "$T/o3")"
     cmpcsv "$T/k/runs.csv" "$P40/expected_runs.csv" >"$T/d5" && ok || bad "paper_40 runs.csv vs expected: $(head -3 "$T/d5")"
     cmpcsv "$T/k/table2.csv" "$P40/expected_table2.csv" >"$T/d6" && ok || bad "paper_40 table2.csv vs expected: $(head -3 "$T/d6")"
-    awk -F, 'NR > 1 && $5 == 1 { j[$3] = $10 } END {
-        bad = 0
-        for (d in j) { m = (540 - d) % 360; if (!(m in j)) continue; a = j[d]; b = j[m]
-            r = a - b; if (r < 0) r = -r; if (r > 1e-6 * (a > 0 ? a : -a) + 1e-12) bad = 1 }
-        exit bad }' "$T/k/runs.csv" && ok || bad "paper_40: J(theta) = J(180 - theta)"
+    # mirrored standers oscillate for 5 s: measured up to 2.3e-4 apart in J
+    mirror_check "$T/k/runs.csv" 1e-3 "paper_40"
+    # evaluate records the optimizer's own trajectory (DOPRI5's rows are interpolated,
+    # the steps are those of the unrecorded run): every optimized controller stands or
+    # falls as its optimization recorded, with the recorded best J (records.tsv, made by
+    # scripts/study_records.sh from the record.txt files), to the 10 digits printed
+    awk -F'\t' -v OFS=, 'NR > 1 { print $1, $2, $8, $9 }' "$P40/records.tsv" >"$T/rec40"
+    awk -F, 'NR == FNR { j[$1, $2] = $3; s[$1, $2] = $4; next }
+        FNR > 1 && $4 == "file" { n++; k = $1 SUBSEP $3
+          if (!(k in j)) { bad = 1; next }
+          r = $10 - j[k]; if (r < 0) r = -r
+          if ($6 != s[k] || r > 2e-9 * j[k]) { bad = 1; print $1, $3, $6, $10, s[k], j[k] } }
+        END { exit bad || n < 40 }' "$T/rec40" "$T/k/runs.csv" >"$T/d40" \
+        && ok || bad "paper_40: evaluate's stance and J are the optimizer's: $(head -3 "$T/d40")"
     # the paper's claims on the muscle responses that ours share, for every u_ff of the
     # study (fig6b.csv: muscle, u_ff, norm, similarity, max_dir, resultant, half-plane):
     # TFL responds most to lateral translations (human and paper); RFM to backward ones
@@ -193,8 +209,10 @@ fi
 # scripts/passive_table.sh): one 270 deg controller per balanced u_ff, all with one gain
 # set. With 40 + 40 ms delays no feedback reaches a muscle within the 0-70 ms fit
 # window, so the fit depends on u_ff alone: the same folder with every gain 0 must give
-# the same K, B and relative stiffness (1e-5 relative; the integrator's adaptive steps
-# differ after 80 ms only, but the error control couples them slightly). The runs are
+# the same K, B and relative stiffness (1e-3 relative, measured 4.2e-4: the samples are
+# interpolated within DOPRI5's steps, and the step across 80 ms, where the two runs
+# part, holds the last samples of the window; the integrator's tolerance, 1e-5 rad on
+# excursions of about 1e-2 rad, allows 1e-3). The runs are
 # cut at 0.8 s (the window ends at 0.57 s): the committed table came from 5 s runs, so
 # the comparison also shows that the fit does not depend on the run's length.
 PS=params/study/knee_limit/passive_270
@@ -214,9 +232,9 @@ if [ -f "$PS/expected_table2.csv" ]; then
     "$S" evaluate "$T/pz" --duration 0.8 --out "$T/pze" --jobs 2 --quiet >/dev/null 2>"$T/epz" && ok || bad "evaluate zero gains: $(tail -2 "$T/epz")"
     awk -F, 'NR == FNR { k[$1] = $3; b[$1] = $4; r[$1] = $7; next }
         FNR > 1 { n++; if (!($1 in k)) { bad = 1; next }
-          if ((k[$1] - $3)^2 > (1e-5 * $3)^2 || (b[$1] - $4)^2 > (1e-5 * $4)^2 || (r[$1] - $7)^2 > (1e-5 * $7)^2) bad = 1 }
+          if ((k[$1] - $3)^2 > (1e-3 * $3)^2 || (b[$1] - $4)^2 > (1e-3 * $4)^2 || (r[$1] - $7)^2 > (1e-3 * $7)^2) bad = 1 }
         END { exit bad || n != 7 }' "$T/p/table2.csv" "$T/pze/table2.csv" \
-        && ok || bad "passive_270: K, B, relative stiffness independent of the gains (zero gains, 1e-5)"
+        && ok || bad "passive_270: K, B, relative stiffness independent of the gains (zero gains, 1e-3)"
     # bad input: a u_ff file without uff lines is refused by name
     printf 'gain x 1 1\n' >"$T/notuff.txt"
     sh scripts/passive_table.sh "$T/zero_gain.txt" "$T/pbad" "$T/notuff.txt" 2>"$T/epb" && bad "passive_table.sh accepted a file without uff lines" \

@@ -11,7 +11,11 @@
  * the exact, half and a wrong-sign Jacobian (a W-method); its stability function in
  * closed form and L-stability; Prothero–Robinson at lambda h = 1e4 (on the solution with
  * df/dt, off by O(h) without it, unstable without J); far fewer adaptive steps than
- * DOPRI5 on a stiff problem; a failing w_prepare retried with h / 4. */
+ * DOPRI5 on a stiff problem; a failing w_prepare retried with h / 4. DOPRI5's dense
+ * output: exact at the step's ends, exact for a quartic solution (a cubic Hermite
+ * interpolant is not), order 4 on the oscillator (error ratio ~32 when halving h, 16
+ * for a cubic interpolant), refused outside the step, for other methods and after a
+ * failure. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -824,6 +828,115 @@ static void test_ros2(void)
     CHECK(strcmp(stance_integrator_method_name(STANCE_INT_ROS2), "ros2") == 0);
 }
 
+/* ---- dense output -------------------------------------------------------------------- */
+
+/* y' = 4 t^3: y = t^4 */
+static int f_quartic(void *ctx, double t, const double *y, double *dy)
+{
+    (void)ctx; (void)y;
+    dy[0] = 4.0 * t * t * t;
+    return 0;
+}
+
+typedef struct {
+    stance_integrator *it;
+    int problem;              /* 0: quartic, 1: oscillator */
+    double worst;             /* largest error of the dense values at s = 0.1 .. 0.9 */
+    int refused;              /* dense calls that returned nonzero */
+    int ends_exact;           /* 1 while s = 0 and s = 1 give the step's ends exactly */
+} dense_probe;
+
+static int dense_hook(void *ctx, double t, const double *y)
+{
+    dense_probe *p = ctx;
+    stance_integrator *it = p->it;
+    double out[2], t0 = it->t_old, h = it->h_old;
+    int k, i;
+    if (stance_integrator_dense(it, t0, out)) p->refused++;
+    for (i = 0; i < it->n; i++) if (out[i] != it->yold[i]) p->ends_exact = 0;
+    if (stance_integrator_dense(it, t, out)) p->refused++;
+    for (i = 0; i < it->n; i++) if (out[i] != y[i]) p->ends_exact = 0;
+    for (k = 1; k <= 9; k++) {
+        double tk = t0 + 0.1 * k * h, e;
+        if (stance_integrator_dense(it, tk, out)) { p->refused++; continue; }
+        if (p->problem == 0) {
+            e = fabs(out[0] - tk * tk * tk * tk);
+        } else {
+            double ex = fabs(out[0] - cos(tk)), ev = fabs(out[1] + sin(tk));
+            e = ex > ev ? ex : ev;
+        }
+        if (e > p->worst) p->worst = e;
+    }
+    /* outside the step, by more than the slack */
+    if (stance_integrator_dense(it, t + 1e-3 * h, out) == 0) p->ends_exact = -1000;
+    if (stance_integrator_dense(it, t0 - 1e-3 * h, out) == 0) p->ends_exact = -1000;
+    return 0;
+}
+
+static double dense_run(int problem, double h, double t_end, dense_probe *p)
+{
+    stance_integrator *it = stance_integrator_create(2);
+    double y[2], t = problem == 0 ? 0.3 : 0.0;
+    if (!it) { CHECK(0); return INFINITY; }
+    memset(p, 0, sizeof *p);
+    p->it = it;
+    p->problem = problem;
+    p->ends_exact = 1;
+    it->method = STANCE_INT_DOPRI5;
+    it->adaptive = 0;
+    it->h = h;
+    it->f = problem == 0 ? f_quartic : f_osc;
+    it->post_step = dense_hook;
+    it->ctx = p;
+    y[0] = problem == 0 ? t * t * t * t : 1.0;
+    y[1] = 0.0;
+    CHECK(stance_integrate(it, &t, y, t_end) == STANCE_INT_OK);
+    stance_integrator_free(it);
+    return p->worst;
+}
+
+static void test_dense_output(void)
+{
+    dense_probe p;
+    double e1, e2, out[2], y[2] = { 1.0, 0.0 }, t = 0.0;
+    bad_ctx bad = { 0.0, 2 };
+    stance_integrator *it;
+    /* a quartic solution is reproduced to rounding, even in steps of 0.7 */
+    e1 = dense_run(0, 0.7, 2.4, &p);
+    CHECK_MSG(e1 < 1e-12, "dense output on y = t^4: error %.3g", e1);
+    CHECK(p.refused == 0);
+    CHECK(p.ends_exact == 1);
+    /* order 4 (local error h^5) on the oscillator */
+    e1 = dense_run(1, 0.2, 4.0, &p);
+    CHECK(p.refused == 0 && p.ends_exact == 1);
+    e2 = dense_run(1, 0.1, 4.0, &p);
+    CHECK(p.refused == 0 && p.ends_exact == 1);
+    CHECK_MSG(e1 / e2 > 24.0 && e1 / e2 < 45.0,
+              "dense output error ratio %.3g (h 0.2: %.3g, h 0.1: %.3g), expected ~32", e1 / e2, e1, e2);
+    printf("  DOPRI5 dense output, oscillator: max error %.3g (h 0.2), %.3g (h 0.1), ratio %.1f\n",
+           e1, e2, e1 / e2);
+    /* refused: before the first step, for another method, after a failure */
+    it = stance_integrator_create(2);
+    if (!it) { CHECK(0); return; }
+    it->f = f_osc;
+    it->adaptive = 0;
+    it->h = 0.1;
+    CHECK(stance_integrator_dense(it, 0.0, out) == -1);
+    CHECK(stance_integrator_step(it, &t, y, 1.0) == STANCE_INT_OK);
+    CHECK(stance_integrator_dense(it, 0.05, out) == 0);
+    it->method = STANCE_INT_RK4;
+    CHECK(stance_integrator_step(it, &t, y, 1.0) == STANCE_INT_OK);
+    CHECK(stance_integrator_dense(it, t - 0.05, out) == -1);
+    it->method = STANCE_INT_DOPRI5;
+    CHECK(stance_integrator_step(it, &t, y, 1.0) == STANCE_INT_OK);
+    CHECK(stance_integrator_dense(it, t - 0.05, out) == 0);
+    it->f = f_bad;
+    it->ctx = &bad;
+    CHECK(stance_integrator_step(it, &t, y, 1.0) != STANCE_INT_OK);
+    CHECK(stance_integrator_dense(it, t - 0.05, out) == -1);
+    stance_integrator_free(it);
+}
+
 int main(void)
 {
     test_orders();
@@ -837,5 +950,6 @@ int main(void)
     test_hooks();
     test_symplectic();
     test_ros2();
+    test_dense_output();
     return check_report("test_integrator");
 }

@@ -3,7 +3,9 @@
  * against Eq 10 from the fall time, the fall criterion against the recorded mass-center
  * height; the initial state (floor carries the weight, muscles in equilibrium);
  * convergence (tightening the tolerance changes the trajectory by less than a bound);
- * determinism; and that the shipped zero-delay controller stands 5 s unperturbed. */
+ * determinism; that recording (DOPRI5: interpolated rows) leaves the run's bits as they
+ * are unrecorded, and that its rows match a run whose steps land on them; and that the
+ * shipped zero-delay controller stands 5 s unperturbed. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -41,6 +43,8 @@ static int record(void *ctx, const stance_run *r)
 
 typedef world70 fixture;
 
+#define MAX_NY (2 * STANCE_MAX_COORD + 2 * STANCE_MAX_MTU)   /* q, qd, activations, fibers */
+
 static int setup(fixture *f, const char *controller, char *err)
 {
     if (world70_load(f, controller, err)) return -1;
@@ -58,8 +62,9 @@ static void teardown(fixture *f)
     world70_free(f);
 }
 
-/* run with a recorder every dt; returns the result */
-static stance_result run_traced(stance_sim *s, double dt, trace *tr)
+/* run with a recorder every dt (none if tr is NULL); the final state into y_end
+ * (ny, may be NULL); returns the result */
+static stance_result run_state(stance_sim *s, double dt, trace *tr, double *y_end)
 {
     char err[STANCE_ERR_MAX];
     stance_result res;
@@ -74,13 +79,21 @@ static stance_result run_traced(stance_sim *s, double dt, trace *tr)
     CHECK(r != NULL);
     if (!r) return res;
     stance_run_reset(r);
-    tr->n = 0;
-    tr->s = s;
-    r->record = record;
-    r->record_ctx = tr;
+    if (tr) {
+        tr->n = 0;
+        tr->s = s;
+        r->record = record;
+        r->record_ctx = tr;
+    }
     CHECK(stance_run_simulate(r, &res) == 0);
+    if (y_end) memcpy(y_end, r->y, (size_t)s->ny * sizeof *y_end);
     stance_run_free(r);
     return res;
+}
+
+static stance_result run_traced(stance_sim *s, double dt, trace *tr)
+{
+    return run_state(s, dt, tr, NULL);
 }
 
 /* the initial state: the floor carries the weight, the body is at rest */
@@ -218,6 +231,62 @@ static void test_determinism(fixture *f)
     f->s->pert.enabled = 0;
 }
 
+/* DOPRI5 interpolates the recorded rows: a run recorded every 1 ms or every 7 ms has
+ * the bits of the unrecorded run (the optimizer's), delay line included; its rows agree
+ * with those of a run whose steps land on the output times (RK4 at 0.1 ms, 1 ms rows) */
+static void test_recording_leaves_run(fixture *f)
+{
+    static trace a, b, c;
+    static double y0[MAX_NY], y1[MAX_NY], y7[MAX_NY];
+    stance_result r0, r1, r7, rl;
+    const stance_controller c0 = f->s->ctl;
+    double worst = 0;
+    int i, j, ny;
+    f->s->ctl.tau_fb = 0.02;
+    f->s->ctl.tau_trans = 0.02;
+    f->s->duration = 0.6;
+    stance_perturb_paper(&f->s->pert, 60.0, 0.1);
+    r0 = run_state(f->s, 0.0, NULL, y0);
+    r1 = run_state(f->s, 0.001, &a, y1);
+    r7 = run_state(f->s, 0.007, &b, y7);
+    ny = f->s->ny;
+    CHECK(ny <= MAX_NY);
+    CHECK(r0.steps > 100 && a.n > 300 && b.n > 40);
+    CHECK_MSG(r0.j == r1.j && r0.j == r7.j, "J %.17g unrecorded, %.17g (1 ms), %.17g (7 ms)",
+              r0.j, r1.j, r7.j);
+    CHECK(r0.steps == r1.steps && r0.steps == r7.steps);
+    CHECK(r0.evaluations == r1.evaluations && r0.evaluations == r7.evaluations);
+    CHECK(r0.rejected == r1.rejected && r0.muscle_faults == r1.muscle_faults);
+    CHECK(r0.com_min == r1.com_min && r0.t_fall == r1.t_fall && r0.stood == r1.stood);
+    CHECK(memcmp(y0, y1, (size_t)ny * sizeof *y0) == 0 && memcmp(y0, y7, (size_t)ny * sizeof *y0) == 0);
+    /* the rows every 7 ms are those every 1 ms at the shared times (both from the same
+     * steps); and against landed steps of another method, within the convergence bound
+     * of test_convergence */
+    for (i = 0; i < b.n; i++) {
+        int k = (int)floor(b.t[i] / 0.001 + 0.5);
+        if (k < a.n && fabs(a.t[k] - b.t[i]) < 1e-12)
+            for (j = 0; j < 8; j++) CHECK_NEAR(b.q[i][j], a.q[k][j], 1e-12);
+    }
+    /* (the 40 ms delays make this controller fall in 0.4 s, where the two methods part:
+     * the comparison is made without them, on a stance) */
+    f->s->ctl = c0;
+    r1 = run_traced(f->s, 0.001, &a);
+    f->s->method = STANCE_INT_RK4;
+    f->s->h = 1e-4;
+    rl = run_traced(f->s, 0.001, &c);
+    CHECK(r1.stood && rl.stood && c.n == a.n);
+    for (i = 0; i < a.n && i < c.n; i++)
+        for (j = 0; j < 8; j++)
+            if (fabs(a.q[i][j] - c.q[i][j]) > worst) worst = fabs(a.q[i][j] - c.q[i][j]);
+    CHECK_MSG(worst < 1e-3, "interpolated rows vs landed RK4 rows: %.3g rad apart", worst);
+    printf("  recording: unrecorded, 1 ms and 7 ms runs identical (%ld steps, J %.6g, fall "
+           "%.3f s); 1 ms rows vs RK4 landing on them: %.2e rad\n", r0.steps, r0.j,
+           r0.t_fall, worst);
+    f->s->method = STANCE_INT_DOPRI5;
+    f->s->ctl = c0;
+    f->s->pert.enabled = 0;
+}
+
 /* the shipped zero-delay controller (P = D = 2 on our ratios) stands 5 s unperturbed */
 static void test_zero_delay_stands(fixture *f)
 {
@@ -248,6 +317,7 @@ int main(void)
     test_convergence(&f);
     test_determinism(&f);
     test_implicit_contact(&f);
+    test_recording_leaves_run(&f);
     test_zero_delay_stands(&f);
     teardown(&f);
     return check_report("test_sim");

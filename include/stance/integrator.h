@@ -168,6 +168,9 @@ typedef struct stance_integrator {
     double *k[7];             /* stage derivatives, n each                              */
     double *ytmp;             /* stage state (n)                                        */
     double *ynew;             /* trial result (n); after a step: the accepted state     */
+    double *yold;             /* the last accepted step's start (n), at t_old           */
+    double t_old, h_old;      /* and its start time and length                          */
+    int    dense_valid;       /* DOPRI5: the last accepted step's stages are intact     */
 } stance_integrator;
 
 /* bytes needed for a state of size n (n >= 1) */
@@ -196,6 +199,14 @@ int stance_integrator_step(stance_integrator *it, double *t, double *y, double t
  * next_stop), calling post_step after every accepted step. Returns STANCE_INT_OK with
  * *t == t_end, STANCE_INT_STOPPED, or a failure status (it->t_fail). */
 int stance_integrate(stance_integrator *it, double *t, double *y, double t_end);
+
+/* Dense output (DOPRI5 only): y at t in the last accepted step [t_old, t_old + h_old]
+ * into out (n), by Shampine's order-4 continuous extension, at no extra evaluation.
+ * Valid from the accept until the next trial: call it from post_step. Returns 0, or
+ * -1 for another method, before the first step, after a failure or for t outside the
+ * step (beyond 1e-9 h). Recording through it leaves the steps, hence the trajectory,
+ * exactly as they are without recording. */
+int stance_integrator_dense(const stance_integrator *it, double t, double *out);
 
 /* Checkpoint: the integrator's run state (step proposal, statistics, cached derivative)
  * as stance_integrator_state_len(n) doubles. Configuration (method, tolerances,

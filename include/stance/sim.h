@@ -113,6 +113,7 @@ typedef struct stance_run {
     void  *record_ctx;
     double next_output;                     /* noutput * output_dt                  */
     long   noutput;                         /* outputs recorded after t = 0         */
+    double *yout;                           /* ny: a state interpolated for output  */
 } stance_run;
 
 /* Derive the fields of s marked derived (after the caller filled the others; the
