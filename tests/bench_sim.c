@@ -120,6 +120,14 @@ static double time_stage(stance_run *r, int st, double *sink)
     return t[RUNS / 2];
 }
 
+/* a recorder that only counts its rows */
+static int count_row(void *ctx, const stance_run *r)
+{
+    (void)r;
+    ++*(long *)ctx;
+    return 0;
+}
+
 int main(void)
 {
     const char *model_dir = "params/model/gait2392_70", *contact_dir = "params/contact";
@@ -179,6 +187,28 @@ int main(void)
            "  after each accepted step, for the delay line): %.3g us of wall time per evaluation\n",
            res.steps, res.rejected, res.evaluations,
            res.evaluations ? 1e6 * res.wall_s / (double)res.evaluations : 0.0);
+
+    /* the same run recorded every 1 ms (as stance evaluate does): DOPRI5's rows are
+     * interpolated, so the steps are the unrecorded run's; the cost is one full
+     * evaluation per row (stance_run_sync) */
+    {
+        stance_run *r1 = stance_run_create(s);
+        stance_result res1;
+        long rows = 0;
+        if (!r1) { fprintf(stderr, "bench_sim: out of memory\n"); goto done; }
+        s->output_dt = 0.001;
+        stance_run_reset(r1);
+        r1->record = count_row;
+        r1->record_ctx = &rows;
+        stance_run_simulate(r1, &res1);
+        printf("  recorded every 1 ms: wall %.4g s (%.2fx unrecorded), %ld rows; %ld steps, %ld\n"
+               "  evaluations (%s the unrecorded run's)\n", res1.wall_s,
+               res.wall_s > 0 ? res1.wall_s / res.wall_s : 0.0, rows, res1.steps, res1.evaluations,
+               res1.steps == res.steps && res1.evaluations == res.evaluations && res1.j == res.j
+                   ? "as" : "NOT as");
+        s->output_dt = 0.0;
+        stance_run_free(r1);
+    }
 
     /* the same run with ROS2 at its default fixed step (stiff.h) */
     {
