@@ -364,13 +364,13 @@ static int dense_output(const stance_run *r)
 
 /* one recorded row at (t_out, the state there): the recorder gets a full evaluation
  * (stance_run_sync); what it costs is not counted in the run's statistics */
-static int record_at(stance_run *r, double t_out, const double *y_out)
+static int record_at(stance_run *r, double t_out, double *y_out)
 {
     double t = r->t, *y = r->y;
     long faults = r->muscle_faults;
     int rc;
     r->t = t_out;
-    r->y = (double *)y_out;
+    r->y = y_out;
     stance_run_sync(r);
     rc = r->record(r->record_ctx, r);
     r->t = t;
@@ -384,7 +384,7 @@ static int record_outputs(stance_run *r, double t)
 {
     const stance_sim *s = r->s;
     while (t >= r->next_output - 1e-12) {
-        const double *yo = r->y;
+        double *yo = r->y;
         if (r->next_output < t - 1e-12) {
             if (stance_integrator_dense(r->it, r->next_output, r->yout)) return -1;
             yo = r->yout;
