@@ -189,6 +189,19 @@ static void implicit_terms(const stance_model *m, stance_data *d, int b, const d
     }
 }
 
+/* r->d's kinematics and the muscle paths at (q, qd) = y, noted in kin_y */
+static void kinematics_and_paths(stance_run *r, const double *y)
+{
+    const stance_model *m = r->s->m;
+    const size_t bytes = (size_t)m->nq * sizeof *y;
+    memcpy(r->d->q, y, bytes);
+    memcpy(r->d->qd, y + m->nq, bytes);
+    stance_kinematics(m, r->d);
+    stance_paths_eval(m, r->d, r->geom, r->lmt, r->vmt);
+    memcpy(r->kin_y, y, 2 * bytes);
+    r->kin_valid = 1;
+}
+
 int stance_sim_deriv(void *ctx, double t, const double *y, double *dydt)
 {
     stance_run *r = ctx;
@@ -202,10 +215,7 @@ int stance_sim_deriv(void *ctx, double t, const double *y, double *dydt)
     int i, k, bad = 0;
 
     /* kinematics and muscle paths */
-    memcpy(d->q, y, (size_t)nq * sizeof *y);
-    memcpy(d->qd, y + nq, (size_t)nq * sizeof *y);
-    stance_kinematics(m, d);
-    stance_paths_eval(m, d, r->geom, r->lmt, r->vmt);
+    kinematics_and_paths(r, y);
 
     /* the controller reads its inputs as they were τ_fb + τ_trans ago */
     if (s->tau > 0) {
@@ -313,6 +323,7 @@ void stance_run_reset(stance_run *r)
     memcpy(r->d->q, s->q0, sizeof r->d->q);
     stance_kinematics(m, r->d);
     stance_paths_eval(m, r->d, r->geom, r->lmt, r->vmt);
+    r->kin_valid = 0;
     /* at rest in the initial posture the controller outputs clamp(u_ff): start there */
     memset(zero, 0, sizeof zero);
     stance_controller_eval(run_ctl(r), s->L0, zero, s->L0, r->u);
@@ -346,11 +357,11 @@ int stance_run_accept(stance_run *r, double t, const double *y)
     r->t = t;
     if (y != r->y) memcpy(r->y, y, (size_t)s->ny * sizeof *y);
     /* the delay line (and the objective) need only the kinematics and the muscle paths
-     * at the accepted state; a recorder gets a full evaluation (stance_run_sync) */
-    memcpy(r->d->q, y, (size_t)s->m->nq * sizeof *y);
-    memcpy(r->d->qd, y + s->m->nq, (size_t)s->m->nq * sizeof *y);
-    stance_kinematics(s->m, r->d);
-    stance_paths_eval(s->m, r->d, r->geom, r->lmt, r->vmt);
+     * at the accepted state; a recorder gets a full evaluation (stance_run_sync). The
+     * step's last evaluation is usually at this very state (DOPRI5's FSAL stage): then
+     * they are already there, bit for bit, and are not computed again */
+    if (!r->kin_valid || memcmp(r->kin_y, y, 2 * (size_t)s->m->nq * sizeof *y) != 0)
+        kinematics_and_paths(r, y);
     return push_delay(r);
 }
 

@@ -211,6 +211,7 @@ int stance_stiff_prepare(void *ctx, double t, const double *y, double g, double 
     memcpy(r->d->q, y, (size_t)nq * sizeof *y);
     memcpy(r->d->qd, y + nq, (size_t)nq * sizeof *y);
     stance_crba(m, r->d, w->M);          /* runs the kinematics of (q, qd) */
+    r->kin_valid = 0;                    /* ... but not the paths */
     floor_terms(r, w, t, Qt);
     w->g = g;
     /* df/dt: M^-1 Qt, through the LU of M */

@@ -4,7 +4,10 @@
  * height; the initial state (floor carries the weight, muscles in equilibrium);
  * convergence (tightening the tolerance changes the trajectory by less than a bound);
  * determinism; that recording (DOPRI5: interpolated rows) leaves the run's bits as they
- * are unrecorded, and that its rows match a run whose steps land on them; and that the
+ * are unrecorded, and that its rows match a run whose steps land on them; that the
+ * accepted state's kinematics and paths, reused from the last evaluation when it was at
+ * that state, equal a fresh computation bit for bit (and are recomputed when it was
+ * not); and that the
  * shipped zero-delay controller stands 5 s unperturbed. */
 #include <math.h>
 #include <stdio.h>
@@ -13,6 +16,8 @@
 
 #include "check.h"
 #include "world70.h"
+#include "stance/dynamics.h"
+#include "stance/path.h"
 #include "stance/posture.h"
 #include "stance/sim.h"
 
@@ -287,6 +292,56 @@ static void test_recording_leaves_run(fixture *f)
     f->s->pert.enabled = 0;
 }
 
+/* paths at the (q, qd) of y, computed afresh into l, v (nmtu) */
+static void fresh_paths(const stance_model *m, const double *y, double *l, double *v)
+{
+    static stance_data d;
+    static stance_path_geom g;
+    stance_data_init(m, &d);
+    memcpy(d.q, y, (size_t)m->nq * sizeof *y);
+    memcpy(d.qd, y + m->nq, (size_t)m->nq * sizeof *y);
+    stance_kinematics(m, &d);
+    stance_paths_eval(m, &d, &g, l, v);
+}
+
+/* stance_run_accept reuses the last evaluation's kinematics and paths when that was at
+ * the accepted state, and recomputes them when it was not: both give what a fresh
+ * computation gives, bit for bit */
+static void test_accept_paths(fixture *f)
+{
+    char err[STANCE_ERR_MAX];
+    static double y1[MAX_NY], y2[MAX_NY], dy[MAX_NY], l[STANCE_MAX_MTU], v[STANCE_MAX_MTU];
+    const stance_model *m = f->m;
+    const size_t mb = (size_t)m->nmtu * sizeof *l;
+    stance_run *r;
+    int k;
+    f->s->pert.enabled = 0;
+    CHECK(stance_sim_prepare(f->s, err, sizeof err) == 0);
+    CHECK(f->s->tau == 0 && f->s->ny <= MAX_NY);
+    r = stance_run_create(f->s);
+    if (!r) { CHECK(0); return; }
+    stance_run_reset(r);
+    memcpy(y1, r->y, (size_t)f->s->ny * sizeof *y1);
+    for (k = 6; k < m->nq; k++) {
+        y1[k] += 0.01 * (k % 3 - 1);
+        y1[m->nq + k] = 0.2 * (k % 4 - 1.5);
+    }
+    memcpy(y2, y1, sizeof y2);
+    for (k = 6; k < m->nq; k++) y2[k] -= 0.004;
+    /* the last evaluation at y1, accepted at y1: reused */
+    CHECK(stance_sim_deriv(r, 0.001, y1, dy) == 0);
+    CHECK(stance_run_accept(r, 0.001, y1) == 0);
+    fresh_paths(m, y1, l, v);
+    CHECK(memcmp(r->lmt, l, mb) == 0 && memcmp(r->vmt, v, mb) == 0);
+    /* the last evaluation at y1, accepted at y2: recomputed */
+    CHECK(stance_sim_deriv(r, 0.002, y1, dy) == 0);
+    CHECK(stance_run_accept(r, 0.002, y2) == 0);
+    fresh_paths(m, y2, l, v);
+    CHECK(memcmp(r->lmt, l, mb) == 0 && memcmp(r->vmt, v, mb) == 0);
+    CHECK(memcmp(r->d->q, y2, (size_t)m->nq * sizeof *y2) == 0);
+    stance_run_free(r);
+}
+
 /* the shipped zero-delay controller (P = D = 2 on our ratios) stands 5 s unperturbed */
 static void test_zero_delay_stands(fixture *f)
 {
@@ -318,6 +373,7 @@ int main(void)
     test_determinism(&f);
     test_implicit_contact(&f);
     test_recording_leaves_run(&f);
+    test_accept_paths(&f);
     test_zero_delay_stands(&f);
     teardown(&f);
     return check_report("test_sim");

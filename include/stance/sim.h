@@ -114,6 +114,11 @@ typedef struct stance_run {
     double next_output;                     /* noutput * output_dt                  */
     long   noutput;                         /* outputs recorded after t = 0         */
     double *yout;                           /* ny: a state interpolated for output  */
+    /* the (q, qd) at which r->d's kinematics and the paths (geom, lmt, vmt) were last
+     * computed, valid if kin_valid; whoever overwrites one of them without the other
+     * clears kin_valid */
+    double kin_y[2 * STANCE_MAX_COORD];
+    int    kin_valid;
 } stance_run;
 
 /* Derive the fields of s marked derived (after the caller filled the others; the
