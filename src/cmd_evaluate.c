@@ -138,7 +138,10 @@ static void usage_evaluate(FILE *f)
         "  --duration S        simulated time (default 5, the paper's T_simu; at least\n"
         "                      onset + 0.27 s). A run that falls still has its measures if it\n"
         "                      reached onset + 0.27 s (the 270 deg fit: onset + 0.07 s).\n"
-        "  --output-dt S       recording interval (default 0.001)\n"
+        "  --output-dt S       recording interval (default 0.001); rows are interpolated\n"
+        "                      within the integrator's steps, so every run is bit for bit\n"
+        "                      the optimizer's (same steps, stance and J)\n");
+    fprintf(f,
         "  --rtol X, --atol X  integrator tolerances (default 1e-4, 1e-5)\n"
         "  --model DIR, --limits FILE, --contact DIR, --posture FILE  as stance simulate;\n"
         "                      defaults from STUDY_DIR/setup.txt if there is one (the world\n"
