@@ -252,5 +252,18 @@ cmp -s "$T/su4c" "$T/su5c" && ok || bad "--setup with --posture given: the setup
 printf 'limits a\nposture\n' >"$T/badsetup.txt"
 "$S" simulate --setup "$T/badsetup.txt" --duration 0.01 >"$T/o" 2>&1; [ $? -eq 1 ] && grep -q "badsetup.txt:2" "$T/o" && ok || bad "--setup with a bad line: exit 1 naming file:line ($(cat "$T/o"))"
 
+# recording leaves the run alone (dopri5's rows are interpolated): the summary line of
+# a run recorded every 1 ms or every 13 ms is that of the unrecorded run, wall time
+# aside, here for a 40 + 40 ms controller of the study (1.2 s, perturbed at 0.5 s)
+P40=params/study/knee_limit/paper_40
+if [ -f "$P40/uff_balanced_n6.39/60/best.txt" ]; then
+    run40() { "$S" simulate --setup "$P40/setup.txt" --controller "$P40/uff_balanced_n6.39/60/best.txt" \
+        --direction 60 --duration 1.2 --quiet "$@" | cut -d' ' -f1-14; }
+    a=$(run40); b=$(run40 --out "$T/rec1" --output-dt 0.001); c=$(run40 --out "$T/rec13" --output-dt 0.013)
+    [ -n "$a" ] && [ "$a" = "$b" ] && [ "$a" = "$c" ] && ok || bad "recorded runs differ from the unrecorded one: $a | $b | $c"
+    n1=$(grep -c '^[0-9]' "$T/rec1/states.sto"); n13=$(grep -c '^[0-9]' "$T/rec13/states.sto")
+    [ "$n1" -eq 1201 ] && [ "$n13" -eq 94 ] && ok || bad "rows every 1 ms and 13 ms over 1.2 s: $n1, $n13 (1201, 94 expected)"
+fi
+
 echo "cli_simulate: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
