@@ -337,10 +337,12 @@ static int fail(stance_integrator *it, int status)
 static void accept(stance_integrator *it, double *t, double *y, double tn)
 {
     int n = it->n;
-    /* the step's start, for the dense output of DOPRI5 */
-    memcpy(it->yold, y, (size_t)n * sizeof *y);
-    it->t_old = *t;
-    it->h_old = tn - *t;
+    if (it->method == STANCE_INT_DOPRI5) {
+        /* the step's start, for the dense output */
+        memcpy(it->yold, y, (size_t)n * sizeof *y);
+        it->t_old = *t;
+        it->h_old = tn - *t;
+    }
     memcpy(y, it->ynew, (size_t)n * sizeof *y);
     *t = tn;
     it->naccept++;

@@ -320,10 +320,7 @@ void stance_run_reset(stance_run *r)
     stance_data_init(m, r->d);
     memset(r->y, 0, (size_t)s->ny * sizeof *r->y);
     memcpy(r->y, s->q0, (size_t)nq * sizeof *r->y);
-    memcpy(r->d->q, s->q0, sizeof r->d->q);
-    stance_kinematics(m, r->d);
-    stance_paths_eval(m, r->d, r->geom, r->lmt, r->vmt);
-    r->kin_valid = 0;
+    kinematics_and_paths(r, r->y);
     /* at rest in the initial posture the controller outputs clamp(u_ff): start there */
     memset(zero, 0, sizeof zero);
     stance_controller_eval(run_ctl(r), s->L0, zero, s->L0, r->u);
@@ -395,12 +392,13 @@ static int record_outputs(stance_run *r, double t)
 {
     const stance_sim *s = r->s;
     while (t >= r->next_output - 1e-12) {
-        double *yo = r->y;
+        double t_out = t, *y_out = r->y;
         if (r->next_output < t - 1e-12) {
-            if (stance_integrator_dense(r->it, r->next_output, r->yout)) return -1;
-            yo = r->yout;
+            t_out = r->next_output;
+            y_out = r->yout;
+            if (stance_integrator_dense(r->it, t_out, y_out)) return -1;
         }
-        if (record_at(r, yo == r->y ? t : r->next_output, yo)) return 2;
+        if (record_at(r, t_out, y_out)) return 2;
         r->noutput++;
         r->next_output = (double)r->noutput * s->output_dt;
     }

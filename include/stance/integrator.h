@@ -168,7 +168,7 @@ typedef struct stance_integrator {
     double *k[7];             /* stage derivatives, n each                              */
     double *ytmp;             /* stage state (n)                                        */
     double *ynew;             /* trial result (n); after a step: the accepted state     */
-    double *yold;             /* the last accepted step's start (n), at t_old           */
+    double *yold;             /* DOPRI5: the last accepted step's start (n), at t_old   */
     double t_old, h_old;      /* and its start time and length                          */
     int    dense_valid;       /* DOPRI5: the last accepted step's stages are intact     */
 } stance_integrator;
