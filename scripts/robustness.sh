@@ -1,12 +1,13 @@
 #!/bin/sh
-# How robust is a controller that stands? Each controller is re-simulated five ways with
+# How robust is a controller that stands? Each controller is re-simulated six ways with
 # `stance simulate`: as optimised (its direction D), at D + DELTA degrees, with the error
-# tolerances halved (rtol 5e-5, atol 5e-6), without the perturbation and under a third
-# of it (1 cm, --amplitude 0.01; `stance evaluate --robustness` makes the same runs). A stance that
+# tolerances halved (rtol 5e-5, atol 5e-6), without the perturbation, under a third
+# of it (1 cm, --amplitude 0.01) and carried on to HORIZON s instead of 5 (`stance
+# evaluate --robustness` makes the same runs, to 4x its duration). A stance that
 # survives only the first is a chaotic fluke of its optimisation; the paper's criterion
 # (the mass center above 0.9 m for 5 s) asks only for the first.
 #
-# usage: sh scripts/robustness.sh [--setup FILE] [--delta DEG] [--jobs N] DIR...
+# usage: sh scripts/robustness.sh [--setup FILE] [--delta DEG] [--horizon S] [--jobs N] DIR...
 #   DIR        a folder holding best.txt (an optimize output folder, e.g.
 #              params/study/knee_limit/study_40/uff_balanced_n2.98/30); its direction is
 #              the --direction of the settings line of DIR/record.txt (else of best.txt);
@@ -14,18 +15,21 @@
 #   --setup F  the world the controllers were optimised in (a study's setup.txt: model,
 #              limits, contact, posture); default: the folder two levels up holds one
 #   --delta D  the direction offset (default 1)
+#   --horizon S  how long the last run goes on (default 20 s, 4x the paper's 5)
 #   --jobs N   simulations at a time (default 1)
 # Prints one tab-separated line per DIR (the columns: dir, direction, then stood (1/0)
-# and T_fall (s) of each run, and J of the nominal one), then a summary line on stderr:
+# and T_fall (s) of each run, and J of the nominal one; the last two columns are the
+# run carried on to HORIZON), then a summary line on stderr:
 # how many of the DIRs stand each way. $STANCE names the binary (default bin/stance).
 set -e
 usage() { sed -n '2,/^set -e/p' "$0" | sed 's/^# \{0,1\}//; /^set -e/d'; }
 S=${STANCE:-bin/stance}
-setup= delta=1 jobs=1
+setup= delta=1 jobs=1 horizon=20
 while [ $# -gt 0 ]; do
     case $1 in
     --setup) [ $# -ge 2 ] || { echo "robustness.sh: --setup needs a file" >&2; exit 2; }; setup=$2; shift 2 ;;
     --delta) [ $# -ge 2 ] || { echo "robustness.sh: --delta needs a number" >&2; exit 2; }; delta=$2; shift 2 ;;
+    --horizon) [ $# -ge 2 ] || { echo "robustness.sh: --horizon needs a number" >&2; exit 2; }; horizon=$2; shift 2 ;;
     --jobs) [ $# -ge 2 ] || { echo "robustness.sh: --jobs needs a number" >&2; exit 2; }; jobs=$2; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     -*) echo "robustness.sh: unknown option $1" >&2; exit 2 ;;
@@ -34,6 +38,7 @@ while [ $# -gt 0 ]; do
 done
 [ $# -ge 1 ] || { usage >&2; exit 2; }
 case $delta in ''|*[!0-9.-]*) echo "robustness.sh: --delta: expected a number, got '$delta'" >&2; exit 2 ;; esac
+case $horizon in ''|*[!0-9.]*|*.*.*|.) echo "robustness.sh: --horizon: expected a positive number of seconds, got '$horizon'" >&2; exit 2 ;; esac
 case $jobs in ''|*[!0-9]*|0) echo "robustness.sh: --jobs: expected a positive integer, got '$jobs'" >&2; exit 2 ;; esac
 [ -z "$setup" ] || [ -f "$setup" ] || { echo "robustness.sh: --setup $setup: no such file" >&2; exit 1; }
 # the direction a folder's controller is for: a mirrored folder of scripts/merge_study.sh
@@ -63,13 +68,14 @@ sim() {
     "$S" simulate "$@" --quiet 2>"$out.err" | awk '{ print $2, $4, $10 }' >"$out" || true
     [ -s "$out" ] || echo "error" >"$out"
 }
-# the five runs of a controller optimised for direction D: "TAG OPTIONS" lines
+# the six runs of a controller optimised for direction D: "TAG OPTIONS" lines
 runs_of() {
     echo "nom --direction $1"
     echo "plus --direction $(awk -v a="$1" -v b="$delta" 'BEGIN { print a + b }')"
     echo "tol --direction $1 --rtol 5e-5 --atol 5e-6"
     echo "still --no-perturbation"
     echo "third --direction $1 --amplitude 0.01"
+    echo "long --direction $1 --duration $horizon"
 }
 # the world of folder DIR: --setup's, else DIR/../../setup.txt if there is one
 setup_of() {
@@ -90,19 +96,19 @@ for dir in "$@"; do
     done <"$T/runs"
 done
 wait
-printf 'dir\tdirection\tstood\tt_fall\tJ\tstood_plus\tt_fall_plus\tstood_tol2\tt_fall_tol2\tstood_unperturbed\tt_fall_unperturbed\tstood_third\tt_fall_third\n'
+printf 'dir\tdirection\tstood\tt_fall\tJ\tstood_plus\tt_fall_plus\tstood_tol2\tt_fall_tol2\tstood_unperturbed\tt_fall_unperturbed\tstood_third\tt_fall_third\tstood_long\tt_fall_long\n'
 i=0
 for dir in "$@"; do
     i=$((i + 1))
-    for tag in nom plus tol still third; do
+    for tag in nom plus tol still third long; do
         if [ "$(cat "$T/$i.$tag")" = error ]; then
             echo "robustness.sh: $dir ($tag): stance simulate failed: $(cat "$T/$i.$tag.err")" >&2
             exit 1
         fi
     done
-    printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$dir" "$(direction_of "$dir")" \
+    printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$dir" "$(direction_of "$dir")" \
         $(cat "$T/$i.nom") $(cut -d' ' -f1-2 "$T/$i.plus") $(cut -d' ' -f1-2 "$T/$i.tol") \
-        $(cut -d' ' -f1-2 "$T/$i.still") $(cut -d' ' -f1-2 "$T/$i.third")
+        $(cut -d' ' -f1-2 "$T/$i.still") $(cut -d' ' -f1-2 "$T/$i.third") $(cut -d' ' -f1-2 "$T/$i.long")
 done | tee "$T/table"
-awk -F '\t' -v d="$delta" '{ n++; a += $3; b += $6; c += $8; e += $10; g += $12 }
-    END { printf "robustness.sh: of %d: %d stand, %d at +%s deg, %d with halved tolerances, %d unperturbed, %d under 1 cm\n", n, a, b, d, c, e, g > "/dev/stderr" }' "$T/table"
+awk -F '\t' -v d="$delta" -v h="$horizon" '{ n++; a += $3; b += $6; c += $8; e += $10; g += $12; l += $14 }
+    END { printf "robustness.sh: of %d: %d stand, %d at +%s deg, %d with halved tolerances, %d unperturbed, %d under 1 cm, %d to %s s\n", n, a, b, d, c, e, g, l, h > "/dev/stderr" }' "$T/table"

@@ -148,13 +148,15 @@ static void usage_evaluate(FILE *f)
         "                      the controllers were optimised under: lines `model DIR`,\n"
         "                      `limits FILE`, `contact DIR`, `posture FILE`, each optional;\n"
         "                      an option given here replaces its line, with a note)\n"
-        "  --robustness        run every controller four times more, unrecorded: with the\n"
+        "  --robustness        run every controller five times more, unrecorded: with the\n"
         "                      direction + 1 deg, with rtol, atol halved, without the\n"
-        "                      perturbation and with a third of its amplitude (1 cm);\n"
-        "                      runs.csv gets stood and t_fall of each and 'robust' (1: the\n"
-        "                      nominal, +1 deg and halved-tolerance runs stood).\n"
-        "                      Under delays a controller can stand on one trajectory only\n"
-        "                      (a chaotic fluke); this tells them apart. 5x the runs.\n"
+        "                      perturbation, with a third of its amplitude (1 cm) and\n"
+        "                      carried on to 4x the duration (20 s: does it stand past\n"
+        "                      the horizon it was optimised for?); runs.csv gets stood and\n"
+        "                      t_fall of each and 'robust' (1: the nominal, +1 deg and\n"
+        "                      halved-tolerance runs stood). Under delays a controller\n"
+        "                      can stand on one trajectory only (a chaotic fluke); this\n"
+        "                      tells them apart. About 9x the simulated time.\n"
         "  --quiet             no progress on stderr\n\n"
         "exit status: 0 success, 1 bad input or write error, 2 usage error\n");
 }
@@ -392,8 +394,10 @@ static int experiment_load(const char *path, experiment *e, char *err, size_t er
 typedef struct eval_ctx eval_ctx;
 
 /* the --robustness variants of a run: the direction + 1 deg, half the tolerances, no
- * translation, a third of its amplitude */
-enum { ROB_DIR, ROB_TOL, ROB_STILL, ROB_SMALL, NROB };
+ * translation, a third of its amplitude, and the same run carried on past the horizon it
+ * was optimised for (ROB_LONG_FACTOR x the duration) */
+enum { ROB_DIR, ROB_TOL, ROB_STILL, ROB_SMALL, ROB_LONG, NROB };
+#define ROB_LONG_FACTOR 4.0
 
 typedef struct {
     const eval_ctx *E;
@@ -659,8 +663,8 @@ static int run_once(const eval_ctx *E, const stance_controller *ctl, const stanc
 }
 
 /* --robustness: the same controller, unrecorded, with the direction + 1 deg, with half
- * the tolerances, without the perturbation and with a third of its amplitude (if one
- * cannot be made the variants stay "not run") */
+ * the tolerances, without the perturbation, with a third of its amplitude and run on to
+ * ROB_LONG_FACTOR x the duration (if one cannot be made the variants stay "not run") */
 static void run_variants(job *J)
 {
     int v;
@@ -674,6 +678,7 @@ static void run_variants(job *J)
         }
         if (v == ROB_STILL) st.perturbed = 0;
         if (v == ROB_SMALL) st.amplitude /= 3.0;
+        if (v == ROB_LONG) st.duration *= ROB_LONG_FACTOR;
         if (run_once(J->E, J->ctl, &st, NULL, NULL, &J->rob[v], err, sizeof err) == RUN_NOT_MADE)
             return;
     }
@@ -956,7 +961,7 @@ static int robust_at(const results *R, int u, int k)
 }
 
 /* --robustness: the run stood, but the same controller fell in variant v (ROB_STILL:
- * without the translation; ROB_SMALL: under a third of it) */
+ * without the translation; ROB_SMALL: under a third of it; ROB_LONG: when run on) */
 static int stood_but_fell_in(const results *R, int u, int k, int v)
 {
     return R->robustness && R->ran[u][k] && R->stood[u][k] && R->rob_ran[u][k]
@@ -1004,7 +1009,8 @@ static void write_runs(outdir *od, const results *R)
     if (!f) return;
     fprintf(f, "uff,uff_norm2,direction,source,ran,stood,blowup,t_fall,t_end,j%s\n",
             R->robustness ? ",stood_dir_plus1,t_fall_dir_plus1,stood_tol_half,t_fall_tol_half,"
-                            "stood_unperturbed,t_fall_unperturbed,stood_third,t_fall_third,robust" : "");
+                            "stood_unperturbed,t_fall_unperturbed,stood_third,t_fall_third,"
+                            "stood_long,t_fall_long,robust" : "");
     for (u = 0; u < R->S.nuff; u++)
         for (k = 0; k < NDIR; k++) {
             fprintf(f, "%s,%.10g,%d,%s,%d,%d,%d,", R->S.name[u], R->S.norm2[u], 30 * k,
@@ -1273,7 +1279,8 @@ static void write_stance_map(outdir *od, const results *R)
                        : !R->stood[u][k] ? STANCE_SVG_CELL_FELL
                        : robust_at(R, u, k) ? STANCE_SVG_CELL_ROBUST : STANCE_SVG_CELL_STOOD;
             marks[i] = (fell_unperturbed(R, u, k) ? STANCE_SVG_MARK_STILL : 0)
-                       | (stood_but_fell_in(R, u, k, ROB_SMALL) ? STANCE_SVG_MARK_SMALL : 0);
+                       | (stood_but_fell_in(R, u, k, ROB_SMALL) ? STANCE_SVG_MARK_SMALL : 0)
+                       | (stood_but_fell_in(R, u, k, ROB_LONG) ? STANCE_SVG_MARK_LONG : 0);
             tf[i] = R->t_fall[u][k];
             jv[i] = R->jval[u][k];
         }
@@ -1623,7 +1630,7 @@ static void print_stance(FILE *f, const results *R)
     fprintf(f, "Stance per direction (Eq 11 over the run: S stood, F fell, - no controller%s)\n",
             R->robustness ? "; R: stood, and stood again with the direction + 1 deg and with "
                             "half the tolerances (--robustness); after S or R, u: fell without the translation, "
-                            "a: fell under a third of it (1 cm)" : "");
+                            "a: fell under a third of it (1 cm), h: fell when run on to 4x the duration" : "");
     fprintf(f, "%-*s", w, "u_ff");
     for (k = 0; k < NDIR; k++) fprintf(f, " %4d", 30 * k);
     fprintf(f, "\n");
@@ -1631,10 +1638,11 @@ static void print_stance(FILE *f, const results *R)
         uff_label(R, u, lab, sizeof lab);
         fprintf(f, "%-*s", w, lab);
         for (k = 0; k < NDIR; k++) {
-            char c[4] = "-";
+            char c[6] = "-";
             if (R->ran[u][k]) c[0] = robust_at(R, u, k) ? 'R' : R->stood[u][k] ? 'S' : 'F';
             if (fell_unperturbed(R, u, k)) strcat(c, "u");
             if (stood_but_fell_in(R, u, k, ROB_SMALL)) strcat(c, "a");
+            if (stood_but_fell_in(R, u, k, ROB_LONG)) strcat(c, "h");
             fprintf(f, " %4s", c);
         }
         fprintf(f, "\n");

@@ -360,7 +360,7 @@ int stance_svg_stance_map(FILE *f, int nrow, const char *const *row_label, const
                           int with_robust, const char *title)
 {
     const double cw = 58, chh = 36, left = 150, top = 92;
-    const int W = (int)(left + cw * NDIR + 20), H = (int)(top + chh * nrow + 56);
+    const int W = (int)(left + cw * NDIR + 20), H = (int)(top + chh * nrow + (marks ? 72 : 56));
     static const char *const word[4] = { "right", "forward", "left", "backward" };
     char buf[64];
     int r, k;
@@ -399,16 +399,21 @@ int stance_svg_stance_map(FILE *f, int nrow, const char *const *row_label, const
                 if (marks[i] & STANCE_SVG_MARK_SMALL)
                     fprintf(f, "<text class=\"small\" x=\"%.2f\" y=\"%.2f\" text-anchor=\"start\" "
                                "font-size=\"9\" fill=\"%s\">a</text>", x + 4, y + 11, ink);
+                if (marks[i] & STANCE_SVG_MARK_LONG)
+                    fprintf(f, "<text class=\"long\" x=\"%.2f\" y=\"%.2f\" text-anchor=\"end\" "
+                               "font-size=\"9\" fill=\"%s\">h</text>", x + cw - 4, y + chh - 4, ink);
             }
             fprintf(f, "</g>\n");
         }
     }
-    text_at(f, 10, H - 30, "start", 11, NULL,
+    text_at(f, 10, H - (marks ? 46 : 30), "start", 11, NULL,
             "Direction of the support surface translation (3 cm in 200 ms, Eq 6): 0\xc2\xb0 rightward, "
             "90\xc2\xb0 forward, 180\xc2\xb0 leftward, 270\xc2\xb0 backward.");
-    text_at(f, 10, H - 14, "start", 11, NULL,
-            marks ? "Stood: the mass center stayed above 0.9 m for the whole run (Eq 11)."
-                    " u: fell without the translation; a: fell under a third of it (1 cm)."
-                  : "Stood: the mass center stayed above 0.9 m for the whole run (Eq 11).");
+    text_at(f, 10, H - (marks ? 30 : 14), "start", 11, NULL,
+            "Stood: the mass center stayed above 0.9 m for the whole run (Eq 11).");
+    if (marks)
+        text_at(f, 10, H - 14, "start", 11, NULL,
+                "Marks on a standing cell: u fell without the translation; a fell under a third of it "
+                "(1 cm); h fell when run on to 4x its duration.");
     return doc_close(f);
 }

@@ -61,12 +61,13 @@ n_s=$(grep -o 'class="cell stood"' "$T/eval/stance.svg" | wc -l)
 n_r=$(awk -F, 'NR > 1 && $5 == 1 && $6 == 1' "$R" | wc -l)
 [ "$n_s" -eq "$n_r" ] && [ "$(grep -o 'class="cell ' "$T/eval/stance.svg" | wc -l)" -eq 12 ] && ok || bad "stance.svg: $n_s standing cells of 12, runs.csv $n_r"
 # --robustness: the zero-delay controller stands in every direction also with the
-# direction + 1 deg, with half the tolerances and under a third of the translation (it
-# is no fluke); the stance table says R
+# direction + 1 deg, with half the tolerances, under a third of the translation and
+# when run on to 20 s (4x the duration; its t_fall is the 20 s: it went on) (it is no
+# fluke); the stance table says R
 "$S" reproduce --study "$STUDY" --out "$T/rob" --jobs 2 --robustness --quiet >"$T/or" 2>"$T/er" && ok || bad "reproduce --robustness: $(tail -2 "$T/er")"
-head -n 1 "$T/rob/runs.csv" | grep -q ",j,stood_dir_plus1,t_fall_dir_plus1,stood_tol_half,t_fall_tol_half,stood_unperturbed,t_fall_unperturbed,stood_third,t_fall_third,robust$" && ok || bad "runs.csv robustness columns"
-n=$(awk -F, 'NR > 1 && $11 == 1 && $13 == 1 && $15 == 1 && $17 == 1 && $19 == 1' "$T/rob/runs.csv" | wc -l)
-[ "$n" -eq 12 ] && ok || bad "zero-delay robust, standing unperturbed and under 1 cm in $n of 12 directions"
+head -n 1 "$T/rob/runs.csv" | grep -q ",j,stood_dir_plus1,t_fall_dir_plus1,stood_tol_half,t_fall_tol_half,stood_unperturbed,t_fall_unperturbed,stood_third,t_fall_third,stood_long,t_fall_long,robust$" && ok || bad "runs.csv robustness columns"
+n=$(awk -F, 'NR > 1 && $11 == 1 && $13 == 1 && $15 == 1 && $17 == 1 && $19 == 1 && $20 == 20 && $21 == 1' "$T/rob/runs.csv" | wc -l)
+[ "$n" -eq 12 ] && ok || bad "zero-delay robust, standing unperturbed, under 1 cm and to 20 s in $n of 12 directions"
 # the unperturbed run does not depend on the direction: with one controller in all 12
 # directions its column is the same in every row, and it is `simulate --no-perturbation`
 awk -F, 'NR > 1 { v[$15 FS $16] = 1 } END { n = 0; for (k in v) n++; exit n != 1 }' "$T/rob/runs.csv" && ok || bad "unperturbed columns equal over the 12 directions"
@@ -242,8 +243,9 @@ if [ -f "$PS/expected_table2.csv" ]; then
 fi
 
 # scripts/robustness.sh on a committed stander (paper_40, 4.02 at 0 deg: stands as
-# optimised, with halved tolerances, unperturbed and under 1 cm; falls at 1 deg, 4.34 s): its nominal
-# J is the optimizer's record (computed by `optimize`, not by `simulate`), to 1e-6
+# optimised, with halved tolerances, unperturbed and under 1 cm; falls at 1 deg, 4.34 s,
+# and when run on, at 6.50 s): its nominal J is the optimizer's record (computed by
+# `optimize`, not by `simulate`), to 1e-6
 RB=params/study/knee_limit/paper_40/uff_balanced_n4.02/0
 if [ -f "$RB/best.txt" ]; then
     echo "robustness of $RB"
@@ -257,7 +259,14 @@ if [ -f "$RB/best.txt" ]; then
     # the mirrored folder (MIRROR, named 180) runs at 180 deg and scores 0 deg's J (1e-5)
     awk -F '\t' 'NR == 2 { j = $5 } NR == 3 { d = $5 - j; if (d < 0) d = -d; exit !($2 == 180 && $3 == 1 && d <= 1e-5 * j) }' "$T/rb" \
         && ok || bad "robustness.sh: the mirror 180 of 0 deg stands with its J ($(cat "$T/rb"))"
-    grep -q "of 2: 2 stand, .*, 2 under 1 cm$" "$T/erb" && ok || bad "robustness.sh summary: $(cat "$T/erb")"
+    # run on past 5 s it falls, later than 5 s (its first 5 s are the nominal run's), and
+    # its mirror falls with it (mirrored runs agree to 0.2 ms)
+    awk -F '\t' 'NR == 2 { t = $15; exit !($14 == 0 && t > 6.3 && t < 6.7) } ' "$T/rb" \
+        && ok || bad "robustness.sh: run on to 20 s, falls near 6.50 s ($(cat "$T/rb"))"
+    awk -F '\t' 'NR == 2 { t = $15 } NR == 3 { d = $15 - t; if (d < 0) d = -d; exit !($14 == 0 && d < 1e-3) }' "$T/rb" \
+        && ok || bad "robustness.sh: the mirror, run on, falls with 0 deg ($(cat "$T/rb"))"
+    grep -q "of 2: 2 stand, .*, 2 under 1 cm, 0 to 20 s$" "$T/erb" && ok || bad "robustness.sh summary: $(cat "$T/erb")"
+    STANCE=$S sh scripts/robustness.sh --horizon 2x "$RB" >/dev/null 2>"$T/erb4"; [ $? -eq 2 ] && grep -q "horizon: expected a positive number" "$T/erb4" && ok || bad "robustness.sh --horizon 2x: usage error"
     STANCE=$S sh scripts/robustness.sh "$T" >/dev/null 2>"$T/erb2" && bad "robustness.sh accepted a folder without best.txt" \
         || { grep -q "no best.txt" "$T/erb2" && ok || bad "robustness.sh error names the missing best.txt: $(cat "$T/erb2")"; }
     STANCE=$S sh scripts/robustness.sh --jobs 0 "$RB" >/dev/null 2>"$T/erb3"; [ $? -eq 2 ] && grep -q "expected a positive integer" "$T/erb3" && ok || bad "robustness.sh --jobs 0: usage error"
