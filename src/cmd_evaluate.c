@@ -128,7 +128,8 @@ static void usage_evaluate(FILE *f)
         "  fig6a.svg           radar charts of the six left muscles per u_ff\n"
         "  stance.svg          which directions stood, per u_ff (with --robustness: which\n"
         "                      also stood at +1 deg and with the tolerances halved; marks\n"
-        "                      u and a: fell without the translation, under a third of it)\n\n"
+        "                      u, a and h: fell without the translation, under a third of\n"
+        "                      it, when run on to 4x the duration)\n\n"
         "  --experiment FILE   experimental response vectors (format:\n"
         "                      params/experiment/README.md). None is shipped: the human EMG\n"
         "                      tuning curves of Henry et al. 1998 are not available here.\n"
@@ -151,12 +152,12 @@ static void usage_evaluate(FILE *f)
         "  --robustness        run every controller five times more, unrecorded: with the\n"
         "                      direction + 1 deg, with rtol, atol halved, without the\n"
         "                      perturbation, with a third of its amplitude (1 cm) and\n"
-        "                      carried on to 4x the duration (20 s: does it stand past\n"
-        "                      the horizon it was optimised for?); runs.csv gets stood and\n"
-        "                      t_fall of each and 'robust' (1: the nominal, +1 deg and\n"
-        "                      halved-tolerance runs stood). Under delays a controller\n"
-        "                      can stand on one trajectory only (a chaotic fluke); this\n"
-        "                      tells them apart. About 9x the simulated time.\n"
+        "                      carried on to 4x the duration (20 s for the paper's 5: does\n"
+        "                      it stand past the horizon it was optimised for?); runs.csv\n"
+        "                      gets stood and t_fall of each and 'robust' (1: the nominal,\n"
+        "                      +1 deg and halved-tolerance runs stood). Under delays a\n"
+        "                      controller can stand on one trajectory only (a chaotic\n"
+        "                      fluke); this tells them apart. About 9x the simulated time.\n"
         "  --quiet             no progress on stderr\n\n"
         "exit status: 0 success, 1 bad input or write error, 2 usage error\n");
 }
@@ -1627,10 +1628,13 @@ static void print_stance(FILE *f, const results *R)
     char lab[300];
     const int w = uff_label_width(R);
     int u, k;
-    fprintf(f, "Stance per direction (Eq 11 over the run: S stood, F fell, - no controller%s)\n",
-            R->robustness ? "; R: stood, and stood again with the direction + 1 deg and with "
-                            "half the tolerances (--robustness); after S or R, u: fell without the translation, "
-                            "a: fell under a third of it (1 cm), h: fell when run on to 4x the duration" : "");
+    if (R->robustness)
+        fprintf(f, "Stance per direction (Eq 11 over the run: S stood, F fell, - no controller; R: "
+                   "stood, and stood again with the direction + 1 deg and with half the tolerances "
+                   "(--robustness); after S or R, u: fell without the translation, a: fell under a "
+                   "third of it (1 cm), h: fell when run on to %gx the duration)\n", ROB_LONG_FACTOR);
+    else
+        fprintf(f, "Stance per direction (Eq 11 over the run: S stood, F fell, - no controller)\n");
     fprintf(f, "%-*s", w, "u_ff");
     for (k = 0; k < NDIR; k++) fprintf(f, " %4d", 30 * k);
     fprintf(f, "\n");
