@@ -1628,13 +1628,13 @@ static void print_stance(FILE *f, const results *R)
     char lab[300];
     const int w = uff_label_width(R);
     int u, k;
+    fprintf(f, "Stance per direction (Eq 11 over the run: S stood, F fell, - no controller");
     if (R->robustness)
-        fprintf(f, "Stance per direction (Eq 11 over the run: S stood, F fell, - no controller; R: "
-                   "stood, and stood again with the direction + 1 deg and with half the tolerances "
-                   "(--robustness); after S or R, u: fell without the translation, a: fell under a "
-                   "third of it (1 cm), h: fell when run on to %gx the duration)\n", ROB_LONG_FACTOR);
-    else
-        fprintf(f, "Stance per direction (Eq 11 over the run: S stood, F fell, - no controller)\n");
+        fprintf(f, "; R: stood, and stood again with the direction + 1 deg and with half the "
+                   "tolerances (--robustness); after S or R, u: fell without the translation, a: "
+                   "fell under a third of it (1 cm), h: fell when run on to %gx the duration",
+                ROB_LONG_FACTOR);
+    fprintf(f, ")\n");
     fprintf(f, "%-*s", w, "u_ff");
     for (k = 0; k < NDIR; k++) fprintf(f, " %4d", 30 * k);
     fprintf(f, "\n");

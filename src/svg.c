@@ -360,7 +360,8 @@ int stance_svg_stance_map(FILE *f, int nrow, const char *const *row_label, const
                           int with_robust, const char *title)
 {
     const double cw = 58, chh = 36, left = 150, top = 92;
-    const int W = (int)(left + cw * NDIR + 20), H = (int)(top + chh * nrow + (marks ? 72 : 56));
+    const int nlegend = marks ? 3 : 2;   /* legend lines below the grid, 16 px apart */
+    const int W = (int)(left + cw * NDIR + 20), H = (int)(top + chh * nrow + 24 + 16 * nlegend);
     static const char *const word[4] = { "right", "forward", "left", "backward" };
     char buf[64];
     int r, k;
@@ -406,10 +407,10 @@ int stance_svg_stance_map(FILE *f, int nrow, const char *const *row_label, const
             fprintf(f, "</g>\n");
         }
     }
-    text_at(f, 10, H - (marks ? 46 : 30), "start", 11, NULL,
+    text_at(f, 10, H - 14 - 16 * (nlegend - 1), "start", 11, NULL,
             "Direction of the support surface translation (3 cm in 200 ms, Eq 6): 0\xc2\xb0 rightward, "
             "90\xc2\xb0 forward, 180\xc2\xb0 leftward, 270\xc2\xb0 backward.");
-    text_at(f, 10, H - (marks ? 30 : 14), "start", 11, NULL,
+    text_at(f, 10, H - 14 - 16 * (nlegend - 2), "start", 11, NULL,
             "Stood: the mass center stayed above 0.9 m for the whole run (Eq 11).");
     if (marks)
         text_at(f, 10, H - 14, "start", 11, NULL,
