@@ -38,7 +38,8 @@ while [ $# -gt 0 ]; do
 done
 [ $# -ge 1 ] || { usage >&2; exit 2; }
 case $delta in ''|*[!0-9.-]*) echo "robustness.sh: --delta: expected a number, got '$delta'" >&2; exit 2 ;; esac
-case $horizon in ''|*[!0-9.]*|*.*.*|.) echo "robustness.sh: --horizon: expected a positive number of seconds, got '$horizon'" >&2; exit 2 ;; esac
+case $horizon in ''|*[!0-9.]*|*.*.*|.) horizon_ok=0 ;; *) horizon_ok=$(awk -v h="$horizon" 'BEGIN { print (h + 0 > 0) }') ;; esac
+[ "$horizon_ok" = 1 ] || { echo "robustness.sh: --horizon: expected a positive number of seconds, got '$horizon'" >&2; exit 2; }
 case $jobs in ''|*[!0-9]*|0) echo "robustness.sh: --jobs: expected a positive integer, got '$jobs'" >&2; exit 2 ;; esac
 [ -z "$setup" ] || [ -f "$setup" ] || { echo "robustness.sh: --setup $setup: no such file" >&2; exit 1; }
 # the direction a folder's controller is for: a mirrored folder of scripts/merge_study.sh

@@ -267,6 +267,7 @@ if [ -f "$RB/best.txt" ]; then
         && ok || bad "robustness.sh: the mirror, run on, falls with 0 deg ($(cat "$T/rb"))"
     grep -q "of 2: 2 stand, .*, 2 under 1 cm, 0 to 20 s$" "$T/erb" && ok || bad "robustness.sh summary: $(cat "$T/erb")"
     STANCE=$S sh scripts/robustness.sh --horizon 2x "$RB" >/dev/null 2>"$T/erb4"; [ $? -eq 2 ] && grep -q "horizon: expected a positive number" "$T/erb4" && ok || bad "robustness.sh --horizon 2x: usage error"
+    STANCE=$S sh scripts/robustness.sh --horizon 0.0 "$RB" >/dev/null 2>"$T/erb5"; [ $? -eq 2 ] && grep -q "horizon: expected a positive number" "$T/erb5" && ok || bad "robustness.sh --horizon 0.0: usage error"
     STANCE=$S sh scripts/robustness.sh "$T" >/dev/null 2>"$T/erb2" && bad "robustness.sh accepted a folder without best.txt" \
         || { grep -q "no best.txt" "$T/erb2" && ok || bad "robustness.sh error names the missing best.txt: $(cat "$T/erb2")"; }
     STANCE=$S sh scripts/robustness.sh --jobs 0 "$RB" >/dev/null 2>"$T/erb3"; [ $? -eq 2 ] && grep -q "expected a positive integer" "$T/erb3" && ok || bad "robustness.sh --jobs 0: usage error"
