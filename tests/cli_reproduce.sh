@@ -265,8 +265,18 @@ if [ -f "$RB/best.txt" ]; then
         && ok || bad "robustness.sh: run on to 20 s, falls near 6.50 s ($(cat "$T/rb"))"
     awk -F '\t' 'NR == 2 { t = $15 } NR == 3 { d = $15 - t; if (d < 0) d = -d; exit !($14 == 0 && d < 1e-3) }' "$T/rb" \
         && ok || bad "robustness.sh: the mirror, run on, falls with 0 deg ($(cat "$T/rb"))"
-    grep -q "of 2: 2 stand, .*, 2 under 1 cm, 0 to 20 s$" "$T/erb" && ok || bad "robustness.sh summary: $(cat "$T/erb")"
+    grep -q "of 2: 2 stand, .*, 2 under 1 cm, 0 to 20 s, 2 with gains x(1+0.001), 2 x(1-0.001)$" "$T/erb" && ok || bad "robustness.sh summary: $(cat "$T/erb")"
+    # 4.02's 0 deg stands with all its gains 0.1 % up or down; 2.01's 90 deg, found after
+    # 1317 generations, falls both ways (at 3.51 and 3.41 s): a run that did not scale
+    # the gains would stand
+    awk -F '\t' 'NR == 2 { exit !($16 == 1 && $17 == 5 && $18 == 1 && $19 == 5) }' "$T/rb" \
+        && ok || bad "robustness.sh: 4.02 at 0 deg stands with its gains x1.001 and x0.999 ($(cat "$T/rb"))"
+    RF=params/study/knee_limit/paper_40/uff_balanced_n2.01/90
+    STANCE=$S sh scripts/robustness.sh --jobs 2 "$RF" >"$T/rf" 2>"$T/erf" && ok || bad "robustness.sh $RF: $(cat "$T/erf")"
+    awk -F '\t' 'NR == 2 { exit !($3 == 1 && $16 == 0 && $17 > 3.35 && $17 < 3.65 && $18 == 0 && $19 > 3.25 && $19 < 3.55) }' "$T/rf" \
+        && ok || bad "robustness.sh: 2.01 at 90 deg stands, falls near 3.51 s with gains x1.001 and near 3.41 s x0.999 ($(cat "$T/rf"))"
     STANCE=$S sh scripts/robustness.sh --horizon 2x "$RB" >/dev/null 2>"$T/erb4"; [ $? -eq 2 ] && grep -q "horizon: expected a positive number" "$T/erb4" && ok || bad "robustness.sh --horizon 2x: usage error"
+    STANCE=$S sh scripts/robustness.sh --gain-step 1 "$RB" >/dev/null 2>"$T/erb6"; [ $? -eq 2 ] && grep -q "gain-step: expected a number between 0 and 1" "$T/erb6" && ok || bad "robustness.sh --gain-step 1: usage error"
     STANCE=$S sh scripts/robustness.sh --horizon 0.0 "$RB" >/dev/null 2>"$T/erb5"; [ $? -eq 2 ] && grep -q "horizon: expected a positive number" "$T/erb5" && ok || bad "robustness.sh --horizon 0.0: usage error"
     STANCE=$S sh scripts/robustness.sh "$T" >/dev/null 2>"$T/erb2" && bad "robustness.sh accepted a folder without best.txt" \
         || { grep -q "no best.txt" "$T/erb2" && ok || bad "robustness.sh error names the missing best.txt: $(cat "$T/erb2")"; }
