@@ -128,8 +128,9 @@ static void usage_evaluate(FILE *f)
         "  fig6a.svg           radar charts of the six left muscles per u_ff\n"
         "  stance.svg          which directions stood, per u_ff (with --robustness: which\n"
         "                      also stood at +1 deg and with the tolerances halved; marks\n"
-        "                      u, a and h: fell without the translation, under a third of\n"
-        "                      it, when run on to 4x the duration)\n\n"
+        "                      u, a, h and g: fell without the translation, under a third\n"
+        "                      of it, when run on to 4x the duration, with the gains\n"
+        "                      0.1 %% up or down)\n\n"
         "  --experiment FILE   experimental response vectors (format:\n"
         "                      params/experiment/README.md). None is shipped: the human EMG\n"
         "                      tuning curves of Henry et al. 1998 are not available here.\n"
@@ -149,15 +150,17 @@ static void usage_evaluate(FILE *f)
         "                      the controllers were optimised under: lines `model DIR`,\n"
         "                      `limits FILE`, `contact DIR`, `posture FILE`, each optional;\n"
         "                      an option given here replaces its line, with a note)\n"
-        "  --robustness        run every controller five times more, unrecorded: with the\n"
+        "  --robustness        run every controller seven times more, unrecorded: with the\n"
         "                      direction + 1 deg, with rtol, atol halved, without the\n"
-        "                      perturbation, with a third of its amplitude (1 cm) and\n"
+        "                      perturbation, with a third of its amplitude (1 cm),\n"
         "                      carried on to 4x the duration (20 s for the paper's 5: does\n"
-        "                      it stand past the horizon it was optimised for?); runs.csv\n"
-        "                      gets stood and t_fall of each and 'robust' (1: the nominal,\n"
-        "                      +1 deg and halved-tolerance runs stood). Under delays a\n"
-        "                      controller can stand on one trajectory only (a chaotic\n"
-        "                      fluke); this tells them apart. About 9x the simulated time.\n"
+        "                      it stand past the horizon it was optimised for?), and with\n"
+        "                      all 22 gains x1.001 and x0.999 (is it a needle in the gains?);\n"
+        "                      runs.csv gets stood and t_fall of each and 'robust' (1:\n"
+        "                      the nominal, +1 deg and halved-tolerance runs stood).\n"
+        "                      Under delays a controller can stand on one trajectory only\n"
+        "                      (a chaotic fluke); this tells them apart. About 11x the\n"
+        "                      simulated time.\n"
         "  --quiet             no progress on stderr\n\n"
         "exit status: 0 success, 1 bad input or write error, 2 usage error\n");
 }
@@ -395,10 +398,12 @@ static int experiment_load(const char *path, experiment *e, char *err, size_t er
 typedef struct eval_ctx eval_ctx;
 
 /* the --robustness variants of a run: the direction + 1 deg, half the tolerances, no
- * translation, a third of its amplitude, and the same run carried on past the horizon it
- * was optimised for (ROB_LONG_FACTOR x the duration) */
-enum { ROB_DIR, ROB_TOL, ROB_STILL, ROB_SMALL, ROB_LONG, NROB };
+ * translation, a third of its amplitude, the same run carried on past the horizon it
+ * was optimised for (ROB_LONG_FACTOR x the duration), and all 22 gains (KP and KD)
+ * times 1 + ROB_GAIN_STEP and times 1 - ROB_GAIN_STEP */
+enum { ROB_DIR, ROB_TOL, ROB_STILL, ROB_SMALL, ROB_LONG, ROB_GAIN_UP, ROB_GAIN_DOWN, NROB };
 #define ROB_LONG_FACTOR 4.0
+#define ROB_GAIN_STEP 0.001
 
 typedef struct {
     const eval_ctx *E;
@@ -663,14 +668,28 @@ static int run_once(const eval_ctx *E, const stance_controller *ctl, const stanc
     return status;
 }
 
+/* ctl with every group's KP and KD times f */
+static void scale_gains(const stance_controller *ctl, double f, stance_controller *out)
+{
+    int g;
+    *out = *ctl;
+    for (g = 0; g < STANCE_NGROUP; g++) {
+        out->kp[g] *= f;
+        out->kd[g] *= f;
+    }
+}
+
 /* --robustness: the same controller, unrecorded, with the direction + 1 deg, with half
- * the tolerances, without the perturbation, with a third of its amplitude and run on to
- * ROB_LONG_FACTOR x the duration (if one cannot be made the variants stay "not run") */
+ * the tolerances, without the perturbation, with a third of its amplitude, run on to
+ * ROB_LONG_FACTOR x the duration, and with its gains ROB_GAIN_STEP up and down (if one
+ * cannot be made the variants stay "not run") */
 static void run_variants(job *J)
 {
+    stance_controller scaled;
     int v;
     for (v = 0; v < NROB; v++) {
         stance_sim_settings st = J->E->st;
+        const stance_controller *ctl = J->ctl;
         char err[256];
         st.direction_deg = STANCE_EVAL_DIR_STEP * J->dir + (v == ROB_DIR ? 1.0 : 0.0);
         if (v == ROB_TOL) {
@@ -680,7 +699,11 @@ static void run_variants(job *J)
         if (v == ROB_STILL) st.perturbed = 0;
         if (v == ROB_SMALL) st.amplitude /= 3.0;
         if (v == ROB_LONG) st.duration *= ROB_LONG_FACTOR;
-        if (run_once(J->E, J->ctl, &st, NULL, NULL, &J->rob[v], err, sizeof err) == RUN_NOT_MADE)
+        if (v == ROB_GAIN_UP || v == ROB_GAIN_DOWN) {
+            scale_gains(J->ctl, v == ROB_GAIN_UP ? 1.0 + ROB_GAIN_STEP : 1.0 - ROB_GAIN_STEP, &scaled);
+            ctl = &scaled;
+        }
+        if (run_once(J->E, ctl, &st, NULL, NULL, &J->rob[v], err, sizeof err) == RUN_NOT_MADE)
             return;
     }
     J->rob_ran = 1;
@@ -962,7 +985,8 @@ static int robust_at(const results *R, int u, int k)
 }
 
 /* --robustness: the run stood, but the same controller fell in variant v (ROB_STILL:
- * without the translation; ROB_SMALL: under a third of it; ROB_LONG: when run on) */
+ * without the translation; ROB_SMALL: under a third of it; ROB_LONG: when run on;
+ * ROB_GAIN_UP/DOWN: with its gains scaled) */
 static int stood_but_fell_in(const results *R, int u, int k, int v)
 {
     return R->robustness && R->ran[u][k] && R->stood[u][k] && R->rob_ran[u][k]
@@ -972,6 +996,12 @@ static int stood_but_fell_in(const results *R, int u, int k, int v)
 static int fell_unperturbed(const results *R, int u, int k)
 {
     return stood_but_fell_in(R, u, k, ROB_STILL);
+}
+
+/* --robustness: the run stood, but fell with its gains ROB_GAIN_STEP up or down */
+static int fell_with_gains_scaled(const results *R, int u, int k)
+{
+    return stood_but_fell_in(R, u, k, ROB_GAIN_UP) || stood_but_fell_in(R, u, k, ROB_GAIN_DOWN);
 }
 
 /* the row labels of the u_ff, "name (|u_ff|^2 = x)", into rows (malloc'd storage, which
@@ -1011,7 +1041,8 @@ static void write_runs(outdir *od, const results *R)
     fprintf(f, "uff,uff_norm2,direction,source,ran,stood,blowup,t_fall,t_end,j%s\n",
             R->robustness ? ",stood_dir_plus1,t_fall_dir_plus1,stood_tol_half,t_fall_tol_half,"
                             "stood_unperturbed,t_fall_unperturbed,stood_third,t_fall_third,"
-                            "stood_long,t_fall_long,robust" : "");
+                            "stood_long,t_fall_long,stood_gain_up,t_fall_gain_up,"
+                            "stood_gain_down,t_fall_gain_down,robust" : "");
     for (u = 0; u < R->S.nuff; u++)
         for (k = 0; k < NDIR; k++) {
             fprintf(f, "%s,%.10g,%d,%s,%d,%d,%d,", R->S.name[u], R->S.norm2[u], 30 * k,
@@ -1281,7 +1312,8 @@ static void write_stance_map(outdir *od, const results *R)
                        : robust_at(R, u, k) ? STANCE_SVG_CELL_ROBUST : STANCE_SVG_CELL_STOOD;
             marks[i] = (fell_unperturbed(R, u, k) ? STANCE_SVG_MARK_STILL : 0)
                        | (stood_but_fell_in(R, u, k, ROB_SMALL) ? STANCE_SVG_MARK_SMALL : 0)
-                       | (stood_but_fell_in(R, u, k, ROB_LONG) ? STANCE_SVG_MARK_LONG : 0);
+                       | (stood_but_fell_in(R, u, k, ROB_LONG) ? STANCE_SVG_MARK_LONG : 0)
+                       | (fell_with_gains_scaled(R, u, k) ? STANCE_SVG_MARK_GAIN : 0);
             tf[i] = R->t_fall[u][k];
             jv[i] = R->jval[u][k];
         }
@@ -1626,28 +1658,30 @@ done:
 static void print_stance(FILE *f, const results *R)
 {
     char lab[300];
-    const int w = uff_label_width(R);
+    const int w = uff_label_width(R), cw = R->robustness ? 6 : 4;   /* "Suahg" */
     int u, k;
     fprintf(f, "Stance per direction (Eq 11 over the run: S stood, F fell, - no controller");
     if (R->robustness)
         fprintf(f, "; R: stood, and stood again with the direction + 1 deg and with half the "
                    "tolerances (--robustness); after S or R, u: fell without the translation, a: "
-                   "fell under a third of it (1 cm), h: fell when run on to %gx the duration",
-                ROB_LONG_FACTOR);
+                   "fell under a third of it (1 cm), h: fell when run on to %gx the duration, g: "
+                   "fell with all its gains x%g or x%g",
+                ROB_LONG_FACTOR, 1.0 + ROB_GAIN_STEP, 1.0 - ROB_GAIN_STEP);
     fprintf(f, ")\n");
     fprintf(f, "%-*s", w, "u_ff");
-    for (k = 0; k < NDIR; k++) fprintf(f, " %4d", 30 * k);
+    for (k = 0; k < NDIR; k++) fprintf(f, " %*d", cw, 30 * k);
     fprintf(f, "\n");
     for (u = 0; u < R->S.nuff; u++) {
         uff_label(R, u, lab, sizeof lab);
         fprintf(f, "%-*s", w, lab);
         for (k = 0; k < NDIR; k++) {
-            char c[6] = "-";
+            char c[8] = "-";
             if (R->ran[u][k]) c[0] = robust_at(R, u, k) ? 'R' : R->stood[u][k] ? 'S' : 'F';
             if (fell_unperturbed(R, u, k)) strcat(c, "u");
             if (stood_but_fell_in(R, u, k, ROB_SMALL)) strcat(c, "a");
             if (stood_but_fell_in(R, u, k, ROB_LONG)) strcat(c, "h");
-            fprintf(f, " %4s", c);
+            if (fell_with_gains_scaled(R, u, k)) strcat(c, "g");
+            fprintf(f, " %*s", cw, c);
         }
         fprintf(f, "\n");
     }

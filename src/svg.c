@@ -360,7 +360,7 @@ int stance_svg_stance_map(FILE *f, int nrow, const char *const *row_label, const
                           int with_robust, const char *title)
 {
     const double cw = 58, chh = 36, left = 150, top = 92;
-    const int nlegend = marks ? 3 : 2;   /* legend lines below the grid, 16 px apart */
+    const int nlegend = marks ? 4 : 2;   /* legend lines below the grid, 16 px apart */
     const int W = (int)(left + cw * NDIR + 20), H = (int)(top + chh * nrow + 24 + 16 * nlegend);
     static const char *const word[4] = { "right", "forward", "left", "backward" };
     char buf[64];
@@ -403,6 +403,9 @@ int stance_svg_stance_map(FILE *f, int nrow, const char *const *row_label, const
                 if (marks[i] & STANCE_SVG_MARK_LONG)
                     fprintf(f, "<text class=\"long\" x=\"%.2f\" y=\"%.2f\" text-anchor=\"end\" "
                                "font-size=\"9\" fill=\"%s\">h</text>", x + cw - 4, y + chh - 4, ink);
+                if (marks[i] & STANCE_SVG_MARK_GAIN)
+                    fprintf(f, "<text class=\"gain\" x=\"%.2f\" y=\"%.2f\" text-anchor=\"start\" "
+                               "font-size=\"9\" fill=\"%s\">g</text>", x + 4, y + chh - 4, ink);
             }
             fprintf(f, "</g>\n");
         }
@@ -412,9 +415,12 @@ int stance_svg_stance_map(FILE *f, int nrow, const char *const *row_label, const
             "90\xc2\xb0 forward, 180\xc2\xb0 leftward, 270\xc2\xb0 backward.");
     text_at(f, 10, H - 14 - 16 * (nlegend - 2), "start", 11, NULL,
             "Stood: the mass center stayed above 0.9 m for the whole run (Eq 11).");
-    if (marks)
-        text_at(f, 10, H - 14, "start", 11, NULL,
+    if (marks) {
+        text_at(f, 10, H - 14 - 16, "start", 11, NULL,
                 "Marks on a standing cell: u fell without the translation; a fell under a third of it "
-                "(1 cm); h fell when run on to 4x its duration.");
+                "(1 cm); h fell when run on to 4x its duration;");
+        text_at(f, 10, H - 14, "start", 11, NULL,
+                "g fell with all its gains 0.1 % up or down (x1.001 or x0.999).");
+    }
     return doc_close(f);
 }

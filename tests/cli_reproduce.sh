@@ -61,13 +61,13 @@ n_s=$(grep -o 'class="cell stood"' "$T/eval/stance.svg" | wc -l)
 n_r=$(awk -F, 'NR > 1 && $5 == 1 && $6 == 1' "$R" | wc -l)
 [ "$n_s" -eq "$n_r" ] && [ "$(grep -o 'class="cell ' "$T/eval/stance.svg" | wc -l)" -eq 12 ] && ok || bad "stance.svg: $n_s standing cells of 12, runs.csv $n_r"
 # --robustness: the zero-delay controller stands in every direction also with the
-# direction + 1 deg, with half the tolerances, under a third of the translation and
-# when run on to 20 s (4x the duration; its t_fall is the 20 s: it went on) (it is no
-# fluke); the stance table says R
+# direction + 1 deg, with half the tolerances, under a third of the translation, when
+# run on to 20 s (4x the duration; its t_fall is the 20 s: it went on) and with its
+# gains 0.1 % up and down (it is no fluke); the stance table says R
 "$S" reproduce --study "$STUDY" --out "$T/rob" --jobs 2 --robustness --quiet >"$T/or" 2>"$T/er" && ok || bad "reproduce --robustness: $(tail -2 "$T/er")"
-head -n 1 "$T/rob/runs.csv" | grep -q ",j,stood_dir_plus1,t_fall_dir_plus1,stood_tol_half,t_fall_tol_half,stood_unperturbed,t_fall_unperturbed,stood_third,t_fall_third,stood_long,t_fall_long,robust$" && ok || bad "runs.csv robustness columns"
-n=$(awk -F, 'NR > 1 && $11 == 1 && $13 == 1 && $15 == 1 && $17 == 1 && $19 == 1 && $20 == 20 && $21 == 1' "$T/rob/runs.csv" | wc -l)
-[ "$n" -eq 12 ] && ok || bad "zero-delay robust, standing unperturbed, under 1 cm and to 20 s in $n of 12 directions"
+head -n 1 "$T/rob/runs.csv" | grep -q ",j,stood_dir_plus1,t_fall_dir_plus1,stood_tol_half,t_fall_tol_half,stood_unperturbed,t_fall_unperturbed,stood_third,t_fall_third,stood_long,t_fall_long,stood_gain_up,t_fall_gain_up,stood_gain_down,t_fall_gain_down,robust$" && ok || bad "runs.csv robustness columns"
+n=$(awk -F, 'NR > 1 && $11 == 1 && $13 == 1 && $15 == 1 && $17 == 1 && $19 == 1 && $20 == 20 && $21 == 1 && $23 == 1 && $25 == 1' "$T/rob/runs.csv" | wc -l)
+[ "$n" -eq 12 ] && ok || bad "zero-delay robust, standing unperturbed, under 1 cm, to 20 s and with gains x1.001, x0.999 in $n of 12 directions"
 # the unperturbed run does not depend on the direction: with one controller in all 12
 # directions its column is the same in every row, and it is `simulate --no-perturbation`
 awk -F, 'NR > 1 { v[$15 FS $16] = 1 } END { n = 0; for (k in v) n++; exit n != 1 }' "$T/rob/runs.csv" && ok || bad "unperturbed columns equal over the 12 directions"
@@ -75,6 +75,22 @@ grep -q "^uff_zero (|u_ff|^2 = 0) *\( *R\)\{12\} *$" "$T/or" && ok || bad "stanc
 [ "$(grep -o 'class="cell robust"' "$T/rob/stance.svg" | wc -l)" -eq 12 ] && ok || bad "stance.svg with --robustness: 12 robust cells"
 awk -F, 'NR == FNR { a[FNR] = $1 FS $2 FS $3 FS $4 FS $5 FS $6 FS $7 FS $8 FS $9 FS $10; next }
     { if (a[FNR] != $0) bad = 1 } END { exit bad }' "$T/rob/runs.csv" "$R" && ok || bad "--robustness leaves the nominal columns unchanged"
+# a needle in the gains: 2.01's 90 deg controller of paper_40 (1317 generations) stands,
+# and falls with all 22 gains x1.001 (at 3.51 s) and x0.999 (3.41 s), as the same
+# controller file scaled by scripts/robustness.sh does (its test below); it also falls
+# at +1 deg, with halved tolerances, unperturbed, under 1 cm and when run on: "Suahg"
+FG=params/study/knee_limit/paper_40/uff_balanced_n2.01/90
+if [ -f "$FG/best.txt" ]; then
+    mkdir -p "$T/needle/uff_balanced_n2.01"
+    cp params/study/knee_limit/paper_40/setup.txt "$T/needle/"
+    cp -r "$FG" "$T/needle/uff_balanced_n2.01/"
+    "$S" evaluate "$T/needle" --out "$T/needle_out" --jobs 2 --robustness --quiet >"$T/on" 2>"$T/en" && ok || bad "evaluate --robustness, one controller: $(tail -2 "$T/en")"
+    awk -F, '$3 == 90 { n++; good = $6 == 1 && $21 == 0 && $22 > 3.35 && $22 < 3.65 && $23 == 0 && $24 > 3.25 && $24 < 3.55 && $25 == 0 }
+        END { exit !(good && n == 1) }' "$T/needle_out/runs.csv" \
+        && ok || bad "evaluate --robustness: 2.01 at 90 deg stands, falls with gains x1.001 near 3.51 s and x0.999 near 3.41 s ($(grep ',90,' "$T/needle_out/runs.csv"))"
+    grep -q "^uff_balanced_n2.01 (|u_ff|^2 = 2.01) *\( *-\)\{3\} *Suahg\( *-\)\{8\} *$" "$T/on" && ok || bad "stance table marks the needle Suahg: $(grep '^uff_balanced' "$T/on")"
+    [ "$(grep -o 'class="gain"' "$T/needle_out/stance.svg" | wc -l)" -eq 1 ] && ok || bad "stance.svg: one g mark"
+fi
 
 # the delayed study (params/study/README.md): reproduce re-simulates every committed
 # controller; the runs and Table 2 equal what was committed (regression, relative 1e-6

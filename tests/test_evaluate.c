@@ -605,6 +605,8 @@ static void test_stance_map(void)
     marks[13] = STANCE_SVG_MARK_SMALL;              /* no controller: no mark */
     marks[6] = STANCE_SVG_MARK_LONG;
     marks[3] = STANCE_SVG_MARK_LONG;                /* fallen: no mark */
+    marks[7] = marks[14] = STANCE_SVG_MARK_GAIN | STANCE_SVG_MARK_LONG;
+    marks[2] |= STANCE_SVG_MARK_GAIN;               /* fallen: no mark */
     f = tmpfile();
     if (!f) { CHECK(!"tmpfile"); return; }
     CHECK(stance_svg_stance_map(f, 2, rows, state, tf, j, marks, 1, NULL) == 0);
@@ -616,7 +618,8 @@ static void test_stance_map(void)
         CHECK(count_elems(root, "g", "cell none", NULL, 0) == 1);
         CHECK(count_elems(root, "text", "still", NULL, 0) == 2);
         CHECK(count_elems(root, "text", "small", NULL, 0) == 2);
-        CHECK(count_elems(root, "text", "long", NULL, 0) == 1);
+        CHECK(count_elems(root, "text", "long", NULL, 0) == 3);
+        CHECK(count_elems(root, "text", "gain", NULL, 0) == 2);
         seen = 0;
         t = cell_text(root, 3, &seen);             /* row a, 90 deg: fell at 4.5 s */
         CHECK(t && t->text && !strcmp(t->text, "4.50"));
