@@ -50,9 +50,8 @@ int stance_svg_fig6(FILE *f, int nrow, const char *const *row_label, int ncol,
  * NaN prints nothing); marks[i] (may be NULL) flags of a standing cell: MARK_STILL
  * prints "u" (it fell without the translation), MARK_SMALL "a" (it fell under a third
  * of it), MARK_LONG "h" (it fell when run on past its duration), MARK_GAIN "g" (it fell
- * with its gains scaled a little). with_robust: the
- * legend lists the robust state (evaluate --robustness).
- * title may be NULL. */
+ * with its gains 0.1 % up or down). with_robust: the legend lists the robust state
+ * (evaluate --robustness). title may be NULL. */
 enum { STANCE_SVG_CELL_NONE, STANCE_SVG_CELL_FELL, STANCE_SVG_CELL_STOOD, STANCE_SVG_CELL_ROBUST };
 enum { STANCE_SVG_MARK_STILL = 1, STANCE_SVG_MARK_SMALL = 2, STANCE_SVG_MARK_LONG = 4,
        STANCE_SVG_MARK_GAIN = 8 };
