@@ -42,10 +42,13 @@ while [ $# -gt 0 ]; do
 done
 [ $# -ge 1 ] || { usage >&2; exit 2; }
 case $delta in ''|*[!0-9.-]*) echo "robustness.sh: --delta: expected a number, got '$delta'" >&2; exit 2 ;; esac
-case $horizon in ''|*[!0-9.]*|*.*.*|.) horizon_ok=0 ;; *) horizon_ok=$(awk -v h="$horizon" 'BEGIN { print (h + 0 > 0) }') ;; esac
-[ "$horizon_ok" = 1 ] || { echo "robustness.sh: --horizon: expected a positive number of seconds, got '$horizon'" >&2; exit 2; }
-case $step in ''|*[!0-9.]*|*.*.*|.) step_ok=0 ;; *) step_ok=$(awk -v e="$step" 'BEGIN { print (e + 0 > 0 && e + 0 < 1) }') ;; esac
-[ "$step_ok" = 1 ] || { echo "robustness.sh: --gain-step: expected a number between 0 and 1, got '$step'" >&2; exit 2; }
+# VALUE is an unsigned decimal number with 0 < VALUE (< MAX if given)
+in_range() {
+    case $1 in ''|*[!0-9.]*|*.*.*|.) return 1 ;; esac
+    awk -v v="$1" -v m="${2:-}" 'BEGIN { exit !(v + 0 > 0 && (m == "" || v + 0 < m + 0)) }'
+}
+in_range "$horizon" || { echo "robustness.sh: --horizon: expected a positive number of seconds, got '$horizon'" >&2; exit 2; }
+in_range "$step" 1 || { echo "robustness.sh: --gain-step: expected a number between 0 and 1, got '$step'" >&2; exit 2; }
 case $jobs in ''|*[!0-9]*|0) echo "robustness.sh: --jobs: expected a positive integer, got '$jobs'" >&2; exit 2 ;; esac
 [ -z "$setup" ] || [ -f "$setup" ] || { echo "robustness.sh: --setup $setup: no such file" >&2; exit 1; }
 # the direction a folder's controller is for: a mirrored folder of scripts/merge_study.sh
@@ -82,8 +85,9 @@ scale_gains() {
         ($1 == "groups" || $1 == "uff_file") && NF >= 2 && substr($2, 1, 1) != "/" { $2 = d "/" $2 }
         { print }' "$1" >"$2"
 }
-# the eight runs of a controller optimised for direction D: "TAG OPTIONS" lines
-# (gup and gdown run a copy of the controller with scaled gains)
+# the eight runs of a controller optimised for direction D: "TAG OPTIONS" lines, in
+# the order of $tags (gup and gdown run a copy of the controller with scaled gains)
+tags="nom plus tol still third long gup gdown"
 runs_of() {
     echo "nom --direction $1"
     echo "plus --direction $(awk -v a="$1" -v b="$delta" 'BEGIN { print a + b }')"
@@ -122,16 +126,16 @@ printf 'dir\tdirection\tstood\tt_fall\tJ\tstood_plus\tt_fall_plus\tstood_tol2\tt
 i=0
 for dir in "$@"; do
     i=$((i + 1))
-    for tag in nom plus tol still third long gup gdown; do
+    for tag in $tags; do
         if [ "$(cat "$T/$i.$tag")" = error ]; then
             echo "robustness.sh: $dir ($tag): stance simulate failed: $(cat "$T/$i.$tag.err")" >&2
             exit 1
         fi
     done
-    printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$dir" "$(direction_of "$dir")" \
-        $(cat "$T/$i.nom") $(cut -d' ' -f1-2 "$T/$i.plus") $(cut -d' ' -f1-2 "$T/$i.tol") \
-        $(cut -d' ' -f1-2 "$T/$i.still") $(cut -d' ' -f1-2 "$T/$i.third") $(cut -d' ' -f1-2 "$T/$i.long") \
-        $(cut -d' ' -f1-2 "$T/$i.gup") $(cut -d' ' -f1-2 "$T/$i.gdown")
+    # stood, T_fall and J of the nominal run, stood and T_fall of the others
+    row="$dir	$(direction_of "$dir")	$(tr ' ' '\t' <"$T/$i.nom")"
+    for tag in ${tags#nom }; do row="$row	$(cut -d' ' -f1-2 "$T/$i.$tag" | tr ' ' '\t')"; done
+    printf '%s\n' "$row"
 done | tee "$T/table"
 awk -F '\t' -v d="$delta" -v h="$horizon" -v e="$step" '{ n++; a += $3; b += $6; c += $8; e2 += $10; g += $12; l += $14; u += $16; w += $18 }
     END { printf "robustness.sh: of %d: %d stand, %d at +%s deg, %d with halved tolerances, %d unperturbed, %d under 1 cm, %d to %s s, %d with gains x(1+%s), %d x(1-%s)\n", n, a, b, d, c, e2, g, l, h, u, e, w, e > "/dev/stderr" }' "$T/table"

@@ -360,7 +360,15 @@ int stance_svg_stance_map(FILE *f, int nrow, const char *const *row_label, const
                           int with_robust, const char *title)
 {
     const double cw = 58, chh = 36, left = 150, top = 92;
-    const int nlegend = marks ? 4 : 2;   /* legend lines below the grid, 16 px apart */
+    /* the legend lines below the grid, 16 px apart; the marks' two only with marks */
+    static const char *const legend[4] = {
+        "Direction of the support surface translation (3 cm in 200 ms, Eq 6): 0\xc2\xb0 rightward, "
+        "90\xc2\xb0 forward, 180\xc2\xb0 leftward, 270\xc2\xb0 backward.",
+        "Stood: the mass center stayed above 0.9 m for the whole run (Eq 11).",
+        "Marks on a standing cell: u fell without the translation; a fell under a third of it "
+        "(1 cm); h fell when run on to 4x its duration;",
+        "g fell with all its gains 0.1 % up or down (x1.001 or x0.999)." };
+    const int nlegend = marks ? 4 : 2;
     const int W = (int)(left + cw * NDIR + 20), H = (int)(top + chh * nrow + 24 + 16 * nlegend);
     static const char *const word[4] = { "right", "forward", "left", "backward" };
     char buf[64];
@@ -410,17 +418,7 @@ int stance_svg_stance_map(FILE *f, int nrow, const char *const *row_label, const
             fprintf(f, "</g>\n");
         }
     }
-    text_at(f, 10, H - 14 - 16 * (nlegend - 1), "start", 11, NULL,
-            "Direction of the support surface translation (3 cm in 200 ms, Eq 6): 0\xc2\xb0 rightward, "
-            "90\xc2\xb0 forward, 180\xc2\xb0 leftward, 270\xc2\xb0 backward.");
-    text_at(f, 10, H - 14 - 16 * (nlegend - 2), "start", 11, NULL,
-            "Stood: the mass center stayed above 0.9 m for the whole run (Eq 11).");
-    if (marks) {
-        text_at(f, 10, H - 14 - 16, "start", 11, NULL,
-                "Marks on a standing cell: u fell without the translation; a fell under a third of it "
-                "(1 cm); h fell when run on to 4x its duration;");
-        text_at(f, 10, H - 14, "start", 11, NULL,
-                "g fell with all its gains 0.1 % up or down (x1.001 or x0.999).");
-    }
+    for (r = 0; r < nlegend; r++)
+        text_at(f, 10, H - 14 - 16 * (nlegend - 1 - r), "start", 11, NULL, legend[r]);
     return doc_close(f);
 }
