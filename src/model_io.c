@@ -261,10 +261,12 @@ static int check_limits(const stance_model *m, char *err, size_t errlen)
     return 0;
 }
 
-int stance_model_finalize(stance_model *m, char *err, size_t errlen)
+/* the counts against the capacities, the model's name and gravity: everything the
+ * checks below index with or read first */
+static int check_header(const stance_model *m, char *err, size_t errlen)
 {
-    int b, c, f, k, i, q;
     const char *why;
+    int i;
 
     if (m->nbody < 1 || m->nbody > STANCE_MAX_BODY) {
         set_err(err, errlen, "nbody = %d: expected 1..%d", m->nbody, STANCE_MAX_BODY);
@@ -288,8 +290,15 @@ int stance_model_finalize(stance_model *m, char *err, size_t errlen)
             set_err(err, errlen, "gravity is not finite");
             return -1;
         }
+    return 0;
+}
 
-    /* bodies */
+/* names, tree order (parents before children), masses and inertias; body 0 is ground */
+static int check_bodies(stance_model *m, char *err, size_t errlen)
+{
+    const char *why;
+    int b, i;
+
     if (strcmp(m->body_name[0], "ground") != 0) {
         set_err(err, errlen, "body 0 must be named ground, is \"%s\"", m->body_name[0]);
         return -1;
@@ -327,8 +336,15 @@ int stance_model_finalize(stance_model *m, char *err, size_t errlen)
             return -1;
         }
     }
+    return 0;
+}
 
-    /* functions (before joints: axes refer to them) */
+/* before the joints, whose axes refer to them; fits the splines */
+static int check_functions(stance_model *m, char *err, size_t errlen)
+{
+    const char *why;
+    int f;
+
     for (f = 0; f < m->nfunc; f++) {
         const char *fn = m->func_name[f][0] ? m->func_name[f] : "(anonymous)";
         if (m->func_name[f][0]) {
@@ -376,8 +392,15 @@ int stance_model_finalize(stance_model *m, char *err, size_t errlen)
             return -1;
         }
     }
+    return 0;
+}
 
-    /* coordinates: grouped joint by joint in body order */
+/* coordinates come grouped joint by joint in body order */
+static int check_coordinates(const stance_model *m, char *err, size_t errlen)
+{
+    const char *why;
+    int c;
+
     for (c = 0; c < m->ncoord; c++) {
         const char *cn = m->coord_name[c];
         if ((why = name_problem(cn)) != NULL) {
@@ -420,8 +443,15 @@ int stance_model_finalize(stance_model *m, char *err, size_t errlen)
             return -1;
         }
     }
+    return 0;
+}
 
-    /* joints */
+/* frames (their rotation matrices are computed here) and the six axes, normalised */
+static int check_joints(stance_model *m, char *err, size_t errlen)
+{
+    const char *why;
+    int b, c, i, k;
+
     for (i = 0; i < 9; i++) m->jnt_parent_rot[0][i] = m->jnt_child_rot[0][i] = (i % 4 == 0);
     m->jnt_dofadr[0] = 0;
     m->jnt_ndof[0] = 0;
@@ -481,9 +511,14 @@ int stance_model_finalize(stance_model *m, char *err, size_t errlen)
             }
         }
     }
+    return 0;
+}
 
-    /* degrees of freedom: free coordinates in coordinate order */
-    q = 0;
+/* degrees of freedom: the free coordinates, in coordinate order */
+static void assign_dofs(stance_model *m)
+{
+    int b, c, q = 0;
+
     for (b = 1; b < m->nbody; b++) {
         m->jnt_dofadr[b] = q;
         m->jnt_ndof[b] = 0;
@@ -500,8 +535,59 @@ int stance_model_finalize(stance_model *m, char *err, size_t errlen)
         }
     }
     m->nq = q;
+}
 
-    /* muscles and their paths */
+/* point p of muscle i: an existing body, a finite location and, by its type, an existing
+ * coordinate and range (conditional) or coordinates and functions (moving) */
+static int check_path_point(const stance_model *m, int i, int p, char *err, size_t errlen)
+{
+    const char *mn = m->mtu_name[i];
+    int k, t = m->path_type[p];
+
+    if (m->path_body[p] < 0 || m->path_body[p] >= m->nbody) {
+        set_err(err, errlen, "muscle %s: path point %d: body %d does not exist", mn,
+                p - m->mtu_pathadr[i] + 1, m->path_body[p]);
+        return -1;
+    }
+    for (k = 0; k < 3; k++)
+        if (!isfinite(m->path_pos[p][k])) {
+            set_err(err, errlen, "muscle %s: path point %d: location is not finite",
+                    mn, p - m->mtu_pathadr[i] + 1);
+            return -1;
+        }
+    if (t == STANCE_PATH_CONDITIONAL) {
+        if (m->path_coord[p] < 0 || m->path_coord[p] >= m->ncoord
+            || !isfinite(m->path_range[p][0]) || !isfinite(m->path_range[p][1])
+            || !(m->path_range[p][0] <= m->path_range[p][1])) {
+            set_err(err, errlen, "muscle %s: conditional path point %d: needs an "
+                    "existing coordinate and a finite range MIN <= MAX", mn,
+                    p - m->mtu_pathadr[i] + 1);
+            return -1;
+        }
+    } else if (t == STANCE_PATH_MOVING) {
+        for (k = 0; k < 3; k++)
+            if (m->path_mcoord[p][k] < 0 || m->path_mcoord[p][k] >= m->ncoord
+                || m->path_mfunc[p][k] < 0 || m->path_mfunc[p][k] >= m->nfunc) {
+                set_err(err, errlen, "muscle %s: moving path point %d: needs an "
+                        "existing coordinate and function for x, y and z", mn,
+                        p - m->mtu_pathadr[i] + 1);
+                return -1;
+            }
+    } else if (t != STANCE_PATH_FIXED) {
+        set_err(err, errlen, "muscle %s: path point %d: unknown type %d", mn,
+                p - m->mtu_pathadr[i] + 1, t);
+        return -1;
+    }
+    return 0;
+}
+
+/* muscles and their paths: each muscle's path points follow the previous muscle's, and
+ * together they use all the path points */
+static int check_muscles(const stance_model *m, char *err, size_t errlen)
+{
+    const char *why;
+    int i, k;
+
     for (i = 0; i < m->nmtu; i++) {
         const char *mn = m->mtu_name[i];
         double core[5];
@@ -538,43 +624,8 @@ int stance_model_finalize(stance_model *m, char *err, size_t errlen)
                     m->mtu_pathadr[i], m->mtu_npath[i], expect, m->npath);
             return -1;
         }
-        for (p = m->mtu_pathadr[i]; p < m->mtu_pathadr[i] + m->mtu_npath[i]; p++) {
-            int t = m->path_type[p];
-            if (m->path_body[p] < 0 || m->path_body[p] >= m->nbody) {
-                set_err(err, errlen, "muscle %s: path point %d: body %d does not exist", mn,
-                        p - m->mtu_pathadr[i] + 1, m->path_body[p]);
-                return -1;
-            }
-            for (k = 0; k < 3; k++)
-                if (!isfinite(m->path_pos[p][k])) {
-                    set_err(err, errlen, "muscle %s: path point %d: location is not finite",
-                            mn, p - m->mtu_pathadr[i] + 1);
-                    return -1;
-                }
-            if (t == STANCE_PATH_CONDITIONAL) {
-                if (m->path_coord[p] < 0 || m->path_coord[p] >= m->ncoord
-                    || !isfinite(m->path_range[p][0]) || !isfinite(m->path_range[p][1])
-                    || !(m->path_range[p][0] <= m->path_range[p][1])) {
-                    set_err(err, errlen, "muscle %s: conditional path point %d: needs an "
-                            "existing coordinate and a finite range MIN <= MAX", mn,
-                            p - m->mtu_pathadr[i] + 1);
-                    return -1;
-                }
-            } else if (t == STANCE_PATH_MOVING) {
-                for (k = 0; k < 3; k++)
-                    if (m->path_mcoord[p][k] < 0 || m->path_mcoord[p][k] >= m->ncoord
-                        || m->path_mfunc[p][k] < 0 || m->path_mfunc[p][k] >= m->nfunc) {
-                        set_err(err, errlen, "muscle %s: moving path point %d: needs an "
-                                "existing coordinate and function for x, y and z", mn,
-                                p - m->mtu_pathadr[i] + 1);
-                        return -1;
-                    }
-            } else if (t != STANCE_PATH_FIXED) {
-                set_err(err, errlen, "muscle %s: path point %d: unknown type %d", mn,
-                        p - m->mtu_pathadr[i] + 1, t);
-                return -1;
-            }
-        }
+        for (p = m->mtu_pathadr[i]; p < m->mtu_pathadr[i] + m->mtu_npath[i]; p++)
+            if (check_path_point(m, i, p, err, errlen)) return -1;
     }
     if (m->nmtu > 0) {
         int end = m->mtu_pathadr[m->nmtu - 1] + m->mtu_npath[m->nmtu - 1];
@@ -586,8 +637,14 @@ int stance_model_finalize(stance_model *m, char *err, size_t errlen)
         set_err(err, errlen, "path points: %d but no muscles", m->npath);
         return -1;
     }
+    return 0;
+}
 
-    /* derived quantities the dynamics reads on every call */
+/* derived quantities the dynamics reads on every call */
+static void derive_inertias(stance_model *m)
+{
+    int b;
+
     for (b = 0; b < m->nbody; b++) {
         const double *J = m->body_inertia[b];
         double Ic[9] = { J[0], J[3], J[4], J[3], J[1], J[5], J[4], J[5], J[2] };
@@ -598,10 +655,16 @@ int stance_model_finalize(stance_model *m, char *err, size_t errlen)
         m->jnt_parent_trivial[b] = b > 0 && m->jnt_parent_ori[b][0] == 0.0
             && m->jnt_parent_ori[b][1] == 0.0 && m->jnt_parent_ori[b][2] == 0.0;
     }
-    /* welded leaves (no children, no free coordinate: gait2392's toes with mtp locked)
-     * are rigidly fixed to their parents, so ABA treats parent and leaf as one rigid
-     * body: the leaf's inertia, carried to the parent's frame through the joint at its
-     * held values, is added to the parent's once here */
+}
+
+/* welded leaves (no children, no free coordinate: gait2392's toes with mtp locked)
+ * are rigidly fixed to their parents, so ABA treats parent and leaf as one rigid
+ * body: the leaf's inertia, carried to the parent's frame through the joint at its
+ * held values, is added to the parent's once here */
+static void fold_welded_leaves(stance_model *m)
+{
+    int b, c;
+
     for (b = 0; b < m->nbody; b++) {
         memcpy(m->body_spI_comp[b], m->body_spI[b], sizeof m->body_spI_comp[b]);
         m->body_welded_leaf[b] = b > 0 && m->jnt_ndof[b] == 0;
@@ -623,6 +686,18 @@ int stance_model_finalize(stance_model *m, char *err, size_t errlen)
         } else {
             m->body_welded_leaf[b] = 0;
         }
+}
+
+int stance_model_finalize(stance_model *m, char *err, size_t errlen)
+{
+    if (check_header(m, err, errlen) || check_bodies(m, err, errlen)
+        || check_functions(m, err, errlen) || check_coordinates(m, err, errlen)
+        || check_joints(m, err, errlen))
+        return -1;
+    assign_dofs(m);
+    if (check_muscles(m, err, errlen)) return -1;
+    derive_inertias(m);
+    fold_welded_leaves(m);
     return check_limits(m, err, errlen);
 }
 
