@@ -82,52 +82,74 @@ static void on_progress(void *ctx, int ndone, int njob)
     fflush(p->f);
 }
 
-int cmd_uff_candidates(int argc, char **argv)
-{
-    const char *out = "out/uff-candidates", *model = "params/model/gait2392_70", *limits = NULL;
-    const char *contact = "params/contact", *posture = "params/posture/quiet_stance.txt";
-    const char *ratios = "params/controller/zero-delay-p2d2.txt";
-    double jobs = 0, pmin = 1, pmax = 3, step = 0.1, duration = 5, t1 = 3, count = 7;
-    double gain_scale = 1, rtol = 1e-4, atol = 1e-5;
-    double ratio_p[STANCE_NGROUP], ratio_d[STANCE_NGROUP];
-    int quiet = 0, i, k, g, n, njob, nstood = 0, nsel = 0, status = STANCE_EXIT_INPUT;
-    char err[STANCE_ERR_MAX], path[4200], tmp[4300];
-    stance_world *w = NULL;
-    stance_controller *base = NULL, *ctls = NULL;
-    stance_sim *sim = NULL;
-    stance_pool *pool = NULL;
-    stance_job *jobs_v = NULL;
-    stance_amean *am = NULL;
-    double *norm2 = NULL, *uff = NULL, *P = NULL, *D = NULL, *stood_norm = NULL;
-    int *stood_idx = NULL, *sel = NULL;
-    stance_sim_settings st;
-    struct sigaction sa, old_int, old_term;
-    progress_ctx pc;
-    FILE *f;
+/* the command line */
+typedef struct {
+    const char *out, *model, *limits, *contact, *posture, *ratios;
+    double jobs, pmin, pmax, step, duration, t1, count, gain_scale, rtol, atol;
+    int quiet;
+    int n;                        /* grid points per axis, from pmin, pmax and step */
+} options;
 
+static void options_default(options *o)
+{
+    memset(o, 0, sizeof *o);
+    o->out = "out/uff-candidates";
+    o->model = "params/model/gait2392_70";
+    o->contact = "params/contact";
+    o->posture = "params/posture/quiet_stance.txt";
+    o->ratios = "params/controller/zero-delay-p2d2.txt";
+    o->pmin = 1;
+    o->pmax = 3;
+    o->step = 0.1;
+    o->duration = 5;
+    o->t1 = 3;
+    o->count = 7;
+    o->gain_scale = 1;
+    o->rtol = 1e-4;
+    o->atol = 1e-5;
+}
+
+/* the option that takes a path, or NULL */
+static const char **path_option(options *o, const char *a)
+{
+    if (!strcmp(a, "--out")) return &o->out;
+    if (!strcmp(a, "--model")) return &o->model;
+    if (!strcmp(a, "--limits")) return &o->limits;
+    if (!strcmp(a, "--contact")) return &o->contact;
+    if (!strcmp(a, "--posture")) return &o->posture;
+    if (!strcmp(a, "--ratios")) return &o->ratios;
+    return NULL;
+}
+
+/* the option that takes a number, or NULL */
+static double *number_option(options *o, const char *a)
+{
+    if (!strcmp(a, "--jobs")) return &o->jobs;
+    if (!strcmp(a, "--pmin")) return &o->pmin;
+    if (!strcmp(a, "--pmax")) return &o->pmax;
+    if (!strcmp(a, "--step")) return &o->step;
+    if (!strcmp(a, "--duration")) return &o->duration;
+    if (!strcmp(a, "--t1")) return &o->t1;
+    if (!strcmp(a, "--count")) return &o->count;
+    if (!strcmp(a, "--gain-scale")) return &o->gain_scale;
+    if (!strcmp(a, "--rtol")) return &o->rtol;
+    if (!strcmp(a, "--atol")) return &o->atol;
+    return NULL;
+}
+
+/* the command line into o, its values checked; -1 to go on, else the exit status
+ * (--help: 0) */
+static int parse_options(int argc, char **argv, options *o)
+{
+    int i;
     for (i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        double *num = NULL;
-        const char **str = NULL;
+        const char *a = argv[i], **str;
+        double *num;
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) { usage(stdout); return STANCE_EXIT_OK; }
-        if (!strcmp(a, "--quiet")) { quiet = 1; continue; }
-        if (!strcmp(a, "--out")) str = &out;
-        else if (!strcmp(a, "--model")) str = &model;
-        else if (!strcmp(a, "--limits")) str = &limits;
-        else if (!strcmp(a, "--contact")) str = &contact;
-        else if (!strcmp(a, "--posture")) str = &posture;
-        else if (!strcmp(a, "--ratios")) str = &ratios;
-        else if (!strcmp(a, "--jobs")) num = &jobs;
-        else if (!strcmp(a, "--pmin")) num = &pmin;
-        else if (!strcmp(a, "--pmax")) num = &pmax;
-        else if (!strcmp(a, "--step")) num = &step;
-        else if (!strcmp(a, "--duration")) num = &duration;
-        else if (!strcmp(a, "--t1")) num = &t1;
-        else if (!strcmp(a, "--count")) num = &count;
-        else if (!strcmp(a, "--gain-scale")) num = &gain_scale;
-        else if (!strcmp(a, "--rtol")) num = &rtol;
-        else if (!strcmp(a, "--atol")) num = &atol;
-        else {
+        if (!strcmp(a, "--quiet")) { o->quiet = 1; continue; }
+        str = path_option(o, a);
+        num = str ? NULL : number_option(o, a);
+        if (!str && !num) {
             fprintf(stderr, WHO ": unknown option '%s'\n", a);
             usage(stderr);
             return STANCE_EXIT_USAGE;
@@ -143,80 +165,134 @@ int cmd_uff_candidates(int argc, char **argv)
             return STANCE_EXIT_USAGE;
         }
     }
-    if (!(step > 0) || !(pmax >= pmin) || !(pmin >= 0) || !(duration > 0) || !(t1 >= 0)
-        || !(t1 < duration) || count < 1 || count != (int)count || count > 100000 || jobs < 0
-        || jobs > 1024 || jobs != (int)jobs || !(gain_scale >= 0) || !(rtol > 0) || !(atol > 0)) {
+    if (!(o->step > 0) || !(o->pmax >= o->pmin) || !(o->pmin >= 0) || !(o->duration > 0)
+        || !(o->t1 >= 0) || !(o->t1 < o->duration) || o->count < 1 || o->count != (int)o->count
+        || o->count > 100000 || o->jobs < 0 || o->jobs > 1024 || o->jobs != (int)o->jobs
+        || !(o->gain_scale >= 0) || !(o->rtol > 0) || !(o->atol > 0)) {
         fprintf(stderr, WHO ": bad value: need step > 0, 0 <= pmin <= pmax, duration > 0, "
                 "0 <= t1 < duration, integer count >= 1, integer jobs >= 0, gain-scale >= 0, "
                 "rtol, atol > 0\n");
         return STANCE_EXIT_USAGE;
     }
-    n = (int)floor((pmax - pmin) / step + 0.5) + 1;
-    if (n > 1000 || fabs(pmin + (n - 1) * step - pmax) > 1e-9 * (1 + fabs(pmax))) {
+    o->n = (int)floor((o->pmax - o->pmin) / o->step + 0.5) + 1;
+    if (o->n > 1000 || fabs(o->pmin + (o->n - 1) * o->step - o->pmax) > 1e-9 * (1 + fabs(o->pmax))) {
         fprintf(stderr, WHO ": the grid %g, %g + %g, ... does not end on %g (or has more than "
-                "1000 points)\n", pmin, pmin, step, pmax);
+                "1000 points)\n", o->pmin, o->pmin, o->step, o->pmax);
         return STANCE_EXIT_USAGE;
     }
-    njob = n * n;
+    if (o->jobs == 0) o->jobs = stance_cpu_count();
+    return -1;
+}
 
-    w = stance_world_load(model, limits, contact, posture, err, sizeof err);
-    if (!w) { fprintf(stderr, WHO ": %s\n", err); goto done; }
+/* the n x n runs of the grid and what they give */
+typedef struct {
+    stance_world *w;
+    stance_sim *sim;
+    int njob;
+    stance_controller *ctl;       /* per run: zero delays, zero u_ff, the Eq 8 gains */
+    stance_job *job;
+    stance_amean *am;             /* per run: the mean activations over [t1, duration] */
+    double *P, *D, *norm2;        /* per run; norm2 NAN where no candidate */
+    int nstood, *stood_idx;       /* the runs that gave a candidate, in run order */
+    double *stood_norm;           /* their ||u_ff||^2 */
+} grid;
+
+static void grid_free(grid *G)
+{
+    free(G->sim);
+    free(G->stood_norm);
+    free(G->stood_idx);
+    free(G->norm2);
+    free(G->D);
+    free(G->P);
+    free(G->am);
+    free(G->job);
+    free(G->ctl);
+    stance_world_free(G->w);
+}
+
+static int grid_alloc(grid *G, int njob)
+{
+    G->njob = njob;
+    G->ctl = calloc((size_t)njob, sizeof *G->ctl);
+    G->job = calloc((size_t)njob, sizeof *G->job);
+    G->am = calloc((size_t)njob, sizeof *G->am);
+    G->P = calloc((size_t)njob, sizeof *G->P);
+    G->D = calloc((size_t)njob, sizeof *G->D);
+    G->norm2 = calloc((size_t)njob, sizeof *G->norm2);
+    G->stood_idx = calloc((size_t)njob, sizeof *G->stood_idx);
+    G->stood_norm = calloc((size_t)njob, sizeof *G->stood_norm);
+    if (G->ctl && G->job && G->am && G->P && G->D && G->norm2 && G->stood_idx && G->stood_norm)
+        return 0;
+    fprintf(stderr, WHO ": out of memory\n");
+    return -1;
+}
+
+/* the world, the unperturbed sim and, per grid point (P, D), the zero-delay, zero-u_ff
+ * controller: the ratios are the P = D = 2 gains of the --ratios file halved.
+ * 0, or -1 after saying why */
+static int grid_build(const options *o, grid *G)
+{
+    char err[STANCE_ERR_MAX];
+    stance_controller *base;
+    stance_sim_settings st;
+    int i, k, g;
+
+    G->w = stance_world_load(o->model, o->limits, o->contact, o->posture, err, sizeof err);
+    if (!G->w) { fprintf(stderr, WHO ": %s\n", err); return -1; }
+    if (grid_alloc(G, o->n * o->n)) return -1;
     base = calloc(1, sizeof *base);
-    ctls = calloc((size_t)njob, sizeof *ctls);
-    jobs_v = calloc((size_t)njob, sizeof *jobs_v);
-    am = calloc((size_t)njob, sizeof *am);
-    norm2 = calloc((size_t)njob, sizeof *norm2);
-    stood_norm = calloc((size_t)njob, sizeof *stood_norm);
-    stood_idx = calloc((size_t)njob, sizeof *stood_idx);
-    sel = calloc((size_t)njob, sizeof *sel);
-    P = calloc((size_t)njob, sizeof *P);
-    D = calloc((size_t)njob, sizeof *D);
-    uff = calloc(STANCE_MAX_MTU, sizeof *uff);
-    if (!base || !ctls || !jobs_v || !am || !norm2 || !stood_norm || !stood_idx || !sel || !P
-        || !D || !uff) {
-        fprintf(stderr, WHO ": out of memory\n");
-        goto done;
-    }
-    /* the zero-delay, zero-u_ff controller of the grid point (P, D): the ratios are
-     * the P = D = 2 gains of the --ratios file halved */
-    if (stance_controller_load(ratios, w->m, base, err, sizeof err)) {
+    if (!base) { fprintf(stderr, WHO ": out of memory\n"); return -1; }
+    if (stance_controller_load(o->ratios, G->w->m, base, err, sizeof err)) {
         fprintf(stderr, WHO ": %s\n", err);
-        goto done;
-    }
-    for (i = 0; i < STANCE_NGROUP; i++) {
-        ratio_p[i] = 0.5 * base->kp[i];
-        ratio_d[i] = 0.5 * base->kd[i];
+        free(base);
+        return -1;
     }
     memset(base->uff, 0, sizeof base->uff);
     base->tau_fb = base->tau_trans = 0.0;
     stance_sim_settings_default(&st);
-    st.duration = duration;
+    st.duration = o->duration;
     st.perturbed = 0;
-    st.rtol = rtol;
-    st.atol = atol;
+    st.rtol = o->rtol;
+    st.atol = o->atol;
     st.output_dt = 0.005;
-    sim = stance_world_sim(w, base, &st, err, sizeof err);
-    if (!sim) { fprintf(stderr, WHO ": %s\n", err); goto done; }
-    for (i = 0; i < n; i++)
-        for (k = 0; k < n; k++) {
-            int j = i * n + k;
-            P[j] = pmin + i * step;
-            D[j] = pmin + k * step;
-            ctls[j] = *base;
+    G->sim = stance_world_sim(G->w, base, &st, err, sizeof err);
+    if (!G->sim) { fprintf(stderr, WHO ": %s\n", err); free(base); return -1; }
+    for (i = 0; i < o->n; i++)
+        for (k = 0; k < o->n; k++) {
+            int j = i * o->n + k;
+            G->P[j] = o->pmin + i * o->step;
+            G->D[j] = o->pmin + k * o->step;
+            G->ctl[j] = *base;
             for (g = 0; g < STANCE_NGROUP; g++) {
-                ctls[j].kp[g] = ratio_p[g] * P[j] * gain_scale;
-                ctls[j].kd[g] = ratio_d[g] * D[j] * gain_scale;
+                G->ctl[j].kp[g] = 0.5 * base->kp[g] * G->P[j] * o->gain_scale;
+                G->ctl[j].kd[g] = 0.5 * base->kd[g] * G->D[j] * o->gain_scale;
             }
-            stance_amean_init(&am[j], t1, duration);
-            jobs_v[j].ctl = &ctls[j];
-            jobs_v[j].record = stance_amean_record;
-            jobs_v[j].record_ctx = &am[j];
+            stance_amean_init(&G->am[j], o->t1, o->duration);
+            G->job[j].ctl = &G->ctl[j];
+            G->job[j].record = stance_amean_record;
+            G->job[j].record_ctx = &G->am[j];
         }
-    if (stance_mkdirs(out, err, sizeof err)) { fprintf(stderr, WHO ": %s\n", err); goto done; }
-    if (jobs == 0) jobs = stance_cpu_count();
-    pool = stance_pool_create(sim, (int)jobs, err, sizeof err);
-    if (!pool) { fprintf(stderr, WHO ": %s\n", err); goto done; }
+    free(base);
+    return 0;
+}
 
+/* the runs in parallel, SIGINT / SIGTERM stopping them (a second signal acts as usual).
+ * -1 to go on, else the exit status */
+static int grid_run(const options *o, grid *G)
+{
+    char err[STANCE_ERR_MAX];
+    struct sigaction sa, old_int, old_term;
+    stance_pool *pool;
+    progress_ctx pc;
+    int rc;
+
+    if (stance_mkdirs(o->out, err, sizeof err)) {
+        fprintf(stderr, WHO ": %s\n", err);
+        return STANCE_EXIT_INPUT;
+    }
+    pool = stance_pool_create(G->sim, (int)o->jobs, err, sizeof err);
+    if (!pool) { fprintf(stderr, WHO ": %s\n", err); return STANCE_EXIT_INPUT; }
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;
     sigemptyset(&sa.sa_mask);
@@ -224,111 +300,151 @@ int cmd_uff_candidates(int argc, char **argv)
     stop_signal = 0;
     sigaction(SIGINT, &sa, &old_int);
     sigaction(SIGTERM, &sa, &old_term);
-    if (!quiet)
+    if (!o->quiet)
         fprintf(stderr, WHO ": %d runs (P, D in %g..%g step %g, gain scale %g), %g s each, "
-                "%d thread%s\n", njob, pmin, pmax, step, gain_scale, duration, (int)jobs,
-                jobs == 1 ? "" : "s");
-    pc.f = quiet ? NULL : stderr;
+                "%d thread%s\n", G->njob, o->pmin, o->pmax, o->step, o->gain_scale, o->duration,
+                (int)o->jobs, o->jobs == 1 ? "" : "s");
+    pc.f = o->quiet ? NULL : stderr;
     pc.last = 0;
-    k = stance_pool_run(pool, jobs_v, njob, &stop_signal, on_progress, &pc);
+    rc = stance_pool_run(pool, G->job, G->njob, &stop_signal, on_progress, &pc);
     sigaction(SIGINT, &old_int, NULL);
     sigaction(SIGTERM, &old_term, NULL);
-    if (k) {
+    stance_pool_free(pool);
+    if (rc) {
         fprintf(stderr, WHO ": interrupted by signal %d: nothing written\n", (int)stop_signal);
-        status = 128 + (stop_signal ? (int)stop_signal : SIGINT);
-        goto done;
+        return 128 + (stop_signal ? (int)stop_signal : SIGINT);
     }
+    return -1;
+}
 
-    /* the candidates, and the table of all runs */
-    snprintf(path, sizeof path, "%s/candidates.tsv", out);
+/* run j stood: its u_ff file (Eq 7, right and left averaged per muscle type) and
+ * ||u_ff||^2 in G->norm2[j]. 0, or -1 after saying why */
+static int write_candidate(const options *o, grid *G, int j, const double *mean,
+                           const char *name)
+{
+    char err[STANCE_ERR_MAX], path[4200], c0[300], c1[200], c2[200];
+    const char *cm[3];
+    double *uff = calloc(STANCE_MAX_MTU, sizeof *uff);
+    int rc;
+    if (!uff) { fprintf(stderr, WHO ": out of memory\n"); return -1; }
+    G->norm2[j] = stance_uff_by_type(G->w->m, mean, uff);
+    snprintf(c0, sizeof c0, "source: stance uff-candidates: unperturbed %g s run, "
+             "tau_fb = tau_trans = 0, u_ff = 0, Eq 8 gains with P = %.17g, D = %.17g "
+             "(gain scale %.17g) on the ratios of %s", o->duration, G->P[j], G->D[j],
+             o->gain_scale, o->ratios);
+    snprintf(c1, sizeof c1, "u_ff = mean activation over [%g, %g] s (Eq 7), right "
+             "and left averaged per muscle type", o->t1, o->duration);
+    snprintf(c2, sizeof c2, "||u_ff||^2 = %.6f (sum of squares over the muscle types)",
+             G->norm2[j]);
+    cm[0] = c0;
+    cm[1] = c1;
+    cm[2] = c2;
+    snprintf(path, sizeof path, "%s/%s", o->out, name);
+    rc = stance_uff_write(path, G->w->m, uff, cm, 3, err, sizeof err);
+    free(uff);
+    if (rc) fprintf(stderr, WHO ": %s\n", err);
+    return rc ? -1 : 0;
+}
+
+/* candidates.tsv, one row per run, and a u_ff file per run that stood. 0, or -1 after
+ * saying why */
+static int write_candidates(const options *o, grid *G)
+{
+    char err[STANCE_ERR_MAX], path[4200], tmp[4300];
+    FILE *f;
+    int i;
+
+    snprintf(path, sizeof path, "%s/candidates.tsv", o->out);
     f = stance_atomic_open(path, tmp, sizeof tmp, err, sizeof err);
-    if (!f) { fprintf(stderr, WHO ": %s\n", err); goto done; }
+    if (!f) { fprintf(stderr, WHO ": %s\n", err); return -1; }
     fprintf(f, "P\tD\tstood\tt_fall\tj\tuff_norm2\tfile\n");
-    for (i = 0; i < njob; i++) {
-        const stance_result *r = &jobs_v[i].res;
+    for (i = 0; i < G->njob; i++) {
+        const stance_result *r = &G->job[i].res;
         double mean[STANCE_MAX_MTU];
         char name[64];
-        int ok = r->stood && jobs_v[i].status == 0
-                 && stance_amean_result(&am[i], w->m->nmtu, mean) == 0;
-        norm2[i] = NAN;
+        int ok = r->stood && G->job[i].status == 0
+                 && stance_amean_result(&G->am[i], G->w->m->nmtu, mean) == 0;
+        G->norm2[i] = NAN;
         if (ok) {
-            char c0[300], c1[200], c2[200];
-            const char *cm[3];
-            norm2[i] = stance_uff_by_type(w->m, mean, uff);
-            snprintf(name, sizeof name, "uff_p%.2f_d%.2f.txt", P[i], D[i]);
-            snprintf(c0, sizeof c0, "source: stance uff-candidates: unperturbed %g s run, "
-                     "tau_fb = tau_trans = 0, u_ff = 0, Eq 8 gains with P = %.17g, D = %.17g "
-                     "(gain scale %.17g) on the ratios of %s", duration, P[i], D[i], gain_scale,
-                     ratios);
-            snprintf(c1, sizeof c1, "u_ff = mean activation over [%g, %g] s (Eq 7), right "
-                     "and left averaged per muscle type", t1, duration);
-            snprintf(c2, sizeof c2, "||u_ff||^2 = %.6f (sum of squares over the muscle types)",
-                     norm2[i]);
-            cm[0] = c0;
-            cm[1] = c1;
-            cm[2] = c2;
-            snprintf(path, sizeof path, "%s/%s", out, name);
-            if (stance_uff_write(path, w->m, uff, cm, 3, err, sizeof err)) {
+            snprintf(name, sizeof name, "uff_p%.2f_d%.2f.txt", G->P[i], G->D[i]);
+            if (write_candidate(o, G, i, mean, name)) {
                 fclose(f);
-                fprintf(stderr, WHO ": %s\n", err);
-                goto done;
+                return -1;
             }
-            stood_norm[nstood] = norm2[i];
-            stood_idx[nstood++] = i;
+            G->stood_norm[G->nstood] = G->norm2[i];
+            G->stood_idx[G->nstood++] = i;
         }
-        fprintf(f, "%.4g\t%.4g\t%d\t%.17g\t%.17g\t", P[i], D[i], ok, r->t_fall, r->j);
-        if (ok) fprintf(f, "%.17g\t%s\n", norm2[i], name);
+        fprintf(f, "%.4g\t%.4g\t%d\t%.17g\t%.17g\t", G->P[i], G->D[i], ok, r->t_fall, r->j);
+        if (ok) fprintf(f, "%.17g\t%s\n", G->norm2[i], name);
         else fprintf(f, "-\t-\n");
     }
-    snprintf(path, sizeof path, "%s/candidates.tsv", out);
     if (stance_atomic_commit(f, tmp, path, err, sizeof err)) {
         fprintf(stderr, WHO ": %s\n", err);
-        goto done;
+        return -1;
     }
+    return 0;
+}
 
-    /* the selection */
-    nsel = stance_select_equal_intervals(stood_norm, nstood, (int)count, sel);
-    snprintf(path, sizeof path, "%s/selected.tsv", out);
+/* selected.tsv: --count candidates at equal intervals of ||u_ff||^2, and what was found
+ * on stderr. 0, or -1 after saying why */
+static int write_selection(const options *o, const grid *G)
+{
+    char err[STANCE_ERR_MAX], path[4200], tmp[4300];
+    int *sel = calloc((size_t)G->njob, sizeof *sel), nsel, i, k;
+    FILE *f;
+
+    if (!sel) { fprintf(stderr, WHO ": out of memory\n"); return -1; }
+    nsel = stance_select_equal_intervals(G->stood_norm, G->nstood, (int)o->count, sel);
+    snprintf(path, sizeof path, "%s/selected.tsv", o->out);
     f = stance_atomic_open(path, tmp, sizeof tmp, err, sizeof err);
-    if (!f) { fprintf(stderr, WHO ": %s\n", err); goto done; }
+    if (!f) { fprintf(stderr, WHO ": %s\n", err); free(sel); return -1; }
     fprintf(f, "rank\tuff_norm2\tP\tD\tfile\n");
     for (k = 0; k < nsel; k++) {
-        int j = stood_idx[sel[k]];
-        fprintf(f, "%d\t%.17g\t%.4g\t%.4g\tuff_p%.2f_d%.2f.txt\n", k + 1, norm2[j], P[j], D[j],
-                P[j], D[j]);
+        int j = G->stood_idx[sel[k]];
+        fprintf(f, "%d\t%.17g\t%.4g\t%.4g\tuff_p%.2f_d%.2f.txt\n", k + 1, G->norm2[j], G->P[j],
+                G->D[j], G->P[j], G->D[j]);
     }
     if (stance_atomic_commit(f, tmp, path, err, sizeof err)) {
         fprintf(stderr, WHO ": %s\n", err);
-        goto done;
+        free(sel);
+        return -1;
     }
-    if (nstood == 0) {
+    if (G->nstood == 0) {
         double longest = 0;
         int at = 0;
-        for (i = 0; i < njob; i++)
-            if (jobs_v[i].res.t_fall > longest) { longest = jobs_v[i].res.t_fall; at = i; }
+        for (i = 0; i < G->njob; i++)
+            if (G->job[i].res.t_fall > longest) { longest = G->job[i].res.t_fall; at = i; }
         fprintf(stderr, WHO ": no run stood for the whole %g s (the longest stood %.3g s, at "
-                "P = %g, D = %g): no u_ff candidate; %s/selected.tsv is empty\n", duration,
-                longest, P[at], D[at], out);
-    } else if (!quiet) {
-        fprintf(stderr, WHO ": %d of %d runs stood; %d selected (||u_ff||^2", nstood, njob, nsel);
-        for (k = 0; k < nsel; k++) fprintf(stderr, "%s%.3f", k ? ", " : " ", stood_norm[sel[k]]);
-        fprintf(stderr, "); %s/selected.tsv\n", out);
+                "P = %g, D = %g): no u_ff candidate; %s/selected.tsv is empty\n", o->duration,
+                longest, G->P[at], G->D[at], o->out);
+    } else if (!o->quiet) {
+        fprintf(stderr, WHO ": %d of %d runs stood; %d selected (||u_ff||^2", G->nstood,
+                G->njob, nsel);
+        for (k = 0; k < nsel; k++) fprintf(stderr, "%s%.3f", k ? ", " : " ", G->stood_norm[sel[k]]);
+        fprintf(stderr, "); %s/selected.tsv\n", o->out);
     }
-    status = STANCE_EXIT_OK;
-done:
-    stance_pool_free(pool);
-    free(sim);
-    free(uff);
-    free(D);
-    free(P);
     free(sel);
-    free(stood_idx);
-    free(stood_norm);
-    free(norm2);
-    free(am);
-    free(jobs_v);
-    free(ctls);
-    free(base);
-    stance_world_free(w);
+    return 0;
+}
+
+int cmd_uff_candidates(int argc, char **argv)
+{
+    options o;
+    grid G;
+    int status;
+
+    options_default(&o);
+    memset(&G, 0, sizeof G);
+    status = parse_options(argc, argv, &o);
+    if (status < 0) {
+        status = STANCE_EXIT_INPUT;
+        if (grid_build(&o, &G) == 0) {
+            status = grid_run(&o, &G);
+            if (status < 0)
+                status = write_candidates(&o, &G) || write_selection(&o, &G)
+                             ? STANCE_EXIT_INPUT : STANCE_EXIT_OK;
+        }
+    }
+    grid_free(&G);
     return status;
 }
