@@ -1333,268 +1333,361 @@ static void fmt_time(double s, char *buf, size_t len)
     else snprintf(buf, len, "%.1f h", s / 3600);
 }
 
-int stance_optimize(const stance_opt_config *c, stance_opt_summary *sum,
-                    char *err, size_t errlen)
+/* --stability / --stability-only: the growth rate's sims fit the problem */
+static int check_stability_config(const stance_opt_config *c, char *err, size_t errlen)
 {
-    opt_paths path;
-    opt_state st;
-    stance_cmaes_opts o;
-    stance_cmaes *es = NULL;
-    stance_pool *pool = NULL;
-    double lower[STANCE_OPT_DIM], *X = NULL, *F = NULL, *tmp = NULL, t0 = wall_now();
-    stance_controller *ctls = NULL;
-    stance_job *jobs = NULL;
-    char reason[200] = "", e[STANCE_ERR_MAX];
-    uint64_t hash;
-    int nrun, stab_slot;
-    long resumed_from = 0, gen_session = 0;
-    int fresh = 1;                 /* no checkpoint: this invocation starts the run */
-    opt_totals prior = { 0, 0 };
-    int i, k, status = STANCE_OPT_ERROR, lambda = c->lambda;
-    struct stat sb;
+    const stance_sim *v = c->stab_sim;
+    if (c->stab_mode < 0 || c->stab_mode > 2 || !v || v->m != c->sim->m || v->ny != c->sim->ny
+        || v->tau != c->sim->tau || v->pert.enabled) {
+        set_err(err, errlen, "stability: mode 1 or 2 and an unperturbed sim of the same "
+                "model, state and delay");
+        return -1;
+    }
+    v = c->stab_margin_sim;
+    if (v && (v->m != c->sim->m || v->ny != c->sim->ny || v->pert.enabled)) {
+        set_err(err, errlen, "stability delay margin: an unperturbed sim of the same model "
+                "and state");
+        return -1;
+    }
+    if (c->stab_mode == 2 && c->nvariant) {
+        set_err(err, errlen, "stability alone (mode 2) takes no robustness variants");
+        return -1;
+    }
+    if (!(c->stab_weight >= 0) || !isfinite(c->stab_target)) {
+        set_err(err, errlen, "stability: weight >= 0 and a finite target");
+        return -1;
+    }
+    return 0;
+}
 
-    memset(&st, 0, sizeof st);
-    st.best_j = INFINITY;
-    if (sum) memset(sum, 0, sizeof *sum);
-    /* settings */
-    if (!c->sim || !c->out_dir || !c->out_dir[0]) { set_err(err, errlen, "no problem or no output folder"); return STANCE_OPT_ERROR; }
-    if (lambda < 2) { set_err(err, errlen, "lambda must be >= 2, got %d", lambda); return STANCE_OPT_ERROR; }
-    if (!(c->sigma0 > 0) || !isfinite(c->sigma0)) { set_err(err, errlen, "sigma must be > 0"); return STANCE_OPT_ERROR; }
+/* the config's settings and problem make sense; 0, or -1 with err set */
+static int check_config(const stance_opt_config *c, char *err, size_t errlen)
+{
+    int i;
+    if (!c->sim || !c->out_dir || !c->out_dir[0]) { set_err(err, errlen, "no problem or no output folder"); return -1; }
+    if (c->lambda < 2) { set_err(err, errlen, "lambda must be >= 2, got %d", c->lambda); return -1; }
+    if (!(c->sigma0 > 0) || !isfinite(c->sigma0)) { set_err(err, errlen, "sigma must be > 0"); return -1; }
     if (c->max_iter < 0 || c->stop_window < 0 || !(c->stop_rel >= 0) || c->stop_stood < 0) {
         set_err(err, errlen, "max-iter, stop-window, stop-rel and stop-stood must be >= 0");
-        return STANCE_OPT_ERROR;
+        return -1;
     }
-    if (c->jobs < 1) { set_err(err, errlen, "jobs must be >= 1"); return STANCE_OPT_ERROR; }
+    if (c->jobs < 1) { set_err(err, errlen, "jobs must be >= 1"); return -1; }
     for (i = 0; i < STANCE_OPT_DIM; i++)
         if (!(c->x0[i] >= 0) || !isfinite(c->x0[i]) || (c->log_space && !(c->x0[i] > 0))) {
             set_err(err, errlen, "start gain %d is %g: gains must be finite and >= 0 (> 0 in "
                     "log space)", i, c->x0[i]);
-            return STANCE_OPT_ERROR;
+            return -1;
         }
     if (c->nvariant < 0 || c->nvariant > STANCE_OPT_MAXVAR) {
         set_err(err, errlen, "%d robustness variants: at most %d", c->nvariant, STANCE_OPT_MAXVAR);
-        return STANCE_OPT_ERROR;
+        return -1;
     }
     for (i = 0; i < c->nvariant; i++) {
         const stance_sim *v = c->variant[i];
         if (!v || v->m != c->sim->m || v->ny != c->sim->ny || v->tau != c->sim->tau) {
             set_err(err, errlen, "robustness variant %d: not a sim of the same model, state and "
                     "delay", i + 1);
-            return STANCE_OPT_ERROR;
+            return -1;
         }
     }
-    if (c->stab_mode) {
-        const stance_sim *v = c->stab_sim;
-        if (c->stab_mode < 0 || c->stab_mode > 2 || !v || v->m != c->sim->m || v->ny != c->sim->ny
-            || v->tau != c->sim->tau || v->pert.enabled) {
-            set_err(err, errlen, "stability: mode 1 or 2 and an unperturbed sim of the same "
-                    "model, state and delay");
-            return STANCE_OPT_ERROR;
-        }
-        v = c->stab_margin_sim;
-        if (v && (v->m != c->sim->m || v->ny != c->sim->ny || v->pert.enabled)) {
-            set_err(err, errlen, "stability delay margin: an unperturbed sim of the same model "
-                    "and state");
-            return STANCE_OPT_ERROR;
-        }
-        if (c->stab_mode == 2 && c->nvariant) {
-            set_err(err, errlen, "stability alone (mode 2) takes no robustness variants");
-            return STANCE_OPT_ERROR;
-        }
-        if (!(c->stab_weight >= 0) || !isfinite(c->stab_target)) {
-            set_err(err, errlen, "stability: weight >= 0 and a finite target");
-            return STANCE_OPT_ERROR;
-        }
-    }
-    hash = stance_opt_settings_hash(c);
-    if (make_paths(c->out_dir, &path, err, errlen) || stance_mkdirs(c->out_dir, err, errlen))
-        return STANCE_OPT_ERROR;
+    return c->stab_mode ? check_stability_config(c, err, errlen) : 0;
+}
 
-    /* the optimizer: bounds 0 <= gain, iteration limit kept outside CMA-ES so that a
-     * different --max-iter can resume the same state */
+/* CMA-ES with bounds 0 <= gain (none in log space, where it starts at z = 0); the
+ * iteration limit is kept outside it so that a different --max-iter can resume the same
+ * state. NULL with err set */
+static stance_cmaes *create_cmaes(const stance_opt_config *c, char *err, size_t errlen)
+{
+    stance_cmaes_opts o;
+    stance_cmaes *es;
+    double lower[STANCE_OPT_DIM], z0[STANCE_OPT_DIM];
+    char e[STANCE_ERR_MAX];
+    int i;
     stance_cmaes_opts_default(&o);
     for (i = 0; i < STANCE_OPT_DIM; i++) lower[i] = 0.0;
-    o.lambda = lambda;
+    o.lambda = c->lambda;
     o.sigma0 = c->sigma0;
     o.seed = c->seed;
     o.lower = c->log_space ? NULL : lower;
     o.max_iter = 1000000000L;
-    {
-        double z0[STANCE_OPT_DIM];
-        for (i = 0; i < STANCE_OPT_DIM; i++) z0[i] = c->log_space ? 0.0 : c->x0[i];
-        es = stance_cmaes_create(STANCE_OPT_DIM, z0, &o, e, sizeof e);
-    }
-    if (!es) { set_err(err, errlen, "CMA-ES: %s", e); goto done; }
+    for (i = 0; i < STANCE_OPT_DIM; i++) z0[i] = c->log_space ? 0.0 : c->x0[i];
+    es = stance_cmaes_create(STANCE_OPT_DIM, z0, &o, e, sizeof e);
+    if (!es) set_err(err, errlen, "CMA-ES: %s", e);
+    return es;
+}
 
-    /* a checkpoint: resume it, or refuse to overwrite it */
-    if (stat(path.ckpt, &sb) == 0) {
-        if (!c->resume) {
-            set_err(err, errlen, "%s exists: pass --resume to continue that run, or use "
-                    "another --out", path.ckpt);
-            goto done;
+/* one optimization in progress: the state, the files, and the generation's buffers */
+typedef struct {
+    opt_paths path;
+    opt_state st;
+    uint64_t hash;
+    stance_cmaes *es;
+    stance_pool *pool;
+    int lambda, nrun, stab_slot;   /* runs per candidate; where the growth rates go */
+    double *X, *F, *tmp;           /* lambda candidates, their costs, scratch        */
+    stance_controller *ctls;       /* lambda                                         */
+    stance_job *jobs;              /* nrun x lambda, run-major                       */
+    long resumed_from, gen_session;
+    opt_totals prior;              /* wall and core time of the earlier invocations  */
+    double t0;
+} opt_run;
+
+static void opt_run_free(opt_run *R)
+{
+    free(R->jobs);
+    free(R->ctls);
+    free(R->tmp);
+    free(R->F);
+    free(R->X);
+    stance_pool_free(R->pool);
+    stance_cmaes_free(R->es);
+    free(R->st.hist);
+}
+
+/* a checkpoint in the folder: resume it (with --resume) or refuse to overwrite it.
+ * Sets *fresh when this invocation starts the run. 0, or -1 with err set */
+static int resume_or_start(const stance_opt_config *c, opt_run *R, int *fresh, char *err,
+                           size_t errlen)
+{
+    struct stat sb;
+    *fresh = 1;
+    if (stat(R->path.ckpt, &sb) != 0) {
+        if (c->resume && c->progress)
+            fprintf(c->progress, "no checkpoint in %s: starting fresh\n", c->out_dir);
+        return 0;
+    }
+    if (!c->resume) {
+        set_err(err, errlen, "%s exists: pass --resume to continue that run, or use "
+                "another --out", R->path.ckpt);
+        return -1;
+    }
+    if (ckpt_read(R->path.ckpt, &R->st, R->hash, R->lambda, R->es, err, errlen)) return -1;
+    R->resumed_from = R->st.ngen;
+    *fresh = 0;
+    R->prior = read_prior_totals(R->path.record);
+    if (c->progress)
+        fprintf(c->progress, "resuming %s at generation %ld (%ld evaluations, best J %.6g)\n",
+                R->path.ckpt, R->st.ngen, R->st.evals, R->st.best_j);
+    return 0;
+}
+
+/* the pool and the generation's buffers. Runs per candidate: nominal, variants, then
+ * (mode 1) the growth rate; mode 2: the growth rate in the nominal slot; either way the
+ * delay-margin rate right after it. 0, or -1 with err set */
+static int alloc_generation(const stance_opt_config *c, opt_run *R, char *err, size_t errlen)
+{
+    size_t lambda = (size_t)R->lambda;
+    R->pool = stance_pool_create(c->sim, c->jobs, err, errlen);
+    R->X = calloc(lambda * STANCE_OPT_DIM, sizeof *R->X);
+    R->F = calloc(lambda, sizeof *R->F);
+    R->tmp = calloc(lambda, sizeof *R->tmp);
+    R->ctls = calloc(lambda, sizeof *R->ctls);
+    R->nrun = 1 + c->nvariant + (c->stab_mode == 1) + (c->stab_mode && c->stab_margin_sim);
+    R->stab_slot = c->stab_mode == 2 ? 0 : 1 + c->nvariant;
+    R->jobs = calloc(lambda * (size_t)R->nrun, sizeof *R->jobs);
+    if (!R->pool) return -1;
+    if (!R->X || !R->F || !R->tmp || !R->ctls || !R->jobs) {
+        set_err(err, errlen, "out of memory");
+        return -1;
+    }
+    return 0;
+}
+
+/* the jobs of the candidates in R->X: job k is candidate k's nominal run (mode 2: its
+ * growth rate); job v lambda + k its variant v; the last (mode 1) its growth rate */
+static void fill_jobs(const stance_opt_config *c, opt_run *R)
+{
+    int i, k;
+    for (k = 0; k < R->lambda; k++) {
+        double g[STANCE_OPT_DIM];
+        search_gains(c, R->X + (size_t)k * STANCE_OPT_DIM, g);
+        stance_opt_controller(&c->sim->ctl, g, &R->ctls[k]);
+        for (i = 0; i < R->nrun; i++) {
+            stance_job *jb = &R->jobs[(size_t)i * (size_t)R->lambda + (size_t)k];
+            memset(jb, 0, sizeof *jb);
+            jb->ctl = &R->ctls[k];
+            jb->sim = i == 0 || i > c->nvariant ? NULL : c->variant[i - 1];
+            if (c->stab_mode && (i == R->stab_slot || i == R->stab_slot + 1)) {
+                jb->sim = i == R->stab_slot ? c->stab_sim : c->stab_margin_sim;
+                jb->stability = &c->stab_opts;
+            }
         }
-        if (ckpt_read(path.ckpt, &st, hash, lambda, es, err, errlen)) goto done;
-        resumed_from = st.ngen;
-        fresh = 0;
-        prior = read_prior_totals(path.record);
-        if (c->progress)
-            fprintf(c->progress, "resuming %s at generation %ld (%ld evaluations, best J %.6g)\n",
-                    path.ckpt, st.ngen, st.evals, st.best_j);
-    } else if (c->resume && c->progress) {
-        fprintf(c->progress, "no checkpoint in %s: starting fresh\n", c->out_dir);
     }
+}
 
-    pool = stance_pool_create(c->sim, c->jobs, err, errlen);
-    X = calloc((size_t)lambda * STANCE_OPT_DIM, sizeof *X);
-    F = calloc((size_t)lambda, sizeof *F);
-    tmp = calloc((size_t)lambda, sizeof *tmp);
-    ctls = calloc((size_t)lambda, sizeof *ctls);
-    /* runs per candidate: nominal, variants, then (mode 1) the growth rate; mode 2: the
-     * growth rate in the nominal slot; either way the delay-margin rate right after it */
-    nrun = 1 + c->nvariant + (c->stab_mode == 1) + (c->stab_mode && c->stab_margin_sim);
-    stab_slot = c->stab_mode == 2 ? 0 : 1 + c->nvariant;
-    jobs = calloc((size_t)lambda * (size_t)nrun, sizeof *jobs);
-    if (!pool) goto done;
-    if (!X || !F || !tmp || !ctls || !jobs) { set_err(err, errlen, "out of memory"); goto done; }
-    if (stance_groups_write(path.groups, c->sim->m, c->sim->ctl.group, err, errlen)) goto done;
-    if (fresh && write_start(path.start, c, err, errlen)) goto done;
-    if (st.ngen > 0
-        && (write_history(path.hist, &st, err, errlen) || write_best(path.best, c, &st, err, errlen)))
-        goto done;
+/* each candidate's result into its nominal job and its cost into R->F: the worst of the
+ * nominal run and its variants; then the growth rate (the larger of the two delays'),
+ * which is the cost (mode 2) or adds to it above the target (mode 1), and above the
+ * target counts as a fall */
+static void combine_results(const stance_opt_config *c, opt_run *R)
+{
+    stance_job *jobs = R->jobs;
+    size_t lambda = (size_t)R->lambda;
+    int i, k;
+    for (k = 0; k < R->lambda; k++)
+        for (i = 1; i <= c->nvariant; i++) {
+            const stance_result *v = &jobs[(size_t)i * lambda + (size_t)k].res;
+            int stood = jobs[k].res.stood && v->stood;
+            if (less_j(jobs[k].res.j, v->j)) jobs[k].res = *v;
+            jobs[k].res.stood = stood;
+        }
+    for (k = 0; k < R->lambda && c->stab_mode; k++) {
+        double rate = jobs[(size_t)R->stab_slot * lambda + (size_t)k].res.j;
+        if (c->stab_margin_sim) {
+            double rm = jobs[(size_t)(R->stab_slot + 1) * lambda + (size_t)k].res.j;
+            if (less_j(rate, rm)) rate = rm;
+        }
+        if (c->stab_mode == 2) jobs[k].res.j = rate;
+        else if (rate > c->stab_target)
+            jobs[k].res.j += c->stab_weight * (rate - c->stab_target);
+        if (!(rate <= c->stab_target)) jobs[k].res.stood = 0;
+    }
+    for (k = 0; k < R->lambda; k++) R->F[k] = jobs[k].res.j;
+}
 
+/* the generation's history row, and the best-ever candidate (first strict improvement).
+ * 0, or -1 out of memory */
+static int record_generation(opt_run *R)
+{
+    opt_state *st = &R->st;
+    opt_gen g;
+    int k, best = 0;
+    memset(&g, 0, sizeof g);
+    for (k = 1; k < R->lambda; k++)
+        if (less_j(R->F[k], R->F[best])) best = k;
+    for (k = 0; k < R->lambda; k++) g.nstood += R->jobs[k].res.stood ? 1u : 0u;
+    st->evals += R->lambda * R->nrun;
+    g.gen = (uint32_t)(st->ngen + 1);
+    g.evals = (uint64_t)st->evals;
+    g.best_j = R->F[best];
+    g.best_stood = (uint32_t)R->jobs[best].res.stood;
+    g.median_j = median_of(R->F, R->lambda, R->tmp);
+    g.sigma = stance_cmaes_sigma(R->es);
+    if (st->best_gen == 0 || less_j(R->F[best], st->best_j)) {
+        const stance_result *r = &R->jobs[best].res;
+        memcpy(st->best_x, R->X + (size_t)best * STANCE_OPT_DIM, sizeof st->best_x);
+        st->best_j = r->j;
+        st->best_j_fail = r->j_fail;
+        st->best_j_pos = r->j_pos;
+        st->best_t_fall = r->t_fall;
+        st->best_stood = (uint32_t)r->stood;
+        st->best_gen = g.gen;
+    }
+    g.best_ever_j = st->best_j;
+    g.best_ever_stood = st->best_stood;
+    return hist_push(st, &g);
+}
+
+/* the generation just recorded, one line */
+static void print_progress(const stance_opt_config *c, const opt_run *R, double gen_t0)
+{
+    const opt_state *st = &R->st;
+    const opt_gen *g = &st->hist[st->ngen - 1];
+    double el = wall_now() - R->t0, per = el / (double)R->gen_session;
+    char elb[32], left[32];
+    fmt_time(el, elb, sizeof elb);
+    fmt_time(per * (double)(c->max_iter - st->ngen), left, sizeof left);
+    fprintf(c->progress, "gen %ld/%ld  evals %ld  best J %.6g (ever %.6g)  median J %.6g  "
+            "sigma %.4g  stood %u/%d  elapsed %s (%.2f s/gen)  left ~%s\n",
+            st->ngen, c->max_iter, st->evals, g->best_j, st->best_j, g->median_j, g->sigma,
+            (unsigned)g->nstood, R->lambda, elb, wall_now() - gen_t0, left);
+    fflush(c->progress);
+}
+
+/* one generation: ask, evaluate in parallel (by candidate index), tell, record; the
+ * checkpoint first, for it is the state and the other files follow from it.
+ * STANCE_OPT_STOPPED to go on, STANCE_OPT_INTERRUPTED, or STANCE_OPT_ERROR with err set */
+static int run_generation(const stance_opt_config *c, opt_run *R, char *err, size_t errlen)
+{
+    double gen_t0 = wall_now();
+    stance_cmaes_ask(R->es, R->X);
+    fill_jobs(c, R);
+    if (stance_pool_run(R->pool, R->jobs, R->lambda * R->nrun, c->cancel, NULL, NULL))
+        return STANCE_OPT_INTERRUPTED;
+    combine_results(c, R);
+    if (stance_cmaes_tell(R->es, R->F) != STANCE_CMAES_OK) {
+        set_err(err, errlen, "CMA-ES refused the costs");
+        return STANCE_OPT_ERROR;
+    }
+    if (record_generation(R)) { set_err(err, errlen, "out of memory"); return STANCE_OPT_ERROR; }
+    R->gen_session++;
+    if (ckpt_write(R->path.ckpt, &R->st, R->hash, R->lambda, R->es, err, errlen)
+        || write_history(R->path.hist, &R->st, err, errlen)
+        || write_best(R->path.best, c, &R->st, err, errlen)
+        || write_record(R->path.record, c, &R->st, R->hash, R->resumed_from, "running",
+                        wall_now() - R->t0, R->prior, err, errlen))
+        return STANCE_OPT_ERROR;
+    if (c->progress) print_progress(c, R, gen_t0);
+    return STANCE_OPT_STOPPED;
+}
+
+/* generations until a stop criterion or a cancel; the stop reason in reason, the
+ * record written. The status */
+static int run_generations(const stance_opt_config *c, opt_run *R, char *reason, size_t len,
+                           char *err, size_t errlen)
+{
+    opt_state *st = &R->st;
+    int status = STANCE_OPT_STOPPED;
     for (;;) {
-        opt_gen g;
-        int best = 0;
-        double gen_t0 = wall_now();
-        stop_check(c, &st, es, reason, sizeof reason);
+        stop_check(c, st, R->es, reason, len);
         if (reason[0]) break;
         if (c->cancel && *c->cancel) { status = STANCE_OPT_INTERRUPTED; break; }
-        /* one generation: ask, evaluate in parallel (by candidate index), tell */
-        stance_cmaes_ask(es, X);
-        for (k = 0; k < lambda; k++) {
-            double g[STANCE_OPT_DIM];
-            search_gains(c, X + (size_t)k * STANCE_OPT_DIM, g);
-            stance_opt_controller(&c->sim->ctl, g, &ctls[k]);
-            /* job k: the nominal run (mode 2: the growth rate); lambda + v lambda + k:
-             * variant v; last (mode 1): the growth rate */
-            for (i = 0; i < nrun; i++) {
-                stance_job *jb = &jobs[(size_t)i * (size_t)lambda + (size_t)k];
-                memset(jb, 0, sizeof *jb);
-                jb->ctl = &ctls[k];
-                jb->sim = i == 0 || i > c->nvariant ? NULL : c->variant[i - 1];
-                if (c->stab_mode && (i == stab_slot || i == stab_slot + 1)) {
-                    jb->sim = i == stab_slot ? c->stab_sim : c->stab_margin_sim;
-                    jb->stability = &c->stab_opts;
-                }
-            }
-        }
-        if (stance_pool_run(pool, jobs, lambda * nrun, c->cancel, NULL, NULL)) {
-            status = STANCE_OPT_INTERRUPTED;
-            break;
-        }
-        /* the worst of the nominal run and its variants is the candidate's result */
-        for (k = 0; k < lambda; k++)
-            for (i = 1; i <= c->nvariant; i++) {
-                const stance_result *v = &jobs[(size_t)i * (size_t)lambda + (size_t)k].res;
-                int stood = jobs[k].res.stood && v->stood;
-                if (less_j(jobs[k].res.j, v->j)) jobs[k].res = *v;
-                jobs[k].res.stood = stood;
-            }
-        for (k = 0; k < lambda && c->stab_mode; k++) {
-            double rate = jobs[(size_t)stab_slot * (size_t)lambda + (size_t)k].res.j;
-            if (c->stab_margin_sim) {
-                double rm = jobs[(size_t)(stab_slot + 1) * (size_t)lambda + (size_t)k].res.j;
-                if (less_j(rate, rm)) rate = rm;
-            }
-            if (c->stab_mode == 2) jobs[k].res.j = rate;
-            else if (rate > c->stab_target)
-                jobs[k].res.j += c->stab_weight * (rate - c->stab_target);
-            if (!(rate <= c->stab_target)) jobs[k].res.stood = 0;
-        }
-        for (k = 0; k < lambda; k++) F[k] = jobs[k].res.j;
-        if (stance_cmaes_tell(es, F) != STANCE_CMAES_OK) {
-            set_err(err, errlen, "CMA-ES refused the costs");
-            goto done;
-        }
-        /* the generation's row; the best-ever candidate (first strict improvement) */
-        memset(&g, 0, sizeof g);
-        for (k = 1; k < lambda; k++)
-            if (less_j(F[k], F[best])) best = k;
-        for (k = 0; k < lambda; k++) g.nstood += jobs[k].res.stood ? 1u : 0u;
-        st.evals += lambda * nrun;
-        g.gen = (uint32_t)(st.ngen + 1);
-        g.evals = (uint64_t)st.evals;
-        g.best_j = F[best];
-        g.best_stood = (uint32_t)jobs[best].res.stood;
-        g.median_j = median_of(F, lambda, tmp);
-        g.sigma = stance_cmaes_sigma(es);
-        if (st.best_gen == 0 || less_j(F[best], st.best_j)) {
-            const stance_result *r = &jobs[best].res;
-            memcpy(st.best_x, X + (size_t)best * STANCE_OPT_DIM, sizeof st.best_x);
-            st.best_j = r->j;
-            st.best_j_fail = r->j_fail;
-            st.best_j_pos = r->j_pos;
-            st.best_t_fall = r->t_fall;
-            st.best_stood = (uint32_t)r->stood;
-            st.best_gen = g.gen;
-        }
-        g.best_ever_j = st.best_j;
-        g.best_ever_stood = st.best_stood;
-        if (hist_push(&st, &g)) { set_err(err, errlen, "out of memory"); goto done; }
-        gen_session++;
-        /* the checkpoint first: it is the state; the other files follow from it */
-        if (ckpt_write(path.ckpt, &st, hash, lambda, es, err, errlen)
-            || write_history(path.hist, &st, err, errlen)
-            || write_best(path.best, c, &st, err, errlen)
-            || write_record(path.record, c, &st, hash, resumed_from, "running",
-                            wall_now() - t0, prior, err, errlen))
-            goto done;
-        if (c->progress) {
-            double el = wall_now() - t0, per = el / (double)gen_session;
-            char elb[32], left[32];
-            fmt_time(el, elb, sizeof elb);
-            fmt_time(per * (double)(c->max_iter - st.ngen), left, sizeof left);
-            fprintf(c->progress, "gen %ld/%ld  evals %ld  best J %.6g (ever %.6g)  median J %.6g  "
-                    "sigma %.4g  stood %u/%d  elapsed %s (%.2f s/gen)  left ~%s\n",
-                    st.ngen, c->max_iter, st.evals, g.best_j, st.best_j, g.median_j, g.sigma,
-                    (unsigned)g.nstood, lambda, elb, wall_now() - gen_t0, left);
-            fflush(c->progress);
-        }
+        status = run_generation(c, R, err, errlen);
+        if (status == STANCE_OPT_ERROR) return status;
+        if (status == STANCE_OPT_INTERRUPTED) break;
     }
-    if (status == STANCE_OPT_INTERRUPTED) {
-        snprintf(reason, sizeof reason, "interrupted (generation %ld abandoned; the "
-                 "checkpoint holds %ld generations: rerun with --resume)", st.ngen + 1, st.ngen);
-    } else {
-        status = STANCE_OPT_STOPPED;
+    if (status == STANCE_OPT_INTERRUPTED)
+        snprintf(reason, len, "interrupted (generation %ld abandoned; the "
+                 "checkpoint holds %ld generations: rerun with --resume)", st->ngen + 1, st->ngen);
+    if (st->ngen > 0 || status == STANCE_OPT_STOPPED) {
+        if (st->ngen == 0 && write_history(R->path.hist, st, err, errlen)) return STANCE_OPT_ERROR;
+        if (write_record(R->path.record, c, st, R->hash, R->resumed_from, reason,
+                         wall_now() - R->t0, R->prior, err, errlen))
+            return STANCE_OPT_ERROR;
     }
-    if (st.ngen > 0 || status == STANCE_OPT_STOPPED) {
-        if (st.ngen == 0 && write_history(path.hist, &st, err, errlen)) { status = STANCE_OPT_ERROR; goto done; }
-        if (write_record(path.record, c, &st, hash, resumed_from, reason, wall_now() - t0,
-                         prior, err, errlen)) {
-            status = STANCE_OPT_ERROR;
-            goto done;
-        }
-    }
-done:
-    if (sum) {
-        sum->generations = st.ngen;
-        sum->evaluations = st.evals;
-        sum->resumed_from = resumed_from;
-        sum->best_j = st.best_j;
-        sum->best_stood = (int)st.best_stood;
-        sum->best_t_fall = st.best_t_fall;
-        memcpy(sum->best_x, st.best_x, sizeof sum->best_x);
-        snprintf(sum->stop_reason, sizeof sum->stop_reason, "%s", reason);
-        sum->wall_s = wall_now() - t0;
-        sum->settings_hash = hash;
-    }
-    free(jobs);
-    free(ctls);
-    free(tmp);
-    free(F);
-    free(X);
-    stance_pool_free(pool);
-    stance_cmaes_free(es);
-    free(st.hist);
+    return status;
+}
+
+static void fill_summary(const opt_run *R, const char *reason, stance_opt_summary *sum)
+{
+    const opt_state *st = &R->st;
+    sum->generations = st->ngen;
+    sum->evaluations = st->evals;
+    sum->resumed_from = R->resumed_from;
+    sum->best_j = st->best_j;
+    sum->best_stood = (int)st->best_stood;
+    sum->best_t_fall = st->best_t_fall;
+    memcpy(sum->best_x, st->best_x, sizeof sum->best_x);
+    snprintf(sum->stop_reason, sizeof sum->stop_reason, "%s", reason);
+    sum->wall_s = wall_now() - R->t0;
+    sum->settings_hash = R->hash;
+}
+
+int stance_optimize(const stance_opt_config *c, stance_opt_summary *sum,
+                    char *err, size_t errlen)
+{
+    opt_run R;
+    char reason[200] = "";
+    int fresh, status = STANCE_OPT_ERROR;
+
+    memset(&R, 0, sizeof R);
+    R.t0 = wall_now();
+    R.st.best_j = INFINITY;
+    R.lambda = c->lambda;
+    if (sum) memset(sum, 0, sizeof *sum);
+    if (check_config(c, err, errlen)) return STANCE_OPT_ERROR;
+    R.hash = stance_opt_settings_hash(c);
+    if (make_paths(c->out_dir, &R.path, err, errlen) || stance_mkdirs(c->out_dir, err, errlen))
+        return STANCE_OPT_ERROR;
+    R.es = create_cmaes(c, err, errlen);
+    if (R.es && !resume_or_start(c, &R, &fresh, err, errlen)
+        && !alloc_generation(c, &R, err, errlen)
+        && !stance_groups_write(R.path.groups, c->sim->m, c->sim->ctl.group, err, errlen)
+        && !(fresh && write_start(R.path.start, c, err, errlen))
+        && !(R.st.ngen > 0 && (write_history(R.path.hist, &R.st, err, errlen)
+                               || write_best(R.path.best, c, &R.st, err, errlen))))
+        status = run_generations(c, &R, reason, sizeof reason, err, errlen);
+    if (sum) fill_summary(&R, reason, sum);
+    opt_run_free(&R);
     return status;
 }
