@@ -302,198 +302,213 @@ static int read_attributes(cursor *c, stance_xml_node *n, int *empty)
     }
 }
 
+/* the pass in progress: where it is, and the open elements */
+typedef struct {
+    cursor c;
+    open_elem stack[STANCE_XML_MAX_DEPTH];
+    int depth;
+    stance_xml_node *root;
+    size_t doc_start;            /* after a byte order mark: where <?xml may stand */
+} parser;
+
+/* <?...?>, <!--...-->, and the <! declarations we refuse; the cursor is on '<' */
+static int read_markup(parser *P, int line)
+{
+    cursor *c = &P->c;
+    size_t e;
+    if (starts(c, "<?")) {
+        e = find(c, "?>");
+        if (e >= c->len) {
+            fail(c, line, "unterminated processing instruction (expected '?>')");
+            return -1;
+        }
+        if (c->len - c->pos >= 6 && !memcmp(c->s + c->pos, "<?xml", 5)
+            && (is_space(c->s[c->pos + 5]) || c->s[c->pos + 5] == '?') && c->pos != P->doc_start) {
+            fail(c, line, "the <?xml ...?> declaration must be at the very start of the file");
+            return -1;
+        }
+        advance(c, e + 2 - c->pos);
+        return 0;
+    }
+    if (starts(c, "<!--")) {
+        advance(c, 4);
+        e = find(c, "-->");
+        if (e >= c->len) {
+            fail(c, line, "unterminated comment (expected '-->')");
+            return -1;
+        }
+        advance(c, e + 3 - c->pos);
+        return 0;
+    }
+    if (starts(c, "<![CDATA[")) fail(c, line, "CDATA sections are not supported");
+    else fail(c, line, "DOCTYPE and other <! declarations are not supported");
+    return -1;
+}
+
+/* </name>, which must close the innermost open element; the cursor is on '<' */
+static int read_end_tag(parser *P, int line)
+{
+    cursor *c = &P->c;
+    stance_xml_node *top;
+    char *name;
+    advance(c, 2);
+    name = read_name(c);
+    if (!name) {
+        fail(c, c->line, "expected an element name after '</'");
+        return -1;
+    }
+    if (P->depth == 0) {
+        fail(c, line, "end tag </%s> without a matching start tag", name);
+        free(name);
+        return -1;
+    }
+    top = P->stack[P->depth - 1].node;
+    if (strcmp(name, top->name)) {
+        fail(c, line, "expected </%s> (element opened at line %d), got </%s>",
+             top->name, top->line, name);
+        free(name);
+        return -1;
+    }
+    free(name);
+    skip_space(c);
+    if (c->pos >= c->len || c->s[c->pos] != '>') {
+        fail(c, c->line, "expected '>' to close the end tag </%s>", top->name);
+        return -1;
+    }
+    advance(c, 1);
+    P->depth--;
+    return 0;
+}
+
+/* <name attr="..."> or <name .../>: a new node, linked in as the root or as the last
+ * child of the innermost open element, and opened unless empty; the cursor is on '<' */
+static int read_start_tag(parser *P, int line)
+{
+    cursor *c = &P->c;
+    stance_xml_node *n;
+    int empty = 0;
+    if (P->depth == 0 && P->root) {
+        fail(c, line, "content after the root element <%s> (a document has one root)",
+             P->root->name);
+        return -1;
+    }
+    if (P->depth >= STANCE_XML_MAX_DEPTH) {
+        fail(c, line, "elements nested deeper than %d levels", STANCE_XML_MAX_DEPTH);
+        return -1;
+    }
+    advance(c, 1);
+    n = calloc(1, sizeof *n);
+    if (!n) {
+        fail(c, line, "out of memory");
+        return -1;
+    }
+    n->line = line;
+    n->name = read_name(c);
+    n->text = malloc(1);
+    if (!n->name || !n->text) {
+        if (!n->name) fail(c, line, "expected an element name after '<'");
+        else fail(c, line, "out of memory");
+        free_node_fields(n);
+        return -1;
+    }
+    n->text[0] = '\0';
+    /* link it in before reading attributes so that errors free it */
+    if (P->depth == 0) P->root = n;
+    else {
+        open_elem *p = &P->stack[P->depth - 1];
+        n->parent = p->node;
+        if (p->last) p->last->next = n;
+        else p->node->child = n;
+        p->last = n;
+        p->node->nchild++;
+    }
+    if (read_attributes(c, n, &empty)) return -1;
+    if (!empty) {
+        open_elem *t = &P->stack[P->depth++];
+        t->node = n;
+        t->last = NULL;
+        t->tlen = 0;
+        t->tcap = 1;
+    }
+    return 0;
+}
+
+/* character data: outside the root only white space; inside, an entity or a run of
+ * plain characters appended to the innermost element's text */
+static int read_text(parser *P)
+{
+    cursor *c = &P->c;
+    open_elem *t;
+    int bad;
+    if (P->depth == 0) {
+        if (!is_space(c->s[c->pos])) {
+            fail(c, c->line, P->root ? "text after the root element <%s>"
+                                     : "expected '<' (text before the root element)",
+                 P->root ? P->root->name : "");
+            return -1;
+        }
+        advance(c, 1);
+        return 0;
+    }
+    t = &P->stack[P->depth - 1];
+    if (c->s[c->pos] == '&') {
+        char ent[4];
+        int k = read_entity(c, ent);
+        if (k < 0) return -1;
+        bad = append(&t->node->text, &t->tlen, &t->tcap, ent, (size_t)k);
+    } else {
+        size_t start = c->pos;
+        while (c->pos < c->len && c->s[c->pos] != '<' && c->s[c->pos] != '&' && c->s[c->pos] != '\0') {
+            if (c->s[c->pos] == '\n') c->line++;
+            c->pos++;
+        }
+        bad = append(&t->node->text, &t->tlen, &t->tcap, c->s + start, c->pos - start);
+    }
+    if (bad) fail(c, c->line, "out of memory");
+    return bad ? -1 : 0;
+}
+
+/* one piece of the document at the cursor */
+static int read_next(parser *P)
+{
+    cursor *c = &P->c;
+    int line = c->line;
+    if (c->s[c->pos] == '\0') {
+        fail(c, c->line, "NUL byte in the text");
+        return -1;
+    }
+    if (c->s[c->pos] != '<') return read_text(P);
+    if (starts(c, "<?") || starts(c, "<!")) return read_markup(P, line);
+    if (starts(c, "</")) return read_end_tag(P, line);
+    return read_start_tag(P, line);
+}
+
 stance_xml_node *stance_xml_parse(const char *text, size_t len, const char *fname,
                                   char *err, size_t errlen)
 {
-    cursor c;
-    open_elem stack[STANCE_XML_MAX_DEPTH];
-    int depth = 0;
-    stance_xml_node *root = NULL;
-    size_t doc_start;
+    parser P;
+    int bad = 0;
 
-    c.s = text;
-    c.len = len;
-    c.pos = 0;
-    c.line = 1;
-    c.fname = fname ? fname : "(xml)";
-    c.err = err;
-    c.errlen = errlen;
+    memset(&P, 0, sizeof P);
+    P.c.s = text;
+    P.c.len = len;
+    P.c.line = 1;
+    P.c.fname = fname ? fname : "(xml)";
+    P.c.err = err;
+    P.c.errlen = errlen;
     if (err && errlen) err[0] = '\0';
-
-    if (len >= 3 && !memcmp(text, "\xEF\xBB\xBF", 3)) c.pos = 3;   /* UTF-8 byte order mark */
-    doc_start = c.pos;
-
-    while (c.pos < c.len) {
-        char ch = c.s[c.pos];
-        if (ch == '\0') {
-            fail(&c, c.line, "NUL byte in the text");
-            goto error;
-        }
-        if (ch == '<') {
-            int line = c.line;
-            if (starts(&c, "<?")) {
-                size_t e = find(&c, "?>");
-                if (e >= c.len) {
-                    fail(&c, line, "unterminated processing instruction (expected '?>')");
-                    goto error;
-                }
-                if (c.len - c.pos >= 6 && !memcmp(c.s + c.pos, "<?xml", 5)
-                    && (is_space(c.s[c.pos + 5]) || c.s[c.pos + 5] == '?') && c.pos != doc_start) {
-                    fail(&c, line, "the <?xml ...?> declaration must be at the very start of the file");
-                    goto error;
-                }
-                advance(&c, e + 2 - c.pos);
-                continue;
-            }
-            if (starts(&c, "<!--")) {
-                size_t e;
-                advance(&c, 4);
-                e = find(&c, "-->");
-                if (e >= c.len) {
-                    fail(&c, line, "unterminated comment (expected '-->')");
-                    goto error;
-                }
-                advance(&c, e + 3 - c.pos);
-                continue;
-            }
-            if (starts(&c, "<![CDATA[")) {
-                fail(&c, line, "CDATA sections are not supported");
-                goto error;
-            }
-            if (starts(&c, "<!")) {
-                fail(&c, line, "DOCTYPE and other <! declarations are not supported");
-                goto error;
-            }
-            if (starts(&c, "</")) {
-                char *name;
-                stance_xml_node *top;
-                advance(&c, 2);
-                name = read_name(&c);
-                if (!name) {
-                    fail(&c, c.line, "expected an element name after '</'");
-                    goto error;
-                }
-                if (depth == 0) {
-                    fail(&c, line, "end tag </%s> without a matching start tag", name);
-                    free(name);
-                    goto error;
-                }
-                top = stack[depth - 1].node;
-                if (strcmp(name, top->name)) {
-                    fail(&c, line, "expected </%s> (element opened at line %d), got </%s>",
-                         top->name, top->line, name);
-                    free(name);
-                    goto error;
-                }
-                free(name);
-                skip_space(&c);
-                if (c.pos >= c.len || c.s[c.pos] != '>') {
-                    fail(&c, c.line, "expected '>' to close the end tag </%s>", top->name);
-                    goto error;
-                }
-                advance(&c, 1);
-                depth--;
-                continue;
-            }
-            /* start tag */
-            {
-                stance_xml_node *n;
-                int empty = 0;
-                if (depth == 0 && root) {
-                    fail(&c, line, "content after the root element <%s> (a document has one root)",
-                         root->name);
-                    goto error;
-                }
-                if (depth >= STANCE_XML_MAX_DEPTH) {
-                    fail(&c, line, "elements nested deeper than %d levels", STANCE_XML_MAX_DEPTH);
-                    goto error;
-                }
-                advance(&c, 1);
-                n = calloc(1, sizeof *n);
-                if (!n) {
-                    fail(&c, line, "out of memory");
-                    goto error;
-                }
-                n->line = line;
-                n->name = read_name(&c);
-                n->text = malloc(1);
-                if (!n->name || !n->text) {
-                    if (!n->name) fail(&c, line, "expected an element name after '<'");
-                    else fail(&c, line, "out of memory");
-                    free_node_fields(n);
-                    goto error;
-                }
-                n->text[0] = '\0';
-                /* link it in before reading attributes so that errors free it */
-                if (depth == 0) root = n;
-                else {
-                    open_elem *p = &stack[depth - 1];
-                    n->parent = p->node;
-                    if (p->last) p->last->next = n;
-                    else p->node->child = n;
-                    p->last = n;
-                    p->node->nchild++;
-                }
-                if (read_attributes(&c, n, &empty)) goto error;
-                if (!empty) {
-                    stack[depth].node = n;
-                    stack[depth].last = NULL;
-                    stack[depth].tlen = 0;
-                    stack[depth].tcap = 1;
-                    depth++;
-                }
-            }
-            continue;
-        }
-        /* character data */
-        if (depth == 0) {
-            if (!is_space(ch)) {
-                fail(&c, c.line, root ? "text after the root element <%s>"
-                                      : "expected '<' (text before the root element)",
-                     root ? root->name : "");
-                goto error;
-            }
-            advance(&c, 1);
-            continue;
-        }
-        {
-            open_elem *t = &stack[depth - 1];
-            if (ch == '&') {
-                char ent[4];
-                int k = read_entity(&c, ent);
-                if (k < 0) goto error;
-                if (append(&t->node->text, &t->tlen, &t->tcap, ent, (size_t)k)) {
-                    fail(&c, c.line, "out of memory");
-                    goto error;
-                }
-            } else {
-                /* a run of plain characters */
-                size_t start = c.pos;
-                while (c.pos < c.len && c.s[c.pos] != '<' && c.s[c.pos] != '&' && c.s[c.pos] != '\0') {
-                    if (c.s[c.pos] == '\n') c.line++;
-                    c.pos++;
-                }
-                if (append(&t->node->text, &t->tlen, &t->tcap, c.s + start, c.pos - start)) {
-                    fail(&c, c.line, "out of memory");
-                    goto error;
-                }
-            }
-        }
-    }
-    if (depth > 0) {
-        stance_xml_node *top = stack[depth - 1].node;
-        fail(&c, c.line, "unexpected end of file: element <%s> opened at line %d is not closed",
+    if (len >= 3 && !memcmp(text, "\xEF\xBB\xBF", 3)) P.c.pos = 3;   /* UTF-8 byte order mark */
+    P.doc_start = P.c.pos;
+    while (!bad && P.c.pos < P.c.len) bad = read_next(&P);
+    if (!bad && P.depth > 0) {
+        stance_xml_node *top = P.stack[P.depth - 1].node;
+        fail(&P.c, P.c.line, "unexpected end of file: element <%s> opened at line %d is not closed",
              top->name, top->line);
-        goto error;
+        bad = 1;
     }
-    if (!root) {
-        fail(&c, c.line, "no root element");
-        return NULL;
-    }
-    return root;
-error:
-    stance_xml_free(root);
-    return NULL;
+    if (!bad && !P.root) fail(&P.c, P.c.line, "no root element");
+    if (bad) stance_xml_free(P.root);
+    return bad ? NULL : P.root;
 }
 
 stance_xml_node *stance_xml_load(const char *path, char *err, size_t errlen)
