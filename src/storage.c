@@ -191,164 +191,188 @@ oom:
     return -1;
 }
 
-int stance_table_read(const char *path, stance_table *t, char *err, size_t errlen)
+/* the text of a .sto/.mot file being read, line by line */
+typedef struct {
+    char *buf;
+    size_t len, pos;
+    long lineno;
+    const char *path;
+} sto_reader;
+
+static char *sto_next(sto_reader *r)
 {
-    char *buf, *line, *name;
-    size_t len = 0, pos = 0, cap = 0;
-    long lineno = 0, label_line;
-    int got_end = 0;
+    char *line = next_line(r->buf, r->len, &r->pos);
+    if (line) r->lineno++;
+    return line;
+}
 
-    if (err && errlen) err[0] = '\0';
-    memset(t, 0, sizeof *t);
-    buf = slurp(path, &len);
-    if (!buf) {
-        set_err(err, errlen, "%s: cannot read: %s", path, strerror(errno));
-        return -1;
-    }
-
-    /* name line */
-    line = next_line(buf, len, &pos);
+/* the name line, then the header up to 'endheader' (a name line reading 'endheader'
+ * ends it too); of its key=value lines only inDegrees matters: nRows and nColumns are
+ * recomputed from the data */
+static int read_sto_header(sto_reader *r, stance_table *t, char *err, size_t errlen)
+{
+    char *line = sto_next(r), *name;
     if (!line) {
         set_err(err, errlen, "%s:1: empty file: expected a name line, a header ended by "
-                "'endheader', column labels and rows", path);
-        goto fail;
+                "'endheader', column labels and rows", r->path);
+        return -1;
     }
-    lineno = 1;
     name = trim(line);
-    if (!strcmp(name, "endheader")) {
-        got_end = 1;
-    } else {
-        size_t n = strlen(name);
-        if (n >= sizeof t->name) n = sizeof t->name - 1;
-        memcpy(t->name, name, n);
-        t->name[n] = '\0';
-    }
-
-    /* header */
-    while (!got_end && (line = next_line(buf, len, &pos)) != NULL) {
-        char *key, *val, *s;
-        lineno++;
-        s = trim(line);
-        if (!strcmp(s, "endheader")) { got_end = 1; break; }
+    if (!strcmp(name, "endheader")) return 0;
+    snprintf(t->name, sizeof t->name, "%s", name);
+    while ((line = sto_next(r)) != NULL) {
+        char *key, *val, *s = trim(line);
+        if (!strcmp(s, "endheader")) return 0;
         if (split_kv(s, &key, &val) && ieq(key, "inDegrees")) {
             if (ieq(val, "yes")) t->in_degrees = 1;
             else if (ieq(val, "no")) t->in_degrees = 0;
             else {
                 set_err(err, errlen, "%s:%ld: inDegrees: expected yes or no, got '%s'",
-                        path, lineno, val);
-                goto fail;
+                        r->path, r->lineno, val);
+                return -1;
             }
         }
-        /* other key=value lines (version, nRows, nColumns, DataType...) and free text
-         * are ignored: nRows/nColumns are recomputed from the data */
     }
-    if (!got_end) {
-        set_err(err, errlen, "%s:%ld: expected a line 'endheader' ending the header, "
-                "reached the end of the file", path, lineno);
-        goto fail;
-    }
+    set_err(err, errlen, "%s:%ld: expected a line 'endheader' ending the header, "
+            "reached the end of the file", r->path, r->lineno);
+    return -1;
+}
 
-    /* labels: the first non-blank line after endheader */
+/* the column labels: the first non-blank line after endheader */
+static int read_sto_labels(sto_reader *r, stance_table *t, char *err, size_t errlen)
+{
     for (;;) {
-        line = next_line(buf, len, &pos);
+        char *line = sto_next(r);
         if (!line) {
             set_err(err, errlen, "%s:%ld: expected a line of column labels after "
-                    "'endheader', reached the end of the file", path, lineno);
-            goto fail;
+                    "'endheader', reached the end of the file", r->path, r->lineno);
+            return -1;
         }
-        lineno++;
-        if (*trim(line)) break;
+        if (*trim(line)) return parse_labels(t, line, r->path, r->lineno, err, errlen);
     }
-    label_line = lineno;
-    if (parse_labels(t, line, path, lineno, err, errlen)) goto fail;
+}
 
-    /* rows */
-    while ((line = next_line(buf, len, &pos)) != NULL) {
-        char *p = line, *endp;
-        int k = 0;
-        lineno++;
+/* the words on the line from p on, for the message of a row that is too long */
+static int count_words(const char *p)
+{
+    int n = 0;
+    for (;;) {
+        while (is_blank((unsigned char)*p)) p++;
+        if (*p == '\0') return n;
+        while (*p && !is_blank((unsigned char)*p)) p++;
+        n++;
+    }
+}
+
+/* one row of numbers (p at its first non-blank character) into row t->nrow of t->data,
+ * which has room for it; finite, one per label, time not decreasing */
+static int parse_sto_row(const sto_reader *r, stance_table *t, char *p, long label_line,
+                         char *err, size_t errlen)
+{
+    double *row = t->data + (size_t)t->nrow * (size_t)t->ncol;
+    int k = 0;
+    for (;;) {
+        char *tok, *endp, save;
+        double v;
+        while (is_blank((unsigned char)*p)) p++;
+        if (*p == '\0') break;
+        if (k >= t->ncol) {
+            set_err(err, errlen, "%s:%ld: expected %d numbers (one per label of line "
+                    "%ld), got %d", r->path, r->lineno, t->ncol, label_line, k + count_words(p));
+            return -1;
+        }
+        tok = p;
+        while (*p && !is_blank((unsigned char)*p)) p++;
+        save = *p;
+        *p = '\0';
+        errno = 0;
+        v = strtod(tok, &endp);
+        if (endp == tok || *endp != '\0') {
+            set_err(err, errlen, "%s:%ld: column %d (%s): expected a number, got '%s'",
+                    r->path, r->lineno, k + 1, t->label[k], tok);
+            return -1;
+        }
+        if (!isfinite(v)) {
+            set_err(err, errlen, "%s:%ld: column %d (%s): expected a finite number, "
+                    "got '%s'", r->path, r->lineno, k + 1, t->label[k], tok);
+            return -1;
+        }
+        row[k++] = v;
+        *p = save;
+    }
+    if (k != t->ncol) {
+        set_err(err, errlen, "%s:%ld: expected %d numbers (one per label of line %ld), "
+                "got %d", r->path, r->lineno, t->ncol, label_line, k);
+        return -1;
+    }
+    if (t->nrow > 0 && row[0] < row[-t->ncol]) {
+        set_err(err, errlen, "%s:%ld: %s: expected a value >= %.17g of the row "
+                "before (time must not decrease), got %.17g",
+                r->path, r->lineno, t->label[0], row[-t->ncol], row[0]);
+        return -1;
+    }
+    return 0;
+}
+
+/* room in t->data for one more row; 0, or -1 out of memory */
+static int grow_rows(stance_table *t, size_t *cap)
+{
+    size_t ncap;
+    double *nd;
+    if ((size_t)(t->nrow + 1) * (size_t)t->ncol <= *cap) return 0;
+    ncap = *cap ? 2 * *cap : (size_t)t->ncol * 64;
+    if (ncap > (size_t)-1 / sizeof *nd / 2) return -1;
+    nd = realloc(t->data, ncap * sizeof *nd);
+    if (!nd) return -1;
+    t->data = nd;
+    *cap = ncap;
+    return 0;
+}
+
+/* the rows after the labels (blank lines skipped); at least one */
+static int read_sto_rows(sto_reader *r, stance_table *t, char *err, size_t errlen)
+{
+    long label_line = r->lineno;
+    size_t cap = 0;
+    char *line;
+    while ((line = sto_next(r)) != NULL) {
+        char *p = line;
         while (is_blank((unsigned char)*p)) p++;
         if (*p == '\0') continue;
-        if ((size_t)(t->nrow + 1) * (size_t)t->ncol > cap) {
-            size_t ncap = cap ? 2 * cap : (size_t)t->ncol * 64;
-            double *nd;
-            if (ncap > (size_t)-1 / sizeof *nd / 2) goto oom;
-            nd = realloc(t->data, ncap * sizeof *nd);
-            if (!nd) goto oom;
-            t->data = nd;
-            cap = ncap;
+        if (grow_rows(t, &cap)) {
+            set_err(err, errlen, "%s:%ld: out of memory", r->path, r->lineno);
+            return -1;
         }
-        for (;;) {
-            char *tok;
-            double v;
-            char save;
-            while (is_blank((unsigned char)*p)) p++;
-            if (*p == '\0') break;
-            tok = p;
-            while (*p && !is_blank((unsigned char)*p)) p++;
-            save = *p;
-            *p = '\0';
-            if (k >= t->ncol) {
-                int extra = k + 1;
-                char *q = p;
-                *p = save;
-                /* count the rest for the message */
-                for (;;) {
-                    while (is_blank((unsigned char)*q)) q++;
-                    if (*q == '\0') break;
-                    while (*q && !is_blank((unsigned char)*q)) q++;
-                    extra++;
-                }
-                set_err(err, errlen, "%s:%ld: expected %d numbers (one per label of line "
-                        "%ld), got %d", path, lineno, t->ncol, label_line, extra);
-                goto fail;
-            }
-            errno = 0;
-            v = strtod(tok, &endp);
-            if (endp == tok || *endp != '\0') {
-                set_err(err, errlen, "%s:%ld: column %d (%s): expected a number, got '%s'",
-                        path, lineno, k + 1, t->label[k], tok);
-                goto fail;
-            }
-            if (!isfinite(v)) {
-                set_err(err, errlen, "%s:%ld: column %d (%s): expected a finite number, "
-                        "got '%s'", path, lineno, k + 1, t->label[k], tok);
-                goto fail;
-            }
-            t->data[(size_t)t->nrow * (size_t)t->ncol + (size_t)k] = v;
-            k++;
-            *p = save;
-        }
-        if (k != t->ncol) {
-            set_err(err, errlen, "%s:%ld: expected %d numbers (one per label of line %ld), "
-                    "got %d", path, lineno, t->ncol, label_line, k);
-            goto fail;
-        }
-        if (t->nrow > 0) {
-            double prev = t->data[(size_t)(t->nrow - 1) * (size_t)t->ncol];
-            double now = t->data[(size_t)t->nrow * (size_t)t->ncol];
-            if (now < prev) {
-                set_err(err, errlen, "%s:%ld: %s: expected a value >= %.17g of the row "
-                        "before (time must not decrease), got %.17g",
-                        path, lineno, t->label[0], prev, now);
-                goto fail;
-            }
-        }
+        if (parse_sto_row(r, t, p, label_line, err, errlen)) return -1;
         t->nrow++;
     }
     if (t->nrow == 0) {
         set_err(err, errlen, "%s:%ld: expected rows of numbers after the column labels "
-                "of line %ld, found none", path, lineno, label_line);
-        goto fail;
+                "of line %ld, found none", r->path, r->lineno, label_line);
+        return -1;
     }
-    free(buf);
     return 0;
-oom:
-    set_err(err, errlen, "%s:%ld: out of memory", path, lineno);
-fail:
-    free(buf);
-    stance_table_free(t);
-    return -1;
+}
+
+int stance_table_read(const char *path, stance_table *t, char *err, size_t errlen)
+{
+    sto_reader r;
+    int rc;
+
+    if (err && errlen) err[0] = '\0';
+    memset(t, 0, sizeof *t);
+    memset(&r, 0, sizeof r);
+    r.path = path;
+    r.buf = slurp(path, &r.len);
+    if (!r.buf) {
+        set_err(err, errlen, "%s: cannot read: %s", path, strerror(errno));
+        return -1;
+    }
+    rc = read_sto_header(&r, t, err, errlen) || read_sto_labels(&r, t, err, errlen)
+         || read_sto_rows(&r, t, err, errlen);
+    free(r.buf);
+    if (rc) stance_table_free(t);
+    return rc ? -1 : 0;
 }
 
 /* Shortest of %.15g, %.16g, %.17g that reads back as the same double. */
