@@ -1108,15 +1108,16 @@ out:
 
 /* ------------------------------------------------------------------- model */
 
-static int read_model(ctx *x, const stance_xml_node *root, const stance_osim_options *opt)
-{
-    stance_model *m = x->m;
-    const stance_xml_node *model = NULL, *k, *bodyset = NULL, *jointset = NULL, *forceset = NULL;
-    const stance_xml_node *grav = NULL, *ground = NULL, *o;
-    const char *ver, *mname;
-    char a[160], w[64];
-    int i, placed, nplaced;
+/* the parts of <Model> the import reads */
+typedef struct {
+    const stance_xml_node *model, *ground, *grav, *bodyset, *jointset, *forceset;
+} model_parts;
 
+/* <OpenSimDocument Version >= 40000> holding exactly one <Model>; the model's name */
+static int find_model(ctx *x, const stance_xml_node *root, model_parts *p)
+{
+    const stance_xml_node *k;
+    const char *ver, *mname;
     if (strcmp(root->name, "OpenSimDocument"))
         return fail(x, root, "expected <OpenSimDocument> as the root element, got <%s>", root->name);
     ver = stance_xml_attr_get(root, "Version");
@@ -1125,56 +1126,68 @@ static int read_model(ctx *x, const stance_xml_node *root, const stance_osim_opt
                              "convert the file with OpenSim 4 first", ver ? ver : "");
     for (k = root->child; k; k = k->next) {
         if (strcmp(k->name, "Model")) return unsupported(x, k, root, NULL);
-        if (model) return fail(x, k, "more than one <Model> (first at line %d)", model->line);
-        model = k;
+        if (p->model) return fail(x, k, "more than one <Model> (first at line %d)", p->model->line);
+        p->model = k;
     }
-    if (!model) return fail(x, root, "no <Model> in <OpenSimDocument>");
-    mname = stance_xml_attr_get(model, "name");
-    if (check_name(x, model, mname, "model")) return -1;
-    strcpy(m->name, mname);
+    if (!p->model) return fail(x, root, "no <Model> in <OpenSimDocument>");
+    mname = stance_xml_attr_get(p->model, "name");
+    if (check_name(x, p->model, mname, "model")) return -1;
+    strcpy(x->m->name, mname);
+    return 0;
+}
 
-    for (k = model->child; k; k = k->next) {
-        const char *kn = k->name;
-        if (!strcmp(kn, "Ground")) { if (dup(x, k, ground)) return -1; ground = k; }
-        else if (!strcmp(kn, "gravity")) { if (dup(x, k, grav)) return -1; grav = k; }
-        else if (!strcmp(kn, "BodySet")) { if (dup(x, k, bodyset)) return -1; bodyset = k; }
-        else if (!strcmp(kn, "JointSet")) { if (dup(x, k, jointset)) return -1; jointset = k; }
-        else if (!strcmp(kn, "ForceSet")) { if (dup(x, k, forceset)) return -1; forceset = k; }
-        else if (!strcmp(kn, "credits") || !strcmp(kn, "publications") || is_display(kn)) continue;
-        else if (!strcmp(kn, "MarkerSet") || !strcmp(kn, "ContactGeometrySet") || !strcmp(kn, "ProbeSet")) {
-            /* markers, probes and contact geometry (without a contact force, which the
-             * ForceSet would reject) do not act on the model */
-            continue;
-        } else if (!strcmp(kn, "length_units") || !strcmp(kn, "force_units")) {
-            const char *want = kn[0] == 'l' ? "meters" : "N";
-            if (get_word(x, k, w, sizeof w)) return -1;
-            if (strcmp(w, want)) return fail(x, k, "<%s> must be %s, got '%s'", kn, want, w);
-        } else if (!strcmp(kn, "ControllerSet")) {
-            if (set_empty(x, k, "controllers are not supported")) return -1;
-        } else if (!strcmp(kn, "ConstraintSet")) {
-            if (set_empty(x, k, "constraints are not supported")) return -1;
-        } else if (!strcmp(kn, "ComponentSet")) {
-            if (set_empty(x, k, "components are not supported")) return -1;
-        } else if (!strcmp(kn, "components")) {
+/* one child of <Model>: a part we read (once), one that does not act on the model, one
+ * that must be empty or say meters and N; anything else is refused */
+static int model_child(ctx *x, const stance_xml_node *k, model_parts *p)
+{
+    const char *kn = k->name;
+    char w[64];
+    if (!strcmp(kn, "Ground")) { if (dup(x, k, p->ground)) return -1; p->ground = k; }
+    else if (!strcmp(kn, "gravity")) { if (dup(x, k, p->grav)) return -1; p->grav = k; }
+    else if (!strcmp(kn, "BodySet")) { if (dup(x, k, p->bodyset)) return -1; p->bodyset = k; }
+    else if (!strcmp(kn, "JointSet")) { if (dup(x, k, p->jointset)) return -1; p->jointset = k; }
+    else if (!strcmp(kn, "ForceSet")) { if (dup(x, k, p->forceset)) return -1; p->forceset = k; }
+    else if (!strcmp(kn, "credits") || !strcmp(kn, "publications") || is_display(kn)) return 0;
+    else if (!strcmp(kn, "MarkerSet") || !strcmp(kn, "ContactGeometrySet") || !strcmp(kn, "ProbeSet")) {
+        /* markers, probes and contact geometry (without a contact force, which the
+         * ForceSet would reject) do not act on the model */
+        return 0;
+    } else if (!strcmp(kn, "length_units") || !strcmp(kn, "force_units")) {
+        const char *want = kn[0] == 'l' ? "meters" : "N";
+        if (get_word(x, k, w, sizeof w)) return -1;
+        if (strcmp(w, want)) return fail(x, k, "<%s> must be %s, got '%s'", kn, want, w);
+    } else if (!strcmp(kn, "ControllerSet")) {
+        return set_empty(x, k, "controllers are not supported");
+    } else if (!strcmp(kn, "ConstraintSet")) {
+        return set_empty(x, k, "constraints are not supported");
+    } else if (!strcmp(kn, "ComponentSet")) {
+        return set_empty(x, k, "components are not supported");
+    } else if (!strcmp(kn, "components")) {
+        return components_empty(x, k);
+    } else return unsupported(x, k, p->model, NULL);
+    return 0;
+}
+
+/* <Ground> may hold display properties and nothing that acts */
+static int check_ground(ctx *x, const stance_xml_node *ground)
+{
+    const stance_xml_node *k;
+    for (k = ground->child; k; k = k->next) {
+        if (is_display(k->name)) continue;
+        if (!strcmp(k->name, "WrapObjectSet")) {
+            if (set_empty(x, k, "wrap objects are not supported")) return -1;
+        } else if (!strcmp(k->name, "components")) {
             if (components_empty(x, k)) return -1;
-        } else return unsupported(x, k, model, NULL);
+        } else return unsupported(x, k, ground, NULL);
     }
-    if (ground) {
-        for (k = ground->child; k; k = k->next) {
-            if (is_display(k->name)) continue;
-            if (!strcmp(k->name, "WrapObjectSet")) {
-                if (set_empty(x, k, "wrap objects are not supported")) return -1;
-            } else if (!strcmp(k->name, "components")) {
-                if (components_empty(x, k)) return -1;
-            } else return unsupported(x, k, ground, NULL);
-        }
-    }
-    if (need(x, model, grav, "gravity") || need(x, model, bodyset, "BodySet")
-        || need(x, model, jointset, "JointSet"))
-        return -1;
-    if (get_nums(x, grav, m->gravity, 3)) return -1;
+    return 0;
+}
 
-    /* bodies, in file order */
+/* the <Body> elements of the BodySet, in file order, named uniquely */
+static int list_bodies(ctx *x, const stance_xml_node *bodyset)
+{
+    const stance_xml_node *k, *o;
+    int i;
     x->nfb = 0;
     for (k = bodyset->child; k; k = k->next) {
         if (!strcmp(k->name, "groups")) continue;
@@ -1194,7 +1207,14 @@ static int read_model(ctx *x, const stance_xml_node *root, const stance_osim_opt
             x->nfb++;
         }
     }
-    /* joints: who is whose parent */
+    return 0;
+}
+
+/* the CustomJoints: who is whose parent; every body is some joint's child */
+static int list_joints(ctx *x, const stance_xml_node *jointset)
+{
+    const stance_xml_node *k, *o;
+    int i;
     for (k = jointset->child; k; k = k->next) {
         if (!strcmp(k->name, "groups")) continue;
         if (strcmp(k->name, "objects")) return unsupported(x, k, jointset, NULL);
@@ -1207,7 +1227,15 @@ static int read_model(ctx *x, const stance_xml_node *root, const stance_osim_opt
     for (i = 0; i < x->nfb; i++)
         if (!x->fjoint[i])
             return fail(x, x->fbody[i], "body '%s' is not the child of any joint", x->fbody_name[i]);
-    /* order parents first: repeatedly the first body (file order) whose parent is placed */
+    return 0;
+}
+
+/* the model's body order, parents first: repeatedly the first body (file order) whose
+ * parent is placed; x->fmodel[i] is file body i's model index */
+static int order_bodies(ctx *x)
+{
+    char a[160];
+    int i, placed, nplaced;
     for (i = 0; i < x->nfb; i++) x->fmodel[i] = -1;
     for (nplaced = 0; nplaced < x->nfb; nplaced++) {
         placed = -1;
@@ -1221,6 +1249,14 @@ static int read_model(ctx *x, const stance_xml_node *root, const stance_osim_opt
         }
         x->fmodel[placed] = nplaced + 1;
     }
+    return 0;
+}
+
+/* the bodies with their joint frames, in model order, then the joints and coordinates */
+static int read_tree(ctx *x)
+{
+    stance_model *m = x->m;
+    int i;
     m->nbody = x->nfb + 1;
     strcpy(m->body_name[0], "ground");
     m->body_parent[0] = -1;
@@ -1233,27 +1269,50 @@ static int read_model(ctx *x, const stance_xml_node *root, const stance_osim_opt
         memcpy(m->jnt_child_ori[b], x->fcori[i], sizeof x->fcori[i]);
         if (read_body(x, x->fbody[i], b)) return -1;
     }
-    /* joints and coordinates in body order */
     for (i = 1; i < m->nbody; i++) {
         int fi;
         for (fi = 0; fi < x->nfb; fi++)
             if (x->fmodel[fi] == i) break;
         if (read_joint(x, x->fjoint[fi], i)) return -1;
     }
-    /* locks */
-    if (opt && opt->lock)
-        for (i = 0; i < opt->nlock; i++) {
-            int c = -1, j;
-            for (j = 0; j < m->ncoord; j++)
-                if (!strcmp(m->coord_name[j], opt->lock[i])) c = j;
-            if (c < 0) return fail(x, NULL, "lock: no coordinate named '%s' in the model", opt->lock[i]);
-            m->coord_locked[c] = 1;
-            m->coord_lock_value[c] = m->coord_default[c];
-        }
-    if (forceset) {
-        if (read_forces(x, forceset, opt)) return -1;
-    } else if (opt && opt->keep_muscles && opt->nkeep > 0)
-        return fail(x, model, "keep-muscles: the model has no ForceSet");
+    return 0;
+}
+
+/* --lock: the named coordinates held at their defaults */
+static int apply_locks(ctx *x, const stance_osim_options *opt)
+{
+    stance_model *m = x->m;
+    int i;
+    for (i = 0; opt && opt->lock && i < opt->nlock; i++) {
+        int c = -1, j;
+        for (j = 0; j < m->ncoord; j++)
+            if (!strcmp(m->coord_name[j], opt->lock[i])) c = j;
+        if (c < 0) return fail(x, NULL, "lock: no coordinate named '%s' in the model", opt->lock[i]);
+        m->coord_locked[c] = 1;
+        m->coord_lock_value[c] = m->coord_default[c];
+    }
+    return 0;
+}
+
+static int read_model(ctx *x, const stance_xml_node *root, const stance_osim_options *opt)
+{
+    model_parts p;
+    const stance_xml_node *k;
+
+    memset(&p, 0, sizeof p);
+    if (find_model(x, root, &p)) return -1;
+    for (k = p.model->child; k; k = k->next)
+        if (model_child(x, k, &p)) return -1;
+    if (p.ground && check_ground(x, p.ground)) return -1;
+    if (need(x, p.model, p.grav, "gravity") || need(x, p.model, p.bodyset, "BodySet")
+        || need(x, p.model, p.jointset, "JointSet"))
+        return -1;
+    if (get_nums(x, p.grav, x->m->gravity, 3) || list_bodies(x, p.bodyset)
+        || list_joints(x, p.jointset) || order_bodies(x) || read_tree(x) || apply_locks(x, opt))
+        return -1;
+    if (p.forceset) return read_forces(x, p.forceset, opt) ? -1 : 0;
+    if (opt && opt->keep_muscles && opt->nkeep > 0)
+        return fail(x, p.model, "keep-muscles: the model has no ForceSet");
     return 0;
 }
 
