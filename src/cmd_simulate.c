@@ -41,6 +41,7 @@
 #define LABEL_MAX 128           /* bytes of one column label                         */
 #define COP_MIN_FY 1e-6         /* N: a foot carrying less is off the floor           */
 #define MAX_ROWS 10000000.0     /* duration / output_dt above this is refused        */
+#define MAX_TABLE_BYTES 1073741824.0   /* the recorded tables are held in memory: 1 GiB */
 
 static const char *const default_controller = "params/controller/default.txt";
 static const char *const fallback_controller = "params/controller/zero-delay-p2d2.txt";
@@ -107,10 +108,11 @@ static void usage(FILE *f)
         "  --hmax S           largest step (default: none; always capped at the delay)\n"
         "  --step S           fixed step of rk4/euler (default 1e-4) and ros2 (1e-3), first trial step of\n"
         "                     dopri5/merson (default 0: automatic)\n"
-        "  --output-dt S      recording interval with --out (default 0.01). dopri5's rows\n"
-        "                     are interpolated (order 4): the steps, and so the run, are\n"
-        "                     those of the unrecorded run; the fixed-step methods and\n"
-        "                     merson land on these times\n"
+        "  --output-dt S      recording interval with --out (default 0.01). The tables are\n"
+        "                     held in memory, at most 1 GiB (3.2 KB a row for the\n"
+        "                     70-muscle model). dopri5's rows are interpolated (order\n"
+        "                     4): the steps, and so the run, are those of the unrecorded\n"
+        "                     run; the fixed-step methods and merson land on these times\n"
         "  --out DIR          write the run there (created if needed; its parent must exist)\n"
         "  --quiet            no notes on stderr (errors and blow-ups are still reported)\n\n",
         default_controller, fallback_controller, controller_default());
@@ -185,6 +187,26 @@ static int tab_alloc(rec_table *t, int ncol, int cap)
     return 0;
 }
 
+/* the columns of each table, time included */
+static void table_columns(const stance_sim *s, int ncol[NTAB])
+{
+    const stance_model *m = s->m;
+    ncol[T_STATES] = 1 + 2 * m->nq + m->nmtu + s->nlm;
+    ncol[T_ACT] = ncol[T_CTRL] = ncol[T_FORCE] = 1 + m->nmtu;
+    ncol[T_CONTACT] = 1 + 7 * s->contact->nmesh;
+    ncol[T_PLATFORM] = ncol[T_COM] = 1 + 6;
+}
+
+/* the bytes of the tables' numbers for cap rows */
+static double table_bytes(const stance_sim *s, int cap)
+{
+    int ncol[NTAB], k;
+    double n = 0;
+    table_columns(s, ncol);
+    for (k = 0; k < NTAB; k++) n += ncol[k];
+    return n * cap * (double)sizeof(double);
+}
+
 /* allocate the tables for cap rows and name their columns; -1 if out of memory */
 static int recorder_init(recorder *rc, const stance_sim *s, int cap)
 {
@@ -193,17 +215,13 @@ static int recorder_init(recorder *rc, const stance_sim *s, int cap)
     static const char *const xyz[3] = { "x", "y", "z" };
     static const char *const XYZ[3] = { "X", "Y", "Z" };
     int k, i, n;
+    int ncol[NTAB];
     memset(rc, 0, sizeof *rc);
     rc->s = s;
     rc->cap = cap;
-    if (tab_alloc(&rc->tab[T_STATES], 1 + 2 * m->nq + m->nmtu + s->nlm, cap)
-        || tab_alloc(&rc->tab[T_ACT], 1 + m->nmtu, cap)
-        || tab_alloc(&rc->tab[T_CTRL], 1 + m->nmtu, cap)
-        || tab_alloc(&rc->tab[T_FORCE], 1 + m->nmtu, cap)
-        || tab_alloc(&rc->tab[T_CONTACT], 1 + 7 * c->nmesh, cap)
-        || tab_alloc(&rc->tab[T_PLATFORM], 1 + 6, cap)
-        || tab_alloc(&rc->tab[T_COM], 1 + 6, cap))
-        return -1;
+    table_columns(s, ncol);
+    for (k = 0; k < NTAB; k++)
+        if (tab_alloc(&rc->tab[k], ncol[k], cap)) return -1;
     /* states: each coordinate's value and speed, then each muscle's states */
     n = 1;
     for (k = 0; k < m->nq; k++) {
@@ -578,146 +596,190 @@ static void status_token(int status, char *buf, size_t len)
         if (buf[i] == ' ') buf[i] = '_';
 }
 
+/* what one simulation is made of, freed together */
+typedef struct {
+    stance_model *m;
+    stance_contact *c;
+    stance_muscle_params *mus;
+    stance_sim *s;
+} sim_parts;
+
+static void sim_parts_free(sim_parts *p)
+{
+    free(p->s);
+    free(p->mus);
+    stance_contact_free(p->c);
+    stance_model_free(p->m);
+}
+
+/* the model (with --limits), contact, muscles, controller and posture, and the sim's
+ * settings from the options. 0, or -1 after saying why */
+static int build_sim(const options *o, sim_parts *p)
+{
+    char err[STANCE_ERR_MAX];
+    stance_sim *s;
+    int i;
+    p->m = stance_model_load(o->model, err, sizeof err);
+    if (!p->m || (o->limits && stance_model_load_limits(p->m, o->limits, err, sizeof err))) {
+        fprintf(stderr, WHO ": %s\n", err);
+        return -1;
+    }
+    p->c = stance_contact_load(o->contact, err, sizeof err);
+    if (!p->c) { fprintf(stderr, WHO ": %s\n", err); return -1; }
+    p->s = s = calloc(1, sizeof *s);
+    p->mus = calloc((size_t)(p->m->nmtu > 0 ? p->m->nmtu : 1), sizeof *p->mus);
+    if (!s || !p->mus) { fprintf(stderr, WHO ": out of memory\n"); return -1; }
+    for (i = 0; i < p->m->nmtu; i++)
+        if (stance_muscle_params_build(p->m, i, &p->mus[i], err, sizeof err)) {
+            fprintf(stderr, WHO ": %s: muscle %s: %s\n", o->model, p->m->mtu_name[i], err);
+            return -1;
+        }
+    if (stance_controller_load(o->controller, p->m, &s->ctl, err, sizeof err)
+        || stance_posture_load(o->posture, p->m, s->q0, &s->floor_y, err, sizeof err)) {
+        fprintf(stderr, WHO ": %s\n", err);
+        return -1;
+    }
+    s->m = p->m;
+    s->mus = p->mus;
+    s->contact = p->c;
+    if (o->perturb) stance_perturb_sized(&s->pert, o->direction, o->onset, o->amplitude, o->rise);
+    else memset(&s->pert, 0, sizeof s->pert);
+    s->duration = o->duration;
+    s->method = o->method == STANCE_METHOD_IMPLICIT ? STANCE_INT_EULER_SI : o->method;
+    s->implicit_contact = o->method == STANCE_METHOD_IMPLICIT;
+    s->rtol = o->rtol;
+    s->atol = o->atol;
+    s->h = o->step;
+    s->hmax = o->hmax;
+    s->output_dt = o->output_dt;
+    if (stance_sim_prepare(s, err, sizeof err)) {
+        fprintf(stderr, WHO ": %s\n", err);
+        return -1;
+    }
+    return 0;
+}
+
+/* the run's set-up, one line on stderr */
+static void say_setup(const options *o)
+{
+    char text[200];
+    if (o->perturb)
+        snprintf(text, sizeof text, "floor moving %g m in %g s at %g s, direction %g deg",
+                 o->amplitude, o->rise, o->onset, o->direction);
+    else snprintf(text, sizeof text, "no perturbation");
+    fprintf(stderr, WHO ": controller %s, posture %s, %s, %g s, %s (rtol %g, atol %g)\n",
+            o->controller, o->posture, text, o->duration, stance_integrator_method_name(o->method),
+            o->rtol, o->atol);
+}
+
+/* how the run ended, on stderr: a blow-up always, a fall and muscle faults unless quiet */
+static void say_outcome(const options *o, const stance_run *r, const stance_result *res)
+{
+    if (res->blowup)
+        fprintf(stderr, WHO ": numerical blow-up at t = %.10g s (integrator: %s); scored as "
+                "a fall at the last good time\n",
+                isfinite(r->it->t_fail) ? r->it->t_fail : res->t_end,
+                stance_integrator_status_name(res->int_status));
+    else if (!res->stood && !o->quiet)
+        fprintf(stderr, WHO ": fell at t = %.10g s (mass center below %g m)\n", res->t_fall,
+                STANCE_FALL_HEIGHT);
+    if (res->muscle_faults && !o->quiet)
+        fprintf(stderr, WHO ": note: %ld muscle solves did not converge\n", res->muscle_faults);
+}
+
+/* the .sto tables and summary.txt in --out. 0, or -1 after saying why */
+static int write_outputs(const options *o, const recorder *rc, const stance_result *res,
+                         double rate)
+{
+    char text[16384], stat_tok[64];
+    int k;
+    for (k = 0; k < NTAB; k++)
+        if (write_table(o->out, tab_file[k], tab_name[k], &rc->tab[k], rc->nrow)) return -1;
+    status_token(res->int_status, stat_tok, sizeof stat_tok);
+    snprintf(text, sizeof text,
+             "stood %d\nt_fall %.17g\nj_fail %.17g\nj_pos %.17g\nj %.17g\nsteps %ld\n"
+             "rejected %ld\nevaluations %ld\nmuscle_faults %ld\nblowup %d\n"
+             "integrator_status %s\ncom_min %.17g\nwall_s %.6g\nsim_per_wall %.6g\n"
+             "direction %.17g\nonset %.17g\nduration %.17g\nperturbation %d\n"
+             "amplitude %.17g\nrise %.17g\ncontroller %s\nposture %s\n",
+             res->stood, res->t_fall, res->j_fail, res->j_pos, res->j, res->steps, res->rejected,
+             res->evaluations, res->muscle_faults, res->blowup, stat_tok, res->com_min,
+             res->wall_s, rate, o->direction, o->onset, o->duration, o->perturb,
+             o->amplitude, o->rise, o->controller, o->posture);
+    if (write_text(o->out, "summary.txt", text)) return -1;
+    sync_dir(o->out);
+    if (!o->quiet)
+        fprintf(stderr, WHO ": wrote %d rows (t = 0 .. %.10g s) to %s/\n", rc->nrow,
+                rc->nrow ? rc->tab[0].data[(size_t)(rc->nrow - 1) * (size_t)rc->tab[0].ncol] : 0.0,
+                o->out);
+    return 0;
+}
+
+/* the run, recorded when there is --out; its result in res. 0, or -1 after saying why */
+static int run_recorded(const options *o, const stance_sim *s, recorder *rc, stance_run **rp,
+                        stance_result *res)
+{
+    /* rows: t = 0, every output time, the final time, and a margin for rounding */
+    int cap = (int)ceil(o->duration / o->output_dt) + 3;
+    stance_run *r;
+    if (o->out && table_bytes(s, cap) > MAX_TABLE_BYTES) {
+        fprintf(stderr, WHO ": --output-dt %g: %d rows for %g s need %.3g GiB of memory for "
+                "the recorded tables, more than the %g GiB allowed: raise --output-dt or "
+                "shorten --duration\n", o->output_dt, cap, o->duration,
+                table_bytes(s, cap) / 1073741824.0, MAX_TABLE_BYTES / 1073741824.0);
+        return -1;
+    }
+    if (o->out && make_out_dir(o->out)) return -1;
+    *rp = r = stance_run_create(s);
+    if (!r) { fprintf(stderr, WHO ": out of memory\n"); return -1; }
+    if (o->out) {
+        if (recorder_init(rc, s, cap)) {
+            fprintf(stderr, WHO ": out of memory for %d output rows (raise --output-dt)\n", cap);
+            return -1;
+        }
+        r->record = record_row;
+        r->record_ctx = rc;
+    }
+    if (!o->quiet) say_setup(o);
+    stance_run_reset(r);
+    if (stance_run_simulate(r, res)) {
+        fprintf(stderr, WHO ": recording failed at t = %.10g s (more rows than the %d "
+                "allotted)\n", r->t, rc->cap);
+        return -1;
+    }
+    say_outcome(o, r, res);
+    return 0;
+}
+
 int cmd_simulate(int argc, char **argv)
 {
     options o;
-    char err[STANCE_ERR_MAX], text[16384], stat_tok[64];
-    stance_model *m = NULL;
-    stance_contact *c = NULL;
-    stance_muscle_params *mus = NULL;
-    stance_sim *s = NULL;
+    sim_parts p;
     stance_run *r = NULL;
     stance_result res;
     recorder rc;
-    int i, status = STANCE_EXIT_INPUT;
+    int status = STANCE_EXIT_INPUT;
     double rate;
 
     memset(&rc, 0, sizeof rc);
-    i = parse_options(argc, argv, &o);
-    if (i >= 0) return i;
-
-    /* load and build */
-    m = stance_model_load(o.model, err, sizeof err);
-    if (!m) { fprintf(stderr, WHO ": %s\n", err); return STANCE_EXIT_INPUT; }
-    if (o.limits && stance_model_load_limits(m, o.limits, err, sizeof err)) {
-        fprintf(stderr, WHO ": %s\n", err);
-        stance_model_free(m);
-        return STANCE_EXIT_INPUT;
-    }
-    c = stance_contact_load(o.contact, err, sizeof err);
-    if (!c) { fprintf(stderr, WHO ": %s\n", err); goto done; }
-    s = calloc(1, sizeof *s);
-    mus = calloc((size_t)(m->nmtu > 0 ? m->nmtu : 1), sizeof *mus);
-    if (!s || !mus) { fprintf(stderr, WHO ": out of memory\n"); goto done; }
-    for (i = 0; i < m->nmtu; i++)
-        if (stance_muscle_params_build(m, i, &mus[i], err, sizeof err)) {
-            fprintf(stderr, WHO ": %s: muscle %s: %s\n", o.model, m->mtu_name[i], err);
-            goto done;
+    memset(&p, 0, sizeof p);
+    status = parse_options(argc, argv, &o);
+    if (status >= 0) return status;
+    status = STANCE_EXIT_INPUT;
+    if (build_sim(&o, &p) == 0 && run_recorded(&o, p.s, &rc, &r, &res) == 0) {
+        rate = res.wall_s > 0 ? res.t_end / res.wall_s : 0.0;
+        if (!o.out || write_outputs(&o, &rc, &res, rate) == 0) {
+            printf("stood %d t_fall %.9g j_fail %.9g j_pos %.9g j %.9g steps %ld evaluations %ld "
+                   "wall_s %.3g rate %.3g\n", res.stood, res.t_fall, res.j_fail, res.j_pos, res.j,
+                   res.steps, res.evaluations, res.wall_s, rate);
+            if (fflush(stdout) == EOF || ferror(stdout))
+                fprintf(stderr, WHO ": writing to stdout failed\n");
+            else
+                status = STANCE_EXIT_OK;
         }
-    if (stance_controller_load(o.controller, m, &s->ctl, err, sizeof err)) {
-        fprintf(stderr, WHO ": %s\n", err);
-        goto done;
     }
-    if (stance_posture_load(o.posture, m, s->q0, &s->floor_y, err, sizeof err)) {
-        fprintf(stderr, WHO ": %s\n", err);
-        goto done;
-    }
-    s->m = m;
-    s->mus = mus;
-    s->contact = c;
-    if (o.perturb) stance_perturb_sized(&s->pert, o.direction, o.onset, o.amplitude, o.rise);
-    else memset(&s->pert, 0, sizeof s->pert);
-    s->duration = o.duration;
-    s->method = o.method == STANCE_METHOD_IMPLICIT ? STANCE_INT_EULER_SI : o.method;
-    s->implicit_contact = o.method == STANCE_METHOD_IMPLICIT;
-    s->rtol = o.rtol;
-    s->atol = o.atol;
-    s->h = o.step;
-    s->hmax = o.hmax;
-    s->output_dt = o.output_dt;
-    if (stance_sim_prepare(s, err, sizeof err)) {
-        fprintf(stderr, WHO ": %s\n", err);
-        goto done;
-    }
-    if (o.out && make_out_dir(o.out)) goto done;
-    r = stance_run_create(s);
-    if (!r) { fprintf(stderr, WHO ": out of memory\n"); goto done; }
-    if (o.out) {
-        /* rows: t = 0, every output time, the final time, and a margin for rounding */
-        int cap = (int)ceil(o.duration / o.output_dt) + 3;
-        if (recorder_init(&rc, s, cap)) {
-            fprintf(stderr, WHO ": out of memory for %d output rows (raise --output-dt)\n", cap);
-            goto done;
-        }
-        r->record = record_row;
-        r->record_ctx = &rc;
-    }
-    if (!o.quiet) {
-        if (o.perturb)
-            snprintf(text, sizeof text, "floor moving %g m in %g s at %g s, direction %g deg",
-                     o.amplitude, o.rise, o.onset, o.direction);
-        else snprintf(text, sizeof text, "no perturbation");
-        fprintf(stderr, WHO ": controller %s, posture %s, %s, %g s, %s (rtol %g, atol %g)\n",
-                o.controller, o.posture, text, o.duration, stance_integrator_method_name(o.method),
-                o.rtol, o.atol);
-    }
-
-    /* run */
-    stance_run_reset(r);
-    if (stance_run_simulate(r, &res)) {
-        fprintf(stderr, WHO ": recording failed at t = %.10g s (more rows than the %d "
-                "allotted)\n", r->t, rc.cap);
-        goto done;
-    }
-    if (res.blowup)
-        fprintf(stderr, WHO ": numerical blow-up at t = %.10g s (integrator: %s); scored as "
-                "a fall at the last good time\n",
-                isfinite(r->it->t_fail) ? r->it->t_fail : res.t_end,
-                stance_integrator_status_name(res.int_status));
-    else if (!res.stood && !o.quiet)
-        fprintf(stderr, WHO ": fell at t = %.10g s (mass center below %g m)\n", res.t_fall,
-                STANCE_FALL_HEIGHT);
-    if (res.muscle_faults && !o.quiet)
-        fprintf(stderr, WHO ": note: %ld muscle solves did not converge\n", res.muscle_faults);
-    rate = res.wall_s > 0 ? res.t_end / res.wall_s : 0.0;
-
-    /* files */
-    if (o.out) {
-        int k;
-        for (k = 0; k < NTAB; k++)
-            if (write_table(o.out, tab_file[k], tab_name[k], &rc.tab[k], rc.nrow)) goto done;
-        status_token(res.int_status, stat_tok, sizeof stat_tok);
-        snprintf(text, sizeof text,
-                 "stood %d\nt_fall %.17g\nj_fail %.17g\nj_pos %.17g\nj %.17g\nsteps %ld\n"
-                 "rejected %ld\nevaluations %ld\nmuscle_faults %ld\nblowup %d\n"
-                 "integrator_status %s\ncom_min %.17g\nwall_s %.6g\nsim_per_wall %.6g\n"
-                 "direction %.17g\nonset %.17g\nduration %.17g\nperturbation %d\n"
-                 "amplitude %.17g\nrise %.17g\ncontroller %s\nposture %s\n",
-                 res.stood, res.t_fall, res.j_fail, res.j_pos, res.j, res.steps, res.rejected,
-                 res.evaluations, res.muscle_faults, res.blowup, stat_tok, res.com_min,
-                 res.wall_s, rate, o.direction, o.onset, o.duration, o.perturb,
-                 o.amplitude, o.rise, o.controller, o.posture);
-        if (write_text(o.out, "summary.txt", text)) goto done;
-        sync_dir(o.out);
-        if (!o.quiet)
-            fprintf(stderr, WHO ": wrote %d rows (t = 0 .. %.10g s) to %s/\n", rc.nrow,
-                    rc.nrow ? rc.tab[0].data[(size_t)(rc.nrow - 1) * (size_t)rc.tab[0].ncol] : 0.0,
-                    o.out);
-    }
-    printf("stood %d t_fall %.9g j_fail %.9g j_pos %.9g j %.9g steps %ld evaluations %ld "
-           "wall_s %.3g rate %.3g\n", res.stood, res.t_fall, res.j_fail, res.j_pos, res.j,
-           res.steps, res.evaluations, res.wall_s, rate);
-    if (fflush(stdout) == EOF || ferror(stdout)) {
-        fprintf(stderr, WHO ": writing to stdout failed\n");
-        goto done;
-    }
-    status = STANCE_EXIT_OK;
-done:
     recorder_free(&rc);
     stance_run_free(r);
-    free(s);
-    free(mus);
-    stance_contact_free(c);
-    stance_model_free(m);
+    sim_parts_free(&p);
     return status;
 }

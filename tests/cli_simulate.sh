@@ -62,6 +62,11 @@ printf '# a controller file with a bad second line\nbogus 1 2\n' >"$T/bad_ctl.tx
 "$S" simulate --duration 0.01 --out "$T/no/such/dir" >"$T/o" 2>&1; [ $? -eq 1 ] && ok || bad "--out under a missing parent: exit 1"
 "$S" simulate --duration 0.01 --out /dev/full >"$T/o" 2>&1; [ $? -eq 1 ] && ok || bad "--out /dev/full (not a folder): exit 1"
 "$S" simulate --duration 0.01 --quiet >/dev/full 2>"$T/e"; [ $? -eq 1 ] && ok || bad "summary line to /dev/full: exit 1"
+# tables that would not fit in memory are refused before anything runs or is written
+# (1 s at 1e-6 s: 10^6 rows of 403 numbers, 3 GiB; the limit is 1 GiB)
+"$S" simulate --duration 1 --output-dt 1e-6 --out "$T/huge" >"$T/o" 2>&1; rc=$?
+[ $rc -eq 1 ] && grep -q "output-dt 1e-06: 1000003 rows for 1 s need 3 GiB .* more than the 1 GiB allowed" "$T/o" \
+    && [ ! -e "$T/huge" ] && ok || bad "--output-dt 1e-6 over 1 s: exit 1 before the run, no folder (exit $rc: $(cat "$T/o"))"
 if [ "$(id -u)" != 0 ]; then    # root writes into read-only folders
     mkdir "$T/ro" && chmod a-w "$T/ro"
     "$S" simulate --duration 0.01 --quiet --out "$T/ro" >"$T/o" 2>&1; [ $? -eq 1 ] && ok || bad "read-only --out: exit 1"
