@@ -794,23 +794,12 @@ static int mean_sd(const double *v, int n, double *mean, double *sd)
     return c;
 }
 
-static int analyse(const eval_ctx *E, results *R)
+/* per run: its outcome, robustness variants, gains, and Eq 13 per muscle (a: scratch of
+ * the longest response window) */
+static void collect_runs(const eval_ctx *E, results *R, double *a)
 {
-    const int nuff = R->S.nuff;
-    int u, k, mi, j, cap = 1;
-    double *a, *th, *dth, *ddth, *tq;
-    for (j = 0; j < E->njob; j++) {
-        if (E->jobs[j].cap > cap) cap = E->jobs[j].cap;
-        if (E->jobs[j].pcap > cap) cap = E->jobs[j].pcap;
-    }
-    a = malloc(5 * sizeof(double) * (size_t)cap);
-    if (!a) return -1;
-    th = a + cap;
-    dth = th + cap;
-    ddth = dth + cap;
-    tq = ddth + cap;
-    /* Eq 13 per run and muscle */
-    for (u = 0; u < nuff; u++)
+    int u, k, mi, j;
+    for (u = 0; u < R->S.nuff; u++)
         for (k = 0; k < NDIR; k++) {
             const job *J = &E->jobs[u * NDIR + k];
             R->src[u][k] = J->source;
@@ -837,13 +826,18 @@ static int analyse(const eval_ctx *E, results *R)
                                                                      &R->base[u][k][mi]);
             }
         }
-    /* the experimental vectors */
+}
+
+/* the radar vectors (Eq 14) of the runs and of the experiment, the similarity (Eqs
+ * 15-16) and the directions of maximal and resultant response */
+static void radar_vectors(results *R)
+{
+    int u, k, mi;
     for (mi = 0; mi < NMUS; mi++) {
         if (R->have_exp && R->ex.have[mi]) stance_eval_normalize_max(NDIR, R->ex.v[mi], R->exp_radar[mi]);
         else for (k = 0; k < NDIR; k++) R->exp_radar[mi][k] = NAN;
     }
-    /* radar vectors, similarity, direction statistics */
-    for (u = 0; u < nuff; u++)
+    for (u = 0; u < R->S.nuff; u++)
         for (mi = 0; mi < NMUS; mi++) {
             double x[NDIR], vs[NDIR], ve[NDIR];
             for (k = 0; k < NDIR; k++) x[k] = R->ia[u][k][mi];
@@ -859,11 +853,16 @@ static int analyse(const eval_ctx *E, results *R)
             stance_eval_to_signed(NDIR, R->exp_radar[mi], ve);
             R->simil[u][mi] = stance_eval_cosine(NDIR, vs, ve);
         }
-    /* Table 1 */
+}
+
+/* Table 1: the mean similarity over u_ff against the random baseline (Eq 17) */
+static void compute_table1(results *R)
+{
+    int u, mi;
     for (mi = 0; mi < NMUS; mi++) {
         double v[MAX_UFF], sd, ve[NDIR];
-        for (u = 0; u < nuff; u++) v[u] = R->simil[u][mi];
-        R->t1_n[mi] = mean_sd(v, nuff, &R->t1_sim[mi], &sd);
+        for (u = 0; u < R->S.nuff; u++) v[u] = R->simil[u][mi];
+        R->t1_n[mi] = mean_sd(v, R->S.nuff, &R->t1_sim[mi], &sd);
         R->t1_rmean[mi] = R->t1_rsd[mi] = R->t1_cdf[mi] = NAN;
         if (!isfinite(R->exp_radar[mi][0])) continue;
         stance_eval_to_signed(NDIR, R->exp_radar[mi], ve);
@@ -871,16 +870,22 @@ static int analyse(const eval_ctx *E, results *R)
                                     &R->t1_rmean[mi], &R->t1_rsd[mi]);
         R->t1_cdf[mi] = stance_eval_cdf(R->t1_sim[mi], R->t1_rmean[mi], R->t1_rsd[mi]);
     }
-    /* Table 2 */
-    for (u = 0; u < nuff; u++) {
+}
+
+/* Table 2: the passive ankle fit (Eq 18) of each u_ff's 270° run, per side, and the
+ * relative stiffness (Eq 19) of the two sides' mean K; th, dth, ddth, tq: scratch of
+ * the longest passive window */
+static void compute_table2(const eval_ctx *E, results *R, double *th, double *dth, double *ddth,
+                           double *tq)
+{
+    int u, side, i, j;
+    for (u = 0; u < R->S.nuff; u++) {
         const job *J = &E->jobs[u * NDIR + K270];
-        int side;
         R->nfit[u] = J->np;
         R->mass[u] = J->have_h ? J->mass : NAN;
         R->h[u] = J->have_h ? J->h : NAN;
         R->rel[u] = NAN;
         for (side = 0; side < 2; side++) {
-            int i;
             R->fit_ok[u][side] = 0;
             for (j = 0; j < 4; j++) R->kbic[u][side][j] = NAN;
             R->rms[u][side] = NAN;
@@ -899,12 +904,17 @@ static int analyse(const eval_ctx *E, results *R)
             R->rel[u] = stance_eval_relative_stiffness(0.5 * (R->kbic[u][0][0] + R->kbic[u][1][0]),
                                                        J->mass, STANCE_EVAL_G, J->h);
     }
-    /* Fig 5: each gain / mean of the 22, mean and s.d. over u_ff */
+}
+
+/* Fig 5: each gain over the mean of the 22, mean and s.d. over u_ff */
+static void compute_fig5(results *R)
+{
+    int k, u, j;
     for (k = 0; k < NFIG5; k++) {
         const int d = fig5_dir[k];
         double norm[NGAIN][MAX_UFF];
         int c = 0;
-        for (u = 0; u < nuff; u++) {
+        for (u = 0; u < R->S.nuff; u++) {
             double s = 0.0;
             if (!isfinite(R->gains[u][d][0])) continue;
             for (j = 0; j < NGAIN; j++) s += R->gains[u][d][j];
@@ -916,6 +926,24 @@ static int analyse(const eval_ctx *E, results *R)
         R->f5_n[k] = c;
         for (j = 0; j < NGAIN; j++) mean_sd(norm[j], c, &R->f5_mean[j][k], &R->f5_sd[j][k]);
     }
+}
+
+/* the study's measures from the finished jobs; -1 out of memory */
+static int analyse(const eval_ctx *E, results *R)
+{
+    int j, cap = 1;
+    double *a;
+    for (j = 0; j < E->njob; j++) {
+        if (E->jobs[j].cap > cap) cap = E->jobs[j].cap;
+        if (E->jobs[j].pcap > cap) cap = E->jobs[j].pcap;
+    }
+    a = malloc(5 * sizeof(double) * (size_t)cap);
+    if (!a) return -1;
+    collect_runs(E, R, a);
+    radar_vectors(R);
+    compute_table1(R);
+    compute_table2(E, R, a + cap, a + 2 * cap, a + 3 * cap, a + 4 * cap);
+    compute_fig5(R);
     free(a);
     return 0;
 }
@@ -1507,43 +1535,39 @@ static void free_jobs(job *jobs, int n)
 }
 
 /* the whole evaluation into R and the files of o->out; returns an exit status */
-static int evaluate(const options *o, results *R, const char *who)
+/* the study folder's u_ff and controllers, and the --experiment file. 0, or -1 after
+ * saying why */
+static int load_study(const options *o, results *R, const char *who)
 {
     char err[STANCE_ERR_MAX];
-    stance_world *w = NULL;
-    eval_ctx *E = NULL;
-    pthread_t *th = NULL;
-    outdir od;
-    int status = STANCE_EXIT_INPUT, k, nthr = 0, nrun = 0, u;
-
-    memset(R, 0, sizeof *R);
     if (!is_dir(o->study)) {
         fprintf(stderr, "%s: %s: not a folder\n", who, o->study);
-        return STANCE_EXIT_INPUT;
+        return -1;
     }
     if (list_uff(o->study, &R->S, err, sizeof err)) {
         fprintf(stderr, "%s: %s\n", who, err);
-        return STANCE_EXIT_INPUT;
+        return -1;
     }
     if (!R->S.nuff) {
         fprintf(stderr, "%s: %s has no controllers (no %s/<u_ff>/<deg>/best.txt; layout: "
                         "scripts/merge_study.sh)\n", who, o->study, o->study);
-        return STANCE_EXIT_INPUT;
+        return -1;
     }
     if (o->experiment) {
         if (experiment_load(o->experiment, &R->ex, err, sizeof err)) {
             fprintf(stderr, "%s: %s\n", who, err);
-            return STANCE_EXIT_INPUT;
+            return -1;
         }
         R->have_exp = 1;
     }
-    w = stance_world_load(o->model, o->limits, o->contact, o->posture, err, sizeof err);
-    if (!w) {
-        fprintf(stderr, "%s: %s\n", who, err);
-        return STANCE_EXIT_INPUT;
-    }
-    E = calloc(1, sizeof *E);
-    if (!E) goto oom;
+    return 0;
+}
+
+/* the runs' settings, and the model's indices of the six muscles and the two ankles.
+ * 0, or -1 after saying why */
+static int init_ctx(eval_ctx *E, const options *o, const stance_world *w, const char *who)
+{
+    int k, i;
     E->o = o;
     E->w = w;
     stance_sim_settings_default(&E->st);
@@ -1554,14 +1578,13 @@ static int evaluate(const options *o, results *R, const char *who)
     E->st.rtol = o->rtol;
     E->st.atol = o->atol;
     for (k = 0; k < NMUS; k++) {
-        int i;
         E->mus[k] = -1;
         for (i = 0; i < w->m->nmtu; i++)
             if (!strcmp(w->m->mtu_name[i], stance_eval_muscle_name[k])) E->mus[k] = i;
         if (E->mus[k] < 0) {
             fprintf(stderr, "%s: the model has no muscle %s (%s)\n", who, stance_eval_muscle_name[k],
                     stance_eval_muscle_abbr[k]);
-            goto done;
+            return -1;
         }
     }
     for (k = 0; k < 2; k++) {
@@ -1570,64 +1593,100 @@ static int evaluate(const options *o, results *R, const char *who)
         E->ankle_dof[k] = E->ankle_c[k] >= 0 ? w->m->coord_dof[E->ankle_c[k]] : -1;
         if (E->ankle_dof[k] < 0) {
             fprintf(stderr, "%s: the model has no free coordinate %s\n", who, nm);
-            goto done;
+            return -1;
         }
     }
-    if (sort_by_norm(o->study, w->m, &R->S, err, sizeof err)) {
+    return 0;
+}
+
+/* the jobs, one per (u_ff, direction) with its controller and buffers, the u_ff sorted
+ * by ||u_ff||²; and the output folder (no point in running what cannot be written).
+ * 0, or -1 after saying why */
+static int prepare_jobs(eval_ctx *E, results *R, const char *who)
+{
+    char err[STANCE_ERR_MAX];
+    const options *o = E->o;
+    if (sort_by_norm(o->study, E->w->m, &R->S, err, sizeof err)) {
         fprintf(stderr, "%s: %s\n", who, err);
-        goto done;
+        return -1;
     }
     E->uff_name = (const char (*)[256])R->S.name;
     E->njob = R->S.nuff * NDIR;
     E->jobs = calloc((size_t)E->njob, sizeof *E->jobs);
-    if (!E->jobs) goto oom;
+    if (!E->jobs) { fprintf(stderr, "%s: out of memory\n", who); return -1; }
     if (load_jobs(E, R, err, sizeof err)) {
         fprintf(stderr, "%s: %s\n", who, err);
-        goto done;
+        return -1;
     }
-    if (alloc_buffers(E)) goto oom;
-    /* the output folder first: no point in running what cannot be written */
+    if (alloc_buffers(E)) { fprintf(stderr, "%s: out of memory\n", who); return -1; }
     if (stance_mkdirs(o->out, err, sizeof err)) {
         fprintf(stderr, "%s: %s\n", who, err);
-        goto done;
+        return -1;
     }
+    return 0;
+}
+
+/* the jobs on --jobs threads (or here, if none could start). 0, or -1 out of memory or
+ * no lock, after saying so */
+static int run_jobs(eval_ctx *E, const results *R, const char *who)
+{
+    const options *o = E->o;
+    pthread_t *th;
+    int k, nthr, nrun = 0;
     for (k = 0; k < E->njob; k++) nrun += E->jobs[k].source != SRC_NONE;
     if (!o->quiet)
         fprintf(stderr, "%s: %d u_ff, %d simulations of %g s (onset %g s) on %d thread%s\n", who,
                 R->S.nuff, nrun, o->duration, o->onset, o->jobs, o->jobs == 1 ? "" : "s");
-    /* run */
-    if (pthread_mutex_init(&E->lock, NULL)) goto done;
+    if (pthread_mutex_init(&E->lock, NULL)) return -1;
     nthr = o->jobs < nrun ? o->jobs : nrun;
     if (nthr < 1) nthr = 1;
     th = calloc((size_t)nthr, sizeof *th);
-    if (!th) { pthread_mutex_destroy(&E->lock); goto oom; }
+    if (!th) {
+        pthread_mutex_destroy(&E->lock);
+        fprintf(stderr, "%s: out of memory\n", who);
+        return -1;
+    }
     for (k = 0; k < nthr; k++)
         if (pthread_create(&th[k], NULL, worker, E)) break;
     if (k == 0) worker(E);           /* no thread could start: run here */
     nthr = k;
     for (k = 0; k < nthr; k++) pthread_join(th[k], NULL);
     pthread_mutex_destroy(&E->lock);
+    free(th);
+    return 0;
+}
+
+/* a run that failed is an error; a direction without a controller, and a run that
+ * ended before the response window, are notes. 0, or -1 after saying why */
+static int check_jobs(const eval_ctx *E, const results *R, const char *who)
+{
+    const options *o = E->o;
+    int u, k;
     for (k = 0; k < E->njob; k++) {
         const job *J = &E->jobs[k];
         if (J->source != SRC_NONE && (J->status || !J->ran)) {
             fprintf(stderr, "%s: %s %d deg: %s\n", who, R->S.name[J->uff], 30 * J->dir,
                     J->err[0] ? J->err : "did not run");
-            goto done;
+            return -1;
         }
     }
-    for (u = 0; u < R->S.nuff; u++)
+    for (u = 0; u < R->S.nuff && !o->quiet; u++)
         for (k = 0; k < NDIR; k++) {
             const job *J = &E->jobs[u * NDIR + k];
-            if (J->source == SRC_NONE && !o->quiet)
+            if (J->source == SRC_NONE)
                 fprintf(stderr, "%s: note: %s has no controller for %d deg (nor its mirror %d deg)\n",
                         who, R->S.name[u], 30 * k, (int)stance_mirror_direction(30.0 * k));
-            else if (J->ran && J->res.t_end < o->onset + STANCE_EVAL_RESP_T1 - 1e-9 && !o->quiet)
+            else if (J->ran && J->res.t_end < o->onset + STANCE_EVAL_RESP_T1 - 1e-9)
                 fprintf(stderr, "%s: note: %s %d deg ended at %.3f s, before onset + 0.27 s: no Eq 13 value\n",
                         who, R->S.name[u], 30 * k, J->res.t_end);
         }
-    if (analyse(E, R)) goto oom;
+    return 0;
+}
 
-    /* files */
+/* the tables and figures in --out. 0, or -1 (a write failed, said) */
+static int write_results(const options *o, const results *R, const char *who)
+{
+    outdir od;
     od.dir = o->out;
     od.bad = 0;
     write_runs(&od, R);
@@ -1636,17 +1695,35 @@ static int evaluate(const options *o, results *R, const char *who)
     write_fig6b(&od, R);
     write_table2(&od, R);
     write_figures(&od, R);
-    if (od.bad) goto done;
+    if (od.bad) return -1;
     if (!R->have_exp)
         fprintf(stderr, "%s: no --experiment file: cosine similarities (Table 1, the similarity "
                         "column of Fig 6B) not computed. The human EMG tuning curves of Henry et al. "
                         "1998 are not shipped; give your own vectors (params/experiment/README.md).\n", who);
-    status = STANCE_EXIT_OK;
-    goto done;
-oom:
-    fprintf(stderr, "%s: out of memory\n", who);
-done:
-    free(th);
+    return 0;
+}
+
+static int evaluate(const options *o, results *R, const char *who)
+{
+    char err[STANCE_ERR_MAX];
+    stance_world *w;
+    eval_ctx *E;
+    int status = STANCE_EXIT_INPUT;
+
+    memset(R, 0, sizeof *R);
+    if (load_study(o, R, who)) return STANCE_EXIT_INPUT;
+    w = stance_world_load(o->model, o->limits, o->contact, o->posture, err, sizeof err);
+    if (!w) {
+        fprintf(stderr, "%s: %s\n", who, err);
+        return STANCE_EXIT_INPUT;
+    }
+    E = calloc(1, sizeof *E);
+    if (!E) fprintf(stderr, "%s: out of memory\n", who);
+    else if (!init_ctx(E, o, w, who) && !prepare_jobs(E, R, who) && !run_jobs(E, R, who)
+             && !check_jobs(E, R, who)) {
+        if (analyse(E, R)) fprintf(stderr, "%s: out of memory\n", who);
+        else if (!write_results(o, R, who)) status = STANCE_EXIT_OK;
+    }
     if (E) free_jobs(E->jobs, E->njob);
     free(E);
     stance_world_free(w);
