@@ -97,21 +97,12 @@ static int negligible(double e, double a, double b)
     return fabs(e) <= DBL_EPSILON * (fabs(a) + fabs(b)) || fabs(e) < DBL_MIN;
 }
 
-int stance_cmaes_eigen(int n, const double *A, double *V, double *ev, double *work)
+/* Householder reduction of the full symmetric T (n x n) to tridiagonal form: step k
+ * zeroes column k below the sub-diagonal with H = I - beta v v^T acting on indices
+ * k+1..n-1; v is kept in column k of T, alpha in e[k] (p: n scratch) */
+static void householder_tridiagonalize(int n, double *T, double *e, double *beta, double *p)
 {
-    double *T = work;                  /* n x n: the matrix being reduced            */
-    double *e = work + (size_t)n * n;  /* n: sub-diagonal, e[i] couples i and i + 1  */
-    double *beta = e + n;              /* n: Householder factors (0: no reflection)  */
-    double *p = beta + n;              /* n: Householder scratch                     */
-    int i, j, k, h, l, iter = 0;
-
-    if (n < 1) return -1;
-    /* full symmetric copy from the upper triangle */
-    for (i = 0; i < n; i++)
-        for (j = i; j < n; j++) T[(size_t)i * n + j] = T[(size_t)j * n + i] = A[(size_t)i * n + j];
-
-    /* Householder reduction: step k zeroes column k below the sub-diagonal with
-     * H = I - beta v v^T acting on indices k+1..n-1; v is kept in column k of T */
+    int i, j, k;
     for (k = 0; k < n; k++) { e[k] = 0.0; beta[k] = 0.0; }
     for (k = 0; k + 2 < n; k++) {
         int m = n - k - 1;
@@ -151,10 +142,12 @@ int stance_cmaes_eigen(int n, const double *A, double *V, double *ev, double *wo
                 S[(size_t)i * n + j] -= vi * p[j] + qi * T[(size_t)(k + 1 + j) * n + k];
         }
     }
-    if (n >= 2) e[n - 2] = T[(size_t)(n - 1) * n + (n - 2)];
-    for (i = 0; i < n; i++) ev[i] = T[(size_t)i * n + i];
+}
 
-    /* V = H_0 H_1 ... H_{n-3}, accumulated from the last reflection backwards */
+/* V = H_0 H_1 ... H_{n-3}, accumulated from the last reflection backwards */
+static void accumulate_reflections(int n, const double *T, const double *beta, double *V)
+{
+    int i, j, k;
     for (i = 0; i < n; i++)
         for (j = 0; j < n; j++) V[(size_t)i * n + j] = i == j ? 1.0 : 0.0;
     for (k = n - 3; k >= 0; k--) {
@@ -168,9 +161,15 @@ int stance_cmaes_eigen(int n, const double *A, double *V, double *ev, double *wo
         }
     }
 
-    /* implicit symmetric QR on the tridiagonal (ev, e): deflate converged eigenvalues at
-     * the bottom, then chase a Givens bulge through the lowest unreduced block [l, h]
-     * with the Wilkinson shift of its trailing 2 x 2 */
+}
+
+/* implicit symmetric QR on the tridiagonal (ev, e), rotating V along: deflate converged
+ * eigenvalues at the bottom, then chase a Givens bulge through the lowest unreduced
+ * block [l, h] with the Wilkinson shift of its trailing 2 x 2. -1 if it does not
+ * converge in 50 n sweeps */
+static int tridiagonal_qr(int n, double *ev, double *e, double *V)
+{
+    int i, k, h, l, iter = 0;
     h = n - 1;
     while (h > 0) {
         double del, eh, den, mu, x, z;
@@ -212,7 +211,13 @@ int stance_cmaes_eigen(int n, const double *A, double *V, double *ev, double *wo
         }
     }
 
-    /* ascending order (selection sort, columns follow) */
+    return 0;
+}
+
+/* eigenvalues ascending, the columns of V following (selection sort) */
+static void sort_eigen(int n, double *ev, double *V)
+{
+    int i, j, k;
     for (i = 0; i + 1 < n; i++) {
         int mi = i;
         for (j = i + 1; j < n; j++)
@@ -228,6 +233,26 @@ int stance_cmaes_eigen(int n, const double *A, double *V, double *ev, double *wo
             }
         }
     }
+}
+
+int stance_cmaes_eigen(int n, const double *A, double *V, double *ev, double *work)
+{
+    double *T = work;                  /* n x n: the matrix being reduced            */
+    double *e = work + (size_t)n * n;  /* n: sub-diagonal, e[i] couples i and i + 1  */
+    double *beta = e + n;              /* n: Householder factors (0: no reflection)  */
+    double *p = beta + n;              /* n: Householder scratch                     */
+    int i, j;
+
+    if (n < 1) return -1;
+    /* full symmetric copy from the upper triangle */
+    for (i = 0; i < n; i++)
+        for (j = i; j < n; j++) T[(size_t)i * n + j] = T[(size_t)j * n + i] = A[(size_t)i * n + j];
+    householder_tridiagonalize(n, T, e, beta, p);
+    if (n >= 2) e[n - 2] = T[(size_t)(n - 1) * n + (n - 2)];
+    for (i = 0; i < n; i++) ev[i] = T[(size_t)i * n + i];
+    accumulate_reflections(n, T, beta, V);
+    if (tridiagonal_qr(n, ev, e, V)) return -1;
+    sort_eigen(n, ev, V);
     for (i = 0; i < n; i++)
         if (!isfinite(ev[i])) return -1;
     return 0;
