@@ -36,36 +36,10 @@ static double param_or(const double *mp, int k, double def)
 /* parameters                                                                    */
 /* ---------------------------------------------------------------------------- */
 
-int stance_muscle_params_init(stance_muscle_params *p, const char *name, double fmax,
-                              double lopt, double lts, double alpha0, double vmax,
-                              const double *mp, char *err, size_t errlen)
+/* fiber damping and activation dynamics (Eqs 4-5): the file's values or OpenSim's */
+static int init_activation(stance_muscle_params *p, const char *nm, const double *mp,
+                           char *err, size_t errlen)
 {
-    stance_curve_shape *s = &p->shape;
-    char cerr[STANCE_ERR_MAX];
-    int nset;
-    const char *nm = name ? name : "muscle";
-
-    memset(p, 0, sizeof *p);
-    snprintf(p->name, sizeof p->name, "%s", nm);
-    if (!(isfinite(fmax) && fmax > 0))
-        return merr(err, errlen, "muscle %s: max_isometric_force %g must be > 0", nm, fmax);
-    if (!(isfinite(lopt) && lopt > 0))
-        return merr(err, errlen, "muscle %s: optimal_fiber_length %g must be > 0", nm, lopt);
-    if (!(isfinite(lts) && lts > 0))
-        return merr(err, errlen, "muscle %s: tendon_slack_length %g must be > 0", nm, lts);
-    if (!(alpha0 >= 0 && alpha0 < acos(0.1)))
-        return merr(err, errlen, "muscle %s: pennation_angle_at_optimal %g must be in "
-                    "[0, acos(0.1))", nm, alpha0);
-    if (!(isfinite(vmax) && vmax > 0))
-        return merr(err, errlen, "muscle %s: max_contraction_velocity %g must be > 0", nm, vmax);
-    p->fmax = fmax;
-    p->lopt = lopt;
-    p->lts = lts;
-    p->alpha0 = alpha0;
-    p->vmax = vmax;
-    p->vmax_mps = vmax * lopt;
-
-    /* damping, activation */
     p->beta = param_or(mp, STANCE_MP_FIBER_DAMPING, 0.1);
     if (!(p->beta >= 0))
         return merr(err, errlen, "muscle %s: fiber_damping %g must be >= 0", nm, p->beta);
@@ -79,25 +53,15 @@ int stance_muscle_params_init(stance_muscle_params *p, const char *name, double 
     if (!(p->t_act > 0 && p->t_deact > 0))
         return merr(err, errlen, "muscle %s: activation time constants (%g, %g) must be > 0",
                     nm, p->t_act, p->t_deact);
+    return 0;
+}
 
-    /* curve shapes: OpenSim defaults, then the file's values */
-    stance_curve_shape_default(s);
-    s->fl_min_active = param_or(mp, STANCE_MP_AFL_MIN_ACTIVE_LENGTH, s->fl_min_active);
-    s->fl_transition = param_or(mp, STANCE_MP_AFL_TRANSITION_LENGTH, s->fl_transition);
-    s->fl_max_active = param_or(mp, STANCE_MP_AFL_MAX_ACTIVE_LENGTH, s->fl_max_active);
-    s->fl_shallow_slope = param_or(mp, STANCE_MP_AFL_SHALLOW_ASCENDING_SLOPE, s->fl_shallow_slope);
-    s->fl_min_value = param_or(mp, STANCE_MP_AFL_MINIMUM_VALUE, s->fl_min_value);
-    s->fv_conc_slope_vmax = param_or(mp, STANCE_MP_FV_CONCENTRIC_SLOPE_AT_VMAX, s->fv_conc_slope_vmax);
-    s->fv_conc_slope_near = param_or(mp, STANCE_MP_FV_CONCENTRIC_SLOPE_NEAR_VMAX, s->fv_conc_slope_near);
-    s->fv_iso_slope = param_or(mp, STANCE_MP_FV_ISOMETRIC_SLOPE, s->fv_iso_slope);
-    s->fv_ecc_slope_vmax = param_or(mp, STANCE_MP_FV_ECCENTRIC_SLOPE_AT_VMAX, s->fv_ecc_slope_vmax);
-    s->fv_ecc_slope_near = param_or(mp, STANCE_MP_FV_ECCENTRIC_SLOPE_NEAR_VMAX, s->fv_ecc_slope_near);
-    s->fv_ecc_max = param_or(mp, STANCE_MP_FV_MAX_ECCENTRIC_MULTIPLIER, s->fv_ecc_max);
-    s->fv_conc_curviness = param_or(mp, STANCE_MP_FV_CONCENTRIC_CURVINESS, s->fv_conc_curviness);
-    s->fv_ecc_curviness = param_or(mp, STANCE_MP_FV_ECCENTRIC_CURVINESS, s->fv_ecc_curviness);
-    s->fpe_strain_zero = param_or(mp, STANCE_MP_FPE_STRAIN_AT_ZERO_FORCE, s->fpe_strain_zero);
-    s->fpe_strain_one = param_or(mp, STANCE_MP_FPE_STRAIN_AT_ONE_NORM_FORCE, s->fpe_strain_one);
-    nset = is_set(mp, STANCE_MP_FPE_STIFFNESS_AT_LOW_FORCE)
+/* the passive fiber curve's stiffnesses and curviness: all three from the file, or
+ * all three OpenSim's defaults */
+static int init_fpe_shape(stance_curve_shape *s, const char *nm, const double *mp,
+                          char *err, size_t errlen)
+{
+    int nset = is_set(mp, STANCE_MP_FPE_STIFFNESS_AT_LOW_FORCE)
          + is_set(mp, STANCE_MP_FPE_STIFFNESS_AT_ONE_NORM_FORCE) + is_set(mp, STANCE_MP_FPE_CURVINESS);
     if (nset == 3) {
         s->fpe_k_low = mp[STANCE_MP_FPE_STIFFNESS_AT_LOW_FORCE];
@@ -112,6 +76,14 @@ int stance_muscle_params_init(stance_muscle_params *p, const char *name, double 
                     "fpe_stiffness_at_one_norm_force and fpe_curviness must be all set or all "
                     "unset (OpenSim FiberForceLengthCurve)", nm);
     }
+    return 0;
+}
+
+/* the tendon curve's: the same rule */
+static int init_ft_shape(stance_curve_shape *s, const char *nm, const double *mp,
+                         char *err, size_t errlen)
+{
+    int nset;
     s->ft_strain_one = param_or(mp, STANCE_MP_TFL_STRAIN_AT_ONE_NORM_FORCE, s->ft_strain_one);
     nset = is_set(mp, STANCE_MP_TFL_STIFFNESS_AT_ONE_NORM_FORCE)
          + is_set(mp, STANCE_MP_TFL_NORM_FORCE_AT_TOE_END) + is_set(mp, STANCE_MP_TFL_CURVINESS);
@@ -128,7 +100,34 @@ int stance_muscle_params_init(stance_muscle_params *p, const char *name, double 
                     "tendon_norm_force_at_toe_end and tendon_curviness must be all set or all "
                     "unset (OpenSim TendonForceLengthCurve)", nm);
     }
-    /* OpenSim 4.0 adjustments (Millard2012EquilibriumMuscle) */
+    return 0;
+}
+
+/* the four curves' shapes (OpenSim defaults, then the file's values, then OpenSim 4.0's
+ * adjustments of Millard2012EquilibriumMuscle) and the curves */
+static int init_curves(stance_muscle_params *p, const char *nm, const double *mp,
+                       char *err, size_t errlen)
+{
+    stance_curve_shape *s = &p->shape;
+    char cerr[STANCE_ERR_MAX];
+    stance_curve_shape_default(s);
+    s->fl_min_active = param_or(mp, STANCE_MP_AFL_MIN_ACTIVE_LENGTH, s->fl_min_active);
+    s->fl_transition = param_or(mp, STANCE_MP_AFL_TRANSITION_LENGTH, s->fl_transition);
+    s->fl_max_active = param_or(mp, STANCE_MP_AFL_MAX_ACTIVE_LENGTH, s->fl_max_active);
+    s->fl_shallow_slope = param_or(mp, STANCE_MP_AFL_SHALLOW_ASCENDING_SLOPE, s->fl_shallow_slope);
+    s->fl_min_value = param_or(mp, STANCE_MP_AFL_MINIMUM_VALUE, s->fl_min_value);
+    s->fv_conc_slope_vmax = param_or(mp, STANCE_MP_FV_CONCENTRIC_SLOPE_AT_VMAX, s->fv_conc_slope_vmax);
+    s->fv_conc_slope_near = param_or(mp, STANCE_MP_FV_CONCENTRIC_SLOPE_NEAR_VMAX, s->fv_conc_slope_near);
+    s->fv_iso_slope = param_or(mp, STANCE_MP_FV_ISOMETRIC_SLOPE, s->fv_iso_slope);
+    s->fv_ecc_slope_vmax = param_or(mp, STANCE_MP_FV_ECCENTRIC_SLOPE_AT_VMAX, s->fv_ecc_slope_vmax);
+    s->fv_ecc_slope_near = param_or(mp, STANCE_MP_FV_ECCENTRIC_SLOPE_NEAR_VMAX, s->fv_ecc_slope_near);
+    s->fv_ecc_max = param_or(mp, STANCE_MP_FV_MAX_ECCENTRIC_MULTIPLIER, s->fv_ecc_max);
+    s->fv_conc_curviness = param_or(mp, STANCE_MP_FV_CONCENTRIC_CURVINESS, s->fv_conc_curviness);
+    s->fv_ecc_curviness = param_or(mp, STANCE_MP_FV_ECCENTRIC_CURVINESS, s->fv_ecc_curviness);
+    s->fpe_strain_zero = param_or(mp, STANCE_MP_FPE_STRAIN_AT_ZERO_FORCE, s->fpe_strain_zero);
+    s->fpe_strain_one = param_or(mp, STANCE_MP_FPE_STRAIN_AT_ONE_NORM_FORCE, s->fpe_strain_one);
+    if (init_fpe_shape(s, nm, mp, err, errlen) || init_ft_shape(s, nm, mp, err, errlen))
+        return -1;
     if (p->damped) {
         s->fl_min_value = 0.0;
         s->fv_conc_slope_vmax = 0.0;
@@ -152,7 +151,38 @@ int stance_muscle_params_init(stance_muscle_params *p, const char *name, double 
         || stance_curve_build_ft(&p->ft, s->ft_strain_one, s->ft_k_one, s->ft_force_toe,
                                  s->ft_curviness, cerr, sizeof cerr))
         return merr(err, errlen, "muscle %s: %s", nm, cerr);
+    return 0;
+}
 
+int stance_muscle_params_init(stance_muscle_params *p, const char *name, double fmax,
+                              double lopt, double lts, double alpha0, double vmax,
+                              const double *mp, char *err, size_t errlen)
+{
+    const stance_curve_shape *s = &p->shape;
+    const char *nm = name ? name : "muscle";
+
+    memset(p, 0, sizeof *p);
+    snprintf(p->name, sizeof p->name, "%s", nm);
+    if (!(isfinite(fmax) && fmax > 0))
+        return merr(err, errlen, "muscle %s: max_isometric_force %g must be > 0", nm, fmax);
+    if (!(isfinite(lopt) && lopt > 0))
+        return merr(err, errlen, "muscle %s: optimal_fiber_length %g must be > 0", nm, lopt);
+    if (!(isfinite(lts) && lts > 0))
+        return merr(err, errlen, "muscle %s: tendon_slack_length %g must be > 0", nm, lts);
+    if (!(alpha0 >= 0 && alpha0 < acos(0.1)))
+        return merr(err, errlen, "muscle %s: pennation_angle_at_optimal %g must be in "
+                    "[0, acos(0.1))", nm, alpha0);
+    if (!(isfinite(vmax) && vmax > 0))
+        return merr(err, errlen, "muscle %s: max_contraction_velocity %g must be > 0", nm, vmax);
+    p->fmax = fmax;
+    p->lopt = lopt;
+    p->lts = lts;
+    p->alpha0 = alpha0;
+    p->vmax = vmax;
+    p->vmax_mps = vmax * lopt;
+
+    if (init_activation(p, nm, mp, err, errlen) || init_curves(p, nm, mp, err, errlen))
+        return -1;
     /* geometry: constant-thickness pennation, OpenSim's minimum fiber length */
     p->h = lopt * sin(alpha0);
     p->alpha_max = acos(0.1);
