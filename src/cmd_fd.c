@@ -57,28 +57,121 @@ static int col_path(const stance_table *t, const char *name, const char *leaf)
     return -1;
 }
 
+/* where a row's state comes from: per coordinate the state file's column of its value
+ * (COORD or .../COORD/value), speed (COORD_u or .../speed) and generalized force
+ * (COORD_force), -1 where absent; the model's default state for the rest */
+typedef struct {
+    int cval[STANCE_MAX_COORD], cspd[STANCE_MAX_COORD], cfrc[STANCE_MAX_COORD];
+    double q0[STANCE_MAX_COORD], qd0[STANCE_MAX_COORD];
+    const char *file;
+} fd_input;
+
+/* the columns of each coordinate into in; none for a locked coordinate (a note if it
+ * has columns). The count of columns used */
+static int map_columns(const stance_model *m, const stance_table *st, fd_input *in)
+{
+    char name[STANCE_NAME_MAX + 32];
+    int *cval = in->cval, *cspd = in->cspd, *cfrc = in->cfrc;
+    int c, nused = 0;
+    for (c = 0; c < m->ncoord; c++) {
+        const char *cn = m->coord_name[c];
+        snprintf(name, sizeof name, "%s_u", cn);
+        cspd[c] = col_exact(st, name);
+        if (cspd[c] < 0) cspd[c] = col_path(st, cn, "speed");
+        snprintf(name, sizeof name, "%s_force", cn);
+        cfrc[c] = col_exact(st, name);
+        cval[c] = col_exact(st, cn);
+        if (cval[c] < 0) cval[c] = col_path(st, cn, "value");
+        if (m->coord_dof[c] < 0) {
+            if (cval[c] >= 0 || cspd[c] >= 0 || cfrc[c] >= 0)
+                fprintf(stderr, "stance fd: %s: coordinate '%s' is locked in the model; "
+                        "its columns are ignored (held at %.10g)\n", in->file, cn,
+                        m->coord_lock_value[c]);
+            cval[c] = cspd[c] = cfrc[c] = -1;
+            continue;
+        }
+        nused += (cval[c] >= 0) + (cspd[c] >= 0) + (cfrc[c] >= 0);
+    }
+    return nused;
+}
+
+/* the output table: time, then COORD_dudt of each degree of freedom */
+typedef struct {
+    int ncol;
+    char **label;
+    char *labelbuf;
+    double *data;              /* nrow x ncol */
+} fd_table;
+
+static int fd_table_alloc(const stance_model *m, int nrow, fd_table *t)
+{
+    const size_t w = STANCE_NAME_MAX + 32;
+    int i, k;
+    t->ncol = 1 + m->nq;
+    t->label = calloc((size_t)t->ncol, sizeof *t->label);
+    t->labelbuf = calloc((size_t)t->ncol, w);
+    t->data = malloc((size_t)nrow * (size_t)t->ncol * sizeof *t->data);
+    if (!t->label || !t->labelbuf || !t->data) return -1;
+    for (i = 0; i < t->ncol; i++) t->label[i] = t->labelbuf + (size_t)i * w;
+    strcpy(t->label[0], "time");
+    for (k = 0; k < m->nq; k++)
+        snprintf(t->label[1 + k], w, "%s_dudt", m->coord_name[m->dof_coord[k]]);
+    return 0;
+}
+
+/* row r: the default state with the file's values, speeds and forces, the model's
+ * passive stops, then ABA's accelerations. 0, or -1 after saying why */
+static int fd_row(const stance_model *m, stance_data *d, const stance_table *st, int r,
+                  const fd_input *in, fd_table *t)
+{
+    const double *row = st->data + (size_t)r * (size_t)st->ncol;
+    double *o = t->data + (size_t)r * (size_t)t->ncol;
+    const char *file = in->file;
+    int c, k;
+    stance_data_init(m, d);            /* zero tau, fext, warnings */
+    memcpy(d->q, in->q0, sizeof in->q0);
+    memcpy(d->qd, in->qd0, sizeof in->qd0);
+    for (c = 0; c < m->ncoord; c++) {
+        int dof = m->coord_dof[c];
+        double s = (st->in_degrees && m->coord_type[c] == STANCE_COORD_ROTATIONAL) ? DEG : 1.0;
+        if (dof < 0) continue;
+        if (in->cval[c] >= 0) d->q[dof] = row[in->cval[c]] * s;
+        if (in->cspd[c] >= 0) d->qd[dof] = row[in->cspd[c]] * s;
+        if (in->cfrc[c] >= 0) d->tau[dof] = row[in->cfrc[c]];
+    }
+    stance_limits_apply(m, d->q, d->qd, d->tau);   /* the model's own passive stops */
+    if (stance_aba(m, d)) {
+        fprintf(stderr, "stance fd: %s: time %.10g (row %d): a joint is singular at "
+                "this pose; the accelerations are undefined\n", file, row[0], r + 1);
+        return -1;
+    }
+    o[0] = row[0];
+    for (k = 0; k < m->nq; k++) {
+        o[1 + k] = d->qdd[k];
+        if (!isfinite(o[1 + k])) {
+            fprintf(stderr, "stance fd: %s: time %.10g (row %d): %s is not finite\n",
+                    file, row[0], r + 1, t->label[1 + k]);
+            return -1;
+        }
+    }
+    return 0;
+}
+
 int cmd_fd(int argc, char **argv)
 {
     const char *pos[2];
-    int i;
-    char err[STANCE_ERR_MAX];
-    stance_model *m = NULL;
+    char err[STANCE_ERR_MAX], name[STANCE_NAME_MAX + 32];
+    stance_model *m;
     stance_data *d = NULL;
     stance_table st;
-    int cval[STANCE_MAX_COORD], cspd[STANCE_MAX_COORD], cfrc[STANCE_MAX_COORD];
-    double q0[STANCE_MAX_COORD], qd0[STANCE_MAX_COORD];
-    char **label = NULL;
-    char *labelbuf = NULL;
-    double *out = NULL;
-    int ncol_out, r, c, k, nused = 0, status = STANCE_EXIT_INPUT;
-    char name[STANCE_NAME_MAX + 32];
+    fd_table out;
+    fd_input in;
+    int r, status = STANCE_EXIT_INPUT;
 
     memset(&st, 0, sizeof st);
-    {
-        int rc = stance_cli_two_args(argc, argv, "stance fd", "MODEL_DIR and STATES_FILE", usage, pos);
-        if (rc >= 0) return rc;
-    }
-
+    memset(&out, 0, sizeof out);
+    r = stance_cli_two_args(argc, argv, "stance fd", "MODEL_DIR and STATES_FILE", usage, pos);
+    if (r >= 0) return r;
     m = stance_model_load(pos[0], err, sizeof err);
     if (!m) {
         fprintf(stderr, "stance fd: %s\n", err);
@@ -91,85 +184,27 @@ int cmd_fd(int argc, char **argv)
     d = calloc(1, sizeof *d);
     if (!d) { fprintf(stderr, "stance fd: out of memory\n"); goto done; }
     stance_data_init(m, d);
-    memcpy(q0, d->q, sizeof q0);
-    memcpy(qd0, d->qd, sizeof qd0);
-
-    for (c = 0; c < m->ncoord; c++) {
-        const char *cn = m->coord_name[c];
-        snprintf(name, sizeof name, "%s_u", cn);
-        cspd[c] = col_exact(&st, name);
-        if (cspd[c] < 0) cspd[c] = col_path(&st, cn, "speed");
-        snprintf(name, sizeof name, "%s_force", cn);
-        cfrc[c] = col_exact(&st, name);
-        cval[c] = col_exact(&st, cn);
-        if (cval[c] < 0) cval[c] = col_path(&st, cn, "value");
-        if (m->coord_dof[c] < 0) {
-            if (cval[c] >= 0 || cspd[c] >= 0 || cfrc[c] >= 0)
-                fprintf(stderr, "stance fd: %s: coordinate '%s' is locked in the model; "
-                        "its columns are ignored (held at %.10g)\n", pos[1], cn,
-                        m->coord_lock_value[c]);
-            cval[c] = cspd[c] = cfrc[c] = -1;
-            continue;
-        }
-        nused += (cval[c] >= 0) + (cspd[c] >= 0) + (cfrc[c] >= 0);
-    }
-    if (nused == 0)
+    memcpy(in.q0, d->q, sizeof in.q0);
+    memcpy(in.qd0, d->qd, sizeof in.qd0);
+    in.file = pos[1];
+    if (map_columns(m, &st, &in) == 0)
         fprintf(stderr, "stance fd: %s: warning: no column names a free coordinate of "
                 "model '%s' (COORD, COORD_u, COORD_force); every row is the default state\n",
                 pos[1], m->name);
-
-    ncol_out = 1 + m->nq;
-    label = calloc((size_t)ncol_out, sizeof *label);
-    labelbuf = calloc((size_t)ncol_out, sizeof name);
-    out = malloc((size_t)st.nrow * (size_t)ncol_out * sizeof *out);
-    if (!label || !labelbuf || !out) { fprintf(stderr, "stance fd: out of memory\n"); goto done; }
-    for (i = 0; i < ncol_out; i++) label[i] = labelbuf + (size_t)i * sizeof name;
-    strcpy(label[0], "time");
-    for (k = 0; k < m->nq; k++)
-        snprintf(label[1 + k], sizeof name, "%s_dudt", m->coord_name[m->dof_coord[k]]);
-
-    for (r = 0; r < st.nrow; r++) {
-        const double *row = st.data + (size_t)r * (size_t)st.ncol;
-        double *o = out + (size_t)r * (size_t)ncol_out;
-        stance_data_init(m, d);            /* zero tau, fext, warnings */
-        memcpy(d->q, q0, sizeof q0);
-        memcpy(d->qd, qd0, sizeof qd0);
-        for (c = 0; c < m->ncoord; c++) {
-            int dof = m->coord_dof[c];
-            double s = (st.in_degrees && m->coord_type[c] == STANCE_COORD_ROTATIONAL) ? DEG : 1.0;
-            if (dof < 0) continue;
-            if (cval[c] >= 0) d->q[dof] = row[cval[c]] * s;
-            if (cspd[c] >= 0) d->qd[dof] = row[cspd[c]] * s;
-            if (cfrc[c] >= 0) d->tau[dof] = row[cfrc[c]];
-        }
-        stance_limits_apply(m, d->q, d->qd, d->tau);   /* the model's own passive stops */
-        if (stance_aba(m, d)) {
-            fprintf(stderr, "stance fd: %s: time %.10g (row %d): a joint is singular at "
-                    "this pose; the accelerations are undefined\n", pos[1], row[0], r + 1);
-            goto done;
-        }
-        o[0] = row[0];
-        for (k = 0; k < m->nq; k++) {
-            o[1 + k] = d->qdd[k];
-            if (!isfinite(o[1 + k])) {
-                fprintf(stderr, "stance fd: %s: time %.10g (row %d): %s is not finite\n",
-                        pos[1], row[0], r + 1, label[1 + k]);
-                goto done;
-            }
-        }
-    }
-
+    if (fd_table_alloc(m, st.nrow, &out)) { fprintf(stderr, "stance fd: out of memory\n"); goto done; }
+    for (r = 0; r < st.nrow; r++)
+        if (fd_row(m, d, &st, r, &in, &out)) goto done;
     snprintf(name, sizeof name, "%s_forward_dynamics", m->name);
-    if (stance_table_write(stdout, name, 0, ncol_out, (const char *const *)label,
-                           st.nrow, out)) {
+    if (stance_table_write(stdout, name, 0, out.ncol, (const char *const *)out.label,
+                           st.nrow, out.data)) {
         perror("stance fd: writing to stdout");
         goto done;
     }
     status = STANCE_EXIT_OK;
 done:
-    free(out);
-    free(label);
-    free(labelbuf);
+    free(out.data);
+    free(out.label);
+    free(out.labelbuf);
     free(d);
     stance_table_free(&st);
     stance_model_free(m);
