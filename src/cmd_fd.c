@@ -96,33 +96,19 @@ static int map_columns(const stance_model *m, const stance_table *st, fd_input *
 }
 
 /* the output table: time, then COORD_dudt of each degree of freedom */
-typedef struct {
-    int ncol;
-    char **label;
-    char *labelbuf;
-    double *data;              /* nrow x ncol */
-} fd_table;
-
-static int fd_table_alloc(const stance_model *m, int nrow, fd_table *t)
+static int fd_table_alloc(const stance_model *m, int nrow, stance_motion_table *t)
 {
-    const size_t w = STANCE_NAME_MAX + 32;
-    int i, k;
-    t->ncol = 1 + m->nq;
-    t->label = calloc((size_t)t->ncol, sizeof *t->label);
-    t->labelbuf = calloc((size_t)t->ncol, w);
-    t->data = malloc((size_t)nrow * (size_t)t->ncol * sizeof *t->data);
-    if (!t->label || !t->labelbuf || !t->data) return -1;
-    for (i = 0; i < t->ncol; i++) t->label[i] = t->labelbuf + (size_t)i * w;
-    strcpy(t->label[0], "time");
+    int k;
+    if (stance_motion_table_alloc(t, nrow, 1 + m->nq)) return -1;
     for (k = 0; k < m->nq; k++)
-        snprintf(t->label[1 + k], w, "%s_dudt", m->coord_name[m->dof_coord[k]]);
+        snprintf(t->label[1 + k], STANCE_MOTION_LABEL, "%s_dudt", m->coord_name[m->dof_coord[k]]);
     return 0;
 }
 
 /* row r: the default state with the file's values, speeds and forces, the model's
  * passive stops, then ABA's accelerations. 0, or -1 after saying why */
 static int fd_row(const stance_model *m, stance_data *d, const stance_table *st, int r,
-                  const fd_input *in, fd_table *t)
+                  const fd_input *in, stance_motion_table *t)
 {
     const double *row = st->data + (size_t)r * (size_t)st->ncol;
     double *o = t->data + (size_t)r * (size_t)t->ncol;
@@ -164,7 +150,7 @@ int cmd_fd(int argc, char **argv)
     stance_model *m;
     stance_data *d = NULL;
     stance_table st;
-    fd_table out;
+    stance_motion_table out;
     fd_input in;
     int r, status = STANCE_EXIT_INPUT;
 
@@ -195,16 +181,13 @@ int cmd_fd(int argc, char **argv)
     for (r = 0; r < st.nrow; r++)
         if (fd_row(m, d, &st, r, &in, &out)) goto done;
     snprintf(name, sizeof name, "%s_forward_dynamics", m->name);
-    if (stance_table_write(stdout, name, 0, out.ncol, (const char *const *)out.label,
-                           st.nrow, out.data)) {
+    if (stance_motion_table_write(stdout, name, 0, &out)) {
         perror("stance fd: writing to stdout");
         goto done;
     }
     status = STANCE_EXIT_OK;
 done:
-    free(out.data);
-    free(out.label);
-    free(out.labelbuf);
+    stance_motion_table_free(&out);
     free(d);
     stance_table_free(&st);
     stance_model_free(m);

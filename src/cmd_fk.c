@@ -32,27 +32,69 @@ static void usage(FILE *f)
         "exit status: 0 success, 1 bad input or write error, 2 usage error\n");
 }
 
+/* the labels: time, NAME_X NAME_Y NAME_Z NAME_Ox NAME_Oy NAME_Oz per body (ground
+ * first), center_of_mass_X/Y/Z */
+static void fk_labels(const stance_model *m, stance_motion_table *t)
+{
+    static const char *const suf[6] = { "X", "Y", "Z", "Ox", "Oy", "Oz" };
+    int b, i;
+    for (b = 0; b < m->nbody; b++)
+        for (i = 0; i < 6; i++)
+            snprintf(t->label[1 + 6 * b + i], STANCE_MOTION_LABEL, "%s_%s", m->body_name[b], suf[i]);
+    strcpy(t->label[t->ncol - 3], "center_of_mass_X");
+    strcpy(t->label[t->ncol - 2], "center_of_mass_Y");
+    strcpy(t->label[t->ncol - 1], "center_of_mass_Z");
+}
+
+/* row r of the output at the pose of row r of the motion (d->q set, kinematics done):
+ * each body's mass center and X-Y-Z angles, the whole-body mass center. 0, or -1 after
+ * saying which column is not finite */
+static int fk_row(const stance_model *m, stance_data *d, double time, const char *file,
+                  stance_motion_table *t, int r)
+{
+    double *o = t->data + (size_t)r * (size_t)t->ncol, com[3], vcom[3];
+    int b, i;
+    o[0] = time;
+    for (b = 0; b < m->nbody; b++) {
+        double p[3], ang[3];
+        if (b == 0) {        /* ground: its frame is the ground frame */
+            p[0] = m->body_com[0][0]; p[1] = m->body_com[0][1]; p[2] = m->body_com[0][2];
+            ang[0] = ang[1] = ang[2] = 0.0;
+        } else {
+            stance_body_com_pos(m, d, b, p);
+            stance_rot_to_xyz(d->xmat[b], ang);
+        }
+        for (i = 0; i < 3; i++) {
+            o[1 + 6 * b + i] = p[i] + 0.0;              /* + 0.0: no "-0" */
+            o[1 + 6 * b + 3 + i] = ang[i] / DEG + 0.0;
+        }
+    }
+    stance_com(m, d, com, vcom);
+    for (i = 0; i < 3; i++) o[t->ncol - 3 + i] = com[i];
+    for (i = 0; i < t->ncol; i++)
+        if (!isfinite(o[i])) {
+            fprintf(stderr, "stance fk: %s: time %.10g: column %s is not finite\n", file, time,
+                    t->label[i]);
+            return -1;
+        }
+    return 0;
+}
+
 int cmd_fk(int argc, char **argv)
 {
     const char *pos[2];
-    int i;
-    char err[STANCE_ERR_MAX];
-    stance_model *m = NULL;
+    char err[STANCE_ERR_MAX], who[600], name[STANCE_NAME_MAX + 32];
+    stance_model *m;
     stance_data *d = NULL;
     stance_table mot;
+    stance_motion_table out;
     int col[STANCE_MAX_COORD];
-    char **label = NULL;
-    char *labelbuf = NULL;
-    double *out = NULL;
-    int ncol_out, r, b, nused = 0, status = STANCE_EXIT_INPUT;
-    char name[STANCE_NAME_MAX + 32];
+    int r, status = STANCE_EXIT_INPUT;
 
     memset(&mot, 0, sizeof mot);
-    {
-        int rc = stance_cli_two_args(argc, argv, "stance fk", "MODEL_DIR and MOTION_FILE", usage, pos);
-        if (rc >= 0) return rc;
-    }
-
+    memset(&out, 0, sizeof out);
+    r = stance_cli_two_args(argc, argv, "stance fk", "MODEL_DIR and MOTION_FILE", usage, pos);
+    if (r >= 0) return r;
     m = stance_model_load(pos[0], err, sizeof err);
     if (!m) {
         fprintf(stderr, "stance fk: %s\n", err);
@@ -65,76 +107,28 @@ int cmd_fk(int argc, char **argv)
     d = calloc(1, sizeof *d);
     if (!d) { fprintf(stderr, "stance fk: out of memory\n"); goto done; }
     stance_data_init(m, d);
-
-    {
-        char who[600];
-        snprintf(who, sizeof who, "stance fk: %s", pos[1]);
-        nused = stance_motion_columns(m, &mot, col, who);
-    }
-    if (nused == 0)
+    snprintf(who, sizeof who, "stance fk: %s", pos[1]);
+    if (stance_motion_columns(m, &mot, col, who) == 0)
         fprintf(stderr, "stance fk: %s: warning: no column names a free coordinate of "
                 "model '%s'; every row is the default pose\n", pos[1], m->name);
-
-    ncol_out = 1 + 6 * m->nbody + 3;
-    label = calloc((size_t)ncol_out, sizeof *label);
-    labelbuf = calloc((size_t)ncol_out, sizeof name);
-    out = malloc((size_t)mot.nrow * (size_t)ncol_out * sizeof *out);
-    if (!label || !labelbuf || !out) { fprintf(stderr, "stance fk: out of memory\n"); goto done; }
-    for (i = 0; i < ncol_out; i++) label[i] = labelbuf + (size_t)i * sizeof name;
-    strcpy(label[0], "time");
-    for (b = 0; b < m->nbody; b++) {
-        static const char *const suf[6] = { "X", "Y", "Z", "Ox", "Oy", "Oz" };
-        for (i = 0; i < 6; i++)
-            snprintf(label[1 + 6 * b + i], sizeof name, "%s_%s", m->body_name[b], suf[i]);
+    if (stance_motion_table_alloc(&out, mot.nrow, 1 + 6 * m->nbody + 3)) {
+        fprintf(stderr, "stance fk: out of memory\n");
+        goto done;
     }
-    strcpy(label[ncol_out - 3], "center_of_mass_X");
-    strcpy(label[ncol_out - 2], "center_of_mass_Y");
-    strcpy(label[ncol_out - 1], "center_of_mass_Z");
-
+    fk_labels(m, &out);
     for (r = 0; r < mot.nrow; r++) {
-        const double *row = mot.data + (size_t)r * (size_t)mot.ncol;
-        double *o = out + (size_t)r * (size_t)ncol_out;
-        double com[3], vcom[3];
         stance_motion_pose(m, &mot, col, r, d);
         stance_kinematics(m, d);
-        o[0] = row[0];
-        for (b = 0; b < m->nbody; b++) {
-            double p[3], ang[3];
-            if (b == 0) {        /* ground: its frame is the ground frame */
-                p[0] = m->body_com[0][0]; p[1] = m->body_com[0][1]; p[2] = m->body_com[0][2];
-                ang[0] = ang[1] = ang[2] = 0.0;
-            } else {
-                stance_body_com_pos(m, d, b, p);
-                stance_rot_to_xyz(d->xmat[b], ang);
-            }
-            for (i = 0; i < 3; i++) {
-                o[1 + 6 * b + i] = p[i] + 0.0;              /* + 0.0: no "-0" */
-                o[1 + 6 * b + 3 + i] = ang[i] / DEG + 0.0;
-            }
-        }
-        stance_com(m, d, com, vcom);
-        o[ncol_out - 3] = com[0];
-        o[ncol_out - 2] = com[1];
-        o[ncol_out - 1] = com[2];
-        for (i = 0; i < ncol_out; i++)
-            if (!isfinite(o[i])) {
-                fprintf(stderr, "stance fk: %s: time %.10g: column %s is not finite\n",
-                        pos[1], row[0], label[i]);
-                goto done;
-            }
+        if (fk_row(m, d, mot.data[(size_t)r * (size_t)mot.ncol], pos[1], &out, r)) goto done;
     }
-
     snprintf(name, sizeof name, "%s_BodyKinematics_pos_global", m->name);
-    if (stance_table_write(stdout, name, 1, ncol_out, (const char *const *)label,
-                           mot.nrow, out)) {
+    if (stance_motion_table_write(stdout, name, 1, &out)) {
         perror("stance fk: writing to stdout");
         goto done;
     }
     status = STANCE_EXIT_OK;
 done:
-    free(out);
-    free(label);
-    free(labelbuf);
+    stance_motion_table_free(&out);
     free(d);
     stance_table_free(&mot);
     stance_model_free(m);

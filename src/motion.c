@@ -2,6 +2,7 @@
 #include "motion.h"
 
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 static const double DEG = 3.14159265358979323846 / 180.0;
@@ -95,4 +96,32 @@ int stance_cli_two_args(int argc, char **argv, const char *who, const char *what
         return 2;
     }
     return -1;
+}
+
+int stance_motion_table_alloc(stance_motion_table *t, int nrow, int ncol)
+{
+    int i;
+    t->nrow = nrow;
+    t->ncol = ncol;
+    t->data = calloc((size_t)nrow * (size_t)ncol, sizeof *t->data);
+    t->label = calloc((size_t)ncol, sizeof *t->label);
+    t->labelbuf = calloc((size_t)ncol, STANCE_MOTION_LABEL);
+    if (!t->data || !t->label || !t->labelbuf) return -1;
+    for (i = 0; i < ncol; i++) t->label[i] = t->labelbuf + (size_t)i * STANCE_MOTION_LABEL;
+    if (ncol > 0) strcpy(t->label[0], "time");
+    return 0;
+}
+
+void stance_motion_table_free(stance_motion_table *t)
+{
+    free(t->data);
+    free(t->label);
+    free(t->labelbuf);
+}
+
+int stance_motion_table_write(FILE *f, const char *name, int in_degrees,
+                              const stance_motion_table *t)
+{
+    return stance_table_write(f, name, in_degrees, t->ncol, (const char *const *)t->label,
+                              t->nrow, t->data);
 }

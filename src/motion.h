@@ -20,6 +20,23 @@ int stance_motion_columns(const stance_model *m, const stance_table *t, int *col
 void stance_motion_pose(const stance_model *m, const stance_table *t, const int *col,
                         int r, stance_data *d);
 
+/* The table such a command writes: nrow x ncol numbers, label[0] = "time", each label
+ * STANCE_MOTION_LABEL bytes of labelbuf */
+#define STANCE_MOTION_LABEL (STANCE_NAME_MAX + 32)
+typedef struct {
+    int nrow, ncol;
+    double *data;
+    char **label;
+    char *labelbuf;
+} stance_motion_table;
+
+/* 0, or -1 out of memory (free it either way) */
+int stance_motion_table_alloc(stance_motion_table *t, int nrow, int ncol);
+void stance_motion_table_free(stance_motion_table *t);
+/* as stance_table_write; 0 or -1 */
+int stance_motion_table_write(FILE *f, const char *name, int in_degrees,
+                              const stance_motion_table *t);
+
 /* Arguments of a command that takes exactly two file arguments and no options
  * (`stance fk`, `stance fd`): --help / -h prints usage on stdout, `--` ends options.
  * Returns -1 with pos[0], pos[1] set when the command should go on, else the exit
