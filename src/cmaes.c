@@ -608,24 +608,12 @@ static int check_stop(stance_cmaes *es, const double *f)
     return stop;
 }
 
-int stance_cmaes_tell(stance_cmaes *es, const double *f)
+/* rank the candidates (insertion sort on (cost, index)) into es->order; count the
+ * generation, keep the best-ever and the history of the generations' best */
+static void rank_candidates(stance_cmaes *es, const double *f)
 {
-    int n, lam, mu, i, j, k, hsig;
-    double *yw, *zw, *bz, *wo, csn, ccn, nps, c1a, decay, fbest;
-    int *ord;
-
-    if (!es || !f) return STANCE_CMAES_ERR_ARG;
-    if (!es->asked) return STANCE_CMAES_ERR_ORDER;
-    n = es->n;
-    lam = es->lambda;
-    mu = es->mu;
-    ord = es->order;
-    yw = es->work;
-    zw = yw + n;
-    bz = zw + n;
-    wo = bz + n;   /* lambda */
-
-    /* rank the candidates (insertion sort on (cost, index)) */
+    int *ord = es->order, lam = es->lambda, j, k;
+    double fbest;
     for (k = 0; k < lam; k++) ord[k] = k;
     for (k = 1; k < lam; k++) {
         int c = ord[k];
@@ -639,24 +627,32 @@ int stance_cmaes_tell(stance_cmaes *es, const double *f)
     fbest = f[ord[0]];
     if (fbest < es->best_f) {
         es->best_f = fbest;
-        to_box(es, es->xg + (size_t)ord[0] * n, es->best_x);
+        to_box(es, es->xg + (size_t)ord[0] * es->n, es->best_x);
     }
     es->hist[(es->gen - 1) % es->hist_len] = fbest;
     if (es->hist_count < es->hist_len) es->hist_count++;
+}
 
-    /* recombination: y_w and z_w over the mu best; m <- m + sigma y_w (c_m = 1) */
+/* recombination: y_w and z_w over the mu best; m <- m + sigma y_w (c_m = 1) */
+static void recombine(stance_cmaes *es, double *yw, double *zw)
+{
+    int n = es->n, i, k;
     for (i = 0; i < n; i++) yw[i] = zw[i] = 0.0;
-    for (k = 0; k < mu; k++) {
-        const double *y = es->y + (size_t)ord[k] * n, *z = es->z + (size_t)ord[k] * n;
+    for (k = 0; k < es->mu; k++) {
+        const double *y = es->y + (size_t)es->order[k] * n, *z = es->z + (size_t)es->order[k] * n;
         double wk = es->w[k];
         for (i = 0; i < n; i++) { yw[i] += wk * y[i]; zw[i] += wk * z[i]; }
     }
     for (i = 0; i < n; i++) es->mean[i] += es->sigma * yw[i];
+}
 
-    /* step-size path: p_s <- (1 - c_s) p_s + sqrt(c_s (2 - c_s) mu_eff) C^-1/2 y_w, where
-     * C^-1/2 y_w = B z_w for the B, D the candidates were sampled with */
-    csn = sqrt(es->cs * (2.0 - es->cs) * es->mueff);
-    nps = 0.0;
+/* step-size path: p_s <- (1 - c_s) p_s + sqrt(c_s (2 - c_s) mu_eff) C^-1/2 y_w, where
+ * C^-1/2 y_w = B z_w for the B, D the candidates were sampled with; |p_s| returned
+ * (bz: n scratch) */
+static double update_step_path(stance_cmaes *es, const double *zw, double *bz)
+{
+    int n = es->n, i, j;
+    double csn = sqrt(es->cs * (2.0 - es->cs) * es->mueff), nps = 0.0;
     for (i = 0; i < n; i++) {
         const double *Bi = es->B + (size_t)i * n;
         double acc = 0.0;
@@ -667,36 +663,39 @@ int stance_cmaes_tell(stance_cmaes *es, const double *f)
         es->ps[i] = (1.0 - es->cs) * es->ps[i] + csn * bz[i];
         nps += es->ps[i] * es->ps[i];
     }
-    nps = sqrt(nps);
+    return sqrt(nps);
+}
 
-    /* covariance path with the stall indicator h_sigma */
-    hsig = nps / sqrt(1.0 - pow(1.0 - es->cs, 2.0 * (double)es->gen))
-           < (1.4 + 2.0 / (n + 1.0)) * es->chin;
-    ccn = sqrt(es->cc * (2.0 - es->cc) * es->mueff);
-    for (i = 0; i < n; i++) es->pc[i] = (1.0 - es->cc) * es->pc[i] + (hsig ? ccn * yw[i] : 0.0);
-
-    /* weights of the rank-mu update: negative ones scaled by n / |C^-1/2 y|^2 = n / |z|^2 */
-    for (k = 0; k < lam; k++) {
+/* weights of the rank-mu update into wo: negative ones scaled by n / |C^-1/2 y|^2 =
+ * n / |z|^2 */
+static void active_weights(const stance_cmaes *es, double *wo)
+{
+    int n = es->n, i, k;
+    for (k = 0; k < es->lambda; k++) {
         double wk = es->w[k];
         if (wk < 0.0) {
-            const double *z = es->z + (size_t)ord[k] * n;
+            const double *z = es->z + (size_t)es->order[k] * n;
             double zz = 0.0;
             for (i = 0; i < n; i++) zz += z[i] * z[i];
             wk = zz > 0.0 ? wk * n / zz : 0.0;
         }
         wo[k] = wk;
     }
+}
 
-    /* C <- (1 + c1 delta(h) - c1 - cmu sum w) C + c1 pc pc^T + cmu sum w°_k y_k y_k^T */
-    c1a = es->c1 * (hsig ? 0.0 : es->cc * (2.0 - es->cc));
-    decay = 1.0 + c1a - es->c1 - es->cmu * es->wsum;
+/* C <- (1 + c1 delta(h) - c1 - cmu sum w) C + c1 pc pc^T + cmu sum w°_k y_k y_k^T */
+static void update_covariance(stance_cmaes *es, int hsig, const double *wo)
+{
+    int n = es->n, i, j, k;
+    double c1a = es->c1 * (hsig ? 0.0 : es->cc * (2.0 - es->cc));
+    double decay = 1.0 + c1a - es->c1 - es->cmu * es->wsum;
     for (i = 0; i < n; i++) {
         for (j = i; j < n; j++) {
             double acc = 0.0, v;
-            for (k = 0; k < lam; k++) {
+            for (k = 0; k < es->lambda; k++) {
                 const double *y;
                 if (wo[k] == 0.0) continue;
-                y = es->y + (size_t)ord[k] * n;
+                y = es->y + (size_t)es->order[k] * n;
                 acc += wo[k] * y[i] * y[j];
             }
             v = decay * es->C[(size_t)i * n + j] + es->c1 * es->pc[i] * es->pc[j]
@@ -704,16 +703,40 @@ int stance_cmaes_tell(stance_cmaes *es, const double *f)
             es->C[(size_t)i * n + j] = es->C[(size_t)j * n + i] = v;
         }
     }
+}
+
+int stance_cmaes_tell(stance_cmaes *es, const double *f)
+{
+    int n, lam, i, hsig;
+    double *yw, *zw, *bz, *wo, ccn, nps;
+
+    if (!es || !f) return STANCE_CMAES_ERR_ARG;
+    if (!es->asked) return STANCE_CMAES_ERR_ORDER;
+    n = es->n;
+    lam = es->lambda;
+    yw = es->work;
+    zw = yw + n;
+    bz = zw + n;
+    wo = bz + n;   /* lambda */
+
+    rank_candidates(es, f);
+    recombine(es, yw, zw);
+    nps = update_step_path(es, zw, bz);
+    /* covariance path with the stall indicator h_sigma */
+    hsig = nps / sqrt(1.0 - pow(1.0 - es->cs, 2.0 * (double)es->gen))
+           < (1.4 + 2.0 / (n + 1.0)) * es->chin;
+    ccn = sqrt(es->cc * (2.0 - es->cc) * es->mueff);
+    for (i = 0; i < n; i++) es->pc[i] = (1.0 - es->cc) * es->pc[i] + (hsig ? ccn * yw[i] : 0.0);
+    active_weights(es, wo);
+    update_covariance(es, hsig, wo);
 
     /* cumulative step-size adaptation */
     es->sigma *= exp(es->cs / es->ds * (nps / es->chin - 1.0));
-
     /* flat fitness: escape by enlarging sigma */
     {
         int q = (int)ceil(0.7 * lam) - 1;
-        if (q > 0 && f[ord[0]] == f[ord[q]]) es->sigma *= exp(0.2 + es->cs / es->ds);
+        if (q > 0 && f[es->order[0]] == f[es->order[q]]) es->sigma *= exp(0.2 + es->cs / es->ds);
     }
-
     /* lazy eigendecomposition */
     if ((double)(es->evals - es->eigen_evals) > es->eigen_gap) {
         es->eigen_evals = es->evals;
