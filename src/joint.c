@@ -105,23 +105,34 @@ static void child_in_parent(const stance_model *m, int b, const double RJ[9],
     for (i = 0; i < 3; i++) p[i] = m->jnt_parent_pos[b][i] + t[i];
 }
 
-/* a motion in the child joint frame carried to the child body (E = R_C, r = -R_C^T p_C) */
-static void to_child_body(const stance_model *m, int b, const double col[6], double out[6])
+/* the child joint frame in the child body: E = R_C, r = -R_C^T p_C (computed once per
+ * call, shared by the motion subspace and the velocity product) */
+typedef struct {
+    const double *E;
+    double r[3];
+    int trivial;                 /* E = I, r = 0: motions carry over unchanged */
+} child_frame;
+
+static void child_frame_of(const stance_model *m, int b, child_frame *F)
 {
-    const double *RC = m->jnt_child_rot[b];
-    double rC[3];
     int i;
-    if (m->jnt_child_trivial[b]) {
-        memcpy(out, col, 6 * sizeof *col);
-        return;
-    }
-    m3_tmulv(RC, m->jnt_child_pos[b], rC);
-    for (i = 0; i < 3; i++) rC[i] = -rC[i];
-    sp_xform_motion(RC, rC, col, out);
+    F->E = m->jnt_child_rot[b];
+    F->trivial = m->jnt_child_trivial[b];
+    if (F->trivial) return;
+    m3_tmulv(F->E, m->jnt_child_pos[b], F->r);
+    for (i = 0; i < 3; i++) F->r[i] = -F->r[i];
+}
+
+/* a motion in the child joint frame carried to the child body */
+static void to_child_body(const child_frame *F, const double col[6], double out[6])
+{
+    if (F->trivial) memcpy(out, col, 6 * sizeof *col);
+    else sp_xform_motion(F->E, F->r, col, out);
 }
 
 /* motion subspace: the column of each free coordinate of the joint, child body frame */
-static void motion_subspace(const stance_model *m, int b, const axis_state *A, double (*S)[6])
+static void motion_subspace(const stance_model *m, int b, const axis_state *A,
+                            const child_frame *F, double (*S)[6])
 {
     const double (*ax)[3] = m->jnt_axis[b];
     int nd = m->jnt_ndof[b], i, j, k;
@@ -136,7 +147,7 @@ static void motion_subspace(const stance_model *m, int b, const axis_state *A, d
                 for (i = 0; i < 3; i++) v[i] += A->d1[k] * ax[k][i];
         m3_tmulv(A->RJ, w, col);
         m3_tmulv(A->RJ, v, col + 3);
-        to_child_body(m, b, col, S[j]);
+        to_child_body(F, col, S[j]);
     }
 }
 
@@ -146,6 +157,7 @@ void stance_joint_eval(const stance_model *m, int b, const double *coord_q,
 {
     const double (*ax)[3] = m->jnt_axis[b];
     axis_state A;
+    child_frame F;
     double pJ[3] = { 0, 0, 0 }, pd[3] = { 0, 0, 0 }, pdd[3] = { 0, 0, 0 };
     double wp[3] = { 0, 0, 0 }, wdp[3] = { 0, 0, 0 };
     int k, i;
@@ -161,7 +173,8 @@ void stance_joint_eval(const stance_model *m, int b, const double *coord_q,
             pdd[i] += A.d2[k] * A.rate[k] * A.rate[k] * ax[k][i];
         }
     child_in_parent(m, b, A.RJ, pJ, R, p);
-    if (S) motion_subspace(m, b, &A, S);
+    if (S || cJ) child_frame_of(m, b, &F);
+    if (S) motion_subspace(m, b, &A, &F, S);
     /* velocity product, child joint frame: [RJ^T ω̇; -ω_c × v_c + RJ^T p̈] */
     if (cJ) {
         double wc[3], vc[3], col[6], t[3];
@@ -171,6 +184,6 @@ void stance_joint_eval(const stance_model *m, int b, const double *coord_q,
         m3_tmulv(A.RJ, pdd, col + 3);
         v3_cross(wc, vc, t);
         for (i = 0; i < 3; i++) col[3 + i] -= t[i];
-        to_child_body(m, b, col, cJ);
+        to_child_body(&F, col, cJ);
     }
 }
