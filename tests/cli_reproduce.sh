@@ -169,8 +169,8 @@ if [ -f "$P40/setup.txt" ]; then
     # paper's model 90); and "even if the body stiffness changes, the trends of the
     # muscle responses remain unchanged": per muscle, the resultant directions of all
     # u_ff within 30 deg of each other (ours: within 26 from 2.01 to 6.39). At 1.00,
-    # where 3 of 12 directions fall (after the 70-270 ms window of these measures), ESP's
-    # resultant turns to 37 deg, towards the human 30: ESP is asserted forward and the
+    # where 2 of 12 directions fall (after the 70-270 ms window of these measures), ESP's
+    # resultant turns to 31.6 deg, towards the human 30: ESP is asserted forward and the
     # 30 deg spread from 2.01 up, and between 30 and 90 deg (the human's and the paper's
     # model's maxima) at every u_ff
     awk -F, 'NR > 1 { n++
