@@ -18,6 +18,8 @@
 # so swapping right and left muscles (stance_controller_mirror) leaves it unchanged;
 # tests/test_search.c checks that runs at deg and 180 - deg with one controller give
 # mirrored activations (muscle i <-> its other-side twin) to 1e-6.
+# A run whose record.txt has no final stop reason (interrupted, running) is merged as
+# it stands, with a warning that says whether its checkpoint.bin is there to resume it.
 #
 # usage: sh scripts/merge_study.sh ROOT [DEST]     (DEST default params/study)
 set -e
@@ -44,8 +46,13 @@ for u in "$root"/*/; do
         d=${d%/}
         deg=$(basename "$d")
         [ -f "$d/best.txt" ] || { echo "merge_study.sh: $d: no best.txt (not started?), skipped" >&2; continue; }
-        grep -q '^stop_reason \(max-iter\|converged\|cmaes\|stood\)' "$d/record.txt" 2>/dev/null \
-            || echo "merge_study.sh: warning: $d has not finished ($(val stop_reason "$d/record.txt"))" >&2
+        # an unfinished run (interrupted, running) is merged as it stands; whether it can
+        # go on depends on its checkpoint, which a finished study removes
+        if ! grep -q '^stop_reason \(max-iter\|converged\|cmaes\|stood\)' "$d/record.txt" 2>/dev/null; then
+            if [ -f "$d/checkpoint.bin" ]; then more="its checkpoint.bin is there: --resume continues it"
+            else more="no checkpoint.bin: it cannot be resumed, its best is final"; fi
+            echo "merge_study.sh: warning: $d has not finished ($(val stop_reason "$d/record.txt"); $more)" >&2
+        fi
         o="$dest/$name/$deg"
         mkdir -p "$o"
         for f in best.txt groups.txt history.tsv record.txt; do cp "$d/$f" "$o/$f"; done

@@ -177,6 +177,17 @@ cmp -s "$T/root/u1/300/best.txt" "$T/merged/u1/240/best.txt" && grep -q "^mirror
     && [ ! -e "$T/merged/u1/240/record.txt" ] && ok || bad "merge_study: 240 is the mirror of 300"
 cmp -s "$T/root/setup.txt" "$T/merged/setup.txt" && ok || bad "merge_study: setup.txt copied"
 [ "$(awk -F '\t' '$1 == 270 { print $2, $3, $4 }' "$T/merged/u1/index.tsv")" = "optimized 5 1" ] && ok || bad "merge_study: index.tsv ($(cat "$T/merged/u1/index.tsv"))"
+# an interrupted run merges with a warning that says whether its checkpoint can resume it
+sed -i 's/^stop_reason .*/stop_reason interrupted (rerun with --resume)/' "$T/root/u1/270/record.txt"
+sh scripts/merge_study.sh "$T/root" "$T/merged" 2>"$T/o"; rc=$?
+[ $rc -eq 0 ] && grep -q "u1/270 has not finished (interrupted (rerun with --resume); no checkpoint.bin: it cannot be resumed" "$T/o" \
+    && ! grep -q "u1/300" "$T/o" && ok || bad "merge_study: interrupted without a checkpoint: a warning saying so (exit $rc, $(cat "$T/o"))"
+: > "$T/root/u1/270/checkpoint.bin"
+sh scripts/merge_study.sh "$T/root" "$T/merged" 2>"$T/o"; rc=$?
+[ $rc -eq 0 ] && grep -q "u1/270 has not finished (.*; its checkpoint.bin is there: --resume continues it)" "$T/o" \
+    && ok || bad "merge_study: interrupted with a checkpoint: a warning saying so (exit $rc, $(cat "$T/o"))"
+rm -f "$T/root/u1/270/checkpoint.bin"
+sed -i 's/^stop_reason .*/stop_reason max-iter/' "$T/root/u1/270/record.txt"
 
 # ---- scripts/study_jobs.sh --start-from: the next u_ff starts, direction by direction,
 # from a finished one's best (u1 above), through a snapshot that a resume keeps
