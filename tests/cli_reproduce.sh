@@ -190,7 +190,8 @@ if [ -f "$P40/setup.txt" ]; then
     # more than 2 times that of 270-330 deg (ours: 4.9-7.0 against 0.6-1.2 from 2.98
     # up, 4.1-8.6 times; 4.35 against 1.95 at 2.01, 2.2 times); and down to
     # ||u_ff||^2 2.01 the only directions that fall at all are forward ones (30-150 deg;
-    # at 1.00 backward ones fall too: params/study/README.md)
+    # since session 14 none falls there; at 1.00, below the bound, only 60/120 fall,
+    # after the paper's 1500 generations: params/study/README.md)
     awk -F, 'NR > 1 && $6 == 1 { if ($3 >= 270) { b[$1] += $10; nb[$1]++ } else if ($3 >= 30 && $3 <= 90) { f[$1] += $10; nf[$1]++ } }
         NR > 1 && $2 >= 2 && $6 != 1 && !($3 >= 30 && $3 <= 150) { bad = 1 }
         END { for (u in nb) { if (nb[u] != 3 || nf[u] != 3) continue; n++; if (!(f[u] / 3 > 2 * b[u] / 3)) bad = 1 }
