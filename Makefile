@@ -2,17 +2,22 @@
 CC      ?= gcc
 CFLAGS  ?= -O2
 WARN     = -std=c99 -Wall -Wextra -pedantic -Werror -D_POSIX_C_SOURCE=200809L
-INC      = -Iinclude
+INC      = -Iinclude -Isrc
 LDLIBS   = -lm -lpthread
 SAN      = -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
 
-# every src/*.c except the CLI entry point is library code shared by the binary and the tests
-LIB_SRC  = $(filter-out src/main.c,$(wildcard src/*.c))
+# the layers of src/, bottom up (src/README.md): a file includes only its own layer's
+# headers and those of layers before it (tests/cli_layers.sh checks it)
+LAYERS   = base math io integrate model dynamics muscle contact control sim analysis \
+           search evaluate import cli
+# every src/LAYER/*.c except the CLI entry point is library code shared by the binary
+# and the tests
+LIB_SRC  = $(filter-out src/cli/main.c,$(foreach l,$(LAYERS),$(wildcard src/$(l)/*.c)))
 LIB_OBJ  = $(LIB_SRC:src/%.c=build/rel/%.o)
 SAN_OBJ  = $(LIB_SRC:src/%.c=build/san/%.o)
 TESTS    = $(basename $(notdir $(wildcard tests/test_*.c)))
 BENCHES  = $(basename $(notdir $(wildcard tests/bench_*.c)))
-HDR      = $(wildcard include/stance/*.h) $(wildcard src/*.h) tests/check.h
+HDR      = $(wildcard include/stance/*.h include/stance/*/*.h src/*/*.h) $(wildcard tests/*.h)
 
 REF     ?= ../shared/ref/opensim-models/gait2392_millard2012muscle.osim
 
@@ -21,16 +26,16 @@ REF     ?= ../shared/ref/opensim-models/gait2392_millard2012muscle.osim
 .SECONDARY:
 all: bin/stance
 
-bin/stance: build/rel/main.o $(LIB_OBJ)
+bin/stance: build/rel/cli/main.o $(LIB_OBJ)
 	@mkdir -p bin
 	$(CC) $(CFLAGS) -static -o $@ $^ $(LDLIBS)
 
 build/rel/%.o: src/%.c $(HDR)
-	@mkdir -p build/rel
+	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $(WARN) $(INC) -c -o $@ $<
 
 build/san/%.o: src/%.c $(HDR)
-	@mkdir -p build/san
+	@mkdir -p $(@D)
 	$(CC) -O1 -g $(SAN) $(WARN) $(INC) -c -o $@ $<
 
 build/rel/test_%: tests/test_%.c $(LIB_OBJ) $(HDR)
@@ -68,7 +73,7 @@ check-valgrind: build/rel/stance-dyn
 	valgrind -q --error-exitcode=1 --leak-check=full ./build/rel/stance-dyn fk params/model/gait2392_70 params/motion/stand_and_squat.mot >/dev/null
 	@echo "check-valgrind: no errors"
 
-build/rel/stance-dyn: build/rel/main.o $(LIB_OBJ)
+build/rel/stance-dyn: build/rel/cli/main.o $(LIB_OBJ)
 	$(CC) $(CFLAGS) -o $@ $^ $(LDLIBS)
 
 clean:

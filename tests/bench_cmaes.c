@@ -9,7 +9,7 @@
 #include <string.h>
 #include <time.h>
 
-#include "stance/cmaes.h"
+#include "stance/search/cmaes.h"
 
 #define N 22
 #define LAM 18

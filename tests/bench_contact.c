@@ -7,7 +7,7 @@
 #include <string.h>
 #include <time.h>
 
-#include "stance/contact.h"
+#include "stance/contact/contact.h"
 
 #define RUNS  7
 #define CALLS 20000

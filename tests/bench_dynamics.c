@@ -5,7 +5,7 @@
 #include <string.h>
 #include <time.h>
 
-#include "stance/dynamics.h"
+#include "stance/dynamics/dynamics.h"
 
 #define MODEL70 "params/model/gait2392_70"
 

@@ -7,8 +7,8 @@
 #include <string.h>
 #include <time.h>
 
-#include "stance/delay.h"
-#include "stance/integrator.h"
+#include "stance/control/delay.h"
+#include "stance/integrate/integrator.h"
 
 #define N 200
 

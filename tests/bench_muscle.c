@@ -8,7 +8,7 @@
 #include <time.h>
 #include <math.h>
 
-#include "stance/muscle.h"
+#include "stance/muscle/muscle.h"
 
 #define MODEL70 "params/model/gait2392_70"
 #define NMUS 70

@@ -6,8 +6,8 @@
 #include <string.h>
 #include <time.h>
 
-#include "stance/muscle.h"
-#include "stance/path.h"
+#include "stance/muscle/muscle.h"
+#include "stance/muscle/path.h"
 
 #define MODEL70 "params/model/gait2392_70"
 

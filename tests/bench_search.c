@@ -14,8 +14,8 @@
 #include <string.h>
 #include <time.h>
 
-#include "stance/cmaes.h"
-#include "stance/search.h"
+#include "stance/search/cmaes.h"
+#include "stance/search/search.h"
 
 #define LAM 18
 #define REPS 5

@@ -13,14 +13,14 @@
 #include <sys/stat.h>
 #include <time.h>
 
-#include "stance/contact.h"
-#include "stance/controller.h"
-#include "stance/muscle.h"
-#include "stance/path.h"
-#include "stance/perturb.h"
-#include "stance/posture.h"
-#include "stance/sim.h"
-#include "stance/stiff.h"
+#include "stance/contact/contact.h"
+#include "stance/control/controller.h"
+#include "stance/muscle/muscle.h"
+#include "stance/muscle/path.h"
+#include "stance/sim/perturb.h"
+#include "stance/sim/posture.h"
+#include "stance/sim/sim.h"
+#include "stance/sim/stiff.h"
 
 #define RUNS 7
 #define MIN_RUN_S 0.02     /* each timed run lasts at least this long */

@@ -1,12 +1,12 @@
-/* Benchmark of the growth-rate analysis (src/stability.c) against an ordinary run of the
+/* Benchmark of the growth-rate analysis (src/analysis/stability.c) against an ordinary run of the
  * same length: the knee-limit study's uniform gains (kp 3, kd 0.3) with the balanced
  * u_ff ||u_ff||^2 = 2.01, unperturbed, at zero delay and at 40 + 40 ms; one core. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "stance/search.h"
-#include "stance/stability.h"
+#include "stance/search/search.h"
+#include "stance/analysis/stability.h"
 
 int main(void)
 {

@@ -119,7 +119,7 @@ O3=$T/out3
 [ -s "$O3/table1.txt" ] && [ -s "$O3/table1.csv" ] && grep -q "^Table 1" "$T/stdout3" && ok || bad "Table 1 written and printed"
 awk -F, '$1 == "ESP" && $2 == "zz_low" { found = 1; if ($4 < 0.999999999) bad = 1 } END { exit bad || !found }' "$O3/fig6b.csv" && ok || bad "ESP similarity 1 where the experimental vector is the simulated one"
 awk -F, 'NR > 1 { if ($4 == "" || $4 < -1 || $4 > 1) bad = 1 } END { exit bad }' "$O3/fig6b.csv" && ok || bad "every similarity in [-1, 1]"
-# the random row: mean 0 and s.d. 1/sqrt(12) = 0.2887 (closed form, include/stance/evaluate.h)
+# the random row: mean 0 and s.d. 1/sqrt(12) = 0.2887 (closed form, include/stance/evaluate/evaluate.h)
 awk -F, '$1 == "random_mean" { for (i = 2; i <= 7; i++) if ($i > 0.005 || $i < -0.005) bad = 1; n++ }
          $1 == "random_sd" { for (i = 2; i <= 7; i++) if ($i > 0.2917 || $i < 0.2857) bad = 1; n++ }
          $1 == "cumulative_distribution" { for (i = 2; i <= 7; i++) if ($i == "" || $i < 0 || $i > 1) bad = 1; n++ }

@@ -9,7 +9,7 @@
 cd "$(dirname "$0")/.." || exit 2
 CC=${CC:-gcc}
 B=build/fuzz-replay
-WARN="-std=c99 -Wall -Wextra -pedantic -Werror -D_POSIX_C_SOURCE=200809L -Iinclude"
+WARN="-std=c99 -Wall -Wextra -pedantic -Werror -D_POSIX_C_SOURCE=200809L -Iinclude -Isrc"
 SAN="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
@@ -26,10 +26,10 @@ for src in tests/fuzz/fuzz_*.c; do
     [ "$n" -gt 0 ] && ok || bad "fuzz_$t: no committed corpus in $corpus"
     for kind in rel san; do
         objs=""
-        for s in src/*.c; do
-            o=build/$kind/$(basename "$s" .c).o
+        for s in src/*/*.c; do
+            o=build/$kind/$(printf %s "${s#src/}" | sed "s/\.c$/.o/")
             case $o in */main.o) continue ;; esac
-            [ "$t" = checkpoint ] && case $o in */search.o) continue ;; esac
+            [ "$t" = checkpoint ] && case $o in */search/search.o) continue ;; esac
             objs="$objs $o"
         done
         flags="-O1"

@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "stance/model.h"
+#include "stance/model/model.h"
 
 static inline int fx_func(stance_model *m, const char *name, int type, double a, double b)
 {

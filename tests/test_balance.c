@@ -1,4 +1,4 @@
-/* Static balance (src/balance.c): the QP against a closed form, a brute-force grid and
+/* Static balance (src/analysis/balance.c): the QP against a closed form, a brute-force grid and
  * its optimality conditions; the balancing u_ff of the paper's model against the
  * forward dynamics of the simulator (ABA, contact, muscle evaluation: a different code
  * path from the solver's inverse dynamics and equilibrium solves). */
@@ -6,10 +6,10 @@
 #include <string.h>
 
 #include "check.h"
-#include "stance/balance.h"
-#include "stance/controller.h"
-#include "stance/limit.h"
-#include "stance/sim.h"
+#include "stance/analysis/balance.h"
+#include "stance/control/controller.h"
+#include "stance/model/limit.h"
+#include "stance/sim/sim.h"
 
 #define MODEL70 "params/model/gait2392_70"
 

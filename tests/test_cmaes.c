@@ -1,4 +1,4 @@
-/* Tests of the embedded CMA-ES (src/cmaes.c): convergence and evaluation counts on the
+/* Tests of the embedded CMA-ES (src/search/cmaes.c): convergence and evaluation counts on the
  * 22-dimensional sphere, ellipsoid and Rosenbrock functions against pycma / python
  * cmaes, determinism, tell-order independence, checkpoints, bounds, the eigensolver,
  * the termination criteria and argument checking. */
@@ -9,7 +9,7 @@
 #include <string.h>
 
 #include "check.h"
-#include "stance/cmaes.h"
+#include "stance/search/cmaes.h"
 
 #define N 22
 #define LAM 18

@@ -1,4 +1,4 @@
-/* stance tests — foot–floor contact (src/contact.c) against independent computations:
+/* stance tests — foot–floor contact (src/contact/contact.c) against independent computations:
  * closed-form single faces, a box settling under gravity with our own integrator,
  * friction below/above its limit, a moving floor, mirror symmetry of the two feet,
  * culling against brute force, derivatives against finite differences, the file
@@ -10,8 +10,8 @@
 #include <unistd.h>
 
 #include "check.h"
-#include "stance/contact.h"
-#include "stance/spatial.h"
+#include "stance/contact/contact.h"
+#include "stance/math/spatial.h"
 
 #define PARAMS_DIR "params/contact"
 #define OBJ_REF    "../shared/ref/r_foot_surface_x1.1.obj"

@@ -1,4 +1,4 @@
-/* Tests of the neural controller (include/stance/controller.h):
+/* Tests of the neural controller (include/stance/control/controller.h):
  *  - Eqs 1–3 against the formula evaluated here, on random and on recorded inputs
  *    (lengths of the 70-muscle model at a perturbed pose), clamps at 0 and 1 included;
  *  - the grouping rule against params/controller/groups.txt for all 70 muscles, against
@@ -13,8 +13,8 @@
 #include <unistd.h>
 
 #include "check.h"
-#include "stance/controller.h"
-#include "stance/path.h"
+#include "stance/control/controller.h"
+#include "stance/muscle/path.h"
 
 #define MODEL70  "params/model/gait2392_70"
 #define GROUPS   "params/controller/groups.txt"
@@ -41,7 +41,7 @@ static const struct { const char *group; double rp, rd; } eq8[11] = {
     { "biarticular",       0.39, 0.05 },
 };
 
-/* Eqs 1–3, written out independently of src/controller.c */
+/* Eqs 1–3, written out independently of src/control/controller.c */
 static double eq123(double uff, double kp, double kd, double L, double Ld, double L0,
                     double vmax_fibre_lengths, double lopt)
 {

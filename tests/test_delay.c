@@ -13,8 +13,8 @@
 #include <string.h>
 
 #include "check.h"
-#include "stance/delay.h"
-#include "stance/integrator.h"
+#include "stance/control/delay.h"
+#include "stance/integrate/integrator.h"
 
 /* a small seeded generator, its state passed explicitly */
 typedef struct { uint64_t s; } rng;

@@ -10,8 +10,8 @@
 
 #include "check.h"
 #include "fixture.h"
-#include "stance/dynamics.h"
-#include "stance/spatial.h"
+#include "stance/dynamics/dynamics.h"
+#include "stance/math/spatial.h"
 
 #define MODEL70 "params/model/gait2392_70"
 

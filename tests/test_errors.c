@@ -2,7 +2,7 @@
  * cover them (test_model_io, test_osim, test_storage, test_contact, test_controller do
  * most): every rejection names the file, the line and what was expected.
  *
- *  - posture files (stance_posture_load, src/posture.c): truncated / empty (end of file,
+ *  - posture files (stance_posture_load, src/sim/posture.c): truncated / empty (end of file,
  *    at the last line), wrong arity, NaN / Inf / overflow / not a number, unknown and
  *    locked coordinates, duplicates, unknown keywords, over-long lines; and a good file
  *    loads to the shipped values;
@@ -21,12 +21,12 @@
 #include <unistd.h>
 
 #include "check.h"
-#include "stance/contact.h"
-#include "stance/controller.h"
-#include "stance/model.h"
-#include "stance/osim.h"
-#include "stance/posture.h"
-#include "stance/storage.h"
+#include "stance/contact/contact.h"
+#include "stance/control/controller.h"
+#include "stance/model/model.h"
+#include "stance/import/osim.h"
+#include "stance/sim/posture.h"
+#include "stance/io/storage.h"
 
 static char root[] = "/tmp/stance_test_errors.XXXXXX";
 

@@ -1,4 +1,4 @@
-/* tests of src/evaluate.c and src/svg.c: the measures of Kaminishi et al. (2019) on
+/* tests of src/evaluate/evaluate.c and src/evaluate/svg.c: the measures of Kaminishi et al. (2019) on
  * synthetic traces with closed-form answers, the random baseline against its closed
  * form (mean 0, s.d. 1/√12 for any experimental vector) and against a second,
  * independent generator, the CDF and relative stiffness against the paper's own
@@ -12,12 +12,12 @@
 #include <string.h>
 
 #include "check.h"
-#include "stance/dynamics.h"
-#include "stance/evaluate.h"
-#include "stance/model.h"
-#include "stance/posture.h"
-#include "stance/svg.h"
-#include "../src/xml.h"
+#include "stance/dynamics/dynamics.h"
+#include "stance/evaluate/evaluate.h"
+#include "stance/model/model.h"
+#include "stance/sim/posture.h"
+#include "stance/evaluate/svg.h"
+#include "io/xml.h"
 
 #define PI 3.14159265358979323846
 #define MODEL70 "params/model/gait2392_70"

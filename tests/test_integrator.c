@@ -21,7 +21,7 @@
 #include <string.h>
 
 #include "check.h"
-#include "stance/integrator.h"
+#include "stance/integrate/integrator.h"
 
 #define PI 3.14159265358979323846
 

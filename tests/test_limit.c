@@ -1,4 +1,4 @@
-/* Coordinate limit forces (src/limit.c, limits.txt in src/model_io.c), against
+/* Coordinate limit forces (src/model/limit.c, limits.txt in src/model/model_io.c), against
  * independent computations: the torque against the central difference of the closed-form
  * potential, the linear law beyond the transition, smoothness at the boundaries, energy
  * conserved by an undamped limit (and lost at the rate c w qd^2 by a damped one) in an
@@ -6,9 +6,9 @@
  * lines, and a write/read round trip of a model folder. */
 #include "check.h"
 #include "fixture.h"
-#include "stance/dynamics.h"
-#include "stance/limit.h"
-#include "stance/model.h"
+#include "stance/dynamics/dynamics.h"
+#include "stance/model/limit.h"
+#include "stance/model/model.h"
 
 #include <stdio.h>
 #include <stdlib.h>

@@ -1,8 +1,8 @@
-/* tests of src/model_io.c: build a small model in C, finalize, write, load back and
+/* tests of src/model/model_io.c: build a small model in C, finalize, write, load back and
  * compare every field; write again and compare bytes; derived rotations against closed
  * forms; then one broken file per error class of params/README.md. */
-#include "stance/model.h"
-#include "stance/spline.h"
+#include "stance/model/model.h"
+#include "stance/model/function.h"
 #include "check.h"
 
 #include <dirent.h>

@@ -1,4 +1,4 @@
-/* Tests of the muscle-tendon unit (src/muscle.c): the isometric F = F0 case (elastic
+/* Tests of the muscle-tendon unit (src/muscle/muscle.c): the isometric F = F0 case (elastic
  * and rigid), static equilibrium initialisation over a range of path lengths and
  * activations (soleus- and rect_fem-like parameters), the fiber-velocity solve against
  * the equilibrium equation recomputed from its outputs, integration of dl_M/dt with a
@@ -11,7 +11,7 @@
 #include <string.h>
 
 #include "check.h"
-#include "stance/muscle.h"
+#include "stance/muscle/muscle.h"
 
 #define MODEL70 "params/model/gait2392_70"
 

@@ -1,4 +1,4 @@
-/* Tests of the Millard 2012 curves (src/muscle_curves.c): values and slopes at the
+/* Tests of the Millard 2012 curves (src/muscle/muscle_curves.c): values and slopes at the
  * points that define them, monotonicity, fV(fV^-1(y)) = y, C1/C2 continuity at the
  * segment joins and domain ends, derivatives against central differences, the Hermite
  * table against the exact Bezier curve (the stated error bound), parameter checks and
@@ -9,7 +9,7 @@
 #include <string.h>
 
 #include "check.h"
-#include "stance/muscle.h"
+#include "stance/muscle/muscle.h"
 
 static double both(const stance_curve *c, double x, double *d_tab, double *y_ex, double *d_ex)
 {

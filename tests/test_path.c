@@ -10,7 +10,7 @@
 #include <string.h>
 
 #include "check.h"
-#include "stance/path.h"
+#include "stance/muscle/path.h"
 
 #define MODEL70 "params/model/gait2392_70"
 

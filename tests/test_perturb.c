@@ -3,7 +3,7 @@
 #include <math.h>
 
 #include "check.h"
-#include "stance/perturb.h"
+#include "stance/sim/perturb.h"
 
 int main(void)
 {

@@ -1,4 +1,4 @@
-/* Tests of src/search.c: the thread pool gives the same bits for 1, 2 and 3 threads
+/* Tests of src/search/search.c: the thread pool gives the same bits for 1, 2 and 3 threads
  * (and as a sim whose own controller is the candidate); the optimizer resumed from a
  * checkpoint ends with the same files, byte for byte, as an uninterrupted run, and
  * refuses existing, mismatched and corrupted checkpoints; a run at direction θ and
@@ -15,7 +15,7 @@
 #include <unistd.h>
 
 #include "check.h"
-#include "stance/search.h"
+#include "stance/search/search.h"
 
 #define NCAND 7
 

@@ -1,4 +1,4 @@
-/* Tests of the study setup file reader (src/setup.c) against expectations written out by
+/* Tests of the study setup file reader (src/sim/setup.c) against expectations written out by
  * hand: every key read with its line, comments and blank lines skipped, a missing file
  * (1, nothing set), and each refusal with its PATH:LINE message: an unknown key, a key
  * given twice (naming the first line), no path or two paths, a path too long. After a
@@ -12,7 +12,7 @@
 #include <unistd.h>
 
 #include "check.h"
-#include "stance/setup.h"
+#include "stance/sim/setup.h"
 
 static char root[] = "/tmp/stance_test_setup.XXXXXX";
 static char path[600];   /* ROOT/setup.txt */

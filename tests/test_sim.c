@@ -16,10 +16,10 @@
 
 #include "check.h"
 #include "world70.h"
-#include "stance/dynamics.h"
-#include "stance/path.h"
-#include "stance/posture.h"
-#include "stance/sim.h"
+#include "stance/dynamics/dynamics.h"
+#include "stance/muscle/path.h"
+#include "stance/sim/posture.h"
+#include "stance/sim/sim.h"
 
 
 typedef struct {

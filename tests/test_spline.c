@@ -9,7 +9,7 @@
 
 #include "check.h"
 #include "fixture.h"
-#include "stance/spline.h"
+#include "stance/model/function.h"
 
 static stance_model *model_with(int type, int n, const double *x, const double *y, char *err)
 {

@@ -1,4 +1,4 @@
-/* Growth rate of the standing equilibrium (src/stability.c).
+/* Growth rate of the standing equilibrium (src/analysis/stability.c).
  *
  * The renormalisation engine against the exact rightmost root of scalar delay
  * equations x' = a x(t) + b x(t - tau) (found here by Newton's method on the
@@ -15,10 +15,10 @@
 #include <string.h>
 
 #include "check.h"
-#include "stance/delay.h"
-#include "stance/integrator.h"
-#include "stance/search.h"
-#include "stance/stability.h"
+#include "stance/control/delay.h"
+#include "stance/integrate/integrator.h"
+#include "stance/search/search.h"
+#include "stance/analysis/stability.h"
 
 #define MODEL70 "params/model/gait2392_70"
 

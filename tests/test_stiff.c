@@ -1,4 +1,4 @@
-/* Tests of the stiff terms of ROS2 (src/stiff.c) on the 70-muscle model standing on the
+/* Tests of the stiff terms of ROS2 (src/sim/stiff.c) on the 70-muscle model standing on the
  * translating floor, against independent computations:
  *  - M against the columns of inverse dynamics (RNEA at qdd = e_j minus at qdd = 0);
  *  - D and K against central differences of the floor's generalized force Q(q, qd, t),
@@ -20,12 +20,12 @@
 
 #include "check.h"
 #include "world70.h"
-#include "stance/contact.h"
-#include "stance/dynamics.h"
-#include "stance/perturb.h"
-#include "stance/posture.h"
-#include "stance/sim.h"
-#include "stance/stiff.h"
+#include "stance/contact/contact.h"
+#include "stance/dynamics/dynamics.h"
+#include "stance/sim/perturb.h"
+#include "stance/sim/posture.h"
+#include "stance/sim/sim.h"
+#include "stance/sim/stiff.h"
 
 typedef world70 fixture;
 

@@ -1,11 +1,11 @@
-/* tests of src/storage.c: OpenSim Storage / motion files */
+/* tests of src/io/storage.c: OpenSim Storage / motion files */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
 #include "check.h"
-#include "stance/storage.h"
+#include "stance/io/storage.h"
 
 typedef struct {
     char dir[64];

@@ -1,4 +1,4 @@
-/* Tests of the tokenizing reader of the plain-text parameter files (src/textline.c)
+/* Tests of the tokenizing reader of the plain-text parameter files (src/io/textline.c)
  * against expectations written out by hand: the tokens of a line, '#' comments, blank
  * and comment-only lines skipped, line numbers (also at end of file), a NUL byte in a
  * line, a last line without a newline, CRLF line ends, more tokens than a line keeps,
@@ -12,7 +12,7 @@
 #include <unistd.h>
 
 #include "check.h"
-#include "stance/textline.h"
+#include "stance/io/textline.h"
 
 static char root[] = "/tmp/stance_test_textline.XXXXXX";
 static char path[600];   /* the one test file, ROOT/t.txt */

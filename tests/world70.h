@@ -7,12 +7,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "stance/contact.h"
-#include "stance/controller.h"
-#include "stance/model.h"
-#include "stance/muscle.h"
-#include "stance/posture.h"
-#include "stance/sim.h"
+#include "stance/contact/contact.h"
+#include "stance/control/controller.h"
+#include "stance/model/model.h"
+#include "stance/muscle/muscle.h"
+#include "stance/sim/posture.h"
+#include "stance/sim/sim.h"
 
 typedef struct {
     stance_model *m;

@@ -24,7 +24,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "stance/model.h"
+#include "stance/model/model.h"
 
 #ifndef FUZZ_ROOT
 #define FUZZ_ROOT "."

@@ -1,11 +1,11 @@
-/* fuzz target: the optimizer's checkpoint file (ckpt_read of src/search.c, a static
+/* fuzz target: the optimizer's checkpoint file (ckpt_read of src/search/search.c, a static
  * function: this file includes search.c, so it links with every library object except
  * search.o). The first byte picks repairs: bit 0 recomputes the file's CRC (last 4
  * bytes), bit 1 the inner CMA-ES blob's CRC and bit 2 its length field (where the
  * header's history count places the blob). lambda and the settings hash are taken from
  * the input's own header (lambda clamped to 2..64), so the fuzzer gets past those
  * checks; the dimension is STANCE_OPT_DIM as in stance_optimize. */
-#include "../../src/search.c"
+#include "../../src/search/search.c"
 
 #include "fuzz.h"
 #include "fuzz_crc.h"

@@ -1,11 +1,11 @@
 /* fuzz target: a CMA-ES checkpoint blob (stance_cmaes_create_from_blob, which runs
- * stance_cmaes_blob_info and stance_cmaes_restore, src/cmaes.c). The first byte picks
+ * stance_cmaes_blob_info and stance_cmaes_restore, src/search/cmaes.c). The first byte picks
  * the repairs of fuzz_fix_cmaes_blob (bit 0: CRC, bit 1: length field), the rest is the
  * blob. A restored optimizer then runs one generation (ask, tell) on a sphere: a blob
  * the loader accepts must not crash the optimizer either. */
 #include "fuzz.h"
 #include "fuzz_crc.h"
-#include "stance/cmaes.h"
+#include "stance/search/cmaes.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {

@@ -1,8 +1,8 @@
-/* fuzz target: a contact folder (stance_contact_load, src/contact.c). Sections, in
+/* fuzz target: a contact folder (stance_contact_load, src/contact/contact.c). Sections, in
  * order: contact.txt, a.mesh, b.mesh (the seeds name the meshes `mesh a.mesh`...). */
 #include "fuzz.h"
 #include <math.h>
-#include "stance/contact.h"
+#include "stance/contact/contact.h"
 
 static const char *const names[] = { "contact.txt", "a.mesh", "b.mesh" };
 

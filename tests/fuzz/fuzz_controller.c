@@ -1,10 +1,10 @@
 /* fuzz target: a controller file with the files it may name (stance_controller_load,
- * src/controller.c) against the shipped model. Sections, in order: controller.txt,
+ * src/control/controller.c) against the shipped model. Sections, in order: controller.txt,
  * groups.txt, uff.txt (the seeds name the last two as `groups groups.txt` and
  * `uff_file uff.txt`). */
 #include "fuzz.h"
 #include <math.h>
-#include "stance/controller.h"
+#include "stance/control/controller.h"
 
 static const char *const names[] = { "controller.txt", "groups.txt", "uff.txt" };
 

@@ -1,7 +1,7 @@
-/* fuzz target: a muscle groups file (stance_groups_load, src/controller.c) against the
+/* fuzz target: a muscle groups file (stance_groups_load, src/control/controller.c) against the
  * shipped model */
 #include "fuzz.h"
-#include "stance/controller.h"
+#include "stance/control/controller.h"
 
 static const char *const names[] = { "groups.txt" };
 

@@ -1,8 +1,8 @@
-/* fuzz target: one mesh file (stance_mesh_load, src/contact.c). Sections: m.mesh, then
+/* fuzz target: one mesh file (stance_mesh_load, src/contact/contact.c). Sections: m.mesh, then
  * o.mesh (the file a `mirror o.mesh` line may name; m.mesh may name itself too). */
 #include "fuzz.h"
 #include <math.h>
-#include "stance/contact.h"
+#include "stance/contact/contact.h"
 
 static const char *const names[] = { "m.mesh", "o.mesh" };
 

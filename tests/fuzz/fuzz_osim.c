@@ -1,10 +1,10 @@
-/* fuzz target: an OpenSim model file (stance_osim_import, src/osim_import.c + src/xml.c).
+/* fuzz target: an OpenSim model file (stance_osim_import, src/import/osim_import.c + src/io/xml.c).
  * An imported model must be what `stance import` can write and load back: it is
  * written with stance_model_write and loaded with stance_model_load, which must
  * succeed with the same counts (else the importer let through something the model
  * format refuses: a corrupted result). */
 #include "fuzz.h"
-#include "stance/osim.h"
+#include "stance/import/osim.h"
 
 static const char *const names[] = { "model.osim" };
 static const char *const files[] = { "model.txt", "bodies.txt", "functions.txt", "joints.txt",

@@ -1,8 +1,8 @@
-/* fuzz target: a posture file (stance_posture_load, src/posture.c) against the shipped
+/* fuzz target: a posture file (stance_posture_load, src/sim/posture.c) against the shipped
  * model */
 #include "fuzz.h"
 #include <math.h>
-#include "stance/posture.h"
+#include "stance/sim/posture.h"
 
 static const char *const names[] = { "posture.txt" };
 

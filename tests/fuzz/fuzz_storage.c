@@ -1,7 +1,7 @@
-/* fuzz target: an OpenSim Storage file (stance_table_read, src/storage.c) */
+/* fuzz target: an OpenSim Storage file (stance_table_read, src/io/storage.c) */
 #include "fuzz.h"
 #include <math.h>
-#include "stance/storage.h"
+#include "stance/io/storage.h"
 
 static const char *const names[] = { "table.sto" };
 

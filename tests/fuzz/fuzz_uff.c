@@ -1,6 +1,6 @@
-/* fuzz target: a u_ff file (stance_uff_load, src/controller.c) against the shipped model */
+/* fuzz target: a u_ff file (stance_uff_load, src/control/controller.c) against the shipped model */
 #include "fuzz.h"
-#include "stance/controller.h"
+#include "stance/control/controller.h"
 
 static const char *const names[] = { "uff.txt" };
 

@@ -1,6 +1,6 @@
-/* fuzz target: the XML reader on memory (stance_xml_parse, src/xml.c) */
+/* fuzz target: the XML reader on memory (stance_xml_parse, src/io/xml.c) */
 #include "fuzz.h"
-#include "../../src/xml.h"
+#include "io/xml.h"
 
 /* walk the tree without recursion, touching every string */
 static size_t walk(const stance_xml_node *n)

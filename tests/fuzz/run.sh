@@ -16,12 +16,12 @@ if ! "$CLANG" --version >/dev/null 2>&1; then
     echo "make fuzz: needs clang with libFuzzer (Debian: apt-get install clang)" >&2
     exit 2
 fi
-WARN="-std=c99 -Wall -Wextra -pedantic -Werror -D_POSIX_C_SOURCE=200809L -Iinclude"
+WARN="-std=c99 -Wall -Wextra -pedantic -Werror -D_POSIX_C_SOURCE=200809L -Iinclude -Isrc"
 SAN="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 mkdir -p "$B/obj" || exit 2
 # library objects (everything but main.c), rebuilt when a source or header is newer
 objs=""
-for s in src/*.c; do
+for s in src/*/*.c; do
     n=$(basename "$s" .c)
     [ "$n" = main ] && continue
     o="$B/obj/$n.o"

@@ -1,0 +1,40 @@
+/* stance — OpenSim 4.0 model import (.osim, gait2354/gait2392 family).
+ *
+ * Reads bodies, CustomJoints (SpatialTransform, PhysicalOffsetFrames), coordinates,
+ * and Millard2012EquilibriumMuscle / Thelen2003Muscle with their path points
+ * (PathPoint, ConditionalPathPoint, MovingPathPoint) and CoordinateLimitForces (the
+ * model's coordinate limits, converted to SI) into a stance_model, then calls
+ * stance_model_finalize. What is read, what is ignored and what is an error is listed
+ * in params/README.md, "OpenSim import rules". */
+#ifndef STANCE_OSIM_H
+#define STANCE_OSIM_H
+
+#include <stddef.h>
+#include "stance/model/model.h"
+
+typedef struct stance_osim_options {
+    /* coordinates to lock at their default value (in addition to those the file
+     * locks); each must exist. NULL or nlock = 0: none */
+    const char *const *lock;
+    int nlock;
+    /* muscles to keep, in this order (the model's muscle order); each must exist,
+     * once. NULL or nkeep = 0: all muscles, in file order */
+    const char *const *keep_muscles;
+    int nkeep;
+} stance_osim_options;
+
+/* Import osim_path into *m (caller-allocated, ~1 MB: heap it). opt may be NULL
+ * (no locks, all muscles). Returns 0, or -1 with "FILE:LINE: message" in err
+ * (errlen >= STANCE_ERR_MAX never truncates). */
+int stance_osim_import(const char *osim_path, const stance_osim_options *opt,
+                       stance_model *m, char *err, size_t errlen);
+
+/* The `source` line that `stance import` passes to stance_model_write: it names the
+ * input by its basename only (so output does not depend on where the file lives) and
+ * the options, e.g. "gait2392_millard2012muscle.osim (OpenSim) via stance import
+ * --lock mtp_angle_r,mtp_angle_l --keep-muscles <70 muscles>". Returns 0, or -1 if
+ * buf is too small. */
+int stance_osim_source_line(const char *osim_path, const stance_osim_options *opt,
+                            char *buf, size_t n);
+
+#endif

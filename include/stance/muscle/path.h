@@ -1,0 +1,57 @@
+/* stance — muscle paths: the gait2392 GeometryPath of fixed, conditional and moving
+ * path points (no wrapping). Everything here is evaluated at the kinematics last
+ * computed by stance_kinematics (positions and velocities of the bodies).
+ *
+ * Length L^MT is the sum of the straight segments between the active points; its rate
+ * dL^MT/dt is exact, from the point velocities (moving points included), not a
+ * difference quotient. A tension T pulls each point toward its neighbours; its
+ * generalized force is -T dL^MT/dq, so the moment arm about a coordinate is
+ * r = -dL^MT/dq (OpenSim's convention). */
+#ifndef STANCE_PATH_H
+#define STANCE_PATH_H
+
+#include "stance/dynamics/dynamics.h"
+
+#define STANCE_PATH_MAX_POINTS 32      /* path points of one muscle */
+
+/* Length of muscle i's path; *speed (if not NULL) gets dL/dt. If gen is not NULL the
+ * moment arms -dL/dq are ADDED to gen[nq] (the generalized force of a unit tension). */
+double stance_path_length(const stance_model *m, const stance_data *d, int i,
+                          double *speed, double *gen);
+
+/* Apply tension T (N, pulling) along muscle i's path: the spatial forces on the bodies
+ * are ADDED to fbody[body] (ground frame, moment about the ground origin: the layout of
+ * stance_data.fext), and the part due to moving points' own motion with q is ADDED to
+ * gen[nq]. Together they equal -T dL/dq. */
+void stance_path_apply(const stance_model *m, const stance_data *d, int i, double T,
+                       double (*fbody)[6], double *gen);
+
+/* moment arm -dL/dq of muscle i about coordinate c; NaN for a locked coordinate
+ * (not in q: unlock it in a copy of the model to get its moment arm) */
+double stance_path_moment_arm(const stance_model *m, const stance_data *d, int i, int c);
+
+/* Geometry of every muscle's path at the current kinematics, kept between the length
+ * pass and the force pass of one derivative evaluation (caller-owned scratch). */
+typedef struct stance_path_geom {
+    int    adr[STANCE_MAX_MTU];             /* first active point of each muscle        */
+    int    npt[STANCE_MAX_MTU];             /* its number of active points              */
+    int    pt_body[STANCE_MAX_PATH];        /* body of each active point                */
+    double pt_pos[STANCE_MAX_PATH][3];      /* position in ground                       */
+    double pt_pull[STANCE_MAX_PATH][3];     /* net pull per unit tension (ground)       */
+    int    pt_mdof[STANCE_MAX_PATH][3];     /* moving points: dof of x, y, z (-1 none)  */
+    double pt_mdir[STANCE_MAX_PATH][3][3];  /* and d(position)/d(that dof), ground      */
+} stance_path_geom;
+
+/* all muscles: lengths lmt[nmtu], speeds vmt[nmtu], geometry into g */
+void stance_paths_eval(const stance_model *m, const stance_data *d, stance_path_geom *g,
+                       double *lmt, double *vmt);
+
+/* all muscles: tensions T[nmtu] along the paths of g, ADDED to fbody (ground frame,
+ * moment about the ground origin) and gen[nq] (moving-point terms) */
+void stance_paths_apply(const stance_model *m, const stance_path_geom *g, const double *T,
+                        double (*fbody)[6], double *gen);
+
+/* is path point k active at the current coordinates (conditional points) */
+int stance_path_point_active(const stance_model *m, const stance_data *d, int k);
+
+#endif

@@ -1,0 +1,159 @@
+/* stance — one simulation of the paper's experiment: the 70-muscle model stands on a
+ * floor that translates (Eq 6), its muscles driven by the neural controller (Eqs 1–5),
+ * feet in elastic-foundation contact with the floor.
+ *
+ * State vector y (the one thing a checkpoint saves, with the delay line):
+ *   [ q (nq) | qd (nq) | a (nmtu activations) | l_M (fiber lengths of the elastic-tendon
+ *     muscles, sim_lmadr order) ]
+ * Derivative (stance_sim_deriv), in order: kinematics; muscle paths (L^MT, dL^MT/dt);
+ * the controller on (L^MT, dL^MT/dt) delayed by τ_fb + τ_trans (see controller.h: the
+ * controller is memoryless, so the two delays in series are one delay on its inputs);
+ * activation dynamics; the muscle equilibrium (tendon force, dl_M/dt); path forces and
+ * foot contact as body forces; ABA.
+ *
+ * stance_sim is constant during a run (share it between threads); stance_run is the
+ * mutable part, one per thread. */
+#ifndef STANCE_SIM_H
+#define STANCE_SIM_H
+
+#include <stddef.h>
+
+#include "stance/contact/contact.h"
+#include "stance/control/controller.h"
+#include "stance/control/delay.h"
+#include "stance/dynamics/dynamics.h"
+#include "stance/integrate/integrator.h"
+#include "stance/muscle/muscle.h"
+#include "stance/muscle/path.h"
+#include "stance/sim/perturb.h"
+
+#define STANCE_FALL_HEIGHT 0.9      /* m: h_CoM below this is a fall (Eq 11)         */
+#define STANCE_W_FAIL      10000.0  /* w_fail of Eq 9                                */
+#define STANCE_W_POS       1.0      /* w_pos of Eq 9                                 */
+
+typedef struct stance_sim {
+    const stance_model *m;
+    const stance_muscle_params *mus;        /* nmtu, built once                      */
+    const stance_contact *contact;          /* foot meshes and parameters           */
+    stance_controller ctl;                  /* u_ff, gains, delays, groups          */
+    stance_perturb pert;                    /* the floor's translation              */
+    double q0[STANCE_MAX_COORD];            /* initial posture (nq)                 */
+    double floor_y;                         /* floor height at rest (m)             */
+    double duration;                        /* T_simu (s)                           */
+    /* integration */
+    int    method;                          /* STANCE_INT_*; ROS2 steps with the fixed
+                                               h, its stiff terms from stiff.h       */
+    double rtol, atol;                      /* error control (adaptive methods)      */
+    double h;                               /* fixed step (fixed methods), first step */
+    double hmax;                            /* largest step (s), capped at the delay */
+    double output_dt;                       /* recording interval (s), 0 = none      */
+    int    implicit_contact;                /* 1: fixed-step semi-implicit Euler (step h)
+                                               with the contact's velocity dependence
+                                               implicit (MuJoCo-style added inertia)  */
+    /* derived by stance_sim_prepare */
+    int    ny;                              /* state size                            */
+    int    nlm;                             /* elastic-tendon muscles                */
+    int    lmadr[STANCE_MAX_MTU];           /* index of l_M in y, -1 = rigid tendon  */
+    double L0[STANCE_MAX_MTU];              /* L^MT in the initial posture          */
+    double tau;                             /* τ_fb + τ_trans                        */
+    int    mesh_body[STANCE_CONTACT_MAX_MESH]; /* body of each contact mesh          */
+    int    joint_dof[STANCE_MAX_COORD];     /* the dofs of J_pos (non-pelvis)        */
+    int    njoint;
+} stance_sim;
+
+/* what a run found (Eqs 9–12) */
+typedef struct stance_result {
+    int    stood;          /* 1 if h_CoM >= 0.9 m throughout and no numerical failure */
+    int    blowup;         /* 1 if the integration failed (NaN, step underflow)       */
+    int    int_status;     /* integrator status of the failure                        */
+    double t_end;          /* time reached                                            */
+    double t_fall;         /* T_fall (Eq 11): time of the fall, or T_simu             */
+    double j_fail;         /* Eq 10                                                   */
+    double j_pos;          /* Eq 12 with |θ_j(t) - θ_j(0)|, rad s                     */
+    double j;              /* Eq 9                                                    */
+    double com_min;        /* lowest h_CoM (m)                                        */
+    long   steps, rejected, evaluations;
+    long   muscle_faults;  /* muscle solves that did not converge                     */
+    double wall_s;         /* wall-clock seconds                                      */
+} stance_result;
+
+/* recorder called at t = 0 and every output_dt (and at the end), with the run */
+struct stance_run;
+typedef int (*stance_record_fn)(void *ctx, const struct stance_run *r);
+
+typedef struct stance_run {
+    const stance_sim *s;
+    /* NULL: the run uses s->ctl. Else the controller this run uses instead (u_ff, gains
+     * and groups; one sim, many candidates). Its delays are ignored: the delay line,
+     * τ and the step cap are s's (derived from s->ctl by stance_sim_prepare). */
+    const stance_controller *ctl;
+    stance_data *d;
+    stance_path_geom *geom;
+    stance_integrator *it;
+    stance_delay *delay;                    /* (L, dL) of every muscle, NULL if τ = 0 */
+    struct stance_stiff *stiff;             /* ROS2's stiff terms (stiff.h), NULL for
+                                               the other methods                     */
+    double t;
+    double *y;                              /* ny                                    */
+    double *dydt;                           /* ny                                    */
+    /* the last derivative evaluation (consistent with (t, y) after stance_run_sync) */
+    double lmt[STANCE_MAX_MTU], vmt[STANCE_MAX_MTU];
+    double u[STANCE_MAX_MTU];
+    stance_muscle_out mo[STANCE_MAX_MTU];
+    double wrench[STANCE_CONTACT_MAX_MESH][6];
+    stance_contact_stats cstats;
+    double floor_pos[3], floor_vel[3];
+    long   muscle_faults;
+    /* objective bookkeeping */
+    double jpos, jpos_prev_integrand, t_prev, com_min;
+    int    fell;
+    double t_fall;
+    /* recording */
+    stance_record_fn record;
+    void  *record_ctx;
+    double next_output;                     /* noutput * output_dt                  */
+    long   noutput;                         /* outputs recorded after t = 0         */
+    double *yout;                           /* ny: a state interpolated for output  */
+    /* the (q, qd) at which r->d's kinematics and the paths (geom, lmt, vmt) were last
+     * computed, valid if kin_valid; whoever overwrites one of them without the other
+     * clears kin_valid */
+    double kin_y[2 * STANCE_MAX_COORD];
+    int    kin_valid;
+} stance_run;
+
+/* Derive the fields of s marked derived (after the caller filled the others; the
+ * controller must belong to s->m). Returns 0, or -1 with a message. */
+int stance_sim_prepare(stance_sim *s, char *err, size_t errlen);
+
+/* The joint coordinates: every free coordinate outside the joint of the pelvis (the
+ * body whose parent is ground). dof[] gets their indices in q; returns how many. */
+int stance_joint_dofs(const stance_model *m, int *dof);
+
+/* Allocate a run for s (NULL if out of memory); free with stance_run_free. */
+stance_run *stance_run_create(const stance_sim *s);
+void stance_run_free(stance_run *r);
+
+/* Put the run at t = 0: posture q0 at rest, activations at the controller's steady
+ * output clamp(u_ff), fiber lengths at static equilibrium, delay line cleared. */
+void stance_run_reset(stance_run *r);
+
+/* Run to s->duration or a fall; fills res. Returns 0 (stood or fell: both are results),
+ * or -1 if a recorder failed. */
+int stance_run_simulate(stance_run *r, stance_result *res);
+
+/* Take (t, y) as the run's accepted state after a step: r->t, r->y, the kinematics and
+ * muscle paths of r->d, a sample in the delay line. Returns 0, or -1 if t is not after
+ * the delay line's newest sample. (stance_run_simulate's step hook calls it; so do
+ * other drivers of the run's integrator, e.g. stability.c.) */
+int stance_run_accept(stance_run *r, double t, const double *y);
+/* The derivative at (t, y) (the integrator's callback; ctx = the run). */
+int stance_sim_deriv(void *ctx, double t, const double *y, double *dydt);
+
+/* Recompute the run's diagnostics (lmt, u, muscle outputs, contact wrenches...) at its
+ * current (t, y), e.g. before recording. */
+void stance_run_sync(stance_run *r);
+
+/* whole-body mass center height at the run's current state (after sync) */
+double stance_run_com_height(const stance_run *r);
+
+#endif

@@ -1,0 +1,28 @@
+/* stance CLI commands. Each command is `int cmd_NAME(int argc, char **argv)` with
+ * argv[0] = the command name; it returns the process exit status:
+ *   0 success, 1 bad input (a file that does not parse, a model error...), 2 usage
+ * (unknown option, missing argument). Every command answers --help with its usage on
+ * stdout and status 0. Errors go to stderr as "stance COMMAND: message". */
+#ifndef STANCE_CMD_H
+#define STANCE_CMD_H
+
+#define STANCE_EXIT_OK    0
+#define STANCE_EXIT_INPUT 1
+#define STANCE_EXIT_USAGE 2
+
+int cmd_import(int argc, char **argv);   /* src/cli/cmd_import.c */
+int cmd_fk(int argc, char **argv);       /* src/cli/cmd_fk.c */
+int cmd_fd(int argc, char **argv);       /* src/cli/cmd_fd.c */
+int cmd_muscles(int argc, char **argv);  /* src/cli/cmd_muscles.c */
+int cmd_moment_arms(int argc, char **argv); /* src/cli/cmd_muscles.c */
+int cmd_posture(int argc, char **argv);  /* src/cli/cmd_posture.c */
+int cmd_simulate(int argc, char **argv); /* src/cli/cmd_simulate.c */
+int cmd_optimize(int argc, char **argv); /* src/cli/cmd_optimize.c */
+int cmd_uff_candidates(int argc, char **argv); /* src/cli/cmd_uff_candidates.c */
+int cmd_uff_static(int argc, char **argv); /* src/cli/cmd_uff_static.c */
+int cmd_stability(int argc, char **argv); /* src/cli/cmd_stability.c */
+int cmd_evaluate(int argc, char **argv); /* src/cli/cmd_evaluate.c */
+int cmd_reproduce(int argc, char **argv); /* src/cli/cmd_evaluate.c */
+int cmd_cmaes_bench(int argc, char **argv); /* src/cli/cmd_cmaes_bench.c */
+
+#endif

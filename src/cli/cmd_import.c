@@ -1,0 +1,163 @@
+/* stance import — convert an OpenSim .osim model into a stance model folder. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli/cmd.h"
+#include "stance/model/model.h"
+#include "stance/import/osim.h"
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: stance import MODEL.osim -o DIR [--lock COORD,...] [--keep-muscles NAME,...]\n"
+            "\n"
+            "Converts an OpenSim 4.0 model (gait2354/gait2392 family: CustomJoints,\n"
+            "Millard2012EquilibriumMuscle / Thelen2003Muscle) into a stance model folder\n"
+            "(model.txt bodies.txt joints.txt functions.txt muscles.txt, params/README.md).\n"
+            "What is read, ignored or refused: params/README.md, \"OpenSim import rules\".\n"
+            "\n"
+            "options:\n"
+            "  -o DIR                   output folder (created if needed; its model files are replaced)\n"
+            "  --lock COORD,...         lock these coordinates at their default value\n"
+            "  --keep-muscles NAME,...  keep only these muscles, in this order (default: all, file order)\n"
+            "  -h, --help               this help\n"
+            "\n"
+            "Options may be repeated (lists add up). exit status: 0 success, 1 bad input, 2 usage error\n");
+}
+
+/* split a comma list into list (appending); items point into the string s (modified) */
+static int add_list(char *s, char ***list, int *n, const char *opt)
+{
+    char *p = s;
+    for (;;) {
+        char *comma = strchr(p, ',');
+        char **nl;
+        if (comma) *comma = '\0';
+        if (!*p) {
+            fprintf(stderr, "stance import: %s: empty name in the list\n", opt);
+            return -1;
+        }
+        nl = realloc(*list, (size_t)(*n + 1) * sizeof *nl);
+        if (!nl) {
+            fprintf(stderr, "stance import: out of memory\n");
+            return -1;
+        }
+        *list = nl;
+        nl[(*n)++] = p;
+        if (!comma) return 0;
+        p = comma + 1;
+    }
+}
+
+int cmd_import(int argc, char **argv)
+{
+    const char *in = NULL, *out = NULL;
+    char **lock = NULL, **keep = NULL, **copies = NULL;
+    int nlock = 0, nkeep = 0, ncopies = 0, i, rc = STANCE_EXIT_USAGE;
+    stance_osim_options opt;
+    stance_model *m = NULL;
+    char err[STANCE_ERR_MAX], source[1024];
+
+    for (i = 1; i < argc; i++) {
+        const char *a = argv[i], *val = NULL;
+        int is_lock = 0, is_keep = 0;
+        if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
+            usage(stdout);
+            rc = STANCE_EXIT_OK;
+            goto done;
+        }
+        if (!strcmp(a, "-o") || !strcmp(a, "--lock") || !strcmp(a, "--keep-muscles")) {
+            if (i + 1 >= argc) {
+                fprintf(stderr, "stance import: %s needs a value\n", a);
+                goto usage_error;
+            }
+            val = argv[++i];
+        } else if (!strncmp(a, "--lock=", 7)) {
+            val = a + 7;
+            a = "--lock";
+        } else if (!strncmp(a, "--keep-muscles=", 15)) {
+            val = a + 15;
+            a = "--keep-muscles";
+        } else if (a[0] == '-' && a[1] != '\0') {
+            fprintf(stderr, "stance import: unknown option '%s'\n", a);
+            goto usage_error;
+        } else {
+            if (in) {
+                fprintf(stderr, "stance import: more than one model file ('%s', '%s')\n", in, a);
+                goto usage_error;
+            }
+            in = a;
+            continue;
+        }
+        is_lock = !strcmp(a, "--lock");
+        is_keep = !strcmp(a, "--keep-muscles");
+        if (!is_lock && !is_keep) {
+            if (out) {
+                fprintf(stderr, "stance import: -o given twice\n");
+                goto usage_error;
+            }
+            out = val;
+            continue;
+        }
+        {
+            char **nc = realloc(copies, (size_t)(ncopies + 1) * sizeof *nc);
+            char *copy;
+            if (!nc) goto oom;
+            copies = nc;
+            copy = malloc(strlen(val) + 1);
+            if (!copy) goto oom;
+            strcpy(copy, val);
+            copies[ncopies++] = copy;
+            if (add_list(copy, is_lock ? &lock : &keep, is_lock ? &nlock : &nkeep, a)) goto usage_error;
+        }
+    }
+    if (!in) {
+        fprintf(stderr, "stance import: no model file given\n");
+        goto usage_error;
+    }
+    if (!out || !*out) {
+        fprintf(stderr, "stance import: no output folder given (-o DIR)\n");
+        goto usage_error;
+    }
+
+    opt.lock = (const char *const *)lock;
+    opt.nlock = nlock;
+    opt.keep_muscles = (const char *const *)keep;
+    opt.nkeep = nkeep;
+    m = calloc(1, sizeof *m);
+    if (!m) goto oom;
+    rc = STANCE_EXIT_INPUT;
+    if (stance_osim_import(in, &opt, m, err, sizeof err)) {
+        fprintf(stderr, "stance import: %s\n", err);
+        goto done;
+    }
+    if (stance_osim_source_line(in, &opt, source, sizeof source)) {
+        fprintf(stderr, "stance import: %s: file name too long\n", in);
+        goto done;
+    }
+    if (stance_model_write(m, out, source, err, sizeof err)) {
+        fprintf(stderr, "stance import: %s\n", err);
+        goto done;
+    }
+    printf("stance import: %s: %d bodies, %d coordinates (%d free), %d muscles, %d coordinate "
+           "limits -> %s\n", in, m->nbody - 1, m->ncoord, m->nq, m->nmtu, m->nlimit, out);
+    rc = STANCE_EXIT_OK;
+    goto done;
+
+oom:
+    fprintf(stderr, "stance import: out of memory\n");
+    rc = STANCE_EXIT_INPUT;
+    goto done;
+usage_error:
+    fprintf(stderr, "usage: stance import MODEL.osim -o DIR [--lock COORD,...] [--keep-muscles NAME,...]\n"
+                    "       stance import --help\n");
+    rc = STANCE_EXIT_USAGE;
+done:
+    for (i = 0; i < ncopies; i++) free(copies[i]);
+    free(copies);
+    free(lock);
+    free(keep);
+    free(m);
+    return rc;
+}

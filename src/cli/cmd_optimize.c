@@ -1,0 +1,631 @@
+/* stance optimize — CMA-ES over the 22 PD gains for one u_ff and one perturbation
+ * direction (Kaminishi et al. 2019, "PD gain optimization"), parallel, checkpointed
+ * after every generation, resumable (src/search/search.c does the work).
+ *
+ * Signals: the one piece of mutable file-scope state is the flag below, written only
+ * by the SIGINT/SIGTERM handler (the signal number) and read by the optimizer's
+ * workers before they start a candidate. */
+#include <errno.h>
+#include <signal.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli/cmd.h"
+#include "stance/search/search.h"
+#include "stance/sim/setup.h"
+#include "stance/sim/stiff.h"
+
+#define WHO "stance optimize"
+
+/* the signal that asked us to stop (0: none) — see the file comment */
+static volatile sig_atomic_t stop_signal = 0;
+
+static void on_signal(int sig)
+{
+    stop_signal = sig;
+}
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+        "usage: stance optimize --uff FILE --direction DEG [--lambda 18] [--sigma 0.005]\n"
+        "                       [--max-iter 1500] [--seed 1] [--jobs N] [--out DIR] [--resume]\n"
+        "                       [--quiet] [--controller-template FILE] [--duration 5]\n"
+        "                       [--stop-window 100] [--stop-rel 0.001] [--onset 0.5]\n"
+        "                       [--amplitude 0.03] [--rise 0.2]\n"
+        "                       [--model DIR] [--limits FILE] [--contact DIR] [--posture FILE]\n"
+        "                       [--setup FILE]\n"
+        "                       [--rtol 1e-4] [--atol 1e-5] [--method dopri5|ros2] [--step S]\n"
+        "                       [--space gains|log]\n"
+        "                       [--delay-feedback 0.04] [--delay-transmission 0.04]\n"
+        "                       [--stop-stood N] [--robust] [--quiet-stance]\n"
+        "                       [--stability W | --stability-only] [--stability-target S]\n"
+        "                       [--stability-duration S] [--stability-margin D]\n\n"
+        "CMA-ES (lambda candidates per generation, initial step sigma, bound gain >= 0) over\n"
+        "the 22 PD gains (kp, kd of the 11 muscle groups) minimising J = 10000 J_fail + J_pos\n"
+        "(Eqs 9-12) of a DURATION-second run whose floor translates 3 cm in 200 ms in\n"
+        "direction DEG (0 rightward, 90 forward, 270 backward) at ONSET s, with the u_ff of\n"
+        "FILE (a params/uff file) and the delays tau_fb, tau_trans (default the paper's\n"
+        "40 + 40 ms; smaller ones for the stages of a delay continuation, see\n"
+        "scripts/delay_continuation.sh).\n\n"
+        "--amplitude M --rise S: the translation moves M m in S s instead of the paper's\n"
+        "0.03 m in 0.2 s (Eq 6 scaled: peak speed 1.875 M / S), for a continuation in the\n"
+        "perturbation's size (optimise a smaller one, start the paper's from its best).\n\n"
+        "--space log: CMA-ES searches z = ln(gain / start gain) (start z = 0, sigma in log\n"
+        "units) instead of the gains themselves (the paper's setting, default), for\n"
+        "gains of very different scales; no bound is needed then.\n\n"
+        "Start point: the 22 gains of the controller file --controller-template FILE, whose\n"
+        "groups are used too (its u_ff and delays are replaced). Default\n"
+        "params/controller/zero-delay-p2d2.txt: the Eq 8 ratios x P = D = 2, our own ratios\n"
+        "for this model (params/controller/README.md; the paper's printed ones are in\n"
+        "zero-delay-p2d2-paper.txt).\n\n"
+        "--method ros2 [--step 0.001]: the linearly implicit Rosenbrock method with the\n"
+        "floor's stiffness and damping implicit (include/stance/sim/stiff.h), fixed steps of S\n"
+        "instead of DOPRI5's error control: about 2x the simulations per second, at about\n"
+        "0.2-5 %% of J_pos (README, Integration); verify what it finds with DOPRI5.\n\n"
+        "--robust: every candidate also runs with the direction + 1 deg and with rtol and\n"
+        "atol halved (ros2: the step halved), and its J is the worst of the three (stood\n"
+        "only if all three stood): under delays a candidate can 'stand' by a chaotic fluke\n"
+        "of one trajectory, which these variants expose (3x the simulations; not the\n"
+        "paper's objective).\n\n"
+        "--quiet-stance: every candidate also runs without the perturbation, and its J is\n"
+        "the worst of the runs: the quiet stance must hold by itself. With a u_ff that\n"
+        "balances the posture (stance uff-static) the body starts at rest, so this run\n"
+        "tests the stability of the delayed loop about its equilibrium; a candidate that\n"
+        "stands only in a limit cycle entrained by the translation fails it. Combines with\n"
+        "--robust (not the paper's objective).\n\n");
+    fprintf(f,
+        "--stability W: every candidate also gets the growth rate sigma (1/s) of the quiet\n"
+        "stance about its equilibrium (stance stability: the linearised delayed loop, a\n"
+        "--stability-duration S run [8] of a tiny deviation, renormalised, the rate\n"
+        "averaged over its second half), and\n"
+        "J += W max(0, sigma - TARGET); it stands only if also sigma <= TARGET [0].\n"
+        "--stability-only: J = sigma alone, no perturbed run: a search for gains that hold\n"
+        "the posture under the delays, as the start of one that also rejects the\n"
+        "perturbation; 'stands' means sigma <= TARGET. Both need a u_ff that balances the\n"
+        "posture (stance uff-static): checked on the start gains before the search, whose\n"
+        "rate is printed (not the paper's objective). --stability-margin D: sigma is the\n"
+        "larger of the rates with the delays and with both delays D longer (stable with a\n"
+        "margin, not at the edge of an oscillation a few ms more would set off).\n\n"
+        "Candidates run on N threads (default: all online processors); results are the same\n"
+        "bits for any N. After every generation DIR/checkpoint.bin is replaced atomically\n"
+        "(temp file, fsync, rename), then history.tsv, best.txt (+ groups.txt) and\n"
+        "record.txt. --resume continues from the checkpoint (a fresh start if there is none)\n"
+        "and ends exactly where an uninterrupted run ends; it refuses a corrupted checkpoint\n"
+        "or one made with other settings (max-iter, stop-window, stop-rel, stop-stood and jobs may\n"
+        "differ). Without --resume an existing checkpoint is never overwritten.\n\n"
+        "Stops at --max-iter generations; or when the best candidate stands and the best J\n"
+        "improved by less than STOP-REL (relative) over the last STOP-WINDOW generations\n"
+        "(0 disables); or, with --stop-stood N > 0, once at least half the candidates stood\n"
+        "in each of the last N generations; or at a CMA-ES termination criterion (tolfun, tolx, ...).\n"
+        "SIGINT/SIGTERM: no new candidate starts, the generation is abandoned, the last\n"
+        "checkpoint stays valid; exit status 128 + the signal number.\n\n"
+        "Progress on stderr, one line per generation (--quiet: none).\n"
+        "Defaults: --out out/optimize-UFFNAME-DEG --model params/model/gait2392_70\n"
+        "--contact params/contact --posture params/posture/quiet_stance.txt; --limits FILE replaces\n"
+        "the model folder's coordinate limits (params/README.md, limits.txt) and is hashed with\n"
+        "the settings; --setup FILE (a study's setup.txt) gives the model, limits, contact and\n"
+        "posture that are not given as options (the paths it names are hashed, as if given)\n\n"
+        "exit status: 0 stopped, 1 bad input or checkpoint refused or write error, 2 usage\n"
+        "error, 128+N interrupted by signal N\n");
+}
+
+/* a strict number; 0 or -1 */
+static int parse_num(const char *s, double *v)
+{
+    char *end;
+    errno = 0;
+    *v = strtod(s, &end);
+    return (end == s || *end || errno == ERANGE || *v != *v) ? -1 : 0;
+}
+
+/* the name of a file without folder and extension */
+static void file_stem(const char *path, char *buf, size_t len)
+{
+    const char *b = strrchr(path, '/'), *dot;
+    size_t n;
+    b = b ? b + 1 : path;
+    dot = strrchr(b, '.');
+    n = dot && dot != b ? (size_t)(dot - b) : strlen(b);
+    if (n >= len) n = len - 1;
+    memcpy(buf, b, n);
+    buf[n] = '\0';
+}
+
+/* the command line; the world's four paths may come from --setup instead */
+typedef struct {
+    const char *uff_file, *out, *tmpl, *model, *contact, *limits, *posture, *setup_file;
+    double direction, lambda, sigma, max_iter, jobs, duration, stop_window, stop_rel;
+    double onset, rtol, atol, amplitude, rise, tau_fb, tau_trans, stop_stood, step;
+    double stab_weight, stab_target, stab_duration, stab_margin;
+    int have_dir, resume, quiet, log_space, robust, still, stab_only, stab_on, ros2;
+    unsigned long long seed;
+    int given[STANCE_SETUP_NKEY];
+    stance_setup setup;          /* what --setup read; the world's paths may point into it */
+    char outbuf[600];            /* the default --out */
+} options;
+
+static void options_default(options *o)
+{
+    memset(o, 0, sizeof *o);
+    o->tmpl = "params/controller/zero-delay-p2d2.txt";
+    o->model = "params/model/gait2392_70";
+    o->contact = "params/contact";
+    o->posture = "params/posture/quiet_stance.txt";
+    o->lambda = 18;
+    o->sigma = 0.005;
+    o->max_iter = 1500;
+    o->duration = 5;
+    o->stop_window = 100;
+    o->stop_rel = 0.001;
+    o->onset = 0.5;
+    o->rtol = 1e-4;
+    o->atol = 1e-5;
+    o->amplitude = STANCE_PERTURB_AMPLITUDE;
+    o->rise = STANCE_PERTURB_RISE;
+    o->tau_fb = STANCE_OPT_TAU_FB;
+    o->tau_trans = STANCE_OPT_TAU_TRANS;
+    o->stab_duration = 8;
+    o->seed = 1;
+}
+
+/* the options a --setup file may fill, in setup.h's key order */
+static void world_slots(options *o, const char **slot[STANCE_SETUP_NKEY])
+{
+    slot[STANCE_SETUP_MODEL] = &o->model;
+    slot[STANCE_SETUP_LIMITS] = &o->limits;
+    slot[STANCE_SETUP_CONTACT] = &o->contact;
+    slot[STANCE_SETUP_POSTURE] = &o->posture;
+}
+
+/* the option that takes a path, or NULL */
+static const char **path_option(options *o, const char *a)
+{
+    if (!strcmp(a, "--uff")) return &o->uff_file;
+    if (!strcmp(a, "--out")) return &o->out;
+    if (!strcmp(a, "--controller-template")) return &o->tmpl;
+    if (!strcmp(a, "--model")) return &o->model;
+    if (!strcmp(a, "--limits")) return &o->limits;
+    if (!strcmp(a, "--contact")) return &o->contact;
+    if (!strcmp(a, "--posture")) return &o->posture;
+    if (!strcmp(a, "--setup")) return &o->setup_file;
+    return NULL;
+}
+
+/* the option that takes a number, or NULL; --direction and --stability also say they
+ * were given */
+static double *number_option(options *o, const char *a)
+{
+    static const struct { const char *name; size_t at; } opt[] = {
+        { "--direction", offsetof(options, direction) }, { "--lambda", offsetof(options, lambda) },
+        { "--sigma", offsetof(options, sigma) }, { "--max-iter", offsetof(options, max_iter) },
+        { "--jobs", offsetof(options, jobs) }, { "--duration", offsetof(options, duration) },
+        { "--stop-window", offsetof(options, stop_window) },
+        { "--stop-rel", offsetof(options, stop_rel) }, { "--onset", offsetof(options, onset) },
+        { "--amplitude", offsetof(options, amplitude) }, { "--rise", offsetof(options, rise) },
+        { "--rtol", offsetof(options, rtol) }, { "--atol", offsetof(options, atol) },
+        { "--step", offsetof(options, step) },
+        { "--delay-feedback", offsetof(options, tau_fb) },
+        { "--delay-transmission", offsetof(options, tau_trans) },
+        { "--stop-stood", offsetof(options, stop_stood) },
+        { "--stability", offsetof(options, stab_weight) },
+        { "--stability-target", offsetof(options, stab_target) },
+        { "--stability-duration", offsetof(options, stab_duration) },
+        { "--stability-margin", offsetof(options, stab_margin) },
+    };
+    size_t k;
+    for (k = 0; k < sizeof opt / sizeof opt[0]; k++)
+        if (!strcmp(a, opt[k].name)) {
+            if (!strcmp(a, "--direction")) o->have_dir = 1;
+            if (!strcmp(a, "--stability")) o->stab_on = 1;
+            return (double *)((char *)o + opt[k].at);
+        }
+    return NULL;
+}
+
+/* the value of --seed: a non-negative integer; 0 or -1 */
+static int parse_seed(const char *s, unsigned long long *seed)
+{
+    char *end;
+    errno = 0;
+    *seed = strtoull(s, &end, 10);
+    return (end == s || *end || errno || s[0] == '-') ? -1 : 0;
+}
+
+/* one of the two options that take a word: --method dopri5|ros2, --space gains|log */
+static int word_option(const char *a, const char *v, const char *no, const char *yes, int *flag)
+{
+    if (!v || (strcmp(v, no) && strcmp(v, yes))) {
+        fprintf(stderr, WHO ": %s: expected %s or %s\n", a, no, yes);
+        return -1;
+    }
+    *flag = !strcmp(v, yes);
+    return 0;
+}
+
+/* the command line into o; -1 to go on, else the exit status (--help: 0) */
+static int parse_options(int argc, char **argv, options *o, const char **slot[STANCE_SETUP_NKEY])
+{
+    int i;
+    for (i = 1; i < argc; i++) {
+        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL, **str;
+        double *num;
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) { usage(stdout); return STANCE_EXIT_OK; }
+        if (!strcmp(a, "--resume")) { o->resume = 1; continue; }
+        if (!strcmp(a, "--quiet")) { o->quiet = 1; continue; }
+        if (!strcmp(a, "--robust")) { o->robust = 1; continue; }
+        if (!strcmp(a, "--quiet-stance")) { o->still = 1; continue; }
+        if (!strcmp(a, "--stability-only")) { o->stab_only = 1; continue; }
+        if (!strcmp(a, "--method") || !strcmp(a, "--space")) {
+            int bad = !strcmp(a, "--method") ? word_option(a, v, "dopri5", "ros2", &o->ros2)
+                                             : word_option(a, v, "gains", "log", &o->log_space);
+            if (bad) return STANCE_EXIT_USAGE;
+            i++;
+            continue;
+        }
+        str = path_option(o, a);
+        num = str ? NULL : number_option(o, a);
+        if (!str && !num && strcmp(a, "--seed")) {
+            fprintf(stderr, WHO ": unknown option '%s'\n", a);
+            usage(stderr);
+            return STANCE_EXIT_USAGE;
+        }
+        if (!v) {
+            fprintf(stderr, WHO ": %s needs a value\n", a);
+            return STANCE_EXIT_USAGE;
+        }
+        i++;
+        if (str) {
+            *str = v;
+            stance_setup_mark_given(slot, o->given, str);
+        } else if (num && parse_num(v, num)) {
+            fprintf(stderr, WHO ": %s: expected a number, got '%s'\n", a, v);
+            return STANCE_EXIT_USAGE;
+        } else if (!num && parse_seed(v, &o->seed)) {
+            fprintf(stderr, WHO ": --seed: expected a non-negative integer, got '%s'\n", v);
+            return STANCE_EXIT_USAGE;
+        }
+    }
+    return -1;
+}
+
+/* the values' ranges and the options that go together; fills in the defaults that
+ * depend on others (the ROS2 step, --out). 0, or the usage exit status after saying why */
+static int check_options(options *o)
+{
+    if (!o->uff_file || !o->have_dir) {
+        fprintf(stderr, WHO ": --uff FILE and --direction DEG are required\n");
+        usage(stderr);
+        return STANCE_EXIT_USAGE;
+    }
+    if (o->lambda < 2 || o->lambda > 10000 || o->lambda != (int)o->lambda || o->max_iter < 0
+        || o->max_iter > 1e9 || o->max_iter != (long)o->max_iter || o->jobs < 0 || o->jobs > 1024
+        || o->jobs != (int)o->jobs || !(o->sigma > 0) || !(o->duration > 0) || o->stop_window < 0
+        || o->stop_window > 1e8 || o->stop_window != (int)o->stop_window || !(o->stop_rel >= 0)
+        || !(o->onset >= 0) || !(o->rtol > 0) || !(o->atol > 0)
+        || !(o->tau_fb >= 0 && o->tau_fb <= 1) || !(o->tau_trans >= 0 && o->tau_trans <= 1)
+        || o->stop_stood < 0 || o->stop_stood > 1e8 || o->stop_stood != (int)o->stop_stood
+        || !(o->amplitude >= 0 && o->amplitude <= 1) || !(o->rise > 0 && o->rise <= 10)) {
+        fprintf(stderr, WHO ": bad value: need integers lambda >= 2, max-iter >= 0, jobs >= 0 "
+                "(0: all processors), stop-window >= 0, stop-stood >= 0; sigma, duration, "
+                "rtol, atol > 0; stop-rel, onset >= 0; delays in [0, 1] s; amplitude in "
+                "[0, 1] m; rise in (0, 10] s\n");
+        return STANCE_EXIT_USAGE;
+    }
+    if (o->ros2 && o->step == 0) o->step = STANCE_ROS2_STEP;
+    if (!(o->step >= 0 && o->step <= 0.01) || (o->step > 0 && !o->ros2)) {
+        fprintf(stderr, WHO ": --step S (in (0, 0.01] s) goes with --method ros2\n");
+        return STANCE_EXIT_USAGE;
+    }
+    if ((o->stab_only && o->stab_on) || !(o->stab_weight >= 0)
+        || !(o->stab_duration > 1 && o->stab_duration <= 100)
+        || (o->stab_only && (o->robust || o->still))
+        || !(o->stab_margin >= 0 && o->stab_margin <= 0.5)
+        || (o->stab_margin > 0 && !o->stab_only && !o->stab_on)) {
+        fprintf(stderr, WHO ": --stability W needs W >= 0, --stability-duration S > 1 s (at "
+                "most 100), --stability-margin D in [0, 0.5] s with --stability or "
+                "--stability-only; --stability-only excludes --stability, --robust and "
+                "--quiet-stance\n");
+        return STANCE_EXIT_USAGE;
+    }
+    if (!o->out) {
+        char stem[200];
+        file_stem(o->uff_file, stem, sizeof stem);
+        snprintf(o->outbuf, sizeof o->outbuf, "out/optimize-%s-%g", stem, o->direction);
+        o->out = o->outbuf;
+    }
+    return 0;
+}
+
+/* what the optimizer needs and frees after it */
+typedef struct {
+    stance_world *w;
+    stance_controller *base;      /* u_ff, groups, delays; the template's gains start CMA-ES */
+    stance_sim *sim, *var[3], *stab_sim, *stab_msim;
+    stance_opt_config *cfg;
+    char settings[2400];          /* the settings line of record.txt, hashed for --resume */
+} problem;
+
+static void problem_free(problem *p)
+{
+    int k;
+    free(p->cfg);
+    for (k = 0; k < 3; k++) free(p->var[k]);
+    free(p->stab_sim);
+    free(p->stab_msim);
+    free(p->sim);
+    free(p->base);
+    stance_world_free(p->w);
+}
+
+/* the simulation settings of the nominal run */
+static void sim_settings(const options *o, stance_sim_settings *st)
+{
+    stance_sim_settings_default(st);
+    st->duration = o->duration;
+    st->perturbed = 1;
+    st->direction_deg = o->direction;
+    st->onset = o->onset;
+    st->amplitude = o->amplitude;
+    st->rise = o->rise;
+    st->rtol = o->rtol;
+    st->atol = o->atol;
+    if (o->ros2) {
+        st->method = STANCE_INT_ROS2;
+        st->h = o->step;
+    }
+}
+
+/* --robust: the direction + 1 deg and half the error tolerances; --quiet-stance: no
+ * translation. The optimizer scores a candidate by the worst of these and the nominal */
+static int add_variants(const options *o, const stance_sim_settings *st, problem *p,
+                        char *err, size_t errlen)
+{
+    stance_opt_config *cfg = p->cfg;
+    stance_sim_settings v;
+    if (o->robust) {
+        v = *st;
+        v.direction_deg = o->direction + 1.0;
+        p->var[0] = stance_world_sim(p->w, p->base, &v, err, errlen);
+        v = *st;
+        v.rtol = 0.5 * o->rtol;
+        v.atol = 0.5 * o->atol;
+        if (o->ros2) v.h = 0.5 * o->step;     /* ROS2 steps fixed: half the step */
+        p->var[1] = p->var[0] ? stance_world_sim(p->w, p->base, &v, err, errlen) : NULL;
+        if (!p->var[1]) return -1;
+        cfg->variant[0] = p->var[0];
+        cfg->variant[1] = p->var[1];
+        cfg->nvariant = 2;
+    }
+    if (o->still) {
+        v = *st;
+        v.perturbed = 0;
+        p->var[cfg->nvariant] = stance_world_sim(p->w, p->base, &v, err, errlen);
+        if (!p->var[cfg->nvariant]) return -1;
+        cfg->variant[cfg->nvariant] = p->var[cfg->nvariant];
+        cfg->nvariant++;
+    }
+    return 0;
+}
+
+/* the start gains' growth rate in the quiet stance: they must sit at an equilibrium
+ * (else every candidate would fail the same way: say so now). 0, or -1 after saying why */
+static int check_start_stability(const options *o, problem *p)
+{
+    char err[STANCE_ERR_MAX];
+    stance_run *r0 = stance_run_create(p->stab_sim);
+    stance_stability *s0 = malloc(sizeof *s0);
+    int rc;
+    if (!r0 || !s0) {
+        fprintf(stderr, WHO ": out of memory\n");
+        stance_run_free(r0);
+        free(s0);
+        return -1;
+    }
+    rc = stance_stability_analyze(r0, &p->cfg->stab_opts, 1, 1e-3, s0, err, sizeof err);
+    if (!rc && !o->quiet)
+        fprintf(stderr, WHO ": start gains: growth rate %.4g 1/s (target %g)\n", s0->g.rate,
+                o->stab_target);
+    stance_run_free(r0);
+    free(s0);
+    if (rc) fprintf(stderr, WHO ": %s: %s\n", o->uff_file, err);
+    return rc ? -1 : 0;
+}
+
+/* --stability W / --stability-only: the unperturbed sims of the growth rate (with
+ * --stability-margin D also one with tau_fb and tau_trans each longer by D).
+ * 0, or -1 after saying why */
+static int add_stability(const options *o, const stance_sim_settings *st, problem *p)
+{
+    char err[STANCE_ERR_MAX];
+    stance_opt_config *cfg = p->cfg;
+    stance_sim_settings v = *st;
+    v.perturbed = 0;
+    p->stab_sim = stance_world_sim(p->w, p->base, &v, err, sizeof err);
+    if (!p->stab_sim) { fprintf(stderr, WHO ": %s\n", err); return -1; }
+    cfg->stab_mode = o->stab_only ? 2 : 1;
+    cfg->stab_weight = o->stab_only ? 0.0 : o->stab_weight;
+    cfg->stab_target = o->stab_target;
+    stance_growth_defaults(&cfg->stab_opts);
+    cfg->stab_opts.duration = o->stab_duration;
+    cfg->stab_opts.transient = 0.5 * o->stab_duration;
+    cfg->stab_sim = p->stab_sim;
+    if (o->stab_margin > 0) {
+        stance_controller *mc = malloc(sizeof *mc);
+        if (!mc) { fprintf(stderr, WHO ": out of memory\n"); return -1; }
+        *mc = *p->base;
+        mc->tau_fb += o->stab_margin;
+        mc->tau_trans += o->stab_margin;
+        p->stab_msim = stance_world_sim(p->w, mc, &v, err, sizeof err);
+        free(mc);
+        if (!p->stab_msim) { fprintf(stderr, WHO ": %s\n", err); return -1; }
+        cfg->stab_margin_sim = p->stab_msim;
+    }
+    return check_start_stability(o, p);
+}
+
+/* the world, the base controller (the template's groups and start gains, the u_ff, the
+ * delays) and the nominal sim. 0, or -1 after saying why */
+static int load_problem(const options *o, stance_sim_settings *st, problem *p)
+{
+    char err[STANCE_ERR_MAX];
+    p->w = stance_world_load(o->model, o->limits, o->contact, o->posture, err, sizeof err);
+    if (!p->w) { fprintf(stderr, WHO ": %s\n", err); return -1; }
+    p->base = calloc(1, sizeof *p->base);
+    p->cfg = calloc(1, sizeof *p->cfg);
+    if (!p->base || !p->cfg) { fprintf(stderr, WHO ": out of memory\n"); return -1; }
+    stance_opt_config_default(p->cfg);
+    if (stance_controller_load(o->tmpl, p->w->m, p->base, err, sizeof err)) {
+        fprintf(stderr, WHO ": %s\n", err);
+        return -1;
+    }
+    memcpy(p->cfg->x0, p->base->kp, sizeof p->base->kp);
+    memcpy(p->cfg->x0 + STANCE_NGROUP, p->base->kd, sizeof p->base->kd);
+    if (stance_uff_load(o->uff_file, p->w->m, p->base->uff, err, sizeof err)) {
+        fprintf(stderr, WHO ": %s\n", err);
+        return -1;
+    }
+    p->base->tau_fb = o->tau_fb;
+    p->base->tau_trans = o->tau_trans;
+    sim_settings(o, st);
+    p->sim = stance_world_sim(p->w, p->base, st, err, sizeof err);
+    if (!p->sim || add_variants(o, st, p, err, sizeof err)) {
+        fprintf(stderr, WHO ": %s\n", err);
+        return -1;
+    }
+    return (o->stab_only || o->stab_on) ? add_stability(o, st, p) : 0;
+}
+
+/* record.txt's settings line. Its hash decides whether --resume may continue a
+ * checkpoint, so what it says for a given command line must never change */
+static void settings_text(const options *o, const problem *p, char *buf, size_t len)
+{
+    char stab_text[300], margin_text[100], method_text[80], size_text[80];
+    stab_text[0] = '\0';
+    margin_text[0] = '\0';
+    if (o->stab_margin > 0)
+        snprintf(margin_text, sizeof margin_text, " --stability-margin %g (the larger rate of "
+                 "tau and tau + %g s)", o->stab_margin, o->stab_margin);
+    if (o->stab_only)
+        snprintf(stab_text, sizeof stab_text, "; --stability-only (J = growth rate of the quiet "
+                 "stance over %g s) --stability-target %g%s", o->stab_duration, o->stab_target,
+                 margin_text);
+    else if (o->stab_on)
+        snprintf(stab_text, sizeof stab_text, "; --stability %g --stability-target %g "
+                 "--stability-duration %g%s", o->stab_weight, o->stab_target, o->stab_duration,
+                 margin_text);
+    if (o->ros2) snprintf(method_text, sizeof method_text, "--method ros2 --step %g", o->step);
+    else snprintf(method_text, sizeof method_text, "--rtol %g --atol %g", o->rtol, o->atol);
+    /* the translation's size only when it is not the paper's: older records stay as they were */
+    size_text[0] = '\0';
+    if (o->amplitude != STANCE_PERTURB_AMPLITUDE || o->rise != STANCE_PERTURB_RISE)
+        snprintf(size_text, sizeof size_text, " --amplitude %g --rise %g", o->amplitude, o->rise);
+    snprintf(buf, len, "--uff %s --direction %g --lambda %d --sigma %g --seed %llu "
+             "--duration %g --onset %g%s %s --model %s%s%s --contact %s --posture %s "
+             "--controller-template %s (start gains, groups); tau_fb %g tau_trans %g%s%s%s",
+             o->uff_file, o->direction, p->cfg->lambda, o->sigma, o->seed, o->duration, o->onset,
+             size_text, method_text, o->model, o->limits ? " --limits " : "",
+             o->limits ? o->limits : "", o->contact, o->posture, o->tmpl, p->base->tau_fb,
+             p->base->tau_trans,
+             o->robust ? "; --robust (worst of: nominal, direction + 1 deg, tolerances / 2)" : "",
+             o->still ? "; --quiet-stance (and unperturbed)" : "", stab_text);
+}
+
+/* the search's settings in the config */
+static void configure(const options *o, problem *p)
+{
+    stance_opt_config *cfg = p->cfg;
+    cfg->sim = p->sim;
+    cfg->lambda = (int)o->lambda;
+    cfg->sigma0 = o->sigma;
+    cfg->log_space = o->log_space;
+    cfg->seed = (uint64_t)o->seed;
+    cfg->max_iter = (long)o->max_iter;
+    cfg->stop_window = (int)o->stop_window;
+    cfg->stop_rel = o->stop_rel;
+    cfg->stop_stood = (int)o->stop_stood;
+    cfg->jobs = o->jobs > 0 ? (int)o->jobs : stance_cpu_count();
+    cfg->out_dir = o->out;
+    cfg->resume = o->resume;
+    cfg->progress = o->quiet ? NULL : stderr;
+    cfg->cancel = &stop_signal;
+    settings_text(o, p, p->settings, sizeof p->settings);
+    cfg->settings = p->settings;
+}
+
+/* the search, with SIGINT / SIGTERM stopping it between candidates (a second signal acts
+ * as usual); the exit status */
+static int run_search(const options *o, stance_opt_config *cfg)
+{
+    char err[STANCE_ERR_MAX];
+    stance_opt_summary sum;
+    struct sigaction sa, old_int, old_term;
+    int rc;
+
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESETHAND | SA_RESTART;
+    stop_signal = 0;
+    sigaction(SIGINT, &sa, &old_int);
+    sigaction(SIGTERM, &sa, &old_term);
+    if (!o->quiet)
+        fprintf(stderr, WHO ": %s, direction %g deg, lambda %d, sigma %g, %d thread%s, out %s\n",
+                o->uff_file, o->direction, cfg->lambda, o->sigma, cfg->jobs,
+                cfg->jobs == 1 ? "" : "s", o->out);
+    rc = stance_optimize(cfg, &sum, err, sizeof err);
+    sigaction(SIGINT, &old_int, NULL);
+    sigaction(SIGTERM, &old_term, NULL);
+
+    if (rc == STANCE_OPT_ERROR) {
+        fprintf(stderr, WHO ": %s\n", err);
+        return STANCE_EXIT_INPUT;
+    }
+    if (rc == STANCE_OPT_INTERRUPTED) {
+        int sig = stop_signal ? (int)stop_signal : SIGINT;
+        fprintf(stderr, WHO ": interrupted by signal %d (%s): %s/checkpoint.bin holds %ld "
+                "generation%s; rerun with --resume to continue\n", sig,
+                sig == SIGTERM ? "SIGTERM" : sig == SIGINT ? "SIGINT" : "?", o->out,
+                sum.generations, sum.generations == 1 ? "" : "s");
+        return 128 + sig;
+    }
+    if (!o->quiet)
+        fprintf(stderr, WHO ": stopped: %s; best J %.6g (%s, T_fall %.4g s) after %ld "
+                "generations, %ld evaluations, %.1f s; %s/best.txt\n", sum.stop_reason,
+                sum.best_j, sum.best_stood ? "stood" : "fell", sum.best_t_fall,
+                sum.generations, sum.evaluations, sum.wall_s, o->out);
+    return STANCE_EXIT_OK;
+}
+
+int cmd_optimize(int argc, char **argv)
+{
+    options *o = malloc(sizeof *o);
+    const char **slot[STANCE_SETUP_NKEY];
+    problem p;
+    stance_sim_settings st;
+    int status;
+
+    if (!o) { fprintf(stderr, WHO ": out of memory\n"); return STANCE_EXIT_INPUT; }
+    options_default(o);
+    world_slots(o, slot);
+    memset(&p, 0, sizeof p);
+    status = parse_options(argc, argv, o, slot);
+    /* the study's world: what --model, --limits, ... left alone */
+    if (status < 0 && o->setup_file
+        && stance_setup_option(o->setup_file, &o->setup, slot, o->given, WHO,
+                               o->quiet ? NULL : stderr))
+        status = STANCE_EXIT_INPUT;
+    if (status < 0 && (status = check_options(o)) == 0) {
+        if (load_problem(o, &st, &p)) {
+            status = STANCE_EXIT_INPUT;
+        } else {
+            configure(o, &p);
+            status = run_search(o, p.cfg);
+        }
+    }
+    problem_free(&p);
+    free(o);
+    return status;
+}

@@ -1,0 +1,785 @@
+/* stance simulate — one perturbed-stance simulation (include/stance/sim/sim.h): builds the
+ * simulation from the model, contact, controller and posture files, runs it, prints a
+ * one-line summary and, with --out DIR, writes OpenSim Storage files of the run and a
+ * summary.txt. Every output file is written atomically (temporary file, fsync, rename).
+ *
+ * Centre of pressure (contact.sto). The wrench of a foot is (M about the ground origin,
+ * F). On the floor plane y = h the point p = (p_x, h, p_z) about which the horizontal
+ * moment vanishes solves M - p x F = (0, T_y, 0):
+ *     p_x = (M_z + h F_x) / F_y,   p_z = (h F_z - M_x) / F_y,
+ *     T_y = M_y - (p_z F_x - p_x F_z)     (the free moment about the vertical).
+ * Every elastic-foundation force acts at a point of that plane, so p is the mean of the
+ * contact points weighted by their (positive) normal forces: it lies under the foot. A
+ * foot carrying no more than COP_MIN_FY is off the floor: its row has zero force and
+ * moment, and the last centre of pressure it had (or, before its first contact, the
+ * projection of its body origin onto the floor), so the file never holds a NaN. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <fcntl.h>
+
+#include "cli/cmd.h"
+
+/* --method implicit: semi-implicit Euler with implicit contact damping (sim.h) */
+#define STANCE_METHOD_IMPLICIT 100
+#include "stance/contact/contact.h"
+#include "stance/control/controller.h"
+#include "stance/integrate/integrator.h"
+#include "stance/muscle/muscle.h"
+#include "stance/sim/perturb.h"
+#include "stance/sim/posture.h"
+#include "stance/sim/setup.h"
+#include "stance/sim/sim.h"
+#include "stance/sim/stiff.h"
+#include "stance/io/storage.h"
+
+#define WHO "stance simulate"
+#define LABEL_MAX 128           /* bytes of one column label                         */
+#define COP_MIN_FY 1e-6         /* N: a foot carrying less is off the floor           */
+#define MAX_ROWS 10000000.0     /* duration / output_dt above this is refused        */
+#define MAX_TABLE_BYTES 1073741824.0   /* the recorded tables are held in memory: 1 GiB */
+
+static const char *const default_controller = "params/controller/default.txt";
+static const char *const fallback_controller = "params/controller/zero-delay-p2d2.txt";
+
+/* the Storage tables written with --out */
+enum { T_STATES, T_ACT, T_CTRL, T_FORCE, T_CONTACT, T_PLATFORM, T_COM, NTAB };
+static const char *const tab_file[NTAB] = {
+    "states.sto", "activations.sto", "controls.sto", "muscle_forces.sto", "contact.sto",
+    "platform.sto", "com.sto"
+};
+static const char *const tab_name[NTAB] = {
+    "states", "activations", "controls", "muscle_forces", "contact", "platform", "com"
+};
+
+static int file_exists(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0 && S_ISREG(st.st_mode);
+}
+
+static const char *controller_default(void)
+{
+    return file_exists(default_controller) ? default_controller : fallback_controller;
+}
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+        "usage: stance simulate [--model DIR] [--limits FILE] [--contact DIR] [--controller FILE]\n"
+        "                       [--posture FILE] [--direction DEG] [--onset S] [--duration S]\n"
+        "                       [--amplitude M] [--rise S] [--no-perturbation] [--setup FILE] [--out DIR]\n"
+        "                       [--method dopri5|merson|ros2|rk4|euler|implicit] [--rtol X] [--atol X]\n"
+        "                       [--hmax S] [--step S] [--output-dt S] [--quiet]\n\n"
+        "One simulation of the perturbed stance (Kaminishi et al. 2019): the model stands in\n"
+        "the posture of the posture file on a floor that translates 3 cm in 200 ms (Eq 6)\n"
+        "in direction DEG (cos DEG right + sin DEG forward: 0 right, 90 forward, 180 left,\n"
+        "270 backward) from time ONSET, its muscles driven by the controller. The run ends\n"
+        "at DURATION or when the mass center falls below 0.9 m above the floor (Eq 11).\n\n"
+        "  --model DIR        model folder (default params/model/gait2392_70)\n"
+        "  --limits FILE      coordinate limits replacing the model folder's (limits.txt\n"
+        "                     format, params/README.md; e.g. params/limits/demers2017.txt)\n"
+        "  --contact DIR      foot contact folder (default params/contact)\n"
+        "  --controller FILE  controller file: default %s if it\n"
+        "                     exists, else %s\n"
+        "                     (here and now: %s)\n"
+        "  --posture FILE     initial posture (default params/posture/quiet_stance.txt)\n"
+        "  --setup FILE       a study's world (setup.txt: model, limits, contact, posture;\n"
+        "                     params/README.md) for those of the four not given here, e.g.\n"
+        "                     params/study/knee_limit/study_40/setup.txt\n"
+        "  --direction DEG    perturbation direction (default 270)\n"
+        "  --onset S          perturbation onset (default 0.5)\n"
+        "  --amplitude M      how far the floor moves (default 0.03 m, the paper's)\n"
+        "  --rise S           in how long (default 0.2 s, the paper's; Eq 6 scaled)\n"
+        "  --duration S       simulated time T_simu (default 5)\n"
+        "  --no-perturbation  the floor stays put\n"
+        "  --method M         dopri5 (default, error-controlled), merson (error-controlled),\n"
+        "                     ros2 (linearly implicit Rosenbrock, order 2, the floor's\n"
+        "                     stiffness and damping implicit; fixed step, default 1 ms:\n"
+        "                     about 2x faster than dopri5, J_pos within 0.2-5 %%),\n"
+        "                     rk4 or euler (semi-implicit; both fixed step), implicit\n"
+        "                     (semi-implicit Euler with the contact's velocity dependence\n"
+        "                     implicit: stable to 4 ms steps but first order)\n"
+        "  --rtol X, --atol X error tolerances of dopri5/merson (default 1e-4, 1e-5)\n"
+        "  --hmax S           largest step (default: none; always capped at the delay)\n"
+        "  --step S           fixed step of rk4/euler (default 1e-4) and ros2 (1e-3), first trial step of\n"
+        "                     dopri5/merson (default 0: automatic)\n"
+        "  --output-dt S      recording interval with --out (default 0.01). The tables are\n"
+        "                     held in memory, at most 1 GiB (3.2 KB a row for the\n"
+        "                     70-muscle model). dopri5's rows are interpolated (order\n"
+        "                     4): the steps, and so the run, are those of the unrecorded\n"
+        "                     run; the fixed-step methods and merson land on these times\n"
+        "  --out DIR          write the run there (created if needed; its parent must exist)\n"
+        "  --quiet            no notes on stderr (errors and blow-ups are still reported)\n\n",
+        default_controller, fallback_controller, controller_default());
+    fprintf(f,
+        "Prints one line on stdout:\n"
+        "  stood 1 t_fall 5 j_fail 0 j_pos .. j .. steps N evaluations N wall_s .. rate ..\n"
+        "(Eqs 9-12; rate = simulated seconds per wall-clock second). With --out, DIR gets\n"
+        "OpenSim Storage files, rows at every output time and at the final time:\n"
+        "  states.sto        /jointset/JOINT/COORD/value and /speed of every free\n"
+        "                    coordinate (rad, m; inDegrees=no), /forceset/MUSCLE/activation\n"
+        "                    and /forceset/MUSCLE/fiber_length (elastic-tendon muscles)\n"
+        "  activations.sto   activation state of each muscle\n"
+        "  controls.sto      controller output u of each muscle\n"
+        "  muscle_forces.sto tendon force of each muscle (N)\n"
+        "  contact.sto       per foot mesh F: F_ground_force_vx/vy/vz (N, floor on foot),\n"
+        "                    F_ground_force_px/py/pz (centre of pressure on the floor, m),\n"
+        "                    F_ground_torque_y (moment about the vertical through it, N m);\n"
+        "                    a foot off the floor has zero force and keeps its last centre\n"
+        "                    of pressure (before any contact: its body origin's projection)\n"
+        "  platform.sto      floor displacement platform_x/y/z (m) and velocity\n"
+        "                    platform_vx/vy/vz (m/s)\n"
+        "  com.sto           whole-body mass center center_of_mass_X/Y/Z (m) and velocity\n"
+        "                    center_of_mass_vX/vY/vZ (m/s)\n"
+        "  summary.txt       `key value` lines: stood t_fall j_fail j_pos j steps rejected\n"
+        "                    evaluations muscle_faults blowup integrator_status com_min\n"
+        "                    wall_s sim_per_wall direction onset duration perturbation\n"
+        "                    amplitude rise controller posture\n\n"
+        "A fall ends the run early; it is a result, not an error. A numerical blow-up (NaN,\n"
+        "step-size underflow) is reported on stderr with its time, scored as a fall at the\n"
+        "last good time (blowup 1 in summary.txt) and also exits 0.\n\n"
+        "exit status: 0 success (stood or fell), 1 bad input or write error, 2 usage error\n");
+}
+
+/* ------------------------------------------------------------ recording */
+
+typedef struct {
+    int     ncol;
+    char   *labelbuf;           /* ncol x LABEL_MAX                                   */
+    char  **label;              /* ncol                                               */
+    double *data;               /* cap x ncol                                         */
+} rec_table;
+
+typedef struct {
+    const stance_sim *s;
+    int cap, nrow;
+    rec_table tab[NTAB];
+    int    mesh_body[STANCE_CONTACT_MAX_MESH];   /* body of each foot mesh           */
+    int    cop_valid[STANCE_CONTACT_MAX_MESH];   /* a centre of pressure is known     */
+    double cop[STANCE_CONTACT_MAX_MESH][3];      /* the last one                      */
+} recorder;
+
+static void recorder_free(recorder *rc)
+{
+    int k;
+    for (k = 0; k < NTAB; k++) {
+        free(rc->tab[k].labelbuf);
+        free(rc->tab[k].label);
+        free(rc->tab[k].data);
+    }
+}
+
+static int tab_alloc(rec_table *t, int ncol, int cap)
+{
+    int i;
+    t->ncol = ncol;
+    t->labelbuf = calloc((size_t)ncol, LABEL_MAX);
+    t->label = calloc((size_t)ncol, sizeof *t->label);
+    t->data = calloc((size_t)cap * (size_t)ncol, sizeof *t->data);
+    if (!t->labelbuf || !t->label || !t->data) return -1;
+    for (i = 0; i < ncol; i++) t->label[i] = t->labelbuf + (size_t)i * LABEL_MAX;
+    strcpy(t->label[0], "time");
+    return 0;
+}
+
+/* the columns of each table, time included */
+static void table_columns(const stance_sim *s, int ncol[NTAB])
+{
+    const stance_model *m = s->m;
+    ncol[T_STATES] = 1 + 2 * m->nq + m->nmtu + s->nlm;
+    ncol[T_ACT] = ncol[T_CTRL] = ncol[T_FORCE] = 1 + m->nmtu;
+    ncol[T_CONTACT] = 1 + 7 * s->contact->nmesh;
+    ncol[T_PLATFORM] = ncol[T_COM] = 1 + 6;
+}
+
+/* the bytes of the tables' numbers for cap rows */
+static double table_bytes(const stance_sim *s, int cap)
+{
+    int ncol[NTAB], k;
+    double n = 0;
+    table_columns(s, ncol);
+    for (k = 0; k < NTAB; k++) n += ncol[k];
+    return n * cap * (double)sizeof(double);
+}
+
+/* allocate the tables for cap rows and name their columns; -1 if out of memory */
+static int recorder_init(recorder *rc, const stance_sim *s, int cap)
+{
+    const stance_model *m = s->m;
+    const stance_contact *c = s->contact;
+    static const char *const xyz[3] = { "x", "y", "z" };
+    static const char *const XYZ[3] = { "X", "Y", "Z" };
+    int k, i, n;
+    int ncol[NTAB];
+    memset(rc, 0, sizeof *rc);
+    rc->s = s;
+    rc->cap = cap;
+    table_columns(s, ncol);
+    for (k = 0; k < NTAB; k++)
+        if (tab_alloc(&rc->tab[k], ncol[k], cap)) return -1;
+    /* states: each coordinate's value and speed, then each muscle's states */
+    n = 1;
+    for (k = 0; k < m->nq; k++) {
+        int co = m->dof_coord[k];
+        const char *jn = m->jnt_name[m->coord_joint[co]], *cn = m->coord_name[co];
+        snprintf(rc->tab[T_STATES].label[n++], LABEL_MAX, "/jointset/%s/%s/value", jn, cn);
+        snprintf(rc->tab[T_STATES].label[n++], LABEL_MAX, "/jointset/%s/%s/speed", jn, cn);
+    }
+    for (i = 0; i < m->nmtu; i++) {
+        snprintf(rc->tab[T_STATES].label[n++], LABEL_MAX, "/forceset/%s/activation", m->mtu_name[i]);
+        if (s->lmadr[i] >= 0)
+            snprintf(rc->tab[T_STATES].label[n++], LABEL_MAX, "/forceset/%s/fiber_length",
+                     m->mtu_name[i]);
+    }
+    for (i = 0; i < m->nmtu; i++) {
+        snprintf(rc->tab[T_ACT].label[1 + i], LABEL_MAX, "%s", m->mtu_name[i]);
+        snprintf(rc->tab[T_CTRL].label[1 + i], LABEL_MAX, "%s", m->mtu_name[i]);
+        snprintf(rc->tab[T_FORCE].label[1 + i], LABEL_MAX, "%s", m->mtu_name[i]);
+    }
+    for (k = 0; k < c->nmesh; k++) {
+        char **L = rc->tab[T_CONTACT].label + 1 + 7 * k;
+        const char *mn = c->mesh[k].name;
+        for (i = 0; i < 3; i++) {
+            snprintf(L[i], LABEL_MAX, "%s_ground_force_v%s", mn, xyz[i]);
+            snprintf(L[3 + i], LABEL_MAX, "%s_ground_force_p%s", mn, xyz[i]);
+        }
+        snprintf(L[6], LABEL_MAX, "%s_ground_torque_y", mn);
+        rc->mesh_body[k] = stance_body_index(m, c->mesh[k].body);
+    }
+    for (i = 0; i < 3; i++) {
+        snprintf(rc->tab[T_PLATFORM].label[1 + i], LABEL_MAX, "platform_%s", xyz[i]);
+        snprintf(rc->tab[T_PLATFORM].label[4 + i], LABEL_MAX, "platform_v%s", xyz[i]);
+        snprintf(rc->tab[T_COM].label[1 + i], LABEL_MAX, "center_of_mass_%s", XYZ[i]);
+        snprintf(rc->tab[T_COM].label[4 + i], LABEL_MAX, "center_of_mass_v%s", XYZ[i]);
+    }
+    return 0;
+}
+
+/* the foot's row of contact.sto from its wrench (see the top of the file) */
+static void contact_row(recorder *rc, const stance_run *r, int k, double *o)
+{
+    const double *w = r->wrench[k], *M = w, *F = w + 3;
+    const double h = r->s->floor_y;
+    int i;
+    if (F[1] > COP_MIN_FY) {
+        double px = (M[2] + h * F[0]) / F[1], pz = (h * F[2] - M[0]) / F[1];
+        rc->cop[k][0] = px;
+        rc->cop[k][1] = h;
+        rc->cop[k][2] = pz;
+        rc->cop_valid[k] = 1;
+        for (i = 0; i < 3; i++) o[i] = F[i];
+        o[6] = M[1] - (pz * F[0] - px * F[2]);
+    } else {
+        if (!rc->cop_valid[k]) {
+            const double *p = r->d->xpos[rc->mesh_body[k]];
+            rc->cop[k][0] = p[0];
+            rc->cop[k][1] = h;
+            rc->cop[k][2] = p[2];
+        }
+        for (i = 0; i < 3; i++) o[i] = 0.0;
+        o[6] = 0.0;
+    }
+    for (i = 0; i < 3; i++) o[3 + i] = rc->cop[k][i];
+}
+
+/* the record callback: one row of every table at the run's current (synced) state */
+static int record_row(void *ctx, const stance_run *r)
+{
+    recorder *rc = ctx;
+    const stance_sim *s = rc->s;
+    const stance_model *m = s->m;
+    const int nq = m->nq;
+    double *o, pos[3], vel[3];
+    int k, i, n;
+    if (rc->nrow >= rc->cap) return -1;
+    for (k = 0; k < NTAB; k++)
+        rc->tab[k].data[(size_t)rc->nrow * (size_t)rc->tab[k].ncol] = r->t;
+
+#define ROW(T) (rc->tab[T].data + (size_t)rc->nrow * (size_t)rc->tab[T].ncol + 1)
+    o = ROW(T_STATES);
+    n = 0;
+    for (k = 0; k < nq; k++) {
+        o[n++] = r->y[k];
+        o[n++] = r->y[nq + k];
+    }
+    for (i = 0; i < m->nmtu; i++) {
+        o[n++] = r->y[2 * nq + i];
+        if (s->lmadr[i] >= 0) o[n++] = r->y[s->lmadr[i]];
+    }
+    for (i = 0; i < m->nmtu; i++) {
+        ROW(T_ACT)[i] = r->y[2 * nq + i];
+        ROW(T_CTRL)[i] = r->u[i];
+        ROW(T_FORCE)[i] = r->mo[i].tendon_force;
+    }
+    for (k = 0; k < s->contact->nmesh; k++) contact_row(rc, r, k, ROW(T_CONTACT) + 7 * k);
+    stance_perturb_eval(&s->pert, r->t, pos, vel, NULL);
+    o = ROW(T_PLATFORM);
+    for (i = 0; i < 3; i++) {
+        o[i] = pos[i];
+        o[3 + i] = vel[i];
+    }
+    o = ROW(T_COM);
+    stance_com(m, r->d, o, o + 3);
+#undef ROW
+    /* -0 and 0 print alike; the files should not depend on the sign of a zero */
+    for (k = 0; k < NTAB; k++) {
+        double *row = rc->tab[k].data + (size_t)rc->nrow * (size_t)rc->tab[k].ncol;
+        for (i = 0; i < rc->tab[k].ncol; i++) row[i] += 0.0;
+    }
+    rc->nrow++;
+    return 0;
+}
+
+/* ------------------------------------------------------------ atomic files */
+
+/* Open DIR/NAME's temporary file for writing: tmp gets its path. NULL on failure. */
+static FILE *tmp_open(const char *dir, const char *name, char *tmp, size_t tmplen)
+{
+    int n = snprintf(tmp, tmplen, "%s/.%s.tmp", dir, name);
+    if (n < 0 || (size_t)n >= tmplen) {
+        errno = ENAMETOOLONG;
+        return NULL;
+    }
+    return fopen(tmp, "w");
+}
+
+/* Flush, fsync and close f (already written, `bad` if a write failed), then rename tmp
+ * to DIR/NAME. Returns 0, or -1 with a message (tmp removed). */
+static int tmp_commit(FILE *f, int bad, const char *tmp, const char *dir, const char *name)
+{
+    char fin[4096];
+    int e = 0;
+    if (!bad && fflush(f) == EOF) bad = 1;
+    if (!bad && fsync(fileno(f)) != 0) bad = 1;
+    if (bad) e = errno;
+    if (fclose(f) != 0 && !bad) {
+        bad = 1;
+        e = errno;
+    }
+    snprintf(fin, sizeof fin, "%s/%s", dir, name);
+    if (!bad && rename(tmp, fin) != 0) {
+        bad = 1;
+        e = errno;
+    }
+    if (bad) {
+        fprintf(stderr, WHO ": writing %s failed: %s\n", fin, strerror(e ? e : EIO));
+        remove(tmp);
+        return -1;
+    }
+    return 0;
+}
+
+static int write_table(const char *dir, const char *file, const char *name,
+                       const rec_table *t, int nrow)
+{
+    char tmp[4096];
+    FILE *f = tmp_open(dir, file, tmp, sizeof tmp);
+    int bad;
+    if (!f) {
+        fprintf(stderr, WHO ": cannot write %s/%s: %s\n", dir, file, strerror(errno));
+        return -1;
+    }
+    bad = stance_table_write(f, name, 0, t->ncol, (const char *const *)t->label, nrow, t->data) != 0;
+    return tmp_commit(f, bad, tmp, dir, file);
+}
+
+static int write_text(const char *dir, const char *file, const char *text)
+{
+    char tmp[4096];
+    FILE *f = tmp_open(dir, file, tmp, sizeof tmp);
+    int bad;
+    if (!f) {
+        fprintf(stderr, WHO ": cannot write %s/%s: %s\n", dir, file, strerror(errno));
+        return -1;
+    }
+    bad = fputs(text, f) == EOF;
+    return tmp_commit(f, bad, tmp, dir, file);
+}
+
+/* make the renames durable (best effort: not every file system syncs a folder) */
+static void sync_dir(const char *dir)
+{
+    int fd = open(dir, O_RDONLY);
+    if (fd >= 0) {
+        (void)fsync(fd);
+        close(fd);
+    }
+}
+
+/* create DIR if needed (its parent must exist); 0, or -1 with a message */
+static int make_out_dir(const char *dir)
+{
+    struct stat st;
+    if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
+        fprintf(stderr, WHO ": --out %s: cannot create the folder: %s\n", dir, strerror(errno));
+        return -1;
+    }
+    if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
+        fprintf(stderr, WHO ": --out %s: not a folder\n", dir);
+        return -1;
+    }
+    if (access(dir, W_OK) != 0) {
+        fprintf(stderr, WHO ": --out %s: not writable: %s\n", dir, strerror(errno));
+        return -1;
+    }
+    return 0;
+}
+
+/* ------------------------------------------------------------ options */
+
+typedef struct {
+    const char *model, *limits, *contact, *controller, *posture, *out, *setup_file;
+    stance_setup setup;                /* --setup FILE, read                         */
+    int given[STANCE_SETUP_NKEY];      /* --model, --limits, --contact, --posture given */
+    double direction, onset, duration, rtol, atol, hmax, step, output_dt, amplitude, rise;
+    int perturb, method, quiet, step_given;
+} options;
+
+/* a finite number from s into *v; 0, or -1 with a message */
+static int parse_number(const char *opt, const char *s, double *v)
+{
+    char *end;
+    errno = 0;
+    *v = strtod(s, &end);
+    if (end == s || *end || errno == ERANGE || !isfinite(*v)) {
+        fprintf(stderr, WHO ": %s: expected a number, got '%s'\n", opt, s);
+        return -1;
+    }
+    return 0;
+}
+
+/* --setup FILE: the world of a study (model, limits, contact, posture) for every one of
+ * those options not given; 0, or -1 with a message */
+static void world_slots(options *o, const char **slot[STANCE_SETUP_NKEY])
+{
+    slot[STANCE_SETUP_MODEL] = &o->model;
+    slot[STANCE_SETUP_LIMITS] = &o->limits;
+    slot[STANCE_SETUP_CONTACT] = &o->contact;
+    slot[STANCE_SETUP_POSTURE] = &o->posture;
+}
+
+static int read_setup(options *o)
+{
+    const char **slot[STANCE_SETUP_NKEY];
+    world_slots(o, slot);
+    return stance_setup_option(o->setup_file, &o->setup, slot, o->given, WHO,
+                               o->quiet ? NULL : stderr);
+}
+
+/* parse argv into o; returns -1 to go on, else the exit status */
+static int parse_options(int argc, char **argv, options *o)
+{
+    static const char *const num_opt[] = {
+        "--direction", "--onset", "--duration", "--rtol", "--atol", "--hmax", "--step",
+        "--output-dt", "--amplitude", "--rise"
+    };
+    enum { NNUM = sizeof num_opt / sizeof num_opt[0] };
+    double *num_dst[NNUM];
+    int i, k;
+    o->limits = NULL;
+    o->model = "params/model/gait2392_70";
+    o->contact = "params/contact";
+    o->controller = NULL;
+    o->posture = "params/posture/quiet_stance.txt";
+    o->out = NULL;
+    o->setup_file = NULL;
+    memset(o->given, 0, sizeof o->given);
+    o->direction = 270.0;
+    o->onset = 0.5;
+    o->duration = 5.0;
+    o->rtol = 1e-4;
+    o->atol = 1e-5;
+    o->hmax = 0.0;
+    o->step = 0.0;
+    o->output_dt = 0.01;
+    o->perturb = 1;
+    o->method = STANCE_INT_DOPRI5;
+    o->quiet = 0;
+    o->step_given = 0;
+    num_dst[0] = &o->direction; num_dst[1] = &o->onset; num_dst[2] = &o->duration;
+    num_dst[3] = &o->rtol; num_dst[4] = &o->atol; num_dst[5] = &o->hmax;
+    num_dst[6] = &o->step; num_dst[7] = &o->output_dt;
+    num_dst[8] = &o->amplitude; num_dst[9] = &o->rise;
+    o->amplitude = STANCE_PERTURB_AMPLITUDE;
+    o->rise = STANCE_PERTURB_RISE;
+    for (i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            usage(stdout);
+            return fflush(stdout) == EOF || ferror(stdout) ? STANCE_EXIT_INPUT : STANCE_EXIT_OK;
+        }
+    }
+    for (i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        const char **str = NULL;
+        if (!strcmp(a, "--no-perturbation")) { o->perturb = 0; continue; }
+        if (!strcmp(a, "--quiet")) { o->quiet = 1; continue; }
+        if (!strcmp(a, "--model")) str = &o->model;
+        else if (!strcmp(a, "--limits")) str = &o->limits;
+        else if (!strcmp(a, "--contact")) str = &o->contact;
+        else if (!strcmp(a, "--controller")) str = &o->controller;
+        else if (!strcmp(a, "--posture")) str = &o->posture;
+        else if (!strcmp(a, "--out")) str = &o->out;
+        else if (!strcmp(a, "--setup")) str = &o->setup_file;
+        for (k = 0; !str && k < NNUM; k++)
+            if (!strcmp(a, num_opt[k])) break;
+        if (!str && k == NNUM && strcmp(a, "--method")) {
+            fprintf(stderr, WHO ": %s '%s'\n", a[0] == '-' ? "unknown option" : "unexpected argument", a);
+            usage(stderr);
+            return STANCE_EXIT_USAGE;
+        }
+        if (i + 1 >= argc) {
+            fprintf(stderr, WHO ": %s needs a value\n", a);
+            return STANCE_EXIT_USAGE;
+        }
+        i++;
+        if (str) {
+            const char **slot[STANCE_SETUP_NKEY];
+            *str = argv[i];
+            world_slots(o, slot);
+            stance_setup_mark_given(slot, o->given, str);
+        } else if (k < NNUM) {
+            if (parse_number(a, argv[i], num_dst[k])) return STANCE_EXIT_USAGE;
+            if (k == 6) o->step_given = 1;
+        } else {
+            const char *v = argv[i];
+            if (!strcmp(v, "dopri5")) o->method = STANCE_INT_DOPRI5;
+            else if (!strcmp(v, "merson")) o->method = STANCE_INT_MERSON;
+            else if (!strcmp(v, "rk4")) o->method = STANCE_INT_RK4;
+            else if (!strcmp(v, "euler")) o->method = STANCE_INT_EULER_SI;
+            else if (!strcmp(v, "implicit")) o->method = STANCE_METHOD_IMPLICIT;
+            else if (!strcmp(v, "ros2")) o->method = STANCE_INT_ROS2;
+            else {
+                fprintf(stderr, WHO ": --method: expected dopri5, merson, ros2, rk4, euler or implicit, got '%s'\n", v);
+                return STANCE_EXIT_USAGE;
+            }
+        }
+    }
+    if (!o->controller) o->controller = controller_default();
+    if (o->setup_file && read_setup(o)) return STANCE_EXIT_INPUT;
+    {
+        const int fixed = o->method == STANCE_INT_RK4 || o->method == STANCE_INT_EULER_SI
+                          || o->method == STANCE_METHOD_IMPLICIT || o->method == STANCE_INT_ROS2;
+        const char *why = NULL;
+        if (fixed && !o->step_given) o->step = o->method == STANCE_INT_ROS2 ? STANCE_ROS2_STEP : 1e-4;
+        if (!(o->duration > 0)) why = "--duration must be > 0";
+        else if (!(o->onset >= 0)) why = "--onset must be >= 0";
+        else if (!(o->amplitude >= 0 && o->amplitude <= 1)) why = "--amplitude must be in [0, 1] m";
+        else if (!(o->rise > 0 && o->rise <= 10)) why = "--rise must be in (0, 10] s";
+        else if (!(o->rtol > 0)) why = "--rtol must be > 0";
+        else if (!(o->atol > 0)) why = "--atol must be > 0";
+        else if (!(o->hmax >= 0)) why = "--hmax must be >= 0";
+        else if (fixed ? !(o->step > 0) : !(o->step >= 0)) why = fixed ? "--step must be > 0" : "--step must be >= 0";
+        else if (!(o->output_dt > 0)) why = "--output-dt must be > 0";
+        else if (o->duration / o->output_dt > MAX_ROWS) why = "--output-dt too small for the duration (more than 1e7 rows)";
+        if (why) {
+            fprintf(stderr, WHO ": %s\n", why);
+            return STANCE_EXIT_USAGE;
+        }
+    }
+    return -1;
+}
+
+/* ------------------------------------------------------------ the command */
+
+/* a status name without spaces, for summary.txt */
+static void status_token(int status, char *buf, size_t len)
+{
+    size_t i;
+    snprintf(buf, len, "%s", stance_integrator_status_name(status));
+    for (i = 0; buf[i]; i++)
+        if (buf[i] == ' ') buf[i] = '_';
+}
+
+/* what one simulation is made of, freed together */
+typedef struct {
+    stance_model *m;
+    stance_contact *c;
+    stance_muscle_params *mus;
+    stance_sim *s;
+} sim_parts;
+
+static void sim_parts_free(sim_parts *p)
+{
+    free(p->s);
+    free(p->mus);
+    stance_contact_free(p->c);
+    stance_model_free(p->m);
+}
+
+/* the model (with --limits), contact, muscles, controller and posture, and the sim's
+ * settings from the options. 0, or -1 after saying why */
+static int build_sim(const options *o, sim_parts *p)
+{
+    char err[STANCE_ERR_MAX];
+    stance_sim *s;
+    int i;
+    p->m = stance_model_load(o->model, err, sizeof err);
+    if (!p->m || (o->limits && stance_model_load_limits(p->m, o->limits, err, sizeof err))) {
+        fprintf(stderr, WHO ": %s\n", err);
+        return -1;
+    }
+    p->c = stance_contact_load(o->contact, err, sizeof err);
+    if (!p->c) { fprintf(stderr, WHO ": %s\n", err); return -1; }
+    p->s = s = calloc(1, sizeof *s);
+    p->mus = calloc((size_t)(p->m->nmtu > 0 ? p->m->nmtu : 1), sizeof *p->mus);
+    if (!s || !p->mus) { fprintf(stderr, WHO ": out of memory\n"); return -1; }
+    for (i = 0; i < p->m->nmtu; i++)
+        if (stance_muscle_params_build(p->m, i, &p->mus[i], err, sizeof err)) {
+            fprintf(stderr, WHO ": %s: muscle %s: %s\n", o->model, p->m->mtu_name[i], err);
+            return -1;
+        }
+    if (stance_controller_load(o->controller, p->m, &s->ctl, err, sizeof err)
+        || stance_posture_load(o->posture, p->m, s->q0, &s->floor_y, err, sizeof err)) {
+        fprintf(stderr, WHO ": %s\n", err);
+        return -1;
+    }
+    s->m = p->m;
+    s->mus = p->mus;
+    s->contact = p->c;
+    if (o->perturb) stance_perturb_sized(&s->pert, o->direction, o->onset, o->amplitude, o->rise);
+    else memset(&s->pert, 0, sizeof s->pert);
+    s->duration = o->duration;
+    s->method = o->method == STANCE_METHOD_IMPLICIT ? STANCE_INT_EULER_SI : o->method;
+    s->implicit_contact = o->method == STANCE_METHOD_IMPLICIT;
+    s->rtol = o->rtol;
+    s->atol = o->atol;
+    s->h = o->step;
+    s->hmax = o->hmax;
+    s->output_dt = o->output_dt;
+    if (stance_sim_prepare(s, err, sizeof err)) {
+        fprintf(stderr, WHO ": %s\n", err);
+        return -1;
+    }
+    return 0;
+}
+
+/* the run's set-up, one line on stderr */
+static void say_setup(const options *o)
+{
+    char text[200];
+    if (o->perturb)
+        snprintf(text, sizeof text, "floor moving %g m in %g s at %g s, direction %g deg",
+                 o->amplitude, o->rise, o->onset, o->direction);
+    else snprintf(text, sizeof text, "no perturbation");
+    fprintf(stderr, WHO ": controller %s, posture %s, %s, %g s, %s (rtol %g, atol %g)\n",
+            o->controller, o->posture, text, o->duration, stance_integrator_method_name(o->method),
+            o->rtol, o->atol);
+}
+
+/* how the run ended, on stderr: a blow-up always, a fall and muscle faults unless quiet */
+static void say_outcome(const options *o, const stance_run *r, const stance_result *res)
+{
+    if (res->blowup)
+        fprintf(stderr, WHO ": numerical blow-up at t = %.10g s (integrator: %s); scored as "
+                "a fall at the last good time\n",
+                isfinite(r->it->t_fail) ? r->it->t_fail : res->t_end,
+                stance_integrator_status_name(res->int_status));
+    else if (!res->stood && !o->quiet)
+        fprintf(stderr, WHO ": fell at t = %.10g s (mass center below %g m)\n", res->t_fall,
+                STANCE_FALL_HEIGHT);
+    if (res->muscle_faults && !o->quiet)
+        fprintf(stderr, WHO ": note: %ld muscle solves did not converge\n", res->muscle_faults);
+}
+
+/* the .sto tables and summary.txt in --out. 0, or -1 after saying why */
+static int write_outputs(const options *o, const recorder *rc, const stance_result *res,
+                         double rate)
+{
+    char text[16384], stat_tok[64];
+    int k;
+    for (k = 0; k < NTAB; k++)
+        if (write_table(o->out, tab_file[k], tab_name[k], &rc->tab[k], rc->nrow)) return -1;
+    status_token(res->int_status, stat_tok, sizeof stat_tok);
+    snprintf(text, sizeof text,
+             "stood %d\nt_fall %.17g\nj_fail %.17g\nj_pos %.17g\nj %.17g\nsteps %ld\n"
+             "rejected %ld\nevaluations %ld\nmuscle_faults %ld\nblowup %d\n"
+             "integrator_status %s\ncom_min %.17g\nwall_s %.6g\nsim_per_wall %.6g\n"
+             "direction %.17g\nonset %.17g\nduration %.17g\nperturbation %d\n"
+             "amplitude %.17g\nrise %.17g\ncontroller %s\nposture %s\n",
+             res->stood, res->t_fall, res->j_fail, res->j_pos, res->j, res->steps, res->rejected,
+             res->evaluations, res->muscle_faults, res->blowup, stat_tok, res->com_min,
+             res->wall_s, rate, o->direction, o->onset, o->duration, o->perturb,
+             o->amplitude, o->rise, o->controller, o->posture);
+    if (write_text(o->out, "summary.txt", text)) return -1;
+    sync_dir(o->out);
+    if (!o->quiet)
+        fprintf(stderr, WHO ": wrote %d rows (t = 0 .. %.10g s) to %s/\n", rc->nrow,
+                rc->nrow ? rc->tab[0].data[(size_t)(rc->nrow - 1) * (size_t)rc->tab[0].ncol] : 0.0,
+                o->out);
+    return 0;
+}
+
+/* the run, recorded when there is --out; its result in res. 0, or -1 after saying why */
+static int run_recorded(const options *o, const stance_sim *s, recorder *rc, stance_run **rp,
+                        stance_result *res)
+{
+    /* rows: t = 0, every output time, the final time, and a margin for rounding */
+    int cap = (int)ceil(o->duration / o->output_dt) + 3;
+    stance_run *r;
+    if (o->out && table_bytes(s, cap) > MAX_TABLE_BYTES) {
+        fprintf(stderr, WHO ": --output-dt %g: %d rows for %g s need %.3g GiB of memory for "
+                "the recorded tables, more than the %g GiB allowed: raise --output-dt or "
+                "shorten --duration\n", o->output_dt, cap, o->duration,
+                table_bytes(s, cap) / 1073741824.0, MAX_TABLE_BYTES / 1073741824.0);
+        return -1;
+    }
+    if (o->out && make_out_dir(o->out)) return -1;
+    *rp = r = stance_run_create(s);
+    if (!r) { fprintf(stderr, WHO ": out of memory\n"); return -1; }
+    if (o->out) {
+        if (recorder_init(rc, s, cap)) {
+            fprintf(stderr, WHO ": out of memory for %d output rows (raise --output-dt)\n", cap);
+            return -1;
+        }
+        r->record = record_row;
+        r->record_ctx = rc;
+    }
+    if (!o->quiet) say_setup(o);
+    stance_run_reset(r);
+    if (stance_run_simulate(r, res)) {
+        fprintf(stderr, WHO ": recording failed at t = %.10g s (more rows than the %d "
+                "allotted)\n", r->t, rc->cap);
+        return -1;
+    }
+    say_outcome(o, r, res);
+    return 0;
+}
+
+int cmd_simulate(int argc, char **argv)
+{
+    options o;
+    sim_parts p;
+    stance_run *r = NULL;
+    stance_result res;
+    recorder rc;
+    int status = STANCE_EXIT_INPUT;
+    double rate;
+
+    memset(&rc, 0, sizeof rc);
+    memset(&p, 0, sizeof p);
+    status = parse_options(argc, argv, &o);
+    if (status >= 0) return status;
+    status = STANCE_EXIT_INPUT;
+    if (build_sim(&o, &p) == 0 && run_recorded(&o, p.s, &rc, &r, &res) == 0) {
+        rate = res.wall_s > 0 ? res.t_end / res.wall_s : 0.0;
+        if (!o.out || write_outputs(&o, &rc, &res, rate) == 0) {
+            printf("stood %d t_fall %.9g j_fail %.9g j_pos %.9g j %.9g steps %ld evaluations %ld "
+                   "wall_s %.3g rate %.3g\n", res.stood, res.t_fall, res.j_fail, res.j_pos, res.j,
+                   res.steps, res.evaluations, res.wall_s, rate);
+            if (fflush(stdout) == EOF || ferror(stdout))
+                fprintf(stderr, WHO ": writing to stdout failed\n");
+            else
+                status = STANCE_EXIT_OK;
+        }
+    }
+    recorder_free(&rc);
+    stance_run_free(r);
+    sim_parts_free(&p);
+    return status;
+}

@@ -1,0 +1,881 @@
+/* stance — foot–floor contact (include/stance/contact/contact.h; file formats in
+ * params/README.md, "Contact").
+ *
+ * The law is that of Simbody's ElasticFoundationForce (the GeneralContactSubsystem
+ * version that OpenSim 3.3 and 4 build for an ElasticFoundationForce between a
+ * ContactMesh and a ContactHalfSpace), written here from its documented behaviour. The
+ * choices it makes, which we reproduce, and the few places we differ:
+ *
+ *  - One spring per face, at the face centroid (mean of the three vertices), with the
+ *    face's full area. The face normal plays no part: a steep face under the floor gets
+ *    the same spring as a flat one, and the force is along the floor normal.
+ *  - Which faces: Simbody's collision step keeps the faces with at least one vertex
+ *    inside the half-space, then the force step drops those whose centroid is not
+ *    inside and those at zero distance. The result is exactly "centroid strictly below
+ *    the surface" (a face with its centroid inside always has a vertex inside), which is
+ *    our test d > 0. The other faces contribute nothing.
+ *  - Depth: the distance from the centroid to its nearest point on the surface, i.e.
+ *    d = h - c_y for the horizontal floor.
+ *  - Point of application and of velocity: that nearest point q on the surface, not the
+ *    centroid. The body's velocity is the velocity of its material point at q
+ *    (v0 + w x (q - p)); the floor's is its translation velocity. Moving the point to
+ *    the centroid would change the friction moment by d x F_t and the slip velocity by
+ *    w x (d n): a few millimetres of lever arm, which we do not take.
+ *  - v_n is the normal component of (v_floor - v_body(q)), positive while penetrating.
+ *    The normal force k A d (1 + c_d v_n) and the friction act only when it is > 0;
+ *    friction is skipped when the slip speed is exactly 0.
+ *  - The half-space's own area scaling (0.5 when both surfaces are meshes) is 1 here.
+ *  - Not done: Simbody's potential-energy cache entry (1/2 k A d^2 per face); no
+ *    effect on the forces.
+ *
+ * Culling: a binary tree of bounding volumes around the face centroids (pre-order with
+ * skip links, no stack), built once by stance_mesh_finalize: each node has a sphere and
+ * an axis-aligned box (body axes) with the same center, and the height span of the node
+ * in ground is bounded by the smaller of the two (the box is much tighter for the flat
+ * sole, the sphere for oblique poses). A node whose lowest point
+ * is on or above the floor (with a margin of 1e-12 relative, far above the floating-
+ * point error of the depth computation, so the skip is exact) drops its whole subtree;
+ * a node wholly below the floor sends its faces to the kernel without further tests.
+ * The faces are stored in tree order, so the culled and the brute-force sums add the
+ * same non-zero terms in the same order and agree bit for bit. */
+#include "stance/contact/contact.h"
+#include "stance/math/spatial.h"
+#include "stance/io/textline.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define CT_PATHBUF 4096
+#define CT_MAXTOK  8
+#define CULL_REL   1e-12     /* relative safety margin of the sphere test */
+
+/* ------------------------------------------------------------------ messages */
+
+static void set_err(char *err, size_t errlen, const char *fmt, ...)
+{
+    va_list ap;
+    if (!err || errlen == 0) return;
+    va_start(ap, fmt);
+    vsnprintf(err, errlen, fmt, ap);
+    va_end(ap);
+}
+
+/* ------------------------------------------------------------------ line reader */
+
+/* a contact or mesh file: eight tokens a line; paths longer than the buffers the mesh
+ * paths are built in are refused */
+static int rd_open(stance_tl_reader *r, const char *path, char *err, size_t errlen)
+{
+    if (strlen(path) >= CT_PATHBUF) {
+        set_err(err, errlen, "%.64s...: path too long", path);
+        return -1;
+    }
+    return stance_tl_open(r, path, CT_MAXTOK, STANCE_TL_FINITE_WORD | STANCE_TL_NONFINITE_NOTE,
+                          err, errlen);
+}
+
+/* a vertex index: decimal digits only, < limit */
+static int tok_index(stance_tl_reader *r, int i, int limit, int *v)
+{
+    const char *s = r->tok[i];
+    size_t n = strlen(s), k;
+    long x = 0;
+    if (n == 0 || n > 9 || strspn(s, "0123456789") != n)
+        return stance_tl_fail(r, "%s: expected a vertex index (0, 1, 2, ...), got \"%s\"",
+                              r->tok[0], s);
+    for (k = 0; k < n; k++) x = 10 * x + (s[k] - '0');
+    if (x >= limit)
+        return stance_tl_fail(r, "%s: vertex index %ld out of range (%d vertices listed "
+                              "above this line)", r->tok[0], x, limit);
+    *v = (int)x;
+    return 0;
+}
+
+/* NULL if s is a valid name, else what is wrong with it */
+static const char *name_problem(const char *s)
+{
+    size_t i, n = strlen(s);
+    if (n == 0) return "is empty";
+    if (n >= STANCE_NAME_MAX) return "is too long (47 bytes max)";
+    for (i = 0; i < n; i++) {
+        char c = s[i];
+        int ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9')
+                 || c == '_' || c == '.' || c == '-';
+        if (!ok) return "has a bad character (names are letters, digits and _ . -)";
+    }
+    return NULL;
+}
+
+static int tok_name(stance_tl_reader *r, int i, char out[STANCE_NAME_MAX])
+{
+    const char *why = name_problem(r->tok[i]);
+    if (why) return stance_tl_fail(r, "%s: name \"%s\" %s", r->tok[0], r->tok[i], why);
+    memcpy(out, r->tok[i], strlen(r->tok[i]) + 1);
+    return 0;
+}
+
+/* dir of `path` joined with `file` (file as is if absolute); -1 if too long */
+static int sibling_path(char *out, size_t len, const char *path, const char *file)
+{
+    const char *slash = strrchr(path, '/');
+    int k;
+    if (file[0] == '/' || !slash) k = snprintf(out, len, "%s", file);
+    else k = snprintf(out, len, "%.*s/%s", (int)(slash - path), path, file);
+    return (k < 0 || (size_t)k >= len) ? -1 : 0;
+}
+
+/* ------------------------------------------------------------------ geometry helpers */
+
+/* twice the area vector of triangle (a, b, c) */
+static void tri_cross(const double a[3], const double b[3], const double c[3], double n[3])
+{
+    double e1[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
+    double e2[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
+    v3_cross(e1, e2, n);
+}
+
+static double dist2(const double a[3], const double b[3])
+{
+    double x = a[0] - b[0], y = a[1] - b[1], z = a[2] - b[2];
+    return x * x + y * y + z * z;
+}
+
+/* NULL if face f is acceptable, else what is wrong (not a triangle of positive area) */
+static const char *face_problem(const stance_mesh *m, int f)
+{
+    const int *t = m->face_vert[f];
+    double n[3], scale, n2;
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) return "repeats a vertex (zero area)";
+    tri_cross(m->vert[t[0]], m->vert[t[1]], m->vert[t[2]], n);
+    n2 = v3_dot(n, n);
+    scale = dist2(m->vert[t[0]], m->vert[t[1]]) + dist2(m->vert[t[1]], m->vert[t[2]])
+            + dist2(m->vert[t[2]], m->vert[t[0]]);
+    /* |2 A|^2 against the squared edge lengths: zero for collinear vertices up to rounding */
+    if (!(n2 > 1e-20 * scale * scale)) return "is degenerate (zero area)";
+    return NULL;
+}
+
+/* ------------------------------------------------------------------ mesh finalize */
+
+/* node over tree-order slots [lo, hi): returns the node index */
+static int build_node(stance_mesh *m, int lo, int hi)
+{
+    int i = m->nnode++, k, j;
+    double lo3[3], hi3[3], r2 = 0.0;
+    for (j = 0; j < 3; j++) { lo3[j] = HUGE_VAL; hi3[j] = -HUGE_VAL; }
+    for (k = lo; k < hi; k++)
+        for (j = 0; j < 3; j++) {
+            double x = m->face_cen[m->ord_face[k]][j];
+            if (x < lo3[j]) lo3[j] = x;
+            if (x > hi3[j]) hi3[j] = x;
+        }
+    for (j = 0; j < 3; j++) {
+        m->node_cen[i][j] = 0.5 * (lo3[j] + hi3[j]);
+        m->node_half[i][j] = 0.5 * (hi3[j] - lo3[j]);
+    }
+    for (k = lo; k < hi; k++) {
+        double e = dist2(m->face_cen[m->ord_face[k]], m->node_cen[i]);
+        if (e > r2) r2 = e;
+    }
+    m->node_rad[i] = sqrt(r2);
+    m->node_first[i] = lo;
+    m->node_nface[i] = hi - lo;
+    if (hi - lo <= STANCE_MESH_LEAF) {
+        m->node_leaf[i] = 1;
+    } else {
+        /* split at the middle of the longest side of the centroids' box; if every
+         * centroid falls on one side, split the slots in halves */
+        int ax = 0, a = lo, b = hi - 1, mid;
+        double cut;
+        for (j = 1; j < 3; j++)
+            if (hi3[j] - lo3[j] > hi3[ax] - lo3[ax]) ax = j;
+        cut = m->node_cen[i][ax];
+        while (a <= b) {
+            if (m->face_cen[m->ord_face[a]][ax] < cut) a++;
+            else {
+                int t = m->ord_face[a];
+                m->ord_face[a] = m->ord_face[b];
+                m->ord_face[b] = t;
+                b--;
+            }
+        }
+        mid = a;
+        if (mid == lo || mid == hi) mid = lo + (hi - lo) / 2;
+        m->node_leaf[i] = 0;
+        build_node(m, lo, mid);
+        build_node(m, mid, hi);
+    }
+    m->node_skip[i] = m->nnode;
+    return i;
+}
+
+int stance_mesh_finalize(stance_mesh *m, char *err, size_t errlen)
+{
+    int f, v, j;
+    const char *why;
+    if ((why = name_problem(m->name)) != NULL) {
+        set_err(err, errlen, "mesh name \"%s\" %s", m->name, why);
+        return -1;
+    }
+    if ((why = name_problem(m->body)) != NULL) {
+        set_err(err, errlen, "mesh %s: body name \"%s\" %s", m->name, m->body, why);
+        return -1;
+    }
+    if (m->nvert < 3 || m->nvert > STANCE_MESH_MAX_VERT) {
+        set_err(err, errlen, "mesh %s: %d vertices (expected 3 to %d)", m->name, m->nvert,
+                STANCE_MESH_MAX_VERT);
+        return -1;
+    }
+    if (m->nface < 1 || m->nface > STANCE_MESH_MAX_FACE) {
+        set_err(err, errlen, "mesh %s: %d faces (expected 1 to %d)", m->name, m->nface,
+                STANCE_MESH_MAX_FACE);
+        return -1;
+    }
+    m->extent = 0.0;
+    for (v = 0; v < m->nvert; v++) {
+        double e = 0.0;
+        for (j = 0; j < 3; j++) {
+            if (!isfinite(m->vert[v][j])) {
+                set_err(err, errlen, "mesh %s: vertex %d is not finite", m->name, v);
+                return -1;
+            }
+            e += fabs(m->vert[v][j]);
+        }
+        if (e > m->extent) m->extent = e;
+    }
+    m->area_total = 0.0;
+    for (f = 0; f < m->nface; f++) {
+        const int *t = m->face_vert[f];
+        double n[3];
+        for (j = 0; j < 3; j++)
+            if (t[j] < 0 || t[j] >= m->nvert) {
+                set_err(err, errlen, "mesh %s: face %d: vertex index %d out of range (%d vertices)",
+                        m->name, f, t[j], m->nvert);
+                return -1;
+            }
+        if ((why = face_problem(m, f)) != NULL) {
+            set_err(err, errlen, "mesh %s: face %d %s", m->name, f, why);
+            return -1;
+        }
+        tri_cross(m->vert[t[0]], m->vert[t[1]], m->vert[t[2]], n);
+        m->face_area[f] = 0.5 * sqrt(v3_dot(n, n));
+        for (j = 0; j < 3; j++)
+            m->face_cen[f][j] = (m->vert[t[0]][j] + m->vert[t[1]][j] + m->vert[t[2]][j]) / 3.0;
+        m->area_total += m->face_area[f];
+    }
+    for (f = 0; f < m->nface; f++) m->ord_face[f] = f;
+    m->nnode = 0;
+    build_node(m, 0, m->nface);
+    for (f = 0; f < m->nface; f++) {
+        int g = m->ord_face[f];
+        m->ord_area[f] = m->face_area[g];
+        for (j = 0; j < 3; j++) m->ord_cen[f][j] = m->face_cen[g][j];
+    }
+    return 0;
+}
+
+int stance_mesh_mirror(const stance_mesh *src, const char *name, const char *body,
+                       stance_mesh *dst, char *err, size_t errlen)
+{
+    int v, f;
+    if (strlen(name) >= STANCE_NAME_MAX || strlen(body) >= STANCE_NAME_MAX) {
+        set_err(err, errlen, "mirror of %s: name too long (47 bytes max)", src->name);
+        return -1;
+    }
+    if (dst == src) {
+        set_err(err, errlen, "mirror of %s: source and destination are the same", src->name);
+        return -1;
+    }
+    memset(dst->name, 0, sizeof dst->name);
+    memset(dst->body, 0, sizeof dst->body);
+    memcpy(dst->name, name, strlen(name) + 1);
+    memcpy(dst->body, body, strlen(body) + 1);
+    /* the placement mirrored: location z -> -z, M R(ox, oy, oz) M = R(-ox, -oy, oz) */
+    dst->place_pos[0] = src->place_pos[0];
+    dst->place_pos[1] = src->place_pos[1];
+    dst->place_pos[2] = -src->place_pos[2];
+    dst->place_ori[0] = -src->place_ori[0];
+    dst->place_ori[1] = -src->place_ori[1];
+    dst->place_ori[2] = src->place_ori[2];
+    dst->mirrored = 1;
+    dst->nvert = src->nvert;
+    for (v = 0; v < src->nvert && v < STANCE_MESH_MAX_VERT; v++) {
+        dst->vert[v][0] = src->vert[v][0];
+        dst->vert[v][1] = src->vert[v][1];
+        dst->vert[v][2] = -src->vert[v][2];
+    }
+    dst->nface = src->nface;
+    for (f = 0; f < src->nface && f < STANCE_MESH_MAX_FACE; f++) {
+        dst->face_vert[f][0] = src->face_vert[f][0];
+        dst->face_vert[f][1] = src->face_vert[f][2];
+        dst->face_vert[f][2] = src->face_vert[f][1];
+    }
+    return stance_mesh_finalize(dst, err, errlen);
+}
+
+/* ------------------------------------------------------------------ mesh file */
+
+/* parse one mesh file into m (raw fields); *mirror_of gets the file of a `mirror` line
+ * ("" if none). Returns 0 or -1. */
+static int mesh_parse(stance_tl_reader *r, stance_mesh *m, char *mirror_of, size_t mlen,
+                      int *mirror_line)
+{
+    static const char *const xyz[3] = { "X", "Y", "Z" };
+    static const char *const place_what[6] = { "X", "Y", "Z", "OX", "OY", "OZ" };
+    int line_name = 0, line_body = 0, line_place = 0, line_mirror = 0, line_first = 0;
+    int rc, j;
+    double place[6] = { 0, 0, 0, 0, 0, 0 }, Rp[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+    mirror_of[0] = '\0';
+    m->nvert = 0;
+    m->nface = 0;
+    m->mirrored = 0;
+    m->name[0] = m->body[0] = '\0';
+    while ((rc = stance_tl_next(r)) == 1) {
+        const char *kw = r->tok[0];
+        if (strcmp(kw, "name") == 0) {
+            if (stance_tl_arity(r, 1, "NAME")) return -1;
+            if (line_name) return stance_tl_fail(r, "name: duplicate (first given at line %d)", line_name);
+            if (tok_name(r, 1, m->name)) return -1;
+            line_name = r->line;
+        } else if (strcmp(kw, "body") == 0) {
+            if (stance_tl_arity(r, 1, "BODY")) return -1;
+            if (line_body) return stance_tl_fail(r, "body: duplicate (first given at line %d)", line_body);
+            if (tok_name(r, 1, m->body)) return -1;
+            line_body = r->line;
+        } else if (strcmp(kw, "placement") == 0) {
+            if (stance_tl_arity(r, 6, "X Y Z OX OY OZ")) return -1;
+            if (line_place)
+                return stance_tl_fail(r, "placement: duplicate (first given at line %d)",
+                                      line_place);
+            if (line_mirror)
+                return stance_tl_fail(r, "placement: not allowed with mirror (line %d): the placement is mirrored from that file", line_mirror);
+            if (m->nvert > 0)
+                return stance_tl_fail(r, "placement: must come before the vertex lines");
+            for (j = 0; j < 6; j++)
+                if (stance_tl_num(r, 1 + j, place_what[j], place + j)) return -1;
+            stance_rot_xyz(place + 3, Rp);   /* X-Y-Z body-fixed, as joint frames */
+            line_place = r->line;
+        } else if (strcmp(kw, "mirror") == 0) {
+            if (stance_tl_arity(r, 1, "FILE")) return -1;
+            if (line_mirror) return stance_tl_fail(r, "mirror: duplicate (first given at line %d)", line_mirror);
+            if (line_place || line_first)
+                return stance_tl_fail(r, "mirror: a mirrored mesh has no placement, vertex or face lines of its own");
+            if (strlen(r->tok[1]) >= mlen) return stance_tl_fail(r, "mirror: file name too long");
+            memcpy(mirror_of, r->tok[1], strlen(r->tok[1]) + 1);
+            line_mirror = r->line;
+        } else if (strcmp(kw, "vertex") == 0) {
+            double x[3], y[3];
+            if (stance_tl_arity(r, 3, "X Y Z")) return -1;
+            if (line_mirror)
+                return stance_tl_fail(r, "vertex: not allowed with mirror (line %d)", line_mirror);
+            if (!line_place) return stance_tl_fail(r, "vertex: expected a placement line before the vertices");
+            if (m->nface > 0)
+                return stance_tl_fail(r, "vertex: vertices must all come before the faces");
+            if (m->nvert >= STANCE_MESH_MAX_VERT)
+                return stance_tl_fail(r, "vertex: too many vertices (%d max)",
+                                      STANCE_MESH_MAX_VERT);
+            for (j = 0; j < 3; j++)
+                if (stance_tl_num(r, 1 + j, xyz[j], x + j)) return -1;
+            m3_mulv(Rp, x, y);
+            for (j = 0; j < 3; j++) m->vert[m->nvert][j] = y[j] + place[j];
+            m->nvert++;
+            if (!line_first) line_first = r->line;
+        } else if (strcmp(kw, "face") == 0) {
+            const char *why;
+            if (stance_tl_arity(r, 3, "I J K")) return -1;
+            if (line_mirror) return stance_tl_fail(r, "face: not allowed with mirror (line %d)", line_mirror);
+            if (m->nface >= STANCE_MESH_MAX_FACE)
+                return stance_tl_fail(r, "face: too many faces (%d max)", STANCE_MESH_MAX_FACE);
+            for (j = 0; j < 3; j++)
+                if (tok_index(r, 1 + j, m->nvert, &m->face_vert[m->nface][j])) return -1;
+            if ((why = face_problem(m, m->nface)) != NULL)
+                return stance_tl_fail(r, "face: %s", why);
+            m->nface++;
+            if (!line_first) line_first = r->line;
+        } else {
+            return stance_tl_fail(r, "unknown keyword \"%s\" (expected name, body, placement, mirror, vertex or face)", kw);
+        }
+    }
+    if (rc < 0) return -1;
+    if (!line_name) return stance_tl_fail(r, "end of file: expected a name line");
+    if (!line_body) return stance_tl_fail(r, "end of file: expected a body line");
+    if (!line_mirror) {
+        if (!line_place) return stance_tl_fail(r, "end of file: expected a placement line");
+        if (m->nvert < 3) return stance_tl_fail(r, "end of file: expected at least 3 vertex lines, got %d", m->nvert);
+        if (m->nface < 1) return stance_tl_fail(r, "end of file: expected at least 1 face line");
+    }
+    *mirror_line = line_mirror;
+    for (j = 0; j < 3; j++) {
+        m->place_pos[j] = place[j];
+        m->place_ori[j] = place[3 + j];
+    }
+    return 0;
+}
+
+int stance_mesh_load(const char *path, stance_mesh *m, char *err, size_t errlen)
+{
+    stance_tl_reader r;
+    char mirror_of[CT_PATHBUF], other[CT_PATHBUF];
+    stance_mesh *src;
+    int rc, mline = 0;
+    if (rd_open(&r, path, err, errlen)) return -1;
+    rc = mesh_parse(&r, m, mirror_of, sizeof mirror_of, &mline);
+    if (rc == 0 && mirror_of[0] == '\0') {
+        rc = stance_mesh_finalize(m, err, errlen);
+        if (rc) {   /* prefix the file name */
+            char tmp[STANCE_ERR_MAX];
+            snprintf(tmp, sizeof tmp, "%s", err ? err : "");
+            set_err(err, errlen, "%s: %s", path, tmp);
+        }
+        stance_tl_close(&r);
+        return rc;
+    }
+    if (rc) { stance_tl_close(&r); return -1; }
+    /* a mirror: load the other file (which must not itself be a mirror) */
+    if (sibling_path(other, sizeof other, path, mirror_of)) {
+        rc = stance_tl_fail_at(&r, mline, "mirror: path too long");
+        stance_tl_close(&r);
+        return rc;
+    }
+    src = malloc(sizeof *src);
+    if (!src) {
+        set_err(err, errlen, "%s: out of memory", path);
+        stance_tl_close(&r);
+        return -1;
+    }
+    {
+        stance_tl_reader r2;
+        char name[STANCE_NAME_MAX], body[STANCE_NAME_MAX], mm[CT_PATHBUF], inner[STANCE_ERR_MAX];
+        int mline2 = 0;
+        memcpy(name, m->name, sizeof name);
+        memcpy(body, m->body, sizeof body);
+        inner[0] = '\0';
+        rc = rd_open(&r2, other, inner, sizeof inner);
+        if (rc == 0) {
+            rc = mesh_parse(&r2, src, mm, sizeof mm, &mline2);
+            if (rc == 0 && mm[0] != '\0')
+                rc = stance_tl_fail_at(&r2, r2.line, "is itself a mirror (chains are not allowed)");
+            if (rc == 0) rc = stance_mesh_finalize(src, inner, sizeof inner);
+            if (rc == 0) rc = stance_mesh_mirror(src, name, body, m, inner, sizeof inner);
+            stance_tl_close(&r2);
+        }
+        if (rc) stance_tl_fail_at(&r, mline, "mirror %s: %s", mirror_of, inner);
+    }
+    free(src);
+    stance_tl_close(&r);
+    return rc;
+}
+
+/* ------------------------------------------------------------------ parameters */
+
+int stance_contact_params_check(const stance_contact_params *p, char *err, size_t errlen)
+{
+    const double v[6] = { p->stiffness, p->dissipation, p->static_friction, p->dynamic_friction,
+                          p->viscous_friction, p->transition_velocity };
+    static const char *const nm[6] = { "stiffness", "dissipation", "static_friction",
+                                       "dynamic_friction", "viscous_friction", "transition_velocity" };
+    int i;
+    for (i = 0; i < 6; i++) {
+        if (!isfinite(v[i])) { set_err(err, errlen, "%s is not finite", nm[i]); return -1; }
+        if (v[i] < 0.0) { set_err(err, errlen, "%s must be >= 0, got %g", nm[i], v[i]); return -1; }
+    }
+    if (!(p->stiffness > 0.0)) { set_err(err, errlen, "stiffness must be > 0"); return -1; }
+    if (!(p->transition_velocity > 0.0)) {
+        set_err(err, errlen, "transition_velocity must be > 0");
+        return -1;
+    }
+    return 0;
+}
+
+stance_contact *stance_contact_load(const char *dir, char *err, size_t errlen)
+{
+    static const char *const nm[6] = { "stiffness", "dissipation", "static_friction",
+                                       "dynamic_friction", "viscous_friction", "transition_velocity" };
+    static const char *const what[6] = { "K", "C", "MU_S", "MU_D", "MU_V", "V" };
+    stance_tl_reader r;
+    char path[CT_PATHBUF], mfile[STANCE_CONTACT_MAX_MESH][CT_PATHBUF];
+    int mline[STANCE_CONTACT_MAX_MESH], seen[6] = { 0, 0, 0, 0, 0, 0 }, rc, i, nmesh = 0;
+    double val[6] = { 0, 0, 0, 0, 0, 0 };
+    stance_contact *c;
+    size_t n = strlen(dir);
+    int k = snprintf(path, sizeof path, "%s%scontact.txt", dir, (n > 0 && dir[n - 1] == '/') ? "" : "/");
+    if (k < 0 || (size_t)k >= sizeof path) { set_err(err, errlen, "%s: path too long", dir); return NULL; }
+    if (rd_open(&r, path, err, errlen)) return NULL;
+    while ((rc = stance_tl_next(&r)) == 1) {
+        const char *kw = r.tok[0];
+        for (i = 0; i < 6; i++)
+            if (strcmp(kw, nm[i]) == 0) break;
+        if (i < 6) {
+            if (stance_tl_arity(&r, 1, what[i])) goto fail;
+            if (seen[i]) { stance_tl_fail(&r, "%s: duplicate (first given at line %d)", kw, seen[i]); goto fail; }
+            if (stance_tl_num(&r, 1, what[i], val + i)) goto fail;
+            if (val[i] < 0.0 || ((i == 0 || i == 5) && !(val[i] > 0.0))) {
+                stance_tl_fail(&r, "%s: expected a value %s 0, got %s", kw, (i == 0 || i == 5) ? ">" : ">=", r.tok[1]);
+                goto fail;
+            }
+            seen[i] = r.line;
+        } else if (strcmp(kw, "mesh") == 0) {
+            if (stance_tl_arity(&r, 1, "FILE")) goto fail;
+            if (nmesh >= STANCE_CONTACT_MAX_MESH) {
+                stance_tl_fail(&r, "mesh: too many meshes (%d max)", STANCE_CONTACT_MAX_MESH);
+                goto fail;
+            }
+            if (sibling_path(mfile[nmesh], CT_PATHBUF, path, r.tok[1])) {
+                stance_tl_fail(&r, "mesh: path too long");
+                goto fail;
+            }
+            mline[nmesh++] = r.line;
+        } else {
+            stance_tl_fail(&r, "unknown keyword \"%s\" (expected stiffness, dissipation, static_friction, dynamic_friction, viscous_friction, transition_velocity or mesh)", kw);
+            goto fail;
+        }
+    }
+    if (rc < 0) goto fail;
+    for (i = 0; i < 6; i++)
+        if (!seen[i]) { stance_tl_fail(&r, "end of file: expected a %s line", nm[i]); goto fail; }
+    if (nmesh == 0) {
+        stance_tl_fail(&r, "end of file: expected at least one mesh line");
+        goto fail;
+    }
+    c = malloc(sizeof *c);
+    if (!c) { set_err(err, errlen, "%s: out of memory", path); goto fail; }
+    c->par.stiffness = val[0];
+    c->par.dissipation = val[1];
+    c->par.static_friction = val[2];
+    c->par.dynamic_friction = val[3];
+    c->par.viscous_friction = val[4];
+    c->par.transition_velocity = val[5];
+    c->nmesh = nmesh;
+    for (i = 0; i < nmesh; i++) {
+        int j;
+        if (stance_mesh_load(mfile[i], &c->mesh[i], err, errlen)) {
+            char tmp[STANCE_ERR_MAX];
+            snprintf(tmp, sizeof tmp, "%s", err ? err : "");
+            stance_tl_fail_at(&r, mline[i], "mesh: %s", tmp);
+            free(c);
+            goto fail;
+        }
+        for (j = 0; j < i; j++)
+            if (strcmp(c->mesh[j].name, c->mesh[i].name) == 0) {
+                stance_tl_fail_at(&r, mline[i], "mesh: duplicate mesh name \"%s\" "
+                                  "(also at line %d)", c->mesh[i].name, mline[j]);
+                free(c);
+                goto fail;
+            }
+    }
+    stance_tl_close(&r);
+    return c;
+fail:
+    stance_tl_close(&r);
+    return NULL;
+}
+
+void stance_contact_free(stance_contact *c)
+{
+    free(c);
+}
+
+/* ------------------------------------------------------------------ the force */
+
+/* per-call constants and accumulators */
+typedef struct {
+    const stance_contact_params *par;
+    const double *R, *p, *w, *v;
+    double h, vp[3];
+    double inv_vt;                /* 1 / transition velocity                             */
+    double F[3], M[3];            /* total force; moment about the body origin p        */
+    double *dvel, *dpose;         /* derivatives (moment about the ground origin), or NULL */
+    stance_contact_stats st;
+} ct_call;
+
+/* a = [x]× as a row-major 3x3 (a y = x × y) */
+static void skew(const double x[3], double a[9])
+{
+    a[0] = 0;     a[1] = -x[2]; a[2] = x[1];
+    a[3] = x[2];  a[4] = 0;     a[5] = -x[0];
+    a[6] = -x[1]; a[7] = x[0];  a[8] = 0;
+}
+
+/* friction coefficient G = g(v_s)/v_s with g the bracket of the law, and dG/dv_s;
+ * continuous at v_s = 0, where G = (2 mu_s - mu_d)/v_t */
+static void fric_G(const stance_contact_params *par, double vs, double *G, double *dG)
+{
+    double vt = par->transition_velocity, del = par->static_friction - par->dynamic_friction;
+    double vr = vs / vt, q = 1.0 + vr * vr;
+    if (vr <= 1.0) {
+        *G = (par->dynamic_friction + 2.0 * del / q) / vt;
+        *dG = -4.0 * del * vr / (vt * vt * q * q);
+    } else {
+        double g = par->dynamic_friction + 2.0 * del / q;
+        double dg = -4.0 * del * vr / (vt * q * q);
+        *G = g / vs;
+        *dG = dg / vs - g / (vs * vs);
+    }
+}
+
+/* derivative of one active face's force Fv (applied at q) into the accumulators.
+ * Jv: d vrel / d x (3x6) for the input x; Dd: d depth / d x (1x6); Dq: d q / d x (3x6) */
+static void face_deriv(const ct_call *c, double kA, double d, double a, double vs,
+                       const double vrel[3], const double q[3], const double Fv[3],
+                       const double Jv[18], const double Dd[6], const double *Dq, double *out)
+{
+    const stance_contact_params *par = c->par;
+    double G, dG, phi[2], Dphi[4], t = par->viscous_friction;
+    int j;
+    fric_G(par, vs, &G, &dG);
+    /* phi(vt) = (G + mu_v) vt, Dphi = (G + mu_v) I + G' vt vt^T / vs */
+    phi[0] = (vs != 0.0 ? (G + t) : 0.0) * vrel[0];
+    phi[1] = (vs != 0.0 ? (G + t) : 0.0) * vrel[2];
+    Dphi[0] = Dphi[3] = G + t;
+    Dphi[1] = Dphi[2] = 0.0;
+    if (vs != 0.0) {
+        double s = dG / vs;
+        Dphi[0] += s * vrel[0] * vrel[0];
+        Dphi[1] += s * vrel[0] * vrel[2];
+        Dphi[2] += s * vrel[2] * vrel[0];
+        Dphi[3] += s * vrel[2] * vrel[2];
+    }
+    for (j = 0; j < 6; j++) {
+        double df = kA * (Dd[j] * a + d * par->dissipation * Jv[6 + j]);
+        double dF[3], dq[3], m1[3], m2[3];
+        dF[1] = df;
+        dF[0] = phi[0] * df + kA * d * a * (Dphi[0] * Jv[j] + Dphi[1] * Jv[12 + j]);
+        dF[2] = phi[1] * df + kA * d * a * (Dphi[2] * Jv[j] + Dphi[3] * Jv[12 + j]);
+        v3_cross(q, dF, m2);
+        if (Dq) {
+            dq[0] = Dq[j]; dq[1] = Dq[6 + j]; dq[2] = Dq[12 + j];
+            v3_cross(dq, Fv, m1);
+        } else {
+            m1[0] = m1[1] = m1[2] = 0.0;
+        }
+        out[j] += m1[0] + m2[0];
+        out[6 + j] += m1[1] + m2[1];
+        out[12 + j] += m1[2] + m2[2];
+        out[18 + j] += dF[0];
+        out[24 + j] += dF[1];
+        out[30 + j] += dF[2];
+    }
+}
+
+/* one face: centroid cb (body coords), area A */
+static void face_force(ct_call *c, const double cb[3], double A)
+{
+    const double *R = c->R, *p = c->p, *w = c->w;
+    const stance_contact_params *par = c->par;
+    double r[3], u[3], wu[3], vrel[3], d, vn, f, vs, Fv[3], m[3], kA;
+    c->st.tested++;
+    r[1] = R[3] * cb[0] + R[4] * cb[1] + R[5] * cb[2];
+    d = c->h - (r[1] + p[1]);
+    if (!(d > 0.0)) return;
+    c->st.contact++;
+    r[0] = R[0] * cb[0] + R[1] * cb[1] + R[2] * cb[2];
+    r[2] = R[6] * cb[0] + R[7] * cb[1] + R[8] * cb[2];
+    /* contact point q = centroid projected on the floor; u = q - p */
+    u[0] = r[0];
+    u[1] = c->h - p[1];
+    u[2] = r[2];
+    v3_cross(w, u, wu);
+    vrel[0] = c->vp[0] - (c->v[0] + wu[0]);
+    vrel[1] = c->vp[1] - (c->v[1] + wu[1]);
+    vrel[2] = c->vp[2] - (c->v[2] + wu[2]);
+    vn = vrel[1];
+    kA = par->stiffness * A;
+    f = kA * d * (1.0 + par->dissipation * vn);
+    if (!(f > 0.0)) return;
+    c->st.active++;
+    Fv[0] = 0.0;
+    Fv[1] = f;
+    Fv[2] = 0.0;
+    vs = sqrt(vrel[0] * vrel[0] + vrel[2] * vrel[2]);
+    if (vs != 0.0) {
+        double vr = vs * c->inv_vt;
+        double g = (vr < 1.0 ? vr : 1.0)
+                   * (par->dynamic_friction
+                      + 2.0 * (par->static_friction - par->dynamic_friction) / (1.0 + vr * vr));
+        double ff = f * (g + par->viscous_friction * vs) / vs;
+        Fv[0] = ff * vrel[0];
+        Fv[2] = ff * vrel[2];
+    }
+    c->F[0] += Fv[0];
+    c->F[1] += Fv[1];
+    c->F[2] += Fv[2];
+    v3_cross(u, Fv, m);
+    c->M[0] += m[0];
+    c->M[1] += m[1];
+    c->M[2] += m[2];
+
+    if (c->dvel || c->dpose) {
+        double q[3] = { p[0] + r[0], c->h, p[2] + r[2] }, a = 1.0 + par->dissipation * vn;
+        double Jv[18], Dd[6], Dq[18], S[9];
+        int i, j;
+        if (c->dvel) {
+            /* vrel = vp - v0 - w × u: d/dw = [u]×, d/dv0 = -I; depth and q fixed */
+            skew(u, S);
+            for (i = 0; i < 3; i++)
+                for (j = 0; j < 3; j++) {
+                    Jv[6 * i + j] = S[3 * i + j];
+                    Jv[6 * i + 3 + j] = (i == j) ? -1.0 : 0.0;
+                }
+            for (j = 0; j < 6; j++) Dd[j] = 0.0;
+            face_deriv(c, kA, d, a, vs, vrel, q, Fv, Jv, Dd, NULL, c->dvel);
+        }
+        if (c->dpose) {
+            /* dr = theta × r = -[r]× theta; dx = dr + dp; d = h - x_y;
+             * q = (x_x, h, x_z); u = q - p: du = (dr_x, -dp_y, dr_z); dvrel = -w × du */
+            double Du[18], W[9];
+            skew(r, S);
+            for (j = 0; j < 18; j++) Du[j] = Dq[j] = 0.0;
+            for (j = 0; j < 3; j++) {
+                Dq[j] = -S[j];            Dq[3 + j] = (j == 0) ? 1.0 : 0.0;
+                Dq[12 + j] = -S[6 + j];   Dq[15 + j] = (j == 2) ? 1.0 : 0.0;
+                Du[j] = -S[j];
+                Du[12 + j] = -S[6 + j];
+                Dd[j] = S[3 + j];
+                Dd[3 + j] = (j == 1) ? -1.0 : 0.0;
+            }
+            Du[6 + 4] = -1.0;
+            skew(w, W);
+            for (i = 0; i < 3; i++)
+                for (j = 0; j < 6; j++)
+                    Jv[6 * i + j] = -(W[3 * i] * Du[j] + W[3 * i + 1] * Du[6 + j] + W[3 * i + 2] * Du[12 + j]);
+            face_deriv(c, kA, d, a, vs, vrel, q, Fv, Jv, Dd, Dq, c->dpose);
+        }
+    }
+}
+
+static int state_finite(const stance_body_state *b, const stance_plane *pl)
+{
+    int i;
+    for (i = 0; i < 9; i++) if (!isfinite(b->R[i])) return 0;
+    for (i = 0; i < 3; i++)
+        if (!isfinite(b->p[i]) || !isfinite(b->w[i]) || !isfinite(b->v[i])
+            || !isfinite(pl->pos[i]) || !isfinite(pl->vel[i])) return 0;
+    return 1;
+}
+
+static void run(const stance_mesh *mesh, const stance_contact_params *par,
+                const stance_body_state *b, const stance_plane *pl, int cull,
+                double wrench[6], double *dvel, double *dpose, stance_contact_stats *st)
+{
+    ct_call c;
+    int i, k;
+    memset(&c, 0, sizeof c);
+    c.par = par;
+    c.R = b->R; c.p = b->p; c.w = b->w; c.v = b->v;
+    c.h = pl->pos[1];
+    c.inv_vt = 1.0 / par->transition_velocity;
+    c.vp[0] = pl->vel[0]; c.vp[1] = pl->vel[1]; c.vp[2] = pl->vel[2];
+    c.dvel = dvel;
+    c.dpose = dpose;
+    if (dvel) for (k = 0; k < 36; k++) dvel[k] = 0.0;
+    if (dpose) for (k = 0; k < 36; k++) dpose[k] = 0.0;
+    if (!state_finite(b, pl)) {
+        for (k = 0; k < 6; k++) wrench[k] = NAN;
+        if (st) memset(st, 0, sizeof *st);
+        return;
+    }
+    if (!cull) {
+        for (k = 0; k < mesh->nface; k++) face_force(&c, mesh->ord_cen[k], mesh->ord_area[k]);
+    } else {
+        /* heights in ground of body points x: y = n . x + p_y, n = row 1 of R */
+        const double *R = b->R;
+        double s = sqrt(R[3] * R[3] + R[4] * R[4] + R[5] * R[5]);
+        double rmax = fmax(fabs(R[3]), fmax(fabs(R[4]), fabs(R[5])));
+        double margin = CULL_REL * (3.0 * rmax * mesh->extent + fabs(b->p[1]) + fabs(c.h));
+        double sr = s * (1.0 + CULL_REL);
+        double a0 = fabs(R[3]) * (1.0 + CULL_REL), a1 = fabs(R[4]) * (1.0 + CULL_REL);
+        double a2 = fabs(R[5]) * (1.0 + CULL_REL);
+        i = 0;
+        while (i < mesh->nnode) {
+            const double *nc = mesh->node_cen[i], *hb = mesh->node_half[i];
+            double y = R[3] * nc[0] + R[4] * nc[1] + R[5] * nc[2] + b->p[1];
+            /* half the height span of the node: the smaller of sphere and box bounds */
+            double rs = sr * mesh->node_rad[i];
+            double rb = a0 * hb[0] + a1 * hb[1] + a2 * hb[2];
+            double rr = (rb < rs ? rb : rs) + margin;
+            c.st.nodes++;
+            if (y - rr >= c.h) {                     /* wholly on or above the floor */
+                i = mesh->node_skip[i];
+            } else if (mesh->node_leaf[i] || y + rr < c.h) {
+                int f0 = mesh->node_first[i], f1 = f0 + mesh->node_nface[i];
+                for (k = f0; k < f1; k++) face_force(&c, mesh->ord_cen[k], mesh->ord_area[k]);
+                i = mesh->node_skip[i];
+            } else {
+                i++;
+            }
+        }
+    }
+    {
+        /* moment about the ground origin: M_p + p × F */
+        double pf[3];
+        v3_cross(b->p, c.F, pf);
+        wrench[0] = c.M[0] + pf[0];
+        wrench[1] = c.M[1] + pf[1];
+        wrench[2] = c.M[2] + pf[2];
+        wrench[3] = c.F[0];
+        wrench[4] = c.F[1];
+        wrench[5] = c.F[2];
+    }
+    if (st) *st = c.st;
+}
+
+void stance_contact_wrench(const stance_mesh *mesh, const stance_contact_params *par,
+                           const stance_body_state *b, const stance_plane *pl,
+                           double wrench[6], stance_contact_stats *st)
+{
+    run(mesh, par, b, pl, 1, wrench, NULL, NULL, st);
+}
+
+void stance_contact_wrench_brute(const stance_mesh *mesh, const stance_contact_params *par,
+                                 const stance_body_state *b, const stance_plane *pl,
+                                 double wrench[6], stance_contact_stats *st)
+{
+    run(mesh, par, b, pl, 0, wrench, NULL, NULL, st);
+}
+
+void stance_contact_wrench_deriv(const stance_mesh *mesh, const stance_contact_params *par,
+                                 const stance_body_state *b, const stance_plane *pl,
+                                 double wrench[6], double dvel[36], double dpose[36],
+                                 stance_contact_stats *st)
+{
+    run(mesh, par, b, pl, 1, wrench, dvel, dpose, st);
+}
+
+int stance_contact_apply(const stance_model *m, const stance_contact *c,
+                         const stance_plane *pl, stance_data *d, stance_contact_stats *st)
+{
+    int body[STANCE_CONTACT_MAX_MESH], i, k;
+    stance_contact_stats tot;
+    memset(&tot, 0, sizeof tot);
+    for (i = 0; i < c->nmesh; i++) {
+        body[i] = -1;
+        for (k = 1; k < m->nbody; k++)
+            if (strcmp(m->body_name[k], c->mesh[i].body) == 0) { body[i] = k; break; }
+        if (body[i] < 0) {
+            if (st) *st = tot;
+            return -1;
+        }
+    }
+    for (i = 0; i < c->nmesh; i++) {
+        stance_body_state bs;
+        stance_contact_stats s1;
+        double wr[6];
+        int b = body[i];
+        memcpy(bs.R, d->xmat[b], sizeof bs.R);
+        memcpy(bs.p, d->xpos[b], sizeof bs.p);
+        m3_mulv(d->xmat[b], d->v[b], bs.w);
+        m3_mulv(d->xmat[b], d->v[b] + 3, bs.v);
+        stance_contact_wrench(&c->mesh[i], &c->par, &bs, pl, wr, &s1);
+        for (k = 0; k < 6; k++) d->fext[b][k] += wr[k];
+        if (!isfinite(wr[0]) || !isfinite(wr[4])) d->warning |= STANCE_WARN_NONFINITE;
+        tot.nodes += s1.nodes;
+        tot.tested += s1.tested;
+        tot.contact += s1.contact;
+        tot.active += s1.active;
+    }
+    if (st) *st = tot;
+    return 0;
+}

@@ -1,0 +1,160 @@
+/* stance — forward dynamics by Featherstone's articulated-body algorithm (RBDA
+ * Table 7.1), for multi-dof CustomJoints with q-dependent motion subspaces. */
+#include "stance/dynamics/dynamics.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "dynamics/inertia.h"
+
+/* Invert the symmetric positive definite n x n matrix D (row-major, n <= 6) into Dinv
+ * by Cholesky. Returns -1 if a pivot is not positive relative to the diagonal scale:
+ * the joint's motion subspace has lost rank. */
+static int spd_inverse(int n, const double *D, double *Dinv)
+{
+    double L[36], scale = 0.0;
+    int i, j, k;
+    for (i = 0; i < n; i++)
+        if (D[n * i + i] > scale) scale = D[n * i + i];
+    for (j = 0; j < n; j++) {
+        double s = D[n * j + j];
+        for (k = 0; k < j; k++) s -= L[n * j + k] * L[n * j + k];
+        if (!(s > 1e-12 * scale)) return -1;
+        L[n * j + j] = sqrt(s);
+        for (i = j + 1; i < n; i++) {
+            double t = D[n * i + j];
+            for (k = 0; k < j; k++) t -= L[n * i + k] * L[n * j + k];
+            L[n * i + j] = t / L[n * j + j];
+        }
+    }
+    /* columns of the inverse: solve L L^T x = e_c */
+    for (k = 0; k < n; k++) {
+        double y[6];
+        for (i = 0; i < n; i++) {
+            double t = (i == k) ? 1.0 : 0.0;
+            for (j = 0; j < i; j++) t -= L[n * i + j] * y[j];
+            y[i] = t / L[n * i + i];
+        }
+        for (i = n - 1; i >= 0; i--) {
+            double t = y[i];
+            for (j = i + 1; j < n; j++) t -= L[n * j + i] * Dinv[n * j + k];
+            Dinv[n * i + k] = t / L[n * i + i];
+        }
+    }
+    return 0;
+}
+
+int stance_aba(const stance_model *m, stance_data *d)
+{
+    stance_kinematics(m, d);
+    return stance_aba_current(m, d);
+}
+
+int stance_aba_current(const stance_model *m, stance_data *d)
+{
+    int b, i, j, k, singular = 0;
+
+    /* pass 1: rigid-body inertias and bias forces; a welded leaf moves with its parent
+     * as one rigid body (composite inertia from stance_model_finalize), and its external
+     * force, a spatial force in ground coordinates, acts on that body unchanged */
+    for (b = 1; b < m->nbody; b++) {
+        double Iv[6], fb[6], fx[6];
+        if (m->body_welded_leaf[b]) continue;
+        memcpy(fx, d->fext[b], sizeof fx);
+        for (k = b + 1; k < m->nbody; k++)
+            if (m->body_welded_leaf[k] && m->body_parent[k] == b)
+                for (i = 0; i < 6; i++) fx[i] += d->fext[k][i];
+        memcpy(d->IA[b], m->body_spI_comp[b], sizeof d->IA[b]);
+        sp_mulv(d->IA[b], d->v[b], Iv);
+        sp_crossf(d->v[b], Iv, d->pA[b]);
+        stance_fext_body(d->xmat[b], d->xpos[b], fx, fb);
+        for (i = 0; i < 6; i++) d->pA[b][i] -= fb[i];
+        if (d->has_Iadd) {
+            for (i = 0; i < 36; i++) d->IA[b][i] += d->Iadd[b][i];
+            for (i = 0; i < 6; i++) d->pA[b][i] -= d->fadd[b][i];
+            /* a welded leaf's implicit terms act on the composite body too */
+            for (k = b + 1; k < m->nbody; k++)
+                if (m->body_welded_leaf[k] && m->body_parent[k] == b) {
+                    double up[6];
+                    sp_inertia_to_parent(d->Xup_E[k], d->Xup_r[k], d->Iadd[k], d->IA[b]);
+                    sp_xform_force_inv(d->Xup_E[k], d->Xup_r[k], d->fadd[k], up);
+                    for (i = 0; i < 6; i++) d->pA[b][i] -= up[i];
+                }
+        }
+    }
+
+    /* pass 2: articulated inertias, leaves to root */
+    for (b = m->nbody - 1; b >= 1; b--) {
+        int a = m->jnt_dofadr[b], nd = m->jnt_ndof[b], par = m->body_parent[b];
+        double *IA = d->IA[b], *pA = d->pA[b], Ia[36], pa[6], D[36];
+        if (m->body_welded_leaf[b]) continue;
+        for (j = 0; j < nd; j++) {
+            sp_mulv(IA, d->S[a + j], d->U[a + j]);
+            d->uu[a + j] = d->tau[a + j] - sp_dot(d->S[a + j], pA);
+        }
+        for (j = 0; j < nd; j++)
+            for (k = 0; k < nd; k++) D[nd * j + k] = sp_dot(d->S[a + j], d->U[a + k]);
+        if (nd > 0 && spd_inverse(nd, D, d->Dinv[b]) != 0) {
+            singular = 1;
+            memset(d->Dinv[b], 0, sizeof d->Dinv[b]);
+        }
+        if (par == 0) continue;
+        /* Ia = IA - U D^-1 U^T,  pa = pA + Ia c + U D^-1 u */
+        memcpy(Ia, IA, sizeof Ia);
+        {
+            double UD[6][6], Dinvu[6], Iac[6];
+            for (j = 0; j < nd; j++)
+                for (i = 0; i < 6; i++) {
+                    double s = 0.0;
+                    for (k = 0; k < nd; k++) s += d->U[a + k][i] * d->Dinv[b][nd * k + j];
+                    UD[j][i] = s;           /* column j of U D^-1 */
+                }
+            for (j = 0; j < nd; j++)
+                for (i = 0; i < 6; i++)
+                    for (k = 0; k < 6; k++) Ia[6 * i + k] -= UD[j][i] * d->U[a + j][k];
+            for (j = 0; j < nd; j++) {
+                double s = 0.0;
+                for (k = 0; k < nd; k++) s += d->Dinv[b][nd * j + k] * d->uu[a + k];
+                Dinvu[j] = s;
+            }
+            sp_mulv(Ia, d->c[b], Iac);
+            for (i = 0; i < 6; i++) {
+                pa[i] = pA[i] + Iac[i];
+                for (j = 0; j < nd; j++) pa[i] += d->U[a + j][i] * Dinvu[j];
+            }
+        }
+        sp_inertia_to_parent(d->Xup_E[b], d->Xup_r[b], Ia, d->IA[par]);
+        {
+            double up[6];
+            sp_xform_force_inv(d->Xup_E[b], d->Xup_r[b], pa, up);
+            for (i = 0; i < 6; i++) d->pA[par][i] += up[i];
+        }
+    }
+
+    /* pass 3: accelerations, root to leaves; gravity as an upward base acceleration */
+    memset(d->a[0], 0, sizeof d->a[0]);
+    for (i = 0; i < 3; i++) d->a[0][3 + i] = -m->gravity[i];
+    for (b = 1; b < m->nbody; b++) {
+        int a = m->jnt_dofadr[b], nd = m->jnt_ndof[b], par = m->body_parent[b];
+        double ap[6], r[6];
+        sp_xform_motion(d->Xup_E[b], d->Xup_r[b], d->a[par], ap);
+        for (i = 0; i < 6; i++) ap[i] += d->c[b][i];
+        for (j = 0; j < nd; j++) r[j] = d->uu[a + j] - sp_dot(d->U[a + j], ap);
+        for (j = 0; j < nd; j++) {
+            double s = 0.0;
+            for (k = 0; k < nd; k++) s += d->Dinv[b][nd * j + k] * r[k];
+            d->qdd[a + j] = s;
+        }
+        for (i = 0; i < 6; i++) {
+            d->a[b][i] = ap[i];
+            for (j = 0; j < nd; j++) d->a[b][i] += d->S[a + j][i] * d->qdd[a + j];
+        }
+    }
+    for (j = 0; j < m->nq; j++)
+        if (!isfinite(d->qdd[j])) d->warning |= STANCE_WARN_NONFINITE;
+    if (singular) {
+        d->warning |= STANCE_WARN_SINGULAR_JOINT;
+        return -1;
+    }
+    return 0;
+}

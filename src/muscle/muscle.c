@@ -1,0 +1,489 @@
+/* stance — the Millard 2012 equilibrium muscle-tendon unit (OpenSim 4.0 semantics),
+ * rigid-tendon mode, static equilibrium and activation dynamics. See
+ * include/stance/muscle/muscle.h for the equations and conventions. */
+#include "stance/muscle/muscle.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+static int merr(char *err, size_t errlen, const char *fmt, ...)
+{
+    va_list ap;
+    if (err && errlen) {
+        va_start(ap, fmt);
+        vsnprintf(err, errlen, fmt, ap);
+        va_end(ap);
+    }
+    return -1;
+}
+
+static double clampd(double x, double lo, double hi)
+{
+    return x < lo ? lo : (x > hi ? hi : x);
+}
+
+static int is_set(const double *mp, int k) { return mp && !isnan(mp[k]); }
+
+static double param_or(const double *mp, int k, double def)
+{
+    return is_set(mp, k) ? mp[k] : def;
+}
+
+/* ---------------------------------------------------------------------------- */
+/* parameters                                                                    */
+/* ---------------------------------------------------------------------------- */
+
+/* fiber damping and activation dynamics (Eqs 4-5): the file's values or OpenSim's */
+static int init_activation(stance_muscle_params *p, const char *nm, const double *mp,
+                           char *err, size_t errlen)
+{
+    p->beta = param_or(mp, STANCE_MP_FIBER_DAMPING, 0.1);
+    if (!(p->beta >= 0))
+        return merr(err, errlen, "muscle %s: fiber_damping %g must be >= 0", nm, p->beta);
+    p->damped = p->beta >= STANCE_MIN_DAMPING;
+    if (!p->damped) p->beta = 0.0;
+    p->a_min = param_or(mp, STANCE_MP_MINIMUM_ACTIVATION, 0.01);
+    p->a_min = p->damped ? clampd(p->a_min, 0.0, 1.0) : clampd(p->a_min, 0.01, 1.0);
+    p->a_default = clampd(param_or(mp, STANCE_MP_DEFAULT_ACTIVATION, 0.05), p->a_min, 1.0);
+    p->t_act = param_or(mp, STANCE_MP_ACTIVATION_TIME_CONSTANT, 0.010);
+    p->t_deact = param_or(mp, STANCE_MP_DEACTIVATION_TIME_CONSTANT, 0.040);
+    if (!(p->t_act > 0 && p->t_deact > 0))
+        return merr(err, errlen, "muscle %s: activation time constants (%g, %g) must be > 0",
+                    nm, p->t_act, p->t_deact);
+    return 0;
+}
+
+/* the passive fiber curve's stiffnesses and curviness: all three from the file, or
+ * all three OpenSim's defaults */
+static int init_fpe_shape(stance_curve_shape *s, const char *nm, const double *mp,
+                          char *err, size_t errlen)
+{
+    int nset = is_set(mp, STANCE_MP_FPE_STIFFNESS_AT_LOW_FORCE)
+         + is_set(mp, STANCE_MP_FPE_STIFFNESS_AT_ONE_NORM_FORCE) + is_set(mp, STANCE_MP_FPE_CURVINESS);
+    if (nset == 3) {
+        s->fpe_k_low = mp[STANCE_MP_FPE_STIFFNESS_AT_LOW_FORCE];
+        s->fpe_k_one = mp[STANCE_MP_FPE_STIFFNESS_AT_ONE_NORM_FORCE];
+        s->fpe_curviness = mp[STANCE_MP_FPE_CURVINESS];
+    } else if (nset == 0) {
+        s->fpe_k_low = 0.2;
+        s->fpe_k_one = 2.0 / (s->fpe_strain_one - s->fpe_strain_zero);
+        s->fpe_curviness = 0.75;
+    } else {
+        return merr(err, errlen, "muscle %s: fpe_stiffness_at_low_force, "
+                    "fpe_stiffness_at_one_norm_force and fpe_curviness must be all set or all "
+                    "unset (OpenSim FiberForceLengthCurve)", nm);
+    }
+    return 0;
+}
+
+/* the tendon curve's: the same rule */
+static int init_ft_shape(stance_curve_shape *s, const char *nm, const double *mp,
+                         char *err, size_t errlen)
+{
+    int nset;
+    s->ft_strain_one = param_or(mp, STANCE_MP_TFL_STRAIN_AT_ONE_NORM_FORCE, s->ft_strain_one);
+    nset = is_set(mp, STANCE_MP_TFL_STIFFNESS_AT_ONE_NORM_FORCE)
+         + is_set(mp, STANCE_MP_TFL_NORM_FORCE_AT_TOE_END) + is_set(mp, STANCE_MP_TFL_CURVINESS);
+    if (nset == 3) {
+        s->ft_k_one = mp[STANCE_MP_TFL_STIFFNESS_AT_ONE_NORM_FORCE];
+        s->ft_force_toe = mp[STANCE_MP_TFL_NORM_FORCE_AT_TOE_END];
+        s->ft_curviness = mp[STANCE_MP_TFL_CURVINESS];
+    } else if (nset == 0) {
+        s->ft_k_one = 1.375 / s->ft_strain_one;
+        s->ft_force_toe = 2.0 / 3.0;
+        s->ft_curviness = 0.5;
+    } else {
+        return merr(err, errlen, "muscle %s: tendon_stiffness_at_one_norm_force, "
+                    "tendon_norm_force_at_toe_end and tendon_curviness must be all set or all "
+                    "unset (OpenSim TendonForceLengthCurve)", nm);
+    }
+    return 0;
+}
+
+/* the four curves' shapes (OpenSim defaults, then the file's values, then OpenSim 4.0's
+ * adjustments of Millard2012EquilibriumMuscle) and the curves */
+static int init_curves(stance_muscle_params *p, const char *nm, const double *mp,
+                       char *err, size_t errlen)
+{
+    stance_curve_shape *s = &p->shape;
+    char cerr[STANCE_ERR_MAX];
+    stance_curve_shape_default(s);
+    s->fl_min_active = param_or(mp, STANCE_MP_AFL_MIN_ACTIVE_LENGTH, s->fl_min_active);
+    s->fl_transition = param_or(mp, STANCE_MP_AFL_TRANSITION_LENGTH, s->fl_transition);
+    s->fl_max_active = param_or(mp, STANCE_MP_AFL_MAX_ACTIVE_LENGTH, s->fl_max_active);
+    s->fl_shallow_slope = param_or(mp, STANCE_MP_AFL_SHALLOW_ASCENDING_SLOPE, s->fl_shallow_slope);
+    s->fl_min_value = param_or(mp, STANCE_MP_AFL_MINIMUM_VALUE, s->fl_min_value);
+    s->fv_conc_slope_vmax = param_or(mp, STANCE_MP_FV_CONCENTRIC_SLOPE_AT_VMAX, s->fv_conc_slope_vmax);
+    s->fv_conc_slope_near = param_or(mp, STANCE_MP_FV_CONCENTRIC_SLOPE_NEAR_VMAX, s->fv_conc_slope_near);
+    s->fv_iso_slope = param_or(mp, STANCE_MP_FV_ISOMETRIC_SLOPE, s->fv_iso_slope);
+    s->fv_ecc_slope_vmax = param_or(mp, STANCE_MP_FV_ECCENTRIC_SLOPE_AT_VMAX, s->fv_ecc_slope_vmax);
+    s->fv_ecc_slope_near = param_or(mp, STANCE_MP_FV_ECCENTRIC_SLOPE_NEAR_VMAX, s->fv_ecc_slope_near);
+    s->fv_ecc_max = param_or(mp, STANCE_MP_FV_MAX_ECCENTRIC_MULTIPLIER, s->fv_ecc_max);
+    s->fv_conc_curviness = param_or(mp, STANCE_MP_FV_CONCENTRIC_CURVINESS, s->fv_conc_curviness);
+    s->fv_ecc_curviness = param_or(mp, STANCE_MP_FV_ECCENTRIC_CURVINESS, s->fv_ecc_curviness);
+    s->fpe_strain_zero = param_or(mp, STANCE_MP_FPE_STRAIN_AT_ZERO_FORCE, s->fpe_strain_zero);
+    s->fpe_strain_one = param_or(mp, STANCE_MP_FPE_STRAIN_AT_ONE_NORM_FORCE, s->fpe_strain_one);
+    if (init_fpe_shape(s, nm, mp, err, errlen) || init_ft_shape(s, nm, mp, err, errlen))
+        return -1;
+    if (p->damped) {
+        s->fl_min_value = 0.0;
+        s->fv_conc_slope_vmax = 0.0;
+        s->fv_ecc_slope_vmax = 0.0;
+    } else {
+        if (s->fl_min_value < 0.1) s->fl_min_value = 0.1;
+        if (s->fv_conc_slope_vmax < 0.1 || s->fv_ecc_slope_vmax < 0.1) {
+            s->fv_conc_slope_vmax = 0.1;
+            s->fv_ecc_slope_vmax = 0.1;
+        }
+    }
+
+    if (stance_curve_build_fl(&p->fl, s->fl_min_active, s->fl_transition, s->fl_max_active,
+                              s->fl_shallow_slope, s->fl_min_value, cerr, sizeof cerr)
+        || stance_curve_build_fv(&p->fv, s->fv_conc_slope_vmax, s->fv_conc_slope_near,
+                                 s->fv_iso_slope, s->fv_ecc_slope_vmax, s->fv_ecc_slope_near,
+                                 s->fv_ecc_max, s->fv_conc_curviness, s->fv_ecc_curviness,
+                                 cerr, sizeof cerr)
+        || stance_curve_build_fpe(&p->fpe, s->fpe_strain_zero, s->fpe_strain_one, s->fpe_k_low,
+                                  s->fpe_k_one, s->fpe_curviness, cerr, sizeof cerr)
+        || stance_curve_build_ft(&p->ft, s->ft_strain_one, s->ft_k_one, s->ft_force_toe,
+                                 s->ft_curviness, cerr, sizeof cerr))
+        return merr(err, errlen, "muscle %s: %s", nm, cerr);
+    return 0;
+}
+
+int stance_muscle_params_init(stance_muscle_params *p, const char *name, double fmax,
+                              double lopt, double lts, double alpha0, double vmax,
+                              const double *mp, char *err, size_t errlen)
+{
+    const stance_curve_shape *s = &p->shape;
+    const char *nm = name ? name : "muscle";
+
+    memset(p, 0, sizeof *p);
+    snprintf(p->name, sizeof p->name, "%s", nm);
+    if (!(isfinite(fmax) && fmax > 0))
+        return merr(err, errlen, "muscle %s: max_isometric_force %g must be > 0", nm, fmax);
+    if (!(isfinite(lopt) && lopt > 0))
+        return merr(err, errlen, "muscle %s: optimal_fiber_length %g must be > 0", nm, lopt);
+    if (!(isfinite(lts) && lts > 0))
+        return merr(err, errlen, "muscle %s: tendon_slack_length %g must be > 0", nm, lts);
+    if (!(alpha0 >= 0 && alpha0 < acos(0.1)))
+        return merr(err, errlen, "muscle %s: pennation_angle_at_optimal %g must be in "
+                    "[0, acos(0.1))", nm, alpha0);
+    if (!(isfinite(vmax) && vmax > 0))
+        return merr(err, errlen, "muscle %s: max_contraction_velocity %g must be > 0", nm, vmax);
+    p->fmax = fmax;
+    p->lopt = lopt;
+    p->lts = lts;
+    p->alpha0 = alpha0;
+    p->vmax = vmax;
+    p->vmax_mps = vmax * lopt;
+
+    if (init_activation(p, nm, mp, err, errlen) || init_curves(p, nm, mp, err, errlen))
+        return -1;
+    /* geometry: constant-thickness pennation, OpenSim's minimum fiber length */
+    p->h = lopt * sin(alpha0);
+    p->alpha_max = acos(0.1);
+    p->lmin = s->fl_min_active * lopt;
+    if (p->h / sin(p->alpha_max) > p->lmin) p->lmin = p->h / sin(p->alpha_max);
+    if (p->lmin < 1e-9 * lopt) p->lmin = 1e-9 * lopt;
+    p->rigid = lts < STANCE_RIGID_TENDON_RATIO * lopt;
+    return 0;
+}
+
+int stance_muscle_params_build(const stance_model *m, int i, stance_muscle_params *p,
+                               char *err, size_t errlen)
+{
+    if (!m || i < 0 || i >= m->nmtu)
+        return merr(err, errlen, "muscle index %d out of range (model has %d)", i, m ? m->nmtu : 0);
+    if (m->mtu_type[i] != STANCE_MTU_MILLARD2012)
+        return merr(err, errlen, "muscle %s: type is not millard2012 (not simulated)",
+                    m->mtu_name[i]);
+    return stance_muscle_params_init(p, m->mtu_name[i], m->mtu_fmax[i], m->mtu_lopt[i],
+                                     m->mtu_lts[i], m->mtu_penn[i], m->mtu_vmax[i],
+                                     m->mtu_param[i], err, errlen);
+}
+
+/* ---------------------------------------------------------------------------- */
+/* evaluation                                                                    */
+/* ---------------------------------------------------------------------------- */
+
+static void out_nan(stance_muscle_out *o, int flags)
+{
+    double n = NAN;
+    o->tendon_force = o->active_force = o->passive_force = o->damping_force = n;
+    o->fiber_force = o->fiber_force_along_tendon = o->fiber_length = o->fiber_velocity = n;
+    o->norm_fiber_length = o->norm_fiber_velocity = o->tendon_length = n;
+    o->norm_tendon_length = o->tendon_velocity = o->pennation = o->cos_pennation = n;
+    o->activation = o->fl = o->fv = o->fpe = o->ft = o->residual = n;
+    o->iterations = 0;
+    o->flags = flags;
+}
+
+/* Solve a_fl fV(v) + beta v = T for v: safeguarded Newton with bracket tracking.
+ * r(v) = a_fl fV(v) + beta v - T is nondecreasing (strictly if beta > 0 or a_fl > 0
+ * with positive end slopes). Returns 0 if converged. */
+static int solve_velocity(const stance_curve *fvc, double afl, double beta, double T,
+                          double tol, double *v_io, double *fv_out, double *r_out, int *iters)
+{
+    double lo = -HUGE_VAL, hi = HUGE_VAL, v = *v_io, y, d, r, dr, vn;
+    double best_v = v, best_r = HUGE_VAL, best_y = 1.0;
+    int it, ok = 0;
+    for (it = 1; it <= 100; it++) {
+        y = stance_curve_eval(fvc, v, &d);
+        r = afl * y + beta * v - T;
+        if (fabs(r) < fabs(best_r)) { best_r = r; best_v = v; best_y = y; }
+        if (fabs(r) <= tol) { ok = 1; break; }
+        if (r < 0) lo = v; else hi = v;
+        if (hi - lo <= 4.0 * DBL_EPSILON * (fabs(v) > 1 ? fabs(v) : 1)) { ok = 1; break; }
+        dr = afl * d + beta;
+        vn = dr > 0 ? v - r / dr : NAN;
+        if (!(vn > lo && vn < hi)) {
+            if (isfinite(lo) && isfinite(hi)) vn = 0.5 * (lo + hi);
+            else if (isfinite(lo)) vn = lo + 2.0 * (fabs(lo) > 1 ? fabs(lo) : 1);
+            else vn = hi - 2.0 * (fabs(hi) > 1 ? fabs(hi) : 1);
+        }
+        v = vn;
+    }
+    if (it > 100) it = 100;
+    *iters = it;
+    *v_io = best_v;
+    *fv_out = best_y;
+    *r_out = best_r;
+    return ok ? 0 : -1;
+}
+
+static int eval_rigid(const stance_muscle_params *p, double lmt, double vmt, double a,
+                      stance_muscle_out *o)
+{
+    int flags = 0;
+    double x = lmt - p->lts, wmin = sqrt(p->lmin * p->lmin - p->h * p->h);
+    double lm, w, cosa, ln, fl, fpe, fv, dfl, dfpe, dfv, vn, v, fa, fp, fd, fm;
+    if (x <= wmin) {                 /* tendon buckles: fiber held at its minimum */
+        lm = p->lmin;
+        w = wmin;
+        v = 0.0;
+        flags |= STANCE_MUSCLE_SLACK | STANCE_MUSCLE_CLAMPED;
+    } else {
+        w = x;
+        lm = sqrt(p->h * p->h + x * x);
+        v = vmt * (w / lm);           /* d/dt sqrt(h^2 + x^2) */
+    }
+    cosa = w / lm;
+    ln = lm / p->lopt;
+    vn = v / p->vmax_mps;
+    fl = stance_curve_eval(&p->fl, ln, &dfl);
+    fpe = stance_curve_eval(&p->fpe, ln, &dfpe);
+    fv = stance_curve_eval(&p->fv, vn, &dfv);
+    fa = p->fmax * a * fl * fv;
+    fp = p->fmax * fpe;
+    fd = p->fmax * p->beta * vn;
+    fm = fa + fp + fd;
+    if (fm < 0) {                     /* a rigid tendon cannot push: saturate damping */
+        fd = -(fa + fp);
+        fm = 0.0;
+    }
+    o->tendon_force = fm * cosa;
+    o->active_force = fa;
+    o->passive_force = fp;
+    o->damping_force = fd;
+    o->fiber_force = fm;
+    o->fiber_force_along_tendon = fm * cosa;
+    o->fiber_length = lm;
+    o->fiber_velocity = v;
+    o->norm_fiber_length = ln;
+    o->norm_fiber_velocity = vn;
+    o->tendon_length = lmt - w;
+    o->norm_tendon_length = (lmt - w) / p->lts;
+    o->tendon_velocity = (flags & STANCE_MUSCLE_SLACK) ? vmt : 0.0;
+    o->pennation = atan2(p->h, w);
+    o->cos_pennation = cosa;
+    o->activation = a;
+    o->fl = fl;
+    o->fv = fv;
+    o->fpe = fpe;
+    o->ft = o->tendon_force / p->fmax;
+    o->residual = 0.0;
+    o->iterations = 0;
+    o->flags = flags;
+    return flags;
+}
+
+int stance_muscle_eval(const stance_muscle_params *p, double lmt, double vmt, double a,
+                       double lm, stance_muscle_out *o)
+{
+    int flags = 0, clamped = 0, iters = 0;
+    double w, cosa, ln, lt, ltn, fl, fpe, ft, dfl, dfpe, dft, afl, T, tol, v, fv, r;
+    double fa, fp, fd, fm;
+
+    if (!(isfinite(lmt) && isfinite(vmt) && isfinite(a) && (p->rigid || isfinite(lm)))) {
+        out_nan(o, STANCE_MUSCLE_BADINPUT);
+        return STANCE_MUSCLE_BADINPUT;
+    }
+    a = clampd(a, p->a_min, 1.0);
+    if (p->rigid) return eval_rigid(p, lmt, vmt, a, o);
+
+    if (!(lm > p->lmin)) {
+        clamped = lm < p->lmin ? 2 : 1;       /* 2: below the minimum, 1: at it */
+        lm = p->lmin;
+    }
+    w = sqrt(lm * lm - p->h * p->h);          /* fiber length along the tendon */
+    cosa = w / lm;
+    ln = lm / p->lopt;
+    fl = stance_curve_eval(&p->fl, ln, &dfl);
+    fpe = stance_curve_eval(&p->fpe, ln, &dfpe);
+    lt = lmt - w;
+    ltn = lt / p->lts;
+    ft = stance_curve_eval(&p->ft, ltn, &dft);
+    if (ltn < 1.0) flags |= STANCE_MUSCLE_SLACK;
+
+    /* equilibrium along the fiber: a fL fV(v) + fPE + beta v = fT / cos(alpha) */
+    afl = a * fl;
+    T = ft / cosa - fpe;
+    tol = 1e-13 + 1e-12 * (ft / cosa);
+    v = (T - afl) / (afl * p->shape.fv_iso_slope + p->beta + 1e-300);   /* linearised */
+    if (solve_velocity(&p->fv, afl, p->beta, T, tol, &v, &fv, &r, &iters))
+        flags |= STANCE_MUSCLE_NOCONV;
+    if (clamped == 2 || (clamped == 1 && v <= 0.0)) {
+        v = 0.0;                                 /* OpenSim's clamped fiber state */
+        fv = 1.0;
+        flags |= STANCE_MUSCLE_CLAMPED;
+    }
+    fa = p->fmax * afl * fv;
+    fp = p->fmax * fpe;
+    fd = p->fmax * p->beta * v;
+    fm = fa + fp + fd;
+
+    o->tendon_force = p->fmax * ft;
+    o->active_force = fa;
+    o->passive_force = fp;
+    o->damping_force = fd;
+    o->fiber_force = fm;
+    o->fiber_force_along_tendon = fm * cosa;
+    o->fiber_length = lm;
+    o->fiber_velocity = v * p->vmax_mps;
+    o->norm_fiber_length = ln;
+    o->norm_fiber_velocity = v;
+    o->tendon_length = lt;
+    o->norm_tendon_length = ltn;
+    o->tendon_velocity = vmt - o->fiber_velocity / cosa;
+    o->pennation = atan2(p->h, w);
+    o->cos_pennation = cosa;
+    o->activation = a;
+    o->fl = fl;
+    o->fv = fv;
+    o->fpe = fpe;
+    o->ft = ft;
+    o->residual = fm * cosa - o->tendon_force;
+    o->iterations = iters;
+    o->flags = flags;
+    return flags;
+}
+
+/* ---------------------------------------------------------------------------- */
+/* static equilibrium                                                            */
+/* ---------------------------------------------------------------------------- */
+
+/* normalised residual (fiber along tendon - tendon) / F0 at zero fiber velocity, its
+ * derivative in l_M and the two forces */
+static double static_residual(const stance_muscle_params *p, double lmt, double a, double lm,
+                              double *dR, double *ffib, double *ften)
+{
+    double h2 = p->h * p->h, w = sqrt(lm * lm - h2), cosa = w / lm, ln = lm / p->lopt;
+    double dfl, dfpe, dft, fl, fpe, ft, fib, dfib;
+    fl = stance_curve_eval(&p->fl, ln, &dfl);
+    fpe = stance_curve_eval(&p->fpe, ln, &dfpe);
+    ft = stance_curve_eval(&p->ft, (lmt - w) / p->lts, &dft);
+    fib = cosa * (a * fl + fpe);
+    dfib = (w > 0 ? h2 / (w * lm * lm) : 0.0) * (a * fl + fpe)
+         + cosa * (a * dfl + dfpe) / p->lopt;
+    *dR = dfib + dft * (lm / w) / p->lts;
+    *ffib = fib;
+    *ften = ft;
+    return fib - ft;
+}
+
+int stance_muscle_equilibrium(const stance_muscle_params *p, double lmt, double a,
+                              double *lm_out, stance_muscle_out *out)
+{
+    int flags = 0, it;
+    double wmin, ws, lo, hi, lm, R, dR, ffib, ften, lmn, width, Rprev = HUGE_VAL;
+    stance_muscle_out tmp;
+
+    if (!(isfinite(lmt) && isfinite(a))) {
+        *lm_out = NAN;
+        if (out) out_nan(out, STANCE_MUSCLE_BADINPUT);
+        return STANCE_MUSCLE_BADINPUT;
+    }
+    a = clampd(a, p->a_min, 1.0);
+    if (p->rigid) {
+        flags = eval_rigid(p, lmt, 0.0, a, out ? out : &tmp);
+        *lm_out = (out ? out : &tmp)->fiber_length;
+        return flags;
+    }
+    wmin = sqrt(p->lmin * p->lmin - p->h * p->h);
+    ws = lmt - p->lts;                         /* fiber along tendon with tendon at slack */
+    if (ws <= wmin) {
+        /* even the shortest fiber leaves the tendon slack */
+        lm = p->lmin;
+        flags |= STANCE_MUSCLE_CLAMPED | STANCE_MUSCLE_SLACK;
+        goto done;
+    }
+    lo = p->lmin;
+    hi = sqrt(p->h * p->h + ws * ws);
+    R = static_residual(p, lmt, a, lo, &dR, &ffib, &ften);
+    if (R > 0) {                               /* the shortest fiber outpulls the tendon */
+        lm = lo;
+        flags |= STANCE_MUSCLE_CLAMPED;
+        goto done;
+    }
+    if (R == 0) { lm = lo; goto done; }
+    R = static_residual(p, lmt, a, hi, &dR, &ffib, &ften);
+    if (R <= 1e-13) { lm = hi; goto done; }    /* fiber slack at the slack tendon */
+
+    /* start as OpenSim does: tendon stretched by 1 %, fiber takes the rest */
+    lm = lmt - 1.01 * p->lts;
+    lm = sqrt(p->h * p->h + lm * lm);
+    if (!(lm > lo && lm < hi)) lm = 0.5 * (lo + hi);
+    for (it = 0; it < 200; it++) {
+        R = static_residual(p, lmt, a, lm, &dR, &ffib, &ften);
+        if (fabs(R) <= 1e-10 * (ffib > ften ? ffib : ften) + 1e-14) break;
+        if (R < 0) lo = lm; else hi = lm;
+        width = hi - lo;
+        if (width <= 4.0 * DBL_EPSILON * lm) break;
+        lmn = dR > 0 ? lm - R / dR : NAN;
+        /* bisect when Newton leaves the bracket or stops halving the residual */
+        if (!(lmn > lo && lmn < hi) || fabs(R) > 0.5 * fabs(Rprev)) lmn = 0.5 * (lo + hi);
+        Rprev = R;
+        lm = lmn;
+    }
+    if (it >= 200) flags |= STANCE_MUSCLE_NOCONV;
+done:
+    *lm_out = lm;
+    if (out) {
+        int f = stance_muscle_eval(p, lmt, 0.0, a, lm, out);
+        out->flags = f | flags;
+        return out->flags;
+    }
+    return flags;
+}
+
+/* ---------------------------------------------------------------------------- */
+/* activation dynamics                                                           */
+/* ---------------------------------------------------------------------------- */
+
+double stance_activation_deriv(const stance_muscle_params *p, double a, double u)
+{
+    double ue, ac, tau;
+    if (!(u >= 0.0)) u = 0.0;                  /* also catches NaN */
+    if (u > 1.0) u = 1.0;
+    ue = u < p->a_min ? p->a_min : u;
+    ac = clampd(a, p->a_min, 1.0);
+    if (ue > ac)
+        tau = p->t_act * (0.5 + 1.5 * ac);
+    else
+        tau = p->t_deact / (0.5 + 1.5 * ac);
+    return (ue - a) / tau;
+}

@@ -1,0 +1,222 @@
+/* stance — muscle paths (include/stance/muscle/path.h). */
+#include "stance/muscle/path.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "stance/math/spatial.h"
+#include "stance/model/function.h"
+
+/* tolerance of OpenSim's ConditionalPathPoint range test */
+#define COND_TOL 1e-5
+
+int stance_path_point_active(const stance_model *m, const stance_data *d, int k)
+{
+    double q;
+    if (m->path_type[k] != STANCE_PATH_CONDITIONAL) return 1;
+    q = d->coord_q[m->path_coord[k]];
+    return q >= m->path_range[k][0] - COND_TOL && q <= m->path_range[k][1] + COND_TOL;
+}
+
+/* where a path point is: local position in its body, its rate of change in the body
+ * (moving points) and its derivative along each of the three driving coordinates */
+typedef struct {
+    int body;
+    double local[3];        /* position in body coords                        */
+    double pos[3];          /* position in ground                             */
+    double vel[3];          /* velocity in ground                             */
+    int dcoord[3];          /* moving: coordinate of x, y, z (-1 if clamped/none) */
+    double dlocal[3];       /* moving: d local[axis] / d coord                */
+} path_point;
+
+static void point_eval(const stance_model *m, const stance_data *d, int k, path_point *p)
+{
+    double rel[3] = { 0, 0, 0 }, t[3];
+    int a;
+    p->body = m->path_body[k];
+    for (a = 0; a < 3; a++) { p->dcoord[a] = -1; p->dlocal[a] = 0.0; }
+    if (m->path_type[k] == STANCE_PATH_MOVING) {
+        for (a = 0; a < 3; a++) {
+            int c = m->path_mcoord[k][a];
+            double q = d->coord_q[c], lo = m->coord_range[c][0], hi = m->coord_range[c][1], s;
+            /* the coordinate is clamped to its range before evaluation; at the clamp
+             * the location does not move with q */
+            int clamped = 0;
+            if (q < lo) { q = lo; clamped = 1; }
+            if (q > hi) { q = hi; clamped = 1; }
+            p->local[a] = stance_fn_eval(m, m->path_mfunc[k][a], q, &s, NULL);
+            if (!clamped) {
+                p->dcoord[a] = c;
+                p->dlocal[a] = s;
+                rel[a] = s * d->coord_qd[c];
+            }
+        }
+    } else {
+        memcpy(p->local, m->path_pos[k], sizeof p->local);
+    }
+    stance_point_pos(m, d, p->body, p->local, p->pos);
+    stance_point_vel(m, d, p->body, p->local, p->vel);
+    if (m->path_type[k] == STANCE_PATH_MOVING) {
+        m3_mulv(d->xmat[p->body], rel, t);
+        for (a = 0; a < 3; a++) p->vel[a] += t[a];
+    }
+}
+
+/* the active points of muscle i, in order; returns their number */
+static int active_points(const stance_model *m, const stance_data *d, int i, path_point *pts)
+{
+    int k, n = 0, a = m->mtu_pathadr[i], np = m->mtu_npath[i];
+    for (k = a; k < a + np && n < STANCE_PATH_MAX_POINTS; k++)
+        if (stance_path_point_active(m, d, k)) point_eval(m, d, k, &pts[n++]);
+    return n;
+}
+
+/* unit vectors of the segments and the length */
+static double segments(int n, const path_point *pts, double (*e)[3])
+{
+    double L = 0.0;
+    int s, a;
+    for (s = 0; s + 1 < n; s++) {
+        double len;
+        for (a = 0; a < 3; a++) e[s][a] = pts[s + 1].pos[a] - pts[s].pos[a];
+        len = sqrt(v3_dot(e[s], e[s]));
+        L += len;
+        for (a = 0; a < 3; a++) e[s][a] = len > 0 ? e[s][a] / len : 0.0;
+    }
+    return L;
+}
+
+/* net pull on point s per unit tension: toward the next point and toward the previous */
+static void point_pull(int n, int s, const double (*e)[3], double f[3])
+{
+    int a;
+    for (a = 0; a < 3; a++) {
+        f[a] = 0.0;
+        if (s + 1 < n) f[a] += e[s][a];
+        if (s > 0) f[a] -= e[s - 1][a];
+    }
+}
+
+/* generalized force of the moving points' own q-dependence: f . R dlocal/dq */
+static void moving_terms(const stance_model *m, const stance_data *d, const path_point *p,
+                         const double f[3], double T, double *gen)
+{
+    double fb[3];
+    int a;
+    m3_tmulv(d->xmat[p->body], f, fb);
+    for (a = 0; a < 3; a++) {
+        int c = p->dcoord[a], k;
+        if (c < 0) continue;
+        k = m->coord_dof[c];
+        if (k >= 0) gen[k] += T * fb[a] * p->dlocal[a];
+    }
+}
+
+double stance_path_length(const stance_model *m, const stance_data *d, int i,
+                          double *speed, double *gen)
+{
+    path_point pts[STANCE_PATH_MAX_POINTS];
+    double e[STANCE_PATH_MAX_POINTS][3], L;
+    int n = active_points(m, d, i, pts), s;
+    L = segments(n, pts, e);
+    if (speed) {
+        double v = 0.0, dv[3];
+        int a;
+        for (s = 0; s + 1 < n; s++) {
+            for (a = 0; a < 3; a++) dv[a] = pts[s + 1].vel[a] - pts[s].vel[a];
+            v += v3_dot(e[s], dv);
+        }
+        *speed = v;
+    }
+    if (gen)
+        for (s = 0; s < n; s++) {
+            double f[3];
+            point_pull(n, s, (const double (*)[3])e, f);
+            stance_point_force_gen(m, d, pts[s].body, pts[s].local, f, gen);
+            moving_terms(m, d, &pts[s], f, 1.0, gen);
+        }
+    return L;
+}
+
+void stance_path_apply(const stance_model *m, const stance_data *d, int i, double T,
+                       double (*fbody)[6], double *gen)
+{
+    path_point pts[STANCE_PATH_MAX_POINTS];
+    double e[STANCE_PATH_MAX_POINTS][3];
+    int n = active_points(m, d, i, pts), s, a;
+    segments(n, pts, e);
+    for (s = 0; s < n; s++) {
+        double f[3], mom[3];
+        point_pull(n, s, (const double (*)[3])e, f);
+        for (a = 0; a < 3; a++) f[a] *= T;
+        /* force at a point: moment about the ground origin is pos × f */
+        v3_cross(pts[s].pos, f, mom);
+        for (a = 0; a < 3; a++) {
+            fbody[pts[s].body][a] += mom[a];
+            fbody[pts[s].body][3 + a] += f[a];
+        }
+        moving_terms(m, d, &pts[s], f, 1.0, gen);
+    }
+}
+
+double stance_path_moment_arm(const stance_model *m, const stance_data *d, int i, int c)
+{
+    double gen[STANCE_MAX_COORD];
+    int k = m->coord_dof[c];
+    if (k < 0) return NAN;
+    memset(gen, 0, sizeof gen);
+    stance_path_length(m, d, i, NULL, gen);
+    return gen[k];
+}
+
+void stance_paths_eval(const stance_model *m, const stance_data *d, stance_path_geom *g,
+                       double *lmt, double *vmt)
+{
+    path_point pts[STANCE_PATH_MAX_POINTS];
+    double e[STANCE_PATH_MAX_POINTS][3];
+    int i, n, s, a, j, top = 0;
+    for (i = 0; i < m->nmtu; i++) {
+        double v = 0.0, dv[3];
+        n = active_points(m, d, i, pts);
+        lmt[i] = segments(n, pts, e);
+        for (s = 0; s + 1 < n; s++) {
+            for (a = 0; a < 3; a++) dv[a] = pts[s + 1].vel[a] - pts[s].vel[a];
+            v += v3_dot(e[s], dv);
+        }
+        vmt[i] = v;
+        g->adr[i] = top;
+        g->npt[i] = n;
+        for (s = 0; s < n; s++, top++) {
+            const path_point *p = &pts[s];
+            g->pt_body[top] = p->body;
+            memcpy(g->pt_pos[top], p->pos, sizeof p->pos);
+            point_pull(n, s, (const double (*)[3])e, g->pt_pull[top]);
+            for (a = 0; a < 3; a++) {
+                int c = p->dcoord[a];
+                g->pt_mdof[top][a] = c >= 0 ? m->coord_dof[c] : -1;
+                if (c < 0) continue;
+                /* d pos / d q = R e_a dlocal_a: column a of the body rotation, scaled */
+                for (j = 0; j < 3; j++) g->pt_mdir[top][a][j] = d->xmat[p->body][3 * j + a] * p->dlocal[a];
+            }
+        }
+    }
+}
+
+void stance_paths_apply(const stance_model *m, const stance_path_geom *g, const double *T,
+                        double (*fbody)[6], double *gen)
+{
+    int i, s, a;
+    for (i = 0; i < m->nmtu; i++) {
+        double t = T[i];
+        for (s = g->adr[i]; s < g->adr[i] + g->npt[i]; s++) {
+            double f[3], mom[3];
+            double *fb = fbody[g->pt_body[s]];
+            for (a = 0; a < 3; a++) f[a] = t * g->pt_pull[s][a];
+            v3_cross(g->pt_pos[s], f, mom);
+            fb[0] += mom[0]; fb[1] += mom[1]; fb[2] += mom[2];
+            fb[3] += f[0]; fb[4] += f[1]; fb[5] += f[2];
+            for (a = 0; a < 3; a++)
+                if (g->pt_mdof[s][a] >= 0) gen[g->pt_mdof[s][a]] += v3_dot(f, g->pt_mdir[s][a]);
+        }
+    }
+}

@@ -1,0 +1,1081 @@
+/* stance — the (mu/mu_w, lambda)-CMA-ES of Hansen's tutorial (arXiv:1604.00772) as an
+ * ask/tell optimizer in caller memory. See include/stance/search/cmaes.h for the algorithm,
+ * the bound handling and the checkpoint format. */
+#include <float.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "stance/search/cmaes.h"
+
+/* ---------------------------------------------------------------- messages */
+
+static void set_err(char *err, size_t errlen, const char *fmt, ...)
+{
+    va_list ap;
+    if (!err || errlen == 0) return;
+    va_start(ap, fmt);
+    vsnprintf(err, errlen, fmt, ap);
+    va_end(ap);
+}
+
+/* ---------------------------------------------------------------- random numbers */
+
+/* splitmix64: expands the seed into the xoshiro state */
+static uint64_t splitmix_next(uint64_t *s)
+{
+    uint64_t z = (*s += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+}
+
+static uint64_t rotl64(uint64_t x, int k)
+{
+    return (x << k) | (x >> (64 - k));
+}
+
+/* xoshiro256** (Blackman & Vigna): one 64-bit output */
+static uint64_t rng_next(uint64_t st[4])
+{
+    uint64_t out = rotl64(st[1] * 5, 7) * 9;
+    uint64_t t = st[1] << 17;
+    st[2] ^= st[0];
+    st[3] ^= st[1];
+    st[1] ^= st[2];
+    st[0] ^= st[3];
+    st[2] ^= t;
+    st[3] = rotl64(st[3], 45);
+    return out;
+}
+
+/* uniform in [0, 1) with 53 random bits */
+static double rng_uniform(uint64_t st[4])
+{
+    return (double)(rng_next(st) >> 11) * 0x1.0p-53;
+}
+
+/* standard normal by Marsaglia's polar method; the second value of a pair is cached */
+static double rng_normal(stance_cmaes *es)
+{
+    double u, v, s, f;
+    if (es->have_spare) {
+        es->have_spare = 0;
+        return es->spare;
+    }
+    do {
+        u = 2.0 * rng_uniform(es->rng) - 1.0;
+        v = 2.0 * rng_uniform(es->rng) - 1.0;
+        s = u * u + v * v;
+    } while (s >= 1.0 || s == 0.0);
+    f = sqrt(-2.0 * log(s) / s);
+    es->spare = v * f;
+    es->have_spare = 1;
+    return u * f;
+}
+
+/* ---------------------------------------------------------------- eigendecomposition */
+
+/* sqrt(a^2 + b^2) without overflow or harmful underflow */
+static double hyp(double a, double b)
+{
+    double m, p, q;
+    a = fabs(a);
+    b = fabs(b);
+    m = a > b ? a : b;
+    if (m == 0.0) return 0.0;
+    p = a / m;
+    q = b / m;
+    return m * sqrt(p * p + q * q);
+}
+
+/* is the off-diagonal e negligible next to the diagonal entries a, b? */
+static int negligible(double e, double a, double b)
+{
+    return fabs(e) <= DBL_EPSILON * (fabs(a) + fabs(b)) || fabs(e) < DBL_MIN;
+}
+
+/* Householder reduction of the full symmetric T (n x n) to tridiagonal form: step k
+ * zeroes column k below the sub-diagonal with H = I - beta v v^T acting on indices
+ * k+1..n-1; v is kept in column k of T, alpha in e[k] (p: n scratch) */
+static void householder_tridiagonalize(int n, double *T, double *e, double *beta, double *p)
+{
+    int i, j, k;
+    for (k = 0; k < n; k++) { e[k] = 0.0; beta[k] = 0.0; }
+    for (k = 0; k + 2 < n; k++) {
+        int m = n - k - 1;
+        double *S = T + (size_t)(k + 1) * n + (k + 1);   /* sub-block, row stride n */
+        double scale = 0.0, ss = 0.0, alpha, vtv = 0.0, K = 0.0;
+        for (i = 0; i < m; i++) {
+            double a = fabs(T[(size_t)(k + 1 + i) * n + k]);
+            if (a > scale) scale = a;
+        }
+        if (scale == 0.0) continue;
+        for (i = 0; i < m; i++) {
+            double a = T[(size_t)(k + 1 + i) * n + k] / scale;
+            ss += a * a;
+        }
+        alpha = scale * sqrt(ss);
+        if (T[(size_t)(k + 1) * n + k] >= 0.0) alpha = -alpha;
+        /* v = x - alpha e_1 (no cancellation: alpha has the opposite sign of x_0) */
+        T[(size_t)(k + 1) * n + k] -= alpha;
+        for (i = 0; i < m; i++) {
+            double a = T[(size_t)(k + 1 + i) * n + k];
+            vtv += a * a;
+        }
+        e[k] = alpha;
+        beta[k] = 2.0 / vtv;
+        /* S <- H S H = S - v q^T - q v^T with p = beta S v, q = p - (beta/2)(v^T p) v */
+        for (i = 0; i < m; i++) {
+            double acc = 0.0;
+            for (j = 0; j < m; j++) acc += S[(size_t)i * n + j] * T[(size_t)(k + 1 + j) * n + k];
+            p[i] = beta[k] * acc;
+        }
+        for (i = 0; i < m; i++) K += T[(size_t)(k + 1 + i) * n + k] * p[i];
+        K *= 0.5 * beta[k];
+        for (i = 0; i < m; i++) p[i] -= K * T[(size_t)(k + 1 + i) * n + k];
+        for (i = 0; i < m; i++) {
+            double vi = T[(size_t)(k + 1 + i) * n + k], qi = p[i];
+            for (j = 0; j < m; j++)
+                S[(size_t)i * n + j] -= vi * p[j] + qi * T[(size_t)(k + 1 + j) * n + k];
+        }
+    }
+}
+
+/* V = H_0 H_1 ... H_{n-3}, accumulated from the last reflection backwards */
+static void accumulate_reflections(int n, const double *T, const double *beta, double *V)
+{
+    int i, j, k;
+    for (i = 0; i < n; i++)
+        for (j = 0; j < n; j++) V[(size_t)i * n + j] = i == j ? 1.0 : 0.0;
+    for (k = n - 3; k >= 0; k--) {
+        int m = n - k - 1;
+        if (beta[k] == 0.0) continue;
+        for (j = k + 1; j < n; j++) {
+            double t = 0.0;
+            for (i = 0; i < m; i++) t += T[(size_t)(k + 1 + i) * n + k] * V[(size_t)(k + 1 + i) * n + j];
+            t *= beta[k];
+            for (i = 0; i < m; i++) V[(size_t)(k + 1 + i) * n + j] -= t * T[(size_t)(k + 1 + i) * n + k];
+        }
+    }
+
+}
+
+/* implicit symmetric QR on the tridiagonal (ev, e), rotating V along: deflate converged
+ * eigenvalues at the bottom, then chase a Givens bulge through the lowest unreduced
+ * block [l, h] with the Wilkinson shift of its trailing 2 x 2. -1 if it does not
+ * converge in 50 n sweeps */
+static int tridiagonal_qr(int n, double *ev, double *e, double *V)
+{
+    int i, k, h, l, iter = 0;
+    h = n - 1;
+    while (h > 0) {
+        double del, eh, den, mu, x, z;
+        if (negligible(e[h - 1], ev[h - 1], ev[h])) {
+            e[h - 1] = 0.0;
+            h--;
+            continue;
+        }
+        l = h - 1;
+        while (l > 0 && !negligible(e[l - 1], ev[l - 1], ev[l])) l--;
+        if (++iter > 50 * n) return -1;
+        del = 0.5 * (ev[h - 1] - ev[h]);
+        eh = e[h - 1];
+        den = del + (del >= 0.0 ? 1.0 : -1.0) * hyp(del, eh);
+        mu = ev[h] - eh * eh / den;
+        x = ev[l] - mu;
+        z = e[l];
+        for (k = l; k < h; k++) {
+            double r = hyp(x, z), c, s, a, b, d, cc, ss, cs;
+            if (r == 0.0) { c = 1.0; s = 0.0; } else { c = x / r; s = z / r; }
+            /* rotation G = [c s; -s c] on rows/columns k, k+1: T <- G T G^T */
+            if (k > l) e[k - 1] = r;
+            a = ev[k]; b = e[k]; d = ev[k + 1];
+            cc = c * c; ss = s * s; cs = c * s;
+            ev[k] = cc * a + 2.0 * cs * b + ss * d;
+            ev[k + 1] = ss * a - 2.0 * cs * b + cc * d;
+            e[k] = cs * (d - a) + (cc - ss) * b;
+            if (k + 1 < h) {
+                z = s * e[k + 1];        /* the bulge at (k+2, k) */
+                e[k + 1] *= c;
+                x = e[k];
+            }
+            /* V <- V G^T */
+            for (i = 0; i < n; i++) {
+                double vk = V[(size_t)i * n + k], vk1 = V[(size_t)i * n + k + 1];
+                V[(size_t)i * n + k] = c * vk + s * vk1;
+                V[(size_t)i * n + k + 1] = c * vk1 - s * vk;
+            }
+        }
+    }
+
+    return 0;
+}
+
+/* eigenvalues ascending, the columns of V following (selection sort) */
+static void sort_eigen(int n, double *ev, double *V)
+{
+    int i, j, k;
+    for (i = 0; i + 1 < n; i++) {
+        int mi = i;
+        for (j = i + 1; j < n; j++)
+            if (ev[j] < ev[mi]) mi = j;
+        if (mi != i) {
+            double t = ev[i];
+            ev[i] = ev[mi];
+            ev[mi] = t;
+            for (k = 0; k < n; k++) {
+                t = V[(size_t)k * n + i];
+                V[(size_t)k * n + i] = V[(size_t)k * n + mi];
+                V[(size_t)k * n + mi] = t;
+            }
+        }
+    }
+}
+
+int stance_cmaes_eigen(int n, const double *A, double *V, double *ev, double *work)
+{
+    double *T = work;                  /* n x n: the matrix being reduced            */
+    double *e = work + (size_t)n * n;  /* n: sub-diagonal, e[i] couples i and i + 1  */
+    double *beta = e + n;              /* n: Householder factors (0: no reflection)  */
+    double *p = beta + n;              /* n: Householder scratch                     */
+    int i, j;
+
+    if (n < 1) return -1;
+    /* full symmetric copy from the upper triangle */
+    for (i = 0; i < n; i++)
+        for (j = i; j < n; j++) T[(size_t)i * n + j] = T[(size_t)j * n + i] = A[(size_t)i * n + j];
+    householder_tridiagonalize(n, T, e, beta, p);
+    if (n >= 2) e[n - 2] = T[(size_t)(n - 1) * n + (n - 2)];
+    for (i = 0; i < n; i++) ev[i] = T[(size_t)i * n + i];
+    accumulate_reflections(n, T, beta, V);
+    if (tridiagonal_qr(n, ev, e, V)) return -1;
+    sort_eigen(n, ev, V);
+    for (i = 0; i < n; i++)
+        if (!isfinite(ev[i])) return -1;
+    return 0;
+}
+
+/* ---------------------------------------------------------------- layout */
+
+static int default_lambda(int n)
+{
+    return 4 + (int)floor(3.0 * log((double)n));
+}
+
+static int history_length(int n, int lambda)
+{
+    return 10 + (int)ceil(30.0 * n / lambda);
+}
+
+/* doubles after the struct: see stance_cmaes_init */
+static size_t n_doubles(int n, int lambda)
+{
+    size_t N = (size_t)n, L = (size_t)lambda;
+    return L                     /* w */
+         + 6 * N                 /* lower, upper, mean, ps, pc, D */
+         + 2 * N * N             /* C, B */
+         + 3 * L * N             /* z, y, xg */
+         + N                     /* best_x */
+         + (size_t)history_length(n, lambda)
+         + 2 * N * N + 8 * N + L;   /* work */
+}
+
+static size_t header_bytes(void)
+{
+    size_t s = sizeof(stance_cmaes);
+    return (s + 15) / 16 * 16;
+}
+
+size_t stance_cmaes_size(int n, int lambda)
+{
+    if (n < 1) return 0;
+    if (lambda <= 0) lambda = default_lambda(n);
+    return header_bytes() + n_doubles(n, lambda) * sizeof(double)
+         + (size_t)lambda * sizeof(int);
+}
+
+void stance_cmaes_opts_default(stance_cmaes_opts *o)
+{
+    memset(o, 0, sizeof *o);
+    o->lambda = 0;
+    o->sigma0 = 0.5;
+    o->seed = 1;
+    o->lower = NULL;
+    o->upper = NULL;
+    o->max_iter = 0;
+    o->max_evals = 0;
+    o->ftarget = -INFINITY;
+    o->tol_fun = 1e-12;
+    o->tol_x = 0.0;
+    o->tol_upsigma = 1e20;
+    o->tol_condition = 1e14;
+    o->active = 1;
+}
+
+/* point the arrays into the block after the struct */
+static void layout(stance_cmaes *es)
+{
+    size_t N = (size_t)es->n, L = (size_t)es->lambda;
+    double *q = (double *)(void *)((char *)es + header_bytes());
+    es->w = q;      q += L;
+    es->lower = q;  q += N;
+    es->upper = q;  q += N;
+    es->mean = q;   q += N;
+    es->ps = q;     q += N;
+    es->pc = q;     q += N;
+    es->D = q;      q += N;
+    es->C = q;      q += N * N;
+    es->B = q;      q += N * N;
+    es->z = q;      q += L * N;
+    es->y = q;      q += L * N;
+    es->xg = q;     q += L * N;
+    es->best_x = q; q += N;
+    es->hist = q;   q += (size_t)es->hist_len;
+    es->work = q;   q += 2 * N * N + 8 * N + L;
+    es->order = (int *)(void *)q;
+}
+
+/* strategy parameters of Table 1 (weights, learning rates, damping) */
+static void set_parameters(stance_cmaes *es)
+{
+    int n = es->n, lam = es->lambda, mu = lam / 2, i;
+    double *w = es->w, sp = 0.0, sp2 = 0.0, sn = 0.0, sn2 = 0.0, mueffm;
+    double dn = (double)n, amu, ameff, apos, aneg;
+
+    es->mu = mu;
+    for (i = 0; i < lam; i++) w[i] = log((lam + 1) / 2.0) - log(i + 1.0);
+    for (i = 0; i < mu; i++) { sp += w[i]; sp2 += w[i] * w[i]; }
+    for (i = mu; i < lam; i++) { sn += w[i]; sn2 += w[i] * w[i]; }
+    es->mueff = sp * sp / sp2;
+    mueffm = sn2 > 0.0 ? sn * sn / sn2 : 0.0;
+
+    es->cs = (es->mueff + 2.0) / (dn + es->mueff + 5.0);
+    es->ds = 1.0 + 2.0 * fmax(0.0, sqrt((es->mueff - 1.0) / (dn + 1.0)) - 1.0) + es->cs;
+    es->cc = (4.0 + es->mueff / dn) / (dn + 4.0 + 2.0 * es->mueff / dn);
+    es->c1 = 2.0 / ((dn + 1.3) * (dn + 1.3) + es->mueff);
+    es->cmu = fmin(1.0 - es->c1,
+                   2.0 * (es->mueff - 2.0 + 1.0 / es->mueff)
+                       / ((dn + 2.0) * (dn + 2.0) + es->mueff));
+    es->chin = sqrt(dn) * (1.0 - 1.0 / (4.0 * dn) + 1.0 / (21.0 * dn * dn));
+
+    /* positive weights sum to 1; negative ones to -min(alpha_mu, alpha_mueff, alpha_posdef) */
+    amu = 1.0 + es->c1 / es->cmu;
+    ameff = 1.0 + 2.0 * mueffm / (es->mueff + 2.0);
+    apos = (1.0 - es->c1 - es->cmu) / (dn * es->cmu);
+    aneg = fmin(amu, fmin(ameff, apos));
+    for (i = 0; i < mu; i++) w[i] /= sp;
+    for (i = mu; i < lam; i++) w[i] = es->active && sn < 0.0 ? aneg * w[i] / -sn : 0.0;
+    es->wsum = 0.0;
+    for (i = 0; i < lam; i++) es->wsum += w[i];
+    es->eigen_gap = lam / ((es->c1 + es->cmu) * dn * 10.0);
+}
+
+/* genotype -> phenotype: reflect x_i into [lower_i, upper_i] */
+static double reflect(double x, double lo, double hi)
+{
+    if (x >= lo && x <= hi) return x;
+    if (isinf(hi)) return isinf(lo) ? x : 2.0 * lo - x;   /* only x < lo possible */
+    if (isinf(lo)) return 2.0 * hi - x;
+    if (hi == lo) return lo;
+    {
+        double w = hi - lo, per = 2.0 * w, u = fmod(x - lo, per);
+        if (u < 0.0) u += per;
+        if (u > w) u = per - u;
+        return lo + u;
+    }
+}
+
+static void to_box(const stance_cmaes *es, const double *g, double *x)
+{
+    int i;
+    for (i = 0; i < es->n; i++) x[i] = reflect(g[i], es->lower[i], es->upper[i]);
+}
+
+/* the eigendecomposition of C into B and D (kept as they were on failure) */
+static int update_eigen(stance_cmaes *es)
+{
+    int n = es->n, i;
+    double *V = es->work, *ev = V + (size_t)n * n, *wk = ev + n;
+    if (stance_cmaes_eigen(n, es->C, V, ev, wk) != 0) return -1;
+    memcpy(es->B, V, (size_t)n * n * sizeof(double));
+    for (i = 0; i < n; i++) es->D[i] = ev[i] > 0.0 ? sqrt(ev[i]) : 0.0;
+    return 0;
+}
+
+stance_cmaes *stance_cmaes_init(void *mem, size_t size, int n, const double *x0,
+                                const stance_cmaes_opts *o, char *err, size_t errlen)
+{
+    stance_cmaes_opts def;
+    stance_cmaes *es = mem;
+    uint64_t sm;
+    int i, lam;
+
+    if (!o) { stance_cmaes_opts_default(&def); o = &def; }
+    if (n < 1) { set_err(err, errlen, "cmaes: dimension %d < 1", n); return NULL; }
+    lam = o->lambda > 0 ? o->lambda : default_lambda(n);
+    if (lam < 2) { set_err(err, errlen, "cmaes: lambda %d < 2", lam); return NULL; }
+    if (!mem || size < stance_cmaes_size(n, lam)) {
+        set_err(err, errlen, "cmaes: memory block of %zu bytes, %zu needed", mem ? size : 0,
+                stance_cmaes_size(n, lam));
+        return NULL;
+    }
+    if (!(o->sigma0 > 0.0) || !isfinite(o->sigma0)) {
+        set_err(err, errlen, "cmaes: sigma0 = %g must be positive and finite", o->sigma0);
+        return NULL;
+    }
+    for (i = 0; i < n; i++) {
+        double lo = o->lower ? o->lower[i] : -INFINITY, hi = o->upper ? o->upper[i] : INFINITY;
+        double x = x0 ? x0[i] : 0.0;
+        if (isnan(lo) || isnan(hi) || lo > hi || lo == INFINITY || hi == -INFINITY) {
+            set_err(err, errlen, "cmaes: bounds of coordinate %d are [%g, %g]", i, lo, hi);
+            return NULL;
+        }
+        if (!isfinite(x) || x < lo || x > hi) {
+            set_err(err, errlen, "cmaes: x0[%d] = %g is not finite or outside [%g, %g]",
+                    i, x, lo, hi);
+            return NULL;
+        }
+    }
+
+    memset(es, 0, sizeof *es);
+    es->n = n;
+    es->lambda = lam;
+    es->hist_len = history_length(n, lam);
+    layout(es);
+    es->active = o->active ? 1 : 0;
+    set_parameters(es);
+    es->sigma0 = o->sigma0;
+    es->max_iter = o->max_iter > 0 ? o->max_iter
+                 : 100 + (long)(150.0 * (n + 3.0) * (n + 3.0) / sqrt((double)lam));
+    es->max_evals = o->max_evals > 0 ? o->max_evals : 0;
+    es->ftarget = o->ftarget;
+    es->tol_fun = o->tol_fun;
+    es->tol_x = o->tol_x == 0.0 ? 1e-12 * o->sigma0 : o->tol_x;
+    es->tol_upsigma = o->tol_upsigma;
+    es->tol_condition = o->tol_condition;
+
+    for (i = 0; i < n; i++) {
+        es->lower[i] = o->lower ? o->lower[i] : -INFINITY;
+        es->upper[i] = o->upper ? o->upper[i] : INFINITY;
+        es->mean[i] = x0 ? x0[i] : 0.0;
+        es->ps[i] = es->pc[i] = 0.0;
+        es->D[i] = 1.0;
+        es->best_x[i] = es->mean[i];
+    }
+    for (i = 0; i < n * n; i++) es->C[i] = es->B[i] = 0.0;
+    for (i = 0; i < n; i++) es->C[(size_t)i * n + i] = es->B[(size_t)i * n + i] = 1.0;
+    memset(es->z, 0, (size_t)3 * lam * n * sizeof(double));
+    for (i = 0; i < es->hist_len; i++) es->hist[i] = 0.0;
+    for (i = 0; i < lam; i++) es->order[i] = i;
+    es->sigma = o->sigma0;
+    es->best_f = INFINITY;
+    sm = o->seed;
+    for (i = 0; i < 4; i++) es->rng[i] = splitmix_next(&sm);
+    return es;
+}
+
+stance_cmaes *stance_cmaes_create(int n, const double *x0, const stance_cmaes_opts *o,
+                                  char *err, size_t errlen)
+{
+    size_t sz;
+    void *mem;
+    stance_cmaes *es;
+    int lam = o ? o->lambda : 0;
+    if (n < 1) { set_err(err, errlen, "cmaes: dimension %d < 1", n); return NULL; }
+    sz = stance_cmaes_size(n, lam);
+    mem = malloc(sz);
+    if (!mem) { set_err(err, errlen, "cmaes: out of memory (%zu bytes)", sz); return NULL; }
+    es = stance_cmaes_init(mem, sz, n, x0, o, err, errlen);
+    if (!es) free(mem);
+    return es;
+}
+
+void stance_cmaes_free(stance_cmaes *es)
+{
+    free(es);
+}
+
+/* ---------------------------------------------------------------- ask / tell */
+
+int stance_cmaes_ask(stance_cmaes *es, double *x)
+{
+    int n, lam, k, i, j;
+    if (!es || !x) return STANCE_CMAES_ERR_ARG;
+    n = es->n;
+    lam = es->lambda;
+    if (!es->asked) {
+        /* z ~ N(0, I), y = B D z ~ N(0, C), genotype = mean + sigma y */
+        for (k = 0; k < lam; k++) {
+            double *z = es->z + (size_t)k * n, *y = es->y + (size_t)k * n;
+            double *g = es->xg + (size_t)k * n, *dz = es->work;
+            for (j = 0; j < n; j++) z[j] = rng_normal(es);
+            for (j = 0; j < n; j++) dz[j] = es->D[j] * z[j];
+            for (i = 0; i < n; i++) {
+                const double *Bi = es->B + (size_t)i * n;
+                double acc = 0.0;
+                for (j = 0; j < n; j++) acc += Bi[j] * dz[j];
+                y[i] = acc;
+                g[i] = es->mean[i] + es->sigma * acc;
+            }
+        }
+        es->asked = 1;
+    }
+    for (k = 0; k < lam; k++) to_box(es, es->xg + (size_t)k * n, x + (size_t)k * n);
+    return STANCE_CMAES_OK;
+}
+
+/* does candidate a rank before candidate b? (cost, NaN last, then index) */
+static int ranks_before(const double *f, int a, int b)
+{
+    double fa = f[a], fb = f[b];
+    int na = isnan(fa), nb = isnan(fb);
+    if (na != nb) return nb;
+    if (!na && fa != fb) return fa < fb;
+    return a < b;
+}
+
+/* the termination criteria after a tell; f are this generation's costs */
+static int check_stop(stance_cmaes *es, const double *f)
+{
+    int n = es->n, lam = es->lambda, i, k, stop = 0;
+    double dmax = 0.0, dmin = INFINITY;
+
+    for (i = 0; i < n; i++) {
+        if (es->D[i] > dmax) dmax = es->D[i];
+        if (es->D[i] < dmin) dmin = es->D[i];
+    }
+    if (es->gen >= es->max_iter) stop |= STANCE_CMAES_STOP_MAXITER;
+    if (es->max_evals > 0 && es->evals >= es->max_evals) stop |= STANCE_CMAES_STOP_MAXEVALS;
+    if (es->best_f <= es->ftarget) stop |= STANCE_CMAES_STOP_FTARGET;
+
+    /* TolFun: recent best costs and the current costs within tol_fun */
+    if (es->tol_fun > 0.0 && es->hist_count >= es->hist_len) {
+        double lo = INFINITY, hi = -INFINITY;
+        for (i = 0; i < es->hist_len; i++) {
+            lo = fmin(lo, es->hist[i]);
+            hi = fmax(hi, es->hist[i]);
+        }
+        for (k = 0; k < lam; k++) {
+            if (isnan(f[k])) { hi = INFINITY; break; }
+            lo = fmin(lo, f[k]);
+            hi = fmax(hi, f[k]);
+        }
+        if (isfinite(hi) && isfinite(lo) && hi - lo < es->tol_fun) stop |= STANCE_CMAES_STOP_TOLFUN;
+    }
+
+    /* TolX: every coordinate's standard deviation and sigma p_c below tol_x */
+    if (es->tol_x > 0.0) {
+        int all = 1;
+        for (i = 0; i < n && all; i++) {
+            double sd = sqrt(es->C[(size_t)i * n + i]);
+            if (!(es->sigma * fmax(fabs(es->pc[i]), sd) < es->tol_x)) all = 0;
+        }
+        if (all) stop |= STANCE_CMAES_STOP_TOLX;
+    }
+
+    if (es->tol_upsigma > 0.0 && es->sigma / es->sigma0 > es->tol_upsigma * dmax)
+        stop |= STANCE_CMAES_STOP_TOLUPSIGMA;
+    if (es->tol_condition > 0.0 && !(dmax * dmax <= es->tol_condition * dmin * dmin))
+        stop |= STANCE_CMAES_STOP_CONDITION;
+
+    /* NoEffectAxis: a tenth of a standard deviation along axis gen mod n */
+    {
+        int a = (int)(es->gen % n), same = 1;
+        double step = 0.1 * es->sigma * es->D[a];
+        for (i = 0; i < n && same; i++)
+            if (es->mean[i] + step * es->B[(size_t)i * n + a] != es->mean[i]) same = 0;
+        if (same) stop |= STANCE_CMAES_STOP_NOEFFECTAXIS;
+    }
+    /* NoEffectCoord: a fifth of a standard deviation in one coordinate */
+    for (i = 0; i < n; i++)
+        if (es->mean[i] + 0.2 * es->sigma * sqrt(es->C[(size_t)i * n + i]) == es->mean[i]) {
+            stop |= STANCE_CMAES_STOP_NOEFFECTCOORD;
+            break;
+        }
+
+    /* numerical failure */
+    {
+        int bad = !isfinite(es->sigma) || !(es->sigma > 0.0);
+        for (i = 0; i < n && !bad; i++)
+            if (!isfinite(es->mean[i]) || !isfinite(es->pc[i]) || !isfinite(es->ps[i])
+                || !isfinite(es->C[(size_t)i * n + i]))
+                bad = 1;
+        if (bad) stop |= STANCE_CMAES_STOP_NUMERIC;
+    }
+    return stop;
+}
+
+/* rank the candidates (insertion sort on (cost, index)) into es->order; count the
+ * generation, keep the best-ever and the history of the generations' best */
+static void rank_candidates(stance_cmaes *es, const double *f)
+{
+    int *ord = es->order, lam = es->lambda, j, k;
+    double fbest;
+    for (k = 0; k < lam; k++) ord[k] = k;
+    for (k = 1; k < lam; k++) {
+        int c = ord[k];
+        j = k - 1;
+        while (j >= 0 && ranks_before(f, c, ord[j])) { ord[j + 1] = ord[j]; j--; }
+        ord[j + 1] = c;
+    }
+    es->asked = 0;
+    es->gen++;
+    es->evals += lam;
+    fbest = f[ord[0]];
+    if (fbest < es->best_f) {
+        es->best_f = fbest;
+        to_box(es, es->xg + (size_t)ord[0] * es->n, es->best_x);
+    }
+    es->hist[(es->gen - 1) % es->hist_len] = fbest;
+    if (es->hist_count < es->hist_len) es->hist_count++;
+}
+
+/* recombination: y_w and z_w over the mu best; m <- m + sigma y_w (c_m = 1) */
+static void recombine(stance_cmaes *es, double *yw, double *zw)
+{
+    int n = es->n, i, k;
+    for (i = 0; i < n; i++) yw[i] = zw[i] = 0.0;
+    for (k = 0; k < es->mu; k++) {
+        const double *y = es->y + (size_t)es->order[k] * n, *z = es->z + (size_t)es->order[k] * n;
+        double wk = es->w[k];
+        for (i = 0; i < n; i++) { yw[i] += wk * y[i]; zw[i] += wk * z[i]; }
+    }
+    for (i = 0; i < n; i++) es->mean[i] += es->sigma * yw[i];
+}
+
+/* step-size path: p_s <- (1 - c_s) p_s + sqrt(c_s (2 - c_s) mu_eff) C^-1/2 y_w, where
+ * C^-1/2 y_w = B z_w for the B, D the candidates were sampled with; |p_s| returned
+ * (bz: n scratch) */
+static double update_step_path(stance_cmaes *es, const double *zw, double *bz)
+{
+    int n = es->n, i, j;
+    double csn = sqrt(es->cs * (2.0 - es->cs) * es->mueff), nps = 0.0;
+    for (i = 0; i < n; i++) {
+        const double *Bi = es->B + (size_t)i * n;
+        double acc = 0.0;
+        for (j = 0; j < n; j++) acc += Bi[j] * zw[j];
+        bz[i] = acc;
+    }
+    for (i = 0; i < n; i++) {
+        es->ps[i] = (1.0 - es->cs) * es->ps[i] + csn * bz[i];
+        nps += es->ps[i] * es->ps[i];
+    }
+    return sqrt(nps);
+}
+
+/* weights of the rank-mu update into wo: negative ones scaled by n / |C^-1/2 y|^2 =
+ * n / |z|^2 */
+static void active_weights(const stance_cmaes *es, double *wo)
+{
+    int n = es->n, i, k;
+    for (k = 0; k < es->lambda; k++) {
+        double wk = es->w[k];
+        if (wk < 0.0) {
+            const double *z = es->z + (size_t)es->order[k] * n;
+            double zz = 0.0;
+            for (i = 0; i < n; i++) zz += z[i] * z[i];
+            wk = zz > 0.0 ? wk * n / zz : 0.0;
+        }
+        wo[k] = wk;
+    }
+}
+
+/* C <- (1 + c1 delta(h) - c1 - cmu sum w) C + c1 pc pc^T + cmu sum w°_k y_k y_k^T */
+static void update_covariance(stance_cmaes *es, int hsig, const double *wo)
+{
+    int n = es->n, i, j, k;
+    double c1a = es->c1 * (hsig ? 0.0 : es->cc * (2.0 - es->cc));
+    double decay = 1.0 + c1a - es->c1 - es->cmu * es->wsum;
+    for (i = 0; i < n; i++) {
+        for (j = i; j < n; j++) {
+            double acc = 0.0, v;
+            for (k = 0; k < es->lambda; k++) {
+                const double *y;
+                if (wo[k] == 0.0) continue;
+                y = es->y + (size_t)es->order[k] * n;
+                acc += wo[k] * y[i] * y[j];
+            }
+            v = decay * es->C[(size_t)i * n + j] + es->c1 * es->pc[i] * es->pc[j]
+              + es->cmu * acc;
+            es->C[(size_t)i * n + j] = es->C[(size_t)j * n + i] = v;
+        }
+    }
+}
+
+int stance_cmaes_tell(stance_cmaes *es, const double *f)
+{
+    int n, lam, i, hsig;
+    double *yw, *zw, *bz, *wo, ccn, nps;
+
+    if (!es || !f) return STANCE_CMAES_ERR_ARG;
+    if (!es->asked) return STANCE_CMAES_ERR_ORDER;
+    n = es->n;
+    lam = es->lambda;
+    yw = es->work;
+    zw = yw + n;
+    bz = zw + n;
+    wo = bz + n;   /* lambda */
+
+    rank_candidates(es, f);
+    recombine(es, yw, zw);
+    nps = update_step_path(es, zw, bz);
+    /* covariance path with the stall indicator h_sigma */
+    hsig = nps / sqrt(1.0 - pow(1.0 - es->cs, 2.0 * (double)es->gen))
+           < (1.4 + 2.0 / (n + 1.0)) * es->chin;
+    ccn = sqrt(es->cc * (2.0 - es->cc) * es->mueff);
+    for (i = 0; i < n; i++) es->pc[i] = (1.0 - es->cc) * es->pc[i] + (hsig ? ccn * yw[i] : 0.0);
+    active_weights(es, wo);
+    update_covariance(es, hsig, wo);
+
+    /* cumulative step-size adaptation */
+    es->sigma *= exp(es->cs / es->ds * (nps / es->chin - 1.0));
+    /* flat fitness: escape by enlarging sigma */
+    {
+        int q = (int)ceil(0.7 * lam) - 1;
+        if (q > 0 && f[es->order[0]] == f[es->order[q]]) es->sigma *= exp(0.2 + es->cs / es->ds);
+    }
+    /* lazy eigendecomposition */
+    if ((double)(es->evals - es->eigen_evals) > es->eigen_gap) {
+        es->eigen_evals = es->evals;
+        if (update_eigen(es) != 0) {
+            es->stop = check_stop(es, f) | STANCE_CMAES_STOP_NUMERIC;
+            return STANCE_CMAES_OK;
+        }
+    }
+    es->stop = check_stop(es, f);
+    return STANCE_CMAES_OK;
+}
+
+/* ---------------------------------------------------------------- queries */
+
+int stance_cmaes_dim(const stance_cmaes *es) { return es->n; }
+int stance_cmaes_lambda(const stance_cmaes *es) { return es->lambda; }
+const double *stance_cmaes_best_x(const stance_cmaes *es) { return es->best_x; }
+double stance_cmaes_best_f(const stance_cmaes *es) { return es->best_f; }
+long stance_cmaes_generation(const stance_cmaes *es) { return es->gen; }
+long stance_cmaes_evaluations(const stance_cmaes *es) { return es->evals; }
+double stance_cmaes_sigma(const stance_cmaes *es) { return es->sigma; }
+int stance_cmaes_stop(const stance_cmaes *es) { return es->stop; }
+
+void stance_cmaes_mean(const stance_cmaes *es, double *x)
+{
+    to_box(es, es->mean, x);
+}
+
+double stance_cmaes_condition(const stance_cmaes *es)
+{
+    int i;
+    double dmax = 0.0, dmin = INFINITY;
+    for (i = 0; i < es->n; i++) {
+        if (es->D[i] > dmax) dmax = es->D[i];
+        if (es->D[i] < dmin) dmin = es->D[i];
+    }
+    return dmin > 0.0 ? (dmax / dmin) * (dmax / dmin) : INFINITY;
+}
+
+const char *stance_cmaes_stop_name(int bit)
+{
+    switch (bit) {
+    case STANCE_CMAES_STOP_MAXITER: return "maxiter";
+    case STANCE_CMAES_STOP_MAXEVALS: return "maxevals";
+    case STANCE_CMAES_STOP_FTARGET: return "ftarget";
+    case STANCE_CMAES_STOP_TOLFUN: return "tolfun";
+    case STANCE_CMAES_STOP_TOLX: return "tolx";
+    case STANCE_CMAES_STOP_TOLUPSIGMA: return "tolupsigma";
+    case STANCE_CMAES_STOP_CONDITION: return "conditioncov";
+    case STANCE_CMAES_STOP_NOEFFECTAXIS: return "noeffectaxis";
+    case STANCE_CMAES_STOP_NOEFFECTCOORD: return "noeffectcoord";
+    case STANCE_CMAES_STOP_NUMERIC: return "numeric";
+    default: return "";
+    }
+}
+
+char *stance_cmaes_stop_text(int mask, char *buf, size_t len)
+{
+    size_t pos = 0;
+    int b;
+    if (!buf || len == 0) return buf;
+    buf[0] = '\0';
+    for (b = 0; b < STANCE_CMAES_NSTOP; b++) {
+        if (mask & (1 << b)) {
+            int w = snprintf(buf + pos, len - pos, "%s%s", pos ? " " : "",
+                             stance_cmaes_stop_name(1 << b));
+            if (w < 0 || (size_t)w >= len - pos) break;
+            pos += (size_t)w;
+        }
+    }
+    return buf;
+}
+
+/* ---------------------------------------------------------------- checkpoints */
+
+#define BLOB_HEAD 28       /* magic, version, n, lambda, length */
+#define BLOB_SCALARS 48    /* 8-byte fields after the head, see put_scalars */
+
+static const char blob_magic[8] = { 's', 't', 'C', 'M', 'A', 'E', 'S', '\0' };
+
+typedef struct {
+    unsigned char *p;      /* write cursor target (save), or NULL      */
+    const unsigned char *r;/* read source (restore)                    */
+    size_t pos;
+} cursor;
+
+static void put_u64(cursor *c, uint64_t v)
+{
+    int b;
+    for (b = 0; b < 8; b++) c->p[c->pos++] = (unsigned char)(v >> (8 * b));
+}
+
+static void put_u32(cursor *c, uint32_t v)
+{
+    int b;
+    for (b = 0; b < 4; b++) c->p[c->pos++] = (unsigned char)(v >> (8 * b));
+}
+
+static void put_f64(cursor *c, double x)
+{
+    uint64_t v;
+    memcpy(&v, &x, sizeof v);
+    put_u64(c, v);
+}
+
+static void put_i64(cursor *c, long long x)
+{
+    put_u64(c, (uint64_t)x);
+}
+
+static void put_arr(cursor *c, const double *a, size_t len)
+{
+    size_t i;
+    for (i = 0; i < len; i++) put_f64(c, a[i]);
+}
+
+static uint64_t get_u64(cursor *c)
+{
+    uint64_t v = 0;
+    int b;
+    for (b = 0; b < 8; b++) v |= (uint64_t)c->r[c->pos++] << (8 * b);
+    return v;
+}
+
+static uint32_t get_u32(cursor *c)
+{
+    uint32_t v = 0;
+    int b;
+    for (b = 0; b < 4; b++) v |= (uint32_t)c->r[c->pos++] << (8 * b);
+    return v;
+}
+
+static double get_f64(cursor *c)
+{
+    uint64_t v = get_u64(c);
+    double x;
+    memcpy(&x, &v, sizeof x);
+    return x;
+}
+
+static long long get_i64(cursor *c)
+{
+    uint64_t v = get_u64(c);
+    /* two's complement back to signed without implementation-defined conversion */
+    if (v >> 63) return -(long long)(~v) - 1;
+    return (long long)v;
+}
+
+static void get_arr(cursor *c, double *a, size_t len)
+{
+    size_t i;
+    for (i = 0; i < len; i++) a[i] = get_f64(c);
+}
+
+/* CRC-32 (IEEE, reflected), bit by bit: no table, no static data */
+static uint32_t crc32_bytes(const unsigned char *p, size_t len)
+{
+    uint32_t crc = 0xFFFFFFFFu;
+    size_t i;
+    int b;
+    for (i = 0; i < len; i++) {
+        crc ^= p[i];
+        for (b = 0; b < 8; b++) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
+    }
+    return crc ^ 0xFFFFFFFFu;
+}
+
+static size_t blob_size(int n, int lambda)
+{
+    size_t N = (size_t)n, L = (size_t)lambda;
+    size_t arrays = L + 5 * N + 2 * N * N + N + 3 * L * N + N + (size_t)history_length(n, lambda);
+    return BLOB_HEAD + 8 * BLOB_SCALARS + 8 * arrays + 4;
+}
+
+size_t stance_cmaes_save_size(const stance_cmaes *es)
+{
+    return blob_size(es->n, es->lambda);
+}
+
+/* the scalar fields in blob order; write = 1 saves es into c, else reads into es */
+static void scalars(stance_cmaes *es, cursor *c, int write)
+{
+#define F64(field) do { if (write) put_f64(c, es->field); else es->field = get_f64(c); } while (0)
+#define I64(field) do { if (write) put_i64(c, (long long)es->field); \
+                        else es->field = get_i64(c); } while (0)
+    int i;
+    I64(mu); I64(active); I64(max_iter); I64(max_evals);
+    F64(ftarget); F64(tol_fun); F64(tol_x); F64(tol_upsigma); F64(tol_condition);
+    F64(sigma0); F64(mueff); F64(cs); F64(ds); F64(cc); F64(c1); F64(cmu); F64(chin);
+    F64(wsum); F64(eigen_gap); I64(hist_len);
+    I64(gen); I64(evals); I64(eigen_evals); I64(asked); I64(stop); I64(hist_count);
+    for (i = 0; i < 4; i++) {
+        if (write) put_u64(c, es->rng[i]); else es->rng[i] = get_u64(c);
+    }
+    I64(have_spare); F64(spare); F64(sigma); F64(best_f);
+    /* reserved (zero) to keep BLOB_SCALARS fields */
+    for (i = 0; i < BLOB_SCALARS - 34; i++) {
+        if (write) put_u64(c, 0); else (void)get_u64(c);
+    }
+#undef F64
+#undef I64
+}
+
+/* the arrays in blob order */
+static void arrays(stance_cmaes *es, cursor *c, int write)
+{
+    size_t N = (size_t)es->n, L = (size_t)es->lambda;
+    double *a[] = { es->w, es->lower, es->upper, es->mean, es->ps, es->pc, es->C, es->B,
+                    es->D, es->z, es->y, es->xg, es->best_x, es->hist };
+    size_t len[] = { L, N, N, N, N, N, N * N, N * N, N, L * N, L * N, L * N, N,
+                     (size_t)es->hist_len };
+    size_t i;
+    for (i = 0; i < sizeof a / sizeof a[0]; i++) {
+        if (write) put_arr(c, a[i], len[i]);
+        else get_arr(c, a[i], len[i]);
+    }
+}
+
+size_t stance_cmaes_save(const stance_cmaes *es, void *buf, size_t cap)
+{
+    size_t sz = stance_cmaes_save_size(es);
+    cursor c;
+    if (!buf || cap < sz) return 0;
+    c.p = buf;
+    c.r = NULL;
+    c.pos = 0;
+    memcpy(c.p, blob_magic, 8);
+    c.pos = 8;
+    put_u32(&c, STANCE_CMAES_BLOB_VERSION);
+    put_u32(&c, (uint32_t)es->n);
+    put_u32(&c, (uint32_t)es->lambda);
+    put_u64(&c, (uint64_t)sz);
+    /* save never modifies es: the cast serves the shared read/write walker */
+    scalars((stance_cmaes *)es, &c, 1);
+    arrays((stance_cmaes *)es, &c, 1);
+    put_u32(&c, crc32_bytes(c.p, c.pos));
+    return c.pos;
+}
+
+int stance_cmaes_blob_info(const void *blob, size_t len, int *n, int *lambda,
+                           char *err, size_t errlen)
+{
+    cursor c;
+    uint32_t ver, bn, bl, crc;
+    uint64_t blen;
+    if (!blob || len < BLOB_HEAD + 4) {
+        set_err(err, errlen, "cmaes checkpoint: %zu bytes, too short", blob ? len : 0);
+        return -1;
+    }
+    c.p = NULL;
+    c.r = blob;
+    c.pos = 0;
+    if (memcmp(c.r, blob_magic, 8) != 0) {
+        set_err(err, errlen, "cmaes checkpoint: not a stance CMA-ES checkpoint (bad magic)");
+        return -1;
+    }
+    c.pos = 8;
+    ver = get_u32(&c);
+    bn = get_u32(&c);
+    bl = get_u32(&c);
+    blen = get_u64(&c);
+    if (ver != STANCE_CMAES_BLOB_VERSION) {
+        set_err(err, errlen, "cmaes checkpoint: format version %u, this build reads %d",
+                (unsigned)ver, STANCE_CMAES_BLOB_VERSION);
+        return -1;
+    }
+    if (bn < 1 || bn > 100000 || bl < 2 || bl > 10000000) {
+        set_err(err, errlen, "cmaes checkpoint: implausible n = %u, lambda = %u",
+                (unsigned)bn, (unsigned)bl);
+        return -1;
+    }
+    if (blen != len || blen != blob_size((int)bn, (int)bl)) {
+        set_err(err, errlen, "cmaes checkpoint: length %zu, header says %llu, n = %u and "
+                "lambda = %u need %zu (truncated or damaged)", len, (unsigned long long)blen,
+                (unsigned)bn, (unsigned)bl, blob_size((int)bn, (int)bl));
+        return -1;
+    }
+    c.pos = len - 4;
+    crc = get_u32(&c);
+    if (crc != crc32_bytes(c.r, len - 4)) {
+        set_err(err, errlen, "cmaes checkpoint: checksum mismatch (corrupted)");
+        return -1;
+    }
+    if (n) *n = (int)bn;
+    if (lambda) *lambda = (int)bl;
+    return 0;
+}
+
+int stance_cmaes_restore(stance_cmaes *es, const void *blob, size_t len,
+                         char *err, size_t errlen)
+{
+    stance_cmaes t;
+    cursor c;
+    int n, lam, i, bad = 0;
+    if (!es) { set_err(err, errlen, "cmaes checkpoint: no optimizer"); return -1; }
+    if (stance_cmaes_blob_info(blob, len, &n, &lam, err, errlen) != 0) return -1;
+    if (n != es->n || lam != es->lambda) {
+        set_err(err, errlen, "cmaes checkpoint: saved for n = %d, lambda = %d; optimizer has "
+                "n = %d, lambda = %d", n, lam, es->n, es->lambda);
+        return -1;
+    }
+    /* scalars into a copy first, checked before anything of es changes */
+    t = *es;
+    c.p = NULL;
+    c.r = blob;
+    c.pos = BLOB_HEAD;
+    scalars(&t, &c, 0);
+    if (t.mu < 1 || t.mu >= lam || t.hist_len != es->hist_len || t.hist_count < 0
+        || t.hist_count > t.hist_len || (t.asked != 0 && t.asked != 1)
+        || (t.have_spare != 0 && t.have_spare != 1) || t.gen < 0 || t.evals < 0
+        || t.eigen_evals < 0 || t.eigen_evals > t.evals || !(t.sigma > 0.0)
+        || !(t.sigma0 > 0.0) || t.max_iter < 1 || t.max_evals < 0
+        || (t.rng[0] | t.rng[1] | t.rng[2] | t.rng[3]) == 0)
+        bad = 1;
+    if (bad) {
+        set_err(err, errlen, "cmaes checkpoint: invalid content (checksum good, fields not)");
+        return -1;
+    }
+    *es = t;
+    layout(es);
+    arrays(es, &c, 0);
+    for (i = 0; i < lam; i++) es->order[i] = i;
+    return 0;
+}
+
+stance_cmaes *stance_cmaes_create_from_blob(const void *blob, size_t len,
+                                            char *err, size_t errlen)
+{
+    stance_cmaes_opts o;
+    stance_cmaes *es;
+    int n, lam;
+    if (stance_cmaes_blob_info(blob, len, &n, &lam, err, errlen) != 0) return NULL;
+    stance_cmaes_opts_default(&o);
+    o.lambda = lam;
+    es = stance_cmaes_create(n, NULL, &o, err, errlen);
+    if (!es) return NULL;
+    if (stance_cmaes_restore(es, blob, len, err, errlen) != 0) {
+        stance_cmaes_free(es);
+        return NULL;
+    }
+    return es;
+}

@@ -1,0 +1,100 @@
+/* A study's setup file (format in include/stance/sim/setup.h). */
+#include "stance/sim/setup.h"
+
+#include <string.h>
+
+#include "stance/io/textline.h"
+
+static const char *const key_name[STANCE_SETUP_NKEY] = { "model", "limits", "contact",
+                                                          "posture" };
+
+const char *stance_setup_key(int key)
+{
+    return key >= 0 && key < STANCE_SETUP_NKEY ? key_name[key] : "?";
+}
+
+static int key_of(const char *word)
+{
+    int k;
+    for (k = 0; k < STANCE_SETUP_NKEY; k++)
+        if (!strcmp(word, key_name[k])) return k;
+    return -1;
+}
+
+/* one "KEY VALUE" line into s */
+static int read_line(stance_tl_reader *r, stance_setup *s)
+{
+    int k = key_of(r->tok[0]);
+    if (k < 0)
+        return stance_tl_fail(r, "unknown key '%s': expected model, limits, contact or posture",
+                              r->tok[0]);
+    if (s->has[k])
+        return stance_tl_fail(r, "%s given twice (first on line %d)", key_name[k], s->line[k]);
+    if (r->ntok != 2)
+        return stance_tl_fail(r, "%s: expected one path (%s PATH), got %d fields", key_name[k],
+                              key_name[k], r->ntok - 1);
+    if (strlen(r->tok[1]) >= STANCE_SETUP_PATH)
+        return stance_tl_fail(r, "%s: path longer than %d characters", key_name[k],
+                              STANCE_SETUP_PATH - 1);
+    strcpy(s->path[k], r->tok[1]);
+    s->has[k] = 1;
+    s->line[k] = r->line;
+    return 0;
+}
+
+int stance_setup_read(const char *path, stance_setup *s, char *err, size_t errlen)
+{
+    stance_tl_reader r;
+    int st, got;
+    memset(s, 0, sizeof *s);
+    st = stance_tl_open(&r, path, STANCE_TL_MAXTOK, STANCE_TL_OPTIONAL, err, errlen);
+    if (st) {
+        stance_tl_close(&r);
+        return st;
+    }
+    while ((got = stance_tl_next(&r)) == 1)
+        if (read_line(&r, s)) break;
+    st = got == 0 ? 0 : -1;
+    stance_tl_close(&r);
+    if (st) memset(s->has, 0, sizeof s->has);
+    return st;
+}
+
+void stance_setup_apply(const stance_setup *s, const char **slot[STANCE_SETUP_NKEY],
+                        const int given[STANCE_SETUP_NKEY], const char *path, const char *who,
+                        FILE *f)
+{
+    int k;
+    for (k = 0; k < STANCE_SETUP_NKEY; k++) {
+        if (!s->has[k]) continue;
+        if (!given[k]) *slot[k] = s->path[k];
+        else if (f && (!*slot[k] || strcmp(*slot[k], s->path[k])))
+            fprintf(f, "%s: note: --%s %s replaces %s of %s\n", who, key_name[k],
+                    *slot[k] ? *slot[k] : "(none)", s->path[k], path);
+    }
+}
+
+int stance_setup_option(const char *file, stance_setup *s, const char **slot[STANCE_SETUP_NKEY],
+                        const int given[STANCE_SETUP_NKEY], const char *who, FILE *notes)
+{
+    char err[2 * STANCE_SETUP_PATH + 256];   /* a path and a line's message */
+    int st = stance_setup_read(file, s, err, sizeof err);
+    if (st == 1) {
+        fprintf(stderr, "%s: --setup %s: no such file\n", who, file);
+        return -1;
+    }
+    if (st < 0) {
+        fprintf(stderr, "%s: %s\n", who, err);
+        return -1;
+    }
+    stance_setup_apply(s, slot, given, file, who, notes);
+    return 0;
+}
+
+void stance_setup_mark_given(const char **const slot[STANCE_SETUP_NKEY],
+                             int given[STANCE_SETUP_NKEY], const char **str)
+{
+    int k;
+    for (k = 0; k < STANCE_SETUP_NKEY; k++)
+        if (str == slot[k]) given[k] = 1;
+}

@@ -1,0 +1,512 @@
+/* stance — one simulation of the perturbed stance (include/stance/sim/sim.h). */
+#include "stance/sim/sim.h"
+#include "stance/model/limit.h"
+
+#include "stance/math/spatial.h"
+#include "stance/sim/stiff.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+/* smallest step the delay line is sized for; shorter steps only cost capacity */
+#define DELAY_H_SMALL 2e-5
+
+int stance_joint_dofs(const stance_model *m, int *dof)
+{
+    int b, k, n = 0, pelvis_joint = -1;
+    for (b = 1; b < m->nbody; b++)
+        if (m->body_parent[b] == 0) pelvis_joint = b;
+    for (k = 0; k < m->nq; k++)
+        if (m->coord_joint[m->dof_coord[k]] != pelvis_joint) dof[n++] = k;
+    return n;
+}
+
+int stance_sim_prepare(stance_sim *s, char *err, size_t errlen)
+{
+    const stance_model *m = s->m;
+    stance_data *d;
+    int i;
+    if (s->ctl.nmtu != m->nmtu) {
+        snprintf(err, errlen, "the controller is for %d muscles, the model has %d",
+                 s->ctl.nmtu, m->nmtu);
+        return -1;
+    }
+    if (!(s->duration > 0)) {
+        snprintf(err, errlen, "the duration must be > 0");
+        return -1;
+    }
+    s->nlm = 0;
+    for (i = 0; i < m->nmtu; i++)
+        s->lmadr[i] = s->mus[i].rigid ? -1 : 2 * m->nq + m->nmtu + s->nlm++;
+    s->ny = 2 * m->nq + m->nmtu + s->nlm;
+    for (i = 0; i < s->contact->nmesh; i++) {
+        s->mesh_body[i] = stance_body_index(m, s->contact->mesh[i].body);
+        if (s->mesh_body[i] < 0) {
+            snprintf(err, errlen, "contact mesh %s is on body %s, which the model lacks",
+                     s->contact->mesh[i].name, s->contact->mesh[i].body);
+            return -1;
+        }
+    }
+    if (s->implicit_contact) {
+        if (!(s->h > 0)) {
+            snprintf(err, errlen, "implicit contact needs a fixed step h > 0");
+            return -1;
+        }
+        s->method = STANCE_INT_EULER_SI;
+    }
+    /* ROS2's first-order error estimate lets the step grow into the explicit terms'
+     * stability limit before it sees trouble (measured, session 6): it runs with a
+     * fixed step, validated by convergence (tests/test_stiff.c) */
+    if (s->method == STANCE_INT_ROS2 && !(s->h > 0)) {
+        snprintf(err, errlen, "ros2 needs a fixed step h > 0");
+        return -1;
+    }
+    s->tau = s->ctl.tau_fb + s->ctl.tau_trans;
+    if (s->tau > 0 && (s->hmax <= 0 || s->hmax > s->tau)) s->hmax = s->tau;
+    /* J_pos runs over the joint coordinates */
+    s->njoint = stance_joint_dofs(m, s->joint_dof);
+    /* L0: the muscle-tendon lengths in the initial posture */
+    d = calloc(1, sizeof *d);
+    if (!d) {
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
+    stance_data_init(m, d);
+    memcpy(d->q, s->q0, sizeof d->q);
+    stance_kinematics(m, d);
+    for (i = 0; i < m->nmtu; i++) s->L0[i] = stance_path_length(m, d, i, NULL, NULL);
+    free(d);
+    return 0;
+}
+
+stance_run *stance_run_create(const stance_sim *s)
+{
+    stance_run *r = calloc(1, sizeof *r);
+    if (!r) return NULL;
+    r->s = s;
+    r->d = calloc(1, sizeof *r->d);
+    r->geom = calloc(1, sizeof *r->geom);
+    r->y = calloc((size_t)s->ny, sizeof *r->y);
+    r->dydt = calloc((size_t)s->ny, sizeof *r->dydt);
+    r->yout = calloc((size_t)s->ny, sizeof *r->yout);
+    r->it = stance_integrator_create(s->ny);
+    if (s->tau > 0)
+        r->delay = stance_delay_create(2 * s->m->nmtu, stance_delay_capacity(s->tau, DELAY_H_SMALL), s->tau);
+    if (s->method == STANCE_INT_ROS2) r->stiff = stance_stiff_create(s);
+    if (!r->d || !r->geom || !r->y || !r->dydt || !r->yout || !r->it || (s->tau > 0 && !r->delay)
+        || (s->method == STANCE_INT_ROS2 && !r->stiff)) {
+        stance_run_free(r);
+        return NULL;
+    }
+    return r;
+}
+
+void stance_run_free(stance_run *r)
+{
+    if (!r) return;
+    free(r->d);
+    free(r->geom);
+    free(r->y);
+    free(r->dydt);
+    free(r->yout);
+    stance_integrator_free(r->it);
+    stance_delay_free(r->delay);
+    stance_stiff_free(r->stiff);
+    free(r);
+}
+
+/* the controller the run uses: its override, else the sim's */
+static const stance_controller *run_ctl(const stance_run *r)
+{
+    return r->ctl ? r->ctl : &r->s->ctl;
+}
+
+/* the floor: at rest at height floor_y, translated by the perturbation */
+static void floor_at(const stance_sim *s, double t, stance_plane *pl)
+{
+    double pos[3], vel[3];
+    stance_perturb_eval(&s->pert, t, pos, vel, NULL);
+    pl->pos[0] = pos[0];
+    pl->pos[1] = s->floor_y;
+    pl->pos[2] = pos[2];
+    memcpy(pl->vel, vel, sizeof vel);
+}
+
+/* Implicit contact damping (MuJoCo's "implicit in velocity" idea): the floor's wrench
+ * on body b at the end of a step of h is f + h D a, D its derivative with respect to the
+ * body's twist. Moving h D a to the left of the body's equation of motion adds -h D to
+ * its spatial inertia; with ABA's gravity offset (its accelerations are the true ones
+ * plus the base acceleration -g) the force gains h D [0; R^T g]. D is the ground-frame
+ * derivative dvel (wrench about the ground origin by (w, v_origin) in ground) taken to
+ * body coordinates, and only its symmetric part is used, so the articulated inertias
+ * stay symmetric positive definite (friction and dissipation make it negative
+ * semidefinite). */
+static void implicit_terms(const stance_model *m, stance_data *d, int b, const double dvel[36],
+                           double h)
+{
+    const double *R = d->xmat[b], *p = d->xpos[b];
+    double Tf[36], Tv[36], A[36], Db[36], g6[6], gb[3];
+    int i, j, k;
+    /* Tv: body twist (w_b, v_b) -> ground (R w_b, R v_b); Tf: ground wrench about the
+     * ground origin -> body coordinates about the body origin: [R^T, -R^T p x; 0, R^T] */
+    memset(Tv, 0, sizeof Tv);
+    memset(Tf, 0, sizeof Tf);
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) {
+            Tv[6 * i + j] = Tv[6 * (3 + i) + 3 + j] = R[3 * i + j];
+            Tf[6 * i + j] = Tf[6 * (3 + i) + 3 + j] = R[3 * j + i];
+        }
+    {
+        double px[9] = { 0, -p[2], p[1], p[2], 0, -p[0], -p[1], p[0], 0 }, RtP[9];
+        m3_tmul(R, px, RtP);
+        for (i = 0; i < 3; i++)
+            for (j = 0; j < 3; j++) Tf[6 * i + 3 + j] = -RtP[3 * i + j];
+    }
+    for (i = 0; i < 6; i++)
+        for (j = 0; j < 6; j++) {
+            double sum = 0;
+            for (k = 0; k < 6; k++) sum += dvel[6 * i + k] * Tv[6 * k + j];
+            A[6 * i + j] = sum;
+        }
+    for (i = 0; i < 6; i++)
+        for (j = 0; j < 6; j++) {
+            double sum = 0;
+            for (k = 0; k < 6; k++) sum += Tf[6 * i + k] * A[6 * k + j];
+            Db[6 * i + j] = sum;
+        }
+    for (i = 0; i < 6; i++)
+        for (j = 0; j < 6; j++) d->Iadd[b][6 * i + j] = -h * 0.5 * (Db[6 * i + j] + Db[6 * j + i]);
+    m3_tmulv(R, m->gravity, gb);
+    g6[0] = g6[1] = g6[2] = 0.0;
+    g6[3] = gb[0]; g6[4] = gb[1]; g6[5] = gb[2];
+    for (i = 0; i < 6; i++) {
+        double sum = 0;
+        for (j = 0; j < 6; j++) sum += d->Iadd[b][6 * i + j] * g6[j];
+        d->fadd[b][i] = -sum;     /* h D_sym [0; R^T g] = -Iadd [0; R^T g] */
+    }
+}
+
+/* r->d's kinematics and the muscle paths at (q, qd) = y, noted in kin_y */
+static void kinematics_and_paths(stance_run *r, const double *y)
+{
+    const stance_model *m = r->s->m;
+    const size_t bytes = (size_t)m->nq * sizeof *y;
+    memcpy(r->d->q, y, bytes);
+    memcpy(r->d->qd, y + m->nq, bytes);
+    stance_kinematics(m, r->d);
+    stance_paths_eval(m, r->d, r->geom, r->lmt, r->vmt);
+    memcpy(r->kin_y, y, 2 * bytes);
+    r->kin_valid = 1;
+}
+
+int stance_sim_deriv(void *ctx, double t, const double *y, double *dydt)
+{
+    stance_run *r = ctx;
+    const stance_sim *s = r->s;
+    const stance_model *m = s->m;
+    stance_data *d = r->d;
+    const int nq = m->nq, na = m->nmtu;
+    const double *Ls = r->lmt, *Lds = r->vmt;
+    double delayed[2 * STANCE_MAX_MTU], F[STANCE_MAX_MTU];
+    stance_plane pl;
+    int i, k, bad = 0;
+
+    /* kinematics and muscle paths */
+    kinematics_and_paths(r, y);
+
+    /* the controller reads its inputs as they were τ_fb + τ_trans ago */
+    if (s->tau > 0) {
+        if (stance_delay_read(r->delay, t - s->tau, delayed) != STANCE_DELAY_OK) return -1;
+        Ls = delayed;
+        Lds = delayed + na;
+    }
+    if (stance_controller_eval(run_ctl(r), Ls, Lds, s->L0, r->u)) bad = 1;
+
+    /* muscles: activation dynamics and the fiber-tendon equilibrium */
+    for (i = 0; i < na; i++) {
+        double a = y[2 * nq + i], lm = s->lmadr[i] >= 0 ? y[s->lmadr[i]] : 0.0;
+        int fl = stance_muscle_eval(&s->mus[i], r->lmt[i], r->vmt[i], a, lm, &r->mo[i]);
+        if (fl & STANCE_MUSCLE_BADINPUT) bad = 1;
+        if (fl & STANCE_MUSCLE_NOCONV) r->muscle_faults++;
+        F[i] = r->mo[i].tendon_force;
+        dydt[2 * nq + i] = stance_activation_deriv(&s->mus[i], a, r->u[i]);
+        if (s->lmadr[i] >= 0) dydt[s->lmadr[i]] = r->mo[i].fiber_velocity;
+    }
+
+    /* forces on the skeleton: muscles along their paths, the coordinate limits, the floor
+     * under the feet */
+    memset(d->fext, 0, sizeof d->fext);
+    memset(d->tau, 0, sizeof d->tau);
+    stance_paths_apply(m, r->geom, F, d->fext, d->tau);
+    stance_limits_apply(m, d->q, d->qd, d->tau);
+    floor_at(s, t, &pl);
+    memcpy(r->floor_pos, pl.pos, sizeof pl.pos);
+    memcpy(r->floor_vel, pl.vel, sizeof pl.vel);
+    memset(&r->cstats, 0, sizeof r->cstats);
+    d->has_Iadd = s->implicit_contact;
+    for (k = 0; k < s->contact->nmesh; k++) {
+        int b = s->mesh_body[k];
+        stance_body_state bs;
+        stance_contact_stats st;
+        memcpy(bs.R, d->xmat[b], sizeof bs.R);
+        memcpy(bs.p, d->xpos[b], sizeof bs.p);
+        m3_mulv(d->xmat[b], d->v[b], bs.w);
+        m3_mulv(d->xmat[b], d->v[b] + 3, bs.v);
+        if (s->implicit_contact) {
+            double dvel[36];
+            stance_contact_wrench_deriv(&s->contact->mesh[k], &s->contact->par, &bs, &pl,
+                                        r->wrench[k], dvel, NULL, &st);
+            implicit_terms(m, d, b, dvel, s->h);
+        } else {
+            stance_contact_wrench(&s->contact->mesh[k], &s->contact->par, &bs, &pl,
+                                  r->wrench[k], &st);
+        }
+        for (i = 0; i < 6; i++) d->fext[b][i] += r->wrench[k][i];
+        r->cstats.nodes += st.nodes;
+        r->cstats.tested += st.tested;
+        r->cstats.contact += st.contact;
+        r->cstats.active += st.active;
+    }
+    if (stance_aba_current(m, d)) bad = 1;   /* kinematics computed above */
+
+    memcpy(dydt, y + nq, (size_t)nq * sizeof *y);
+    memcpy(dydt + nq, d->qdd, (size_t)nq * sizeof *y);
+    return bad;
+}
+
+void stance_run_sync(stance_run *r)
+{
+    stance_sim_deriv(r, r->t, r->y, r->dydt);
+}
+
+double stance_run_com_height(const stance_run *r)
+{
+    double com[3], vcom[3];
+    stance_com(r->s->m, r->d, com, vcom);
+    return com[1] - r->s->floor_y;
+}
+
+/* Σ_j |θ_j - θ_j(0)| over the joint coordinates (the integrand of Eq 12) */
+static double jpos_integrand(const stance_sim *s, const double *y)
+{
+    double sum = 0.0;
+    int j;
+    for (j = 0; j < s->njoint; j++) sum += fabs(y[s->joint_dof[j]] - s->q0[s->joint_dof[j]]);
+    return sum;
+}
+
+/* the controller's inputs (L, dL/dt) at the run's current state, into the delay line */
+static int push_delay(stance_run *r)
+{
+    double v[2 * STANCE_MAX_MTU];
+    const int na = r->s->m->nmtu;
+    if (!r->delay) return 0;
+    memcpy(v, r->lmt, (size_t)na * sizeof *v);
+    memcpy(v + na, r->vmt, (size_t)na * sizeof *v);
+    return stance_delay_push(r->delay, r->t, v) == STANCE_DELAY_ERR_ORDER ? -1 : 0;
+}
+
+void stance_run_reset(stance_run *r)
+{
+    const stance_sim *s = r->s;
+    const stance_model *m = s->m;
+    const int nq = m->nq;
+    double zero[STANCE_MAX_MTU];
+    int i;
+    r->t = 0.0;
+    stance_data_init(m, r->d);
+    memset(r->y, 0, (size_t)s->ny * sizeof *r->y);
+    memcpy(r->y, s->q0, (size_t)nq * sizeof *r->y);
+    kinematics_and_paths(r, r->y);
+    /* at rest in the initial posture the controller outputs clamp(u_ff): start there */
+    memset(zero, 0, sizeof zero);
+    stance_controller_eval(run_ctl(r), s->L0, zero, s->L0, r->u);
+    for (i = 0; i < m->nmtu; i++) {
+        const stance_muscle_params *p = &s->mus[i];
+        double a = r->u[i] < p->a_min ? p->a_min : r->u[i], lm;
+        r->y[2 * nq + i] = a;
+        stance_muscle_equilibrium(p, r->lmt[i], a, &lm, NULL);
+        if (s->lmadr[i] >= 0) r->y[s->lmadr[i]] = lm;
+    }
+    if (r->delay) {
+        stance_delay_clear(r->delay);
+        push_delay(r);
+    }
+    stance_integrator_reset(r->it);
+    stance_integrator_reset_stats(r->it);
+    r->muscle_faults = 0;
+    r->jpos = 0.0;
+    r->jpos_prev_integrand = 0.0;
+    r->t_prev = 0.0;
+    r->fell = 0;
+    r->t_fall = s->duration;
+    r->com_min = INFINITY;
+    r->next_output = 0.0;
+    r->noutput = 0;
+}
+
+int stance_run_accept(stance_run *r, double t, const double *y)
+{
+    const stance_sim *s = r->s;
+    r->t = t;
+    if (y != r->y) memcpy(r->y, y, (size_t)s->ny * sizeof *y);
+    /* the delay line (and the objective) need only the kinematics and the muscle paths
+     * at the accepted state; a recorder gets a full evaluation (stance_run_sync). The
+     * step's last evaluation is usually at this very state (DOPRI5's FSAL stage): then
+     * they are already there, bit for bit, and are not computed again */
+    if (!r->kin_valid || memcmp(r->kin_y, y, 2 * (size_t)s->m->nq * sizeof *y) != 0)
+        kinematics_and_paths(r, y);
+    return push_delay(r);
+}
+
+/* Output times are landed on by the steps, except with DOPRI5, whose rows are
+ * interpolated: then the steps, and so the trajectory and J, do not depend on whether
+ * or how often the run is recorded (the optimizer's runs are not recorded). */
+static int dense_output(const stance_run *r)
+{
+    return r->it->method == STANCE_INT_DOPRI5 && r->it->adaptive;
+}
+
+/* one recorded row at (t_out, the state there): the recorder gets a full evaluation
+ * (stance_run_sync); what it costs is not counted in the run's statistics */
+static int record_at(stance_run *r, double t_out, double *y_out)
+{
+    double t = r->t, *y = r->y;
+    long faults = r->muscle_faults;
+    int rc;
+    r->t = t_out;
+    r->y = y_out;
+    stance_run_sync(r);
+    rc = r->record(r->record_ctx, r);
+    r->t = t;
+    r->y = y;
+    r->muscle_faults = faults;
+    return rc;
+}
+
+/* the rows due in the step that has just ended at t (at most one when steps land) */
+static int record_outputs(stance_run *r, double t)
+{
+    const stance_sim *s = r->s;
+    while (t >= r->next_output - 1e-12) {
+        double t_out = t, *y_out = r->y;
+        if (r->next_output < t - 1e-12) {
+            t_out = r->next_output;
+            y_out = r->yout;
+            if (stance_integrator_dense(r->it, t_out, y_out)) return -1;
+        }
+        if (record_at(r, t_out, y_out)) return 2;
+        r->noutput++;
+        r->next_output = (double)r->noutput * s->output_dt;
+    }
+    return 0;
+}
+
+/* after every accepted step: delay line, objective, fall test, recording */
+static int after_step(void *ctx, double t, const double *y)
+{
+    stance_run *r = ctx;
+    const stance_sim *s = r->s;
+    double g, h;
+    int rc;
+    if (stance_run_accept(r, t, y)) return -1;
+    /* J_pos by the trapezoidal rule over the accepted steps */
+    g = jpos_integrand(s, y);
+    r->jpos += 0.5 * (g + r->jpos_prev_integrand) * (t - r->t_prev);
+    r->jpos_prev_integrand = g;
+    r->t_prev = t;
+    h = stance_run_com_height(r);
+    if (h < r->com_min) r->com_min = h;
+    if (r->record && (rc = record_outputs(r, t)) != 0) return rc;
+    if (h < STANCE_FALL_HEIGHT) {
+        r->fell = 1;
+        r->t_fall = t;
+        return 1;
+    }
+    return 0;
+}
+
+static double next_stop(void *ctx, double t)
+{
+    const stance_run *r = ctx;
+    const stance_sim *s = r->s;
+    double stop = INFINITY;
+    if (r->record && s->output_dt > 0 && r->next_output > t && !dense_output(r))
+        stop = r->next_output;
+    if (s->pert.enabled && s->pert.onset > t && s->pert.onset < stop) stop = s->pert.onset;
+    return stop;
+}
+
+static double wall_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+int stance_run_simulate(stance_run *r, stance_result *res)
+{
+    const stance_sim *s = r->s;
+    stance_integrator *it = r->it;
+    double t0 = wall_now(), t;
+    int st, rec_failed = 0;
+    memset(res, 0, sizeof *res);
+    it->method = s->method;
+    it->adaptive = (s->method == STANCE_INT_MERSON || s->method == STANCE_INT_DOPRI5);
+    it->f = stance_sim_deriv;
+    it->w_prepare = r->stiff ? stance_stiff_prepare : NULL;
+    it->w_solve = r->stiff ? stance_stiff_solve : NULL;
+    it->post_step = after_step;
+    it->next_stop = next_stop;
+    it->ctx = r;
+    it->rtol = s->rtol;
+    it->atol = s->atol;
+    it->h = s->h;
+    it->hmax = s->hmax > 0 ? s->hmax : INFINITY;
+    it->npos = s->m->nq;
+    it->pos_rate_is_vel = 1;
+    /* PI step-size control (Hairer's DOPRI5 setting): where stability, not accuracy,
+     * limits the step it saves 9-12 % of the evaluations at the same accuracy */
+    it->pi_beta = 0.04;
+    /* the recorder sees the initial state */
+    stance_run_sync(r);
+    r->jpos_prev_integrand = jpos_integrand(s, r->y);
+    r->com_min = stance_run_com_height(r);
+    if (r->record) {
+        if (r->record(r->record_ctx, r)) rec_failed = 1;
+        r->noutput = 1;
+        r->next_output = s->output_dt > 0 ? s->output_dt : INFINITY;
+    }
+    t = r->t;
+    st = rec_failed ? STANCE_INT_OK : stance_integrate(it, &t, r->y, s->duration);
+    if (st == STANCE_INT_STOPPED && !r->fell) rec_failed = 1;
+    res->int_status = st;
+    if (st < 0) {
+        /* a numerical blow-up: reported as such, scored as a fall at the last good time */
+        res->blowup = 1;
+        r->fell = 1;
+        r->t_fall = r->t > 0 ? r->t : it->t_fail;
+    }
+    res->t_end = r->t;
+    res->t_fall = r->fell ? r->t_fall : s->duration;
+    if (res->t_fall <= 0) res->t_fall = 1e-9;
+    res->stood = !r->fell;
+    res->j_fail = (s->duration - res->t_fall) / res->t_fall;
+    res->j_pos = r->jpos;
+    res->j = STANCE_W_FAIL * res->j_fail + STANCE_W_POS * res->j_pos;
+    res->com_min = r->com_min;
+    res->steps = it->naccept;
+    res->rejected = it->nreject;
+    res->evaluations = it->nfev;
+    res->muscle_faults = r->muscle_faults;
+    res->wall_s = wall_now() - t0;
+    /* the recorder sees the final state if it was not on an output time */
+    if (r->record && !rec_failed && r->next_output - s->output_dt < r->t - 1e-12) {
+        stance_run_sync(r);
+        if (r->record(r->record_ctx, r)) rec_failed = 1;
+    }
+    return rec_failed ? -1 : 0;
+}

@@ -1,0 +1,246 @@
+/* The stiff terms of the simulation for ROS2 (see include/stance/sim/stiff.h). */
+#include "stance/sim/stiff.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "stance/contact/contact.h"
+#include "stance/dynamics/dynamics.h"
+#include "stance/sim/perturb.h"
+#include "stance/math/spatial.h"
+
+struct stance_stiff {
+    int     nq;
+    double *M, *K, *D;      /* nq x nq: mass matrix, floor stiffness and damping      */
+    double *W;              /* nq x nq: LU of M - g D - g^2 K                         */
+    int    *piv;            /* nq: row swaps of the LU                                */
+    double *Jg, *Jo;        /* 6 x nq: a mesh body's twist, and about the ground origin */
+    double *tmp;            /* 6 x nq                                                  */
+    double  g;
+};
+
+stance_stiff *stance_stiff_create(const stance_sim *s)
+{
+    const size_t nq = (size_t)s->m->nq;
+    stance_stiff *w = calloc(1, sizeof *w);
+    if (!w) return NULL;
+    w->nq = (int)nq;
+    w->M = calloc(nq * nq, sizeof *w->M);
+    w->K = calloc(nq * nq, sizeof *w->K);
+    w->D = calloc(nq * nq, sizeof *w->D);
+    w->W = calloc(nq * nq, sizeof *w->W);
+    w->piv = calloc(nq, sizeof *w->piv);
+    w->Jg = calloc(6 * nq, sizeof *w->Jg);
+    w->Jo = calloc(6 * nq, sizeof *w->Jo);
+    w->tmp = calloc(6 * nq, sizeof *w->tmp);
+    if (!w->M || !w->K || !w->D || !w->W || !w->piv || !w->Jg || !w->Jo || !w->tmp) {
+        stance_stiff_free(w);
+        return NULL;
+    }
+    return w;
+}
+
+void stance_stiff_free(stance_stiff *w)
+{
+    if (!w) return;
+    free(w->M);
+    free(w->K);
+    free(w->D);
+    free(w->W);
+    free(w->piv);
+    free(w->Jg);
+    free(w->Jo);
+    free(w->tmp);
+    free(w);
+}
+
+const double *stance_stiff_mass(const stance_stiff *w) { return w->M; }
+const double *stance_stiff_K(const stance_stiff *w) { return w->K; }
+const double *stance_stiff_D(const stance_stiff *w) { return w->D; }
+
+/* Jg (6 x nq, rows w then v_origin, ground coordinates): the twist of body b per unit
+ * speed of each dof. A dof of ancestor a moves b by its motion subspace column carried
+ * down the chain a -> b by the parent-to-child transforms. Jo: the same twist taken to
+ * the ground origin, (w, v_origin - w x p). */
+static void body_jacobian(const stance_model *m, const stance_data *d, int b, int nq,
+                          double *Jg, double *Jo)
+{
+    int chain[STANCE_MAX_BODY], len = 0, i, j, c;
+    const double *R = d->xmat[b], *p = d->xpos[b];
+    memset(Jg, 0, 6 * (size_t)nq * sizeof *Jg);
+    for (c = b; c > 0; c = m->body_parent[c]) chain[len++] = c;
+    for (i = 0; i < len; i++) {
+        int a = chain[i], adr = m->jnt_dofadr[a];
+        for (j = 0; j < m->jnt_ndof[a]; j++) {
+            double col[6], nxt[6], g[6];
+            int k;
+            memcpy(col, d->S[adr + j], sizeof col);
+            for (k = i - 1; k >= 0; k--) {
+                sp_xform_motion(d->Xup_E[chain[k]], d->Xup_r[chain[k]], col, nxt);
+                memcpy(col, nxt, sizeof col);
+            }
+            m3_mulv(R, col, g);
+            m3_mulv(R, col + 3, g + 3);
+            for (k = 0; k < 6; k++) Jg[(size_t)k * nq + adr + j] = g[k];
+        }
+    }
+    for (j = 0; j < nq; j++) {
+        double w[3], v[3], wp[3];
+        for (i = 0; i < 3; i++) {
+            w[i] = Jg[(size_t)i * nq + j];
+            v[i] = Jg[(size_t)(3 + i) * nq + j];
+        }
+        v3_cross(w, p, wp);
+        for (i = 0; i < 3; i++) {
+            Jo[(size_t)i * nq + j] = w[i];
+            Jo[(size_t)(3 + i) * nq + j] = v[i] - wp[i];
+        }
+    }
+}
+
+/* out (nq x nq) += Jo^T A Jg, A 6 x 6 */
+static void add_congruence(int nq, const double *Jo, const double *A, const double *Jg,
+                           double *tmp, double *out)
+{
+    int i, j, k;
+    for (i = 0; i < 6; i++)           /* tmp = A Jg */
+        for (j = 0; j < nq; j++) {
+            double s = 0.0;
+            for (k = 0; k < 6; k++) s += A[6 * i + k] * Jg[(size_t)k * nq + j];
+            tmp[(size_t)i * nq + j] = s;
+        }
+    for (i = 0; i < nq; i++)
+        for (j = 0; j < nq; j++) {
+            double s = 0.0;
+            for (k = 0; k < 6; k++) s += Jo[(size_t)k * nq + i] * tmp[(size_t)k * nq + j];
+            out[(size_t)i * nq + j] += s;
+        }
+}
+
+/* LU with partial pivoting of the n x n matrix A in place; 0, or 1 if singular */
+static int lu_factor(int n, double *A, int *piv)
+{
+    int i, j, k;
+    double scale = 0.0;
+    for (i = 0; i < n * n; i++) if (fabs(A[i]) > scale) scale = fabs(A[i]);
+    for (k = 0; k < n; k++) {
+        int p = k;
+        for (i = k + 1; i < n; i++)
+            if (fabs(A[i * n + k]) > fabs(A[p * n + k])) p = i;
+        piv[k] = p;
+        if (!(fabs(A[p * n + k]) > 1e-14 * scale)) return 1;
+        if (p != k)
+            for (j = 0; j < n; j++) {
+                double t = A[k * n + j];
+                A[k * n + j] = A[p * n + j];
+                A[p * n + j] = t;
+            }
+        for (i = k + 1; i < n; i++) {
+            double l = A[i * n + k] /= A[k * n + k];
+            for (j = k + 1; j < n; j++) A[i * n + j] -= l * A[k * n + j];
+        }
+    }
+    return 0;
+}
+
+static void lu_solve(int n, const double *A, const int *piv, double *x)
+{
+    int i, j;
+    for (i = 0; i < n; i++) {
+        double t;
+        if (piv[i] != i) { t = x[i]; x[i] = x[piv[i]]; x[piv[i]] = t; }
+    }
+    for (i = 1; i < n; i++)
+        for (j = 0; j < i; j++) x[i] -= A[i * n + j] * x[j];
+    for (i = n - 1; i >= 0; i--) {
+        for (j = i + 1; j < n; j++) x[i] -= A[i * n + j] * x[j];
+        x[i] /= A[i * n + i];
+    }
+}
+
+/* the floor under the feet: K, D and the generalized force rate Qt of the floor's
+ * acceleration, summed over the meshes */
+static void floor_terms(const stance_run *r, stance_stiff *w, double t, double *Qt)
+{
+    const stance_sim *s = r->s;
+    const stance_model *m = s->m;
+    const stance_data *d = r->d;
+    const int nq = w->nq;
+    double pos[3], vel[3], acc[3];
+    stance_plane pl;
+    int k, i, j;
+    stance_perturb_eval(&s->pert, t, pos, vel, acc);
+    pl.pos[0] = pos[0];
+    pl.pos[1] = s->floor_y;
+    pl.pos[2] = pos[2];
+    memcpy(pl.vel, vel, sizeof vel);
+    memset(w->K, 0, (size_t)nq * nq * sizeof *w->K);
+    memset(w->D, 0, (size_t)nq * nq * sizeof *w->D);
+    memset(Qt, 0, (size_t)nq * sizeof *Qt);
+    for (k = 0; k < s->contact->nmesh; k++) {
+        const int b = s->mesh_body[k];
+        stance_body_state bs;
+        double wrench[6], dvel[36], dpose[36], wt[6];
+        memcpy(bs.R, d->xmat[b], sizeof bs.R);
+        memcpy(bs.p, d->xpos[b], sizeof bs.p);
+        m3_mulv(d->xmat[b], d->v[b], bs.w);
+        m3_mulv(d->xmat[b], d->v[b] + 3, bs.v);
+        stance_contact_wrench_deriv(&s->contact->mesh[k], &s->contact->par, &bs, &pl, wrench,
+                                    dvel, dpose, NULL);
+        body_jacobian(m, d, b, nq, w->Jg, w->Jo);
+        add_congruence(nq, w->Jo, dvel, w->Jg, w->tmp, w->D);
+        add_congruence(nq, w->Jo, dpose, w->Jg, w->tmp, w->K);
+        /* the floor speeding up by a dv is the body slowing down by it: dwrench/dt =
+         * -dvel[:, v] a_floor */
+        for (i = 0; i < 6; i++)
+            wt[i] = -(dvel[6 * i + 3] * acc[0] + dvel[6 * i + 4] * acc[1] + dvel[6 * i + 5] * acc[2]);
+        for (j = 0; j < nq; j++)
+            for (i = 0; i < 6; i++) Qt[j] += w->Jo[(size_t)i * nq + j] * wt[i];
+    }
+}
+
+int stance_stiff_prepare(void *ctx, double t, const double *y, double g, double *ft)
+{
+    stance_run *r = ctx;
+    stance_stiff *w = r->stiff;
+    const stance_model *m = r->s->m;
+    const int nq = w->nq;
+    double Qt[STANCE_MAX_COORD];
+    int i;
+    memcpy(r->d->q, y, (size_t)nq * sizeof *y);
+    memcpy(r->d->qd, y + nq, (size_t)nq * sizeof *y);
+    stance_crba(m, r->d, w->M);          /* runs the kinematics of (q, qd) */
+    r->kin_valid = 0;                    /* ... but not the paths */
+    floor_terms(r, w, t, Qt);
+    w->g = g;
+    /* df/dt: M^-1 Qt, through the LU of M */
+    memcpy(w->W, w->M, (size_t)nq * nq * sizeof *w->W);
+    if (lu_factor(nq, w->W, w->piv)) return 1;
+    lu_solve(nq, w->W, w->piv, Qt);
+    for (i = 0; i < nq; i++) ft[nq + i] = Qt[i];
+    for (i = 0; i < nq * nq; i++) w->W[i] = w->M[i] - g * w->D[i] - g * g * w->K[i];
+    return lu_factor(nq, w->W, w->piv);
+}
+
+int stance_stiff_solve(void *ctx, double *v)
+{
+    stance_run *r = ctx;
+    const stance_stiff *w = r->stiff;
+    const int nq = w->nq;
+    const double g = w->g;
+    double rhs[STANCE_MAX_COORD];
+    int i, j;
+    for (i = 0; i < nq; i++) {
+        double sum = 0.0;
+        for (j = 0; j < nq; j++)
+            sum += w->M[(size_t)i * nq + j] * v[nq + j] + g * w->K[(size_t)i * nq + j] * v[j];
+        rhs[i] = sum;
+    }
+    lu_solve(nq, w->W, w->piv, rhs);
+    for (i = 0; i < nq; i++) {
+        v[nq + i] = rhs[i];
+        v[i] += g * rhs[i];
+    }
+    return 0;
+}
