@@ -69,18 +69,18 @@ int main(void)
         stance_job job;
         double mean[STANCE_MAX_MTU];
         stance_sim *z;
-        stance_pool *p1;
+        stance_batch *p1;
         stance_sim_settings_default(&st);
         st.perturbed = 0;
         st.output_dt = 0.005;
         z = stance_world_sim(w, base, &st, err, sizeof err);
-        p1 = z ? stance_pool_create(z, 1, err, sizeof err) : NULL;
+        p1 = z ? stance_batch_create(z, 1, err, sizeof err) : NULL;
         if (!am || !p1) { fprintf(stderr, "bench_search: %s\n", err); return 1; }
         stance_amean_init(am, 3.0, 5.0);
         memset(&job, 0, sizeof job);
         job.record = stance_amean_record;
         job.record_ctx = am;
-        stance_pool_run(p1, &job, 1, NULL, NULL, NULL);
+        stance_batch_run(p1, &job, 1, NULL, NULL, NULL);
         if (job.res.stood && stance_amean_result(am, w->m->nmtu, mean) == 0) {
             double n2 = stance_uff_by_type(w->m, mean, base->uff);
             printf("bench_search: u_ff of the zero-delay 5 s run: ||u_ff||^2 = %.4f (%.2f s wall)\n",
@@ -88,7 +88,7 @@ int main(void)
         } else {
             printf("bench_search: the zero-delay run fell at %.3g s: u_ff = 0\n", job.res.t_fall);
         }
-        stance_pool_free(p1);
+        stance_batch_free(p1);
         free(z);
         free(am);
     }
@@ -117,16 +117,16 @@ int main(void)
         jobs[k].ctl = &ctl[k];
     }
     for (nt = 1; nt <= 2; nt++) {
-        stance_pool *p = stance_pool_create(sim, nt, err, sizeof err);
+        stance_batch *p = stance_batch_create(sim, nt, err, sizeof err);
         if (!p) { fprintf(stderr, "bench_search: %s\n", err); return 1; }
         for (r = 0; r < REPS; r++) {
             double t0 = now(), c0 = cpu_now();
-            stance_pool_run(p, jobs, LAM, NULL, NULL, NULL);
+            stance_batch_run(p, jobs, LAM, NULL, NULL, NULL);
             t_gen[nt - 1][r] = now() - t0;
             cpu[nt - 1] += cpu_now() - c0;
             wall_sum[nt - 1] += t_gen[nt - 1][r];
         }
-        stance_pool_free(p);
+        stance_batch_free(p);
         qsort(t_gen[nt - 1], REPS, sizeof(double), cmp);
     }
     for (k = 0; k < LAM; k++) {

@@ -36,7 +36,7 @@ static void rnd_rot(rng_t *r, double maxang, double R[9])
     double u[3], n;
     do {
         u[0] = rndu(r, -1, 1); u[1] = rndu(r, -1, 1); u[2] = rndu(r, -1, 1);
-        n = sqrt(v3_dot(u, u));
+        n = sqrt(stm_v3_dot(u, u));
     } while (n < 0.1 || n > 1.0);
     u[0] /= n; u[1] /= n; u[2] /= n;
     stance_rot_axis_angle(u, rndu(r, -maxang, maxang), R);
@@ -145,7 +145,7 @@ static void ref_wrench(const stance_mesh *m, const stance_contact_params *par,
         q[0] = x[0]; q[1] = pl->pos[1]; q[2] = x[2];
         {
             double u[3] = { q[0] - b->p[0], q[1] - b->p[1], q[2] - b->p[2] }, wu[3];
-            v3_cross(b->w, u, wu);
+            stm_v3_cross(b->w, u, wu);
             for (j = 0; j < 3; j++) { vq[j] = b->v[j] + wu[j]; vrel[j] = pl->vel[j] - vq[j]; }
         }
         fn = par->stiffness * area * d * (1 + par->dissipation * vrel[1]);
@@ -160,7 +160,7 @@ static void ref_wrench(const stance_mesh *m, const stance_contact_params *par,
             F[0] = fn * mu * vrel[0] / vs;
             F[2] = fn * mu * vrel[2] / vs;
         }
-        v3_cross(q, F, mo);
+        stm_v3_cross(q, F, mo);
         for (j = 0; j < 3; j++) { W[j] += mo[j]; W[3 + j] += F[j]; }
     }
 }
@@ -169,7 +169,7 @@ static void ref_wrench(const stance_mesh *m, const stance_contact_params *par,
 static void moment_about(const double W[6], const double P[3], double M[3])
 {
     double pf[3];
-    v3_cross(P, W + 3, pf);
+    stm_v3_cross(P, W + 3, pf);
     M[0] = W[0] - pf[0]; M[1] = W[1] - pf[1]; M[2] = W[2] - pf[2];
 }
 
@@ -211,7 +211,7 @@ static void test_single_face(void)
     moment_about(W, P, M);
     {
         double r[3] = { q[0] - P[0], q[1] - P[1], q[2] - P[2] }, F[3] = { 0, 30, 0 };
-        v3_cross(r, F, e);
+        stm_v3_cross(r, F, e);
         for (j = 0; j < 3; j++) CHECK_NEAR(M[j], e[j], 1e-10);
     }
 
@@ -258,7 +258,7 @@ static void test_single_face(void)
             moment_about(W, P, M);
             r[0] = q[0] - P[0]; r[1] = q[1] - P[1]; r[2] = q[2] - P[2];
             F[0] = -30.0 * mu[k]; F[1] = 30.0; F[2] = 0;
-            v3_cross(r, F, e);
+            stm_v3_cross(r, F, e);
             for (j = 0; j < 3; j++) CHECK_NEAR(M[j], e[j], 1e-10);
         }
         b.v[0] = 0;
@@ -334,35 +334,35 @@ static void rb_step(const stance_mesh *m, const stance_contact_params *par, cons
     double W[6], Mc[3], rc[3], xf[3], Iw[3], L[3], t[3], a[3], wb[3];
     int j;
     /* body origin p = xc - R cb and its velocity vc + w x (p - xc) */
-    m3_mulv(s->R, cb, rc);
+    stm_m3_mulv(s->R, cb, rc);
     memcpy(b.R, s->R, sizeof b.R);
     for (j = 0; j < 3; j++) b.p[j] = s->xc[j] - rc[j];
-    v3_cross(s->w, rc, t);
+    stm_v3_cross(s->w, rc, t);
     for (j = 0; j < 3; j++) { b.v[j] = s->vc[j] - t[j]; b.w[j] = s->w[j]; }
     stance_contact_wrench(m, par, &b, pl, W, NULL);
     /* moment about the mass center */
-    v3_cross(s->xc, W + 3, xf);
+    stm_v3_cross(s->xc, W + 3, xf);
     for (j = 0; j < 3; j++) Mc[j] = W[j] - xf[j];
     for (j = 0; j < 3; j++) s->vc[j] += h * ((W[3 + j] + fapp[j]) / mass + (j == 1 ? -G_ACC : 0.0));
     if (rotate) {
         /* I w in ground = R Ib R^T w; w' = I^-1 (M - w x I w) */
-        m3_tmulv(s->R, s->w, wb);
+        stm_m3_tmulv(s->R, s->w, wb);
         for (j = 0; j < 3; j++) Iw[j] = Ib[j] * wb[j];
-        m3_mulv(s->R, Iw, L);
-        v3_cross(s->w, L, t);
+        stm_m3_mulv(s->R, Iw, L);
+        stm_v3_cross(s->w, L, t);
         for (j = 0; j < 3; j++) t[j] = Mc[j] - t[j];
-        m3_tmulv(s->R, t, a);
+        stm_m3_tmulv(s->R, t, a);
         for (j = 0; j < 3; j++) a[j] /= Ib[j];
-        m3_mulv(s->R, a, t);
+        stm_m3_mulv(s->R, a, t);
         for (j = 0; j < 3; j++) s->w[j] += h * t[j];
     }
     for (j = 0; j < 3; j++) s->xc[j] += h * s->vc[j];
     if (rotate) {
-        double n = sqrt(v3_dot(s->w, s->w));
+        double n = sqrt(stm_v3_dot(s->w, s->w));
         if (n > 0) {
             double u[3] = { s->w[0] / n, s->w[1] / n, s->w[2] / n }, Rd[9], Rn[9];
             stance_rot_axis_angle(u, n * h, Rd);
-            m3_mul(Rd, s->R, Rn);
+            stm_m3_mul(Rd, s->R, Rn);
             memcpy(s->R, Rn, sizeof Rn);
         }
     }
@@ -513,8 +513,8 @@ static void test_shipped(stance_contact *c)
         CHECK(!bad);
         for (a = 0; a < nf; a++) {
             double n[3];
-            v3_cross(r->vert[r->face_vert[a][1]], r->vert[r->face_vert[a][2]], n);
-            vol += v3_dot(r->vert[r->face_vert[a][0]], n) / 6;
+            stm_v3_cross(r->vert[r->face_vert[a][1]], r->vert[r->face_vert[a][2]], n);
+            vol += stm_v3_dot(r->vert[r->face_vert[a][0]], n) / 6;
         }
         CHECK_MSG(vol > 0.001 && vol < 0.0013, "foot volume %g m^3", vol);
     }
@@ -590,7 +590,7 @@ static void test_cull(stance_contact *c)
                   && s2.tested == m->nface && s1.tested <= m->nface;
         culled += s1.tested < m->nface;
         anycontact += s1.contact > 0;
-        scale = 1 + sqrt(v3_dot(Wr + 3, Wr + 3)) * (1 + sqrt(v3_dot(b.p, b.p)));
+        scale = 1 + sqrt(stm_v3_dot(Wr + 3, Wr + 3)) * (1 + sqrt(stm_v3_dot(b.p, b.p)));
         for (j = 0; j < 6; j++) {
             double e = fabs(W1[j] - Wr[j]) / scale;
             if (e > worst) worst = e;
@@ -641,7 +641,7 @@ static void test_mirror(stance_contact *c)
         stance_contact_wrench(&c->mesh[1], &c->par, &bl, &pll, Wl, NULL);
         e[0] = Wl[0] + Wr[0]; e[1] = Wl[1] + Wr[1]; e[2] = Wl[2] - Wr[2];
         e[3] = Wl[3] - Wr[3]; e[4] = Wl[4] - Wr[4]; e[5] = Wl[5] + Wr[5];
-        scale = 1 + sqrt(v3_dot(Wr + 3, Wr + 3)) * (1 + sqrt(v3_dot(br.p, br.p)));
+        scale = 1 + sqrt(stm_v3_dot(Wr + 3, Wr + 3)) * (1 + sqrt(stm_v3_dot(br.p, br.p)));
         for (j = 0; j < 6; j++) if (fabs(e[j]) / scale > worst) worst = fabs(e[j]) / scale;
     }
     CHECK_MSG(worst < 1e-12, "mirror: worst relative error %g", worst);
@@ -659,7 +659,7 @@ static void perturb(const stance_body_state *b, int kind, int j, double h, stanc
             double u[3] = { 0, 0, 0 }, Rd[9];
             u[j] = 1;
             stance_rot_axis_angle(u, h, Rd);
-            m3_mul(Rd, b->R, o->R);
+            stm_m3_mul(Rd, b->R, o->R);
         } else {
             o->p[j - 3] += h;
         }
@@ -771,8 +771,8 @@ static void test_apply(stance_contact *c)
         double W[6];
         memcpy(bs.R, d->xmat[b], sizeof bs.R);
         memcpy(bs.p, d->xpos[b], sizeof bs.p);
-        m3_mulv(bs.R, d->v[b], bs.w);
-        m3_mulv(bs.R, d->v[b] + 3, bs.v);
+        stm_m3_mulv(bs.R, d->v[b], bs.w);
+        stm_m3_mulv(bs.R, d->v[b] + 3, bs.v);
         stance_contact_wrench(me, &c->par, &bs, &pl, W, NULL);
         for (j = 0; j < 6; j++) {
             int good = fabs(d->fext[b][j] - (j + 1.0) - W[j]) <= 1e-9 * (1 + fabs(W[j]));

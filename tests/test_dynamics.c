@@ -140,12 +140,12 @@ static void point_accel(const stance_data *d, int b, const double p[3], double o
 {
     const double *v = d->v[b], *a = d->a[b];
     double t[3], u[3], w[3], acc[3];
-    v3_cross(v, p, t);                         /* ω × p            */
+    stm_v3_cross(v, p, t);                         /* ω × p            */
     u[0] = v[3] + t[0]; u[1] = v[4] + t[1]; u[2] = v[5] + t[2];
-    v3_cross(v, u, w);                         /* ω × (v_o + ω × p) */
-    v3_cross(a, p, t);                         /* α × p            */
+    stm_v3_cross(v, u, w);                         /* ω × (v_o + ω × p) */
+    stm_v3_cross(a, p, t);                         /* α × p            */
     acc[0] = a[3] + t[0] + w[0]; acc[1] = a[4] + t[1] + w[1]; acc[2] = a[5] + t[2] + w[2];
-    m3_mulv(d->xmat[b], acc, out);
+    stm_m3_mulv(d->xmat[b], acc, out);
 }
 
 /* velocities vs d/dt of positions; accelerations (hence S and cJ) vs d/dt of velocities */
@@ -184,8 +184,8 @@ static void test_finite_differences(const stance_model *m0, const char *label)
             }
             /* angular velocity: skew(ω) = Ṙ R^T in ground */
             for (i = 0; i < 9; i++) Rd[i] = (dp->xmat[b][i] - dm->xmat[b][i]) / (2 * h1);
-            m3_mult(Rd, d->xmat[b], W);
-            m3_mulv(d->xmat[b], d->v[b], w);
+            stm_m3_mult(Rd, d->xmat[b], W);
+            stm_m3_mulv(d->xmat[b], d->v[b], w);
             {
                 double e = fabs(W[7] - w[0]) + fabs(W[2] - w[1]) + fabs(W[3] - w[2]);
                 e /= 1 + fabs(w[0]) + fabs(w[1]) + fabs(w[2]);
@@ -246,7 +246,7 @@ static double kinetic_energy(const stance_model *m, const stance_data *d)
         Iw[0] = J[0] * w[0] + J[3] * w[1] + J[4] * w[2];
         Iw[1] = J[3] * w[0] + J[1] * w[1] + J[5] * w[2];
         Iw[2] = J[4] * w[0] + J[5] * w[1] + J[2] * w[2];
-        ke += 0.5 * m->body_mass[b] * v3_dot(vc, vc) + 0.5 * v3_dot(w, Iw);
+        ke += 0.5 * m->body_mass[b] * stm_v3_dot(vc, vc) + 0.5 * stm_v3_dot(w, Iw);
     }
     return ke;
 }
@@ -257,7 +257,7 @@ static double potential_energy(const stance_model *m, const stance_data *d)
     int b;
     for (b = 1; b < m->nbody; b++) {
         stance_body_com_pos(m, d, b, p);
-        pe -= m->body_mass[b] * v3_dot(m->gravity, p);
+        pe -= m->body_mass[b] * stm_v3_dot(m->gravity, p);
     }
     return pe;
 }

@@ -13,6 +13,7 @@
 
 #include "check.h"
 #include "stance/dynamics/dynamics.h"
+#include "stance/base/rng.h"
 #include "stance/evaluate/evaluate.h"
 #include "stance/model/model.h"
 #include "stance/sim/posture.h"

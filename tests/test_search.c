@@ -78,21 +78,21 @@ static void test_threads(const stance_world *w)
     if (!sim) return;
     for (k = 0; k < NCAND; k++) eq8_controller(w, 1.4 + 0.2 * k, 2.4 - 0.15 * k, 0.01 * k, 0.04, &ctl[k]);
     for (t = 0; t < 3; t++) {
-        stance_pool *p = stance_pool_create(sim, nthreads[t], err, sizeof err);
+        stance_batch *p = stance_batch_create(sim, nthreads[t], err, sizeof err);
         CHECK_MSG(p != NULL, "%s", err);
         jobs[t] = calloc(NCAND, sizeof *jobs[t]);
         if (!p) continue;
-        CHECK(stance_pool_threads(p) == nthreads[t]);
+        CHECK(stance_batch_threads(p) == nthreads[t]);
         for (k = 0; k < NCAND; k++) jobs[t][k].ctl = &ctl[k];
-        CHECK(stance_pool_run(p, jobs[t], NCAND, NULL, NULL, NULL) == 0);
+        CHECK(stance_batch_run(p, jobs[t], NCAND, NULL, NULL, NULL) == 0);
         for (k = 0; k < NCAND; k++) CHECK(jobs[t][k].done && jobs[t][k].status == 0);
         /* a raised cancel flag: nothing starts */
-        CHECK(stance_pool_run(p, jobs[t], NCAND, &cancel, NULL, NULL) == 1);
+        CHECK(stance_batch_run(p, jobs[t], NCAND, &cancel, NULL, NULL) == 1);
         for (k = 0; k < NCAND; k++) CHECK(!jobs[t][k].done);
         /* again, on the reused runs: the results of the first batch */
         for (k = 0; k < NCAND; k++) jobs[t][k].ctl = &ctl[NCAND - 1 - k];
-        CHECK(stance_pool_run(p, jobs[t], NCAND, NULL, NULL, NULL) == 0);
-        stance_pool_free(p);
+        CHECK(stance_batch_run(p, jobs[t], NCAND, NULL, NULL, NULL) == 0);
+        stance_batch_free(p);
     }
     /* the same J, bit for bit, whatever the thread count (batch order reversed) */
     for (t = 1; t < 3; t++)

@@ -4,7 +4,7 @@
  * line, a last line without a newline, CRLF line ends, more tokens than a line keeps,
  * the numbers accepted and refused with each wording of the message, the FILE:LINE
  * prefix (line clamped to 1, message cut to the buffer), opening a missing file with and
- * without STANCE_TL_OPTIONAL, and the raw lines of stance_tl_read_line.
+ * without STANCE_TL_OPTIONAL, and the raw lines of stance_textline_read_line.
  * Prints "test_textline: N passed, N failed". */
 #include <stdio.h>
 #include <stdlib.h>
@@ -21,15 +21,15 @@ static char path[600];   /* the one test file, ROOT/t.txt */
 #define STR_EQ(a, b) CHECK_MSG(strcmp((a), (b)) == 0, "got \"%s\", expected \"%s\"", (a), (b))
 
 /* write n bytes to the test file and open it */
-static int open_n(stance_tl_reader *r, const char *text, size_t n, int maxtok, unsigned flags,
+static int open_n(stance_textline_reader *r, const char *text, size_t n, int maxtok, unsigned flags,
                   char *err, size_t errlen)
 {
     FILE *f = fopen(path, "wb");
     if (!f || fwrite(text, 1, n, f) != n || fclose(f)) { perror(path); exit(2); }
-    return stance_tl_open(r, path, maxtok, flags, err, errlen);
+    return stance_textline_open(r, path, maxtok, flags, err, errlen);
 }
 
-static int open_text(stance_tl_reader *r, const char *text, int maxtok, unsigned flags,
+static int open_text(stance_textline_reader *r, const char *text, int maxtok, unsigned flags,
                      char *err, size_t errlen)
 {
     return open_n(r, text, strlen(text), maxtok, flags, err, errlen);
@@ -44,10 +44,10 @@ static const char *at(int line, const char *msg)
 }
 
 /* the next line has exactly the n tokens of want, at line number line */
-static void expect_line(stance_tl_reader *r, int line, int n, const char *const *want)
+static void expect_line(stance_textline_reader *r, int line, int n, const char *const *want)
 {
-    int i, k = stance_tl_next(r);
-    CHECK_MSG(k == 1, "stance_tl_next = %d at line %d", k, line);
+    int i, k = stance_textline_next(r);
+    CHECK_MSG(k == 1, "stance_textline_next = %d at line %d", k, line);
     if (k != 1) return;
     CHECK_MSG(r->line == line, "line %d, expected %d", r->line, line);
     CHECK_MSG(r->ntok == n, "%d tokens, expected %d", r->ntok, n);
@@ -61,7 +61,7 @@ static void test_tokens_comments_blank_lines(void)
     static const char *const l7[] = { "indented", "tabbed", "x" };
     static const char *const l8[] = { "last" };
     char err[256] = "";
-    stance_tl_reader r;
+    stance_textline_reader r;
     CHECK(open_text(&r, "# a comment line\n"
                         "\n"
                         "   \t \v\f \n"
@@ -75,29 +75,29 @@ static void test_tokens_comments_blank_lines(void)
     expect_line(&r, 5, 3, l5);
     expect_line(&r, 7, 3, l7);
     expect_line(&r, 8, 1, l8);
-    CHECK(stance_tl_next(&r) == 0);
-    CHECK(stance_tl_next(&r) == 0);                /* end of file stays end of file */
+    CHECK(stance_textline_next(&r) == 0);
+    CHECK(stance_textline_next(&r) == 0);                /* end of file stays end of file */
     CHECK(r.line == 8);                            /* the last line at end of file */
-    CHECK(stance_tl_fail(&r, "end of file: expected more") == -1);
+    CHECK(stance_textline_fail(&r, "end of file: expected more") == -1);
     STR_EQ(err, at(8, "end of file: expected more"));
-    stance_tl_close(&r);
-    stance_tl_close(&r);                           /* closing twice is harmless */
+    stance_textline_close(&r);
+    stance_textline_close(&r);                           /* closing twice is harmless */
 }
 
 static void test_empty_and_comment_only_files(void)
 {
     char err[256] = "";
-    stance_tl_reader r;
+    stance_textline_reader r;
     CHECK(open_text(&r, "", 8, 0, err, sizeof err) == 0);
-    CHECK(stance_tl_next(&r) == 0);
+    CHECK(stance_textline_next(&r) == 0);
     CHECK(r.line == 0);
-    stance_tl_fail(&r, "end of file: nothing");    /* line 0 is reported as line 1 */
+    stance_textline_fail(&r, "end of file: nothing");    /* line 0 is reported as line 1 */
     STR_EQ(err, at(1, "end of file: nothing"));
-    stance_tl_close(&r);
+    stance_textline_close(&r);
     CHECK(open_text(&r, "# only\n\n   # comments\n", 8, 0, err, sizeof err) == 0);
-    CHECK(stance_tl_next(&r) == 0);
+    CHECK(stance_textline_next(&r) == 0);
     CHECK(r.line == 3);
-    stance_tl_close(&r);
+    stance_textline_close(&r);
 }
 
 static void test_crlf(void)
@@ -105,12 +105,12 @@ static void test_crlf(void)
     static const char *const l1[] = { "a", "b" };
     static const char *const l3[] = { "c" };
     char err[256] = "";
-    stance_tl_reader r;
+    stance_textline_reader r;
     CHECK(open_text(&r, "a b\r\n\r\nc # x\r\n", 8, 0, err, sizeof err) == 0);
     expect_line(&r, 1, 2, l1);
     expect_line(&r, 3, 1, l3);
-    CHECK(stance_tl_next(&r) == 0);
-    stance_tl_close(&r);
+    CHECK(stance_textline_next(&r) == 0);
+    stance_textline_close(&r);
 }
 
 static void test_nul_byte(void)
@@ -119,67 +119,67 @@ static void test_nul_byte(void)
     static const char comment[] = "ok\n# a comment \0 with a NUL\n";
     static const char *const l1[] = { "ok", "1" };
     char err[256] = "";
-    stance_tl_reader r;
+    stance_textline_reader r;
     CHECK(open_n(&r, text, sizeof text - 1, 8, 0, err, sizeof err) == 0);
     expect_line(&r, 1, 2, l1);
-    CHECK(stance_tl_next(&r) == -1);
+    CHECK(stance_textline_next(&r) == -1);
     STR_EQ(err, at(2, "line contains a NUL byte"));
-    stance_tl_close(&r);
+    stance_textline_close(&r);
     /* a NUL byte is refused even inside a comment */
     CHECK(open_n(&r, comment, sizeof comment - 1, 8, 0, err, sizeof err) == 0);
-    CHECK(stance_tl_next(&r) == 1);
-    CHECK(stance_tl_next(&r) == -1);
+    CHECK(stance_textline_next(&r) == 1);
+    CHECK(stance_textline_next(&r) == -1);
     STR_EQ(err, at(2, "line contains a NUL byte"));
-    stance_tl_close(&r);
+    stance_textline_close(&r);
 }
 
 static void test_token_count_and_arity(void)
 {
     static const char *const kept[] = { "k", "a", "b" };
     char err[256] = "", line[200];
-    stance_tl_reader r;
+    stance_textline_reader r;
     int i;
     CHECK(open_text(&r, "k a b c d e\nk a b\nv\n", 3, 0, err, sizeof err) == 0);
     CHECK(r.maxtok == 3);
     expect_line(&r, 1, 6, kept);                   /* six counted, three kept */
-    CHECK(stance_tl_arity(&r, 5, "A B C D E") == 0);
-    CHECK(stance_tl_arity(&r, 2, "A B") == -1);
+    CHECK(stance_textline_arity(&r, 5, "A B C D E") == 0);
+    CHECK(stance_textline_arity(&r, 2, "A B") == -1);
     STR_EQ(err, at(1, "k: expected 2 fields (k A B), got 5"));
     expect_line(&r, 2, 3, kept);
-    CHECK(stance_tl_arity(&r, 2, "A B") == 0);
-    CHECK(stance_tl_arity(&r, 1, "A") == -1);
+    CHECK(stance_textline_arity(&r, 2, "A B") == 0);
+    CHECK(stance_textline_arity(&r, 1, "A") == -1);
     STR_EQ(err, at(2, "k: expected 1 field (k A), got 2"));
-    CHECK(stance_tl_next(&r) == 1);
-    CHECK(stance_tl_arity(&r, 3, "X Y Z") == -1);
+    CHECK(stance_textline_next(&r) == 1);
+    CHECK(stance_textline_arity(&r, 3, "X Y Z") == -1);
     STR_EQ(err, at(3, "v: expected 3 fields (v X Y Z), got 0"));
-    stance_tl_close(&r);
+    stance_textline_close(&r);
     /* 20 tokens: STANCE_TL_MAXTOK kept; out-of-range maxtok means STANCE_TL_MAXTOK */
     line[0] = '\0';
     for (i = 0; i < 20; i++) snprintf(line + strlen(line), sizeof line - strlen(line), "t%d ", i);
     CHECK(open_text(&r, line, 0, 0, err, sizeof err) == 0);
     CHECK(r.maxtok == STANCE_TL_MAXTOK);
-    CHECK(stance_tl_next(&r) == 1);
+    CHECK(stance_textline_next(&r) == 1);
     CHECK(r.ntok == 20);
     STR_EQ(r.tok[0], "t0");
     STR_EQ(r.tok[STANCE_TL_MAXTOK - 1], "t15");
-    stance_tl_close(&r);
+    stance_textline_close(&r);
 }
 
 static void test_long_line(void)
 {
     size_t n = 100000, i;
     char *text = malloc(n + 8), err[256] = "";
-    stance_tl_reader r;
+    stance_textline_reader r;
     if (!text) { CHECK(!"malloc"); return; }
     memcpy(text, "key ", 4);
     for (i = 4; i < n; i++) text[i] = 'x';
     memcpy(text + n, " 7\n", 4);
     CHECK(open_text(&r, text, 8, 0, err, sizeof err) == 0);
-    CHECK(stance_tl_next(&r) == 1);
+    CHECK(stance_textline_next(&r) == 1);
     CHECK(r.ntok == 3);
     CHECK(strlen(r.tok[1]) == n - 4);
     STR_EQ(r.tok[2], "7");
-    stance_tl_close(&r);
+    stance_textline_close(&r);
     free(text);
 }
 
@@ -187,12 +187,12 @@ static void test_long_line(void)
 static int num_of(const char *token, unsigned flags, double *v, char *err, size_t errlen)
 {
     char text[128];
-    stance_tl_reader r;
+    stance_textline_reader r;
     int rc;
     snprintf(text, sizeof text, "n %s\n", token);
-    if (open_text(&r, text, 8, flags, err, errlen) != 0 || stance_tl_next(&r) != 1) return -2;
-    rc = stance_tl_num(&r, 1, "X", v);
-    stance_tl_close(&r);
+    if (open_text(&r, text, 8, flags, err, errlen) != 0 || stance_textline_next(&r) != 1) return -2;
+    rc = stance_textline_num(&r, 1, "X", v);
+    stance_textline_close(&r);
     return rc;
 }
 
@@ -254,87 +254,87 @@ static void test_numbers_refused(void)
 static void test_empty_token(void)
 {
     char err[256] = "", empty[1] = "";
-    stance_tl_reader r;
+    stance_textline_reader r;
     double v = 42.0;
     CHECK(open_text(&r, "n 1\n", 8, 0, err, sizeof err) == 0);
-    CHECK(stance_tl_next(&r) == 1);
+    CHECK(stance_textline_next(&r) == 1);
     r.tok[1] = empty;
-    CHECK(stance_tl_num(&r, 1, "X", &v) == -1);
+    CHECK(stance_textline_num(&r, 1, "X", &v) == -1);
     STR_EQ(err, at(1, "n: X: expected a number, got \"\""));
     CHECK(v == 42.0);
-    stance_tl_close(&r);
+    stance_textline_close(&r);
 }
 
 static void test_messages(void)
 {
     char err[256] = "", small[16], expect[16];
-    stance_tl_reader r;
+    stance_textline_reader r;
     CHECK(open_text(&r, "a\nb\n", 8, 0, err, sizeof err) == 0);
-    CHECK(stance_tl_next(&r) == 1);
-    CHECK(stance_tl_next(&r) == 1);
-    CHECK(stance_tl_fail(&r, "%s: %d and %s", "kw", 7, "more") == -1);
+    CHECK(stance_textline_next(&r) == 1);
+    CHECK(stance_textline_next(&r) == 1);
+    CHECK(stance_textline_fail(&r, "%s: %d and %s", "kw", 7, "more") == -1);
     STR_EQ(err, at(2, "kw: 7 and more"));
-    CHECK(stance_tl_fail_at(&r, 1, "first line") == -1);
+    CHECK(stance_textline_fail_at(&r, 1, "first line") == -1);
     STR_EQ(err, at(1, "first line"));
-    CHECK(stance_tl_fail_at(&r, -5, "clamped") == -1);
+    CHECK(stance_textline_fail_at(&r, -5, "clamped") == -1);
     STR_EQ(err, at(1, "clamped"));
     /* a short buffer: the message is cut, NUL-terminated, as snprintf would cut it */
     r.err = small;
     r.errlen = sizeof small;
-    stance_tl_fail(&r, "a long message that does not fit");
+    stance_textline_fail(&r, "a long message that does not fit");
     memcpy(expect, at(2, "a long message that does not fit"), sizeof expect - 1);
     expect[sizeof expect - 1] = '\0';
     STR_EQ(small, expect);
     /* no buffer: nothing written, still -1 */
     r.err = NULL;
-    CHECK(stance_tl_fail(&r, "nowhere") == -1);
+    CHECK(stance_textline_fail(&r, "nowhere") == -1);
     r.err = err;
     r.errlen = 0;
     err[0] = 'Z';
-    CHECK(stance_tl_fail(&r, "nowhere") == -1);
+    CHECK(stance_textline_fail(&r, "nowhere") == -1);
     CHECK(err[0] == 'Z');
-    stance_tl_close(&r);
+    stance_textline_close(&r);
 }
 
 static void test_open(void)
 {
     char missing[700], err[800] = "", expect[800];
-    stance_tl_reader r;
+    stance_textline_reader r;
     snprintf(missing, sizeof missing, "%s/no_such_file.txt", root);
-    CHECK(stance_tl_open(&r, missing, 8, 0, err, sizeof err) == -1);
+    CHECK(stance_textline_open(&r, missing, 8, 0, err, sizeof err) == -1);
     snprintf(expect, sizeof expect, "%s: cannot open: No such file or directory", missing);
     STR_EQ(err, expect);
-    stance_tl_close(&r);                           /* closing a reader that did not open */
+    stance_textline_close(&r);                           /* closing a reader that did not open */
     strcpy(err, "untouched");
-    CHECK(stance_tl_open(&r, missing, 8, STANCE_TL_OPTIONAL, err, sizeof err) == 1);
+    CHECK(stance_textline_open(&r, missing, 8, STANCE_TL_OPTIONAL, err, sizeof err) == 1);
     STR_EQ(err, "untouched");
-    stance_tl_close(&r);
+    stance_textline_close(&r);
     /* STANCE_TL_OPTIONAL excuses only a missing file */
-    CHECK(stance_tl_open(&r, root, 8, STANCE_TL_OPTIONAL, err, sizeof err) == 0);
-    CHECK(stance_tl_next(&r) == -1);               /* a folder: a read error */
+    CHECK(stance_textline_open(&r, root, 8, STANCE_TL_OPTIONAL, err, sizeof err) == 0);
+    CHECK(stance_textline_next(&r) == -1);               /* a folder: a read error */
     snprintf(expect, sizeof expect, "%s:1: read error: Is a directory", root);
     STR_EQ(err, expect);
-    stance_tl_close(&r);
+    stance_textline_close(&r);
 }
 
 static void test_read_line_raw(void)
 {
     static const char text[] = "a # b\n\nx\0y\nend";
     char err[256] = "";
-    stance_tl_reader r;
+    stance_textline_reader r;
     CHECK(open_n(&r, text, sizeof text - 1, 8, 0, err, sizeof err) == 0);
-    CHECK(stance_tl_read_line(&r) == 1);
+    CHECK(stance_textline_read_line(&r) == 1);
     CHECK(r.line == 1 && r.len == 6 && memcmp(r.buf, "a # b\n", 6) == 0);
-    CHECK(stance_tl_read_line(&r) == 1);
+    CHECK(stance_textline_read_line(&r) == 1);
     CHECK(r.line == 2 && r.len == 1 && r.buf[0] == '\n');
-    CHECK(stance_tl_read_line(&r) == 1);
+    CHECK(stance_textline_read_line(&r) == 1);
     CHECK(r.line == 3 && r.len == 4 && memcmp(r.buf, "x\0y\n", 4) == 0);
-    CHECK(stance_tl_read_line(&r) == 1);
+    CHECK(stance_textline_read_line(&r) == 1);
     CHECK(r.line == 4 && r.len == 3 && strcmp(r.buf, "end") == 0);
-    CHECK(stance_tl_read_line(&r) == 0);
+    CHECK(stance_textline_read_line(&r) == 0);
     CHECK(r.line == 4);
     STR_EQ(err, "");                               /* nothing reported */
-    stance_tl_close(&r);
+    stance_textline_close(&r);
 }
 
 int main(void)

@@ -1,5 +1,6 @@
 /* stance — static balance: the activations that hold the posture at rest
  * (include/stance/analysis/balance.h describes the problem and the method). */
+#include "stance/base/error.h"
 #include "stance/analysis/balance.h"
 
 #include <math.h>
@@ -19,15 +20,6 @@
 #define QP_REG        1e-6    /* weight of the all-variables Hessian added to the free-set one */
 #define QP_PINV_CUT   1e-12   /* eigenvalues below this fraction of the largest are dropped */
 #define DF_STEP       1e-6    /* activation step of dF/du */
-
-static void set_err(char *err, size_t errlen, const char *fmt, ...)
-{
-    va_list ap;
-    if (!err || !errlen) return;
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
-}
 
 static double clampd(double x, double lo, double hi)
 {
@@ -233,7 +225,7 @@ static int build_problem(const stance_world *w, const stance_balance_spec *spec,
     const stance_model *m = w->m;
     int i, v;
     P->g = calloc((size_t)(m->nmtu > 0 ? m->nmtu : 1) * (size_t)m->nq, sizeof *P->g);
-    if (!P->g) { set_err(err, errlen, "out of memory"); return -1; }
+    if (!P->g) { stance_err_set(err, errlen, "out of memory"); return -1; }
     at_rest(m, w->q0, d);
     P->nvar = 0;
     for (i = 0; i < m->nmtu; i++) {
@@ -255,7 +247,7 @@ static int build_problem(const stance_world *w, const stance_balance_spec *spec,
     for (v = 0; v < P->nvar; v++) {
         P->rv[v] /= P->wv[v];
         if (P->lo[v] > P->hi[v]) {
-            set_err(err, errlen, "the upper bound %g is below a muscle's minimum activation %g",
+            stance_err_set(err, errlen, "the upper bound %g is below a muscle's minimum activation %g",
                     P->hi[v], P->lo[v]);
             return -1;
         }
@@ -310,16 +302,16 @@ int stance_balance_uff(const stance_world *w, const stance_balance_spec *spec, d
     memset(R, 0, sizeof *R);
     memset(&P, 0, sizeof P);
     memset(uv, 0, sizeof uv);
-    if (!d) { set_err(err, errlen, "out of memory"); return -1; }
+    if (!d) { stance_err_set(err, errlen, "out of memory"); return -1; }
     nrow = R->njoint = stance_joint_dofs(m, R->joint_dof);
     if (nrow > STANCE_BALANCE_MAX_ROW) {
-        set_err(err, errlen, "%d joint coordinates: at most %d", nrow, STANCE_BALANCE_MAX_ROW);
+        stance_err_set(err, errlen, "%d joint coordinates: at most %d", nrow, STANCE_BALANCE_MAX_ROW);
         goto done;
     }
     stance_balance_required(m, w->contact, w->q0, w->floor_y, d, R->tau_req);
     if (build_problem(w, spec, d, &P, err, errlen)) goto done;
     A = malloc((size_t)(nrow > 0 ? nrow : 1) * (size_t)(P.nvar > 0 ? P.nvar : 1) * sizeof *A);
-    if (!A) { set_err(err, errlen, "out of memory"); goto done; }
+    if (!A) { stance_err_set(err, errlen, "out of memory"); goto done; }
     for (k = 0; k < P.nvar; k++) uv[k] = P.lo[k];
     muscle_torques(w, &P, uv, 0, R->joint_dof, R->tau_passive, NULL);
     for (k = 0; k < P.nvar; k++) uv[k] = clampd(P.rv[k], P.lo[k], P.hi[k]);
@@ -343,7 +335,7 @@ int stance_balance_uff(const stance_world *w, const stance_balance_spec *spec, d
             R->qp_iterations += it;
             qp_residual(P.nvar, nrow, A, b, un, res);
             name_residuals(m, nrow, R->joint_dof, res, names, sizeof names);
-            set_err(err, errlen, "no activations in [%g, %g] balance the posture: the muscles "
+            stance_err_set(err, errlen, "no activations in [%g, %g] balance the posture: the muscles "
                     "fall short by (N m) %s", spec->umin, spec->umax, names);
             goto done;
         }
@@ -352,7 +344,7 @@ int stance_balance_uff(const stance_world *w, const stance_balance_spec *spec, d
         R->rounds = round + 1;
     }
     if (status) {
-        set_err(err, errlen, "static balance did not converge in %d rounds (joint torque "
+        stance_err_set(err, errlen, "static balance did not converge in %d rounds (joint torque "
                 "residual %.3g N m)", spec->max_rounds, R->joint_residual);
         goto done;
     }
@@ -409,7 +401,7 @@ int stance_balance_uff_norm(const stance_world *w, const stance_balance_spec *sp
     if (solve_scaled(w, spec, base, 0.0, u, &r, err, errlen)) return -1;
     n = var_sumsq(spec, &r);
     if (target < n) {
-        set_err(err, errlen, "||u||^2 = %g is below the least a balanced pattern needs (%g)",
+        stance_err_set(err, errlen, "||u||^2 = %g is below the least a balanced pattern needs (%g)",
                 target, n);
         return -1;
     }
@@ -417,14 +409,14 @@ int stance_balance_uff_norm(const stance_world *w, const stance_balance_spec *sp
     for (k = 0;; k++) {
         char e[STANCE_ERR_MAX];
         if (solve_scaled(w, spec, base, hi, u, &r, e, sizeof e)) {
-            set_err(err, errlen, "||u||^2 = %g is not reached: at reference scale %g: %s",
+            stance_err_set(err, errlen, "||u||^2 = %g is not reached: at reference scale %g: %s",
                     target, hi, e);
             return -1;
         }
         n = var_sumsq(spec, &r);
         if (n >= target) break;
         if (k == 30) {
-            set_err(err, errlen, "||u||^2 = %g is not reached (%g at reference scale %g)",
+            stance_err_set(err, errlen, "||u||^2 = %g is not reached (%g at reference scale %g)",
                     target, n, hi);
             return -1;
         }

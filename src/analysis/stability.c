@@ -1,4 +1,6 @@
 /* stance — growth rate of the standing equilibrium (include/stance/analysis/stability.h). */
+#include "stance/base/clock.h"
+#include "stance/base/error.h"
 #include "stance/analysis/stability.h"
 #include "stance/sim/stiff.h"
 
@@ -17,15 +19,6 @@
 /* z's absolute tolerance relative to eps: a normal run's 1e-5 against states of
  * order 1e-1..1, i.e. the same relative accuracy */
 #define ATOL_PER_EPS 1e-4
-
-static void set_err(char *err, size_t errlen, const char *fmt, ...)
-{
-    va_list ap;
-    if (!err || !errlen) return;
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
-}
 
 /* ------------------------------------------------------------ the engine */
 
@@ -207,13 +200,6 @@ static double uniform_pm1(uint64_t *s)
     return 2.0 * ((double)(*s >> 11) * (1.0 / 9007199254740992.0)) - 1.0;
 }
 
-static double wall_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 static void setup_integrator(stab_ctx *c, double eps)
 {
     stance_integrator *it = c->r->it;
@@ -301,18 +287,18 @@ int stance_stability_analyze(stance_run *r, const stance_growth_opts *o, unsigne
     const stance_model *m = s->m;
     stance_growth_ops ops = { dev_advance, dev_norm, dev_scale };
     stab_ctx c;
-    double t0 = wall_now(), big = 0.0, window;
+    double t0 = stance_clock_seconds(), big = 0.0, window;
     int k, rc;
     memset(res, 0, sizeof *res);
     if (s->pert.enabled) {
-        set_err(err, errlen, "the stability analysis needs a floor that stands still "
+        stance_err_set(err, errlen, "the stability analysis needs a floor that stands still "
                 "(the equilibrium of the unperturbed stance)");
         return -1;
     }
-    if (alloc_ctx(&c, r)) { set_err(err, errlen, "out of memory"); return -1; }
+    if (alloc_ctx(&c, r)) { stance_err_set(err, errlen, "out of memory"); return -1; }
     take_equilibrium(&c, res);
     if (!(res->residual <= max_residual)) {
-        set_err(err, errlen, "the initial posture is not an equilibrium: |qdd| = %.3g at %s "
+        stance_err_set(err, errlen, "the initial posture is not an equilibrium: |qdd| = %.3g at %s "
                 "(more than %g); a u_ff from `stance uff-static` holds it", res->residual,
                 m->coord_name[m->dof_coord[res->residual_dof]], max_residual);
         free(c.yeq);
@@ -328,7 +314,7 @@ int stance_stability_analyze(stance_run *r, const stance_growth_opts *o, unsigne
     initial_deviation(&c, o->eps, seed);
     rc = stance_growth_rate(&ops, &c, o, &res->g);
     if (rc) {
-        set_err(err, errlen, rc == -1 ? "bad options: eps, segment > 0, duration >= segment "
+        stance_err_set(err, errlen, rc == -1 ? "bad options: eps, segment > 0, duration >= segment "
                 "(at most %d segments), 0 <= transient < duration" :
                 "the deviation could not be integrated (status %d at t = %.4g s)",
                 rc == -1 ? STANCE_GROWTH_MAX_SEG : rc, c.t);
@@ -345,7 +331,7 @@ int stance_stability_analyze(stance_run *r, const stance_growth_opts *o, unsigne
     for (k = 0; k < c.nmeasured && big > 0; k++) res->mode[k] /= big;
     res->steps = r->it->naccept;
     res->evaluations = r->it->nfev;
-    res->wall_s = wall_now() - t0;
+    res->wall_s = stance_clock_seconds() - t0;
     free(c.yeq);
     return 0;
 }

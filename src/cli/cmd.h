@@ -10,19 +10,19 @@
 #define STANCE_EXIT_INPUT 1
 #define STANCE_EXIT_USAGE 2
 
-int cmd_import(int argc, char **argv);   /* src/cli/cmd_import.c */
-int cmd_fk(int argc, char **argv);       /* src/cli/cmd_fk.c */
-int cmd_fd(int argc, char **argv);       /* src/cli/cmd_fd.c */
-int cmd_muscles(int argc, char **argv);  /* src/cli/cmd_muscles.c */
-int cmd_moment_arms(int argc, char **argv); /* src/cli/cmd_muscles.c */
-int cmd_posture(int argc, char **argv);  /* src/cli/cmd_posture.c */
-int cmd_simulate(int argc, char **argv); /* src/cli/cmd_simulate.c */
-int cmd_optimize(int argc, char **argv); /* src/cli/cmd_optimize.c */
-int cmd_uff_candidates(int argc, char **argv); /* src/cli/cmd_uff_candidates.c */
-int cmd_uff_static(int argc, char **argv); /* src/cli/cmd_uff_static.c */
-int cmd_stability(int argc, char **argv); /* src/cli/cmd_stability.c */
-int cmd_evaluate(int argc, char **argv); /* src/cli/cmd_evaluate.c */
-int cmd_reproduce(int argc, char **argv); /* src/cli/cmd_evaluate.c */
-int cmd_cmaes_bench(int argc, char **argv); /* src/cli/cmd_cmaes_bench.c */
+int stance_cmd_import(int argc, char **argv);   /* src/cli/cmd_import.c */
+int stance_cmd_fk(int argc, char **argv);       /* src/cli/cmd_fk.c */
+int stance_cmd_fd(int argc, char **argv);       /* src/cli/cmd_fd.c */
+int stance_cmd_muscles(int argc, char **argv);  /* src/cli/cmd_muscles.c */
+int stance_cmd_moment_arms(int argc, char **argv); /* src/cli/cmd_muscles.c */
+int stance_cmd_posture(int argc, char **argv);  /* src/cli/cmd_posture.c */
+int stance_cmd_simulate(int argc, char **argv); /* src/cli/cmd_simulate.c */
+int stance_cmd_optimize(int argc, char **argv); /* src/cli/cmd_optimize.c */
+int stance_cmd_uff_candidates(int argc, char **argv); /* src/cli/cmd_uff_candidates.c */
+int stance_cmd_uff_static(int argc, char **argv); /* src/cli/cmd_uff_static.c */
+int stance_cmd_stability(int argc, char **argv); /* src/cli/cmd_stability.c */
+int stance_cmd_evaluate(int argc, char **argv); /* src/cli/cmd_evaluate.c */
+int stance_cmd_reproduce(int argc, char **argv); /* src/cli/cmd_evaluate.c */
+int stance_cmd_cmaes_bench(int argc, char **argv); /* src/cli/cmd_cmaes_bench.c */
 
 #endif

@@ -179,7 +179,7 @@ static int bench_run(const bench_options *o, stance_cmaes *es, double *X, double
     return STANCE_EXIT_INPUT;
 }
 
-int cmd_cmaes_bench(int argc, char **argv)
+int stance_cmd_cmaes_bench(int argc, char **argv)
 {
     bench_options b;
     stance_cmaes_opts o;

@@ -34,6 +34,8 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "stance/base/file.h"
+#include "stance/base/consts.h"
 #include "cli/cmd.h"
 #include "stance/control/controller.h"
 #include "stance/evaluate/evaluate.h"
@@ -49,7 +51,6 @@
 #define NGAIN (2 * STANCE_NGROUP)
 #define MAX_UFF 64                  /* u_ff folders in a study                       */
 #define PATH_LEN 4096
-#define DEG (3.14159265358979323846 / 180.0)
 #define NFIG5 7                     /* directions 270 ... 90 of Fig 5               */
 #define K270 9                      /* index of 270° among the 12                    */
 
@@ -1240,7 +1241,7 @@ static void print_table2(FILE *f, const results *R, int beside_paper)
     for (u = 0; u < R->S.nuff; u++) {
         double v[4];
         for (j = 0; j < 4; j++)
-            v[j] = 0.5 * (R->kbic[u][0][j] + R->kbic[u][1][j]) * (j < 3 ? DEG : 1.0);
+            v[j] = 0.5 * (R->kbic[u][0][j] + R->kbic[u][1][j]) * (j < 3 ? STANCE_DEG : 1.0);
         uff_label(R, u, lab, sizeof lab);
         fprintf(f, "%-*s %10s %10s %11s %10s %9s %8s %7s %4d\n", w, lab,
                 num(b[0], 64, "%.3g", v[0]), num(b[1], 64, "%.3g", v[1]), num(b[2], 64, "%.3g", v[2]),
@@ -1272,7 +1273,7 @@ static void write_table2(outdir *od, const results *R)
         fprintf(f, "%s,%.10g", R->S.name[u], R->S.norm2[u]);
         for (j = 0; j < 4; j++) {
             fputc(',', f);
-            csvnum(f, 0.5 * (R->kbic[u][0][j] + R->kbic[u][1][j]) * (j < 3 ? DEG : 1.0));
+            csvnum(f, 0.5 * (R->kbic[u][0][j] + R->kbic[u][1][j]) * (j < 3 ? STANCE_DEG : 1.0));
         }
         fputc(',', f); csvnum(f, R->rel[u]);
         fputc(',', f); csvnum(f, R->mass[u]);
@@ -1281,7 +1282,7 @@ static void write_table2(outdir *od, const results *R)
         for (s = 0; s < 2; s++) {
             for (j = 0; j < 4; j++) {
                 fputc(',', f);
-                csvnum(f, R->kbic[u][s][j] * (j < 3 ? DEG : 1.0));
+                csvnum(f, R->kbic[u][s][j] * (j < 3 ? STANCE_DEG : 1.0));
             }
             fputc(',', f);
             csvnum(f, R->rms[u][s]);
@@ -1790,7 +1791,7 @@ static int print_all(const results *R, int beside_paper)
     return STANCE_EXIT_OK;
 }
 
-int cmd_evaluate(int argc, char **argv)
+int stance_cmd_evaluate(int argc, char **argv)
 {
     options o;
     results *R;
@@ -1813,7 +1814,7 @@ int cmd_evaluate(int argc, char **argv)
     return st;
 }
 
-int cmd_reproduce(int argc, char **argv)
+int stance_cmd_reproduce(int argc, char **argv)
 {
     static const char *const default_exp = "params/experiment/henry1998.txt";
     options o;

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "stance/base/consts.h"
 #include "cli/cmd.h"
 #include "cli/motion.h"
 #include "stance/dynamics/dynamics.h"
@@ -14,7 +15,6 @@
 #include "stance/model/model.h"
 #include "stance/io/storage.h"
 
-static const double DEG = 3.14159265358979323846 / 180.0;
 
 static void usage(FILE *f)
 {
@@ -119,7 +119,7 @@ static int fd_row(const stance_model *m, stance_data *d, const stance_table *st,
     memcpy(d->qd, in->qd0, sizeof in->qd0);
     for (c = 0; c < m->ncoord; c++) {
         int dof = m->coord_dof[c];
-        double s = (st->in_degrees && m->coord_type[c] == STANCE_COORD_ROTATIONAL) ? DEG : 1.0;
+        double s = (st->in_degrees && m->coord_type[c] == STANCE_COORD_ROTATIONAL) ? STANCE_DEG : 1.0;
         if (dof < 0) continue;
         if (in->cval[c] >= 0) d->q[dof] = row[in->cval[c]] * s;
         if (in->cspd[c] >= 0) d->qd[dof] = row[in->cspd[c]] * s;
@@ -143,7 +143,7 @@ static int fd_row(const stance_model *m, stance_data *d, const stance_table *st,
     return 0;
 }
 
-int cmd_fd(int argc, char **argv)
+int stance_cmd_fd(int argc, char **argv)
 {
     const char *pos[2];
     char err[STANCE_ERR_MAX], name[STANCE_NAME_MAX + 32];

@@ -7,13 +7,13 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "stance/base/consts.h"
 #include "cli/cmd.h"
 #include "stance/dynamics/dynamics.h"
 #include "stance/model/model.h"
 #include "stance/io/storage.h"
 #include "cli/motion.h"
 
-static const double DEG = 3.14159265358979323846 / 180.0;
 
 static void usage(FILE *f)
 {
@@ -66,7 +66,7 @@ static int fk_row(const stance_model *m, stance_data *d, double time, const char
         }
         for (i = 0; i < 3; i++) {
             o[1 + 6 * b + i] = p[i] + 0.0;              /* + 0.0: no "-0" */
-            o[1 + 6 * b + 3 + i] = ang[i] / DEG + 0.0;
+            o[1 + 6 * b + 3 + i] = ang[i] / STANCE_DEG + 0.0;
         }
     }
     stance_com(m, d, com, vcom);
@@ -80,7 +80,7 @@ static int fk_row(const stance_model *m, stance_data *d, double time, const char
     return 0;
 }
 
-int cmd_fk(int argc, char **argv)
+int stance_cmd_fk(int argc, char **argv)
 {
     const char *pos[2];
     char err[STANCE_ERR_MAX], who[600], name[STANCE_NAME_MAX + 32];

@@ -50,7 +50,7 @@ static int add_list(char *s, char ***list, int *n, const char *opt)
     }
 }
 
-int cmd_import(int argc, char **argv)
+int stance_cmd_import(int argc, char **argv)
 {
     const char *in = NULL, *out = NULL;
     char **lock = NULL, **keep = NULL, **copies = NULL;

@@ -5,12 +5,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "stance/base/consts.h"
 #include "cli/cmd.h"
 #include "cli/motion.h"
 #include "stance/muscle/muscle.h"
 #include "stance/muscle/path.h"
 
-static const double DEG = 3.14159265358979323846 / 180.0;
 
 static const char *const quantities[] = {
     "length", "fiber_length", "tendon_length", "pennation", "tendon_force",
@@ -87,7 +87,7 @@ static int muscle_value(const stance_model *m, const stance_data *d,
     switch (q) {
     case Q_FIBER_LENGTH: *v = mo.fiber_length; break;
     case Q_TENDON_LENGTH: *v = mo.tendon_length; break;
-    case Q_PENNATION: *v = mo.pennation / DEG; break;
+    case Q_PENNATION: *v = mo.pennation / STANCE_DEG; break;
     case Q_TENDON_FORCE: *v = mo.tendon_force; break;
     case Q_PASSIVE: *v = mo.passive_force; break;
     case Q_ACTIVE: *v = mo.active_force; break;
@@ -200,7 +200,7 @@ static int help_requested(int argc, char **argv)
     return 0;
 }
 
-int cmd_muscles(int argc, char **argv)
+int stance_cmd_muscles(int argc, char **argv)
 {
     const char *pos[2] = { NULL, NULL };
     int npos = 0, i, q = Q_LENGTH;
@@ -255,7 +255,7 @@ int cmd_muscles(int argc, char **argv)
     return run("stance muscles", pos[0], pos[1], q, act, NULL);
 }
 
-int cmd_moment_arms(int argc, char **argv)
+int stance_cmd_moment_arms(int argc, char **argv)
 {
     const char *pos[3] = { NULL, NULL, NULL };
     int npos = 0, i;

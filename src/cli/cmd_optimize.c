@@ -599,7 +599,7 @@ static int run_search(const options *o, stance_opt_config *cfg)
     return STANCE_EXIT_OK;
 }
 
-int cmd_optimize(int argc, char **argv)
+int stance_cmd_optimize(int argc, char **argv)
 {
     options *o = malloc(sizeof *o);
     const char **slot[STANCE_SETUP_NKEY];

@@ -4,16 +4,16 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "stance/base/consts.h"
 #include "cli/cmd.h"
 #include "stance/sim/posture.h"
 
-static const double DEG = 3.14159265358979323846 / 180.0;
 
 static void usage(FILE *f)
 {
     fprintf(f,
-        "usage: stance posture [--model DIR] [--contact DIR] [--hip DEG] [--knee DEG]\n"
-        "                      [--lumbar DEG] [--com-ahead M] [-o FILE]\n\n"
+        "usage: stance posture [--model DIR] [--contact DIR] [--hip STANCE_DEG] [--knee STANCE_DEG]\n"
+        "                      [--lumbar STANCE_DEG] [--com-ahead M] [-o FILE]\n\n"
         "Finds a quiet-standing posture: the chosen hip flexion, knee angle and lumbar\n"
         "extension (both sides); pelvis tilt, ankle and subtalar angles such that both feet\n"
         "are flat and the mass center is COM-AHEAD metres in front of the ankles; then the\n"
@@ -25,7 +25,7 @@ static void usage(FILE *f)
         "exit status: 0 success, 1 bad input or no posture found, 2 usage error\n");
 }
 
-int cmd_posture(int argc, char **argv)
+int stance_cmd_posture(int argc, char **argv)
 {
     const char *model = "params/model/gait2392_70", *contact = "params/contact", *out = NULL;
     stance_posture_spec spec;
@@ -55,9 +55,9 @@ int cmd_posture(int argc, char **argv)
         if (!strcmp(a, "--model")) { model = argv[++i]; continue; }
         if (!strcmp(a, "--contact")) { contact = argv[++i]; continue; }
         if (!strcmp(a, "-o")) { out = argv[++i]; continue; }
-        if (!strcmp(a, "--hip")) { target = &spec.hip_flexion; scale = DEG; }
-        else if (!strcmp(a, "--knee")) { target = &spec.knee_angle; scale = DEG; }
-        else if (!strcmp(a, "--lumbar")) { target = &spec.lumbar_extension; scale = DEG; }
+        if (!strcmp(a, "--hip")) { target = &spec.hip_flexion; scale = STANCE_DEG; }
+        else if (!strcmp(a, "--knee")) { target = &spec.knee_angle; scale = STANCE_DEG; }
+        else if (!strcmp(a, "--lumbar")) { target = &spec.lumbar_extension; scale = STANCE_DEG; }
         else if (!strcmp(a, "--com-ahead")) { target = &spec.com_ahead; }
         if (!target) {
             fprintf(stderr, "stance posture: unknown option '%s'\n", a);
@@ -83,13 +83,13 @@ int cmd_posture(int argc, char **argv)
         goto done;
     }
     snprintf(line[0], sizeof line[0], "source: stance posture --hip %.6g --knee %.6g --lumbar %.6g --com-ahead %.6g (model %s, contact %s)",
-             spec.hip_flexion / DEG, spec.knee_angle / DEG, spec.lumbar_extension / DEG, spec.com_ahead, model, contact);
+             spec.hip_flexion / STANCE_DEG, spec.knee_angle / STANCE_DEG, spec.lumbar_extension / STANCE_DEG, spec.com_ahead, model, contact);
     snprintf(line[1], sizeof line[1], "mass %.4f kg, mass center %.4f m above the floor, %.4f m in front of the ankles",
              rep.mass, rep.com_height, rep.com[0] - rep.ankle_mid[0]);
     snprintf(line[2], sizeof line[2], "floor force at rest %.4f N for a weight of %.4f N, centre of pressure x %.5f m (mass center %.5f m)",
              rep.contact_force, rep.weight, rep.cop_x, rep.com[0]);
     snprintf(line[3], sizeof line[3], "feet pitched %.3f deg (toes up); %d faces in contact, spanning x %.4f .. %.4f m",
-             rep.foot_pitch / DEG, rep.faces_in_contact, rep.support_x[0], rep.support_x[1]);
+             rep.foot_pitch / STANCE_DEG, rep.faces_in_contact, rep.support_x[0], rep.support_x[1]);
     for (i = 0; i < 4; i++) comment[i] = line[i];
     for (i = 0; i < 4; i++) fprintf(stderr, "stance posture: %s\n", line[i]);
     if (out) {

@@ -751,7 +751,7 @@ static int run_recorded(const options *o, const stance_sim *s, recorder *rc, sta
     return 0;
 }
 
-int cmd_simulate(int argc, char **argv)
+int stance_cmd_simulate(int argc, char **argv)
 {
     options o;
     sim_parts p;

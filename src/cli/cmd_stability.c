@@ -183,7 +183,7 @@ static void print_mode(const stance_model *m, const stance_stability *st)
     }
 }
 
-int cmd_stability(int argc, char **argv)
+int stance_cmd_stability(int argc, char **argv)
 {
     options o;
     stance_world *w = NULL;

@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "stance/base/file.h"
 #include "cli/cmd.h"
 #include "stance/search/search.h"
 
@@ -283,7 +284,7 @@ static int grid_run(const options *o, grid *G)
 {
     char err[STANCE_ERR_MAX];
     struct sigaction sa, old_int, old_term;
-    stance_pool *pool;
+    stance_batch *pool;
     progress_ctx pc;
     int rc;
 
@@ -291,7 +292,7 @@ static int grid_run(const options *o, grid *G)
         fprintf(stderr, WHO ": %s\n", err);
         return STANCE_EXIT_INPUT;
     }
-    pool = stance_pool_create(G->sim, (int)o->jobs, err, sizeof err);
+    pool = stance_batch_create(G->sim, (int)o->jobs, err, sizeof err);
     if (!pool) { fprintf(stderr, WHO ": %s\n", err); return STANCE_EXIT_INPUT; }
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;
@@ -306,10 +307,10 @@ static int grid_run(const options *o, grid *G)
                 (int)o->jobs, o->jobs == 1 ? "" : "s");
     pc.f = o->quiet ? NULL : stderr;
     pc.last = 0;
-    rc = stance_pool_run(pool, G->job, G->njob, &stop_signal, on_progress, &pc);
+    rc = stance_batch_run(pool, G->job, G->njob, &stop_signal, on_progress, &pc);
     sigaction(SIGINT, &old_int, NULL);
     sigaction(SIGTERM, &old_term, NULL);
-    stance_pool_free(pool);
+    stance_batch_free(pool);
     if (rc) {
         fprintf(stderr, WHO ": interrupted by signal %d: nothing written\n", (int)stop_signal);
         return 128 + (stop_signal ? (int)stop_signal : SIGINT);
@@ -427,7 +428,7 @@ static int write_selection(const options *o, const grid *G)
     return 0;
 }
 
-int cmd_uff_candidates(int argc, char **argv)
+int stance_cmd_uff_candidates(int argc, char **argv)
 {
     options o;
     grid G;

@@ -74,7 +74,7 @@ static void print_report(const stance_world *w, const stance_balance_report *rep
             symmetric ? rep->dist2 / 2.0 : rep->dist2, rep->at_lower, rep->at_upper);
 }
 
-int cmd_uff_static(int argc, char **argv)
+int stance_cmd_uff_static(int argc, char **argv)
 {
     const char *model = "params/model/gait2392_70", *contact = "params/contact";
     const char *posture = "params/posture/quiet_stance.txt", *limits = NULL;

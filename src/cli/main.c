@@ -11,20 +11,20 @@ typedef struct {
 } command;
 
 static const command commands[] = {
-    { "import", cmd_import, "convert an OpenSim .osim model into a stance model folder" },
-    { "fk",     cmd_fk,     "body positions and orientations along a motion (BodyKinematics pos_global)" },
-    { "fd",     cmd_fd,     "accelerations of the free coordinates for given states and forces" },
-    { "muscles", cmd_muscles, "muscle lengths, fiber lengths, forces... along a motion (MuscleAnalysis)" },
-    { "moment-arms", cmd_moment_arms, "moment arms of every muscle about a coordinate" },
-    { "posture", cmd_posture, "find the initial quiet-standing posture (feet flat, weight carried at rest)" },
-    { "simulate", cmd_simulate, "one perturbed-stance simulation; summary line, OpenSim .sto files with --out" },
-    { "optimize", cmd_optimize, "CMA-ES over the 22 PD gains for one u_ff and direction (parallel, resumable)" },
-    { "uff-candidates", cmd_uff_candidates, "u_ff candidates from zero-delay runs on a (P, D) grid (Eq 7)" },
-    { "uff-static", cmd_uff_static, "u_ff that holds the posture at rest (static optimisation)" },
-    { "stability", cmd_stability, "growth rate of quiet stance under the delayed loop (linear stability)" },
-    { "evaluate", cmd_evaluate, "the paper's measures, Tables 1-2 and Figs 3B, 5, 6 (SVG) from a study folder" },
-    { "reproduce", cmd_reproduce, "evaluate params/study/ and print the tables beside the paper's" },
-    { "cmaes-bench", cmd_cmaes_bench, "run the built-in CMA-ES on a test function (sphere, ellipsoid, rosenbrock)" },
+    { "import", stance_cmd_import, "convert an OpenSim .osim model into a stance model folder" },
+    { "fk",     stance_cmd_fk,     "body positions and orientations along a motion (BodyKinematics pos_global)" },
+    { "fd",     stance_cmd_fd,     "accelerations of the free coordinates for given states and forces" },
+    { "muscles", stance_cmd_muscles, "muscle lengths, fiber lengths, forces... along a motion (MuscleAnalysis)" },
+    { "moment-arms", stance_cmd_moment_arms, "moment arms of every muscle about a coordinate" },
+    { "posture", stance_cmd_posture, "find the initial quiet-standing posture (feet flat, weight carried at rest)" },
+    { "simulate", stance_cmd_simulate, "one perturbed-stance simulation; summary line, OpenSim .sto files with --out" },
+    { "optimize", stance_cmd_optimize, "CMA-ES over the 22 PD gains for one u_ff and direction (parallel, resumable)" },
+    { "uff-candidates", stance_cmd_uff_candidates, "u_ff candidates from zero-delay runs on a (P, D) grid (Eq 7)" },
+    { "uff-static", stance_cmd_uff_static, "u_ff that holds the posture at rest (static optimisation)" },
+    { "stability", stance_cmd_stability, "growth rate of quiet stance under the delayed loop (linear stability)" },
+    { "evaluate", stance_cmd_evaluate, "the paper's measures, Tables 1-2 and Figs 3B, 5, 6 (SVG) from a study folder" },
+    { "reproduce", stance_cmd_reproduce, "evaluate params/study/ and print the tables beside the paper's" },
+    { "cmaes-bench", stance_cmd_cmaes_bench, "run the built-in CMA-ES on a test function (sphere, ellipsoid, rosenbrock)" },
 };
 
 static void usage(FILE *f)

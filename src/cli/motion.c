@@ -1,11 +1,11 @@
 /* stance — poses from OpenSim motion files (src/cli/motion.h). */
+#include "stance/base/consts.h"
 #include "cli/motion.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-static const double DEG = 3.14159265358979323846 / 180.0;
 
 /* column of coordinate `name`: label == name, or a state path ".../name/value" */
 static int coord_column(const stance_table *t, const char *name)
@@ -58,7 +58,7 @@ void stance_motion_pose(const stance_model *m, const stance_table *t, const int 
             continue;
         }
         v = row[col[c]];
-        if (t->in_degrees && m->coord_type[c] == STANCE_COORD_ROTATIONAL) v *= DEG;
+        if (t->in_degrees && m->coord_type[c] == STANCE_COORD_ROTATIONAL) v *= STANCE_DEG;
         d->q[k] = v;
     }
 }

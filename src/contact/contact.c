@@ -38,6 +38,7 @@
  * a node wholly below the floor sends its faces to the kernel without further tests.
  * The faces are stored in tree order, so the culled and the brute-force sums add the
  * same non-zero terms in the same order and agree bit for bit. */
+#include "stance/base/error.h"
 #include "stance/contact/contact.h"
 #include "stance/math/spatial.h"
 #include "stance/io/textline.h"
@@ -54,41 +55,32 @@
 
 /* ------------------------------------------------------------------ messages */
 
-static void set_err(char *err, size_t errlen, const char *fmt, ...)
-{
-    va_list ap;
-    if (!err || errlen == 0) return;
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
-}
-
 /* ------------------------------------------------------------------ line reader */
 
 /* a contact or mesh file: eight tokens a line; paths longer than the buffers the mesh
  * paths are built in are refused */
-static int rd_open(stance_tl_reader *r, const char *path, char *err, size_t errlen)
+static int rd_open(stance_textline_reader *r, const char *path, char *err, size_t errlen)
 {
     if (strlen(path) >= CT_PATHBUF) {
-        set_err(err, errlen, "%.64s...: path too long", path);
+        stance_err_set(err, errlen, "%.64s...: path too long", path);
         return -1;
     }
-    return stance_tl_open(r, path, CT_MAXTOK, STANCE_TL_FINITE_WORD | STANCE_TL_NONFINITE_NOTE,
+    return stance_textline_open(r, path, CT_MAXTOK, STANCE_TL_FINITE_WORD | STANCE_TL_NONFINITE_NOTE,
                           err, errlen);
 }
 
 /* a vertex index: decimal digits only, < limit */
-static int tok_index(stance_tl_reader *r, int i, int limit, int *v)
+static int tok_index(stance_textline_reader *r, int i, int limit, int *v)
 {
     const char *s = r->tok[i];
     size_t n = strlen(s), k;
     long x = 0;
     if (n == 0 || n > 9 || strspn(s, "0123456789") != n)
-        return stance_tl_fail(r, "%s: expected a vertex index (0, 1, 2, ...), got \"%s\"",
+        return stance_textline_fail(r, "%s: expected a vertex index (0, 1, 2, ...), got \"%s\"",
                               r->tok[0], s);
     for (k = 0; k < n; k++) x = 10 * x + (s[k] - '0');
     if (x >= limit)
-        return stance_tl_fail(r, "%s: vertex index %ld out of range (%d vertices listed "
+        return stance_textline_fail(r, "%s: vertex index %ld out of range (%d vertices listed "
                               "above this line)", r->tok[0], x, limit);
     *v = (int)x;
     return 0;
@@ -109,10 +101,10 @@ static const char *name_problem(const char *s)
     return NULL;
 }
 
-static int tok_name(stance_tl_reader *r, int i, char out[STANCE_NAME_MAX])
+static int tok_name(stance_textline_reader *r, int i, char out[STANCE_NAME_MAX])
 {
     const char *why = name_problem(r->tok[i]);
-    if (why) return stance_tl_fail(r, "%s: name \"%s\" %s", r->tok[0], r->tok[i], why);
+    if (why) return stance_textline_fail(r, "%s: name \"%s\" %s", r->tok[0], r->tok[i], why);
     memcpy(out, r->tok[i], strlen(r->tok[i]) + 1);
     return 0;
 }
@@ -134,7 +126,7 @@ static void tri_cross(const double a[3], const double b[3], const double c[3], d
 {
     double e1[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
     double e2[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
-    v3_cross(e1, e2, n);
+    stm_v3_cross(e1, e2, n);
 }
 
 static double dist2(const double a[3], const double b[3])
@@ -150,7 +142,7 @@ static const char *face_problem(const stance_mesh *m, int f)
     double n[3], scale, n2;
     if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) return "repeats a vertex (zero area)";
     tri_cross(m->vert[t[0]], m->vert[t[1]], m->vert[t[2]], n);
-    n2 = v3_dot(n, n);
+    n2 = stm_v3_dot(n, n);
     scale = dist2(m->vert[t[0]], m->vert[t[1]]) + dist2(m->vert[t[1]], m->vert[t[2]])
             + dist2(m->vert[t[2]], m->vert[t[0]]);
     /* |2 A|^2 against the squared edge lengths: zero for collinear vertices up to rounding */
@@ -217,20 +209,20 @@ int stance_mesh_finalize(stance_mesh *m, char *err, size_t errlen)
     int f, v, j;
     const char *why;
     if ((why = name_problem(m->name)) != NULL) {
-        set_err(err, errlen, "mesh name \"%s\" %s", m->name, why);
+        stance_err_set(err, errlen, "mesh name \"%s\" %s", m->name, why);
         return -1;
     }
     if ((why = name_problem(m->body)) != NULL) {
-        set_err(err, errlen, "mesh %s: body name \"%s\" %s", m->name, m->body, why);
+        stance_err_set(err, errlen, "mesh %s: body name \"%s\" %s", m->name, m->body, why);
         return -1;
     }
     if (m->nvert < 3 || m->nvert > STANCE_MESH_MAX_VERT) {
-        set_err(err, errlen, "mesh %s: %d vertices (expected 3 to %d)", m->name, m->nvert,
+        stance_err_set(err, errlen, "mesh %s: %d vertices (expected 3 to %d)", m->name, m->nvert,
                 STANCE_MESH_MAX_VERT);
         return -1;
     }
     if (m->nface < 1 || m->nface > STANCE_MESH_MAX_FACE) {
-        set_err(err, errlen, "mesh %s: %d faces (expected 1 to %d)", m->name, m->nface,
+        stance_err_set(err, errlen, "mesh %s: %d faces (expected 1 to %d)", m->name, m->nface,
                 STANCE_MESH_MAX_FACE);
         return -1;
     }
@@ -239,7 +231,7 @@ int stance_mesh_finalize(stance_mesh *m, char *err, size_t errlen)
         double e = 0.0;
         for (j = 0; j < 3; j++) {
             if (!isfinite(m->vert[v][j])) {
-                set_err(err, errlen, "mesh %s: vertex %d is not finite", m->name, v);
+                stance_err_set(err, errlen, "mesh %s: vertex %d is not finite", m->name, v);
                 return -1;
             }
             e += fabs(m->vert[v][j]);
@@ -252,16 +244,16 @@ int stance_mesh_finalize(stance_mesh *m, char *err, size_t errlen)
         double n[3];
         for (j = 0; j < 3; j++)
             if (t[j] < 0 || t[j] >= m->nvert) {
-                set_err(err, errlen, "mesh %s: face %d: vertex index %d out of range (%d vertices)",
+                stance_err_set(err, errlen, "mesh %s: face %d: vertex index %d out of range (%d vertices)",
                         m->name, f, t[j], m->nvert);
                 return -1;
             }
         if ((why = face_problem(m, f)) != NULL) {
-            set_err(err, errlen, "mesh %s: face %d %s", m->name, f, why);
+            stance_err_set(err, errlen, "mesh %s: face %d %s", m->name, f, why);
             return -1;
         }
         tri_cross(m->vert[t[0]], m->vert[t[1]], m->vert[t[2]], n);
-        m->face_area[f] = 0.5 * sqrt(v3_dot(n, n));
+        m->face_area[f] = 0.5 * sqrt(stm_v3_dot(n, n));
         for (j = 0; j < 3; j++)
             m->face_cen[f][j] = (m->vert[t[0]][j] + m->vert[t[1]][j] + m->vert[t[2]][j]) / 3.0;
         m->area_total += m->face_area[f];
@@ -282,11 +274,11 @@ int stance_mesh_mirror(const stance_mesh *src, const char *name, const char *bod
 {
     int v, f;
     if (strlen(name) >= STANCE_NAME_MAX || strlen(body) >= STANCE_NAME_MAX) {
-        set_err(err, errlen, "mirror of %s: name too long (47 bytes max)", src->name);
+        stance_err_set(err, errlen, "mirror of %s: name too long (47 bytes max)", src->name);
         return -1;
     }
     if (dst == src) {
-        set_err(err, errlen, "mirror of %s: source and destination are the same", src->name);
+        stance_err_set(err, errlen, "mirror of %s: source and destination are the same", src->name);
         return -1;
     }
     memset(dst->name, 0, sizeof dst->name);
@@ -320,7 +312,7 @@ int stance_mesh_mirror(const stance_mesh *src, const char *name, const char *bod
 
 /* parse one mesh file into m (raw fields); *mirror_of gets the file of a `mirror` line
  * ("" if none). Returns 0 or -1. */
-static int mesh_parse(stance_tl_reader *r, stance_mesh *m, char *mirror_of, size_t mlen,
+static int mesh_parse(stance_textline_reader *r, stance_mesh *m, char *mirror_of, size_t mlen,
                       int *mirror_line)
 {
     static const char *const xyz[3] = { "X", "Y", "Z" };
@@ -333,79 +325,79 @@ static int mesh_parse(stance_tl_reader *r, stance_mesh *m, char *mirror_of, size
     m->nface = 0;
     m->mirrored = 0;
     m->name[0] = m->body[0] = '\0';
-    while ((rc = stance_tl_next(r)) == 1) {
+    while ((rc = stance_textline_next(r)) == 1) {
         const char *kw = r->tok[0];
         if (strcmp(kw, "name") == 0) {
-            if (stance_tl_arity(r, 1, "NAME")) return -1;
-            if (line_name) return stance_tl_fail(r, "name: duplicate (first given at line %d)", line_name);
+            if (stance_textline_arity(r, 1, "NAME")) return -1;
+            if (line_name) return stance_textline_fail(r, "name: duplicate (first given at line %d)", line_name);
             if (tok_name(r, 1, m->name)) return -1;
             line_name = r->line;
         } else if (strcmp(kw, "body") == 0) {
-            if (stance_tl_arity(r, 1, "BODY")) return -1;
-            if (line_body) return stance_tl_fail(r, "body: duplicate (first given at line %d)", line_body);
+            if (stance_textline_arity(r, 1, "BODY")) return -1;
+            if (line_body) return stance_textline_fail(r, "body: duplicate (first given at line %d)", line_body);
             if (tok_name(r, 1, m->body)) return -1;
             line_body = r->line;
         } else if (strcmp(kw, "placement") == 0) {
-            if (stance_tl_arity(r, 6, "X Y Z OX OY OZ")) return -1;
+            if (stance_textline_arity(r, 6, "X Y Z OX OY OZ")) return -1;
             if (line_place)
-                return stance_tl_fail(r, "placement: duplicate (first given at line %d)",
+                return stance_textline_fail(r, "placement: duplicate (first given at line %d)",
                                       line_place);
             if (line_mirror)
-                return stance_tl_fail(r, "placement: not allowed with mirror (line %d): the placement is mirrored from that file", line_mirror);
+                return stance_textline_fail(r, "placement: not allowed with mirror (line %d): the placement is mirrored from that file", line_mirror);
             if (m->nvert > 0)
-                return stance_tl_fail(r, "placement: must come before the vertex lines");
+                return stance_textline_fail(r, "placement: must come before the vertex lines");
             for (j = 0; j < 6; j++)
-                if (stance_tl_num(r, 1 + j, place_what[j], place + j)) return -1;
+                if (stance_textline_num(r, 1 + j, place_what[j], place + j)) return -1;
             stance_rot_xyz(place + 3, Rp);   /* X-Y-Z body-fixed, as joint frames */
             line_place = r->line;
         } else if (strcmp(kw, "mirror") == 0) {
-            if (stance_tl_arity(r, 1, "FILE")) return -1;
-            if (line_mirror) return stance_tl_fail(r, "mirror: duplicate (first given at line %d)", line_mirror);
+            if (stance_textline_arity(r, 1, "FILE")) return -1;
+            if (line_mirror) return stance_textline_fail(r, "mirror: duplicate (first given at line %d)", line_mirror);
             if (line_place || line_first)
-                return stance_tl_fail(r, "mirror: a mirrored mesh has no placement, vertex or face lines of its own");
-            if (strlen(r->tok[1]) >= mlen) return stance_tl_fail(r, "mirror: file name too long");
+                return stance_textline_fail(r, "mirror: a mirrored mesh has no placement, vertex or face lines of its own");
+            if (strlen(r->tok[1]) >= mlen) return stance_textline_fail(r, "mirror: file name too long");
             memcpy(mirror_of, r->tok[1], strlen(r->tok[1]) + 1);
             line_mirror = r->line;
         } else if (strcmp(kw, "vertex") == 0) {
             double x[3], y[3];
-            if (stance_tl_arity(r, 3, "X Y Z")) return -1;
+            if (stance_textline_arity(r, 3, "X Y Z")) return -1;
             if (line_mirror)
-                return stance_tl_fail(r, "vertex: not allowed with mirror (line %d)", line_mirror);
-            if (!line_place) return stance_tl_fail(r, "vertex: expected a placement line before the vertices");
+                return stance_textline_fail(r, "vertex: not allowed with mirror (line %d)", line_mirror);
+            if (!line_place) return stance_textline_fail(r, "vertex: expected a placement line before the vertices");
             if (m->nface > 0)
-                return stance_tl_fail(r, "vertex: vertices must all come before the faces");
+                return stance_textline_fail(r, "vertex: vertices must all come before the faces");
             if (m->nvert >= STANCE_MESH_MAX_VERT)
-                return stance_tl_fail(r, "vertex: too many vertices (%d max)",
+                return stance_textline_fail(r, "vertex: too many vertices (%d max)",
                                       STANCE_MESH_MAX_VERT);
             for (j = 0; j < 3; j++)
-                if (stance_tl_num(r, 1 + j, xyz[j], x + j)) return -1;
-            m3_mulv(Rp, x, y);
+                if (stance_textline_num(r, 1 + j, xyz[j], x + j)) return -1;
+            stm_m3_mulv(Rp, x, y);
             for (j = 0; j < 3; j++) m->vert[m->nvert][j] = y[j] + place[j];
             m->nvert++;
             if (!line_first) line_first = r->line;
         } else if (strcmp(kw, "face") == 0) {
             const char *why;
-            if (stance_tl_arity(r, 3, "I J K")) return -1;
-            if (line_mirror) return stance_tl_fail(r, "face: not allowed with mirror (line %d)", line_mirror);
+            if (stance_textline_arity(r, 3, "I J K")) return -1;
+            if (line_mirror) return stance_textline_fail(r, "face: not allowed with mirror (line %d)", line_mirror);
             if (m->nface >= STANCE_MESH_MAX_FACE)
-                return stance_tl_fail(r, "face: too many faces (%d max)", STANCE_MESH_MAX_FACE);
+                return stance_textline_fail(r, "face: too many faces (%d max)", STANCE_MESH_MAX_FACE);
             for (j = 0; j < 3; j++)
                 if (tok_index(r, 1 + j, m->nvert, &m->face_vert[m->nface][j])) return -1;
             if ((why = face_problem(m, m->nface)) != NULL)
-                return stance_tl_fail(r, "face: %s", why);
+                return stance_textline_fail(r, "face: %s", why);
             m->nface++;
             if (!line_first) line_first = r->line;
         } else {
-            return stance_tl_fail(r, "unknown keyword \"%s\" (expected name, body, placement, mirror, vertex or face)", kw);
+            return stance_textline_fail(r, "unknown keyword \"%s\" (expected name, body, placement, mirror, vertex or face)", kw);
         }
     }
     if (rc < 0) return -1;
-    if (!line_name) return stance_tl_fail(r, "end of file: expected a name line");
-    if (!line_body) return stance_tl_fail(r, "end of file: expected a body line");
+    if (!line_name) return stance_textline_fail(r, "end of file: expected a name line");
+    if (!line_body) return stance_textline_fail(r, "end of file: expected a body line");
     if (!line_mirror) {
-        if (!line_place) return stance_tl_fail(r, "end of file: expected a placement line");
-        if (m->nvert < 3) return stance_tl_fail(r, "end of file: expected at least 3 vertex lines, got %d", m->nvert);
-        if (m->nface < 1) return stance_tl_fail(r, "end of file: expected at least 1 face line");
+        if (!line_place) return stance_textline_fail(r, "end of file: expected a placement line");
+        if (m->nvert < 3) return stance_textline_fail(r, "end of file: expected at least 3 vertex lines, got %d", m->nvert);
+        if (m->nface < 1) return stance_textline_fail(r, "end of file: expected at least 1 face line");
     }
     *mirror_line = line_mirror;
     for (j = 0; j < 3; j++) {
@@ -417,7 +409,7 @@ static int mesh_parse(stance_tl_reader *r, stance_mesh *m, char *mirror_of, size
 
 int stance_mesh_load(const char *path, stance_mesh *m, char *err, size_t errlen)
 {
-    stance_tl_reader r;
+    stance_textline_reader r;
     char mirror_of[CT_PATHBUF], other[CT_PATHBUF];
     stance_mesh *src;
     int rc, mline = 0;
@@ -428,26 +420,26 @@ int stance_mesh_load(const char *path, stance_mesh *m, char *err, size_t errlen)
         if (rc) {   /* prefix the file name */
             char tmp[STANCE_ERR_MAX];
             snprintf(tmp, sizeof tmp, "%s", err ? err : "");
-            set_err(err, errlen, "%s: %s", path, tmp);
+            stance_err_set(err, errlen, "%s: %s", path, tmp);
         }
-        stance_tl_close(&r);
+        stance_textline_close(&r);
         return rc;
     }
-    if (rc) { stance_tl_close(&r); return -1; }
+    if (rc) { stance_textline_close(&r); return -1; }
     /* a mirror: load the other file (which must not itself be a mirror) */
     if (sibling_path(other, sizeof other, path, mirror_of)) {
-        rc = stance_tl_fail_at(&r, mline, "mirror: path too long");
-        stance_tl_close(&r);
+        rc = stance_textline_fail_at(&r, mline, "mirror: path too long");
+        stance_textline_close(&r);
         return rc;
     }
     src = malloc(sizeof *src);
     if (!src) {
-        set_err(err, errlen, "%s: out of memory", path);
-        stance_tl_close(&r);
+        stance_err_set(err, errlen, "%s: out of memory", path);
+        stance_textline_close(&r);
         return -1;
     }
     {
-        stance_tl_reader r2;
+        stance_textline_reader r2;
         char name[STANCE_NAME_MAX], body[STANCE_NAME_MAX], mm[CT_PATHBUF], inner[STANCE_ERR_MAX];
         int mline2 = 0;
         memcpy(name, m->name, sizeof name);
@@ -457,15 +449,15 @@ int stance_mesh_load(const char *path, stance_mesh *m, char *err, size_t errlen)
         if (rc == 0) {
             rc = mesh_parse(&r2, src, mm, sizeof mm, &mline2);
             if (rc == 0 && mm[0] != '\0')
-                rc = stance_tl_fail_at(&r2, r2.line, "is itself a mirror (chains are not allowed)");
+                rc = stance_textline_fail_at(&r2, r2.line, "is itself a mirror (chains are not allowed)");
             if (rc == 0) rc = stance_mesh_finalize(src, inner, sizeof inner);
             if (rc == 0) rc = stance_mesh_mirror(src, name, body, m, inner, sizeof inner);
-            stance_tl_close(&r2);
+            stance_textline_close(&r2);
         }
-        if (rc) stance_tl_fail_at(&r, mline, "mirror %s: %s", mirror_of, inner);
+        if (rc) stance_textline_fail_at(&r, mline, "mirror %s: %s", mirror_of, inner);
     }
     free(src);
-    stance_tl_close(&r);
+    stance_textline_close(&r);
     return rc;
 }
 
@@ -479,12 +471,12 @@ int stance_contact_params_check(const stance_contact_params *p, char *err, size_
                                        "dynamic_friction", "viscous_friction", "transition_velocity" };
     int i;
     for (i = 0; i < 6; i++) {
-        if (!isfinite(v[i])) { set_err(err, errlen, "%s is not finite", nm[i]); return -1; }
-        if (v[i] < 0.0) { set_err(err, errlen, "%s must be >= 0, got %g", nm[i], v[i]); return -1; }
+        if (!isfinite(v[i])) { stance_err_set(err, errlen, "%s is not finite", nm[i]); return -1; }
+        if (v[i] < 0.0) { stance_err_set(err, errlen, "%s must be >= 0, got %g", nm[i], v[i]); return -1; }
     }
-    if (!(p->stiffness > 0.0)) { set_err(err, errlen, "stiffness must be > 0"); return -1; }
+    if (!(p->stiffness > 0.0)) { stance_err_set(err, errlen, "stiffness must be > 0"); return -1; }
     if (!(p->transition_velocity > 0.0)) {
-        set_err(err, errlen, "transition_velocity must be > 0");
+        stance_err_set(err, errlen, "transition_velocity must be > 0");
         return -1;
     }
     return 0;
@@ -495,53 +487,53 @@ stance_contact *stance_contact_load(const char *dir, char *err, size_t errlen)
     static const char *const nm[6] = { "stiffness", "dissipation", "static_friction",
                                        "dynamic_friction", "viscous_friction", "transition_velocity" };
     static const char *const what[6] = { "K", "C", "MU_S", "MU_D", "MU_V", "V" };
-    stance_tl_reader r;
+    stance_textline_reader r;
     char path[CT_PATHBUF], mfile[STANCE_CONTACT_MAX_MESH][CT_PATHBUF];
     int mline[STANCE_CONTACT_MAX_MESH], seen[6] = { 0, 0, 0, 0, 0, 0 }, rc, i, nmesh = 0;
     double val[6] = { 0, 0, 0, 0, 0, 0 };
     stance_contact *c;
     size_t n = strlen(dir);
     int k = snprintf(path, sizeof path, "%s%scontact.txt", dir, (n > 0 && dir[n - 1] == '/') ? "" : "/");
-    if (k < 0 || (size_t)k >= sizeof path) { set_err(err, errlen, "%s: path too long", dir); return NULL; }
+    if (k < 0 || (size_t)k >= sizeof path) { stance_err_set(err, errlen, "%s: path too long", dir); return NULL; }
     if (rd_open(&r, path, err, errlen)) return NULL;
-    while ((rc = stance_tl_next(&r)) == 1) {
+    while ((rc = stance_textline_next(&r)) == 1) {
         const char *kw = r.tok[0];
         for (i = 0; i < 6; i++)
             if (strcmp(kw, nm[i]) == 0) break;
         if (i < 6) {
-            if (stance_tl_arity(&r, 1, what[i])) goto fail;
-            if (seen[i]) { stance_tl_fail(&r, "%s: duplicate (first given at line %d)", kw, seen[i]); goto fail; }
-            if (stance_tl_num(&r, 1, what[i], val + i)) goto fail;
+            if (stance_textline_arity(&r, 1, what[i])) goto fail;
+            if (seen[i]) { stance_textline_fail(&r, "%s: duplicate (first given at line %d)", kw, seen[i]); goto fail; }
+            if (stance_textline_num(&r, 1, what[i], val + i)) goto fail;
             if (val[i] < 0.0 || ((i == 0 || i == 5) && !(val[i] > 0.0))) {
-                stance_tl_fail(&r, "%s: expected a value %s 0, got %s", kw, (i == 0 || i == 5) ? ">" : ">=", r.tok[1]);
+                stance_textline_fail(&r, "%s: expected a value %s 0, got %s", kw, (i == 0 || i == 5) ? ">" : ">=", r.tok[1]);
                 goto fail;
             }
             seen[i] = r.line;
         } else if (strcmp(kw, "mesh") == 0) {
-            if (stance_tl_arity(&r, 1, "FILE")) goto fail;
+            if (stance_textline_arity(&r, 1, "FILE")) goto fail;
             if (nmesh >= STANCE_CONTACT_MAX_MESH) {
-                stance_tl_fail(&r, "mesh: too many meshes (%d max)", STANCE_CONTACT_MAX_MESH);
+                stance_textline_fail(&r, "mesh: too many meshes (%d max)", STANCE_CONTACT_MAX_MESH);
                 goto fail;
             }
             if (sibling_path(mfile[nmesh], CT_PATHBUF, path, r.tok[1])) {
-                stance_tl_fail(&r, "mesh: path too long");
+                stance_textline_fail(&r, "mesh: path too long");
                 goto fail;
             }
             mline[nmesh++] = r.line;
         } else {
-            stance_tl_fail(&r, "unknown keyword \"%s\" (expected stiffness, dissipation, static_friction, dynamic_friction, viscous_friction, transition_velocity or mesh)", kw);
+            stance_textline_fail(&r, "unknown keyword \"%s\" (expected stiffness, dissipation, static_friction, dynamic_friction, viscous_friction, transition_velocity or mesh)", kw);
             goto fail;
         }
     }
     if (rc < 0) goto fail;
     for (i = 0; i < 6; i++)
-        if (!seen[i]) { stance_tl_fail(&r, "end of file: expected a %s line", nm[i]); goto fail; }
+        if (!seen[i]) { stance_textline_fail(&r, "end of file: expected a %s line", nm[i]); goto fail; }
     if (nmesh == 0) {
-        stance_tl_fail(&r, "end of file: expected at least one mesh line");
+        stance_textline_fail(&r, "end of file: expected at least one mesh line");
         goto fail;
     }
     c = malloc(sizeof *c);
-    if (!c) { set_err(err, errlen, "%s: out of memory", path); goto fail; }
+    if (!c) { stance_err_set(err, errlen, "%s: out of memory", path); goto fail; }
     c->par.stiffness = val[0];
     c->par.dissipation = val[1];
     c->par.static_friction = val[2];
@@ -554,22 +546,22 @@ stance_contact *stance_contact_load(const char *dir, char *err, size_t errlen)
         if (stance_mesh_load(mfile[i], &c->mesh[i], err, errlen)) {
             char tmp[STANCE_ERR_MAX];
             snprintf(tmp, sizeof tmp, "%s", err ? err : "");
-            stance_tl_fail_at(&r, mline[i], "mesh: %s", tmp);
+            stance_textline_fail_at(&r, mline[i], "mesh: %s", tmp);
             free(c);
             goto fail;
         }
         for (j = 0; j < i; j++)
             if (strcmp(c->mesh[j].name, c->mesh[i].name) == 0) {
-                stance_tl_fail_at(&r, mline[i], "mesh: duplicate mesh name \"%s\" "
+                stance_textline_fail_at(&r, mline[i], "mesh: duplicate mesh name \"%s\" "
                                   "(also at line %d)", c->mesh[i].name, mline[j]);
                 free(c);
                 goto fail;
             }
     }
-    stance_tl_close(&r);
+    stance_textline_close(&r);
     return c;
 fail:
-    stance_tl_close(&r);
+    stance_textline_close(&r);
     return NULL;
 }
 
@@ -644,10 +636,10 @@ static void face_deriv(const ct_call *c, double kA, double d, double a, double v
         dF[1] = df;
         dF[0] = phi[0] * df + kA * d * a * (Dphi[0] * Jv[j] + Dphi[1] * Jv[12 + j]);
         dF[2] = phi[1] * df + kA * d * a * (Dphi[2] * Jv[j] + Dphi[3] * Jv[12 + j]);
-        v3_cross(q, dF, m2);
+        stm_v3_cross(q, dF, m2);
         if (Dq) {
             dq[0] = Dq[j]; dq[1] = Dq[6 + j]; dq[2] = Dq[12 + j];
-            v3_cross(dq, Fv, m1);
+            stm_v3_cross(dq, Fv, m1);
         } else {
             m1[0] = m1[1] = m1[2] = 0.0;
         }
@@ -677,7 +669,7 @@ static void face_force(ct_call *c, const double cb[3], double A)
     u[0] = r[0];
     u[1] = c->h - p[1];
     u[2] = r[2];
-    v3_cross(w, u, wu);
+    stm_v3_cross(w, u, wu);
     vrel[0] = c->vp[0] - (c->v[0] + wu[0]);
     vrel[1] = c->vp[1] - (c->v[1] + wu[1]);
     vrel[2] = c->vp[2] - (c->v[2] + wu[2]);
@@ -702,7 +694,7 @@ static void face_force(ct_call *c, const double cb[3], double A)
     c->F[0] += Fv[0];
     c->F[1] += Fv[1];
     c->F[2] += Fv[2];
-    v3_cross(u, Fv, m);
+    stm_v3_cross(u, Fv, m);
     c->M[0] += m[0];
     c->M[1] += m[1];
     c->M[2] += m[2];
@@ -811,7 +803,7 @@ static void run(const stance_mesh *mesh, const stance_contact_params *par,
     {
         /* moment about the ground origin: M_p + p × F */
         double pf[3];
-        v3_cross(b->p, c.F, pf);
+        stm_v3_cross(b->p, c.F, pf);
         wrench[0] = c.M[0] + pf[0];
         wrench[1] = c.M[1] + pf[1];
         wrench[2] = c.M[2] + pf[2];
@@ -866,8 +858,8 @@ int stance_contact_apply(const stance_model *m, const stance_contact *c,
         int b = body[i];
         memcpy(bs.R, d->xmat[b], sizeof bs.R);
         memcpy(bs.p, d->xpos[b], sizeof bs.p);
-        m3_mulv(d->xmat[b], d->v[b], bs.w);
-        m3_mulv(d->xmat[b], d->v[b] + 3, bs.v);
+        stm_m3_mulv(d->xmat[b], d->v[b], bs.w);
+        stm_m3_mulv(d->xmat[b], d->v[b] + 3, bs.v);
         stance_contact_wrench(&c->mesh[i], &c->par, &bs, pl, wr, &s1);
         for (k = 0; k < 6; k++) d->fext[b][k] += wr[k];
         if (!isfinite(wr[0]) || !isfinite(wr[4])) d->warning |= STANCE_WARN_NONFINITE;

@@ -1,6 +1,7 @@
 /* stance — the neural controller (include/stance/control/controller.h): the grouping rule,
  * the groups / controller / u_ff file readers (format in params/README.md,
  * "Controller"), Eqs 1–3 and muscle mirroring. */
+#include "stance/base/error.h"
 #include "stance/control/controller.h"
 
 #include <math.h>
@@ -26,15 +27,6 @@ int stance_group_index(const char *name)
     return -1;
 }
 
-static void set_err(char *err, size_t errlen, const char *fmt, ...)
-{
-    va_list ap;
-    if (!err || errlen == 0) return;
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
-}
-
 /* ------------------------------------------------------------ line reader */
 
 #define CT_PATHBUF 1024
@@ -42,39 +34,39 @@ static void set_err(char *err, size_t errlen, const char *fmt, ...)
 
 /* a controller, groups or u_ff file: eight tokens a line; paths longer than the buffers
  * the files named inside are joined in are refused */
-static int ct_open(stance_tl_reader *r, const char *path, char *err, size_t errlen)
+static int ct_open(stance_textline_reader *r, const char *path, char *err, size_t errlen)
 {
     if (strlen(path) >= CT_PATHBUF) {
-        set_err(err, errlen, "%s: path too long", path);
+        stance_err_set(err, errlen, "%s: path too long", path);
         return -1;
     }
-    return stance_tl_open(r, path, CT_MAXTOK, STANCE_TL_FINITE_WORD, err, errlen);
+    return stance_textline_open(r, path, CT_MAXTOK, STANCE_TL_FINITE_WORD, err, errlen);
 }
 
 /* a number in [lo, hi] */
-static int ct_num_in(stance_tl_reader *r, int i, const char *what, double lo, double hi, double *v)
+static int ct_num_in(stance_textline_reader *r, int i, const char *what, double lo, double hi, double *v)
 {
-    if (stance_tl_num(r, i, what, v)) return -1;
+    if (stance_textline_num(r, i, what, v)) return -1;
     if (*v < lo || *v > hi) {
         if (hi == HUGE_VAL)
-            return stance_tl_fail(r, "%s: %s: expected a value >= %g, got %s", r->tok[0], what, lo,
+            return stance_textline_fail(r, "%s: %s: expected a value >= %g, got %s", r->tok[0], what, lo,
                                   r->tok[i]);
-        return stance_tl_fail(r, "%s: %s: expected a value in [%g, %g], got %s", r->tok[0], what,
+        return stance_textline_fail(r, "%s: %s: expected a value in [%g, %g], got %s", r->tok[0], what,
                               lo, hi, r->tok[i]);
     }
     return 0;
 }
 
 /* names: at most STANCE_NAME_MAX - 1 bytes of letters, digits, _ . - */
-static int ct_name(stance_tl_reader *r, int i, const char *what)
+static int ct_name(stance_textline_reader *r, int i, const char *what)
 {
     const char *s = r->tok[i];
     size_t n = strlen(s);
     if (n >= STANCE_NAME_MAX)
-        return stance_tl_fail(r, "%s: %s \"%s\" is longer than %d bytes", r->tok[0], what, s,
+        return stance_textline_fail(r, "%s: %s \"%s\" is longer than %d bytes", r->tok[0], what, s,
                               STANCE_NAME_MAX - 1);
     if (strspn(s, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_.-") != n)
-        return stance_tl_fail(r, "%s: %s \"%s\" has a character other than letters, digits, _ . -",
+        return stance_textline_fail(r, "%s: %s \"%s\" has a character other than letters, digits, _ . -",
                               r->tok[0], what, s);
     return 0;
 }
@@ -121,29 +113,29 @@ typedef struct {
 int stance_groups_load(const char *path, const stance_model *m, int *group,
                        char *err, size_t errlen)
 {
-    stance_tl_reader r;
+    stance_textline_reader r;
     int given[STANCE_MAX_MTU];     /* line that gave each muscle its group; 0 = none */
     int i, rc;
     if (ct_open(&r, path, err, errlen)) return -1;
     memset(given, 0, sizeof given);
-    while ((rc = stance_tl_next(&r)) == 1) {
+    while ((rc = stance_textline_next(&r)) == 1) {
         int idx[2], n, k, g;
         if (strcmp(r.tok[0], "muscle") != 0) {
-            stance_tl_fail(&r, "unknown keyword \"%s\" (expected muscle NAME GROUP)", r.tok[0]);
+            stance_textline_fail(&r, "unknown keyword \"%s\" (expected muscle NAME GROUP)", r.tok[0]);
             goto fail;
         }
-        if (stance_tl_arity(&r, 2, "NAME GROUP") || ct_name(&r, 1, "muscle")
+        if (stance_textline_arity(&r, 2, "NAME GROUP") || ct_name(&r, 1, "muscle")
             || ct_name(&r, 2, "group"))
             goto fail;
         n = resolve_muscle(m, r.tok[1], idx);
         if (n == 0) {
-            stance_tl_fail(&r, "muscle: unknown muscle \"%s\" (expected a muscle of model %s, or a "
+            stance_textline_fail(&r, "muscle: unknown muscle \"%s\" (expected a muscle of model %s, or a "
                            "type NAME with NAME_r/NAME_l in it)", r.tok[1], m->name);
             goto fail;
         }
         g = stance_group_index(r.tok[2]);
         if (g < 0) {
-            stance_tl_fail(&r, "muscle: unknown group \"%s\" (expected one of lumbar_extensor, "
+            stance_textline_fail(&r, "muscle: unknown group \"%s\" (expected one of lumbar_extensor, "
                            "lumbar_flexor, hip_extensor, hip_flexor, knee_extensor, knee_flexor, "
                            "ankle_extensor, ankle_flexor, subtalar_evertor, subtalar_invertor, "
                            "biarticular)", r.tok[2]);
@@ -151,7 +143,7 @@ int stance_groups_load(const char *path, const stance_model *m, int *group,
         }
         for (k = 0; k < n; k++) {
             if (given[idx[k]]) {
-                stance_tl_fail(&r, "muscle: %s already has a group (line %d)", m->mtu_name[idx[k]],
+                stance_textline_fail(&r, "muscle: %s already has a group (line %d)", m->mtu_name[idx[k]],
                                given[idx[k]]);
                 goto fail;
             }
@@ -162,14 +154,14 @@ int stance_groups_load(const char *path, const stance_model *m, int *group,
     if (rc < 0) goto fail;
     for (i = 0; i < m->nmtu; i++)
         if (!given[i]) {
-            stance_tl_fail(&r, "end of file: no group for muscle %s (expected muscle NAME GROUP)",
+            stance_textline_fail(&r, "end of file: no group for muscle %s (expected muscle NAME GROUP)",
                            m->mtu_name[i]);
             goto fail;
         }
-    stance_tl_close(&r);
+    stance_textline_close(&r);
     return 0;
 fail:
-    stance_tl_close(&r);
+    stance_textline_close(&r);
     return -1;
 }
 
@@ -185,20 +177,20 @@ typedef struct {
 
 /* a `uff NAME VALUE` or `uff_all VALUE` line of file number fid; 1 if the line was
  * one of these (0 = another keyword), -1 on error */
-static int uff_line(stance_tl_reader *r, const stance_model *m, uff_set *s, int fid)
+static int uff_line(stance_textline_reader *r, const stance_model *m, uff_set *s, int fid)
 {
     int idx[STANCE_MAX_MTU], n, k;
     double v;
     if (strcmp(r->tok[0], "uff") == 0) {
-        if (stance_tl_arity(r, 2, "NAME VALUE") || ct_name(r, 1, "muscle")
+        if (stance_textline_arity(r, 2, "NAME VALUE") || ct_name(r, 1, "muscle")
             || ct_num_in(r, 2, "VALUE", 0.0, 1.0, &v))
             return -1;
         n = resolve_muscle(m, r->tok[1], idx);
         if (n == 0)
-            return stance_tl_fail(r, "uff: unknown muscle \"%s\" (expected a muscle of model %s, "
+            return stance_textline_fail(r, "uff: unknown muscle \"%s\" (expected a muscle of model %s, "
                                   "or a type NAME with NAME_r/NAME_l in it)", r->tok[1], m->name);
     } else if (strcmp(r->tok[0], "uff_all") == 0) {
-        if (stance_tl_arity(r, 1, "VALUE") || ct_num_in(r, 1, "VALUE", 0.0, 1.0, &v)) return -1;
+        if (stance_textline_arity(r, 1, "VALUE") || ct_num_in(r, 1, "VALUE", 0.0, 1.0, &v)) return -1;
         for (k = 0; k < m->nmtu; k++) idx[k] = k;
         n = m->nmtu;
     } else {
@@ -207,7 +199,7 @@ static int uff_line(stance_tl_reader *r, const stance_model *m, uff_set *s, int 
     for (k = 0; k < n; k++) {
         ct_origin *o = &s->from[idx[k]];
         if (o->file >= 0)
-            return stance_tl_fail(r, "%s: muscle %s already has a u_ff (%s:%d)", r->tok[0],
+            return stance_textline_fail(r, "%s: muscle %s already has a u_ff (%s:%d)", r->tok[0],
                                   m->mtu_name[idx[k]], s->path[o->file], o->line);
         o->file = fid;
         o->line = r->line;
@@ -224,12 +216,12 @@ static void uff_set_init(uff_set *s)
 }
 
 /* every muscle has a u_ff; else an error at the reader's current (last) line */
-static int uff_complete(stance_tl_reader *r, const stance_model *m, const uff_set *s)
+static int uff_complete(stance_textline_reader *r, const stance_model *m, const uff_set *s)
 {
     int i;
     for (i = 0; i < m->nmtu; i++)
         if (s->from[i].file < 0)
-            return stance_tl_fail(r, "end of file: no u_ff for muscle %s (expected uff NAME VALUE, "
+            return stance_textline_fail(r, "end of file: no u_ff for muscle %s (expected uff NAME VALUE, "
                                   "or uff_all VALUE)", m->mtu_name[i]);
     return 0;
 }
@@ -238,25 +230,25 @@ static int uff_complete(stance_tl_reader *r, const stance_model *m, const uff_se
 static int uff_file_read(const char *path, const stance_model *m, uff_set *s, int fid,
                          int complete, char *err, size_t errlen)
 {
-    stance_tl_reader r;
+    stance_textline_reader r;
     int rc;
     if (ct_open(&r, path, err, errlen)) return -1;
     memcpy(s->path[fid], path, strlen(path) + 1);
-    while ((rc = stance_tl_next(&r)) == 1) {
+    while ((rc = stance_textline_next(&r)) == 1) {
         int k = uff_line(&r, m, s, fid);
         if (k < 0) goto fail;
         if (k == 0) {
-            stance_tl_fail(&r, "unknown keyword \"%s\" (a u_ff file has only uff NAME VALUE and "
+            stance_textline_fail(&r, "unknown keyword \"%s\" (a u_ff file has only uff NAME VALUE and "
                            "uff_all VALUE lines)", r.tok[0]);
             goto fail;
         }
     }
     if (rc < 0) goto fail;
     if (complete && uff_complete(&r, m, s)) goto fail;
-    stance_tl_close(&r);
+    stance_textline_close(&r);
     return 0;
 fail:
-    stance_tl_close(&r);
+    stance_textline_close(&r);
     return -1;
 }
 
@@ -265,7 +257,7 @@ int stance_uff_load(const char *path, const stance_model *m, double *uff,
 {
     uff_set *s = calloc(1, sizeof *s);
     int rc;
-    if (!s) { set_err(err, errlen, "%s: out of memory", path); return -1; }
+    if (!s) { stance_err_set(err, errlen, "%s: out of memory", path); return -1; }
     uff_set_init(s);
     rc = uff_file_read(path, m, s, 0, 1, err, errlen);
     if (rc == 0) memcpy(uff, s->uff, (size_t)m->nmtu * sizeof *uff);
@@ -284,19 +276,19 @@ void stance_controller_vmax(const stance_model *m, double *vmax)
 int stance_controller_load(const char *path, const stance_model *m, stance_controller *c,
                            char *err, size_t errlen)
 {
-    stance_tl_reader r;
+    stance_textline_reader r;
     uff_set *s = calloc(1, sizeof *s);
     int gain_line[STANCE_NGROUP];
     int groups_line = 0, fb_line = 0, trans_line = 0, uff_file_line = 0;
     int g, rc;
-    if (!s) { set_err(err, errlen, "%s: out of memory", path); return -1; }
+    if (!s) { stance_err_set(err, errlen, "%s: out of memory", path); return -1; }
     if (ct_open(&r, path, err, errlen)) { free(s); return -1; }
     uff_set_init(s);
     memcpy(s->path[0], path, strlen(path) + 1);
     memset(c, 0, sizeof *c);
     memset(gain_line, 0, sizeof gain_line);
     c->nmtu = m->nmtu;
-    while ((rc = stance_tl_next(&r)) == 1) {
+    while ((rc = stance_textline_next(&r)) == 1) {
         const char *kw = r.tok[0];
         int k = uff_line(&r, m, s, 0);
         if (k < 0) goto fail;
@@ -305,11 +297,11 @@ int stance_controller_load(const char *path, const stance_model *m, stance_contr
             char sub[CT_PATHBUF];
             int is_groups = kw[0] == 'g';
             int *seen = is_groups ? &groups_line : &uff_file_line;
-            if (stance_tl_arity(&r, 1, "PATH")) goto fail;
-            if (*seen) { stance_tl_fail(&r, "%s: given twice (line %d)", kw, *seen); goto fail; }
+            if (stance_textline_arity(&r, 1, "PATH")) goto fail;
+            if (*seen) { stance_textline_fail(&r, "%s: given twice (line %d)", kw, *seen); goto fail; }
             *seen = r.line;
             if (ct_relpath(sub, sizeof sub, r.path, r.tok[1])) {
-                stance_tl_fail(&r, "%s: path too long", kw);
+                stance_textline_fail(&r, "%s: path too long", kw);
                 goto fail;
             }
             if (is_groups) {
@@ -319,17 +311,17 @@ int stance_controller_load(const char *path, const stance_model *m, stance_contr
             }
         } else if (strcmp(kw, "gain") == 0) {
             double kp, kd;
-            if (stance_tl_arity(&r, 3, "GROUP KP KD") || ct_name(&r, 1, "group")) goto fail;
+            if (stance_textline_arity(&r, 3, "GROUP KP KD") || ct_name(&r, 1, "group")) goto fail;
             g = stance_group_index(r.tok[1]);
             if (g < 0) {
-                stance_tl_fail(&r, "gain: unknown group \"%s\" (expected one of lumbar_extensor, "
+                stance_textline_fail(&r, "gain: unknown group \"%s\" (expected one of lumbar_extensor, "
                                "lumbar_flexor, hip_extensor, hip_flexor, knee_extensor, "
                                "knee_flexor, ankle_extensor, ankle_flexor, subtalar_evertor, "
                                "subtalar_invertor, biarticular)", r.tok[1]);
                 goto fail;
             }
             if (gain_line[g]) {
-                stance_tl_fail(&r, "gain: group %s given twice (line %d)", r.tok[1], gain_line[g]);
+                stance_textline_fail(&r, "gain: group %s given twice (line %d)", r.tok[1], gain_line[g]);
                 goto fail;
             }
             if (ct_num_in(&r, 2, "KP", 0.0, HUGE_VAL, &kp)
@@ -342,40 +334,40 @@ int stance_controller_load(const char *path, const stance_model *m, stance_contr
             int is_fb = strcmp(kw, "delay_feedback") == 0;
             int *seen = is_fb ? &fb_line : &trans_line;
             double v;
-            if (stance_tl_arity(&r, 1, "SECONDS")) goto fail;
-            if (*seen) { stance_tl_fail(&r, "%s: given twice (line %d)", kw, *seen); goto fail; }
+            if (stance_textline_arity(&r, 1, "SECONDS")) goto fail;
+            if (*seen) { stance_textline_fail(&r, "%s: given twice (line %d)", kw, *seen); goto fail; }
             if (ct_num_in(&r, 1, "SECONDS", 0.0, HUGE_VAL, &v)) goto fail;
             *seen = r.line;
             if (is_fb) c->tau_fb = v; else c->tau_trans = v;
         } else {
-            stance_tl_fail(&r, "unknown keyword \"%s\" (expected groups, gain, delay_feedback, "
+            stance_textline_fail(&r, "unknown keyword \"%s\" (expected groups, gain, delay_feedback, "
                            "delay_transmission, uff, uff_all or uff_file)", kw);
             goto fail;
         }
     }
     if (rc < 0) goto fail;
     /* everything required, reported at the last line */
-    if (!groups_line) { stance_tl_fail(&r, "end of file: no groups PATH line"); goto fail; }
+    if (!groups_line) { stance_textline_fail(&r, "end of file: no groups PATH line"); goto fail; }
     for (g = 0; g < STANCE_NGROUP; g++)
         if (!gain_line[g]) {
-            stance_tl_fail(&r, "end of file: no gains for group %s (expected gain %s KP KD)",
+            stance_textline_fail(&r, "end of file: no gains for group %s (expected gain %s KP KD)",
                            stance_group_name[g], stance_group_name[g]);
             goto fail;
         }
-    if (!fb_line) { stance_tl_fail(&r, "end of file: no delay_feedback SECONDS line"); goto fail; }
+    if (!fb_line) { stance_textline_fail(&r, "end of file: no delay_feedback SECONDS line"); goto fail; }
     if (!trans_line) {
-        stance_tl_fail(&r, "end of file: no delay_transmission SECONDS line");
+        stance_textline_fail(&r, "end of file: no delay_transmission SECONDS line");
         goto fail;
     }
     if (uff_complete(&r, m, s)) goto fail;
     memcpy(c->uff, s->uff, sizeof c->uff);
     stance_controller_vmax(m, c->vmax);
-    stance_tl_close(&r);
+    stance_textline_close(&r);
     free(s);
     return 0;
 fail:
 fail_quiet:
-    stance_tl_close(&r);
+    stance_textline_close(&r);
     free(s);
     return -1;
 }
@@ -466,18 +458,18 @@ int stance_groups_from_rule(const stance_model *m, const double *q, int *group,
             else snprintf(name, sizeof name, "%s_%c", rule_coord_stem[k], sidec[s]);
             c = stance_coord_index(m, name);
             if (c < 0) {
-                set_err(err, errlen, "grouping rule: model %s has no coordinate %s", m->name, name);
+                stance_err_set(err, errlen, "grouping rule: model %s has no coordinate %s", m->name, name);
                 return -1;
             }
             if (m->coord_dof[c] < 0) {
-                set_err(err, errlen, "grouping rule: coordinate %s is locked (its moment arms "
+                stance_err_set(err, errlen, "grouping rule: coordinate %s is locked (its moment arms "
                         "decide groups: unlock it)", name);
                 return -1;
             }
             coord[s][k] = c;
         }
     d = calloc(1, sizeof *d);
-    if (!d) { set_err(err, errlen, "grouping rule: out of memory"); return -1; }
+    if (!d) { stance_err_set(err, errlen, "grouping rule: out of memory"); return -1; }
     stance_data_init(m, d);
     if (q) memcpy(d->q, q, (size_t)m->nq * sizeof *q);
     stance_kinematics(m, d);
@@ -505,7 +497,7 @@ int stance_groups_from_rule(const stance_model *m, const double *q, int *group,
             }
         }
         if (nlev == 0) {
-            set_err(err, errlen, "grouping rule: muscle %s crosses none of the lumbar, hip, "
+            stance_err_set(err, errlen, "grouping rule: muscle %s crosses none of the lumbar, hip, "
                     "knee, ankle/subtalar joints", m->mtu_name[i]);
             free(d);
             return -1;
@@ -537,7 +529,7 @@ int stance_groups_from_rule(const stance_model *m, const double *q, int *group,
         if (dec >= 0) {
             double a = b.arm[dec];
             if (!(a > 0.0 || a < 0.0)) {
-                set_err(err, errlen, "grouping rule: muscle %s: moment arm about %s is %g "
+                stance_err_set(err, errlen, "grouping rule: muscle %s: moment arm about %s is %g "
                         "at the pose: its group is undecided", m->mtu_name[i],
                         m->coord_name[dec == RC_LUMBAR ? coord[0][dec] : coord[side][dec]], a);
                 free(d);

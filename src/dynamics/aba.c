@@ -65,8 +65,8 @@ int stance_aba_current(const stance_model *m, stance_data *d)
             if (m->body_welded_leaf[k] && m->body_parent[k] == b)
                 for (i = 0; i < 6; i++) fx[i] += d->fext[k][i];
         memcpy(d->IA[b], m->body_spI_comp[b], sizeof d->IA[b]);
-        sp_mulv(d->IA[b], d->v[b], Iv);
-        sp_crossf(d->v[b], Iv, d->pA[b]);
+        stm_sp_mulv(d->IA[b], d->v[b], Iv);
+        stm_sp_crossf(d->v[b], Iv, d->pA[b]);
         stance_fext_body(d->xmat[b], d->xpos[b], fx, fb);
         for (i = 0; i < 6; i++) d->pA[b][i] -= fb[i];
         if (d->has_Iadd) {
@@ -76,8 +76,8 @@ int stance_aba_current(const stance_model *m, stance_data *d)
             for (k = b + 1; k < m->nbody; k++)
                 if (m->body_welded_leaf[k] && m->body_parent[k] == b) {
                     double up[6];
-                    sp_inertia_to_parent(d->Xup_E[k], d->Xup_r[k], d->Iadd[k], d->IA[b]);
-                    sp_xform_force_inv(d->Xup_E[k], d->Xup_r[k], d->fadd[k], up);
+                    stm_sp_inertia_to_parent(d->Xup_E[k], d->Xup_r[k], d->Iadd[k], d->IA[b]);
+                    stm_sp_xform_force_inv(d->Xup_E[k], d->Xup_r[k], d->fadd[k], up);
                     for (i = 0; i < 6; i++) d->pA[b][i] -= up[i];
                 }
         }
@@ -89,11 +89,11 @@ int stance_aba_current(const stance_model *m, stance_data *d)
         double *IA = d->IA[b], *pA = d->pA[b], Ia[36], pa[6], D[36];
         if (m->body_welded_leaf[b]) continue;
         for (j = 0; j < nd; j++) {
-            sp_mulv(IA, d->S[a + j], d->U[a + j]);
-            d->uu[a + j] = d->tau[a + j] - sp_dot(d->S[a + j], pA);
+            stm_sp_mulv(IA, d->S[a + j], d->U[a + j]);
+            d->uu[a + j] = d->tau[a + j] - stm_sp_dot(d->S[a + j], pA);
         }
         for (j = 0; j < nd; j++)
-            for (k = 0; k < nd; k++) D[nd * j + k] = sp_dot(d->S[a + j], d->U[a + k]);
+            for (k = 0; k < nd; k++) D[nd * j + k] = stm_sp_dot(d->S[a + j], d->U[a + k]);
         if (nd > 0 && spd_inverse(nd, D, d->Dinv[b]) != 0) {
             singular = 1;
             memset(d->Dinv[b], 0, sizeof d->Dinv[b]);
@@ -117,16 +117,16 @@ int stance_aba_current(const stance_model *m, stance_data *d)
                 for (k = 0; k < nd; k++) s += d->Dinv[b][nd * j + k] * d->uu[a + k];
                 Dinvu[j] = s;
             }
-            sp_mulv(Ia, d->c[b], Iac);
+            stm_sp_mulv(Ia, d->c[b], Iac);
             for (i = 0; i < 6; i++) {
                 pa[i] = pA[i] + Iac[i];
                 for (j = 0; j < nd; j++) pa[i] += d->U[a + j][i] * Dinvu[j];
             }
         }
-        sp_inertia_to_parent(d->Xup_E[b], d->Xup_r[b], Ia, d->IA[par]);
+        stm_sp_inertia_to_parent(d->Xup_E[b], d->Xup_r[b], Ia, d->IA[par]);
         {
             double up[6];
-            sp_xform_force_inv(d->Xup_E[b], d->Xup_r[b], pa, up);
+            stm_sp_xform_force_inv(d->Xup_E[b], d->Xup_r[b], pa, up);
             for (i = 0; i < 6; i++) d->pA[par][i] += up[i];
         }
     }
@@ -137,9 +137,9 @@ int stance_aba_current(const stance_model *m, stance_data *d)
     for (b = 1; b < m->nbody; b++) {
         int a = m->jnt_dofadr[b], nd = m->jnt_ndof[b], par = m->body_parent[b];
         double ap[6], r[6];
-        sp_xform_motion(d->Xup_E[b], d->Xup_r[b], d->a[par], ap);
+        stm_sp_xform_motion(d->Xup_E[b], d->Xup_r[b], d->a[par], ap);
         for (i = 0; i < 6; i++) ap[i] += d->c[b][i];
-        for (j = 0; j < nd; j++) r[j] = d->uu[a + j] - sp_dot(d->U[a + j], ap);
+        for (j = 0; j < nd; j++) r[j] = d->uu[a + j] - stm_sp_dot(d->U[a + j], ap);
         for (j = 0; j < nd; j++) {
             double s = 0.0;
             for (k = 0; k < nd; k++) s += d->Dinv[b][nd * j + k] * r[k];

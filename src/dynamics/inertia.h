@@ -23,7 +23,7 @@ static inline void stance_fext_body(const double xmat[9], const double xpos[3],
     int i, j;
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++) E[3 * i + j] = xmat[3 * j + i];
-    sp_xform_force(E, xpos, fext, fb);
+    stm_sp_xform_force(E, xpos, fext, fb);
 }
 
 #endif

@@ -30,7 +30,7 @@ void stance_kinematics(const stance_model *m, stance_data *d)
         d->coord_qd[c] = k >= 0 ? d->qd[k] : 0.0;
         if (!isfinite(d->coord_q[c]) || !isfinite(d->coord_qd[c])) d->warning |= STANCE_WARN_NONFINITE;
     }
-    m3_identity(d->xmat[0]);
+    stm_m3_identity(d->xmat[0]);
     memset(d->xpos[0], 0, sizeof d->xpos[0]);
     memset(d->v[0], 0, sizeof d->v[0]);
     memset(d->c[0], 0, sizeof d->c[0]);
@@ -43,15 +43,15 @@ void stance_kinematics(const stance_model *m, stance_data *d)
             for (j = 0; j < 3; j++) d->Xup_E[b][3 * i + j] = R[3 * j + i];
         memcpy(d->Xup_r[b], p, sizeof p);
         /* pose in ground */
-        m3_mul(d->xmat[par], R, d->xmat[b]);
-        m3_mulv(d->xmat[par], p, t);
+        stm_m3_mul(d->xmat[par], R, d->xmat[b]);
+        stm_m3_mulv(d->xmat[par], p, t);
         for (i = 0; i < 3; i++) d->xpos[b][i] = d->xpos[par][i] + t[i];
         /* velocity: v = X v_parent + S qd; velocity-dependent acceleration c = cJ + v × vJ */
         for (j = 0; j < nd; j++)
             for (i = 0; i < 6; i++) vJ[i] += d->S[a + j][i] * d->qd[a + j];
-        sp_xform_motion(d->Xup_E[b], d->Xup_r[b], d->v[par], vp);
+        stm_sp_xform_motion(d->Xup_E[b], d->Xup_r[b], d->v[par], vp);
         for (i = 0; i < 6; i++) d->v[b][i] = vp[i] + vJ[i];
-        sp_crossm(d->v[b], vJ, cr);
+        stm_sp_crossm(d->v[b], vJ, cr);
         for (i = 0; i < 6; i++) d->c[b][i] = d->cJ[b][i] + cr[i];
     }
 }
@@ -61,7 +61,7 @@ void stance_point_pos(const stance_model *m, const stance_data *d, int b,
 {
     double t[3];
     (void)m;
-    m3_mulv(d->xmat[b], p_body, t);
+    stm_m3_mulv(d->xmat[b], p_body, t);
     pos[0] = d->xpos[b][0] + t[0];
     pos[1] = d->xpos[b][1] + t[1];
     pos[2] = d->xpos[b][2] + t[2];
@@ -73,9 +73,9 @@ void stance_point_vel(const stance_model *m, const stance_data *d, int b,
     /* body coords: v_p = v_o + ω × p, then to ground */
     double t[3];
     (void)m;
-    v3_cross(d->v[b], p_body, t);
+    stm_v3_cross(d->v[b], p_body, t);
     t[0] += d->v[b][3]; t[1] += d->v[b][4]; t[2] += d->v[b][5];
-    m3_mulv(d->xmat[b], t, vel);
+    stm_m3_mulv(d->xmat[b], t, vel);
 }
 
 void stance_body_com_pos(const stance_model *m, const stance_data *d, int b, double pos[3])
@@ -106,12 +106,12 @@ void stance_point_force_gen(const stance_model *m, const stance_data *d, int b,
     /* spatial force in body coords, then up the tree: gen_k += S_k^T f, f_parent = X^T f */
     double fs[6], up[6];
     int k, j;
-    m3_tmulv(d->xmat[b], f, fs + 3);
-    v3_cross(p_body, fs + 3, fs);
+    stm_m3_tmulv(d->xmat[b], f, fs + 3);
+    stm_v3_cross(p_body, fs + 3, fs);
     for (k = b; k > 0; k = m->body_parent[k]) {
         int a = m->jnt_dofadr[k];
-        for (j = 0; j < m->jnt_ndof[k]; j++) gen[a + j] += sp_dot(d->S[a + j], fs);
-        sp_xform_force_inv(d->Xup_E[k], d->Xup_r[k], fs, up);
+        for (j = 0; j < m->jnt_ndof[k]; j++) gen[a + j] += stm_sp_dot(d->S[a + j], fs);
+        stm_sp_xform_force_inv(d->Xup_E[k], d->Xup_r[k], fs, up);
         memcpy(fs, up, sizeof fs);
     }
 }

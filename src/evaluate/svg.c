@@ -4,10 +4,10 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "stance/base/consts.h"
 #include "stance/sim/perturb.h"
 #include "stance/evaluate/svg.h"
 
-#define PI 3.14159265358979323846
 #define NDIR 12
 
 /* eleven distinguishable colours, one per controller group */
@@ -222,7 +222,7 @@ static void radar_points(FILE *f, double cx, double cy, double R, const double *
 {
     int k;
     for (k = 0; k < NDIR; k++) {
-        double th = k * (PI / 6.0), r = v[k];
+        double th = k * (STANCE_PI / 6.0), r = v[k];
         if (r < 0) r = 0;
         if (r > 1) r = 1;
         fprintf(f, "%s%.2f,%.2f", k ? " " : "", cx + R * r * cos(th), cy - R * r * sin(th));
@@ -279,12 +279,12 @@ int stance_svg_fig6(FILE *f, int nrow, const char *const *row_label, int ncol,
                 fprintf(f, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"%.2f\" fill=\"none\" stroke=\"#bbbbbb\" "
                            "stroke-width=\"0.6\"/>\n", cx, cy, R * k / 4.0);
             for (k = 0; k < NDIR; k++) {
-                double th = k * (PI / 6.0);
+                double th = k * (STANCE_PI / 6.0);
                 fprintf(f, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" stroke=\"#cccccc\" "
                            "stroke-width=\"0.5\"/>\n", cx, cy, cx + R * cos(th), cy - R * sin(th));
             }
             for (k = 0; k < NDIR; k += 3) {
-                double th = k * (PI / 6.0);
+                double th = k * (STANCE_PI / 6.0);
                 snprintf(buf, sizeof buf, "%d\xc2\xb0", 30 * k);
                 text_at(f, cx + (R + 11) * cos(th), cy - (R + 11) * sin(th) + 3, "middle", 9, NULL, buf);
             }

@@ -5,6 +5,7 @@
  * (display geometry, documentation, empty sets, analysis-only sets) or an error that
  * names the element and its line: nothing that changes the dynamics is dropped
  * silently. */
+#include "stance/base/error.h"
 #include "stance/model/limit.h"
 #include "stance/import/osim.h"
 
@@ -37,13 +38,8 @@ typedef struct {
 static int fail(ctx *x, const stance_xml_node *n, const char *fmt, ...)
 {
     va_list ap;
-    size_t k;
-    if (!x->err || x->errlen == 0) return -1;
-    if (n) snprintf(x->err, x->errlen, "%s:%d: ", x->file, n->line);
-    else snprintf(x->err, x->errlen, "%s: ", x->file);
-    k = strlen(x->err);
     va_start(ap, fmt);
-    vsnprintf(x->err + k, x->errlen - k, fmt, ap);
+    stance_err_vat(x->err, x->errlen, x->file, n ? n->line : 0, fmt, ap);
     va_end(ap);
     return -1;
 }

@@ -8,6 +8,7 @@
  *   (blank lines)
  *   labels            separated by tabs if the line has a tab, else by spaces
  *   rows              numbers separated by tabs and/or spaces; blank lines skipped */
+#include "stance/base/error.h"
 #include "stance/io/storage.h"
 
 #include <errno.h>
@@ -15,15 +16,6 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
-
-static void set_err(char *err, size_t errlen, const char *fmt, ...)
-{
-    va_list ap;
-    if (!err || errlen == 0) return;
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
-}
 
 /* Read the whole file; returns a NUL-terminated heap buffer (length in *len) or NULL
  * with errno set. */
@@ -168,7 +160,7 @@ static int parse_labels(stance_table *t, char *line, const char *path, long line
         }
         for (i = 0; i < t->ncol; i++)
             if (!strcmp(t->label[i], start)) {
-                set_err(err, errlen, "%s:%ld: duplicate column label '%s' (columns %d and %d)",
+                stance_err_set(err, errlen, "%s:%ld: duplicate column label '%s' (columns %d and %d)",
                         path, lineno, start, i + 1, t->ncol + 1);
                 return -1;
             }
@@ -187,7 +179,7 @@ static int parse_labels(stance_table *t, char *line, const char *path, long line
     }
     return 0;
 oom:
-    set_err(err, errlen, "%s:%ld: out of memory", path, lineno);
+    stance_err_set(err, errlen, "%s:%ld: out of memory", path, lineno);
     return -1;
 }
 
@@ -213,7 +205,7 @@ static int read_sto_header(sto_reader *r, stance_table *t, char *err, size_t err
 {
     char *line = sto_next(r), *name;
     if (!line) {
-        set_err(err, errlen, "%s:1: empty file: expected a name line, a header ended by "
+        stance_err_set(err, errlen, "%s:1: empty file: expected a name line, a header ended by "
                 "'endheader', column labels and rows", r->path);
         return -1;
     }
@@ -227,13 +219,13 @@ static int read_sto_header(sto_reader *r, stance_table *t, char *err, size_t err
             if (ieq(val, "yes")) t->in_degrees = 1;
             else if (ieq(val, "no")) t->in_degrees = 0;
             else {
-                set_err(err, errlen, "%s:%ld: inDegrees: expected yes or no, got '%s'",
+                stance_err_set(err, errlen, "%s:%ld: inDegrees: expected yes or no, got '%s'",
                         r->path, r->lineno, val);
                 return -1;
             }
         }
     }
-    set_err(err, errlen, "%s:%ld: expected a line 'endheader' ending the header, "
+    stance_err_set(err, errlen, "%s:%ld: expected a line 'endheader' ending the header, "
             "reached the end of the file", r->path, r->lineno);
     return -1;
 }
@@ -244,7 +236,7 @@ static int read_sto_labels(sto_reader *r, stance_table *t, char *err, size_t err
     for (;;) {
         char *line = sto_next(r);
         if (!line) {
-            set_err(err, errlen, "%s:%ld: expected a line of column labels after "
+            stance_err_set(err, errlen, "%s:%ld: expected a line of column labels after "
                     "'endheader', reached the end of the file", r->path, r->lineno);
             return -1;
         }
@@ -277,7 +269,7 @@ static int parse_sto_row(const sto_reader *r, stance_table *t, char *p, long lab
         while (is_blank((unsigned char)*p)) p++;
         if (*p == '\0') break;
         if (k >= t->ncol) {
-            set_err(err, errlen, "%s:%ld: expected %d numbers (one per label of line "
+            stance_err_set(err, errlen, "%s:%ld: expected %d numbers (one per label of line "
                     "%ld), got %d", r->path, r->lineno, t->ncol, label_line, k + count_words(p));
             return -1;
         }
@@ -288,12 +280,12 @@ static int parse_sto_row(const sto_reader *r, stance_table *t, char *p, long lab
         errno = 0;
         v = strtod(tok, &endp);
         if (endp == tok || *endp != '\0') {
-            set_err(err, errlen, "%s:%ld: column %d (%s): expected a number, got '%s'",
+            stance_err_set(err, errlen, "%s:%ld: column %d (%s): expected a number, got '%s'",
                     r->path, r->lineno, k + 1, t->label[k], tok);
             return -1;
         }
         if (!isfinite(v)) {
-            set_err(err, errlen, "%s:%ld: column %d (%s): expected a finite number, "
+            stance_err_set(err, errlen, "%s:%ld: column %d (%s): expected a finite number, "
                     "got '%s'", r->path, r->lineno, k + 1, t->label[k], tok);
             return -1;
         }
@@ -301,12 +293,12 @@ static int parse_sto_row(const sto_reader *r, stance_table *t, char *p, long lab
         *p = save;
     }
     if (k != t->ncol) {
-        set_err(err, errlen, "%s:%ld: expected %d numbers (one per label of line %ld), "
+        stance_err_set(err, errlen, "%s:%ld: expected %d numbers (one per label of line %ld), "
                 "got %d", r->path, r->lineno, t->ncol, label_line, k);
         return -1;
     }
     if (t->nrow > 0 && row[0] < row[-t->ncol]) {
-        set_err(err, errlen, "%s:%ld: %s: expected a value >= %.17g of the row "
+        stance_err_set(err, errlen, "%s:%ld: %s: expected a value >= %.17g of the row "
                 "before (time must not decrease), got %.17g",
                 r->path, r->lineno, t->label[0], row[-t->ncol], row[0]);
         return -1;
@@ -340,14 +332,14 @@ static int read_sto_rows(sto_reader *r, stance_table *t, char *err, size_t errle
         while (is_blank((unsigned char)*p)) p++;
         if (*p == '\0') continue;
         if (grow_rows(t, &cap)) {
-            set_err(err, errlen, "%s:%ld: out of memory", r->path, r->lineno);
+            stance_err_set(err, errlen, "%s:%ld: out of memory", r->path, r->lineno);
             return -1;
         }
         if (parse_sto_row(r, t, p, label_line, err, errlen)) return -1;
         t->nrow++;
     }
     if (t->nrow == 0) {
-        set_err(err, errlen, "%s:%ld: expected rows of numbers after the column labels "
+        stance_err_set(err, errlen, "%s:%ld: expected rows of numbers after the column labels "
                 "of line %ld, found none", r->path, r->lineno, label_line);
         return -1;
     }
@@ -365,7 +357,7 @@ int stance_table_read(const char *path, stance_table *t, char *err, size_t errle
     r.path = path;
     r.buf = slurp(path, &r.len);
     if (!r.buf) {
-        set_err(err, errlen, "%s: cannot read: %s", path, strerror(errno));
+        stance_err_set(err, errlen, "%s: cannot read: %s", path, strerror(errno));
         return -1;
     }
     rc = read_sto_header(&r, t, err, errlen) || read_sto_labels(&r, t, err, errlen)

@@ -1,5 +1,6 @@
 /* stance — the tokenizing reader of the plain-text parameter files
  * (include/stance/io/textline.h). */
+#include "stance/base/error.h"
 #include "stance/io/textline.h"
 
 #include <errno.h>
@@ -12,7 +13,7 @@
 /* the white space between tokens: what isspace accepts in the C locale */
 static const char *const SPACE = " \t\r\n\v\f";
 
-int stance_tl_open(stance_tl_reader *r, const char *path, int maxtok, unsigned flags,
+int stance_textline_open(stance_textline_reader *r, const char *path, int maxtok, unsigned flags,
                    char *err, size_t errlen)
 {
     memset(r, 0, sizeof *r);
@@ -30,7 +31,7 @@ int stance_tl_open(stance_tl_reader *r, const char *path, int maxtok, unsigned f
     return 0;
 }
 
-void stance_tl_close(stance_tl_reader *r)
+void stance_textline_close(stance_textline_reader *r)
 {
     if (r->f) fclose(r->f);
     free(r->buf);
@@ -39,17 +40,13 @@ void stance_tl_close(stance_tl_reader *r)
     r->cap = 0;
 }
 
-static int vfail(stance_tl_reader *r, int line, const char *fmt, va_list ap)
+static int vfail(stance_textline_reader *r, int line, const char *fmt, va_list ap)
 {
-    int k;
-    if (!r->err || r->errlen == 0) return -1;
-    k = snprintf(r->err, r->errlen, "%s:%d: ", r->path, line < 1 ? 1 : line);
-    /* a prefix cut short by the buffer is the whole message */
-    if (k >= 0 && (size_t)k < r->errlen) vsnprintf(r->err + k, r->errlen - (size_t)k, fmt, ap);
+    stance_err_vat(r->err, r->errlen, r->path, line < 1 ? 1 : line, fmt, ap);
     return -1;
 }
 
-int stance_tl_fail(stance_tl_reader *r, const char *fmt, ...)
+int stance_textline_fail(stance_textline_reader *r, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
@@ -58,7 +55,7 @@ int stance_tl_fail(stance_tl_reader *r, const char *fmt, ...)
     return -1;
 }
 
-int stance_tl_fail_at(stance_tl_reader *r, int line, const char *fmt, ...)
+int stance_textline_fail_at(stance_textline_reader *r, int line, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
@@ -67,7 +64,7 @@ int stance_tl_fail_at(stance_tl_reader *r, int line, const char *fmt, ...)
     return -1;
 }
 
-int stance_tl_read_line(stance_tl_reader *r)
+int stance_textline_read_line(stance_textline_reader *r)
 {
     ssize_t n = getline(&r->buf, &r->cap, r->f);
     if (n < 0) return ferror(r->f) ? -1 : 0;
@@ -77,7 +74,7 @@ int stance_tl_read_line(stance_tl_reader *r)
 }
 
 /* cut buf into tokens after removing its comment; the count goes on past maxtok */
-static void tokenize(stance_tl_reader *r)
+static void tokenize(stance_textline_reader *r)
 {
     char *s = r->buf, *hash = strchr(r->buf, '#');
     if (hash) *hash = '\0';
@@ -93,23 +90,23 @@ static void tokenize(stance_tl_reader *r)
     }
 }
 
-int stance_tl_next(stance_tl_reader *r)
+int stance_textline_next(stance_textline_reader *r)
 {
     for (;;) {
-        int k = stance_tl_read_line(r);
-        if (k < 0) return stance_tl_fail(r, "read error: %s", strerror(errno));
+        int k = stance_textline_read_line(r);
+        if (k < 0) return stance_textline_fail(r, "read error: %s", strerror(errno));
         if (k == 0) return 0;
         /* the tokens are C strings: a NUL byte would silently cut the line */
-        if (strlen(r->buf) != r->len) return stance_tl_fail(r, "line contains a NUL byte");
+        if (strlen(r->buf) != r->len) return stance_textline_fail(r, "line contains a NUL byte");
         tokenize(r);
         if (r->ntok > 0) return 1;
     }
 }
 
-int stance_tl_arity(stance_tl_reader *r, int n, const char *fields)
+int stance_textline_arity(stance_textline_reader *r, int n, const char *fields)
 {
     if (r->ntok - 1 == n) return 0;
-    return stance_tl_fail(r, "%s: expected %d field%s (%s %s), got %d", r->tok[0], n,
+    return stance_textline_fail(r, "%s: expected %d field%s (%s %s), got %d", r->tok[0], n,
                           n == 1 ? "" : "s", r->tok[0], fields, r->ntok - 1);
 }
 
@@ -120,7 +117,7 @@ static int spells_nonfinite(const char *s)
            || strstr(s, "inf") || strstr(s, "INF") || strstr(s, "Inf");
 }
 
-int stance_tl_num(stance_tl_reader *r, int i, const char *what, double *v)
+int stance_textline_num(stance_textline_reader *r, int i, const char *what, double *v)
 {
     const char *s = r->tok[i];
     char *end;
@@ -130,15 +127,15 @@ int stance_tl_num(stance_tl_reader *r, int i, const char *what, double *v)
         const char *noun = (r->flags & STANCE_TL_FINITE_WORD) ? "finite decimal" : "decimal";
         const char *note = ((r->flags & STANCE_TL_NONFINITE_NOTE) && spells_nonfinite(s))
                            ? " (not finite)" : "";
-        return stance_tl_fail(r, "%s: %s: expected a %s number, got \"%s\"%s", r->tok[0], what,
+        return stance_textline_fail(r, "%s: %s: expected a %s number, got \"%s\"%s", r->tok[0], what,
                               noun, s, note);
     }
     errno = 0;
     x = strtod(s, &end);
     if (end == s || *end != '\0')
-        return stance_tl_fail(r, "%s: %s: expected a number, got \"%s\"", r->tok[0], what, s);
+        return stance_textline_fail(r, "%s: %s: expected a number, got \"%s\"", r->tok[0], what, s);
     if (!isfinite(x))
-        return stance_tl_fail(r, "%s: %s: \"%s\" is not a finite number", r->tok[0], what, s);
+        return stance_textline_fail(r, "%s: %s: \"%s\" is not a finite number", r->tok[0], what, s);
     *v = x;
     return 0;
 }

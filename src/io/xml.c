@@ -1,5 +1,6 @@
 /* stance — a small XML reader (see src/io/xml.h). A single forward pass over the text
  * with an explicit stack of open elements; no recursion anywhere. */
+#include "stance/base/error.h"
 #include "io/xml.h"
 
 #include <errno.h>
@@ -27,12 +28,8 @@ typedef struct {
 static void fail(cursor *c, int line, const char *fmt, ...)
 {
     va_list ap;
-    size_t k;
-    if (!c->err || c->errlen == 0) return;
-    snprintf(c->err, c->errlen, "%s:%d: ", c->fname, line);
-    k = strlen(c->err);
     va_start(ap, fmt);
-    vsnprintf(c->err + k, c->errlen - k, fmt, ap);
+    stance_err_vat(c->err, c->errlen, c->fname, line, fmt, ap);
     va_end(ap);
 }
 

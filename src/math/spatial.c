@@ -12,13 +12,13 @@ void stance_rot_axis_angle(const double u[3], double angle, double R[9])
     R[6] = t * x * z - s * y; R[7] = t * y * z + s * x; R[8] = t * z * z + c;
 }
 
-void sp_inertia(double mass, const double c[3], const double Ic[9], double I[36])
+void stm_sp_inertia(double mass, const double c[3], const double Ic[9], double I[36])
 {
     /* C = c×; the rotational block about the origin is Ic - m C C (parallel axes) */
     double C[9] = { 0, -c[2], c[1], c[2], 0, -c[0], -c[1], c[0], 0 };
     double CC[9];
     int i, j;
-    m3_mul(C, C, CC);
+    stm_m3_mul(C, C, CC);
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++) {
             I[6 * i + j] = Ic[3 * i + j] - mass * CC[3 * i + j];
@@ -49,12 +49,12 @@ static void cross_cols(const double r[3], const double Q[9], double P[9])
     int j;
     for (j = 0; j < 3; j++) {
         double q[3] = { Q[j], Q[3 + j], Q[6 + j] }, p[3];
-        v3_cross(r, q, p);
+        stm_v3_cross(r, q, p);
         P[j] = p[0]; P[3 + j] = p[1]; P[6 + j] = p[2];
     }
 }
 
-void sp_inertia_to_parent(const double E[9], const double r[3], const double Ia[36], double out[36])
+void stm_sp_inertia_to_parent(const double E[9], const double r[3], const double Ia[36], double out[36])
 {
     /* X = [E 0; -E r× E]. With Ia = [A B; B^T C], first rotate the blocks to parent
      * axes (A' = E^T A E, ...), then shift the origin by r:
@@ -64,9 +64,9 @@ void sp_inertia_to_parent(const double E[9], const double r[3], const double Ia[
     block_get(Ia, 0, 0, A);
     block_get(Ia, 0, 1, B);
     block_get(Ia, 1, 1, C);
-    m3_tmul(E, A, T); m3_mul(T, E, Ap);
-    m3_tmul(E, B, T); m3_mul(T, E, Bp);
-    m3_tmul(E, C, T); m3_mul(T, E, Cp);
+    stm_m3_tmul(E, A, T); stm_m3_mul(T, E, Ap);
+    stm_m3_tmul(E, B, T); stm_m3_mul(T, E, Bp);
+    stm_m3_tmul(E, C, T); stm_m3_mul(T, E, Cp);
     cross_cols(r, Cp, rC);                          /* r× C'              */
     for (i = 0; i < 3; i++)                          /* (r× C') r× = -(r× (r× C')^T)^T */
         for (j = 0; j < 3; j++) T[3 * i + j] = rC[3 * j + i];

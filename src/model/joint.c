@@ -43,21 +43,21 @@ static void joint_rotation(const double (*ax)[3], axis_state *A)
     double R1[9], R2[9], R3[9], R12[9];
     int i;
     for (i = 0; i < 3; i++) A->bax[0][i] = ax[0][i];
-    if (A->val[0] != 0.0) stance_rot_axis_angle(ax[0], A->val[0], R1); else m3_identity(R1);
+    if (A->val[0] != 0.0) stance_rot_axis_angle(ax[0], A->val[0], R1); else stm_m3_identity(R1);
     if (A->val[1] != 0.0) {
         stance_rot_axis_angle(ax[1], A->val[1], R2);
-        m3_mul(R1, R2, R12);
+        stm_m3_mul(R1, R2, R12);
     } else {
         memcpy(R12, R1, sizeof R12);
     }
     if (A->val[2] != 0.0) {
         stance_rot_axis_angle(ax[2], A->val[2], R3);
-        m3_mul(R12, R3, A->RJ);
+        stm_m3_mul(R12, R3, A->RJ);
     } else {
         memcpy(A->RJ, R12, sizeof A->RJ);
     }
-    m3_mulv(R1, ax[1], A->bax[1]);
-    m3_mulv(R12, ax[2], A->bax[2]);
+    stm_m3_mulv(R1, ax[1], A->bax[1]);
+    stm_m3_mulv(R12, ax[2], A->bax[2]);
 }
 
 /* angular velocity (parent joint frame) and its q̈ = 0 derivative:
@@ -76,9 +76,9 @@ static void angular_rates(const axis_state *A, double wp[3], double wdp[3])
         w1[i] = rd[0] * bax[0][i];
         w12[i] = w1[i] + rd[1] * bax[1][i];
     }
-    v3_cross(w1, bax[1], t);
+    stm_v3_cross(w1, bax[1], t);
     for (i = 0; i < 3; i++) wdp[i] += rd[1] * t[i];
-    v3_cross(w12, bax[2], t);
+    stm_v3_cross(w12, bax[2], t);
     for (i = 0; i < 3; i++) wdp[i] += rd[2] * t[i];
 }
 
@@ -90,18 +90,18 @@ static void child_in_parent(const stance_model *m, int b, const double RJ[9],
     double RPJ[9], t[3], u[3];
     int i;
     if (m->jnt_parent_trivial[b]) memcpy(RPJ, RJ, sizeof RPJ);
-    else m3_mul(RP, RJ, RPJ);
+    else stm_m3_mul(RP, RJ, RPJ);
     if (m->jnt_child_trivial[b]) {
         memcpy(R, RPJ, sizeof RPJ);
         memcpy(u, pJ, sizeof u);
     } else {
-        m3_mult(RPJ, RC, R);
-        m3_tmulv(RC, m->jnt_child_pos[b], t);
-        m3_mulv(RJ, t, u);
+        stm_m3_mult(RPJ, RC, R);
+        stm_m3_tmulv(RC, m->jnt_child_pos[b], t);
+        stm_m3_mulv(RJ, t, u);
         for (i = 0; i < 3; i++) u[i] = pJ[i] - u[i];
     }
     if (m->jnt_parent_trivial[b]) memcpy(t, u, sizeof t);
-    else m3_mulv(RP, u, t);
+    else stm_m3_mulv(RP, u, t);
     for (i = 0; i < 3; i++) p[i] = m->jnt_parent_pos[b][i] + t[i];
 }
 
@@ -119,7 +119,7 @@ static void child_frame_of(const stance_model *m, int b, child_frame *F)
     F->E = m->jnt_child_rot[b];
     F->trivial = m->jnt_child_trivial[b];
     if (F->trivial) return;
-    m3_tmulv(F->E, m->jnt_child_pos[b], F->r);
+    stm_m3_tmulv(F->E, m->jnt_child_pos[b], F->r);
     for (i = 0; i < 3; i++) F->r[i] = -F->r[i];
 }
 
@@ -127,7 +127,7 @@ static void child_frame_of(const stance_model *m, int b, child_frame *F)
 static void to_child_body(const child_frame *F, const double col[6], double out[6])
 {
     if (F->trivial) memcpy(out, col, 6 * sizeof *col);
-    else sp_xform_motion(F->E, F->r, col, out);
+    else stm_sp_xform_motion(F->E, F->r, col, out);
 }
 
 /* motion subspace: the column of each free coordinate of the joint, child body frame */
@@ -145,8 +145,8 @@ static void motion_subspace(const stance_model *m, int b, const axis_state *A,
         for (k = 3; k < 6; k++)
             if (m->jnt_axis_coord[b][k] == c)
                 for (i = 0; i < 3; i++) v[i] += A->d1[k] * ax[k][i];
-        m3_tmulv(A->RJ, w, col);
-        m3_tmulv(A->RJ, v, col + 3);
+        stm_m3_tmulv(A->RJ, w, col);
+        stm_m3_tmulv(A->RJ, v, col + 3);
         to_child_body(F, col, S[j]);
     }
 }
@@ -178,11 +178,11 @@ void stance_joint_eval(const stance_model *m, int b, const double *coord_q,
     /* velocity product, child joint frame: [RJ^T ω̇; -ω_c × v_c + RJ^T p̈] */
     if (cJ) {
         double wc[3], vc[3], col[6], t[3];
-        m3_tmulv(A.RJ, wp, wc);
-        m3_tmulv(A.RJ, pd, vc);
-        m3_tmulv(A.RJ, wdp, col);
-        m3_tmulv(A.RJ, pdd, col + 3);
-        v3_cross(wc, vc, t);
+        stm_m3_tmulv(A.RJ, wp, wc);
+        stm_m3_tmulv(A.RJ, pd, vc);
+        stm_m3_tmulv(A.RJ, wdp, col);
+        stm_m3_tmulv(A.RJ, pdd, col + 3);
+        stm_v3_cross(wc, vc, t);
         for (i = 0; i < 3; i++) col[3 + i] -= t[i];
         to_child_body(&F, col, cJ);
     }

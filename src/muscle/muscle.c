@@ -1,6 +1,7 @@
 /* stance — the Millard 2012 equilibrium muscle-tendon unit (OpenSim 4.0 semantics),
  * rigid-tendon mode, static equilibrium and activation dynamics. See
  * include/stance/muscle/muscle.h for the equations and conventions. */
+#include "stance/base/error.h"
 #include "stance/muscle/muscle.h"
 
 #include <float.h>
@@ -8,17 +9,6 @@
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
-
-static int merr(char *err, size_t errlen, const char *fmt, ...)
-{
-    va_list ap;
-    if (err && errlen) {
-        va_start(ap, fmt);
-        vsnprintf(err, errlen, fmt, ap);
-        va_end(ap);
-    }
-    return -1;
-}
 
 static double clampd(double x, double lo, double hi)
 {
@@ -42,7 +32,7 @@ static int init_activation(stance_muscle_params *p, const char *nm, const double
 {
     p->beta = param_or(mp, STANCE_MP_FIBER_DAMPING, 0.1);
     if (!(p->beta >= 0))
-        return merr(err, errlen, "muscle %s: fiber_damping %g must be >= 0", nm, p->beta);
+        return stance_err_fail(err, errlen, "muscle %s: fiber_damping %g must be >= 0", nm, p->beta);
     p->damped = p->beta >= STANCE_MIN_DAMPING;
     if (!p->damped) p->beta = 0.0;
     p->a_min = param_or(mp, STANCE_MP_MINIMUM_ACTIVATION, 0.01);
@@ -51,7 +41,7 @@ static int init_activation(stance_muscle_params *p, const char *nm, const double
     p->t_act = param_or(mp, STANCE_MP_ACTIVATION_TIME_CONSTANT, 0.010);
     p->t_deact = param_or(mp, STANCE_MP_DEACTIVATION_TIME_CONSTANT, 0.040);
     if (!(p->t_act > 0 && p->t_deact > 0))
-        return merr(err, errlen, "muscle %s: activation time constants (%g, %g) must be > 0",
+        return stance_err_fail(err, errlen, "muscle %s: activation time constants (%g, %g) must be > 0",
                     nm, p->t_act, p->t_deact);
     return 0;
 }
@@ -72,7 +62,7 @@ static int init_fpe_shape(stance_curve_shape *s, const char *nm, const double *m
         s->fpe_k_one = 2.0 / (s->fpe_strain_one - s->fpe_strain_zero);
         s->fpe_curviness = 0.75;
     } else {
-        return merr(err, errlen, "muscle %s: fpe_stiffness_at_low_force, "
+        return stance_err_fail(err, errlen, "muscle %s: fpe_stiffness_at_low_force, "
                     "fpe_stiffness_at_one_norm_force and fpe_curviness must be all set or all "
                     "unset (OpenSim FiberForceLengthCurve)", nm);
     }
@@ -96,7 +86,7 @@ static int init_ft_shape(stance_curve_shape *s, const char *nm, const double *mp
         s->ft_force_toe = 2.0 / 3.0;
         s->ft_curviness = 0.5;
     } else {
-        return merr(err, errlen, "muscle %s: tendon_stiffness_at_one_norm_force, "
+        return stance_err_fail(err, errlen, "muscle %s: tendon_stiffness_at_one_norm_force, "
                     "tendon_norm_force_at_toe_end and tendon_curviness must be all set or all "
                     "unset (OpenSim TendonForceLengthCurve)", nm);
     }
@@ -150,7 +140,7 @@ static int init_curves(stance_muscle_params *p, const char *nm, const double *mp
                                   s->fpe_k_one, s->fpe_curviness, cerr, sizeof cerr)
         || stance_curve_build_ft(&p->ft, s->ft_strain_one, s->ft_k_one, s->ft_force_toe,
                                  s->ft_curviness, cerr, sizeof cerr))
-        return merr(err, errlen, "muscle %s: %s", nm, cerr);
+        return stance_err_fail(err, errlen, "muscle %s: %s", nm, cerr);
     return 0;
 }
 
@@ -164,16 +154,16 @@ int stance_muscle_params_init(stance_muscle_params *p, const char *name, double 
     memset(p, 0, sizeof *p);
     snprintf(p->name, sizeof p->name, "%s", nm);
     if (!(isfinite(fmax) && fmax > 0))
-        return merr(err, errlen, "muscle %s: max_isometric_force %g must be > 0", nm, fmax);
+        return stance_err_fail(err, errlen, "muscle %s: max_isometric_force %g must be > 0", nm, fmax);
     if (!(isfinite(lopt) && lopt > 0))
-        return merr(err, errlen, "muscle %s: optimal_fiber_length %g must be > 0", nm, lopt);
+        return stance_err_fail(err, errlen, "muscle %s: optimal_fiber_length %g must be > 0", nm, lopt);
     if (!(isfinite(lts) && lts > 0))
-        return merr(err, errlen, "muscle %s: tendon_slack_length %g must be > 0", nm, lts);
+        return stance_err_fail(err, errlen, "muscle %s: tendon_slack_length %g must be > 0", nm, lts);
     if (!(alpha0 >= 0 && alpha0 < acos(0.1)))
-        return merr(err, errlen, "muscle %s: pennation_angle_at_optimal %g must be in "
+        return stance_err_fail(err, errlen, "muscle %s: pennation_angle_at_optimal %g must be in "
                     "[0, acos(0.1))", nm, alpha0);
     if (!(isfinite(vmax) && vmax > 0))
-        return merr(err, errlen, "muscle %s: max_contraction_velocity %g must be > 0", nm, vmax);
+        return stance_err_fail(err, errlen, "muscle %s: max_contraction_velocity %g must be > 0", nm, vmax);
     p->fmax = fmax;
     p->lopt = lopt;
     p->lts = lts;
@@ -197,9 +187,9 @@ int stance_muscle_params_build(const stance_model *m, int i, stance_muscle_param
                                char *err, size_t errlen)
 {
     if (!m || i < 0 || i >= m->nmtu)
-        return merr(err, errlen, "muscle index %d out of range (model has %d)", i, m ? m->nmtu : 0);
+        return stance_err_fail(err, errlen, "muscle index %d out of range (model has %d)", i, m ? m->nmtu : 0);
     if (m->mtu_type[i] != STANCE_MTU_MILLARD2012)
-        return merr(err, errlen, "muscle %s: type is not millard2012 (not simulated)",
+        return stance_err_fail(err, errlen, "muscle %s: type is not millard2012 (not simulated)",
                     m->mtu_name[i]);
     return stance_muscle_params_init(p, m->mtu_name[i], m->mtu_fmax[i], m->mtu_lopt[i],
                                      m->mtu_lts[i], m->mtu_penn[i], m->mtu_vmax[i],

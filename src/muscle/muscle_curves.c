@@ -1,6 +1,7 @@
 /* stance — Millard 2012 muscle curves: quintic Bezier corner chains (as OpenSim 4.0's
  * SmoothSegmentedFunctionFactory defines them), their exact evaluation and the C2
  * quintic-Hermite tables used in the hot path. See include/stance/muscle/muscle.h. */
+#include "stance/base/error.h"
 #include "stance/muscle/muscle.h"
 
 #include <float.h>
@@ -8,17 +9,6 @@
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
-
-static int curve_err(char *err, size_t errlen, const char *fmt, ...)
-{
-    va_list ap;
-    if (err && errlen) {
-        va_start(ap, fmt);
-        vsnprintf(err, errlen, fmt, ap);
-        va_end(ap);
-    }
-    return -1;
-}
 
 void stance_curve_shape_default(stance_curve_shape *s)
 {
@@ -285,9 +275,9 @@ static int curve_finish(stance_curve *c, char *err, size_t errlen)
         int j;
         for (j = 0; j < 5; j++)
             if (!(c->ctl_x[s][j + 1] >= c->ctl_x[s][j]))
-                return curve_err(err, errlen, "curve segment %d: x control points not increasing", s);
+                return stance_err_fail(err, errlen, "curve segment %d: x control points not increasing", s);
         if (!(c->ctl_x[s][5] > c->ctl_x[s][0]))
-            return curve_err(err, errlen, "curve segment %d: empty", s);
+            return stance_err_fail(err, errlen, "curve segment %d: empty", s);
     }
     /* slopes first, for the relative slope tolerance */
     for (s = 0; s < c->nseg; s++) {
@@ -339,9 +329,9 @@ static int add_corner(stance_curve *c, double x0, double y0, double d0, double x
                       char *err, size_t errlen)
 {
     if (c->nseg >= STANCE_CURVE_MAX_SEG)
-        return curve_err(err, errlen, "%s: too many segments", what);
+        return stance_err_fail(err, errlen, "%s: too many segments", what);
     if (corner(x0, y0, d0, x1, y1, d1, cv, c->ctl_x[c->nseg], c->ctl_y[c->nseg]))
-        return curve_err(err, errlen, "%s: segment %d is not a C-shaped corner "
+        return stance_err_fail(err, errlen, "%s: segment %d is not a C-shaped corner "
                          "(parameters out of range)", what, c->nseg);
     c->nseg++;
     return 0;
@@ -355,13 +345,13 @@ int stance_curve_build_fl(stance_curve *c, double x0, double x1, double x3,
     double xd, xs, y1, d01, x01, y01, x1s, y1s, x23, y23, d23;
     memset(c, 0, sizeof *c);
     if (!(x0 >= 0 && x1 > x0 + re && x2 > x1 + re && x3 > x2 + re))
-        return curve_err(err, errlen, "%s: need 0 <= min_norm_active_fiber_length (%g) < "
+        return stance_err_fail(err, errlen, "%s: need 0 <= min_norm_active_fiber_length (%g) < "
                          "transition_norm_fiber_length (%g) < 1 < max_norm_active_fiber_length (%g)",
                          w, x0, x1, x3);
     if (!(ylow >= 0 && ylow < 1))
-        return curve_err(err, errlen, "%s: minimum_value (%g) must be in [0, 1)", w, ylow);
+        return stance_err_fail(err, errlen, "%s: minimum_value (%g) must be in [0, 1)", w, ylow);
     if (!(dydx >= 0 && dydx < (1 - ylow) / (x2 - x1)))
-        return curve_err(err, errlen, "%s: shallow_ascending_slope (%g) must be in [0, %g)",
+        return stance_err_fail(err, errlen, "%s: shallow_ascending_slope (%g) must be in [0, %g)",
                          w, dydx, (1 - ylow) / (x2 - x1));
     xd = 0.05 * x2;                 /* half width of the plateau shoulder */
     xs = x2 - xd;
@@ -393,21 +383,21 @@ int stance_curve_build_fv(stance_curve *c, double dC, double dNearC, double dIso
     double cC, cE, yNearC, yNearE;
     memset(c, 0, sizeof *c);
     if (!(fmax > 1.0))
-        return curve_err(err, errlen, "%s: max_eccentric_velocity_force_multiplier (%g) must be > 1", w, fmax);
+        return stance_err_fail(err, errlen, "%s: max_eccentric_velocity_force_multiplier (%g) must be > 1", w, fmax);
     if (!(dC >= 0.0 && dC < 1.0))
-        return curve_err(err, errlen, "%s: concentric_slope_at_vmax (%g) must be in [0, 1)", w, dC);
+        return stance_err_fail(err, errlen, "%s: concentric_slope_at_vmax (%g) must be in [0, 1)", w, dC);
     if (!(dNearC > dC && dNearC <= 1.0))
-        return curve_err(err, errlen, "%s: concentric_slope_near_vmax (%g) must be in "
+        return stance_err_fail(err, errlen, "%s: concentric_slope_near_vmax (%g) must be in "
                          "(concentric_slope_at_vmax, 1]", w, dNearC);
     if (!(dIso > 1.0))
-        return curve_err(err, errlen, "%s: isometric_slope (%g) must be > 1", w, dIso);
+        return stance_err_fail(err, errlen, "%s: isometric_slope (%g) must be > 1", w, dIso);
     if (!(dE >= 0.0 && dE < fmax - 1.0))
-        return curve_err(err, errlen, "%s: eccentric_slope_at_vmax (%g) must be in [0, %g)", w, dE, fmax - 1);
+        return stance_err_fail(err, errlen, "%s: eccentric_slope_at_vmax (%g) must be in [0, %g)", w, dE, fmax - 1);
     if (!(dNearE >= dE && dNearE < fmax - 1.0))
-        return curve_err(err, errlen, "%s: eccentric_slope_near_vmax (%g) must be in "
+        return stance_err_fail(err, errlen, "%s: eccentric_slope_near_vmax (%g) must be in "
                          "[eccentric_slope_at_vmax, %g)", w, dNearE, fmax - 1);
     if (!(curvC >= 0 && curvC <= 1 && curvE >= 0 && curvE <= 1))
-        return curve_err(err, errlen, "%s: curviness (%g, %g) must be in [0, 1]", w, curvC, curvE);
+        return stance_err_fail(err, errlen, "%s: curviness (%g, %g) must be in [0, 1]", w, curvC, curvE);
     cC = curviness_fraction(curvC);
     cE = curviness_fraction(curvE);
     yNearC = 0.5 * (dNearC + dC) * 0.1;            /* from (-1, 0) to x = -0.9 */
@@ -429,16 +419,16 @@ int stance_curve_build_fpe(stance_curve *c, double e0, double e1, double kLow, d
     double cv, xZero, xIso, dx, xLow, xFoot, yLow;
     memset(c, 0, sizeof *c);
     if (!(e1 > e0))
-        return curve_err(err, errlen, "%s: strain_at_one_norm_force (%g) must exceed "
+        return stance_err_fail(err, errlen, "%s: strain_at_one_norm_force (%g) must exceed "
                          "strain_at_zero_force (%g)", w, e1, e0);
     if (!(kIso > 1.0 / (e1 - e0)))
-        return curve_err(err, errlen, "%s: stiffness_at_one_norm_force (%g) must be > %g", w,
+        return stance_err_fail(err, errlen, "%s: stiffness_at_one_norm_force (%g) must be > %g", w,
                          kIso, 1.0 / (e1 - e0));
     if (!(kLow > 0.0 && kLow < 1.0 / (e1 - e0)))
-        return curve_err(err, errlen, "%s: stiffness_at_low_force (%g) must be in (0, %g)", w,
+        return stance_err_fail(err, errlen, "%s: stiffness_at_low_force (%g) must be in (0, %g)", w,
                          kLow, 1.0 / (e1 - e0));
     if (!(curv >= 0 && curv <= 1))
-        return curve_err(err, errlen, "%s: curviness (%g) must be in [0, 1]", w, curv);
+        return stance_err_fail(err, errlen, "%s: curviness (%g) must be in [0, 1]", w, curv);
     cv = curviness_fraction(curv);
     xZero = 1.0 + e0;
     xIso = 1.0 + e1;
@@ -462,14 +452,14 @@ int stance_curve_build_ft(stance_curve *c, double eIso, double kIso, double fToe
     double cv, xIso, xToe, xFoot, yToeMid, xToeMid, dToeMid, xToeCtrl, yToeCtrl;
     memset(c, 0, sizeof *c);
     if (!(eIso > 0))
-        return curve_err(err, errlen, "%s: strain_at_one_norm_force (%g) must be > 0", w, eIso);
+        return stance_err_fail(err, errlen, "%s: strain_at_one_norm_force (%g) must be > 0", w, eIso);
     if (!(fToe > 0 && fToe < 1))
-        return curve_err(err, errlen, "%s: norm_force_at_toe_end (%g) must be in (0, 1)", w, fToe);
+        return stance_err_fail(err, errlen, "%s: norm_force_at_toe_end (%g) must be in (0, 1)", w, fToe);
     if (!(kIso > 1.0 / eIso))
-        return curve_err(err, errlen, "%s: stiffness_at_one_norm_force (%g) must be > %g", w,
+        return stance_err_fail(err, errlen, "%s: stiffness_at_one_norm_force (%g) must be > %g", w,
                          kIso, 1.0 / eIso);
     if (!(curv >= 0 && curv <= 1))
-        return curve_err(err, errlen, "%s: curviness (%g) must be in [0, 1]", w, curv);
+        return stance_err_fail(err, errlen, "%s: curviness (%g) must be in [0, 1]", w, curv);
     cv = curviness_fraction(curv);
     xIso = 1.0 + eIso;
     xToe = (fToe - 1.0) / kIso + xIso;           /* the linear part starts here */

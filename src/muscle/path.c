@@ -57,7 +57,7 @@ static void point_eval(const stance_model *m, const stance_data *d, int k, path_
     stance_point_pos(m, d, p->body, p->local, p->pos);
     stance_point_vel(m, d, p->body, p->local, p->vel);
     if (m->path_type[k] == STANCE_PATH_MOVING) {
-        m3_mulv(d->xmat[p->body], rel, t);
+        stm_m3_mulv(d->xmat[p->body], rel, t);
         for (a = 0; a < 3; a++) p->vel[a] += t[a];
     }
 }
@@ -79,7 +79,7 @@ static double segments(int n, const path_point *pts, double (*e)[3])
     for (s = 0; s + 1 < n; s++) {
         double len;
         for (a = 0; a < 3; a++) e[s][a] = pts[s + 1].pos[a] - pts[s].pos[a];
-        len = sqrt(v3_dot(e[s], e[s]));
+        len = sqrt(stm_v3_dot(e[s], e[s]));
         L += len;
         for (a = 0; a < 3; a++) e[s][a] = len > 0 ? e[s][a] / len : 0.0;
     }
@@ -103,7 +103,7 @@ static void moving_terms(const stance_model *m, const stance_data *d, const path
 {
     double fb[3];
     int a;
-    m3_tmulv(d->xmat[p->body], f, fb);
+    stm_m3_tmulv(d->xmat[p->body], f, fb);
     for (a = 0; a < 3; a++) {
         int c = p->dcoord[a], k;
         if (c < 0) continue;
@@ -124,7 +124,7 @@ double stance_path_length(const stance_model *m, const stance_data *d, int i,
         int a;
         for (s = 0; s + 1 < n; s++) {
             for (a = 0; a < 3; a++) dv[a] = pts[s + 1].vel[a] - pts[s].vel[a];
-            v += v3_dot(e[s], dv);
+            v += stm_v3_dot(e[s], dv);
         }
         *speed = v;
     }
@@ -150,7 +150,7 @@ void stance_path_apply(const stance_model *m, const stance_data *d, int i, doubl
         point_pull(n, s, (const double (*)[3])e, f);
         for (a = 0; a < 3; a++) f[a] *= T;
         /* force at a point: moment about the ground origin is pos × f */
-        v3_cross(pts[s].pos, f, mom);
+        stm_v3_cross(pts[s].pos, f, mom);
         for (a = 0; a < 3; a++) {
             fbody[pts[s].body][a] += mom[a];
             fbody[pts[s].body][3 + a] += f[a];
@@ -181,7 +181,7 @@ void stance_paths_eval(const stance_model *m, const stance_data *d, stance_path_
         lmt[i] = segments(n, pts, e);
         for (s = 0; s + 1 < n; s++) {
             for (a = 0; a < 3; a++) dv[a] = pts[s + 1].vel[a] - pts[s].vel[a];
-            v += v3_dot(e[s], dv);
+            v += stm_v3_dot(e[s], dv);
         }
         vmt[i] = v;
         g->adr[i] = top;
@@ -212,11 +212,11 @@ void stance_paths_apply(const stance_model *m, const stance_path_geom *g, const 
             double f[3], mom[3];
             double *fb = fbody[g->pt_body[s]];
             for (a = 0; a < 3; a++) f[a] = t * g->pt_pull[s][a];
-            v3_cross(g->pt_pos[s], f, mom);
+            stm_v3_cross(g->pt_pos[s], f, mom);
             fb[0] += mom[0]; fb[1] += mom[1]; fb[2] += mom[2];
             fb[3] += f[0]; fb[4] += f[1]; fb[5] += f[2];
             for (a = 0; a < 3; a++)
-                if (g->pt_mdof[s][a] >= 0) gen[g->pt_mdof[s][a]] += v3_dot(f, g->pt_mdir[s][a]);
+                if (g->pt_mdof[s][a] >= 0) gen[g->pt_mdof[s][a]] += stm_v3_dot(f, g->pt_mdir[s][a]);
         }
     }
 }

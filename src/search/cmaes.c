@@ -8,54 +8,13 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "stance/base/rng.h"
+#include "stance/base/error.h"
 #include "stance/search/cmaes.h"
 
 /* ---------------------------------------------------------------- messages */
 
-static void set_err(char *err, size_t errlen, const char *fmt, ...)
-{
-    va_list ap;
-    if (!err || errlen == 0) return;
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
-}
-
 /* ---------------------------------------------------------------- random numbers */
-
-/* splitmix64: expands the seed into the xoshiro state */
-static uint64_t splitmix_next(uint64_t *s)
-{
-    uint64_t z = (*s += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-}
-
-static uint64_t rotl64(uint64_t x, int k)
-{
-    return (x << k) | (x >> (64 - k));
-}
-
-/* xoshiro256** (Blackman & Vigna): one 64-bit output */
-static uint64_t rng_next(uint64_t st[4])
-{
-    uint64_t out = rotl64(st[1] * 5, 7) * 9;
-    uint64_t t = st[1] << 17;
-    st[2] ^= st[0];
-    st[3] ^= st[1];
-    st[1] ^= st[2];
-    st[0] ^= st[3];
-    st[2] ^= t;
-    st[3] = rotl64(st[3], 45);
-    return out;
-}
-
-/* uniform in [0, 1) with 53 random bits */
-static double rng_uniform(uint64_t st[4])
-{
-    return (double)(rng_next(st) >> 11) * 0x1.0p-53;
-}
 
 /* standard normal by Marsaglia's polar method; the second value of a pair is cached */
 static double rng_normal(stance_cmaes *es)
@@ -66,8 +25,8 @@ static double rng_normal(stance_cmaes *es)
         return es->spare;
     }
     do {
-        u = 2.0 * rng_uniform(es->rng) - 1.0;
-        v = 2.0 * rng_uniform(es->rng) - 1.0;
+        u = 2.0 * stance_rng_uniform(&es->rng) - 1.0;
+        v = 2.0 * stance_rng_uniform(&es->rng) - 1.0;
         s = u * u + v * v;
     } while (s >= 1.0 || s == 0.0);
     f = sqrt(-2.0 * log(s) / s);
@@ -410,31 +369,30 @@ stance_cmaes *stance_cmaes_init(void *mem, size_t size, int n, const double *x0,
 {
     stance_cmaes_opts def;
     stance_cmaes *es = mem;
-    uint64_t sm;
     int i, lam;
 
     if (!o) { stance_cmaes_opts_default(&def); o = &def; }
-    if (n < 1) { set_err(err, errlen, "cmaes: dimension %d < 1", n); return NULL; }
+    if (n < 1) { stance_err_set(err, errlen, "cmaes: dimension %d < 1", n); return NULL; }
     lam = o->lambda > 0 ? o->lambda : default_lambda(n);
-    if (lam < 2) { set_err(err, errlen, "cmaes: lambda %d < 2", lam); return NULL; }
+    if (lam < 2) { stance_err_set(err, errlen, "cmaes: lambda %d < 2", lam); return NULL; }
     if (!mem || size < stance_cmaes_size(n, lam)) {
-        set_err(err, errlen, "cmaes: memory block of %zu bytes, %zu needed", mem ? size : 0,
+        stance_err_set(err, errlen, "cmaes: memory block of %zu bytes, %zu needed", mem ? size : 0,
                 stance_cmaes_size(n, lam));
         return NULL;
     }
     if (!(o->sigma0 > 0.0) || !isfinite(o->sigma0)) {
-        set_err(err, errlen, "cmaes: sigma0 = %g must be positive and finite", o->sigma0);
+        stance_err_set(err, errlen, "cmaes: sigma0 = %g must be positive and finite", o->sigma0);
         return NULL;
     }
     for (i = 0; i < n; i++) {
         double lo = o->lower ? o->lower[i] : -INFINITY, hi = o->upper ? o->upper[i] : INFINITY;
         double x = x0 ? x0[i] : 0.0;
         if (isnan(lo) || isnan(hi) || lo > hi || lo == INFINITY || hi == -INFINITY) {
-            set_err(err, errlen, "cmaes: bounds of coordinate %d are [%g, %g]", i, lo, hi);
+            stance_err_set(err, errlen, "cmaes: bounds of coordinate %d are [%g, %g]", i, lo, hi);
             return NULL;
         }
         if (!isfinite(x) || x < lo || x > hi) {
-            set_err(err, errlen, "cmaes: x0[%d] = %g is not finite or outside [%g, %g]",
+            stance_err_set(err, errlen, "cmaes: x0[%d] = %g is not finite or outside [%g, %g]",
                     i, x, lo, hi);
             return NULL;
         }
@@ -472,8 +430,7 @@ stance_cmaes *stance_cmaes_init(void *mem, size_t size, int n, const double *x0,
     for (i = 0; i < lam; i++) es->order[i] = i;
     es->sigma = o->sigma0;
     es->best_f = INFINITY;
-    sm = o->seed;
-    for (i = 0; i < 4; i++) es->rng[i] = splitmix_next(&sm);
+    stance_rng_seed(&es->rng, o->seed);
     return es;
 }
 
@@ -484,10 +441,10 @@ stance_cmaes *stance_cmaes_create(int n, const double *x0, const stance_cmaes_op
     void *mem;
     stance_cmaes *es;
     int lam = o ? o->lambda : 0;
-    if (n < 1) { set_err(err, errlen, "cmaes: dimension %d < 1", n); return NULL; }
+    if (n < 1) { stance_err_set(err, errlen, "cmaes: dimension %d < 1", n); return NULL; }
     sz = stance_cmaes_size(n, lam);
     mem = malloc(sz);
-    if (!mem) { set_err(err, errlen, "cmaes: out of memory (%zu bytes)", sz); return NULL; }
+    if (!mem) { stance_err_set(err, errlen, "cmaes: out of memory (%zu bytes)", sz); return NULL; }
     es = stance_cmaes_init(mem, sz, n, x0, o, err, errlen);
     if (!es) free(mem);
     return es;
@@ -929,7 +886,7 @@ static void scalars(stance_cmaes *es, cursor *c, int write)
     F64(wsum); F64(eigen_gap); I64(hist_len);
     I64(gen); I64(evals); I64(eigen_evals); I64(asked); I64(stop); I64(hist_count);
     for (i = 0; i < 4; i++) {
-        if (write) put_u64(c, es->rng[i]); else es->rng[i] = get_u64(c);
+        if (write) put_u64(c, es->rng.s[i]); else es->rng.s[i] = get_u64(c);
     }
     I64(have_spare); F64(spare); F64(sigma); F64(best_f);
     /* reserved (zero) to keep BLOB_SCALARS fields */
@@ -983,14 +940,14 @@ int stance_cmaes_blob_info(const void *blob, size_t len, int *n, int *lambda,
     uint32_t ver, bn, bl, crc;
     uint64_t blen;
     if (!blob || len < BLOB_HEAD + 4) {
-        set_err(err, errlen, "cmaes checkpoint: %zu bytes, too short", blob ? len : 0);
+        stance_err_set(err, errlen, "cmaes checkpoint: %zu bytes, too short", blob ? len : 0);
         return -1;
     }
     c.p = NULL;
     c.r = blob;
     c.pos = 0;
     if (memcmp(c.r, blob_magic, 8) != 0) {
-        set_err(err, errlen, "cmaes checkpoint: not a stance CMA-ES checkpoint (bad magic)");
+        stance_err_set(err, errlen, "cmaes checkpoint: not a stance CMA-ES checkpoint (bad magic)");
         return -1;
     }
     c.pos = 8;
@@ -999,17 +956,17 @@ int stance_cmaes_blob_info(const void *blob, size_t len, int *n, int *lambda,
     bl = get_u32(&c);
     blen = get_u64(&c);
     if (ver != STANCE_CMAES_BLOB_VERSION) {
-        set_err(err, errlen, "cmaes checkpoint: format version %u, this build reads %d",
+        stance_err_set(err, errlen, "cmaes checkpoint: format version %u, this build reads %d",
                 (unsigned)ver, STANCE_CMAES_BLOB_VERSION);
         return -1;
     }
     if (bn < 1 || bn > 100000 || bl < 2 || bl > 10000000) {
-        set_err(err, errlen, "cmaes checkpoint: implausible n = %u, lambda = %u",
+        stance_err_set(err, errlen, "cmaes checkpoint: implausible n = %u, lambda = %u",
                 (unsigned)bn, (unsigned)bl);
         return -1;
     }
     if (blen != len || blen != blob_size((int)bn, (int)bl)) {
-        set_err(err, errlen, "cmaes checkpoint: length %zu, header says %llu, n = %u and "
+        stance_err_set(err, errlen, "cmaes checkpoint: length %zu, header says %llu, n = %u and "
                 "lambda = %u need %zu (truncated or damaged)", len, (unsigned long long)blen,
                 (unsigned)bn, (unsigned)bl, blob_size((int)bn, (int)bl));
         return -1;
@@ -1017,7 +974,7 @@ int stance_cmaes_blob_info(const void *blob, size_t len, int *n, int *lambda,
     c.pos = len - 4;
     crc = get_u32(&c);
     if (crc != crc32_bytes(c.r, len - 4)) {
-        set_err(err, errlen, "cmaes checkpoint: checksum mismatch (corrupted)");
+        stance_err_set(err, errlen, "cmaes checkpoint: checksum mismatch (corrupted)");
         return -1;
     }
     if (n) *n = (int)bn;
@@ -1031,10 +988,10 @@ int stance_cmaes_restore(stance_cmaes *es, const void *blob, size_t len,
     stance_cmaes t;
     cursor c;
     int n, lam, i, bad = 0;
-    if (!es) { set_err(err, errlen, "cmaes checkpoint: no optimizer"); return -1; }
+    if (!es) { stance_err_set(err, errlen, "cmaes checkpoint: no optimizer"); return -1; }
     if (stance_cmaes_blob_info(blob, len, &n, &lam, err, errlen) != 0) return -1;
     if (n != es->n || lam != es->lambda) {
-        set_err(err, errlen, "cmaes checkpoint: saved for n = %d, lambda = %d; optimizer has "
+        stance_err_set(err, errlen, "cmaes checkpoint: saved for n = %d, lambda = %d; optimizer has "
                 "n = %d, lambda = %d", n, lam, es->n, es->lambda);
         return -1;
     }
@@ -1049,10 +1006,10 @@ int stance_cmaes_restore(stance_cmaes *es, const void *blob, size_t len,
         || (t.have_spare != 0 && t.have_spare != 1) || t.gen < 0 || t.evals < 0
         || t.eigen_evals < 0 || t.eigen_evals > t.evals || !(t.sigma > 0.0)
         || !(t.sigma0 > 0.0) || t.max_iter < 1 || t.max_evals < 0
-        || (t.rng[0] | t.rng[1] | t.rng[2] | t.rng[3]) == 0)
+        || (t.rng.s[0] | t.rng.s[1] | t.rng.s[2] | t.rng.s[3]) == 0)
         bad = 1;
     if (bad) {
-        set_err(err, errlen, "cmaes checkpoint: invalid content (checksum good, fields not)");
+        stance_err_set(err, errlen, "cmaes checkpoint: invalid content (checksum good, fields not)");
         return -1;
     }
     *es = t;

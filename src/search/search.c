@@ -1,11 +1,14 @@
 /* stance — parallel evaluation of controller candidates, the CMA-ES gain optimisation
  * with atomic checkpoints, and the u_ff-stage helpers (include/stance/search/search.h). */
+#include "stance/base/file.h"
+#include "stance/base/pool.h"
+#include "stance/base/clock.h"
+#include "stance/base/error.h"
 #include "stance/search/search.h"
 
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
-#include <pthread.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
@@ -17,22 +20,6 @@
 
 #include "stance/search/cmaes.h"
 #include "stance/sim/posture.h"
-
-static void set_err(char *err, size_t len, const char *fmt, ...)
-{
-    va_list ap;
-    if (!err || !len) return;
-    va_start(ap, fmt);
-    vsnprintf(err, len, fmt, ap);
-    va_end(ap);
-}
-
-static double wall_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 /* ------------------------------------------------------------ Eq 8 */
 
@@ -60,16 +47,16 @@ stance_world *stance_world_load(const char *model_dir, const char *limits_file,
 {
     stance_world *w = calloc(1, sizeof *w);
     int i;
-    if (!w) { set_err(err, errlen, "out of memory"); return NULL; }
+    if (!w) { stance_err_set(err, errlen, "out of memory"); return NULL; }
     w->m = stance_model_load(model_dir, err, errlen);
     if (!w->m) goto fail;
     if (limits_file && stance_model_load_limits(w->m, limits_file, err, errlen)) goto fail;
     w->mus = calloc((size_t)(w->m->nmtu > 0 ? w->m->nmtu : 1), sizeof *w->mus);
-    if (!w->mus) { set_err(err, errlen, "out of memory"); goto fail; }
+    if (!w->mus) { stance_err_set(err, errlen, "out of memory"); goto fail; }
     for (i = 0; i < w->m->nmtu; i++) {
         char e[STANCE_ERR_MAX];
         if (stance_muscle_params_build(w->m, i, &w->mus[i], e, sizeof e)) {
-            set_err(err, errlen, "%s: muscle %s: %s", model_dir, w->m->mtu_name[i], e);
+            stance_err_set(err, errlen, "%s: muscle %s: %s", model_dir, w->m->mtu_name[i], e);
             goto fail;
         }
     }
@@ -112,7 +99,7 @@ stance_sim *stance_world_sim(const stance_world *w, const stance_controller *ctl
                              const stance_sim_settings *st, char *err, size_t errlen)
 {
     stance_sim *s = calloc(1, sizeof *s);
-    if (!s) { set_err(err, errlen, "out of memory"); return NULL; }
+    if (!s) { stance_err_set(err, errlen, "out of memory"); return NULL; }
     s->m = w->m;
     s->mus = w->mus;
     s->contact = w->contact;
@@ -136,30 +123,14 @@ stance_sim *stance_world_sim(const stance_world *w, const stance_controller *ctl
     return s;
 }
 
-/* ------------------------------------------------------------ thread pool */
+/* ------------------------------------------------------------ batches of runs */
 
-typedef struct {
-    stance_pool *p;
-    int id;
-} pool_worker;
-
-struct stance_pool {
+struct stance_batch {
     const stance_sim *s;
+    stance_pool *pool;
     int nthreads;
     stance_run **run;                  /* nthreads: one run per worker              */
-    pthread_t *thread;                 /* nthreads (nthreads > 1)                    */
-    pool_worker *arg;                  /* nthreads                                   */
-    int nstarted;                      /* threads running                            */
-    int sync_ready;                    /* mutex and conditions initialised           */
-    pthread_mutex_t mu;
-    pthread_cond_t go;                 /* a batch is out, or quit                    */
-    pthread_cond_t idle;               /* the batch is finished                      */
-    /* the current batch (under mu) */
-    stance_job *jobs;
-    int njob, next, ndone, busy, quit, cancelled;
-    const volatile sig_atomic_t *cancel;
-    stance_pool_progress_fn progress;
-    void *progress_ctx;
+    stance_job *jobs;                  /* the current batch                         */
 };
 
 /* a stability job: the growth rate as the job's J. A sim of another delay than the
@@ -212,243 +183,72 @@ static void run_job(stance_run *r, stance_job *j)
     r->record_ctx = NULL;
 }
 
-static void *pool_main(void *arg)
+static void batch_task(void *ctx, int worker, int k)
 {
-    pool_worker *w = arg;
-    stance_pool *p = w->p;
-    pthread_mutex_lock(&p->mu);
-    for (;;) {
-        if (p->quit) break;
-        if (p->next < p->njob) {
-            int k;
-            /* a raised cancel flag: start nothing more */
-            if (p->cancel && *p->cancel) {
-                p->cancelled = 1;
-                p->next = p->njob;
-                if (p->busy == 0) pthread_cond_broadcast(&p->idle);
-                continue;
-            }
-            k = p->next++;
-            p->busy++;
-            pthread_mutex_unlock(&p->mu);
-            run_job(p->run[w->id], &p->jobs[k]);
-            pthread_mutex_lock(&p->mu);
-            p->busy--;
-            p->ndone++;
-            if (p->progress) p->progress(p->progress_ctx, p->ndone, p->njob);
-            if (p->next >= p->njob && p->busy == 0) pthread_cond_broadcast(&p->idle);
-            continue;
-        }
-        pthread_cond_wait(&p->go, &p->mu);
-    }
-    pthread_mutex_unlock(&p->mu);
-    return NULL;
+    stance_batch *b = ctx;
+    run_job(b->run[worker], &b->jobs[k]);
 }
 
-stance_pool *stance_pool_create(const stance_sim *s, int nthreads, char *err, size_t errlen)
+stance_batch *stance_batch_create(const stance_sim *s, int nthreads, char *err, size_t errlen)
 {
-    stance_pool *p;
+    stance_batch *b;
     int i;
     if (nthreads < 1) {
-        set_err(err, errlen, "the number of threads must be >= 1, got %d", nthreads);
+        stance_err_set(err, errlen, "the number of threads must be >= 1, got %d", nthreads);
         return NULL;
     }
-    p = calloc(1, sizeof *p);
-    if (!p) { set_err(err, errlen, "out of memory"); return NULL; }
-    p->s = s;
-    p->nthreads = nthreads;
-    p->run = calloc((size_t)nthreads, sizeof *p->run);
-    p->arg = calloc((size_t)nthreads, sizeof *p->arg);
-    if (!p->run || !p->arg) { set_err(err, errlen, "out of memory"); goto fail; }
+    b = calloc(1, sizeof *b);
+    if (!b) { stance_err_set(err, errlen, "out of memory"); return NULL; }
+    b->s = s;
+    b->nthreads = nthreads;
+    b->run = calloc((size_t)nthreads, sizeof *b->run);
+    if (!b->run) { stance_err_set(err, errlen, "out of memory"); goto fail; }
     for (i = 0; i < nthreads; i++) {
-        p->run[i] = stance_run_create(s);
-        if (!p->run[i]) { set_err(err, errlen, "out of memory"); goto fail; }
+        b->run[i] = stance_run_create(s);
+        if (!b->run[i]) { stance_err_set(err, errlen, "out of memory"); goto fail; }
     }
-    if (nthreads == 1) return p;
-    p->thread = calloc((size_t)nthreads, sizeof *p->thread);
-    if (!p->thread) { set_err(err, errlen, "out of memory"); goto fail; }
-    if (pthread_mutex_init(&p->mu, NULL)) { set_err(err, errlen, "pthread_mutex_init failed"); goto fail; }
-    if (pthread_cond_init(&p->go, NULL)) {
-        pthread_mutex_destroy(&p->mu);
-        set_err(err, errlen, "pthread_cond_init failed");
-        goto fail;
-    }
-    if (pthread_cond_init(&p->idle, NULL)) {
-        pthread_cond_destroy(&p->go);
-        pthread_mutex_destroy(&p->mu);
-        set_err(err, errlen, "pthread_cond_init failed");
-        goto fail;
-    }
-    p->sync_ready = 1;
-    for (i = 0; i < nthreads; i++) {
-        p->arg[i].p = p;
-        p->arg[i].id = i;
-        if (pthread_create(&p->thread[i], NULL, pool_main, &p->arg[i])) {
-            set_err(err, errlen, "could not start thread %d of %d", i + 1, nthreads);
-            goto fail;
-        }
-        p->nstarted++;
-    }
-    return p;
+    b->pool = stance_pool_create(nthreads, err, errlen);
+    if (!b->pool) goto fail;
+    return b;
 fail:
-    stance_pool_free(p);
+    stance_batch_free(b);
     return NULL;
 }
 
-void stance_pool_free(stance_pool *p)
+void stance_batch_free(stance_batch *b)
 {
     int i;
-    if (!p) return;
-    if (p->nstarted) {
-        pthread_mutex_lock(&p->mu);
-        p->quit = 1;
-        pthread_cond_broadcast(&p->go);
-        pthread_mutex_unlock(&p->mu);
-        for (i = 0; i < p->nstarted; i++) pthread_join(p->thread[i], NULL);
-    }
-    if (p->sync_ready) {
-        pthread_cond_destroy(&p->idle);
-        pthread_cond_destroy(&p->go);
-        pthread_mutex_destroy(&p->mu);
-    }
-    if (p->run)
-        for (i = 0; i < p->nthreads; i++) stance_run_free(p->run[i]);
-    free(p->run);
-    free(p->arg);
-    free(p->thread);
-    free(p);
+    if (!b) return;
+    stance_pool_free(b->pool);
+    if (b->run)
+        for (i = 0; i < b->nthreads; i++) stance_run_free(b->run[i]);
+    free(b->run);
+    free(b);
 }
 
-int stance_pool_threads(const stance_pool *p)
+int stance_batch_threads(const stance_batch *b)
 {
-    return p->nthreads;
+    return b->nthreads;
 }
 
-int stance_pool_run(stance_pool *p, stance_job *jobs, int n,
-                    const volatile sig_atomic_t *cancel,
-                    stance_pool_progress_fn progress, void *progress_ctx)
+int stance_batch_run(stance_batch *b, stance_job *jobs, int n,
+                     const volatile sig_atomic_t *cancel,
+                     stance_pool_progress_fn progress, void *progress_ctx)
 {
-    int k, cancelled = 0;
+    int k, r;
     for (k = 0; k < n; k++) {
         jobs[k].done = 0;
         jobs[k].status = 0;
         memset(&jobs[k].res, 0, sizeof jobs[k].res);
     }
     if (n <= 0) return 0;
-    if (p->nthreads == 1) {
-        /* in the calling thread */
-        for (k = 0; k < n; k++) {
-            if (cancel && *cancel) return 1;
-            run_job(p->run[0], &jobs[k]);
-            if (progress) progress(progress_ctx, k + 1, n);
-        }
-        return 0;
-    }
-    pthread_mutex_lock(&p->mu);
-    p->jobs = jobs;
-    p->njob = n;
-    p->next = 0;
-    p->ndone = 0;
-    p->busy = 0;
-    p->cancelled = 0;
-    p->cancel = cancel;
-    p->progress = progress;
-    p->progress_ctx = progress_ctx;
-    pthread_cond_broadcast(&p->go);
-    while (p->next < p->njob || p->busy > 0) pthread_cond_wait(&p->idle, &p->mu);
-    cancelled = p->cancelled;
-    p->jobs = NULL;
-    p->njob = p->next = 0;
-    p->cancel = NULL;
-    p->progress = NULL;
-    p->progress_ctx = NULL;
-    pthread_mutex_unlock(&p->mu);
+    b->jobs = jobs;
+    r = stance_pool_run(b->pool, n, batch_task, b, NULL, cancel, progress, progress_ctx);
+    b->jobs = NULL;
     /* a flag raised after the last job started still counts when a job is missing */
     for (k = 0; k < n; k++)
-        if (!jobs[k].done) cancelled = 1;
-    return cancelled ? 1 : 0;
-}
-
-int stance_cpu_count(void)
-{
-    long n = sysconf(_SC_NPROCESSORS_ONLN);
-    return n >= 1 ? (n > 1024 ? 1024 : (int)n) : 1;
-}
-
-/* ------------------------------------------------------------ files */
-
-/* the folder of path ("." if none) into dir */
-static void folder_of(const char *path, char *dir, size_t len)
-{
-    const char *slash = strrchr(path, '/');
-    size_t n;
-    if (!slash) { snprintf(dir, len, "."); return; }
-    n = (size_t)(slash - path);
-    if (n == 0) n = 1;                 /* "/file" */
-    if (n >= len) n = len - 1;
-    memcpy(dir, path, n);
-    dir[n] = '\0';
-}
-
-FILE *stance_atomic_open(const char *path, char *tmp, size_t tmplen, char *err, size_t errlen)
-{
-    FILE *f;
-    if ((size_t)snprintf(tmp, tmplen, "%s.tmp", path) >= tmplen) {
-        set_err(err, errlen, "%s: path too long", path);
-        return NULL;
-    }
-    f = fopen(tmp, "wb");
-    if (!f) set_err(err, errlen, "%s: cannot write: %s", tmp, strerror(errno));
-    return f;
-}
-
-int stance_atomic_commit(FILE *f, const char *tmp, const char *path, char *err, size_t errlen)
-{
-    char dir[4096];
-    int fd, bad = 0;
-    if (ferror(f) || fflush(f) != 0 || fsync(fileno(f)) != 0) bad = 1;
-    if (fclose(f) != 0) bad = 1;
-    if (bad) {
-        set_err(err, errlen, "%s: write failed: %s", tmp, strerror(errno));
-        remove(tmp);
-        return -1;
-    }
-    if (rename(tmp, path) != 0) {
-        set_err(err, errlen, "%s: cannot rename to %s: %s", tmp, path, strerror(errno));
-        remove(tmp);
-        return -1;
-    }
-    /* make the rename itself durable (some file systems refuse: not an error) */
-    folder_of(path, dir, sizeof dir);
-    fd = open(dir, O_RDONLY);
-    if (fd >= 0) {
-        fsync(fd);
-        close(fd);
-    }
-    return 0;
-}
-
-int stance_mkdirs(const char *path, char *err, size_t errlen)
-{
-    char buf[4096];
-    size_t n = strlen(path), i;
-    struct stat sb;
-    if (n == 0 || n >= sizeof buf) { set_err(err, errlen, "bad folder name \"%s\"", path); return -1; }
-    memcpy(buf, path, n + 1);
-    for (i = 1; i <= n; i++) {
-        if (buf[i] != '/' && buf[i] != '\0') continue;
-        buf[i] = '\0';
-        if (mkdir(buf, 0777) != 0 && errno != EEXIST) {
-            set_err(err, errlen, "%s: cannot create folder: %s", buf, strerror(errno));
-            return -1;
-        }
-        if (i < n) buf[i] = '/';
-    }
-    if (stat(path, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
-        set_err(err, errlen, "%s: not a folder", path);
-        return -1;
-    }
-    return 0;
+        if (!jobs[k].done) r = 1;
+    return r;
 }
 
 /* the stem of a muscle name with a mirror ("soleus" of "soleus_r") into buf; 0, or -1
@@ -938,7 +738,7 @@ typedef struct {
 
 static int make_paths(const char *dir, opt_paths *p, char *err, size_t errlen)
 {
-    if (strlen(dir) > 4000) { set_err(err, errlen, "%s: path too long", dir); return -1; }
+    if (strlen(dir) > 4000) { stance_err_set(err, errlen, "%s: path too long", dir); return -1; }
     snprintf(p->ckpt, sizeof p->ckpt, "%s/checkpoint.bin", dir);
     snprintf(p->hist, sizeof p->hist, "%s/history.tsv", dir);
     snprintf(p->best, sizeof p->best, "%s/best.txt", dir);
@@ -961,7 +761,7 @@ static int ckpt_write(const char *path, const opt_state *st, uint64_t hash, int 
     memset(&o, 0, sizeof o);
     if (!blob || stance_cmaes_save(es, blob, blen) != blen) {
         free(blob);
-        set_err(err, errlen, "%s: out of memory", path);
+        stance_err_set(err, errlen, "%s: out of memory", path);
         return -1;
     }
     put_raw(&o, "stOPTCK", 8);
@@ -996,7 +796,7 @@ static int ckpt_write(const char *path, const opt_state *st, uint64_t hash, int 
     if (!o.oom) put_u32(&o, crc32_ieee(o.b, o.len));
     if (o.oom) {
         free(o.b);
-        set_err(err, errlen, "%s: out of memory", path);
+        stance_err_set(err, errlen, "%s: out of memory", path);
         return -1;
     }
     f = stance_atomic_open(path, tmp, sizeof tmp, err, errlen);
@@ -1005,7 +805,7 @@ static int ckpt_write(const char *path, const opt_state *st, uint64_t hash, int 
         fclose(f);
         remove(tmp);
         free(o.b);
-        set_err(err, errlen, "%s: write failed: %s", tmp, strerror(errno));
+        stance_err_set(err, errlen, "%s: write failed: %s", tmp, strerror(errno));
         return -1;
     }
     free(o.b);
@@ -1019,25 +819,25 @@ static int read_all(const char *path, unsigned char **buf, size_t *len, char *er
     FILE *f = fopen(path, "rb");
     unsigned char *b = NULL;
     size_t n = 0, cap = 0;
-    if (!f) { set_err(err, errlen, "%s: cannot read: %s", path, strerror(errno)); return -1; }
+    if (!f) { stance_err_set(err, errlen, "%s: cannot read: %s", path, strerror(errno)); return -1; }
     for (;;) {
         size_t got;
         if (n == cap) {
             unsigned char *nb;
             cap = cap ? 2 * cap : 65536;
             if (cap > ((size_t)1 << 30)) {
-                set_err(err, errlen, "%s: larger than 1 GiB, not a checkpoint", path);
+                stance_err_set(err, errlen, "%s: larger than 1 GiB, not a checkpoint", path);
                 goto fail;
             }
             nb = realloc(b, cap);
-            if (!nb) { set_err(err, errlen, "%s: out of memory", path); goto fail; }
+            if (!nb) { stance_err_set(err, errlen, "%s: out of memory", path); goto fail; }
             b = nb;
         }
         got = fread(b + n, 1, cap - n, f);
         n += got;
         if (got == 0) break;
     }
-    if (ferror(f)) { set_err(err, errlen, "%s: read error", path); goto fail; }
+    if (ferror(f)) { stance_err_set(err, errlen, "%s: read error", path); goto fail; }
     fclose(f);
     *buf = b;
     *len = n;
@@ -1062,7 +862,7 @@ static int ckpt_read(const char *path, opt_state *st, uint64_t hash, int lambda,
     char e[STANCE_ERR_MAX];
     if (read_all(path, &b, &len, err, errlen)) return -1;
     if (len < 44 || memcmp(b, "stOPTCK", 8) != 0) {
-        set_err(err, errlen, "%s: not a stance optimize checkpoint (bad magic or too short)", path);
+        stance_err_set(err, errlen, "%s: not a stance optimize checkpoint (bad magic or too short)", path);
         goto fail;
     }
     memset(&c, 0, sizeof c);
@@ -1072,7 +872,7 @@ static int ckpt_read(const char *path, opt_state *st, uint64_t hash, int lambda,
     crc = (uint32_t)b[len - 4] | (uint32_t)b[len - 3] << 8 | (uint32_t)b[len - 2] << 16
           | (uint32_t)b[len - 1] << 24;
     if (crc != crc32_ieee(b, len - 4)) {
-        set_err(err, errlen, "%s: checksum mismatch: the file is corrupted (truncated or "
+        stance_err_set(err, errlen, "%s: checksum mismatch: the file is corrupted (truncated or "
                 "modified); delete it to start over", path);
         goto fail;
     }
@@ -1081,12 +881,12 @@ static int ckpt_read(const char *path, opt_state *st, uint64_t hash, int lambda,
     lam = get_u32(&c);
     h = get_u64(&c);
     if (ver != STANCE_OPT_CKPT_VERSION) {
-        set_err(err, errlen, "%s: checkpoint format version %u, this program reads %d", path,
+        stance_err_set(err, errlen, "%s: checkpoint format version %u, this program reads %d", path,
                 (unsigned)ver, STANCE_OPT_CKPT_VERSION);
         goto fail;
     }
     if (dim != STANCE_OPT_DIM || lam != (uint32_t)lambda || h != hash) {
-        set_err(err, errlen, "%s: the checkpoint was made with different settings "
+        stance_err_set(err, errlen, "%s: the checkpoint was made with different settings "
                 "(dimension %u, lambda %u, settings hash %016llx; these settings: %d, %d, "
                 "%016llx) — resume with the same settings (if the template file has changed "
                 "since, start.txt beside the checkpoint holds the start gains) or use another "
@@ -1105,7 +905,7 @@ static int ckpt_read(const char *path, opt_state *st, uint64_t hash, int lambda,
     st->best_stood = get_u32(&c);
     st->best_gen = get_u32(&c);
     if (c.bad || ngen > 100000000u) {
-        set_err(err, errlen, "%s: truncated checkpoint", path);
+        stance_err_set(err, errlen, "%s: truncated checkpoint", path);
         goto fail;
     }
     st->ngen = 0;
@@ -1121,19 +921,19 @@ static int ckpt_read(const char *path, opt_state *st, uint64_t hash, int lambda,
         r.best_ever_j = get_f64(&c);
         r.best_ever_stood = get_u32(&c);
         if (c.bad) break;
-        if (hist_push(st, &r)) { set_err(err, errlen, "%s: out of memory", path); goto fail; }
+        if (hist_push(st, &r)) { stance_err_set(err, errlen, "%s: out of memory", path); goto fail; }
     }
     blen = (size_t)get_u64(&c);
     if (c.bad || c.len - c.pos != blen) {
-        set_err(err, errlen, "%s: inconsistent checkpoint length", path);
+        stance_err_set(err, errlen, "%s: inconsistent checkpoint length", path);
         goto fail;
     }
     if (stance_cmaes_restore(es, c.b + c.pos, blen, e, sizeof e)) {
-        set_err(err, errlen, "%s: CMA-ES state: %s", path, e);
+        stance_err_set(err, errlen, "%s: CMA-ES state: %s", path, e);
         goto fail;
     }
     if (stance_cmaes_generation(es) != (long)ngen) {
-        set_err(err, errlen, "%s: CMA-ES state at generation %ld, history at %u", path,
+        stance_err_set(err, errlen, "%s: CMA-ES state at generation %ld, history at %u", path,
                 stance_cmaes_generation(es), (unsigned)ngen);
         goto fail;
     }
@@ -1167,7 +967,7 @@ static int write_best(const char *path, const stance_opt_config *c, const opt_st
     char line[3][400];
     const char *cm[3];
     int rc;
-    if (!ctl) { set_err(err, errlen, "out of memory"); return -1; }
+    if (!ctl) { stance_err_set(err, errlen, "out of memory"); return -1; }
     {
         double g[STANCE_OPT_DIM];
         search_gains(c, st->best_x, g);
@@ -1197,7 +997,7 @@ static int write_start(const char *path, const stance_opt_config *c, char *err, 
     const char *cm[2];
     char line[400];
     int rc;
-    if (!ctl) { set_err(err, errlen, "out of memory"); return -1; }
+    if (!ctl) { stance_err_set(err, errlen, "out of memory"); return -1; }
     stance_opt_controller(&c->sim->ctl, c->x0, ctl);
     cm[0] = "source: stance optimize, the start gains of this run as read from its "
             "--controller-template (resume with --controller-template DIR/start.txt if that "
@@ -1339,22 +1139,22 @@ static int check_stability_config(const stance_opt_config *c, char *err, size_t 
     const stance_sim *v = c->stab_sim;
     if (c->stab_mode < 0 || c->stab_mode > 2 || !v || v->m != c->sim->m || v->ny != c->sim->ny
         || v->tau != c->sim->tau || v->pert.enabled) {
-        set_err(err, errlen, "stability: mode 1 or 2 and an unperturbed sim of the same "
+        stance_err_set(err, errlen, "stability: mode 1 or 2 and an unperturbed sim of the same "
                 "model, state and delay");
         return -1;
     }
     v = c->stab_margin_sim;
     if (v && (v->m != c->sim->m || v->ny != c->sim->ny || v->pert.enabled)) {
-        set_err(err, errlen, "stability delay margin: an unperturbed sim of the same model "
+        stance_err_set(err, errlen, "stability delay margin: an unperturbed sim of the same model "
                 "and state");
         return -1;
     }
     if (c->stab_mode == 2 && c->nvariant) {
-        set_err(err, errlen, "stability alone (mode 2) takes no robustness variants");
+        stance_err_set(err, errlen, "stability alone (mode 2) takes no robustness variants");
         return -1;
     }
     if (!(c->stab_weight >= 0) || !isfinite(c->stab_target)) {
-        set_err(err, errlen, "stability: weight >= 0 and a finite target");
+        stance_err_set(err, errlen, "stability: weight >= 0 and a finite target");
         return -1;
     }
     return 0;
@@ -1364,28 +1164,28 @@ static int check_stability_config(const stance_opt_config *c, char *err, size_t 
 static int check_config(const stance_opt_config *c, char *err, size_t errlen)
 {
     int i;
-    if (!c->sim || !c->out_dir || !c->out_dir[0]) { set_err(err, errlen, "no problem or no output folder"); return -1; }
-    if (c->lambda < 2) { set_err(err, errlen, "lambda must be >= 2, got %d", c->lambda); return -1; }
-    if (!(c->sigma0 > 0) || !isfinite(c->sigma0)) { set_err(err, errlen, "sigma must be > 0"); return -1; }
+    if (!c->sim || !c->out_dir || !c->out_dir[0]) { stance_err_set(err, errlen, "no problem or no output folder"); return -1; }
+    if (c->lambda < 2) { stance_err_set(err, errlen, "lambda must be >= 2, got %d", c->lambda); return -1; }
+    if (!(c->sigma0 > 0) || !isfinite(c->sigma0)) { stance_err_set(err, errlen, "sigma must be > 0"); return -1; }
     if (c->max_iter < 0 || c->stop_window < 0 || !(c->stop_rel >= 0) || c->stop_stood < 0) {
-        set_err(err, errlen, "max-iter, stop-window, stop-rel and stop-stood must be >= 0");
+        stance_err_set(err, errlen, "max-iter, stop-window, stop-rel and stop-stood must be >= 0");
         return -1;
     }
-    if (c->jobs < 1) { set_err(err, errlen, "jobs must be >= 1"); return -1; }
+    if (c->jobs < 1) { stance_err_set(err, errlen, "jobs must be >= 1"); return -1; }
     for (i = 0; i < STANCE_OPT_DIM; i++)
         if (!(c->x0[i] >= 0) || !isfinite(c->x0[i]) || (c->log_space && !(c->x0[i] > 0))) {
-            set_err(err, errlen, "start gain %d is %g: gains must be finite and >= 0 (> 0 in "
+            stance_err_set(err, errlen, "start gain %d is %g: gains must be finite and >= 0 (> 0 in "
                     "log space)", i, c->x0[i]);
             return -1;
         }
     if (c->nvariant < 0 || c->nvariant > STANCE_OPT_MAXVAR) {
-        set_err(err, errlen, "%d robustness variants: at most %d", c->nvariant, STANCE_OPT_MAXVAR);
+        stance_err_set(err, errlen, "%d robustness variants: at most %d", c->nvariant, STANCE_OPT_MAXVAR);
         return -1;
     }
     for (i = 0; i < c->nvariant; i++) {
         const stance_sim *v = c->variant[i];
         if (!v || v->m != c->sim->m || v->ny != c->sim->ny || v->tau != c->sim->tau) {
-            set_err(err, errlen, "robustness variant %d: not a sim of the same model, state and "
+            stance_err_set(err, errlen, "robustness variant %d: not a sim of the same model, state and "
                     "delay", i + 1);
             return -1;
         }
@@ -1412,7 +1212,7 @@ static stance_cmaes *create_cmaes(const stance_opt_config *c, char *err, size_t 
     o.max_iter = 1000000000L;
     for (i = 0; i < STANCE_OPT_DIM; i++) z0[i] = c->log_space ? 0.0 : c->x0[i];
     es = stance_cmaes_create(STANCE_OPT_DIM, z0, &o, e, sizeof e);
-    if (!es) set_err(err, errlen, "CMA-ES: %s", e);
+    if (!es) stance_err_set(err, errlen, "CMA-ES: %s", e);
     return es;
 }
 
@@ -1422,7 +1222,7 @@ typedef struct {
     opt_state st;
     uint64_t hash;
     stance_cmaes *es;
-    stance_pool *pool;
+    stance_batch *batch;
     int lambda, nrun, stab_slot;   /* runs per candidate; where the growth rates go */
     double *X, *F, *tmp;           /* lambda candidates, their costs, scratch        */
     stance_controller *ctls;       /* lambda                                         */
@@ -1439,7 +1239,7 @@ static void opt_run_free(opt_run *R)
     free(R->tmp);
     free(R->F);
     free(R->X);
-    stance_pool_free(R->pool);
+    stance_batch_free(R->batch);
     stance_cmaes_free(R->es);
     free(R->st.hist);
 }
@@ -1457,7 +1257,7 @@ static int resume_or_start(const stance_opt_config *c, opt_run *R, int *fresh, c
         return 0;
     }
     if (!c->resume) {
-        set_err(err, errlen, "%s exists: pass --resume to continue that run, or use "
+        stance_err_set(err, errlen, "%s exists: pass --resume to continue that run, or use "
                 "another --out", R->path.ckpt);
         return -1;
     }
@@ -1477,7 +1277,7 @@ static int resume_or_start(const stance_opt_config *c, opt_run *R, int *fresh, c
 static int alloc_generation(const stance_opt_config *c, opt_run *R, char *err, size_t errlen)
 {
     size_t lambda = (size_t)R->lambda;
-    R->pool = stance_pool_create(c->sim, c->jobs, err, errlen);
+    R->batch = stance_batch_create(c->sim, c->jobs, err, errlen);
     R->X = calloc(lambda * STANCE_OPT_DIM, sizeof *R->X);
     R->F = calloc(lambda, sizeof *R->F);
     R->tmp = calloc(lambda, sizeof *R->tmp);
@@ -1485,9 +1285,9 @@ static int alloc_generation(const stance_opt_config *c, opt_run *R, char *err, s
     R->nrun = 1 + c->nvariant + (c->stab_mode == 1) + (c->stab_mode && c->stab_margin_sim);
     R->stab_slot = c->stab_mode == 2 ? 0 : 1 + c->nvariant;
     R->jobs = calloc(lambda * (size_t)R->nrun, sizeof *R->jobs);
-    if (!R->pool) return -1;
+    if (!R->batch) return -1;
     if (!R->X || !R->F || !R->tmp || !R->ctls || !R->jobs) {
-        set_err(err, errlen, "out of memory");
+        stance_err_set(err, errlen, "out of memory");
         return -1;
     }
     return 0;
@@ -1583,14 +1383,14 @@ static void print_progress(const stance_opt_config *c, const opt_run *R, double 
 {
     const opt_state *st = &R->st;
     const opt_gen *g = &st->hist[st->ngen - 1];
-    double el = wall_now() - R->t0, per = el / (double)R->gen_session;
+    double el = stance_clock_seconds() - R->t0, per = el / (double)R->gen_session;
     char elb[32], left[32];
     fmt_time(el, elb, sizeof elb);
     fmt_time(per * (double)(c->max_iter - st->ngen), left, sizeof left);
     fprintf(c->progress, "gen %ld/%ld  evals %ld  best J %.6g (ever %.6g)  median J %.6g  "
             "sigma %.4g  stood %u/%d  elapsed %s (%.2f s/gen)  left ~%s\n",
             st->ngen, c->max_iter, st->evals, g->best_j, st->best_j, g->median_j, g->sigma,
-            (unsigned)g->nstood, R->lambda, elb, wall_now() - gen_t0, left);
+            (unsigned)g->nstood, R->lambda, elb, stance_clock_seconds() - gen_t0, left);
     fflush(c->progress);
 }
 
@@ -1599,23 +1399,23 @@ static void print_progress(const stance_opt_config *c, const opt_run *R, double 
  * STANCE_OPT_STOPPED to go on, STANCE_OPT_INTERRUPTED, or STANCE_OPT_ERROR with err set */
 static int run_generation(const stance_opt_config *c, opt_run *R, char *err, size_t errlen)
 {
-    double gen_t0 = wall_now();
+    double gen_t0 = stance_clock_seconds();
     stance_cmaes_ask(R->es, R->X);
     fill_jobs(c, R);
-    if (stance_pool_run(R->pool, R->jobs, R->lambda * R->nrun, c->cancel, NULL, NULL))
+    if (stance_batch_run(R->batch, R->jobs, R->lambda * R->nrun, c->cancel, NULL, NULL))
         return STANCE_OPT_INTERRUPTED;
     combine_results(c, R);
     if (stance_cmaes_tell(R->es, R->F) != STANCE_CMAES_OK) {
-        set_err(err, errlen, "CMA-ES refused the costs");
+        stance_err_set(err, errlen, "CMA-ES refused the costs");
         return STANCE_OPT_ERROR;
     }
-    if (record_generation(R)) { set_err(err, errlen, "out of memory"); return STANCE_OPT_ERROR; }
+    if (record_generation(R)) { stance_err_set(err, errlen, "out of memory"); return STANCE_OPT_ERROR; }
     R->gen_session++;
     if (ckpt_write(R->path.ckpt, &R->st, R->hash, R->lambda, R->es, err, errlen)
         || write_history(R->path.hist, &R->st, err, errlen)
         || write_best(R->path.best, c, &R->st, err, errlen)
         || write_record(R->path.record, c, &R->st, R->hash, R->resumed_from, "running",
-                        wall_now() - R->t0, R->prior, err, errlen))
+                        stance_clock_seconds() - R->t0, R->prior, err, errlen))
         return STANCE_OPT_ERROR;
     if (c->progress) print_progress(c, R, gen_t0);
     return STANCE_OPT_STOPPED;
@@ -1642,7 +1442,7 @@ static int run_generations(const stance_opt_config *c, opt_run *R, char *reason,
     if (st->ngen > 0 || status == STANCE_OPT_STOPPED) {
         if (st->ngen == 0 && write_history(R->path.hist, st, err, errlen)) return STANCE_OPT_ERROR;
         if (write_record(R->path.record, c, st, R->hash, R->resumed_from, reason,
-                         wall_now() - R->t0, R->prior, err, errlen))
+                         stance_clock_seconds() - R->t0, R->prior, err, errlen))
             return STANCE_OPT_ERROR;
     }
     return status;
@@ -1659,7 +1459,7 @@ static void fill_summary(const opt_run *R, const char *reason, stance_opt_summar
     sum->best_t_fall = st->best_t_fall;
     memcpy(sum->best_x, st->best_x, sizeof sum->best_x);
     snprintf(sum->stop_reason, sizeof sum->stop_reason, "%s", reason);
-    sum->wall_s = wall_now() - R->t0;
+    sum->wall_s = stance_clock_seconds() - R->t0;
     sum->settings_hash = R->hash;
 }
 
@@ -1671,7 +1471,7 @@ int stance_optimize(const stance_opt_config *c, stance_opt_summary *sum,
     int fresh, status = STANCE_OPT_ERROR;
 
     memset(&R, 0, sizeof R);
-    R.t0 = wall_now();
+    R.t0 = stance_clock_seconds();
     R.st.best_j = INFINITY;
     R.lambda = c->lambda;
     if (sum) memset(sum, 0, sizeof *sum);

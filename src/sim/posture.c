@@ -1,4 +1,5 @@
 /* stance — the initial standing posture (include/stance/sim/posture.h). */
+#include "stance/base/consts.h"
 #include "stance/sim/posture.h"
 
 #include <errno.h>
@@ -11,12 +12,11 @@
 #include "stance/dynamics/dynamics.h"
 #include "stance/io/textline.h"
 
-static const double DEG = 3.14159265358979323846 / 180.0;
 
 void stance_posture_spec_default(stance_posture_spec *spec)
 {
-    spec->hip_flexion = 4.0 * DEG;
-    spec->knee_angle = -4.0 * DEG;
+    spec->hip_flexion = 4.0 * STANCE_DEG;
+    spec->knee_angle = -4.0 * STANCE_DEG;
     spec->lumbar_extension = 0.0;
     spec->com_ahead = 0.045;
     spec->floor_y = 0.0;
@@ -291,7 +291,7 @@ int stance_posture_find(const stance_model *m, const stance_contact *c,
  * newline, is too long; a NUL byte in an unterminated last line ends that line. */
 #define POSTURE_LINE_MAX 1024
 
-static int line_too_long(const stance_tl_reader *r)
+static int line_too_long(const stance_textline_reader *r)
 {
     int nl = r->len > 0 && r->buf[r->len - 1] == '\n';
     return r->len - (size_t)nl >= POSTURE_LINE_MAX - 1 || (nl && strlen(r->buf) != r->len);
@@ -299,48 +299,48 @@ static int line_too_long(const stance_tl_reader *r)
 
 /* coordinate NAME VALUE (the field widths of the scanf formats are kept too: a longer
  * token runs on into the next field) */
-static int coordinate_line(stance_tl_reader *r, const stance_model *m, double *q, int *seen)
+static int coordinate_line(stance_textline_reader *r, const stance_model *m, double *q, int *seen)
 {
     char key[64], name[STANCE_NAME_MAX + 8], vbuf[64], extra[8], *end;
     double v;
     int c;
     if (sscanf(r->buf, "%63s %55s %63s %7s", key, name, vbuf, extra) != 3)
-        return stance_tl_fail(r, "coordinate: expected 2 fields (coordinate NAME VALUE)");
+        return stance_textline_fail(r, "coordinate: expected 2 fields (coordinate NAME VALUE)");
     v = strtod(vbuf, &end);
     if (*end || !isfinite(v))
-        return stance_tl_fail(r, "coordinate %s: VALUE must be a finite number, got '%s'", name,
+        return stance_textline_fail(r, "coordinate %s: VALUE must be a finite number, got '%s'", name,
                               vbuf);
     c = stance_coord_index(m, name);
     if (c < 0 || m->coord_dof[c] < 0)
-        return stance_tl_fail(r, "coordinate '%s' is %s", name,
+        return stance_textline_fail(r, "coordinate '%s' is %s", name,
                               c < 0 ? "not in the model" : "locked in the model");
-    if (seen[m->coord_dof[c]]++) return stance_tl_fail(r, "coordinate '%s' given twice", name);
+    if (seen[m->coord_dof[c]]++) return stance_textline_fail(r, "coordinate '%s' given twice", name);
     q[m->coord_dof[c]] = v;
     return 0;
 }
 
 /* floor_height Y */
-static int floor_line(stance_tl_reader *r, double *floor_y, int *have_floor)
+static int floor_line(stance_textline_reader *r, double *floor_y, int *have_floor)
 {
     char key[64], vbuf[64], extra[8], *end;
     double v;
     if (sscanf(r->buf, "%63s %63s %7s", key, vbuf, extra) != 2)
-        return stance_tl_fail(r, "floor_height: expected 1 field (floor_height Y)");
+        return stance_textline_fail(r, "floor_height: expected 1 field (floor_height Y)");
     v = strtod(vbuf, &end);
     if (*end || !isfinite(v) || (*have_floor)++)
-        return stance_tl_fail(r, "floor_height: %s",
+        return stance_textline_fail(r, "floor_height: %s",
                               *have_floor > 1 ? "given twice" : "expected a finite number");
     *floor_y = v;
     return 0;
 }
 
 /* every line of the file; a read error ends the file, as it did for fgets */
-static int posture_lines(stance_tl_reader *r, const stance_model *m, double *q,
+static int posture_lines(stance_textline_reader *r, const stance_model *m, double *q,
                          double *floor_y, int *seen, int *have_floor)
 {
-    while (stance_tl_read_line(r) > 0) {
+    while (stance_textline_read_line(r) > 0) {
         char *hash = strchr(r->buf, '#'), key[64];
-        if (line_too_long(r)) return stance_tl_fail(r, "line too long");
+        if (line_too_long(r)) return stance_textline_fail(r, "line too long");
         if (hash) *hash = '\0';
         if (sscanf(r->buf, "%63s", key) < 1) continue;
         if (!strcmp(key, "coordinate")) {
@@ -348,7 +348,7 @@ static int posture_lines(stance_tl_reader *r, const stance_model *m, double *q,
         } else if (!strcmp(key, "floor_height")) {
             if (floor_line(r, floor_y, have_floor)) return -1;
         } else {
-            return stance_tl_fail(r, "unknown keyword '%s' (expected coordinate or floor_height)",
+            return stance_textline_fail(r, "unknown keyword '%s' (expected coordinate or floor_height)",
                                   key);
         }
     }
@@ -358,17 +358,17 @@ static int posture_lines(stance_tl_reader *r, const stance_model *m, double *q,
 int stance_posture_load(const char *path, const stance_model *m, double *q, double *floor_y,
                         char *err, size_t errlen)
 {
-    stance_tl_reader r;
+    stance_textline_reader r;
     int seen[STANCE_MAX_COORD], k, have_floor = 0, rc;
-    if (stance_tl_open(&r, path, STANCE_TL_MAXTOK, 0, err, errlen)) return -1;
+    if (stance_textline_open(&r, path, STANCE_TL_MAXTOK, 0, err, errlen)) return -1;
     memset(seen, 0, sizeof seen);
     rc = posture_lines(&r, m, q, floor_y, seen, &have_floor);
     for (k = 0; rc == 0 && k < m->nq; k++)
         if (!seen[k])
-            rc = stance_tl_fail(&r, "end of file: coordinate '%s' missing (every free "
+            rc = stance_textline_fail(&r, "end of file: coordinate '%s' missing (every free "
                                 "coordinate is required)", m->coord_name[m->dof_coord[k]]);
-    if (rc == 0 && !have_floor) rc = stance_tl_fail(&r, "end of file: floor_height missing");
-    stance_tl_close(&r);
+    if (rc == 0 && !have_floor) rc = stance_textline_fail(&r, "end of file: floor_height missing");
+    stance_textline_close(&r);
     return rc;
 }
 
@@ -393,7 +393,7 @@ int stance_posture_write(const char *path, const stance_model *m, const double *
         int c = m->dof_coord[k];
         double v = q[k];
         if (fprintf(f, "coordinate %-20s %.17g", m->coord_name[c], v) < 0) bad = 1;
-        if (m->coord_type[c] == STANCE_COORD_ROTATIONAL && fprintf(f, "   # %.4f deg", v / DEG) < 0) bad = 1;
+        if (m->coord_type[c] == STANCE_COORD_ROTATIONAL && fprintf(f, "   # %.4f deg", v / STANCE_DEG) < 0) bad = 1;
         if (fputc('\n', f) == EOF) bad = 1;
     }
     if (fflush(f) || fsync(fileno(f))) bad = 1;

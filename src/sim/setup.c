@@ -22,19 +22,19 @@ static int key_of(const char *word)
 }
 
 /* one "KEY VALUE" line into s */
-static int read_line(stance_tl_reader *r, stance_setup *s)
+static int read_line(stance_textline_reader *r, stance_setup *s)
 {
     int k = key_of(r->tok[0]);
     if (k < 0)
-        return stance_tl_fail(r, "unknown key '%s': expected model, limits, contact or posture",
+        return stance_textline_fail(r, "unknown key '%s': expected model, limits, contact or posture",
                               r->tok[0]);
     if (s->has[k])
-        return stance_tl_fail(r, "%s given twice (first on line %d)", key_name[k], s->line[k]);
+        return stance_textline_fail(r, "%s given twice (first on line %d)", key_name[k], s->line[k]);
     if (r->ntok != 2)
-        return stance_tl_fail(r, "%s: expected one path (%s PATH), got %d fields", key_name[k],
+        return stance_textline_fail(r, "%s: expected one path (%s PATH), got %d fields", key_name[k],
                               key_name[k], r->ntok - 1);
     if (strlen(r->tok[1]) >= STANCE_SETUP_PATH)
-        return stance_tl_fail(r, "%s: path longer than %d characters", key_name[k],
+        return stance_textline_fail(r, "%s: path longer than %d characters", key_name[k],
                               STANCE_SETUP_PATH - 1);
     strcpy(s->path[k], r->tok[1]);
     s->has[k] = 1;
@@ -44,18 +44,18 @@ static int read_line(stance_tl_reader *r, stance_setup *s)
 
 int stance_setup_read(const char *path, stance_setup *s, char *err, size_t errlen)
 {
-    stance_tl_reader r;
+    stance_textline_reader r;
     int st, got;
     memset(s, 0, sizeof *s);
-    st = stance_tl_open(&r, path, STANCE_TL_MAXTOK, STANCE_TL_OPTIONAL, err, errlen);
+    st = stance_textline_open(&r, path, STANCE_TL_MAXTOK, STANCE_TL_OPTIONAL, err, errlen);
     if (st) {
-        stance_tl_close(&r);
+        stance_textline_close(&r);
         return st;
     }
-    while ((got = stance_tl_next(&r)) == 1)
+    while ((got = stance_textline_next(&r)) == 1)
         if (read_line(&r, s)) break;
     st = got == 0 ? 0 : -1;
-    stance_tl_close(&r);
+    stance_textline_close(&r);
     if (st) memset(s->has, 0, sizeof s->has);
     return st;
 }

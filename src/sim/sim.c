@@ -1,4 +1,5 @@
 /* stance — one simulation of the perturbed stance (include/stance/sim/sim.h). */
+#include "stance/base/clock.h"
 #include "stance/sim/sim.h"
 #include "stance/model/limit.h"
 
@@ -161,7 +162,7 @@ static void implicit_terms(const stance_model *m, stance_data *d, int b, const d
         }
     {
         double px[9] = { 0, -p[2], p[1], p[2], 0, -p[0], -p[1], p[0], 0 }, RtP[9];
-        m3_tmul(R, px, RtP);
+        stm_m3_tmul(R, px, RtP);
         for (i = 0; i < 3; i++)
             for (j = 0; j < 3; j++) Tf[6 * i + 3 + j] = -RtP[3 * i + j];
     }
@@ -179,7 +180,7 @@ static void implicit_terms(const stance_model *m, stance_data *d, int b, const d
         }
     for (i = 0; i < 6; i++)
         for (j = 0; j < 6; j++) d->Iadd[b][6 * i + j] = -h * 0.5 * (Db[6 * i + j] + Db[6 * j + i]);
-    m3_tmulv(R, m->gravity, gb);
+    stm_m3_tmulv(R, m->gravity, gb);
     g6[0] = g6[1] = g6[2] = 0.0;
     g6[3] = gb[0]; g6[4] = gb[1]; g6[5] = gb[2];
     for (i = 0; i < 6; i++) {
@@ -253,8 +254,8 @@ int stance_sim_deriv(void *ctx, double t, const double *y, double *dydt)
         stance_contact_stats st;
         memcpy(bs.R, d->xmat[b], sizeof bs.R);
         memcpy(bs.p, d->xpos[b], sizeof bs.p);
-        m3_mulv(d->xmat[b], d->v[b], bs.w);
-        m3_mulv(d->xmat[b], d->v[b] + 3, bs.v);
+        stm_m3_mulv(d->xmat[b], d->v[b], bs.w);
+        stm_m3_mulv(d->xmat[b], d->v[b] + 3, bs.v);
         if (s->implicit_contact) {
             double dvel[36];
             stance_contact_wrench_deriv(&s->contact->mesh[k], &s->contact->par, &bs, &pl,
@@ -440,18 +441,11 @@ static double next_stop(void *ctx, double t)
     return stop;
 }
 
-static double wall_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 int stance_run_simulate(stance_run *r, stance_result *res)
 {
     const stance_sim *s = r->s;
     stance_integrator *it = r->it;
-    double t0 = wall_now(), t;
+    double t0 = stance_clock_seconds(), t;
     int st, rec_failed = 0;
     memset(res, 0, sizeof *res);
     it->method = s->method;
@@ -502,7 +496,7 @@ int stance_run_simulate(stance_run *r, stance_result *res)
     res->rejected = it->nreject;
     res->evaluations = it->nfev;
     res->muscle_faults = r->muscle_faults;
-    res->wall_s = wall_now() - t0;
+    res->wall_s = stance_clock_seconds() - t0;
     /* the recorder sees the final state if it was not on an output time */
     if (r->record && !rec_failed && r->next_output - s->output_dt < r->t - 1e-12) {
         stance_run_sync(r);

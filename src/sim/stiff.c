@@ -77,11 +77,11 @@ static void body_jacobian(const stance_model *m, const stance_data *d, int b, in
             int k;
             memcpy(col, d->S[adr + j], sizeof col);
             for (k = i - 1; k >= 0; k--) {
-                sp_xform_motion(d->Xup_E[chain[k]], d->Xup_r[chain[k]], col, nxt);
+                stm_sp_xform_motion(d->Xup_E[chain[k]], d->Xup_r[chain[k]], col, nxt);
                 memcpy(col, nxt, sizeof col);
             }
-            m3_mulv(R, col, g);
-            m3_mulv(R, col + 3, g + 3);
+            stm_m3_mulv(R, col, g);
+            stm_m3_mulv(R, col + 3, g + 3);
             for (k = 0; k < 6; k++) Jg[(size_t)k * nq + adr + j] = g[k];
         }
     }
@@ -91,7 +91,7 @@ static void body_jacobian(const stance_model *m, const stance_data *d, int b, in
             w[i] = Jg[(size_t)i * nq + j];
             v[i] = Jg[(size_t)(3 + i) * nq + j];
         }
-        v3_cross(w, p, wp);
+        stm_v3_cross(w, p, wp);
         for (i = 0; i < 3; i++) {
             Jo[(size_t)i * nq + j] = w[i];
             Jo[(size_t)(3 + i) * nq + j] = v[i] - wp[i];
@@ -184,8 +184,8 @@ static void floor_terms(const stance_run *r, stance_stiff *w, double t, double *
         double wrench[6], dvel[36], dpose[36], wt[6];
         memcpy(bs.R, d->xmat[b], sizeof bs.R);
         memcpy(bs.p, d->xpos[b], sizeof bs.p);
-        m3_mulv(d->xmat[b], d->v[b], bs.w);
-        m3_mulv(d->xmat[b], d->v[b] + 3, bs.v);
+        stm_m3_mulv(d->xmat[b], d->v[b], bs.w);
+        stm_m3_mulv(d->xmat[b], d->v[b] + 3, bs.v);
         stance_contact_wrench_deriv(&s->contact->mesh[k], &s->contact->par, &bs, &pl, wrench,
                                     dvel, dpose, NULL);
         body_jacobian(m, d, b, nq, w->Jg, w->Jo);

@@ -38,6 +38,10 @@
 
 #include "stance/search/search.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define STANCE_BALANCE_MAX_ROW 32   /* equality rows of the QP */
 
 /* min Σ_i ½ w_i (u_i − r_i)² s.t. A u = b, lo ≤ u ≤ hi, for n variables and mrow rows
@@ -97,5 +101,9 @@ int stance_balance_uff(const stance_world *w, const stance_balance_spec *spec, d
 int stance_balance_uff_norm(const stance_world *w, const stance_balance_spec *spec,
                             double target, double *u, double *c_out,
                             stance_balance_report *rep, char *err, size_t errlen);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

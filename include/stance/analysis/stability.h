@@ -37,6 +37,10 @@
 #include <stddef.h>
 #include "stance/sim/sim.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define STANCE_GROWTH_MAX_SEG 4096
 
 typedef struct stance_growth_ops {
@@ -103,5 +107,9 @@ typedef struct stance_stability {
 int stance_stability_analyze(stance_run *r, const stance_growth_opts *o, unsigned long seed,
                              double max_residual, stance_stability *res, char *err,
                              size_t errlen);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

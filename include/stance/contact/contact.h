@@ -31,6 +31,10 @@
 #include "stance/model/model.h"
 #include "stance/dynamics/dynamics.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define STANCE_MESH_MAX_VERT  4096
 #define STANCE_MESH_MAX_FACE  4096
 #define STANCE_MESH_MAX_NODE  (2 * STANCE_MESH_MAX_FACE)  /* binary tree over the faces */
@@ -169,5 +173,9 @@ void stance_contact_wrench_deriv(const stance_mesh *mesh, const stance_contact_p
  * is added then). */
 int stance_contact_apply(const stance_model *m, const stance_contact *c,
                          const stance_plane *pl, stance_data *d, stance_contact_stats *st);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -35,6 +35,10 @@
 
 #include "stance/dynamics/dynamics.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* the 11 groups of the paper ("Parameter adjustment"), in the order of its Eq 8 */
 typedef enum {
     STANCE_GROUP_LUMBAR_EXTENSOR = 0,
@@ -158,5 +162,9 @@ void stance_controller_sense(const stance_model *m, const stance_data *d, double
 /* the mirror muscle of muscle i: the one whose name has the final "_r" replaced by
  * "_l" or vice versa; -1 if the name has no such suffix or the mirror is absent */
 int stance_mtu_mirror(const stance_model *m, int i);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

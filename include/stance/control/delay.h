@@ -68,6 +68,10 @@
 
 #include <stddef.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 enum {
     STANCE_DELAY_OK           = 0,
     STANCE_DELAY_ERR_EMPTY    = -1,   /* read before any push                              */
@@ -131,5 +135,9 @@ double stance_delay_newest(const stance_delay *d);
 size_t stance_delay_state_len(const stance_delay *d);
 void stance_delay_save(const stance_delay *d, double *state);
 int stance_delay_restore(stance_delay *d, const double *state);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

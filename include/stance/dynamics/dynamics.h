@@ -13,6 +13,10 @@
 
 #include "stance/model/model.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* warnings set in stance_data.warning (bit flags), never fatal */
 #define STANCE_WARN_SINGULAR_JOINT 1   /* a joint's motion subspace lost rank (e.g. pelvis_list = ±90°) */
 #define STANCE_WARN_NONFINITE      2   /* NaN/Inf in inputs or results                                */
@@ -100,5 +104,9 @@ void stance_point_force_gen(const stance_model *m, const stance_data *d, int b,
 /* body-fixed X-Y-Z Euler angles (rad) of a rotation matrix (v_ground = R v_body), as
  * OpenSim's BodyKinematics reports them */
 void stance_rot_to_xyz(const double R[9], double ang[3]);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

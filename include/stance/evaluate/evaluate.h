@@ -74,6 +74,10 @@
 
 #include "stance/dynamics/dynamics.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define STANCE_EVAL_NDIR        12      /* 0, 30, ..., 330 degrees                    */
 #define STANCE_EVAL_DIR_STEP    30.0    /* degrees                                    */
 #define STANCE_EVAL_NMUSCLE     6       /* the six left muscles of Fig 6              */
@@ -140,17 +144,6 @@ const char *stance_eval_half_name(int half_deg);
 
 /* ------------------------------------------------------------ random baseline (Eq 15) */
 
-/* xoshiro256** (Blackman & Vigna), our own implementation; one struct per stream */
-typedef struct stance_rng {
-    uint64_t s[4];
-} stance_rng;
-
-/* seed the four words from splitmix64 of seed (any seed, 0 included) */
-void     stance_rng_seed(stance_rng *r, uint64_t seed);
-uint64_t stance_rng_next(stance_rng *r);
-/* uniform in [0, 1): the top 53 bits */
-double   stance_rng_uniform(stance_rng *r);
-
 /* mean and standard deviation (divisor ntrial − 1) of the cosine similarity of v[n]
  * with ntrial vectors uniform in [−1, 1]^n drawn from stance_rng seeded by seed.
  * Returns 0, or -1 (NaN outputs) if v is zero, n < 1 or ntrial < 2. */
@@ -196,5 +189,9 @@ double stance_eval_relative_stiffness(double k_per_rad, double mass, double g, d
  * ankle_angle_l. Returns 0, or -1 if the model lacks them. */
 int stance_eval_above_ankle(const stance_model *m, const stance_data *d, double *mass,
                             double *height);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -18,6 +18,10 @@
 
 #include <stdio.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Fig 3B: the floor displacement of Eq 6 (cm) against time after onset (ms, −50 to
  * 350), the Eq 13 response window 70–270 ms shaded; `samples` points (>= 2) on the
  * profile. */
@@ -61,5 +65,9 @@ int stance_svg_stance_map(FILE *f, int nrow, const char *const *row_label, const
 
 /* write s with the five XML special characters escaped */
 int stance_svg_escape(FILE *f, const char *s);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

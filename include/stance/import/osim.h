@@ -12,6 +12,10 @@
 #include <stddef.h>
 #include "stance/model/model.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct stance_osim_options {
     /* coordinates to lock at their default value (in addition to those the file
      * locks); each must exist. NULL or nlock = 0: none */
@@ -36,5 +40,9 @@ int stance_osim_import(const char *osim_path, const stance_osim_options *opt,
  * buf is too small. */
 int stance_osim_source_line(const char *osim_path, const stance_osim_options *opt,
                             char *buf, size_t n);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -82,6 +82,10 @@
 
 #include <stddef.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 enum {
     STANCE_INT_EULER_SI = 0,
     STANCE_INT_RK4      = 1,
@@ -219,5 +223,9 @@ int stance_integrator_restore(stance_integrator *it, const double *state);
 /* name of a method ("dopri5", ...) and of a status ("ok", "nan", ...) */
 const char *stance_integrator_method_name(int method);
 const char *stance_integrator_status_name(int status);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

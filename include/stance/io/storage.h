@@ -8,6 +8,10 @@
 #include <stdio.h>
 #include <stddef.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct stance_table {
     char    name[256];     /* first header line                                   */
     int     in_degrees;    /* 1 if the header says inDegrees=yes                   */
@@ -32,5 +36,9 @@ int  stance_table_col(const stance_table *t, const char *label);
  * Returns 0, or -1 if a write fails (errno preserved). */
 int  stance_table_write(FILE *f, const char *name, int in_degrees, int ncol,
                         const char *const *label, int nrow, const double *data);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

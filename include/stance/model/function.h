@@ -14,6 +14,10 @@
 #include <stddef.h>
 #include "stance/model/model.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Value of function f at x, with first and second derivative (either pointer may be
  * NULL). f = -1 is the zero function. */
 double stance_fn_eval(const stance_model *m, int f, double x, double *d1, double *d2);
@@ -29,5 +33,9 @@ int stance_fn_fit(stance_model *m, int f, char *err, size_t errlen);
  * x strictly increasing, n >= 2 (caller checks). */
 void stance_spline_coeffs(int n, const double *x, const double *y, int natural,
                           double *b, double *c, double *d);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

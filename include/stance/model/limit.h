@@ -14,6 +14,10 @@
 
 #include "stance/model/model.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* OpenSim's CoordinateLimitForce takes rotations in degrees: the factor from its unit
  * to ours for a coordinate of type coord_type (pi/180 rotational, 1 translational) */
 double stance_limit_unit(int coord_type);
@@ -34,5 +38,9 @@ void stance_limits_apply(const stance_model *m, const double *q, const double *q
 
 /* total potential energy of the limits at q (by dof) */
 double stance_limits_energy(const stance_model *m, const double *q);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -24,6 +24,10 @@
 
 #include <stddef.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define STANCE_NAME_MAX   48     /* bytes of a name, including the terminating NUL */
 #define STANCE_MAX_BODY   32     /* ground included */
 #define STANCE_MAX_COORD  64
@@ -243,5 +247,9 @@ int stance_mtu_index(const stance_model *m, const char *name);
 
 /* rotation matrix (row-major, v_parent = R v_local) of XYZ body-fixed angles */
 void stance_rot_xyz(const double ang[3], double R[9]);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -56,6 +56,10 @@
 #include <stddef.h>
 #include "stance/model/model.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* ------------------------------------------------------------------------------ */
 /* curves                                                                          */
 /* ------------------------------------------------------------------------------ */
@@ -324,5 +328,9 @@ int stance_muscle_equilibrium(const stance_muscle_params *p, double lmt, double 
  * slightly outside is driven back (the numerator uses the unclamped a). Forces always
  * use clamp(a, a_min, 1). */
 double stance_activation_deriv(const stance_muscle_params *p, double a, double u);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -12,6 +12,10 @@
 
 #include "stance/dynamics/dynamics.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define STANCE_PATH_MAX_POINTS 32      /* path points of one muscle */
 
 /* Length of muscle i's path; *speed (if not NULL) gets dL/dt. If gen is not NULL the
@@ -53,5 +57,9 @@ void stance_paths_apply(const stance_model *m, const stance_path_geom *g, const 
 
 /* is path point k active at the current coordinates (conditional points) */
 int stance_path_point_active(const stance_model *m, const stance_data *d, int k);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

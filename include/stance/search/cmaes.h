@@ -83,6 +83,12 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "stance/base/rng.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define STANCE_CMAES_BLOB_VERSION 1
 
 /* termination criteria (bits of stance_cmaes_stop) */
@@ -147,7 +153,7 @@ typedef struct stance_cmaes {
     int      asked;          /* 1: a generation is out (ask done, tell pending)         */
     int      stop;           /* STANCE_CMAES_STOP_* mask after the last tell            */
     int      hist_count;     /* valid entries of hist                                   */
-    uint64_t rng[4];         /* xoshiro256** state                                      */
+    stance_rng rng;          /* xoshiro256** state                                      */
     int      have_spare;     /* the polar method's second normal is cached              */
     double   spare;
     double   sigma;
@@ -236,5 +242,9 @@ stance_cmaes *stance_cmaes_create_from_blob(const void *blob, size_t len,
  * Eigenvalues ascending, V's columns orthonormal. work: n x n + 3 n doubles. Returns
  * 0, or -1 if the iteration did not converge (V, ev then undefined). */
 int stance_cmaes_eigen(int n, const double *A, double *V, double *ev, double *work);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -92,8 +92,13 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include "stance/base/pool.h"
 #include "stance/sim/sim.h"
 #include "stance/analysis/stability.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 #define STANCE_OPT_DIM          (2 * STANCE_NGROUP)   /* kp[11] then kd[11]          */
 #define STANCE_OPT_CKPT_VERSION 1
@@ -153,7 +158,7 @@ void stance_sim_settings_default(stance_sim_settings *st);
 stance_sim *stance_world_sim(const stance_world *w, const stance_controller *ctl,
                              const stance_sim_settings *st, char *err, size_t errlen);
 
-/* ------------------------------------------------------------ thread pool */
+/* ------------------------------------------------------------ batches of runs */
 
 typedef struct stance_job {
     /* in */
@@ -174,26 +179,21 @@ typedef struct stance_job {
     stance_result res;
 } stance_job;
 
-typedef struct stance_pool stance_pool;
+typedef struct stance_batch stance_batch;
 
-/* called after each finished job, from the worker thread that ran it, with the
- * pool's lock held (calls are serialised): ndone of njob finished */
-typedef void (*stance_pool_progress_fn)(void *ctx, int ndone, int njob);
+/* A batch runner of nthreads (>= 1) workers (include/stance/base/pool.h), each with
+ * its own stance_run of sim s (shared, read-only; must outlive the batch). nthreads =
+ * 1 runs the jobs in the calling thread. NULL with a message. */
+stance_batch *stance_batch_create(const stance_sim *s, int nthreads, char *err, size_t errlen);
+void stance_batch_free(stance_batch *b);
+int stance_batch_threads(const stance_batch *b);
 
-/* A pool of nthreads (>= 1) workers for sim s (shared, read-only; must outlive the
- * pool). nthreads = 1 runs the jobs in the calling thread. NULL with a message. */
-stance_pool *stance_pool_create(const stance_sim *s, int nthreads, char *err, size_t errlen);
-void stance_pool_free(stance_pool *p);
-int stance_pool_threads(const stance_pool *p);
-
-/* Run jobs[0..n) and wait for them. cancel (may be NULL) is polled before each job.
- * Returns 0 when every job ran, 1 if cancelled (jobs with done = 0 did not run). */
-int stance_pool_run(stance_pool *p, stance_job *jobs, int n,
-                    const volatile sig_atomic_t *cancel,
-                    stance_pool_progress_fn progress, void *progress_ctx);
-
-/* online processors (at least 1) */
-int stance_cpu_count(void);
+/* Run jobs[0..n) and wait for them. cancel (may be NULL) is polled before each job;
+ * progress (may be NULL) is called after each finished job, serialised. Returns 0 when
+ * every job ran, 1 if cancelled (jobs with done = 0 did not run). */
+int stance_batch_run(stance_batch *b, stance_job *jobs, int n,
+                     const volatile sig_atomic_t *cancel,
+                     stance_pool_progress_fn progress, void *progress_ctx);
 
 /* ------------------------------------------------------------ optimizer */
 
@@ -336,16 +336,8 @@ double stance_mirror_direction(double deg);
 void stance_controller_mirror(const stance_model *m, const stance_controller *c,
                               stance_controller *out);
 
-/* ------------------------------------------------------------ files */
-
-/* Atomic text files: open a temporary beside path (tmp receives its name), write,
- * then commit: fflush, fsync, fclose, rename onto path, fsync of the folder. commit
- * closes f also on failure (and removes the temporary). 0 / NULL on failure with a
- * message. */
-FILE *stance_atomic_open(const char *path, char *tmp, size_t tmplen, char *err, size_t errlen);
-int stance_atomic_commit(FILE *f, const char *tmp, const char *path, char *err, size_t errlen);
-
-/* mkdir -p (mode 0777 & umask); 0, or -1 with a message */
-int stance_mkdirs(const char *path, char *err, size_t errlen);
+#ifdef __cplusplus
+}
+#endif
 
 #endif

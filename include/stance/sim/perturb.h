@@ -9,6 +9,10 @@
 #ifndef STANCE_PERTURB_H
 #define STANCE_PERTURB_H
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct stance_perturb {
     int    enabled;          /* 0: the floor stays put                              */
     double direction_deg;    /* θ, degrees                                          */
@@ -32,5 +36,9 @@ void stance_perturb_sized(stance_perturb *p, double direction_deg, double onset,
 /* floor displacement from its start, velocity and acceleration at time t (ground, m) */
 void stance_perturb_eval(const stance_perturb *p, double t, double pos[3], double vel[3],
                          double acc[3]);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

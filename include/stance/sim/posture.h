@@ -27,6 +27,10 @@
 
 #include "stance/contact/contact.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct stance_posture_spec {
     double hip_flexion;       /* rad, both sides                                      */
     double knee_angle;        /* rad, both sides (negative = flexion in gait2392)     */
@@ -68,5 +72,9 @@ int stance_posture_load(const char *path, const stance_model *m, double *q, doub
 int stance_posture_write(const char *path, const stance_model *m, const double *q,
                          double floor_y, const char *const *comment, int ncomment,
                          char *err, size_t errlen);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -17,6 +17,10 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define STANCE_SETUP_PATH 1024   /* longest path a setup line may hold, NUL included */
 
 enum { STANCE_SETUP_MODEL, STANCE_SETUP_LIMITS, STANCE_SETUP_CONTACT, STANCE_SETUP_POSTURE,
@@ -53,5 +57,9 @@ void stance_setup_mark_given(const char **const slot[STANCE_SETUP_NKEY],
  * or -1 after printing "WHO: what is wrong" to stderr. */
 int stance_setup_option(const char *file, stance_setup *s, const char **slot[STANCE_SETUP_NKEY],
                         const int given[STANCE_SETUP_NKEY], const char *who, FILE *notes);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -27,6 +27,10 @@
 #include "stance/muscle/path.h"
 #include "stance/sim/perturb.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define STANCE_FALL_HEIGHT 0.9      /* m: h_CoM below this is a fall (Eq 11)         */
 #define STANCE_W_FAIL      10000.0  /* w_fail of Eq 9                                */
 #define STANCE_W_POS       1.0      /* w_pos of Eq 9                                 */
@@ -155,5 +159,9 @@ void stance_run_sync(stance_run *r);
 
 /* whole-body mass center height at the run's current state (after sync) */
 double stance_run_com_height(const stance_run *r);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

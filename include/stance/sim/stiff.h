@@ -33,6 +33,10 @@
 
 #include "stance/sim/sim.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* the default fixed step of ROS2 (s): see tests/test_stiff.c and README for what it
  * costs in accuracy */
 #define STANCE_ROS2_STEP 1e-3
@@ -54,5 +58,9 @@ int stance_stiff_solve(void *ctx, double *v);
 const double *stance_stiff_mass(const stance_stiff *w);
 const double *stance_stiff_K(const stance_stiff *w);
 const double *stance_stiff_D(const stance_stiff *w);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -1,0 +1,27 @@
+/* stance — files: atomic text files (a reader sees the old file or the whole new
+ * one, never a torn one; a run killed mid-write loses nothing) and folders. */
+#ifndef STANCE_BASE_FILE_H
+#define STANCE_BASE_FILE_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Atomic text files: open a temporary beside path (tmp receives its name), write,
+ * then commit: fflush, fsync, fclose, rename onto path, fsync of the folder. commit
+ * closes f also on failure (and removes the temporary). 0 / NULL on failure with a
+ * message. */
+FILE *stance_atomic_open(const char *path, char *tmp, size_t tmplen, char *err, size_t errlen);
+int stance_atomic_commit(FILE *f, const char *tmp, const char *path, char *err, size_t errlen);
+
+/* mkdir -p (mode 0777 & umask); 0, or -1 with a message */
+int stance_mkdirs(const char *path, char *err, size_t errlen);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,81 @@
+/* stance — the whole public API in one include, for programs that embed the engine:
+ *
+ *     #include "stance/stance.h"      (compile with -Iinclude, link the library objects)
+ *
+ * The headers below are listed bottom up, in the layers of src/ (src/README.md): each
+ * includes only its own layer and the layers before it. Every header also works alone
+ * and from C++ (extern "C"). */
+#ifndef STANCE_STANCE_H
+#define STANCE_STANCE_H
+
+/* the version of this source tree: MAJOR.MINOR.PATCH; STANCE_VERSION_NUMBER compares
+ * (10000 MAJOR + 100 MINOR + PATCH) */
+#define STANCE_VERSION_MAJOR  0
+#define STANCE_VERSION_MINOR  9
+#define STANCE_VERSION_PATCH  0
+#define STANCE_VERSION        "0.9.0"
+#define STANCE_VERSION_NUMBER (10000 * STANCE_VERSION_MAJOR + 100 * STANCE_VERSION_MINOR \
+                               + STANCE_VERSION_PATCH)
+
+/* base */
+#include "stance/base/bytes.h"
+#include "stance/base/clock.h"
+#include "stance/base/consts.h"
+#include "stance/base/error.h"
+#include "stance/base/file.h"
+#include "stance/base/parse.h"
+#include "stance/base/pool.h"
+#include "stance/base/rng.h"
+
+/* math */
+#include "stance/math/spatial.h"
+
+/* io */
+#include "stance/io/storage.h"
+#include "stance/io/textline.h"
+
+/* integrate */
+#include "stance/integrate/integrator.h"
+
+/* model */
+#include "stance/model/function.h"
+#include "stance/model/limit.h"
+#include "stance/model/model.h"
+
+/* dynamics */
+#include "stance/dynamics/dynamics.h"
+
+/* muscle */
+#include "stance/muscle/muscle.h"
+#include "stance/muscle/path.h"
+
+/* contact */
+#include "stance/contact/contact.h"
+
+/* control */
+#include "stance/control/controller.h"
+#include "stance/control/delay.h"
+
+/* sim */
+#include "stance/sim/perturb.h"
+#include "stance/sim/posture.h"
+#include "stance/sim/setup.h"
+#include "stance/sim/sim.h"
+#include "stance/sim/stiff.h"
+
+/* analysis */
+#include "stance/analysis/balance.h"
+#include "stance/analysis/stability.h"
+
+/* search */
+#include "stance/search/cmaes.h"
+#include "stance/search/search.h"
+
+/* evaluate */
+#include "stance/evaluate/evaluate.h"
+#include "stance/evaluate/svg.h"
+
+/* import */
+#include "stance/import/osim.h"
+
+#endif
