@@ -42,32 +42,39 @@ for f in src/*/*.c src/*/*.h include/stance/*/*.h include/stance/*.h; do
 done > "$tmp"
 [ -s "$tmp" ] && ok || bad "no include lines found"
 
-bad_lines=$(
-while IFS="$(printf '\t')" read -r f n own public inc; do
-    case $inc in
-        stance/*/*) m=$(echo "$inc" | cut -d/ -f2); file=include/$inc ;;
-        stance/*)   m=top; file=include/$inc ;;
-        */*)        m=$(echo "$inc" | cut -d/ -f1); file=src/$inc
-                    [ "$public" = 1 ] && { echo "$f:$n: public header includes private $inc"; continue; } ;;
-        *)          echo "$f:$n: \"$inc\" names no layer (write \"stance/LAYER/x.h\" or \"LAYER/x.h\")"; continue ;;
-    esac
-    [ -f "$file" ] || { echo "$f:$n: $inc: no such header ($file)"; continue; }
-    if [ "$own" = top ]; then continue; fi          # the umbrella header may include all
-    [ "$m" = top ] && { echo "$f:$n: layer $own includes the umbrella header $inc"; continue; }
-    ro=$(rank "$own"); rm_=$(rank "$m")
-    [ -n "$rm_" ] || { echo "$f:$n: $inc: $m is not a layer"; continue; }
-    [ "$rm_" -le "$ro" ] || echo "$f:$n: layer $own includes $inc of the higher layer $m"
-done < "$tmp")
+# judge: reads "file<TAB>line<TAB>layer<TAB>public<TAB>include" lines, prints a line
+# for every include that goes up, names no layer, or leaves the public headers
+judge() {
+    while IFS="$(printf '\t')" read -r f n own public inc; do
+        case $inc in
+            stance/*/*) m=$(echo "$inc" | cut -d/ -f2); file=include/$inc ;;
+            stance/*)   m=top; file=include/$inc ;;
+            */*)        m=$(echo "$inc" | cut -d/ -f1); file=src/$inc
+                        [ "$public" = 1 ] && { echo "$f:$n: public header includes private $inc"; continue; } ;;
+            *)          echo "$f:$n: \"$inc\" names no layer (write \"stance/LAYER/x.h\" or \"LAYER/x.h\")"; continue ;;
+        esac
+        [ -f "$file" ] || { echo "$f:$n: $inc: no such header ($file)"; continue; }
+        [ "$own" = top ] && continue             # the umbrella header includes all
+        [ "$m" = top ] && { echo "$f:$n: layer $own includes the umbrella header $inc"; continue; }
+        ro=$(rank "$own"); rm_=$(rank "$m")
+        [ -n "$rm_" ] || { echo "$f:$n: $inc: $m is not a layer"; continue; }
+        [ "$rm_" -le "$ro" ] || echo "$f:$n: layer $own includes $inc of the higher layer $m"
+    done
+}
+bad_lines=$(judge < "$tmp")
 if [ -z "$bad_lines" ]; then ok; else bad "includes that go up:"; printf '%s\n' "$bad_lines" >&2; fi
 echo "includes checked: $(wc -l < "$tmp" | tr -d ' ')"
 
-# the check itself can fail: a made-up upward include is caught
-printf 'src/base/x.c\t1\tbase\t0\tstance/cli/cmd.h\n' > "$tmp"
-r=$(while IFS="$(printf '\t')" read -r f n own public inc; do
-        m=$(echo "$inc" | cut -d/ -f2)
-        [ "$(rank "$m")" -le "$(rank "$own")" ] || echo up
-    done < "$tmp")
-[ "$r" = up ] && ok || bad "an include of cli from base was not seen as going up"
+# the judge can fail: made-up includes that go up, leave the public headers, name no
+# layer or no file are each reported; one that goes down is not
+printf '%s\t1\tbase\t0\tstance/cli/x.h\n' src/base/x.c > "$tmp"        # up (public)
+printf '%s\t2\tmodel\t0\tcli/cmd.h\n' src/model/x.c >> "$tmp"          # up (private)
+printf '%s\t3\tsim\t1\tdynamics/inertia.h\n' include/stance/sim/x.h >> "$tmp"  # public -> private
+printf '%s\t4\tsim\t0\tsim.h\n' src/sim/x.c >> "$tmp"                     # no layer
+printf '%s\t5\tsim\t0\tstance/sim/nothing.h\n' src/sim/x.c >> "$tmp"      # no file
+printf '%s\t6\tcli\t0\tstance/base/error.h\n' src/cli/x.c >> "$tmp"       # down: fine
+r=$(judge < "$tmp" | sed 's/^[^:]*:\([0-9]*\):.*/\1/' | tr '\n' ' ')
+[ "$r" = "1 2 3 4 5 " ] && ok || bad "the judge reported lines '$r' of the made-up includes, expected '1 2 3 4 5 '"
 
 echo "cli_layers: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
