@@ -9,8 +9,8 @@
 #
 # Why: started from gains that stand without delay, CMA-ES at the full 40 + 40 ms sees
 # only candidates that fall within a second; J is then a function of the fall time
-# alone, which tells it little about where the standing gains are (session 1: 437
-# generations, 7866 simulations, no candidate stood). A small delay step keeps the
+# alone, which tells it little about where the standing gains are (straight at 40 + 40 ms:
+# 437 generations, 7866 simulations, no candidate stood). A small delay step keeps the
 # previous stage's best standing or nearly so, and the search only has to follow it.
 # The same holds for a direction where every candidate falls under the paper's 3 cm:
 # under a smaller translation the fall comes later or not at all, and J again ranks

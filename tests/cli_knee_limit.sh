@@ -15,7 +15,7 @@
 #  - ladder_n2.01_270's 20 + 20 ms rung (u_ff balanced by stance uff-static, --robust
 #    --quiet-stance) stands in its four runs with the worst J recorded, and is still:
 #    J_pos < 0.01 unperturbed, < 1 at 270 deg; it stands with the onset at 0.51 s too;
-#  - the growth rates of session 5 and the first 40 + 40 ms stance of session 6
+#  - the growth rates of the stability searches and the first 40 + 40 ms stance
 #    (stab_40/perturb_40_n6.39), checked in its four runs and its rate.
 # Prints "cli_knee_limit: N passed, N failed".
 cd "$(dirname "$0")/.." || exit 2
@@ -111,7 +111,7 @@ jmax=$(for f in g1 g2 g3 g4; do field j "$T/$f"; done | awk 'NR == 1 || $1 > m {
 awk -v u="$(field j_pos "$T/g4")" -v p="$(field j_pos "$T/g1")" 'BEGIN { exit !(u != "" && u + 0 < 0.01 && p + 0 < 1) }' && ok \
     || bad "ladder 20 ms: J_pos unperturbed $(field j_pos "$T/g4") (< 0.01 expected), at 270 deg $(field j_pos "$T/g1") (< 1)"
 
-# ---- session 5, growth rates (stance stability, 8 s): the 20 ms rung above is slowly
+# ---- growth rates (stance stability, 8 s): the 20 ms rung above is slowly
 # unstable (0.5 < sigma < 1.5); the stability ladder's best (stab_ladder/m10s) is, at
 # 20 ms, no worse (sigma < 1.2) and stands unperturbed still; the 30 ms controller of
 # stab_ladder/perturb_30 stands at 270 deg (J = its record's J minus the stability
@@ -135,7 +135,7 @@ awk -v r="$rp" -v j="$jp" -v n="$(field j "$T/p1")" -v s="$(field stood "$T/p1")
     'BEGIN { d = j - (n + 100 * r); if (d < 0) d = -d; exit !(r != "" && r > 2 && s == "11" && d <= 1e-5 * j) }' && ok \
     || bad "perturb_30: rate $rp (> 2), J $jp = J $(field j "$T/p1") + 100 rate, stood at 270/271: $(field stood "$T/p1")$(field stood "$T/p2")"
 
-# ---- session 6: the first 40 + 40 ms stance (stab_40/perturb_40_n6.39, found by
+# ---- the first 40 + 40 ms stance (stab_40/perturb_40_n6.39, found by
 # optimize --stability 100 from stab_40/n6.39): it stands at 270 and 271 deg, with the
 # tolerances halved and unperturbed (J_pos < 0.01 there); its recorded J is the 270 deg
 # run's J plus 100 sigma, with sigma (a slow 2 Hz knee mode) in 0.5 .. 1.5

@@ -121,7 +121,7 @@ if ls -d params/study/uff_*/ >/dev/null 2>&1; then
     C270=params/study/uff_p2.70_d2.70/270/best.txt
     if [ -f "$C270" ]; then
         "$S" simulate --controller "$C270" --quiet >"$T/f0" 2>&1
-        jr=$(awk '$1 == "best_j" { printf "%.6g", $2 }' params/study/uff_p2.70_d2.70/270/record.txt)
+        jr=$(sed -n 's/^# J \([^ ]*\) .*/\1/p' "$C270" | awk '{ printf "%.6g", $1 }')
         js=$(awk '{ for (i = 1; i < NF; i++) if ($i == "j") printf "%.6g", $(i + 1) }' "$T/f0")
         grep -q "^stood 1 " "$T/f0" && [ "$jr" = "$js" ] && ok || bad "270 deg: the optimizer's run stands with J $jr: $(cut -d' ' -f1-10 "$T/f0")"
         je=$(awk -F, '$1 == "uff_p2.70_d2.70" && $3 == 270 && $6 == 1 { printf "%.6g", $10 }' "$R2")
@@ -190,7 +190,7 @@ if [ -f "$P40/setup.txt" ]; then
     # more than 2 times that of 270-330 deg (ours: 4.9-7.0 against 0.6-1.2 from 2.98
     # up, 4.1-8.6 times; 4.35 against 1.95 at 2.01, 2.2 times); and down to
     # ||u_ff||^2 2.01 the only directions that fall at all are forward ones (30-150 deg;
-    # since session 14 none falls there; at 1.00, below the bound, only 60/120 fall,
+    # from 2.01 up none falls there; at 1.00, below the bound, only 60/120 fall,
     # after the paper's 1500 generations: params/study/README.md)
     awk -F, 'NR > 1 && $6 == 1 { if ($3 >= 270) { b[$1] += $10; nb[$1]++ } else if ($3 >= 30 && $3 <= 90) { f[$1] += $10; nf[$1]++ } }
         NR > 1 && $2 >= 2 && $6 != 1 && !($3 >= 30 && $3 <= 150) { bad = 1 }
@@ -214,7 +214,7 @@ if [ -f "$P40/setup.txt" ]; then
         n=$(awk -F, -v u="$name" 'NR > 1 && $1 == u && $6 == 1' "$T/k/runs.csv" | wc -l)
         [ "$n" -eq "$nstood" ] && ok || bad "paper_40 $name: stands in $n directions, README says $nstood"
     done < "$P40/expected_stood.txt"
-    # session 9's finding (params/study/README.md): the 90 deg stander of 6.39 answers the
+    # a finding of params/study/README.md: the 90 deg stander of 6.39 answers the
     # 3 cm push only (stands at 3 cm, falls under 1 cm and under 1 mm, near 3.2 and
     # 3.8 s); the 0 deg one stands under 1 cm too
     sim40() { d40=$1; shift; "$S" simulate --setup "$P40/setup.txt" --controller "$P40/uff_balanced_n6.39/$d40/best.txt" --direction "$d40" --quiet "$@" | awk '{ print $2, $4 }'; }
@@ -269,7 +269,7 @@ if [ -f "$RB/best.txt" ]; then
     echo "robustness of $RB"
     RBM=params/study/knee_limit/paper_40/uff_balanced_n4.02/180
     STANCE=$S sh scripts/robustness.sh --jobs 2 "$RB" "$RBM" >"$T/rb" 2>"$T/erb" && ok || bad "robustness.sh $RB $RBM: $(cat "$T/erb")"
-    want=$(awk '$1 == "best_j" { print $2 }' "$RB/record.txt")
+    want=$(sed -n 's/^# J \([^ ]*\) .*/\1/p' "$RB/best.txt")
     awk -F '\t' -v w="$want" 'NR == 2 { d = $5 - w; if (d < 0) d = -d; good = $2 == 0 && $3 == 1 && $4 == 5 && d <= 1e-6 * w }
         END { exit !(good && NR == 3) }' "$T/rb" && ok || bad "robustness.sh: nominal run stands with the recorded J $want ($(cat "$T/rb"))"
     awk -F '\t' 'NR == 2 { exit !($6 == 0 && $7 > 4.2 && $7 < 4.5 && $8 == 1 && $10 == 1 && $12 == 1 && $13 == 5) }' "$T/rb" \
