@@ -1,8 +1,10 @@
-/* tests of src/model/model_io.c: build a small model in C, finalize, write, load back and
+/* tests of the model folder (src/model/model_read.c, model_write.c, model_check.c):
+ * build a small model in C, finalize, write, load back and
  * compare every field; write again and compare bytes; derived rotations against closed
  * forms; then one broken file per error class of params/README.md. */
 #include "stance/model/model.h"
 #include "stance/model/function.h"
+#include "stance/math/spatial.h"
 #include "check.h"
 
 #include <dirent.h>

@@ -1,4 +1,4 @@
-/* tests of the XML reader (src/io/xml.c) and the OpenSim importer (src/import/osim_import.c):
+/* tests of the XML reader (src/io/xml.c) and the OpenSim importer (src/import/osim_*.c):
  * small inline models for each semantic, broken input, the two reference models when
  * ../shared/ref/opensim-models exists, and the regeneration of params/model/gait2392_70. */
 #include <math.h>
@@ -12,6 +12,7 @@
 #include "stance/model/model.h"
 #include "stance/import/osim.h"
 #include "stance/model/function.h"
+#include "stance/math/spatial.h"
 
 #define REF_DIR "../shared/ref/opensim-models/"
 #define REF_2392 REF_DIR "gait2392_millard2012muscle.osim"
@@ -658,7 +659,7 @@ static void test_tiny_errors(const char *tiny)
 
 /* ------------------------------------------------------- coordinate limits */
 
-#define DEG (3.14159265358979323846 / 180.0)   /* as src/model/model_io.c's limits.txt reader */
+#define DEG (3.14159265358979323846 / 180.0)   /* as src/model/model_read.c's limits.txt reader */
 /* |a - b| <= 1e-15 |b|: relative, also for values below 1 */
 #define CHECK_REL15(a, b) \
     CHECK_MSG(fabs((a) - (b)) <= 1e-15 * fabs(b), "%s = %.17g, expected %.17g", #a, (double)(a), (double)(b))

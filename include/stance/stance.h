@@ -50,6 +50,7 @@
 #include "stance/muscle/path.h"
 
 /* contact */
+#include "stance/contact/mesh.h"
 #include "stance/contact/contact.h"
 
 /* control */

@@ -10,6 +10,7 @@
 #include "stance/base/consts.h"
 #include "cli/cmd.h"
 #include "stance/dynamics/dynamics.h"
+#include "stance/math/spatial.h"
 #include "stance/model/model.h"
 #include "stance/io/storage.h"
 #include "cli/motion.h"

@@ -115,21 +115,3 @@ void stance_point_force_gen(const stance_model *m, const stance_data *d, int b,
         memcpy(fs, up, sizeof fs);
     }
 }
-
-void stance_rot_to_xyz(const double R[9], double ang[3])
-{
-    /* R = Rx(a) Ry(b) Rz(c): R02 = sin b, R12 = -sin a cos b, R22 = cos a cos b,
-     * R01 = -cos b sin c, R00 = cos b cos c */
-    double s = R[2];
-    if (s > 1.0) s = 1.0;
-    if (s < -1.0) s = -1.0;
-    ang[1] = asin(s);
-    if (fabs(s) < 1.0 - 1e-12) {
-        ang[0] = atan2(-R[5], R[8]);
-        ang[2] = atan2(-R[1], R[0]);
-    } else {
-        /* gimbal lock: put the whole rotation about X, c = 0 */
-        ang[0] = atan2(R[7], R[4]);
-        ang[2] = 0.0;
-    }
-}

@@ -12,6 +12,35 @@ void stance_rot_axis_angle(const double u[3], double angle, double R[9])
     R[6] = t * x * z - s * y; R[7] = t * y * z + s * x; R[8] = t * z * z + c;
 }
 
+void stance_rot_xyz(const double ang[3], double R[9])
+{
+    double ca = cos(ang[0]), sa = sin(ang[0]);
+    double cb = cos(ang[1]), sb = sin(ang[1]);
+    double cc = cos(ang[2]), sc = sin(ang[2]);
+    /* Rx(a) Ry(b) Rz(c) */
+    R[0] = cb * cc;                 R[1] = -cb * sc;                R[2] = sb;
+    R[3] = sa * sb * cc + ca * sc;  R[4] = -sa * sb * sc + ca * cc; R[5] = -sa * cb;
+    R[6] = -ca * sb * cc + sa * sc; R[7] = ca * sb * sc + sa * cc;  R[8] = ca * cb;
+}
+
+void stance_rot_to_xyz(const double R[9], double ang[3])
+{
+    /* R = Rx(a) Ry(b) Rz(c): R02 = sin b, R12 = -sin a cos b, R22 = cos a cos b,
+     * R01 = -cos b sin c, R00 = cos b cos c */
+    double s = R[2];
+    if (s > 1.0) s = 1.0;
+    if (s < -1.0) s = -1.0;
+    ang[1] = asin(s);
+    if (fabs(s) < 1.0 - 1e-12) {
+        ang[0] = atan2(-R[5], R[8]);
+        ang[2] = atan2(-R[1], R[0]);
+    } else {
+        /* gimbal lock: put the whole rotation about X, c = 0 */
+        ang[0] = atan2(R[7], R[4]);
+        ang[2] = 0.0;
+    }
+}
+
 void stm_sp_inertia(double mass, const double c[3], const double Ic[9], double I[36])
 {
     /* C = c×; the rotational block about the origin is Ic - m C C (parallel axes) */

@@ -1,5 +1,6 @@
 /* stance — the initial standing posture (include/stance/sim/posture.h). */
 #include "stance/base/consts.h"
+#include "stance/base/file.h"
 #include "stance/sim/posture.h"
 
 #include <errno.h>
@@ -7,7 +8,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "stance/dynamics/dynamics.h"
 #include "stance/io/textline.h"
@@ -379,12 +379,8 @@ int stance_posture_write(const char *path, const stance_model *m, const double *
     char tmp[4096];
     FILE *f;
     int k, bad = 0;
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    f = fopen(tmp, "w");
-    if (!f) {
-        snprintf(err, errlen, "%s: cannot write: %s", tmp, strerror(errno));
-        return -1;
-    }
+    f = stance_atomic_open(path, tmp, sizeof tmp, err, errlen);
+    if (!f) return -1;
     for (k = 0; k < ncomment; k++)
         if (fprintf(f, "# %s\n", comment[k]) < 0) bad = 1;
     if (fprintf(f, "# format: params/README.md (Posture); angles in rad, lengths in m\n") < 0) bad = 1;
@@ -396,12 +392,11 @@ int stance_posture_write(const char *path, const stance_model *m, const double *
         if (m->coord_type[c] == STANCE_COORD_ROTATIONAL && fprintf(f, "   # %.4f deg", v / STANCE_DEG) < 0) bad = 1;
         if (fputc('\n', f) == EOF) bad = 1;
     }
-    if (fflush(f) || fsync(fileno(f))) bad = 1;
-    if (fclose(f)) bad = 1;
-    if (bad || rename(tmp, path)) {
+    if (bad) {
         snprintf(err, errlen, "%s: write failed: %s", path, strerror(errno));
+        fclose(f);
         remove(tmp);
         return -1;
     }
-    return 0;
+    return stance_atomic_commit(f, tmp, path, err, errlen);
 }

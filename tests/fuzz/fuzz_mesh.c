@@ -1,4 +1,4 @@
-/* fuzz target: one mesh file (stance_mesh_load, src/contact/contact.c). Sections: m.mesh, then
+/* fuzz target: one mesh file (stance_mesh_load, src/contact/mesh.c). Sections: m.mesh, then
  * o.mesh (the file a `mirror o.mesh` line may name; m.mesh may name itself too). */
 #include "fuzz.h"
 #include <math.h>

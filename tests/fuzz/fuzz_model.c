@@ -1,4 +1,4 @@
-/* fuzz target: a model folder (stance_model_load, src/model/model_io.c). Sections, in order:
+/* fuzz target: a model folder (stance_model_load, src/model/model_read.c). Sections, in order:
  * model.txt, bodies.txt, functions.txt, joints.txt, muscles.txt (see fuzz.h).
  * An accepted model must also survive the writer: stance_model_write to a second
  * folder, loaded again, gives the same counts and the same numbers, bit for bit (the

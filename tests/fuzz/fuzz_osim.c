@@ -1,4 +1,4 @@
-/* fuzz target: an OpenSim model file (stance_osim_import, src/import/osim_import.c + src/io/xml.c).
+/* fuzz target: an OpenSim model file (stance_osim_import, src/import/osim_*.c + src/io/xml.c).
  * An imported model must be what `stance import` can write and load back: it is
  * written with stance_model_write and loaded with stance_model_load, which must
  * succeed with the same counts (else the importer let through something the model

@@ -101,10 +101,6 @@ void stance_body_com_pos(const stance_model *m, const stance_data *d, int b, dou
 void stance_point_force_gen(const stance_model *m, const stance_data *d, int b,
                             const double p_body[3], const double f[3], double *gen);
 
-/* body-fixed X-Y-Z Euler angles (rad) of a rotation matrix (v_ground = R v_body), as
- * OpenSim's BodyKinematics reports them */
-void stance_rot_to_xyz(const double R[9], double ang[3]);
-
 #ifdef __cplusplus
 }
 #endif

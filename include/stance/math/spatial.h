@@ -93,6 +93,15 @@ static inline void stm_m3_identity(double R[9])
 /* rotation by angle about unit axis u (Rodrigues), v_parent = R v_rotated */
 void stance_rot_axis_angle(const double u[3], double angle, double R[9]);
 
+/* rotation matrix (row-major, v_parent = R v_local) of X-Y-Z body-fixed angles (rad):
+ * R = Rx(ang[0]) Ry(ang[1]) Rz(ang[2]) */
+void stance_rot_xyz(const double ang[3], double R[9]);
+
+/* its inverse: the body-fixed X-Y-Z angles (rad) of a rotation matrix (v_ground =
+ * R v_body), as OpenSim's BodyKinematics reports them; ang[1] in [-pi/2, pi/2], and at
+ * gimbal lock (|sin ang[1]| = 1) the whole rotation about X (ang[2] = 0) */
+void stance_rot_to_xyz(const double R[9], double ang[3]);
+
 /* ---- spatial vectors ---- */
 
 /* crossm: c = m × n (motion cross motion), Featherstone's v×. */

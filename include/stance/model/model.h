@@ -104,7 +104,7 @@ typedef enum {
     STANCE_MP_COUNT
 } stance_mtu_param;
 
-/* the file/XML name of each stance_mtu_param, e.g. "fiber_damping" (model_io.c) */
+/* the file/XML name of each stance_mtu_param, e.g. "fiber_damping" (src/model/model_names.c) */
 extern const char *const stance_mtu_param_name[STANCE_MP_COUNT];
 
 typedef struct stance_model {
@@ -239,14 +239,15 @@ int stance_model_write(const stance_model *m, const char *dir, const char *sourc
  * Returns 0, or -1 with a message in err. */
 int stance_model_finalize(stance_model *m, char *err, size_t errlen);
 
+/* NULL if s is a valid name (1 to 47 bytes of letters, digits and _ . -), else what is
+ * wrong with it, as a phrase ("is empty", ...) to follow the name in a message */
+const char *stance_name_problem(const char *s);
+
 /* lookups by name; -1 if absent */
 int stance_body_index(const stance_model *m, const char *name);
 int stance_coord_index(const stance_model *m, const char *name);
 int stance_func_index(const stance_model *m, const char *name);
 int stance_mtu_index(const stance_model *m, const char *name);
-
-/* rotation matrix (row-major, v_parent = R v_local) of XYZ body-fixed angles */
-void stance_rot_xyz(const double ang[3], double R[9]);
 
 #ifdef __cplusplus
 }

@@ -1,0 +1,115 @@
+/* stance — what the three parts of the OpenSim import share (src/import/osim_import.c:
+ * the entry point, the walk over <Model> and its ForceSet, messages and text values;
+ * osim_joints.c: functions, bodies, joints and coordinate limits; osim_muscles.c:
+ * muscles and their paths). Private to the import layer. Every function returning int
+ * returns 0, or -1 with "FILE:LINE: what is wrong" in the context's buffer. */
+#ifndef STANCE_OSIM_INTERNAL_H
+#define STANCE_OSIM_INTERNAL_H
+
+#include <stddef.h>
+
+#include "stance/model/model.h"
+#include "io/xml.h"
+
+/* the import's context: the file, the caller's error buffer, the model being filled and
+ * the bodies of the BodySet before they are put in tree order */
+typedef struct {
+    const char *file;
+    char *err;
+    size_t errlen;
+    stance_model *m;
+    /* bodies of the BodySet in file order; model index of each (after ordering) */
+    int nfb;
+    const stance_xml_node *fbody[STANCE_MAX_BODY];
+    const char *fbody_name[STANCE_MAX_BODY];
+    const stance_xml_node *fjoint[STANCE_MAX_BODY];   /* joint whose child it is */
+    int fparent[STANCE_MAX_BODY];                     /* file index, -1 = ground */
+    double fppos[STANCE_MAX_BODY][3], fpori[STANCE_MAX_BODY][3];
+    double fcpos[STANCE_MAX_BODY][3], fcori[STANCE_MAX_BODY][3];
+    int fmodel[STANCE_MAX_BODY];                      /* model body index */
+} ctx;
+
+/* ---- osim_import.c: messages, text values, ignore rules */
+
+/* names of the model: letters, digits, _ . - ; shorter than STANCE_NAME_MAX */
+int stance_osim_check_name(ctx *x, const stance_xml_node *n, const char *name, const char *what);
+
+/* <components> (an OpenSim 4 list of subcomponents): must be empty */
+int stance_osim_components_empty(ctx *x, const stance_xml_node *n);
+
+/* `<Tag name="x">` or `<Tag>` into buf */
+const char *stance_osim_desc(const stance_xml_node *n, char *buf, size_t len);
+
+/* -1 with a message if k repeats an element already seen (seen: the first, or NULL) */
+int stance_osim_dup(ctx *x, const stance_xml_node *k, const stance_xml_node *seen);
+
+/* "FILE:LINE: message" (the line of n; none if n is NULL) into the caller's buffer;
+ * returns -1 */
+int stance_osim_fail(ctx *x, const stance_xml_node *n, const char *fmt, ...);
+
+/* a child of a body, a frame or ground besides its own properties: display elements
+ * (ignored), an empty WrapObjectSet, empty <components>; anything else is unsupported */
+int stance_osim_frame_child(ctx *x, const stance_xml_node *k, const stance_xml_node *in);
+
+/* the text of n, true or false, into *v */
+int stance_osim_get_bool(ctx *x, const stance_xml_node *n, int *v);
+
+/* exactly want (<= 16) numbers of n's text into out */
+int stance_osim_get_nums(ctx *x, const stance_xml_node *n, double *out, int want);
+
+/* numbers of n's text into out (at most cap); *count gets how many */
+int stance_osim_get_vec(ctx *x, const stance_xml_node *n, double *out, int cap, int *count);
+
+/* copy the trimmed text of n into buf (error if too long) */
+int stance_osim_get_word(ctx *x, const stance_xml_node *n, char *buf, size_t len);
+
+/* display-only elements, ignored wherever they appear */
+int stance_osim_is_display(const char *name);
+
+/* -1 with a message if the child `name` of parent is missing (k == NULL) */
+int stance_osim_need(ctx *x, const stance_xml_node *parent, const stance_xml_node *k, const char *name);
+
+/* a set that must be empty (WrapObjectSet, PathWrapSet, ConstraintSet, ...) */
+int stance_osim_set_empty(ctx *x, const stance_xml_node *set, const char *why);
+
+/* -1 with "unsupported element <k> in <in>[: why]" */
+int stance_osim_unsupported(ctx *x, const stance_xml_node *k, const stance_xml_node *in, const char *why);
+
+/* ---- osim_joints.c: functions, bodies, joints, coordinate limits */
+
+/* "/ground" or "/bodyset/NAME" into *fidx: -1 for ground, else the body's index in
+ * the BodySet */
+int stance_osim_body_from_path(ctx *x, const stance_xml_node *n, int *fidx);
+
+/* the <Body> bn into model body b: mass, mass center, inertia */
+int stance_osim_read_body(ctx *x, const stance_xml_node *bn, int b);
+
+/* Read a function element into the model. `name`: the name it gets if it must be
+ * named (splines and multipliers always, constants and lines only if named != 0).
+ * Returns the function index or -1. */
+int stance_osim_read_function(ctx *x, const stance_xml_node *fn, const char *name, int named);
+
+/* the CustomJoint jn of model body b: its coordinates and the six axes of its
+ * SpatialTransform */
+int stance_osim_read_joint(ctx *x, const stance_xml_node *jn, int b);
+
+/* One CoordinateLimitForce into the model's limits. A disabled one is skipped; one on
+ * a locked coordinate (in the file or by --lock) is dropped: locking removes the degree
+ * of freedom it acts on, so it cannot change the motion. */
+int stance_osim_read_limit(ctx *x, const stance_xml_node *ln);
+
+/* first pass over a joint: its child body, parent body and frames */
+int stance_osim_scan_joint(ctx *x, const stance_xml_node *jn);
+
+/* the one function element inside a <function> / <x_location> wrapper */
+int stance_osim_wrapped_function(ctx *x, const stance_xml_node *w, const stance_xml_node **fn);
+
+/* ---- osim_muscles.c: muscles and their paths */
+
+/* the muscle elements the import reads */
+int stance_osim_is_muscle_element(const char *name);
+
+/* a muscle element into the model: its core values, parameters, curves and path */
+int stance_osim_read_muscle(ctx *x, const stance_xml_node *mn);
+
+#endif

@@ -1,0 +1,558 @@
+/* stance — OpenSim import, the skeleton: functions of one variable, bodies, CustomJoints
+ * (frames, coordinates, the six axes of the SpatialTransform) and CoordinateLimitForces
+ * (src/import/osim_import.c has the entry point and the rules). */
+#include "stance/base/error.h"
+#include "stance/model/limit.h"
+#include "stance/import/osim.h"
+#include "import/osim_internal.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "io/xml.h"
+
+/* --------------------------------------------------------------- functions */
+
+static int is_function_element(const char *name)
+{
+    return !strcmp(name, "Constant") || !strcmp(name, "LinearFunction") || !strcmp(name, "SimmSpline")
+           || !strcmp(name, "NaturalCubicSpline") || !strcmp(name, "MultiplierFunction")
+           || !strcmp(name, "GCVSpline") || !strcmp(name, "PiecewiseLinearFunction")
+           || !strcmp(name, "PiecewiseConstantFunction") || !strcmp(name, "PolynomialFunction")
+           || !strcmp(name, "StepFunction") || !strcmp(name, "Sine")
+           || !strcmp(name, "ExpressionBasedFunction");
+}
+
+static int new_func(ctx *x, const stance_xml_node *n, const char *name, int type)
+{
+    stance_model *m = x->m;
+    int f;
+    if (m->nfunc >= STANCE_MAX_FUNC) return stance_osim_fail(x, n, "too many functions (max %d)",
+                                                             STANCE_MAX_FUNC);
+    if (name && strlen(name) >= STANCE_NAME_MAX)
+        return stance_osim_fail(x, n, "function name '%s' is too long (max %d bytes)", name,
+                                STANCE_NAME_MAX - 1);
+    f = m->nfunc++;
+    if (name) strcpy(m->func_name[f], name);
+    else m->func_name[f][0] = '\0';
+    m->func_type[f] = type;
+    m->func_a[f] = m->func_b[f] = 0.0;
+    m->func_base[f] = -1;
+    m->func_knotadr[f] = 0;
+    m->func_nknot[f] = 0;
+    return f;
+}
+
+/* the one function element inside a <function> / <x_location> wrapper */
+int stance_osim_wrapped_function(ctx *x, const stance_xml_node *w, const stance_xml_node **fn)
+{
+    const stance_xml_node *k;
+    *fn = NULL;
+    for (k = w->child; k; k = k->next) {
+        if (!is_function_element(k->name)) return stance_osim_unsupported(x, k, w,
+                                                                          "expected a function");
+        if (*fn) return stance_osim_fail(x, k, "<%s> holds more than one function", w->name);
+        *fn = k;
+    }
+    if (!*fn) return stance_osim_fail(x, w, "<%s> holds no function", w->name);
+    return 0;
+}
+
+/* Read a function element into the model. `name`: the name it gets if it must be
+ * named (splines and multipliers always, constants and lines only if named != 0).
+ * Returns the function index or -1. */
+int stance_osim_read_function(ctx *x, const stance_xml_node *fn, const char *name, int named)
+{
+    stance_model *m = x->m;
+    const stance_xml_node *k;
+    char a[160];
+    int f;
+    if (!strcmp(fn->name, "Constant")) {
+        const stance_xml_node *v = NULL;
+        for (k = fn->child; k; k = k->next) {
+            if (!strcmp(k->name, "value")) { if (stance_osim_dup(x, k, v)) return -1; v = k; }
+            else return stance_osim_unsupported(x, k, fn, NULL);
+        }
+        if (stance_osim_need(x, fn, v, "value")) return -1;
+        f = new_func(x, fn, named ? name : NULL, STANCE_FN_CONSTANT);
+        if (f < 0) return -1;
+        if (stance_osim_get_nums(x, v, &m->func_a[f], 1)) return -1;
+        return f;
+    }
+    if (!strcmp(fn->name, "LinearFunction")) {
+        const stance_xml_node *c = NULL;
+        double ab[2];
+        for (k = fn->child; k; k = k->next) {
+            if (!strcmp(k->name, "coefficients")) { if (stance_osim_dup(x, k, c)) return -1; c = k; }
+            else return stance_osim_unsupported(x, k, fn, NULL);
+        }
+        if (stance_osim_need(x, fn, c, "coefficients")) return -1;
+        if (stance_osim_get_nums(x, c, ab, 2)) return -1;
+        f = new_func(x, fn, named ? name : NULL, STANCE_FN_LINEAR);
+        if (f < 0) return -1;
+        m->func_a[f] = ab[0];
+        m->func_b[f] = ab[1];
+        return f;
+    }
+    if (!strcmp(fn->name, "SimmSpline") || !strcmp(fn->name, "NaturalCubicSpline")) {
+        const stance_xml_node *xs = NULL, *ys = NULL;
+        int nx = 0, ny = 0, room = STANCE_MAX_KNOT - m->nknot, k2;
+        for (k = fn->child; k; k = k->next) {
+            if (!strcmp(k->name, "x")) { if (stance_osim_dup(x, k, xs)) return -1; xs = k; }
+            else if (!strcmp(k->name, "y")) { if (stance_osim_dup(x, k, ys)) return -1; ys = k; }
+            else return stance_osim_unsupported(x, k, fn, NULL);
+        }
+        if (stance_osim_need(x, fn, xs, "x") || stance_osim_need(x, fn, ys, "y")) return -1;
+        if (stance_osim_get_vec(x, xs, &m->knot_x[m->nknot], room, &nx)) return -1;
+        if (stance_osim_get_vec(x, ys, &m->knot_y[m->nknot], room, &ny)) return -1;
+        if (nx != ny) return stance_osim_fail(x, fn, "%s: %d x values but %d y values",
+                                              stance_osim_desc(fn, a, sizeof a), nx, ny);
+        if (nx < 2) return stance_osim_fail(x, fn, "%s: a spline needs at least 2 knots, got %d",
+                                            stance_osim_desc(fn, a, sizeof a), nx);
+        for (k2 = 1; k2 < nx; k2++)
+            if (!(m->knot_x[m->nknot + k2] > m->knot_x[m->nknot + k2 - 1]))
+                return stance_osim_fail(x, xs, "%s (function %s): <x> must be strictly increasing (value %d: "
+                            "%.17g after %.17g)", stance_osim_desc(fn, a, sizeof a), name ? name : "?", k2 + 1,
+                            m->knot_x[m->nknot + k2],
+                            m->knot_x[m->nknot + k2 - 1]);
+        f = new_func(x, fn, name, !strcmp(fn->name, "SimmSpline") ? STANCE_FN_SIMM_SPLINE
+                                                                  : STANCE_FN_NATURAL_SPLINE);
+        if (f < 0) return -1;
+        m->func_knotadr[f] = m->nknot;
+        m->func_nknot[f] = nx;
+        m->nknot += nx;
+        return f;
+    }
+    if (!strcmp(fn->name, "MultiplierFunction")) {
+        const stance_xml_node *inner = NULL, *scale = NULL, *innerfn = NULL;
+        char base[STANCE_NAME_MAX + 8];
+        double s;
+        int b;
+        for (k = fn->child; k; k = k->next) {
+            if (!strcmp(k->name, "scale")) { if (stance_osim_dup(x, k, scale)) return -1; scale = k; }
+            else if (!strcmp(k->name, "function") || is_function_element(k->name)) {
+                if (inner) return stance_osim_fail(x, k, "%s holds more than one function",
+                                                   stance_osim_desc(fn, a, sizeof a));
+                inner = k;
+            } else return stance_osim_unsupported(x, k, fn, NULL);
+        }
+        if (stance_osim_need(x, fn, scale, "scale")) return -1;
+        if (!inner) return stance_osim_fail(x, fn, "%s: missing the function it scales",
+                                            stance_osim_desc(fn, a, sizeof a));
+        if (stance_osim_get_nums(x, scale, &s, 1)) return -1;
+        if (!strcmp(inner->name, "function")) {
+            if (stance_osim_wrapped_function(x, inner, &innerfn)) return -1;
+        } else innerfn = inner;
+        snprintf(base, sizeof base, "%s.base", name);
+        b = stance_osim_read_function(x, innerfn, base, 1);   /* defined before the multiplier */
+        if (b < 0) return -1;
+        f = new_func(x, fn, name, STANCE_FN_MULTIPLIER);
+        if (f < 0) return -1;
+        m->func_a[f] = s;
+        m->func_base[f] = b;
+        return f;
+    }
+    return stance_osim_fail(x, fn, "unsupported function type <%s> (supported: Constant, LinearFunction, "
+                       "SimmSpline, NaturalCubicSpline, MultiplierFunction)", fn->name);
+}
+
+/* ------------------------------------------------------------------ bodies */
+
+int stance_osim_body_from_path(ctx *x, const stance_xml_node *n, int *fidx)
+{
+    char w[STANCE_NAME_MAX + 16];
+    int i;
+    if (stance_osim_get_word(x, n, w, sizeof w)) return -1;
+    if (!strcmp(w, "/ground")) { *fidx = -1; return 0; }
+    if (!strncmp(w, "/bodyset/", 9)) {
+        for (i = 0; i < x->nfb; i++)
+            if (!strcmp(x->fbody_name[i], w + 9)) { *fidx = i; return 0; }
+        return stance_osim_fail(x, n, "<%s>: no body '%s' in the BodySet", n->name, w + 9);
+    }
+    return stance_osim_fail(x, n, "<%s>: expected /ground or /bodyset/NAME, got '%s'", n->name, w);
+}
+
+int stance_osim_read_body(ctx *x, const stance_xml_node *bn, int b)
+{
+    stance_model *m = x->m;
+    const stance_xml_node *k, *mass = NULL, *com = NULL, *in = NULL;
+    for (k = bn->child; k; k = k->next) {
+        if (!strcmp(k->name, "mass")) { if (stance_osim_dup(x, k, mass)) return -1; mass = k; }
+        else if (!strcmp(k->name, "mass_center")) { if (stance_osim_dup(x, k, com)) return -1; com = k; }
+        else if (!strcmp(k->name, "inertia")) { if (stance_osim_dup(x, k, in)) return -1; in = k; }
+        else if (stance_osim_frame_child(x, k, bn)) return -1;
+    }
+    if (stance_osim_need(x, bn, mass, "mass") || stance_osim_need(x, bn, com, "mass_center") || stance_osim_need(x, bn, in, "inertia"))
+        return -1;
+    strcpy(m->body_name[b], stance_xml_attr_get(bn, "name"));
+    if (stance_osim_get_nums(x, mass, &m->body_mass[b], 1)) return -1;
+    if (!(m->body_mass[b] > 0))
+        return stance_osim_fail(x, mass, "<mass>: expected a value > 0, got %.17g",
+                                m->body_mass[b]);
+    if (stance_osim_get_nums(x, com, m->body_com[b], 3)) return -1;
+    if (stance_osim_get_nums(x, in, m->body_inertia[b], 6)) return -1;
+    return 0;
+}
+
+/* ------------------------------------------------------------------ joints */
+
+/* Resolve a joint's socket_parent_frame / socket_child_frame: the name of one of
+ * its <frames> (a PhysicalOffsetFrame), or directly /ground or /bodyset/NAME. */
+static int resolve_frame(ctx *x, const stance_xml_node *jn, const stance_xml_node *sock,
+                         const stance_xml_node *frames, int *fidx, double pos[3], double ori[3])
+{
+    char w[128];
+    const stance_xml_node *f, *k;
+    if (stance_osim_get_word(x, sock, w, sizeof w)) return -1;
+    pos[0] = pos[1] = pos[2] = ori[0] = ori[1] = ori[2] = 0.0;
+    for (f = frames ? frames->child : NULL; f; f = f->next) {
+        const char *nm = stance_xml_attr_get(f, "name");
+        const stance_xml_node *sp = NULL, *tr = NULL, *orn = NULL;
+        if (!nm || strcmp(nm, w)) continue;
+        for (k = f->child; k; k = k->next) {
+            if (!strcmp(k->name, "socket_parent")) { if (stance_osim_dup(x, k, sp)) return -1; sp = k; }
+            else if (!strcmp(k->name, "translation")) { if (stance_osim_dup(x, k, tr)) return -1; tr = k; }
+            else if (!strcmp(k->name, "orientation")) { if (stance_osim_dup(x, k, orn)) return -1; orn = k; }
+            else if (stance_osim_frame_child(x, k, f)) return -1;
+        }
+        if (stance_osim_need(x, f, sp, "socket_parent")) return -1;
+        if (stance_osim_body_from_path(x, sp, fidx)) return -1;
+        if (tr && stance_osim_get_nums(x, tr, pos, 3)) return -1;
+        if (orn && stance_osim_get_nums(x, orn, ori, 3)) return -1;
+        return 0;
+    }
+    if (!strcmp(w, "/ground") || !strncmp(w, "/bodyset/", 9)) return stance_osim_body_from_path(x,
+            sock, fidx);
+    {
+        char a[160];
+        return stance_osim_fail(x, sock, "%s: frame '%s' is neither one of the joint's <frames> nor /ground or "
+                             "/bodyset/NAME", stance_osim_desc(jn, a, sizeof a), w);
+    }
+}
+
+/* first pass over a joint: its child body, parent body and frames */
+int stance_osim_scan_joint(ctx *x, const stance_xml_node *jn)
+{
+    const stance_xml_node *k, *ps = NULL, *cs = NULL, *frames = NULL;
+    int parent, child;
+    double pp[3], po[3], cp[3], co[3];
+    char a[160];
+    for (k = jn->child; k; k = k->next) {
+        if (!strcmp(k->name, "socket_parent_frame")) { if (stance_osim_dup(x, k, ps)) return -1; ps = k; }
+        else if (!strcmp(k->name, "socket_child_frame")) { if (stance_osim_dup(x, k, cs)) return -1; cs = k; }
+        else if (!strcmp(k->name, "frames")) {
+            const stance_xml_node *f;
+            if (stance_osim_dup(x, k, frames)) return -1;
+            frames = k;
+            for (f = k->child; f; f = f->next)
+                if (strcmp(f->name, "PhysicalOffsetFrame"))
+                    return stance_osim_unsupported(x, f, k,
+                                                   "only PhysicalOffsetFrame is supported");
+        }
+    }
+    if (stance_osim_need(x, jn, ps, "socket_parent_frame") || stance_osim_need(x, jn, cs, "socket_child_frame")) return -1;
+    if (resolve_frame(x, jn, ps, frames, &parent, pp, po)) return -1;
+    if (resolve_frame(x, jn, cs, frames, &child, cp, co)) return -1;
+    if (child < 0) return stance_osim_fail(x, cs, "%s: the child frame is on ground (reversed joints are not supported)",
+                               stance_osim_desc(jn, a, sizeof a));
+    if (child == parent) return stance_osim_fail(x, cs, "%s: parent and child are the same body",
+                                                 stance_osim_desc(jn, a, sizeof a));
+    if (x->fjoint[child])
+        return stance_osim_fail(x, jn, "%s: body '%s' is already the child of the joint at line %d (closed loops are "
+                           "not supported)", stance_osim_desc(jn, a, sizeof a), x->fbody_name[child], x->fjoint[child]->line);
+    x->fjoint[child] = jn;
+    x->fparent[child] = parent;
+    memcpy(x->fppos[child], pp, sizeof pp);
+    memcpy(x->fpori[child], po, sizeof po);
+    memcpy(x->fcpos[child], cp, sizeof cp);
+    memcpy(x->fcori[child], co, sizeof co);
+    return 0;
+}
+
+/* only white space */
+static int is_blank(const char *s)
+{
+    for (; *s; s++)
+        if (*s != ' ' && *s != '\t' && *s != '\n' && *s != '\r') return 0;
+    return 1;
+}
+
+static int read_coordinate(ctx *x, const stance_xml_node *cn, int b)
+{
+    stance_model *m = x->m;
+    const stance_xml_node *k, *dv = NULL, *ds = NULL, *rg = NULL, *lk = NULL;
+    const char *name = stance_xml_attr_get(cn, "name");
+    int c, i, locked = 0;
+    char a[160];
+    if (stance_osim_check_name(x, cn, name, "coordinate")) return -1;
+    for (i = 0; i < m->ncoord; i++)
+        if (!strcmp(m->coord_name[i], name)) return stance_osim_fail(x, cn,
+                "duplicate coordinate name '%s'", name);
+    if (m->ncoord >= STANCE_MAX_COORD) return stance_osim_fail(x, cn,
+            "too many coordinates (max %d)", STANCE_MAX_COORD);
+    for (k = cn->child; k; k = k->next) {
+        if (!strcmp(k->name, "default_value")) { if (stance_osim_dup(x, k, dv)) return -1; dv = k; }
+        else if (!strcmp(k->name, "default_speed_value")) { if (stance_osim_dup(x, k, ds)) return -1; ds = k; }
+        else if (!strcmp(k->name, "range")) { if (stance_osim_dup(x, k, rg)) return -1; rg = k; }
+        else if (!strcmp(k->name, "locked")) { if (stance_osim_dup(x, k, lk)) return -1; lk = k; }
+        else if (!strcmp(k->name, "clamped") || !strcmp(k->name, "is_free_to_satisfy_constraints")) {
+            /* clamped limits values set through the API, not the dynamics; the other
+             * only matters with constraints, which are rejected */
+            int v;
+            if (stance_osim_get_bool(x, k, &v)) return -1;
+        } else if (!strcmp(k->name, "prescribed_function")) {
+            if (k->child || !is_blank(k->text))
+                return stance_osim_unsupported(x, k, cn, "prescribed motion is not supported");
+        } else if (!strcmp(k->name, "prescribed")) {
+            int v;
+            if (stance_osim_get_bool(x, k, &v)) return -1;
+            if (v) return stance_osim_fail(x, k, "%s: prescribed motion is not supported",
+                                           stance_osim_desc(cn, a, sizeof a));
+        } else return stance_osim_unsupported(x, k, cn, NULL);
+    }
+    if (stance_osim_need(x, cn, rg, "range")) return -1;
+    c = m->ncoord++;
+    strcpy(m->coord_name[c], name);
+    m->coord_joint[c] = b;
+    m->coord_type[c] = STANCE_COORD_ROTATIONAL;
+    m->coord_default[c] = 0.0;           /* OpenSim's defaults when absent */
+    m->coord_default_speed[c] = 0.0;
+    if (dv && stance_osim_get_nums(x, dv, &m->coord_default[c], 1)) return -1;
+    if (ds && stance_osim_get_nums(x, ds, &m->coord_default_speed[c], 1)) return -1;
+    if (stance_osim_get_nums(x, rg, m->coord_range[c], 2)) return -1;
+    if (m->coord_range[c][0] > m->coord_range[c][1])
+        return stance_osim_fail(x, rg, "%s: range minimum %g > maximum %g", stance_osim_desc(cn, a, sizeof a), m->coord_range[c][0],
+                    m->coord_range[c][1]);
+    if (lk && stance_osim_get_bool(x, lk, &locked)) return -1;
+    m->coord_locked[c] = locked;
+    m->coord_lock_value[c] = m->coord_default[c];
+    m->coord_dof[c] = -1;
+    return 0;
+}
+
+static const char *const axis_names[6] = { "rotation1", "rotation2", "rotation3",
+                                           "translation1", "translation2", "translation3" };
+
+static int read_axis(ctx *x, const stance_xml_node *ta, const char *jname, int b, int first_coord, int k6)
+{
+    stance_model *m = x->m;
+    const stance_xml_node *k, *co = NULL, *ax = NULL, *fn = NULL;
+    char cname[128], fname[STANCE_NAME_MAX + 16], a[160];
+    double v[3], norm;
+    int c = -1, f, i;
+    for (k = ta->child; k; k = k->next) {
+        if (!strcmp(k->name, "coordinates")) { if (stance_osim_dup(x, k, co)) return -1; co = k; }
+        else if (!strcmp(k->name, "axis")) { if (stance_osim_dup(x, k, ax)) return -1; ax = k; }
+        else if (!strcmp(k->name, "function") || is_function_element(k->name)) {
+            if (fn) return stance_osim_fail(x, k, "%s has more than one function",
+                                            stance_osim_desc(ta, a, sizeof a));
+            fn = k;
+        } else return stance_osim_unsupported(x, k, ta, NULL);
+    }
+    if (stance_osim_need(x, ta, ax, "axis")) return -1;
+    if (stance_osim_get_nums(x, ax, v, 3)) return -1;
+    norm = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    if (!(norm > 0.0)) return stance_osim_fail(x, ax, "%s of joint %s: the axis is zero",
+                                               stance_osim_desc(ta, a, sizeof a), jname);
+    for (i = 0; i < 3; i++) m->jnt_axis[b][k6][i] = v[i] / norm;
+    cname[0] = '\0';
+    if (co) {
+        const char *s = co->text;
+        int nwords = 0, in = 0;
+        for (; *s; s++) {
+            int sp = (*s == ' ' || *s == '\t' || *s == '\n' || *s == '\r');
+            if (!sp && !in) nwords++;
+            in = !sp;
+        }
+        if (nwords > 1)
+            return stance_osim_fail(x, co, "%s of joint %s: an axis driven by several coordinates is not supported",
+                        stance_osim_desc(ta, a, sizeof a), jname);
+        if (nwords == 1) {
+            if (stance_osim_get_word(x, co, cname, sizeof cname)) return -1;
+            for (i = first_coord; i < m->ncoord; i++)
+                if (!strcmp(m->coord_name[i], cname)) c = i;
+            if (c < 0) return stance_osim_fail(x, co, "%s of joint %s: '%s' is not a coordinate of this joint",
+                                   stance_osim_desc(ta, a, sizeof a), jname, cname);
+        }
+    }
+    m->jnt_axis_coord[b][k6] = c;
+    snprintf(fname, sizeof fname, "%s.%s", jname, axis_names[k6]);
+    if (fn && !strcmp(fn->name, "function")) {
+        if (stance_osim_wrapped_function(x, fn, &fn)) return -1;
+    }
+    if (c < 0) {
+        /* an axis without a coordinate contributes a constant (0 if no function) */
+        if (fn && strcmp(fn->name, "Constant"))
+            return stance_osim_fail(x, fn, "%s of joint %s: an axis without a coordinate must have a Constant function, "
+                               "got <%s>", stance_osim_desc(ta, a, sizeof a), jname, fn->name);
+        f = -1;   /* identically 0 (as the loader reads `axis ... - constant 0`) */
+        if (fn) {
+            f = stance_osim_read_function(x, fn, fname, 0);
+            if (f >= 0 && m->func_a[f] == 0.0 && f == m->nfunc - 1) {
+                m->nfunc--;
+                f = -1;
+            }
+        }
+        m->jnt_axis_func[b][k6] = f;
+        return 0;
+    } else if (!fn) {
+        f = new_func(x, ta, NULL, STANCE_FN_LINEAR);   /* OpenSim: identity */
+        if (f >= 0) { m->func_a[f] = 1.0; m->func_b[f] = 0.0; }
+    } else
+        f = stance_osim_read_function(x, fn, fname, 0);
+    if (f < 0) return -1;
+    m->jnt_axis_func[b][k6] = f;
+    return 0;
+}
+
+int stance_osim_read_joint(ctx *x, const stance_xml_node *jn, int b)
+{
+    stance_model *m = x->m;
+    const stance_xml_node *k, *coords = NULL, *st = NULL, *axes[6] = { 0 };
+    const char *jname = stance_xml_attr_get(jn, "name");
+    int first = m->ncoord, i, c;
+    char a[160];
+    if (stance_osim_check_name(x, jn, jname, "joint")) return -1;
+    for (i = 1; i < b; i++)
+        if (!strcmp(m->jnt_name[i], jname)) return stance_osim_fail(x, jn,
+                "duplicate joint name '%s'", jname);
+    strcpy(m->jnt_name[b], jname);
+    for (k = jn->child; k; k = k->next) {
+        if (!strcmp(k->name, "socket_parent_frame") || !strcmp(k->name, "socket_child_frame")
+            || !strcmp(k->name, "frames") || stance_osim_is_display(k->name))
+            continue;   /* read by scan_joint */
+        else if (!strcmp(k->name, "coordinates")) { if (stance_osim_dup(x, k, coords)) return -1; coords = k; }
+        else if (!strcmp(k->name, "SpatialTransform")) { if (stance_osim_dup(x, k, st)) return -1; st = k; }
+        else if (!strcmp(k->name, "reverse")) {
+            int v;
+            if (stance_osim_get_bool(x, k, &v)) return -1;
+            if (v) return stance_osim_fail(x, k, "%s: reversed joints are not supported",
+                                           stance_osim_desc(jn, a, sizeof a));
+        } else if (!strcmp(k->name, "components")) {
+            if (stance_osim_components_empty(x, k)) return -1;
+        } else return stance_osim_unsupported(x, k, jn, NULL);
+    }
+    if (stance_osim_need(x, jn, st, "SpatialTransform")) return -1;
+    if (coords)
+        for (k = coords->child; k; k = k->next) {
+            if (strcmp(k->name, "Coordinate")) return stance_osim_unsupported(x, k, coords, NULL);
+            if (read_coordinate(x, k, b)) return -1;
+        }
+    for (k = st->child; k; k = k->next) {
+        const char *an = stance_xml_attr_get(k, "name");
+        if (strcmp(k->name, "TransformAxis")) return stance_osim_unsupported(x, k, st, NULL);
+        for (i = 0; i < 6; i++)
+            if (an && !strcmp(an, axis_names[i])) break;
+        if (i == 6) return stance_osim_fail(x, k, "%s: expected TransformAxis rotation1..3 or translation1..3",
+                                stance_osim_desc(k, a, sizeof a));
+        if (axes[i]) return stance_osim_fail(x, k, "duplicate TransformAxis %s in joint %s (first at line %d)", an, jname,
+                                 axes[i]->line);
+        axes[i] = k;
+    }
+    for (i = 0; i < 6; i++) {
+        if (!axes[i]) return stance_osim_fail(x, st, "joint %s: missing TransformAxis %s", jname,
+                                              axis_names[i]);
+        if (read_axis(x, axes[i], jname, b, first, i)) return -1;
+    }
+    /* motion type: translational iff the coordinate drives at least one axis and
+     * only translation axes */
+    for (c = first; c < m->ncoord; c++) {
+        int nrot = 0, ntr = 0;
+        for (i = 0; i < 6; i++)
+            if (m->jnt_axis_coord[b][i] == c) { if (i < 3) nrot++; else ntr++; }
+        m->coord_type[c] = (ntr > 0 && nrot == 0) ? STANCE_COORD_TRANSLATIONAL : STANCE_COORD_ROTATIONAL;
+    }
+    return 0;
+}
+
+/* ------------------------------------------------------ coordinate limits */
+
+/* the seven properties a CoordinateLimitForce must set; after the coordinate, in the
+ * order of a limits.txt line (LOWER UPPER K_LOWER K_UPPER DAMPING TRANSITION) */
+static const char *const limit_props[7] = { "coordinate", "lower_limit", "upper_limit",
+                                            "lower_stiffness", "upper_stiffness", "damping",
+                                            "transition" };
+
+/* Sort the children of a CoordinateLimitForce into prop[7]; *enabled = 0 if
+ * isDisabled (OpenSim 3) is true or appliesForce (OpenSim 4) is false. */
+static int scan_limit(ctx *x, const stance_xml_node *ln, const stance_xml_node *prop[7], int *enabled)
+{
+    const stance_xml_node *k, *dis = NULL, *app = NULL, *cde = NULL;
+    int i, v;
+    for (i = 0; i < 7; i++) prop[i] = NULL;
+    *enabled = 1;
+    for (k = ln->child; k; k = k->next) {
+        for (i = 0; i < 7; i++)
+            if (!strcmp(k->name, limit_props[i])) break;
+        if (i < 7) {
+            if (stance_osim_dup(x, k, prop[i])) return -1;
+            prop[i] = k;
+        } else if (!strcmp(k->name, "isDisabled")) {
+            if (stance_osim_dup(x, k, dis) || stance_osim_get_bool(x, k, &v)) return -1;
+            dis = k;
+            if (v) *enabled = 0;
+        } else if (!strcmp(k->name, "appliesForce")) {
+            if (stance_osim_dup(x, k, app) || stance_osim_get_bool(x, k, &v)) return -1;
+            app = k;
+            if (!v) *enabled = 0;
+        } else if (!strcmp(k->name, "compute_dissipation_energy")) {
+            /* only adds a state that integrates the dissipated power: reporting */
+            if (stance_osim_dup(x, k, cde) || stance_osim_get_bool(x, k, &v)) return -1;
+            cde = k;
+        } else
+            return stance_osim_unsupported(x, k, ln, NULL);
+    }
+    return 0;
+}
+
+/* the limit's values v[6] (OpenSim units, file order of limits.txt), checked */
+static int limit_values(ctx *x, const stance_xml_node *ln, const stance_xml_node *const prop[7], double v[6])
+{
+    char a[160];
+    int i;
+    for (i = 0; i < 6; i++)
+        if (stance_osim_get_nums(x, prop[i + 1], &v[i], 1)) return -1;
+    if (!(v[0] < v[1]))
+        return stance_osim_fail(x, ln, "%s: expected lower_limit < upper_limit, got %.17g and %.17g", stance_osim_desc(ln, a, sizeof a),
+                    v[0], v[1]);
+    for (i = 2; i < 5; i++)
+        if (!(v[i] >= 0.0))
+            return stance_osim_fail(x, prop[i + 1], "%s: <%s>: expected a value >= 0, got %.17g", stance_osim_desc(ln, a, sizeof a),
+                        limit_props[i + 1], v[i]);
+    if (!(v[5] > 0.0))
+        return stance_osim_fail(x, prop[6], "%s: <transition>: expected a value > 0, got %.17g",
+                                stance_osim_desc(ln, a, sizeof a), v[5]);
+    return 0;
+}
+
+/* One CoordinateLimitForce into the model's limits. A disabled one is skipped; one on
+ * a locked coordinate (in the file or by --lock) is dropped: locking removes the degree
+ * of freedom it acts on, so it cannot change the motion. */
+int stance_osim_read_limit(ctx *x, const stance_xml_node *ln)
+{
+    stance_model *m = x->m;
+    const stance_xml_node *prop[7];
+    char cname[STANCE_NAME_MAX + 16], a[160];
+    double v[6];
+    int i, c, enabled, k = m->nlimit;
+    if (scan_limit(x, ln, prop, &enabled)) return -1;
+    if (!enabled) return 0;
+    for (i = 0; i < 7; i++)
+        if (stance_osim_need(x, ln, prop[i], limit_props[i])) return -1;
+    if (stance_osim_get_word(x, prop[0], cname, sizeof cname)) return -1;
+    c = stance_coord_index(m, cname);
+    if (c < 0)
+        return stance_osim_fail(x, prop[0], "%s: <coordinate>: expected a coordinate of the JointSet, got '%s'",
+                    stance_osim_desc(ln, a, sizeof a), cname);
+    if (limit_values(x, ln, prop, v)) return -1;
+    if (m->coord_locked[c]) return 0;
+    if (k >= STANCE_MAX_LIMIT)
+        return stance_osim_fail(x, ln, "too many coordinate limits (max %d)", STANCE_MAX_LIMIT);
+    strcpy(m->lim_name[k], stance_xml_attr_get(ln, "name"));
+    stance_limit_set_opensim(m, k, c, v);
+    m->nlimit++;
+    return 0;
+}

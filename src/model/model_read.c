@@ -1,0 +1,735 @@
+/* stance — the model folder's reader: stance_model_load and stance_model_load_limits
+ * (include/stance/model/model.h; file format in params/README.md).
+ *
+ * Load = parse model.txt, bodies.txt, functions.txt (optional), joints.txt,
+ * muscles.txt (optional), limits.txt (optional) into a heap model, then
+ * stance_model_finalize (model_check.c). Every parse error names
+ * "PATH:LINE: what was expected".
+ *
+ * Conventions the writer (model_write.c) and the reader agree on (so that
+ * write -> load -> write is byte-identical):
+ *  - an axis with no coordinate (`-`) and `constant 0` is stored as func -1; any other
+ *    inline `constant V` / `linear A B` becomes an anonymous function (func_name ""),
+ *    appended after the named functions of functions.txt in the order of joints.txt;
+ *  - a locked coordinate is always written with its VALUE;
+ *  - non-spline functions have func_knotadr = func_nknot = 0, non-multipliers
+ *    func_base = -1; unused path fields are -1 (coordinates, functions) or 0. */
+#include "stance/base/error.h"
+#include "stance/model/limit.h"
+#include "stance/model/model.h"
+#include "stance/model/function.h"
+#include "stance/io/textline.h"
+#include "model/model_internal.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define PATHBUF 4096
+#define MAXTOK  16
+
+/* ------------------------------------------------------------------ reader */
+
+static int nums(stance_textline_reader *r, int i0, int n, const char *const *what, double *v)
+{
+    int i;
+    for (i = 0; i < n; i++)
+        if (stance_textline_num(r, i0 + i, what[i], v + i)) return -1;
+    return 0;
+}
+
+static int name_tok(stance_textline_reader *r, int i, const char *what, char *out)
+{
+    const char *why = stance_model_name_problem(r->tok[i]);
+    if (why) return stance_textline_fail(r, "%s: %s \"%s\" %s", r->tok[0], what, r->tok[i], why);
+    memcpy(out, r->tok[i], strlen(r->tok[i]) + 1);
+    return 0;
+}
+
+/* DIR/FILE, joined into path, opened with sixteen tokens a line; an optional file that
+ * does not exist sets *absent */
+static int rd_open(stance_textline_reader *r, char path[PATHBUF], const char *dir, const char *file,
+                   int optional, int *absent, char *err, size_t errlen)
+{
+    unsigned flags = STANCE_TL_NONFINITE_NOTE | (optional ? STANCE_TL_OPTIONAL : 0u);
+    int rc;
+    *absent = 0;
+    if (stance_model_join_path(path, PATHBUF, dir, "", file, "")) {
+        stance_err_set(err, errlen, "%s: path too long", dir);
+        return -1;
+    }
+    rc = stance_textline_open(r, path, MAXTOK, flags, err, errlen);
+    if (rc == 1) *absent = 1;
+    return rc < 0 ? -1 : 0;
+}
+
+static const char *const xyz3[3] = { "X", "Y", "Z" };
+
+/* ---- model.txt */
+static int parse_model_txt(stance_textline_reader *r, stance_model *m)
+{
+    int k, name_line = 0, grav_line = 0;
+    while ((k = stance_textline_next(r)) > 0) {
+        const char *kw = r->tok[0];
+        if (strcmp(kw, "name") == 0) {
+            if (stance_textline_arity(r, 1, "NAME")) return -1;
+            if (name_line)
+                return stance_textline_fail(r, "name: duplicate (first on line %d)", name_line);
+            if (name_tok(r, 1, "NAME", m->name)) return -1;
+            name_line = r->line;
+        } else if (strcmp(kw, "gravity") == 0) {
+            static const char *const g[3] = { "GX", "GY", "GZ" };
+            if (stance_textline_arity(r, 3, "GX GY GZ")) return -1;
+            if (grav_line)
+                return stance_textline_fail(r, "gravity: duplicate (first on line %d)", grav_line);
+            if (nums(r, 1, 3, g, m->gravity)) return -1;
+            grav_line = r->line;
+        } else {
+            return stance_textline_fail(r, "unknown keyword \"%s\" (expected name or gravity)", kw);
+        }
+    }
+    if (k < 0) return -1;
+    if (!name_line) return stance_textline_fail(r, "end of file: missing the `name NAME` line");
+    if (!grav_line) return stance_textline_fail(r, "end of file: missing the `gravity GX GY GZ` line");
+    return 0;
+}
+
+/* ---- bodies.txt */
+static int parse_bodies(stance_textline_reader *r, stance_model *m)
+{
+    static const char *const bw[10] = { "MASS", "COMX", "COMY", "COMZ", "IXX", "IYY", "IZZ",
+                                        "IXY", "IXZ", "IYZ" };
+    int k;
+    while ((k = stance_textline_next(r)) > 0) {
+        double v[10];
+        const char *why;
+        int b = m->nbody;
+        if (strcmp(r->tok[0], "body") != 0)
+            return stance_textline_fail(r, "unknown keyword \"%s\" (expected body)", r->tok[0]);
+        if (stance_textline_arity(r, 11, "NAME MASS COMX COMY COMZ IXX IYY IZZ IXY IXZ IYZ")) return -1;
+        if (b >= STANCE_MAX_BODY)
+            return stance_textline_fail(r, "body: too many bodies (capacity STANCE_MAX_BODY = %d, ground "
+                                  "included)", STANCE_MAX_BODY);
+        if (name_tok(r, 1, "NAME", m->body_name[b])) return -1;
+        if (strcmp(m->body_name[b], "ground") == 0)
+            return stance_textline_fail(r, "body: ground is implicit (body 0) and must not be listed");
+        if (stance_body_index(m, m->body_name[b]) >= 0)
+            return stance_textline_fail(r, "body: duplicate name \"%s\"", m->body_name[b]);
+        if (nums(r, 2, 10, bw, v)) return -1;
+        if (!(v[0] > 0.0)) return stance_textline_fail(r, "body: MASS must be > 0, got %s", r->tok[2]);
+        m->body_mass[b] = v[0];
+        memcpy(m->body_com[b], v + 1, sizeof m->body_com[b]);
+        memcpy(m->body_inertia[b], v + 4, sizeof m->body_inertia[b]);
+        if ((why = stance_inertia_problem(m->body_inertia[b])) != NULL)
+            return stance_textline_fail(r, "body: %s (IXX IYY IZZ IXY IXZ IYZ)", why);
+        m->body_parent[b] = -2;   /* set by joints.txt */
+        m->nbody++;
+    }
+    if (k < 0) return -1;
+    if (m->nbody < 2) return stance_textline_fail(r, "end of file: expected at least one `body` line");
+    return 0;
+}
+
+/* ---- functions.txt */
+static int close_spline(stance_textline_reader *r, stance_model *m, int f, int line)
+{
+    if (f >= 0 && m->func_nknot[f] < 2)
+        return stance_textline_fail_at(r, line, "function %s: a spline needs at least 2 knots, has %d",
+                                 m->func_name[f], m->func_nknot[f]);
+    return 0;
+}
+
+static int parse_functions(stance_textline_reader *r, stance_model *m)
+{
+    int k, open = -1, open_line = 0;
+    while ((k = stance_textline_next(r)) > 0) {
+        const char *kw = r->tok[0];
+        if (strcmp(kw, "function") == 0) {
+            int f = m->nfunc, nf = r->ntok - 1;
+            const char *t;
+            if (nf < 2 || nf > 4)
+                return stance_textline_fail(r, "function: expected 2 to 4 fields (function NAME TYPE "
+                                      "[VALUES...]), got %d", nf);
+            if (close_spline(r, m, open, open_line)) return -1;
+            open = -1;
+            if (f >= STANCE_MAX_FUNC)
+                return stance_textline_fail(r, "function: too many functions (capacity "
+                                      "STANCE_MAX_FUNC = %d)", STANCE_MAX_FUNC);
+            if (name_tok(r, 1, "NAME", m->func_name[f])) return -1;
+            if (stance_func_index(m, m->func_name[f]) >= 0)
+                return stance_textline_fail(r, "function: duplicate name \"%s\"", m->func_name[f]);
+            t = r->tok[2];
+            m->func_a[f] = m->func_b[f] = 0.0;
+            m->func_base[f] = -1;
+            m->func_knotadr[f] = m->func_nknot[f] = 0;
+            if (strcmp(t, "simm_spline") == 0 || strcmp(t, "natural_spline") == 0) {
+                if (stance_textline_arity(r, 2, t[0] == 's' ? "NAME simm_spline" : "NAME natural_spline"))
+                    return -1;
+                m->func_type[f] = t[0] == 's' ? STANCE_FN_SIMM_SPLINE : STANCE_FN_NATURAL_SPLINE;
+                m->func_knotadr[f] = m->nknot;
+                open = f;
+                open_line = r->line;
+            } else if (strcmp(t, "constant") == 0) {
+                static const char *const w[1] = { "V" };
+                if (stance_textline_arity(r, 3, "NAME constant V") || nums(r, 3, 1, w, &m->func_a[f]))
+                    return -1;
+                m->func_type[f] = STANCE_FN_CONSTANT;
+            } else if (strcmp(t, "linear") == 0) {
+                static const char *const w[2] = { "A", "B" };
+                double v[2];
+                if (stance_textline_arity(r, 4, "NAME linear A B") || nums(r, 3, 2, w, v)) return -1;
+                m->func_type[f] = STANCE_FN_LINEAR;
+                m->func_a[f] = v[0];
+                m->func_b[f] = v[1];
+            } else if (strcmp(t, "multiplier") == 0) {
+                static const char *const w[1] = { "SCALE" };
+                int base;
+                if (stance_textline_arity(r, 4, "NAME multiplier SCALE BASE")
+                    || nums(r, 3, 1, w, &m->func_a[f]))
+                    return -1;
+                base = stance_func_index(m, r->tok[4]);
+                if (base < 0)
+                    return stance_textline_fail(r, "function: unknown function \"%s\" (BASE must be "
+                                          "defined earlier)", r->tok[4]);
+                m->func_type[f] = STANCE_FN_MULTIPLIER;
+                m->func_base[f] = base;
+            } else {
+                return stance_textline_fail(r, "function: unknown TYPE \"%s\" (expected simm_spline, "
+                                      "natural_spline, constant, linear or multiplier)", t);
+            }
+            m->nfunc++;
+        } else if (strcmp(kw, "knot") == 0) {
+            static const char *const w[2] = { "X", "Y" };
+            double v[2];
+            int n;
+            if (open < 0)
+                return stance_textline_fail(r, "knot: no spline open (knots follow a `function NAME "
+                                      "simm_spline|natural_spline` line)");
+            if (stance_textline_arity(r, 2, "X Y") || nums(r, 1, 2, w, v)) return -1;
+            if (m->nknot >= STANCE_MAX_KNOT)
+                return stance_textline_fail(r, "knot: too many knots (capacity STANCE_MAX_KNOT = %d)",
+                                      STANCE_MAX_KNOT);
+            n = m->func_nknot[open];
+            if (n > 0 && !(v[0] > m->knot_x[m->nknot - 1]))
+                return stance_textline_fail(r, "knot: X must be strictly increasing (%s after %.17g)",
+                                      r->tok[1], m->knot_x[m->nknot - 1]);
+            m->knot_x[m->nknot] = v[0];
+            m->knot_y[m->nknot] = v[1];
+            m->nknot++;
+            m->func_nknot[open]++;
+        } else {
+            return stance_textline_fail(r, "unknown keyword \"%s\" (expected function or knot)", kw);
+        }
+    }
+    if (k < 0) return -1;
+    return close_spline(r, m, open, open_line);
+}
+
+/* ---- joints.txt */
+typedef struct {
+    int j;                 /* open joint (child body), 0 = none */
+    int line;              /* its `joint` line */
+    int pf_line, cf_line;  /* parent_frame / child_frame lines, 0 = not seen */
+    int axis_line[6];
+    int ncoord;            /* coordinates of this joint */
+} joint_block;
+
+static int close_joint(stance_textline_reader *r, stance_model *m, joint_block *jb)
+{
+    int k;
+    if (jb->j == 0) return 0;
+    if (!jb->pf_line)
+        return stance_textline_fail_at(r, jb->line, "joint %s: missing the parent_frame line",
+                                 m->jnt_name[jb->j]);
+    if (!jb->cf_line)
+        return stance_textline_fail_at(r, jb->line, "joint %s: missing the child_frame line",
+                                 m->jnt_name[jb->j]);
+    for (k = 0; k < 6; k++)
+        if (!jb->axis_line[k])
+            return stance_textline_fail_at(r, jb->line, "joint %s: missing axis %s (all six axes "
+                                     "must appear)", m->jnt_name[jb->j], stance_axis_name[k]);
+    jb->j = 0;
+    return 0;
+}
+
+static int new_anon(stance_textline_reader *r, stance_model *m, int type, double a, double b)
+{
+    int f = m->nfunc;
+    if (f >= STANCE_MAX_FUNC)
+        return stance_textline_fail(r, "axis: too many functions (capacity STANCE_MAX_FUNC = %d, inline "
+                              "ones included)", STANCE_MAX_FUNC);
+    m->func_name[f][0] = '\0';
+    m->func_type[f] = type;
+    m->func_a[f] = a;
+    m->func_b[f] = b;
+    m->func_base[f] = -1;
+    m->func_knotadr[f] = m->func_nknot[f] = 0;
+    m->nfunc++;
+    return f;
+}
+
+static int parse_axis(stance_textline_reader *r, stance_model *m, joint_block *jb)
+{
+    static const char *const aw[3] = { "AX", "AY", "AZ" };
+    int nf = r->ntok - 1, k, j = jb->j, c = -1, f = -1;
+    const char *kind;
+    if (nf != 7 && nf != 8)
+        return stance_textline_fail(r, "axis: expected 7 or 8 fields (axis NAME AX AY AZ COORD "
+                              "FUNCTION...), got %d", nf);
+    for (k = 0; k < 6; k++)
+        if (strcmp(r->tok[1], stance_axis_name[k]) == 0) break;
+    if (k == 6)
+        return stance_textline_fail(r, "axis: unknown axis NAME \"%s\" (expected rotation1, rotation2, "
+                              "rotation3, translation1, translation2 or translation3)", r->tok[1]);
+    if (jb->axis_line[k])
+        return stance_textline_fail(r, "axis: duplicate axis %s (first on line %d)", stance_axis_name[k],
+                              jb->axis_line[k]);
+    if (nums(r, 2, 3, aw, m->jnt_axis[j][k])) return -1;
+    if (m->jnt_axis[j][k][0] == 0.0 && m->jnt_axis[j][k][1] == 0.0 && m->jnt_axis[j][k][2] == 0.0)
+        return stance_textline_fail(r, "axis: the axis (AX AY AZ) must not be zero");
+    if (strcmp(r->tok[5], "-") != 0) {
+        c = stance_coord_index(m, r->tok[5]);
+        if (c < 0)
+            return stance_textline_fail(r, "axis: unknown coordinate \"%s\" (COORD is a coordinate of "
+                                  "this joint, listed before the axes, or -)", r->tok[5]);
+        if (m->coord_joint[c] != j)
+            return stance_textline_fail(r, "axis: coordinate %s belongs to joint %s, not to %s",
+                                  r->tok[5], m->jnt_name[m->coord_joint[c]], m->jnt_name[j]);
+    }
+    kind = r->tok[6];
+    if (strcmp(kind, "constant") == 0) {
+        static const char *const w[1] = { "V" };
+        double v;
+        if (nf != 7)
+            return stance_textline_fail(r, "axis: expected 7 fields (axis NAME AX AY AZ COORD "
+                                  "constant V), got %d", nf);
+        if (nums(r, 7, 1, w, &v)) return -1;
+        if (c < 0 && v == 0.0) f = -1;
+        else if ((f = new_anon(r, m, STANCE_FN_CONSTANT, v, 0.0)) < 0) return -1;
+    } else if (strcmp(kind, "linear") == 0) {
+        static const char *const w[2] = { "SLOPE", "INTERCEPT" };
+        double v[2];
+        if (nf != 8)
+            return stance_textline_fail(r, "axis: expected 8 fields (axis NAME AX AY AZ COORD linear "
+                                  "SLOPE INTERCEPT), got %d", nf);
+        if (c < 0)
+            return stance_textline_fail(r, "axis: an axis without coordinate (-) must have a "
+                                  "constant function");
+        if (nums(r, 7, 2, w, v)) return -1;
+        if ((f = new_anon(r, m, STANCE_FN_LINEAR, v[0], v[1])) < 0) return -1;
+    } else if (strcmp(kind, "function") == 0) {
+        if (nf != 7)
+            return stance_textline_fail(r, "axis: expected 7 fields (axis NAME AX AY AZ COORD function "
+                                  "FNAME), got %d", nf);
+        f = stance_func_index(m, r->tok[7]);
+        if (f < 0) return stance_textline_fail(r, "axis: unknown function \"%s\" (not in functions.txt)", r->tok[7]);
+        if (c < 0 && m->func_type[f] != STANCE_FN_CONSTANT)
+            return stance_textline_fail(r, "axis: an axis without coordinate (-) must have a constant "
+                                  "function, %s is not", r->tok[7]);
+    } else {
+        return stance_textline_fail(r, "axis: unknown FUNCTION \"%s\" (expected constant V, linear SLOPE "
+                              "INTERCEPT or function FNAME)", kind);
+    }
+    m->jnt_axis_coord[j][k] = c;
+    m->jnt_axis_func[j][k] = f;
+    jb->axis_line[k] = r->line;
+    return 0;
+}
+
+static int parse_coordinate(stance_textline_reader *r, stance_model *m, joint_block *jb)
+{
+    static const char *const cw[4] = { "DEFAULT", "SPEED", "MIN", "MAX" };
+    int nf = r->ntok - 1, c = m->ncoord;
+    double v[4];
+    if (nf != 7 && nf != 8)
+        return stance_textline_fail(r, "coordinate: expected 7 or 8 fields (coordinate NAME TYPE DEFAULT "
+                              "SPEED MIN MAX STATE [VALUE]), got %d", nf);
+    if (c >= STANCE_MAX_COORD)
+        return stance_textline_fail(r, "coordinate: too many coordinates (capacity "
+                              "STANCE_MAX_COORD = %d)", STANCE_MAX_COORD);
+    if (jb->ncoord >= 6)
+        return stance_textline_fail(r, "coordinate: a joint has at most 6 coordinates");
+    if (name_tok(r, 1, "NAME", m->coord_name[c])) return -1;
+    if (stance_coord_index(m, m->coord_name[c]) >= 0)
+        return stance_textline_fail(r, "coordinate: duplicate name \"%s\"", m->coord_name[c]);
+    if (strcmp(r->tok[2], "rotational") == 0) m->coord_type[c] = STANCE_COORD_ROTATIONAL;
+    else if (strcmp(r->tok[2], "translational") == 0) m->coord_type[c] = STANCE_COORD_TRANSLATIONAL;
+    else return stance_textline_fail(r, "coordinate: TYPE must be rotational or "
+                               "translational, got \"%s\"", r->tok[2]);
+    if (nums(r, 3, 4, cw, v)) return -1;
+    if (!(v[2] <= v[3]))
+        return stance_textline_fail(r, "coordinate: range MIN %s > MAX %s", r->tok[5], r->tok[6]);
+    m->coord_default[c] = v[0];
+    m->coord_default_speed[c] = v[1];
+    m->coord_range[c][0] = v[2];
+    m->coord_range[c][1] = v[3];
+    m->coord_lock_value[c] = v[0];
+    if (strcmp(r->tok[7], "free") == 0) {
+        m->coord_locked[c] = 0;
+        if (nf == 8)
+            return stance_textline_fail(r, "coordinate: VALUE is only for locked coordinates "
+                                  "(STATE is free)");
+    } else if (strcmp(r->tok[7], "locked") == 0) {
+        static const char *const w[1] = { "VALUE" };
+        m->coord_locked[c] = 1;
+        if (nf == 8 && nums(r, 8, 1, w, &m->coord_lock_value[c])) return -1;
+    } else {
+        return stance_textline_fail(r, "coordinate: STATE must be free or locked, got \"%s\"", r->tok[7]);
+    }
+    m->coord_joint[c] = jb->j;
+    m->coord_dof[c] = -1;
+    m->ncoord++;
+    jb->ncoord++;
+    return 0;
+}
+
+static int parse_joints(stance_textline_reader *r, stance_model *m)
+{
+    joint_block jb;
+    int k, njoint = 0;
+    memset(&jb, 0, sizeof jb);
+    while ((k = stance_textline_next(r)) > 0) {
+        const char *kw = r->tok[0];
+        if (strcmp(kw, "joint") == 0) {
+            int child, parent, j, a;
+            if (stance_textline_arity(r, 3, "NAME PARENT CHILD")) return -1;
+            if (close_joint(r, m, &jb)) return -1;
+            j = njoint + 1;
+            if (j >= m->nbody)
+                return stance_textline_fail(r, "joint: more joints than bodies (one joint per body of "
+                                      "bodies.txt)");
+            if (name_tok(r, 1, "NAME", m->jnt_name[j])) return -1;
+            if (stance_joint_index(m, j, m->jnt_name[j]) >= 0)
+                return stance_textline_fail(r, "joint: duplicate name \"%s\"", m->jnt_name[j]);
+            child = stance_body_index(m, r->tok[3]);
+            if (child < 0) return stance_textline_fail(r, "joint: CHILD: unknown body \"%s\"", r->tok[3]);
+            if (child != j)
+                return stance_textline_fail(r, "joint: expected the joint of body %s next (one block per "
+                                      "body, in the order of bodies.txt), got CHILD %s",
+                                      m->body_name[j], r->tok[3]);
+            parent = stance_body_index(m, r->tok[2]);
+            if (parent < 0)
+                return stance_textline_fail(r, "joint: PARENT: unknown body \"%s\"", r->tok[2]);
+            if (parent >= child)
+                return stance_textline_fail(r, "joint: parent body %s is not defined earlier than %s "
+                                      "(bodies are listed parents before children; a cycle?)",
+                                      r->tok[2], r->tok[3]);
+            m->body_parent[child] = parent;
+            for (a = 0; a < 6; a++) {
+                m->jnt_axis_coord[j][a] = -1;
+                m->jnt_axis_func[j][a] = -1;
+            }
+            memset(&jb, 0, sizeof jb);
+            jb.j = j;
+            jb.line = r->line;
+            njoint++;
+        } else if (strcmp(kw, "parent_frame") == 0 || strcmp(kw, "child_frame") == 0) {
+            static const char *const fw[6] = { "X", "Y", "Z", "OX", "OY", "OZ" };
+            int isp = kw[0] == 'p', *seen = isp ? &jb.pf_line : &jb.cf_line;
+            double v[6];
+            if (jb.j == 0)
+                return stance_textline_fail(r, "%s: no open joint (expected a `joint` line first)", kw);
+            if (stance_textline_arity(r, 6, "X Y Z OX OY OZ")) return -1;
+            if (*seen) return stance_textline_fail(r, "%s: duplicate (first on line %d)", kw, *seen);
+            if (nums(r, 1, 6, fw, v)) return -1;
+            memcpy(isp ? m->jnt_parent_pos[jb.j] : m->jnt_child_pos[jb.j], v, 3 * sizeof(double));
+            memcpy(isp ? m->jnt_parent_ori[jb.j] : m->jnt_child_ori[jb.j], v + 3,
+                   3 * sizeof(double));
+            *seen = r->line;
+        } else if (strcmp(kw, "coordinate") == 0) {
+            if (jb.j == 0) return stance_textline_fail(r, "coordinate: no open joint (expected a `joint` line first)");
+            if (parse_coordinate(r, m, &jb)) return -1;
+        } else if (strcmp(kw, "axis") == 0) {
+            if (jb.j == 0)
+                return stance_textline_fail(r, "axis: no open joint (expected a `joint` line first)");
+            if (parse_axis(r, m, &jb)) return -1;
+        } else {
+            return stance_textline_fail(r, "unknown keyword \"%s\" (expected joint, parent_frame, "
+                                  "child_frame, coordinate or axis)", kw);
+        }
+    }
+    if (k < 0) return -1;
+    if (close_joint(r, m, &jb)) return -1;
+    if (njoint + 1 < m->nbody)
+        return stance_textline_fail(r, "end of file: body %s has no joint (expected one joint block per "
+                              "body of bodies.txt, in order)", m->body_name[njoint + 1]);
+    return 0;
+}
+
+/* ---- muscles.txt */
+typedef struct {
+    int i;              /* open muscle, -1 = none */
+    int line;
+    int core_line[5];
+    int param_line[STANCE_MP_COUNT];
+} muscle_block;
+
+static int close_muscle(stance_textline_reader *r, stance_model *m, muscle_block *mb)
+{
+    int k, i = mb->i;
+    if (i < 0) return 0;
+    for (k = 0; k < 5; k++)
+        if (!mb->core_line[k])
+            return stance_textline_fail_at(r, mb->line, "muscle %s: missing the %s line", m->mtu_name[i],
+                                     stance_mtu_core_name[k]);
+    if (m->mtu_npath[i] < 2)
+        return stance_textline_fail_at(r, mb->line, "muscle %s: needs at least 2 path points, has %d",
+                                 m->mtu_name[i], m->mtu_npath[i]);
+    mb->i = -1;
+    return 0;
+}
+
+static int path_body(stance_textline_reader *r, stance_model *m, int p)
+{
+    int b = stance_body_index(m, r->tok[1]);
+    if (b < 0) return stance_textline_fail(r, "%s: BODY: unknown body \"%s\"", r->tok[0], r->tok[1]);
+    m->path_body[p] = b;
+    return 0;
+}
+
+static int path_coord(stance_textline_reader *r, stance_model *m, int t, const char *what, int *c)
+{
+    *c = stance_coord_index(m, r->tok[t]);
+    if (*c < 0)
+        return stance_textline_fail(r, "%s: %s: unknown coordinate \"%s\"", r->tok[0], what, r->tok[t]);
+    return 0;
+}
+
+static int parse_muscles(stance_textline_reader *r, stance_model *m)
+{
+    muscle_block mb;
+    int k;
+    mb.i = -1;
+    while ((k = stance_textline_next(r)) > 0) {
+        const char *kw = r->tok[0];
+        int i = mb.i, ck, p = m->npath;
+        for (ck = 0; ck < 5; ck++)
+            if (strcmp(kw, stance_mtu_core_name[ck]) == 0) break;
+        if (strcmp(kw, "muscle") == 0) {
+            int a;
+            if (stance_textline_arity(r, 2, "NAME TYPE")) return -1;
+            if (close_muscle(r, m, &mb)) return -1;
+            i = m->nmtu;
+            if (i >= STANCE_MAX_MTU)
+                return stance_textline_fail(r, "muscle: too many muscles (capacity STANCE_MAX_MTU = %d)",
+                                      STANCE_MAX_MTU);
+            if (name_tok(r, 1, "NAME", m->mtu_name[i])) return -1;
+            if (stance_mtu_index(m, m->mtu_name[i]) >= 0)
+                return stance_textline_fail(r, "muscle: duplicate name \"%s\"", m->mtu_name[i]);
+            if (strcmp(r->tok[2], "millard2012") == 0) m->mtu_type[i] = STANCE_MTU_MILLARD2012;
+            else if (strcmp(r->tok[2], "thelen2003") == 0) m->mtu_type[i] = STANCE_MTU_THELEN2003;
+            else return stance_textline_fail(r, "muscle: TYPE must be millard2012 or "
+                                       "thelen2003, got \"%s\"", r->tok[2]);
+            for (a = 0; a < STANCE_MP_COUNT; a++) m->mtu_param[i][a] = NAN;
+            m->mtu_pathadr[i] = m->npath;
+            m->mtu_npath[i] = 0;
+            memset(&mb, 0, sizeof mb);
+            mb.i = i;
+            mb.line = r->line;
+            m->nmtu++;
+            continue;
+        }
+        if (ck == 5 && strcmp(kw, "param") != 0 && strcmp(kw, "point") != 0
+            && strcmp(kw, "conditional_point") != 0 && strcmp(kw, "moving_point") != 0)
+            return stance_textline_fail(r, "unknown keyword \"%s\" (expected muscle, "
+                                  "max_isometric_force, optimal_fiber_length, tendon_slack_length, "
+                                  "pennation_angle_at_optimal, max_contraction_velocity, param, "
+                                  "point, conditional_point or moving_point)", kw);
+        if (i < 0) return stance_textline_fail(r, "%s: no open muscle (expected a `muscle NAME TYPE` line first)", kw);
+        if (ck < 5) {
+            static const char *const w[1] = { "VALUE" };
+            double v, *dst[5];
+            const char *why;
+            dst[0] = &m->mtu_fmax[i]; dst[1] = &m->mtu_lopt[i]; dst[2] = &m->mtu_lts[i];
+            dst[3] = &m->mtu_penn[i]; dst[4] = &m->mtu_vmax[i];
+            if (stance_textline_arity(r, 1, "VALUE")) return -1;
+            if (mb.core_line[ck])
+                return stance_textline_fail(r, "%s: duplicate (first on line %d)", kw, mb.core_line[ck]);
+            if (nums(r, 1, 1, w, &v)) return -1;
+            if ((why = stance_mtu_core_problem(ck, v)) != NULL)
+                return stance_textline_fail(r, "%s: %s, got %s", kw, why, r->tok[1]);
+            *dst[ck] = v;
+            mb.core_line[ck] = r->line;
+        } else if (strcmp(kw, "param") == 0) {
+            static const char *const w[1] = { "VALUE" };
+            int a;
+            if (stance_textline_arity(r, 2, "NAME VALUE")) return -1;
+            for (a = 0; a < STANCE_MP_COUNT; a++)
+                if (strcmp(r->tok[1], stance_mtu_param_name[a]) == 0) break;
+            if (a == STANCE_MP_COUNT)
+                return stance_textline_fail(r, "param: unknown param NAME \"%s\" (see the list in "
+                                      "params/README.md)", r->tok[1]);
+            if (mb.param_line[a])
+                return stance_textline_fail(r, "param: duplicate %s (first on line %d)", r->tok[1],
+                                      mb.param_line[a]);
+            if (nums(r, 2, 1, w, &m->mtu_param[i][a])) return -1;
+            mb.param_line[a] = r->line;
+        } else {
+            int t;
+            if (strcmp(kw, "point") == 0) {
+                t = STANCE_PATH_FIXED;
+                if (stance_textline_arity(r, 4, "BODY X Y Z")) return -1;
+            } else if (strcmp(kw, "conditional_point") == 0) {
+                t = STANCE_PATH_CONDITIONAL;
+                if (stance_textline_arity(r, 7, "BODY X Y Z COORD MIN MAX")) return -1;
+            } else {
+                t = STANCE_PATH_MOVING;
+                if (stance_textline_arity(r, 7, "BODY CX FX CY FY CZ FZ")) return -1;
+            }
+            if (p >= STANCE_MAX_PATH)
+                return stance_textline_fail(r, "%s: too many path points (capacity STANCE_MAX_PATH = %d, "
+                                      "all muscles together)", kw, STANCE_MAX_PATH);
+            if (path_body(r, m, p)) return -1;
+            m->path_type[p] = t;
+            m->path_coord[p] = -1;
+            m->path_range[p][0] = m->path_range[p][1] = 0.0;
+            m->path_pos[p][0] = m->path_pos[p][1] = m->path_pos[p][2] = 0.0;
+            for (ck = 0; ck < 3; ck++) m->path_mcoord[p][ck] = m->path_mfunc[p][ck] = -1;
+            if (t != STANCE_PATH_MOVING && nums(r, 2, 3, xyz3, m->path_pos[p])) return -1;
+            if (t == STANCE_PATH_CONDITIONAL) {
+                static const char *const w[2] = { "MIN", "MAX" };
+                if (path_coord(r, m, 5, "COORD", &m->path_coord[p])) return -1;
+                if (nums(r, 6, 2, w, m->path_range[p])) return -1;
+                if (!(m->path_range[p][0] <= m->path_range[p][1]))
+                    return stance_textline_fail(r, "%s: range MIN %s > MAX %s", kw, r->tok[6], r->tok[7]);
+            } else if (t == STANCE_PATH_MOVING) {
+                static const char *const cw[3] = { "CX", "CY", "CZ" };
+                for (ck = 0; ck < 3; ck++) {
+                    int f;
+                    if (path_coord(r, m, 2 + 2 * ck, cw[ck], &m->path_mcoord[p][ck])) return -1;
+                    f = stance_func_index(m, r->tok[3 + 2 * ck]);
+                    if (f < 0)
+                        return stance_textline_fail(r, "%s: F%s: unknown function \"%s\" (not in "
+                                              "functions.txt)", kw, xyz3[ck], r->tok[3 + 2 * ck]);
+                    m->path_mfunc[p][ck] = f;
+                }
+            }
+            m->npath++;
+            m->mtu_npath[i]++;
+        }
+    }
+    if (k < 0) return -1;
+    return close_muscle(r, m, &mb);
+}
+
+/* ---- limits.txt: coordinate limit forces, in OpenSim's units (degrees for rotations) */
+
+static int parse_limit_line(stance_textline_reader *r, stance_model *m)
+{
+    static const char *const lw[6] = { "LOWER", "UPPER", "K_LOWER", "K_UPPER", "DAMPING",
+                                       "TRANSITION" };
+    double v[6];
+    int k = m->nlimit, c, j;
+    if (stance_textline_arity(r, 8, "NAME COORD LOWER UPPER K_LOWER K_UPPER DAMPING TRANSITION"))
+        return -1;
+    if (k >= STANCE_MAX_LIMIT)
+        return stance_textline_fail(r, "limit: too many limits (capacity STANCE_MAX_LIMIT = %d)",
+                              STANCE_MAX_LIMIT);
+    if (name_tok(r, 1, "NAME", m->lim_name[k])) return -1;
+    for (j = 0; j < k; j++)
+        if (!strcmp(m->lim_name[j], m->lim_name[k]))
+            return stance_textline_fail(r, "limit: duplicate name \"%s\"", m->lim_name[k]);
+    c = stance_coord_index(m, r->tok[2]);
+    if (c < 0)
+        return stance_textline_fail(r, "limit: unknown coordinate \"%s\" (not in joints.txt)", r->tok[2]);
+    if (m->coord_locked[c])
+        return stance_textline_fail(r, "limit: coordinate \"%s\" is locked (a limit needs a free "
+                              "coordinate)", r->tok[2]);
+    if (nums(r, 3, 6, lw, v)) return -1;
+    if (!(v[0] < v[1]))
+        return stance_textline_fail(r, "limit: LOWER must be < UPPER, got %s and %s", r->tok[3], r->tok[4]);
+    for (j = 2; j < 5; j++)
+        if (!(v[j] >= 0.0))
+            return stance_textline_fail(r, "limit: %s must be >= 0, got %s", lw[j], r->tok[3 + j]);
+    if (!(v[5] > 0.0))
+        return stance_textline_fail(r, "limit: TRANSITION must be > 0, got %s", r->tok[8]);
+    stance_limit_set_opensim(m, k, c, v);
+    m->nlimit++;
+    return 0;
+}
+
+static int parse_limits(stance_textline_reader *r, stance_model *m)
+{
+    int k;
+    m->nlimit = 0;
+    while ((k = stance_textline_next(r)) > 0) {
+        if (strcmp(r->tok[0], "limit") != 0)
+            return stance_textline_fail(r, "unknown keyword \"%s\" (expected limit)", r->tok[0]);
+        if (parse_limit_line(r, m)) return -1;
+    }
+    return k < 0 ? -1 : 0;
+}
+
+int stance_model_load_limits(stance_model *m, const char *path, char *err, size_t errlen)
+{
+    stance_textline_reader *r = malloc(sizeof *r);
+    stance_model *tmp = malloc(sizeof *tmp);
+    int rc = -1;
+    if (!r || !tmp) {
+        stance_err_set(err, errlen, "%s: out of memory", path);
+        goto out;
+    }
+    memcpy(tmp, m, sizeof *tmp);
+    if (stance_textline_open(r, path, MAXTOK, STANCE_TL_NONFINITE_NOTE, err, errlen) < 0) goto out;
+    rc = parse_limits(r, tmp);
+    stance_textline_close(r);
+    if (rc == 0) {
+        m->nlimit = tmp->nlimit;
+        memcpy(m->lim_name, tmp->lim_name, sizeof m->lim_name);
+        memcpy(m->lim_coord, tmp->lim_coord, sizeof m->lim_coord);
+        memcpy(m->lim_lower, tmp->lim_lower, sizeof m->lim_lower);
+        memcpy(m->lim_upper, tmp->lim_upper, sizeof m->lim_upper);
+        memcpy(m->lim_k_lower, tmp->lim_k_lower, sizeof m->lim_k_lower);
+        memcpy(m->lim_k_upper, tmp->lim_k_upper, sizeof m->lim_k_upper);
+        memcpy(m->lim_damping, tmp->lim_damping, sizeof m->lim_damping);
+        memcpy(m->lim_transition, tmp->lim_transition, sizeof m->lim_transition);
+    }
+out:
+    free(r);
+    free(tmp);
+    return rc;
+}
+
+typedef int (*parse_fn)(stance_textline_reader *r, stance_model *m);
+
+stance_model *stance_model_load(const char *dir, char *err, size_t errlen)
+{
+    static const char *const file[6] = { "model.txt", "bodies.txt", "functions.txt",
+                                         "joints.txt", "muscles.txt", "limits.txt" };
+    static const int optional[6] = { 0, 0, 1, 0, 1, 1 };
+    const parse_fn parse[6] = { parse_model_txt, parse_bodies, parse_functions, parse_joints,
+                                parse_muscles, parse_limits };
+    stance_model *m = calloc(1, sizeof *m);
+    stance_textline_reader *r = malloc(sizeof *r);
+    char msg[STANCE_ERR_MAX], path[PATHBUF];
+    int i;
+    if (!m || !r) {
+        stance_err_set(err, errlen, "%s: out of memory", dir);
+        free(m);
+        free(r);
+        return NULL;
+    }
+    memcpy(m->body_name[0], "ground", 7);
+    m->body_parent[0] = -1;
+    m->nbody = 1;
+    for (i = 0; i < 6; i++) {
+        int absent, rc;
+        if (rd_open(r, path, dir, file[i], optional[i], &absent, err, errlen)) goto fail;
+        if (absent) continue;
+        rc = parse[i](r, m);
+        stance_textline_close(r);
+        if (rc) goto fail;
+    }
+    free(r);
+    r = NULL;
+    if (stance_model_finalize(m, msg, sizeof msg)) {
+        stance_err_set(err, errlen, "%s: %s", dir, msg);
+        goto fail;
+    }
+    return m;
+fail:
+    free(r);
+    free(m);
+    return NULL;
+}
