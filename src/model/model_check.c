@@ -173,24 +173,33 @@ static int check_bodies(stance_model *m, char *err, size_t errlen)
     return 0;
 }
 
+/* the name of `what` i is valid and found (the index of the first object of that name)
+ * only at i */
+static int check_name(const char *what, int i, const char *name, int found, char *err,
+                      size_t errlen)
+{
+    const char *why = stance_model_name_problem(name);
+    if (why) {
+        stance_err_set(err, errlen, "%s %d name \"%s\" %s", what, i, name, why);
+        return -1;
+    }
+    if (found != i) {
+        stance_err_set(err, errlen, "%s %s: duplicate name", what, name);
+        return -1;
+    }
+    return 0;
+}
+
 /* before the joints, whose axes refer to them; fits the splines */
 static int check_functions(stance_model *m, char *err, size_t errlen)
 {
-    const char *why;
     int f;
 
     for (f = 0; f < m->nfunc; f++) {
         const char *fn = m->func_name[f][0] ? m->func_name[f] : "(anonymous)";
-        if (m->func_name[f][0]) {
-            if ((why = stance_model_name_problem(m->func_name[f])) != NULL) {
-                stance_err_set(err, errlen, "function %d name \"%s\" %s", f, m->func_name[f], why);
-                return -1;
-            }
-            if (stance_func_index(m, m->func_name[f]) != f) {
-                stance_err_set(err, errlen, "function %s: duplicate name", fn);
-                return -1;
-            }
-        }
+        if (m->func_name[f][0]
+            && check_name("function", f, fn, stance_func_index(m, fn), err, errlen))
+            return -1;
         switch (m->func_type[f]) {
         case STANCE_FN_CONSTANT:
         case STANCE_FN_LINEAR:
@@ -232,19 +241,11 @@ static int check_functions(stance_model *m, char *err, size_t errlen)
 /* coordinates come grouped joint by joint in body order */
 static int check_coordinates(const stance_model *m, char *err, size_t errlen)
 {
-    const char *why;
     int c;
 
     for (c = 0; c < m->ncoord; c++) {
         const char *cn = m->coord_name[c];
-        if ((why = stance_model_name_problem(cn)) != NULL) {
-            stance_err_set(err, errlen, "coordinate %d name \"%s\" %s", c, cn, why);
-            return -1;
-        }
-        if (stance_coord_index(m, cn) != c) {
-            stance_err_set(err, errlen, "coordinate %s: duplicate name", cn);
-            return -1;
-        }
+        if (check_name("coordinate", c, cn, stance_coord_index(m, cn), err, errlen)) return -1;
         if (m->coord_joint[c] < 1 || m->coord_joint[c] >= m->nbody) {
             stance_err_set(err, errlen, "coordinate %s: joint %d does not exist", cn,
                     m->coord_joint[c]);
@@ -426,14 +427,7 @@ static int check_muscles(const stance_model *m, char *err, size_t errlen)
         const char *mn = m->mtu_name[i];
         double core[5];
         int p, expect = i == 0 ? 0 : m->mtu_pathadr[i - 1] + m->mtu_npath[i - 1];
-        if ((why = stance_model_name_problem(mn)) != NULL) {
-            stance_err_set(err, errlen, "muscle %d name \"%s\" %s", i, mn, why);
-            return -1;
-        }
-        if (stance_mtu_index(m, mn) != i) {
-            stance_err_set(err, errlen, "muscle %s: duplicate name", mn);
-            return -1;
-        }
+        if (check_name("muscle", i, mn, stance_mtu_index(m, mn), err, errlen)) return -1;
         if (m->mtu_type[i] != STANCE_MTU_MILLARD2012 && m->mtu_type[i] != STANCE_MTU_THELEN2003) {
             stance_err_set(err, errlen, "muscle %s: unknown type %d", mn, m->mtu_type[i]);
             return -1;
