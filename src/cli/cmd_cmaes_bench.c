@@ -1,12 +1,12 @@
 /* stance cmaes-bench FUNC [options] — runs the embedded CMA-ES (src/search/cmaes.c) on a
  * classic test function and reports its progress and the evaluations it needed. */
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cli/cmd.h"
+#include "stance/base/parse.h"
 #include "stance/search/cmaes.h"
 
 static void usage(FILE *f)
@@ -25,28 +25,6 @@ static void usage(FILE *f)
         "Prints progress lines 'gen G evals E best F sigma S cond C' and ends with the line\n"
         "'evaluations N' (whole generations, up to the one that reached the target).\n\n"
         "exit status: 0 target reached, 1 stopped before reaching it, 2 usage error\n");
-}
-
-static int parse_long(const char *s, long lo, long hi, long *out)
-{
-    char *end;
-    long v;
-    errno = 0;
-    v = strtol(s, &end, 10);
-    if (errno || end == s || *end || v < lo || v > hi) return -1;
-    *out = v;
-    return 0;
-}
-
-static int parse_double(const char *s, double *out)
-{
-    char *end;
-    double v;
-    errno = 0;
-    v = strtod(s, &end);
-    if (errno || end == s || *end || !isfinite(v)) return -1;
-    *out = v;
-    return 0;
 }
 
 static double bench_fun(int which, int n, const double *x)
@@ -84,13 +62,13 @@ static int bench_option(const char *a, const char *v, bench_options *o)
         fprintf(stderr, "stance cmaes-bench: option '%s' needs a value\n", a);
         return -1;
     }
-    if (!strcmp(a, "--dim")) bad = parse_long(v, 1, 10000, &o->dim);
-    else if (!strcmp(a, "--lambda")) bad = parse_long(v, 0, 1000000, &o->lambda);
-    else if (!strcmp(a, "--seed")) bad = parse_long(v, 0, 2147483647L, &o->seed);
-    else if (!strcmp(a, "--max-evals")) bad = parse_long(v, 1, 2147483647L, &o->max_evals);
-    else if (!strcmp(a, "--every")) bad = parse_long(v, 1, 2147483647L, &o->every);
-    else if (!strcmp(a, "--target")) bad = parse_double(v, &o->target);
-    else if (!strcmp(a, "--sigma")) bad = parse_double(v, &o->sigma) || !(o->sigma > 0);
+    if (!strcmp(a, "--dim")) bad = stance_parse_long(v, 1, 10000, &o->dim);
+    else if (!strcmp(a, "--lambda")) bad = stance_parse_long(v, 0, 1000000, &o->lambda);
+    else if (!strcmp(a, "--seed")) bad = stance_parse_long(v, 0, 2147483647L, &o->seed);
+    else if (!strcmp(a, "--max-evals")) bad = stance_parse_long(v, 1, 2147483647L, &o->max_evals);
+    else if (!strcmp(a, "--every")) bad = stance_parse_long(v, 1, 2147483647L, &o->every);
+    else if (!strcmp(a, "--target")) bad = stance_parse_double(v, &o->target);
+    else if (!strcmp(a, "--sigma")) bad = stance_parse_double(v, &o->sigma) || !(o->sigma > 0);
     else {
         fprintf(stderr, "stance cmaes-bench: unknown option '%s'\n", a);
         return -1;

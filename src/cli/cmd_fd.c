@@ -145,51 +145,28 @@ static int fd_row(const stance_model *m, stance_data *d, const stance_table *st,
 
 int stance_cmd_fd(int argc, char **argv)
 {
-    const char *pos[2];
-    char err[STANCE_ERR_MAX], name[STANCE_NAME_MAX + 32];
-    stance_model *m;
-    stance_data *d = NULL;
-    stance_table st;
+    stance_motion_input io;
     stance_motion_table out;
     fd_input in;
-    int r, status = STANCE_EXIT_INPUT;
+    int r, ok = 0;
 
-    memset(&st, 0, sizeof st);
     memset(&out, 0, sizeof out);
-    r = stance_cli_two_args(argc, argv, "stance fd", "MODEL_DIR and STATES_FILE", usage, pos);
-    if (r >= 0) return r;
-    m = stance_model_load(pos[0], err, sizeof err);
-    if (!m) {
-        fprintf(stderr, "stance fd: %s\n", err);
-        return STANCE_EXIT_INPUT;
+    r = stance_motion_input_open(argc, argv, "stance fd", "MODEL_DIR and STATES_FILE", usage, &io);
+    if (r >= 0) {
+        stance_motion_input_free(&io);
+        return r;
     }
-    if (stance_table_read(pos[1], &st, err, sizeof err)) {
-        fprintf(stderr, "stance fd: %s\n", err);
-        goto done;
-    }
-    d = calloc(1, sizeof *d);
-    if (!d) { fprintf(stderr, "stance fd: out of memory\n"); goto done; }
-    stance_data_init(m, d);
-    memcpy(in.q0, d->q, sizeof in.q0);
-    memcpy(in.qd0, d->qd, sizeof in.qd0);
-    in.file = pos[1];
-    if (map_columns(m, &st, &in) == 0)
+    memcpy(in.q0, io.d->q, sizeof in.q0);
+    memcpy(in.qd0, io.d->qd, sizeof in.qd0);
+    in.file = io.file;
+    if (map_columns(io.m, &io.t, &in) == 0)
         fprintf(stderr, "stance fd: %s: warning: no column names a free coordinate of "
                 "model '%s' (COORD, COORD_u, COORD_force); every row is the default state\n",
-                pos[1], m->name);
-    if (fd_table_alloc(m, st.nrow, &out)) { fprintf(stderr, "stance fd: out of memory\n"); goto done; }
-    for (r = 0; r < st.nrow; r++)
-        if (fd_row(m, d, &st, r, &in, &out)) goto done;
-    snprintf(name, sizeof name, "%s_forward_dynamics", m->name);
-    if (stance_motion_table_write(stdout, name, 0, &out)) {
-        perror("stance fd: writing to stdout");
-        goto done;
-    }
-    status = STANCE_EXIT_OK;
+                io.file, io.m->name);
+    if (fd_table_alloc(io.m, io.t.nrow, &out)) { fprintf(stderr, "stance fd: out of memory\n"); goto done; }
+    for (r = 0; r < io.t.nrow; r++)
+        if (fd_row(io.m, io.d, &io.t, r, &in, &out)) goto done;
+    ok = 1;
 done:
-    stance_motion_table_free(&out);
-    free(d);
-    stance_table_free(&st);
-    stance_model_free(m);
-    return status;
+    return stance_motion_finish("stance fd", "_forward_dynamics", 0, ok, &out, &io);
 }

@@ -82,55 +82,34 @@ static int fk_row(const stance_model *m, stance_data *d, double time, const char
 
 int stance_cmd_fk(int argc, char **argv)
 {
-    const char *pos[2];
-    char err[STANCE_ERR_MAX], who[600], name[STANCE_NAME_MAX + 32];
-    stance_model *m;
-    stance_data *d = NULL;
-    stance_table mot;
+    char who[600];
+    stance_motion_input in;
     stance_motion_table out;
     int col[STANCE_MAX_COORD];
-    int r, status = STANCE_EXIT_INPUT;
+    int r, ok = 0;
 
-    memset(&mot, 0, sizeof mot);
     memset(&out, 0, sizeof out);
-    r = stance_cli_two_args(argc, argv, "stance fk", "MODEL_DIR and MOTION_FILE", usage, pos);
-    if (r >= 0) return r;
-    m = stance_model_load(pos[0], err, sizeof err);
-    if (!m) {
-        fprintf(stderr, "stance fk: %s\n", err);
-        return STANCE_EXIT_INPUT;
+    r = stance_motion_input_open(argc, argv, "stance fk", "MODEL_DIR and MOTION_FILE", usage, &in);
+    if (r >= 0) {
+        stance_motion_input_free(&in);
+        return r;
     }
-    if (stance_table_read(pos[1], &mot, err, sizeof err)) {
-        fprintf(stderr, "stance fk: %s\n", err);
-        goto done;
-    }
-    d = calloc(1, sizeof *d);
-    if (!d) { fprintf(stderr, "stance fk: out of memory\n"); goto done; }
-    stance_data_init(m, d);
-    snprintf(who, sizeof who, "stance fk: %s", pos[1]);
-    if (stance_motion_columns(m, &mot, col, who) == 0)
+    snprintf(who, sizeof who, "stance fk: %s", in.file);
+    if (stance_motion_columns(in.m, &in.t, col, who) == 0)
         fprintf(stderr, "stance fk: %s: warning: no column names a free coordinate of "
-                "model '%s'; every row is the default pose\n", pos[1], m->name);
-    if (stance_motion_table_alloc(&out, mot.nrow, 1 + 6 * m->nbody + 3)) {
+                "model '%s'; every row is the default pose\n", in.file, in.m->name);
+    if (stance_motion_table_alloc(&out, in.t.nrow, 1 + 6 * in.m->nbody + 3)) {
         fprintf(stderr, "stance fk: out of memory\n");
         goto done;
     }
-    fk_labels(m, &out);
-    for (r = 0; r < mot.nrow; r++) {
-        stance_motion_pose(m, &mot, col, r, d);
-        stance_kinematics(m, d);
-        if (fk_row(m, d, mot.data[(size_t)r * (size_t)mot.ncol], pos[1], &out, r)) goto done;
+    fk_labels(in.m, &out);
+    for (r = 0; r < in.t.nrow; r++) {
+        stance_motion_pose(in.m, &in.t, col, r, in.d);
+        stance_kinematics(in.m, in.d);
+        if (fk_row(in.m, in.d, in.t.data[(size_t)r * (size_t)in.t.ncol], in.file, &out, r))
+            goto done;
     }
-    snprintf(name, sizeof name, "%s_BodyKinematics_pos_global", m->name);
-    if (stance_motion_table_write(stdout, name, 1, &out)) {
-        perror("stance fk: writing to stdout");
-        goto done;
-    }
-    status = STANCE_EXIT_OK;
+    ok = 1;
 done:
-    stance_motion_table_free(&out);
-    free(d);
-    stance_table_free(&mot);
-    stance_model_free(m);
-    return status;
+    return stance_motion_finish("stance fk", "_BodyKinematics_pos_global", 1, ok, &out, &in);
 }

@@ -8,6 +8,7 @@
 #include "stance/base/consts.h"
 #include "cli/cmd.h"
 #include "cli/motion.h"
+#include "cli/options.h"
 #include "stance/muscle/muscle.h"
 #include "stance/muscle/path.h"
 
@@ -192,20 +193,12 @@ done:
     return status;
 }
 
-static int help_requested(int argc, char **argv)
-{
-    int i;
-    for (i = 1; i < argc; i++)
-        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) return 1;
-    return 0;
-}
-
 int stance_cmd_muscles(int argc, char **argv)
 {
     const char *pos[2] = { NULL, NULL };
     int npos = 0, i, q = Q_LENGTH;
     double act = 0.0;
-    if (help_requested(argc, argv)) {
+    if (stance_cli_help_requested(argc, argv)) {
         usage_muscles(stdout);
         return fflush(stdout) ? STANCE_EXIT_INPUT : STANCE_EXIT_OK;
     }
@@ -227,13 +220,8 @@ int stance_cmd_muscles(int argc, char **argv)
                 }
                 q = k;
             } else {
-                char *end;
-                act = strtod(argv[i + 1], &end);
-                if (*end || end == argv[i + 1] || !(act >= 0.0 && act <= 1.0)) {
-                    fprintf(stderr, "stance muscles: --activation: expected a number in [0, 1], "
-                            "got '%s'\n", argv[i + 1]);
+                if (stance_cli_fraction("stance muscles", a, argv[i + 1], &act))
                     return STANCE_EXIT_USAGE;
-                }
             }
             i++;
         } else if (a[0] == '-' && a[1]) {
@@ -259,7 +247,7 @@ int stance_cmd_moment_arms(int argc, char **argv)
 {
     const char *pos[3] = { NULL, NULL, NULL };
     int npos = 0, i;
-    if (help_requested(argc, argv)) {
+    if (stance_cli_help_requested(argc, argv)) {
         usage_arms(stdout);
         return fflush(stdout) ? STANCE_EXIT_INPUT : STANCE_EXIT_OK;
     }

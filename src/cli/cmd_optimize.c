@@ -2,9 +2,8 @@
  * direction (Kaminishi et al. 2019, "PD gain optimization"), parallel, checkpointed
  * after every generation, resumable (src/search/search.c does the work).
  *
- * Signals: the one piece of mutable file-scope state is the flag below, written only
- * by the SIGINT/SIGTERM handler (the signal number) and read by the optimizer's
- * workers before they start a candidate. */
+ * Signals: SIGINT/SIGTERM raise the flag of src/cli/options.h, which the optimizer's
+ * workers read before they start a candidate. */
 #include <errno.h>
 #include <signal.h>
 #include <stddef.h>
@@ -13,19 +12,12 @@
 #include <string.h>
 
 #include "cli/cmd.h"
+#include "cli/options.h"
 #include "stance/search/search.h"
 #include "stance/sim/setup.h"
 #include "stance/sim/stiff.h"
 
 #define WHO "stance optimize"
-
-/* the signal that asked us to stop (0: none) — see the file comment */
-static volatile sig_atomic_t stop_signal = 0;
-
-static void on_signal(int sig)
-{
-    stop_signal = sig;
-}
 
 static void usage(FILE *f)
 {
@@ -112,72 +104,34 @@ static void usage(FILE *f)
         "error, 128+N interrupted by signal N\n");
 }
 
-/* a strict number; 0 or -1 */
-static int parse_num(const char *s, double *v)
-{
-    char *end;
-    errno = 0;
-    *v = strtod(s, &end);
-    return (end == s || *end || errno == ERANGE || *v != *v) ? -1 : 0;
-}
-
-/* the name of a file without folder and extension */
-static void file_stem(const char *path, char *buf, size_t len)
-{
-    const char *b = strrchr(path, '/'), *dot;
-    size_t n;
-    b = b ? b + 1 : path;
-    dot = strrchr(b, '.');
-    n = dot && dot != b ? (size_t)(dot - b) : strlen(b);
-    if (n >= len) n = len - 1;
-    memcpy(buf, b, n);
-    buf[n] = '\0';
-}
-
 /* the command line; the world's four paths may come from --setup instead */
 typedef struct {
-    const char *uff_file, *out, *tmpl, *model, *contact, *limits, *posture, *setup_file;
-    double direction, lambda, sigma, max_iter, jobs, duration, stop_window, stop_rel;
-    double onset, rtol, atol, amplitude, rise, tau_fb, tau_trans, stop_stood, step;
+    const char *uff_file, *out, *tmpl;
+    stance_cli_world world;      /* --model, --limits, --contact, --posture, --setup */
+    stance_sim_settings run;     /* the nominal run: --duration, --direction, --onset,
+                                    --amplitude, --rise, --rtol, --atol, --step (h) */
+    double lambda, sigma, max_iter, jobs, stop_window, stop_rel, tau_fb, tau_trans, stop_stood;
     double stab_weight, stab_target, stab_duration, stab_margin;
     int have_dir, resume, quiet, log_space, robust, still, stab_only, stab_on, ros2;
     unsigned long long seed;
-    int given[STANCE_SETUP_NKEY];
-    stance_setup setup;          /* what --setup read; the world's paths may point into it */
     char outbuf[600];            /* the default --out */
 } options;
 
 static void options_default(options *o)
 {
     memset(o, 0, sizeof *o);
+    stance_cli_world_default(&o->world, 1);
     o->tmpl = "params/controller/zero-delay-p2d2.txt";
-    o->model = "params/model/gait2392_70";
-    o->contact = "params/contact";
-    o->posture = "params/posture/quiet_stance.txt";
+    stance_sim_settings_default(&o->run);
     o->lambda = 18;
     o->sigma = 0.005;
     o->max_iter = 1500;
-    o->duration = 5;
     o->stop_window = 100;
     o->stop_rel = 0.001;
-    o->onset = 0.5;
-    o->rtol = 1e-4;
-    o->atol = 1e-5;
-    o->amplitude = STANCE_PERTURB_AMPLITUDE;
-    o->rise = STANCE_PERTURB_RISE;
     o->tau_fb = STANCE_OPT_TAU_FB;
     o->tau_trans = STANCE_OPT_TAU_TRANS;
     o->stab_duration = 8;
     o->seed = 1;
-}
-
-/* the options a --setup file may fill, in setup.h's key order */
-static void world_slots(options *o, const char **slot[STANCE_SETUP_NKEY])
-{
-    slot[STANCE_SETUP_MODEL] = &o->model;
-    slot[STANCE_SETUP_LIMITS] = &o->limits;
-    slot[STANCE_SETUP_CONTACT] = &o->contact;
-    slot[STANCE_SETUP_POSTURE] = &o->posture;
 }
 
 /* the option that takes a path, or NULL */
@@ -186,12 +140,7 @@ static const char **path_option(options *o, const char *a)
     if (!strcmp(a, "--uff")) return &o->uff_file;
     if (!strcmp(a, "--out")) return &o->out;
     if (!strcmp(a, "--controller-template")) return &o->tmpl;
-    if (!strcmp(a, "--model")) return &o->model;
-    if (!strcmp(a, "--limits")) return &o->limits;
-    if (!strcmp(a, "--contact")) return &o->contact;
-    if (!strcmp(a, "--posture")) return &o->posture;
-    if (!strcmp(a, "--setup")) return &o->setup_file;
-    return NULL;
+    return stance_cli_world_option(&o->world, a);
 }
 
 /* the option that takes a number, or NULL; --direction and --stability also say they
@@ -199,14 +148,14 @@ static const char **path_option(options *o, const char *a)
 static double *number_option(options *o, const char *a)
 {
     static const struct { const char *name; size_t at; } opt[] = {
-        { "--direction", offsetof(options, direction) }, { "--lambda", offsetof(options, lambda) },
+        { "--direction", offsetof(options, run.direction_deg) }, { "--lambda", offsetof(options, lambda) },
         { "--sigma", offsetof(options, sigma) }, { "--max-iter", offsetof(options, max_iter) },
-        { "--jobs", offsetof(options, jobs) }, { "--duration", offsetof(options, duration) },
+        { "--jobs", offsetof(options, jobs) }, { "--duration", offsetof(options, run.duration) },
         { "--stop-window", offsetof(options, stop_window) },
-        { "--stop-rel", offsetof(options, stop_rel) }, { "--onset", offsetof(options, onset) },
-        { "--amplitude", offsetof(options, amplitude) }, { "--rise", offsetof(options, rise) },
-        { "--rtol", offsetof(options, rtol) }, { "--atol", offsetof(options, atol) },
-        { "--step", offsetof(options, step) },
+        { "--stop-rel", offsetof(options, stop_rel) }, { "--onset", offsetof(options, run.onset) },
+        { "--amplitude", offsetof(options, run.amplitude) }, { "--rise", offsetof(options, run.rise) },
+        { "--rtol", offsetof(options, run.rtol) }, { "--atol", offsetof(options, run.atol) },
+        { "--step", offsetof(options, run.h) },
         { "--delay-feedback", offsetof(options, tau_fb) },
         { "--delay-transmission", offsetof(options, tau_trans) },
         { "--stop-stood", offsetof(options, stop_stood) },
@@ -246,7 +195,7 @@ static int word_option(const char *a, const char *v, const char *no, const char 
 }
 
 /* the command line into o; -1 to go on, else the exit status (--help: 0) */
-static int parse_options(int argc, char **argv, options *o, const char **slot[STANCE_SETUP_NKEY])
+static int parse_options(int argc, char **argv, options *o)
 {
     int i;
     for (i = 1; i < argc; i++) {
@@ -272,16 +221,11 @@ static int parse_options(int argc, char **argv, options *o, const char **slot[ST
             usage(stderr);
             return STANCE_EXIT_USAGE;
         }
-        if (!v) {
-            fprintf(stderr, WHO ": %s needs a value\n", a);
-            return STANCE_EXIT_USAGE;
-        }
-        i++;
+        if (!stance_cli_value(argc, argv, &i, WHO)) return STANCE_EXIT_USAGE;
         if (str) {
             *str = v;
-            stance_setup_mark_given(slot, o->given, str);
-        } else if (num && parse_num(v, num)) {
-            fprintf(stderr, WHO ": %s: expected a number, got '%s'\n", a, v);
+            stance_cli_world_mark(&o->world, str);
+        } else if (num && stance_cli_number(WHO, a, v, STANCE_CLI_INF, num)) {
             return STANCE_EXIT_USAGE;
         } else if (!num && parse_seed(v, &o->seed)) {
             fprintf(stderr, WHO ": --seed: expected a non-negative integer, got '%s'\n", v);
@@ -302,20 +246,20 @@ static int check_options(options *o)
     }
     if (o->lambda < 2 || o->lambda > 10000 || o->lambda != (int)o->lambda || o->max_iter < 0
         || o->max_iter > 1e9 || o->max_iter != (long)o->max_iter || o->jobs < 0 || o->jobs > 1024
-        || o->jobs != (int)o->jobs || !(o->sigma > 0) || !(o->duration > 0) || o->stop_window < 0
+        || o->jobs != (int)o->jobs || !(o->sigma > 0) || !(o->run.duration > 0) || o->stop_window < 0
         || o->stop_window > 1e8 || o->stop_window != (int)o->stop_window || !(o->stop_rel >= 0)
-        || !(o->onset >= 0) || !(o->rtol > 0) || !(o->atol > 0)
+        || !(o->run.onset >= 0) || !(o->run.rtol > 0) || !(o->run.atol > 0)
         || !(o->tau_fb >= 0 && o->tau_fb <= 1) || !(o->tau_trans >= 0 && o->tau_trans <= 1)
         || o->stop_stood < 0 || o->stop_stood > 1e8 || o->stop_stood != (int)o->stop_stood
-        || !(o->amplitude >= 0 && o->amplitude <= 1) || !(o->rise > 0 && o->rise <= 10)) {
+        || !(o->run.amplitude >= 0 && o->run.amplitude <= 1) || !(o->run.rise > 0 && o->run.rise <= 10)) {
         fprintf(stderr, WHO ": bad value: need integers lambda >= 2, max-iter >= 0, jobs >= 0 "
                 "(0: all processors), stop-window >= 0, stop-stood >= 0; sigma, duration, "
                 "rtol, atol > 0; stop-rel, onset >= 0; delays in [0, 1] s; amplitude in "
                 "[0, 1] m; rise in (0, 10] s\n");
         return STANCE_EXIT_USAGE;
     }
-    if (o->ros2 && o->step == 0) o->step = STANCE_ROS2_STEP;
-    if (!(o->step >= 0 && o->step <= 0.01) || (o->step > 0 && !o->ros2)) {
+    if (o->ros2 && o->run.h == 0) o->run.h = STANCE_ROS2_STEP;
+    if (!(o->run.h >= 0 && o->run.h <= 0.01) || (o->run.h > 0 && !o->ros2)) {
         fprintf(stderr, WHO ": --step S (in (0, 0.01] s) goes with --method ros2\n");
         return STANCE_EXIT_USAGE;
     }
@@ -332,8 +276,8 @@ static int check_options(options *o)
     }
     if (!o->out) {
         char stem[200];
-        file_stem(o->uff_file, stem, sizeof stem);
-        snprintf(o->outbuf, sizeof o->outbuf, "out/optimize-%s-%g", stem, o->direction);
+        stance_cli_file_stem(o->uff_file, stem, sizeof stem);
+        snprintf(o->outbuf, sizeof o->outbuf, "out/optimize-%s-%g", stem, o->run.direction_deg);
         o->out = o->outbuf;
     }
     return 0;
@@ -363,19 +307,8 @@ static void problem_free(problem *p)
 /* the simulation settings of the nominal run */
 static void sim_settings(const options *o, stance_sim_settings *st)
 {
-    stance_sim_settings_default(st);
-    st->duration = o->duration;
-    st->perturbed = 1;
-    st->direction_deg = o->direction;
-    st->onset = o->onset;
-    st->amplitude = o->amplitude;
-    st->rise = o->rise;
-    st->rtol = o->rtol;
-    st->atol = o->atol;
-    if (o->ros2) {
-        st->method = STANCE_INT_ROS2;
-        st->h = o->step;
-    }
+    *st = o->run;                /* h > 0 only with --method ros2 (check_options) */
+    if (o->ros2) st->method = STANCE_INT_ROS2;
 }
 
 /* --robust: the direction + 1 deg and half the error tolerances; --quiet-stance: no
@@ -387,12 +320,12 @@ static int add_variants(const options *o, const stance_sim_settings *st, problem
     stance_sim_settings v;
     if (o->robust) {
         v = *st;
-        v.direction_deg = o->direction + 1.0;
+        v.direction_deg = o->run.direction_deg + 1.0;
         p->var[0] = stance_world_sim(p->w, p->base, &v, err, errlen);
         v = *st;
-        v.rtol = 0.5 * o->rtol;
-        v.atol = 0.5 * o->atol;
-        if (o->ros2) v.h = 0.5 * o->step;     /* ROS2 steps fixed: half the step */
+        v.rtol = 0.5 * o->run.rtol;
+        v.atol = 0.5 * o->run.atol;
+        if (o->ros2) v.h = 0.5 * o->run.h;     /* ROS2 steps fixed: half the step */
         p->var[1] = p->var[0] ? stance_world_sim(p->w, p->base, &v, err, errlen) : NULL;
         if (!p->var[1]) return -1;
         cfg->variant[0] = p->var[0];
@@ -471,16 +404,13 @@ static int add_stability(const options *o, const stance_sim_settings *st, proble
 static int load_problem(const options *o, stance_sim_settings *st, problem *p)
 {
     char err[STANCE_ERR_MAX];
-    p->w = stance_world_load(o->model, o->limits, o->contact, o->posture, err, sizeof err);
-    if (!p->w) { fprintf(stderr, WHO ": %s\n", err); return -1; }
-    p->base = calloc(1, sizeof *p->base);
+    p->w = stance_cli_world_load(&o->world, WHO);
+    if (!p->w) return -1;
     p->cfg = calloc(1, sizeof *p->cfg);
-    if (!p->base || !p->cfg) { fprintf(stderr, WHO ": out of memory\n"); return -1; }
+    if (!p->cfg) { fprintf(stderr, WHO ": out of memory\n"); return -1; }
     stance_opt_config_default(p->cfg);
-    if (stance_controller_load(o->tmpl, p->w->m, p->base, err, sizeof err)) {
-        fprintf(stderr, WHO ": %s\n", err);
-        return -1;
-    }
+    p->base = stance_cli_controller_load(o->tmpl, p->w, WHO);
+    if (!p->base) return -1;
     memcpy(p->cfg->x0, p->base->kp, sizeof p->base->kp);
     memcpy(p->cfg->x0 + STANCE_NGROUP, p->base->kd, sizeof p->base->kd);
     if (stance_uff_load(o->uff_file, p->w->m, p->base->uff, err, sizeof err)) {
@@ -516,18 +446,18 @@ static void settings_text(const options *o, const problem *p, char *buf, size_t 
         snprintf(stab_text, sizeof stab_text, "; --stability %g --stability-target %g "
                  "--stability-duration %g%s", o->stab_weight, o->stab_target, o->stab_duration,
                  margin_text);
-    if (o->ros2) snprintf(method_text, sizeof method_text, "--method ros2 --step %g", o->step);
-    else snprintf(method_text, sizeof method_text, "--rtol %g --atol %g", o->rtol, o->atol);
+    if (o->ros2) snprintf(method_text, sizeof method_text, "--method ros2 --step %g", o->run.h);
+    else snprintf(method_text, sizeof method_text, "--rtol %g --atol %g", o->run.rtol, o->run.atol);
     /* the translation's size only when it is not the paper's: older records stay as they were */
     size_text[0] = '\0';
-    if (o->amplitude != STANCE_PERTURB_AMPLITUDE || o->rise != STANCE_PERTURB_RISE)
-        snprintf(size_text, sizeof size_text, " --amplitude %g --rise %g", o->amplitude, o->rise);
+    if (o->run.amplitude != STANCE_PERTURB_AMPLITUDE || o->run.rise != STANCE_PERTURB_RISE)
+        snprintf(size_text, sizeof size_text, " --amplitude %g --rise %g", o->run.amplitude, o->run.rise);
     snprintf(buf, len, "--uff %s --direction %g --lambda %d --sigma %g --seed %llu "
              "--duration %g --onset %g%s %s --model %s%s%s --contact %s --posture %s "
              "--controller-template %s (start gains, groups); tau_fb %g tau_trans %g%s%s%s",
-             o->uff_file, o->direction, p->cfg->lambda, o->sigma, o->seed, o->duration, o->onset,
-             size_text, method_text, o->model, o->limits ? " --limits " : "",
-             o->limits ? o->limits : "", o->contact, o->posture, o->tmpl, p->base->tau_fb,
+             o->uff_file, o->run.direction_deg, p->cfg->lambda, o->sigma, o->seed, o->run.duration, o->run.onset,
+             size_text, method_text, o->world.model, o->world.limits ? " --limits " : "",
+             o->world.limits ? o->world.limits : "", o->world.contact, o->world.posture, o->tmpl, p->base->tau_fb,
              p->base->tau_trans,
              o->robust ? "; --robust (worst of: nominal, direction + 1 deg, tolerances / 2)" : "",
              o->still ? "; --quiet-stance (and unperturbed)" : "", stab_text);
@@ -550,7 +480,6 @@ static void configure(const options *o, problem *p)
     cfg->out_dir = o->out;
     cfg->resume = o->resume;
     cfg->progress = o->quiet ? NULL : stderr;
-    cfg->cancel = &stop_signal;
     settings_text(o, p, p->settings, sizeof p->settings);
     cfg->settings = p->settings;
 }
@@ -561,30 +490,24 @@ static int run_search(const options *o, stance_opt_config *cfg)
 {
     char err[STANCE_ERR_MAX];
     stance_opt_summary sum;
-    struct sigaction sa, old_int, old_term;
+    stance_cli_signals saved;
+    const volatile sig_atomic_t *stop_signal;
     int rc;
 
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sa.sa_flags = SA_RESETHAND | SA_RESTART;
-    stop_signal = 0;
-    sigaction(SIGINT, &sa, &old_int);
-    sigaction(SIGTERM, &sa, &old_term);
+    stop_signal = cfg->cancel = stance_cli_signals_catch(&saved);
     if (!o->quiet)
         fprintf(stderr, WHO ": %s, direction %g deg, lambda %d, sigma %g, %d thread%s, out %s\n",
-                o->uff_file, o->direction, cfg->lambda, o->sigma, cfg->jobs,
+                o->uff_file, o->run.direction_deg, cfg->lambda, o->sigma, cfg->jobs,
                 cfg->jobs == 1 ? "" : "s", o->out);
     rc = stance_optimize(cfg, &sum, err, sizeof err);
-    sigaction(SIGINT, &old_int, NULL);
-    sigaction(SIGTERM, &old_term, NULL);
+    stance_cli_signals_restore(&saved);
 
     if (rc == STANCE_OPT_ERROR) {
         fprintf(stderr, WHO ": %s\n", err);
         return STANCE_EXIT_INPUT;
     }
     if (rc == STANCE_OPT_INTERRUPTED) {
-        int sig = stop_signal ? (int)stop_signal : SIGINT;
+        int sig = *stop_signal ? (int)*stop_signal : SIGINT;
         fprintf(stderr, WHO ": interrupted by signal %d (%s): %s/checkpoint.bin holds %ld "
                 "generation%s; rerun with --resume to continue\n", sig,
                 sig == SIGTERM ? "SIGTERM" : sig == SIGINT ? "SIGINT" : "?", o->out,
@@ -602,20 +525,16 @@ static int run_search(const options *o, stance_opt_config *cfg)
 int stance_cmd_optimize(int argc, char **argv)
 {
     options *o = malloc(sizeof *o);
-    const char **slot[STANCE_SETUP_NKEY];
     problem p;
     stance_sim_settings st;
     int status;
 
     if (!o) { fprintf(stderr, WHO ": out of memory\n"); return STANCE_EXIT_INPUT; }
     options_default(o);
-    world_slots(o, slot);
     memset(&p, 0, sizeof p);
-    status = parse_options(argc, argv, o, slot);
+    status = parse_options(argc, argv, o);
     /* the study's world: what --model, --limits, ... left alone */
-    if (status < 0 && o->setup_file
-        && stance_setup_option(o->setup_file, &o->setup, slot, o->given, WHO,
-                               o->quiet ? NULL : stderr))
+    if (status < 0 && stance_cli_world_setup(&o->world, WHO, o->quiet ? NULL : stderr))
         status = STANCE_EXIT_INPUT;
     if (status < 0 && (status = check_options(o)) == 0) {
         if (load_problem(o, &st, &p)) {

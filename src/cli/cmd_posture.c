@@ -6,6 +6,7 @@
 
 #include "stance/base/consts.h"
 #include "cli/cmd.h"
+#include "cli/options.h"
 #include "stance/sim/posture.h"
 
 
@@ -65,12 +66,10 @@ int stance_cmd_posture(int argc, char **argv)
             return STANCE_EXIT_USAGE;
         }
         {
-            char *end;
-            double v = strtod(argv[++i], &end);
-            if (*end || end == argv[i] || v != v) {
-                fprintf(stderr, "stance posture: %s: expected a number, got '%s'\n", a, argv[i]);
+            double v;
+            /* any number but NaN, infinite and out-of-range ones too */
+            if (stance_cli_number("stance posture", a, argv[++i], STANCE_CLI_INF | STANCE_CLI_RANGE, &v))
                 return STANCE_EXIT_USAGE;
-            }
             *target = v * scale;
         }
     }

@@ -20,22 +20,22 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
-#include <fcntl.h>
 
 #include "cli/cmd.h"
+#include "cli/options.h"
 
 /* --method implicit: semi-implicit Euler with implicit contact damping (sim.h) */
 #define STANCE_METHOD_IMPLICIT 100
+#include "stance/base/error.h"
+#include "stance/base/file.h"
 #include "stance/contact/contact.h"
 #include "stance/control/controller.h"
 #include "stance/integrate/integrator.h"
-#include "stance/muscle/muscle.h"
+#include "stance/io/storage.h"
+#include "stance/search/search.h"
 #include "stance/sim/perturb.h"
-#include "stance/sim/posture.h"
-#include "stance/sim/setup.h"
 #include "stance/sim/sim.h"
 #include "stance/sim/stiff.h"
-#include "stance/io/storage.h"
 
 #define WHO "stance simulate"
 #define LABEL_MAX 128           /* bytes of one column label                         */
@@ -56,15 +56,9 @@ static const char *const tab_name[NTAB] = {
     "states", "activations", "controls", "muscle_forces", "contact", "platform", "com"
 };
 
-static int file_exists(const char *path)
-{
-    struct stat st;
-    return stat(path, &st) == 0 && S_ISREG(st.st_mode);
-}
-
 static const char *controller_default(void)
 {
-    return file_exists(default_controller) ? default_controller : fallback_controller;
+    return stance_cli_file_exists(default_controller) ? default_controller : fallback_controller;
 }
 
 static void usage(FILE *f)
@@ -337,38 +331,35 @@ static int record_row(void *ctx, const stance_run *r)
 
 /* ------------------------------------------------------------ atomic files */
 
-/* Open DIR/NAME's temporary file for writing: tmp gets its path. NULL on failure. */
-static FILE *tmp_open(const char *dir, const char *name, char *tmp, size_t tmplen)
+/* Open DIR/NAME's temporary file (include/stance/base/file.h): path and tmp get the
+ * names. NULL after saying why. */
+static FILE *out_open(const char *dir, const char *name, char *path, size_t pathlen,
+                      char *tmp, size_t tmplen)
 {
-    int n = snprintf(tmp, tmplen, "%s/.%s.tmp", dir, name);
-    if (n < 0 || (size_t)n >= tmplen) {
-        errno = ENAMETOOLONG;
-        return NULL;
-    }
-    return fopen(tmp, "w");
+    char err[STANCE_ERR_MAX];
+    FILE *f = NULL;
+    if ((size_t)snprintf(path, pathlen, "%s/%s", dir, name) >= pathlen)
+        stance_err_set(err, sizeof err, "%s/%s: path too long", dir, name);
+    else
+        f = stance_atomic_open(path, tmp, tmplen, err, sizeof err);
+    if (!f) fprintf(stderr, WHO ": %s\n", err);
+    return f;
 }
 
-/* Flush, fsync and close f (already written, `bad` if a write failed), then rename tmp
- * to DIR/NAME. Returns 0, or -1 with a message (tmp removed). */
-static int tmp_commit(FILE *f, int bad, const char *tmp, const char *dir, const char *name)
+/* Rename f (already written, `bad` if a write failed) onto path, durably. Returns 0, or
+ * -1 with a message (the temporary removed). */
+static int out_commit(FILE *f, int bad, const char *tmp, const char *path)
 {
-    char fin[4096];
-    int e = 0;
-    if (!bad && fflush(f) == EOF) bad = 1;
-    if (!bad && fsync(fileno(f)) != 0) bad = 1;
-    if (bad) e = errno;
-    if (fclose(f) != 0 && !bad) {
-        bad = 1;
-        e = errno;
-    }
-    snprintf(fin, sizeof fin, "%s/%s", dir, name);
-    if (!bad && rename(tmp, fin) != 0) {
-        bad = 1;
-        e = errno;
-    }
+    char err[STANCE_ERR_MAX];
     if (bad) {
-        fprintf(stderr, WHO ": writing %s failed: %s\n", fin, strerror(e ? e : EIO));
+        int e = errno;
+        fclose(f);
         remove(tmp);
+        fprintf(stderr, WHO ": writing %s failed: %s\n", path, strerror(e ? e : EIO));
+        return -1;
+    }
+    if (stance_atomic_commit(f, tmp, path, err, sizeof err)) {
+        fprintf(stderr, WHO ": %s\n", err);
         return -1;
     }
     return 0;
@@ -377,38 +368,19 @@ static int tmp_commit(FILE *f, int bad, const char *tmp, const char *dir, const 
 static int write_table(const char *dir, const char *file, const char *name,
                        const rec_table *t, int nrow)
 {
-    char tmp[4096];
-    FILE *f = tmp_open(dir, file, tmp, sizeof tmp);
-    int bad;
-    if (!f) {
-        fprintf(stderr, WHO ": cannot write %s/%s: %s\n", dir, file, strerror(errno));
-        return -1;
-    }
-    bad = stance_table_write(f, name, 0, t->ncol, (const char *const *)t->label, nrow, t->data) != 0;
-    return tmp_commit(f, bad, tmp, dir, file);
+    char path[4096], tmp[4200];
+    FILE *f = out_open(dir, file, path, sizeof path, tmp, sizeof tmp);
+    if (!f) return -1;
+    return out_commit(f, stance_table_write(f, name, 0, t->ncol, (const char *const *)t->label,
+                                            nrow, t->data) != 0, tmp, path);
 }
 
 static int write_text(const char *dir, const char *file, const char *text)
 {
-    char tmp[4096];
-    FILE *f = tmp_open(dir, file, tmp, sizeof tmp);
-    int bad;
-    if (!f) {
-        fprintf(stderr, WHO ": cannot write %s/%s: %s\n", dir, file, strerror(errno));
-        return -1;
-    }
-    bad = fputs(text, f) == EOF;
-    return tmp_commit(f, bad, tmp, dir, file);
-}
-
-/* make the renames durable (best effort: not every file system syncs a folder) */
-static void sync_dir(const char *dir)
-{
-    int fd = open(dir, O_RDONLY);
-    if (fd >= 0) {
-        (void)fsync(fd);
-        close(fd);
-    }
+    char path[4096], tmp[4200];
+    FILE *f = out_open(dir, file, path, sizeof path, tmp, sizeof tmp);
+    if (!f) return -1;
+    return out_commit(f, fputs(text, f) == EOF, tmp, path);
 }
 
 /* create DIR if needed (its parent must exist); 0, or -1 with a message */
@@ -433,156 +405,110 @@ static int make_out_dir(const char *dir)
 /* ------------------------------------------------------------ options */
 
 typedef struct {
-    const char *model, *limits, *contact, *controller, *posture, *out, *setup_file;
-    stance_setup setup;                /* --setup FILE, read                         */
-    int given[STANCE_SETUP_NKEY];      /* --model, --limits, --contact, --posture given */
-    double direction, onset, duration, rtol, atol, hmax, step, output_dt, amplitude, rise;
-    int perturb, method, quiet, step_given;
+    const char *controller, *out;
+    stance_cli_world world;            /* --model, --limits, --contact, --posture, --setup */
+    stance_sim_settings run;           /* the run's settings; run.method see `method`  */
+    int method, quiet, step_given;     /* method: STANCE_INT_* or STANCE_METHOD_IMPLICIT */
 } options;
 
-/* a finite number from s into *v; 0, or -1 with a message */
-static int parse_number(const char *opt, const char *s, double *v)
+static void options_default(options *o)
 {
-    char *end;
-    errno = 0;
-    *v = strtod(s, &end);
-    if (end == s || *end || errno == ERANGE || !isfinite(*v)) {
-        fprintf(stderr, WHO ": %s: expected a number, got '%s'\n", opt, s);
-        return -1;
-    }
-    return 0;
+    stance_cli_world_default(&o->world, 1);
+    o->controller = NULL;
+    o->out = NULL;
+    stance_sim_settings_default(&o->run);
+    o->run.direction_deg = 270.0;
+    o->run.output_dt = 0.01;
+    o->method = o->run.method;
+    o->quiet = 0;
+    o->step_given = 0;
 }
 
-/* --setup FILE: the world of a study (model, limits, contact, posture) for every one of
- * those options not given; 0, or -1 with a message */
-static void world_slots(options *o, const char **slot[STANCE_SETUP_NKEY])
+/* --method NAME; 0, or -1 after saying why */
+static int method_option(const char *v, int *method)
 {
-    slot[STANCE_SETUP_MODEL] = &o->model;
-    slot[STANCE_SETUP_LIMITS] = &o->limits;
-    slot[STANCE_SETUP_CONTACT] = &o->contact;
-    slot[STANCE_SETUP_POSTURE] = &o->posture;
+    static const struct { const char *name; int method; } known[] = {
+        { "dopri5", STANCE_INT_DOPRI5 }, { "merson", STANCE_INT_MERSON },
+        { "rk4", STANCE_INT_RK4 }, { "euler", STANCE_INT_EULER_SI },
+        { "implicit", STANCE_METHOD_IMPLICIT }, { "ros2", STANCE_INT_ROS2 }
+    };
+    size_t k;
+    for (k = 0; k < sizeof known / sizeof known[0]; k++)
+        if (!strcmp(v, known[k].name)) {
+            *method = known[k].method;
+            return 0;
+        }
+    fprintf(stderr, WHO ": --method: expected dopri5, merson, ros2, rk4, euler or implicit, got '%s'\n", v);
+    return -1;
 }
 
-static int read_setup(options *o)
+/* the values' ranges; fills in the fixed methods' default step. 0, or the usage exit
+ * status after saying why */
+static int check_options(options *o)
 {
-    const char **slot[STANCE_SETUP_NKEY];
-    world_slots(o, slot);
-    return stance_setup_option(o->setup_file, &o->setup, slot, o->given, WHO,
-                               o->quiet ? NULL : stderr);
+    const int fixed = o->method == STANCE_INT_RK4 || o->method == STANCE_INT_EULER_SI
+                      || o->method == STANCE_METHOD_IMPLICIT || o->method == STANCE_INT_ROS2;
+    const char *why = NULL;
+    if (fixed && !o->step_given) o->run.h = o->method == STANCE_INT_ROS2 ? STANCE_ROS2_STEP : 1e-4;
+    if (!(o->run.duration > 0)) why = "--duration must be > 0";
+    else if (!(o->run.onset >= 0)) why = "--onset must be >= 0";
+    else if (!(o->run.amplitude >= 0 && o->run.amplitude <= 1)) why = "--amplitude must be in [0, 1] m";
+    else if (!(o->run.rise > 0 && o->run.rise <= 10)) why = "--rise must be in (0, 10] s";
+    else if (!(o->run.rtol > 0)) why = "--rtol must be > 0";
+    else if (!(o->run.atol > 0)) why = "--atol must be > 0";
+    else if (!(o->run.hmax >= 0)) why = "--hmax must be >= 0";
+    else if (fixed ? !(o->run.h > 0) : !(o->run.h >= 0)) why = fixed ? "--step must be > 0" : "--step must be >= 0";
+    else if (!(o->run.output_dt > 0)) why = "--output-dt must be > 0";
+    else if (o->run.duration / o->run.output_dt > MAX_ROWS) why = "--output-dt too small for the duration (more than 1e7 rows)";
+    if (!why) return 0;
+    fprintf(stderr, WHO ": %s\n", why);
+    return STANCE_EXIT_USAGE;
 }
 
 /* parse argv into o; returns -1 to go on, else the exit status */
 static int parse_options(int argc, char **argv, options *o)
 {
-    static const char *const num_opt[] = {
-        "--direction", "--onset", "--duration", "--rtol", "--atol", "--hmax", "--step",
-        "--output-dt", "--amplitude", "--rise"
+    const stance_cli_num num[] = {
+        { "--direction", &o->run.direction_deg }, { "--onset", &o->run.onset },
+        { "--duration", &o->run.duration }, { "--rtol", &o->run.rtol }, { "--atol", &o->run.atol },
+        { "--hmax", &o->run.hmax }, { "--step", &o->run.h }, { "--output-dt", &o->run.output_dt },
+        { "--amplitude", &o->run.amplitude }, { "--rise", &o->run.rise }
     };
-    enum { NNUM = sizeof num_opt / sizeof num_opt[0] };
-    double *num_dst[NNUM];
-    int i, k;
-    o->limits = NULL;
-    o->model = "params/model/gait2392_70";
-    o->contact = "params/contact";
-    o->controller = NULL;
-    o->posture = "params/posture/quiet_stance.txt";
-    o->out = NULL;
-    o->setup_file = NULL;
-    memset(o->given, 0, sizeof o->given);
-    o->direction = 270.0;
-    o->onset = 0.5;
-    o->duration = 5.0;
-    o->rtol = 1e-4;
-    o->atol = 1e-5;
-    o->hmax = 0.0;
-    o->step = 0.0;
-    o->output_dt = 0.01;
-    o->perturb = 1;
-    o->method = STANCE_INT_DOPRI5;
-    o->quiet = 0;
-    o->step_given = 0;
-    num_dst[0] = &o->direction; num_dst[1] = &o->onset; num_dst[2] = &o->duration;
-    num_dst[3] = &o->rtol; num_dst[4] = &o->atol; num_dst[5] = &o->hmax;
-    num_dst[6] = &o->step; num_dst[7] = &o->output_dt;
-    num_dst[8] = &o->amplitude; num_dst[9] = &o->rise;
-    o->amplitude = STANCE_PERTURB_AMPLITUDE;
-    o->rise = STANCE_PERTURB_RISE;
-    for (i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-            usage(stdout);
-            return fflush(stdout) == EOF || ferror(stdout) ? STANCE_EXIT_INPUT : STANCE_EXIT_OK;
-        }
+    int i;
+    options_default(o);
+    if (stance_cli_help_requested(argc, argv)) {
+        usage(stdout);
+        return fflush(stdout) == EOF || ferror(stdout) ? STANCE_EXIT_INPUT : STANCE_EXIT_OK;
     }
     for (i = 1; i < argc; i++) {
-        const char *a = argv[i];
+        const char *a = argv[i], *v;
         const char **str = NULL;
-        if (!strcmp(a, "--no-perturbation")) { o->perturb = 0; continue; }
+        double *dst = NULL;
+        if (!strcmp(a, "--no-perturbation")) { o->run.perturbed = 0; continue; }
         if (!strcmp(a, "--quiet")) { o->quiet = 1; continue; }
-        if (!strcmp(a, "--model")) str = &o->model;
-        else if (!strcmp(a, "--limits")) str = &o->limits;
-        else if (!strcmp(a, "--contact")) str = &o->contact;
-        else if (!strcmp(a, "--controller")) str = &o->controller;
-        else if (!strcmp(a, "--posture")) str = &o->posture;
+        if (!strcmp(a, "--controller")) str = &o->controller;
         else if (!strcmp(a, "--out")) str = &o->out;
-        else if (!strcmp(a, "--setup")) str = &o->setup_file;
-        for (k = 0; !str && k < NNUM; k++)
-            if (!strcmp(a, num_opt[k])) break;
-        if (!str && k == NNUM && strcmp(a, "--method")) {
+        else str = stance_cli_world_option(&o->world, a);
+        if (!str) dst = stance_cli_num_find(num, (int)(sizeof num / sizeof num[0]), a);
+        if (!str && !dst && strcmp(a, "--method")) {
             fprintf(stderr, WHO ": %s '%s'\n", a[0] == '-' ? "unknown option" : "unexpected argument", a);
             usage(stderr);
             return STANCE_EXIT_USAGE;
         }
-        if (i + 1 >= argc) {
-            fprintf(stderr, WHO ": %s needs a value\n", a);
-            return STANCE_EXIT_USAGE;
-        }
-        i++;
+        if (!(v = stance_cli_value(argc, argv, &i, WHO))) return STANCE_EXIT_USAGE;
         if (str) {
-            const char **slot[STANCE_SETUP_NKEY];
-            *str = argv[i];
-            world_slots(o, slot);
-            stance_setup_mark_given(slot, o->given, str);
-        } else if (k < NNUM) {
-            if (parse_number(a, argv[i], num_dst[k])) return STANCE_EXIT_USAGE;
-            if (k == 6) o->step_given = 1;
-        } else {
-            const char *v = argv[i];
-            if (!strcmp(v, "dopri5")) o->method = STANCE_INT_DOPRI5;
-            else if (!strcmp(v, "merson")) o->method = STANCE_INT_MERSON;
-            else if (!strcmp(v, "rk4")) o->method = STANCE_INT_RK4;
-            else if (!strcmp(v, "euler")) o->method = STANCE_INT_EULER_SI;
-            else if (!strcmp(v, "implicit")) o->method = STANCE_METHOD_IMPLICIT;
-            else if (!strcmp(v, "ros2")) o->method = STANCE_INT_ROS2;
-            else {
-                fprintf(stderr, WHO ": --method: expected dopri5, merson, ros2, rk4, euler or implicit, got '%s'\n", v);
-                return STANCE_EXIT_USAGE;
-            }
+            *str = v;
+            stance_cli_world_mark(&o->world, str);
+        } else if (dst) {
+            if (stance_cli_number(WHO, a, v, 0, dst)) return STANCE_EXIT_USAGE;
+            if (dst == &o->run.h) o->step_given = 1;
+        } else if (method_option(v, &o->method)) {
+            return STANCE_EXIT_USAGE;
         }
     }
     if (!o->controller) o->controller = controller_default();
-    if (o->setup_file && read_setup(o)) return STANCE_EXIT_INPUT;
-    {
-        const int fixed = o->method == STANCE_INT_RK4 || o->method == STANCE_INT_EULER_SI
-                          || o->method == STANCE_METHOD_IMPLICIT || o->method == STANCE_INT_ROS2;
-        const char *why = NULL;
-        if (fixed && !o->step_given) o->step = o->method == STANCE_INT_ROS2 ? STANCE_ROS2_STEP : 1e-4;
-        if (!(o->duration > 0)) why = "--duration must be > 0";
-        else if (!(o->onset >= 0)) why = "--onset must be >= 0";
-        else if (!(o->amplitude >= 0 && o->amplitude <= 1)) why = "--amplitude must be in [0, 1] m";
-        else if (!(o->rise > 0 && o->rise <= 10)) why = "--rise must be in (0, 10] s";
-        else if (!(o->rtol > 0)) why = "--rtol must be > 0";
-        else if (!(o->atol > 0)) why = "--atol must be > 0";
-        else if (!(o->hmax >= 0)) why = "--hmax must be >= 0";
-        else if (fixed ? !(o->step > 0) : !(o->step >= 0)) why = fixed ? "--step must be > 0" : "--step must be >= 0";
-        else if (!(o->output_dt > 0)) why = "--output-dt must be > 0";
-        else if (o->duration / o->output_dt > MAX_ROWS) why = "--output-dt too small for the duration (more than 1e7 rows)";
-        if (why) {
-            fprintf(stderr, WHO ": %s\n", why);
-            return STANCE_EXIT_USAGE;
-        }
-    }
-    return -1;
+    if (stance_cli_world_setup(&o->world, WHO, o->quiet ? NULL : stderr)) return STANCE_EXIT_INPUT;
+    return check_options(o) ? STANCE_EXIT_USAGE : -1;
 }
 
 /* ------------------------------------------------------------ the command */
@@ -598,64 +524,38 @@ static void status_token(int status, char *buf, size_t len)
 
 /* what one simulation is made of, freed together */
 typedef struct {
-    stance_model *m;
-    stance_contact *c;
-    stance_muscle_params *mus;
+    stance_world *w;
     stance_sim *s;
 } sim_parts;
 
 static void sim_parts_free(sim_parts *p)
 {
     free(p->s);
-    free(p->mus);
-    stance_contact_free(p->c);
-    stance_model_free(p->m);
+    stance_world_free(p->w);
 }
 
-/* the model (with --limits), contact, muscles, controller and posture, and the sim's
- * settings from the options. 0, or -1 after saying why */
+/* the world (include/stance/search/search.h: model with --limits, muscles, contact,
+ * posture), the controller and the sim of the options. 0, or -1 after saying why */
 static int build_sim(const options *o, sim_parts *p)
 {
     char err[STANCE_ERR_MAX];
-    stance_sim *s;
-    int i;
-    p->m = stance_model_load(o->model, err, sizeof err);
-    if (!p->m || (o->limits && stance_model_load_limits(p->m, o->limits, err, sizeof err))) {
+    stance_controller *ctl;
+    stance_sim_settings st;
+    p->w = stance_cli_world_load(&o->world, WHO);
+    if (!p->w) return -1;
+    ctl = stance_cli_controller_load(o->controller, p->w, WHO);
+    if (!ctl) return -1;
+    st = o->run;
+    st.method = o->method == STANCE_METHOD_IMPLICIT ? STANCE_INT_EULER_SI : o->method;
+    p->s = stance_world_sim(p->w, ctl, &st, err, sizeof err);
+    free(ctl);
+    if (!p->s) {
         fprintf(stderr, WHO ": %s\n", err);
         return -1;
     }
-    p->c = stance_contact_load(o->contact, err, sizeof err);
-    if (!p->c) { fprintf(stderr, WHO ": %s\n", err); return -1; }
-    p->s = s = calloc(1, sizeof *s);
-    p->mus = calloc((size_t)(p->m->nmtu > 0 ? p->m->nmtu : 1), sizeof *p->mus);
-    if (!s || !p->mus) { fprintf(stderr, WHO ": out of memory\n"); return -1; }
-    for (i = 0; i < p->m->nmtu; i++)
-        if (stance_muscle_params_build(p->m, i, &p->mus[i], err, sizeof err)) {
-            fprintf(stderr, WHO ": %s: muscle %s: %s\n", o->model, p->m->mtu_name[i], err);
-            return -1;
-        }
-    if (stance_controller_load(o->controller, p->m, &s->ctl, err, sizeof err)
-        || stance_posture_load(o->posture, p->m, s->q0, &s->floor_y, err, sizeof err)) {
-        fprintf(stderr, WHO ": %s\n", err);
-        return -1;
-    }
-    s->m = p->m;
-    s->mus = p->mus;
-    s->contact = p->c;
-    if (o->perturb) stance_perturb_sized(&s->pert, o->direction, o->onset, o->amplitude, o->rise);
-    else memset(&s->pert, 0, sizeof s->pert);
-    s->duration = o->duration;
-    s->method = o->method == STANCE_METHOD_IMPLICIT ? STANCE_INT_EULER_SI : o->method;
-    s->implicit_contact = o->method == STANCE_METHOD_IMPLICIT;
-    s->rtol = o->rtol;
-    s->atol = o->atol;
-    s->h = o->step;
-    s->hmax = o->hmax;
-    s->output_dt = o->output_dt;
-    if (stance_sim_prepare(s, err, sizeof err)) {
-        fprintf(stderr, WHO ": %s\n", err);
-        return -1;
-    }
+    /* --method implicit: euler with the contact's velocity dependence implicit; what
+     * stance_sim_prepare requires of it (h > 0, the euler method) holds already */
+    p->s->implicit_contact = o->method == STANCE_METHOD_IMPLICIT;
     return 0;
 }
 
@@ -663,13 +563,13 @@ static int build_sim(const options *o, sim_parts *p)
 static void say_setup(const options *o)
 {
     char text[200];
-    if (o->perturb)
+    if (o->run.perturbed)
         snprintf(text, sizeof text, "floor moving %g m in %g s at %g s, direction %g deg",
-                 o->amplitude, o->rise, o->onset, o->direction);
+                 o->run.amplitude, o->run.rise, o->run.onset, o->run.direction_deg);
     else snprintf(text, sizeof text, "no perturbation");
     fprintf(stderr, WHO ": controller %s, posture %s, %s, %g s, %s (rtol %g, atol %g)\n",
-            o->controller, o->posture, text, o->duration, stance_integrator_method_name(o->method),
-            o->rtol, o->atol);
+            o->controller, o->world.posture, text, o->run.duration, stance_integrator_method_name(o->method),
+            o->run.rtol, o->run.atol);
 }
 
 /* how the run ended, on stderr: a blow-up always, a fall and muscle faults unless quiet */
@@ -704,10 +604,9 @@ static int write_outputs(const options *o, const recorder *rc, const stance_resu
              "amplitude %.17g\nrise %.17g\ncontroller %s\nposture %s\n",
              res->stood, res->t_fall, res->j_fail, res->j_pos, res->j, res->steps, res->rejected,
              res->evaluations, res->muscle_faults, res->blowup, stat_tok, res->com_min,
-             res->wall_s, rate, o->direction, o->onset, o->duration, o->perturb,
-             o->amplitude, o->rise, o->controller, o->posture);
+             res->wall_s, rate, o->run.direction_deg, o->run.onset, o->run.duration, o->run.perturbed,
+             o->run.amplitude, o->run.rise, o->controller, o->world.posture);
     if (write_text(o->out, "summary.txt", text)) return -1;
-    sync_dir(o->out);
     if (!o->quiet)
         fprintf(stderr, WHO ": wrote %d rows (t = 0 .. %.10g s) to %s/\n", rc->nrow,
                 rc->nrow ? rc->tab[0].data[(size_t)(rc->nrow - 1) * (size_t)rc->tab[0].ncol] : 0.0,
@@ -720,12 +619,12 @@ static int run_recorded(const options *o, const stance_sim *s, recorder *rc, sta
                         stance_result *res)
 {
     /* rows: t = 0, every output time, the final time, and a margin for rounding */
-    int cap = (int)ceil(o->duration / o->output_dt) + 3;
+    int cap = (int)ceil(o->run.duration / o->run.output_dt) + 3;
     stance_run *r;
     if (o->out && table_bytes(s, cap) > MAX_TABLE_BYTES) {
         fprintf(stderr, WHO ": --output-dt %g: %d rows for %g s need %.3g GiB of memory for "
                 "the recorded tables, more than the %g GiB allowed: raise --output-dt or "
-                "shorten --duration\n", o->output_dt, cap, o->duration,
+                "shorten --duration\n", o->run.output_dt, cap, o->run.duration,
                 table_bytes(s, cap) / 1073741824.0, MAX_TABLE_BYTES / 1073741824.0);
         return -1;
     }

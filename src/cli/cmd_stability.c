@@ -1,18 +1,17 @@
 /* stance stability — the growth rate of the standing equilibrium under the delayed
  * feedback loop (include/stance/analysis/stability.h). */
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cli/cmd.h"
+#include "cli/options.h"
 #include "stance/search/search.h"
 #include "stance/analysis/stability.h"
 #include "stance/sim/stiff.h"
 
 #define WHO "stance stability"
-#define NUM_OPT 10
 
 static void usage(FILE *f)
 {
@@ -59,7 +58,8 @@ static void usage(FILE *f)
 }
 
 typedef struct {
-    const char *model, *limits, *contact, *controller, *posture;
+    const char *controller;
+    stance_cli_world world;      /* --model, --limits, --contact, --posture */
     double delay, max_residual, rtol, atol, step;
     stance_growth_opts g;
     unsigned long seed;
@@ -68,33 +68,29 @@ typedef struct {
 
 static int parse_options(int argc, char **argv, options *o)
 {
-    static const char *const num_opt[NUM_OPT] = {
-        "--delay", "--eps", "--segment", "--duration", "--transient", "--seed",
-        "--max-residual", "--rtol", "--atol", "--step"
+    double seed = 1.0;
+    const stance_cli_num num[] = {
+        { "--delay", &o->delay }, { "--eps", &o->g.eps }, { "--segment", &o->g.segment },
+        { "--duration", &o->g.duration }, { "--transient", &o->g.transient },
+        { "--seed", &seed }, { "--max-residual", &o->max_residual }, { "--rtol", &o->rtol },
+        { "--atol", &o->atol }, { "--step", &o->step }
     };
-    double *num_dst[NUM_OPT], seed = 1.0;
-    int i, k;
+    int i;
     memset(o, 0, sizeof *o);
-    o->model = "params/model/gait2392_70";
-    o->contact = "params/contact";
+    stance_cli_world_default(&o->world, 0);
     o->controller = "params/controller/default.txt";
-    o->posture = "params/posture/quiet_stance.txt";
     o->delay = -1.0;
     o->max_residual = 1e-3;
     o->rtol = 1e-4;
     o->atol = 1e-5;
     stance_growth_defaults(&o->g);
-    num_dst[0] = &o->delay; num_dst[1] = &o->g.eps; num_dst[2] = &o->g.segment;
-    num_dst[3] = &o->g.duration; num_dst[4] = &o->g.transient; num_dst[5] = &seed;
-    num_dst[6] = &o->max_residual; num_dst[7] = &o->rtol; num_dst[8] = &o->atol;
-    num_dst[9] = &o->step;
-    for (i = 1; i < argc; i++)
-        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-            usage(stdout);
-            return fflush(stdout) == EOF ? STANCE_EXIT_INPUT : STANCE_EXIT_OK;
-        }
+    if (stance_cli_help_requested(argc, argv)) {
+        usage(stdout);
+        return fflush(stdout) == EOF ? STANCE_EXIT_INPUT : STANCE_EXIT_OK;
+    }
     for (i = 1; i < argc; i++) {
-        const char *a = argv[i], **str = NULL;
+        const char *a = argv[i], **str = NULL, *v;
+        double *dst = NULL;
         if (!strcmp(a, "--segments")) { o->segments = 1; continue; }
         if (!strcmp(a, "--quiet")) { o->quiet = 1; continue; }
         if (!strcmp(a, "--method")) {
@@ -105,34 +101,17 @@ static int parse_options(int argc, char **argv, options *o)
             o->ros2 = !strcmp(argv[++i], "ros2");
             continue;
         }
-        if (!strcmp(a, "--model")) str = &o->model;
-        else if (!strcmp(a, "--limits")) str = &o->limits;
-        else if (!strcmp(a, "--contact")) str = &o->contact;
-        else if (!strcmp(a, "--controller")) str = &o->controller;
-        else if (!strcmp(a, "--posture")) str = &o->posture;
-        for (k = 0; !str && k < NUM_OPT; k++)
-            if (!strcmp(a, num_opt[k])) break;
-        if (!str && k == NUM_OPT) {
+        if (!strcmp(a, "--controller")) str = &o->controller;
+        else str = stance_cli_world_option(&o->world, a);
+        if (!str) dst = stance_cli_num_find(num, (int)(sizeof num / sizeof num[0]), a);
+        if (!str && !dst) {
             fprintf(stderr, WHO ": %s '%s'\n", a[0] == '-' ? "unknown option" : "unexpected argument", a);
             usage(stderr);
             return STANCE_EXIT_USAGE;
         }
-        if (i + 1 >= argc) {
-            fprintf(stderr, WHO ": %s needs a value\n", a);
-            return STANCE_EXIT_USAGE;
-        }
-        i++;
-        if (str) {
-            *str = argv[i];
-        } else {
-            char *end;
-            errno = 0;
-            *num_dst[k] = strtod(argv[i], &end);
-            if (end == argv[i] || *end || errno == ERANGE || !isfinite(*num_dst[k])) {
-                fprintf(stderr, WHO ": %s: expected a number, got '%s'\n", a, argv[i]);
-                return STANCE_EXIT_USAGE;
-            }
-        }
+        if (!(v = stance_cli_value(argc, argv, &i, WHO))) return STANCE_EXIT_USAGE;
+        if (str) *str = v;
+        else if (stance_cli_number(WHO, a, v, 0, dst)) return STANCE_EXIT_USAGE;
     }
     for (i = 1; i < argc; i++)
         if (!strcmp(argv[i], "--transient")) break;
@@ -187,7 +166,7 @@ int stance_cmd_stability(int argc, char **argv)
 {
     options o;
     stance_world *w = NULL;
-    stance_controller ctl;
+    stance_controller *ctl = NULL;
     stance_sim_settings set;
     stance_sim *s = NULL;
     stance_run *r = NULL;
@@ -196,13 +175,11 @@ int stance_cmd_stability(int argc, char **argv)
     int i, status = STANCE_EXIT_INPUT;
     i = parse_options(argc, argv, &o);
     if (i >= 0) return i;
-    w = stance_world_load(o.model, o.limits, o.contact, o.posture, err, sizeof err);
-    if (!w) { fprintf(stderr, WHO ": %s\n", err); return STANCE_EXIT_INPUT; }
-    if (stance_controller_load(o.controller, w->m, &ctl, err, sizeof err)) {
-        fprintf(stderr, WHO ": %s\n", err);
-        goto done;
-    }
-    if (o.delay >= 0) ctl.tau_fb = ctl.tau_trans = o.delay;
+    w = stance_cli_world_load(&o.world, WHO);
+    if (!w) return STANCE_EXIT_INPUT;
+    ctl = stance_cli_controller_load(o.controller, w, WHO);
+    if (!ctl) goto done;
+    if (o.delay >= 0) ctl->tau_fb = ctl->tau_trans = o.delay;
     stance_sim_settings_default(&set);
     set.perturbed = 0;
     set.duration = o.g.duration;
@@ -212,7 +189,7 @@ int stance_cmd_stability(int argc, char **argv)
         set.method = STANCE_INT_ROS2;
         set.h = o.step;
     }
-    s = stance_world_sim(w, &ctl, &set, err, sizeof err);
+    s = stance_world_sim(w, ctl, &set, err, sizeof err);
     if (!s) { fprintf(stderr, WHO ": %s\n", err); goto done; }
     r = stance_run_create(s);
     st = malloc(sizeof *st);
@@ -240,6 +217,7 @@ done:
     free(st);
     stance_run_free(r);
     free(s);
+    free(ctl);
     stance_world_free(w);
     return status;
 }

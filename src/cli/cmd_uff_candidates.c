@@ -2,9 +2,7 @@
  * 2019): zero-delay, zero-u_ff runs with the Eq 8 gains on a (P, D) grid; every run
  * that stands gives a u_ff candidate, the mean activations over [t1, t2] (Eq 7).
  *
- * Signals: as in cmd_optimize.c, the one piece of mutable file-scope state is the
- * flag written by the SIGINT/SIGTERM handler and polled by the workers. */
-#include <errno.h>
+ * Signals: SIGINT/SIGTERM raise the flag of src/cli/options.h, which the workers poll. */
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -13,17 +11,10 @@
 
 #include "stance/base/file.h"
 #include "cli/cmd.h"
+#include "cli/options.h"
 #include "stance/search/search.h"
 
 #define WHO "stance uff-candidates"
-
-/* the signal that asked us to stop (0: none) — see the file comment */
-static volatile sig_atomic_t stop_signal = 0;
-
-static void on_signal(int sig)
-{
-    stop_signal = sig;
-}
 
 static void usage(FILE *f)
 {
@@ -59,14 +50,6 @@ static void usage(FILE *f)
         "interrupted by signal N\n");
 }
 
-static int parse_num(const char *s, double *v)
-{
-    char *end;
-    errno = 0;
-    *v = strtod(s, &end);
-    return (end == s || *end || errno == ERANGE || *v != *v) ? -1 : 0;
-}
-
 /* progress every 5 % (called under the pool's lock) */
 typedef struct {
     FILE *f;
@@ -85,8 +68,10 @@ static void on_progress(void *ctx, int ndone, int njob)
 
 /* the command line */
 typedef struct {
-    const char *out, *model, *limits, *contact, *posture, *ratios;
-    double jobs, pmin, pmax, step, duration, t1, count, gain_scale, rtol, atol;
+    const char *out, *ratios;
+    stance_cli_world world;       /* --model, --limits, --contact, --posture */
+    stance_sim_settings run;      /* each run: unperturbed, --duration, --rtol, --atol */
+    double jobs, pmin, pmax, step, t1, count, gain_scale;
     int quiet;
     int n;                        /* grid points per axis, from pmin, pmax and step */
 } options;
@@ -94,82 +79,59 @@ typedef struct {
 static void options_default(options *o)
 {
     memset(o, 0, sizeof *o);
+    stance_cli_world_default(&o->world, 0);
     o->out = "out/uff-candidates";
-    o->model = "params/model/gait2392_70";
-    o->contact = "params/contact";
-    o->posture = "params/posture/quiet_stance.txt";
     o->ratios = "params/controller/zero-delay-p2d2.txt";
     o->pmin = 1;
     o->pmax = 3;
+    stance_sim_settings_default(&o->run);
+    o->run.perturbed = 0;
+    o->run.output_dt = 0.005;    /* the activations' record (stance_amean) */
     o->step = 0.1;
-    o->duration = 5;
     o->t1 = 3;
     o->count = 7;
     o->gain_scale = 1;
-    o->rtol = 1e-4;
-    o->atol = 1e-5;
 }
 
 /* the option that takes a path, or NULL */
 static const char **path_option(options *o, const char *a)
 {
     if (!strcmp(a, "--out")) return &o->out;
-    if (!strcmp(a, "--model")) return &o->model;
-    if (!strcmp(a, "--limits")) return &o->limits;
-    if (!strcmp(a, "--contact")) return &o->contact;
-    if (!strcmp(a, "--posture")) return &o->posture;
     if (!strcmp(a, "--ratios")) return &o->ratios;
-    return NULL;
-}
-
-/* the option that takes a number, or NULL */
-static double *number_option(options *o, const char *a)
-{
-    if (!strcmp(a, "--jobs")) return &o->jobs;
-    if (!strcmp(a, "--pmin")) return &o->pmin;
-    if (!strcmp(a, "--pmax")) return &o->pmax;
-    if (!strcmp(a, "--step")) return &o->step;
-    if (!strcmp(a, "--duration")) return &o->duration;
-    if (!strcmp(a, "--t1")) return &o->t1;
-    if (!strcmp(a, "--count")) return &o->count;
-    if (!strcmp(a, "--gain-scale")) return &o->gain_scale;
-    if (!strcmp(a, "--rtol")) return &o->rtol;
-    if (!strcmp(a, "--atol")) return &o->atol;
-    return NULL;
+    return stance_cli_world_option(&o->world, a);
 }
 
 /* the command line into o, its values checked; -1 to go on, else the exit status
  * (--help: 0) */
 static int parse_options(int argc, char **argv, options *o)
 {
+    const stance_cli_num numbers[] = {
+        { "--jobs", &o->jobs }, { "--pmin", &o->pmin }, { "--pmax", &o->pmax },
+        { "--step", &o->step }, { "--duration", &o->run.duration }, { "--t1", &o->t1 },
+        { "--count", &o->count }, { "--gain-scale", &o->gain_scale }, { "--rtol", &o->run.rtol },
+        { "--atol", &o->run.atol }
+    };
     int i;
     for (i = 1; i < argc; i++) {
-        const char *a = argv[i], **str;
+        const char *a = argv[i], **str, *v;
         double *num;
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) { usage(stdout); return STANCE_EXIT_OK; }
         if (!strcmp(a, "--quiet")) { o->quiet = 1; continue; }
         str = path_option(o, a);
-        num = str ? NULL : number_option(o, a);
+        num = str ? NULL : stance_cli_num_find(numbers, (int)(sizeof numbers / sizeof numbers[0]), a);
         if (!str && !num) {
             fprintf(stderr, WHO ": unknown option '%s'\n", a);
             usage(stderr);
             return STANCE_EXIT_USAGE;
         }
-        if (i + 1 >= argc) {
-            fprintf(stderr, WHO ": %s needs a value\n", a);
-            return STANCE_EXIT_USAGE;
-        }
-        i++;
-        if (str) { *str = argv[i]; continue; }
-        if (parse_num(argv[i], num)) {
-            fprintf(stderr, WHO ": %s: expected a number, got '%s'\n", a, argv[i]);
-            return STANCE_EXIT_USAGE;
-        }
+        if (!(v = stance_cli_value(argc, argv, &i, WHO))) return STANCE_EXIT_USAGE;
+        if (str) *str = v;
+        else if (stance_cli_number(WHO, a, v, STANCE_CLI_INF, num)) return STANCE_EXIT_USAGE;
     }
-    if (!(o->step > 0) || !(o->pmax >= o->pmin) || !(o->pmin >= 0) || !(o->duration > 0)
-        || !(o->t1 >= 0) || !(o->t1 < o->duration) || o->count < 1 || o->count != (int)o->count
+    if (!(o->step > 0) || !(o->pmax >= o->pmin) || !(o->pmin >= 0) || !(o->run.duration > 0)
+        || !(o->t1 >= 0) || !(o->t1 < o->run.duration) || o->count < 1 || o->count != (int)o->count
         || o->count > 100000 || o->jobs < 0 || o->jobs > 1024 || o->jobs != (int)o->jobs
-        || !(o->gain_scale >= 0) || !(o->rtol > 0) || !(o->atol > 0)) {
+        || !(o->gain_scale >= 0) || !(o->run.rtol > 0) || !(o->run.atol > 0)) {
         fprintf(stderr, WHO ": bad value: need step > 0, 0 <= pmin <= pmax, duration > 0, "
                 "0 <= t1 < duration, integer count >= 1, integer jobs >= 0, gain-scale >= 0, "
                 "rtol, atol > 0\n");
@@ -236,28 +198,16 @@ static int grid_build(const options *o, grid *G)
 {
     char err[STANCE_ERR_MAX];
     stance_controller *base;
-    stance_sim_settings st;
     int i, k, g;
 
-    G->w = stance_world_load(o->model, o->limits, o->contact, o->posture, err, sizeof err);
-    if (!G->w) { fprintf(stderr, WHO ": %s\n", err); return -1; }
+    G->w = stance_cli_world_load(&o->world, WHO);
+    if (!G->w) return -1;
     if (grid_alloc(G, o->n * o->n)) return -1;
-    base = calloc(1, sizeof *base);
-    if (!base) { fprintf(stderr, WHO ": out of memory\n"); return -1; }
-    if (stance_controller_load(o->ratios, G->w->m, base, err, sizeof err)) {
-        fprintf(stderr, WHO ": %s\n", err);
-        free(base);
-        return -1;
-    }
+    base = stance_cli_controller_load(o->ratios, G->w, WHO);
+    if (!base) return -1;
     memset(base->uff, 0, sizeof base->uff);
     base->tau_fb = base->tau_trans = 0.0;
-    stance_sim_settings_default(&st);
-    st.duration = o->duration;
-    st.perturbed = 0;
-    st.rtol = o->rtol;
-    st.atol = o->atol;
-    st.output_dt = 0.005;
-    G->sim = stance_world_sim(G->w, base, &st, err, sizeof err);
+    G->sim = stance_world_sim(G->w, base, &o->run, err, sizeof err);
     if (!G->sim) { fprintf(stderr, WHO ": %s\n", err); free(base); return -1; }
     for (i = 0; i < o->n; i++)
         for (k = 0; k < o->n; k++) {
@@ -269,7 +219,7 @@ static int grid_build(const options *o, grid *G)
                 G->ctl[j].kp[g] = 0.5 * base->kp[g] * G->P[j] * o->gain_scale;
                 G->ctl[j].kd[g] = 0.5 * base->kd[g] * G->D[j] * o->gain_scale;
             }
-            stance_amean_init(&G->am[j], o->t1, o->duration);
+            stance_amean_init(&G->am[j], o->t1, o->run.duration);
             G->job[j].ctl = &G->ctl[j];
             G->job[j].record = stance_amean_record;
             G->job[j].record_ctx = &G->am[j];
@@ -283,7 +233,8 @@ static int grid_build(const options *o, grid *G)
 static int grid_run(const options *o, grid *G)
 {
     char err[STANCE_ERR_MAX];
-    struct sigaction sa, old_int, old_term;
+    stance_cli_signals saved;
+    const volatile sig_atomic_t *stop_signal;
     stance_batch *pool;
     progress_ctx pc;
     int rc;
@@ -294,26 +245,19 @@ static int grid_run(const options *o, grid *G)
     }
     pool = stance_batch_create(G->sim, (int)o->jobs, err, sizeof err);
     if (!pool) { fprintf(stderr, WHO ": %s\n", err); return STANCE_EXIT_INPUT; }
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sa.sa_flags = SA_RESETHAND | SA_RESTART;
-    stop_signal = 0;
-    sigaction(SIGINT, &sa, &old_int);
-    sigaction(SIGTERM, &sa, &old_term);
+    stop_signal = stance_cli_signals_catch(&saved);
     if (!o->quiet)
         fprintf(stderr, WHO ": %d runs (P, D in %g..%g step %g, gain scale %g), %g s each, "
-                "%d thread%s\n", G->njob, o->pmin, o->pmax, o->step, o->gain_scale, o->duration,
+                "%d thread%s\n", G->njob, o->pmin, o->pmax, o->step, o->gain_scale, o->run.duration,
                 (int)o->jobs, o->jobs == 1 ? "" : "s");
     pc.f = o->quiet ? NULL : stderr;
     pc.last = 0;
-    rc = stance_batch_run(pool, G->job, G->njob, &stop_signal, on_progress, &pc);
-    sigaction(SIGINT, &old_int, NULL);
-    sigaction(SIGTERM, &old_term, NULL);
+    rc = stance_batch_run(pool, G->job, G->njob, stop_signal, on_progress, &pc);
+    stance_cli_signals_restore(&saved);
     stance_batch_free(pool);
     if (rc) {
-        fprintf(stderr, WHO ": interrupted by signal %d: nothing written\n", (int)stop_signal);
-        return 128 + (stop_signal ? (int)stop_signal : SIGINT);
+        fprintf(stderr, WHO ": interrupted by signal %d: nothing written\n", (int)*stop_signal);
+        return 128 + (*stop_signal ? (int)*stop_signal : SIGINT);
     }
     return -1;
 }
@@ -331,10 +275,10 @@ static int write_candidate(const options *o, grid *G, int j, const double *mean,
     G->norm2[j] = stance_uff_by_type(G->w->m, mean, uff);
     snprintf(c0, sizeof c0, "source: stance uff-candidates: unperturbed %g s run, "
              "tau_fb = tau_trans = 0, u_ff = 0, Eq 8 gains with P = %.17g, D = %.17g "
-             "(gain scale %.17g) on the ratios of %s", o->duration, G->P[j], G->D[j],
+             "(gain scale %.17g) on the ratios of %s", o->run.duration, G->P[j], G->D[j],
              o->gain_scale, o->ratios);
     snprintf(c1, sizeof c1, "u_ff = mean activation over [%g, %g] s (Eq 7), right "
-             "and left averaged per muscle type", o->t1, o->duration);
+             "and left averaged per muscle type", o->t1, o->run.duration);
     snprintf(c2, sizeof c2, "||u_ff||^2 = %.6f (sum of squares over the muscle types)",
              G->norm2[j]);
     cm[0] = c0;
@@ -416,7 +360,7 @@ static int write_selection(const options *o, const grid *G)
         for (i = 0; i < G->njob; i++)
             if (G->job[i].res.t_fall > longest) { longest = G->job[i].res.t_fall; at = i; }
         fprintf(stderr, WHO ": no run stood for the whole %g s (the longest stood %.3g s, at "
-                "P = %g, D = %g): no u_ff candidate; %s/selected.tsv is empty\n", o->duration,
+                "P = %g, D = %g): no u_ff candidate; %s/selected.tsv is empty\n", o->run.duration,
                 longest, G->P[at], G->D[at], o->out);
     } else if (!o->quiet) {
         fprintf(stderr, WHO ": %d of %d runs stood; %d selected (||u_ff||^2", G->nstood,

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "cli/cmd.h"
+#include "cli/options.h"
 #include "stance/analysis/balance.h"
 
 #define WHO "stance uff-static"
@@ -41,17 +42,6 @@ static void usage(FILE *f)
         "exit status: 0 success, 1 bad input or no balancing activations, 2 usage error\n");
 }
 
-static int parse_unit(const char *opt, const char *s, double *v)
-{
-    char *end;
-    *v = strtod(s, &end);
-    if (*end || end == s || !(*v >= 0.0 && *v <= 1.0)) {
-        fprintf(stderr, WHO ": %s: expected a number in [0, 1], got '%s'\n", opt, s);
-        return -1;
-    }
-    return 0;
-}
-
 static void print_report(const stance_world *w, const stance_balance_report *rep,
                          int symmetric)
 {
@@ -76,8 +66,7 @@ static void print_report(const stance_world *w, const stance_balance_report *rep
 
 int stance_cmd_uff_static(int argc, char **argv)
 {
-    const char *model = "params/model/gait2392_70", *contact = "params/contact";
-    const char *posture = "params/posture/quiet_stance.txt", *limits = NULL;
+    stance_cli_world wo;
     const char *near = NULL, *out = NULL;
     stance_balance_spec spec;
     stance_balance_report rep;
@@ -87,39 +76,30 @@ int stance_cmd_uff_static(int argc, char **argv)
     const char *comment[3];
     int i, status = STANCE_EXIT_INPUT;
     stance_balance_spec_default(&spec);
+    stance_cli_world_default(&wo, 0);
     for (i = 1; i < argc; i++) {
-        const char *a = argv[i];
+        const char *a = argv[i], **str, *v;
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) { usage(stdout); return STANCE_EXIT_OK; }
         if (!strcmp(a, "--per-muscle")) { spec.symmetric = 0; continue; }
-        if (strcmp(a, "--model") && strcmp(a, "--contact") && strcmp(a, "--posture")
-            && strcmp(a, "--limits") && strcmp(a, "--near") && strcmp(a, "-o")
-            && strcmp(a, "--min") && strcmp(a, "--max") && strcmp(a, "--norm")) {
+        str = !strcmp(a, "--near") ? &near : !strcmp(a, "-o") ? &out
+                                            : stance_cli_world_option(&wo, a);
+        if (!str && strcmp(a, "--min") && strcmp(a, "--max") && strcmp(a, "--norm")) {
             fprintf(stderr, WHO ": unknown option '%s'\n", a);
             usage(stderr);
             return STANCE_EXIT_USAGE;
         }
-        if (i + 1 >= argc) {
-            fprintf(stderr, WHO ": %s needs a value\n", a);
+        if (!(v = stance_cli_value(argc, argv, &i, WHO))) {
             usage(stderr);
             return STANCE_EXIT_USAGE;
         }
-        if (!strcmp(a, "--model")) model = argv[++i];
-        else if (!strcmp(a, "--contact")) contact = argv[++i];
-        else if (!strcmp(a, "--posture")) posture = argv[++i];
-        else if (!strcmp(a, "--limits")) limits = argv[++i];
-        else if (!strcmp(a, "--near")) near = argv[++i];
-        else if (!strcmp(a, "-o")) out = argv[++i];
-        else if (!strcmp(a, "--min")) {
-            if (parse_unit(a, argv[++i], &spec.umin)) return STANCE_EXIT_USAGE;
-        } else if (!strcmp(a, "--max")) {
-            if (parse_unit(a, argv[++i], &spec.umax)) return STANCE_EXIT_USAGE;
-        } else if (!strcmp(a, "--norm")) {
-            char *end;
-            norm = strtod(argv[++i], &end);
-            if (*end || end == argv[i] || !(norm > 0.0 && norm < 1e6)) {
-                fprintf(stderr, WHO ": --norm: expected a positive number, got '%s'\n", argv[i]);
+        if (str) {
+            *str = v;
+        } else if (strcmp(a, "--norm")) {
+            if (stance_cli_fraction(WHO, a, v, !strcmp(a, "--min") ? &spec.umin : &spec.umax))
                 return STANCE_EXIT_USAGE;
-            }
+        } else if (stance_cli_parse(v, STANCE_CLI_RANGE, &norm) || !(norm > 0.0 && norm < 1e6)) {
+            fprintf(stderr, WHO ": --norm: expected a positive number, got '%s'\n", v);
+            return STANCE_EXIT_USAGE;
         }
     }
     if (!out) {
@@ -131,8 +111,8 @@ int stance_cmd_uff_static(int argc, char **argv)
         fprintf(stderr, WHO ": --min %g is above --max %g\n", spec.umin, spec.umax);
         return STANCE_EXIT_USAGE;
     }
-    w = stance_world_load(model, limits, contact, posture, err, sizeof err);
-    if (!w) { fprintf(stderr, WHO ": %s\n", err); return STANCE_EXIT_INPUT; }
+    w = stance_cli_world_load(&wo, WHO);
+    if (!w) return STANCE_EXIT_INPUT;
     if (near) {
         if (stance_uff_load(near, w->m, uref, err, sizeof err)) {
             fprintf(stderr, WHO ": %s\n", err);
@@ -148,8 +128,8 @@ int stance_cmd_uff_static(int argc, char **argv)
     print_report(w, &rep, spec.symmetric);
     if (norm > 0.0) fprintf(stderr, "reference scale c = %.9g\n", scale);
     snprintf(line[0], sizeof line[0], "source: stance uff-static: static balance of %s "
-             "(model %s, contact %s%s%s)", posture, model, contact, limits ? ", limits " : "",
-             limits ? limits : "");
+             "(model %s, contact %s%s%s)", wo.posture, wo.model, wo.contact,
+             wo.limits ? ", limits " : "", wo.limits ? wo.limits : "");
     if (norm > 0.0)
         snprintf(line[1], sizeof line[1], "the pattern in [%g, %g] whose muscle forces hold the "
                  "posture at rest nearest to %.9g x %s (--norm %g)", spec.umin, spec.umax, scale,

@@ -2,6 +2,7 @@
 #include "stance/base/consts.h"
 #include "cli/motion.h"
 
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -96,6 +97,59 @@ int stance_cli_two_args(int argc, char **argv, const char *who, const char *what
         return 2;
     }
     return -1;
+}
+
+int stance_motion_input_open(int argc, char **argv, const char *who, const char *what,
+                             void (*usage)(FILE *), stance_motion_input *in)
+{
+    char err[STANCE_ERR_MAX];
+    const char *pos[2];
+    int r;
+    memset(in, 0, sizeof *in);
+    r = stance_cli_two_args(argc, argv, who, what, usage, pos);
+    if (r >= 0) return r;
+    in->model_dir = pos[0];
+    in->file = pos[1];
+    in->m = stance_model_load(pos[0], err, sizeof err);
+    if (!in->m || stance_table_read(pos[1], &in->t, err, sizeof err)) {
+        fprintf(stderr, "%s: %s\n", who, err);
+        return 1;
+    }
+    in->d = calloc(1, sizeof *in->d);
+    if (!in->d) {
+        fprintf(stderr, "%s: out of memory\n", who);
+        return 1;
+    }
+    stance_data_init(in->m, in->d);
+    return -1;
+}
+
+void stance_motion_input_free(stance_motion_input *in)
+{
+    free(in->d);
+    stance_table_free(&in->t);
+    stance_model_free(in->m);
+}
+
+int stance_motion_finish(const char *who, const char *suffix, int in_degrees, int ok,
+                         stance_motion_table *t, stance_motion_input *in)
+{
+    char name[STANCE_NAME_MAX + 32], what[600];
+    int status = 1;
+    if (ok) {
+        snprintf(name, sizeof name, "%s%s", in->m->name, suffix);
+        if (stance_motion_table_write(stdout, name, in_degrees, t)) {
+            int e = errno;
+            snprintf(what, sizeof what, "%s: writing to stdout", who);
+            errno = e;
+            perror(what);
+        } else {
+            status = 0;
+        }
+    }
+    stance_motion_table_free(t);
+    stance_motion_input_free(in);
+    return status;
 }
 
 int stance_motion_table_alloc(stance_motion_table *t, int nrow, int ncol)

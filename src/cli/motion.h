@@ -37,6 +37,27 @@ void stance_motion_table_free(stance_motion_table *t);
 int stance_motion_table_write(FILE *f, const char *name, int in_degrees,
                               const stance_motion_table *t);
 
+/* The input of a command that walks the rows of a table with a model (`stance fk`,
+ * `stance fd`): the model folder, the table file and what they load */
+typedef struct {
+    const char *model_dir, *file;
+    stance_model *m;
+    stance_table t;
+    stance_data *d;             /* stance_data_init'ed                                   */
+} stance_motion_input;
+
+/* The two arguments MODEL_DIR FILE (stance_cli_two_args below), the model, the table and
+ * a stance_data. Returns -1 when the command should go on, else the exit status after
+ * saying why; free in with stance_motion_input_free either way. */
+int stance_motion_input_open(int argc, char **argv, const char *who, const char *what,
+                             void (*usage)(FILE *), stance_motion_input *in);
+void stance_motion_input_free(stance_motion_input *in);
+
+/* The end of such a command: if ok, t written to stdout as the table MODELNAME+suffix
+ * ("WHO: writing to stdout: why" if that fails); t and in freed. The exit status. */
+int stance_motion_finish(const char *who, const char *suffix, int in_degrees, int ok,
+                         stance_motion_table *t, stance_motion_input *in);
+
 /* Arguments of a command that takes exactly two file arguments and no options
  * (`stance fk`, `stance fd`): --help / -h prints usage on stdout, `--` ends options.
  * Returns -1 with pos[0], pos[1] set when the command should go on, else the exit

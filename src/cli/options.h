@@ -1,0 +1,107 @@
+/* stance — what the commands' command lines share (private to src/cli): number
+ * options with their messages, the world options (--model, --limits, --contact,
+ * --posture, --setup FILE) and the world they load, the SIGINT/SIGTERM flag of the
+ * commands that can be interrupted, and small helpers. Every message is
+ * "WHO: ..." on stderr, WHO the command's prefix ("stance simulate"). */
+#ifndef STANCE_CLI_OPTIONS_H
+#define STANCE_CLI_OPTIONS_H
+
+#include <signal.h>
+#include <stddef.h>
+#include <stdio.h>
+
+#include "stance/search/search.h"
+#include "stance/sim/setup.h"
+
+/* ------------------------------------------------------------ numbers */
+
+/* what a number option accepts beyond a finite number (stance_parse_double) */
+#define STANCE_CLI_INF   1      /* +-infinity ("inf", "infinity")                      */
+#define STANCE_CLI_RANGE 2      /* out of range: strtod's +-HUGE_VAL or underflowed value */
+
+/* the number s into *v; never NaN. 0, or -1 with *v unchanged (no message) */
+int stance_cli_parse(const char *s, int flags, double *v);
+
+/* as stance_cli_parse; on failure "WHO: OPT: expected a number, got 'S'" and -1 */
+int stance_cli_number(const char *who, const char *opt, const char *s, int flags, double *v);
+
+/* a number in [0, 1] (out-of-range magnitudes as STANCE_CLI_RANGE); on failure
+ * "WHO: OPT: expected a number in [0, 1], got 'S'" and -1 */
+int stance_cli_fraction(const char *who, const char *opt, const char *s, double *v);
+
+/* a command's number options: name and where the value goes */
+typedef struct {
+    const char *name;
+    double *dst;
+} stance_cli_num;
+
+/* the destination of option a in t[0..n), or NULL */
+double *stance_cli_num_find(const stance_cli_num *t, int n, const char *a);
+
+/* the value of option argv[*i]: argv[*i + 1] with *i advanced to it; NULL after
+ * "WHO: OPT needs a value" if there is none */
+const char *stance_cli_value(int argc, char **argv, int *i, const char *who);
+
+/* 1 if argv[1..argc) holds --help or -h */
+int stance_cli_help_requested(int argc, char **argv);
+
+/* ------------------------------------------------------------ the world */
+
+/* the four paths of a world (include/stance/search/search.h stance_world) from the
+ * command line, and --setup FILE (a study's setup.txt, include/stance/sim/setup.h)
+ * for those of them not given */
+typedef struct {
+    const char *model, *limits, *contact, *posture;
+    const char *setup_file;
+    int with_setup;                    /* the command takes --setup                   */
+    int given[STANCE_SETUP_NKEY];      /* given on the command line                   */
+    stance_setup setup;                /* what --setup read; the paths may point into it */
+} stance_cli_world;
+
+/* the defaults: params/model/gait2392_70, no limits file, params/contact,
+ * params/posture/quiet_stance.txt; with_setup: the command takes --setup */
+void stance_cli_world_default(stance_cli_world *w, int with_setup);
+
+/* the slot of option a (--model, --limits, --contact, --posture, and --setup if the
+ * command takes it), or NULL */
+const char **stance_cli_world_option(stance_cli_world *w, const char *a);
+
+/* the command line set *str (any of the command's string options): if str is one of
+ * the world's four slots, mark it given */
+void stance_cli_world_mark(stance_cli_world *w, const char **str);
+
+/* --setup FILE, if given: its paths for the options not given (notes to `notes`, NULL:
+ * none). 0, or -1 after saying why */
+int stance_cli_world_setup(stance_cli_world *w, const char *who, FILE *notes);
+
+/* stance_world_load of the four paths; NULL after "WHO: why" */
+stance_world *stance_cli_world_load(const stance_cli_world *w, const char *who);
+
+/* the controller file path for the world's model (heap; free()); NULL after "WHO: why" */
+stance_controller *stance_cli_controller_load(const char *path, const stance_world *w,
+                                              const char *who);
+
+/* ------------------------------------------------------------ interruption */
+
+/* SIGINT / SIGTERM caught while a long batch runs: the handler stores the signal's
+ * number in the flag (the one piece of mutable file-scope state of src/cli), which
+ * the workers poll (include/stance/search/search.h); a second signal acts as usual
+ * (SA_RESETHAND). */
+typedef struct {
+    struct sigaction old_int, old_term;
+} stance_cli_signals;
+
+/* clear the flag, install the handler (the previous ones into saved); the flag */
+const volatile sig_atomic_t *stance_cli_signals_catch(stance_cli_signals *saved);
+/* put the previous handlers back */
+void stance_cli_signals_restore(const stance_cli_signals *saved);
+
+/* ------------------------------------------------------------ helpers */
+
+/* the name of a file without folder and extension into buf */
+void stance_cli_file_stem(const char *path, char *buf, size_t len);
+
+/* 1 if path is a regular file */
+int stance_cli_file_exists(const char *path);
+
+#endif
