@@ -152,10 +152,7 @@ int stance_cmd_fd(int argc, char **argv)
 
     memset(&out, 0, sizeof out);
     r = stance_motion_input_open(argc, argv, "stance fd", "MODEL_DIR and STATES_FILE", usage, &io);
-    if (r >= 0) {
-        stance_motion_input_free(&io);
-        return r;
-    }
+    if (r >= 0) return r;
     memcpy(in.q0, io.d->q, sizeof in.q0);
     memcpy(in.qd0, io.d->qd, sizeof in.qd0);
     in.file = io.file;

@@ -90,10 +90,7 @@ int stance_cmd_fk(int argc, char **argv)
 
     memset(&out, 0, sizeof out);
     r = stance_motion_input_open(argc, argv, "stance fk", "MODEL_DIR and MOTION_FILE", usage, &in);
-    if (r >= 0) {
-        stance_motion_input_free(&in);
-        return r;
-    }
+    if (r >= 0) return r;
     snprintf(who, sizeof who, "stance fk: %s", in.file);
     if (stance_motion_columns(in.m, &in.t, col, who) == 0)
         fprintf(stderr, "stance fk: %s: warning: no column names a free coordinate of "

@@ -113,15 +113,14 @@ int stance_motion_input_open(int argc, char **argv, const char *who, const char 
     in->m = stance_model_load(pos[0], err, sizeof err);
     if (!in->m || stance_table_read(pos[1], &in->t, err, sizeof err)) {
         fprintf(stderr, "%s: %s\n", who, err);
-        return 1;
-    }
-    in->d = calloc(1, sizeof *in->d);
-    if (!in->d) {
+    } else if (!(in->d = calloc(1, sizeof *in->d))) {
         fprintf(stderr, "%s: out of memory\n", who);
-        return 1;
+    } else {
+        stance_data_init(in->m, in->d);
+        return -1;
     }
-    stance_data_init(in->m, in->d);
-    return -1;
+    stance_motion_input_free(in);
+    return 1;
 }
 
 void stance_motion_input_free(stance_motion_input *in)

@@ -47,8 +47,8 @@ typedef struct {
 } stance_motion_input;
 
 /* The two arguments MODEL_DIR FILE (stance_cli_two_args below), the model, the table and
- * a stance_data. Returns -1 when the command should go on, else the exit status after
- * saying why; free in with stance_motion_input_free either way. */
+ * a stance_data. Returns -1 when the command should go on (free in with
+ * stance_motion_input_free), else the exit status after saying why (in freed). */
 int stance_motion_input_open(int argc, char **argv, const char *who, const char *what,
                              void (*usage)(FILE *), stance_motion_input *in);
 void stance_motion_input_free(stance_motion_input *in);
