@@ -9,6 +9,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "stance/math/linalg.h"
 #include "stance/search/cmaes.h"
 
 #define N 22
@@ -67,7 +68,7 @@ int main(void)
         /* the eigendecomposition of the adapted C alone */
         t = now();
         for (g = 0; g < GENS; g++) {
-            stance_cmaes_eigen(N, es->C, V, ev, work);
+            stance_eigen_sym(N, es->C, V, ev, work);
             sink += ev[0];
         }
         eig_us[r] = 1e6 * (now() - t) / GENS;

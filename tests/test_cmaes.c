@@ -1,7 +1,6 @@
 /* Tests of the embedded CMA-ES (src/search/cmaes.c): convergence and evaluation counts on the
  * 22-dimensional sphere, ellipsoid and Rosenbrock functions against pycma / python
- * cmaes, determinism, tell-order independence, checkpoints, bounds, the eigensolver,
- * the termination criteria and argument checking. */
+ * cmaes, determinism, tell-order independence, checkpoints, bounds, the termination criteria and argument checking. */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -469,81 +468,6 @@ static void test_bounds(void)
     CHECK(strstr(err, "coordinate 5") != NULL);
 }
 
-/* the eigensolver on matrices with known decompositions */
-static void check_eigen(int n, const double *A, const double *known, const char *what)
-{
-    double *V = malloc(sizeof(double) * n * n), *ev = malloc(sizeof(double) * n);
-    double *work = malloc(sizeof(double) * (n * n + 3 * n));
-    double scale = 0, err_rec = 0, err_orth = 0, err_ev = 0;
-    int i, j, k, rc;
-    if (!V || !ev || !work) goto done;
-    rc = stance_cmaes_eigen(n, A, V, ev, work);
-    CHECK_MSG(rc == 0, "%s: no convergence", what);
-    for (i = 0; i < n * n; i++) scale = fmax(scale, fabs(A[i]));
-    for (i = 0; i < n; i++)
-        for (j = 0; j < n; j++) {
-            double r = 0, o = 0;
-            for (k = 0; k < n; k++) {
-                r += V[i * n + k] * ev[k] * V[j * n + k];
-                o += V[k * n + i] * V[k * n + j];
-            }
-            err_rec = fmax(err_rec, fabs(r - A[i * n + j]));
-            err_orth = fmax(err_orth, fabs(o - (i == j)));
-        }
-    for (i = 0; i + 1 < n; i++) CHECK(ev[i] <= ev[i + 1]);
-    if (known)
-        for (i = 0; i < n; i++) err_ev = fmax(err_ev, fabs(ev[i] - known[i]));
-    CHECK_MSG(err_rec <= 1e-12 * fmax(1.0, scale), "%s: |V L V^T - A| = %g", what, err_rec);
-    CHECK_MSG(err_orth <= 1e-12, "%s: |V^T V - I| = %g", what, err_orth);
-    CHECK_MSG(err_ev <= 1e-12 * fmax(1.0, scale), "%s: eigenvalue error %g", what, err_ev);
-done:
-    free(V);
-    free(ev);
-    free(work);
-}
-
-static void test_eigen(void)
-{
-    enum { M = 22 };
-    double A[M * M], Q[M * M], lam[M], v[M], vv = 0;
-    int i, j, k, n;
-
-    /* the second-difference matrix tridiag(-1, 2, -1): 2 - 2 cos(k pi / (n + 1)) */
-    for (n = 1; n <= M; n += 7) {
-        for (i = 0; i < n * n; i++) A[i] = 0;
-        for (i = 0; i < n; i++) {
-            A[i * n + i] = 2;
-            if (i + 1 < n) A[i * n + i + 1] = A[(i + 1) * n + i] = -1;
-        }
-        for (k = 0; k < n; k++) lam[k] = 2 - 2 * cos((k + 1) * 3.14159265358979323846 / (n + 1));
-        check_eigen(n, A, lam, "second difference");
-    }
-    /* Q diag(lam) Q^T with the reflection Q = I - 2 v v^T / v^T v, a dense matrix with
-     * spread, repeated and negative eigenvalues */
-    for (i = 0; i < M; i++) { v[i] = sin(1.0 + i) + 0.1 * i; vv += v[i] * v[i]; }
-    for (i = 0; i < M; i++)
-        for (j = 0; j < M; j++) Q[i * M + j] = (i == j) - 2 * v[i] * v[j] / vv;
-    for (k = 0; k < M; k++) lam[k] = k < 3 ? -2.0 : k < 6 ? 1.0 : pow(10.0, 0.4 * (k - 6));
-    for (i = 0; i < M; i++)
-        for (j = 0; j < M; j++) {
-            double s = 0;
-            for (k = 0; k < M; k++) s += Q[i * M + k] * lam[k] * Q[j * M + k];
-            A[i * M + j] = s;
-        }
-    for (i = 0; i < M; i++)
-        for (j = 0; j < i; j++) A[i * M + j] = A[j * M + i];   /* exactly symmetric */
-    check_eigen(M, A, lam, "reflected diagonal");
-    /* diagonal, unsorted; and a 2 x 2 */
-    for (i = 0; i < M * M; i++) A[i] = 0;
-    for (i = 0; i < M; i++) A[i * M + i] = (double)((i * 7) % M);
-    for (k = 0; k < M; k++) lam[k] = k;
-    check_eigen(M, A, lam, "diagonal");
-    {
-        double A2[4] = { 2, 1, 1, 2 }, l2[2] = { 1, 3 };
-        check_eigen(2, A2, l2, "2 x 2");
-    }
-}
-
 /* TolX on the sphere, max iterations, condition number */
 static void test_termination(void)
 {
@@ -672,7 +596,6 @@ static void test_api(void)
 int main(void)
 {
     test_parameters();
-    test_eigen();
     test_benchmarks();
     test_determinism();
     test_order_independence();

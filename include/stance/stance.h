@@ -28,6 +28,7 @@
 #include "stance/base/rng.h"
 
 /* math */
+#include "stance/math/linalg.h"
 #include "stance/math/spatial.h"
 
 /* io */

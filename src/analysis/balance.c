@@ -9,7 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "stance/search/cmaes.h"
+#include "stance/math/linalg.h"
 #include "stance/model/limit.h"
 #include "stance/muscle/muscle.h"
 #include "stance/muscle/path.h"
@@ -77,7 +77,7 @@ static int qp_direction(int n, int mrow, const double *A, const double *w, const
                 s += A[j * n + i] * A[k * n + i] / w[i] * (free_[i] ? 1.0 + QP_REG : QP_REG);
             H[j * mrow + k] = H[k * mrow + j] = s;
         }
-    if (stance_cmaes_eigen(mrow, H, V, ev, work)) return -1;
+    if (stance_eigen_sym(mrow, H, V, ev, work)) return -1;
     cut = QP_PINV_CUT * ev[mrow - 1];
     memset(dir, 0, (size_t)mrow * sizeof *dir);
     for (k = 0; k < mrow; k++) {

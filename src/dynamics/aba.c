@@ -6,41 +6,16 @@
 #include <string.h>
 
 #include "dynamics/inertia.h"
+#include "stance/math/linalg.h"
 
 /* Invert the symmetric positive definite n x n matrix D (row-major, n <= 6) into Dinv
  * by Cholesky. Returns -1 if a pivot is not positive relative to the diagonal scale:
  * the joint's motion subspace has lost rank. */
 static int spd_inverse(int n, const double *D, double *Dinv)
 {
-    double L[36], scale = 0.0;
-    int i, j, k;
-    for (i = 0; i < n; i++)
-        if (D[n * i + i] > scale) scale = D[n * i + i];
-    for (j = 0; j < n; j++) {
-        double s = D[n * j + j];
-        for (k = 0; k < j; k++) s -= L[n * j + k] * L[n * j + k];
-        if (!(s > 1e-12 * scale)) return -1;
-        L[n * j + j] = sqrt(s);
-        for (i = j + 1; i < n; i++) {
-            double t = D[n * i + j];
-            for (k = 0; k < j; k++) t -= L[n * i + k] * L[n * j + k];
-            L[n * i + j] = t / L[n * j + j];
-        }
-    }
-    /* columns of the inverse: solve L L^T x = e_c */
-    for (k = 0; k < n; k++) {
-        double y[6];
-        for (i = 0; i < n; i++) {
-            double t = (i == k) ? 1.0 : 0.0;
-            for (j = 0; j < i; j++) t -= L[n * i + j] * y[j];
-            y[i] = t / L[n * i + i];
-        }
-        for (i = n - 1; i >= 0; i--) {
-            double t = y[i];
-            for (j = i + 1; j < n; j++) t -= L[n * j + i] * Dinv[n * j + k];
-            Dinv[n * i + k] = t / L[n * i + i];
-        }
-    }
+    double L[36];
+    if (stance_cholesky_factor(n, D, L)) return -1;
+    stance_cholesky_inverse(n, L, Dinv);
     return 0;
 }
 

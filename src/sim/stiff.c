@@ -8,6 +8,7 @@
 #include "stance/contact/contact.h"
 #include "stance/dynamics/dynamics.h"
 #include "stance/sim/perturb.h"
+#include "stance/math/linalg.h"
 #include "stance/math/spatial.h"
 
 struct stance_stiff {
@@ -118,47 +119,6 @@ static void add_congruence(int nq, const double *Jo, const double *A, const doub
         }
 }
 
-/* LU with partial pivoting of the n x n matrix A in place; 0, or 1 if singular */
-static int lu_factor(int n, double *A, int *piv)
-{
-    int i, j, k;
-    double scale = 0.0;
-    for (i = 0; i < n * n; i++) if (fabs(A[i]) > scale) scale = fabs(A[i]);
-    for (k = 0; k < n; k++) {
-        int p = k;
-        for (i = k + 1; i < n; i++)
-            if (fabs(A[i * n + k]) > fabs(A[p * n + k])) p = i;
-        piv[k] = p;
-        if (!(fabs(A[p * n + k]) > 1e-14 * scale)) return 1;
-        if (p != k)
-            for (j = 0; j < n; j++) {
-                double t = A[k * n + j];
-                A[k * n + j] = A[p * n + j];
-                A[p * n + j] = t;
-            }
-        for (i = k + 1; i < n; i++) {
-            double l = A[i * n + k] /= A[k * n + k];
-            for (j = k + 1; j < n; j++) A[i * n + j] -= l * A[k * n + j];
-        }
-    }
-    return 0;
-}
-
-static void lu_solve(int n, const double *A, const int *piv, double *x)
-{
-    int i, j;
-    for (i = 0; i < n; i++) {
-        double t;
-        if (piv[i] != i) { t = x[i]; x[i] = x[piv[i]]; x[piv[i]] = t; }
-    }
-    for (i = 1; i < n; i++)
-        for (j = 0; j < i; j++) x[i] -= A[i * n + j] * x[j];
-    for (i = n - 1; i >= 0; i--) {
-        for (j = i + 1; j < n; j++) x[i] -= A[i * n + j] * x[j];
-        x[i] /= A[i * n + i];
-    }
-}
-
 /* the floor under the feet: K, D and the generalized force rate Qt of the floor's
  * acceleration, summed over the meshes */
 static void floor_terms(const stance_run *r, stance_stiff *w, double t, double *Qt)
@@ -216,11 +176,11 @@ int stance_stiff_prepare(void *ctx, double t, const double *y, double g, double 
     w->g = g;
     /* df/dt: M^-1 Qt, through the LU of M */
     memcpy(w->W, w->M, (size_t)nq * nq * sizeof *w->W);
-    if (lu_factor(nq, w->W, w->piv)) return 1;
-    lu_solve(nq, w->W, w->piv, Qt);
+    if (stance_lu_factor(nq, w->W, w->piv)) return 1;
+    stance_lu_solve(nq, w->W, w->piv, Qt);
     for (i = 0; i < nq; i++) ft[nq + i] = Qt[i];
     for (i = 0; i < nq * nq; i++) w->W[i] = w->M[i] - g * w->D[i] - g * g * w->K[i];
-    return lu_factor(nq, w->W, w->piv);
+    return stance_lu_factor(nq, w->W, w->piv);
 }
 
 int stance_stiff_solve(void *ctx, double *v)
@@ -237,7 +197,7 @@ int stance_stiff_solve(void *ctx, double *v)
             sum += w->M[(size_t)i * nq + j] * v[nq + j] + g * w->K[(size_t)i * nq + j] * v[j];
         rhs[i] = sum;
     }
-    lu_solve(nq, w->W, w->piv, rhs);
+    stance_lu_solve(nq, w->W, w->piv, rhs);
     for (i = 0; i < nq; i++) {
         v[nq + i] = rhs[i];
         v[i] += g * rhs[i];

@@ -236,13 +236,6 @@ int stance_cmaes_blob_info(const void *blob, size_t len, int *n, int *lambda,
 stance_cmaes *stance_cmaes_create_from_blob(const void *blob, size_t len,
                                             char *err, size_t errlen);
 
-/* Symmetric eigendecomposition A = V diag(ev) V^T of the n x n row-major matrix A
- * (only its upper triangle is read; A is not modified) by Householder reduction to
- * tridiagonal form and implicit QR steps with Wilkinson shifts (Givens bulge chasing).
- * Eigenvalues ascending, V's columns orthonormal. work: n x n + 3 n doubles. Returns
- * 0, or -1 if the iteration did not converge (V, ev then undefined). */
-int stance_cmaes_eigen(int n, const double *A, double *V, double *ev, double *work);
-
 #ifdef __cplusplus
 }
 #endif
