@@ -9,6 +9,7 @@
 
 #include "check.h"
 #include "fixture.h"
+#include "stance/math/spline.h"
 #include "stance/model/function.h"
 
 static stance_model *model_with(int type, int n, const double *x, const double *y, char *err)
@@ -212,6 +213,32 @@ static void test_fit_errors(void)
     CHECK(strstr(err, "not finite") != NULL);
 }
 
+/* the pure spline of include/stance/math/spline.h on caller arrays, without a model:
+ * the cubic reproduced, the interval search, NULL derivative pointers */
+static void test_math_spline(void)
+{
+    double x[6] = { -1.0, -0.4, 0.1, 0.5, 1.2, 2.0 }, y[6], b[6], c[6], d[6];
+    double v, e1, e2, d1, d2;
+    int i;
+    for (i = 0; i < 6; i++) y[i] = cubic(x[i], &e1, &e2);
+    stance_spline_coeffs(6, x, y, 0, b, c, d);
+    for (v = -0.95; v < 1.95; v += 0.1) {
+        double f = cubic(v, &e1, &e2);
+        CHECK_NEAR(stance_spline_eval(6, x, y, b, c, d, v, &d1, &d2), f, 1e-12);
+        CHECK_NEAR(d1, e1, 1e-11);
+        CHECK_NEAR(d2, e2, 1e-10);
+        CHECK_NEAR(stance_spline_eval(6, x, y, b, c, d, v, NULL, NULL), f, 1e-12);
+    }
+    CHECK(stance_spline_interval(x, 6, -1.0) == 0);
+    CHECK(stance_spline_interval(x, 6, 0.1) == 2);
+    CHECK(stance_spline_interval(x, 6, 0.49) == 2);
+    CHECK(stance_spline_interval(x, 6, 1.99) == 4);
+    /* beyond the ends: the line with the end slope */
+    CHECK_NEAR(stance_spline_eval(6, x, y, b, c, d, 3.0, &d1, &d2), y[5] + b[5], 1e-15);
+    CHECK_NEAR(d1, b[5], 0.0);
+    CHECK_NEAR(d2, 0.0, 0.0);
+}
+
 int main(void)
 {
     test_cubic_reproduced();
@@ -220,5 +247,6 @@ int main(void)
     test_natural();
     test_multiplier_and_simple();
     test_fit_errors();
+    test_math_spline();
     return check_report("test_spline");
 }

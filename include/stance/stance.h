@@ -30,6 +30,7 @@
 /* math */
 #include "stance/math/linalg.h"
 #include "stance/math/spatial.h"
+#include "stance/math/spline.h"
 
 /* io */
 #include "stance/io/storage.h"

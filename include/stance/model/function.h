@@ -7,9 +7,10 @@
  * end conditions match the third derivative at each end to that of the cubic through
  * the four end knots; with three knots it is the parabola through them, with two the
  * line. Outside [x_0, x_{n-1}] both spline kinds extrapolate linearly with the end
- * slopes (OpenSim's behaviour), so f'' = 0 out there. */
-#ifndef STANCE_SPLINE_H
-#define STANCE_SPLINE_H
+ * slopes (OpenSim's behaviour), so f'' = 0 out there. The spline's arithmetic is in
+ * include/stance/math/spline.h. */
+#ifndef STANCE_MODEL_FUNCTION_H
+#define STANCE_MODEL_FUNCTION_H
 
 #include <stddef.h>
 #include "stance/model/model.h"
@@ -26,13 +27,6 @@ double stance_fn_eval(const stance_model *m, int f, double x, double *d1, double
  * the function) if it has fewer than 2 knots or knots that are not strictly increasing
  * or not finite. Non-spline functions: nothing to do, returns 0. */
 int stance_fn_fit(stance_model *m, int f, char *err, size_t errlen);
-
-/* Coefficients of the cubic spline through (x[i], y[i]), i < n, into b, c, d
- * (f = y_i + b_i dx + c_i dx^2 + d_i dx^3 on [x_i, x_{i+1}]; entry n-1 holds the end
- * slope in b and zero c, d). natural = 0: SimmSpline end conditions; 1: natural.
- * x strictly increasing, n >= 2 (caller checks). */
-void stance_spline_coeffs(int n, const double *x, const double *y, int natural,
-                          double *b, double *c, double *d);
 
 #ifdef __cplusplus
 }
