@@ -22,12 +22,15 @@ static int spd_inverse(int n, const double *D, double *Dinv)
 int stance_aba(const stance_model *m, stance_data *d)
 {
     stance_kinematics(m, d);
+    stance_data_mark_forces(d);
     return stance_aba_current(m, d);
 }
 
 int stance_aba_current(const stance_model *m, stance_data *d)
 {
     int b, i, j, k, singular = 0;
+
+    if (d->stage < STANCE_STAGE_FORCE) return STANCE_STAGE_ERR;
 
     /* pass 1: rigid-body inertias and bias forces; a welded leaf moves with its parent
      * as one rigid body (composite inertia from stance_model_finalize), and its external
@@ -127,6 +130,7 @@ int stance_aba_current(const stance_model *m, stance_data *d)
     }
     for (j = 0; j < m->nq; j++)
         if (!isfinite(d->qdd[j])) d->warning |= STANCE_WARN_NONFINITE;
+    d->stage = STANCE_STAGE_ACCELERATION;
     if (singular) {
         d->warning |= STANCE_WARN_SINGULAR_JOINT;
         return -1;

@@ -20,6 +20,27 @@ void stance_data_init(const stance_model *m, stance_data *d)
     }
 }
 
+void stance_data_set_state(const stance_model *m, stance_data *d, const double *q,
+                           const double *qd)
+{
+    const size_t bytes = (size_t)m->nq * sizeof *q;
+    memcpy(d->q, q, bytes);
+    memcpy(d->qd, qd, bytes);
+    d->stage = STANCE_STAGE_NONE;
+}
+
+void stance_data_invalidate(stance_data *d)
+{
+    d->stage = STANCE_STAGE_NONE;
+}
+
+int stance_data_mark_forces(stance_data *d)
+{
+    if (d->stage < STANCE_STAGE_VELOCITY) return STANCE_STAGE_ERR;
+    d->stage = STANCE_STAGE_FORCE;
+    return 0;
+}
+
 void stance_kinematics(const stance_model *m, stance_data *d)
 {
     int c, b, i;
@@ -54,6 +75,8 @@ void stance_kinematics(const stance_model *m, stance_data *d)
         stm_sp_crossm(d->v[b], vJ, cr);
         for (i = 0; i < 6; i++) d->c[b][i] = d->cJ[b][i] + cr[i];
     }
+    d->kin_epoch++;
+    d->stage = STANCE_STAGE_VELOCITY;
 }
 
 void stance_point_pos(const stance_model *m, const stance_data *d, int b,

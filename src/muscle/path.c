@@ -169,12 +169,13 @@ double stance_path_moment_arm(const stance_model *m, const stance_data *d, int i
     return gen[k];
 }
 
-void stance_paths_eval(const stance_model *m, const stance_data *d, stance_path_geom *g,
-                       double *lmt, double *vmt)
+int stance_paths_eval(const stance_model *m, const stance_data *d, stance_path_geom *g,
+                      double *lmt, double *vmt)
 {
     path_point pts[STANCE_PATH_MAX_POINTS];
     double e[STANCE_PATH_MAX_POINTS][3];
     int i, n, s, a, j, top = 0;
+    if (d->stage < STANCE_STAGE_VELOCITY) return STANCE_STAGE_ERR;
     for (i = 0; i < m->nmtu; i++) {
         double v = 0.0, dv[3];
         n = active_points(m, d, i, pts);
@@ -200,6 +201,7 @@ void stance_paths_eval(const stance_model *m, const stance_data *d, stance_path_
             }
         }
     }
+    return 0;
 }
 
 void stance_paths_apply(const stance_model *m, const stance_path_geom *g, const double *T,

@@ -190,59 +190,41 @@ static void implicit_terms(const stance_model *m, stance_data *d, int b, const d
     }
 }
 
-/* r->d's kinematics and the muscle paths at (q, qd) = y, noted in kin_y */
-static void kinematics_and_paths(stance_run *r, const double *y)
+/* ---------------------------------------------------------------- the stages */
+
+int stance_run_stage(const stance_run *r)
+{
+    return r->d->kin_epoch == r->kin_epoch ? r->stage : STANCE_STAGE_NONE;
+}
+
+/* is the run at stage `at least` for the (q, qd) of y? */
+static int run_at(const stance_run *r, int at_least, const double *y)
+{
+    return stance_run_stage(r) >= at_least
+        && memcmp(r->kin_y, y, 2 * (size_t)r->s->m->nq * sizeof *y) == 0;
+}
+
+int stance_sim_velocity(stance_run *r, const double *y)
 {
     const stance_model *m = r->s->m;
     const size_t bytes = (size_t)m->nq * sizeof *y;
-    memcpy(r->d->q, y, bytes);
-    memcpy(r->d->qd, y + m->nq, bytes);
+    stance_data_set_state(m, r->d, y, y + m->nq);
     stance_kinematics(m, r->d);
     stance_paths_eval(m, r->d, r->geom, r->lmt, r->vmt);
     memcpy(r->kin_y, y, 2 * bytes);
-    r->kin_valid = 1;
+    r->kin_epoch = r->d->kin_epoch;
+    r->stage = STANCE_STAGE_VELOCITY;
+    return 0;
 }
 
-int stance_sim_deriv(void *ctx, double t, const double *y, double *dydt)
+/* the floor's contact wrench on every mesh, added to d->fext; r->wrench, r->cstats */
+static void contact_forces(stance_run *r, double t)
 {
-    stance_run *r = ctx;
     const stance_sim *s = r->s;
     const stance_model *m = s->m;
     stance_data *d = r->d;
-    const int nq = m->nq, na = m->nmtu;
-    const double *Ls = r->lmt, *Lds = r->vmt;
-    double delayed[2 * STANCE_MAX_MTU], F[STANCE_MAX_MTU];
     stance_plane pl;
-    int i, k, bad = 0;
-
-    /* kinematics and muscle paths */
-    kinematics_and_paths(r, y);
-
-    /* the controller reads its inputs as they were τ_fb + τ_trans ago */
-    if (s->tau > 0) {
-        if (stance_delay_read(r->delay, t - s->tau, delayed) != STANCE_DELAY_OK) return -1;
-        Ls = delayed;
-        Lds = delayed + na;
-    }
-    if (stance_controller_eval(run_ctl(r), Ls, Lds, s->L0, r->u)) bad = 1;
-
-    /* muscles: activation dynamics and the fiber-tendon equilibrium */
-    for (i = 0; i < na; i++) {
-        double a = y[2 * nq + i], lm = s->lmadr[i] >= 0 ? y[s->lmadr[i]] : 0.0;
-        int fl = stance_muscle_eval(&s->mus[i], r->lmt[i], r->vmt[i], a, lm, &r->mo[i]);
-        if (fl & STANCE_MUSCLE_BADINPUT) bad = 1;
-        if (fl & STANCE_MUSCLE_NOCONV) r->muscle_faults++;
-        F[i] = r->mo[i].tendon_force;
-        dydt[2 * nq + i] = stance_activation_deriv(&s->mus[i], a, r->u[i]);
-        if (s->lmadr[i] >= 0) dydt[s->lmadr[i]] = r->mo[i].fiber_velocity;
-    }
-
-    /* forces on the skeleton: muscles along their paths, the coordinate limits, the floor
-     * under the feet */
-    memset(d->fext, 0, sizeof d->fext);
-    memset(d->tau, 0, sizeof d->tau);
-    stance_paths_apply(m, r->geom, F, d->fext, d->tau);
-    stance_limits_apply(m, d->q, d->qd, d->tau);
+    int i, k;
     floor_at(s, t, &pl);
     memcpy(r->floor_pos, pl.pos, sizeof pl.pos);
     memcpy(r->floor_vel, pl.vel, sizeof pl.vel);
@@ -271,10 +253,73 @@ int stance_sim_deriv(void *ctx, double t, const double *y, double *dydt)
         r->cstats.contact += st.contact;
         r->cstats.active += st.active;
     }
-    if (stance_aba_current(m, d)) bad = 1;   /* kinematics computed above */
+}
 
+int stance_sim_forces(stance_run *r, double t, const double *y, double *dydt)
+{
+    const stance_sim *s = r->s;
+    const stance_model *m = s->m;
+    stance_data *d = r->d;
+    const int nq = m->nq, na = m->nmtu;
+    const double *Ls = r->lmt, *Lds = r->vmt;
+    double delayed[2 * STANCE_MAX_MTU], F[STANCE_MAX_MTU];
+    int i, bad = 0;
+
+    if (!run_at(r, STANCE_STAGE_VELOCITY, y)) return STANCE_STAGE_ERR;
+
+    /* the controller reads its inputs as they were τ_fb + τ_trans ago */
+    if (s->tau > 0) {
+        if (stance_delay_read(r->delay, t - s->tau, delayed) != STANCE_DELAY_OK) return -1;
+        Ls = delayed;
+        Lds = delayed + na;
+    }
+    if (stance_controller_eval(run_ctl(r), Ls, Lds, s->L0, r->u)) bad = 1;
+
+    /* muscles: activation dynamics and the fiber-tendon equilibrium */
+    for (i = 0; i < na; i++) {
+        double a = y[2 * nq + i], lm = s->lmadr[i] >= 0 ? y[s->lmadr[i]] : 0.0;
+        int fl = stance_muscle_eval(&s->mus[i], r->lmt[i], r->vmt[i], a, lm, &r->mo[i]);
+        if (fl & STANCE_MUSCLE_BADINPUT) bad = 1;
+        if (fl & STANCE_MUSCLE_NOCONV) r->muscle_faults++;
+        F[i] = r->mo[i].tendon_force;
+        dydt[2 * nq + i] = stance_activation_deriv(&s->mus[i], a, r->u[i]);
+        if (s->lmadr[i] >= 0) dydt[s->lmadr[i]] = r->mo[i].fiber_velocity;
+    }
+
+    /* forces on the skeleton: muscles along their paths, the coordinate limits, the floor
+     * under the feet */
+    memset(d->fext, 0, sizeof d->fext);
+    memset(d->tau, 0, sizeof d->tau);
+    stance_paths_apply(m, r->geom, F, d->fext, d->tau);
+    stance_limits_apply(m, d->q, d->qd, d->tau);
+    contact_forces(r, t);
+    stance_data_mark_forces(d);
+    r->stage = STANCE_STAGE_FORCE;
+    return bad;
+}
+
+int stance_sim_acceleration(stance_run *r, const double *y, double *dydt)
+{
+    const stance_model *m = r->s->m;
+    stance_data *d = r->d;
+    const int nq = m->nq;
+    int bad = 0;
+    if (!run_at(r, STANCE_STAGE_FORCE, y)) return STANCE_STAGE_ERR;
+    if (stance_aba_current(m, d)) bad = 1;
     memcpy(dydt, y + nq, (size_t)nq * sizeof *y);
     memcpy(dydt + nq, d->qdd, (size_t)nq * sizeof *y);
+    r->stage = STANCE_STAGE_ACCELERATION;
+    return bad;
+}
+
+int stance_sim_deriv(void *ctx, double t, const double *y, double *dydt)
+{
+    stance_run *r = ctx;
+    int bad;
+    stance_sim_velocity(r, y);
+    bad = stance_sim_forces(r, t, y, dydt);
+    if (bad < 0) return -1;
+    if (stance_sim_acceleration(r, y, dydt)) bad = 1;
     return bad;
 }
 
@@ -321,7 +366,7 @@ void stance_run_reset(stance_run *r)
     stance_data_init(m, r->d);
     memset(r->y, 0, (size_t)s->ny * sizeof *r->y);
     memcpy(r->y, s->q0, (size_t)nq * sizeof *r->y);
-    kinematics_and_paths(r, r->y);
+    stance_sim_velocity(r, r->y);
     /* at rest in the initial posture the controller outputs clamp(u_ff): start there */
     memset(zero, 0, sizeof zero);
     stance_controller_eval(run_ctl(r), s->L0, zero, s->L0, r->u);
@@ -358,8 +403,7 @@ int stance_run_accept(stance_run *r, double t, const double *y)
      * at the accepted state; a recorder gets a full evaluation (stance_run_sync). The
      * step's last evaluation is usually at this very state (DOPRI5's FSAL stage): then
      * they are already there, bit for bit, and are not computed again */
-    if (!r->kin_valid || memcmp(r->kin_y, y, 2 * (size_t)s->m->nq * sizeof *y) != 0)
-        kinematics_and_paths(r, y);
+    if (!run_at(r, STANCE_STAGE_VELOCITY, y)) stance_sim_velocity(r, y);
     return push_delay(r);
 }
 

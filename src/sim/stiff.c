@@ -168,10 +168,10 @@ int stance_stiff_prepare(void *ctx, double t, const double *y, double g, double 
     const int nq = w->nq;
     double Qt[STANCE_MAX_COORD];
     int i;
-    memcpy(r->d->q, y, (size_t)nq * sizeof *y);
-    memcpy(r->d->qd, y + nq, (size_t)nq * sizeof *y);
-    stance_crba(m, r->d, w->M);          /* runs the kinematics of (q, qd) */
-    r->kin_valid = 0;                    /* ... but not the paths */
+    /* the kinematics of (q, qd), computed by the CRBA into r->d, move r->d's kin_epoch
+     * on: the run's stage (its paths at kin_y) lapses by itself (stance_run_stage) */
+    stance_data_set_state(m, r->d, y, y + nq);
+    stance_crba(m, r->d, w->M);
     floor_terms(r, w, t, Qt);
     w->g = g;
     /* df/dt: M^-1 Qt, through the LU of M */

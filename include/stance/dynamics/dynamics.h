@@ -7,7 +7,23 @@
  *
  * Usage: stance_data_init(m, d); set d->q, d->qd; stance_kinematics(m, d); then any of
  * the queries below. stance_aba / stance_rnea / stance_crba call stance_kinematics
- * themselves. */
+ * themselves.
+ *
+ * Stages. A derivative is evaluated in a fixed order, as MuJoCo's mj_fwdPosition /
+ * Velocity / Acceleration or Simbody's realization stages, and d->stage records how far
+ * d is at its current (q, qd):
+ *   STANCE_STAGE_NONE          q, qd written, nothing derived yet
+ *   STANCE_STAGE_POSITION      body poses (reached with the velocities: see VELOCITY)
+ *   STANCE_STAGE_VELOCITY      body poses and velocities (stance_kinematics); what uses
+ *                              them may run: muscle paths, contact, the queries below
+ *   STANCE_STAGE_FORCE         tau and fext hold the forces applied at this state
+ *                              (stance_data_mark_forces)
+ *   STANCE_STAGE_ACCELERATION  qdd (stance_aba_current)
+ * Write q, qd through stance_data_set_state (or call stance_data_invalidate after
+ * writing them directly): the stage drops to NONE. A function that needs a stage checks
+ * it and refuses with STANCE_STAGE_ERR instead of computing with stale kinematics.
+ * d->kin_epoch counts the kinematics computed into d, so that whoever keeps results
+ * derived from them (the simulation's muscle paths) can tell whether d has moved on. */
 #ifndef STANCE_DYNAMICS_H
 #define STANCE_DYNAMICS_H
 
@@ -16,6 +32,18 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+/* the stages of a derivative evaluation, in order (see above) */
+typedef enum stance_stage {
+    STANCE_STAGE_NONE = 0,
+    STANCE_STAGE_POSITION,
+    STANCE_STAGE_VELOCITY,
+    STANCE_STAGE_FORCE,
+    STANCE_STAGE_ACCELERATION
+} stance_stage;
+
+/* returned by a function whose input stage has not been reached */
+#define STANCE_STAGE_ERR (-2)
 
 /* warnings set in stance_data.warning (bit flags), never fatal */
 #define STANCE_WARN_SINGULAR_JOINT 1   /* a joint's motion subspace lost rank (e.g. pelvis_list = ±90°) */
@@ -60,20 +88,39 @@ typedef struct stance_data {
     double fadd[STANCE_MAX_BODY][6];
 
     int    warning;                          /* STANCE_WARN_* bits since stance_data_init   */
+
+    int    stage;                            /* stance_stage reached at the current q, qd   */
+    unsigned long kin_epoch;                 /* stance_kinematics calls since stance_data_init */
 } stance_data;
 
-/* zero everything and put q, qd at the model's default values and speeds */
+/* zero everything and put q, qd at the model's default values and speeds (stage NONE) */
 void stance_data_init(const stance_model *m, stance_data *d);
 
-/* positions and velocities of every body from d->q, d->qd */
+/* d->q, d->qd = q, qd (nq each); the stage drops to NONE */
+void stance_data_set_state(const stance_model *m, stance_data *d, const double *q,
+                           const double *qd);
+
+/* after writing d->q or d->qd directly: the stage drops to NONE */
+void stance_data_invalidate(stance_data *d);
+
+/* tau and fext now hold the forces applied at the current state: the stage becomes FORCE.
+ * Returns 0, or STANCE_STAGE_ERR (stage unchanged) unless the kinematics are current
+ * (stage >= VELOCITY). */
+int  stance_data_mark_forces(stance_data *d);
+
+/* positions and velocities of every body from d->q, d->qd: the stage becomes VELOCITY
+ * and kin_epoch counts one more */
 void stance_kinematics(const stance_model *m, stance_data *d);
 
 /* Forward dynamics by the articulated-body algorithm: d->qdd from q, qd, tau, fext,
- * gravity. Returns 0, or -1 (and a warning bit) if a joint is singular. */
+ * gravity (runs the kinematics, takes tau and fext as applied). Returns 0, or -1 (and a
+ * warning bit) if a joint is singular. The stage becomes ACCELERATION. */
 int  stance_aba(const stance_model *m, stance_data *d);
 
-/* The same without recomputing the kinematics: d's kinematics must be those of its
- * current q, qd (as after stance_kinematics; changing tau or fext is fine). */
+/* The same without recomputing the kinematics: d must be at stage FORCE or later (its
+ * kinematics those of its current q, qd and the forces marked; changing tau or fext after
+ * ACCELERATION is fine). Returns 0, -1 if a joint is singular (qdd still written), or
+ * STANCE_STAGE_ERR (nothing computed) if the stage has not been reached. */
 int  stance_aba_current(const stance_model *m, stance_data *d);
 
 /* Inverse dynamics by recursive Newton–Euler: tau_out (nq) that produces qdd (nq) at

@@ -46,8 +46,10 @@ typedef struct stance_path_geom {
     double pt_mdir[STANCE_MAX_PATH][3][3];  /* and d(position)/d(that dof), ground      */
 } stance_path_geom;
 
-/* all muscles: lengths lmt[nmtu], speeds vmt[nmtu], geometry into g */
-void stance_paths_eval(const stance_model *m, const stance_data *d, stance_path_geom *g,
+/* all muscles: lengths lmt[nmtu], speeds vmt[nmtu], geometry into g. Returns 0, or
+ * STANCE_STAGE_ERR (nothing computed) unless d's kinematics are current (stage >=
+ * STANCE_STAGE_VELOCITY). */
+int  stance_paths_eval(const stance_model *m, const stance_data *d, stance_path_geom *g,
                        double *lmt, double *vmt);
 
 /* all muscles: tensions T[nmtu] along the paths of g, ADDED to fbody (ground frame,

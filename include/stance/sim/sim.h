@@ -118,11 +118,15 @@ typedef struct stance_run {
     double next_output;                     /* noutput * output_dt                  */
     long   noutput;                         /* outputs recorded after t = 0         */
     double *yout;                           /* ny: a state interpolated for output  */
-    /* the (q, qd) at which r->d's kinematics and the paths (geom, lmt, vmt) were last
-     * computed, valid if kin_valid; whoever overwrites one of them without the other
-     * clears kin_valid */
+    /* the run's stage (stance_stage of dynamics.h) at the (q, qd) kin_y: VELOCITY once
+     * r->d's kinematics and the paths (geom, lmt, vmt) are computed there, FORCE once
+     * the controller, muscles, limits and floor have applied their forces, ACCELERATION
+     * once qdd is known. It holds while r->d's kin_epoch is kin_epoch: kinematics
+     * computed into r->d by anyone else (e.g. the ROS2 mass matrix) void it. Read it
+     * with stance_run_stage. */
     double kin_y[2 * STANCE_MAX_COORD];
-    int    kin_valid;
+    int    stage;
+    unsigned long kin_epoch;
 } stance_run;
 
 /* Derive the fields of s marked derived (after the caller filled the others; the
@@ -150,8 +154,29 @@ int stance_run_simulate(stance_run *r, stance_result *res);
  * the delay line's newest sample. (stance_run_simulate's step hook calls it; so do
  * other drivers of the run's integrator, e.g. stability.c.) */
 int stance_run_accept(stance_run *r, double t, const double *y);
-/* The derivative at (t, y) (the integrator's callback; ctx = the run). */
+/* The derivative at (t, y) (the integrator's callback; ctx = the run): the three stages
+ * below in order. Returns 0, 1 if an input or result was bad (non-finite inputs, a
+ * singular joint), or -1 if the delay line cannot serve t - tau. */
 int stance_sim_deriv(void *ctx, double t, const double *y, double *dydt);
+
+/* The stages of stance_sim_deriv, each needing the one before:
+ * velocity: r->d at (q, qd) = y, its kinematics and the muscle paths (lengths, speeds,
+ *   geometry) -> stage VELOCITY. Returns 0.
+ * forces: the controller on its delayed inputs, the muscles (activation and fiber
+ *   derivatives into dydt), and the forces on the skeleton (muscles along their paths,
+ *   coordinate limits, the floor's contact wrenches) -> FORCE. Returns 0, 1 if an input
+ *   was bad, -1 if the delay line cannot serve t - tau, or STANCE_STAGE_ERR (nothing
+ *   computed) if the run is not at stage VELOCITY for this y.
+ * acceleration: qdd by the articulated-body algorithm, dydt's first 2 nq entries ->
+ *   ACCELERATION. Returns 0, 1 if a joint is singular, or STANCE_STAGE_ERR if the run is
+ *   not at stage FORCE. */
+int stance_sim_velocity(stance_run *r, const double *y);
+int stance_sim_forces(stance_run *r, double t, const double *y, double *dydt);
+int stance_sim_acceleration(stance_run *r, const double *y, double *dydt);
+
+/* the run's stage (stance_stage) at kin_y: NONE if r->d's kinematics have been computed
+ * again since the run's stage was reached */
+int stance_run_stage(const stance_run *r);
 
 /* Recompute the run's diagnostics (lmt, u, muscle outputs, contact wrenches...) at its
  * current (t, y), e.g. before recording. */
