@@ -437,6 +437,47 @@ static void test_com(const stance_model *m, double expect_mass, const char *labe
     free(d);
 }
 
+/* the stages of an evaluation: kinematics -> VELOCITY, forces marked -> FORCE, ABA ->
+ * ACCELERATION; overwriting q drops the stage to NONE, and ABA without the kinematics of
+ * the new q (or without forces marked) is refused, leaving qdd alone */
+static void test_stages(const stance_model *m)
+{
+    static stance_data d;
+    double q[STANCE_MAX_COORD], qd[STANCE_MAX_COORD], qdd[STANCE_MAX_COORD];
+    unsigned long e;
+    int k;
+    stance_data_init(m, &d);
+    CHECK(d.stage == STANCE_STAGE_NONE);
+    CHECK(stance_aba_current(m, &d) == STANCE_STAGE_ERR);
+    CHECK(stance_data_mark_forces(&d) == STANCE_STAGE_ERR && d.stage == STANCE_STAGE_NONE);
+    e = d.kin_epoch;
+    stance_kinematics(m, &d);
+    CHECK(d.stage == STANCE_STAGE_VELOCITY && d.kin_epoch == e + 1);
+    CHECK(stance_aba_current(m, &d) == STANCE_STAGE_ERR);     /* forces not marked */
+    CHECK(stance_data_mark_forces(&d) == 0 && d.stage == STANCE_STAGE_FORCE);
+    CHECK(stance_aba_current(m, &d) == 0 && d.stage == STANCE_STAGE_ACCELERATION);
+    /* changing tau after ACCELERATION: ABA again is fine */
+    d.tau[m->nq - 1] += 1.0;
+    CHECK(stance_aba_current(m, &d) == 0 && d.stage == STANCE_STAGE_ACCELERATION);
+    memcpy(qdd, d.qdd, sizeof qdd);
+    /* a new q: refused until the kinematics are run again */
+    for (k = 0; k < m->nq; k++) { q[k] = d.q[k] + 0.01; qd[k] = d.qd[k] - 0.1; }
+    stance_data_set_state(m, &d, q, qd);
+    CHECK(d.stage == STANCE_STAGE_NONE);
+    CHECK(memcmp(d.q, q, (size_t)m->nq * sizeof *q) == 0);
+    CHECK(memcmp(d.qd, qd, (size_t)m->nq * sizeof *qd) == 0);
+    CHECK(stance_aba_current(m, &d) == STANCE_STAGE_ERR);
+    CHECK(memcmp(d.qdd, qdd, sizeof qdd) == 0);               /* nothing computed */
+    /* writing q directly, then invalidating, is refused just the same */
+    stance_kinematics(m, &d);
+    CHECK(stance_data_mark_forces(&d) == 0);
+    d.q[0] += 0.01;
+    stance_data_invalidate(&d);
+    CHECK(stance_aba_current(m, &d) == STANCE_STAGE_ERR);
+    /* stance_aba runs every stage itself */
+    CHECK(stance_aba(m, &d) == 0 && d.stage == STANCE_STAGE_ACCELERATION);
+}
+
 int main(void)
 {
     char err[STANCE_ERR_MAX];
@@ -449,6 +490,7 @@ int main(void)
         test_energy(fx, "fixture");
         test_free_fall(fx, "fixture");
         test_singularity(fx);
+        test_stages(fx);
         test_com(fx, 11.777 + 9.3 + 3.7 + 1.25 + 34.24, "fixture");
     }
     test_pendulum();
@@ -463,6 +505,7 @@ int main(void)
         test_energy(g, "gait2392_70");
         test_free_fall(g, "gait2392_70");
         test_singularity(g);
+        test_stages(g);
         /* sum of the 12 body masses of gait2392 (osim BodySet), by hand */
         test_com(g, 11.777 + 2 * (9.3014 + 3.7075 + 0.1 + 1.25 + 0.2166) + 34.2366, "gait2392_70");
         stance_model_free(g);

@@ -342,6 +342,56 @@ static void test_accept_paths(fixture *f)
     stance_run_free(r);
 }
 
+/* the stages of stance_sim_deriv: after it the run and its data are at ACCELERATION; a
+ * stage asked for before the one it needs is refused (nothing computed), and so is one
+ * at another state than the run's; kinematics computed into the run's data by anyone
+ * else (as the ROS2 mass matrix does) void the run's stage; the path evaluation refuses
+ * stale kinematics */
+static void test_stages(fixture *f)
+{
+    char err[STANCE_ERR_MAX];
+    static double y[MAX_NY], y2[MAX_NY], dy[MAX_NY], dy2[MAX_NY];
+    static stance_path_geom g;
+    double l[STANCE_MAX_MTU], v[STANCE_MAX_MTU];
+    const stance_model *m = f->m;
+    const size_t ny = (size_t)f->s->ny;
+    stance_run *r;
+    f->s->pert.enabled = 0;
+    CHECK(stance_sim_prepare(f->s, err, sizeof err) == 0);
+    CHECK(f->s->ny <= MAX_NY);
+    r = stance_run_create(f->s);
+    if (!r) { CHECK(0); return; }
+    stance_run_reset(r);
+    CHECK(stance_run_stage(r) == STANCE_STAGE_VELOCITY);
+    memcpy(y, r->y, ny * sizeof *y);
+    y[m->nq + 6] = 0.3;
+    CHECK(stance_sim_deriv(r, 0.0, y, dy) == 0);
+    CHECK(r->d->stage == STANCE_STAGE_ACCELERATION);
+    CHECK(stance_run_stage(r) == STANCE_STAGE_ACCELERATION);
+    /* the stages one by one give the derivative bit for bit */
+    CHECK(stance_sim_velocity(r, y) == 0 && stance_run_stage(r) == STANCE_STAGE_VELOCITY);
+    CHECK(stance_sim_acceleration(r, y, dy2) == STANCE_STAGE_ERR);   /* forces skipped */
+    CHECK(stance_run_stage(r) == STANCE_STAGE_VELOCITY);
+    CHECK(stance_sim_forces(r, 0.0, y, dy2) == 0 && stance_run_stage(r) == STANCE_STAGE_FORCE);
+    CHECK(stance_sim_acceleration(r, y, dy2) == 0);
+    CHECK(memcmp(dy, dy2, ny * sizeof *dy) == 0);
+    /* another state than the run's: refused */
+    memcpy(y2, y, sizeof y2);
+    y2[7] += 0.01;
+    CHECK(stance_sim_forces(r, 0.0, y2, dy2) == STANCE_STAGE_ERR);
+    CHECK(stance_sim_acceleration(r, y2, dy2) == STANCE_STAGE_ERR);
+    /* kinematics computed into r->d by someone else void the run's stage */
+    stance_kinematics(m, r->d);
+    CHECK(stance_run_stage(r) == STANCE_STAGE_NONE);
+    CHECK(stance_sim_forces(r, 0.0, y, dy2) == STANCE_STAGE_ERR);
+    /* the path evaluation needs current kinematics */
+    stance_data_set_state(m, r->d, y2, y2 + m->nq);
+    CHECK(stance_paths_eval(m, r->d, &g, l, v) == STANCE_STAGE_ERR);
+    stance_kinematics(m, r->d);
+    CHECK(stance_paths_eval(m, r->d, &g, l, v) == 0);
+    stance_run_free(r);
+}
+
 /* the shipped zero-delay controller (P = D = 2 on our ratios) stands 5 s unperturbed */
 static void test_zero_delay_stands(fixture *f)
 {
@@ -374,6 +424,7 @@ int main(void)
     test_implicit_contact(&f);
     test_recording_leaves_run(&f);
     test_accept_paths(&f);
+    test_stages(&f);
     test_zero_delay_stands(&f);
     teardown(&f);
     return check_report("test_sim");

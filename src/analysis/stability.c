@@ -229,7 +229,7 @@ static void setup_integrator(stab_ctx *c, double eps)
 /* z = a seeded random position and velocity of the measured coordinates, of size eps.
  * Both: a slow mode (the whole body leaning over the ankles) lives mostly in the
  * positions, and a velocity kick alone excites it so weakly that it takes 5 s to
- * emerge from the faster ones (session 5). */
+ * emerge from the faster ones. */
 static void initial_deviation(stab_ctx *c, double eps, unsigned long seed)
 {
     uint64_t st = 0x9e3779b97f4a7c15ULL ^ (uint64_t)seed;

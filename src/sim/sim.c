@@ -59,7 +59,7 @@ int stance_sim_prepare(stance_sim *s, char *err, size_t errlen)
         s->method = STANCE_INT_EULER_SI;
     }
     /* ROS2's first-order error estimate lets the step grow into the explicit terms'
-     * stability limit before it sees trouble (measured, session 6): it runs with a
+     * stability limit before it sees trouble (measured): it runs with a
      * fixed step, validated by convergence (tests/test_stiff.c) */
     if (s->method == STANCE_INT_ROS2 && !(s->h > 0)) {
         snprintf(err, errlen, "ros2 needs a fixed step h > 0");

@@ -1,8 +1,8 @@
 /* stance — linear stability of the standing equilibrium under delayed feedback.
  *
  * Why: a delayed PD loop can hold the body for 5 s under a perturbation and still be
- * unstable about the posture it is meant to hold (session 4: the controllers CMA-ES
- * found at 40 + 40 ms fall unperturbed, from an exact equilibrium, within 2.2 s). The
+ * unstable about the posture it is meant to hold (controllers found by CMA-ES at
+ * 40 + 40 ms can fall unperturbed, from an exact equilibrium, within 2.2 s). The
  * fall time of Eq 11 sees such an instability only once it has grown into a fall; the
  * growth rate sees it at once, and varies smoothly with the gains.
  *

@@ -16,7 +16,7 @@
  *            origin, which the wrench's moment refers to); M the mass matrix (CRBA)
  *   every other entry 0: activations, fiber lengths, the muscles' and limits' forces on
  *   the skeleton, the delayed feedback are explicit.
- * Measured (session 6): a diagonal of dl_M'/dl_M (each compliant fiber against its own
+ * Measured: a diagonal of dl_M'/dl_M (each compliant fiber against its own
  * length, |.| <= 180/s) made the method first order in practice — J_pos of 2 s at 270°
  * off by 14 %, 5 %, 1.5 % at 1, 0.5, 0.25 ms against 0.08 %, 0.03 %, 0.002 % without
  * it: the fiber velocity is tied as strongly to the path length as to l_M, and a J
