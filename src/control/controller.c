@@ -57,6 +57,15 @@ static int ct_num_in(stance_textline_reader *r, int i, const char *what, double 
     return 0;
 }
 
+/* the message for a group name that is none of the eleven */
+static void unknown_group(stance_textline_reader *r, const char *kw, const char *name)
+{
+    stance_textline_fail(r, "%s: unknown group \"%s\" (expected one of lumbar_extensor, "
+                         "lumbar_flexor, hip_extensor, hip_flexor, knee_extensor, knee_flexor, "
+                         "ankle_extensor, ankle_flexor, subtalar_evertor, subtalar_invertor, "
+                         "biarticular)", kw, name);
+}
+
 /* names: at most STANCE_NAME_MAX - 1 bytes of letters, digits, _ . - */
 static int ct_name(stance_textline_reader *r, int i, const char *what)
 {
@@ -135,10 +144,7 @@ int stance_groups_load(const char *path, const stance_model *m, int *group,
         }
         g = stance_group_index(r.tok[2]);
         if (g < 0) {
-            stance_textline_fail(&r, "muscle: unknown group \"%s\" (expected one of lumbar_extensor, "
-                           "lumbar_flexor, hip_extensor, hip_flexor, knee_extensor, knee_flexor, "
-                           "ankle_extensor, ankle_flexor, subtalar_evertor, subtalar_invertor, "
-                           "biarticular)", r.tok[2]);
+            unknown_group(&r, "muscle", r.tok[2]);
             goto fail;
         }
         for (k = 0; k < n; k++) {
@@ -314,10 +320,7 @@ int stance_controller_load(const char *path, const stance_model *m, stance_contr
             if (stance_textline_arity(&r, 3, "GROUP KP KD") || ct_name(&r, 1, "group")) goto fail;
             g = stance_group_index(r.tok[1]);
             if (g < 0) {
-                stance_textline_fail(&r, "gain: unknown group \"%s\" (expected one of lumbar_extensor, "
-                               "lumbar_flexor, hip_extensor, hip_flexor, knee_extensor, "
-                               "knee_flexor, ankle_extensor, ankle_flexor, subtalar_evertor, "
-                               "subtalar_invertor, biarticular)", r.tok[1]);
+                unknown_group(&r, "gain", r.tok[1]);
                 goto fail;
             }
             if (gain_line[g]) {

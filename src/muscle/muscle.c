@@ -46,51 +46,54 @@ static int init_activation(stance_muscle_params *p, const char *nm, const double
     return 0;
 }
 
+/* three parameters of one curve, all set in the file (taken from mp) or all unset
+ * (dflt); names: how the message names them, curve: OpenSim's class of the curve */
+static int param_triple(const double *mp, const int key[3], const double dflt[3],
+                        double *out[3], const char *nm, const char *names, const char *curve,
+                        char *err, size_t errlen)
+{
+    int nset = is_set(mp, key[0]) + is_set(mp, key[1]) + is_set(mp, key[2]), i;
+    if (nset != 3 && nset != 0)
+        return stance_err_fail(err, errlen, "muscle %s: %s must be all set or all unset "
+                               "(OpenSim %s)", nm, names, curve);
+    for (i = 0; i < 3; i++) *out[i] = nset == 3 ? mp[key[i]] : dflt[i];
+    return 0;
+}
+
 /* the passive fiber curve's stiffnesses and curviness: all three from the file, or
  * all three OpenSim's defaults */
 static int init_fpe_shape(stance_curve_shape *s, const char *nm, const double *mp,
                           char *err, size_t errlen)
 {
-    int nset = is_set(mp, STANCE_MP_FPE_STIFFNESS_AT_LOW_FORCE)
-         + is_set(mp, STANCE_MP_FPE_STIFFNESS_AT_ONE_NORM_FORCE) + is_set(mp, STANCE_MP_FPE_CURVINESS);
-    if (nset == 3) {
-        s->fpe_k_low = mp[STANCE_MP_FPE_STIFFNESS_AT_LOW_FORCE];
-        s->fpe_k_one = mp[STANCE_MP_FPE_STIFFNESS_AT_ONE_NORM_FORCE];
-        s->fpe_curviness = mp[STANCE_MP_FPE_CURVINESS];
-    } else if (nset == 0) {
-        s->fpe_k_low = 0.2;
-        s->fpe_k_one = 2.0 / (s->fpe_strain_one - s->fpe_strain_zero);
-        s->fpe_curviness = 0.75;
-    } else {
-        return stance_err_fail(err, errlen, "muscle %s: fpe_stiffness_at_low_force, "
-                    "fpe_stiffness_at_one_norm_force and fpe_curviness must be all set or all "
-                    "unset (OpenSim FiberForceLengthCurve)", nm);
-    }
-    return 0;
+    const int key[3] = { STANCE_MP_FPE_STIFFNESS_AT_LOW_FORCE,
+                         STANCE_MP_FPE_STIFFNESS_AT_ONE_NORM_FORCE, STANCE_MP_FPE_CURVINESS };
+    const double dflt[3] = { 0.2, 2.0 / (s->fpe_strain_one - s->fpe_strain_zero), 0.75 };
+    double *out[3];
+    out[0] = &s->fpe_k_low;
+    out[1] = &s->fpe_k_one;
+    out[2] = &s->fpe_curviness;
+    return param_triple(mp, key, dflt, out, nm, "fpe_stiffness_at_low_force, "
+                        "fpe_stiffness_at_one_norm_force and fpe_curviness",
+                        "FiberForceLengthCurve", err, errlen);
 }
 
 /* the tendon curve's: the same rule */
 static int init_ft_shape(stance_curve_shape *s, const char *nm, const double *mp,
                          char *err, size_t errlen)
 {
-    int nset;
+    const int key[3] = { STANCE_MP_TFL_STIFFNESS_AT_ONE_NORM_FORCE,
+                         STANCE_MP_TFL_NORM_FORCE_AT_TOE_END, STANCE_MP_TFL_CURVINESS };
+    double dflt[3], *out[3];
     s->ft_strain_one = param_or(mp, STANCE_MP_TFL_STRAIN_AT_ONE_NORM_FORCE, s->ft_strain_one);
-    nset = is_set(mp, STANCE_MP_TFL_STIFFNESS_AT_ONE_NORM_FORCE)
-         + is_set(mp, STANCE_MP_TFL_NORM_FORCE_AT_TOE_END) + is_set(mp, STANCE_MP_TFL_CURVINESS);
-    if (nset == 3) {
-        s->ft_k_one = mp[STANCE_MP_TFL_STIFFNESS_AT_ONE_NORM_FORCE];
-        s->ft_force_toe = mp[STANCE_MP_TFL_NORM_FORCE_AT_TOE_END];
-        s->ft_curviness = mp[STANCE_MP_TFL_CURVINESS];
-    } else if (nset == 0) {
-        s->ft_k_one = 1.375 / s->ft_strain_one;
-        s->ft_force_toe = 2.0 / 3.0;
-        s->ft_curviness = 0.5;
-    } else {
-        return stance_err_fail(err, errlen, "muscle %s: tendon_stiffness_at_one_norm_force, "
-                    "tendon_norm_force_at_toe_end and tendon_curviness must be all set or all "
-                    "unset (OpenSim TendonForceLengthCurve)", nm);
-    }
-    return 0;
+    dflt[0] = 1.375 / s->ft_strain_one;
+    dflt[1] = 2.0 / 3.0;
+    dflt[2] = 0.5;
+    out[0] = &s->ft_k_one;
+    out[1] = &s->ft_force_toe;
+    out[2] = &s->ft_curviness;
+    return param_triple(mp, key, dflt, out, nm, "tendon_stiffness_at_one_norm_force, "
+                        "tendon_norm_force_at_toe_end and tendon_curviness",
+                        "TendonForceLengthCurve", err, errlen);
 }
 
 /* the four curves' shapes (OpenSim defaults, then the file's values, then OpenSim 4.0's
