@@ -60,30 +60,26 @@ static int param_triple(const double *mp, const int key[3], const double dflt[3]
     return 0;
 }
 
-/* the passive fiber curve's stiffnesses and curviness: all three from the file, or
- * all three OpenSim's defaults */
-static int init_fpe_shape(stance_curve_shape *s, const char *nm, const double *mp,
-                          char *err, size_t errlen)
+/* the passive fiber curve's stiffnesses and curviness, then the tendon curve's: each
+ * three all from the file or all OpenSim's defaults */
+static int init_triples(stance_curve_shape *s, const char *nm, const double *mp,
+                        char *err, size_t errlen)
 {
-    const int key[3] = { STANCE_MP_FPE_STIFFNESS_AT_LOW_FORCE,
-                         STANCE_MP_FPE_STIFFNESS_AT_ONE_NORM_FORCE, STANCE_MP_FPE_CURVINESS };
-    const double dflt[3] = { 0.2, 2.0 / (s->fpe_strain_one - s->fpe_strain_zero), 0.75 };
-    double *out[3];
+    const int fpe_key[3] = { STANCE_MP_FPE_STIFFNESS_AT_LOW_FORCE,
+                             STANCE_MP_FPE_STIFFNESS_AT_ONE_NORM_FORCE, STANCE_MP_FPE_CURVINESS };
+    const int ft_key[3] = { STANCE_MP_TFL_STIFFNESS_AT_ONE_NORM_FORCE,
+                            STANCE_MP_TFL_NORM_FORCE_AT_TOE_END, STANCE_MP_TFL_CURVINESS };
+    double dflt[3], *out[3];
+    dflt[0] = 0.2;
+    dflt[1] = 2.0 / (s->fpe_strain_one - s->fpe_strain_zero);
+    dflt[2] = 0.75;
     out[0] = &s->fpe_k_low;
     out[1] = &s->fpe_k_one;
     out[2] = &s->fpe_curviness;
-    return param_triple(mp, key, dflt, out, nm, "fpe_stiffness_at_low_force, "
-                        "fpe_stiffness_at_one_norm_force and fpe_curviness",
-                        "FiberForceLengthCurve", err, errlen);
-}
-
-/* the tendon curve's: the same rule */
-static int init_ft_shape(stance_curve_shape *s, const char *nm, const double *mp,
-                         char *err, size_t errlen)
-{
-    const int key[3] = { STANCE_MP_TFL_STIFFNESS_AT_ONE_NORM_FORCE,
-                         STANCE_MP_TFL_NORM_FORCE_AT_TOE_END, STANCE_MP_TFL_CURVINESS };
-    double dflt[3], *out[3];
+    if (param_triple(mp, fpe_key, dflt, out, nm, "fpe_stiffness_at_low_force, "
+                     "fpe_stiffness_at_one_norm_force and fpe_curviness",
+                     "FiberForceLengthCurve", err, errlen))
+        return -1;
     s->ft_strain_one = param_or(mp, STANCE_MP_TFL_STRAIN_AT_ONE_NORM_FORCE, s->ft_strain_one);
     dflt[0] = 1.375 / s->ft_strain_one;
     dflt[1] = 2.0 / 3.0;
@@ -91,7 +87,7 @@ static int init_ft_shape(stance_curve_shape *s, const char *nm, const double *mp
     out[0] = &s->ft_k_one;
     out[1] = &s->ft_force_toe;
     out[2] = &s->ft_curviness;
-    return param_triple(mp, key, dflt, out, nm, "tendon_stiffness_at_one_norm_force, "
+    return param_triple(mp, ft_key, dflt, out, nm, "tendon_stiffness_at_one_norm_force, "
                         "tendon_norm_force_at_toe_end and tendon_curviness",
                         "TendonForceLengthCurve", err, errlen);
 }
@@ -119,7 +115,7 @@ static int init_curves(stance_muscle_params *p, const char *nm, const double *mp
     s->fv_ecc_curviness = param_or(mp, STANCE_MP_FV_ECCENTRIC_CURVINESS, s->fv_ecc_curviness);
     s->fpe_strain_zero = param_or(mp, STANCE_MP_FPE_STRAIN_AT_ZERO_FORCE, s->fpe_strain_zero);
     s->fpe_strain_one = param_or(mp, STANCE_MP_FPE_STRAIN_AT_ONE_NORM_FORCE, s->fpe_strain_one);
-    if (init_fpe_shape(s, nm, mp, err, errlen) || init_ft_shape(s, nm, mp, err, errlen))
+    if (init_triples(s, nm, mp, err, errlen))
         return -1;
     if (p->damped) {
         s->fl_min_value = 0.0;
