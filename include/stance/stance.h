@@ -28,7 +28,9 @@
 #include "stance/base/rng.h"
 
 /* math */
+#include "stance/math/linalg.h"
 #include "stance/math/spatial.h"
+#include "stance/math/spline.h"
 
 /* io */
 #include "stance/io/storage.h"

@@ -1,18 +1,19 @@
 /* stance — the (mu/mu_w, lambda)-CMA-ES of Hansen's tutorial (arXiv:1604.00772) as an
- * ask/tell optimizer in caller memory. See include/stance/search/cmaes.h for the algorithm,
- * the bound handling and the checkpoint format. */
-#include <float.h>
+ * ask/tell optimizer in caller memory: the memory layout, the strategy parameters, ask
+ * (sampling and the bound reflection), and tell (ranking, the termination criteria, the
+ * update of mean, step size, evolution paths and covariance). See
+ * include/stance/search/cmaes.h for the algorithm, the bound handling and the
+ * checkpoint format; the queries and checkpoints are in src/search/cmaes_state.c. */
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "stance/base/rng.h"
 #include "stance/base/error.h"
+#include "stance/math/linalg.h"
 #include "stance/search/cmaes.h"
-
-/* ---------------------------------------------------------------- messages */
+#include "search/cmaes_layout.h"
 
 /* ---------------------------------------------------------------- random numbers */
 
@@ -35,188 +36,6 @@ static double rng_normal(stance_cmaes *es)
     return u * f;
 }
 
-/* ---------------------------------------------------------------- eigendecomposition */
-
-/* sqrt(a^2 + b^2) without overflow or harmful underflow */
-static double hyp(double a, double b)
-{
-    double m, p, q;
-    a = fabs(a);
-    b = fabs(b);
-    m = a > b ? a : b;
-    if (m == 0.0) return 0.0;
-    p = a / m;
-    q = b / m;
-    return m * sqrt(p * p + q * q);
-}
-
-/* is the off-diagonal e negligible next to the diagonal entries a, b? */
-static int negligible(double e, double a, double b)
-{
-    return fabs(e) <= DBL_EPSILON * (fabs(a) + fabs(b)) || fabs(e) < DBL_MIN;
-}
-
-/* Householder reduction of the full symmetric T (n x n) to tridiagonal form: step k
- * zeroes column k below the sub-diagonal with H = I - beta v v^T acting on indices
- * k+1..n-1; v is kept in column k of T, alpha in e[k] (p: n scratch) */
-static void householder_tridiagonalize(int n, double *T, double *e, double *beta, double *p)
-{
-    int i, j, k;
-    for (k = 0; k < n; k++) { e[k] = 0.0; beta[k] = 0.0; }
-    for (k = 0; k + 2 < n; k++) {
-        int m = n - k - 1;
-        double *S = T + (size_t)(k + 1) * n + (k + 1);   /* sub-block, row stride n */
-        double scale = 0.0, ss = 0.0, alpha, vtv = 0.0, K = 0.0;
-        for (i = 0; i < m; i++) {
-            double a = fabs(T[(size_t)(k + 1 + i) * n + k]);
-            if (a > scale) scale = a;
-        }
-        if (scale == 0.0) continue;
-        for (i = 0; i < m; i++) {
-            double a = T[(size_t)(k + 1 + i) * n + k] / scale;
-            ss += a * a;
-        }
-        alpha = scale * sqrt(ss);
-        if (T[(size_t)(k + 1) * n + k] >= 0.0) alpha = -alpha;
-        /* v = x - alpha e_1 (no cancellation: alpha has the opposite sign of x_0) */
-        T[(size_t)(k + 1) * n + k] -= alpha;
-        for (i = 0; i < m; i++) {
-            double a = T[(size_t)(k + 1 + i) * n + k];
-            vtv += a * a;
-        }
-        e[k] = alpha;
-        beta[k] = 2.0 / vtv;
-        /* S <- H S H = S - v q^T - q v^T with p = beta S v, q = p - (beta/2)(v^T p) v */
-        for (i = 0; i < m; i++) {
-            double acc = 0.0;
-            for (j = 0; j < m; j++) acc += S[(size_t)i * n + j] * T[(size_t)(k + 1 + j) * n + k];
-            p[i] = beta[k] * acc;
-        }
-        for (i = 0; i < m; i++) K += T[(size_t)(k + 1 + i) * n + k] * p[i];
-        K *= 0.5 * beta[k];
-        for (i = 0; i < m; i++) p[i] -= K * T[(size_t)(k + 1 + i) * n + k];
-        for (i = 0; i < m; i++) {
-            double vi = T[(size_t)(k + 1 + i) * n + k], qi = p[i];
-            for (j = 0; j < m; j++)
-                S[(size_t)i * n + j] -= vi * p[j] + qi * T[(size_t)(k + 1 + j) * n + k];
-        }
-    }
-}
-
-/* V = H_0 H_1 ... H_{n-3}, accumulated from the last reflection backwards */
-static void accumulate_reflections(int n, const double *T, const double *beta, double *V)
-{
-    int i, j, k;
-    for (i = 0; i < n; i++)
-        for (j = 0; j < n; j++) V[(size_t)i * n + j] = i == j ? 1.0 : 0.0;
-    for (k = n - 3; k >= 0; k--) {
-        int m = n - k - 1;
-        if (beta[k] == 0.0) continue;
-        for (j = k + 1; j < n; j++) {
-            double t = 0.0;
-            for (i = 0; i < m; i++) t += T[(size_t)(k + 1 + i) * n + k] * V[(size_t)(k + 1 + i) * n + j];
-            t *= beta[k];
-            for (i = 0; i < m; i++) V[(size_t)(k + 1 + i) * n + j] -= t * T[(size_t)(k + 1 + i) * n + k];
-        }
-    }
-
-}
-
-/* implicit symmetric QR on the tridiagonal (ev, e), rotating V along: deflate converged
- * eigenvalues at the bottom, then chase a Givens bulge through the lowest unreduced
- * block [l, h] with the Wilkinson shift of its trailing 2 x 2. -1 if it does not
- * converge in 50 n sweeps */
-static int tridiagonal_qr(int n, double *ev, double *e, double *V)
-{
-    int i, k, h, l, iter = 0;
-    h = n - 1;
-    while (h > 0) {
-        double del, eh, den, mu, x, z;
-        if (negligible(e[h - 1], ev[h - 1], ev[h])) {
-            e[h - 1] = 0.0;
-            h--;
-            continue;
-        }
-        l = h - 1;
-        while (l > 0 && !negligible(e[l - 1], ev[l - 1], ev[l])) l--;
-        if (++iter > 50 * n) return -1;
-        del = 0.5 * (ev[h - 1] - ev[h]);
-        eh = e[h - 1];
-        den = del + (del >= 0.0 ? 1.0 : -1.0) * hyp(del, eh);
-        mu = ev[h] - eh * eh / den;
-        x = ev[l] - mu;
-        z = e[l];
-        for (k = l; k < h; k++) {
-            double r = hyp(x, z), c, s, a, b, d, cc, ss, cs;
-            if (r == 0.0) { c = 1.0; s = 0.0; } else { c = x / r; s = z / r; }
-            /* rotation G = [c s; -s c] on rows/columns k, k+1: T <- G T G^T */
-            if (k > l) e[k - 1] = r;
-            a = ev[k]; b = e[k]; d = ev[k + 1];
-            cc = c * c; ss = s * s; cs = c * s;
-            ev[k] = cc * a + 2.0 * cs * b + ss * d;
-            ev[k + 1] = ss * a - 2.0 * cs * b + cc * d;
-            e[k] = cs * (d - a) + (cc - ss) * b;
-            if (k + 1 < h) {
-                z = s * e[k + 1];        /* the bulge at (k+2, k) */
-                e[k + 1] *= c;
-                x = e[k];
-            }
-            /* V <- V G^T */
-            for (i = 0; i < n; i++) {
-                double vk = V[(size_t)i * n + k], vk1 = V[(size_t)i * n + k + 1];
-                V[(size_t)i * n + k] = c * vk + s * vk1;
-                V[(size_t)i * n + k + 1] = c * vk1 - s * vk;
-            }
-        }
-    }
-
-    return 0;
-}
-
-/* eigenvalues ascending, the columns of V following (selection sort) */
-static void sort_eigen(int n, double *ev, double *V)
-{
-    int i, j, k;
-    for (i = 0; i + 1 < n; i++) {
-        int mi = i;
-        for (j = i + 1; j < n; j++)
-            if (ev[j] < ev[mi]) mi = j;
-        if (mi != i) {
-            double t = ev[i];
-            ev[i] = ev[mi];
-            ev[mi] = t;
-            for (k = 0; k < n; k++) {
-                t = V[(size_t)k * n + i];
-                V[(size_t)k * n + i] = V[(size_t)k * n + mi];
-                V[(size_t)k * n + mi] = t;
-            }
-        }
-    }
-}
-
-int stance_cmaes_eigen(int n, const double *A, double *V, double *ev, double *work)
-{
-    double *T = work;                  /* n x n: the matrix being reduced            */
-    double *e = work + (size_t)n * n;  /* n: sub-diagonal, e[i] couples i and i + 1  */
-    double *beta = e + n;              /* n: Householder factors (0: no reflection)  */
-    double *p = beta + n;              /* n: Householder scratch                     */
-    int i, j;
-
-    if (n < 1) return -1;
-    /* full symmetric copy from the upper triangle */
-    for (i = 0; i < n; i++)
-        for (j = i; j < n; j++) T[(size_t)i * n + j] = T[(size_t)j * n + i] = A[(size_t)i * n + j];
-    householder_tridiagonalize(n, T, e, beta, p);
-    if (n >= 2) e[n - 2] = T[(size_t)(n - 1) * n + (n - 2)];
-    for (i = 0; i < n; i++) ev[i] = T[(size_t)i * n + i];
-    accumulate_reflections(n, T, beta, V);
-    if (tridiagonal_qr(n, ev, e, V)) return -1;
-    sort_eigen(n, ev, V);
-    for (i = 0; i < n; i++)
-        if (!isfinite(ev[i])) return -1;
-    return 0;
-}
-
 /* ---------------------------------------------------------------- layout */
 
 static int default_lambda(int n)
@@ -224,7 +43,7 @@ static int default_lambda(int n)
     return 4 + (int)floor(3.0 * log((double)n));
 }
 
-static int history_length(int n, int lambda)
+int stance_cmaes_history_length(int n, int lambda)
 {
     return 10 + (int)ceil(30.0 * n / lambda);
 }
@@ -238,7 +57,7 @@ static size_t n_doubles(int n, int lambda)
          + 2 * N * N             /* C, B */
          + 3 * L * N             /* z, y, xg */
          + N                     /* best_x */
-         + (size_t)history_length(n, lambda)
+         + (size_t)stance_cmaes_history_length(n, lambda)
          + 2 * N * N + 8 * N + L;   /* work */
 }
 
@@ -274,8 +93,7 @@ void stance_cmaes_opts_default(stance_cmaes_opts *o)
     o->active = 1;
 }
 
-/* point the arrays into the block after the struct */
-static void layout(stance_cmaes *es)
+void stance_cmaes_layout(stance_cmaes *es)
 {
     size_t N = (size_t)es->n, L = (size_t)es->lambda;
     double *q = (double *)(void *)((char *)es + header_bytes());
@@ -358,7 +176,7 @@ static int update_eigen(stance_cmaes *es)
 {
     int n = es->n, i;
     double *V = es->work, *ev = V + (size_t)n * n, *wk = ev + n;
-    if (stance_cmaes_eigen(n, es->C, V, ev, wk) != 0) return -1;
+    if (stance_eigen_sym(n, es->C, V, ev, wk) != 0) return -1;
     memcpy(es->B, V, (size_t)n * n * sizeof(double));
     for (i = 0; i < n; i++) es->D[i] = ev[i] > 0.0 ? sqrt(ev[i]) : 0.0;
     return 0;
@@ -401,8 +219,8 @@ stance_cmaes *stance_cmaes_init(void *mem, size_t size, int n, const double *x0,
     memset(es, 0, sizeof *es);
     es->n = n;
     es->lambda = lam;
-    es->hist_len = history_length(n, lam);
-    layout(es);
+    es->hist_len = stance_cmaes_history_length(n, lam);
+    stance_cmaes_layout(es);
     es->active = o->active ? 1 : 0;
     set_parameters(es);
     es->sigma0 = o->sigma0;
@@ -706,333 +524,8 @@ int stance_cmaes_tell(stance_cmaes *es, const double *f)
     return STANCE_CMAES_OK;
 }
 
-/* ---------------------------------------------------------------- queries */
-
-int stance_cmaes_dim(const stance_cmaes *es) { return es->n; }
-int stance_cmaes_lambda(const stance_cmaes *es) { return es->lambda; }
-const double *stance_cmaes_best_x(const stance_cmaes *es) { return es->best_x; }
-double stance_cmaes_best_f(const stance_cmaes *es) { return es->best_f; }
-long stance_cmaes_generation(const stance_cmaes *es) { return es->gen; }
-long stance_cmaes_evaluations(const stance_cmaes *es) { return es->evals; }
-double stance_cmaes_sigma(const stance_cmaes *es) { return es->sigma; }
-int stance_cmaes_stop(const stance_cmaes *es) { return es->stop; }
-
+/* the mean in the box (the other queries: src/search/cmaes_state.c) */
 void stance_cmaes_mean(const stance_cmaes *es, double *x)
 {
     to_box(es, es->mean, x);
-}
-
-double stance_cmaes_condition(const stance_cmaes *es)
-{
-    int i;
-    double dmax = 0.0, dmin = INFINITY;
-    for (i = 0; i < es->n; i++) {
-        if (es->D[i] > dmax) dmax = es->D[i];
-        if (es->D[i] < dmin) dmin = es->D[i];
-    }
-    return dmin > 0.0 ? (dmax / dmin) * (dmax / dmin) : INFINITY;
-}
-
-const char *stance_cmaes_stop_name(int bit)
-{
-    switch (bit) {
-    case STANCE_CMAES_STOP_MAXITER: return "maxiter";
-    case STANCE_CMAES_STOP_MAXEVALS: return "maxevals";
-    case STANCE_CMAES_STOP_FTARGET: return "ftarget";
-    case STANCE_CMAES_STOP_TOLFUN: return "tolfun";
-    case STANCE_CMAES_STOP_TOLX: return "tolx";
-    case STANCE_CMAES_STOP_TOLUPSIGMA: return "tolupsigma";
-    case STANCE_CMAES_STOP_CONDITION: return "conditioncov";
-    case STANCE_CMAES_STOP_NOEFFECTAXIS: return "noeffectaxis";
-    case STANCE_CMAES_STOP_NOEFFECTCOORD: return "noeffectcoord";
-    case STANCE_CMAES_STOP_NUMERIC: return "numeric";
-    default: return "";
-    }
-}
-
-char *stance_cmaes_stop_text(int mask, char *buf, size_t len)
-{
-    size_t pos = 0;
-    int b;
-    if (!buf || len == 0) return buf;
-    buf[0] = '\0';
-    for (b = 0; b < STANCE_CMAES_NSTOP; b++) {
-        if (mask & (1 << b)) {
-            int w = snprintf(buf + pos, len - pos, "%s%s", pos ? " " : "",
-                             stance_cmaes_stop_name(1 << b));
-            if (w < 0 || (size_t)w >= len - pos) break;
-            pos += (size_t)w;
-        }
-    }
-    return buf;
-}
-
-/* ---------------------------------------------------------------- checkpoints */
-
-#define BLOB_HEAD 28       /* magic, version, n, lambda, length */
-#define BLOB_SCALARS 48    /* 8-byte fields after the head, see put_scalars */
-
-static const char blob_magic[8] = { 's', 't', 'C', 'M', 'A', 'E', 'S', '\0' };
-
-typedef struct {
-    unsigned char *p;      /* write cursor target (save), or NULL      */
-    const unsigned char *r;/* read source (restore)                    */
-    size_t pos;
-} cursor;
-
-static void put_u64(cursor *c, uint64_t v)
-{
-    int b;
-    for (b = 0; b < 8; b++) c->p[c->pos++] = (unsigned char)(v >> (8 * b));
-}
-
-static void put_u32(cursor *c, uint32_t v)
-{
-    int b;
-    for (b = 0; b < 4; b++) c->p[c->pos++] = (unsigned char)(v >> (8 * b));
-}
-
-static void put_f64(cursor *c, double x)
-{
-    uint64_t v;
-    memcpy(&v, &x, sizeof v);
-    put_u64(c, v);
-}
-
-static void put_i64(cursor *c, long long x)
-{
-    put_u64(c, (uint64_t)x);
-}
-
-static void put_arr(cursor *c, const double *a, size_t len)
-{
-    size_t i;
-    for (i = 0; i < len; i++) put_f64(c, a[i]);
-}
-
-static uint64_t get_u64(cursor *c)
-{
-    uint64_t v = 0;
-    int b;
-    for (b = 0; b < 8; b++) v |= (uint64_t)c->r[c->pos++] << (8 * b);
-    return v;
-}
-
-static uint32_t get_u32(cursor *c)
-{
-    uint32_t v = 0;
-    int b;
-    for (b = 0; b < 4; b++) v |= (uint32_t)c->r[c->pos++] << (8 * b);
-    return v;
-}
-
-static double get_f64(cursor *c)
-{
-    uint64_t v = get_u64(c);
-    double x;
-    memcpy(&x, &v, sizeof x);
-    return x;
-}
-
-static long long get_i64(cursor *c)
-{
-    uint64_t v = get_u64(c);
-    /* two's complement back to signed without implementation-defined conversion */
-    if (v >> 63) return -(long long)(~v) - 1;
-    return (long long)v;
-}
-
-static void get_arr(cursor *c, double *a, size_t len)
-{
-    size_t i;
-    for (i = 0; i < len; i++) a[i] = get_f64(c);
-}
-
-/* CRC-32 (IEEE, reflected), bit by bit: no table, no static data */
-static uint32_t crc32_bytes(const unsigned char *p, size_t len)
-{
-    uint32_t crc = 0xFFFFFFFFu;
-    size_t i;
-    int b;
-    for (i = 0; i < len; i++) {
-        crc ^= p[i];
-        for (b = 0; b < 8; b++) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
-    }
-    return crc ^ 0xFFFFFFFFu;
-}
-
-static size_t blob_size(int n, int lambda)
-{
-    size_t N = (size_t)n, L = (size_t)lambda;
-    size_t arrays = L + 5 * N + 2 * N * N + N + 3 * L * N + N + (size_t)history_length(n, lambda);
-    return BLOB_HEAD + 8 * BLOB_SCALARS + 8 * arrays + 4;
-}
-
-size_t stance_cmaes_save_size(const stance_cmaes *es)
-{
-    return blob_size(es->n, es->lambda);
-}
-
-/* the scalar fields in blob order; write = 1 saves es into c, else reads into es */
-static void scalars(stance_cmaes *es, cursor *c, int write)
-{
-#define F64(field) do { if (write) put_f64(c, es->field); else es->field = get_f64(c); } while (0)
-#define I64(field) do { if (write) put_i64(c, (long long)es->field); \
-                        else es->field = get_i64(c); } while (0)
-    int i;
-    I64(mu); I64(active); I64(max_iter); I64(max_evals);
-    F64(ftarget); F64(tol_fun); F64(tol_x); F64(tol_upsigma); F64(tol_condition);
-    F64(sigma0); F64(mueff); F64(cs); F64(ds); F64(cc); F64(c1); F64(cmu); F64(chin);
-    F64(wsum); F64(eigen_gap); I64(hist_len);
-    I64(gen); I64(evals); I64(eigen_evals); I64(asked); I64(stop); I64(hist_count);
-    for (i = 0; i < 4; i++) {
-        if (write) put_u64(c, es->rng.s[i]); else es->rng.s[i] = get_u64(c);
-    }
-    I64(have_spare); F64(spare); F64(sigma); F64(best_f);
-    /* reserved (zero) to keep BLOB_SCALARS fields */
-    for (i = 0; i < BLOB_SCALARS - 34; i++) {
-        if (write) put_u64(c, 0); else (void)get_u64(c);
-    }
-#undef F64
-#undef I64
-}
-
-/* the arrays in blob order */
-static void arrays(stance_cmaes *es, cursor *c, int write)
-{
-    size_t N = (size_t)es->n, L = (size_t)es->lambda;
-    double *a[] = { es->w, es->lower, es->upper, es->mean, es->ps, es->pc, es->C, es->B,
-                    es->D, es->z, es->y, es->xg, es->best_x, es->hist };
-    size_t len[] = { L, N, N, N, N, N, N * N, N * N, N, L * N, L * N, L * N, N,
-                     (size_t)es->hist_len };
-    size_t i;
-    for (i = 0; i < sizeof a / sizeof a[0]; i++) {
-        if (write) put_arr(c, a[i], len[i]);
-        else get_arr(c, a[i], len[i]);
-    }
-}
-
-size_t stance_cmaes_save(const stance_cmaes *es, void *buf, size_t cap)
-{
-    size_t sz = stance_cmaes_save_size(es);
-    cursor c;
-    if (!buf || cap < sz) return 0;
-    c.p = buf;
-    c.r = NULL;
-    c.pos = 0;
-    memcpy(c.p, blob_magic, 8);
-    c.pos = 8;
-    put_u32(&c, STANCE_CMAES_BLOB_VERSION);
-    put_u32(&c, (uint32_t)es->n);
-    put_u32(&c, (uint32_t)es->lambda);
-    put_u64(&c, (uint64_t)sz);
-    /* save never modifies es: the cast serves the shared read/write walker */
-    scalars((stance_cmaes *)es, &c, 1);
-    arrays((stance_cmaes *)es, &c, 1);
-    put_u32(&c, crc32_bytes(c.p, c.pos));
-    return c.pos;
-}
-
-int stance_cmaes_blob_info(const void *blob, size_t len, int *n, int *lambda,
-                           char *err, size_t errlen)
-{
-    cursor c;
-    uint32_t ver, bn, bl, crc;
-    uint64_t blen;
-    if (!blob || len < BLOB_HEAD + 4) {
-        stance_err_set(err, errlen, "cmaes checkpoint: %zu bytes, too short", blob ? len : 0);
-        return -1;
-    }
-    c.p = NULL;
-    c.r = blob;
-    c.pos = 0;
-    if (memcmp(c.r, blob_magic, 8) != 0) {
-        stance_err_set(err, errlen, "cmaes checkpoint: not a stance CMA-ES checkpoint (bad magic)");
-        return -1;
-    }
-    c.pos = 8;
-    ver = get_u32(&c);
-    bn = get_u32(&c);
-    bl = get_u32(&c);
-    blen = get_u64(&c);
-    if (ver != STANCE_CMAES_BLOB_VERSION) {
-        stance_err_set(err, errlen, "cmaes checkpoint: format version %u, this build reads %d",
-                (unsigned)ver, STANCE_CMAES_BLOB_VERSION);
-        return -1;
-    }
-    if (bn < 1 || bn > 100000 || bl < 2 || bl > 10000000) {
-        stance_err_set(err, errlen, "cmaes checkpoint: implausible n = %u, lambda = %u",
-                (unsigned)bn, (unsigned)bl);
-        return -1;
-    }
-    if (blen != len || blen != blob_size((int)bn, (int)bl)) {
-        stance_err_set(err, errlen, "cmaes checkpoint: length %zu, header says %llu, n = %u and "
-                "lambda = %u need %zu (truncated or damaged)", len, (unsigned long long)blen,
-                (unsigned)bn, (unsigned)bl, blob_size((int)bn, (int)bl));
-        return -1;
-    }
-    c.pos = len - 4;
-    crc = get_u32(&c);
-    if (crc != crc32_bytes(c.r, len - 4)) {
-        stance_err_set(err, errlen, "cmaes checkpoint: checksum mismatch (corrupted)");
-        return -1;
-    }
-    if (n) *n = (int)bn;
-    if (lambda) *lambda = (int)bl;
-    return 0;
-}
-
-int stance_cmaes_restore(stance_cmaes *es, const void *blob, size_t len,
-                         char *err, size_t errlen)
-{
-    stance_cmaes t;
-    cursor c;
-    int n, lam, i, bad = 0;
-    if (!es) { stance_err_set(err, errlen, "cmaes checkpoint: no optimizer"); return -1; }
-    if (stance_cmaes_blob_info(blob, len, &n, &lam, err, errlen) != 0) return -1;
-    if (n != es->n || lam != es->lambda) {
-        stance_err_set(err, errlen, "cmaes checkpoint: saved for n = %d, lambda = %d; optimizer has "
-                "n = %d, lambda = %d", n, lam, es->n, es->lambda);
-        return -1;
-    }
-    /* scalars into a copy first, checked before anything of es changes */
-    t = *es;
-    c.p = NULL;
-    c.r = blob;
-    c.pos = BLOB_HEAD;
-    scalars(&t, &c, 0);
-    if (t.mu < 1 || t.mu >= lam || t.hist_len != es->hist_len || t.hist_count < 0
-        || t.hist_count > t.hist_len || (t.asked != 0 && t.asked != 1)
-        || (t.have_spare != 0 && t.have_spare != 1) || t.gen < 0 || t.evals < 0
-        || t.eigen_evals < 0 || t.eigen_evals > t.evals || !(t.sigma > 0.0)
-        || !(t.sigma0 > 0.0) || t.max_iter < 1 || t.max_evals < 0
-        || (t.rng.s[0] | t.rng.s[1] | t.rng.s[2] | t.rng.s[3]) == 0)
-        bad = 1;
-    if (bad) {
-        stance_err_set(err, errlen, "cmaes checkpoint: invalid content (checksum good, fields not)");
-        return -1;
-    }
-    *es = t;
-    layout(es);
-    arrays(es, &c, 0);
-    for (i = 0; i < lam; i++) es->order[i] = i;
-    return 0;
-}
-
-stance_cmaes *stance_cmaes_create_from_blob(const void *blob, size_t len,
-                                            char *err, size_t errlen)
-{
-    stance_cmaes_opts o;
-    stance_cmaes *es;
-    int n, lam;
-    if (stance_cmaes_blob_info(blob, len, &n, &lam, err, errlen) != 0) return NULL;
-    stance_cmaes_opts_default(&o);
-    o.lambda = lam;
-    es = stance_cmaes_create(n, NULL, &o, err, errlen);
-    if (!es) return NULL;
-    if (stance_cmaes_restore(es, blob, len, err, errlen) != 0) {
-        stance_cmaes_free(es);
-        return NULL;
-    }
-    return es;
 }
