@@ -73,7 +73,14 @@
 
 /* evaluate */
 #include "stance/evaluate/evaluate.h"
+#include "stance/evaluate/experiment.h"
+#include "stance/evaluate/figures.h"
+#include "stance/evaluate/outdir.h"
+#include "stance/evaluate/results.h"
+#include "stance/evaluate/study.h"
+#include "stance/evaluate/study_runs.h"
 #include "stance/evaluate/svg.h"
+#include "stance/evaluate/tables.h"
 
 /* import */
 #include "stance/import/osim.h"

@@ -82,3 +82,15 @@ int stance_mkdirs(const char *path, char *err, size_t errlen)
     }
     return 0;
 }
+
+int stance_is_file(const char *path)
+{
+    struct stat sb;
+    return stat(path, &sb) == 0 && S_ISREG(sb.st_mode);
+}
+
+int stance_is_dir(const char *path)
+{
+    struct stat sb;
+    return stat(path, &sb) == 0 && S_ISDIR(sb.st_mode);
+}

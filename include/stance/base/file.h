@@ -20,6 +20,11 @@ int stance_atomic_commit(FILE *f, const char *tmp, const char *path, char *err, 
 /* mkdir -p (mode 0777 & umask); 0, or -1 with a message */
 int stance_mkdirs(const char *path, char *err, size_t errlen);
 
+/* 1 if path names a regular file (stance_is_file) or a folder (stance_is_dir), following
+ * symbolic links; 0 otherwise (also when it cannot be stat'ed) */
+int stance_is_file(const char *path);
+int stance_is_dir(const char *path);
+
 #ifdef __cplusplus
 }
 #endif
