@@ -15,7 +15,10 @@
 #include <time.h>
 
 #include "stance/search/cmaes.h"
-#include "stance/search/search.h"
+#include "stance/search/batch.h"
+#include "stance/search/optimize.h"
+#include "stance/search/uff_stage.h"
+#include "stance/sim/world.h"
 
 #define LAM 18
 #define REPS 5

@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "stance/search/search.h"
+#include "stance/sim/world.h"
 #include "stance/analysis/stability.h"
 
 int main(void)

@@ -29,7 +29,6 @@ for src in tests/fuzz/fuzz_*.c; do
         for s in src/*/*.c; do
             o=build/$kind/$(printf %s "${s#src/}" | sed "s/\.c$/.o/")
             case $o in */main.o) continue ;; esac
-            [ "$t" = checkpoint ] && case $o in */search/search.o) continue ;; esac
             objs="$objs $o"
         done
         flags="-O1"

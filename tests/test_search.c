@@ -1,4 +1,6 @@
-/* Tests of src/search/search.c: the thread pool gives the same bits for 1, 2 and 3 threads
+/* Tests of the search layer (src/search/batch.c, optimize.c, checkpoint.c, uff_stage.c)
+ * and of the controller's writers and mirroring (src/control/controller_write.c,
+ * mirror.c): a batch gives the same bits for 1, 2 and 3 threads
  * (and as a sim whose own controller is the candidate); the optimizer resumed from a
  * checkpoint ends with the same files, byte for byte, as an uninterrupted run, and
  * refuses existing, mismatched and corrupted checkpoints; a run at direction θ and
@@ -15,7 +17,10 @@
 #include <unistd.h>
 
 #include "check.h"
-#include "stance/search/search.h"
+#include "stance/search/batch.h"
+#include "stance/search/optimize.h"
+#include "stance/search/uff_stage.h"
+#include "stance/sim/world.h"
 
 #define NCAND 7
 

@@ -17,7 +17,7 @@
 #include "check.h"
 #include "stance/control/delay.h"
 #include "stance/integrate/integrator.h"
-#include "stance/search/search.h"
+#include "stance/sim/world.h"
 #include "stance/analysis/stability.h"
 
 #define MODEL70 "params/model/gait2392_70"

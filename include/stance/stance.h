@@ -62,14 +62,17 @@
 #include "stance/sim/setup.h"
 #include "stance/sim/sim.h"
 #include "stance/sim/stiff.h"
+#include "stance/sim/world.h"
 
 /* analysis */
 #include "stance/analysis/balance.h"
 #include "stance/analysis/stability.h"
 
 /* search */
+#include "stance/search/batch.h"
 #include "stance/search/cmaes.h"
-#include "stance/search/search.h"
+#include "stance/search/optimize.h"
+#include "stance/search/uff_stage.h"
 
 /* evaluate */
 #include "stance/evaluate/evaluate.h"

@@ -1,7 +1,9 @@
-/* stance — files that a reader never sees torn (include/stance/base/file.h). */
+/* stance — files that a reader never sees torn, whole-file reading, folders
+ * (include/stance/base/file.h). */
 #include <errno.h>
 #include <fcntl.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -58,6 +60,44 @@ int stance_atomic_commit(FILE *f, const char *tmp, const char *path, char *err, 
         close(fd);
     }
     return 0;
+}
+
+int stance_file_read(const char *path, size_t max, unsigned char **buf, size_t *len,
+                     char *err, size_t errlen)
+{
+    FILE *f = fopen(path, "rb");
+    unsigned char *b = NULL;
+    size_t n = 0, cap = 0;
+    int rc = -1;
+    if (!f) { stance_err_set(err, errlen, "%s: cannot read: %s", path, strerror(errno)); return -1; }
+    for (;;) {
+        size_t got;
+        if (n == cap) {
+            unsigned char *nb;
+            if (cap >= max) {
+                stance_err_set(err, errlen, "%s: larger than %lu bytes", path, (unsigned long)max);
+                rc = -2;
+                goto fail;
+            }
+            cap = cap ? 2 * cap : 65536;
+            if (cap > max) cap = max;
+            nb = realloc(b, cap);
+            if (!nb) { stance_err_set(err, errlen, "%s: out of memory", path); goto fail; }
+            b = nb;
+        }
+        got = fread(b + n, 1, cap - n, f);
+        n += got;
+        if (got == 0) break;
+    }
+    if (ferror(f)) { stance_err_set(err, errlen, "%s: read error", path); goto fail; }
+    fclose(f);
+    *buf = b;
+    *len = n;
+    return 0;
+fail:
+    fclose(f);
+    free(b);
+    return rc;
 }
 
 int stance_mkdirs(const char *path, char *err, size_t errlen)

@@ -1,6 +1,6 @@
 /* stance optimize — CMA-ES over the 22 PD gains for one u_ff and one perturbation
  * direction (Kaminishi et al. 2019, "PD gain optimization"), parallel, checkpointed
- * after every generation, resumable (src/search/search.c does the work).
+ * after every generation, resumable (src/search/optimize.c does the work).
  *
  * Signals: the one piece of mutable file-scope state is the flag below, written only
  * by the SIGINT/SIGTERM handler (the signal number) and read by the optimizer's
@@ -13,7 +13,9 @@
 #include <string.h>
 
 #include "cli/cmd.h"
-#include "stance/search/search.h"
+#include "stance/base/pool.h"
+#include "stance/search/optimize.h"
+#include "stance/sim/world.h"
 #include "stance/sim/setup.h"
 #include "stance/sim/stiff.h"
 

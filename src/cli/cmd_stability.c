@@ -7,7 +7,7 @@
 #include <string.h>
 
 #include "cli/cmd.h"
-#include "stance/search/search.h"
+#include "stance/sim/world.h"
 #include "stance/analysis/stability.h"
 #include "stance/sim/stiff.h"
 

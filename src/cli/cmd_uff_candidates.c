@@ -13,7 +13,9 @@
 
 #include "stance/base/file.h"
 #include "cli/cmd.h"
-#include "stance/search/search.h"
+#include "stance/search/batch.h"
+#include "stance/search/uff_stage.h"
+#include "stance/sim/world.h"
 
 #define WHO "stance uff-candidates"
 

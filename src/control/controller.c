@@ -1,6 +1,7 @@
 /* stance — the neural controller (include/stance/control/controller.h): the grouping rule,
  * the groups / controller / u_ff file readers (format in params/README.md,
- * "Controller"), Eqs 1–3 and muscle mirroring. */
+ * "Controller") and Eqs 1–3; their writers are in controller_write.c, mirroring in
+ * mirror.c. */
 #include "stance/base/error.h"
 #include "stance/control/controller.h"
 
@@ -397,22 +398,6 @@ void stance_controller_sense(const stance_model *m, const stance_data *d, double
         L[i] = stance_path_length(m, d, i, &sp, NULL);
         if (Ld) Ld[i] = sp;
     }
-}
-
-/* ------------------------------------------------------------ mirroring */
-
-int stance_mtu_mirror(const stance_model *m, int i)
-{
-    char buf[STANCE_NAME_MAX];
-    size_t n;
-    if (i < 0 || i >= m->nmtu) return -1;
-    n = strlen(m->mtu_name[i]);
-    if (n < 2 || m->mtu_name[i][n - 2] != '_') return -1;
-    memcpy(buf, m->mtu_name[i], n + 1);
-    if (buf[n - 1] == 'r') buf[n - 1] = 'l';
-    else if (buf[n - 1] == 'l') buf[n - 1] = 'r';
-    else return -1;
-    return stance_mtu_index(m, buf);
 }
 
 /* ------------------------------------------------------------ grouping rule */

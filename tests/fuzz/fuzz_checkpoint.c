@@ -1,11 +1,13 @@
-/* fuzz target: the optimizer's checkpoint file (ckpt_read of src/search/search.c, a static
- * function: this file includes search.c, so it links with every library object except
- * search.o). The first byte picks repairs: bit 0 recomputes the file's CRC (last 4
- * bytes), bit 1 the inner CMA-ES blob's CRC and bit 2 its length field (where the
- * header's history count places the blob). lambda and the settings hash are taken from
- * the input's own header (lambda clamped to 2..64), so the fuzzer gets past those
- * checks; the dimension is STANCE_OPT_DIM as in stance_optimize. */
-#include "../../src/search/search.c"
+/* fuzz target: the optimizer's checkpoint file (stance_opt_ckpt_read of
+ * src/search/checkpoint.c, declared in the search layer's private header
+ * src/search/checkpoint.h). The first byte picks repairs: bit 0 recomputes the file's
+ * CRC (last 4 bytes), bit 1 the inner CMA-ES blob's CRC and bit 2 its length field
+ * (where the header's history count places the blob). lambda and the settings hash are
+ * taken from the input's own header (lambda clamped to 2..64), so the fuzzer gets past
+ * those checks; the dimension is STANCE_OPT_DIM as in stance_optimize. */
+#include "stance/base/error.h"
+#include "stance/search/cmaes.h"
+#include "search/checkpoint.h"
 
 #include "fuzz.h"
 #include "fuzz_crc.h"
@@ -17,7 +19,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     char err[STANCE_ERR_MAX], path[512];
     stance_cmaes_opts o;
     stance_cmaes *es;
-    opt_state st;
+    stance_opt_state st;
     uint8_t *b;
     size_t len;
     int lambda = 18, mode;
@@ -53,7 +55,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (!es) abort();
     memset(&st, 0, sizeof st);
     err[0] = '\0';
-    if (ckpt_read(path, &st, hash, lambda, es, err, sizeof err) != 0) fuzz_check_msg(err);
+    if (stance_opt_ckpt_read(path, &st, hash, lambda, es, err, sizeof err) != 0) fuzz_check_msg(err);
     free(st.hist);
     stance_cmaes_free(es);
     return 0;

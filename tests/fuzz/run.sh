@@ -36,9 +36,7 @@ crashed=0
 for t in $targets; do
     src=tests/fuzz/fuzz_$t.c
     [ -f "$src" ] || { echo "no target $src" >&2; exit 2; }
-    tobjs=$objs
-    [ "$t" = checkpoint ] && tobjs=$(printf '%s\n' $objs | grep -v '/search\.o$')
-    "$CLANG" -O1 -g $SAN -fsanitize=fuzzer $WARN -DFUZZ_ROOT="\"$PWD\"" -o "$B/fuzz_$t" "$src" $tobjs -lm -lpthread || exit 1
+    "$CLANG" -O1 -g $SAN -fsanitize=fuzzer $WARN -DFUZZ_ROOT="\"$PWD\"" -o "$B/fuzz_$t" "$src" $objs -lm -lpthread || exit 1
     mkdir -p "$B/corpus/$t" "$B/artifacts/$t"
     [ -d "tests/fuzz/corpus/$t" ] && cp -n tests/fuzz/corpus/$t/* "$B/corpus/$t/" 2>/dev/null
     case $t in

@@ -36,7 +36,7 @@
 
 #include <stddef.h>
 
-#include "stance/search/search.h"
+#include "stance/sim/world.h"
 
 #ifdef __cplusplus
 extern "C" {

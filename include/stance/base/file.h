@@ -1,5 +1,6 @@
 /* stance — files: atomic text files (a reader sees the old file or the whole new
- * one, never a torn one; a run killed mid-write loses nothing) and folders. */
+ * one, never a torn one; a run killed mid-write loses nothing), whole-file reading
+ * and folders. */
 #ifndef STANCE_BASE_FILE_H
 #define STANCE_BASE_FILE_H
 
@@ -16,6 +17,13 @@ extern "C" {
  * message. */
 FILE *stance_atomic_open(const char *path, char *tmp, size_t tmplen, char *err, size_t errlen);
 int stance_atomic_commit(FILE *f, const char *tmp, const char *path, char *err, size_t errlen);
+
+/* The whole file at path into a new buffer (*buf, free() it; *len bytes), read in
+ * binary. A file of max bytes or more is refused. 0; -1 with a message (cannot read,
+ * out of memory, read error); -2 with "PATH: larger than max bytes" when too large
+ * (the caller may say what the file should have been instead). */
+int stance_file_read(const char *path, size_t max, unsigned char **buf, size_t *len,
+                     char *err, size_t errlen);
 
 /* mkdir -p (mode 0777 & umask); 0, or -1 with a message */
 int stance_mkdirs(const char *path, char *err, size_t errlen);

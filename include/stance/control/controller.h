@@ -157,11 +157,37 @@ int stance_controller_eval(const stance_controller *c, const double *L, const do
  * muscle's L^MT (m) into L[nmtu] and dL^MT/dt (m/s) into Ld[nmtu] (Ld may be NULL) */
 void stance_controller_sense(const stance_model *m, const stance_data *d, double *L, double *Ld);
 
-/* ------------------------------------------------------------ mirroring */
+/* ------------------------------------------------------------ writers (controller_write.c) */
+
+/* Write a u_ff file (params/uff format): `uff TYPE VALUE` where both sides are equal,
+ * else `uff MUSCLE VALUE`; %.17g. comment lines (may be NULL) go first after "# ".
+ * Atomic. 0, or -1 with a message. */
+int stance_uff_write(const char *path, const stance_model *m, const double *uff,
+                     const char *const *comment, int ncomment, char *err, size_t errlen);
+
+/* Write a groups file and a controller file naming it by groups_rel (a path relative
+ * to the controller file's folder). Atomic. 0, or -1 with a message. */
+int stance_groups_write(const char *path, const stance_model *m, const int *group,
+                        char *err, size_t errlen);
+int stance_controller_write(const char *path, const stance_model *m,
+                            const stance_controller *c, const char *groups_rel,
+                            const char *const *comment, int ncomment,
+                            char *err, size_t errlen);
+
+/* ------------------------------------------------------------ mirroring (mirror.c) */
 
 /* the mirror muscle of muscle i: the one whose name has the final "_r" replaced by
  * "_l" or vice versa; -1 if the name has no such suffix or the mirror is absent */
 int stance_mtu_mirror(const stance_model *m, int i);
+
+/* mirror direction: 180 - θ, in [0, 360) */
+double stance_mirror_direction(double deg);
+
+/* The mirror image of a controller: muscle i takes the u_ff and group of
+ * stance_mtu_mirror(i) (itself if none); gains are per group, so unchanged. out may
+ * be c. */
+void stance_controller_mirror(const stance_model *m, const stance_controller *c,
+                              stance_controller *out);
 
 #ifdef __cplusplus
 }

@@ -1,0 +1,91 @@
+/* stance — the world: the constant inputs of a simulation, and the sims made of it
+ * (include/stance/sim/world.h). */
+#include <stdlib.h>
+#include <string.h>
+
+#include "stance/base/error.h"
+#include "stance/sim/posture.h"
+#include "stance/sim/world.h"
+
+
+stance_world *stance_world_load(const char *model_dir, const char *limits_file,
+                                const char *contact_dir, const char *posture_file,
+                                char *err, size_t errlen)
+{
+    stance_world *w = calloc(1, sizeof *w);
+    int i;
+    if (!w) { stance_err_set(err, errlen, "out of memory"); return NULL; }
+    w->m = stance_model_load(model_dir, err, errlen);
+    if (!w->m) goto fail;
+    if (limits_file && stance_model_load_limits(w->m, limits_file, err, errlen)) goto fail;
+    w->mus = calloc((size_t)(w->m->nmtu > 0 ? w->m->nmtu : 1), sizeof *w->mus);
+    if (!w->mus) { stance_err_set(err, errlen, "out of memory"); goto fail; }
+    for (i = 0; i < w->m->nmtu; i++) {
+        char e[STANCE_ERR_MAX];
+        if (stance_muscle_params_build(w->m, i, &w->mus[i], e, sizeof e)) {
+            stance_err_set(err, errlen, "%s: muscle %s: %s", model_dir, w->m->mtu_name[i], e);
+            goto fail;
+        }
+    }
+    w->contact = stance_contact_load(contact_dir, err, errlen);
+    if (!w->contact) goto fail;
+    if (stance_posture_load(posture_file, w->m, w->q0, &w->floor_y, err, errlen)) goto fail;
+    return w;
+fail:
+    stance_world_free(w);
+    return NULL;
+}
+
+void stance_world_free(stance_world *w)
+{
+    if (!w) return;
+    stance_contact_free(w->contact);
+    free(w->mus);
+    stance_model_free(w->m);
+    free(w);
+}
+
+void stance_sim_settings_default(stance_sim_settings *st)
+{
+    memset(st, 0, sizeof *st);
+    st->duration = 5.0;
+    st->perturbed = 1;
+    st->direction_deg = 0.0;
+    st->onset = 0.5;
+    st->amplitude = STANCE_PERTURB_AMPLITUDE;
+    st->rise = STANCE_PERTURB_RISE;
+    st->method = STANCE_INT_DOPRI5;
+    st->rtol = 1e-4;
+    st->atol = 1e-5;
+    st->h = 0.0;
+    st->hmax = 0.0;
+    st->output_dt = 0.0;
+}
+
+stance_sim *stance_world_sim(const stance_world *w, const stance_controller *ctl,
+                             const stance_sim_settings *st, char *err, size_t errlen)
+{
+    stance_sim *s = calloc(1, sizeof *s);
+    if (!s) { stance_err_set(err, errlen, "out of memory"); return NULL; }
+    s->m = w->m;
+    s->mus = w->mus;
+    s->contact = w->contact;
+    s->ctl = *ctl;
+    if (st->perturbed)
+        stance_perturb_sized(&s->pert, st->direction_deg, st->onset, st->amplitude, st->rise);
+    else memset(&s->pert, 0, sizeof s->pert);
+    memcpy(s->q0, w->q0, sizeof s->q0);
+    s->floor_y = w->floor_y;
+    s->duration = st->duration;
+    s->method = st->method;
+    s->rtol = st->rtol;
+    s->atol = st->atol;
+    s->h = st->h;
+    s->hmax = st->hmax;
+    s->output_dt = st->output_dt;
+    if (stance_sim_prepare(s, err, errlen)) {
+        free(s);
+        return NULL;
+    }
+    return s;
+}
