@@ -72,14 +72,17 @@ static void batch_task(void *ctx, int worker, int k)
 
 stance_batch *stance_batch_create(const stance_sim *s, int nthreads, char *err, size_t errlen)
 {
+    stance_pool *pool = stance_pool_create(nthreads, err, errlen);   /* checks nthreads */
     stance_batch *b;
     int i;
-    if (nthreads < 1) {
-        stance_err_set(err, errlen, "the number of threads must be >= 1, got %d", nthreads);
+    if (!pool) return NULL;
+    b = calloc(1, sizeof *b);
+    if (!b) {
+        stance_pool_free(pool);
+        stance_err_set(err, errlen, "out of memory");
         return NULL;
     }
-    b = calloc(1, sizeof *b);
-    if (!b) { stance_err_set(err, errlen, "out of memory"); return NULL; }
+    b->pool = pool;
     b->s = s;
     b->nthreads = nthreads;
     b->run = calloc((size_t)nthreads, sizeof *b->run);
@@ -88,8 +91,6 @@ stance_batch *stance_batch_create(const stance_sim *s, int nthreads, char *err, 
         b->run[i] = stance_run_create(s);
         if (!b->run[i]) { stance_err_set(err, errlen, "out of memory"); goto fail; }
     }
-    b->pool = stance_pool_create(nthreads, err, errlen);
-    if (!b->pool) goto fail;
     return b;
 fail:
     stance_batch_free(b);

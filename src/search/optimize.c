@@ -38,14 +38,12 @@ void stance_eq8_paper_gains(double P, double D, double kp[STANCE_NGROUP], double
 
 void stance_opt_config_default(stance_opt_config *c)
 {
-    memset(c, 0, sizeof *c);
-    c->lambda = 18;
-    c->sigma0 = 0.005;
-    c->seed = 1;
-    c->max_iter = 1500;
-    c->stop_window = 100;
-    c->stop_rel = 0.001;
-    c->jobs = 1;
+    /* the fields not named are 0 or NULL */
+    static const stance_opt_config def = {
+        .lambda = 18, .sigma0 = 0.005, .seed = 1, .max_iter = 1500,
+        .stop_window = 100, .stop_rel = 0.001, .jobs = 1
+    };
+    *c = def;
 }
 
 /* the gains of a search point: the point itself, or x0 exp(z) in log space */
@@ -362,7 +360,8 @@ typedef struct {
     double *X, *F, *tmp;           /* lambda candidates, their costs, scratch        */
     stance_controller *ctls;       /* lambda                                         */
     stance_job *jobs;              /* nrun x lambda, run-major                       */
-    long resumed_from, gen_session;
+    long resumed_from;             /* generation of the checkpoint resumed, 0: fresh */
+    long gen_here;                 /* generations run by this invocation            */
     opt_totals prior;              /* wall and core time of the earlier invocations  */
     double t0;
 } opt_run;
@@ -519,7 +518,7 @@ static void print_progress(const stance_opt_config *c, const opt_run *R, double 
 {
     const stance_opt_state *st = &R->st;
     const stance_opt_gen *g = &st->hist[st->ngen - 1];
-    double el = stance_clock_seconds() - R->t0, per = el / (double)R->gen_session;
+    double el = stance_clock_seconds() - R->t0, per = el / (double)R->gen_here;
     char elb[32], left[32];
     fmt_time(el, elb, sizeof elb);
     fmt_time(per * (double)(c->max_iter - st->ngen), left, sizeof left);
@@ -546,7 +545,7 @@ static int run_generation(const stance_opt_config *c, opt_run *R, char *err, siz
         return STANCE_OPT_ERROR;
     }
     if (record_generation(R)) { stance_err_set(err, errlen, "out of memory"); return STANCE_OPT_ERROR; }
-    R->gen_session++;
+    R->gen_here++;
     if (stance_opt_ckpt_write(R->path.ckpt, &R->st, R->hash, R->lambda, R->es, err, errlen)
         || write_history(R->path.hist, &R->st, err, errlen)
         || write_best(R->path.best, c, &R->st, err, errlen)

@@ -47,19 +47,14 @@ void stance_world_free(stance_world *w)
 
 void stance_sim_settings_default(stance_sim_settings *st)
 {
-    memset(st, 0, sizeof *st);
-    st->duration = 5.0;
-    st->perturbed = 1;
-    st->direction_deg = 0.0;
-    st->onset = 0.5;
-    st->amplitude = STANCE_PERTURB_AMPLITUDE;
-    st->rise = STANCE_PERTURB_RISE;
-    st->method = STANCE_INT_DOPRI5;
-    st->rtol = 1e-4;
-    st->atol = 1e-5;
-    st->h = 0.0;
-    st->hmax = 0.0;
-    st->output_dt = 0.0;
+    /* the fields not named are 0: direction 0 deg, automatic first step, no largest
+     * step, no recording */
+    static const stance_sim_settings def = {
+        .duration = 5.0, .perturbed = 1, .onset = 0.5,
+        .amplitude = STANCE_PERTURB_AMPLITUDE, .rise = STANCE_PERTURB_RISE,
+        .method = STANCE_INT_DOPRI5, .rtol = 1e-4, .atol = 1e-5
+    };
+    *st = def;
 }
 
 stance_sim *stance_world_sim(const stance_world *w, const stance_controller *ctl,

@@ -5,7 +5,8 @@
  *     stance_world *w = stance_world_load(model, NULL, contact, posture, err, len);
  *     stance_sim_settings st;  stance_sim_settings_default(&st);
  *     stance_sim *s = stance_world_sim(w, &ctl, &st, err, len);   (ctl: controller.h)
- *     stance_run *r = stance_run_create(s);  stance_run_simulate(r, &res);   (sim.h)
+ *     stance_run *r = stance_run_create(s);  stance_run_reset(r);
+ *     stance_run_simulate(r, &res);                                  (sim.h)
  *
  * One world serves any number of sims (other controllers, directions, integrators),
  * and one sim any number of runs, one per thread (sim.h). */
