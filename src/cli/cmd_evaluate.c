@@ -28,7 +28,10 @@
 #include "stance/evaluate/study.h"
 #include "stance/evaluate/study_runs.h"
 #include "stance/evaluate/tables.h"
-#include "stance/search/search.h"
+#include "stance/model/model.h"
+#include "stance/base/pool.h"
+#include "stance/search/uff_stage.h"
+#include "stance/sim/world.h"
 #include "stance/sim/setup.h"
 
 /* ------------------------------------------------------------ options */

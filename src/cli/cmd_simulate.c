@@ -32,7 +32,7 @@
 #include "stance/control/controller.h"
 #include "stance/integrate/integrator.h"
 #include "stance/io/storage.h"
-#include "stance/search/search.h"
+#include "stance/sim/world.h"
 #include "stance/sim/perturb.h"
 #include "stance/sim/sim.h"
 #include "stance/sim/stiff.h"

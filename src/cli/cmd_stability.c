@@ -7,7 +7,7 @@
 
 #include "cli/cmd.h"
 #include "cli/options.h"
-#include "stance/search/search.h"
+#include "stance/sim/world.h"
 #include "stance/analysis/stability.h"
 #include "stance/sim/stiff.h"
 

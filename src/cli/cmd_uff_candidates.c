@@ -12,7 +12,9 @@
 #include "stance/base/file.h"
 #include "cli/cmd.h"
 #include "cli/options.h"
-#include "stance/search/search.h"
+#include "stance/search/batch.h"
+#include "stance/search/uff_stage.h"
+#include "stance/sim/world.h"
 
 #define WHO "stance uff-candidates"
 

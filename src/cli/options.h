@@ -10,7 +10,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
-#include "stance/search/search.h"
+#include "stance/sim/world.h"
 #include "stance/sim/setup.h"
 
 /* ------------------------------------------------------------ numbers */

@@ -9,7 +9,8 @@
 
 #include "stance/base/file.h"
 #include "stance/evaluate/study.h"
-#include "stance/search/search.h"
+#include "stance/search/uff_stage.h"
+#include "stance/sim/world.h"
 
 #define NDIR STANCE_EVAL_NDIR
 #define MAX_UFF STANCE_STUDY_MAX_UFF

@@ -20,7 +20,7 @@
 
 #include "stance/evaluate/evaluate.h"
 #include "stance/evaluate/study.h"
-#include "stance/search/search.h"
+#include "stance/sim/world.h"
 #include "stance/sim/sim.h"
 
 #ifdef __cplusplus
