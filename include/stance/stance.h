@@ -60,6 +60,7 @@
 #include "stance/control/delay.h"
 
 /* sim */
+#include "stance/sim/objective.h"
 #include "stance/sim/perturb.h"
 #include "stance/sim/posture.h"
 #include "stance/sim/setup.h"

@@ -121,19 +121,16 @@ typedef struct {
 
 static void options_default(options *o)
 {
-    memset(o, 0, sizeof *o);
+    /* the paper's settings (λ 18, σ0 0.005, 1500 generations, 40 + 40 ms) */
+    static const options def = {
+        .tmpl = "params/controller/zero-delay-p2d2.txt",
+        .lambda = 18, .sigma = 0.005, .max_iter = 1500, .stop_window = 100, .stop_rel = 0.001,
+        .tau_fb = STANCE_OPT_TAU_FB, .tau_trans = STANCE_OPT_TAU_TRANS, .stab_duration = 8,
+        .seed = 1
+    };
+    *o = def;
     stance_cli_world_default(&o->world, 1);
-    o->tmpl = "params/controller/zero-delay-p2d2.txt";
     stance_sim_settings_default(&o->run);
-    o->lambda = 18;
-    o->sigma = 0.005;
-    o->max_iter = 1500;
-    o->stop_window = 100;
-    o->stop_rel = 0.001;
-    o->tau_fb = STANCE_OPT_TAU_FB;
-    o->tau_trans = STANCE_OPT_TAU_TRANS;
-    o->stab_duration = 8;
-    o->seed = 1;
 }
 
 /* the option that takes a path, or NULL */

@@ -244,6 +244,30 @@ static int solve_velocity(const stance_curve *fvc, double afl, double beta, doub
     return ok ? 0 : -1;
 }
 
+/* the fibre's forces (N) and length (m) into o */
+static void put_fiber(stance_muscle_out *o, double fa, double fp, double fd, double fm,
+                      double cosa, double lm)
+{
+    o->active_force = fa;
+    o->passive_force = fp;
+    o->damping_force = fd;
+    o->fiber_force = fm;
+    o->fiber_force_along_tendon = fm * cosa;
+    o->fiber_length = lm;
+}
+
+/* pennation (rad), its cosine, the activation and the curve values into o */
+static void put_shape(stance_muscle_out *o, double pennation, double cosa, double a,
+                      double fl, double fv, double fpe)
+{
+    o->pennation = pennation;
+    o->cos_pennation = cosa;
+    o->activation = a;
+    o->fl = fl;
+    o->fv = fv;
+    o->fpe = fpe;
+}
+
 static int eval_rigid(const stance_muscle_params *p, double lmt, double vmt, double a,
                       stance_muscle_out *o)
 {
@@ -275,24 +299,14 @@ static int eval_rigid(const stance_muscle_params *p, double lmt, double vmt, dou
         fm = 0.0;
     }
     o->tendon_force = fm * cosa;
-    o->active_force = fa;
-    o->passive_force = fp;
-    o->damping_force = fd;
-    o->fiber_force = fm;
-    o->fiber_force_along_tendon = fm * cosa;
-    o->fiber_length = lm;
+    put_fiber(o, fa, fp, fd, fm, cosa, lm);
     o->fiber_velocity = v;
     o->norm_fiber_length = ln;
     o->norm_fiber_velocity = vn;
     o->tendon_length = lmt - w;
     o->norm_tendon_length = (lmt - w) / p->lts;
     o->tendon_velocity = (flags & STANCE_MUSCLE_SLACK) ? vmt : 0.0;
-    o->pennation = atan2(p->h, w);
-    o->cos_pennation = cosa;
-    o->activation = a;
-    o->fl = fl;
-    o->fv = fv;
-    o->fpe = fpe;
+    put_shape(o, atan2(p->h, w), cosa, a, fl, fv, fpe);
     o->ft = o->tendon_force / p->fmax;
     o->residual = 0.0;
     o->iterations = 0;
@@ -346,24 +360,14 @@ int stance_muscle_eval(const stance_muscle_params *p, double lmt, double vmt, do
     fm = fa + fp + fd;
 
     o->tendon_force = p->fmax * ft;
-    o->active_force = fa;
-    o->passive_force = fp;
-    o->damping_force = fd;
-    o->fiber_force = fm;
-    o->fiber_force_along_tendon = fm * cosa;
-    o->fiber_length = lm;
+    put_fiber(o, fa, fp, fd, fm, cosa, lm);
     o->fiber_velocity = v * p->vmax_mps;
     o->norm_fiber_length = ln;
     o->norm_fiber_velocity = v;
     o->tendon_length = lt;
     o->norm_tendon_length = ltn;
     o->tendon_velocity = vmt - o->fiber_velocity / cosa;
-    o->pennation = atan2(p->h, w);
-    o->cos_pennation = cosa;
-    o->activation = a;
-    o->fl = fl;
-    o->fv = fv;
-    o->fpe = fpe;
+    put_shape(o, atan2(p->h, w), cosa, a, fl, fv, fpe);
     o->ft = ft;
     o->residual = fm * cosa - o->tendon_force;
     o->iterations = iters;

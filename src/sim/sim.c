@@ -335,13 +335,10 @@ double stance_run_com_height(const stance_run *r)
     return com[1] - r->s->floor_y;
 }
 
-/* Σ_j |θ_j - θ_j(0)| over the joint coordinates (the integrand of Eq 12) */
+/* the integrand of Eq 12 at state y */
 static double jpos_integrand(const stance_sim *s, const double *y)
 {
-    double sum = 0.0;
-    int j;
-    for (j = 0; j < s->njoint; j++) sum += fabs(y[s->joint_dof[j]] - s->q0[s->joint_dof[j]]);
-    return sum;
+    return stance_objective_jpos_integrand(s->njoint, s->joint_dof, y, s->q0);
 }
 
 /* the controller's inputs (L, dL/dt) at the run's current state, into the delay line */
@@ -460,13 +457,13 @@ static int after_step(void *ctx, double t, const double *y)
     if (stance_run_accept(r, t, y)) return -1;
     /* J_pos by the trapezoidal rule over the accepted steps */
     g = jpos_integrand(s, y);
-    r->jpos += 0.5 * (g + r->jpos_prev_integrand) * (t - r->t_prev);
+    r->jpos += stance_objective_trapezoid(r->t_prev, r->jpos_prev_integrand, t, g);
     r->jpos_prev_integrand = g;
     r->t_prev = t;
     h = stance_run_com_height(r);
     if (h < r->com_min) r->com_min = h;
     if (r->record && (rc = record_outputs(r, t)) != 0) return rc;
-    if (h < STANCE_FALL_HEIGHT) {
+    if (stance_objective_fell(h)) {
         r->fell = 1;
         r->t_fall = t;
         return 1;
@@ -529,12 +526,10 @@ int stance_run_simulate(stance_run *r, stance_result *res)
         r->t_fall = r->t > 0 ? r->t : it->t_fail;
     }
     res->t_end = r->t;
-    res->t_fall = r->fell ? r->t_fall : s->duration;
-    if (res->t_fall <= 0) res->t_fall = 1e-9;
     res->stood = !r->fell;
-    res->j_fail = (s->duration - res->t_fall) / res->t_fall;
     res->j_pos = r->jpos;
-    res->j = STANCE_W_FAIL * res->j_fail + STANCE_W_POS * res->j_pos;
+    res->j = stance_objective_j(s->duration, r->fell ? r->t_fall : s->duration, r->jpos,
+                                &res->t_fall, &res->j_fail);
     res->com_min = r->com_min;
     res->steps = it->naccept;
     res->rejected = it->nreject;

@@ -27,32 +27,27 @@ stance_stiff *stance_stiff_create(const stance_sim *s)
     stance_stiff *w = calloc(1, sizeof *w);
     if (!w) return NULL;
     w->nq = (int)nq;
-    w->M = calloc(nq * nq, sizeof *w->M);
-    w->K = calloc(nq * nq, sizeof *w->K);
-    w->D = calloc(nq * nq, sizeof *w->D);
-    w->W = calloc(nq * nq, sizeof *w->W);
+    /* one block: M, K, D, W (nq x nq each), then Jg, Jo, tmp (6 x nq each) */
+    w->M = calloc(4 * nq * nq + 18 * nq, sizeof *w->M);
     w->piv = calloc(nq, sizeof *w->piv);
-    w->Jg = calloc(6 * nq, sizeof *w->Jg);
-    w->Jo = calloc(6 * nq, sizeof *w->Jo);
-    w->tmp = calloc(6 * nq, sizeof *w->tmp);
-    if (!w->M || !w->K || !w->D || !w->W || !w->piv || !w->Jg || !w->Jo || !w->tmp) {
+    if (!w->M || !w->piv) {
         stance_stiff_free(w);
         return NULL;
     }
+    w->K = w->M + nq * nq;
+    w->D = w->K + nq * nq;
+    w->W = w->D + nq * nq;
+    w->Jg = w->W + nq * nq;
+    w->Jo = w->Jg + 6 * nq;
+    w->tmp = w->Jo + 6 * nq;
     return w;
 }
 
 void stance_stiff_free(stance_stiff *w)
 {
     if (!w) return;
-    free(w->M);
-    free(w->K);
-    free(w->D);
-    free(w->W);
+    free(w->M);                 /* the block of every matrix */
     free(w->piv);
-    free(w->Jg);
-    free(w->Jo);
-    free(w->tmp);
     free(w);
 }
 

@@ -25,15 +25,13 @@
 #include "stance/integrate/integrator.h"
 #include "stance/muscle/muscle.h"
 #include "stance/muscle/path.h"
+#include "stance/sim/objective.h"
 #include "stance/sim/perturb.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
-#define STANCE_FALL_HEIGHT 0.9      /* m: h_CoM below this is a fall (Eq 11)         */
-#define STANCE_W_FAIL      10000.0  /* w_fail of Eq 9                                */
-#define STANCE_W_POS       1.0      /* w_pos of Eq 9                                 */
 
 typedef struct stance_sim {
     const stance_model *m;
