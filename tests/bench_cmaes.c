@@ -7,8 +7,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "bench.h"
 #include "stance/math/linalg.h"
 #include "stance/search/cmaes.h"
 
@@ -16,19 +16,6 @@
 #define LAM 18
 #define RUNS 7
 #define GENS 1000
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
-static int cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
-}
 
 int main(void)
 {
@@ -50,28 +37,28 @@ int main(void)
         es = stance_cmaes_create(N, x0, &o, err, sizeof err);
         if (!es) { fprintf(stderr, "%s\n", err); return 1; }
         for (g = 0; g < GENS; g++) {
-            t = now();
+            t = bench_now();
             stance_cmaes_ask(es, X);
-            tsum += now() - t;
+            tsum += bench_now() - t;
             for (k = 0; k < LAM; k++) {
                 double f = 0;
                 for (i = 0; i < N; i++) f += pow(10.0, 6.0 * i / (N - 1)) * X[k * N + i] * X[k * N + i];
                 F[k] = f;
             }
-            t = now();
+            t = bench_now();
             stance_cmaes_tell(es, F);
-            tsum += now() - t;
+            tsum += bench_now() - t;
         }
         gen_us[r] = 1e6 * tsum / GENS;
         sink += stance_cmaes_best_f(es);
 
         /* the eigendecomposition of the adapted C alone */
-        t = now();
+        t = bench_now();
         for (g = 0; g < GENS; g++) {
             stance_eigen_sym(N, es->C, V, ev, work);
             sink += ev[0];
         }
-        eig_us[r] = 1e6 * (now() - t) / GENS;
+        eig_us[r] = 1e6 * (bench_now() - t) / GENS;
 
         /* checkpoint round trip */
         if (!blob) {
@@ -79,7 +66,7 @@ int main(void)
             blob = malloc(len);
             if (!blob) return 1;
         }
-        t = now();
+        t = bench_now();
         for (g = 0; g < 100; g++) {
             stance_cmaes_save(es, blob, len);
             if (stance_cmaes_restore(es, blob, len, err, sizeof err) != 0) {
@@ -87,12 +74,12 @@ int main(void)
                 return 1;
             }
         }
-        ckp_us[r] = 1e6 * (now() - t) / 100;
+        ckp_us[r] = 1e6 * (bench_now() - t) / 100;
         stance_cmaes_free(es);
     }
-    qsort(gen_us, RUNS, sizeof gen_us[0], cmp);
-    qsort(eig_us, RUNS, sizeof eig_us[0], cmp);
-    qsort(ckp_us, RUNS, sizeof ckp_us[0], cmp);
+    qsort(gen_us, RUNS, sizeof gen_us[0], bench_cmp);
+    qsort(eig_us, RUNS, sizeof eig_us[0], bench_cmp);
+    qsort(ckp_us, RUNS, sizeof ckp_us[0], bench_cmp);
     printf("bench_cmaes: n = %d, lambda = %d, median of %d runs of %d generations\n",
            N, LAM, RUNS, GENS);
     printf("  ask + tell per generation   %8.2f us (min %.2f, max %.2f)\n", gen_us[RUNS / 2],

@@ -5,25 +5,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "bench.h"
 #include "stance/contact/contact.h"
 
 #define RUNS  7
 #define CALLS 20000
-
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return t.tv_sec + 1e-9 * t.tv_nsec;
-}
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 /* median over RUNS of the microseconds per call; kind 0 culled, 1 brute, 2 derivatives */
 static double time_call(const stance_mesh *m, const stance_contact_params *par,
@@ -32,7 +19,7 @@ static double time_call(const stance_mesh *m, const stance_contact_params *par,
     double t[RUNS], W[6], Dv[36], Dp[36];
     int r, k;
     for (r = 0; r < RUNS; r++) {
-        double t0 = now();
+        double t0 = bench_now();
         for (k = 0; k < CALLS; k++) {
             stance_body_state bb = *b;
             bb.p[0] += 1e-9 * (k & 7);          /* keep the compiler from hoisting the call */
@@ -41,9 +28,9 @@ static double time_call(const stance_mesh *m, const stance_contact_params *par,
             else stance_contact_wrench_deriv(m, par, &bb, pl, W, Dv, Dp, NULL);
             *sink += W[4];
         }
-        t[r] = (now() - t0) / CALLS * 1e6;
+        t[r] = (bench_now() - t0) / CALLS * 1e6;
     }
-    qsort(t, RUNS, sizeof t[0], cmp_double);
+    qsort(t, RUNS, sizeof t[0], bench_cmp);
     return t[RUNS / 2];
 }
 

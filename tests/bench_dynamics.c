@@ -3,24 +3,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "bench.h"
 #include "stance/dynamics/dynamics.h"
 
 #define MODEL70 "params/model/gait2392_70"
-
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static int cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 enum { KIN, ABA, RNEA, CRBA };
 
@@ -30,7 +17,7 @@ static double time_it(const stance_model *m, stance_data *d, int what, double *s
     double runs[7], qdd[STANCE_MAX_COORD] = { 0 }, tau[STANCE_MAX_COORD], M[STANCE_MAX_COORD * STANCE_MAX_COORD];
     int r, i, n = 20000;
     for (r = 0; r < 7; r++) {
-        double t0 = now();
+        double t0 = bench_now();
         for (i = 0; i < n; i++) {
             d->q[i % m->nq] += 1e-9;          /* defeat caching by the compiler */
             switch (what) {
@@ -40,9 +27,9 @@ static double time_it(const stance_model *m, stance_data *d, int what, double *s
             default: stance_crba(m, d, M); *sink += M[5]; break;
             }
         }
-        runs[r] = (now() - t0) / n * 1e6;
+        runs[r] = (bench_now() - t0) / n * 1e6;
     }
-    qsort(runs, 7, sizeof runs[0], cmp);
+    qsort(runs, 7, sizeof runs[0], bench_cmp);
     return runs[3];
 }
 

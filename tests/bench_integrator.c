@@ -5,29 +5,16 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "bench.h"
 #include "stance/control/delay.h"
 #include "stance/integrate/integrator.h"
 
 #define N 200
 
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static int cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
 static double median7(double *r)
 {
-    qsort(r, 7, sizeof *r, cmp);
+    qsort(r, 7, sizeof *r, bench_cmp);
     return r[3];
 }
 
@@ -50,13 +37,13 @@ static double time_f(void)
     int k, i, reps = 200000;
     for (i = 0; i < N; i++) y[i] = 1e-3 * i;
     for (k = 0; k < 7; k++) {
-        double t0 = now();
+        double t0 = bench_now();
         for (i = 0; i < reps; i++) {
             y[i % N] += 1e-12;
             f_lin(NULL, 0.0, y, dy);
             sink += dy[3];
         }
-        r[k] = (now() - t0) / reps * 1e9;
+        r[k] = (bench_now() - t0) / reps * 1e9;
     }
     if (sink == 12345.0) printf(" ");
     return median7(r);
@@ -80,9 +67,9 @@ static double time_method(int method, int adaptive, double *fev_per_step, long *
         it->f = f_lin;
         for (i = 0; i < N; i++) y[i] = i < N / 2 ? 1.0 : 0.0;
         t = 0.0;
-        t0 = now();
+        t0 = bench_now();
         stance_integrate(it, &t, y, T);
-        r[k] = (now() - t0) / (double)it->naccept * 1e6;
+        r[k] = (bench_now() - t0) / (double)it->naccept * 1e6;
     }
     *fev_per_step = (double)it->nfev / (double)it->naccept;
     *steps = it->naccept;
@@ -102,19 +89,19 @@ static void bench_delay(void)
         double t0;
         stance_delay_clear(d);
         t = 0.0;
-        t0 = now();
+        t0 = bench_now();
         for (i = 0; i < reps; i++) {
             t += 2e-4;
             v[i % m] += 1e-9;
             stance_delay_push(d, t, v);
         }
-        rp[k] = (now() - t0) / reps * 1e9;
-        t0 = now();
+        rp[k] = (bench_now() - t0) / reps * 1e9;
+        t0 = bench_now();
         for (i = 0; i < reps; i++) {
             stance_delay_read(d, t - 0.04 + 1e-7 * (i % 1000), v);
             sink += v[7];
         }
-        rr[k] = (now() - t0) / reps * 1e9;
+        rr[k] = (bench_now() - t0) / reps * 1e9;
     }
     printf("delay line m = %d, capacity %d: push %.0f ns, read %.0f ns%s\n", m, cap,
            median7(rp), median7(rr), sink == 1.5 ? " " : "");

@@ -5,26 +5,13 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <math.h>
 
+#include "bench.h"
 #include "stance/muscle/muscle.h"
 
 #define MODEL70 "params/model/gait2392_70"
 #define NMUS 70
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
-static int cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
-}
 
 int main(void)
 {
@@ -67,15 +54,15 @@ int main(void)
         stance_muscle_equilibrium(&p[i], lmt[i], act[i], &lm[i], NULL);
     }
     for (r = 0; r < 9; r++) {
-        double t0 = now();
+        double t0 = bench_now();
         for (k = 0; k < reps; k++)
             for (i = 0; i < n; i++) {
                 stance_muscle_eval(&p[i], lmt[i], vmt[i], act[i], lm[i], &o);
                 sink += o.tendon_force;
             }
-        runs[r] = (now() - t0) / reps * 1e6;
+        runs[r] = (bench_now() - t0) / reps * 1e6;
     }
-    qsort(runs, 9, sizeof runs[0], cmp);
+    qsort(runs, 9, sizeof runs[0], bench_cmp);
     printf("bench_muscle: %d muscles (%d rigid-tendon) from %s\n", n, nrigid, src);
     printf("bench_muscle: %.3f us per evaluation of all %d muscles (median of 9 runs, "
            "min %.3f, max %.3f; %.1f ns per muscle)\n", runs[4], n, runs[0], runs[8],

@@ -4,25 +4,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "bench.h"
 #include "stance/muscle/muscle.h"
 #include "stance/muscle/path.h"
 
 #define MODEL70 "params/model/gait2392_70"
-
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static int cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 enum { PATHS, MUSCLES, APPLY, ALL, NSTAGE };
 
@@ -62,7 +49,7 @@ int main(void)
         double runs[7];
         int r, n = 5000, it;
         for (r = 0; r < 7; r++) {
-            double t0 = now();
+            double t0 = bench_now();
             for (it = 0; it < n; it++) {
                 double gen[STANCE_MAX_COORD];
                 if (s == PATHS || s == ALL) stance_paths_eval(m, d, g, lmt, vmt);
@@ -80,9 +67,9 @@ int main(void)
                 }
                 sink += lmt[it % m->nmtu] + F[it % m->nmtu];
             }
-            runs[r] = (now() - t0) / n * 1e6;
+            runs[r] = (bench_now() - t0) / n * 1e6;
         }
-        qsort(runs, 7, sizeof runs[0], cmp);
+        qsort(runs, 7, sizeof runs[0], bench_cmp);
         us[s] = runs[3];
         printf("  %-22s %8.2f us per 70 muscles  %9.0f evaluations/s\n", names[s], us[s], 1e6 / us[s]);
     }

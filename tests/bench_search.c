@@ -12,8 +12,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
 #include <time.h>
 
+#include "bench.h"
 #include "stance/search/cmaes.h"
 #include "stance/search/batch.h"
 #include "stance/search/optimize.h"
@@ -23,24 +25,11 @@
 #define LAM 18
 #define REPS 5
 
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 static double cpu_now(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
 }
 
 int main(void)
@@ -123,14 +112,14 @@ int main(void)
         stance_batch *p = stance_batch_create(sim, nt, err, sizeof err);
         if (!p) { fprintf(stderr, "bench_search: %s\n", err); return 1; }
         for (r = 0; r < REPS; r++) {
-            double t0 = now(), c0 = cpu_now();
+            double t0 = bench_now(), c0 = cpu_now();
             stance_batch_run(p, jobs, LAM, NULL, NULL, NULL);
-            t_gen[nt - 1][r] = now() - t0;
+            t_gen[nt - 1][r] = bench_now() - t0;
             cpu[nt - 1] += cpu_now() - c0;
             wall_sum[nt - 1] += t_gen[nt - 1][r];
         }
         stance_batch_free(p);
-        qsort(t_gen[nt - 1], REPS, sizeof(double), cmp);
+        qsort(t_gen[nt - 1], REPS, sizeof(double), bench_cmp);
     }
     for (k = 0; k < LAM; k++) {
         simulated += jobs[k].res.t_end;
@@ -156,9 +145,9 @@ int main(void)
         es = stance_cmaes_create(STANCE_OPT_DIM, cfg.x0, &o, err, sizeof err);
         if (!es) { fprintf(stderr, "bench_search: %s\n", err); return 1; }
         for (g = 0; g < 500; g++) {
-            double t0 = now();
+            double t0 = bench_now();
             stance_cmaes_ask(es, X);
-            t += now() - t0;
+            t += bench_now() - t0;
             for (k = 0; k < LAM; k++) {
                 int i;
                 F[k] = 0;
@@ -167,14 +156,14 @@ int main(void)
                     F[k] += pow(10.0, 3.0 * i / (STANCE_OPT_DIM - 1)) * d * d;
                 }
             }
-            t0 = now();
+            t0 = bench_now();
             stance_cmaes_tell(es, F);
-            t += now() - t0;
+            t += bench_now() - t0;
         }
         stance_cmaes_free(es);
         t_es[r] = t / 500;
     }
-    qsort(t_es, REPS, sizeof(double), cmp);
+    qsort(t_es, REPS, sizeof(double), bench_cmp);
     printf("bench_search:   CMA-ES ask + tell %.1f us per generation (%.2g of a 1-thread generation)\n",
            1e6 * t_es[REPS / 2], t_es[REPS / 2] / wall1);
     free(sim);

@@ -11,8 +11,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <time.h>
 
+#include "bench.h"
 #include "stance/contact/contact.h"
 #include "stance/control/controller.h"
 #include "stance/muscle/muscle.h"
@@ -24,19 +24,6 @@
 
 #define RUNS 7
 #define MIN_RUN_S 0.02     /* each timed run lasts at least this long */
-
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 enum { ST_KIN, ST_PATHS, ST_CTL, ST_MUSCLES, ST_APPLY, ST_CONTACT, ST_ABA, ST_DERIV, NST };
 static const char *const stage_name[NST] = {
@@ -106,17 +93,17 @@ static double time_stage(stance_run *r, int st, double *sink)
     int run;
     /* calibrate: double the repetitions until one run lasts MIN_RUN_S */
     for (;;) {
-        t0 = now();
+        t0 = bench_now();
         for (k = 0; k < reps; k++) stage(r, st, sink);
-        if (now() - t0 >= MIN_RUN_S || reps > (1L << 26)) break;
+        if (bench_now() - t0 >= MIN_RUN_S || reps > (1L << 26)) break;
         reps *= 2;
     }
     for (run = 0; run < RUNS; run++) {
-        t0 = now();
+        t0 = bench_now();
         for (k = 0; k < reps; k++) stage(r, st, sink);
-        t[run] = (now() - t0) / (double)reps * 1e6;
+        t[run] = (bench_now() - t0) / (double)reps * 1e6;
     }
-    qsort(t, RUNS, sizeof t[0], cmp_double);
+    qsort(t, RUNS, sizeof t[0], bench_cmp);
     return t[RUNS / 2];
 }
 

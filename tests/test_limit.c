@@ -1,4 +1,4 @@
-/* Coordinate limit forces (src/model/limit.c, limits.txt in src/model/model_io.c), against
+/* Coordinate limit forces (src/model/limit.c, limits.txt in src/model/model_read.c), against
  * independent computations: the torque against the central difference of the closed-form
  * potential, the linear law beyond the transition, smoothness at the boundaries, energy
  * conserved by an undamped limit (and lost at the rate c w qd^2 by a damped one) in an

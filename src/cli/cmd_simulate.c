@@ -534,7 +534,7 @@ static void sim_parts_free(sim_parts *p)
     stance_world_free(p->w);
 }
 
-/* the world (include/stance/search/search.h: model with --limits, muscles, contact,
+/* the world (include/stance/sim/world.h: model with --limits, muscles, contact,
  * posture), the controller and the sim of the options. 0, or -1 after saying why */
 static int build_sim(const options *o, sim_parts *p)
 {

@@ -47,7 +47,7 @@ int stance_cli_help_requested(int argc, char **argv);
 
 /* ------------------------------------------------------------ the world */
 
-/* the four paths of a world (include/stance/search/search.h stance_world) from the
+/* the four paths of a world (include/stance/sim/world.h stance_world) from the
  * command line, and --setup FILE (a study's setup.txt, include/stance/sim/setup.h)
  * for those of them not given */
 typedef struct {
@@ -85,7 +85,7 @@ stance_controller *stance_cli_controller_load(const char *path, const stance_wor
 
 /* SIGINT / SIGTERM caught while a long batch runs: the handler stores the signal's
  * number in the flag (the one piece of mutable file-scope state of src/cli), which
- * the workers poll (include/stance/search/search.h); a second signal acts as usual
+ * the workers poll (include/stance/search/batch.h); a second signal acts as usual
  * (SA_RESETHAND). */
 typedef struct {
     struct sigaction old_int, old_term;

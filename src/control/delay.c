@@ -1,5 +1,5 @@
 /* stance — delay lines: ring buffers of sampled signals, read back by cubic Lagrange
- * interpolation. See stance/delay.h. */
+ * interpolation. See stance/control/delay.h. */
 #include <float.h>
 #include <math.h>
 #include <stdlib.h>

@@ -1,6 +1,6 @@
 /* stance — ODE integration: semi-implicit Euler, RK4, Runge–Kutta–Merson, Dormand–Prince
  * 5(4), the Rosenbrock W-method ROS2, with error-controlled step size for the last
- * three. See stance/integrator.h. */
+ * three. See stance/integrate/integrator.h. */
 #include <float.h>
 #include <math.h>
 #include <stdlib.h>

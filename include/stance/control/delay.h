@@ -6,7 +6,7 @@
  *
  * Samples. stance_delay_push(d, t, v) stores one sample (times strictly increasing);
  * the caller pushes after every ACCEPTED integrator step (the post_step hook of
- * stance/integrator.h) and once at the start time t0 before integrating. Rejected
+ * stance/integrate/integrator.h) and once at the start time t0 before integrating. Rejected
  * steps never push, so nothing is rolled back.
  *
  * Reads. stance_delay_read(d, tq, out) gives every signal at time tq:

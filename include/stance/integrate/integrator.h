@@ -67,7 +67,7 @@
  * at once, STANCE_INT_FAIL_F). A non-finite value in a derivative is treated like a
  * return value of 1.
  *
- * Contract with delay lines (stance/delay.h): stance_integrate calls post_step after
+ * Contract with delay lines (stance/control/delay.h): stance_integrate calls post_step after
  * every ACCEPTED step — that is where the caller pushes samples into its delay buffers.
  * Rejected steps and stage evaluations never reach the hook, so nothing needs rolling
  * back. A stage at time t_s <= t + h reads a delayed signal at t_s - tau, which is at or

@@ -1,5 +1,5 @@
 /* stance — the stiff terms of the simulation, for the linearly implicit Rosenbrock
- * method ROS2 (stance/integrator.h, STANCE_INT_ROS2).
+ * method ROS2 (stance/integrate/integrator.h, STANCE_INT_ROS2).
  *
  * Why: what holds the explicit methods at ~1 ms steps is not accuracy but a few stiff
  * terms — above all the friction law's steep viscous branch (about 2400/s for half the
