@@ -13,13 +13,8 @@
 # with file:line); scripts/merge_study.sh lays out a study, mirrors and copies setup.txt.
 # Prints "cli_evaluate: N passed, N failed".
 cd "$(dirname "$0")/.." || exit 2
-S=${STANCE:-./bin/stance}
-case $S in /*) SA=$S ;; *) SA=$(pwd)/$S ;; esac
-pass=0; fail=0
-T=$(mktemp -d /tmp/stance_cli_eval.XXXXXX) || exit 2
-trap 'rm -rf "$T"' EXIT INT TERM
-ok()  { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAILED: $*" >&2; }
+. tests/common.sh
+cli_begin cli_evaluate cli_eval
 # count PATTERN FILE: occurrences of PATTERN (fixed string) in FILE
 count() { grep -o -F "$1" "$2" | wc -l | tr -d ' '; }
 # svg_ok FILE: well-formed XML with an <svg> root
@@ -215,5 +210,4 @@ sh scripts/study_jobs.sh --out "$T/root" --start-from u1 --directions 270 "$T/u2
 sh scripts/study_jobs.sh --out "$T/root" --start-from u1 "$T/u2.txt" -- --controller-template x.txt >/dev/null 2>"$T/o"; rc=$?
 [ $rc -eq 2 ] && grep -q "give one" "$T/o" && ok || bad "study_jobs: --start-from with a template: exit 2 ($rc, $(cat "$T/o"))"
 
-echo "cli_evaluate: $pass passed, $fail failed"
-[ $fail -eq 0 ]
+cli_end

@@ -20,20 +20,17 @@
 #    integrator status, the exit status is 0.
 # Prints "cli_failures: N passed, N failed".
 cd "$(dirname "$0")/.." || exit 2
-S=${STANCE:-./bin/stance}
+. tests/common.sh
 M=params/model/gait2392_70
 P=params/posture/quiet_stance.txt
 U=params/uff/zero.txt
-pass=0; fail=0
-T=$(mktemp -d /tmp/stance_cli_failures.XXXXXX) || exit 2
+cli_begin cli_failures cli_failures
 MNT=$T/mnt
 cleanup() {
     if [ -n "$mounted" ]; then umount "$MNT" 2>/dev/null; fi
     rm -rf "$T"
 }
 trap cleanup EXIT INT TERM
-ok()  { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAILED: $*" >&2; }
 # expect RC WORD LABEL: the last command's status was RC and $T/e mentions WORD
 expect() {
     if [ "$rc" -eq "$1" ] && grep -q -- "$2" "$T/e"; then ok; else bad "$3: exit $rc, want $1 and '$2' in: $(head -c 400 "$T/e")"; fi
@@ -196,5 +193,4 @@ for f in "$T"/sing/*.sto; do storage_complete "$f" || bad "singular posture: $f 
 "$S" simulate --posture "$T/singular.txt" --duration 0.05 >"$T/o" 2>"$T/e"; rc=$?
 [ "$rc" -eq 0 ] && grep -q '^stood 0 ' "$T/o" && ok || bad "singular posture, summary line: exit $rc: $(cat "$T/o")"
 
-echo "cli_failures: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+cli_end

@@ -4,14 +4,10 @@
 # (a pendulum on a slider, a three-rotation joint) and on the committed
 # params/model/gait2392_70. Run from anywhere; prints "cli_fk: N passed, N failed".
 cd "$(dirname "$0")/.." || exit 2
-S=${STANCE:-./bin/stance}   # STANCE=path overrides the binary
-pass=0; fail=0
-T=$(mktemp -d /tmp/stance_cli_fk.XXXXXX) || exit 2
-trap 'rm -rf "$T"' EXIT INT TERM
+. tests/common.sh
+cli_begin cli_fk cli_fk
 G=-9.80665
 
-ok()  { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAILED: $*" >&2; }
 # check DESCRIPTION COMMAND...: the command succeeds
 check() { d=$1; shift; if "$@"; then ok; else bad "$d"; fi; }
 # run STDOUT STDERR COMMAND...: runs it, status in $rc
@@ -405,5 +401,4 @@ else
     check "fd gait2392 singular: the time is named" has "$T/err" "time 0.5"
 fi
 
-echo "cli_fk: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+cli_end

@@ -7,18 +7,15 @@
 # (make check builds build/rel and build/san first; this script only links.)
 # Prints "cli_fuzz_replay: N passed, N failed".
 cd "$(dirname "$0")/.." || exit 2
+. tests/common.sh
 CC=${CC:-gcc}
 B=build/fuzz-replay
 WARN="-std=c99 -Wall -Wextra -pedantic -Werror -D_POSIX_C_SOURCE=200809L -Iinclude -Isrc"
 SAN="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-pass=0; fail=0
-ok()  { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAILED: $*" >&2; }
 mkdir -p "$B" || exit 2
-T=$(mktemp -d /tmp/stance_fuzz_replay.XXXXXX) || exit 2
-trap 'rm -rf "$T"' EXIT INT TERM
+cli_begin cli_fuzz_replay fuzz_replay
 for src in tests/fuzz/fuzz_*.c; do
     t=$(basename "$src" .c | sed 's/^fuzz_//')
     corpus=tests/fuzz/corpus/$t
@@ -56,5 +53,4 @@ done
 if [ -x "$B/fuzz_xml_rel" ]; then
     "./$B/fuzz_xml_rel" "$T/no_such_input" >/dev/null 2>&1 && bad "replay of a missing input exits 0" || ok
 fi
-echo "cli_fuzz_replay: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+cli_end

@@ -3,13 +3,10 @@
 # compiler is found, as C++ (the extern "C" guards); include/stance/stance.h includes
 # every one of them and gives the version macros. Prints "cli_headers: N passed, N failed".
 cd "$(dirname "$0")/.." || exit 2
-pass=0; fail=0
-ok()  { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAILED: $*" >&2; }
+. tests/common.sh
 CC=${CC:-cc}
 CXX=${CXX:-$(command -v g++ || command -v c++ || command -v clang++)}
-T=$(mktemp -d /tmp/stance_headers.XXXXXX) || exit 2
-trap 'rm -rf "$T"' EXIT INT TERM
+cli_begin cli_headers headers
 
 for h in include/stance/*/*.h include/stance/stance.h; do
     inc=${h#include/}
@@ -50,5 +47,4 @@ else
     bad "a program including stance/stance.h: $(head -3 "$T/err")"
 fi
 
-echo "cli_headers: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+cli_end

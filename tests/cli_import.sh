@@ -4,14 +4,10 @@
 # ../shared/ref/opensim-models is present. Run from anywhere; prints
 # "cli_import: N passed, N failed" and exits non-zero on failure.
 cd "$(dirname "$0")/.." || exit 2
-S=${STANCE:-./bin/stance}   # STANCE=path overrides the binary
+. tests/common.sh
 REF=../shared/ref/opensim-models/gait2392_millard2012muscle.osim
-pass=0; fail=0
-T=$(mktemp -d /tmp/stance_cli_import.XXXXXX) || exit 2
-trap 'rm -rf "$T"' EXIT INT TERM
+cli_begin cli_import cli_import
 
-ok()  { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAILED: $*" >&2; }
 # expect STATUS DESCRIPTION ARGS...: `stance import ARGS` exits with STATUS
 expect() {
     want=$1; d=$2; shift 2
@@ -138,5 +134,4 @@ else
     echo "cli_import: NOTICE: $REF not found, reference import skipped"
 fi
 
-echo "cli_import: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+cli_end

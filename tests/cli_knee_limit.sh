@@ -19,14 +19,10 @@
 #    (stab_40/perturb_40_n6.39), checked in its four runs and its rate.
 # Prints "cli_knee_limit: N passed, N failed".
 cd "$(dirname "$0")/.." || exit 2
-S=${STANCE:-./bin/stance}
+. tests/common.sh
 K=params/study/knee_limit
 LIM="--limits params/limits/demers2017.txt --posture params/posture/knee_limit.txt"
-pass=0; fail=0
-T=$(mktemp -d /tmp/stance_cli_knee.XXXXXX) || exit 2
-trap 'rm -rf "$T"' EXIT INT TERM
-ok()  { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAILED: $*" >&2; }
+cli_begin cli_knee_limit cli_knee
 field() { awk -v k="$1" '{ for (i = 1; i < NF; i++) if ($i == k) { print $(i + 1); exit } }' "$2"; }
 # maxcol STO LABEL: the largest value of that column
 maxcol() {
@@ -151,5 +147,4 @@ awk -v r="$rf" -v j="$jf" -v n="$(field j "$T/f1")" -v s="$(field stood "$T/f1")
     'BEGIN { d = j - (n + 100 * r); if (d < 0) d = -d; exit !(r != "" && r > 0.5 && r < 1.5 && s == "1111" && q + 0 < 0.01 && d <= 1e-5 * j) }' && ok \
     || bad "40 ms stance: rate $rf (0.5 .. 1.5), J $jf = J $(field j "$T/f1") + 100 rate, stood 270/271/tol/unperturbed: $(field stood "$T/f1")$(field stood "$T/f2")$(field stood "$T/f3")$(field stood "$T/f4"), J_pos unperturbed $(field j_pos "$T/f4")"
 
-echo "cli_knee_limit: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+cli_end

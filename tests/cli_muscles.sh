@@ -7,13 +7,9 @@
 # l_MT = l_T + l_M cos(alpha); pennation reported in degrees.
 # Prints "cli_muscles: N passed, N failed".
 cd "$(dirname "$0")/.." || exit 2
-S=${STANCE:-./bin/stance}
+. tests/common.sh
 M=params/model/gait2392_70
-pass=0; fail=0
-T=$(mktemp -d /tmp/stance_cli_mus.XXXXXX) || exit 2
-trap 'rm -rf "$T"' EXIT INT TERM
-ok()  { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAILED: $*" >&2; }
+cli_begin cli_muscles cli_mus
 # the label line and data rows of a Storage file
 body() { awk 's { print; next } $0 == "endheader" { s = 1 }' "$1"; }
 
@@ -89,5 +85,4 @@ nz=$(body "$T/mtp.sto" | tail -n 1 | awk '{ for (i = 2; i <= NF; i++) if ($i != 
 [ "$nz" -ge 2 ] && ok || bad "toe flexors/extensors have mtp moment arms (nonzero: $nz)"
 "$S" muscles $M > /dev/full 2>"$T/e"; [ $? -eq 1 ] && ok || bad "write error detected"
 
-echo "cli_muscles: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+cli_end

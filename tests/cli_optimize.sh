@@ -9,12 +9,8 @@
 # Short runs (0.1–0.3 s) keep it fast; nothing depends on the model standing for long.
 # Prints "cli_optimize: N passed, N failed".
 cd "$(dirname "$0")/.." || exit 2
-S=${STANCE:-./bin/stance}
-pass=0; fail=0
-T=$(mktemp -d /tmp/stance_cli_opt.XXXXXX) || exit 2
-trap 'rm -rf "$T"' EXIT INT TERM
-ok()  { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAILED: $*" >&2; }
+. tests/common.sh
+cli_begin cli_optimize cli_opt
 U=params/uff/zero.txt
 # the quick problem used below
 Q="--uff $U --direction 300 --duration 0.3 --onset 0.1 --lambda 4 --seed 3"
@@ -283,5 +279,4 @@ h0=$(awk '$1 == "settings_hash" { print $2 }' "$T/a/record.txt")
 [ "$h1" != "$h0" ] && ok || bad "--setup changed the settings hash against the defaults ($h1)"
 "$S" optimize $Q --max-iter 1 --quiet --setup "$T/nosetup.txt" --out "$T/su3" >"$T/o" 2>&1; [ $? -eq 1 ] && grep -q "nosetup.txt: no such file" "$T/o" && ok || bad "--setup of a missing file: exit 1 ($(cat "$T/o"))"
 
-echo "cli_optimize: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+cli_end

@@ -4,13 +4,9 @@
 # controller, u_ff = 0; its README) and the delayed study in params/study (its README,
 # "Checked by make check"). Prints "cli_reproduce: N passed, N failed".
 cd "$(dirname "$0")/.." || exit 2
-S=${STANCE:-./bin/stance}
+. tests/common.sh
 STUDY=params/study/zero-delay
-pass=0; fail=0
-T=$(mktemp -d /tmp/stance_cli_repro.XXXXXX) || exit 2
-trap 'rm -rf "$T"' EXIT INT TERM
-ok()  { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAILED: $*" >&2; }
+cli_begin cli_reproduce cli_repro
 echo "reproduction check on $STUDY: the zero-delay default controller, u_ff = 0 (not the paper's delayed study)"
 
 "$S" reproduce --study "$STUDY" --out "$T/eval" --jobs 2 --quiet >"$T/o" 2>"$T/e" && ok || bad "reproduce --study $STUDY: $(tail -3 "$T/e")"
@@ -301,5 +297,4 @@ if [ -f "$RB/best.txt" ]; then
     STANCE=$S sh scripts/robustness.sh --jobs 0 "$RB" >/dev/null 2>"$T/erb3"; [ $? -eq 2 ] && grep -q "expected a positive integer" "$T/erb3" && ok || bad "robustness.sh --jobs 0: usage error"
 fi
 
-echo "cli_reproduce: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+cli_end

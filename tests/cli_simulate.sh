@@ -15,14 +15,11 @@
 # Nothing here needs the model to stand: every check uses the rows the run produced.
 # Prints "cli_simulate: N passed, N failed".
 cd "$(dirname "$0")/.." || exit 2
-S=${STANCE:-./bin/stance}
+. tests/common.sh
 M=params/model/gait2392_70
 P=params/posture/quiet_stance.txt
-pass=0; fail=0
-T=$(mktemp -d /tmp/stance_cli_sim.XXXXXX) || exit 2
+cli_begin cli_simulate cli_sim
 trap 'chmod -R u+w "$T" 2>/dev/null; rm -rf "$T"' EXIT INT TERM
-ok()  { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAILED: $*" >&2; }
 # body FILE: the label line and data rows of a Storage file
 body() { awk 's { print; next } $0 == "endheader" { s = 1 }' "$1"; }
 # col FILE LABEL: that column's values, one per data row
@@ -270,5 +267,4 @@ if [ -f "$P40/uff_balanced_n6.39/60/best.txt" ]; then
     [ "$n1" -eq 1201 ] && [ "$n13" -eq 94 ] && ok || bad "rows every 1 ms and 13 ms over 1.2 s: $n1, $n13 (1201, 94 expected)"
 fi
 
-echo "cli_simulate: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+cli_end

@@ -5,19 +5,8 @@
 # (the growth rate from `stance stability`, the perturbed J from `stance simulate`).
 # Prints "cli_stability: N passed, N failed".
 cd "$(dirname "$0")/.." || exit 2
-S=${STANCE:-./bin/stance}
-pass=0; fail=0
-T=$(mktemp -d /tmp/stance_cli_stab.XXXXXX) || exit 2
-trap 'rm -rf "$T"' EXIT INT TERM
-ok()  { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAILED: $*" >&2; }
-expect() {
-    want=$1; pat=$2; shift 2
-    "$@" >"$T/out" 2>"$T/err"; rc=$?
-    if [ "$rc" -ne "$want" ]; then bad "$* exited $rc, expected $want: $(head -c 300 "$T/err")"; return; fi
-    if [ -n "$pat" ] && ! grep -q -- "$pat" "$T/err"; then bad "$*: no '$pat' in: $(head -c 300 "$T/err")"; return; fi
-    ok
-}
+. tests/common.sh
+cli_begin cli_stability cli_stab
 K=params/study/knee_limit
 W="--limits params/limits/demers2017.txt --posture params/posture/knee_limit.txt"
 C=$K/template_uniform_k3.txt
@@ -100,5 +89,4 @@ expect 2 "excludes" $S optimize $Q --stability-only --stability 1 --out "$T/x"
 expect 2 "needs W >= 0" $S optimize $Q --stability -1 --out "$T/x"
 expect 1 "not an equilibrium" $S optimize --uff $K/uff/uff_p3.00_d3.00.txt --direction 270 --controller-template $C $W --stability-only --out "$T/x"
 [ ! -e "$T/x/checkpoint.bin" ] && ok || bad "a refused optimisation wrote a checkpoint"
-echo "cli_stability: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+cli_end

@@ -5,20 +5,8 @@
 # 50 ms), where the same run with the paper's Eq 7 u_ff moves at once (> 1e-4 rad).
 # Prints "cli_uff_static: N passed, N failed".
 cd "$(dirname "$0")/.." || exit 2
-S=${STANCE:-./bin/stance}
-pass=0; fail=0
-T=$(mktemp -d /tmp/stance_cli_ufs.XXXXXX) || exit 2
-trap 'rm -rf "$T"' EXIT INT TERM
-ok()  { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAILED: $*" >&2; }
-# expect STATUS PATTERN CMD...: exit status and a pattern in stderr
-expect() {
-    want=$1; pat=$2; shift 2
-    "$@" >"$T/out" 2>"$T/err"; rc=$?
-    if [ "$rc" -ne "$want" ]; then bad "$* exited $rc, expected $want: $(head -c 300 "$T/err")"; return; fi
-    if [ -n "$pat" ] && ! grep -q -- "$pat" "$T/err"; then bad "$*: no '$pat' in: $(head -c 300 "$T/err")"; return; fi
-    ok
-}
+. tests/common.sh
+cli_begin cli_uff_static cli_ufs
 
 expect 0 "" $S uff-static --help
 grep -q "^usage: stance uff-static" "$T/out" && ok || bad "--help prints no usage"
@@ -97,5 +85,4 @@ if [ -f "$K/uff/uff_p3.00_d3.00_balanced.txt" ]; then
     cmp -s "$T/kb.txt" "$K/uff/uff_p3.00_d3.00_balanced.txt" && ok || bad "$K/uff/uff_p3.00_d3.00_balanced.txt is not reproduced"
 fi
 
-echo "cli_uff_static: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+cli_end
