@@ -309,10 +309,9 @@ static void test_open(void)
     CHECK(stance_textline_open(&r, missing, 8, STANCE_TL_OPTIONAL, err, sizeof err) == 1);
     STR_EQ(err, "untouched");
     stance_textline_close(&r);
-    /* STANCE_TL_OPTIONAL excuses only a missing file */
-    CHECK(stance_textline_open(&r, root, 8, STANCE_TL_OPTIONAL, err, sizeof err) == 0);
-    CHECK(stance_textline_next(&r) == -1);               /* a folder: a read error */
-    snprintf(expect, sizeof expect, "%s:1: read error: Is a directory", root);
+    /* STANCE_TL_OPTIONAL excuses only a missing file: a folder is refused at open */
+    CHECK(stance_textline_open(&r, root, 8, STANCE_TL_OPTIONAL, err, sizeof err) == -1);
+    snprintf(expect, sizeof expect, "%s: is a folder, expected a file", root);
     STR_EQ(err, expect);
     stance_textline_close(&r);
 }

@@ -243,6 +243,7 @@ static int check_options(options *o)
         usage(stderr);
         return STANCE_EXIT_USAGE;
     }
+    o->run.direction_deg = stance_cli_direction(WHO, o->run.direction_deg, o->quiet);
     if (o->lambda < 2 || o->lambda > 10000 || o->lambda != (int)o->lambda || o->max_iter < 0
         || o->max_iter > 1e9 || o->max_iter != (long)o->max_iter || o->jobs < 0 || o->jobs > 1024
         || o->jobs != (int)o->jobs || !(o->sigma > 0) || !(o->run.duration > 0) || o->stop_window < 0

@@ -449,6 +449,7 @@ static int check_options(options *o)
     const int fixed = o->method == STANCE_INT_RK4 || o->method == STANCE_INT_EULER_SI
                       || o->method == STANCE_METHOD_IMPLICIT || o->method == STANCE_INT_ROS2;
     const char *why = NULL;
+    o->run.direction_deg = stance_cli_direction(WHO, o->run.direction_deg, o->quiet);
     if (fixed && !o->step_given) o->run.h = o->method == STANCE_INT_ROS2 ? STANCE_ROS2_STEP : 1e-4;
     if (!(o->run.duration > 0)) why = "--duration must be > 0";
     else if (!(o->run.onset >= 0)) why = "--onset must be >= 0";
@@ -459,7 +460,8 @@ static int check_options(options *o)
     else if (!(o->run.hmax >= 0)) why = "--hmax must be >= 0";
     else if (fixed ? !(o->run.h > 0) : !(o->run.h >= 0)) why = fixed ? "--step must be > 0" : "--step must be >= 0";
     else if (!(o->run.output_dt > 0)) why = "--output-dt must be > 0";
-    else if (o->run.duration / o->run.output_dt > MAX_ROWS) why = "--output-dt too small for the duration (more than 1e7 rows)";
+    else if (o->out && o->run.duration / o->run.output_dt > MAX_ROWS)
+        why = "--output-dt too small for the duration (more than 1e7 rows to record)";
     if (!why) return 0;
     fprintf(stderr, WHO ": %s\n", why);
     return STANCE_EXIT_USAGE;

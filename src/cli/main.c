@@ -1,14 +1,19 @@
 /* stance — command-line entry point: dispatches to the commands of cmd.h. */
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cli/cmd.h"
+#include "stance/stance.h"
 
 typedef struct {
     const char *name;
     int (*run)(int argc, char **argv);
     const char *summary;
 } command;
+
+/* the commands whose output option is spelled -o; the others spell it --out */
+static const char *const short_out[] = { "import", "posture", "uff-static" };
 
 static const command commands[] = {
     { "import", stance_cmd_import, "convert an OpenSim .osim model into a stance model folder" },
@@ -35,24 +40,103 @@ static void usage(FILE *f)
                "commands:\n");
     for (i = 0; i < sizeof commands / sizeof commands[0]; i++)
         fprintf(f, "  %-15s %s\n", commands[i].name, commands[i].summary);
-    fprintf(f, "\n`stance COMMAND --help` describes a command.\n"
+    fprintf(f, "\n`stance COMMAND --help` or `stance help COMMAND` describes a command;\n"
+               "`stance --version` prints the version. Options take `--opt value` or\n"
+               "`--opt=value`; `-o` and `--out` name the output of every command that has one.\n"
                "exit status: 0 success, 1 bad input, 2 usage error\n");
+}
+
+static const command *find_command(const char *name)
+{
+    size_t i;
+    for (i = 0; i < sizeof commands / sizeof commands[0]; i++)
+        if (!strcmp(name, commands[i].name)) return &commands[i];
+    return NULL;
+}
+
+/* The command line as the command reads it, in nargv (argc + number of `=` splits
+ * entries): every `--opt=value` before a bare `--` becomes `--opt` `value`, and the
+ * output option takes the command's own spelling (-o or --out). Returns the count. */
+static int normalize(const char *cmd, int argc, char **argv, char **nargv, char *buf)
+{
+    int i, n = 0, is_short = 0, literal = 0;
+    size_t k;
+    for (k = 0; k < sizeof short_out / sizeof short_out[0]; k++)
+        if (!strcmp(cmd, short_out[k])) is_short = 1;
+    for (i = 0; i < argc; i++) {
+        char *a = argv[i], *eq;
+        if (i == 0 || literal) { nargv[n++] = a; continue; }
+        if (!strcmp(a, "--")) { literal = 1; nargv[n++] = a; continue; }
+        eq = strchr(a, '=');
+        if (a[0] == '-' && a[1] == '-' && a[2] && a[2] != '=' && eq) {
+            size_t len = (size_t)(eq - a);
+            memcpy(buf, a, len);
+            buf[len] = '\0';
+            nargv[n++] = buf;
+            buf += len + 1;
+            a = eq + 1;
+            nargv[n++] = a;
+            if (!strcmp(nargv[n - 2], "--out") || !strcmp(nargv[n - 2], "-o"))
+                nargv[n - 2] = is_short ? "-o" : "--out";
+            continue;
+        }
+        if (!strcmp(a, "--out") || !strcmp(a, "-o")) a = is_short ? "-o" : "--out";
+        nargv[n++] = a;
+    }
+    nargv[n] = NULL;
+    return n;
 }
 
 int main(int argc, char **argv)
 {
-    size_t i;
+    const command *c;
+    char **nargv, *buf;
+    size_t total = 0;
+    int i, n, rc;
     if (argc < 2) {
         usage(stderr);
         return 2;
     }
+    if (!strcmp(argv[1], "--version") || !strcmp(argv[1], "version")) {
+        printf("stance %s\n", STANCE_VERSION);
+        return 0;
+    }
     if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
+        if (!strcmp(argv[1], "help") && argc > 2) {
+            static char help_opt[] = "--help";
+            char *hargv[3];
+            c = find_command(argv[2]);
+            if (!c) {
+                fprintf(stderr, "stance help: unknown command '%s'\n", argv[2]);
+                usage(stderr);
+                return 2;
+            }
+            hargv[0] = argv[2];
+            hargv[1] = help_opt;
+            hargv[2] = NULL;
+            return c->run(2, hargv);
+        }
         usage(stdout);
         return 0;
     }
-    for (i = 0; i < sizeof commands / sizeof commands[0]; i++)
-        if (!strcmp(argv[1], commands[i].name)) return commands[i].run(argc - 1, argv + 1);
-    fprintf(stderr, "stance: unknown command '%s'\n", argv[1]);
-    usage(stderr);
-    return 2;
+    c = find_command(argv[1]);
+    if (!c) {
+        fprintf(stderr, "stance: unknown command '%s'\n", argv[1]);
+        usage(stderr);
+        return 2;
+    }
+    for (i = 1; i < argc; i++) total += strlen(argv[i]) + 1;
+    nargv = malloc((size_t)(2 * argc) * sizeof *nargv);
+    buf = malloc(total + 1);
+    if (!nargv || !buf) {
+        fprintf(stderr, "stance: out of memory\n");
+        free(nargv);
+        free(buf);
+        return 1;
+    }
+    n = normalize(argv[1], argc - 1, argv + 1, nargv, buf);
+    rc = c->run(n, nargv);
+    free(nargv);
+    free(buf);
+    return rc;
 }

@@ -189,3 +189,13 @@ int stance_cli_file_exists(const char *path)
     struct stat st;
     return stat(path, &st) == 0 && S_ISREG(st.st_mode);
 }
+
+double stance_cli_direction(const char *who, double deg, int quiet)
+{
+    double d = fmod(deg, 360.0);
+    if (d < 0) d += 360.0;
+    if (d >= 360.0) d = 0.0;            /* -1e-17 + 360 rounds to 360 */
+    if (d != deg && !quiet)
+        fprintf(stderr, "%s: note: direction %g deg taken as %g deg\n", who, deg, d);
+    return d;
+}

@@ -1,6 +1,7 @@
 /* stance — the tokenizing reader of the plain-text parameter files
  * (include/stance/io/textline.h). */
 #include "stance/base/error.h"
+#include "stance/base/file.h"
 #include "stance/io/textline.h"
 
 #include <errno.h>
@@ -22,6 +23,11 @@ int stance_textline_open(stance_textline_reader *r, const char *path, int maxtok
     r->flags = flags;
     r->err = err;
     r->errlen = errlen;
+    /* a folder opens for reading on POSIX systems and then reads as nothing */
+    if (stance_is_dir(path)) {
+        stance_err_set(err, errlen, "%s: is a folder, expected a file", path);
+        return -1;
+    }
     r->f = fopen(path, "r");
     if (!r->f) {
         if ((flags & STANCE_TL_OPTIONAL) && errno == ENOENT) return 1;

@@ -1,0 +1,84 @@
+#!/bin/sh
+# CLI tests of the conventions every command shares: `--version` and `stance version`
+# print the version of include/stance/stance.h; `stance help CMD` is `stance CMD --help`
+# (and an unknown CMD a usage error); `--opt=value` is `--opt value` (the same bytes
+# from simulate, optimize-free commands and a -o command); `-o` and `--out` are one
+# option for the commands that write a folder or a file; a bare `--` ends the splitting.
+# Prints "cli_conventions: N passed, N failed".
+cd "$(dirname "$0")/.." || exit 2
+. tests/common.sh
+cli_begin cli_conventions cli_conv
+
+# the version, as the header states it
+want=$(sed -n 's/^#define STANCE_VERSION *"\(.*\)"$/\1/p' include/stance/stance.h)
+[ -n "$want" ] && ok || bad "no STANCE_VERSION in include/stance/stance.h"
+[ "$("$S" --version)" = "stance $want" ] && ok || bad "--version: '$("$S" --version)', want 'stance $want'"
+[ "$("$S" version)" = "stance $want" ] && ok || bad "version: '$("$S" version)'"
+
+# help CMD = CMD --help, for every command the top-level usage lists
+cmds=$("$S" help | sed -n '/^commands:/,/^$/p' | awk 'NF > 1 { print $1 }')
+[ "$(echo "$cmds" | wc -w)" -ge 10 ] && ok || bad "help lists too few commands: $cmds"
+for c in $cmds; do
+    "$S" help "$c" > "$T/a" 2>&1; ra=$?
+    "$S" "$c" --help > "$T/b" 2>&1; rb=$?
+    if [ $ra -eq 0 ] && [ $rb -eq 0 ] && cmp -s "$T/a" "$T/b" && grep -q "^usage: stance $c" "$T/a"; then ok
+    else bad "help $c (exit $ra) differs from $c --help (exit $rb)"; fi
+done
+expect 2 "unknown command 'nosuch'" "$S" help nosuch
+
+# --opt=value: the same run as --opt value (timings taken out of the summary line)
+strip() { sed 's/wall_s [0-9.eE+-]*//; s/ rate [0-9.eE+-]*//' "$1"; }
+"$S" simulate --direction 90 --duration 0.3 --quiet > "$T/s1" 2>&1; r1=$?
+"$S" simulate --direction=90 --duration=0.3 --quiet > "$T/s2" 2>&1; r2=$?
+[ $r1 -eq 0 ] && [ $r2 -eq 0 ] && [ "$(strip "$T/s1")" = "$(strip "$T/s2")" ] && ok \
+    || bad "simulate --direction=90: exit $r2, '$(cat "$T/s2")' vs '$(cat "$T/s1")'"
+# a value with = inside is kept whole after the first =
+mkdir -p "$T/ctl/a" "$T/ctl/uff"
+cp params/controller/zero-delay-p2d2.txt "$T/ctl/a/c=1.txt"
+cp params/controller/groups.txt "$T/ctl/a/groups.txt"
+cp params/uff/zero.txt "$T/ctl/uff/zero.txt"
+"$S" simulate --controller="$T/ctl/a/c=1.txt" --duration=0.1 --quiet > "$T/s3" 2>&1 && ok \
+    || bad "--controller=PATH-with-=: $(cat "$T/s3")"
+# an empty value is a value (and here a bad number: a usage error naming the option)
+expect 2 "--direction" "$S" simulate --direction= --quiet
+# the split stops at a bare --: what follows is left as it is
+expect 2 "" "$S" simulate --quiet -- --direction=90
+
+# -o and --out are one option
+"$S" simulate --duration 0.1 --quiet -o "$T/run1" > /dev/null 2>&1 && [ -f "$T/run1/summary.txt" ] && ok \
+    || bad "simulate -o DIR wrote no summary.txt"
+"$S" simulate --duration 0.1 --quiet --out="$T/run2" > /dev/null 2>&1 && [ -f "$T/run2/states.sto" ] && ok \
+    || bad "simulate --out=DIR wrote no states.sto"
+cmp -s "$T/run1/states.sto" "$T/run2/states.sto" && ok || bad "simulate -o and --out= wrote different states.sto"
+"$S" posture -o "$T/p1.txt" > /dev/null 2>&1; r1=$?
+"$S" posture --out "$T/p2.txt" > /dev/null 2>&1; r2=$?
+"$S" posture --out="$T/p3.txt" > /dev/null 2>&1; r3=$?
+[ $r1 -eq 0 ] && [ $r2 -eq 0 ] && [ $r3 -eq 0 ] && cmp -s "$T/p1.txt" "$T/p2.txt" && cmp -s "$T/p1.txt" "$T/p3.txt" && ok \
+    || bad "posture -o / --out / --out= (exits $r1 $r2 $r3) differ"
+if [ -f ../shared/ref/opensim-models/gait2392_millard2012muscle.osim ]; then
+    "$S" import ../shared/ref/opensim-models/gait2392_millard2012muscle.osim --out "$T/m" > /dev/null 2>&1 \
+        && [ -f "$T/m/model.txt" ] && ok || bad "import --out DIR wrote no model.txt"
+else
+    echo "cli_conventions: ../shared/ref not found: import --out not checked"
+fi
+# a command without an output option still refuses one, by the name it was given
+expect 2 "" "$S" fk params/model/gait2392_70 params/motion/stand_and_squat.mot -o "$T/x"
+
+# a direction outside [0, 360) is taken modulo 360, with a note: the same run as in range
+"$S" simulate --direction 720 --duration 0.2 > "$T/d1" 2> "$T/d1e"; r1=$?
+"$S" simulate --direction 0 --duration 0.2 > "$T/d2" 2>/dev/null; r2=$?
+[ $r1 -eq 0 ] && [ $r2 -eq 0 ] && [ "$(strip "$T/d1")" = "$(strip "$T/d2")" ] && ok \
+    || bad "--direction 720 ran otherwise than --direction 0: '$(cat "$T/d1")' vs '$(cat "$T/d2")'"
+grep -q "direction 720 deg taken as 0 deg" "$T/d1e" && ok || bad "no note for --direction 720: $(cat "$T/d1e")"
+"$S" simulate --direction -90 --duration 0.2 --quiet > "$T/d3" 2> "$T/d3e"
+"$S" simulate --direction 270 --duration 0.2 --quiet > "$T/d4" 2>/dev/null
+[ "$(strip "$T/d3")" = "$(strip "$T/d4")" ] && [ ! -s "$T/d3e" ] && ok \
+    || bad "--direction -90 --quiet: not the 270 run, or a note despite --quiet"
+
+# a folder where a file is expected says so
+expect 1 "params: is a folder, expected a file" "$S" simulate --posture params --quiet
+expect 1 "is a folder, expected a file" "$S" simulate --controller params/controller --quiet
+# the row limit is about what --out records
+expect 2 "rows to record" "$S" simulate --duration 1e6 --output-dt 1e-3 --out "$T/big" --quiet
+
+cli_end
