@@ -1,6 +1,6 @@
 #!/bin/sh
 # CLI tests of the conventions every command shares: `--version` and `stance version`
-# print the version of include/stance/stance.h; `stance help CMD` is `stance CMD --help`
+# print the version of include/stance/base/version.h; `stance help CMD` is `stance CMD --help`
 # (and an unknown CMD a usage error); `--opt=value` is `--opt value` (the same bytes
 # from simulate, optimize-free commands and a -o command); `-o` and `--out` are one
 # option for the commands that write a folder or a file; a bare `--` ends the splitting.
@@ -10,8 +10,8 @@ cd "$(dirname "$0")/.." || exit 2
 cli_begin cli_conventions cli_conv
 
 # the version, as the header states it
-want=$(sed -n 's/^#define STANCE_VERSION *"\(.*\)"$/\1/p' include/stance/stance.h)
-[ -n "$want" ] && ok || bad "no STANCE_VERSION in include/stance/stance.h"
+want=$(sed -n 's/^#define STANCE_VERSION *"\(.*\)"$/\1/p' include/stance/base/version.h)
+[ -n "$want" ] && ok || bad "no STANCE_VERSION in include/stance/base/version.h"
 [ "$("$S" --version)" = "stance $want" ] && ok || bad "--version: '$("$S" --version)', want 'stance $want'"
 [ "$("$S" version)" = "stance $want" ] && ok || bad "version: '$("$S" version)'"
 

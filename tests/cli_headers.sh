@@ -41,7 +41,7 @@ if $CC -std=c99 -Iinclude -o "$T/v" "$T/v.c" 2> "$T/err"; then
     out=$("$T/v")
     want=$(awk '/define STANCE_VERSION_MAJOR/ {a=$3} /define STANCE_VERSION_MINOR/ {b=$3}
                 /define STANCE_VERSION_PATCH/ {c=$3}
-                END {printf "%d.%d.%d %d", a, b, c, 10000*a + 100*b + c}' include/stance/stance.h)
+                END {printf "%d.%d.%d %d", a, b, c, 10000*a + 100*b + c}' include/stance/base/version.h)
     [ "$out" = "$want" ] && ok || bad "version: program prints '$out', the macros say '$want'"
 else
     bad "a program including stance/stance.h: $(head -3 "$T/err")"

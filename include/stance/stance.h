@@ -4,18 +4,10 @@
  *
  * The headers below are listed bottom up, in the layers of src/ (src/README.md): each
  * includes only its own layer and the layers before it. Every header also works alone
- * and from C++ (extern "C"). */
+ * and from C++ (extern "C"). The version macros (STANCE_VERSION...) are in
+ * stance/base/version.h. */
 #ifndef STANCE_STANCE_H
 #define STANCE_STANCE_H
-
-/* the version of this source tree: MAJOR.MINOR.PATCH; STANCE_VERSION_NUMBER compares
- * (10000 MAJOR + 100 MINOR + PATCH) */
-#define STANCE_VERSION_MAJOR  0
-#define STANCE_VERSION_MINOR  9
-#define STANCE_VERSION_PATCH  0
-#define STANCE_VERSION        "0.9.0"
-#define STANCE_VERSION_NUMBER (10000 * STANCE_VERSION_MAJOR + 100 * STANCE_VERSION_MINOR \
-                               + STANCE_VERSION_PATCH)
 
 /* base */
 #include "stance/base/bytes.h"
@@ -26,6 +18,7 @@
 #include "stance/base/parse.h"
 #include "stance/base/pool.h"
 #include "stance/base/rng.h"
+#include "stance/base/version.h"
 
 /* math */
 #include "stance/math/linalg.h"

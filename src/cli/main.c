@@ -4,7 +4,7 @@
 #include <string.h>
 
 #include "cli/cmd.h"
-#include "stance/stance.h"
+#include "stance/base/version.h"
 
 typedef struct {
     const char *name;
