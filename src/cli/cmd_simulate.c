@@ -58,7 +58,7 @@ static const char *const tab_name[NTAB] = {
 
 static const char *controller_default(void)
 {
-    return stance_cli_file_exists(default_controller) ? default_controller : fallback_controller;
+    return stance_is_file(default_controller) ? default_controller : fallback_controller;
 }
 
 static void usage(FILE *f)

@@ -4,7 +4,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include "cli/options.h"
 #include "stance/base/parse.h"
@@ -182,12 +181,6 @@ void stance_cli_file_stem(const char *path, char *buf, size_t len)
     if (n >= len) n = len - 1;
     memcpy(buf, b, n);
     buf[n] = '\0';
-}
-
-int stance_cli_file_exists(const char *path)
-{
-    struct stat st;
-    return stat(path, &st) == 0 && S_ISREG(st.st_mode);
 }
 
 double stance_cli_direction(const char *who, double deg, int quiet)

@@ -101,9 +101,6 @@ void stance_cli_signals_restore(const stance_cli_signals *saved);
 /* the name of a file without folder and extension into buf */
 void stance_cli_file_stem(const char *path, char *buf, size_t len);
 
-/* 1 if path is a regular file */
-int stance_cli_file_exists(const char *path);
-
 /* a perturbation direction taken modulo 360 into [0, 360), with a note on stderr
  * ("WHO: note: direction 720 deg taken as 0 deg") when that changed it, unless quiet */
 double stance_cli_direction(const char *who, double deg, int quiet);

@@ -255,7 +255,8 @@ static void contact_forces(stance_run *r, double t)
     }
 }
 
-int stance_sim_forces(stance_run *r, double t, const double *y, double *dydt)
+/* the force stage at the run's velocity stage for y (checked by the caller) */
+static int forces_at(stance_run *r, double t, const double *y, double *dydt)
 {
     const stance_sim *s = r->s;
     const stance_model *m = s->m;
@@ -264,8 +265,6 @@ int stance_sim_forces(stance_run *r, double t, const double *y, double *dydt)
     const double *Ls = r->lmt, *Lds = r->vmt;
     double delayed[2 * STANCE_MAX_MTU], F[STANCE_MAX_MTU];
     int i, bad = 0;
-
-    if (!run_at(r, STANCE_STAGE_VELOCITY, y)) return STANCE_STAGE_ERR;
 
     /* the controller reads its inputs as they were τ_fb + τ_trans ago */
     if (s->tau > 0) {
@@ -298,13 +297,13 @@ int stance_sim_forces(stance_run *r, double t, const double *y, double *dydt)
     return bad;
 }
 
-int stance_sim_acceleration(stance_run *r, const double *y, double *dydt)
+/* the acceleration stage at the run's force stage for y (checked by the caller) */
+static int acceleration_at(stance_run *r, const double *y, double *dydt)
 {
     const stance_model *m = r->s->m;
     stance_data *d = r->d;
     const int nq = m->nq;
     int bad = 0;
-    if (!run_at(r, STANCE_STAGE_FORCE, y)) return STANCE_STAGE_ERR;
     if (stance_aba_current(m, d)) bad = 1;
     memcpy(dydt, y + nq, (size_t)nq * sizeof *y);
     memcpy(dydt + nq, d->qdd, (size_t)nq * sizeof *y);
@@ -312,14 +311,28 @@ int stance_sim_acceleration(stance_run *r, const double *y, double *dydt)
     return bad;
 }
 
+int stance_sim_forces(stance_run *r, double t, const double *y, double *dydt)
+{
+    if (!run_at(r, STANCE_STAGE_VELOCITY, y)) return STANCE_STAGE_ERR;
+    return forces_at(r, t, y, dydt);
+}
+
+int stance_sim_acceleration(stance_run *r, const double *y, double *dydt)
+{
+    if (!run_at(r, STANCE_STAGE_FORCE, y)) return STANCE_STAGE_ERR;
+    return acceleration_at(r, y, dydt);
+}
+
+/* the three stages in order: each follows the one before at the same y, so the stage
+ * checks of the public entry points are not repeated on this, the hot path */
 int stance_sim_deriv(void *ctx, double t, const double *y, double *dydt)
 {
     stance_run *r = ctx;
     int bad;
     stance_sim_velocity(r, y);
-    bad = stance_sim_forces(r, t, y, dydt);
+    bad = forces_at(r, t, y, dydt);
     if (bad < 0) return -1;
-    if (stance_sim_acceleration(r, y, dydt)) bad = 1;
+    if (acceleration_at(r, y, dydt)) bad = 1;
     return bad;
 }
 
