@@ -31,6 +31,11 @@ int stance_aba_current(const stance_model *m, stance_data *d)
     int b, i, j, k, singular = 0;
 
     if (d->stage < STANCE_STAGE_FORCE) return STANCE_STAGE_ERR;
+    if (m->ncoupled) {
+        /* a coupled coordinate moves bodies of two subtrees with one dof: not a tree */
+        d->warning |= STANCE_WARN_COUPLED;
+        return -1;
+    }
 
     /* pass 1: rigid-body inertias and bias forces; a welded leaf moves with its parent
      * as one rigid body (composite inertia from stance_model_finalize), and its external

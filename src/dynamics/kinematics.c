@@ -7,6 +7,7 @@
 
 #include "model/joint.h"
 #include "stance/math/spatial.h"
+#include "stance/model/function.h"
 
 void stance_data_init(const stance_model *m, stance_data *d)
 {
@@ -41,6 +42,42 @@ int stance_data_mark_forces(stance_data *d)
     return 0;
 }
 
+/* coupled coordinates: value f(q_i), rate f'(q_i) q̇_i of the independent coordinate i */
+static void couple_coords(const stance_model *m, stance_data *d)
+{
+    int c;
+    for (c = 0; c < m->ncoord; c++) {
+        int ic = m->coord_couple_coord[c];
+        double d1;
+        if (!m->coord_coupled[c]) continue;
+        d->coord_q[c] = stance_fn_eval(m, m->coord_couple_func[c], d->coord_q[ic], &d1, NULL);
+        d->coord_dcouple[c] = d1;
+        d->coord_qd[c] = d1 * d->coord_qd[ic];
+        if (!isfinite(d->coord_q[c]) || !isfinite(d->coord_qd[c])) d->warning |= STANCE_WARN_NONFINITE;
+    }
+}
+
+/* joint b's coupled coordinates: their motion columns into d->Sc, their share of the
+ * joint velocity into vJ and of the velocity product (S f'' q̇_i^2) into d->cJ[b] */
+static void coupled_motion(const stance_model *m, stance_data *d, int b, double vJ[6])
+{
+    double Sc[6][6];
+    int c, i, j = 0;
+    stance_joint_coupled_motion(m, b, d->coord_q, d->coord_qd, Sc);
+    for (c = 0; c < m->ncoord; c++) {
+        int ic = m->coord_couple_coord[c];
+        double d2, w;
+        if (m->coord_joint[c] != b || !m->coord_coupled[c]) continue;
+        memcpy(d->Sc[c], Sc[j++], sizeof d->Sc[c]);
+        stance_fn_eval(m, m->coord_couple_func[c], d->coord_q[ic], NULL, &d2);
+        w = d2 * d->coord_qd[ic] * d->coord_qd[ic];
+        for (i = 0; i < 6; i++) {
+            vJ[i] += d->Sc[c][i] * d->coord_qd[c];
+            d->cJ[b][i] += d->Sc[c][i] * w;
+        }
+    }
+}
+
 void stance_kinematics(const stance_model *m, stance_data *d)
 {
     int c, b, i;
@@ -51,6 +88,7 @@ void stance_kinematics(const stance_model *m, stance_data *d)
         d->coord_qd[c] = k >= 0 ? d->qd[k] : 0.0;
         if (!isfinite(d->coord_q[c]) || !isfinite(d->coord_qd[c])) d->warning |= STANCE_WARN_NONFINITE;
     }
+    if (m->ncoupled) couple_coords(m, d);
     stm_m3_identity(d->xmat[0]);
     memset(d->xpos[0], 0, sizeof d->xpos[0]);
     memset(d->v[0], 0, sizeof d->v[0]);
@@ -70,6 +108,7 @@ void stance_kinematics(const stance_model *m, stance_data *d)
         /* velocity: v = X v_parent + S qd; velocity-dependent acceleration c = cJ + v × vJ */
         for (j = 0; j < nd; j++)
             for (i = 0; i < 6; i++) vJ[i] += d->S[a + j][i] * d->qd[a + j];
+        if (m->jnt_ncoupled[b]) coupled_motion(m, d, b, vJ);
         stm_sp_xform_motion(d->Xup_E[b], d->Xup_r[b], d->v[par], vp);
         for (i = 0; i < 6; i++) d->v[b][i] = vp[i] + vJ[i];
         stm_sp_crossm(d->v[b], vJ, cr);
@@ -123,6 +162,20 @@ double stance_com(const stance_model *m, const stance_data *d, double com[3], do
     return mt;
 }
 
+/* a spatial force fs on body k (its coords) through joint k's coupled coordinates:
+ * gen_i += f'(q_i) Sc^T fs for the dof i each follows (the chain rule) */
+static void coupled_force_gen(const stance_model *m, const stance_data *d, int k,
+                              const double fs[6], double *gen)
+{
+    int c;
+    for (c = 0; c < m->ncoord; c++) {
+        int dof;
+        if (m->coord_joint[c] != k || !m->coord_coupled[c]) continue;
+        dof = m->coord_dof[m->coord_couple_coord[c]];
+        if (dof >= 0) gen[dof] += d->coord_dcouple[c] * stm_sp_dot(d->Sc[c], fs);
+    }
+}
+
 void stance_point_force_gen(const stance_model *m, const stance_data *d, int b,
                             const double p_body[3], const double f[3], double *gen)
 {
@@ -134,6 +187,7 @@ void stance_point_force_gen(const stance_model *m, const stance_data *d, int b,
     for (k = b; k > 0; k = m->body_parent[k]) {
         int a = m->jnt_dofadr[k];
         for (j = 0; j < m->jnt_ndof[k]; j++) gen[a + j] += stm_sp_dot(d->S[a + j], fs);
+        if (m->jnt_ncoupled[k]) coupled_force_gen(m, d, k, fs, gen);
         stm_sp_xform_force_inv(d->Xup_E[k], d->Xup_r[k], fs, up);
         memcpy(fs, up, sizeof fs);
     }

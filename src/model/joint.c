@@ -130,25 +130,44 @@ static void to_child_body(const child_frame *F, const double col[6], double out[
     else stm_sp_xform_motion(F->E, F->r, col, out);
 }
 
+/* the motion column of coordinate c of the joint, child body frame */
+static void motion_column(const stance_model *m, int b, int c, const axis_state *A,
+                          const child_frame *F, double S[6])
+{
+    const double (*ax)[3] = m->jnt_axis[b];
+    double w[3] = { 0, 0, 0 }, v[3] = { 0, 0, 0 }, col[6];
+    int i, k;
+    for (k = 0; k < 3; k++)
+        if (m->jnt_axis_coord[b][k] == c)
+            for (i = 0; i < 3; i++) w[i] += A->d1[k] * A->bax[k][i];
+    for (k = 3; k < 6; k++)
+        if (m->jnt_axis_coord[b][k] == c)
+            for (i = 0; i < 3; i++) v[i] += A->d1[k] * ax[k][i];
+    stm_m3_tmulv(A->RJ, w, col);
+    stm_m3_tmulv(A->RJ, v, col + 3);
+    to_child_body(F, col, S);
+}
+
+void stance_joint_coupled_motion(const stance_model *m, int b, const double *coord_q,
+                                 const double *coord_qd, double (*Sc)[6])
+{
+    axis_state A;
+    child_frame F;
+    int c, j = 0;
+    axis_values(m, b, coord_q, coord_qd, &A);
+    joint_rotation(m->jnt_axis[b], &A);
+    child_frame_of(m, b, &F);
+    for (c = 0; c < m->ncoord; c++)
+        if (m->coord_joint[c] == b && m->coord_coupled[c]) motion_column(m, b, c, &A, &F, Sc[j++]);
+}
+
 /* motion subspace: the column of each free coordinate of the joint, child body frame */
 static void motion_subspace(const stance_model *m, int b, const axis_state *A,
                             const child_frame *F, double (*S)[6])
 {
-    const double (*ax)[3] = m->jnt_axis[b];
-    int nd = m->jnt_ndof[b], i, j, k;
-    for (j = 0; j < nd; j++) {
-        int c = m->dof_coord[m->jnt_dofadr[b] + j];
-        double w[3] = { 0, 0, 0 }, v[3] = { 0, 0, 0 }, col[6];
-        for (k = 0; k < 3; k++)
-            if (m->jnt_axis_coord[b][k] == c)
-                for (i = 0; i < 3; i++) w[i] += A->d1[k] * A->bax[k][i];
-        for (k = 3; k < 6; k++)
-            if (m->jnt_axis_coord[b][k] == c)
-                for (i = 0; i < 3; i++) v[i] += A->d1[k] * ax[k][i];
-        stm_m3_tmulv(A->RJ, w, col);
-        stm_m3_tmulv(A->RJ, v, col + 3);
-        to_child_body(F, col, S[j]);
-    }
+    int j;
+    for (j = 0; j < m->jnt_ndof[b]; j++)
+        motion_column(m, b, m->dof_coord[m->jnt_dofadr[b] + j], A, F, S[j]);
 }
 
 void stance_joint_eval(const stance_model *m, int b, const double *coord_q,

@@ -16,4 +16,9 @@ void stance_joint_eval(const stance_model *m, int b, const double *coord_q,
                        const double *coord_qd, double R[9], double p[3],
                        double (*S)[6], double cJ[6]);
 
+/* The motion columns of joint b's coupled coordinates (coordinate order), child body
+ * frame, as S for the free ones: Sc[j] for the joint's j-th coupled coordinate. */
+void stance_joint_coupled_motion(const stance_model *m, int b, const double *coord_q,
+                                 const double *coord_qd, double (*Sc)[6]);
+
 #endif

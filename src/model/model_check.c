@@ -266,6 +266,24 @@ static int check_coordinates(const stance_model *m, char *err, size_t errlen)
             stance_err_set(err, errlen, "coordinate %s: locked must be 0 or 1", cn);
             return -1;
         }
+        if (m->coord_coupled[c]) {
+            int ic = m->coord_couple_coord[c], f = m->coord_couple_func[c];
+            if (m->coord_coupled[c] != 1 || m->coord_locked[c]) {
+                stance_err_set(err, errlen, "coordinate %s: coupled must be 0 or 1, and a coupled "
+                        "coordinate is not locked", cn);
+                return -1;
+            }
+            if (ic < 0 || ic >= m->ncoord || ic == c || m->coord_coupled[ic]) {
+                stance_err_set(err, errlen, "coordinate %s: coupled to coordinate %d, which is not "
+                        "a free or locked coordinate", cn, ic);
+                return -1;
+            }
+            if (f < 0 || f >= m->nfunc) {
+                stance_err_set(err, errlen, "coordinate %s: coupling function %d does not exist",
+                        cn, f);
+                return -1;
+            }
+        }
         if (!isfinite(m->coord_default[c]) || !isfinite(m->coord_default_speed[c])
             || !isfinite(m->coord_range[c][0]) || !isfinite(m->coord_range[c][1])
             || !isfinite(m->coord_lock_value[c])) {
@@ -354,12 +372,18 @@ static void assign_dofs(stance_model *m)
 {
     int b, c, q = 0;
 
+    m->ncoupled = 0;
     for (b = 1; b < m->nbody; b++) {
         m->jnt_dofadr[b] = q;
         m->jnt_ndof[b] = 0;
+        m->jnt_ncoupled[b] = 0;
         for (c = 0; c < m->ncoord; c++) {
             if (m->coord_joint[c] != b) continue;
-            if (m->coord_locked[c]) {
+            if (m->coord_coupled[c]) {
+                m->coord_dof[c] = -1;
+                m->jnt_ncoupled[b]++;
+                m->ncoupled++;
+            } else if (m->coord_locked[c]) {
                 m->coord_dof[c] = -1;
             } else {
                 m->coord_dof[c] = q;
@@ -468,6 +492,94 @@ static int check_muscles(const stance_model *m, char *err, size_t errlen)
     return 0;
 }
 
+/* wrap surfaces: an existing body, a finite frame (its rotation computed here), a
+ * positive radius and (cylinder) length, a quadrant */
+static int check_wraps(stance_model *m, char *err, size_t errlen)
+{
+    int w, i;
+    for (w = 0; w < m->nwrap; w++) {
+        const char *wn = m->wrap_name[w];
+        int t = m->wrap_type[w];
+        if (check_name("wrap surface", w, wn, stance_wrap_index(m, wn), err, errlen)) return -1;
+        if (t != STANCE_WRAP_CYLINDER && t != STANCE_WRAP_SPHERE) {
+            stance_err_set(err, errlen, "wrap surface %s: unknown type %d", wn, t);
+            return -1;
+        }
+        if (m->wrap_body[w] < 0 || m->wrap_body[w] >= m->nbody) {
+            stance_err_set(err, errlen, "wrap surface %s: body %d does not exist", wn, m->wrap_body[w]);
+            return -1;
+        }
+        for (i = 0; i < 3; i++)
+            if (!isfinite(m->wrap_pos[w][i]) || !isfinite(m->wrap_ori[w][i])) {
+                stance_err_set(err, errlen, "wrap surface %s: its frame is not finite", wn);
+                return -1;
+            }
+        if (!(m->wrap_radius[w] > 0.0) || !isfinite(m->wrap_radius[w])
+            || (t == STANCE_WRAP_CYLINDER && !(m->wrap_length[w] > 0.0 && isfinite(m->wrap_length[w])))
+            || (t == STANCE_WRAP_SPHERE && m->wrap_length[w] != 0.0)) {
+            stance_err_set(err, errlen, "wrap surface %s: the radius (and a cylinder's length) must be "
+                    "finite and > 0, a sphere's length 0", wn);
+            return -1;
+        }
+        if (m->wrap_axis[w] < 0 || m->wrap_axis[w] > (t == STANCE_WRAP_CYLINDER ? 1 : 2)
+            || m->wrap_sign[w] < -1 || m->wrap_sign[w] > 1) {
+            stance_err_set(err, errlen, "wrap surface %s: quadrant axis %d sign %d (a cylinder's "
+                    "quadrant is across its axis: x or y)", wn, m->wrap_axis[w], m->wrap_sign[w]);
+            return -1;
+        }
+        stance_rot_xyz(m->wrap_ori[w], m->wrap_rot[w]);
+    }
+    return 0;
+}
+
+/* path wraps: each muscle's follow the previous muscle's, name existing surfaces once,
+ * and their ranges lie inside the muscle's points */
+static int check_path_wraps(const stance_model *m, char *err, size_t errlen)
+{
+    int i, e, k, top = 0;
+    for (i = 0; i < m->nmtu; i++) {
+        const char *mn = m->mtu_name[i];
+        if (m->mtu_wrapadr[i] != top || m->mtu_nwrap[i] < 0 || m->mtu_nwrap[i] > m->npwrap - top) {
+            stance_err_set(err, errlen, "muscle %s: path wraps [%d, +%d) must follow the previous "
+                    "muscle's (at %d) inside the %d path wraps", mn, m->mtu_wrapadr[i],
+                    m->mtu_nwrap[i], top, m->npwrap);
+            return -1;
+        }
+        for (e = top; e < top + m->mtu_nwrap[i]; e++) {
+            const int *r = m->pwrap_range[e];
+            if (m->pwrap_wrap[e] < 0 || m->pwrap_wrap[e] >= m->nwrap) {
+                stance_err_set(err, errlen, "muscle %s: path wrap %d: wrap surface %d does not exist",
+                        mn, e - top + 1, m->pwrap_wrap[e]);
+                return -1;
+            }
+            for (k = top; k < e; k++)
+                if (m->pwrap_wrap[k] == m->pwrap_wrap[e]) {
+                    stance_err_set(err, errlen, "muscle %s: wrap surface %s listed twice", mn,
+                            m->wrap_name[m->pwrap_wrap[e]]);
+                    return -1;
+                }
+            for (k = 0; k < 2; k++)
+                if (r[k] != -1 && (r[k] < 1 || r[k] > m->mtu_npath[i])) {
+                    stance_err_set(err, errlen, "muscle %s: path wrap over %s: range %d %d must be -1 "
+                            "or path points of the muscle (1..%d)", mn,
+                            m->wrap_name[m->pwrap_wrap[e]], r[0], r[1], m->mtu_npath[i]);
+                    return -1;
+                }
+            if (r[0] > 0 && r[1] > 0 && !(r[0] < r[1])) {
+                stance_err_set(err, errlen, "muscle %s: path wrap over %s: range %d %d is empty", mn,
+                        m->wrap_name[m->pwrap_wrap[e]], r[0], r[1]);
+                return -1;
+            }
+        }
+        top += m->mtu_nwrap[i];
+    }
+    if (top != m->npwrap) {
+        stance_err_set(err, errlen, "path wraps: the muscles use %d of the %d", top, m->npwrap);
+        return -1;
+    }
+    return 0;
+}
+
 /* derived quantities the dynamics reads on every call */
 static void derive_inertias(stance_model *m)
 {
@@ -495,7 +607,7 @@ static void fold_welded_leaves(stance_model *m)
 
     for (b = 0; b < m->nbody; b++) {
         memcpy(m->body_spI_comp[b], m->body_spI[b], sizeof m->body_spI_comp[b]);
-        m->body_welded_leaf[b] = b > 0 && m->jnt_ndof[b] == 0;
+        m->body_welded_leaf[b] = b > 0 && m->jnt_ndof[b] == 0 && m->jnt_ncoupled[b] == 0;
     }
     for (b = 1; b < m->nbody; b++)
         if (m->body_parent[b] > 0) m->body_welded_leaf[m->body_parent[b]] = 0;
@@ -523,7 +635,9 @@ int stance_model_finalize(stance_model *m, char *err, size_t errlen)
         || check_joints(m, err, errlen))
         return -1;
     assign_dofs(m);
-    if (check_muscles(m, err, errlen)) return -1;
+    if (check_wraps(m, err, errlen) || check_muscles(m, err, errlen)
+        || check_path_wraps(m, err, errlen))
+        return -1;
     derive_inertias(m);
     fold_welded_leaves(m);
     return check_limits(m, err, errlen);

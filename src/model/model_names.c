@@ -121,6 +121,37 @@ int stance_mtu_index(const stance_model *m, const char *name)
     return name_find(m->mtu_name, 0, m->nmtu, name);
 }
 
+int stance_wrap_index(const stance_model *m, const char *name)
+{
+    return name_find(m->wrap_name, 0, m->nwrap, name);
+}
+
+int stance_wrap_quadrant_parse(const char *s, int *axis, int *sign)
+{
+    const char *c = s;
+    int sg = 1;
+    if (!strcmp(s, "all") || !strcmp(s, "ALL") || !strcmp(s, "All")) {
+        *axis = 0;
+        *sign = 0;
+        return 0;
+    }
+    if (*c == '+' || *c == '-') sg = *c++ == '-' ? -1 : 1;
+    if (c[0] == '\0' || c[1] != '\0') return -1;
+    if (*c == 'x' || *c == 'X') *axis = 0;
+    else if (*c == 'y' || *c == 'Y') *axis = 1;
+    else if (*c == 'z' || *c == 'Z') *axis = 2;
+    else return -1;
+    *sign = sg;
+    return 0;
+}
+
+const char *stance_wrap_quadrant_name(int axis, int sign)
+{
+    static const char *const pos[3] = { "+x", "+y", "+z" }, *const neg[3] = { "-x", "-y", "-z" };
+    if (sign == 0 || axis < 0 || axis > 2) return "all";
+    return sign > 0 ? pos[axis] : neg[axis];
+}
+
 int stance_joint_index(const stance_model *m, int upto, const char *name)
 {
     return name_find(m->jnt_name, 1, upto, name);

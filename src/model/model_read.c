@@ -2,7 +2,7 @@
  * (include/stance/model/model.h; file format in params/README.md).
  *
  * Load = parse model.txt, bodies.txt, functions.txt (optional), joints.txt,
- * muscles.txt (optional), limits.txt (optional) into a heap model, then
+ * wraps.txt (optional), muscles.txt (optional), limits.txt (optional) into a heap model, then
  * stance_model_finalize (model_check.c). Every parse error names
  * "PATH:LINE: what was expected".
  *
@@ -233,6 +233,10 @@ typedef struct {
     int pf_line, cf_line;  /* parent_frame / child_frame lines, 0 = not seen */
     int axis_line[6];
     int ncoord;            /* coordinates of this joint */
+    /* coupled coordinates: the independent coordinate's name, resolved at the end of
+     * the file (it may belong to a later joint), and the line that named it */
+    char (*couple_name)[STANCE_NAME_MAX];
+    int *couple_line;
 } joint_block;
 
 static int close_joint(stance_textline_reader *r, stance_model *m, joint_block *jb)
@@ -342,9 +346,9 @@ static int parse_coordinate(stance_textline_reader *r, stance_model *m, joint_bl
     static const char *const cw[4] = { "DEFAULT", "SPEED", "MIN", "MAX" };
     int nf = r->ntok - 1, c = m->ncoord;
     double v[4];
-    if (nf != 7 && nf != 8)
-        return stance_textline_fail(r, "coordinate: expected 7 or 8 fields (coordinate NAME TYPE DEFAULT "
-                              "SPEED MIN MAX STATE [VALUE]), got %d", nf);
+    if (nf != 7 && nf != 8 && nf != 9)
+        return stance_textline_fail(r, "coordinate: expected 7 to 9 fields (coordinate NAME TYPE DEFAULT "
+                              "SPEED MIN MAX STATE [VALUE | INDEP FUNC]), got %d", nf);
     if (c >= STANCE_MAX_COORD)
         return stance_textline_fail(r, "coordinate: too many coordinates (capacity "
                               "STANCE_MAX_COORD = %d)", STANCE_MAX_COORD);
@@ -365,17 +369,39 @@ static int parse_coordinate(stance_textline_reader *r, stance_model *m, joint_bl
     m->coord_range[c][0] = v[2];
     m->coord_range[c][1] = v[3];
     m->coord_lock_value[c] = v[0];
+    m->coord_coupled[c] = 0;
+    m->coord_couple_coord[c] = m->coord_couple_func[c] = -1;
     if (strcmp(r->tok[7], "free") == 0) {
         m->coord_locked[c] = 0;
-        if (nf == 8)
+        if (nf != 7)
             return stance_textline_fail(r, "coordinate: VALUE is only for locked coordinates "
                                   "(STATE is free)");
     } else if (strcmp(r->tok[7], "locked") == 0) {
         static const char *const w[1] = { "VALUE" };
         m->coord_locked[c] = 1;
+        if (nf == 9)
+            return stance_textline_fail(r, "coordinate: a locked coordinate has 7 or 8 fields "
+                                  "(coordinate NAME TYPE DEFAULT SPEED MIN MAX locked [VALUE]), got 9");
         if (nf == 8 && nums(r, 8, 1, w, &m->coord_lock_value[c])) return -1;
+    } else if (strcmp(r->tok[7], "coupled") == 0) {
+        int f;
+        if (nf != 9)
+            return stance_textline_fail(r, "coordinate: a coupled coordinate has 9 fields (coordinate "
+                                  "NAME TYPE DEFAULT SPEED MIN MAX coupled INDEP FUNC), got %d", nf);
+        f = stance_func_index(m, r->tok[9]);
+        if (f < 0)
+            return stance_textline_fail(r, "coordinate: FUNC: unknown function \"%s\" (not in "
+                                  "functions.txt)", r->tok[9]);
+        if (stance_model_name_problem(r->tok[8]))
+            return stance_textline_fail(r, "coordinate: INDEP \"%s\" is not a coordinate name", r->tok[8]);
+        m->coord_locked[c] = 0;
+        m->coord_coupled[c] = 1;
+        m->coord_couple_func[c] = f;
+        memcpy(jb->couple_name[c], r->tok[8], strlen(r->tok[8]) + 1);
+        jb->couple_line[c] = r->line;
     } else {
-        return stance_textline_fail(r, "coordinate: STATE must be free or locked, got \"%s\"", r->tok[7]);
+        return stance_textline_fail(r, "coordinate: STATE must be free, locked or coupled, got \"%s\"",
+                              r->tok[7]);
     }
     m->coord_joint[c] = jb->j;
     m->coord_dof[c] = -1;
@@ -384,11 +410,36 @@ static int parse_coordinate(stance_textline_reader *r, stance_model *m, joint_bl
     return 0;
 }
 
+/* the independent coordinate of each coupled one: an existing coordinate that is not
+ * coupled itself */
+static int resolve_couplings(stance_textline_reader *r, stance_model *m,
+                             char (*name)[STANCE_NAME_MAX], const int *line)
+{
+    int c;
+    for (c = 0; c < m->ncoord; c++) {
+        int ic;
+        if (!m->coord_coupled[c]) continue;
+        ic = stance_coord_index(m, name[c]);
+        if (ic < 0)
+            return stance_textline_fail_at(r, line[c], "coordinate: INDEP: unknown coordinate \"%s\"",
+                                           name[c]);
+        if (ic == c || m->coord_coupled[ic])
+            return stance_textline_fail_at(r, line[c], "coordinate: INDEP: %s is coupled itself (a "
+                                           "coupled coordinate follows a free or locked one)", name[c]);
+        m->coord_couple_coord[c] = ic;
+    }
+    return 0;
+}
+
 static int parse_joints(stance_textline_reader *r, stance_model *m)
 {
     joint_block jb;
+    char couple_name[STANCE_MAX_COORD][STANCE_NAME_MAX];
+    int couple_line[STANCE_MAX_COORD];
     int k, njoint = 0;
     memset(&jb, 0, sizeof jb);
+    jb.couple_name = couple_name;
+    jb.couple_line = couple_line;
     while ((k = stance_textline_next(r)) > 0) {
         const char *kw = r->tok[0];
         if (strcmp(kw, "joint") == 0) {
@@ -421,6 +472,8 @@ static int parse_joints(stance_textline_reader *r, stance_model *m)
                 m->jnt_axis_func[j][a] = -1;
             }
             memset(&jb, 0, sizeof jb);
+            jb.couple_name = couple_name;
+            jb.couple_line = couple_line;
             jb.j = j;
             jb.line = r->line;
             njoint++;
@@ -451,9 +504,90 @@ static int parse_joints(stance_textline_reader *r, stance_model *m)
     }
     if (k < 0) return -1;
     if (close_joint(r, m, &jb)) return -1;
+    if (resolve_couplings(r, m, couple_name, couple_line)) return -1;
     if (njoint + 1 < m->nbody)
         return stance_textline_fail(r, "end of file: body %s has no joint (expected one joint block per "
                               "body of bodies.txt, in order)", m->body_name[njoint + 1]);
+    return 0;
+}
+
+/* ---- wraps.txt: wrap surfaces fixed in bodies */
+static int parse_wraps(stance_textline_reader *r, stance_model *m)
+{
+    static const char *const fw[6] = { "X", "Y", "Z", "OX", "OY", "OZ" };
+    int k;
+    while ((k = stance_textline_next(r)) > 0) {
+        const char *kw = r->tok[0];
+        int w = m->nwrap, cyl = !strcmp(kw, "cylinder"), b;
+        double v[6], dim[2] = { 0.0, 0.0 };
+        if (!cyl && strcmp(kw, "sphere"))
+            return stance_textline_fail(r, "unknown keyword \"%s\" (expected cylinder or sphere)", kw);
+        if (cyl ? stance_textline_arity(r, 11, "NAME BODY X Y Z OX OY OZ QUADRANT RADIUS LENGTH")
+                : stance_textline_arity(r, 10, "NAME BODY X Y Z OX OY OZ QUADRANT RADIUS"))
+            return -1;
+        if (w >= STANCE_MAX_WRAP)
+            return stance_textline_fail(r, "%s: too many wrap surfaces (capacity STANCE_MAX_WRAP = %d)",
+                                        kw, STANCE_MAX_WRAP);
+        if (name_tok(r, 1, "NAME", m->wrap_name[w])) return -1;
+        if (stance_wrap_index(m, m->wrap_name[w]) >= 0)
+            return stance_textline_fail(r, "%s: duplicate name \"%s\"", kw, m->wrap_name[w]);
+        b = stance_body_index(m, r->tok[2]);
+        if (b < 0) return stance_textline_fail(r, "%s: BODY: unknown body \"%s\"", kw, r->tok[2]);
+        if (nums(r, 3, 6, fw, v)) return -1;
+        if (stance_wrap_quadrant_parse(r->tok[9], &m->wrap_axis[w], &m->wrap_sign[w]))
+            return stance_textline_fail(r, "%s: QUADRANT must be all, +x, -x, +y, -y, +z or -z, got "
+                                        "\"%s\"", kw, r->tok[9]);
+        if (cyl && m->wrap_sign[w] != 0 && m->wrap_axis[w] == 2)
+            return stance_textline_fail(r, "cylinder: QUADRANT must be across the axis (x or y), got "
+                                        "\"%s\"", r->tok[9]);
+        if (stance_textline_num(r, 10, "RADIUS", &dim[0])) return -1;
+        if (!(dim[0] > 0.0)) return stance_textline_fail(r, "%s: RADIUS must be > 0, got %s", kw, r->tok[10]);
+        if (cyl) {
+            if (stance_textline_num(r, 11, "LENGTH", &dim[1])) return -1;
+            if (!(dim[1] > 0.0))
+                return stance_textline_fail(r, "cylinder: LENGTH must be > 0, got %s", r->tok[11]);
+        }
+        m->wrap_type[w] = cyl ? STANCE_WRAP_CYLINDER : STANCE_WRAP_SPHERE;
+        m->wrap_body[w] = b;
+        memcpy(m->wrap_pos[w], v, sizeof m->wrap_pos[w]);
+        memcpy(m->wrap_ori[w], v + 3, sizeof m->wrap_ori[w]);
+        m->wrap_radius[w] = dim[0];
+        m->wrap_length[w] = dim[1];
+        m->nwrap++;
+    }
+    return k < 0 ? -1 : 0;
+}
+
+/* `wrap SURFACE FIRST LAST` in a muscle block: the path may wrap over SURFACE between its
+ * points FIRST and LAST (1-based; -1 = the first / last point) */
+static int parse_path_wrap(stance_textline_reader *r, stance_model *m, int i)
+{
+    static const char *const w[2] = { "FIRST", "LAST" };
+    int e = m->npwrap, k, sw;
+    double v[2];
+    if (stance_textline_arity(r, 3, "SURFACE FIRST LAST")) return -1;
+    if (e >= STANCE_MAX_PWRAP)
+        return stance_textline_fail(r, "wrap: too many path wraps (capacity STANCE_MAX_PWRAP = %d, all "
+                                    "muscles together)", STANCE_MAX_PWRAP);
+    sw = stance_wrap_index(m, r->tok[1]);
+    if (sw < 0) return stance_textline_fail(r, "wrap: unknown wrap surface \"%s\" (not in wraps.txt)",
+                                           r->tok[1]);
+    for (k = m->mtu_wrapadr[i]; k < e; k++)
+        if (m->pwrap_wrap[k] == sw)
+            return stance_textline_fail(r, "wrap: duplicate wrap surface %s in muscle %s", r->tok[1],
+                                        m->mtu_name[i]);
+    if (nums(r, 2, 2, w, v)) return -1;
+    for (k = 0; k < 2; k++)
+        if (!(v[k] == -1.0 || (v[k] >= 1.0 && v[k] <= STANCE_MAX_PATH && v[k] == floor(v[k]))))
+            return stance_textline_fail(r, "wrap: %s must be -1 or a path point number (1, 2, ...), "
+                                        "got %s", w[k], r->tok[2 + k]);
+    if (v[0] > 0 && v[1] > 0 && !(v[0] < v[1]))
+        return stance_textline_fail(r, "wrap: FIRST %s must be before LAST %s", r->tok[2], r->tok[3]);
+    m->pwrap_wrap[e] = sw;
+    m->pwrap_range[e][0] = (int)v[0];
+    m->pwrap_range[e][1] = (int)v[1];
+    m->npwrap++;
+    m->mtu_nwrap[i]++;
     return 0;
 }
 
@@ -524,6 +658,8 @@ static int parse_muscles(stance_textline_reader *r, stance_model *m)
             for (a = 0; a < STANCE_MP_COUNT; a++) m->mtu_param[i][a] = NAN;
             m->mtu_pathadr[i] = m->npath;
             m->mtu_npath[i] = 0;
+            m->mtu_wrapadr[i] = m->npwrap;
+            m->mtu_nwrap[i] = 0;
             memset(&mb, 0, sizeof mb);
             mb.i = i;
             mb.line = r->line;
@@ -531,12 +667,17 @@ static int parse_muscles(stance_textline_reader *r, stance_model *m)
             continue;
         }
         if (ck == 5 && strcmp(kw, "param") != 0 && strcmp(kw, "point") != 0
-            && strcmp(kw, "conditional_point") != 0 && strcmp(kw, "moving_point") != 0)
+            && strcmp(kw, "conditional_point") != 0 && strcmp(kw, "moving_point") != 0
+            && strcmp(kw, "wrap") != 0)
             return stance_textline_fail(r, "unknown keyword \"%s\" (expected muscle, "
                                   "max_isometric_force, optimal_fiber_length, tendon_slack_length, "
                                   "pennation_angle_at_optimal, max_contraction_velocity, param, "
-                                  "point, conditional_point or moving_point)", kw);
+                                  "point, conditional_point, moving_point or wrap)", kw);
         if (i < 0) return stance_textline_fail(r, "%s: no open muscle (expected a `muscle NAME TYPE` line first)", kw);
+        if (strcmp(kw, "wrap") == 0) {
+            if (parse_path_wrap(r, m, i)) return -1;
+            continue;
+        }
         if (ck < 5) {
             static const char *const w[1] = { "VALUE" };
             double v, *dst[5];
@@ -695,11 +836,11 @@ typedef int (*parse_fn)(stance_textline_reader *r, stance_model *m);
 
 stance_model *stance_model_load(const char *dir, char *err, size_t errlen)
 {
-    static const char *const file[6] = { "model.txt", "bodies.txt", "functions.txt",
-                                         "joints.txt", "muscles.txt", "limits.txt" };
-    static const int optional[6] = { 0, 0, 1, 0, 1, 1 };
-    const parse_fn parse[6] = { parse_model_txt, parse_bodies, parse_functions, parse_joints,
-                                parse_muscles, parse_limits };
+    static const char *const file[7] = { "model.txt", "bodies.txt", "functions.txt",
+                                         "joints.txt", "wraps.txt", "muscles.txt", "limits.txt" };
+    static const int optional[7] = { 0, 0, 1, 0, 1, 1, 1 };
+    const parse_fn parse[7] = { parse_model_txt, parse_bodies, parse_functions, parse_joints,
+                                parse_wraps, parse_muscles, parse_limits };
     stance_model *m = calloc(1, sizeof *m);
     stance_textline_reader *r = malloc(sizeof *r);
     char msg[STANCE_ERR_MAX], path[PATHBUF];
@@ -713,7 +854,7 @@ stance_model *stance_model_load(const char *dir, char *err, size_t errlen)
     memcpy(m->body_name[0], "ground", 7);
     m->body_parent[0] = -1;
     m->nbody = 1;
-    for (i = 0; i < 6; i++) {
+    for (i = 0; i < 7; i++) {
         int absent, rc;
         if (rd_open(r, path, dir, file[i], optional[i], &absent, err, errlen)) goto fail;
         if (absent) continue;

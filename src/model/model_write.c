@@ -185,7 +185,15 @@ static void write_joints(writer *w, const stance_model *m)
             wn(w, m->coord_default[c]);
             wn(w, m->coord_default_speed[c]);
             wns(w, m->coord_range[c], 2);
-            if (m->coord_locked[c]) {
+            if (m->coord_coupled[c]) {
+                int ic = m->coord_couple_coord[c], f = m->coord_couple_func[c];
+                if (!ok_index(ic, m->ncoord) || !ok_index(f, m->nfunc) || !m->func_name[f][0]) {
+                    if (!w->what) w->what = "a coupled coordinate needs an existing independent "
+                                            "coordinate and a named function";
+                    return;
+                }
+                wp(w, " coupled %s %s", m->coord_name[ic], m->func_name[f]);
+            } else if (m->coord_locked[c]) {
                 wp(w, " locked");
                 wn(w, m->coord_lock_value[c]);
             } else {
@@ -267,6 +275,36 @@ static void write_muscles(writer *w, const stance_model *m)
             }
             wp(w, "\n");
         }
+        for (p = m->mtu_wrapadr[i]; p < m->mtu_wrapadr[i] + m->mtu_nwrap[i]; p++) {
+            if (!ok_index(p, m->npwrap) || !ok_index(m->pwrap_wrap[p], m->nwrap)) {
+                if (!w->what) w->what = "a muscle's path wrap refers to no wrap surface";
+                return;
+            }
+            wp(w, "wrap %s %d %d\n", m->wrap_name[m->pwrap_wrap[p]], m->pwrap_range[p][0],
+               m->pwrap_range[p][1]);
+        }
+    }
+}
+
+/* wraps.txt: the wrap surfaces */
+static void write_wraps(writer *w, const stance_model *m)
+{
+    int k;
+    wp(w, "# cylinder NAME BODY X Y Z OX OY OZ QUADRANT RADIUS LENGTH\n"
+          "# sphere   NAME BODY X Y Z OX OY OZ QUADRANT RADIUS\n");
+    for (k = 0; k < m->nwrap; k++) {
+        int cyl = m->wrap_type[k] == STANCE_WRAP_CYLINDER;
+        if (!ok_index(m->wrap_body[k], m->nbody)) {
+            if (!w->what) w->what = "a wrap surface's body does not exist";
+            return;
+        }
+        wp(w, "%s %s %s", cyl ? "cylinder" : "sphere", m->wrap_name[k], m->body_name[m->wrap_body[k]]);
+        wns(w, m->wrap_pos[k], 3);
+        wns(w, m->wrap_ori[k], 3);
+        wp(w, " %s", stance_wrap_quadrant_name(m->wrap_axis[k], m->wrap_sign[k]));
+        wn(w, m->wrap_radius[k]);
+        if (cyl) wn(w, m->wrap_length[k]);
+        wp(w, "\n");
     }
 }
 
@@ -299,11 +337,12 @@ typedef void (*write_fn)(writer *w, const stance_model *m);
 int stance_model_write(const stance_model *m, const char *dir, const char *source,
                        char *err, size_t errlen)
 {
-    static const char *const file[6] = { "model.txt", "bodies.txt", "functions.txt",
-                                         "joints.txt", "muscles.txt", "limits.txt" };
-    const write_fn body[6] = { write_model_txt, write_bodies, write_functions, write_joints,
-                               write_muscles, write_limits };
-    const int nfile = m->nlimit > 0 ? 6 : 5;   /* limits.txt only for a model with limits */
+    static const char *const file[7] = { "model.txt", "bodies.txt", "functions.txt",
+                                         "joints.txt", "wraps.txt", "muscles.txt", "limits.txt" };
+    const write_fn body[7] = { write_model_txt, write_bodies, write_functions, write_joints,
+                               write_wraps, write_muscles, write_limits };
+    /* wraps.txt and limits.txt only for a model with wrap surfaces or limits */
+    const int want[7] = { 1, 1, 1, 1, m->nwrap > 0, 1, m->nlimit > 0 };
     char tmp[PATHBUF], fin[PATHBUF];
     struct stat st;
     int i, made = 0, rc = -1, fd;
@@ -312,7 +351,8 @@ int stance_model_write(const stance_model *m, const char *dir, const char *sourc
         || m->ncoord > STANCE_MAX_COORD || m->nfunc < 0 || m->nfunc > STANCE_MAX_FUNC
         || m->nknot < 0 || m->nknot > STANCE_MAX_KNOT || m->nmtu < 0
         || m->nmtu > STANCE_MAX_MTU || m->npath < 0 || m->npath > STANCE_MAX_PATH
-        || m->nlimit < 0 || m->nlimit > STANCE_MAX_LIMIT) {
+        || m->nlimit < 0 || m->nlimit > STANCE_MAX_LIMIT || m->nwrap < 0
+        || m->nwrap > STANCE_MAX_WRAP || m->npwrap < 0 || m->npwrap > STANCE_MAX_PWRAP) {
         stance_err_set(err, errlen, "%s: the model's counts are out of range (not finalized?)", dir);
         return -1;
     }
@@ -324,8 +364,9 @@ int stance_model_write(const stance_model *m, const char *dir, const char *sourc
             return -1;
         }
     }
-    for (i = 0; i < nfile; i++) {
+    for (i = 0; i < 7; i++) {
         writer w;
+        if (!want[i]) continue;
         if (stance_model_join_path(tmp, sizeof tmp, dir, ".", file[i], ".tmp")) {
             stance_err_set(err, errlen, "%s: path too long", dir);
             goto cleanup;
@@ -355,7 +396,8 @@ int stance_model_write(const stance_model *m, const char *dir, const char *sourc
             goto cleanup;
         }
     }
-    for (i = 0; i < nfile; i++) {
+    for (i = 0; i < 7; i++) {
+        if (!want[i]) continue;
         if (stance_model_join_path(tmp, sizeof tmp, dir, ".", file[i], ".tmp")
             || stance_model_join_path(fin, sizeof fin, dir, "", file[i], "")) {
             stance_err_set(err, errlen, "%s: path too long", dir);
@@ -367,13 +409,14 @@ int stance_model_write(const stance_model *m, const char *dir, const char *sourc
         }
     }
     made = 0;
-    if (nfile == 5 && stance_model_join_path(fin, sizeof fin, dir, "", file[5], "") == 0) {
-        /* a folder re-imported without limits must not keep an older limits.txt */
-        if (remove(fin) != 0 && errno != ENOENT) {
-            stance_err_set(err, errlen, "%s: cannot remove: %s", fin, strerror(errno));
-            goto cleanup;
+    for (i = 0; i < 7; i++)
+        if (!want[i] && stance_model_join_path(fin, sizeof fin, dir, "", file[i], "") == 0) {
+            /* a folder re-imported without limits (wraps) must not keep an older file */
+            if (remove(fin) != 0 && errno != ENOENT) {
+                stance_err_set(err, errlen, "%s: cannot remove: %s", fin, strerror(errno));
+                goto cleanup;
+            }
         }
-    }
     rc = 0;
     /* make the renames durable too (best effort: not every file system syncs a folder) */
     fd = open(dir, O_RDONLY);
@@ -383,6 +426,6 @@ int stance_model_write(const stance_model *m, const char *dir, const char *sourc
     }
 cleanup:
     for (i = 0; i < made; i++)
-        if (stance_model_join_path(tmp, sizeof tmp, dir, ".", file[i], ".tmp") == 0) remove(tmp);
+        if (want[i] && stance_model_join_path(tmp, sizeof tmp, dir, ".", file[i], ".tmp") == 0) remove(tmp);
     return rc;
 }

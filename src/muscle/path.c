@@ -4,6 +4,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "muscle/path_point.h"
 #include "stance/math/spatial.h"
 #include "stance/model/function.h"
 
@@ -18,22 +19,15 @@ int stance_path_point_active(const stance_model *m, const stance_data *d, int k)
     return q >= m->path_range[k][0] - COND_TOL && q <= m->path_range[k][1] + COND_TOL;
 }
 
-/* where a path point is: local position in its body, its rate of change in the body
- * (moving points) and its derivative along each of the three driving coordinates */
-typedef struct {
-    int body;
-    double local[3];        /* position in body coords                        */
-    double pos[3];          /* position in ground                             */
-    double vel[3];          /* velocity in ground                             */
-    int dcoord[3];          /* moving: coordinate of x, y, z (-1 if clamped/none) */
-    double dlocal[3];       /* moving: d local[axis] / d coord                */
-} path_point;
-
 static void point_eval(const stance_model *m, const stance_data *d, int k, path_point *p)
 {
     double rel[3] = { 0, 0, 0 }, t[3];
     int a;
     p->body = m->path_body[k];
+    p->src = k;
+    p->wrap = -1;
+    p->on_arc = 0;
+    p->arc = 0.0;
     for (a = 0; a < 3; a++) { p->dcoord[a] = -1; p->dlocal[a] = 0.0; }
     if (m->path_type[k] == STANCE_PATH_MOVING) {
         for (a = 0; a < 3; a++) {
@@ -49,6 +43,11 @@ static void point_eval(const stance_model *m, const stance_data *d, int k, path_
                 p->dcoord[a] = c;
                 p->dlocal[a] = s;
                 rel[a] = s * d->coord_qd[c];
+                if (m->coord_coupled[c]) {
+                    /* it moves with the coordinate c follows (the chain rule) */
+                    p->dcoord[a] = m->coord_couple_coord[c];
+                    p->dlocal[a] = s * d->coord_dcouple[c];
+                }
             }
         }
     } else {
@@ -62,22 +61,31 @@ static void point_eval(const stance_model *m, const stance_data *d, int k, path_
     }
 }
 
-/* the active points of muscle i, in order; returns their number */
+/* the active points of muscle i, in order, with the tangent points of its wraps;
+ * returns their number */
 static int active_points(const stance_model *m, const stance_data *d, int i, path_point *pts)
 {
     int k, n = 0, a = m->mtu_pathadr[i], np = m->mtu_npath[i];
     for (k = a; k < a + np && n < STANCE_PATH_MAX_POINTS; k++)
         if (stance_path_point_active(m, d, k)) point_eval(m, d, k, &pts[n++]);
+    if (m->mtu_nwrap[i]) stance_path_wrap(m, d, i, pts, &n, STANCE_PATH_MAX_POINTS);
     return n;
 }
 
-/* unit vectors of the segments and the length */
+/* unit vectors of the segments and the length; a run on a wrap surface adds its
+ * length and no pull (e = 0): its tangent points are pulled only by their straight
+ * neighbours, which is the surface's reaction (include/stance/muscle/wrap.h) */
 static double segments(int n, const path_point *pts, double (*e)[3])
 {
     double L = 0.0;
     int s, a;
     for (s = 0; s + 1 < n; s++) {
         double len;
+        if (pts[s].on_arc) {
+            L += pts[s].arc;
+            e[s][0] = e[s][1] = e[s][2] = 0.0;
+            continue;
+        }
         for (a = 0; a < 3; a++) e[s][a] = pts[s + 1].pos[a] - pts[s].pos[a];
         len = sqrt(stm_v3_dot(e[s], e[s]));
         L += len;

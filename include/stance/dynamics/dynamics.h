@@ -5,6 +5,12 @@
  * at its origin. Generalized coordinates q are the model's free coordinates (locked ones
  * removed), in coordinate order; q̇ = u (OpenSim's speeds are the coordinate rates).
  *
+ * Coupled coordinates (OpenSim's CoordinateCouplerConstraint, model.h) are not in q:
+ * the kinematics gives each the value f(q_i) and rate f'(q_i) q̇_i of its independent
+ * coordinate i, so body poses and velocities, points and stance_point_force_gen (the
+ * chain rule J^T f through f') honour them. The dynamics (ABA, RNEA, CRBA) do not:
+ * stance_aba refuses such a model.
+ *
  * Usage: stance_data_init(m, d); set d->q, d->qd; stance_kinematics(m, d); then any of
  * the queries below. stance_aba / stance_rnea / stance_crba call stance_kinematics
  * themselves.
@@ -48,6 +54,7 @@ typedef enum stance_stage {
 /* warnings set in stance_data.warning (bit flags), never fatal */
 #define STANCE_WARN_SINGULAR_JOINT 1   /* a joint's motion subspace lost rank (e.g. pelvis_list = ±90°) */
 #define STANCE_WARN_NONFINITE      2   /* NaN/Inf in inputs or results                                */
+#define STANCE_WARN_COUPLED        4   /* ABA asked of a model with coupled coordinates (unsupported) */
 
 typedef struct stance_data {
     /* inputs */
@@ -67,6 +74,9 @@ typedef struct stance_data {
     double S[STANCE_MAX_COORD][6];           /* motion subspace column of each dof, body coords */
     double cJ[STANCE_MAX_BODY][6];           /* velocity-product term S' qd of each joint, body coords */
     double v[STANCE_MAX_BODY][6];            /* spatial velocity of each body, body coords  */
+    double Sc[STANCE_MAX_COORD][6];          /* coupled coordinates: motion column of each, body
+                                                coords (indexed by coordinate)              */
+    double coord_dcouple[STANCE_MAX_COORD];  /* coupled coordinates: d value / d independent value */
 
     /* dynamics results */
     double qdd[STANCE_MAX_COORD];            /* accelerations (stance_aba)                  */
@@ -114,7 +124,8 @@ void stance_kinematics(const stance_model *m, stance_data *d);
 
 /* Forward dynamics by the articulated-body algorithm: d->qdd from q, qd, tau, fext,
  * gravity (runs the kinematics, takes tau and fext as applied). Returns 0, or -1 (and a
- * warning bit) if a joint is singular. The stage becomes ACCELERATION. */
+ * warning bit) if a joint is singular or the model has coupled coordinates (then
+ * nothing is computed). The stage becomes ACCELERATION. */
 int  stance_aba(const stance_model *m, stance_data *d);
 
 /* The same without recomputing the kinematics: d must be at stage FORCE or later (its

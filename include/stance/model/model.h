@@ -36,6 +36,8 @@ extern "C" {
 #define STANCE_MAX_MTU    128
 #define STANCE_MAX_PATH   1024   /* path points, all muscles together */
 #define STANCE_MAX_LIMIT  64     /* coordinate limit forces */
+#define STANCE_MAX_WRAP   64     /* wrap surfaces */
+#define STANCE_MAX_PWRAP  256    /* path wraps, all muscles together */
 #define STANCE_ERR_MAX    512    /* size of a caller's error buffer that never truncates */
 
 /* kinds of function of one coordinate */
@@ -53,6 +55,12 @@ typedef enum {
     STANCE_MTU_MILLARD2012 = 0,  /* Millard2012EquilibriumMuscle */
     STANCE_MTU_THELEN2003 = 1    /* Thelen2003Muscle (imported and kept, not simulated) */
 } stance_mtu_type;
+
+/* kinds of wrap surface (src/muscle/wrap.c) */
+typedef enum {
+    STANCE_WRAP_CYLINDER = 0,    /* WrapCylinder: axis z of its frame, centred      */
+    STANCE_WRAP_SPHERE = 1       /* WrapSphere: centred on its frame's origin       */
+} stance_wrap_type;
 
 typedef enum {
     STANCE_PATH_FIXED = 0,       /* PathPoint: fixed in its body                     */
@@ -139,6 +147,8 @@ typedef struct stance_model {
     int    jnt_ndof[STANCE_MAX_BODY];           /* derived: number of free coordinates (0..6) */
     int    jnt_child_trivial[STANCE_MAX_BODY];  /* derived: 1 if the joint's child frame is the body frame */
     int    jnt_parent_trivial[STANCE_MAX_BODY]; /* derived: 1 if the joint's parent frame is not rotated */
+    int    jnt_ncoupled[STANCE_MAX_BODY];       /* derived: coupled coordinates of the joint */
+    int    ncoupled;                            /* derived: coupled coordinates in all   */
 
     /* coordinates (generalized coordinates of OpenSim, locked ones included), listed
      * joint by joint in body order, so each joint's dofs are contiguous in q */
@@ -151,7 +161,12 @@ typedef struct stance_model {
     double coord_range[STANCE_MAX_COORD][2];    /* [min, max]                          */
     int    coord_locked[STANCE_MAX_COORD];      /* 1 = held at coord_lock_value         */
     double coord_lock_value[STANCE_MAX_COORD];  /* value while locked                  */
-    int    coord_dof[STANCE_MAX_COORD];         /* derived: index in q (free coords), -1 if locked */
+    int    coord_coupled[STANCE_MAX_COORD];     /* 1 = follows another coordinate (OpenSim's
+                                                   CoordinateCouplerConstraint): its value is
+                                                   func(value of coord_couple_coord); not in q */
+    int    coord_couple_coord[STANCE_MAX_COORD];/* coupled: the independent coordinate (not coupled) */
+    int    coord_couple_func[STANCE_MAX_COORD]; /* coupled: the function of it               */
+    int    coord_dof[STANCE_MAX_COORD];         /* derived: index in q (free coords), -1 if locked or coupled */
 
     /* degrees of freedom = free coordinates, in coordinate order */
     int    nq;
@@ -188,6 +203,8 @@ typedef struct stance_model {
     double mtu_param[STANCE_MAX_MTU][STANCE_MP_COUNT]; /* further parameters; NaN = unset */
     int    mtu_pathadr[STANCE_MAX_MTU];         /* first path point of the muscle      */
     int    mtu_npath[STANCE_MAX_MTU];           /* number of path points (>= 2)        */
+    int    mtu_wrapadr[STANCE_MAX_MTU];         /* first path wrap of the muscle       */
+    int    mtu_nwrap[STANCE_MAX_MTU];           /* number of path wraps (0 = straight segments) */
 
     /* path points, muscle by muscle, origin to insertion */
     int    npath;
@@ -198,6 +215,27 @@ typedef struct stance_model {
     double path_range[STANCE_MAX_PATH][2];      /* conditional: active range [min, max] */
     int    path_mcoord[STANCE_MAX_PATH][3];     /* moving: coordinate of x, y, z       */
     int    path_mfunc[STANCE_MAX_PATH][3];      /* moving: function of x, y, z         */
+
+    /* wrap surfaces (OpenSim's WrapObjectSet of each body), each fixed in a body: its
+     * frame has its origin at wrap_pos and the XYZ body-fixed angles wrap_ori there */
+    int    nwrap;
+    char   wrap_name[STANCE_MAX_WRAP][STANCE_NAME_MAX];
+    int    wrap_type[STANCE_MAX_WRAP];          /* stance_wrap_type                    */
+    int    wrap_body[STANCE_MAX_WRAP];          /* body it is fixed in                 */
+    double wrap_pos[STANCE_MAX_WRAP][3];        /* its frame's origin in the body (m)  */
+    double wrap_ori[STANCE_MAX_WRAP][3];        /* its frame's XYZ body-fixed angles (rad) */
+    double wrap_rot[STANCE_MAX_WRAP][9];        /* derived: row-major R, v_body = R v_surface */
+    double wrap_radius[STANCE_MAX_WRAP];        /* radius (m, > 0)                      */
+    double wrap_length[STANCE_MAX_WRAP];        /* cylinder: length along its axis (m, > 0); sphere: 0 */
+    int    wrap_axis[STANCE_MAX_WRAP];          /* quadrant: axis 0, 1, 2 (x, y, z)     */
+    int    wrap_sign[STANCE_MAX_WRAP];          /* quadrant: +1, -1 (the active half), 0 = all */
+
+    /* path wraps (OpenSim's PathWrapSet), muscle by muscle in the order applied */
+    int    npwrap;
+    int    pwrap_wrap[STANCE_MAX_PWRAP];        /* the wrap surface                    */
+    int    pwrap_range[STANCE_MAX_PWRAP][2];    /* first and last path point it may wrap between,
+                                                   1-based among the muscle's points; -1 = the
+                                                   path's first / last point               */
 
     /* coordinate limit forces (OpenSim's CoordinateLimitForce; src/model/limit.c): a passive
      * spring-damper on one free coordinate that acts only outside [lower, upper], its
@@ -215,8 +253,8 @@ typedef struct stance_model {
     double lim_transition[STANCE_MAX_LIMIT];    /* ramp width beyond each limit (> 0)  */
 } stance_model;
 
-/* Load a model folder (bodies.txt, joints.txt, functions.txt, muscles.txt, model.txt,
- * limits.txt; functions, muscles and limits optional).
+/* Load a model folder (bodies.txt, joints.txt, functions.txt, wraps.txt, muscles.txt,
+ * model.txt, limits.txt; functions, wraps, muscles and limits optional).
  * Returns a heap model (free with stance_model_free) or NULL with a message
  * "FILE:LINE: what was expected" in err. */
 stance_model *stance_model_load(const char *dir, char *err, size_t errlen);
@@ -248,6 +286,15 @@ int stance_body_index(const stance_model *m, const char *name);
 int stance_coord_index(const stance_model *m, const char *name);
 int stance_func_index(const stance_model *m, const char *name);
 int stance_mtu_index(const stance_model *m, const char *name);
+int stance_wrap_index(const stance_model *m, const char *name);
+
+/* A wrap surface's quadrant from OpenSim's names ("all", "+x", "x", "-X", ...): axis
+ * 0, 1, 2 (x, y, z) and sign +1 or -1, sign 0 for all. Returns 0, or -1 if s is none of
+ * them. */
+int stance_wrap_quadrant_parse(const char *s, int *axis, int *sign);
+
+/* the name the model folder writes for a quadrant: "all", "+x", "-x", ... "-z" */
+const char *stance_wrap_quadrant_name(int axis, int sign);
 
 #ifdef __cplusplus
 }

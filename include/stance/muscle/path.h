@@ -1,12 +1,16 @@
-/* stance — muscle paths: the gait2392 GeometryPath of fixed, conditional and moving
- * path points (no wrapping). Everything here is evaluated at the kinematics last
+/* stance — muscle paths: OpenSim's GeometryPath of fixed, conditional and moving path
+ * points, wrapping over the surfaces of its PathWrapSet (cylinders, spheres:
+ * include/stance/muscle/wrap.h). Everything here is evaluated at the kinematics last
  * computed by stance_kinematics (positions and velocities of the bodies).
  *
- * Length L^MT is the sum of the straight segments between the active points; its rate
- * dL^MT/dt is exact, from the point velocities (moving points included), not a
- * difference quotient. A tension T pulls each point toward its neighbours; its
- * generalized force is -T dL^MT/dq, so the moment arm about a coordinate is
- * r = -dL^MT/dq (OpenSim's convention). */
+ * Length L^MT is the sum of the straight segments between the active points and of the
+ * runs on wrap surfaces between their tangent points; its rate dL^MT/dt is exact, from
+ * the point velocities (moving points included, a tangent point moving with its
+ * surface's body), not a difference quotient. A tension T pulls each point toward its
+ * neighbours (a tangent point only toward its straight neighbour: the rest is the
+ * surface's reaction); its generalized force is -T dL^MT/dq, so the moment arm about
+ * a coordinate is r = -dL^MT/dq (OpenSim's convention). A path without wraps costs
+ * what it did before there were any. */
 #ifndef STANCE_PATH_H
 #define STANCE_PATH_H
 

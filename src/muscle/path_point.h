@@ -1,0 +1,34 @@
+/* stance — a point of a muscle's current path, as the path evaluation (path.c) and the
+ * wrapping of the path over its surfaces (path_wrap.c) share it. Private to the muscle
+ * layer. */
+#ifndef STANCE_PATH_POINT_H
+#define STANCE_PATH_POINT_H
+
+#include "stance/dynamics/dynamics.h"
+
+/* a point of the current path: an active path point of the model, or a tangent point
+ * of a wrap (fixed, for this evaluation, in the surface's body) */
+typedef struct {
+    int body;
+    double local[3];        /* position in body coords                        */
+    double pos[3];          /* position in ground                             */
+    double vel[3];          /* velocity in ground                             */
+    int dcoord[3];          /* moving: coordinate of x, y, z (-1 if clamped/none) */
+    double dlocal[3];       /* moving: d local[axis] / d coord                */
+    int src;                /* path point of the model it is; -1 for a tangent point */
+    int wrap;               /* tangent point: its path wrap (index in pwrap_*); else -1 */
+    int on_arc;             /* 1 if the path runs on a wrap surface from here to the next point */
+    double arc;             /* that run's length (m)                          */
+} path_point;
+
+/* Wrap muscle i's current path pts[0..*n) (its active path points, in order) over the
+ * muscle's surfaces, OpenSim's way (GeometryPath::applyWrapObjects): each path wrap in
+ * turn takes the segment within its range that crosses its surface (the first), or
+ * else the one a quadrant makes wrap with the least lengthening, and puts its two
+ * tangent points into the path; with several wraps this repeats until the length
+ * settles. Tangent points take the place of nothing: *n grows by two per wrap that
+ * acts (at most cap points in all). */
+void stance_path_wrap(const stance_model *m, const stance_data *d, int i, path_point *pts,
+                      int *n, int cap);
+
+#endif

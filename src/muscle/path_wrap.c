@@ -1,0 +1,173 @@
+/* stance — a muscle's path over its wrap surfaces (src/muscle/path_point.h; the
+ * geometry of one segment over one surface is in wrap.c).
+ *
+ * OpenSim stops repeating the wraps of a path with two or more of them once the length
+ * changes by less than 0.5 mm (at most 8 rounds); here they repeat until it changes by
+ * less than WRAP_TOL (at most WRAP_ROUNDS rounds), so that every tangent point is that
+ * of its neighbours and the path is stationary in all of them: the length's
+ * derivatives through the end points alone are then exact. */
+#include "muscle/path_point.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "stance/math/spatial.h"
+#include "stance/muscle/wrap.h"
+
+#define WRAP_TOL    1e-12   /* m */
+#define WRAP_ROUNDS 50
+
+/* a point in ground into surface w's frame */
+static void to_surface(const stance_model *m, const stance_data *d, int w, const double pos[3],
+                       double out[3])
+{
+    int b = m->wrap_body[w], k;
+    double t[3], u[3];
+    for (k = 0; k < 3; k++) t[k] = pos[k] - d->xpos[b][k];
+    stm_m3_tmulv(d->xmat[b], t, u);
+    for (k = 0; k < 3; k++) u[k] -= m->wrap_pos[w][k];
+    stm_m3_tmulv(m->wrap_rot[w], u, out);
+}
+
+/* segment p -> s over surface w, both in ground */
+static int wrap_segment(const stance_model *m, const stance_data *d, int w, const double p[3],
+                        const double s[3], stance_wrap_result *r)
+{
+    double pl[3], sl[3];
+    to_surface(m, d, w, p, pl);
+    to_surface(m, d, w, s, sl);
+    if (m->wrap_type[w] == STANCE_WRAP_CYLINDER)
+        return stance_wrap_cylinder(m->wrap_radius[w], m->wrap_length[w], m->wrap_axis[w],
+                                    m->wrap_sign[w], pl, sl, r);
+    return stance_wrap_sphere(m->wrap_radius[w], m->wrap_axis[w], m->wrap_sign[w], pl, sl, r);
+}
+
+/* tangent point t (surface frame of w) as a point of the surface's body */
+static void tangent_point(const stance_model *m, const stance_data *d, int e, const double t[3],
+                          path_point *p)
+{
+    int w = m->pwrap_wrap[e], k;
+    double u[3];
+    memset(p, 0, sizeof *p);
+    p->body = m->wrap_body[w];
+    stm_m3_mulv(m->wrap_rot[w], t, u);
+    for (k = 0; k < 3; k++) {
+        p->local[k] = m->wrap_pos[w][k] + u[k];
+        p->dcoord[k] = -1;
+    }
+    stance_point_pos(m, d, p->body, p->local, p->pos);
+    stance_point_vel(m, d, p->body, p->local, p->vel);
+    p->src = -1;
+    p->wrap = e;
+}
+
+/* remove path wrap e's two tangent points from the path, if it has them */
+static void remove_wrap(path_point *pts, int *n, int e)
+{
+    int j;
+    for (j = 0; j + 1 < *n; j++)
+        if (pts[j].wrap == e) {
+            memmove(pts + j, pts + j + 2, (size_t)(*n - j - 2) * sizeof *pts);
+            *n -= 2;
+            return;
+        }
+}
+
+static double path_length(const path_point *pts, int n)
+{
+    double L = 0.0;
+    int s, k;
+    for (s = 0; s + 1 < n; s++) {
+        double d2 = 0.0;
+        if (pts[s].on_arc) { L += pts[s].arc; continue; }
+        for (k = 0; k < 3; k++) d2 += (pts[s + 1].pos[k] - pts[s].pos[k]) * (pts[s + 1].pos[k] - pts[s].pos[k]);
+        L += sqrt(d2);
+    }
+    return L;
+}
+
+/* index in pts of the first (dir > 0) or last active model point of [lo, hi] (muscle's
+ * path point indices), -1 if none is active */
+static int range_end(const path_point *pts, int n, int adr, int lo, int hi, int dir)
+{
+    int j, k;
+    for (k = dir > 0 ? lo : hi; dir > 0 ? k <= hi : k >= lo; k += dir)
+        for (j = 0; j < n; j++)
+            if (pts[j].src == adr + k) return j;
+    return -1;
+}
+
+/* path wrap e over the current path: the status of the last segment tried (or of the
+ * one taken, if it crossed the surface); 0 with nothing done if its range has no
+ * active point (OpenSim then stops wrapping the path: -1) */
+static int apply_one(const stance_model *m, const stance_data *d, int i, int e, path_point *pts,
+                     int *n, int cap)
+{
+    int w = m->pwrap_wrap[e], np = m->mtu_npath[i], adr = m->mtu_pathadr[i];
+    int lo = m->pwrap_range[e][0] < 1 ? 0 : m->pwrap_range[e][0] - 1;
+    int hi = m->pwrap_range[e][1] < 1 ? np - 1 : m->pwrap_range[e][1] - 1;
+    int start, end, s, best = -1, status = STANCE_WRAP_NONE;
+    double min_change = INFINITY;
+    stance_wrap_result r, rb;
+    remove_wrap(pts, n, e);
+    start = range_end(pts, *n, adr, lo, hi, 1);
+    end = range_end(pts, *n, adr, lo, hi, -1);
+    if (start < 0 || end < 0) return -1;
+    for (s = start; s < end; s++) {
+        if (pts[s].wrap >= 0 && pts[s].wrap == pts[s + 1].wrap) continue;  /* another wrap's arc */
+        status = wrap_segment(m, d, w, pts[s].pos, pts[s + 1].pos, &r);
+        if (status == STANCE_WRAP_MANDATORY) {
+            best = s;
+            rb = r;
+            break;
+        }
+        if (status == STANCE_WRAP_WRAPPED) {
+            double straight = 0.0, change;
+            int k;
+            for (k = 0; k < 3; k++)
+                straight += (pts[s + 1].pos[k] - pts[s].pos[k]) * (pts[s + 1].pos[k] - pts[s].pos[k]);
+            change = r.length - sqrt(straight);
+            if (change < min_change) {
+                min_change = change;
+                best = s;
+                rb = r;
+            }
+        }
+    }
+    if (best >= 0 && *n + 2 <= cap) {
+        memmove(pts + best + 3, pts + best + 1, (size_t)(*n - best - 1) * sizeof *pts);
+        tangent_point(m, d, e, rb.t1, &pts[best + 1]);
+        tangent_point(m, d, e, rb.t2, &pts[best + 2]);
+        pts[best + 1].on_arc = 1;
+        pts[best + 1].arc = rb.arc;
+        *n += 2;
+    }
+    return status;
+}
+
+void stance_path_wrap(const stance_model *m, const stance_data *d, int i, path_point *pts,
+                      int *n, int cap)
+{
+    int nw = m->mtu_nwrap[i], a = m->mtu_wrapadr[i], order[STANCE_MAX_PWRAP], result[2] = { 0, 0 };
+    int rounds = nw < 2 ? 1 : WRAP_ROUNDS, kk, j;
+    double last = INFINITY;
+    for (j = 0; j < nw; j++) order[j] = j;
+    for (kk = 0; kk < rounds; kk++) {
+        double L;
+        for (j = 0; j < nw; j++) {
+            int st = apply_one(m, d, i, a + order[j], pts, n, cap);
+            if (st < 0) return;
+            if (j < 2) result[j] = st;
+        }
+        L = path_length(pts, *n);
+        if (fabs(L - last) < WRAP_TOL) break;
+        last = L;
+        /* the first wrap missed and the second had an end inside its surface: the
+         * second goes first from now on (OpenSim's rule) */
+        if (kk == 0 && nw > 1 && result[0] == STANCE_WRAP_NONE && result[1] == STANCE_WRAP_INSIDE) {
+            order[0] = 1;
+            order[1] = 0;
+            remove_wrap(pts, n, a);
+        }
+    }
+}

@@ -1,0 +1,659 @@
+/* Tests of wrapping (src/muscle/wrap.c, path_wrap.c) and coupled coordinates against
+ * independent computations:
+ *  - one segment over a cylinder and a sphere vs closed forms (symmetric cases worked
+ *    by hand in the plane) and vs a brute-force minimisation of the path length over
+ *    both contact points on the surface (no tangency formula used);
+ *  - tangency: each straight part meets the surface along it (perpendicular to the
+ *    normal, at the helix's pitch on a cylinder);
+ *  - the inactive cases (segment misses, an end inside, beyond a cylinder's ends) and
+ *    the quadrants (the side taken, forced wraps);
+ *  - a model folder with a cylinder, a sphere, a constrained cylinder on a moving body,
+ *    a muscle over two surfaces and a coordinate coupled through a spline: moment arms
+ *    vs central differences of L over every dof, dL/dt vs a difference along a motion,
+ *    the power of the path forces vs -T dL/dt, kinematics of the coupled body vs the
+ *    same body driven by a free coordinate, and write -> load -> write byte for byte. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "check.h"
+#include "stance/muscle/path.h"
+#include "stance/muscle/wrap.h"
+
+#define PI 3.14159265358979323846
+
+static double dist(const double a[3], const double b[3])
+{
+    return sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+/* ---------------------------------------------------------- brute force */
+
+/* compass search: minimise f over n variables from x, steps from h down to tol */
+static double compass(double (*f)(const double *, const void *), const void *ctx, double *x,
+                      int n, double h, double tol)
+{
+    double best = f(x, ctx);
+    while (h > tol) {
+        int improved = 0, k, sgn;
+        for (k = 0; k < n; k++)
+            for (sgn = -1; sgn <= 1; sgn += 2) {
+                double v;
+                x[k] += sgn * h;
+                v = f(x, ctx);
+                if (v < best) { best = v; improved = 1; }
+                else x[k] -= sgn * h;
+            }
+        if (!improved) h *= 0.5;
+    }
+    return best;
+}
+
+/* the least of f over 4 variables in the box [lo, hi]: the best point of a grid of 10
+ * per variable, then compass searches restarted until they stop improving */
+static double minimise(double (*f)(const double *, const void *), const void *ctx,
+                       const double lo[4], const double hi[4], double *x)
+{
+    double best = INFINITY, y[4], v, prev;
+    int i[4], k, g = 10;
+    for (i[0] = 0; i[0] < g; i[0]++)
+        for (i[1] = 0; i[1] < g; i[1]++)
+            for (i[2] = 0; i[2] < g; i[2]++)
+                for (i[3] = 0; i[3] < g; i[3]++) {
+                    for (k = 0; k < 4; k++) y[k] = lo[k] + (hi[k] - lo[k]) * (i[k] + 0.5) / g;
+                    v = f(y, ctx);
+                    if (v < best) { best = v; memcpy(x, y, sizeof y); }
+                }
+    do {
+        prev = best;
+        best = compass(f, ctx, x, 4, 0.05, 1e-12);
+    } while (best < prev - 1e-15);
+    return best;
+}
+
+typedef struct {
+    double r, p[3], s[3];
+    int dir;           /* cylinder: way round, +1 counter-clockwise about z */
+} bf_ctx;
+
+/* cylinder: contact points at angles a1, a2 and heights z1, z2; the run on the surface
+ * is the helix between them, turning dir * (a2 - a1) mod 2 pi. The brute force knows
+ * only that the path may not pass through the surface, nothing of tangency. */
+static double cyl_len(const double *x, const void *vc)
+{
+    const bf_ctx *c = vc;
+    double t1[3] = { c->r * cos(x[0]), c->r * sin(x[0]), x[1] };
+    double t2[3] = { c->r * cos(x[2]), c->r * sin(x[2]), x[3] };
+    double turn = fmod(c->dir * (x[2] - x[0]), 2 * PI);
+    /* the straight parts may not enter the cylinder: each end on the outer side of the
+     * tangent plane at its contact point (an exact penalty) */
+    double o1 = (c->p[0] - t1[0]) * cos(x[0]) + (c->p[1] - t1[1]) * sin(x[0]);
+    double o2 = (c->s[0] - t2[0]) * cos(x[2]) + (c->s[1] - t2[1]) * sin(x[2]);
+    if (turn < 0) turn += 2 * PI;
+    return dist(c->p, t1) + hypot(c->r * turn, x[3] - x[1]) + dist(t2, c->s)
+           + 10.0 * (fmax(0.0, -o1) + fmax(0.0, -o2));
+}
+
+/* sphere: contact points by their spherical angles; the run is the great circle */
+static double sph_len(const double *x, const void *vc)
+{
+    const bf_ctx *c = vc;
+    double t1[3] = { c->r * sin(x[0]) * cos(x[1]), c->r * sin(x[0]) * sin(x[1]), c->r * cos(x[0]) };
+    double t2[3] = { c->r * sin(x[2]) * cos(x[3]), c->r * sin(x[2]) * sin(x[3]), c->r * cos(x[2]) };
+    double cg = (t1[0] * t2[0] + t1[1] * t2[1] + t1[2] * t2[2]) / (c->r * c->r);
+    double o1 = ((c->p[0] - t1[0]) * t1[0] + (c->p[1] - t1[1]) * t1[1] + (c->p[2] - t1[2]) * t1[2]) / c->r;
+    double o2 = ((c->s[0] - t2[0]) * t2[0] + (c->s[1] - t2[1]) * t2[1] + (c->s[2] - t2[2]) * t2[2]) / c->r;
+    if (cg > 1) cg = 1;
+    if (cg < -1) cg = -1;
+    return dist(c->p, t1) + c->r * acos(cg) + dist(t2, c->s)
+           + 10.0 * (fmax(0.0, -o1) + fmax(0.0, -o2));
+}
+
+/* ---------------------------------------------------------- one segment */
+
+static void test_cylinder_closed_form(void)
+{
+    /* P, S at (-/+2, -0.5) about a unit circle, 0.3 apart along z: the wrap goes under
+     * (y < 0). By hand: each tangent length sqrt(4.25 - 1); the ends subtend
+     * pi - 2 atan(0.25) at the axis through the bottom, the tangents take acos(1/sqrt(4.25))
+     * each; unrolled, the path is the hypotenuse with the z offset. */
+    double p[3] = { -2, -0.5, -0.1 }, s[3] = { 2, -0.5, 0.2 }, n1, n2, lt;
+    double Lh = 2 * sqrt(3.25) + (PI - 2 * atan(0.25) - 2 * acos(1 / sqrt(4.25)));
+    stance_wrap_result w;
+    int st = stance_wrap_cylinder(1.0, 10.0, 0, 0, p, s, &w);
+    CHECK(st == STANCE_WRAP_MANDATORY);
+    CHECK_NEAR(w.length, hypot(Lh, 0.3), 1e-12);
+    CHECK(w.t1[1] < 0 && w.t2[1] < 0);
+    /* the tangent points are on the surface, each straight part tangent to it */
+    CHECK_NEAR(hypot(w.t1[0], w.t1[1]), 1.0, 1e-12);
+    CHECK_NEAR(hypot(w.t2[0], w.t2[1]), 1.0, 1e-12);
+    n1 = (w.t1[0] - p[0]) * w.t1[0] + (w.t1[1] - p[1]) * w.t1[1];
+    n2 = (s[0] - w.t2[0]) * w.t2[0] + (s[1] - w.t2[1]) * w.t2[1];
+    CHECK_NEAR(n1, 0.0, 1e-12);
+    CHECK_NEAR(n2, 0.0, 1e-12);
+    /* the same pitch on the straight parts and the helix: dz per length */
+    lt = (w.t2[2] - w.t1[2]) / w.arc;
+    CHECK_NEAR((w.t1[2] - p[2]) / dist(p, w.t1), lt, 1e-12);
+    CHECK_NEAR((s[2] - w.t2[2]) / dist(w.t2, s), lt, 1e-12);
+    /* above the axis the mirror image goes over the top, same length */
+    p[1] = s[1] = 0.5;
+    st = stance_wrap_cylinder(1.0, 10.0, 0, 0, p, s, &w);
+    CHECK(st == STANCE_WRAP_MANDATORY && w.t1[1] > 0 && w.t2[1] > 0);
+    CHECK_NEAR(w.length, hypot(Lh, 0.3), 1e-12);
+}
+
+static void test_cylinder_brute_force(void)
+{
+    /* general positions: the wrap's length equals the least length over all contact
+     * points of that way round */
+    static const double cases[4][6] = {
+        { -0.09, -0.02, -0.03, 0.08, -0.035, 0.05 },
+        { 0.01, -0.12, 0.0, -0.03, 0.1, 0.07 },
+        { -0.2, 0.01, 0.1, 0.15, 0.03, -0.05 },
+        { 0.07, 0.05, -0.02, -0.06, -0.04, 0.02 },
+    };
+    double worst = 0;
+    int k, done = 0;
+    for (k = 0; k < 4; k++) {
+        bf_ctx c;
+        stance_wrap_result w;
+        double x[4], L, cw;
+        int st;
+        c.r = 0.04;
+        memcpy(c.p, cases[k], sizeof c.p);
+        memcpy(c.s, cases[k] + 3, sizeof c.s);
+        st = stance_wrap_cylinder(c.r, 1.0, 0, 0, c.p, c.s, &w);
+        if (st != STANCE_WRAP_MANDATORY) continue;
+        /* the least length over both ways round and all contact points */
+        {
+            double lo[4] = { -PI, 0, -PI, 0 }, hi[4] = { PI, 0, PI, 0 };
+            lo[1] = lo[3] = fmin(c.p[2], c.s[2]);
+            hi[1] = hi[3] = fmax(c.p[2], c.s[2]);
+            c.dir = 1;
+            L = minimise(cyl_len, &c, lo, hi, x);
+            c.dir = -1;
+            cw = minimise(cyl_len, &c, lo, hi, x);
+            if (cw < L) L = cw;
+        }
+        if (fabs(L - w.length) > worst) worst = fabs(L - w.length);
+        done++;
+    }
+    CHECK_MSG(done == 4, "%d of 4 brute-force cylinder cases wrapped", done);
+    CHECK_MSG(worst < 1e-9, "cylinder wrap vs brute-force minimum: %.3g m", worst);
+    printf("  cylinder: %d general cases vs brute-force minimisation, max error %.1e m\n", done, worst);
+}
+
+static void test_sphere(void)
+{
+    /* closed form: ends at distance d = 2 from the centre of a unit sphere, 120 degrees
+     * apart (as seen from the centre), in a tilted plane: 2 sqrt(3) + (2pi/3 - 2 acos(1/2)) */
+    double u[3] = { 0.6, 0.0, 0.8 }, v[3] = { 0.0, 1.0, 0.0 }, p[3], s[3], L, n1, n2;
+    double a = 2 * PI / 3;
+    stance_wrap_result w;
+    int k, st, done = 0;
+    double worst = 0;
+    for (k = 0; k < 3; k++) {
+        p[k] = 2 * u[k];
+        s[k] = 2 * (cos(a) * u[k] + sin(a) * v[k]);
+    }
+    st = stance_wrap_sphere(1.0, 0, 0, p, s, &w);
+    CHECK(st == STANCE_WRAP_WRAPPED);   /* OpenSim: an unconstrained sphere "wraps", not "mandatory" */
+    L = 2 * sqrt(3.0) + (a - 2 * acos(0.5));
+    CHECK_NEAR(w.length, L, 1e-12);
+    CHECK_NEAR(sqrt(w.t1[0] * w.t1[0] + w.t1[1] * w.t1[1] + w.t1[2] * w.t1[2]), 1.0, 1e-12);
+    n1 = (w.t1[0] - p[0]) * w.t1[0] + (w.t1[1] - p[1]) * w.t1[1] + (w.t1[2] - p[2]) * w.t1[2];
+    n2 = (s[0] - w.t2[0]) * w.t2[0] + (s[1] - w.t2[1]) * w.t2[1] + (s[2] - w.t2[2]) * w.t2[2];
+    CHECK_NEAR(n1, 0.0, 1e-12);
+    CHECK_NEAR(n2, 0.0, 1e-12);
+    /* brute force over both contact points on the sphere */
+    {
+        static const double cases[3][6] = {
+            { -0.1, 0.02, 0.01, 0.09, -0.01, 0.03 },
+            { 0.02, -0.08, 0.05, -0.01, 0.1, -0.04 },
+            { 0.06, 0.06, -0.07, -0.05, -0.07, 0.06 },
+        };
+        for (k = 0; k < 3; k++) {
+            bf_ctx c;
+            double x[4], Lb, lo[4] = { 0, -PI, 0, -PI }, hi[4] = { PI, PI, PI, PI };
+            c.r = 0.05;
+            memcpy(c.p, cases[k], sizeof c.p);
+            memcpy(c.s, cases[k] + 3, sizeof c.s);
+            if (stance_wrap_sphere(c.r, 0, 0, c.p, c.s, &w) < STANCE_WRAP_WRAPPED) continue;
+            Lb = minimise(sph_len, &c, lo, hi, x);
+            if (fabs(Lb - w.length) > worst) worst = fabs(Lb - w.length);
+            done++;
+        }
+    }
+    CHECK_MSG(done == 3, "%d of 3 brute-force sphere cases wrapped", done);
+    CHECK_MSG(worst < 1e-9, "sphere wrap vs brute-force minimum: %.3g m", worst);
+    printf("  sphere: closed form and %d cases vs brute-force minimisation, max error %.1e m\n",
+           done, worst);
+}
+
+static void test_inactive_and_quadrants(void)
+{
+    stance_wrap_result w;
+    double p[3] = { -2, -1.5, 0 }, s[3] = { 2, -1.5, 0 };
+    double pin[3] = { 0.5, 0.2, 0 }, far[3] = { -2, -0.5, 4 }, far2[3] = { 2, -0.5, 5 };
+    double top, bottom;
+    /* the line passes below a unit cylinder / sphere: straight */
+    CHECK(stance_wrap_cylinder(1.0, 10.0, 0, 0, p, s, &w) == STANCE_WRAP_NONE);
+    CHECK_NEAR(w.length, 4.0, 1e-15);
+    CHECK(stance_wrap_sphere(1.0, 0, 0, p, s, &w) == STANCE_WRAP_NONE);
+    /* an end inside */
+    CHECK(stance_wrap_cylinder(1.0, 10.0, 0, 0, pin, s, &w) == STANCE_WRAP_INSIDE);
+    CHECK(stance_wrap_sphere(1.0, 0, 0, pin, s, &w) == STANCE_WRAP_INSIDE);
+    /* crossing the axis line, but both tangent points beyond the cylinder's ends */
+    CHECK(stance_wrap_cylinder(1.0, 2.0, 0, 0, far, far2, &w) == STANCE_WRAP_NONE);
+    CHECK(stance_wrap_cylinder(1.0, 20.0, 0, 0, far, far2, &w) == STANCE_WRAP_MANDATORY);
+    /* quadrant +y: a segment passing below is forced over the top (both ends on the
+     * inactive side), the long way: by hand as in the closed-form case */
+    p[1] = s[1] = -0.5;
+    CHECK(stance_wrap_cylinder(1.0, 10.0, 1, 1, p, s, &w) == STANCE_WRAP_WRAPPED);
+    CHECK(w.t1[1] > 0 && w.t2[1] > 0);
+    top = 2 * sqrt(3.25) + (PI + 2 * atan(0.25) - 2 * acos(1 / sqrt(4.25)));
+    CHECK_NEAR(w.length, top, 1e-12);
+    /* quadrant -y: the same segment goes under, as with no quadrant (mandatory) */
+    CHECK(stance_wrap_cylinder(1.0, 10.0, 1, -1, p, s, &w) == STANCE_WRAP_WRAPPED
+          || w.status == STANCE_WRAP_MANDATORY);
+    bottom = 2 * sqrt(3.25) + (PI - 2 * atan(0.25) - 2 * acos(1 / sqrt(4.25)));
+    CHECK_NEAR(w.length, bottom, 1e-12);
+    /* quadrant -y with one end on the active side and the line missing below: no wrap */
+    p[1] = -1.5; s[1] = -1.2;
+    CHECK(stance_wrap_cylinder(1.0, 10.0, 1, -1, p, s, &w) == STANCE_WRAP_NONE);
+    /* quadrant +y, ends on both sides of y = 0 and the line passing x < 0 of a cylinder
+     * whose active half is y >= 0: the line's nearest point to the axis is on the
+     * inactive side, so it wraps */
+    {
+        double a[3] = { -1.5, -2, 0 }, b[3] = { -1.2, 2, 0 };
+        CHECK(stance_wrap_cylinder(1.0, 10.0, 0, 1, a, b, &w) == STANCE_WRAP_WRAPPED);
+        CHECK(w.t1[0] > 0 || w.t2[0] > 0);
+    }
+    /* sphere, quadrant +y, both ends below: crossing, it goes over the top (y > 0) */
+    {
+        double a[3] = { -2, -0.5, 0 }, b[3] = { 2, -0.5, 0 };
+        CHECK(stance_wrap_sphere(1.0, 1, 1, a, b, &w) == STANCE_WRAP_WRAPPED);
+        CHECK(w.t1[1] > 0 && w.t2[1] > 0);
+        CHECK_NEAR(w.length, top, 1e-12);
+        CHECK(stance_wrap_sphere(1.0, 1, -1, a, b, &w) == STANCE_WRAP_MANDATORY);
+        CHECK_NEAR(w.length, bottom, 1e-12);
+    }
+}
+
+/* ---------------------------------------------------------- a model with wraps */
+
+static int write_file(const char *dir, const char *name, const char *text)
+{
+    char path[512];
+    FILE *f;
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    f = fopen(path, "w");
+    if (!f) return -1;
+    fputs(text, f);
+    return fclose(f);
+}
+
+/* hip (ground -> thigh, flexion and a translation), knee (thigh -> shank), patella
+ * (thigh -> patella) coupled to the knee by a spline, a twin of the patella driven by a
+ * free coordinate; a knee cylinder on the thigh, a constrained cylinder on the shank, a
+ * sphere at the hip on ground */
+static const char *const MODEL_TXT = "name wraptest\ngravity 0 -9.80665 0\n";
+static const char *const BODIES_TXT =
+    "body thigh 8 0 -0.2 0 0.1 0.02 0.1 0 0 0\n"
+    "body shank 3 0 -0.2 0 0.04 0.005 0.04 0 0 0\n"
+    "body patella 0.1 0 0 0 0.0001 0.0001 0.0001 0 0 0\n"
+    "body twin 0.1 0 0 0 0.0001 0.0001 0.0001 0 0 0\n";
+static const char *const FUNCTIONS_TXT =
+    "function patf simm_spline\nknot -2 -1.1\nknot -1 -0.6\nknot 0 0.05\nknot 1 0.4\nknot 2 0.9\n"
+    "function pattx simm_spline\nknot -2 0.01\nknot 0 0.03\nknot 2 0.02\n";
+static const char *const JOINTS_TXT =
+    "joint hip ground thigh\nparent_frame 0 0.9 0 0 0 0\nchild_frame 0 0 0 0 0 0\n"
+    "coordinate hip_flex rotational 0 0 -2 2 free\n"
+    "coordinate hip_add rotational 0 0 -2 2 free\n"
+    "coordinate hip_tx translational 0 0 -1 1 free\n"
+    "axis rotation1 0 0 1 hip_flex linear 1 0\naxis rotation2 1 0 0 hip_add linear 1 0\n"
+    "axis rotation3 0 1 0 - constant 0\naxis translation1 1 0 0 hip_tx linear 1 0\n"
+    "axis translation2 0 1 0 - constant 0\naxis translation3 0 0 1 - constant 0\n\n"
+    "joint knee thigh shank\nparent_frame 0 -0.4 0 0 0 0\nchild_frame 0 0 0 0 0 0\n"
+    "coordinate knee rotational 0 0 -2.5 0.5 free\n"
+    "axis rotation1 0 0 1 knee linear 1 0\naxis rotation2 1 0 0 - constant 0\n"
+    "axis rotation3 0 1 0 - constant 0\naxis translation1 1 0 0 - constant 0\n"
+    "axis translation2 0 1 0 - constant 0\naxis translation3 0 0 1 - constant 0\n\n"
+    "joint patfem thigh patella\nparent_frame 0.03 -0.38 0 0 0 0.2\nchild_frame 0 0 0 0 0 0\n"
+    "coordinate pat rotational 0 0 -3 3 coupled knee patf\n"
+    "axis rotation1 0 0 1 pat linear 1 0\naxis rotation2 1 0 0 - constant 0\n"
+    "axis rotation3 0 1 0 - constant 0\naxis translation1 1 0 0 pat function pattx\n"
+    "axis translation2 0 1 0 - constant 0\naxis translation3 0 0 1 - constant 0\n\n"
+    "joint twinjoint thigh twin\nparent_frame 0.03 -0.38 0 0 0 0.2\nchild_frame 0 0 0 0 0 0\n"
+    "coordinate twin_q rotational 0 0 -3 3 free\n"
+    "axis rotation1 0 0 1 twin_q linear 1 0\naxis rotation2 1 0 0 - constant 0\n"
+    "axis rotation3 0 1 0 - constant 0\naxis translation1 1 0 0 twin_q function pattx\n"
+    "axis translation2 0 1 0 - constant 0\naxis translation3 0 0 1 - constant 0\n";
+static const char *const WRAPS_TXT =
+    "cylinder kneecyl thigh 0 -0.4 0 0 0 0 all 0.035 0.12\n"
+    "cylinder calfcyl shank -0.03 -0.15 0 0.1 -0.2 0 -x 0.03 0.2\n"
+    "cylinder hamcyl thigh -0.07 -0.3 0 0 0 0 all 0.03 0.2\n"
+    "sphere hipball ground 0 0.9 0 0 0 0 all 0.04\n";
+#define MUSCLE_CORE "max_isometric_force 1000\noptimal_fiber_length 0.1\ntendon_slack_length 0.2\n" \
+                    "pennation_angle_at_optimal 0\nmax_contraction_velocity 10\n"
+static const char *const MUSCLES_TXT =
+    "muscle quad millard2012\n" MUSCLE_CORE
+    "point thigh 0.04 -0.15 0\npoint patella 0.03 0.01 0.005\npoint shank 0.035 -0.08 0\n"
+    "wrap kneecyl 2 3\n\n"
+    "muscle ham millard2012\n" MUSCLE_CORE
+    "point ground 0.005 0.96 0.01\npoint shank -0.02 -0.12 0.01\n"
+    "wrap hipball -1 -1\nwrap hamcyl -1 -1\n\n"
+    "muscle calf millard2012\n" MUSCLE_CORE
+    "point thigh -0.02 -0.36 0.005\npoint shank -0.05 -0.3 0\npoint shank 0.005 -0.42 0\n"
+    "wrap calfcyl -1 -1\n";
+
+static stance_model *wrap_model(char *dir)
+{
+    char err[STANCE_ERR_MAX];
+    stance_model *m;
+    if (!mkdtemp(dir)) return NULL;
+    if (write_file(dir, "model.txt", MODEL_TXT) || write_file(dir, "bodies.txt", BODIES_TXT)
+        || write_file(dir, "functions.txt", FUNCTIONS_TXT) || write_file(dir, "joints.txt", JOINTS_TXT)
+        || write_file(dir, "wraps.txt", WRAPS_TXT) || write_file(dir, "muscles.txt", MUSCLES_TXT))
+        return NULL;
+    m = stance_model_load(dir, err, sizeof err);
+    CHECK_MSG(m != NULL, "%s", err);
+    return m;
+}
+
+static double length_at(const stance_model *m, stance_data *d, int i)
+{
+    stance_kinematics(m, d);
+    return stance_path_length(m, d, i, NULL, NULL);
+}
+
+/* pose t of a scan over hip flexion and knee angle (away from the spline's end knots) */
+static void pose(const stance_model *m, stance_data *d, int t)
+{
+    stance_data_init(m, d);
+    d->q[0] = -0.3 + 0.1 * (t % 10);
+    d->q[1] = 0.02 * (t % 3) - 0.02;
+    d->q[2] = 0.01 * (t % 5);
+    d->q[3] = -1.85 + 0.13 * (t / 10);
+    d->q[4] = 0.2;
+    d->qd[0] = 0.7; d->qd[1] = -0.3; d->qd[2] = 0.2; d->qd[3] = -1.1; d->qd[4] = 0.5;
+}
+
+/* the spatial velocity of body b in ground, about the ground origin */
+static void ground_twist(const stance_data *d, int b, double w[3], double v0[3])
+{
+    double t[3];
+    int k;
+    for (k = 0; k < 3; k++) t[k] = d->v[b][k];
+    w[0] = d->xmat[b][0] * t[0] + d->xmat[b][1] * t[1] + d->xmat[b][2] * t[2];
+    w[1] = d->xmat[b][3] * t[0] + d->xmat[b][4] * t[1] + d->xmat[b][5] * t[2];
+    w[2] = d->xmat[b][6] * t[0] + d->xmat[b][7] * t[1] + d->xmat[b][8] * t[2];
+    {
+        double zero[3] = { 0, 0, 0 }, vo[3];
+        stance_point_vel(NULL, d, b, zero, vo);
+        /* v(ground origin) = v(body origin) - w x xpos */
+        v0[0] = vo[0] - (w[1] * d->xpos[b][2] - w[2] * d->xpos[b][1]);
+        v0[1] = vo[1] - (w[2] * d->xpos[b][0] - w[0] * d->xpos[b][2]);
+        v0[2] = vo[2] - (w[0] * d->xpos[b][1] - w[1] * d->xpos[b][0]);
+    }
+}
+
+static void test_model_paths(const stance_model *m)
+{
+    stance_data *d = calloc(1, sizeof *d), *e = calloc(1, sizeof *e);
+    stance_path_geom *g = malloc(sizeof *g);
+    double worst_a = 0, worst_v = 0, worst_p = 0, worst_c = 0, h = 1e-7;
+    int t, i, k, ntested = 0;
+    static const int plain[3] = { 3, 2, 3 }, wraps[3] = { 1, 2, 1 };
+    for (t = 0; t < 100 && ntested < 6; t++) {
+        double lmt[STANCE_MAX_MTU], vmt[STANCE_MAX_MTU];
+        int all = 1;
+        pose(m, d, t);
+        stance_kinematics(m, d);
+        stance_paths_eval(m, d, g, lmt, vmt);
+        /* only poses where every wrap of every muscle acts */
+        for (i = 0; i < m->nmtu; i++)
+            if (g->npt[i] != plain[i] + 2 * wraps[i]) all = 0;
+        if (!all) continue;
+        ntested++;
+        for (i = 0; i < m->nmtu; i++) {
+            double gen[STANCE_MAX_COORD] = { 0 }, v, L, lp, lm;
+            double fb[STANCE_MAX_BODY][6], gm[STANCE_MAX_COORD] = { 0 }, power = 0, T = 250.0;
+            int b;
+            L = stance_path_length(m, d, i, &v, gen);
+            if (fabs(L - lmt[i]) > worst_c) worst_c = fabs(L - lmt[i]);
+            if (fabs(v - vmt[i]) > worst_c) worst_c = fabs(v - vmt[i]);
+            for (k = 0; k < m->nq; k++) {
+                memcpy(e, d, sizeof *e);
+                e->q[k] += h;
+                lp = length_at(m, e, i);
+                e->q[k] -= 2 * h;
+                lm = length_at(m, e, i);
+                if (fabs(-(lp - lm) / (2 * h) - gen[k]) > worst_a) worst_a = fabs(-(lp - lm) / (2 * h) - gen[k]);
+            }
+            memcpy(e, d, sizeof *e);
+            for (k = 0; k < m->nq; k++) e->q[k] = d->q[k] + 1e-6 * d->qd[k];
+            lp = length_at(m, e, i);
+            for (k = 0; k < m->nq; k++) e->q[k] = d->q[k] - 1e-6 * d->qd[k];
+            lm = length_at(m, e, i);
+            if (fabs((lp - lm) / 2e-6 - v) > worst_v) worst_v = fabs((lp - lm) / 2e-6 - v);
+            /* the power of the path's body forces and moving-point terms is -T dL/dt */
+            memset(fb, 0, sizeof fb);
+            stance_path_apply(m, d, i, T, fb, gm);
+            for (b = 0; b < m->nbody; b++) {
+                double w[3], v0[3];
+                ground_twist(d, b, w, v0);
+                for (k = 0; k < 3; k++) power += fb[b][k] * w[k] + fb[b][3 + k] * v0[k];
+            }
+            for (k = 0; k < m->nq; k++) power += gm[k] * d->qd[k];
+            if (fabs(power + T * v) > worst_p) worst_p = fabs(power + T * v);
+        }
+    }
+    CHECK_MSG(ntested == 6, "%d poses with every wrap acting, 6 wanted", ntested);
+    CHECK_MSG(worst_a < 1e-7, "moment arm vs -dL/dq (central difference): %.3g m", worst_a);
+    CHECK_MSG(worst_v < 1e-8, "dL/dt vs difference along the motion: %.3g m/s", worst_v);
+    CHECK_MSG(worst_p < 1e-7, "power of the path forces vs -T dL/dt: %.3g W", worst_p);
+    CHECK_MSG(worst_c < 1e-12, "all-muscle pass vs per-muscle path: %.3g", worst_c);
+    printf("  model with 4 wraps and a coupled patella, %d poses with every wrap acting: moment "
+           "arms %.1e m, dL/dt %.1e m/s, power %.1e W (max errors)\n", ntested, worst_a, worst_v,
+           worst_p);
+    free(g);
+    free(d);
+    free(e);
+}
+
+/* the coupled patella sits where the twin does when the twin's free coordinate is set
+ * to the spline of the knee angle, and moves as the twin does at the chain-rule rate */
+static void test_coupled_kinematics(const stance_model *m)
+{
+    stance_data *d = calloc(1, sizeof *d);
+    int pat = stance_body_index(m, "patella"), twin = stance_body_index(m, "twin");
+    int ck = stance_coord_index(m, "knee"), cp = stance_coord_index(m, "pat");
+    int kt = m->coord_dof[stance_coord_index(m, "twin_q")], kk = m->coord_dof[ck];
+    double worst = 0, f1, x;
+    int t, j;
+    CHECK(m->coord_dof[cp] < 0 && m->nq == 5 && m->ncoupled == 1);
+    for (t = 0; t < 4; t++) {
+        pose(m, d, t);
+        /* the spline by hand at the knee angle: the knot-wise cubic is checked elsewhere,
+         * here only that the patella follows it: use the twin at f(knee) */
+        stance_kinematics(m, d);
+        x = d->coord_q[cp];
+        {
+            double h = 1e-6, qk = d->q[kk];
+            d->q[kk] = qk + h; stance_kinematics(m, d); f1 = d->coord_q[cp];
+            d->q[kk] = qk - h; stance_kinematics(m, d); f1 = (f1 - d->coord_q[cp]) / (2 * h);
+            d->q[kk] = qk;
+        }
+        d->q[kt] = x;
+        d->qd[kt] = f1 * d->qd[kk];
+        stance_kinematics(m, d);
+        for (j = 0; j < 3; j++) {
+            if (fabs(d->xpos[pat][j] - d->xpos[twin][j]) > worst) worst = fabs(d->xpos[pat][j] - d->xpos[twin][j]);
+        }
+        for (j = 0; j < 9; j++)
+            if (fabs(d->xmat[pat][j] - d->xmat[twin][j]) > worst) worst = fabs(d->xmat[pat][j] - d->xmat[twin][j]);
+        for (j = 0; j < 6; j++)
+            if (fabs(d->v[pat][j] - d->v[twin][j]) > 1e-8 + worst) worst = fabs(d->v[pat][j] - d->v[twin][j]);
+    }
+    CHECK_MSG(worst < 1e-8, "coupled patella vs twin on a free coordinate: %.3g", worst);
+    /* ABA refuses a coupled model */
+    pose(m, d, 0);
+    CHECK(stance_aba(m, d) == -1 && (d->warning & STANCE_WARN_COUPLED));
+    free(d);
+}
+
+static int same_file(const char *a, const char *b)
+{
+    FILE *fa = fopen(a, "rb"), *fb = fopen(b, "rb");
+    int same = fa && fb, ca, cb;
+    while (same) {
+        ca = fgetc(fa);
+        cb = fgetc(fb);
+        if (ca != cb) same = 0;
+        if (ca == EOF || cb == EOF) break;
+    }
+    if (fa) fclose(fa);
+    if (fb) fclose(fb);
+    return same;
+}
+
+static void test_round_trip(const stance_model *m, const char *dir)
+{
+    static const char *const files[6] = { "model.txt", "bodies.txt", "functions.txt", "joints.txt",
+                                          "wraps.txt", "muscles.txt" };
+    char d1[600], d2[600], err[STANCE_ERR_MAX], a[700], b[700];
+    stance_model *m2;
+    int k;
+    snprintf(d1, sizeof d1, "%s/w1", dir);
+    snprintf(d2, sizeof d2, "%s/w2", dir);
+    CHECK_MSG(stance_model_write(m, d1, "test", err, sizeof err) == 0, "%s", err);
+    m2 = stance_model_load(d1, err, sizeof err);
+    CHECK_MSG(m2 != NULL, "%s", err);
+    if (!m2) return;
+    CHECK(m2->nwrap == 4 && m2->npwrap == 4 && m2->ncoupled == 1);
+    CHECK_MSG(stance_model_write(m2, d2, "test", err, sizeof err) == 0, "%s", err);
+    for (k = 0; k < 6; k++) {
+        snprintf(a, sizeof a, "%s/%s", d1, files[k]);
+        snprintf(b, sizeof b, "%s/%s", d2, files[k]);
+        CHECK_MSG(same_file(a, b), "%s differs after write -> load -> write", files[k]);
+    }
+    CHECK(memcmp(m->wrap_pos, m2->wrap_pos, sizeof m->wrap_pos) == 0);
+    CHECK(memcmp(m->pwrap_range, m2->pwrap_range, sizeof m->pwrap_range) == 0);
+    stance_model_free(m2);
+}
+
+/* text with line `line` (1-based) replaced by `repl` */
+static void replace_line(const char *text, int line, const char *repl, char *out, size_t cap)
+{
+    const char *s = text;
+    size_t o = 0;
+    int ln = 1;
+    while (*s && o + 1 < cap) {
+        const char *e = strchr(s, '\n');
+        size_t n = e ? (size_t)(e - s) + 1 : strlen(s);
+        if (ln == line) {
+            o += (size_t)snprintf(out + o, cap - o, "%s\n", repl);
+        } else {
+            if (o + n >= cap) break;
+            memcpy(out + o, s, n);
+            o += n;
+        }
+        s += n;
+        ln++;
+    }
+    out[o < cap ? o : cap - 1] = '\0';
+}
+
+typedef struct {
+    int file;              /* 0 wraps.txt, 1 muscles.txt, 2 joints.txt */
+    int line;
+    const char *text;
+    int want_line;         /* 0: no line (the model's own checks) */
+    const char *word;
+} broken_case;
+
+static void test_broken(void)
+{
+    static const broken_case cases[] = {
+        { 0, 1, "cylinder kneecyl thigh 0 -0.4 0 0 0 0 all 0.035", 1, "expected 11 fields" },
+        { 0, 1, "cylinder kneecyl femur 0 -0.4 0 0 0 0 all 0.035 0.12", 1, "unknown body" },
+        { 0, 1, "cylinder kneecyl thigh 0 -0.4 0 0 0 0 +w 0.035 0.12", 1, "QUADRANT" },
+        { 0, 1, "cylinder kneecyl thigh 0 -0.4 0 0 0 0 +z 0.035 0.12", 1, "across the axis" },
+        { 0, 1, "cylinder kneecyl thigh 0 -0.4 0 0 0 0 all -0.035 0.12", 1, "RADIUS must be > 0" },
+        { 0, 1, "cylinder kneecyl thigh 0 -0.4 0 0 0 0 all 0.035 0", 1, "LENGTH must be > 0" },
+        { 0, 1, "cylinder kneecyl thigh 0 -0.4 0 nan 0 0 all 0.035 0.1", 1, "finite" },
+        { 0, 1, "torus kneecyl thigh 0 -0.4 0 0 0 0 all 0.035 0.12", 1, "unknown keyword" },
+        { 0, 2, "sphere kneecyl shank 0 0 0 0 0 0 all 0.03", 2, "duplicate" },
+        { 1, 10, "wrap nosuch 2 3", 10, "unknown wrap surface" },
+        { 1, 10, "wrap kneecyl 3 2", 10, "FIRST 3 must be before LAST 2" },
+        { 1, 10, "wrap kneecyl 0 2", 10, "-1 or a path point" },
+        { 1, 10, "wrap kneecyl 2", 10, "expected 3 fields" },
+        { 1, 10, "wrap kneecyl 2 9", 0, "range 2 9" },
+        { 1, 21, "wrap hipball -1 -1", 21, "duplicate wrap surface" },
+        { 2, 28, "coordinate pat rotational 0 0 -3 3 coupled kneex patf", 28, "unknown coordinate" },
+        { 2, 28, "coordinate pat rotational 0 0 -3 3 coupled knee nof", 28, "unknown function" },
+        { 2, 28, "coordinate pat rotational 0 0 -3 3 coupled pat patf", 28, "coupled itself" },
+        { 2, 28, "coordinate pat rotational 0 0 -3 3 coupled knee", 28, "9 fields" },
+        { 2, 28, "coordinate pat rotational 0 0 -3 3 locked 0 1", 28, "7 or 8 fields" },
+    };
+    static const char *const names[3] = { "wraps.txt", "muscles.txt", "joints.txt" };
+    const char *texts[3] = { WRAPS_TXT, MUSCLES_TXT, JOINTS_TXT };
+    char buf[8192], err[STANCE_ERR_MAX], want[700];
+    int k, n = (int)(sizeof cases / sizeof cases[0]);
+    for (k = 0; k < n; k++) {
+        char dir[] = "/tmp/stance_wrapbad_XXXXXX", cmd[700];
+        const broken_case *c = &cases[k];
+        stance_model *m;
+        int f;
+        if (!mkdtemp(dir)) { CHECK_MSG(0, "mkdtemp"); return; }
+        write_file(dir, "model.txt", MODEL_TXT);
+        write_file(dir, "bodies.txt", BODIES_TXT);
+        write_file(dir, "functions.txt", FUNCTIONS_TXT);
+        for (f = 0; f < 3; f++) {
+            if (f == c->file) {
+                replace_line(texts[f], c->line, c->text, buf, sizeof buf);
+                write_file(dir, names[f], buf);
+            } else {
+                write_file(dir, names[f], texts[f]);
+            }
+        }
+        err[0] = '\0';
+        m = stance_model_load(dir, err, sizeof err);
+        CHECK_MSG(m == NULL, "case %d: loaded, expected an error", k);
+        stance_model_free(m);
+        if (c->want_line) {
+            snprintf(want, sizeof want, "%s/%s:%d: ", dir, names[c->file], c->want_line);
+            CHECK_MSG(strstr(err, want) == err, "case %d: want \"%s\" first in: %s", k, want, err);
+        }
+        CHECK_MSG(strstr(err, c->word) != NULL, "case %d: want \"%s\" in: %s", k, c->word, err);
+        snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+        if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", dir);
+    }
+}
+
+int main(void)
+{
+    char dir[] = "/tmp/stance_wrap_XXXXXX";
+    stance_model *m;
+    test_cylinder_closed_form();
+    test_cylinder_brute_force();
+    test_sphere();
+    test_inactive_and_quadrants();
+    test_broken();
+    m = wrap_model(dir);
+    if (m) {
+        test_model_paths(m);
+        test_coupled_kinematics(m);
+        test_round_trip(m, dir);
+        stance_model_free(m);
+    }
+    {
+        char cmd[700];
+        snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+        if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", dir);
+    }
+    return check_report("test_wrap");
+}
