@@ -121,6 +121,12 @@ static int run(const char *who, const char *model_dir, const char *motion, int q
             fprintf(stderr, "%s: model %s has no coordinate '%s'\n", who, model_dir, coord_name);
             goto done;
         }
+        if (m->coord_coupled[coord]) {
+            fprintf(stderr, "%s: coordinate '%s' follows '%s' (a coupler): its moment arms are "
+                    "part of those about '%s'\n", who, coord_name,
+                    m->coord_name[m->coord_couple_coord[coord]], m->coord_name[m->coord_couple_coord[coord]]);
+            goto done;
+        }
         if (m->coord_dof[coord] < 0) {
             /* a locked coordinate: free it in this copy, held at its lock value */
             m->coord_locked[coord] = 0;

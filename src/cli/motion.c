@@ -32,6 +32,13 @@ int stance_motion_columns(const stance_model *m, const stance_table *t, int *col
         col[c] = coord_column(t, m->coord_name[c]);
         if (col[c] == 0) col[c] = -1;            /* the time column is no coordinate */
         if (col[c] < 0) continue;
+        if (m->coord_dof[c] < 0 && m->coord_coupled[c]) {
+            fprintf(stderr, "%s: coordinate '%s' follows '%s' in the model; its column '%s' "
+                    "is ignored\n", who, m->coord_name[c], m->coord_name[m->coord_couple_coord[c]],
+                    t->label[col[c]]);
+            col[c] = -1;
+            continue;
+        }
         if (m->coord_dof[c] < 0) {
             fprintf(stderr, "%s: coordinate '%s' is locked in the model; its column '%s' "
                     "is ignored (held at %.10g)\n", who, m->coord_name[c], t->label[col[c]],

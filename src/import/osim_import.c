@@ -201,7 +201,7 @@ int stance_osim_frame_child(ctx *x, const stance_xml_node *k, const stance_xml_n
 {
     if (stance_osim_is_display(k->name)) return 0;
     if (!strcmp(k->name, "WrapObjectSet")) return stance_osim_set_empty(x, k,
-            "wrap objects are not supported");
+            "wrap objects are supported on bodies and ground only");
     if (!strcmp(k->name, "components")) return stance_osim_components_empty(x, k);
     return stance_osim_unsupported(x, k, in, NULL);
 }
@@ -240,9 +240,17 @@ static int scan_force(ctx *x, const stance_xml_node *fs, const stance_xml_node *
     const char *nm = stance_xml_attr_get(o, "name");
     const stance_xml_node *first;
     int limit = !strcmp(o->name, "CoordinateLimitForce");
+    if (!strcmp(o->name, "CoordinateActuator") || !strcmp(o->name, "TorqueActuator")
+        || !strcmp(o->name, "PointActuator")) {
+        /* actuators other than muscles act only through a control signal, which stance
+         * gives to the muscles alone: without one (OpenSim's default control 0) they
+         * apply no force */
+        return 0;
+    }
     if (!limit && !stance_osim_is_muscle_element(o->name))
-        return stance_osim_unsupported(x, o, fs, "only Millard2012EquilibriumMuscle, Thelen2003Muscle and "
-                                     "CoordinateLimitForce are supported");
+        return stance_osim_unsupported(x, o, fs, "only Millard2012EquilibriumMuscle, Thelen2003Muscle, "
+                                     "CoordinateLimitForce and (ignored) CoordinateActuator, TorqueActuator "
+                                     "and PointActuator are supported");
     if (stance_osim_check_name(x, o, nm, limit ? "limit" : "muscle")) return -1;
     first = limit ? find_named(*lims, *nlims, nm) : find_named(*mus, *nmus, nm);
     if (first)
@@ -301,7 +309,7 @@ out:
 
 /* the parts of <Model> the import reads */
 typedef struct {
-    const stance_xml_node *model, *ground, *grav, *bodyset, *jointset, *forceset;
+    const stance_xml_node *model, *ground, *grav, *bodyset, *jointset, *forceset, *constraints;
 } model_parts;
 
 /* <OpenSimDocument Version >= 40000> holding exactly one <Model>; the model's name */
@@ -341,6 +349,10 @@ static int model_child(ctx *x, const stance_xml_node *k, model_parts *p)
     else if (!strcmp(kn, "JointSet")) { if (stance_osim_dup(x, k, p->jointset)) return -1; p->jointset = k; }
     else if (!strcmp(kn, "ForceSet")) { if (stance_osim_dup(x, k, p->forceset)) return -1; p->forceset = k; }
     else if (!strcmp(kn, "credits") || !strcmp(kn, "publications") || stance_osim_is_display(kn)) return 0;
+    else if (!strcmp(kn, "defaults")) {
+        /* templates of objects for the GUI to copy from: nothing in the model */
+        return 0;
+    }
     else if (!strcmp(kn, "MarkerSet") || !strcmp(kn, "ContactGeometrySet") || !strcmp(kn, "ProbeSet")) {
         /* markers, probes and contact geometry (without a contact force, which the
          * ForceSet would reject) do not act on the model */
@@ -353,7 +365,8 @@ static int model_child(ctx *x, const stance_xml_node *k, model_parts *p)
     } else if (!strcmp(kn, "ControllerSet")) {
         return stance_osim_set_empty(x, k, "controllers are not supported");
     } else if (!strcmp(kn, "ConstraintSet")) {
-        return stance_osim_set_empty(x, k, "constraints are not supported");
+        if (stance_osim_dup(x, k, p->constraints)) return -1;
+        p->constraints = k;   /* osim_coupler.c */
     } else if (!strcmp(kn, "ComponentSet")) {
         return stance_osim_set_empty(x, k, "components are not supported");
     } else if (!strcmp(kn, "components")) {
@@ -367,7 +380,9 @@ static int check_ground(ctx *x, const stance_xml_node *ground)
 {
     const stance_xml_node *k;
     for (k = ground->child; k; k = k->next) {
-        if (stance_osim_frame_child(x, k, ground)) return -1;
+        if (!strcmp(k->name, "WrapObjectSet")) {
+            if (stance_osim_read_wrap_set(x, k, 0)) return -1;
+        } else if (stance_osim_frame_child(x, k, ground)) return -1;
     }
     return 0;
 }
@@ -411,8 +426,9 @@ static int list_joints(ctx *x, const stance_xml_node *jointset)
         if (!strcmp(k->name, "groups")) continue;
         if (strcmp(k->name, "objects")) return stance_osim_unsupported(x, k, jointset, NULL);
         for (o = k->child; o; o = o->next) {
-            if (strcmp(o->name, "CustomJoint"))
-                return stance_osim_unsupported(x, o, jointset, "only CustomJoint is supported");
+            if (strcmp(o->name, "CustomJoint") && strcmp(o->name, "PinJoint") && strcmp(o->name, "UniversalJoint"))
+                return stance_osim_unsupported(x, o, jointset, "only CustomJoint, PinJoint and UniversalJoint "
+                                               "are supported");
             if (stance_osim_scan_joint(x, o)) return -1;
         }
     }
@@ -497,6 +513,8 @@ static int read_model(ctx *x, const stance_xml_node *root, const stance_osim_opt
     if (find_model(x, root, &p)) return -1;
     for (k = p.model->child; k; k = k->next)
         if (model_child(x, k, &p)) return -1;
+    x->ground = p.ground;
+    x->m->nbody = 1;   /* ground, for a WrapObjectSet of its own */
     if (p.ground && check_ground(x, p.ground)) return -1;
     if (stance_osim_need(x, p.model, p.grav, "gravity") || stance_osim_need(x, p.model, p.bodyset, "BodySet")
         || stance_osim_need(x, p.model, p.jointset, "JointSet"))
@@ -504,6 +522,7 @@ static int read_model(ctx *x, const stance_xml_node *root, const stance_osim_opt
     if (stance_osim_get_nums(x, p.grav, x->m->gravity, 3) || list_bodies(x, p.bodyset)
         || list_joints(x, p.jointset) || order_bodies(x) || read_tree(x) || apply_locks(x, opt))
         return -1;
+    if (p.constraints && stance_osim_read_constraints(x, p.constraints)) return -1;
     if (p.forceset) return read_forces(x, p.forceset, opt) ? -1 : 0;
     if (opt && opt->keep_muscles && opt->nkeep > 0)
         return stance_osim_fail(x, p.model, "keep-muscles: the model has no ForceSet");

@@ -1,7 +1,8 @@
-/* stance — what the three parts of the OpenSim import share (src/import/osim_import.c:
+/* stance — what the parts of the OpenSim import share (src/import/osim_import.c:
  * the entry point, the walk over <Model> and its ForceSet, messages and text values;
- * osim_joints.c: functions, bodies, joints and coordinate limits; osim_muscles.c:
- * muscles and their paths). Private to the import layer. Every function returning int
+ * osim_joints.c: functions, bodies, joints and coordinate limits; osim_pin.c: PinJoint
+ * and UniversalJoint; osim_wrap.c: wrap objects and path wraps; osim_coupler.c:
+ * coordinate couplers; osim_muscles.c: muscles and their paths). Private to the import layer. Every function returning int
  * returns 0, or -1 with "FILE:LINE: what is wrong" in the context's buffer. */
 #ifndef STANCE_OSIM_INTERNAL_H
 #define STANCE_OSIM_INTERNAL_H
@@ -27,6 +28,7 @@ typedef struct {
     double fppos[STANCE_MAX_BODY][3], fpori[STANCE_MAX_BODY][3];
     double fcpos[STANCE_MAX_BODY][3], fcori[STANCE_MAX_BODY][3];
     int fmodel[STANCE_MAX_BODY];                      /* model body index */
+    const stance_xml_node *ground;                    /* <Ground>, NULL if absent */
 } ctx;
 
 /* ---- osim_import.c: messages, text values, ignore rules */
@@ -103,6 +105,29 @@ int stance_osim_scan_joint(ctx *x, const stance_xml_node *jn);
 
 /* the one function element inside a <function> / <x_location> wrapper */
 int stance_osim_wrapped_function(ctx *x, const stance_xml_node *w, const stance_xml_node **fn);
+
+/* one <Coordinate> of the joint of model body b into the model (osim_joints.c) */
+int stance_osim_read_coordinate(ctx *x, const stance_xml_node *cn, int b);
+
+/* ---- osim_pin.c: PinJoint and UniversalJoint, as the CustomJoints they are */
+
+/* the PinJoint or UniversalJoint jn of model body b: its coordinates and axes */
+int stance_osim_read_pin_joint(ctx *x, const stance_xml_node *jn, int b);
+
+/* ---- osim_wrap.c: wrap objects and path wraps */
+
+/* the WrapObjectSet of model body b (0 = ground): its active WrapCylinders and
+ * WrapSpheres into the model's wrap surfaces */
+int stance_osim_read_wrap_set(ctx *x, const stance_xml_node *set, int b);
+
+/* the PathWrapSet of muscle i (NULL: none) into its path wraps */
+int stance_osim_read_path_wraps(ctx *x, const stance_xml_node *set, int i);
+
+/* ---- osim_coupler.c: CoordinateCouplerConstraints */
+
+/* the ConstraintSet: each enforced CoordinateCouplerConstraint makes its dependent
+ * coordinate follow its function of the independent one */
+int stance_osim_read_constraints(ctx *x, const stance_xml_node *set);
 
 /* ---- osim_muscles.c: muscles and their paths */
 

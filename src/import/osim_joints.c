@@ -183,6 +183,7 @@ int stance_osim_read_body(ctx *x, const stance_xml_node *bn, int b)
         if (!strcmp(k->name, "mass")) { if (stance_osim_dup(x, k, mass)) return -1; mass = k; }
         else if (!strcmp(k->name, "mass_center")) { if (stance_osim_dup(x, k, com)) return -1; com = k; }
         else if (!strcmp(k->name, "inertia")) { if (stance_osim_dup(x, k, in)) return -1; in = k; }
+        else if (!strcmp(k->name, "WrapObjectSet")) { if (stance_osim_read_wrap_set(x, k, b)) return -1; }
         else if (stance_osim_frame_child(x, k, bn)) return -1;
     }
     if (stance_osim_need(x, bn, mass, "mass") || stance_osim_need(x, bn, com, "mass_center") || stance_osim_need(x, bn, in, "inertia"))
@@ -280,7 +281,7 @@ static int is_blank(const char *s)
     return 1;
 }
 
-static int read_coordinate(ctx *x, const stance_xml_node *cn, int b)
+int stance_osim_read_coordinate(ctx *x, const stance_xml_node *cn, int b)
 {
     stance_model *m = x->m;
     const stance_xml_node *k, *dv = NULL, *ds = NULL, *rg = NULL, *lk = NULL;
@@ -415,6 +416,7 @@ int stance_osim_read_joint(ctx *x, const stance_xml_node *jn, int b)
     const char *jname = stance_xml_attr_get(jn, "name");
     int first = m->ncoord, i, c;
     char a[160];
+    if (strcmp(jn->name, "CustomJoint")) return stance_osim_read_pin_joint(x, jn, b);   /* osim_pin.c */
     if (stance_osim_check_name(x, jn, jname, "joint")) return -1;
     for (i = 1; i < b; i++)
         if (!strcmp(m->jnt_name[i], jname)) return stance_osim_fail(x, jn,
@@ -439,7 +441,7 @@ int stance_osim_read_joint(ctx *x, const stance_xml_node *jn, int b)
     if (coords)
         for (k = coords->child; k; k = k->next) {
             if (strcmp(k->name, "Coordinate")) return stance_osim_unsupported(x, k, coords, NULL);
-            if (read_coordinate(x, k, b)) return -1;
+            if (stance_osim_read_coordinate(x, k, b)) return -1;
         }
     for (k = st->child; k; k = k->next) {
         const char *an = stance_xml_attr_get(k, "name");

@@ -130,7 +130,6 @@ static int read_path(ctx *x, const stance_xml_node *gp, int u)
         else return stance_osim_unsupported(x, k, gp, NULL);
     }
     if (stance_osim_need(x, gp, pps, "PathPointSet")) return -1;
-    if (pws && stance_osim_set_empty(x, pws, "path wrapping is not supported")) return -1;
     m->mtu_pathadr[u] = m->npath;
     for (k = pps->child; k; k = k->next) {
         const stance_xml_node *pt;
@@ -143,7 +142,7 @@ static int read_path(ctx *x, const stance_xml_node *gp, int u)
     if (m->mtu_npath[u] < 2)
         return stance_osim_fail(x, pps, "muscle %s: %d path point%s (at least 2 needed)", muscle, m->mtu_npath[u],
                     m->mtu_npath[u] == 1 ? "" : "s");
-    return 0;
+    return stance_osim_read_path_wraps(x, pws, u);   /* osim_wrap.c */
 }
 
 typedef struct {
@@ -283,6 +282,10 @@ int stance_osim_read_muscle(ctx *x, const stance_xml_node *mn)
         if (r) return -1;
     }
     for (i = 0; i < 5; i++) {
+        if (i == 4 && !core[i]) {
+            core_v[i] = 10.0;   /* OpenSim's Muscle default, optimal fiber lengths per second */
+            continue;
+        }
         if (stance_osim_need(x, mn, core[i], core_names[i])) return -1;
         if (stance_osim_get_nums(x, core[i], &core_v[i], 1)) return -1;
     }

@@ -17,6 +17,11 @@ stance_world *stance_world_load(const char *model_dir, const char *limits_file,
     if (!w) { stance_err_set(err, errlen, "out of memory"); return NULL; }
     w->m = stance_model_load(model_dir, err, errlen);
     if (!w->m) goto fail;
+    if (w->m->ncoupled > 0) {
+        stance_err_set(err, errlen, "%s: the model has %d coupled coordinates (CoordinateCouplerConstraint), "
+                       "which the simulation does not support", model_dir, w->m->ncoupled);
+        goto fail;
+    }
     if (limits_file && stance_model_load_limits(w->m, limits_file, err, errlen)) goto fail;
     w->mus = calloc((size_t)(w->m->nmtu > 0 ? w->m->nmtu : 1), sizeof *w->mus);
     if (!w->mus) { stance_err_set(err, errlen, "out of memory"); goto fail; }

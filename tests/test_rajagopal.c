@@ -1,0 +1,299 @@
+/* Tests of the Rajagopal et al. (2016) model as imported from OpenSim's file (run when
+ * ../shared/ref/opensim-models exists): its 40 WrapCylinders, 2 coordinate couplers and
+ * PinJoints, and the lengths and moment arms of its 80 muscles against independent
+ * computations:
+ *  - every muscle with one wrap over a cylinder without a quadrant, at random poses:
+ *    its length vs a reference that knows only the path points and the cylinder: the
+ *    first segment in the wrap's range found (by sampling it) to pass through the
+ *    cylinder is replaced by the shortest path round the cylinder that does not enter
+ *    it, found by brute-force minimisation over both contact points and both ways
+ *    round; the tangent points' being beyond the cylinder's ends straightens it;
+ *  - the moment arms of every muscle about every degree of freedom vs central
+ *    differences of the length (at the points where the length is smooth: two step
+ *    sizes agree), dL/dt vs a difference along a motion;
+ *  - the patella follows the knee: knee_angle_r_beta = knee_angle_r. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "check.h"
+#include "stance/import/osim.h"
+#include "stance/math/spatial.h"
+#include "stance/muscle/path.h"
+
+#define RAJ "../shared/ref/opensim-models/Rajagopal2016.osim"
+#define PI 3.14159265358979323846
+
+static double rnd(unsigned long long *s, double lo, double hi)
+{
+    *s = *s * 6364136223846793005ULL + 1442695040888963407ULL;
+    return lo + (hi - lo) * (double)(*s >> 11) / 9007199254740992.0;
+}
+
+static void random_pose(const stance_model *m, stance_data *d, unsigned long long *s)
+{
+    int k;
+    stance_data_init(m, d);
+    for (k = 0; k < m->nq; k++) {
+        int c = m->dof_coord[k];
+        double lo = m->coord_range[c][0], hi = m->coord_range[c][1];
+        if (m->coord_type[c] == STANCE_COORD_ROTATIONAL) {
+            double v = m->coord_default[c] + rnd(s, -0.5, 0.5);
+            if (v < lo + 0.01) v = lo + 0.01;
+            if (v > hi - 0.01) v = hi - 0.01;
+            d->q[k] = v;
+        }
+        d->qd[k] = rnd(s, -1, 1);
+    }
+}
+
+static double dist(const double a[3], const double b[3])
+{
+    return sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+/* ---------------------------------------------------------- the reference */
+
+typedef struct {
+    double r, p[3], s[3];
+    int dir;
+} cyl_ctx;
+
+/* contact points at angles x[0], x[2] and heights x[1], x[3] of a cylinder about z; the
+ * helix between them turns dir * (x[2] - x[0]) mod 2 pi; the straight parts may not
+ * enter the cylinder (an exact penalty on the wrong side of the tangent plane) */
+static double cyl_len(const double *x, const cyl_ctx *c)
+{
+    double t1[3] = { c->r * cos(x[0]), c->r * sin(x[0]), x[1] };
+    double t2[3] = { c->r * cos(x[2]), c->r * sin(x[2]), x[3] };
+    double turn = fmod(c->dir * (x[2] - x[0]), 2 * PI);
+    double o1 = (c->p[0] - t1[0]) * cos(x[0]) + (c->p[1] - t1[1]) * sin(x[0]);
+    double o2 = (c->s[0] - t2[0]) * cos(x[2]) + (c->s[1] - t2[1]) * sin(x[2]);
+    if (turn < 0) turn += 2 * PI;
+    return dist(c->p, t1) + hypot(c->r * turn, x[3] - x[1]) + dist(t2, c->s)
+           + 10.0 * (fmax(0.0, -o1) + fmax(0.0, -o2));
+}
+
+/* the least of cyl_len: a grid, then compass searches until they stop improving */
+static double cyl_min(cyl_ctx *c, double x[4])
+{
+    double best = INFINITY, y[4], lo = fmin(c->p[2], c->s[2]), hi = fmax(c->p[2], c->s[2]), prev;
+    int i, j, a, b, g = 16, k, sgn;
+    for (i = 0; i < g; i++)
+        for (j = 0; j < g; j++)
+            for (a = 0; a < 4; a++)
+                for (b = 0; b < 4; b++) {
+                    double v;
+                    y[0] = -PI + 2 * PI * (i + 0.5) / g;
+                    y[2] = -PI + 2 * PI * (j + 0.5) / g;
+                    y[1] = lo + (hi - lo) * (a + 0.5) / 4;
+                    y[3] = lo + (hi - lo) * (b + 0.5) / 4;
+                    v = cyl_len(y, c);
+                    if (v < best) { best = v; memcpy(x, y, sizeof y); }
+                }
+    do {
+        double h = 0.05;
+        prev = best;
+        while (h > 1e-12) {
+            int improved = 0;
+            for (k = 0; k < 4; k++)
+                for (sgn = -1; sgn <= 1; sgn += 2) {
+                    double v;
+                    x[k] += sgn * h;
+                    v = cyl_len(x, c);
+                    if (v < best) { best = v; improved = 1; }
+                    else x[k] -= sgn * h;
+                }
+            if (!improved) h *= 0.5;
+        }
+    } while (best < prev - 1e-15);
+    return best;
+}
+
+/* a point in ground into the frame of wrap surface w */
+static void to_surface(const stance_model *m, const stance_data *d, int w, const double g[3], double out[3])
+{
+    int b = m->wrap_body[w], k;
+    double t[3], u[3];
+    for (k = 0; k < 3; k++) t[k] = g[k] - d->xpos[b][k];
+    stm_m3_tmulv(d->xmat[b], t, u);
+    for (k = 0; k < 3; k++) u[k] -= m->wrap_pos[w][k];
+    stm_m3_tmulv(m->wrap_rot[w], u, out);
+}
+
+/* does the segment a -> b (surface frame) pass through the cylinder of radius r: any
+ * of 4000 points along it nearer the axis than r */
+static int passes_through(const double a[3], const double b[3], double r)
+{
+    int k;
+    for (k = 1; k < 4000; k++) {
+        double t = k / 4000.0, x = a[0] + t * (b[0] - a[0]), y = a[1] + t * (b[1] - a[1]);
+        if (x * x + y * y < r * r) return 1;
+    }
+    return 0;
+}
+
+/* the reference length of muscle i (one wrap, a cylinder without a quadrant); *wrapped
+ * says whether a segment went round the cylinder */
+static double reference_length(const stance_model *m, const stance_data *d, int i, int *wrapped)
+{
+    double pos[STANCE_MAX_PATH][3], L = 0.0;
+    int idx[STANCE_MAX_PATH], n = 0, k, e = m->mtu_wrapadr[i], w = m->pwrap_wrap[e], done = 0;
+    int lo = m->pwrap_range[e][0] < 1 ? 0 : m->pwrap_range[e][0] - 1;
+    int hi = m->pwrap_range[e][1] < 1 ? m->mtu_npath[i] - 1 : m->pwrap_range[e][1] - 1;
+    *wrapped = 0;
+    for (k = 0; k < m->mtu_npath[i]; k++) {
+        int p = m->mtu_pathadr[i] + k;
+        if (!stance_path_point_active(m, d, p)) continue;
+        stance_point_pos(m, d, m->path_body[p], m->path_pos[p], pos[n]);
+        idx[n++] = k;
+    }
+    for (k = 0; k + 1 < n; k++) {
+        double a[3], b[3];
+        to_surface(m, d, w, pos[k], a);
+        to_surface(m, d, w, pos[k + 1], b);
+        if (!done && idx[k] >= lo && idx[k + 1] <= hi && a[0] * a[0] + a[1] * a[1] >= m->wrap_radius[w] * m->wrap_radius[w]
+            && b[0] * b[0] + b[1] * b[1] >= m->wrap_radius[w] * m->wrap_radius[w]
+            && passes_through(a, b, m->wrap_radius[w])) {
+            cyl_ctx c;
+            double x1[4], x2[4], l1, l2, *x;
+            c.r = m->wrap_radius[w];
+            memcpy(c.p, a, sizeof a);
+            memcpy(c.s, b, sizeof b);
+            c.dir = 1;
+            l1 = cyl_min(&c, x1);
+            c.dir = -1;
+            l2 = cyl_min(&c, x2);
+            x = l1 <= l2 ? x1 : x2;
+            done = 1;
+            if (fabs(x[1]) <= 0.5 * m->wrap_length[w] || fabs(x[3]) <= 0.5 * m->wrap_length[w]) {
+                L += fmin(l1, l2);
+                *wrapped = 1;
+                continue;
+            }
+        }
+        L += dist(pos[k], pos[k + 1]);
+    }
+    return L;
+}
+
+static void test_reference_lengths(const stance_model *m)
+{
+    stance_data *d = calloc(1, sizeof *d);
+    unsigned long long s = 2016;
+    double worst = 0;
+    int t, i, nwrapped = 0, nstraight = 0, nmus = 0;
+    for (i = 0; i < m->nmtu; i++)
+        if (m->mtu_nwrap[i] == 1 && m->wrap_sign[m->pwrap_wrap[m->mtu_wrapadr[i]]] == 0) nmus++;
+    for (t = 0; t < 4; t++) {
+        random_pose(m, d, &s);
+        stance_kinematics(m, d);
+        for (i = 0; i < m->nmtu; i++) {
+            double L, R;
+            int wrapped;
+            if (m->mtu_nwrap[i] != 1 || m->wrap_sign[m->pwrap_wrap[m->mtu_wrapadr[i]]] != 0) continue;
+            L = stance_path_length(m, d, i, NULL, NULL);
+            R = reference_length(m, d, i, &wrapped);
+            if (wrapped) nwrapped++; else nstraight++;
+            if (fabs(L - R) > worst) worst = fabs(L - R);
+        }
+    }
+    CHECK_MSG(nmus >= 20, "%d muscles with one unconstrained cylinder", nmus);
+    CHECK_MSG(nwrapped >= 20, "only %d wrapped cases", nwrapped);
+    CHECK_MSG(worst < 1e-9, "length vs brute-force reference: %.3g m", worst);
+    printf("  %d muscles over one unconstrained cylinder, 4 random poses (%d wrapped, %d straight): "
+           "length vs brute-force reference within %.1e m\n", nmus, nwrapped, nstraight, worst);
+    free(d);
+}
+
+static double length_at(const stance_model *m, stance_data *d, int i)
+{
+    stance_kinematics(m, d);
+    return stance_path_length(m, d, i, NULL, NULL);
+}
+
+static void test_moment_arms(const stance_model *m)
+{
+    stance_data *d = calloc(1, sizeof *d), *e = calloc(1, sizeof *e);
+    unsigned long long s = 7;
+    double worst = 0, worst_v = 0, h = 1e-6;
+    int t, i, k, nsmooth = 0, nkink = 0;
+    for (t = 0; t < 3; t++) {
+        random_pose(m, d, &s);
+        stance_kinematics(m, d);
+        for (i = 0; i < m->nmtu; i++) {
+            double gen[STANCE_MAX_COORD] = { 0 }, v, lp, lm, f1, f2;
+            stance_path_length(m, d, i, &v, gen);
+            for (k = 0; k < m->nq; k++) {
+                memcpy(e, d, sizeof *e);
+                e->q[k] += h; lp = length_at(m, e, i);
+                e->q[k] -= 2 * h; lm = length_at(m, e, i);
+                f1 = -(lp - lm) / (2 * h);
+                e->q[k] += 1.5 * h; lp = length_at(m, e, i);
+                e->q[k] -= h; lm = length_at(m, e, i);
+                f2 = -(lp - lm) / h;
+                /* a wrap switching on or off inside the step: not a smooth point */
+                if (fabs(f1 - f2) > 1e-6) { nkink++; continue; }
+                nsmooth++;
+                if (fabs(f1 - gen[k]) > worst) worst = fabs(f1 - gen[k]);
+            }
+            memcpy(e, d, sizeof *e);
+            for (k = 0; k < m->nq; k++) e->q[k] = d->q[k] + h * d->qd[k];
+            lp = length_at(m, e, i);
+            for (k = 0; k < m->nq; k++) e->q[k] = d->q[k] - h * d->qd[k];
+            lm = length_at(m, e, i);
+            if (fabs((lp - lm) / (2 * h) - v) > worst_v) worst_v = fabs((lp - lm) / (2 * h) - v);
+        }
+    }
+    CHECK_MSG(nkink * 1000 < nsmooth, "%d of %d moment arms at a kink", nkink, nkink + nsmooth);
+    CHECK_MSG(worst < 1e-7, "moment arm vs -dL/dq (central difference): %.3g m", worst);
+    CHECK_MSG(worst_v < 1e-7, "dL/dt vs difference along a motion: %.3g m/s", worst_v);
+    printf("  moment arms of %d muscles x %d dof at 3 poses vs central differences: max error %.1e m "
+           "(%d smooth, %d at a kink); dL/dt %.1e m/s\n", m->nmtu, m->nq, worst, nsmooth, nkink, worst_v);
+    free(d);
+    free(e);
+}
+
+static void test_structure(const stance_model *m)
+{
+    stance_data *d = calloc(1, sizeof *d);
+    unsigned long long s = 99;
+    int kr = stance_coord_index(m, "knee_angle_r"), br = stance_coord_index(m, "knee_angle_r_beta");
+    int i, wraps = 0, ranged = 0;
+    CHECK(m->nbody == 23);
+    CHECK(m->nwrap == 40);
+    CHECK(m->ncoupled == 2);
+    CHECK(br >= 0 && m->coord_coupled[br] && m->coord_couple_coord[br] == kr);
+    for (i = 0; i < m->npwrap; i++) {
+        wraps++;
+        if (m->pwrap_range[i][0] == 2 && m->pwrap_range[i][1] == 3) ranged++;
+    }
+    CHECK_MSG(wraps == 46 && ranged == 4, "%d path wraps, %d with range 2 3", wraps, ranged);
+    random_pose(m, d, &s);
+    stance_kinematics(m, d);
+    CHECK(d->coord_q[br] == d->coord_q[kr] && d->coord_qd[br] == d->coord_qd[kr]);
+    free(d);
+}
+
+int main(void)
+{
+    stance_model *m;
+    char err[STANCE_ERR_MAX];
+    if (access(RAJ, R_OK) != 0) {
+        printf("  %s not found: Rajagopal tests skipped\n", RAJ);
+        return check_report("test_rajagopal");
+    }
+    m = malloc(sizeof *m);
+    CHECK_MSG(stance_osim_import(RAJ, NULL, m, err, sizeof err) == 0, "%s", err);
+    if (m->nmtu == 80) {
+        test_structure(m);
+        test_reference_lengths(m);
+        test_moment_arms(m);
+    } else {
+        CHECK_MSG(0, "expected 80 muscles, got %d", m->nmtu);
+    }
+    free(m);
+    return check_report("test_rajagopal");
+}
