@@ -430,7 +430,8 @@ static int method_option(const char *v, int *method)
     static const struct { const char *name; int method; } known[] = {
         { "dopri5", STANCE_INT_DOPRI5 }, { "merson", STANCE_INT_MERSON },
         { "rk4", STANCE_INT_RK4 }, { "euler", STANCE_INT_EULER_SI },
-        { "implicit", STANCE_METHOD_IMPLICIT }, { "ros2", STANCE_INT_ROS2 }
+        { "implicit", STANCE_METHOD_IMPLICIT }, { "ros2", STANCE_INT_ROS2 },
+        { "ros34pw2", STANCE_INT_ROS3 }
     };
     size_t k;
     for (k = 0; k < sizeof known / sizeof known[0]; k++)

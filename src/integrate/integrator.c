@@ -311,6 +311,128 @@ static int trial_ros2(stance_integrator *it, double t, const double *y, double h
     return 0;
 }
 
+/* ROS34PW2 (Rang & Angermann 2005, BIT 45: 761-787, table of "ROS34PW2"), in the
+ * notation of Hairer & Wanner (Solving ODEs II, IV.7):
+ *     (I - gamma h J) k_i = h f(t + alpha_i h, y + sum_j a_ij k_j)
+ *                           + h J sum_{j<i} gamma_ij k_j + gamma_i h^2 f_t
+ *     y1 = y + sum_i b_i k_i,  embedded y1^ = y + sum_i bh_i k_i (order 2)
+ * alpha_i = sum_j a_ij, gamma_i = gamma + sum_{j<i} gamma_ij. A W-method: order 3 for
+ * any J; stiffly accurate (b is the last row of A + Gamma), L-stable with the exact J. */
+#define R3_GAMMA 0.435866521508459
+static const double R3_A[4][4] = {
+    { 0, 0, 0, 0 },
+    { 0.87173304301691801, 0, 0, 0 },
+    { 0.84457060015369423, -0.11299064236484185, 0, 0 },
+    { 0, 0, 1, 0 } };
+static const double R3_G[4][4] = {      /* gamma_ij below the diagonal */
+    { 0, 0, 0, 0 },
+    { -0.87173304301691801, 0, 0, 0 },
+    { -0.90338057013044082, 0.054180672388095326, 0, 0 },
+    { 0.24212380706095346, -1.2232505839045147, 0.54526025533510214, 0 } };
+static const double R3_B[4] = { 0.24212380706095346, -1.2232505839045147,
+                                1.5452602553351020, 0.435866521508459 };
+static const double R3_BH[4] = { 0.37810903145819369, -0.096042292212423178, 0.5,
+                                 0.2179332607542295 };
+
+/* The method in the variables u_i = sum_{j<=i} Gamma_ij k_j (Gamma = the gamma_ij with
+ * gamma on the diagonal), which need only W solves and no product with J: with
+ * G = Gamma^-1,
+ *     W u_i = gamma (h f(t + alpha_i h, y + sum_j ap_ij u_j) - sum_{j<i} G_ij u_j
+ *                    + gamma_i h^2 f_t),   W = I - gamma h J,
+ *     ap = A G,  y1 = y + sum_i m_i u_i,  m = b G, mh = bh G.
+ * Computed once from the table above (the same operations every time: same bits). */
+typedef struct {
+    double ap[4][4], g[4][4], m[4], mh[4], alpha[4], gsum[4];
+} ros3_table;
+
+static void ros3_table_make(ros3_table *T)
+{
+    double Gm[4][4] = { { 0 } }, Ginv[4][4] = { { 0 } };
+    int i, j, k;
+    for (i = 0; i < 4; i++) {
+        for (j = 0; j < i; j++) Gm[i][j] = R3_G[i][j];
+        Gm[i][i] = R3_GAMMA;
+    }
+    /* inverse of the lower-triangular Gamma, column by column */
+    for (j = 0; j < 4; j++)
+        for (i = j; i < 4; i++) {
+            double s = i == j ? 1.0 : 0.0;
+            for (k = j; k < i; k++) s -= Gm[i][k] * Ginv[k][j];
+            Ginv[i][j] = s / Gm[i][i];
+        }
+    for (i = 0; i < 4; i++) {
+        T->alpha[i] = 0.0;
+        T->gsum[i] = R3_GAMMA;
+        for (j = 0; j < 4; j++) {
+            double s = 0.0;
+            for (k = 0; k < 4; k++) s += R3_A[i][k] * Ginv[k][j];
+            T->ap[i][j] = s;
+            T->g[i][j] = Ginv[i][j];
+            T->alpha[i] += R3_A[i][j];
+            if (j < i) T->gsum[i] += R3_G[i][j];
+        }
+    }
+    for (j = 0; j < 4; j++) {
+        double s = 0.0, sh = 0.0;
+        for (k = 0; k < 4; k++) {
+            s += R3_B[k] * Ginv[k][j];
+            sh += R3_BH[k] * Ginv[k][j];
+        }
+        T->m[j] = s;
+        T->mh[j] = sh;
+    }
+}
+
+/* ROS34PW2: k[0] = f(t, y) on entry; u_1..u_4 in k[1..4], df/dt in k[5]; error
+ * estimate into ytmp */
+static int trial_ros3(stance_integrator *it, double t, const double *y, double h, int *hard)
+{
+    ros3_table T;
+    double **k = it->k, *yt = it->ytmp, *yn = it->ynew, *ft = k[5];
+    const double gh = R3_GAMMA * h;
+    int i, j, s, n = it->n, rc;
+    ros3_table_make(&T);      /* ~200 flops: cheaper than sharing it between threads */
+    memset(ft, 0, (size_t)n * sizeof *ft);
+    if (it->w_prepare && it->w_solve) {
+        it->nwprep++;
+        if (it->w_prepare(it->ctx, t, y, gh, ft) != 0 || !all_finite(n, ft)) {
+            *hard = 0;
+            it->t_fail = t;
+            return STANCE_INT_FAIL_F;
+        }
+    }
+    for (s = 0; s < 4; s++) {
+        double *u = k[1 + s];
+        const double ts = t + T.alpha[s] * h, cft = T.gsum[s] * h * h;
+        if (s == 0) {
+            memcpy(u, k[0], (size_t)n * sizeof *u);
+        } else {
+            for (i = 0; i < n; i++) {
+                double v = y[i];
+                for (j = 0; j < s; j++) v += T.ap[s][j] * k[1 + j][i];
+                yt[i] = v;
+            }
+            if ((rc = eval(it, ts, yt, u, hard))) return rc;
+        }
+        for (i = 0; i < n; i++) {
+            double v = h * u[i] + cft * ft[i];
+            for (j = 0; j < s; j++) v -= T.g[s][j] * k[1 + j][i];
+            u[i] = R3_GAMMA * v;
+        }
+        if ((rc = w_solve(it, ts, u, hard))) return rc;
+    }
+    for (i = 0; i < n; i++) {
+        double v = y[i], e = 0.0;
+        for (j = 0; j < 4; j++) {
+            v += T.m[j] * k[1 + j][i];
+            e += (T.m[j] - T.mh[j]) * k[1 + j][i];
+        }
+        yn[i] = v;
+        yt[i] = e;
+    }
+    return 0;
+}
+
 static int trial(stance_integrator *it, double t, const double *y, double h, int *hard)
 {
     it->dense_valid = 0;      /* the stages are about to be overwritten */
@@ -319,6 +441,7 @@ static int trial(stance_integrator *it, double t, const double *y, double h, int
     case STANCE_INT_RK4:      return trial_rk4(it, t, y, h, hard);
     case STANCE_INT_MERSON:   return trial_merson(it, t, y, h, hard);
     case STANCE_INT_ROS2:     return trial_ros2(it, t, y, h, hard);
+    case STANCE_INT_ROS3:     return trial_ros3(it, t, y, h, hard);
     default:                  return trial_dopri5(it, t, y, h, hard);
     }
 }
@@ -337,7 +460,7 @@ static int fail(stance_integrator *it, int status)
 static void accept(stance_integrator *it, double *t, double *y, double tn)
 {
     int n = it->n;
-    if (it->method == STANCE_INT_DOPRI5) {
+    if (it->method == STANCE_INT_DOPRI5 || it->method == STANCE_INT_ROS3) {
         /* the step's start, for the dense output */
         memcpy(it->yold, y, (size_t)n * sizeof *y);
         it->t_old = *t;
@@ -354,6 +477,23 @@ static void accept(stance_integrator *it, double *t, double *y, double tn)
         it->fsal_valid = 1;
         it->t_fsal = tn;
         it->dense_valid = 1;
+    } else if (it->method == STANCE_INT_ROS3) {
+        /* f at the new (t, y): the next step's first stage (a Rosenbrock method's first
+         * stage does not depend on h, so it serves whatever step comes next) and the
+         * end slope of the dense output; k[6] keeps the step's first. A failure here is
+         * left to the next step's first stage to meet and report. */
+        int hard = 0;
+        double *s = it->k[6];
+        if (eval(it, tn, y, s, &hard) == 0) {
+            it->k[6] = it->k[0];
+            it->k[0] = s;
+            it->fsal_valid = 1;
+            it->t_fsal = tn;
+            it->dense_valid = 1;
+        } else {
+            it->fsal_valid = 0;
+            it->t_fail = NAN;
+        }
     } else {
         it->fsal_valid = 0;
     }
@@ -364,7 +504,8 @@ static void accept(stance_integrator *it, double *t, double *y, double tn)
 static int first_stage(stance_integrator *it, double t, const double *y, int *hard)
 {
     size_t bytes = (size_t)it->n * sizeof *y;
-    if (it->method == STANCE_INT_DOPRI5 && it->fsal_valid && it->t_fsal == t
+    if ((it->method == STANCE_INT_DOPRI5 || it->method == STANCE_INT_ROS3) && it->fsal_valid
+        && it->t_fsal == t
         && memcmp(it->ynew, y, bytes) == 0)
         return 0;
     it->fsal_valid = 0;
@@ -406,7 +547,7 @@ static int step_fixed(stance_integrator *it, double *t, double *y, double t_limi
     if (remain <= h * (1.0 + 1e-8) && remain <= it->hmax) { h = remain; land = 1; }
     else if (remain < 2.0 * h) h = 0.5 * remain;
     if (it->method == STANCE_INT_MERSON || it->method == STANCE_INT_DOPRI5
-        || it->method == STANCE_INT_ROS2)
+        || it->method == STANCE_INT_ROS2 || it->method == STANCE_INT_ROS3)
         if ((rc = first_stage(it, *t, y, &hard))) return fail(it, rc);
     if ((rc = trial(it, *t, y, h, &hard))) return fail(it, rc);
     tn = land ? t_limit : *t + h;
@@ -421,7 +562,8 @@ static int step_fixed(stance_integrator *it, double *t, double *y, double t_limi
 static int step_adaptive(stance_integrator *it, double *t, double *y, double t_limit)
 {
     /* order of the error estimate */
-    const int q = it->method == STANCE_INT_MERSON ? 3 : it->method == STANCE_INT_ROS2 ? 1 : 4;
+    const int q = it->method == STANCE_INT_MERSON ? 3 : it->method == STANCE_INT_ROS2 ? 1
+                : it->method == STANCE_INT_ROS3 ? 2 : 4;
     const double expo = -1.0 / (q + 1);
     double t0 = *t, hmin, h, remain = t_limit - t0, fac;
     int hard = 0, rc, rejected = 0;
@@ -499,7 +641,7 @@ static int step_adaptive(stance_integrator *it, double *t, double *y, double t_l
 int stance_integrator_step(stance_integrator *it, double *t, double *y, double t_limit)
 {
     it->t_fail = NAN;
-    if (!it->f || it->method < STANCE_INT_EULER_SI || it->method > STANCE_INT_ROS2
+    if (!it->f || it->method < STANCE_INT_EULER_SI || it->method > STANCE_INT_ROS3
         || it->npos < 0 || it->npos > it->n || !(t_limit >= *t))
         return fail(it, STANCE_INT_FAIL_ARG);
     if (t_limit == *t) {
@@ -507,7 +649,7 @@ int stance_integrator_step(stance_integrator *it, double *t, double *y, double t
         return STANCE_INT_OK;
     }
     if (it->adaptive && (it->method == STANCE_INT_MERSON || it->method == STANCE_INT_DOPRI5
-                         || it->method == STANCE_INT_ROS2))
+                         || it->method == STANCE_INT_ROS2 || it->method == STANCE_INT_ROS3))
         return step_adaptive(it, t, y, t_limit);
     return step_fixed(it, t, y, t_limit);
 }
@@ -560,6 +702,15 @@ int stance_integrator_dense(const stance_integrator *it, double t, double *out)
         return -1;
     s = (t - it->t_old) / h;
     u = 1.0 - s;
+    if (it->method == STANCE_INT_ROS3) {
+        /* the cubic Hermite interpolant of y0, y1 and their slopes k[6] = f(t0, y0),
+         * k[0] = f(t1, y1): order 3, like the method */
+        for (i = 0; i < it->n; i++) {
+            double d = y1[i] - y0[i], c3 = h * k1[i] - d, c4 = d - h * k7[i] - c3;
+            out[i] = y0[i] + s * (d + u * (c3 + s * c4));
+        }
+        return 0;
+    }
     for (i = 0; i < it->n; i++) {
         double d = y1[i] - y0[i], c3 = h * k1[i] - d, c4 = d - h * k7[i] - c3;
         double c5 = h * (DP_D1 * k1[i] + DP_D3 * k3[i] + DP_D4 * k4[i] + DP_D5 * k5[i]
@@ -621,6 +772,7 @@ const char *stance_integrator_method_name(int method)
     case STANCE_INT_MERSON:   return "merson";
     case STANCE_INT_DOPRI5:   return "dopri5";
     case STANCE_INT_ROS2:     return "ros2";
+    case STANCE_INT_ROS3:     return "ros34pw2";
     default:                  return "unknown";
     }
 }

@@ -96,9 +96,10 @@ stance_run *stance_run_create(const stance_sim *s)
     r->it = stance_integrator_create(s->ny);
     if (s->tau > 0)
         r->delay = stance_delay_create(2 * s->m->nmtu, stance_delay_capacity(s->tau, DELAY_H_SMALL), s->tau);
-    if (s->method == STANCE_INT_ROS2) r->stiff = stance_stiff_create(s);
+    if (s->method == STANCE_INT_ROS2 || s->method == STANCE_INT_ROS3)
+        r->stiff = stance_stiff_create(s);
     if (!r->d || !r->geom || !r->y || !r->dydt || !r->yout || !r->it || (s->tau > 0 && !r->delay)
-        || (s->method == STANCE_INT_ROS2 && !r->stiff)) {
+        || ((s->method == STANCE_INT_ROS2 || s->method == STANCE_INT_ROS3) && !r->stiff)) {
         stance_run_free(r);
         return NULL;
     }
@@ -422,7 +423,8 @@ int stance_run_accept(stance_run *r, double t, const double *y)
  * or how often the run is recorded (the optimizer's runs are not recorded). */
 static int dense_output(const stance_run *r)
 {
-    return r->it->method == STANCE_INT_DOPRI5 && r->it->adaptive;
+    return (r->it->method == STANCE_INT_DOPRI5 || r->it->method == STANCE_INT_ROS3)
+        && r->it->adaptive;
 }
 
 /* one recorded row at (t_out, the state there): the recorder gets a full evaluation
@@ -503,7 +505,8 @@ int stance_run_simulate(stance_run *r, stance_result *res)
     int st, rec_failed = 0;
     memset(res, 0, sizeof *res);
     it->method = s->method;
-    it->adaptive = (s->method == STANCE_INT_MERSON || s->method == STANCE_INT_DOPRI5);
+    it->adaptive = (s->method == STANCE_INT_MERSON || s->method == STANCE_INT_DOPRI5
+                    || s->method == STANCE_INT_ROS3);
     it->f = stance_sim_deriv;
     it->w_prepare = r->stiff ? stance_stiff_prepare : NULL;
     it->w_solve = r->stiff ? stance_stiff_solve : NULL;

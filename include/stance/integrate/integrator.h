@@ -91,7 +91,8 @@ enum {
     STANCE_INT_RK4      = 1,
     STANCE_INT_MERSON   = 2,
     STANCE_INT_DOPRI5   = 3,
-    STANCE_INT_ROS2     = 4
+    STANCE_INT_ROS2     = 4,
+    STANCE_INT_ROS3     = 5
 };
 
 /* return status of the stepping functions */
