@@ -122,6 +122,9 @@ static void test_orders(void)
         { STANCE_INT_ROS2, P_DECAY, 20, 2 },       /* no W callbacks: W = I */
         { STANCE_INT_ROS2, P_OSC, 20, 2 },
         { STANCE_INT_ROS2, P_KEPLER, 400, 2 },
+        { STANCE_INT_ROS3, P_DECAY, 10, 3 },       /* no W callbacks: W = I */
+        { STANCE_INT_ROS3, P_OSC, 10, 3 },
+        { STANCE_INT_ROS3, P_KEPLER, 200, 3 },
     };
     static const char *pname[] = { "y'=-y", "oscillator", "kepler e=0.5" };
     size_t i;
@@ -828,6 +831,255 @@ static void test_ros2(void)
     CHECK(strcmp(stance_integrator_method_name(STANCE_INT_ROS2), "ros2") == 0);
 }
 
+/* ---- ROS34PW2 ------------------------------------------------------------------------ */
+
+/* Kepler over half a period in nstep fixed steps of ROS34PW2, J = jscale x the true one */
+static double ros3_kepler_error(double jscale, int nstep)
+{
+    wctx c;
+    stance_integrator *it = ros2_create(4, f_kepler_c, &c, jscale);
+    double y[4], ex[4], t = 0.0, e = 0.0;
+    int k, i, rc = STANCE_INT_OK;
+    if (!it) return NAN;
+    it->method = STANCE_INT_ROS3;
+    it->adaptive = 0;
+    it->h = PI / nstep;
+    kepler_start(y);
+    kepler_apo(ex);
+    for (k = 0; k < nstep && rc == STANCE_INT_OK; k++) rc = stance_integrator_step(it, &t, y, PI);
+    /* 3 stage evaluations a step, and f at the accepted point serves the next step */
+    if (rc != STANCE_INT_OK || c.nprep != nstep || it->nfev != 4L * nstep + 1) e = NAN;
+    else
+        for (i = 0; i < 4; i++) if (fabs(y[i] - ex[i]) > e) e = fabs(y[i] - ex[i]);
+    stance_integrator_free(it);
+    return e;
+}
+
+/* Prothero–Robinson (lambda = stiff_lambda) over [0, 1] in nstep fixed ROS34PW2 steps
+ * with the exact J (and df/dt by differences): the error at t = 1 */
+static double ros3_prothero_error(int nstep, int no_ft)
+{
+    wctx c;
+    stance_integrator *it = ros2_create(1, f_prothero, &c, 1.0);
+    double y[1] = { 1.0 }, t = 0.0;
+    int k, rc = STANCE_INT_OK;
+    if (!it) return NAN;
+    c.no_ft = no_ft;
+    it->method = STANCE_INT_ROS3;
+    it->adaptive = 0;
+    it->h = 1.0 / nstep;
+    for (k = 0; k < nstep && rc == STANCE_INT_OK; k++) rc = stance_integrator_step(it, &t, y, 1.0);
+    stance_integrator_free(it);
+    return rc == STANCE_INT_OK ? fabs(y[0] - cos(1.0)) : NAN;
+}
+
+/* the stability function of a Rosenbrock method from its table, independently of the
+ * integrator's transformed form: R(z) = 1 + z b^T (I - z (A + Gamma))^-1 1 */
+static double ros3_R(double z)
+{
+    static const double g = 0.435866521508459;
+    static const double A[4][4] = {
+        { 0, 0, 0, 0 }, { 0.87173304301691801, 0, 0, 0 },
+        { 0.84457060015369423, -0.11299064236484185, 0, 0 }, { 0, 0, 1, 0 } };
+    static const double G[4][4] = {
+        { 0, 0, 0, 0 }, { -0.87173304301691801, 0, 0, 0 },
+        { -0.90338057013044082, 0.054180672388095326, 0, 0 },
+        { 0.24212380706095346, -1.2232505839045147, 0.54526025533510214, 0 } };
+    static const double b[4] = { 0.24212380706095346, -1.2232505839045147,
+                                 1.5452602553351020, 0.435866521508459 };
+    double x[4], R = 1.0;
+    int i, j;
+    /* (I - z (A + Gamma)) x = 1, lower triangular with diagonal 1 - z g */
+    for (i = 0; i < 4; i++) {
+        double v = 1.0;
+        for (j = 0; j < i; j++) v += z * (A[i][j] + G[i][j]) * x[j];
+        x[i] = v / (1.0 - z * g);
+    }
+    for (i = 0; i < 4; i++) R += z * b[i] * x[i];
+    return R;
+}
+
+/* y' = 3 t^2: y = t^3, which an order-3 method and its cubic dense output reproduce */
+static int f_cubic(void *ctx, double t, const double *y, double *dy)
+{
+    (void)ctx; (void)y;
+    dy[0] = 3.0 * t * t;
+    return 0;
+}
+
+typedef struct {
+    stance_integrator *it;
+    int problem;          /* 0: cubic, 1: oscillator */
+    double worst;
+    int refused;
+} ros3_probe;
+
+static int ros3_dense_hook(void *ctx, double t, const double *y)
+{
+    ros3_probe *p = ctx;
+    stance_integrator *it = p->it;
+    double out[2], t0 = it->t_old, h = it->h_old;
+    int k;
+    (void)y;
+    (void)t;
+    for (k = 1; k <= 9; k++) {
+        double tk = t0 + 0.1 * k * h, e;
+        if (stance_integrator_dense(it, tk, out)) { p->refused++; continue; }
+        if (p->problem == 0) e = fabs(out[0] - tk * tk * tk);
+        else {
+            double ex = fabs(out[0] - cos(tk)), ev = fabs(out[1] + sin(tk));
+            e = ex > ev ? ex : ev;
+        }
+        if (e > p->worst) p->worst = e;
+    }
+    return 0;
+}
+
+static double ros3_dense_run(int problem, double h, ros3_probe *p)
+{
+    stance_integrator *it = stance_integrator_create(2);
+    double y[2] = { problem == 0 ? 0.0 : 1.0, 0.0 }, t = 0.0;
+    if (!it) { CHECK(0); return INFINITY; }
+    memset(p, 0, sizeof *p);
+    p->it = it;
+    p->problem = problem;
+    it->method = STANCE_INT_ROS3;
+    it->adaptive = 0;
+    it->h = h;
+    it->f = problem == 0 ? f_cubic : f_osc;
+    it->post_step = ros3_dense_hook;
+    it->ctx = p;
+    CHECK(stance_integrate(it, &t, y, 2.0) == STANCE_INT_OK);
+    if (problem == 0) CHECK_NEAR(y[0], 8.0, 1e-12);
+    stance_integrator_free(it);
+    return p->worst;
+}
+
+static void test_ros3(void)
+{
+    static const double scales[] = { 1.0, 0.5, -0.3, 0.0 };
+    wctx c;
+    stance_integrator *it;
+    ros3_probe pr;
+    double y[1], t, z, e1, e2, e3;
+    size_t i;
+    int rc;
+
+    /* a W-method: order 3 whatever J is (exact, half, the wrong sign, none) */
+    for (i = 0; i < sizeof scales / sizeof scales[0]; i++) {
+        double p1, p2;
+        e1 = ros3_kepler_error(scales[i], 200);
+        e2 = ros3_kepler_error(scales[i], 400);
+        e3 = ros3_kepler_error(scales[i], 800);
+        p1 = log2(e1 / e2);
+        p2 = log2(e2 / e3);
+        CHECK_MSG(fabs(p1 - 3.0) <= 0.3 && fabs(p2 - 3.0) <= 0.3,
+                  "ros34pw2, J x %g, kepler: orders %.3f %.3f (errors %.3g %.3g %.3g)",
+                  scales[i], p1, p2, e1, e2, e3);
+        printf("order ros34pw2 J x %4.1f kepler N=200,400,800: errors %.3g %.3g %.3g -> order %.3f %.3f\n",
+               scales[i], e1, e2, e3, p1, p2);
+    }
+
+    /* non-autonomous, with the df/dt terms: order 3 on Prothero–Robinson, lambda = 5;
+     * without df/dt the order drops */
+    stiff_lambda = 5.0;
+    e1 = ros3_prothero_error(40, 0);
+    e2 = ros3_prothero_error(80, 0);
+    e3 = ros3_prothero_error(160, 0);
+    CHECK_MSG(fabs(log2(e1 / e2) - 3.0) <= 0.35 && fabs(log2(e2 / e3) - 3.0) <= 0.35,
+              "ros34pw2 on Prothero-Robinson: orders %.3f %.3f (errors %.3g %.3g %.3g)",
+              log2(e1 / e2), log2(e2 / e3), e1, e2, e3);
+    printf("order ros34pw2 Prothero-Robinson (lambda 5) N=40,80,160: errors %.3g %.3g %.3g -> order %.3f %.3f\n",
+           e1, e2, e3, log2(e1 / e2), log2(e2 / e3));
+
+    /* one step of y' = -y with the exact J and h = -z is the stability function R(z);
+     * L-stable: R -> 0 as z -> -inf */
+    for (z = -0.5; z >= -1e8; z *= 10.0) {
+        double R = ros3_R(z);
+        it = ros2_create(1, f_decay, &c, 1.0);
+        if (!it) { CHECK(0); return; }
+        it->method = STANCE_INT_ROS3;
+        c.jexact = -1.0;
+        it->adaptive = 0;
+        it->h = -z;
+        y[0] = 1.0;
+        t = 0.0;
+        rc = stance_integrator_step(it, &t, y, -z);
+        CHECK_MSG(rc == STANCE_INT_OK && fabs(y[0] - R) <= 1e-9 * (fabs(R) > 1e-6 ? fabs(R) : 1e-6),
+                  "ros34pw2 stability function at z = %g: %.17g, expected %.17g", z, y[0], R);
+        if (z <= -1e6) CHECK_MSG(fabs(y[0]) < 1e-5, "ros34pw2 not L-stable: R(%g) = %g", z, y[0]);
+        stance_integrator_free(it);
+    }
+
+    /* stiff, lambda = 1e6, fixed h = 0.01: on cos t; the same steps without J blow up */
+    stiff_lambda = 1e6;
+    e1 = ros3_prothero_error(100, 0);
+    e2 = ros3_prothero_error(100, 1);
+    CHECK_MSG(e1 < 1e-6, "ros34pw2 on stiff Prothero-Robinson: error %g", e1);
+    /* stiffly accurate: on the stiff solution even without the df/dt terms */
+    CHECK_MSG(e2 < 1e-6, "ros34pw2 on stiff Prothero-Robinson without df/dt: error %g", e2);
+    printf("  ROS34PW2 stiff Prothero-Robinson (lambda 1e6, h 0.01): error %.2g, without df/dt %.2g\n",
+           e1, e2);
+    {
+        long nr3, nr2, ndp;
+        double er3, er2, edp;
+        stiff_lambda = 1e4;
+        it = ros2_create(1, f_prothero, &c, 1.0);
+        if (it) it->method = STANCE_INT_ROS3;
+        rc = prothero_adaptive(it, &nr3, &er3);
+        CHECK_MSG(rc == STANCE_INT_OK && er3 < 1e-5, "ros34pw2 adaptive: error %g (rc %d)", er3, rc);
+        it = ros2_create(1, f_prothero, &c, 1.0);
+        rc = prothero_adaptive(it, &nr2, &er2);
+        it = stance_integrator_create(1);
+        if (it) it->f = f_prothero;
+        rc = prothero_adaptive(it, &ndp, &edp);
+        CHECK(rc == STANCE_INT_OK);
+        CHECK_MSG(nr3 * 20 < ndp && nr3 < nr2, "ros34pw2 %ld steps, ros2 %ld, dopri5 %ld on a stiff problem",
+                  nr3, nr2, ndp);
+        printf("stiff (lambda 1e4, tol 1e-6, t 0..2): ros34pw2 %ld steps (error %.2g), ros2 %ld (%.2g), dopri5 %ld (%.2g)\n",
+               nr3, er3, nr2, er2, ndp, edp);
+    }
+
+    /* dense output: the cubic exactly; on the oscillator its values carry the method's
+     * global error, of order 3 */
+    e1 = ros3_dense_run(0, 0.25, &pr);
+    CHECK_MSG(e1 < 1e-12 && pr.refused == 0, "ros34pw2 dense output on y = t^3: error %.3g", e1);
+    e1 = ros3_dense_run(1, 0.1, &pr);
+    CHECK(pr.refused == 0);
+    e2 = ros3_dense_run(1, 0.05, &pr);
+    CHECK(pr.refused == 0);
+    CHECK_MSG(e1 / e2 > 7.0 && e1 / e2 < 10.0,
+              "ros34pw2 dense output error ratio %.3g (h 0.1: %.3g, h 0.05: %.3g), expected ~8",
+              e1 / e2, e1, e2);
+    printf("  ROS34PW2 dense output, oscillator: max error %.3g (h 0.1), %.3g (h 0.05), ratio %.1f\n",
+           e1, e2, e1 / e2);
+
+    /* a checkpoint mid-run resumes bit for bit */
+    {
+        stance_integrator *a = stance_integrator_create(4), *b = stance_integrator_create(4);
+        size_t len = stance_integrator_state_len(4);
+        double *st = malloc(len * sizeof *st), ya[4], yb[4], ta = 0.0, tb;
+        if (!a || !b || !st) { CHECK(0); free(st); stance_integrator_free(a); stance_integrator_free(b); return; }
+        a->method = b->method = STANCE_INT_ROS3;
+        a->f = b->f = f_kepler;
+        a->rtol = a->atol = b->rtol = b->atol = 1e-8;
+        kepler_start(ya);
+        CHECK(stance_integrate(a, &ta, ya, 2.0) == STANCE_INT_OK);
+        stance_integrator_save(a, st);
+        memcpy(yb, ya, sizeof ya);
+        tb = ta;
+        CHECK(stance_integrate(a, &ta, ya, 4.0) == STANCE_INT_OK);
+        CHECK(stance_integrator_restore(b, st) == 0);
+        CHECK(stance_integrate(b, &tb, yb, 4.0) == STANCE_INT_OK);
+        CHECK_MSG(memcmp(ya, yb, sizeof ya) == 0 && ta == tb && a->nfev == b->nfev,
+                  "ros34pw2: the restored run differs");
+        free(st);
+        stance_integrator_free(a);
+        stance_integrator_free(b);
+    }
+    CHECK(strcmp(stance_integrator_method_name(STANCE_INT_ROS3), "ros34pw2") == 0);
+}
+
 /* ---- dense output -------------------------------------------------------------------- */
 
 /* y' = 4 t^3: y = t^4 */
@@ -950,6 +1202,7 @@ int main(void)
     test_hooks();
     test_symplectic();
     test_ros2();
+    test_ros3();
     test_dense_output();
     return check_report("test_integrator");
 }

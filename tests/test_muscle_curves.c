@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "stance/model/model.h"
 #include "stance/muscle/muscle.h"
 
 static double both(const stance_curve *c, double x, double *d_tab, double *y_ex, double *d_ex)
@@ -121,6 +122,47 @@ static void check_joins(const char *what, const stance_curve *c)
         CHECK_MSG(k <= 1e-4 * (1 + c->max_slope), "%s join %d: curvature jump %.3g (%.6g | %.6g)",
                   what, s, k, kl, kr);
     }
+}
+
+/* stance_muscle_params_build_all shares the curves of muscles whose curve inputs are
+ * the same: every muscle must come out bit for bit as built alone, also with one
+ * muscle's passive curve and another's tendon curve made different from the rest */
+static void test_build_all(void)
+{
+    char err[STANCE_ERR_MAX];
+    stance_model *m = stance_model_load("params/model/gait2392_70", err, sizeof err);
+    stance_muscle_params *all, *one;
+    int round, i, nsame;
+    if (!m) {
+        printf("(params/model/gait2392_70 not loadable, skipped: %s)\n", err);
+        return;
+    }
+    printf("build_all: the same bits as each muscle built alone\n");
+    all = calloc((size_t)m->nmtu, sizeof *all);
+    one = calloc(1, sizeof *one);
+    if (!all || !one) { free(all); free(one); stance_model_free(m); CHECK(0); return; }
+    for (round = 0; round < 2; round++) {
+        if (round == 1) {
+            m->mtu_param[5][STANCE_MP_FPE_STRAIN_AT_ONE_NORM_FORCE] = 0.6;
+            m->mtu_param[9][STANCE_MP_FV_MAX_ECCENTRIC_MULTIPLIER] = 1.5;
+        }
+        CHECK(stance_muscle_params_build_all(m, all, err, sizeof err) == 0);
+        nsame = 0;
+        for (i = 0; i < m->nmtu; i++) {
+            CHECK(stance_muscle_params_build(m, i, one, err, sizeof err) == 0);
+            nsame += memcmp(one, &all[i], sizeof *one) == 0;
+        }
+        CHECK(nsame == m->nmtu);
+        if (round == 1) {
+            /* the changed curves really differ from muscle 0's */
+            CHECK(memcmp(&all[5].fpe, &all[0].fpe, sizeof all[0].fpe) != 0);
+            CHECK(memcmp(&all[9].fv, &all[0].fv, sizeof all[0].fv) != 0);
+            CHECK(memcmp(&all[5].fl, &all[0].fl, sizeof all[0].fl) == 0);
+        }
+    }
+    free(all);
+    free(one);
+    stance_model_free(m);
 }
 
 int main(void)
@@ -334,5 +376,6 @@ int main(void)
 
     free(c);
     free(p);
+    test_build_all();
     return check_report("test_muscle_curves");
 }

@@ -134,11 +134,10 @@ static int run(const char *who, const char *model_dir, const char *motion, int q
     if (q != Q_LENGTH && q != Q_MOMENT_ARM) {
         mp = calloc((size_t)(m->nmtu > 0 ? m->nmtu : 1), sizeof *mp);
         if (!mp) { fprintf(stderr, "%s: out of memory\n", who); goto done; }
-        for (i = 0; i < m->nmtu; i++)
-            if (stance_muscle_params_build(m, i, &mp[i], err, sizeof err)) {
-                fprintf(stderr, "%s: %s: muscle %s: %s\n", who, model_dir, m->mtu_name[i], err);
-                goto done;
-            }
+        if (stance_muscle_params_build_all(m, mp, err, sizeof err)) {
+            fprintf(stderr, "%s: %s: %s\n", who, model_dir, err);
+            goto done;
+        }
     }
     if (motion) {
         if (stance_table_read(motion, &mot, err, sizeof err)) {

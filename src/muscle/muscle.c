@@ -92,11 +92,56 @@ static int init_triples(stance_curve_shape *s, const char *nm, const double *mp,
                         "TendonForceLengthCurve", err, errlen);
 }
 
-/* the four curves' shapes (OpenSim defaults, then the file's values, then OpenSim 4.0's
- * adjustments of Millard2012EquilibriumMuscle) and the curves */
-static int init_curves(stance_muscle_params *p, const char *nm, const double *mp,
-                       char *err, size_t errlen)
+/* the inputs of each curve's builder, as bits: two muscles whose inputs are the same
+ * bits get the same curve, bit for bit */
+static void fl_key(const stance_curve_shape *s, double k[5])
 {
+    k[0] = s->fl_min_active; k[1] = s->fl_transition; k[2] = s->fl_max_active;
+    k[3] = s->fl_shallow_slope; k[4] = s->fl_min_value;
+}
+static void fv_key(const stance_curve_shape *s, double k[8])
+{
+    k[0] = s->fv_conc_slope_vmax; k[1] = s->fv_conc_slope_near; k[2] = s->fv_iso_slope;
+    k[3] = s->fv_ecc_slope_vmax; k[4] = s->fv_ecc_slope_near; k[5] = s->fv_ecc_max;
+    k[6] = s->fv_conc_curviness; k[7] = s->fv_ecc_curviness;
+}
+static void fpe_key(const stance_curve_shape *s, double k[5])
+{
+    k[0] = s->fpe_strain_zero; k[1] = s->fpe_strain_one; k[2] = s->fpe_k_low;
+    k[3] = s->fpe_k_one; k[4] = s->fpe_curviness;
+}
+static void ft_key(const stance_curve_shape *s, double k[4])
+{
+    k[0] = s->ft_strain_one; k[1] = s->ft_k_one; k[2] = s->ft_force_toe;
+    k[3] = s->ft_curviness;
+}
+
+/* the first of done[0..ndone) whose curve `which` (0 fl, 1 fv, 2 fpe, 3 ft) has the
+ * same builder inputs as shape s, or NULL */
+static const stance_muscle_params *same_curve(const stance_curve_shape *s, int which,
+                                              const stance_muscle_params *done, int ndone)
+{
+    static void (*const key[4])(const stance_curve_shape *, double *) = {
+        fl_key, fv_key, fpe_key, ft_key
+    };
+    static const int len[4] = { 5, 8, 5, 4 };
+    double a[8], b[8];
+    int j;
+    key[which](s, a);
+    for (j = 0; j < ndone; j++) {
+        key[which](&done[j].shape, b);
+        if (memcmp(a, b, (size_t)len[which] * sizeof *a) == 0) return &done[j];
+    }
+    return NULL;
+}
+
+/* the four curves' shapes (OpenSim defaults, then the file's values, then OpenSim 4.0's
+ * adjustments of Millard2012EquilibriumMuscle) and the curves, each copied from the
+ * first of done[0..ndone) with the same builder inputs, else built */
+static int init_curves(stance_muscle_params *p, const char *nm, const double *mp,
+                       const stance_muscle_params *done, int ndone, char *err, size_t errlen)
+{
+    const stance_muscle_params *same;
     stance_curve_shape *s = &p->shape;
     char cerr[STANCE_ERR_MAX];
     stance_curve_shape_default(s);
@@ -129,23 +174,31 @@ static int init_curves(stance_muscle_params *p, const char *nm, const double *mp
         }
     }
 
-    if (stance_curve_build_fl(&p->fl, s->fl_min_active, s->fl_transition, s->fl_max_active,
-                              s->fl_shallow_slope, s->fl_min_value, cerr, sizeof cerr)
-        || stance_curve_build_fv(&p->fv, s->fv_conc_slope_vmax, s->fv_conc_slope_near,
-                                 s->fv_iso_slope, s->fv_ecc_slope_vmax, s->fv_ecc_slope_near,
-                                 s->fv_ecc_max, s->fv_conc_curviness, s->fv_ecc_curviness,
-                                 cerr, sizeof cerr)
-        || stance_curve_build_fpe(&p->fpe, s->fpe_strain_zero, s->fpe_strain_one, s->fpe_k_low,
-                                  s->fpe_k_one, s->fpe_curviness, cerr, sizeof cerr)
-        || stance_curve_build_ft(&p->ft, s->ft_strain_one, s->ft_k_one, s->ft_force_toe,
-                                 s->ft_curviness, cerr, sizeof cerr))
+    if ((same = same_curve(s, 0, done, ndone)) != NULL) p->fl = same->fl;
+    else if (stance_curve_build_fl(&p->fl, s->fl_min_active, s->fl_transition, s->fl_max_active,
+                                   s->fl_shallow_slope, s->fl_min_value, cerr, sizeof cerr))
+        return stance_err_fail(err, errlen, "muscle %s: %s", nm, cerr);
+    if ((same = same_curve(s, 1, done, ndone)) != NULL) p->fv = same->fv;
+    else if (stance_curve_build_fv(&p->fv, s->fv_conc_slope_vmax, s->fv_conc_slope_near,
+                                   s->fv_iso_slope, s->fv_ecc_slope_vmax, s->fv_ecc_slope_near,
+                                   s->fv_ecc_max, s->fv_conc_curviness, s->fv_ecc_curviness,
+                                   cerr, sizeof cerr))
+        return stance_err_fail(err, errlen, "muscle %s: %s", nm, cerr);
+    if ((same = same_curve(s, 2, done, ndone)) != NULL) p->fpe = same->fpe;
+    else if (stance_curve_build_fpe(&p->fpe, s->fpe_strain_zero, s->fpe_strain_one, s->fpe_k_low,
+                                    s->fpe_k_one, s->fpe_curviness, cerr, sizeof cerr))
+        return stance_err_fail(err, errlen, "muscle %s: %s", nm, cerr);
+    if ((same = same_curve(s, 3, done, ndone)) != NULL) p->ft = same->ft;
+    else if (stance_curve_build_ft(&p->ft, s->ft_strain_one, s->ft_k_one, s->ft_force_toe,
+                                   s->ft_curviness, cerr, sizeof cerr))
         return stance_err_fail(err, errlen, "muscle %s: %s", nm, cerr);
     return 0;
 }
 
-int stance_muscle_params_init(stance_muscle_params *p, const char *name, double fmax,
-                              double lopt, double lts, double alpha0, double vmax,
-                              const double *mp, char *err, size_t errlen)
+static int params_init(stance_muscle_params *p, const char *name, double fmax,
+                       double lopt, double lts, double alpha0, double vmax,
+                       const double *mp, const stance_muscle_params *done, int ndone,
+                       char *err, size_t errlen)
 {
     const stance_curve_shape *s = &p->shape;
     const char *nm = name ? name : "muscle";
@@ -170,7 +223,8 @@ int stance_muscle_params_init(stance_muscle_params *p, const char *name, double 
     p->vmax = vmax;
     p->vmax_mps = vmax * lopt;
 
-    if (init_activation(p, nm, mp, err, errlen) || init_curves(p, nm, mp, err, errlen))
+    if (init_activation(p, nm, mp, err, errlen)
+        || init_curves(p, nm, mp, done, ndone, err, errlen))
         return -1;
     /* geometry: constant-thickness pennation, OpenSim's minimum fiber length */
     p->h = lopt * sin(alpha0);
@@ -179,6 +233,29 @@ int stance_muscle_params_init(stance_muscle_params *p, const char *name, double 
     if (p->h / sin(p->alpha_max) > p->lmin) p->lmin = p->h / sin(p->alpha_max);
     if (p->lmin < 1e-9 * lopt) p->lmin = 1e-9 * lopt;
     p->rigid = lts < STANCE_RIGID_TENDON_RATIO * lopt;
+    return 0;
+}
+
+int stance_muscle_params_init(stance_muscle_params *p, const char *name, double fmax,
+                              double lopt, double lts, double alpha0, double vmax,
+                              const double *mp, char *err, size_t errlen)
+{
+    return params_init(p, name, fmax, lopt, lts, alpha0, vmax, mp, NULL, 0, err, errlen);
+}
+
+int stance_muscle_params_build_all(const stance_model *m, stance_muscle_params *p,
+                                   char *err, size_t errlen)
+{
+    int i;
+    for (i = 0; i < m->nmtu; i++) {
+        char e[STANCE_ERR_MAX];
+        if (m->mtu_type[i] != STANCE_MTU_MILLARD2012)
+            return stance_err_fail(err, errlen, "muscle %s: type is not millard2012 (not simulated)",
+                                   m->mtu_name[i]);
+        if (params_init(&p[i], m->mtu_name[i], m->mtu_fmax[i], m->mtu_lopt[i], m->mtu_lts[i],
+                        m->mtu_penn[i], m->mtu_vmax[i], m->mtu_param[i], p, i, e, sizeof e))
+            return stance_err_fail(err, errlen, "muscle %s: %s", m->mtu_name[i], e);
+    }
     return 0;
 }
 

@@ -13,17 +13,16 @@ stance_world *stance_world_load(const char *model_dir, const char *limits_file,
                                 char *err, size_t errlen)
 {
     stance_world *w = calloc(1, sizeof *w);
-    int i;
     if (!w) { stance_err_set(err, errlen, "out of memory"); return NULL; }
     w->m = stance_model_load(model_dir, err, errlen);
     if (!w->m) goto fail;
     if (limits_file && stance_model_load_limits(w->m, limits_file, err, errlen)) goto fail;
     w->mus = calloc((size_t)(w->m->nmtu > 0 ? w->m->nmtu : 1), sizeof *w->mus);
     if (!w->mus) { stance_err_set(err, errlen, "out of memory"); goto fail; }
-    for (i = 0; i < w->m->nmtu; i++) {
+    {
         char e[STANCE_ERR_MAX];
-        if (stance_muscle_params_build(w->m, i, &w->mus[i], e, sizeof e)) {
-            stance_err_set(err, errlen, "%s: muscle %s: %s", model_dir, w->m->mtu_name[i], e);
+        if (stance_muscle_params_build_all(w->m, w->mus, e, sizeof e)) {
+            stance_err_set(err, errlen, "%s: %s", model_dir, e);
             goto fail;
         }
     }

@@ -253,6 +253,13 @@ int stance_muscle_params_init(stance_muscle_params *p, const char *name, double 
 int stance_muscle_params_build(const stance_model *m, int i, stance_muscle_params *p,
                                char *err, size_t errlen);
 
+/* All m->nmtu muscles into p[0..nmtu), as stance_muscle_params_build each, bit for bit,
+ * but each curve whose builder inputs equal an earlier muscle's is copied from it
+ * instead of built again (the 70 muscles of gait2392 share OpenSim's default curves:
+ * 4 builds instead of 280). Returns 0, or -1 with "muscle NAME: why" in err. */
+int stance_muscle_params_build_all(const stance_model *m, stance_muscle_params *p,
+                                   char *err, size_t errlen);
+
 /* number of muscle states: 1 (activation) in rigid mode, 2 (activation, fiber length)
  * otherwise */
 static inline int stance_muscle_nstate(const stance_muscle_params *p)
