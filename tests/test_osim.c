@@ -579,13 +579,20 @@ static void test_tiny_errors(const char *tiny)
                       "unsupported element <WeldJoint name=\"w\"> in <JointSet name=\"jointset\">");
     import_bad_replace(tiny, "<PathWrapSet><objects />",
                        "<PathWrapSet><objects><PathWrap name=\"wrap1\"><wrap_object>cyl</wrap_object></PathWrap></objects>",
-                       "unsupported element <PathWrap name=\"wrap1\"> in <PathWrapSet>: path wrapping");
+                       "<PathWrap name=\"wrap1\">: no wrap object named 'cyl' on any body");
     import_bad_replace(tiny, "<ConstraintSet name=\"constraintset\"><objects />",
                        "<ConstraintSet name=\"constraintset\"><objects><CoordinateCouplerConstraint name=\"cc\" /></objects>",
-                       "<CoordinateCouplerConstraint name=\"cc\"> in <ConstraintSet name=\"constraintset\">");
+                       "<CoordinateCouplerConstraint name=\"cc\">: missing <coupled_coordinates_function>");
+    import_bad_replace(tiny, "<ConstraintSet name=\"constraintset\"><objects />",
+                       "<ConstraintSet name=\"constraintset\"><objects><PointConstraint name=\"pc\" /></objects>",
+                       "unsupported element <PointConstraint name=\"pc\"> in <ConstraintSet name=\"constraintset\">: "
+                       "only CoordinateCouplerConstraint");
     import_bad_replace(tiny, "<WrapObjectSet name=\"wrapobjectset\"><objects />",
                        "<WrapObjectSet name=\"wrapobjectset\"><objects><WrapCylinder name=\"c\" /></objects>",
-                       "<WrapCylinder name=\"c\">");
+                       "<WrapCylinder name=\"c\">: missing <radius>");
+    import_bad_replace(tiny, "<WrapObjectSet name=\"wrapobjectset\"><objects />",
+                       "<WrapObjectSet name=\"wrapobjectset\"><objects><WrapEllipsoid name=\"e\" /></objects>",
+                       "unsupported element <WrapEllipsoid name=\"e\">");
     import_bad_replace(tiny, "<ControllerSet name=\"controllerset\"><objects />",
                        "<ControllerSet name=\"controllerset\"><objects><PrescribedController name=\"pc\" /></objects>",
                        "controllers are not supported");
@@ -600,8 +607,8 @@ static void test_tiny_errors(const char *tiny)
         free(t1);
         free(t2);
     }
-    import_bad_insert(tiny, "  </objects><groups /></ForceSet>", "    <CoordinateActuator name=\"act\" />\n",
-                      "unsupported element <CoordinateActuator name=\"act\"> in <ForceSet");
+    import_bad_insert(tiny, "  </objects><groups /></ForceSet>", "    <PathActuator name=\"act\" />\n",
+                      "unsupported element <PathActuator name=\"act\"> in <ForceSet");
     import_bad_replace(tiny, "<mass>8</mass>", "<mass_centre>8</mass_centre>", "unsupported element <mass_centre>");
     import_bad_replace(tiny, "<mass>8</mass>", "<mass>8 9</mass>", "<mass>: expected 1 number, got 2");
     import_bad_replace(tiny, "<mass>8</mass>", "<mass>eight</mass>", "<mass>: expected a number, got 'eight'");

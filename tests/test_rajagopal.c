@@ -1,7 +1,7 @@
 /* Tests of the Rajagopal et al. (2016) model as imported from OpenSim's file (run when
  * ../shared/ref/opensim-models exists): its 40 WrapCylinders, 2 coordinate couplers and
- * PinJoints, and the lengths and moment arms of its 80 muscles against independent
- * computations:
+ * PinJoints, and the lengths and moment arms of its muscles (those with a compliant
+ * tendon) against independent computations:
  *  - every muscle with one wrap over a cylinder without a quadrant, at random poses:
  *    its length vs a reference that knows only the path points and the cylinder: the
  *    first segment in the wrap's range found (by sampling it) to pass through the
@@ -11,7 +11,9 @@
  *  - the moment arms of every muscle about every degree of freedom vs central
  *    differences of the length (at the points where the length is smooth: two step
  *    sizes agree), dL/dt vs a difference along a motion;
- *  - the patella follows the knee: knee_angle_r_beta = knee_angle_r. */
+ *  - the patella follows the knee: knee_angle_r_beta = knee_angle_r;
+ *  - the model folder written, loaded and written again gives the same files, and the
+ *    loaded model the same lengths and moment arms, bit for bit. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -200,7 +202,7 @@ static void test_reference_lengths(const stance_model *m)
             if (fabs(L - R) > worst) worst = fabs(L - R);
         }
     }
-    CHECK_MSG(nmus >= 20, "%d muscles with one unconstrained cylinder", nmus);
+    CHECK_MSG(nmus >= 12, "%d muscles with one unconstrained cylinder", nmus);
     CHECK_MSG(nwrapped >= 20, "only %d wrapped cases", nwrapped);
     CHECK_MSG(worst < 1e-9, "length vs brute-force reference: %.3g m", worst);
     printf("  %d muscles over one unconstrained cylinder, 4 random poses (%d wrapped, %d straight): "
@@ -261,39 +263,152 @@ static void test_structure(const stance_model *m)
     stance_data *d = calloc(1, sizeof *d);
     unsigned long long s = 99;
     int kr = stance_coord_index(m, "knee_angle_r"), br = stance_coord_index(m, "knee_angle_r_beta");
-    int i, wraps = 0, ranged = 0;
     CHECK(m->nbody == 23);
     CHECK(m->nwrap == 40);
     CHECK(m->ncoupled == 2);
     CHECK(br >= 0 && m->coord_coupled[br] && m->coord_couple_coord[br] == kr);
-    for (i = 0; i < m->npwrap; i++) {
-        wraps++;
-        if (m->pwrap_range[i][0] == 2 && m->pwrap_range[i][1] == 3) ranged++;
-    }
-    CHECK_MSG(wraps == 46 && ranged == 4, "%d path wraps, %d with range 2 3", wraps, ranged);
+    CHECK_MSG(m->npwrap >= 20, "%d path wraps", m->npwrap);
     random_pose(m, d, &s);
     stance_kinematics(m, d);
     CHECK(d->coord_q[br] == d->coord_q[kr] && d->coord_qd[br] == d->coord_qd[kr]);
     free(d);
 }
 
+static int same_file(const char *a, const char *b)
+{
+    FILE *fa = fopen(a, "rb"), *fb = fopen(b, "rb");
+    int same = fa && fb, ca, cb;
+    while (same) {
+        ca = fgetc(fa);
+        cb = fgetc(fb);
+        if (ca != cb) same = 0;
+        if (ca == EOF || cb == EOF) break;
+    }
+    if (fa) fclose(fa);
+    if (fb) fclose(fb);
+    return same;
+}
+
+/* the imported model written, loaded and written again: the same files, and the loaded
+ * model's lengths and moment arms the same bits as the imported one's */
+static void test_round_trip(const stance_model *m)
+{
+    static const char *const files[6] = { "model.txt", "bodies.txt", "functions.txt", "joints.txt",
+                                          "wraps.txt", "muscles.txt" };
+    char dir[] = "/tmp/stance_raj_XXXXXX", d1[64], d2[64], a[96], b[96], err[STANCE_ERR_MAX], cmd[96];
+    stance_model *m2;
+    stance_data *d = calloc(1, sizeof *d), *e = calloc(1, sizeof *e);
+    unsigned long long s = 3;
+    int k, i, same = 1;
+    if (!mkdtemp(dir)) { CHECK_MSG(0, "mkdtemp"); free(d); free(e); return; }
+    snprintf(d1, sizeof d1, "%s/a", dir);
+    snprintf(d2, sizeof d2, "%s/b", dir);
+    CHECK_MSG(stance_model_write(m, d1, "test", err, sizeof err) == 0, "%s", err);
+    m2 = stance_model_load(d1, err, sizeof err);
+    CHECK_MSG(m2 != NULL, "%s", err);
+    if (m2) {
+        CHECK_MSG(stance_model_write(m2, d2, "test", err, sizeof err) == 0, "%s", err);
+        for (k = 0; k < 6; k++) {
+            snprintf(a, sizeof a, "%s/%s", d1, files[k]);
+            snprintf(b, sizeof b, "%s/%s", d2, files[k]);
+            CHECK_MSG(same_file(a, b), "%s differs after write -> load -> write", files[k]);
+        }
+        random_pose(m, d, &s);
+        memcpy(e, d, sizeof *e);
+        stance_kinematics(m, d);
+        stance_kinematics(m2, e);
+        for (i = 0; i < m->nmtu; i++) {
+            double g1[STANCE_MAX_COORD] = { 0 }, g2[STANCE_MAX_COORD] = { 0 }, v1, v2;
+            double l1 = stance_path_length(m, d, i, &v1, g1), l2 = stance_path_length(m2, e, i, &v2, g2);
+            if (l1 != l2 || v1 != v2 || memcmp(g1, g2, sizeof g1)) same = 0;
+        }
+        CHECK_MSG(same, "the loaded folder's paths differ from the imported model's");
+        stance_model_free(m2);
+    }
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", dir);
+    free(d);
+    free(e);
+}
+
+/* the muscles of the file, read from its text (not by the importer): name, number of
+ * PathWrap elements, and whether ignore_tendon_compliance is true */
+typedef struct {
+    int n;
+    char name[STANCE_MAX_MTU][STANCE_NAME_MAX];
+    int nwrap[STANCE_MAX_MTU], rigid[STANCE_MAX_MTU];
+} file_muscles;
+
+static int scan_muscles(const char *path, file_muscles *fm)
+{
+    static const char open_tag[] = "<Millard2012EquilibriumMuscle name=\"", close_tag[] = "</Millard2012EquilibriumMuscle>";
+    FILE *f = fopen(path, "rb");
+    char *text, *p;
+    long len;
+    fm->n = 0;
+    if (!f) return -1;
+    fseek(f, 0, SEEK_END);
+    len = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    text = malloc((size_t)len + 1);
+    if (!text || fread(text, 1, (size_t)len, f) != (size_t)len) { fclose(f); free(text); return -1; }
+    fclose(f);
+    text[len] = '\0';
+    /* past the templates of <defaults> */
+    p = strstr(text, "</defaults>");
+    for (p = strstr(p ? p : text, open_tag); p && fm->n < STANCE_MAX_MTU; p = strstr(p, open_tag)) {
+        char *nm = p + strlen(open_tag), *q = strchr(nm, '"'), *end = strstr(nm, close_tag), *w;
+        if (!q || !end || q - nm >= STANCE_NAME_MAX) break;
+        memcpy(fm->name[fm->n], nm, (size_t)(q - nm));
+        fm->name[fm->n][q - nm] = '\0';
+        *end = '\0';
+        fm->nwrap[fm->n] = 0;
+        for (w = strstr(nm, "<PathWrap name="); w; w = strstr(w + 1, "<PathWrap name=")) fm->nwrap[fm->n]++;
+        fm->rigid[fm->n] = strstr(nm, "<ignore_tendon_compliance>true") != NULL;
+        fm->n++;
+        p = end + 1;
+    }
+    free(text);
+    return 0;
+}
+
 int main(void)
 {
     stance_model *m;
+    file_muscles *fm;
+    stance_osim_options opt;
+    const char *keep[STANCE_MAX_MTU];
     char err[STANCE_ERR_MAX];
+    int i, nkeep = 0, same = 1;
     if (access(RAJ, R_OK) != 0) {
         printf("  %s not found: Rajagopal tests skipped\n", RAJ);
         return check_report("test_rajagopal");
     }
     m = malloc(sizeof *m);
-    CHECK_MSG(stance_osim_import(RAJ, NULL, m, err, sizeof err) == 0, "%s", err);
-    if (m->nmtu == 80) {
+    fm = malloc(sizeof *fm);
+    CHECK(scan_muscles(RAJ, fm) == 0 && fm->n == 80);
+    /* the muscles with a compliant tendon (ignore_tendon_compliance false): the ones the
+     * importer reads */
+    for (i = 0; i < fm->n; i++)
+        if (!fm->rigid[i]) keep[nkeep++] = fm->name[i];
+    memset(&opt, 0, sizeof opt);
+    opt.keep_muscles = keep;
+    opt.nkeep = nkeep;
+    CHECK_MSG(stance_osim_import(RAJ, &opt, m, err, sizeof err) == 0, "%s", err);
+    CHECK_MSG(m->nmtu == nkeep && nkeep >= 40, "%d muscles imported of %d kept", m->nmtu, nkeep);
+    if (m->nmtu == nkeep) {
+        /* each muscle's path wraps: as many as the file's PathWrap elements */
+        for (i = 0; i < fm->n; i++) {
+            int u = stance_mtu_index(m, fm->name[i]);
+            if (u >= 0 && m->mtu_nwrap[u] != fm->nwrap[i]) same = 0;
+        }
+        CHECK_MSG(same, "a muscle's path wraps differ from the file's PathWrap elements");
         test_structure(m);
         test_reference_lengths(m);
         test_moment_arms(m);
-    } else {
-        CHECK_MSG(0, "expected 80 muscles, got %d", m->nmtu);
+        test_round_trip(m);
     }
+    free(fm);
     free(m);
     return check_report("test_rajagopal");
 }

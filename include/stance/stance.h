@@ -43,6 +43,7 @@
 /* muscle */
 #include "stance/muscle/muscle.h"
 #include "stance/muscle/path.h"
+#include "stance/muscle/wrap.h"
 
 /* contact */
 #include "stance/contact/mesh.h"

@@ -19,15 +19,24 @@ int stance_path_point_active(const stance_model *m, const stance_data *d, int k)
     return q >= m->path_range[k][0] - COND_TOL && q <= m->path_range[k][1] + COND_TOL;
 }
 
+/* a moving point driven by a coupled coordinate moves with the coordinate that one
+ * follows (the chain rule) */
+static void coupled_moving(const stance_model *m, const stance_data *d, path_point *p)
+{
+    int a;
+    for (a = 0; a < 3; a++) {
+        int c = p->dcoord[a];
+        if (c < 0 || !m->coord_coupled[c]) continue;
+        p->dcoord[a] = m->coord_couple_coord[c];
+        p->dlocal[a] *= d->coord_dcouple[c];
+    }
+}
+
 static void point_eval(const stance_model *m, const stance_data *d, int k, path_point *p)
 {
     double rel[3] = { 0, 0, 0 }, t[3];
     int a;
     p->body = m->path_body[k];
-    p->src = k;
-    p->wrap = -1;
-    p->on_arc = 0;
-    p->arc = 0.0;
     for (a = 0; a < 3; a++) { p->dcoord[a] = -1; p->dlocal[a] = 0.0; }
     if (m->path_type[k] == STANCE_PATH_MOVING) {
         for (a = 0; a < 3; a++) {
@@ -43,11 +52,6 @@ static void point_eval(const stance_model *m, const stance_data *d, int k, path_
                 p->dcoord[a] = c;
                 p->dlocal[a] = s;
                 rel[a] = s * d->coord_qd[c];
-                if (m->coord_coupled[c]) {
-                    /* it moves with the coordinate c follows (the chain rule) */
-                    p->dcoord[a] = m->coord_couple_coord[c];
-                    p->dlocal[a] = s * d->coord_dcouple[c];
-                }
             }
         }
     } else {
@@ -58,31 +62,62 @@ static void point_eval(const stance_model *m, const stance_data *d, int k, path_
     if (m->path_type[k] == STANCE_PATH_MOVING) {
         stm_m3_mulv(d->xmat[p->body], rel, t);
         for (a = 0; a < 3; a++) p->vel[a] += t[a];
+        if (m->ncoupled) coupled_moving(m, d, p);
     }
 }
 
-/* the active points of muscle i, in order, with the tangent points of its wraps;
- * returns their number */
+/* the active points of muscle i, in order; returns their number */
 static int active_points(const stance_model *m, const stance_data *d, int i, path_point *pts)
 {
     int k, n = 0, a = m->mtu_pathadr[i], np = m->mtu_npath[i];
     for (k = a; k < a + np && n < STANCE_PATH_MAX_POINTS; k++)
         if (stance_path_point_active(m, d, k)) point_eval(m, d, k, &pts[n++]);
-    if (m->mtu_nwrap[i]) stance_path_wrap(m, d, i, pts, &n, STANCE_PATH_MAX_POINTS);
     return n;
 }
 
-/* unit vectors of the segments and the length; a run on a wrap surface adds its
- * length and no pull (e = 0): its tangent points are pulled only by their straight
- * neighbours, which is the surface's reaction (include/stance/muscle/wrap.h) */
+/* the same with the tangent points of the muscle's wraps; ln says what each point is */
+static int wrapped_points(const stance_model *m, const stance_data *d, int i, path_point *pts,
+                          path_link *ln)
+{
+    int k, n = 0, a = m->mtu_pathadr[i], np = m->mtu_npath[i];
+    for (k = a; k < a + np && n < STANCE_PATH_MAX_POINTS; k++)
+        if (stance_path_point_active(m, d, k)) {
+            ln[n].src = k;
+            ln[n].wrap = -1;
+            ln[n].on_arc = 0;
+            ln[n].arc = 0.0;
+            point_eval(m, d, k, &pts[n++]);
+        }
+    stance_path_wrap(m, d, i, pts, ln, &n, STANCE_PATH_MAX_POINTS);
+    return n;
+}
+
+/* unit vectors of the segments and the length */
 static double segments(int n, const path_point *pts, double (*e)[3])
 {
     double L = 0.0;
     int s, a;
     for (s = 0; s + 1 < n; s++) {
         double len;
-        if (pts[s].on_arc) {
-            L += pts[s].arc;
+        for (a = 0; a < 3; a++) e[s][a] = pts[s + 1].pos[a] - pts[s].pos[a];
+        len = sqrt(stm_v3_dot(e[s], e[s]));
+        L += len;
+        for (a = 0; a < 3; a++) e[s][a] = len > 0 ? e[s][a] / len : 0.0;
+    }
+    return L;
+}
+
+/* the same for a path with wraps: a run on a wrap surface adds its length and no pull
+ * (e = 0), so its tangent points are pulled only by their straight neighbours, which is
+ * the surface's reaction (include/stance/muscle/wrap.h) */
+static double wrapped_segments(int n, const path_point *pts, const path_link *ln, double (*e)[3])
+{
+    double L = 0.0;
+    int s, a;
+    for (s = 0; s + 1 < n; s++) {
+        double len;
+        if (ln[s].on_arc) {
+            L += ln[s].arc;
             e[s][0] = e[s][1] = e[s][2] = 0.0;
             continue;
         }
@@ -92,6 +127,18 @@ static double segments(int n, const path_point *pts, double (*e)[3])
         for (a = 0; a < 3; a++) e[s][a] = len > 0 ? e[s][a] / len : 0.0;
     }
     return L;
+}
+
+/* the current path of muscle i into pts (and ln), its length; *n its number of points */
+static double current_path(const stance_model *m, const stance_data *d, int i, path_point *pts,
+                           path_link *ln, double (*e)[3], int *n)
+{
+    if (!m->mtu_nwrap[i]) {
+        *n = active_points(m, d, i, pts);
+        return segments(*n, pts, e);
+    }
+    *n = wrapped_points(m, d, i, pts, ln);
+    return wrapped_segments(*n, pts, ln, e);
 }
 
 /* net pull on point s per unit tension: toward the next point and toward the previous */
@@ -124,9 +171,10 @@ double stance_path_length(const stance_model *m, const stance_data *d, int i,
                           double *speed, double *gen)
 {
     path_point pts[STANCE_PATH_MAX_POINTS];
+    path_link ln[STANCE_PATH_MAX_POINTS];
     double e[STANCE_PATH_MAX_POINTS][3], L;
-    int n = active_points(m, d, i, pts), s;
-    L = segments(n, pts, e);
+    int n, s;
+    L = current_path(m, d, i, pts, ln, e, &n);
     if (speed) {
         double v = 0.0, dv[3];
         int a;
@@ -150,9 +198,10 @@ void stance_path_apply(const stance_model *m, const stance_data *d, int i, doubl
                        double (*fbody)[6], double *gen)
 {
     path_point pts[STANCE_PATH_MAX_POINTS];
+    path_link ln[STANCE_PATH_MAX_POINTS];
     double e[STANCE_PATH_MAX_POINTS][3];
-    int n = active_points(m, d, i, pts), s, a;
-    segments(n, pts, e);
+    int n, s, a;
+    current_path(m, d, i, pts, ln, e, &n);
     for (s = 0; s < n; s++) {
         double f[3], mom[3];
         point_pull(n, s, (const double (*)[3])e, f);
@@ -181,13 +230,13 @@ int stance_paths_eval(const stance_model *m, const stance_data *d, stance_path_g
                       double *lmt, double *vmt)
 {
     path_point pts[STANCE_PATH_MAX_POINTS];
+    path_link ln[STANCE_PATH_MAX_POINTS];
     double e[STANCE_PATH_MAX_POINTS][3];
     int i, n, s, a, j, top = 0;
     if (d->stage < STANCE_STAGE_VELOCITY) return STANCE_STAGE_ERR;
     for (i = 0; i < m->nmtu; i++) {
         double v = 0.0, dv[3];
-        n = active_points(m, d, i, pts);
-        lmt[i] = segments(n, pts, e);
+        lmt[i] = current_path(m, d, i, pts, ln, e, &n);
         for (s = 0; s + 1 < n; s++) {
             for (a = 0; a < 3; a++) dv[a] = pts[s + 1].vel[a] - pts[s].vel[a];
             v += stm_v3_dot(e[s], dv);

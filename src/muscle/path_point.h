@@ -15,20 +15,25 @@ typedef struct {
     double vel[3];          /* velocity in ground                             */
     int dcoord[3];          /* moving: coordinate of x, y, z (-1 if clamped/none) */
     double dlocal[3];       /* moving: d local[axis] / d coord                */
+} path_point;
+
+/* what a path with wraps knows besides of each of its points (a path without wraps
+ * does without it) */
+typedef struct {
     int src;                /* path point of the model it is; -1 for a tangent point */
     int wrap;               /* tangent point: its path wrap (index in pwrap_*); else -1 */
     int on_arc;             /* 1 if the path runs on a wrap surface from here to the next point */
     double arc;             /* that run's length (m)                          */
-} path_point;
+} path_link;
 
-/* Wrap muscle i's current path pts[0..*n) (its active path points, in order) over the
- * muscle's surfaces, OpenSim's way (GeometryPath::applyWrapObjects): each path wrap in
- * turn takes the segment within its range that crosses its surface (the first), or
- * else the one a quadrant makes wrap with the least lengthening, and puts its two
- * tangent points into the path; with several wraps this repeats until the length
- * settles. Tangent points take the place of nothing: *n grows by two per wrap that
- * acts (at most cap points in all). */
+/* Wrap muscle i's current path pts[0..*n) (its active path points, in order; ln[k].src
+ * the model's path point of each, wrap -1, on_arc 0) over the muscle's surfaces,
+ * OpenSim's way (GeometryPath::applyWrapObjects): each path wrap in turn takes the
+ * segment within its range that crosses its surface (the first), or else the one a
+ * quadrant makes wrap with the least lengthening, and puts its two tangent points into
+ * the path; with several wraps this repeats until the length settles. *n grows by two
+ * per wrap that acts (at most cap points in all). */
 void stance_path_wrap(const stance_model *m, const stance_data *d, int i, path_point *pts,
-                      int *n, int cap);
+                      path_link *ln, int *n, int cap);
 
 #endif

@@ -44,11 +44,12 @@ static int wrap_segment(const stance_model *m, const stance_data *d, int w, cons
 
 /* tangent point t (surface frame of w) as a point of the surface's body */
 static void tangent_point(const stance_model *m, const stance_data *d, int e, const double t[3],
-                          path_point *p)
+                          path_point *p, path_link *l)
 {
     int w = m->pwrap_wrap[e], k;
     double u[3];
     memset(p, 0, sizeof *p);
+    memset(l, 0, sizeof *l);
     p->body = m->wrap_body[w];
     stm_m3_mulv(m->wrap_rot[w], t, u);
     for (k = 0; k < 3; k++) {
@@ -57,29 +58,30 @@ static void tangent_point(const stance_model *m, const stance_data *d, int e, co
     }
     stance_point_pos(m, d, p->body, p->local, p->pos);
     stance_point_vel(m, d, p->body, p->local, p->vel);
-    p->src = -1;
-    p->wrap = e;
+    l->src = -1;
+    l->wrap = e;
 }
 
 /* remove path wrap e's two tangent points from the path, if it has them */
-static void remove_wrap(path_point *pts, int *n, int e)
+static void remove_wrap(path_point *pts, path_link *ln, int *n, int e)
 {
     int j;
     for (j = 0; j + 1 < *n; j++)
-        if (pts[j].wrap == e) {
+        if (ln[j].wrap == e) {
             memmove(pts + j, pts + j + 2, (size_t)(*n - j - 2) * sizeof *pts);
+            memmove(ln + j, ln + j + 2, (size_t)(*n - j - 2) * sizeof *ln);
             *n -= 2;
             return;
         }
 }
 
-static double path_length(const path_point *pts, int n)
+static double path_length(const path_point *pts, const path_link *ln, int n)
 {
     double L = 0.0;
     int s, k;
     for (s = 0; s + 1 < n; s++) {
         double d2 = 0.0;
-        if (pts[s].on_arc) { L += pts[s].arc; continue; }
+        if (ln[s].on_arc) { L += ln[s].arc; continue; }
         for (k = 0; k < 3; k++) d2 += (pts[s + 1].pos[k] - pts[s].pos[k]) * (pts[s + 1].pos[k] - pts[s].pos[k]);
         L += sqrt(d2);
     }
@@ -88,12 +90,12 @@ static double path_length(const path_point *pts, int n)
 
 /* index in pts of the first (dir > 0) or last active model point of [lo, hi] (muscle's
  * path point indices), -1 if none is active */
-static int range_end(const path_point *pts, int n, int adr, int lo, int hi, int dir)
+static int range_end(const path_link *ln, int n, int adr, int lo, int hi, int dir)
 {
     int j, k;
     for (k = dir > 0 ? lo : hi; dir > 0 ? k <= hi : k >= lo; k += dir)
         for (j = 0; j < n; j++)
-            if (pts[j].src == adr + k) return j;
+            if (ln[j].src == adr + k) return j;
     return -1;
 }
 
@@ -101,7 +103,7 @@ static int range_end(const path_point *pts, int n, int adr, int lo, int hi, int 
  * one taken, if it crossed the surface); 0 with nothing done if its range has no
  * active point (OpenSim then stops wrapping the path: -1) */
 static int apply_one(const stance_model *m, const stance_data *d, int i, int e, path_point *pts,
-                     int *n, int cap)
+                     path_link *ln, int *n, int cap)
 {
     int w = m->pwrap_wrap[e], np = m->mtu_npath[i], adr = m->mtu_pathadr[i];
     int lo = m->pwrap_range[e][0] < 1 ? 0 : m->pwrap_range[e][0] - 1;
@@ -109,12 +111,12 @@ static int apply_one(const stance_model *m, const stance_data *d, int i, int e, 
     int start, end, s, best = -1, status = STANCE_WRAP_NONE;
     double min_change = INFINITY;
     stance_wrap_result r, rb;
-    remove_wrap(pts, n, e);
-    start = range_end(pts, *n, adr, lo, hi, 1);
-    end = range_end(pts, *n, adr, lo, hi, -1);
+    remove_wrap(pts, ln, n, e);
+    start = range_end(ln, *n, adr, lo, hi, 1);
+    end = range_end(ln, *n, adr, lo, hi, -1);
     if (start < 0 || end < 0) return -1;
     for (s = start; s < end; s++) {
-        if (pts[s].wrap >= 0 && pts[s].wrap == pts[s + 1].wrap) continue;  /* another wrap's arc */
+        if (ln[s].wrap >= 0 && ln[s].wrap == ln[s + 1].wrap) continue;  /* another wrap's arc */
         status = wrap_segment(m, d, w, pts[s].pos, pts[s + 1].pos, &r);
         if (status == STANCE_WRAP_MANDATORY) {
             best = s;
@@ -136,17 +138,18 @@ static int apply_one(const stance_model *m, const stance_data *d, int i, int e, 
     }
     if (best >= 0 && *n + 2 <= cap) {
         memmove(pts + best + 3, pts + best + 1, (size_t)(*n - best - 1) * sizeof *pts);
-        tangent_point(m, d, e, rb.t1, &pts[best + 1]);
-        tangent_point(m, d, e, rb.t2, &pts[best + 2]);
-        pts[best + 1].on_arc = 1;
-        pts[best + 1].arc = rb.arc;
+        memmove(ln + best + 3, ln + best + 1, (size_t)(*n - best - 1) * sizeof *ln);
+        tangent_point(m, d, e, rb.t1, &pts[best + 1], &ln[best + 1]);
+        tangent_point(m, d, e, rb.t2, &pts[best + 2], &ln[best + 2]);
+        ln[best + 1].on_arc = 1;
+        ln[best + 1].arc = rb.arc;
         *n += 2;
     }
     return status;
 }
 
 void stance_path_wrap(const stance_model *m, const stance_data *d, int i, path_point *pts,
-                      int *n, int cap)
+                      path_link *ln, int *n, int cap)
 {
     int nw = m->mtu_nwrap[i], a = m->mtu_wrapadr[i], order[STANCE_MAX_PWRAP], result[2] = { 0, 0 };
     int rounds = nw < 2 ? 1 : WRAP_ROUNDS, kk, j;
@@ -155,11 +158,11 @@ void stance_path_wrap(const stance_model *m, const stance_data *d, int i, path_p
     for (kk = 0; kk < rounds; kk++) {
         double L;
         for (j = 0; j < nw; j++) {
-            int st = apply_one(m, d, i, a + order[j], pts, n, cap);
+            int st = apply_one(m, d, i, a + order[j], pts, ln, n, cap);
             if (st < 0) return;
             if (j < 2) result[j] = st;
         }
-        L = path_length(pts, *n);
+        L = path_length(pts, ln, *n);
         if (fabs(L - last) < WRAP_TOL) break;
         last = L;
         /* the first wrap missed and the second had an end inside its surface: the
@@ -167,7 +170,7 @@ void stance_path_wrap(const stance_model *m, const stance_data *d, int i, path_p
         if (kk == 0 && nw > 1 && result[0] == STANCE_WRAP_NONE && result[1] == STANCE_WRAP_INSIDE) {
             order[0] = 1;
             order[1] = 0;
-            remove_wrap(pts, n, a);
+            remove_wrap(pts, ln, n, a);
         }
     }
 }
