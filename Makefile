@@ -10,21 +10,48 @@ SAN      = -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-re
 # headers and those of layers before it (tests/cli_layers.sh checks it)
 LAYERS   = base math io integrate model dynamics muscle contact control sim analysis \
            search evaluate import cli
-# every src/LAYER/*.c except the CLI entry point is library code shared by the binary
-# and the tests
-LIB_SRC  = $(filter-out src/cli/main.c,$(foreach l,$(LAYERS),$(wildcard src/$(l)/*.c)))
+# the engine: every layer but cli, the library build/libstance.a; the command's own
+# objects (src/cli/*.c but its entry point) join them in bin/stance and the tests
+ENGINE_SRC = $(foreach l,$(filter-out cli,$(LAYERS)),$(wildcard src/$(l)/*.c))
+ENGINE_OBJ = $(ENGINE_SRC:src/%.c=build/rel/%.o)
+CLI_SRC  = $(filter-out src/cli/main.c,$(wildcard src/cli/*.c))
+LIB_SRC  = $(ENGINE_SRC) $(CLI_SRC)
 LIB_OBJ  = $(LIB_SRC:src/%.c=build/rel/%.o)
 SAN_OBJ  = $(LIB_SRC:src/%.c=build/san/%.o)
+# the examples (examples/*.c), built against the library and the public headers only
+EXAMPLES = $(basename $(notdir $(wildcard examples/*.c)))
+
+# make install: PREFIX/bin/stance, PREFIX/lib/libstance.a, PREFIX/include/stance/,
+# PREFIX/share/stance/ (the data: params/), PREFIX/lib/pkgconfig/stance.pc; DESTDIR
+# stages it (the installed copy still looks for its data in PREFIX/share/stance)
+PREFIX  ?= /usr/local
+DESTDIR ?=
+IPREFIX  = $(abspath $(PREFIX))
+DATADIR  = $(IPREFIX)/share/stance
+VERSION  = $(shell sed -n 's/^\#define STANCE_VERSION *"\(.*\)"$$/\1/p' include/stance/base/version.h)
+HEADERS  = $(wildcard include/stance/*.h include/stance/*/*.h)
 TESTS    = $(basename $(notdir $(wildcard tests/test_*.c)))
 BENCHES  = $(basename $(notdir $(wildcard tests/bench_*.c)))
 HDR      = $(wildcard include/stance/*.h include/stance/*/*.h src/*/*.h) $(wildcard tests/*.h)
 
 REF     ?= ../shared/ref/opensim-models/gait2392_millard2012muscle.osim
 
-.PHONY: all check test bench models clean fuzz check-valgrind
+.PHONY: all check test bench models clean fuzz check-valgrind lib examples install uninstall
 # keep the sanitizer objects between runs
 .SECONDARY:
-all: bin/stance
+all: bin/stance build/libstance.a
+
+lib: build/libstance.a
+
+build/libstance.a: $(ENGINE_OBJ)
+	@rm -f $@
+	ar rcs $@ $^
+
+examples: $(EXAMPLES:%=build/examples/%)
+
+build/examples/%: examples/%.c build/libstance.a $(HEADERS)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) -std=c99 -Wall -Wextra -pedantic -Werror -Iinclude -o $@ $< build/libstance.a $(LDLIBS)
 
 bin/stance: build/rel/cli/main.o $(LIB_OBJ)
 	@mkdir -p bin
@@ -47,8 +74,9 @@ build/san/test_%: tests/test_%.c $(SAN_OBJ) $(HDR)
 build/rel/bench_%: tests/bench_%.c $(LIB_OBJ) $(HDR)
 	$(CC) $(CFLAGS) $(WARN) $(INC) -o $@ $< $(LIB_OBJ) $(LDLIBS)
 
-# make check: unit tests as shipped, again under ASan/UBSan, then the CLI tests
-check: bin/stance $(TESTS:%=build/rel/%) $(TESTS:%=build/san/%)
+# make check: unit tests as shipped, again under ASan/UBSan, then the CLI tests (the
+# examples among them)
+check: bin/stance build/libstance.a examples $(TESTS:%=build/rel/%) $(TESTS:%=build/san/%)
 	@sh tests/run_all.sh $(TESTS)
 
 test: check
@@ -75,6 +103,29 @@ check-valgrind: build/rel/stance-dyn
 
 build/rel/stance-dyn: build/rel/cli/main.o $(LIB_OBJ)
 	$(CC) $(CFLAGS) -o $@ $^ $(LDLIBS)
+
+# the installed library and binary look for the data in DATADIR too (base/data.h)
+install: build/rel/cli/main.o $(LIB_OBJ)
+	@mkdir -p build/install
+	$(CC) $(CFLAGS) $(WARN) $(INC) -DSTANCE_DATADIR='"$(DATADIR)"' -c -o build/install/data.o src/base/data.c
+	@rm -f build/install/libstance.a
+	ar rcs build/install/libstance.a $(filter-out build/rel/base/data.o,$(ENGINE_OBJ)) build/install/data.o
+	$(CC) $(CFLAGS) -static -o build/install/stance build/rel/cli/main.o $(CLI_SRC:src/%.c=build/rel/%.o) build/install/libstance.a $(LDLIBS)
+	mkdir -p $(DESTDIR)$(IPREFIX)/bin $(DESTDIR)$(IPREFIX)/lib/pkgconfig $(DESTDIR)$(DATADIR)
+	cp build/install/stance $(DESTDIR)$(IPREFIX)/bin/stance
+	cp build/install/libstance.a $(DESTDIR)$(IPREFIX)/lib/libstance.a
+	for h in $(HEADERS); do d=$(DESTDIR)$(IPREFIX)/$$(dirname $$h); mkdir -p $$d && cp $$h $$d/ || exit 1; done
+	cp -R params/. $(DESTDIR)$(DATADIR)/
+	printf 'prefix=%s\nincludedir=$${prefix}/include\nlibdir=$${prefix}/lib\ndatadir=$${prefix}/share/stance\n\nName: stance\nDescription: musculoskeletal stance on a moving floor (Kaminishi et al. 2019): the engine\nVersion: %s\nCflags: -I$${includedir}\nLibs: -L$${libdir} -lstance -lm -lpthread\n' \
+	    '$(IPREFIX)' '$(VERSION)' > $(DESTDIR)$(IPREFIX)/lib/pkgconfig/stance.pc
+
+# what install put there, and the folders it leaves empty
+uninstall:
+	rm -f $(DESTDIR)$(IPREFIX)/bin/stance $(DESTDIR)$(IPREFIX)/lib/libstance.a \
+	    $(DESTDIR)$(IPREFIX)/lib/pkgconfig/stance.pc $(HEADERS:%=$(DESTDIR)$(IPREFIX)/%)
+	rm -rf $(DESTDIR)$(DATADIR)
+	for d in include/stance/*/ include/stance include share lib/pkgconfig lib bin; do \
+	    rmdir $(DESTDIR)$(IPREFIX)/$$d 2>/dev/null; done; true
 
 clean:
 	rm -rf build bin

@@ -4,7 +4,9 @@
  * given twice (naming the first line), no path or two paths, a path too long. After a
  * refusal no key is reported present. Applying a setup to a command's options: a key
  * fills only an option not given, a given option that differs wins with a note naming
- * both, an absent key leaves the option alone; --setup of a missing file is an error.
+ * both, an absent key leaves the option alone; --setup of a missing file is an error;
+ * its paths are resolved (params/REST in the data folder, absolute as written, others
+ * beside the setup file), and one too long once resolved is refused.
  * Prints "test_setup: N passed, N failed". */
 #include <stdio.h>
 #include <stdlib.h>
@@ -164,15 +166,34 @@ static void test_apply(void)
         slot2[STANCE_SETUP_CONTACT] = &cc;
         slot2[STANCE_SETUP_POSTURE] = &pp;
         snprintf(missing, sizeof missing, "%s/none.txt", root);
-        CHECK(stance_setup_option(missing, &s, slot2, none, "who", NULL) == -1);
+        CHECK(stance_setup_option(missing, "params", &s, slot2, none, "who", NULL) == -1);
         CHECK(lim2 == NULL);
         CHECK(read_text("limits\n", &s, err, sizeof err) == -1);
-        CHECK(stance_setup_option(path, &s, slot2, none, "who", NULL) == -1);
+        CHECK(stance_setup_option(path, "params", &s, slot2, none, "who", NULL) == -1);
         CHECK(lim2 == NULL);
         CHECK(read_text("limits x.txt\n", &s, err, sizeof err) == 0);
-        CHECK(stance_setup_option(path, &s, slot2, none, "who", NULL) == 0);
-        STR_EQ(lim2 ? lim2 : "(null)", "x.txt");
+        CHECK(stance_setup_option(path, "params", &s, slot2, none, "who", NULL) == 0);
+        snprintf(missing, sizeof missing, "%s/x.txt", root);    /* beside the setup file */
+        STR_EQ(lim2 ? lim2 : "(null)", missing);
         STR_EQ(pp, "p");
+        /* params/REST: in the data folder; an absolute path as written */
+        CHECK(read_text("limits params/limits/l.txt\nposture /abs/p.txt\n", &s, err, sizeof err) == 0);
+        CHECK(stance_setup_option(path, "/data", &s, slot2, none, "who", NULL) == 0);
+        STR_EQ(lim2 ? lim2 : "(null)", "/data/limits/l.txt");
+        STR_EQ(pp, "/abs/p.txt");
+        /* a path that fits the file but not once resolved */
+        {
+            char line[STANCE_SETUP_PATH + 16], want[800];
+            memset(line, 0, sizeof line);
+            memcpy(line, "model ", 6);
+            memset(line + 6, 'm', STANCE_SETUP_PATH - 2);
+            line[6 + STANCE_SETUP_PATH - 2] = '\n';
+            CHECK(read_text(line, &s, err, sizeof err) == 0);
+            CHECK(stance_setup_resolve(&s, path, "params", err, sizeof err) == -1);
+            snprintf(want, sizeof want, "%s:1: model: path longer than %d characters once resolved",
+                     path, STANCE_SETUP_PATH - 1);
+            STR_EQ(err, want);
+        }
     }
 }
 

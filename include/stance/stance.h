@@ -13,6 +13,7 @@
 #include "stance/base/bytes.h"
 #include "stance/base/clock.h"
 #include "stance/base/consts.h"
+#include "stance/base/data.h"
 #include "stance/base/error.h"
 #include "stance/base/file.h"
 #include "stance/base/parse.h"

@@ -17,6 +17,7 @@
 #include <string.h>
 
 #include "cli/cmd.h"
+#include "cli/options.h"
 #include "stance/base/error.h"
 #include "stance/base/file.h"
 #include "stance/base/parse.h"
@@ -119,28 +120,30 @@ static void usage_evaluate(FILE *f)
 
 static void usage_reproduce(FILE *f)
 {
+    const stance_cli_data *D = stance_cli_data_get();
     fprintf(f,
         "usage: stance reproduce [--study DIR] [--out DIR] [--jobs N] [--experiment FILE]\n"
         "                        [--robustness] [--quiet]\n\n"
-        "Runs `stance evaluate params/study` (or --study DIR, e.g. params/study/zero-delay:\n"
+        "Runs `stance evaluate %s` (or --study DIR, e.g. %s/zero-delay:\n"
         "the study we can run today; default --out evaluation; --experiment\n"
-        "defaults to params/experiment/henry1998.txt if that file exists) and prints our\n"
+        "defaults to %s if that file exists) and prints our\n"
         "Table 1, Fig 6B and Table 2 beside the values printed in Kaminishi et al. (2019),\n"
-        "PLoS ONE 14(3): e0212613 (Tables 1 and 2, Fig 6B). If params/study/ holds no\n"
+        "PLoS ONE 14(3): e0212613 (Tables 1 and 2, Fig 6B). If %s/ holds no\n"
         "controllers yet it says so and exits 1: nothing is compared with numbers that were\n"
         "not computed. --robustness: as stance evaluate. The world (model, limits,\n"
         "contact, posture) is STUDY/setup.txt's if there is one (see stance evaluate\n"
         "--help), else the defaults; the output's first lines name it.\n\n"
-        "exit status: 0 success, 1 no study / bad input / write error, 2 usage error\n");
+        "exit status: 0 success, 1 no study / bad input / write error, 2 usage error\n",
+        D->study, D->study, D->experiment, D->study);
 }
 
 static void options_default(options *o)
 {
     memset(o, 0, sizeof *o);
     o->out = "evaluation";
-    o->world[STANCE_SETUP_MODEL] = "params/model/gait2392_70";
-    o->world[STANCE_SETUP_CONTACT] = "params/contact";
-    o->world[STANCE_SETUP_POSTURE] = "params/posture/quiet_stance.txt";
+    o->world[STANCE_SETUP_MODEL] = stance_cli_data_get()->model;
+    o->world[STANCE_SETUP_CONTACT] = stance_cli_data_get()->contact;
+    o->world[STANCE_SETUP_POSTURE] = stance_cli_data_get()->posture;
     o->onset = 0.5;
     o->duration = 5.0;
     o->output_dt = 0.001;
@@ -245,7 +248,7 @@ static int parse_options(int argc, char **argv, options *o, int reproduce)
             return STANCE_EXIT_USAGE;
         }
     }
-    if (reproduce && !o->study) o->study = "params/study";
+    if (reproduce && !o->study) o->study = stance_cli_data_get()->study;
     if (!o->study) {
         fprintf(stderr, "%s: a study folder is required (see --help)\n", who);
         return STANCE_EXIT_USAGE;
@@ -269,6 +272,10 @@ static int apply_setup(options *o, const char *who)
     }
     st = stance_setup_read(path, &o->setup, err, sizeof err);
     if (st < 0) {
+        fprintf(stderr, "%s: %s\n", who, err);
+        return STANCE_EXIT_INPUT;
+    }
+    if (st == 0 && stance_setup_resolve(&o->setup, path, stance_cli_data_get()->dir, err, sizeof err)) {
         fprintf(stderr, "%s: %s\n", who, err);
         return STANCE_EXIT_INPUT;
     }
@@ -442,7 +449,7 @@ int stance_cmd_evaluate(int argc, char **argv)
 
 int stance_cmd_reproduce(int argc, char **argv)
 {
-    static const char *const default_exp = "params/experiment/henry1998.txt";
+    const char *default_exp = stance_cli_data_get()->experiment;
     options o;
     stance_eval_results *R;
     int st = parse_options(argc, argv, &o, 1);

@@ -23,6 +23,7 @@
 
 static void usage(FILE *f)
 {
+    const stance_cli_data *D = stance_cli_data_get();
     fprintf(f,
         "usage: stance optimize --uff FILE --direction DEG [--lambda 18] [--sigma 0.005]\n"
         "                       [--max-iter 1500] [--seed 1] [--jobs N] [--out DIR] [--resume]\n"
@@ -52,7 +53,7 @@ static void usage(FILE *f)
         "gains of very different scales; no bound is needed then.\n\n"
         "Start point: the 22 gains of the controller file --controller-template FILE, whose\n"
         "groups are used too (its u_ff and delays are replaced). Default\n"
-        "params/controller/zero-delay-p2d2.txt: the Eq 8 ratios x P = D = 2, our own ratios\n"
+        "%s: the Eq 8 ratios x P = D = 2, our own ratios\n"
         "for this model (params/controller/README.md; the paper's printed ones are in\n"
         "zero-delay-p2d2-paper.txt).\n\n"
         "--method ros2 [--step 0.001]: the linearly implicit Rosenbrock method with the\n"
@@ -69,7 +70,7 @@ static void usage(FILE *f)
         "balances the posture (stance uff-static) the body starts at rest, so this run\n"
         "tests the stability of the delayed loop about its equilibrium; a candidate that\n"
         "stands only in a limit cycle entrained by the translation fails it. Combines with\n"
-        "--robust (not the paper's objective).\n\n");
+        "--robust (not the paper's objective).\n\n", D->zero_delay);
     fprintf(f,
         "--stability W: every candidate also gets the growth rate sigma (1/s) of the quiet\n"
         "stance about its equilibrium (stance stability: the linearised delayed loop, a\n"
@@ -97,13 +98,13 @@ static void usage(FILE *f)
         "SIGINT/SIGTERM: no new candidate starts, the generation is abandoned, the last\n"
         "checkpoint stays valid; exit status 128 + the signal number.\n\n"
         "Progress on stderr, one line per generation (--quiet: none).\n"
-        "Defaults: --out out/optimize-UFFNAME-DEG --model params/model/gait2392_70\n"
-        "--contact params/contact --posture params/posture/quiet_stance.txt; --limits FILE replaces\n"
+        "Defaults: --out out/optimize-UFFNAME-DEG --model %s\n"
+        "--contact %s --posture %s; --limits FILE replaces\n"
         "the model folder's coordinate limits (params/README.md, limits.txt) and is hashed with\n"
         "the settings; --setup FILE (a study's setup.txt) gives the model, limits, contact and\n"
         "posture that are not given as options (the paths it names are hashed, as if given)\n\n"
         "exit status: 0 stopped, 1 bad input or checkpoint refused or write error, 2 usage\n"
-        "error, 128+N interrupted by signal N\n");
+        "error, 128+N interrupted by signal N\n", D->model, D->contact, D->posture);
 }
 
 /* the command line; the world's four paths may come from --setup instead */
@@ -123,12 +124,12 @@ static void options_default(options *o)
 {
     /* the paper's settings (λ 18, σ0 0.005, 1500 generations, 40 + 40 ms) */
     static const options def = {
-        .tmpl = "params/controller/zero-delay-p2d2.txt",
         .lambda = 18, .sigma = 0.005, .max_iter = 1500, .stop_window = 100, .stop_rel = 0.001,
         .tau_fb = STANCE_OPT_TAU_FB, .tau_trans = STANCE_OPT_TAU_TRANS, .stab_duration = 8,
         .seed = 1
     };
     *o = def;
+    o->tmpl = stance_cli_data_get()->zero_delay;
     stance_cli_world_default(&o->world, 1);
     stance_sim_settings_default(&o->run);
 }

@@ -12,6 +12,7 @@
 
 static void usage(FILE *f)
 {
+    const stance_cli_data *D = stance_cli_data_get();
     fprintf(f,
         "usage: stance posture [--model DIR] [--contact DIR] [--hip STANCE_DEG] [--knee STANCE_DEG]\n"
         "                      [--lumbar STANCE_DEG] [--com-ahead M] [-o FILE]\n\n"
@@ -21,14 +22,16 @@ static void usage(FILE *f)
         "pelvis height and a rocking of the whole body by a fraction of a degree such that\n"
         "the feet carry the weight at rest with the centre of pressure under the mass\n"
         "center. Writes the posture file (default: stdout) and a report on stderr.\n"
-        "Defaults: --model params/model/gait2392_70 --contact params/contact --hip 0\n"
+        "Defaults: --model %s --contact %s --hip 0\n"
         "--knee 0 --lumbar 0 --com-ahead 0.04\n\n"
-        "exit status: 0 success, 1 bad input or no posture found, 2 usage error\n");
+        "exit status: 0 success, 1 bad input or no posture found, 2 usage error\n",
+        D->model, D->contact);
 }
 
 int stance_cmd_posture(int argc, char **argv)
 {
-    const char *model = "params/model/gait2392_70", *contact = "params/contact", *out = NULL;
+    const char *model = stance_cli_data_get()->model, *contact = stance_cli_data_get()->contact;
+    const char *out = NULL;
     stance_posture_spec spec;
     stance_posture_report rep;
     char err[STANCE_ERR_MAX], line[8][200];
@@ -81,8 +84,10 @@ int stance_cmd_posture(int argc, char **argv)
         fprintf(stderr, "stance posture: %s\n", err);
         goto done;
     }
-    snprintf(line[0], sizeof line[0], "source: stance posture --hip %.6g --knee %.6g --lumbar %.6g --com-ahead %.6g (model %s, contact %s)",
-             spec.hip_flexion / STANCE_DEG, spec.knee_angle / STANCE_DEG, spec.lumbar_extension / STANCE_DEG, spec.com_ahead, model, contact);
+    if (snprintf(line[0], sizeof line[0], "source: stance posture --hip %.6g --knee %.6g --lumbar %.6g --com-ahead %.6g (model %s, contact %s)",
+                 spec.hip_flexion / STANCE_DEG, spec.knee_angle / STANCE_DEG, spec.lumbar_extension / STANCE_DEG, spec.com_ahead, model, contact)
+        >= (int)sizeof line[0])
+        line[0][sizeof line[0] - 1] = '\0';    /* long paths: the comment is cut short */
     snprintf(line[1], sizeof line[1], "mass %.4f kg, mass center %.4f m above the floor, %.4f m in front of the ankles",
              rep.mass, rep.com_height, rep.com[0] - rep.ankle_mid[0]);
     snprintf(line[2], sizeof line[2], "floor force at rest %.4f N for a weight of %.4f N, centre of pressure x %.5f m (mass center %.5f m)",

@@ -43,8 +43,6 @@
 #define MAX_ROWS 10000000.0     /* duration / output_dt above this is refused        */
 #define MAX_TABLE_BYTES 1073741824.0   /* the recorded tables are held in memory: 1 GiB */
 
-static const char *const default_controller = "params/controller/default.txt";
-static const char *const fallback_controller = "params/controller/zero-delay-p2d2.txt";
 
 /* the Storage tables written with --out */
 enum { T_STATES, T_ACT, T_CTRL, T_FORCE, T_CONTACT, T_PLATFORM, T_COM, NTAB };
@@ -56,13 +54,17 @@ static const char *const tab_name[NTAB] = {
     "states", "activations", "controls", "muscle_forces", "contact", "platform", "com"
 };
 
+/* the default controller (in the data folder): default.txt if it exists, else the
+ * zero-delay one */
 static const char *controller_default(void)
 {
-    return stance_is_file(default_controller) ? default_controller : fallback_controller;
+    const stance_cli_data *D = stance_cli_data_get();
+    return stance_is_file(D->controller) ? D->controller : D->zero_delay;
 }
 
 static void usage(FILE *f)
 {
+    const stance_cli_data *D = stance_cli_data_get();
     fprintf(f,
         "usage: stance simulate [--model DIR] [--limits FILE] [--contact DIR] [--controller FILE]\n"
         "                       [--posture FILE] [--direction DEG] [--onset S] [--duration S]\n"
@@ -74,17 +76,17 @@ static void usage(FILE *f)
         "in direction DEG (cos DEG right + sin DEG forward: 0 right, 90 forward, 180 left,\n"
         "270 backward) from time ONSET, its muscles driven by the controller. The run ends\n"
         "at DURATION or when the mass center falls below 0.9 m above the floor (Eq 11).\n\n"
-        "  --model DIR        model folder (default params/model/gait2392_70)\n"
+        "  --model DIR        model folder (default %s)\n"
         "  --limits FILE      coordinate limits replacing the model folder's (limits.txt\n"
-        "                     format, params/README.md; e.g. params/limits/demers2017.txt)\n"
-        "  --contact DIR      foot contact folder (default params/contact)\n"
+        "                     format, params/README.md; e.g. %s)\n"
+        "  --contact DIR      foot contact folder (default %s)\n"
         "  --controller FILE  controller file: default %s if it\n"
         "                     exists, else %s\n"
         "                     (here and now: %s)\n"
-        "  --posture FILE     initial posture (default params/posture/quiet_stance.txt)\n"
+        "  --posture FILE     initial posture (default %s)\n"
         "  --setup FILE       a study's world (setup.txt: model, limits, contact, posture;\n"
         "                     params/README.md) for those of the four not given here, e.g.\n"
-        "                     params/study/knee_limit/study_40/setup.txt\n"
+        "                     %s/knee_limit/study_40/setup.txt\n"
         "  --direction DEG    perturbation direction (default 270)\n"
         "  --onset S          perturbation onset (default 0.5)\n"
         "  --amplitude M      how far the floor moves (default 0.03 m, the paper's)\n"
@@ -109,7 +111,8 @@ static void usage(FILE *f)
         "                     run; the fixed-step methods and merson land on these times\n"
         "  --out DIR          write the run there (created if needed; its parent must exist)\n"
         "  --quiet            no notes on stderr (errors and blow-ups are still reported)\n\n",
-        default_controller, fallback_controller, controller_default());
+        D->model, D->limits, D->contact, D->controller, D->zero_delay, controller_default(),
+        D->posture, D->study);
     fprintf(f,
         "Prints one line on stdout:\n"
         "  stood 1 t_fall 5 j_fail 0 j_pos .. j .. steps N evaluations N wall_s .. rate ..\n"

@@ -15,6 +15,7 @@
 
 static void usage(FILE *f)
 {
+    const stance_cli_data *D = stance_cli_data_get();
     fprintf(f,
         "usage: stance stability [--controller FILE] [--delay S] [--model DIR] [--limits FILE]\n"
         "                        [--contact DIR] [--posture FILE] [--eps X] [--segment S]\n"
@@ -29,12 +30,12 @@ static void usage(FILE *f)
         "delay history) back to eps every segment; the rate is the mean log growth per second\n"
         "after the transient. The posture must be an equilibrium: a u_ff from\n"
         "`stance uff-static` holds it, an Eq 7 u_ff does not.\n\n"
-        "  --controller FILE  controller (default params/controller/default.txt)\n"
+        "  --controller FILE  controller (default %s)\n"
         "  --delay S          set tau_fb = tau_trans = S (default: the controller file's)\n"
-        "  --model DIR        default params/model/gait2392_70\n"
+        "  --model DIR        default %s\n"
         "  --limits FILE      coordinate limits replacing the model folder's\n"
-        "  --contact DIR      default params/contact\n"
-        "  --posture FILE     default params/posture/quiet_stance.txt\n"
+        "  --contact DIR      default %s\n"
+        "  --posture FILE     default %s\n"
         "  --eps X            deviation size (rad, rad with speeds x 0.1 s) [1e-6]\n"
         "  --segment S        time between renormalisations [0.1]\n"
         "  --duration S       total time [8]\n"
@@ -54,7 +55,8 @@ static void usage(FILE *f)
         "(R1, R2: the rate over the two halves of the window, a convergence check; F, Hz:\n"
         "the dominant coordinate's sign changes / 2 per second), and on stderr the shape\n"
         "of the mode: the coordinates with the largest deviation, signed, largest = 1.\n\n"
-        "exit status: 0 success, 1 bad input (not an equilibrium...), 2 usage error\n");
+        "exit status: 0 success, 1 bad input (not an equilibrium...), 2 usage error\n",
+        D->controller, D->model, D->contact, D->posture);
 }
 
 typedef struct {
@@ -78,7 +80,7 @@ static int parse_options(int argc, char **argv, options *o)
     int i;
     memset(o, 0, sizeof *o);
     stance_cli_world_default(&o->world, 0);
-    o->controller = "params/controller/default.txt";
+    o->controller = stance_cli_data_get()->controller;
     o->delay = -1.0;
     o->max_residual = 1e-3;
     o->rtol = 1e-4;

@@ -20,6 +20,7 @@
 
 static void usage(FILE *f)
 {
+    const stance_cli_data *D = stance_cli_data_get();
     fprintf(f,
         "usage: stance uff-candidates [--out DIR] [--jobs N] [--pmin 1] [--pmax 3] [--step 0.1]\n"
         "                             [--duration 5] [--t1 3] [--count 7] [--gain-scale 1]\n"
@@ -30,7 +31,7 @@ static void usage(FILE *f)
         "DURATION-second run with tau_fb = tau_trans = 0, u_ff = 0 and the Eq 8 gains\n"
         "kp = ratio_p P, kd = ratio_d D, the ratios being half the gains of the controller\n"
         "file --ratios (its P = D = 2 gains; its groups are used too). Default\n"
-        "params/controller/zero-delay-p2d2.txt, our own Eq 8 ratios for this model\n"
+        "%s, our own Eq 8 ratios for this model\n"
         "(params/controller/README.md); zero-delay-p2d2-paper.txt has the paper's printed\n"
         "ones.\n\n"
         "For each run that stands the whole duration, the mean activation of every muscle\n"
@@ -49,7 +50,7 @@ static void usage(FILE *f)
         "                  each of COUNT equally spaced targets; all of them if fewer)\n"
         "If no run stands, says so, writes the tables with an empty selection and exits 0.\n\n"
         "exit status: 0 success, 1 bad input or write error, 2 usage error, 128+N\n"
-        "interrupted by signal N\n");
+        "interrupted by signal N\n", D->zero_delay);
 }
 
 /* progress every 5 % (called under the pool's lock) */
@@ -83,7 +84,7 @@ static void options_default(options *o)
     memset(o, 0, sizeof *o);
     stance_cli_world_default(&o->world, 0);
     o->out = "out/uff-candidates";
-    o->ratios = "params/controller/zero-delay-p2d2.txt";
+    o->ratios = stance_cli_data_get()->zero_delay;
     o->pmin = 1;
     o->pmax = 3;
     stance_sim_settings_default(&o->run);

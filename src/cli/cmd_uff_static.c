@@ -12,6 +12,7 @@
 
 static void usage(FILE *f)
 {
+    const stance_cli_data *D = stance_cli_data_get();
     fprintf(f,
         "usage: stance uff-static -o FILE [--near UFF] [--norm X] [--min U] [--max U] [--per-muscle]\n"
         "                         [--model DIR] [--limits FILE] [--contact DIR] [--posture FILE]\n\n"
@@ -32,14 +33,15 @@ static void usage(FILE *f)
         "                 activation, 0.01 in gait2392)\n"
         "  --max U        highest activation (default 1)\n"
         "  --per-muscle   a value per muscle (default: one per right/left pair)\n"
-        "  --model DIR    default params/model/gait2392_70\n"
+        "  --model DIR    default %s\n"
         "  --limits FILE  coordinate limits replacing the model folder's\n"
-        "  --contact DIR  default params/contact\n"
-        "  --posture FILE default params/posture/quiet_stance.txt\n\n"
+        "  --contact DIR  default %s\n"
+        "  --posture FILE default %s\n\n"
         "Prints per joint coordinate the torque required, what the muscles give at their\n"
         "lowest activation and at the solution, and a summary (||u_ff||^2 over the muscle\n"
         "types, the pelvis residual the muscles cannot remove) on stderr.\n\n"
-        "exit status: 0 success, 1 bad input or no balancing activations, 2 usage error\n");
+        "exit status: 0 success, 1 bad input or no balancing activations, 2 usage error\n",
+        D->model, D->contact, D->posture);
 }
 
 static void print_report(const stance_world *w, const stance_balance_report *rep,

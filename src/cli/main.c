@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "cli/cmd.h"
+#include "cli/options.h"
 #include "stance/base/version.h"
 
 typedef struct {
@@ -43,7 +44,11 @@ static void usage(FILE *f)
     fprintf(f, "\n`stance COMMAND --help` or `stance help COMMAND` describes a command;\n"
                "`stance --version` prints the version. Options take `--opt value` or\n"
                "`--opt=value`; `-o` and `--out` name the output of every command that has one.\n"
-               "exit status: 0 success, 1 bad input, 2 usage error\n");
+               "--data DIR (any command, before or after its name): the data folder, where the\n"
+               "defaults (model, contact, postures, controllers, limits, study) are; else\n"
+               "$" STANCE_DATA_ENV ", else beside the binary (../share/stance, ../params), else\n"
+               "./params. Here and now: %s\n"
+               "exit status: 0 success, 1 bad input, 2 usage error\n", stance_cli_data_get()->dir);
 }
 
 static const command *find_command(const char *name)
@@ -87,12 +92,43 @@ static int normalize(const char *cmd, int argc, char **argv, char **nargv, char 
     return n;
 }
 
+/* --data DIR and --data=DIR (before a bare `--`) out of argv, in place: the folder
+ * into *data (the last one given; NULL if none). Returns the new argc, or -1 after
+ * saying that --data has no value. */
+static int take_data(int argc, char **argv, const char **data)
+{
+    int i, n = 1;
+    *data = NULL;
+    for (i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--")) {
+            while (i < argc) argv[n++] = argv[i++];
+            break;
+        }
+        if (!strncmp(argv[i], "--data=", 7)) { *data = argv[i] + 7; continue; }
+        if (!strcmp(argv[i], "--data")) {
+            if (i + 1 >= argc) {
+                fprintf(stderr, "stance: --data needs a value\n");
+                return -1;
+            }
+            *data = argv[++i];
+            continue;
+        }
+        argv[n++] = argv[i];
+    }
+    argv[n] = NULL;
+    return n;
+}
+
 int main(int argc, char **argv)
 {
     const command *c;
+    const char *data;
     char **nargv, *buf;
     size_t total = 0;
     int i, n, rc;
+    argc = take_data(argc, argv, &data);
+    if (argc < 0) return 2;
+    if (stance_cli_data_init(data, argv[0])) return 1;
     if (argc < 2) {
         usage(stderr);
         return 2;

@@ -1,6 +1,7 @@
 /* stance — what the commands' command lines share (src/cli/options.h). */
 #include <errno.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -68,15 +69,67 @@ int stance_cli_help_requested(int argc, char **argv)
     return 0;
 }
 
+/* ------------------------------------------------------------ the data folder */
+
+/* the data folder and its defaults (options.h): set once by main, before any command */
+static stance_cli_data data = {
+    "params", 1, "", "params/model/gait2392_70", "params/contact",
+    "params/posture/quiet_stance.txt", "params/limits/demers2017.txt",
+    "params/controller/default.txt", "params/controller/zero-delay-p2d2.txt", "params/study",
+    "params/experiment/henry1998.txt"
+};
+
+int stance_cli_data_init(const char *given, const char *argv0)
+{
+    static const struct { size_t off; const char *rel; } def[] = {
+        { offsetof(stance_cli_data, model), "model/gait2392_70" },
+        { offsetof(stance_cli_data, contact), "contact" },
+        { offsetof(stance_cli_data, posture), "posture/quiet_stance.txt" },
+        { offsetof(stance_cli_data, limits), "limits/demers2017.txt" },
+        { offsetof(stance_cli_data, controller), "controller/default.txt" },
+        { offsetof(stance_cli_data, zero_delay), "controller/zero-delay-p2d2.txt" },
+        { offsetof(stance_cli_data, study), "study" },
+        { offsetof(stance_cli_data, experiment), "experiment/henry1998.txt" }
+    };
+    char err[STANCE_DATA_PATH];
+    size_t k;
+    int st = stance_data_find(given, argv0, data.dir, sizeof data.dir, err, sizeof err);
+    if (st < 0) {
+        fprintf(stderr, "stance: %s%s\n", given ? "--data " : STANCE_DATA_ENV "=", err);
+        return -1;
+    }
+    data.found = st == 0;
+    memcpy(data.why, st ? err : "", st ? sizeof err : 1);
+    for (k = 0; k < sizeof def / sizeof def[0]; k++)
+        if (stance_data_join((char *)&data + def[k].off, STANCE_DATA_PATH, data.dir, def[k].rel,
+                             err, sizeof err)) {
+            fprintf(stderr, "stance: %s\n", err);
+            return -1;
+        }
+    return 0;
+}
+
+const stance_cli_data *stance_cli_data_get(void)
+{
+    return &data;
+}
+
+void stance_cli_data_hint(const char *who)
+{
+    if (!data.found)
+        fprintf(stderr, "%s: note: %s: give the data folder with --data DIR or %s=DIR\n", who,
+                data.why, STANCE_DATA_ENV);
+}
+
 /* ------------------------------------------------------------ the world */
 
 void stance_cli_world_default(stance_cli_world *w, int with_setup)
 {
     memset(w, 0, sizeof *w);
-    w->model = "params/model/gait2392_70";
+    w->model = data.model;
     w->limits = NULL;
-    w->contact = "params/contact";
-    w->posture = "params/posture/quiet_stance.txt";
+    w->contact = data.contact;
+    w->posture = data.posture;
     w->with_setup = with_setup;
 }
 
@@ -111,7 +164,7 @@ int stance_cli_world_setup(stance_cli_world *w, const char *who, FILE *notes)
     const char **slot[STANCE_SETUP_NKEY];
     if (!w->setup_file) return 0;
     world_slots(w, slot);
-    return stance_setup_option(w->setup_file, &w->setup, slot, w->given, who, notes);
+    return stance_setup_option(w->setup_file, data.dir, &w->setup, slot, w->given, who, notes);
 }
 
 stance_world *stance_cli_world_load(const stance_cli_world *w, const char *who)
@@ -119,7 +172,10 @@ stance_world *stance_cli_world_load(const stance_cli_world *w, const char *who)
     char err[STANCE_ERR_MAX];
     stance_world *world = stance_world_load(w->model, w->limits, w->contact, w->posture, err,
                                             sizeof err);
-    if (!world) fprintf(stderr, "%s: %s\n", who, err);
+    if (!world) {
+        fprintf(stderr, "%s: %s\n", who, err);
+        stance_cli_data_hint(who);
+    }
     return world;
 }
 
@@ -134,6 +190,7 @@ stance_controller *stance_cli_controller_load(const char *path, const stance_wor
     }
     if (stance_controller_load(path, w->m, ctl, err, sizeof err)) {
         fprintf(stderr, "%s: %s\n", who, err);
+        stance_cli_data_hint(who);
         free(ctl);
         return NULL;
     }

@@ -10,8 +10,38 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "stance/base/data.h"
 #include "stance/sim/world.h"
 #include "stance/sim/setup.h"
+
+/* ------------------------------------------------------------ the data folder */
+
+/* The data folder (include/stance/base/data.h) and the shipped defaults in it, found
+ * once by main before any command runs (--data DIR, $STANCE_DATA, beside the binary,
+ * params/) and read-only afterwards: the second piece of file-scope state of src/cli. */
+typedef struct {
+    char dir[STANCE_DATA_PATH];         /* the data folder ("params" if it is ./params) */
+    int  found;                         /* 0: none found (dir "params")                */
+    char why[STANCE_DATA_PATH];         /* where it looked, when none was found        */
+    char model[STANCE_DATA_PATH];       /* DIR/model/gait2392_70                       */
+    char contact[STANCE_DATA_PATH];     /* DIR/contact                                 */
+    char posture[STANCE_DATA_PATH];     /* DIR/posture/quiet_stance.txt                */
+    char limits[STANCE_DATA_PATH];      /* DIR/limits/demers2017.txt (an example)      */
+    char controller[STANCE_DATA_PATH];  /* DIR/controller/default.txt                  */
+    char zero_delay[STANCE_DATA_PATH];  /* DIR/controller/zero-delay-p2d2.txt          */
+    char study[STANCE_DATA_PATH];       /* DIR/study                                   */
+    char experiment[STANCE_DATA_PATH];  /* DIR/experiment/henry1998.txt                */
+} stance_cli_data;
+
+/* find the data folder (given: --data's value or NULL; argv0: the program's); 0, or -1
+ * after "stance: --data DIR: why" (or $STANCE_DATA's) on stderr */
+int stance_cli_data_init(const char *given, const char *argv0);
+
+/* what stance_cli_data_init found (before it: the working folder's params/) */
+const stance_cli_data *stance_cli_data_get(void);
+
+/* after a failed load: "WHO: note: ..." on stderr if no data folder was found */
+void stance_cli_data_hint(const char *who);
 
 /* ------------------------------------------------------------ numbers */
 
@@ -58,8 +88,9 @@ typedef struct {
     stance_setup setup;                /* what --setup read; the paths may point into it */
 } stance_cli_world;
 
-/* the defaults: params/model/gait2392_70, no limits file, params/contact,
- * params/posture/quiet_stance.txt; with_setup: the command takes --setup */
+/* the defaults: DATA/model/gait2392_70, no limits file, DATA/contact,
+ * DATA/posture/quiet_stance.txt (stance_cli_data_get); with_setup: the command takes
+ * --setup */
 void stance_cli_world_default(stance_cli_world *w, int with_setup);
 
 /* the slot of option a (--model, --limits, --contact, --posture, and --setup if the
@@ -70,8 +101,9 @@ const char **stance_cli_world_option(stance_cli_world *w, const char *a);
  * the world's four slots, mark it given */
 void stance_cli_world_mark(stance_cli_world *w, const char **str);
 
-/* --setup FILE, if given: its paths for the options not given (notes to `notes`, NULL:
- * none). 0, or -1 after saying why */
+/* --setup FILE, if given: its paths (resolved as include/stance/sim/setup.h says, in
+ * the data folder) for the options not given (notes to `notes`, NULL: none). 0, or -1
+ * after saying why */
 int stance_cli_world_setup(stance_cli_world *w, const char *who, FILE *notes);
 
 /* stance_world_load of the four paths; NULL after "WHO: why" */
@@ -84,7 +116,7 @@ stance_controller *stance_cli_controller_load(const char *path, const stance_wor
 /* ------------------------------------------------------------ interruption */
 
 /* SIGINT / SIGTERM caught while a long batch runs: the handler stores the signal's
- * number in the flag (the one piece of mutable file-scope state of src/cli), which
+ * number in the flag (with the data folder, the file-scope state of src/cli), which
  * the workers poll (include/stance/search/batch.h); a second signal acts as usual
  * (SA_RESETHAND). */
 typedef struct {

@@ -3,6 +3,8 @@
 
 #include <string.h>
 
+#include "stance/base/data.h"
+#include "stance/base/error.h"
 #include "stance/io/textline.h"
 
 static const char *const key_name[STANCE_SETUP_NKEY] = { "model", "limits", "contact",
@@ -60,6 +62,21 @@ int stance_setup_read(const char *path, stance_setup *s, char *err, size_t errle
     return st;
 }
 
+int stance_setup_resolve(stance_setup *s, const char *path, const char *data,
+                         char *err, size_t errlen)
+{
+    char out[STANCE_SETUP_PATH];
+    int k;
+    for (k = 0; k < STANCE_SETUP_NKEY; k++) {
+        if (!s->has[k]) continue;
+        if (stance_data_resolve(out, sizeof out, data, path, s->path[k], NULL, 0))
+            return stance_err_fail(err, errlen, "%s:%d: %s: path longer than %d characters once "
+                                   "resolved", path, s->line[k], key_name[k], STANCE_SETUP_PATH - 1);
+        strcpy(s->path[k], out);
+    }
+    return 0;
+}
+
 void stance_setup_apply(const stance_setup *s, const char **slot[STANCE_SETUP_NKEY],
                         const int given[STANCE_SETUP_NKEY], const char *path, const char *who,
                         FILE *f)
@@ -74,11 +91,13 @@ void stance_setup_apply(const stance_setup *s, const char **slot[STANCE_SETUP_NK
     }
 }
 
-int stance_setup_option(const char *file, stance_setup *s, const char **slot[STANCE_SETUP_NKEY],
-                        const int given[STANCE_SETUP_NKEY], const char *who, FILE *notes)
+int stance_setup_option(const char *file, const char *data, stance_setup *s,
+                        const char **slot[STANCE_SETUP_NKEY], const int given[STANCE_SETUP_NKEY],
+                        const char *who, FILE *notes)
 {
     char err[2 * STANCE_SETUP_PATH + 256];   /* a path and a line's message */
     int st = stance_setup_read(file, s, err, sizeof err);
+    if (st == 0) st = stance_setup_resolve(s, file, data, err, sizeof err);
     if (st == 1) {
         fprintf(stderr, "%s: --setup %s: no such file\n", who, file);
         return -1;

@@ -9,8 +9,12 @@
  *                     model folder's own)
  *     contact DIR     the contact folder       (default params/contact)
  *     posture FILE    the initial posture      (default params/posture/quiet_stance.txt)
- * Paths are taken as written, relative to the working directory, as on the command line.
- * A key that is absent keeps the default. */
+ * A path is resolved against the file (stance_setup_resolve, stance_data_resolve of
+ * stance/base/data.h): "params/REST" names REST in the data folder (the shipped data,
+ * wherever it is installed), any other relative path is relative to the setup file's
+ * own folder, an absolute path is taken as written. So a setup file naming the shipped
+ * data works from any folder and when copied into another study. A key that is absent
+ * keeps the default. */
 #ifndef STANCE_SETUP_H
 #define STANCE_SETUP_H
 
@@ -39,6 +43,11 @@ const char *stance_setup_key(int key);
  * -1 with "PATH:LINE: what was expected" in err. */
 int stance_setup_read(const char *path, stance_setup *s, char *err, size_t errlen);
 
+/* Resolve the paths s read from setup file `path` in place (data: the data folder).
+ * Returns 0, or -1 with "PATH:LINE: KEY: path too long" in err. */
+int stance_setup_resolve(stance_setup *s, const char *path, const char *data,
+                         char *err, size_t errlen);
+
 /* Put the setup's paths into the option slots (slot[key] points at the command's option
  * string) whose option was not given on the command line (given[key] == 0). A given
  * option wins; where it differs from the setup's, a note naming both goes to f (NULL:
@@ -53,10 +62,12 @@ void stance_setup_apply(const stance_setup *s, const char **slot[STANCE_SETUP_NK
 void stance_setup_mark_given(const char **const slot[STANCE_SETUP_NKEY],
                              int given[STANCE_SETUP_NKEY], const char **str);
 
-/* --setup FILE of a command: read FILE (it must exist) and apply it as above. Returns 0,
- * or -1 after printing "WHO: what is wrong" to stderr. */
-int stance_setup_option(const char *file, stance_setup *s, const char **slot[STANCE_SETUP_NKEY],
-                        const int given[STANCE_SETUP_NKEY], const char *who, FILE *notes);
+/* --setup FILE of a command: read FILE (it must exist), resolve its paths (data: the
+ * data folder) and apply them as above. Returns 0, or -1 after printing "WHO: what is
+ * wrong" to stderr. */
+int stance_setup_option(const char *file, const char *data, stance_setup *s,
+                        const char **slot[STANCE_SETUP_NKEY], const int given[STANCE_SETUP_NKEY],
+                        const char *who, FILE *notes);
 
 #ifdef __cplusplus
 }
