@@ -60,6 +60,7 @@
 #include "stance/sim/setup.h"
 #include "stance/sim/sim.h"
 #include "stance/sim/stiff.h"
+#include "stance/sim/trial.h"
 #include "stance/sim/world.h"
 
 /* analysis */

@@ -255,6 +255,31 @@ static void contact_forces(stance_run *r, double t)
     }
 }
 
+/* the controller's output u (nmtu) at t from its inputs (L, Ld), delayed: Eqs 1-3 of
+ * the run's controller, or the user's controller (clamped to [0, 1], a NaN passed on).
+ * 0, or 1 if a result is bad */
+static int control_eval(stance_run *r, double t, const double *L, const double *Ld)
+{
+    const stance_sim *s = r->s;
+    stance_control_input in;
+    int i, bad;
+    if (!s->control) return stance_controller_eval(run_ctl(r), L, Ld, s->L0, r->u) != 0;
+    in.t = t;
+    in.nmtu = s->m->nmtu;
+    in.L = L;
+    in.Ld = Ld;
+    in.L0 = s->L0;
+    in.vmax = s->ctl.vmax;
+    in.tau = s->tau;
+    bad = s->control(s->control_user, &in, r->u) != 0;
+    for (i = 0; i < in.nmtu; i++) {
+        if (r->u[i] < 0.0) r->u[i] = 0.0;
+        else if (r->u[i] > 1.0) r->u[i] = 1.0;
+        else if (!(r->u[i] == r->u[i])) bad = 1;
+    }
+    return bad;
+}
+
 /* the force stage at the run's velocity stage for y (checked by the caller) */
 static int forces_at(stance_run *r, double t, const double *y, double *dydt)
 {
@@ -272,7 +297,7 @@ static int forces_at(stance_run *r, double t, const double *y, double *dydt)
         Ls = delayed;
         Lds = delayed + na;
     }
-    if (stance_controller_eval(run_ctl(r), Ls, Lds, s->L0, r->u)) bad = 1;
+    if (control_eval(r, t, Ls, Lds)) bad = 1;
 
     /* muscles: activation dynamics and the fiber-tendon equilibrium */
     for (i = 0; i < na; i++) {
@@ -377,9 +402,10 @@ void stance_run_reset(stance_run *r)
     memset(r->y, 0, (size_t)s->ny * sizeof *r->y);
     memcpy(r->y, s->q0, (size_t)nq * sizeof *r->y);
     stance_sim_velocity(r, r->y);
-    /* at rest in the initial posture the controller outputs clamp(u_ff): start there */
+    /* at rest in the initial posture the controller outputs clamp(u_ff) (a user's
+     * controller: its output for L0 at rest): start there */
     memset(zero, 0, sizeof zero);
-    stance_controller_eval(run_ctl(r), s->L0, zero, s->L0, r->u);
+    control_eval(r, 0.0, s->L0, zero);
     for (i = 0; i < m->nmtu; i++) {
         const stance_muscle_params *p = &s->mus[i];
         double a = r->u[i] < p->a_min ? p->a_min : r->u[i], lm;
@@ -495,13 +521,14 @@ static double next_stop(void *ctx, double t)
     return stop;
 }
 
-int stance_run_simulate(stance_run *r, stance_result *res)
+/* the integrator set up for the run, the recorder shown the initial state: what comes
+ * before the first step. 1 if the recorder failed there */
+static int run_begin(stance_run *r)
 {
     const stance_sim *s = r->s;
     stance_integrator *it = r->it;
-    double t0 = stance_clock_seconds(), t;
-    int st, rec_failed = 0;
-    memset(res, 0, sizeof *res);
+    int rec_failed = 0;
+    r->wall_t0 = stance_clock_seconds();
     it->method = s->method;
     it->adaptive = (s->method == STANCE_INT_MERSON || s->method == STANCE_INT_DOPRI5);
     it->f = stance_sim_deriv;
@@ -528,8 +555,15 @@ int stance_run_simulate(stance_run *r, stance_result *res)
         r->noutput = 1;
         r->next_output = s->output_dt > 0 ? s->output_dt : INFINITY;
     }
-    t = r->t;
-    st = rec_failed ? STANCE_INT_OK : stance_integrate(it, &t, r->y, s->duration);
+    return rec_failed;
+}
+
+/* the result of a run that ended with integrator status st; -1 if a recorder failed */
+static int run_finish(stance_run *r, int st, int rec_failed, stance_result *res)
+{
+    const stance_sim *s = r->s;
+    stance_integrator *it = r->it;
+    memset(res, 0, sizeof *res);
     if (st == STANCE_INT_STOPPED && !r->fell) rec_failed = 1;
     res->int_status = st;
     if (st < 0) {
@@ -548,11 +582,65 @@ int stance_run_simulate(stance_run *r, stance_result *res)
     res->rejected = it->nreject;
     res->evaluations = it->nfev;
     res->muscle_faults = r->muscle_faults;
-    res->wall_s = stance_clock_seconds() - t0;
+    res->wall_s = stance_clock_seconds() - r->wall_t0;
     /* the recorder sees the final state if it was not on an output time */
     if (r->record && !rec_failed && r->next_output - s->output_dt < r->t - 1e-12) {
         stance_run_sync(r);
         if (r->record(r->record_ctx, r)) rec_failed = 1;
     }
     return rec_failed ? -1 : 0;
+}
+
+int stance_run_simulate(stance_run *r, stance_result *res)
+{
+    double t;
+    int rec_failed = run_begin(r), st;
+    t = r->t;
+    st = rec_failed ? STANCE_INT_OK : stance_integrate(r->it, &t, r->y, r->s->duration);
+    return run_finish(r, st, rec_failed, res);
+}
+
+void stance_run_begin(stance_run *r)
+{
+    r->piece_rec_failed = run_begin(r);
+    r->piece_ended = r->piece_rec_failed;
+    r->piece_status = STANCE_INT_OK;
+}
+
+int stance_run_advance(stance_run *r, double until)
+{
+    stance_integrator *it = r->it;
+    const double t_end = r->s->duration;
+    long faults;
+    /* stance_integrate's loop, one step at a time */
+    while (!r->piece_ended && r->t < until) {
+        double t = r->t, lim = t_end;
+        int rc;
+        if (!(t < t_end)) { r->piece_ended = 1; break; }
+        if (it->next_stop) {
+            double st = it->next_stop(it->ctx, t);
+            if (st > t && st < lim) lim = st;
+        }
+        rc = stance_integrator_step(it, &t, r->y, lim);
+        if (rc != STANCE_INT_OK) {
+            r->piece_status = rc;
+            r->piece_ended = 1;
+        } else if (after_step(r, t, r->y) != 0) {
+            r->piece_status = STANCE_INT_STOPPED;
+            r->piece_ended = 1;
+        } else if (!(t < t_end)) {
+            r->piece_ended = 1;
+        }
+    }
+    /* the diagnostics at the accepted state, not counted in the run's statistics */
+    faults = r->muscle_faults;
+    stance_run_sync(r);
+    r->muscle_faults = faults;
+    if (!r->piece_ended) return 0;
+    return r->piece_rec_failed || (r->piece_status == STANCE_INT_STOPPED && !r->fell) ? -1 : 1;
+}
+
+int stance_run_finish(stance_run *r, stance_result *res)
+{
+    return run_finish(r, r->piece_status, r->piece_rec_failed, res);
 }

@@ -3,6 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "stance/base/data.h"
 #include "stance/base/error.h"
 #include "stance/sim/posture.h"
 #include "stance/sim/world.h"
@@ -34,6 +35,23 @@ stance_world *stance_world_load(const char *model_dir, const char *limits_file,
 fail:
     stance_world_free(w);
     return NULL;
+}
+
+stance_world *stance_world_load_default(const char *data, char *err, size_t errlen)
+{
+    char dir[STANCE_DATA_PATH], model[STANCE_DATA_PATH], contact[STANCE_DATA_PATH],
+        posture[STANCE_DATA_PATH], why[STANCE_DATA_PATH];
+    int st = stance_data_find(data, NULL, dir, sizeof dir, why, sizeof why);
+    if (st < 0) return stance_err_set(err, errlen, "%s", why), NULL;
+    if (st > 0) {
+        stance_err_set(err, errlen, "%s: name one, or set %s", why, STANCE_DATA_ENV);
+        return NULL;
+    }
+    if (stance_data_join(model, sizeof model, dir, "model/gait2392_70", err, errlen)
+        || stance_data_join(contact, sizeof contact, dir, "contact", err, errlen)
+        || stance_data_join(posture, sizeof posture, dir, "posture/quiet_stance.txt", err, errlen))
+        return NULL;
+    return stance_world_load(model, NULL, contact, posture, err, errlen);
 }
 
 void stance_world_free(stance_world *w)

@@ -33,6 +33,28 @@ extern "C" {
 #endif
 
 
+/* What a user-written controller sees at time t (stance_control_fn): the controller's
+ * inputs as the paper's controller reads them, i.e. delayed by tau = tau_fb + tau_trans
+ * (controller.h: the two delays in series are one delay on the inputs). */
+typedef struct stance_control_input {
+    double t;               /* time (s)                                                */
+    int    nmtu;            /* muscles                                                 */
+    const double *L;        /* nmtu: muscle-tendon lengths L^MT(t - tau) (m)           */
+    const double *Ld;       /* nmtu: lengthening speeds dL^MT/dt(t - tau) (m/s)        */
+    const double *L0;       /* nmtu: L^MT in the initial posture (m)                   */
+    const double *vmax;     /* nmtu: Vmax_i = mtu_vmax x mtu_lopt (m/s)                */
+    double tau;             /* the delay (s)                                           */
+} stance_control_input;
+
+/* A user-written controller: u (nmtu) for every muscle from the delayed signals; u is
+ * clamped to [0, 1] after the call. Called for every derivative evaluation (also the
+ * rejected trial steps) and once by stance_run_reset at t = 0 with L = L0, Ld = 0 (the
+ * initial activations are its output there). It must be a function of its inputs and
+ * of constant user data only (a run's steps and rejections must not change it): then
+ * runs are deterministic. Returns 0, or nonzero for a bad result (the step is rejected
+ * and retried shorter, as for a NaN). */
+typedef int (*stance_control_fn)(void *user, const stance_control_input *in, double *u);
+
 typedef struct stance_sim {
     const stance_model *m;
     const stance_muscle_params *mus;        /* nmtu, built once                      */
@@ -52,6 +74,9 @@ typedef struct stance_sim {
     int    implicit_contact;                /* 1: fixed-step semi-implicit Euler (step h)
                                                with the contact's velocity dependence
                                                implicit (MuJoCo-style added inertia)  */
+    stance_control_fn control;              /* NULL: Eqs 1-3 with ctl; else the user's
+                                               controller (ctl still gives the delays) */
+    void  *control_user;                    /* its user data                         */
     /* derived by stance_sim_prepare */
     int    ny;                              /* state size                            */
     int    nlm;                             /* elastic-tendon muscles                */
@@ -125,6 +150,11 @@ typedef struct stance_run {
     double kin_y[2 * STANCE_MAX_COORD];
     int    stage;
     unsigned long kin_epoch;
+    /* the run in pieces (stance_run_begin/advance/finish) */
+    double wall_t0;                         /* wall clock at the start                */
+    int    piece_ended;                     /* 1 once the run has ended               */
+    int    piece_status;                    /* then how (STANCE_INT_*)                */
+    int    piece_rec_failed;                /* the recorder failed at t = 0           */
 } stance_run;
 
 /* Derive the fields of s marked derived (after the caller filled the others; the
@@ -146,6 +176,20 @@ void stance_run_reset(stance_run *r);
 /* Run to s->duration or a fall; fills res. Returns 0 (stood or fell: both are results),
  * or -1 if a recorder failed. */
 int stance_run_simulate(stance_run *r, stance_result *res);
+
+/* The same run in pieces, with the state readable in between: stance_run_begin (after
+ * stance_run_reset), then stance_run_advance until it returns nonzero, then
+ * stance_run_finish for the result. advance takes the integrator's own steps until the
+ * first that reaches time `until` or later (none is shortened to land on it), so the
+ * steps, the trajectory and J are those of stance_run_simulate bit for bit, however the
+ * run is cut. Between calls r->t and r->y are the accepted state and the diagnostics
+ * (lmt, u, mo, wrench...) are synced to it (stance_run_sync). advance returns 0 (until
+ * reached, the run goes on), 1 (the run has ended: duration reached, a fall or a
+ * numerical blow-up) or -1 (a recorder failed); finish fills res as
+ * stance_run_simulate does and returns the same. Nothing is allocated. */
+void stance_run_begin(stance_run *r);
+int stance_run_advance(stance_run *r, double until);
+int stance_run_finish(stance_run *r, stance_result *res);
 
 /* Take (t, y) as the run's accepted state after a step: r->t, r->y, the kinematics and
  * muscle paths of r->d, a sample in the delay line. Returns 0, or -1 if t is not after

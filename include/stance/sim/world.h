@@ -37,6 +37,12 @@ stance_world *stance_world_load(const char *model_dir, const char *limits_file,
                                 char *err, size_t errlen);
 void stance_world_free(stance_world *w);
 
+/* The shipped world of data folder `data` (NULL: found as stance_data_find does,
+ * include/stance/base/data.h, a program's own folder taken from /proc/self/exe):
+ * DATA/model/gait2392_70 with its own limits, DATA/contact,
+ * DATA/posture/quiet_stance.txt. NULL with a message. */
+stance_world *stance_world_load_default(const char *data, char *err, size_t errlen);
+
 /* how a sim runs (defaults from stance_sim_settings_default in brackets: those of
  * `stance simulate`, so its J reproduces the optimizer's) */
 typedef struct stance_sim_settings {
