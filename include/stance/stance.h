@@ -84,5 +84,6 @@
 
 /* import */
 #include "stance/import/osim.h"
+#include "stance/import/osim_export.h"
 
 #endif

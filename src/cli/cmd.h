@@ -11,6 +11,7 @@
 #define STANCE_EXIT_USAGE 2
 
 int stance_cmd_import(int argc, char **argv);   /* src/cli/cmd_import.c */
+int stance_cmd_export_osim(int argc, char **argv); /* src/cli/cmd_export_osim.c */
 int stance_cmd_fk(int argc, char **argv);       /* src/cli/cmd_fk.c */
 int stance_cmd_fd(int argc, char **argv);       /* src/cli/cmd_fd.c */
 int stance_cmd_muscles(int argc, char **argv);  /* src/cli/cmd_muscles.c */

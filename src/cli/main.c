@@ -13,10 +13,11 @@ typedef struct {
 } command;
 
 /* the commands whose output option is spelled -o; the others spell it --out */
-static const char *const short_out[] = { "import", "posture", "uff-static" };
+static const char *const short_out[] = { "import", "export-osim", "posture", "uff-static" };
 
 static const command commands[] = {
     { "import", stance_cmd_import, "convert an OpenSim .osim model into a stance model folder" },
+    { "export-osim", stance_cmd_export_osim, "write a model folder as an OpenSim 4.0 .osim model (floor, foot meshes)" },
     { "fk",     stance_cmd_fk,     "body positions and orientations along a motion (BodyKinematics pos_global)" },
     { "fd",     stance_cmd_fd,     "accelerations of the free coordinates for given states and forces" },
     { "muscles", stance_cmd_muscles, "muscle lengths, fiber lengths, forces... along a motion (MuscleAnalysis)" },

@@ -372,6 +372,57 @@ static int check_ground(ctx *x, const stance_xml_node *ground)
     return 0;
 }
 
+/* 1 if the trimmed text of n is s */
+static int text_is(const stance_xml_node *n, const char *s)
+{
+    const char *t = n->text;
+    size_t k = strlen(s);
+    while (*t == ' ' || *t == '\t' || *t == '\n' || *t == '\r') t++;
+    if (strncmp(t, s, k)) return 0;
+    for (t += k; *t; t++)
+        if (*t != ' ' && *t != '\t' && *t != '\n' && *t != '\r') return 0;
+    return 1;
+}
+
+/* 1 if the joint's socket `sock` is the frame `path` (/ground, /bodyset/NAME) directly
+ * or through one of the joint's PhysicalOffsetFrames */
+static int socket_on(const stance_xml_node *jn, const char *sock, const char *path)
+{
+    const stance_xml_node *s = stance_xml_child(jn, sock), *frames = stance_xml_child(jn, "frames");
+    const stance_xml_node *f;
+    if (!s) return 0;
+    if (text_is(s, path)) return 1;
+    for (f = frames ? frames->child : NULL; f; f = f->next) {
+        const char *nm = stance_xml_attr_get(f, "name");
+        const stance_xml_node *sp = stance_xml_child(f, "socket_parent");
+        if (nm && text_is(s, nm) && sp && text_is(sp, path)) return 1;
+    }
+    return 0;
+}
+
+/* The floor: a body named `platform` that a joint attaches to ground is the moving
+ * floor (as `stance export-osim` writes it), which the engine models itself (the
+ * perturbation moves it, params/contact touches it). It and its joint are left out. */
+static void find_floor(ctx *x, const stance_xml_node *bodyset, const stance_xml_node *jointset)
+{
+    const stance_xml_node *k, *o, *body = NULL;
+    for (k = bodyset->child; k; k = k->next)
+        for (o = !strcmp(k->name, "objects") ? k->child : NULL; o; o = o->next) {
+            const char *nm = stance_xml_attr_get(o, "name");
+            if (!strcmp(o->name, "Body") && nm && !strcmp(nm, "platform")) body = o;
+        }
+    if (!body) return;
+    for (k = jointset->child; k; k = k->next)
+        for (o = !strcmp(k->name, "objects") ? k->child : NULL; o; o = o->next)
+            if (socket_on(o, "socket_child_frame", "/bodyset/platform")) {
+                if (socket_on(o, "socket_parent_frame", "/ground")) {
+                    x->floor_body = body;
+                    x->floor_joint = o;
+                }
+                return;
+            }
+}
+
 /* the <Body> elements of the BodySet, in file order, named uniquely */
 static int list_bodies(ctx *x, const stance_xml_node *bodyset)
 {
@@ -383,6 +434,7 @@ static int list_bodies(ctx *x, const stance_xml_node *bodyset)
         if (strcmp(k->name, "objects")) return stance_osim_unsupported(x, k, bodyset, NULL);
         for (o = k->child; o; o = o->next) {
             const char *nm = stance_xml_attr_get(o, "name");
+            if (o == x->floor_body) continue;
             if (strcmp(o->name, "Body")) return stance_osim_unsupported(x, o, bodyset, NULL);
             if (stance_osim_check_name(x, o, nm, "body")) return -1;
             if (!strcmp(nm, "ground")) return stance_osim_fail(x, o,
@@ -411,6 +463,7 @@ static int list_joints(ctx *x, const stance_xml_node *jointset)
         if (!strcmp(k->name, "groups")) continue;
         if (strcmp(k->name, "objects")) return stance_osim_unsupported(x, k, jointset, NULL);
         for (o = k->child; o; o = o->next) {
+            if (o == x->floor_joint) continue;
             if (strcmp(o->name, "CustomJoint"))
                 return stance_osim_unsupported(x, o, jointset, "only CustomJoint is supported");
             if (stance_osim_scan_joint(x, o)) return -1;
@@ -501,6 +554,7 @@ static int read_model(ctx *x, const stance_xml_node *root, const stance_osim_opt
     if (stance_osim_need(x, p.model, p.grav, "gravity") || stance_osim_need(x, p.model, p.bodyset, "BodySet")
         || stance_osim_need(x, p.model, p.jointset, "JointSet"))
         return -1;
+    find_floor(x, p.bodyset, p.jointset);
     if (stance_osim_get_nums(x, p.grav, x->m->gravity, 3) || list_bodies(x, p.bodyset)
         || list_joints(x, p.jointset) || order_bodies(x) || read_tree(x) || apply_locks(x, opt))
         return -1;

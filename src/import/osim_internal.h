@@ -27,6 +27,8 @@ typedef struct {
     double fppos[STANCE_MAX_BODY][3], fpori[STANCE_MAX_BODY][3];
     double fcpos[STANCE_MAX_BODY][3], fcori[STANCE_MAX_BODY][3];
     int fmodel[STANCE_MAX_BODY];                      /* model body index */
+    /* the floor (a body `platform` on a joint from ground), left out; NULL if none */
+    const stance_xml_node *floor_body, *floor_joint;
 } ctx;
 
 /* ---- osim_import.c: messages, text values, ignore rules */
@@ -88,6 +90,10 @@ int stance_osim_read_body(ctx *x, const stance_xml_node *bn, int b);
  * named (splines and multipliers always, constants and lines only if named != 0).
  * Returns the function index or -1. */
 int stance_osim_read_function(ctx *x, const stance_xml_node *fn, const char *name, int named);
+
+/* the unit vector of an axis as the import computes it (v / |v|) into out; returns |v|
+ * (out untouched if it is not > 0). The export checks its axes against it. */
+double stance_osim_unit_axis(const double v[3], double out[3]);
 
 /* the CustomJoint jn of model body b: its coordinates and the six axes of its
  * SpatialTransform */

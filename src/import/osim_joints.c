@@ -333,6 +333,15 @@ static int read_coordinate(ctx *x, const stance_xml_node *cn, int b)
     return 0;
 }
 
+double stance_osim_unit_axis(const double v[3], double out[3])
+{
+    double norm = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    int i;
+    if (norm > 0.0)
+        for (i = 0; i < 3; i++) out[i] = v[i] / norm;
+    return norm;
+}
+
 static const char *const axis_names[6] = { "rotation1", "rotation2", "rotation3",
                                            "translation1", "translation2", "translation3" };
 
@@ -354,10 +363,9 @@ static int read_axis(ctx *x, const stance_xml_node *ta, const char *jname, int b
     }
     if (stance_osim_need(x, ta, ax, "axis")) return -1;
     if (stance_osim_get_nums(x, ax, v, 3)) return -1;
-    norm = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    norm = stance_osim_unit_axis(v, m->jnt_axis[b][k6]);
     if (!(norm > 0.0)) return stance_osim_fail(x, ax, "%s of joint %s: the axis is zero",
                                                stance_osim_desc(ta, a, sizeof a), jname);
-    for (i = 0; i < 3; i++) m->jnt_axis[b][k6][i] = v[i] / norm;
     cname[0] = '\0';
     if (co) {
         const char *s = co->text;

@@ -1,0 +1,96 @@
+#!/bin/sh
+# CLI tests of `stance export-osim`: --help, exit codes, PATH:LINE errors for a bad model
+# folder, refusal to replace an output without --force; the round trip: the export of
+# params/model/gait2392_70, imported with `stance import` and the options the folder was
+# made with (params/model/gait2392_70/README.md), gives the folder's five files back byte
+# for byte, with and without the floor and the meshes; the OBJ files hold the contact
+# meshes' vertex and face counts; every coordinate column of a run's states.sto and of
+# its platform.sto names a coordinate of the exported model.
+# Prints "cli_export_osim: N passed, N failed".
+cd "$(dirname "$0")/.." || exit 2
+. tests/common.sh
+cli_begin cli_export_osim cli_export
+M=params/model/gait2392_70
+FILES="model.txt bodies.txt joints.txt functions.txt muscles.txt"
+
+# help and usage
+"$S" export-osim --help > "$T/h" 2>&1 && grep -q "^usage: stance export-osim" "$T/h" && grep -q "^Examples:" "$T/h" \
+    && ok || bad "export-osim --help: no usage or Examples"
+expect 2 "no output file" "$S" export-osim $M
+expect 2 "no model folder" "$S" export-osim -o "$T/x.osim"
+expect 2 "unknown option '--nosuch'" "$S" export-osim $M -o "$T/x.osim" --nosuch
+expect 2 "--floor-height" "$S" export-osim $M -o "$T/x.osim" --floor-height abc
+expect 2 "more than one model folder" "$S" export-osim $M $M -o "$T/x.osim"
+
+# bad input: PATH:LINE errors, nothing written
+expect 1 "nosuch/model.txt: cannot open" "$S" export-osim "$T/nosuch" -o "$T/x.osim"
+mkdir -p "$T/badm"
+cp $M/*.txt "$T/badm/"
+sed '3s/^body pelvis 11.777/body pelvis -1/' $M/bodies.txt > "$T/badm/bodies.txt"
+expect 1 "badm/bodies.txt:3:" "$S" export-osim "$T/badm" -o "$T/x.osim"
+[ ! -e "$T/x.osim" ] && ok || bad "a failed export left $T/x.osim"
+expect 1 "is a folder, expected a file" "$S" export-osim $M -o "$T"
+expect 1 "nosuchc/contact.txt" "$S" export-osim $M -o "$T/x.osim" --contact "$T/nosuchc"
+
+# the round trip: export, import with the folder's own options, same bytes
+keep=$(awk '$1 == "muscle" { printf "%s%s", sep, $2; sep = "," }' $M/muscles.txt)
+locks=$(awk '$1 == "coordinate" && $8 == "locked" { printf "%s%s", sep, $2; sep = "," }' $M/joints.txt)
+[ "$locks" = "mtp_angle_r,mtp_angle_l" ] && ok || bad "locked coordinates of $M: '$locks'"
+mkdir -p "$T/a"
+O=$T/a/gait2392_millard2012muscle.osim
+expect 0 "" "$S" export-osim $M -o "$O"
+grep -q "70 muscles" "$T/out" && grep -q "the floor, 2 contact meshes" "$T/out" && ok || bad "summary line: $(cat "$T/out")"
+expect 0 "" "$S" import "$O" -o "$T/rt" --lock "$locks" --keep-muscles "$keep"
+for f in $FILES; do
+    cmp -s $M/$f "$T/rt/$f" && ok || bad "round trip: $f differs: $(diff $M/$f "$T/rt/$f" | head -5)"
+done
+[ ! -e "$T/rt/limits.txt" ] && ok || bad "round trip wrote a limits.txt the folder does not have"
+
+# an existing output is replaced only with --force (the .osim and each OBJ file)
+expect 1 "gait2392_millard2012muscle.osim exists; --force replaces it" "$S" export-osim $M -o "$O"
+rm "$O"
+expect 1 "gait2392_millard2012muscle.foot_r.obj exists" "$S" export-osim $M -o "$O"
+[ ! -e "$O" ] && ok || bad "a refused export wrote $O"
+expect 0 "" "$S" export-osim $M -o "$O" --force
+expect 0 "" "$S" export-osim $M -o "$O" --force
+
+# the OBJ files: the meshes' vertices and faces (foot_l mirrors foot_r: same counts)
+nv=$(grep -c '^vertex ' params/contact/foot_r.mesh); nf=$(grep -c '^face ' params/contact/foot_r.mesh)
+for s in r l; do
+    obj=$T/a/gait2392_millard2012muscle.foot_$s.obj
+    [ "$(grep -c '^v ' "$obj")" -eq "$nv" ] && [ "$(grep -c '^f ' "$obj")" -eq "$nf" ] && ok \
+        || bad "foot_$s.obj: $(grep -c '^v ' "$obj") vertices, $(grep -c '^f ' "$obj") faces; want $nv, $nf"
+    grep -q "<filename>gait2392_millard2012muscle.foot_$s.obj</filename>" "$O" && ok || bad "no ContactMesh file foot_$s"
+done
+
+# without the floor and the meshes: no platform, no OBJ, the same round trip
+mkdir -p "$T/b"
+O2=$T/b/gait2392_millard2012muscle.osim
+expect 0 "" "$S" export-osim $M -o "$O2" --no-floor --no-contact
+! grep -q 'platform' "$O2" && ! grep -q 'ContactGeometrySet' "$O2" && [ -z "$(ls "$T/b" | grep obj)" ] && ok \
+    || bad "--no-floor --no-contact still wrote the floor or meshes"
+expect 0 "" "$S" import "$O2" -o "$T/rt2" --lock "$locks" --keep-muscles "$keep"
+for f in $FILES; do cmp -s $M/$f "$T/rt2/$f" && ok || bad "round trip without floor: $f differs"; done
+# the floor height places the floor's frame
+expect 0 "" "$S" export-osim $M -o "$T/b/h.osim" --no-contact --floor-height 0.125
+grep -q "<translation>0 0.125 0</translation>" "$T/b/h.osim" && ok || bad "--floor-height 0.125 not in the floor's frame"
+
+# a run's tables name the exported model's coordinates: states.sto's
+# /jointset/JOINT/COORD/value columns and platform.sto's platform_x/y/z
+"$S" simulate --duration 0.05 --quiet --out "$T/run" > /dev/null 2>&1 && ok || bad "simulate --out failed"
+labels() { awk 'f { print; exit } /^endheader/ { f = 1 }' "$1" | tr '\t' '\n'; }
+# JOINT COORD pairs of the export, in the order of the file
+awk '/<CustomJoint name=/ { split($0, a, "\""); j = a[2] }
+     /<Coordinate name=/ { split($0, a, "\""); print j "/" a[2] }' "$O" > "$T/coords"
+missing=0; n=0
+for l in $(labels "$T/run/states.sto" | grep '^/jointset/.*/value$'); do
+    jc=${l#/jointset/}; jc=${jc%/value}
+    n=$((n + 1))
+    grep -qx "$jc" "$T/coords" || { missing=$((missing + 1)); echo "not in the export: $l" >&2; }
+done
+[ "$n" -eq 21 ] && [ "$missing" -eq 0 ] && ok || bad "states.sto: $n value columns, $missing not in the model"
+for l in $(labels "$T/run/platform.sto" | grep -v '^time$' | grep -v '_v[xyz]$'); do
+    grep -qx "ground_platform/$l" "$T/coords" && ok || bad "platform.sto column $l is not a floor coordinate"
+done
+
+cli_end
