@@ -5,7 +5,8 @@
 # made with (params/model/gait2392_70/README.md), gives the folder's five files back byte
 # for byte, with and without the floor and the meshes; the OBJ files hold the contact
 # meshes' vertex and face counts; every coordinate column of a run's states.sto and of
-# its platform.sto names a coordinate of the exported model.
+# its platform.sto names a coordinate of the exported model; --run merges the two tables
+# into one motion of the exported model, numbers unchanged.
 # Prints "cli_export_osim: N passed, N failed".
 cd "$(dirname "$0")/.." || exit 2
 . tests/common.sh
@@ -92,5 +93,37 @@ done
 for l in $(labels "$T/run/platform.sto" | grep -v '^time$' | grep -v '_v[xyz]$'); do
     grep -qx "ground_platform/$l" "$T/coords" && ok || bad "platform.sto column $l is not a floor coordinate"
 done
+
+# --run: the run's states.sto and the floor's coordinates of platform.sto as one motion
+expect 0 "" "$S" export-osim $M -o "$T/run/model.osim" --run "$T/run"
+W=$T/run/model.states.sto
+ns=$(labels "$T/run/states.sto" | wc -l); nw=$(labels "$W" | wc -l)
+[ "$nw" -eq $((ns + 6)) ] && ok || bad "model.states.sto: $nw columns, want $ns + 6"
+for a in x y z; do
+    labels "$W" | grep -qx "/jointset/ground_platform/platform_$a/value" \
+        && labels "$W" | grep -qx "/jointset/ground_platform/platform_$a/speed" && ok \
+        || bad "model.states.sto: no floor coordinate platform_$a"
+done
+# the numbers: states.sto's columns as they were, then platform.sto's x y z vx vy vz
+rows() { awk 'f { print } /^endheader/ { f = 1 }' "$1" | tail -n +2; }
+rows "$W" | cut -f 1-"$ns" > "$T/w1"; rows "$T/run/states.sto" > "$T/s1"
+cmp -s "$T/w1" "$T/s1" && ok || bad "model.states.sto: the states columns differ from states.sto"
+rows "$W" | cut -f $((ns + 1))- > "$T/w2"; rows "$T/run/platform.sto" | cut -f 2- > "$T/p2"
+cmp -s "$T/w2" "$T/p2" && ok || bad "model.states.sto: the floor columns differ from platform.sto"
+[ "$(rows "$W" | wc -l)" -ge 5 ] && ok || bad "model.states.sto: too few rows"
+expect 1 "model.osim exists" "$S" export-osim $M -o "$T/run/model.osim" --run "$T/run"
+rm "$T/run/model.osim" "$T/run"/model.foot_*.obj
+expect 1 "model.states.sto exists" "$S" export-osim $M -o "$T/run/model.osim" --run "$T/run"
+expect 0 "" "$S" export-osim $M -o "$T/run/model.osim" --run "$T/run" --force
+# a run of another model, a missing table, tables of other lengths
+mkdir -p "$T/run2"
+sed 's|/jointset/hip_r/hip_flexion_r/value|/jointset/hip_r/nosuch/value|' "$T/run/states.sto" > "$T/run2/states.sto"
+cp "$T/run/platform.sto" "$T/run2/"
+expect 1 "column '/jointset/hip_r/nosuch/value' is not a coordinate of" "$S" export-osim $M -o "$T/run2/m.osim" --run "$T/run2"
+expect 1 "run/nosuch/states.sto" "$S" export-osim $M -o "$T/run2/m.osim" --run "$T/run/nosuch"
+cp "$T/run/states.sto" "$T/run2/"
+sed '$d' "$T/run/platform.sto" | sed 's/^nRows=.*/nRows=X/' > "$T/run2/platform.sto"
+expect 1 "platform.sto" "$S" export-osim $M -o "$T/run2/m.osim" --run "$T/run2"
+[ ! -e "$T/run2/m.osim" ] && ok || bad "a refused --run wrote m.osim"
 
 cli_end
