@@ -86,5 +86,6 @@
 
 /* import */
 #include "stance/import/osim.h"
+#include "stance/import/osim_export.h"
 
 #endif
