@@ -41,7 +41,7 @@ static void usage(FILE *f)
         "export\", says what OpenSim reads and what cannot be carried.\n\n"
         "options:\n"
         "  -o FILE.osim      the model file to write (its folder must exist)\n"
-        "  --contact DIR     foot contact folder (default params/contact)\n"
+        "  --contact DIR     foot contact folder (default %s)\n"
         "  --no-contact      no contact meshes\n"
         "  --no-floor        no floor body (nor its ContactHalfSpace)\n"
         "  --floor-height M  height of the floor at rest (default 0, the posture files'\n"
@@ -61,7 +61,7 @@ static void usage(FILE *f)
         "      (run/states.sto alone moves the body, run/platform.sto alone the floor)\n"
         "  stance export-osim params/model/gait2392_70 -o m.osim --no-floor --no-contact --force\n\n"
         "exit status: 0 success, 1 bad input or write error (also: an output exists\n"
-        "without --force), 2 usage error\n");
+        "without --force), 2 usage error\n", stance_cli_data_get()->contact);
 }
 
 /* FILE.osim without its extension, into buf */
@@ -243,7 +243,7 @@ static const char *base_name(const char *p, char *buf, size_t len)
 
 int stance_cmd_export_osim(int argc, char **argv)
 {
-    const char *dir = NULL, *out = NULL, *contact_dir = "params/contact", *run = NULL;
+    const char *dir = NULL, *out = NULL, *contact_dir = stance_cli_data_get()->contact, *run = NULL;
     int floor = 1, with_contact = 1, force = 0, i, k, rc = STANCE_EXIT_USAGE;
     double floor_height = 0.0;
     char err[STANCE_ERR_MAX], stem[PATHBUF], credits[256], bn[STANCE_NAME_MAX + 64];
