@@ -306,6 +306,7 @@ static void test_counts(const stance_model *m, const stance_contact *c)
     /* bodies and joints: the folder's plus the floor */
     n = find_element(root, "BodySet");
     CHECK(n && count_elements(n, "Body") == nb + 1);
+    CHECK(n && count_elements(n, "Mesh") == nmesh && count_text(n, "mesh_file", "x.foot_r.obj") == 1);
     n = find_element(root, "JointSet");
     CHECK(n && count_elements(n, "CustomJoint") == nj + 1);
     CHECK(n && count_elements(n, "PhysicalOffsetFrame") == 2 * (nj + 1));

@@ -157,14 +157,38 @@ static const char *coord_path(const stance_model *m, int c, char *buf, size_t le
     return buf;
 }
 
-static void write_body(exporter *e, const char *name, double mass, const double com[3],
-                       const double inertia[6])
+/* the contact meshes on body b as display geometry (OpenSim shows a ContactMesh only
+ * once a contact force has loaded it) */
+static void write_mesh_geometry(exporter *e, const stance_osim_export_options *opt, int b)
 {
+    static const double green[3] = { 0, 0.8, 0.2 };
     stance_xmlw *w = &e->w;
-    stance_xmlw_open(w, "Body", name);
-    num1(e, "mass", mass);
-    stance_xmlw_nums(w, "mass_center", com, 3);
-    stance_xmlw_nums(w, "inertia", inertia, 6);
+    char name[STANCE_NAME_MAX + 16];
+    int k, any = 0;
+    for (k = 0; opt->contact && opt->mesh_file && k < opt->contact->nmesh; k++) {
+        if (strcmp(opt->contact->mesh[k].body, e->m->body_name[b])) continue;
+        if (!any++) stance_xmlw_open(w, "attached_geometry", NULL);
+        snprintf(name, sizeof name, "%s_geom", opt->contact->mesh[k].name);
+        stance_xmlw_open(w, "Mesh", name);
+        stance_xmlw_text(w, "socket_frame", "..");
+        stance_xmlw_open(w, "Appearance", NULL);
+        stance_xmlw_nums(w, "color", green, 3);
+        stance_xmlw_close(w);
+        stance_xmlw_text(w, "mesh_file", opt->mesh_file[k]);
+        stance_xmlw_close(w);
+    }
+    if (any) stance_xmlw_close(w);
+}
+
+static void write_body(exporter *e, const stance_osim_export_options *opt, int b)
+{
+    const stance_model *m = e->m;
+    stance_xmlw *w = &e->w;
+    stance_xmlw_open(w, "Body", m->body_name[b]);
+    write_mesh_geometry(e, opt, b);
+    num1(e, "mass", m->body_mass[b]);
+    stance_xmlw_nums(w, "mass_center", m->body_com[b], 3);
+    stance_xmlw_nums(w, "inertia", m->body_inertia[b], 6);
     stance_xmlw_close(w);
 }
 
@@ -581,8 +605,7 @@ int stance_osim_export(const stance_model *m, const stance_osim_export_options *
 
     stance_xmlw_open(w, "BodySet", "bodyset");
     stance_xmlw_open(w, "objects", NULL);
-    for (b = 1; b < m->nbody; b++)
-        write_body(e, m->body_name[b], m->body_mass[b], m->body_com[b], m->body_inertia[b]);
+    for (b = 1; b < m->nbody; b++) write_body(e, opt, b);
     if (opt->floor) write_floor_body(e);
     stance_xmlw_close(w);
     stance_xmlw_close(w);

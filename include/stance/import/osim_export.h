@@ -8,8 +8,9 @@
  * (PathPoint, ConditionalPathPoint, MovingPathPoint), and CoordinateLimitForces.
  * Optionally the floor, as a body `platform` on the CustomJoint `ground_platform` with the
  * translational coordinates platform_x, platform_y, platform_z (the column names of
- * `stance simulate`'s platform.sto), and the foot contact meshes as ContactMeshes (their
- * OBJ files written by stance_osim_export_obj) with a ContactHalfSpace on the floor.
+ * `stance simulate`'s platform.sto), and the foot contact meshes as ContactMeshes and as
+ * their bodies' display Meshes (their OBJ files written by stance_osim_export_obj) with a
+ * ContactHalfSpace on the floor.
  *
  * Every number is written with the fewest digits that read back exactly; axes and
  * limits are written so that the importer's normalisation and unit conversion give the
