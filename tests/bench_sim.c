@@ -25,10 +25,12 @@
 #define RUNS 7
 #define MIN_RUN_S 0.02     /* each timed run lasts at least this long */
 
-enum { ST_KIN, ST_PATHS, ST_CTL, ST_MUSCLES, ST_APPLY, ST_CONTACT, ST_ABA, ST_DERIV, NST };
+enum { ST_KIN, ST_PATHS, ST_CTL, ST_MUSCLES, ST_APPLY, ST_CONTACT, ST_ABA, ST_DERIV,
+       ST_WPREP, ST_WSOLVE, NST };
 static const char *const stage_name[NST] = {
     "kinematics", "paths (L, dL/dt)", "controller", "muscles (+ activation)",
-    "path forces", "contact", "ABA (incl. its kinematics)", "whole derivative"
+    "path forces", "contact", "ABA (incl. its kinematics)", "whole derivative",
+    "W prepare (ros2, ros34pw2)", "W solve"
 };
 
 /* one repetition of a stage at the run's current state */
@@ -77,6 +79,18 @@ static void stage(stance_run *r, int st, double *sink)
     case ST_ABA:
         stance_aba(m, d);
         *sink += d->qdd[0];
+        break;
+    case ST_WPREP: {
+        double ft[2 * STANCE_MAX_COORD + 2 * STANCE_MAX_MTU];
+        memset(ft, 0, (size_t)s->ny * sizeof *ft);
+        stance_stiff_prepare(r, r->t, r->y, 1e-3, ft);
+        *sink += ft[m->nq];
+        break;
+    }
+    case ST_WSOLVE:
+        memcpy(r->dydt, r->y, (size_t)s->ny * sizeof *r->dydt);
+        stance_stiff_solve(r, r->dydt);
+        *sink += r->dydt[m->nq];
         break;
     default:
         stance_sim_deriv(r, r->t, r->y, r->dydt);
@@ -219,15 +233,20 @@ int main(void)
         s->h = 0.0;
     }
 
-    /* the stages at the standing state */
+    /* the stages at the standing state; the linearly implicit methods' W with a
+     * workspace of their own */
+    r->stiff = stance_stiff_create(s);
+    if (!r->stiff) { fprintf(stderr, "bench_sim: out of memory\n"); goto done; }
     stance_run_reset(r);
     stance_run_sync(r);
     for (i = 0; i < NST; i++) {
         stance_run_sync(r);            /* every stage starts from the same consistent state */
+        if (i == ST_WSOLVE) stance_stiff_prepare(r, r->t, r->y, 1e-3, r->dydt);
         us[i] = time_stage(r, i, &sink);
     }
     printf("  one derivative evaluation at the initial standing state, us (median of %d):\n", RUNS);
     for (i = 0; i < NST; i++) {
+        if (i == ST_WPREP) printf("  once per step of ros2 and ros34pw2 (the floor's Jacobian, M, LU):\n");
         printf("    %-28s %9.2f\n", stage_name[i], us[i]);
         if (i < ST_DERIV) sum += us[i];
     }

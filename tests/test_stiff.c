@@ -337,6 +337,106 @@ out:
     free(again);
 }
 
+/* ---- ROS34PW2, error-controlled: accuracy against a tight DOPRI5 run ------------------ */
+
+#define TR_ROWS 200
+typedef struct {
+    int n;
+    double com[TR_ROWS][3], q[TR_ROWS][STANCE_MAX_COORD];
+} trace;
+
+static int trace_row(void *ctx, const stance_run *r)
+{
+    trace *tr = ctx;
+    double v[3];
+    int j;
+    if (tr->n >= TR_ROWS) return 1;
+    stance_com(r->s->m, r->d, tr->com[tr->n], v);
+    for (j = 0; j < r->s->njoint; j++) tr->q[tr->n][j] = r->y[r->s->joint_dof[j]];
+    tr->n++;
+    return 0;
+}
+
+/* 1.5 s at 270 deg with method, rtol (atol = rtol / 10), rows every 10 ms into tr if
+ * given */
+static int traced_run(fixture *f, int method, double rtol, trace *tr, stance_result *res)
+{
+    char err[STANCE_ERR_MAX];
+    stance_run *r;
+    int rc;
+    f->s->method = method;
+    f->s->rtol = rtol;
+    f->s->atol = 0.1 * rtol;
+    f->s->h = 0.0;
+    f->s->duration = 1.5;
+    f->s->output_dt = tr ? 0.01 : 0.0;
+    if (stance_sim_prepare(f->s, err, sizeof err)) return -1;
+    r = stance_run_create(f->s);
+    if (!r) return -1;
+    stance_run_reset(r);
+    if (tr) {
+        tr->n = 0;
+        r->record = trace_row;
+        r->record_ctx = tr;
+    }
+    rc = stance_run_simulate(r, res);
+    stance_run_free(r);
+    return rc;
+}
+
+/* the largest CoM distance (m) and joint-angle difference (rad) of two traces */
+static void trace_diff(const fixture *f, const trace *a, const trace *b, double *dcom, double *dq)
+{
+    int i, j;
+    *dcom = *dq = 0.0;
+    for (i = 0; i < a->n && i < b->n; i++) {
+        double d2 = 0.0;
+        for (j = 0; j < 3; j++) d2 += (a->com[i][j] - b->com[i][j]) * (a->com[i][j] - b->com[i][j]);
+        if (sqrt(d2) > *dcom) *dcom = sqrt(d2);
+        for (j = 0; j < f->s->njoint; j++)
+            if (fabs(a->q[i][j] - b->q[i][j]) > *dq) *dq = fabs(a->q[i][j] - b->q[i][j]);
+    }
+}
+
+static void test_ros3_runs(fixture *f)
+{
+    trace *ref = malloc(sizeof *ref), *t4 = malloc(sizeof *t4), *t3 = malloc(sizeof *t3);
+    stance_result rref, r4, r3, r4u, rdp;
+    double c4, q4, c3, q3;
+    if (!ref || !t4 || !t3) { CHECK(0); goto out; }
+    CHECK(traced_run(f, STANCE_INT_DOPRI5, 1e-8, ref, &rref) == 0);
+    CHECK(traced_run(f, STANCE_INT_DOPRI5, 1e-4, NULL, &rdp) == 0);
+    CHECK(traced_run(f, STANCE_INT_ROS3, 1e-4, t4, &r4) == 0);
+    CHECK(traced_run(f, STANCE_INT_ROS3, 1e-3, t3, &r3) == 0);
+    CHECK(traced_run(f, STANCE_INT_ROS3, 1e-4, NULL, &r4u) == 0);
+    trace_diff(f, t4, ref, &c4, &q4);
+    trace_diff(f, t3, ref, &c3, &q3);
+    printf("ros34pw2 over 1.5 s at 270 deg against dopri5 rtol 1e-8, rtol 1e-3 / 1e-4: CoM %.3g / %.3g mm, "
+           "joint angles %.3g / %.3g rad, J %.3g / %.3g relative; %ld / %ld steps, %ld / %ld "
+           "evaluations (dopri5 rtol 1e-4: %ld steps, %ld evaluations)\n",
+           1e3 * c3, 1e3 * c4, q3, q4, fabs(r3.j / rref.j - 1), fabs(r4.j / rref.j - 1), r3.steps,
+           r4.steps, r3.evaluations, r4.evaluations, rdp.steps, rdp.evaluations);
+    CHECK(ref->n == 151 && t4->n == 151 && t3->n == 151);
+    CHECK_MSG(c4 < 1e-3 && q4 < 1e-3 && fabs(r4.j / rref.j - 1) < 0.01,
+              "ros34pw2 rtol 1e-4: CoM %.3g mm, joints %.3g rad, J %.3g (limits 1 mm, 1e-3, 1 %%)",
+              1e3 * c4, q4, fabs(r4.j / rref.j - 1));
+    CHECK_MSG(c4 < c3 && q4 < q3, "ros34pw2 errors shrink with the tolerance: CoM %.3g -> %.3g, joints %.3g -> %.3g",
+              c3, c4, q3, q4);
+    /* the dense rows leave the steps as they are */
+    CHECK_MSG(r4u.steps == r4.steps && r4u.evaluations == r4.evaluations && r4u.j == r4.j,
+              "ros34pw2: a recorded run takes the unrecorded run's steps");
+    /* the floor implicit: far fewer steps than DOPRI5, whose steps stability holds short */
+    CHECK_MSG(2 * r3.steps < rdp.steps, "ros34pw2 rtol 1e-3: %ld steps, dopri5 %ld", r3.steps, rdp.steps);
+out:
+    f->s->method = STANCE_INT_DOPRI5;
+    f->s->rtol = 1e-4;
+    f->s->atol = 1e-5;
+    f->s->output_dt = 0.0;
+    free(ref);
+    free(t4);
+    free(t3);
+}
+
 int main(void)
 {
     char err[STANCE_ERR_MAX];
@@ -347,6 +447,7 @@ int main(void)
     }
     test_blocks(&f);
     test_runs(&f);
+    test_ros3_runs(&f);
     teardown(&f);
     return check_report("test_stiff");
 }

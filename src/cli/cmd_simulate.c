@@ -67,7 +67,7 @@ static void usage(FILE *f)
         "usage: stance simulate [--model DIR] [--limits FILE] [--contact DIR] [--controller FILE]\n"
         "                       [--posture FILE] [--direction DEG] [--onset S] [--duration S]\n"
         "                       [--amplitude M] [--rise S] [--no-perturbation] [--setup FILE] [--out DIR]\n"
-        "                       [--method dopri5|merson|ros2|rk4|euler|implicit] [--rtol X] [--atol X]\n"
+        "                       [--method dopri5|ros34pw2|merson|ros2|rk4|euler|implicit] [--rtol X] [--atol X]\n"
         "                       [--hmax S] [--step S] [--output-dt S] [--quiet]\n\n"
         "One simulation of the perturbed stance (Kaminishi et al. 2019): the model stands in\n"
         "the posture of the posture file on a floor that translates 3 cm in 200 ms (Eq 6)\n"
@@ -91,21 +91,27 @@ static void usage(FILE *f)
         "  --rise S           in how long (default 0.2 s, the paper's; Eq 6 scaled)\n"
         "  --duration S       simulated time T_simu (default 5)\n"
         "  --no-perturbation  the floor stays put\n"
-        "  --method M         dopri5 (default, error-controlled), merson (error-controlled),\n"
+        "  --method M         dopri5 (default, error-controlled), ros34pw2 (linearly\n"
+        "                     implicit Rosenbrock W-method, order 3, error-controlled, the\n"
+        "                     floor's stiffness and damping implicit; at rtol 1e-3 2-4x\n"
+        "                     faster than dopri5 but less accurate: make bench gives the\n"
+        "                     errors against a tight run),\n"
+        "                     merson (error-controlled),\n"
         "                     ros2 (linearly implicit Rosenbrock, order 2, the floor's\n"
         "                     stiffness and damping implicit; fixed step, default 1 ms:\n"
         "                     about 2x faster than dopri5, J_pos within 0.2-5 %%),\n"
         "                     rk4 or euler (semi-implicit; both fixed step), implicit\n"
         "                     (semi-implicit Euler with the contact's velocity dependence\n"
         "                     implicit: stable to 4 ms steps but first order)\n"
-        "  --rtol X, --atol X error tolerances of dopri5/merson (default 1e-4, 1e-5)\n"
+        "  --rtol X, --atol X error tolerances of dopri5/ros34pw2/merson (default 1e-4, 1e-5)\n"
         "  --hmax S           largest step (default: none; always capped at the delay)\n"
         "  --step S           fixed step of rk4/euler (default 1e-4) and ros2 (1e-3), first trial step of\n"
-        "                     dopri5/merson (default 0: automatic)\n"
+        "                     dopri5/ros34pw2/merson (default 0: automatic)\n"
         "  --output-dt S      recording interval with --out (default 0.01). The tables are\n"
         "                     held in memory, at most 1 GiB (3.2 KB a row for the\n"
-        "                     70-muscle model). dopri5's rows are interpolated (order\n"
-        "                     4): the steps, and so the run, are those of the unrecorded\n"
+        "                     70-muscle model). dopri5's and ros34pw2's rows are\n"
+        "                     interpolated (order 4 and 3): the steps, and so the run,\n"
+        "                     are those of the unrecorded\n"
         "                     run; the fixed-step methods and merson land on these times\n"
         "  --out DIR          write the run there (created if needed; its parent must exist)\n"
         "  --quiet            no notes on stderr (errors and blow-ups are still reported)\n\n",
@@ -439,7 +445,7 @@ static int method_option(const char *v, int *method)
             *method = known[k].method;
             return 0;
         }
-    fprintf(stderr, WHO ": --method: expected dopri5, merson, ros2, rk4, euler or implicit, got '%s'\n", v);
+    fprintf(stderr, WHO ": --method: expected dopri5, ros34pw2, merson, ros2, rk4, euler or implicit, got '%s'\n", v);
     return -1;
 }
 

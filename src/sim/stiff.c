@@ -169,11 +169,15 @@ int stance_stiff_prepare(void *ctx, double t, const double *y, double g, double 
     stance_crba(m, r->d, w->M);
     floor_terms(r, w, t, Qt);
     w->g = g;
-    /* df/dt: M^-1 Qt, through the LU of M */
-    memcpy(w->W, w->M, (size_t)nq * nq * sizeof *w->W);
-    if (stance_lu_factor(nq, w->W, w->piv)) return 1;
-    stance_lu_solve(nq, w->W, w->piv, Qt);
-    for (i = 0; i < nq; i++) ft[nq + i] = Qt[i];
+    /* df/dt: M^-1 Qt, through the LU of M; none while the floor does not accelerate
+     * (ft stays the caller's zeros: the same bits as M^-1 0 would give) */
+    for (i = 0; i < nq && Qt[i] == 0.0; i++) {}
+    if (i < nq) {
+        memcpy(w->W, w->M, (size_t)nq * nq * sizeof *w->W);
+        if (stance_lu_factor(nq, w->W, w->piv)) return 1;
+        stance_lu_solve(nq, w->W, w->piv, Qt);
+        for (i = 0; i < nq; i++) ft[nq + i] = Qt[i];
+    }
     for (i = 0; i < nq * nq; i++) w->W[i] = w->M[i] - g * w->D[i] - g * g * w->K[i];
     return stance_lu_factor(nq, w->W, w->piv);
 }

@@ -29,8 +29,19 @@
  *                        difference to the linearly implicit Euler result (order 1).
  *                        Without the callbacks W = I: an explicit 2-stage method of
  *                        order 2 (Heun's).
- * MERSON, DOPRI5 and ROS2 are error-controlled when adaptive = 1 (the default for them);
- * with adaptive = 0 every method steps with the fixed h.
+ *   STANCE_INT_ROS3      the Rosenbrock W-method ROS34PW2 of Rang & Angermann (2005):
+ *                        4 stages, order 3 for ANY matrix J (like ROS2, J only has to
+ *                        hold the stiff terms), stiffly accurate, L-stable with the exact
+ *                        J, gamma = 0.4358665215; embedded order-2 solution for the error
+ *                        estimate. Per step one w_prepare (W = I - gamma h J), four
+ *                        w_solve and three evaluations of f: f at the accepted point is
+ *                        evaluated at once and serves as the next step's first stage
+ *                        and as the end slope of the dense output (a cubic Hermite
+ *                        interpolant, order 3), so recording leaves the steps alone.
+ *                        Without the callbacks W = I: an explicit 4-stage method of
+ *                        order 3.
+ * MERSON, DOPRI5, ROS2 and ROS3 are error-controlled when adaptive = 1 (the default for
+ * them); with adaptive = 0 every method steps with the fixed h.
  *
  * Landing. A step never passes the time limit of the call (t_end, or the next time of
  * next_stop): a step that would reach it (within 1e-8 h in fixed mode, 1% of h when
@@ -50,7 +61,7 @@
  * MERSON propagates the result it estimates, so its global error grows like
  * (number of steps) x tol (~ tol^0.8). tests/test_integrator.c measures both.
  * Step-size control: h_new = h * clamp(safety * err^(-1/(q+1)), fac_min, fac_max) with
- * q = 3 (MERSON), 4 (DOPRI5) or 1 (ROS2), no growth right after a rejection,
+ * q = 3 (MERSON), 4 (DOPRI5), 1 (ROS2) or 2 (ROS3), no growth right after a rejection,
  * hmin <= h <= hmax.
  *
  * Memory: the caller owns it. stance_integrator_size(n) bytes (aligned for double,
@@ -173,9 +184,9 @@ typedef struct stance_integrator {
     double *k[7];             /* stage derivatives, n each                              */
     double *ytmp;             /* stage state (n)                                        */
     double *ynew;             /* trial result (n); after a step: the accepted state     */
-    double *yold;             /* DOPRI5: the last accepted step's start (n), at t_old   */
+    double *yold;             /* DOPRI5, ROS3: the last accepted step's start (n), at t_old */
     double t_old, h_old;      /* and its start time and length                          */
-    int    dense_valid;       /* DOPRI5: the last accepted step's stages are intact     */
+    int    dense_valid;       /* DOPRI5, ROS3: the last accepted step's stages are intact */
 } stance_integrator;
 
 /* bytes needed for a state of size n (n >= 1) */
@@ -205,8 +216,9 @@ int stance_integrator_step(stance_integrator *it, double *t, double *y, double t
  * *t == t_end, STANCE_INT_STOPPED, or a failure status (it->t_fail). */
 int stance_integrate(stance_integrator *it, double *t, double *y, double t_end);
 
-/* Dense output (DOPRI5 only): y at t in the last accepted step [t_old, t_old + h_old]
- * into out (n), by Shampine's order-4 continuous extension, at no extra evaluation.
+/* Dense output (DOPRI5 and ROS3): y at t in the last accepted step [t_old, t_old + h_old]
+ * into out (n), by Shampine's order-4 continuous extension (DOPRI5) or the cubic Hermite
+ * interpolant of the step's ends (ROS3), at no extra evaluation.
  * Valid from the accept until the next trial: call it from post_step. Returns 0, or
  * -1 for another method, before the first step, after a failure or for t outside the
  * step (beyond 1e-9 h). Recording through it leaves the steps, hence the trajectory,
