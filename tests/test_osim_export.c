@@ -5,7 +5,7 @@
  * line by line, not through the model loader); importing the export gives the model
  * back bit for bit (every field the files hold, NaN parameters included), also for
  * limits and axes whose OpenSim form needs a chosen number; the floor is left out on
- * import; the floor's names may not clash. */
+ * import (and only a body `platform` on ground); the floor's names may not clash. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -462,6 +462,83 @@ static void test_obj(const stance_contact *c)
     CHECK(nv == 999 && nf == 1994);
 }
 
+/* the import's floor rule on small inline models: a body `platform` on a joint from
+ * ground (sockets direct or through frames) is left out; on another body it is an
+ * ordinary body; a path point on a left-out floor is an error naming it */
+static const char floor_xml[] =
+    "<?xml version=\"1.0\" encoding=\"UTF-8\" ?>\n"
+    "<OpenSimDocument Version=\"40000\"><Model name=\"m\"><gravity>0 -9.8 0</gravity>\n"
+    "<BodySet><objects>\n"
+    "<Body name=\"rod\"><mass>2</mass><mass_center>0 -0.5 0</mass_center><inertia>0.2 0.01 0.2 0 0 0</inertia></Body>\n"
+    "<Body name=\"platform\"><mass>1</mass><mass_center>0 0 0</mass_center><inertia>1 1 1 0 0 0</inertia></Body>\n"
+    "</objects></BodySet><JointSet><objects>\n"
+    "<CustomJoint name=\"pin\"><socket_parent_frame>/ground</socket_parent_frame><socket_child_frame>/bodyset/rod</socket_child_frame>\n"
+    "<coordinates><Coordinate name=\"swing\"><range>-3 3</range></Coordinate></coordinates><SpatialTransform>\n"
+    "<TransformAxis name=\"rotation1\"><coordinates>swing</coordinates><axis>0 0 1</axis></TransformAxis>\n"
+    "<TransformAxis name=\"rotation2\"><axis>1 0 0</axis></TransformAxis><TransformAxis name=\"rotation3\"><axis>0 1 0</axis></TransformAxis>\n"
+    "<TransformAxis name=\"translation1\"><axis>1 0 0</axis></TransformAxis><TransformAxis name=\"translation2\"><axis>0 1 0</axis></TransformAxis>\n"
+    "<TransformAxis name=\"translation3\"><axis>0 0 1</axis></TransformAxis></SpatialTransform></CustomJoint>\n"
+    "<CustomJoint name=\"fl\"><socket_parent_frame>PARENT</socket_parent_frame><socket_child_frame>c</socket_child_frame>\n"
+    "<coordinates><Coordinate name=\"platform_y\"><range>-1 1</range></Coordinate></coordinates>\n"
+    "<frames><PhysicalOffsetFrame name=\"p\"><socket_parent>/ground</socket_parent><translation>0 0.1 0</translation></PhysicalOffsetFrame>\n"
+    "<PhysicalOffsetFrame name=\"c\"><socket_parent>/bodyset/platform</socket_parent></PhysicalOffsetFrame></frames><SpatialTransform>\n"
+    "<TransformAxis name=\"rotation1\"><axis>0 0 1</axis></TransformAxis>\n"
+    "<TransformAxis name=\"rotation2\"><axis>1 0 0</axis></TransformAxis><TransformAxis name=\"rotation3\"><axis>0 1 0</axis></TransformAxis>\n"
+    "<TransformAxis name=\"translation1\"><axis>1 0 0</axis></TransformAxis><TransformAxis name=\"translation2\"><coordinates>platform_y</coordinates><axis>0 1 0</axis></TransformAxis>\n"
+    "<TransformAxis name=\"translation3\"><axis>0 0 1</axis></TransformAxis></SpatialTransform></CustomJoint>\n"
+    "</objects></JointSet>FORCES</Model></OpenSimDocument>\n";
+
+static const char floor_muscle[] =
+    "<ForceSet><objects><Thelen2003Muscle name=\"mus\"><GeometryPath><PathPointSet><objects>\n"
+    "<PathPoint><socket_parent_frame>/bodyset/rod</socket_parent_frame><location>0.1 0 0</location></PathPoint>\n"
+    "<PathPoint><socket_parent_frame>/bodyset/platform</socket_parent_frame><location>0 -0.3 0</location></PathPoint>\n"
+    "</objects></PathPointSet></GeometryPath><max_isometric_force>100</max_isometric_force><optimal_fiber_length>0.1</optimal_fiber_length>\n"
+    "<tendon_slack_length>0.2</tendon_slack_length><pennation_angle_at_optimal>0</pennation_angle_at_optimal>\n"
+    "<max_contraction_velocity>10</max_contraction_velocity></Thelen2003Muscle></objects></ForceSet>\n";
+
+/* floor_xml with PARENT and FORCES replaced, imported into b; the import's status */
+static int import_floor(const char *parent, const char *forces, stance_model *b, char *err, size_t errlen)
+{
+    char path[128], *text = malloc(sizeof floor_xml + sizeof floor_muscle + 64), *p;
+    const char *t;
+    FILE *f;
+    int rc;
+    for (t = floor_xml, p = text; *t; ) {
+        if (!strncmp(t, "PARENT", 6)) { p += sprintf(p, "%s", parent); t += 6; }
+        else if (!strncmp(t, "FORCES", 6)) { p += sprintf(p, "%s", forces); t += 6; }
+        else *p++ = *t++;
+    }
+    *p = '\0';
+    snprintf(path, sizeof path, "%s/floor.osim", tmpdir);
+    f = fopen(path, "wb");
+    fputs(text, f);
+    fclose(f);
+    free(text);
+    rc = stance_osim_import(path, NULL, b, err, errlen);
+    return rc;
+}
+
+static void test_floor_rule(void)
+{
+    stance_model *b = calloc(1, sizeof *b);
+    char err[STANCE_ERR_MAX];
+    /* through the joint's frame p on ground: left out */
+    CHECK_MSG(import_floor("p", "", b, err, sizeof err) == 0, "%s", err);
+    CHECK(b->nbody == 2 && stance_body_index(b, "platform") < 0 && stance_coord_index(b, "platform_y") < 0);
+    /* directly on /ground: left out */
+    CHECK_MSG(import_floor("/ground", "", b, err, sizeof err) == 0, "%s", err);
+    CHECK(b->nbody == 2 && b->ncoord == 1);
+    /* on the rod: an ordinary body with its coordinate */
+    CHECK_MSG(import_floor("/bodyset/rod", "", b, err, sizeof err) == 0, "%s", err);
+    CHECK(b->nbody == 3 && stance_body_index(b, "platform") == 2 && stance_coord_index(b, "platform_y") == 1);
+    /* a muscle on the left-out floor: an error naming it, with its line */
+    CHECK(import_floor("p", floor_muscle, b, err, sizeof err) == -1);
+    CHECK_MSG(strstr(err, "floor.osim:23:") && strstr(err, "'platform' is the floor"), "%s", err);
+    /* on the rod, the same muscle is fine */
+    CHECK_MSG(import_floor("/bodyset/rod", floor_muscle, b, err, sizeof err) == 0, "%s", err);
+    free(b);
+}
+
 int main(void)
 {
     char err[STANCE_ERR_MAX];
@@ -470,6 +547,7 @@ int main(void)
     strcpy(tmpdir, "/tmp/stance_test_export.XXXXXX");
     if (!mkdtemp(tmpdir)) { perror("mkdtemp"); return 2; }
     test_writer();
+    test_floor_rule();
     m = stance_model_load(MODEL_DIR, err, sizeof err);
     c = stance_contact_load(CONTACT_DIR, err, sizeof err);
     CHECK_MSG(m && c, "%s", err);

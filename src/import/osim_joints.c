@@ -170,6 +170,9 @@ int stance_osim_body_from_path(ctx *x, const stance_xml_node *n, int *fidx)
     if (!strncmp(w, "/bodyset/", 9)) {
         for (i = 0; i < x->nfb; i++)
             if (!strcmp(x->fbody_name[i], w + 9)) { *fidx = i; return 0; }
+        if (x->floor_body && !strcmp(w + 9, "platform"))
+            return stance_osim_fail(x, n, "<%s>: body 'platform' is the floor, which the import leaves out "
+                                    "(the engine's own floor; params/README.md)", n->name);
         return stance_osim_fail(x, n, "<%s>: no body '%s' in the BodySet", n->name, w + 9);
     }
     return stance_osim_fail(x, n, "<%s>: expected /ground or /bodyset/NAME, got '%s'", n->name, w);
