@@ -23,7 +23,7 @@ done
 # minimal: the shipped world and controller, 90 deg, 2 s
 "$T/minimal" > "$T/m" 2> "$T/err" && ok || bad "minimal: $(cat "$T/err")"
 [ "$(grep -c '^t .* mass center 0\.9[0-9]* m above the floor$' "$T/m")" -eq 3 ] && ok || bad "minimal: three heights ($(cat "$T/m"))"
-"$S" simulate --direction 90 --duration 2 --quiet > "$T/s"
+"$S" simulate --controller params/controller/default.txt --direction 90 --duration 2 --quiet > "$T/s"
 [ "$(tail -n 1 "$T/m")" = "$(first "$T/s")" ] && ok || bad "minimal: '$(tail -n 1 "$T/m")', simulate '$(first "$T/s")'"
 
 # sweep: the 270 deg controller of the study in 12 directions

@@ -164,7 +164,10 @@ int stance_cli_world_setup(stance_cli_world *w, const char *who, FILE *notes)
     const char **slot[STANCE_SETUP_NKEY];
     if (!w->setup_file) return 0;
     world_slots(w, slot);
-    return stance_setup_option(w->setup_file, data.dir, &w->setup, slot, w->given, who, notes);
+    if (stance_setup_option(w->setup_file, data.dir, &w->setup, slot, w->given, who, notes) == 0)
+        return 0;
+    stance_cli_data_hint(who);
+    return -1;
 }
 
 stance_world *stance_cli_world_load(const stance_cli_world *w, const char *who)
