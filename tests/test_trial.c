@@ -9,6 +9,8 @@
  *    (the feedback gains zero) the bits of a controller file with zero gains;
  *  - the hook sees its inputs delayed: at every call t - tau <= the newest time the run
  *    had accepted (no input from the future), L = L0 and Ld = 0 at t = 0;
+ *  - nothing is allocated by reset, advance and the readers (glibc: the allocation
+ *    functions counted; not under the sanitizers);
  *  - the readers: the mass center height is stance_run_com_height's; at t = 0 the feet
  *    carry the body's weight (sum of the vertical contact forces = m g within 1 %);
  *    coordinate and muscle names round-trip through their indices; out-of-range
@@ -26,6 +28,20 @@
 #include "stance/sim/trial.h"
 
 #define CTL "params/study/knee_limit/paper_40/uff_balanced_n4.97/270/best.txt"
+
+/* Allocations counted (glibc, not under a sanitizer, which has its own malloc): this
+ * program's malloc, calloc and realloc take the place of the C library's for the whole
+ * process and pass on to glibc's own entry points. */
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+#define COUNT_ALLOCS 1
+extern void *__libc_malloc(size_t n);
+extern void *__libc_calloc(size_t k, size_t n);
+extern void *__libc_realloc(void *p, size_t n);
+static long nalloc;
+void *malloc(size_t n) { nalloc++; return __libc_malloc(n); }
+void *calloc(size_t k, size_t n) { nalloc++; return __libc_calloc(k, n); }
+void *realloc(void *p, size_t n) { nalloc++; return __libc_realloc(p, n); }
+#endif
 
 /* the same bits of two results (wall time aside) */
 static int same_result(const stance_result *a, const stance_result *b)
@@ -118,6 +134,22 @@ static void test_pieces(const stance_world *w)
     stance_trial_reset(t);
     CHECK(!stance_trial_ended(t) && stance_trial_time(t) == 0);
     k = 0;
+#ifdef COUNT_ALLOCS
+    {
+        /* nothing allocated by reset, advance and the readers */
+        long n0 = nalloc;
+        double com[3], f[3];
+        stance_trial_reset(t);
+        stance_trial_advance(t, 0.3);
+        stance_trial_com(t, com, NULL);
+        stance_trial_foot_force(t, 0, f, NULL);
+        CHECK_MSG(nalloc == n0, "%ld allocations while stepping", nalloc - n0);
+        n0 = nalloc;
+        free(malloc(8));
+        CHECK(nalloc == n0 + 1);          /* the counter counts */
+        stance_trial_reset(t);
+    }
+#endif
     while (!stance_trial_advance(t, 0.05 * ++k)) {
         CHECK(stance_trial_time(t) >= 0.05 * k);
         if (k == 8) {
