@@ -3,9 +3,10 @@
 # staged with DESTDIR) they put bin/stance, lib/libstance.a (the engine: no object of
 # src/cli), include/stance/ (every public header), share/stance/ (the data, params/) and
 # lib/pkgconfig/stance.pc; the installed binary runs from another folder on the
-# installed data (the run of the tree's binary); a program compiled with only
+# installed data (the run of the tree's binary); programs compiled with only
 # `cc ex.c $(pkg-config --cflags --libs stance)` (the .pc's fields when pkg-config is
-# missing) runs on the installed data from anywhere; uninstall leaves the tree empty.
+# missing) run on the installed data from anywhere (examples/minimal.c: the installed
+# simulate's result); uninstall leaves the tree empty.
 # Prints "cli_install: N passed, N failed".
 cd "$(dirname "$0")/.." || exit 2
 . tests/common.sh
@@ -70,6 +71,14 @@ fi
 $CC -std=c99 -o ex ex.c $flags 2> cc.err && ok || bad "cc ex.c \$(pkg-config ...): $(head -n 3 cc.err)"
 ./ex > out 2> err && grep -qx "[0-9.]* $I/share/stance" out \
     && ok || bad "the example finds the installed data from elsewhere ($(cat out err))"
+# examples/minimal.c the same way: a trial on the installed data, simulate's result
+cp "$R/examples/minimal.c" .
+# shellcheck disable=SC2086
+$CC -std=c99 -o minimal minimal.c $flags 2> cc.err && ok || bad "cc minimal.c \$(pkg-config ...): $(head -n 3 cc.err)"
+./minimal > out 2> err && ok || bad "minimal on the installed library: $(cat err)"
+"$I/bin/stance" simulate --controller "$I/share/stance/controller/default.txt" --direction 90 --duration 2 --quiet \
+    | sed 's/ steps .*//' > want
+[ "$(tail -n 1 out)" = "$(cat want)" ] && ok || bad "minimal: '$(tail -n 1 out)', simulate '$(cat want)'"
 cd "$R" || exit 2
 
 make -s uninstall PREFIX="$I" > "$T/make.log" 2>&1 && ok || bad "make uninstall: $(tail -n 5 "$T/make.log")"
