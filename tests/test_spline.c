@@ -230,7 +230,7 @@ static void test_math_spline(void)
         CHECK_NEAR(stance_spline_eval(6, x, y, b, c, d, v, NULL, NULL), f, 1e-12);
     }
     CHECK(stance_spline_interval(x, 6, -1.0) == 0);
-    CHECK(stance_spline_interval(x, 6, 0.1) == 2);
+    CHECK(stance_spline_interval(x, 6, 0.1) == 1);   /* at a knot: OpenSim's search path */
     CHECK(stance_spline_interval(x, 6, 0.49) == 2);
     CHECK(stance_spline_interval(x, 6, 1.99) == 4);
     /* beyond the ends: the line with the end slope */

@@ -101,6 +101,10 @@ int stance_osim_read_limit(ctx *x, const stance_xml_node *ln);
 /* first pass over a joint: its child body, parent body and frames */
 int stance_osim_scan_joint(ctx *x, const stance_xml_node *jn);
 
+/* 1 if the function element fn is constant: a Constant, or a MultiplierFunction of
+ * one (nested or not) */
+int stance_osim_constant_function(const stance_xml_node *fn);
+
 /* the one function element inside a <function> / <x_location> wrapper */
 int stance_osim_wrapped_function(ctx *x, const stance_xml_node *w, const stance_xml_node **fn);
 

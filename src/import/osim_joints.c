@@ -19,7 +19,8 @@
 static int is_function_element(const char *name)
 {
     return !strcmp(name, "Constant") || !strcmp(name, "LinearFunction") || !strcmp(name, "SimmSpline")
-           || !strcmp(name, "NaturalCubicSpline") || !strcmp(name, "MultiplierFunction")
+           || !strcmp(name, "NaturalCubicSpline") || !strcmp(name, "natCubicSpline")
+           || !strcmp(name, "MultiplierFunction")
            || !strcmp(name, "GCVSpline") || !strcmp(name, "PiecewiseLinearFunction")
            || !strcmp(name, "PiecewiseConstantFunction") || !strcmp(name, "PolynomialFunction")
            || !strcmp(name, "StepFunction") || !strcmp(name, "Sine")
@@ -43,6 +44,9 @@ static int new_func(ctx *x, const stance_xml_node *n, const char *name, int type
     m->func_base[f] = -1;
     m->func_knotadr[f] = 0;
     m->func_nknot[f] = 0;
+    m->func_order[f] = 0;
+    m->func_coefadr[f] = 0;
+    m->func_ncoef[f] = 0;
     return f;
 }
 
@@ -61,8 +65,127 @@ int stance_osim_wrapped_function(ctx *x, const stance_xml_node *w, const stance_
     return 0;
 }
 
+int stance_osim_constant_function(const stance_xml_node *fn)
+{
+    while (fn && !strcmp(fn->name, "MultiplierFunction")) {
+        const stance_xml_node *k, *inner = NULL;
+        for (k = fn->child; k; k = k->next)
+            if (!strcmp(k->name, "function") || is_function_element(k->name)) inner = k;
+        if (inner && !strcmp(inner->name, "function")) inner = inner->child;
+        fn = inner;
+    }
+    return fn && !strcmp(fn->name, "Constant");
+}
+
+/* the knots <x> and <y> of a knotted function into knot_*: at least `least`, x
+ * strictly increasing; *nx gets how many */
+static int read_knots(ctx *x, const stance_xml_node *fn, const stance_xml_node *xs,
+                      const stance_xml_node *ys, const char *name, int least, int *nx)
+{
+    stance_model *m = x->m;
+    int ny = 0, room = STANCE_MAX_KNOT - m->nknot, k2;
+    char a[160];
+    if (stance_osim_need(x, fn, xs, "x") || stance_osim_need(x, fn, ys, "y")) return -1;
+    if (stance_osim_get_vec(x, xs, &m->knot_x[m->nknot], room, nx)) return -1;
+    if (stance_osim_get_vec(x, ys, &m->knot_y[m->nknot], room, &ny)) return -1;
+    if (*nx != ny) return stance_osim_fail(x, fn, "%s: %d x values but %d y values",
+                                           stance_osim_desc(fn, a, sizeof a), *nx, ny);
+    if (*nx < least) return stance_osim_fail(x, fn, "%s: needs at least %d knots, got %d",
+                                             stance_osim_desc(fn, a, sizeof a), least, *nx);
+    for (k2 = 1; k2 < *nx; k2++)
+        if (!(m->knot_x[m->nknot + k2] > m->knot_x[m->nknot + k2 - 1]))
+            return stance_osim_fail(x, xs, "%s (function %s): <x> must be strictly increasing (value %d: "
+                        "%.17g after %.17g)", stance_osim_desc(fn, a, sizeof a), name ? name : "?", k2 + 1,
+                        m->knot_x[m->nknot + k2],
+                        m->knot_x[m->nknot + k2 - 1]);
+    return 0;
+}
+
+/* SimmSpline (NaturalCubicSpline and natCubicSpline are OpenSim's old names for it),
+ * PiecewiseLinearFunction, PiecewiseConstantFunction: <x>, <y> */
+static int read_knotted(ctx *x, const stance_xml_node *fn, const char *name, int type)
+{
+    stance_model *m = x->m;
+    const stance_xml_node *k, *xs = NULL, *ys = NULL;
+    int nx = 0, f;
+    for (k = fn->child; k; k = k->next) {
+        if (!strcmp(k->name, "x")) { if (stance_osim_dup(x, k, xs)) return -1; xs = k; }
+        else if (!strcmp(k->name, "y")) { if (stance_osim_dup(x, k, ys)) return -1; ys = k; }
+        else return stance_osim_unsupported(x, k, fn, NULL);
+    }
+    if (read_knots(x, fn, xs, ys, name, type == STANCE_FN_SIMM_SPLINE ? 2 : 1, &nx)) return -1;
+    f = new_func(x, fn, name, type);
+    if (f < 0) return -1;
+    m->func_knotadr[f] = m->nknot;
+    m->func_nknot[f] = nx;
+    m->nknot += nx;
+    return f;
+}
+
+/* GCVSpline: half_order, x, y; error_variance must be 0 (OpenSim's default: the
+ * spline through the knots). OpenSim fits the spline anew with unit weights when it
+ * builds it, so <weights> and <coefficients> do not matter and are ignored. */
+static int read_gcv(ctx *x, const stance_xml_node *fn, const char *name)
+{
+    stance_model *m = x->m;
+    const stance_xml_node *k, *xs = NULL, *ys = NULL, *ho = NULL, *ev = NULL, *wt = NULL, *co = NULL;
+    double h = 0.0, var = 0.0;
+    int nx = 0, f;
+    char a[160];
+    for (k = fn->child; k; k = k->next) {
+        if (!strcmp(k->name, "x")) { if (stance_osim_dup(x, k, xs)) return -1; xs = k; }
+        else if (!strcmp(k->name, "y")) { if (stance_osim_dup(x, k, ys)) return -1; ys = k; }
+        else if (!strcmp(k->name, "half_order")) { if (stance_osim_dup(x, k, ho)) return -1; ho = k; }
+        else if (!strcmp(k->name, "error_variance")) { if (stance_osim_dup(x, k, ev)) return -1; ev = k; }
+        else if (!strcmp(k->name, "weights")) { if (stance_osim_dup(x, k, wt)) return -1; wt = k; }
+        else if (!strcmp(k->name, "coefficients")) { if (stance_osim_dup(x, k, co)) return -1; co = k; }
+        else return stance_osim_unsupported(x, k, fn, NULL);
+    }
+    if (stance_osim_need(x, fn, ho, "half_order")) return -1;
+    if (stance_osim_get_nums(x, ho, &h, 1)) return -1;
+    if (!(h >= 1 && h <= STANCE_GCV_MAX_HALF_ORDER && h == (int)h))
+        return stance_osim_fail(x, ho, "%s: <half_order>: expected an integer 1 to %d, got %.17g",
+                                stance_osim_desc(fn, a, sizeof a), STANCE_GCV_MAX_HALF_ORDER, h);
+    if (ev && stance_osim_get_nums(x, ev, &var, 1)) return -1;
+    if (var != 0.0)
+        return stance_osim_fail(x, ev, "%s: <error_variance> %.17g: only 0 is supported (the spline "
+                                "through the knots; a smoothing GCV fit is not)",
+                                stance_osim_desc(fn, a, sizeof a), var);
+    if (read_knots(x, fn, xs, ys, name, 2 * (int)h, &nx)) return -1;
+    f = new_func(x, fn, name, STANCE_FN_GCV_SPLINE);
+    if (f < 0) return -1;
+    m->func_knotadr[f] = m->nknot;
+    m->func_nknot[f] = nx;
+    m->func_order[f] = (int)h;
+    m->nknot += nx;
+    return f;
+}
+
+/* PolynomialFunction: <coefficients>, highest power first */
+static int read_polynomial(ctx *x, const stance_xml_node *fn, const char *name)
+{
+    stance_model *m = x->m;
+    const stance_xml_node *k, *c = NULL;
+    int n = 0, f;
+    char a[160];
+    for (k = fn->child; k; k = k->next) {
+        if (!strcmp(k->name, "coefficients")) { if (stance_osim_dup(x, k, c)) return -1; c = k; }
+        else return stance_osim_unsupported(x, k, fn, NULL);
+    }
+    if (stance_osim_need(x, fn, c, "coefficients")) return -1;
+    if (stance_osim_get_vec(x, c, &m->fcoef[m->nfcoef], STANCE_MAX_FCOEF - m->nfcoef, &n)) return -1;
+    if (n < 1) return stance_osim_fail(x, c, "%s: <coefficients>: expected at least one number",
+                                       stance_osim_desc(fn, a, sizeof a));
+    f = new_func(x, fn, name, STANCE_FN_POLYNOMIAL);
+    if (f < 0) return -1;
+    m->func_coefadr[f] = m->nfcoef;
+    m->func_ncoef[f] = n;
+    m->nfcoef += n;
+    return f;
+}
+
 /* Read a function element into the model. `name`: the name it gets if it must be
- * named (splines and multipliers always, constants and lines only if named != 0).
+ * named (all but constants and lines, which only get it if named != 0).
  * Returns the function index or -1. */
 int stance_osim_read_function(ctx *x, const stance_xml_node *fn, const char *name, int named)
 {
@@ -97,35 +220,15 @@ int stance_osim_read_function(ctx *x, const stance_xml_node *fn, const char *nam
         m->func_b[f] = ab[1];
         return f;
     }
-    if (!strcmp(fn->name, "SimmSpline") || !strcmp(fn->name, "NaturalCubicSpline")) {
-        const stance_xml_node *xs = NULL, *ys = NULL;
-        int nx = 0, ny = 0, room = STANCE_MAX_KNOT - m->nknot, k2;
-        for (k = fn->child; k; k = k->next) {
-            if (!strcmp(k->name, "x")) { if (stance_osim_dup(x, k, xs)) return -1; xs = k; }
-            else if (!strcmp(k->name, "y")) { if (stance_osim_dup(x, k, ys)) return -1; ys = k; }
-            else return stance_osim_unsupported(x, k, fn, NULL);
-        }
-        if (stance_osim_need(x, fn, xs, "x") || stance_osim_need(x, fn, ys, "y")) return -1;
-        if (stance_osim_get_vec(x, xs, &m->knot_x[m->nknot], room, &nx)) return -1;
-        if (stance_osim_get_vec(x, ys, &m->knot_y[m->nknot], room, &ny)) return -1;
-        if (nx != ny) return stance_osim_fail(x, fn, "%s: %d x values but %d y values",
-                                              stance_osim_desc(fn, a, sizeof a), nx, ny);
-        if (nx < 2) return stance_osim_fail(x, fn, "%s: a spline needs at least 2 knots, got %d",
-                                            stance_osim_desc(fn, a, sizeof a), nx);
-        for (k2 = 1; k2 < nx; k2++)
-            if (!(m->knot_x[m->nknot + k2] > m->knot_x[m->nknot + k2 - 1]))
-                return stance_osim_fail(x, xs, "%s (function %s): <x> must be strictly increasing (value %d: "
-                            "%.17g after %.17g)", stance_osim_desc(fn, a, sizeof a), name ? name : "?", k2 + 1,
-                            m->knot_x[m->nknot + k2],
-                            m->knot_x[m->nknot + k2 - 1]);
-        f = new_func(x, fn, name, !strcmp(fn->name, "SimmSpline") ? STANCE_FN_SIMM_SPLINE
-                                                                  : STANCE_FN_NATURAL_SPLINE);
-        if (f < 0) return -1;
-        m->func_knotadr[f] = m->nknot;
-        m->func_nknot[f] = nx;
-        m->nknot += nx;
-        return f;
-    }
+    if (!strcmp(fn->name, "SimmSpline") || !strcmp(fn->name, "NaturalCubicSpline")
+        || !strcmp(fn->name, "natCubicSpline"))
+        return read_knotted(x, fn, name, STANCE_FN_SIMM_SPLINE);
+    if (!strcmp(fn->name, "PiecewiseLinearFunction"))
+        return read_knotted(x, fn, name, STANCE_FN_PIECEWISE_LINEAR);
+    if (!strcmp(fn->name, "PiecewiseConstantFunction"))
+        return read_knotted(x, fn, name, STANCE_FN_PIECEWISE_CONSTANT);
+    if (!strcmp(fn->name, "PolynomialFunction")) return read_polynomial(x, fn, name);
+    if (!strcmp(fn->name, "GCVSpline")) return read_gcv(x, fn, name);
     if (!strcmp(fn->name, "MultiplierFunction")) {
         const stance_xml_node *inner = NULL, *scale = NULL, *innerfn = NULL;
         char base[STANCE_NAME_MAX + 8];
@@ -155,8 +258,10 @@ int stance_osim_read_function(ctx *x, const stance_xml_node *fn, const char *nam
         m->func_base[f] = b;
         return f;
     }
-    return stance_osim_fail(x, fn, "unsupported function type <%s> (supported: Constant, LinearFunction, "
-                       "SimmSpline, NaturalCubicSpline, MultiplierFunction)", fn->name);
+    return stance_osim_fail(x, fn, "unsupported function type %s (supported: Constant, LinearFunction, "
+                       "SimmSpline, NaturalCubicSpline, PiecewiseLinearFunction, "
+                       "PiecewiseConstantFunction, PolynomialFunction, MultiplierFunction, "
+                       "GCVSpline)", stance_osim_desc(fn, a, sizeof a));
 }
 
 /* ------------------------------------------------------------------ bodies */
@@ -385,13 +490,15 @@ static int read_axis(ctx *x, const stance_xml_node *ta, const char *jname, int b
     }
     if (c < 0) {
         /* an axis without a coordinate contributes a constant (0 if no function) */
-        if (fn && strcmp(fn->name, "Constant"))
-            return stance_osim_fail(x, fn, "%s of joint %s: an axis without a coordinate must have a Constant function, "
-                               "got <%s>", stance_osim_desc(ta, a, sizeof a), jname, fn->name);
+        if (fn && !stance_osim_constant_function(fn))
+            return stance_osim_fail(x, fn, "%s of joint %s: an axis without a coordinate must have a Constant function "
+                               "(or a MultiplierFunction of one), got <%s>", stance_osim_desc(ta, a, sizeof a),
+                               jname, fn->name);
         f = -1;   /* identically 0 (as the loader reads `axis ... - constant 0`) */
         if (fn) {
             f = stance_osim_read_function(x, fn, fname, 0);
-            if (f >= 0 && m->func_a[f] == 0.0 && f == m->nfunc - 1) {
+            if (f >= 0 && m->func_type[f] == STANCE_FN_CONSTANT && m->func_a[f] == 0.0
+                && f == m->nfunc - 1) {
                 m->nfunc--;
                 f = -1;
             }

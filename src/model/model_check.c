@@ -108,6 +108,7 @@ static int check_header(const stance_model *m, char *err, size_t errlen)
     }
     if (m->ncoord < 0 || m->ncoord > STANCE_MAX_COORD || m->nfunc < 0
         || m->nfunc > STANCE_MAX_FUNC || m->nknot < 0 || m->nknot > STANCE_MAX_KNOT
+        || m->nfcoef < 0 || m->nfcoef > STANCE_MAX_FCOEF
         || m->nmtu < 0 || m->nmtu > STANCE_MAX_MTU || m->npath < 0
         || m->npath > STANCE_MAX_PATH) {
         stance_err_set(err, errlen, "a count (ncoord %d, nfunc %d, nknot %d, nmtu %d, npath %d) "
@@ -221,13 +222,18 @@ static int check_functions(stance_model *m, char *err, size_t errlen)
             break;
         case STANCE_FN_SIMM_SPLINE:
         case STANCE_FN_NATURAL_SPLINE:
-            if (m->func_knotadr[f] < 0 || m->func_nknot[f] < 2
+        case STANCE_FN_PIECEWISE_LINEAR:
+        case STANCE_FN_PIECEWISE_CONSTANT:
+        case STANCE_FN_GCV_SPLINE:
+            if (m->func_knotadr[f] < 0 || m->func_nknot[f] < 1
                 || m->func_knotadr[f] > m->nknot - m->func_nknot[f]) {
                 stance_err_set(err, errlen, "function %d %s: knots [%d, +%d) are not inside the "
-                        "%d knots (a spline needs at least 2)", f, fn, m->func_knotadr[f],
-                        m->func_nknot[f], m->nknot);
+                        "%d knots", f, fn, m->func_knotadr[f], m->func_nknot[f], m->nknot);
                 return -1;
             }
+            if (stance_fn_fit(m, f, err, errlen) != 0) return -1;
+            break;
+        case STANCE_FN_POLYNOMIAL:
             if (stance_fn_fit(m, f, err, errlen) != 0) return -1;
             break;
         default:
@@ -339,7 +345,7 @@ static int check_joints(stance_model *m, char *err, size_t errlen)
                         stance_axis_name[k], af);
                 return -1;
             }
-            if (ac < 0 && af >= 0 && m->func_type[af] != STANCE_FN_CONSTANT) {
+            if (ac < 0 && af >= 0 && !stance_fn_is_constant(m, af)) {
                 stance_err_set(err, errlen, "joint %s: axis %s has no coordinate, so its function "
                         "must be constant", jn, stance_axis_name[k]);
                 return -1;

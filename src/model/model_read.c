@@ -132,13 +132,42 @@ static int parse_bodies(stance_textline_reader *r, stance_model *m)
 }
 
 /* ---- functions.txt */
-static int close_spline(stance_textline_reader *r, stance_model *m, int f, int line)
+
+/* the least number of knots (or, for a polynomial, coefficients) of function f */
+static int least_knots(const stance_model *m, int f)
 {
-    if (f >= 0 && m->func_nknot[f] < 2)
-        return stance_textline_fail_at(r, line, "function %s: a spline needs at least 2 knots, has %d",
-                                 m->func_name[f], m->func_nknot[f]);
+    switch (m->func_type[f]) {
+    case STANCE_FN_SIMM_SPLINE:
+    case STANCE_FN_NATURAL_SPLINE: return 2;
+    case STANCE_FN_GCV_SPLINE: return 2 * m->func_order[f];
+    default: return 1;
+    }
+}
+
+static int close_open(stance_textline_reader *r, stance_model *m, int f, int line)
+{
+    int n, least;
+    if (f < 0) return 0;
+    least = least_knots(m, f);
+    if (m->func_type[f] == STANCE_FN_POLYNOMIAL) {
+        if (m->func_ncoef[f] < least)
+            return stance_textline_fail_at(r, line, "function %s: a polynomial needs at least one "
+                                     "`coefficient` line", m->func_name[f]);
+        return 0;
+    }
+    n = m->func_nknot[f];
+    if (n < least)
+        return stance_textline_fail_at(r, line, "function %s: needs at least %d knots, has %d",
+                                 m->func_name[f], least, n);
     return 0;
 }
+
+/* the knotted kinds: TYPE word, stance_fn_type */
+static const char *const knotted_word[5] = { "simm_spline", "natural_spline", "piecewise_linear",
+                                             "piecewise_constant", "gcv_spline" };
+static const int knotted_type[5] = { STANCE_FN_SIMM_SPLINE, STANCE_FN_NATURAL_SPLINE,
+                                     STANCE_FN_PIECEWISE_LINEAR, STANCE_FN_PIECEWISE_CONSTANT,
+                                     STANCE_FN_GCV_SPLINE };
 
 static int parse_functions(stance_textline_reader *r, stance_model *m)
 {
@@ -146,12 +175,12 @@ static int parse_functions(stance_textline_reader *r, stance_model *m)
     while ((k = stance_textline_next(r)) > 0) {
         const char *kw = r->tok[0];
         if (strcmp(kw, "function") == 0) {
-            int f = m->nfunc, nf = r->ntok - 1;
+            int f = m->nfunc, nf = r->ntok - 1, i;
             const char *t;
             if (nf < 2 || nf > 4)
                 return stance_textline_fail(r, "function: expected 2 to 4 fields (function NAME TYPE "
                                       "[VALUES...]), got %d", nf);
-            if (close_spline(r, m, open, open_line)) return -1;
+            if (close_open(r, m, open, open_line)) return -1;
             open = -1;
             if (f >= STANCE_MAX_FUNC)
                 return stance_textline_fail(r, "function: too many functions (capacity "
@@ -163,11 +192,33 @@ static int parse_functions(stance_textline_reader *r, stance_model *m)
             m->func_a[f] = m->func_b[f] = 0.0;
             m->func_base[f] = -1;
             m->func_knotadr[f] = m->func_nknot[f] = 0;
-            if (strcmp(t, "simm_spline") == 0 || strcmp(t, "natural_spline") == 0) {
-                if (stance_textline_arity(r, 2, t[0] == 's' ? "NAME simm_spline" : "NAME natural_spline"))
-                    return -1;
-                m->func_type[f] = t[0] == 's' ? STANCE_FN_SIMM_SPLINE : STANCE_FN_NATURAL_SPLINE;
+            m->func_order[f] = 0;
+            m->func_coefadr[f] = m->func_ncoef[f] = 0;
+            for (i = 0; i < 5; i++)
+                if (strcmp(t, knotted_word[i]) == 0) break;
+            if (i < 5) {
+                if (knotted_type[i] == STANCE_FN_GCV_SPLINE) {
+                    static const char *const w[1] = { "HALF_ORDER" };
+                    double h;
+                    if (stance_textline_arity(r, 3, "NAME gcv_spline HALF_ORDER") || nums(r, 3, 1, w, &h))
+                        return -1;
+                    if (!(h >= 1 && h <= STANCE_GCV_MAX_HALF_ORDER && h == (int)h))
+                        return stance_textline_fail(r, "function: HALF_ORDER must be an integer 1 to %d, "
+                                              "got %s", STANCE_GCV_MAX_HALF_ORDER, r->tok[3]);
+                    m->func_order[f] = (int)h;
+                } else {
+                    char want[48];
+                    snprintf(want, sizeof want, "NAME %s", t);
+                    if (stance_textline_arity(r, 2, want)) return -1;
+                }
+                m->func_type[f] = knotted_type[i];
                 m->func_knotadr[f] = m->nknot;
+                open = f;
+                open_line = r->line;
+            } else if (strcmp(t, "polynomial") == 0) {
+                if (stance_textline_arity(r, 2, "NAME polynomial")) return -1;
+                m->func_type[f] = STANCE_FN_POLYNOMIAL;
+                m->func_coefadr[f] = m->nfcoef;
                 open = f;
                 open_line = r->line;
             } else if (strcmp(t, "constant") == 0) {
@@ -195,17 +246,20 @@ static int parse_functions(stance_textline_reader *r, stance_model *m)
                 m->func_type[f] = STANCE_FN_MULTIPLIER;
                 m->func_base[f] = base;
             } else {
-                return stance_textline_fail(r, "function: unknown TYPE \"%s\" (expected simm_spline, "
-                                      "natural_spline, constant, linear or multiplier)", t);
+                return stance_textline_fail(r, "function: unknown TYPE \"%s\" (expected constant, "
+                                      "linear, multiplier, simm_spline, natural_spline, "
+                                      "piecewise_linear, piecewise_constant, polynomial or "
+                                      "gcv_spline)", t);
             }
             m->nfunc++;
         } else if (strcmp(kw, "knot") == 0) {
             static const char *const w[2] = { "X", "Y" };
             double v[2];
             int n;
-            if (open < 0)
-                return stance_textline_fail(r, "knot: no spline open (knots follow a `function NAME "
-                                      "simm_spline|natural_spline` line)");
+            if (open < 0 || m->func_type[open] == STANCE_FN_POLYNOMIAL)
+                return stance_textline_fail(r, "knot: no knotted function open (knots follow a "
+                                      "`function NAME simm_spline|natural_spline|piecewise_linear|"
+                                      "piecewise_constant|gcv_spline` line)");
             if (stance_textline_arity(r, 2, "X Y") || nums(r, 1, 2, w, v)) return -1;
             if (m->nknot >= STANCE_MAX_KNOT)
                 return stance_textline_fail(r, "knot: too many knots (capacity STANCE_MAX_KNOT = %d)",
@@ -218,12 +272,25 @@ static int parse_functions(stance_textline_reader *r, stance_model *m)
             m->knot_y[m->nknot] = v[1];
             m->nknot++;
             m->func_nknot[open]++;
+        } else if (strcmp(kw, "coefficient") == 0) {
+            static const char *const w[1] = { "C" };
+            double v;
+            if (open < 0 || m->func_type[open] != STANCE_FN_POLYNOMIAL)
+                return stance_textline_fail(r, "coefficient: no polynomial open (coefficients follow "
+                                      "a `function NAME polynomial` line, highest power first)");
+            if (stance_textline_arity(r, 1, "C") || nums(r, 1, 1, w, &v)) return -1;
+            if (m->nfcoef >= STANCE_MAX_FCOEF)
+                return stance_textline_fail(r, "coefficient: too many coefficients (capacity "
+                                      "STANCE_MAX_FCOEF = %d)", STANCE_MAX_FCOEF);
+            m->fcoef[m->nfcoef++] = v;
+            m->func_ncoef[open]++;
         } else {
-            return stance_textline_fail(r, "unknown keyword \"%s\" (expected function or knot)", kw);
+            return stance_textline_fail(r, "unknown keyword \"%s\" (expected function, knot or "
+                                  "coefficient)", kw);
         }
     }
     if (k < 0) return -1;
-    return close_spline(r, m, open, open_line);
+    return close_open(r, m, open, open_line);
 }
 
 /* ---- joints.txt */
@@ -265,6 +332,8 @@ static int new_anon(stance_textline_reader *r, stance_model *m, int type, double
     m->func_b[f] = b;
     m->func_base[f] = -1;
     m->func_knotadr[f] = m->func_nknot[f] = 0;
+    m->func_order[f] = 0;
+    m->func_coefadr[f] = m->func_ncoef[f] = 0;
     m->nfunc++;
     return f;
 }
@@ -324,7 +393,7 @@ static int parse_axis(stance_textline_reader *r, stance_model *m, joint_block *j
                                   "FNAME), got %d", nf);
         f = stance_func_index(m, r->tok[7]);
         if (f < 0) return stance_textline_fail(r, "axis: unknown function \"%s\" (not in functions.txt)", r->tok[7]);
-        if (c < 0 && m->func_type[f] != STANCE_FN_CONSTANT)
+        if (c < 0 && !stance_fn_is_constant(m, f))
             return stance_textline_fail(r, "axis: an axis without coordinate (-) must have a constant "
                                   "function, %s is not", r->tok[7]);
     } else {

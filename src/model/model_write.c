@@ -119,16 +119,38 @@ static void write_functions(writer *w, const stance_model *m)
             break;
         case STANCE_FN_SIMM_SPLINE:
         case STANCE_FN_NATURAL_SPLINE:
+        case STANCE_FN_PIECEWISE_LINEAR:
+        case STANCE_FN_PIECEWISE_CONSTANT:
+        case STANCE_FN_GCV_SPLINE:
             if (m->func_knotadr[f] < 0 || m->func_nknot[f] < 0
                 || m->func_knotadr[f] > m->nknot - m->func_nknot[f]) {
-                if (!w->what) w->what = "a spline's knots are out of range";
+                if (!w->what) w->what = "a knotted function's knots are out of range";
                 return;
             }
-            wp(w, m->func_type[f] == STANCE_FN_SIMM_SPLINE ? " simm_spline\n" : " natural_spline\n");
+            switch (m->func_type[f]) {
+            case STANCE_FN_SIMM_SPLINE: wp(w, " simm_spline\n"); break;
+            case STANCE_FN_NATURAL_SPLINE: wp(w, " natural_spline\n"); break;
+            case STANCE_FN_PIECEWISE_LINEAR: wp(w, " piecewise_linear\n"); break;
+            case STANCE_FN_PIECEWISE_CONSTANT: wp(w, " piecewise_constant\n"); break;
+            default: wp(w, " gcv_spline %d\n", m->func_order[f]); break;
+            }
             for (i = m->func_knotadr[f]; i < m->func_knotadr[f] + m->func_nknot[f]; i++) {
                 wp(w, "knot");
                 wn(w, m->knot_x[i]);
                 wn(w, m->knot_y[i]);
+                wp(w, "\n");
+            }
+            break;
+        case STANCE_FN_POLYNOMIAL:
+            if (m->func_coefadr[f] < 0 || m->func_ncoef[f] < 0
+                || m->func_coefadr[f] > m->nfcoef - m->func_ncoef[f]) {
+                if (!w->what) w->what = "a polynomial's coefficients are out of range";
+                return;
+            }
+            wp(w, " polynomial\n");
+            for (i = m->func_coefadr[f]; i < m->func_coefadr[f] + m->func_ncoef[f]; i++) {
+                wp(w, "coefficient");
+                wn(w, m->fcoef[i]);
                 wp(w, "\n");
             }
             break;

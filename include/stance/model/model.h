@@ -33,6 +33,8 @@ extern "C" {
 #define STANCE_MAX_COORD  64
 #define STANCE_MAX_FUNC   1024
 #define STANCE_MAX_KNOT   8192
+#define STANCE_MAX_FCOEF  16384  /* polynomial coefficients and GCVSpline Taylor coefficients */
+#define STANCE_GCV_MAX_HALF_ORDER 4   /* GCVSpline half_order 1..4 (degree 1, 3, 5, 7) */
 #define STANCE_MAX_MTU    128
 #define STANCE_MAX_PATH   1024   /* path points, all muscles together */
 #define STANCE_MAX_LIMIT  64     /* coordinate limit forces */
@@ -43,8 +45,13 @@ typedef enum {
     STANCE_FN_CONSTANT = 0,   /* f = a                                              */
     STANCE_FN_LINEAR,         /* f = a x + b                                        */
     STANCE_FN_SIMM_SPLINE,    /* OpenSim SimmSpline: cubic, FMM end conditions      */
-    STANCE_FN_NATURAL_SPLINE, /* OpenSim NaturalCubicSpline: f'' = 0 at both ends   */
-    STANCE_FN_MULTIPLIER      /* f = a * base(x)                                    */
+    STANCE_FN_NATURAL_SPLINE, /* natural cubic spline: f'' = 0 at both ends         */
+    STANCE_FN_MULTIPLIER,     /* f = a * base(x) (OpenSim MultiplierFunction)       */
+    STANCE_FN_PIECEWISE_LINEAR,   /* OpenSim PiecewiseLinearFunction (knots)        */
+    STANCE_FN_PIECEWISE_CONSTANT, /* OpenSim PiecewiseConstantFunction (knots)      */
+    STANCE_FN_POLYNOMIAL,     /* OpenSim PolynomialFunction: coefficients in fcoef  */
+    STANCE_FN_GCV_SPLINE      /* OpenSim GCVSpline (error_variance 0): the natural
+                                 interpolating spline of degree 2 order - 1        */
 } stance_fn_type;
 
 typedef enum { STANCE_COORD_ROTATIONAL = 0, STANCE_COORD_TRANSLATIONAL = 1 } stance_coord_type;
@@ -164,8 +171,11 @@ typedef struct stance_model {
     double func_a[STANCE_MAX_FUNC];             /* constant value / slope / multiplier scale */
     double func_b[STANCE_MAX_FUNC];             /* intercept of a linear function       */
     int    func_base[STANCE_MAX_FUNC];          /* multiplier: the function it scales   */
-    int    func_knotadr[STANCE_MAX_FUNC];       /* splines: first knot in knot_*        */
-    int    func_nknot[STANCE_MAX_FUNC];         /* splines: number of knots (>= 2)      */
+    int    func_knotadr[STANCE_MAX_FUNC];       /* knotted kinds: first knot in knot_*  */
+    int    func_nknot[STANCE_MAX_FUNC];         /* knotted kinds: number of knots       */
+    int    func_order[STANCE_MAX_FUNC];         /* GCVSpline: half order m (degree 2m-1) */
+    int    func_coefadr[STANCE_MAX_FUNC];       /* polynomial, GCVSpline: first in fcoef */
+    int    func_ncoef[STANCE_MAX_FUNC];         /* polynomial, GCVSpline: how many       */
 
     /* spline knots and cubic coefficients on [x_i, x_{i+1}]:
      * f = y_i + b_i dx + c_i dx^2 + d_i dx^3, dx = x - x_i (b, c, d derived) */
@@ -175,6 +185,12 @@ typedef struct stance_model {
     double knot_b[STANCE_MAX_KNOT];
     double knot_c[STANCE_MAX_KNOT];
     double knot_d[STANCE_MAX_KNOT];
+
+    /* coefficients: a polynomial's, highest power first (read); a GCVSpline's Taylor
+     * coefficients, 2m - 1 per knot: f = y_i + sum_j e_ij dx^j on [x_i, x_{i+1}),
+     * the last knot's (j < m) continuing the spline beyond it (derived by the fit) */
+    int    nfcoef;
+    double fcoef[STANCE_MAX_FCOEF];
 
     /* muscle-tendon units */
     int    nmtu;
