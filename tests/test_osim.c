@@ -464,7 +464,7 @@ static void test_tiny(const char *tiny)
     CHECK(f >= 0 && c >= 0 && c < f && f == m->jnt_axis_func[b][4]);
     if (f >= 0 && c >= 0) {
         CHECK(m->func_type[f] == STANCE_FN_MULTIPLIER && m->func_a[f] == 2 && m->func_base[f] == c);
-        CHECK(m->func_type[c] == STANCE_FN_NATURAL_SPLINE && m->func_nknot[c] == 3);
+        CHECK(m->func_type[c] == STANCE_FN_SIMM_SPLINE && m->func_nknot[c] == 3);  /* as OpenSim reads it */
         CHECK_NEAR(stance_fn_eval(m, f, -1.0, &d1, NULL), -0.80, 1e-14);
     }
     CHECK(m->jnt_axis_coord[b][4] == knee && m->jnt_axis_coord[b][5] == -1);
@@ -590,8 +590,8 @@ static void test_tiny_errors(const char *tiny)
                        "<ControllerSet name=\"controllerset\"><objects><PrescribedController name=\"pc\" /></objects>",
                        "controllers are not supported");
     import_bad_replace(tiny, "<NaturalCubicSpline><x>-2 -1 0.2</x><y>-0.42 -0.40 -0.39</y></NaturalCubicSpline>",
-                       "<GCVSpline>\n<x>-2 -1 0.2</x><y>-0.42 -0.40 -0.39</y></GCVSpline>",
-                       "unsupported function type <GCVSpline>");
+                       "<StepFunction>\n<transition_start_time>0</transition_start_time></StepFunction>",
+                       "unsupported function type <StepFunction>");
     {
         char *t1 = replace(tiny, "<Thelen2003Muscle name=\"m2\">", "<DeGrooteFregly2016Muscle name=\"m2\">");
         char *t2 = replace(t1, "</Thelen2003Muscle>", "</DeGrooteFregly2016Muscle>");
