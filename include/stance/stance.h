@@ -23,6 +23,7 @@
 /* math */
 #include "stance/math/linalg.h"
 #include "stance/math/spatial.h"
+#include "stance/math/nspline.h"
 #include "stance/math/spline.h"
 
 /* io */
