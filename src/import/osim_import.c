@@ -301,7 +301,7 @@ out:
 
 /* the parts of <Model> the import reads */
 typedef struct {
-    const stance_xml_node *model, *ground, *grav, *bodyset, *jointset, *forceset;
+    const stance_xml_node *model, *ground, *grav, *bodyset, *jointset, *forceset, *defaults;
 } model_parts;
 
 /* <OpenSimDocument Version >= 40000> holding exactly one <Model>; the model's name */
@@ -313,9 +313,10 @@ static int find_model(ctx *x, const stance_xml_node *root, model_parts *p)
         return stance_osim_fail(x, root,
                 "expected <OpenSimDocument> as the root element, got <%s>", root->name);
     ver = stance_xml_attr_get(root, "Version");
-    if (!ver || atol(ver) < 40000)
-        return stance_osim_fail(x, root, "<OpenSimDocument Version=\"%s\">: OpenSim 4.0 format (Version >= 40000) required; "
-                             "convert the file with OpenSim 4 first", ver ? ver : "");
+    if (!ver || atol(ver) < 30000)
+        return stance_osim_fail(x, root, "<OpenSimDocument Version=\"%s\">: OpenSim 3 or 4 format (Version >= 30000) "
+                             "required; convert the file with OpenSim first", ver ? ver : "");
+    x->v3 = atol(ver) < 40000;
     for (k = root->child; k; k = k->next) {
         if (strcmp(k->name, "Model")) return stance_osim_unsupported(x, k, root, NULL);
         if (p->model) return stance_osim_fail(x, k, "more than one <Model> (first at line %d)",
@@ -340,6 +341,7 @@ static int model_child(ctx *x, const stance_xml_node *k, model_parts *p)
     else if (!strcmp(kn, "BodySet")) { if (stance_osim_dup(x, k, p->bodyset)) return -1; p->bodyset = k; }
     else if (!strcmp(kn, "JointSet")) { if (stance_osim_dup(x, k, p->jointset)) return -1; p->jointset = k; }
     else if (!strcmp(kn, "ForceSet")) { if (stance_osim_dup(x, k, p->forceset)) return -1; p->forceset = k; }
+    else if (!strcmp(kn, "defaults")) { if (stance_osim_dup(x, k, p->defaults)) return -1; p->defaults = k; }
     else if (!strcmp(kn, "credits") || !strcmp(kn, "publications") || stance_osim_is_display(kn)) return 0;
     else if (!strcmp(kn, "MarkerSet") || !strcmp(kn, "ContactGeometrySet") || !strcmp(kn, "ProbeSet")) {
         /* markers, probes and contact geometry (without a contact force, which the
@@ -362,12 +364,70 @@ static int model_child(ctx *x, const stance_xml_node *k, model_parts *p)
     return 0;
 }
 
+/* the node after n in document order within root's subtree, NULL at the end */
+static const stance_xml_node *next_node(const stance_xml_node *root, const stance_xml_node *n)
+{
+    if (n->child) return n->child;
+    while (n && n != root) {
+        if (n->next) return n->next;
+        n = n->parent;
+    }
+    return NULL;
+}
+
+/* <defaults>: OpenSim registers each object in it as the template of its type, so a
+ * property that an object of that type leaves out takes the template's value. The
+ * import does not apply templates: it accepts <defaults> when no object of the model
+ * leaves out a property (display ones aside) that its type's template sets. */
+static int check_defaults(ctx *x, const stance_xml_node *model, const stance_xml_node *defs)
+{
+    const stance_xml_node *d, *e, *pr, *k;
+    char a[160];
+    for (d = defs->child; d; d = d->next)
+        for (e = model->child; e; e = next_node(model, e)) {
+            if (e == defs) {          /* not the templates themselves */
+                while (e && e != model && !e->next) e = e->parent;
+                if (!e || e == model) break;
+                e = e->next;
+            }
+            if (strcmp(e->name, d->name)) continue;
+            for (pr = d->child; pr; pr = pr->next) {
+                if (stance_osim_is_display(pr->name)) continue;
+                for (k = e->child; k; k = k->next)
+                    if (!strcmp(k->name, pr->name)) break;
+                if (!k)
+                    return stance_osim_fail(x, e, "%s leaves out <%s>, which the <defaults> template of line "
+                                            "%d sets: templates are not applied (set it in the element)",
+                                            stance_osim_desc(e, a, sizeof a), pr->name, d->line);
+            }
+        }
+    return 0;
+}
+
 /* <Ground> may hold display properties and nothing that acts */
 static int check_ground(ctx *x, const stance_xml_node *ground)
 {
     const stance_xml_node *k;
     for (k = ground->child; k; k = k->next) {
         if (stance_osim_frame_child(x, k, ground)) return -1;
+    }
+    return 0;
+}
+
+/* OpenSim 3's ground, a body of the BodySet: fixed, so its mass properties do not
+ * matter; it has no joint (an empty <Joint/>), display elements, an empty
+ * WrapObjectSet */
+static int check_ground3(ctx *x, const stance_xml_node *g)
+{
+    const stance_xml_node *k;
+    for (k = g->child; k; k = k->next) {
+        if (!strcmp(k->name, "mass") || !strcmp(k->name, "mass_center") || !strncmp(k->name, "inertia_", 8)) {
+            double v[3];
+            int n;
+            if (stance_osim_get_vec(x, k, v, 3, &n)) return -1;
+        } else if (!strcmp(k->name, "Joint")) {
+            if (k->child) return stance_osim_unsupported(x, k->child, g, "ground has no joint");
+        } else if (stance_osim_frame_child(x, k, g)) return -1;
     }
     return 0;
 }
@@ -385,6 +445,10 @@ static int list_bodies(ctx *x, const stance_xml_node *bodyset)
             const char *nm = stance_xml_attr_get(o, "name");
             if (strcmp(o->name, "Body")) return stance_osim_unsupported(x, o, bodyset, NULL);
             if (stance_osim_check_name(x, o, nm, "body")) return -1;
+            if (x->v3 && !strcmp(nm, "ground")) {
+                if (check_ground3(x, o)) return -1;
+                continue;
+            }
             if (!strcmp(nm, "ground")) return stance_osim_fail(x, o,
                                                                "a body may not be called 'ground'");
             for (i = 0; i < x->nfb; i++)
@@ -402,11 +466,39 @@ static int list_bodies(ctx *x, const stance_xml_node *bodyset)
     return 0;
 }
 
+/* OpenSim 3: the CustomJoint in each body's <Joint> */
+static int list_joints3(ctx *x)
+{
+    int i;
+    for (i = 0; i < x->nfb; i++) {
+        const stance_xml_node *k, *jw = NULL, *o;
+        for (k = x->fbody[i]->child; k; k = k->next)
+            if (!strcmp(k->name, "Joint")) {
+                if (stance_osim_dup(x, k, jw)) return -1;
+                jw = k;
+            }
+        if (!jw || !jw->child)
+            return stance_osim_fail(x, jw ? jw : x->fbody[i], "body '%s' has no joint", x->fbody_name[i]);
+        o = jw->child;
+        if (o->next) return stance_osim_fail(x, o->next, "<Joint> of body '%s' holds more than one joint",
+                                             x->fbody_name[i]);
+        if (strcmp(o->name, "CustomJoint"))
+            return stance_osim_unsupported(x, o, jw, "only CustomJoint is supported");
+        if (stance_osim_scan_joint3(x, o, i)) return -1;
+    }
+    return 0;
+}
+
 /* the CustomJoints: who is whose parent; every body is some joint's child */
 static int list_joints(ctx *x, const stance_xml_node *jointset)
 {
     const stance_xml_node *k, *o;
     int i;
+    if (x->v3) {
+        if (jointset) return stance_osim_unsupported(x, jointset, jointset->parent,
+                                                     "an OpenSim 3 model keeps its joints in its bodies");
+        return list_joints3(x);
+    }
     for (k = jointset->child; k; k = k->next) {
         if (!strcmp(k->name, "groups")) continue;
         if (strcmp(k->name, "objects")) return stance_osim_unsupported(x, k, jointset, NULL);
@@ -498,8 +590,9 @@ static int read_model(ctx *x, const stance_xml_node *root, const stance_osim_opt
     for (k = p.model->child; k; k = k->next)
         if (model_child(x, k, &p)) return -1;
     if (p.ground && check_ground(x, p.ground)) return -1;
+    if (p.defaults && check_defaults(x, p.model, p.defaults)) return -1;
     if (stance_osim_need(x, p.model, p.grav, "gravity") || stance_osim_need(x, p.model, p.bodyset, "BodySet")
-        || stance_osim_need(x, p.model, p.jointset, "JointSet"))
+        || (!x->v3 && stance_osim_need(x, p.model, p.jointset, "JointSet")))
         return -1;
     if (stance_osim_get_nums(x, p.grav, x->m->gravity, 3) || list_bodies(x, p.bodyset)
         || list_joints(x, p.jointset) || order_bodies(x) || read_tree(x) || apply_locks(x, opt))

@@ -15,6 +15,7 @@
  * the bodies of the BodySet before they are put in tree order */
 typedef struct {
     const char *file;
+    int v3;                /* OpenSim 3 layout (Version 30000 .. 39999): joints inside bodies */
     char *err;
     size_t errlen;
     stance_model *m;
@@ -100,6 +101,11 @@ int stance_osim_read_limit(ctx *x, const stance_xml_node *ln);
 
 /* first pass over a joint: its child body, parent body and frames */
 int stance_osim_scan_joint(ctx *x, const stance_xml_node *jn);
+
+/* the same for an OpenSim 3 joint, the CustomJoint inside the <Joint> of BodySet body
+ * `child` (file index): parent_body, location_in_parent, orientation_in_parent,
+ * location, orientation */
+int stance_osim_scan_joint3(ctx *x, const stance_xml_node *jn, int child);
 
 /* 1 if the function element fn is constant: a Constant, or a MultiplierFunction of
  * one (nested or not) */

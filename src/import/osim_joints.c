@@ -280,25 +280,41 @@ int stance_osim_body_from_path(ctx *x, const stance_xml_node *n, int *fidx)
     return stance_osim_fail(x, n, "<%s>: expected /ground or /bodyset/NAME, got '%s'", n->name, w);
 }
 
+/* OpenSim 3 writes the inertia as six elements, in the order of OpenSim 4's <inertia> */
+static const char *const inertia3[6] = { "inertia_xx", "inertia_yy", "inertia_zz",
+                                         "inertia_xy", "inertia_xz", "inertia_yz" };
+
 int stance_osim_read_body(ctx *x, const stance_xml_node *bn, int b)
 {
     stance_model *m = x->m;
-    const stance_xml_node *k, *mass = NULL, *com = NULL, *in = NULL;
+    const stance_xml_node *k, *mass = NULL, *com = NULL, *in = NULL, *in3[6] = { 0 };
+    int i;
     for (k = bn->child; k; k = k->next) {
         if (!strcmp(k->name, "mass")) { if (stance_osim_dup(x, k, mass)) return -1; mass = k; }
         else if (!strcmp(k->name, "mass_center")) { if (stance_osim_dup(x, k, com)) return -1; com = k; }
-        else if (!strcmp(k->name, "inertia")) { if (stance_osim_dup(x, k, in)) return -1; in = k; }
-        else if (stance_osim_frame_child(x, k, bn)) return -1;
+        else if (!x->v3 && !strcmp(k->name, "inertia")) { if (stance_osim_dup(x, k, in)) return -1; in = k; }
+        else if (x->v3 && !strcmp(k->name, "Joint")) continue;   /* read by scan_joint3 */
+        else if (x->v3 && !strncmp(k->name, "inertia_", 8)) {
+            for (i = 0; i < 6; i++)
+                if (!strcmp(k->name, inertia3[i])) break;
+            if (i == 6) return stance_osim_unsupported(x, k, bn, NULL);
+            if (stance_osim_dup(x, k, in3[i])) return -1;
+            in3[i] = k;
+        } else if (stance_osim_frame_child(x, k, bn)) return -1;
     }
-    if (stance_osim_need(x, bn, mass, "mass") || stance_osim_need(x, bn, com, "mass_center") || stance_osim_need(x, bn, in, "inertia"))
-        return -1;
+    if (stance_osim_need(x, bn, mass, "mass") || stance_osim_need(x, bn, com, "mass_center")) return -1;
+    if (!x->v3 && stance_osim_need(x, bn, in, "inertia")) return -1;
+    for (i = 0; x->v3 && i < 6; i++)
+        if (stance_osim_need(x, bn, in3[i], inertia3[i])) return -1;
     strcpy(m->body_name[b], stance_xml_attr_get(bn, "name"));
     if (stance_osim_get_nums(x, mass, &m->body_mass[b], 1)) return -1;
     if (!(m->body_mass[b] > 0))
         return stance_osim_fail(x, mass, "<mass>: expected a value > 0, got %.17g",
                                 m->body_mass[b]);
     if (stance_osim_get_nums(x, com, m->body_com[b], 3)) return -1;
-    if (stance_osim_get_nums(x, in, m->body_inertia[b], 6)) return -1;
+    if (!x->v3) return stance_osim_get_nums(x, in, m->body_inertia[b], 6);
+    for (i = 0; i < 6; i++)
+        if (stance_osim_get_nums(x, in3[i], &m->body_inertia[b][i], 1)) return -1;
     return 0;
 }
 
@@ -377,6 +393,45 @@ int stance_osim_scan_joint(ctx *x, const stance_xml_node *jn)
     return 0;
 }
 
+int stance_osim_scan_joint3(ctx *x, const stance_xml_node *jn, int child)
+{
+    static const char *const props[4] = { "location_in_parent", "orientation_in_parent", "location",
+                                          "orientation" };
+    const stance_xml_node *k, *pb = NULL, *pr[4] = { 0 };
+    double v[4][3];
+    char w[STANCE_NAME_MAX + 16], a[160];
+    int parent = -2, i;
+    for (k = jn->child; k; k = k->next) {
+        if (!strcmp(k->name, "parent_body")) { if (stance_osim_dup(x, k, pb)) return -1; pb = k; continue; }
+        for (i = 0; i < 4; i++)
+            if (!strcmp(k->name, props[i])) {
+                if (stance_osim_dup(x, k, pr[i])) return -1;
+                pr[i] = k;
+            }
+    }
+    if (stance_osim_need(x, jn, pb, "parent_body")) return -1;
+    if (stance_osim_get_word(x, pb, w, sizeof w)) return -1;
+    if (!strcmp(w, "ground")) parent = -1;
+    for (i = 0; i < x->nfb && parent == -2; i++)
+        if (!strcmp(x->fbody_name[i], w)) parent = i;
+    if (parent == -2) return stance_osim_fail(x, pb, "%s: <parent_body>: no body '%s' in the BodySet",
+                                              stance_osim_desc(jn, a, sizeof a), w);
+    if (parent == child) return stance_osim_fail(x, pb, "%s: parent and child are the same body",
+                                                 stance_osim_desc(jn, a, sizeof a));
+    /* absent: zero, OpenSim's default */
+    for (i = 0; i < 4; i++) {
+        v[i][0] = v[i][1] = v[i][2] = 0.0;
+        if (pr[i] && stance_osim_get_nums(x, pr[i], v[i], 3)) return -1;
+    }
+    x->fjoint[child] = jn;
+    x->fparent[child] = parent;
+    memcpy(x->fppos[child], v[0], sizeof v[0]);
+    memcpy(x->fpori[child], v[1], sizeof v[1]);
+    memcpy(x->fcpos[child], v[2], sizeof v[2]);
+    memcpy(x->fcori[child], v[3], sizeof v[3]);
+    return 0;
+}
+
 /* only white space */
 static int is_blank(const char *s)
 {
@@ -403,7 +458,14 @@ static int read_coordinate(ctx *x, const stance_xml_node *cn, int b)
         else if (!strcmp(k->name, "default_speed_value")) { if (stance_osim_dup(x, k, ds)) return -1; ds = k; }
         else if (!strcmp(k->name, "range")) { if (stance_osim_dup(x, k, rg)) return -1; rg = k; }
         else if (!strcmp(k->name, "locked")) { if (stance_osim_dup(x, k, lk)) return -1; lk = k; }
-        else if (!strcmp(k->name, "clamped") || !strcmp(k->name, "is_free_to_satisfy_constraints")) {
+        else if (x->v3 && !strcmp(k->name, "motion_type")) {
+            /* OpenSim 4 derives it from the axes, as stance does (the motion type rule) */
+            char w[32];
+            if (stance_osim_get_word(x, k, w, sizeof w)) return -1;
+            if (strcmp(w, "rotational") && strcmp(w, "translational") && strcmp(w, "coupled"))
+                return stance_osim_fail(x, k, "%s: <motion_type>: expected rotational, translational or "
+                                        "coupled, got '%s'", stance_osim_desc(cn, a, sizeof a), w);
+        } else if (!strcmp(k->name, "clamped") || !strcmp(k->name, "is_free_to_satisfy_constraints")) {
             /* clamped limits values set through the API, not the dynamics; the other
              * only matters with constraints, which are rejected */
             int v;
@@ -528,10 +590,26 @@ int stance_osim_read_joint(ctx *x, const stance_xml_node *jn, int b)
                 "duplicate joint name '%s'", jname);
     strcpy(m->jnt_name[b], jname);
     for (k = jn->child; k; k = k->next) {
-        if (!strcmp(k->name, "socket_parent_frame") || !strcmp(k->name, "socket_child_frame")
-            || !strcmp(k->name, "frames") || stance_osim_is_display(k->name))
-            continue;   /* read by scan_joint */
-        else if (!strcmp(k->name, "coordinates")) { if (stance_osim_dup(x, k, coords)) return -1; coords = k; }
+        if ((!x->v3 && (!strcmp(k->name, "socket_parent_frame") || !strcmp(k->name, "socket_child_frame")
+                        || !strcmp(k->name, "frames")))
+            || (x->v3 && (!strcmp(k->name, "parent_body") || !strcmp(k->name, "location_in_parent")
+                          || !strcmp(k->name, "orientation_in_parent") || !strcmp(k->name, "location")
+                          || !strcmp(k->name, "orientation")))
+            || stance_osim_is_display(k->name))
+            continue;   /* read by scan_joint / scan_joint3 */
+        else if (!x->v3 && !strcmp(k->name, "coordinates")) { if (stance_osim_dup(x, k, coords)) return -1; coords = k; }
+        else if (x->v3 && !strcmp(k->name, "CoordinateSet")) {
+            const stance_xml_node *o;
+            if (stance_osim_dup(x, k, coords)) return -1;
+            coords = NULL;
+            for (o = k->child; o; o = o->next) {
+                if (!strcmp(o->name, "groups")) continue;
+                if (strcmp(o->name, "objects")) return stance_osim_unsupported(x, o, k, NULL);
+                if (coords) return stance_osim_dup(x, o, coords);
+                coords = o;
+            }
+            if (!coords) coords = k;   /* no <objects>: no coordinates */
+        }
         else if (!strcmp(k->name, "SpatialTransform")) { if (stance_osim_dup(x, k, st)) return -1; st = k; }
         else if (!strcmp(k->name, "reverse")) {
             int v;
@@ -543,7 +621,7 @@ int stance_osim_read_joint(ctx *x, const stance_xml_node *jn, int b)
         } else return stance_osim_unsupported(x, k, jn, NULL);
     }
     if (stance_osim_need(x, jn, st, "SpatialTransform")) return -1;
-    if (coords)
+    if (coords && strcmp(coords->name, "CoordinateSet"))
         for (k = coords->child; k; k = k->next) {
             if (strcmp(k->name, "Coordinate")) return stance_osim_unsupported(x, k, coords, NULL);
             if (read_coordinate(x, k, b)) return -1;

@@ -16,13 +16,30 @@
 
 /* ----------------------------------------------------------------- muscles */
 
-/* "/jointset/JOINT/COORD" → coordinate index */
+/* OpenSim 3's <body>NAME</body>: ground (-1) or a body of the BodySet */
+static int body_by_name(ctx *x, const stance_xml_node *n, int *fidx)
+{
+    char w[STANCE_NAME_MAX + 16];
+    int i;
+    if (stance_osim_get_word(x, n, w, sizeof w)) return -1;
+    if (!strcmp(w, "ground")) { *fidx = -1; return 0; }
+    for (i = 0; i < x->nfb; i++)
+        if (!strcmp(x->fbody_name[i], w)) { *fidx = i; return 0; }
+    return stance_osim_fail(x, n, "<%s>: no body '%s' in the BodySet", n->name, w);
+}
+
+/* "/jointset/JOINT/COORD" (OpenSim 3: "COORD") → coordinate index */
 static int coord_from_path(ctx *x, const stance_xml_node *n, int *c)
 {
     stance_model *m = x->m;
     char w[160], *slash;
     int i;
     if (stance_osim_get_word(x, n, w, sizeof w)) return -1;
+    if (x->v3) {
+        if ((i = stance_coord_index(m, w)) < 0) return stance_osim_fail(x, n, "<%s>: no coordinate '%s'", n->name, w);
+        *c = i;
+        return 0;
+    }
     if (strncmp(w, "/jointset/", 10) || !(slash = strchr(w + 10, '/')))
         return stance_osim_fail(x, n, "<%s>: expected /jointset/JOINT/COORDINATE, got '%s'",
                                 n->name, w);
@@ -55,24 +72,28 @@ static int read_point(ctx *x, const stance_xml_node *pn, const char *muscle, int
             "too many path points (max %d)", STANCE_MAX_PATH);
     for (k = pn->child; k; k = k->next) {
         const char *kn = k->name;
-        if (!strcmp(kn, "socket_parent_frame")) { if (stance_osim_dup(x, k, pf)) return -1; pf = k; }
+        if (!strcmp(kn, x->v3 ? "body" : "socket_parent_frame")) { if (stance_osim_dup(x, k, pf)) return -1; pf = k; }
+        else if (x->v3 && type == STANCE_PATH_MOVING && !strcmp(kn, "location")) continue;   /* unused */
         else if (type != STANCE_PATH_MOVING && !strcmp(kn, "location")) { if (stance_osim_dup(x, k, loc)) return -1; loc = k; }
-        else if (type == STANCE_PATH_CONDITIONAL && !strcmp(kn, "socket_coordinate")) {
+        else if (type == STANCE_PATH_CONDITIONAL && !strcmp(kn, x->v3 ? "coordinate" : "socket_coordinate")) {
             if (stance_osim_dup(x, k, sc)) return -1;
             sc = k;
         } else if (type == STANCE_PATH_CONDITIONAL && !strcmp(kn, "range")) { if (stance_osim_dup(x, k, rg)) return -1; rg = k; }
-        else if (type == STANCE_PATH_MOVING && !strncmp(kn, "socket_", 7) && kn[7] >= 'x' && kn[7] <= 'z'
+        else if (type == STANCE_PATH_MOVING && !x->v3 && !strncmp(kn, "socket_", 7) && kn[7] >= 'x' && kn[7] <= 'z'
                  && !strcmp(kn + 8, "_coordinate")) {
             if (stance_osim_dup(x, k, mc[kn[7] - 'x'])) return -1;
             mc[kn[7] - 'x'] = k;
+        } else if (type == STANCE_PATH_MOVING && x->v3 && kn[0] >= 'x' && kn[0] <= 'z' && !strcmp(kn + 1, "_coordinate")) {
+            if (stance_osim_dup(x, k, mc[kn[0] - 'x'])) return -1;
+            mc[kn[0] - 'x'] = k;
         } else if (type == STANCE_PATH_MOVING && kn[0] >= 'x' && kn[0] <= 'z' && !strcmp(kn + 1, "_location")) {
             if (stance_osim_dup(x, k, ml[kn[0] - 'x'])) return -1;
             ml[kn[0] - 'x'] = k;
         } else if (stance_osim_is_display(kn)) continue;
         else return stance_osim_unsupported(x, k, pn, NULL);
     }
-    if (stance_osim_need(x, pn, pf, "socket_parent_frame")) return -1;
-    if (stance_osim_body_from_path(x, pf, &fb)) return -1;
+    if (stance_osim_need(x, pn, pf, x->v3 ? "body" : "socket_parent_frame")) return -1;
+    if (x->v3 ? body_by_name(x, pf, &fb) : stance_osim_body_from_path(x, pf, &fb)) return -1;
     p = m->npath;
     m->path_type[p] = type;
     m->path_body[p] = fb < 0 ? 0 : x->fmodel[fb];
@@ -88,7 +109,9 @@ static int read_point(ctx *x, const stance_xml_node *pn, const char *muscle, int
         if (stance_osim_get_nums(x, loc, m->path_pos[p], 3)) return -1;
     }
     if (type == STANCE_PATH_CONDITIONAL) {
-        if (stance_osim_need(x, pn, sc, "socket_coordinate") || stance_osim_need(x, pn, rg, "range")) return -1;
+        if (stance_osim_need(x, pn, sc, x->v3 ? "coordinate" : "socket_coordinate")
+            || stance_osim_need(x, pn, rg, "range"))
+            return -1;
         if (coord_from_path(x, sc, &m->path_coord[p])) return -1;
         if (stance_osim_get_nums(x, rg, m->path_range[p], 2)) return -1;
         if (m->path_range[p][0] > m->path_range[p][1])
@@ -99,7 +122,9 @@ static int read_point(ctx *x, const stance_xml_node *pn, const char *muscle, int
         if (pname && *pname) snprintf(base, sizeof base, "%s", pname);
         else snprintf(base, sizeof base, "%s-P%d", muscle, index + 1);
         for (i = 0; i < 3; i++) {
-            const char *cn[3] = { "socket_x_coordinate", "socket_y_coordinate", "socket_z_coordinate" };
+            const char *cn4[3] = { "socket_x_coordinate", "socket_y_coordinate", "socket_z_coordinate" };
+            const char *cn3[3] = { "x_coordinate", "y_coordinate", "z_coordinate" };
+            const char *const *cn = x->v3 ? cn3 : cn4;
             const char *ln[3] = { "x_location", "y_location", "z_location" };
             const stance_xml_node *fn;
             char fname[STANCE_NAME_MAX + 24];
@@ -251,9 +276,10 @@ int stance_osim_read_muscle(ctx *x, const stance_xml_node *mn)
             continue;
         }
         if (!strcmp(k->name, "GeometryPath")) { if (stance_osim_dup(x, k, gp)) return -1; gp = k; continue; }
-        if (!strcmp(k->name, "appliesForce")) {
+        if (!strcmp(k->name, "appliesForce") || (x->v3 && !strcmp(k->name, "isDisabled"))) {
             int v;
             if (stance_osim_get_bool(x, k, &v)) return -1;
+            if (k->name[0] == 'i') v = !v;   /* OpenSim 3: isDisabled */
             if (!v) return stance_osim_fail(x, k, "%s: disabled muscles (appliesForce false) are not supported; leave it "
                                       "out with --keep-muscles", stance_osim_desc(mn, a, sizeof a));
             continue;
