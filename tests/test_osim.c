@@ -626,7 +626,12 @@ static void test_tiny_errors(const char *tiny)
                        "<socket_parent_frame>/bodyset/femur</socket_parent_frame>", "no body 'femur'");
     import_bad_replace(tiny, "<length_units>meters</length_units>", "<length_units>millimeters</length_units>",
                        "must be meters");
-    import_bad_replace(tiny, "Version=\"40000\"", "Version=\"30000\"", "OpenSim 4.0 format");
+    import_bad_replace(tiny, "Version=\"40000\"", "Version=\"20303\"", "OpenSim 3 or 4 format");
+    {
+        char *t3 = replace(tiny, "Version=\"40000\"", "Version=\"30000\"");
+        import_bad(t3, line_of(t3, "<JointSet"), "an OpenSim 3 model keeps its joints in its bodies");
+        free(t3);
+    }
     import_bad_replace(tiny, "<x> -2 -1 0 0.2</x>", "<x> -2 -1 0</x>", "3 x values but 4 y values");
     /* a body that no joint moves; a body with two parent joints */
     import_bad_insert(tiny, "  </objects><groups /></BodySet>",
