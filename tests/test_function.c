@@ -16,6 +16,7 @@
 #include "check.h"
 #include "fixture.h"
 #include "stance/import/osim.h"
+#include "stance/import/osim_export.h"
 #include "stance/math/nspline.h"
 #include "stance/math/spline.h"
 #include "stance/model/function.h"
@@ -533,6 +534,26 @@ static void test_osim_round_trip(void)
     }
     remove_folder(dir);
     remove_folder(dir2);
+    /* and through stance export-osim: every kind comes back the same */
+    {
+        char path[160];
+        FILE *fo;
+        stance_model *e = calloc(1, sizeof *e);
+        snprintf(path, sizeof path, "%s/e.osim", tmpdir);
+        fo = fopen(path, "w");
+        rc = fo ? stance_osim_export(m, NULL, fo, err, sizeof err) : -1;
+        if (fo) fclose(fo);
+        CHECK_MSG(rc == 0, "export: %s", err);
+        if (rc == 0) rc = stance_osim_import(path, NULL, e, err, sizeof err);
+        CHECK_MSG(rc == 0, "import of the export: %s", err);
+        if (rc == 0) {
+            CHECK(same_functions(m, e) && same_functions(e, m));
+            for (t = -1.3; t < 1.4; t += 0.07)
+                if (!same_axes(m, e, t)) CHECK_MSG(0, "an axis function at %g differs after export and import", t);
+        }
+        remove(path);
+        free(e);
+    }
     free(m);
 }
 
