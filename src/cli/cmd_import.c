@@ -12,7 +12,7 @@ static void usage(FILE *f)
     fprintf(f,
             "usage: stance import MODEL.osim -o DIR [--lock COORD,...] [--keep-muscles NAME,...]\n"
             "\n"
-            "Converts an OpenSim 4.0 model (gait2354/gait2392 family: CustomJoints,\n"
+            "Converts an OpenSim 4.0 or 3.x model (gait2354/gait2392 family: CustomJoints,\n"
             "Millard2012EquilibriumMuscle / Thelen2003Muscle) into a stance model folder\n"
             "(model.txt bodies.txt joints.txt functions.txt muscles.txt, params/README.md).\n"
             "What is read, ignored or refused: params/README.md, \"OpenSim import rules\".\n"

@@ -1,4 +1,4 @@
-/* stance — OpenSim 4.0 model import (.osim, gait2354/gait2392 family).
+/* stance — OpenSim 4.0 and 3.x model import (.osim, gait2354/gait2392 family).
  *
  * Reads bodies, CustomJoints (SpatialTransform, PhysicalOffsetFrames), coordinates,
  * and Millard2012EquilibriumMuscle / Thelen2003Muscle with their path points
