@@ -539,6 +539,130 @@ static void test_floor_rule(void)
     free(b);
 }
 
+/* ------------------------------------------------------------ against OpenSim's file */
+
+#define REF_2392 "../shared/ref/opensim-models/gait2392_millard2012muscle.osim"
+
+typedef struct {
+    int numbers;        /* numbers compared                                         */
+    int words;          /* words (socket paths, names, true/false) compared         */
+    int differ;         /* leaves that differ                                        */
+    int unknown;        /* leaves of ours with no counterpart in OpenSim's file     */
+} ref_count;
+
+static int trimmed_eq(const char *a, const char *b)
+{
+    size_t na, nb;
+    while (*a == ' ' || *a == '\t' || *a == '\n' || *a == '\r') a++;
+    while (*b == ' ' || *b == '\t' || *b == '\n' || *b == '\r') b++;
+    na = strlen(a);
+    nb = strlen(b);
+    while (na && (a[na - 1] == ' ' || a[na - 1] == '\t' || a[na - 1] == '\n')) na--;
+    while (nb && (b[nb - 1] == ' ' || b[nb - 1] == '\t' || b[nb - 1] == '\n')) nb--;
+    return na == nb && !strncmp(a, b, na);
+}
+
+/* the numbers of a text (at most 64); -1 if it is not all numbers */
+static int parse_nums(const char *s, double *v)
+{
+    int n = 0;
+    for (;;) {
+        char *end;
+        while (*s == ' ' || *s == '\t' || *s == '\n' || *s == '\r') s++;
+        if (!*s) return n;
+        if (n == 64) return -1;
+        v[n] = strtod(s, &end);
+        if (end == s) return -1;
+        n++;
+        s = end;
+    }
+}
+
+/* the child of n with tag and name attribute (NULL: none) not yet used */
+static const stance_xml_node *partner(const stance_xml_node *n, const stance_xml_node *like)
+{
+    const char *nm = stance_xml_attr_get(like, "name");
+    const stance_xml_node *k;
+    for (k = n ? n->child : NULL; k; k = k->next) {
+        const char *kn = stance_xml_attr_get(k, "name");
+        if (strcmp(k->name, like->name)) continue;
+        if ((nm == NULL) != (kn == NULL) || (nm && strcmp(nm, kn))) continue;
+        return k;
+    }
+    return NULL;
+}
+
+/* Compare our element o with OpenSim's r, recursively: children are paired by tag and
+ * name; a leaf's numbers must be equal (an axis the same direction to 1e-15: ours is
+ * normalised), its words equal; `clamped` is ours by choice (false). */
+static void ref_compare(const stance_xml_node *o, const stance_xml_node *r, ref_count *c)
+{
+    const stance_xml_node *k;
+    for (k = o->child; k; k = k->next) {
+        const stance_xml_node *q = partner(r, k);
+        if (!q) {
+            c->unknown++;
+            fprintf(stderr, "    not in OpenSim's file: <%s name=\"%s\"> line %d\n", k->name,
+                    stance_xml_attr_get(k, "name") ? stance_xml_attr_get(k, "name") : "", k->line);
+            continue;
+        }
+        if (k->child) { ref_compare(k, q, c); continue; }
+        if (!strcmp(k->name, "clamped") || !strcmp(k->name, "credits")) continue;
+        {
+            double a[64], b[64];
+            int na = parse_nums(k->text, a), nb = parse_nums(q->text, b), i, same = na == nb;
+            if (na > 0 && nb > 0) {
+                if (!strcmp(k->name, "axis") && na == 3 && nb == 3) {
+                    /* OpenSim's axes need not be unit vectors: the same direction */
+                    double nrm = sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
+                    for (i = 0; same && i < 3; i++) same = fabs(a[i] - b[i] / nrm) <= 1e-15;
+                } else
+                    for (i = 0; same && i < na; i++) same = a[i] == b[i];
+                c->numbers += na;
+            } else {
+                same = trimmed_eq(k->text, q->text);
+                c->words++;
+            }
+            if (!same) {
+                c->differ++;
+                fprintf(stderr, "    <%s> line %d: '%s' vs OpenSim's '%s' (line %d)\n", k->name, k->line,
+                        k->text, q->text, q->line);
+            }
+        }
+    }
+}
+
+/* The reference gait2392 imported whole (92 muscles, no lock), exported without floor
+ * and meshes: every element and number of the export is where OpenSim's own file has
+ * it, with the same value. */
+static void test_against_opensim(void)
+{
+    stance_model *m = calloc(1, sizeof *m);
+    char path[128], err[STANCE_ERR_MAX];
+    stance_xml_node *ours, *ref;
+    ref_count c;
+    if (access(REF_2392, R_OK) != 0) {
+        printf("test_osim_export: %s not found: the comparison with OpenSim's file is skipped\n", REF_2392);
+        free(m);
+        return;
+    }
+    memset(&c, 0, sizeof c);
+    CHECK_MSG(stance_osim_import(REF_2392, NULL, m, err, sizeof err) == 0, "%s", err);
+    CHECK_MSG(export_to(m, NULL, "ref.osim", path, sizeof path, err, sizeof err) == 0, "%s", err);
+    ours = stance_xml_load(path, err, sizeof err);
+    ref = stance_xml_load(REF_2392, err, sizeof err);
+    CHECK(ours && ref);
+    if (ours && ref) {
+        ref_compare(ours, ref, &c);
+        CHECK_MSG(c.differ == 0 && c.unknown == 0, "%d differ, %d not in OpenSim's file", c.differ, c.unknown);
+        /* bodies, frames, coordinates, axes, functions, 92 muscles and their paths */
+        CHECK_MSG(c.numbers > 3000 && c.words > 500, "%d numbers, %d words compared", c.numbers, c.words);
+    }
+    stance_xml_free(ours);
+    stance_xml_free(ref);
+    free(m);
+}
+
 int main(void)
 {
     char err[STANCE_ERR_MAX];
@@ -548,6 +672,7 @@ int main(void)
     if (!mkdtemp(tmpdir)) { perror("mkdtemp"); return 2; }
     test_writer();
     test_floor_rule();
+    test_against_opensim();
     m = stance_model_load(MODEL_DIR, err, sizeof err);
     c = stance_contact_load(CONTACT_DIR, err, sizeof err);
     CHECK_MSG(m && c, "%s", err);
