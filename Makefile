@@ -9,7 +9,7 @@ SAN      = -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-re
 # the layers of src/, bottom up (src/README.md): a file includes only its own layer's
 # headers and those of layers before it (tests/cli_layers.sh checks it)
 LAYERS   = base math io integrate model dynamics muscle contact control sim analysis \
-           search evaluate import cli
+           search evaluate view import cli
 # every src/LAYER/*.c except the CLI entry point is library code shared by the binary
 # and the tests
 LIB_SRC  = $(filter-out src/cli/main.c,$(foreach l,$(LAYERS),$(wildcard src/$(l)/*.c)))

@@ -23,6 +23,8 @@ int stance_cmd_uff_static(int argc, char **argv); /* src/cli/cmd_uff_static.c */
 int stance_cmd_stability(int argc, char **argv); /* src/cli/cmd_stability.c */
 int stance_cmd_evaluate(int argc, char **argv); /* src/cli/cmd_evaluate.c */
 int stance_cmd_reproduce(int argc, char **argv); /* src/cli/cmd_evaluate.c */
+int stance_cmd_animate(int argc, char **argv);  /* src/cli/cmd_animate.c */
+int stance_cmd_plot(int argc, char **argv);     /* src/cli/cmd_plot.c */
 int stance_cmd_cmaes_bench(int argc, char **argv); /* src/cli/cmd_cmaes_bench.c */
 
 #endif

@@ -32,6 +32,7 @@
 #include "stance/control/controller.h"
 #include "stance/integrate/integrator.h"
 #include "stance/io/storage.h"
+#include "stance/sim/setup.h"
 #include "stance/sim/world.h"
 #include "stance/sim/perturb.h"
 #include "stance/sim/sim.h"
@@ -589,7 +590,30 @@ static void say_outcome(const options *o, const stance_run *r, const stance_resu
         fprintf(stderr, WHO ": note: %ld muscle solves did not converge\n", res->muscle_faults);
 }
 
-/* the .sto tables and summary.txt in --out. 0, or -1 after saying why */
+/* world.txt: the run's world as a setup file (include/stance/sim/setup.h), each path
+ * made absolute (the working folder before a relative one), so that `stance animate` and `stance plot` find it
+ * from any folder */
+static void world_text(const options *o, char *text, size_t len)
+{
+    const char *key[STANCE_SETUP_NKEY], *val[STANCE_SETUP_NKEY];
+    char cwd[2048];
+    size_t n;
+    int k, have_cwd = getcwd(cwd, sizeof cwd) != NULL;
+    key[0] = "model"; val[0] = o->world.model;
+    key[1] = "limits"; val[1] = o->world.limits;
+    key[2] = "contact"; val[2] = o->world.contact;
+    key[3] = "posture"; val[3] = o->world.posture;
+    n = (size_t)snprintf(text, len, "# the world of this run (format of a study's setup.txt)\n");
+    for (k = 0; k < STANCE_SETUP_NKEY && n < len; k++) {
+        int rel;
+        if (!val[k]) continue;
+        rel = val[k][0] != '/' && have_cwd;
+        n += (size_t)snprintf(text + n, len - n, "%-8s %s%s%s\n", key[k], rel ? cwd : "",
+                              rel ? "/" : "", val[k]);
+    }
+}
+
+/* the .sto tables, summary.txt and world.txt in --out. 0, or -1 after saying why */
 static int write_outputs(const options *o, const recorder *rc, const stance_result *res,
                          double rate)
 {
@@ -609,6 +633,8 @@ static int write_outputs(const options *o, const recorder *rc, const stance_resu
              res->wall_s, rate, o->run.direction_deg, o->run.onset, o->run.duration, o->run.perturbed,
              o->run.amplitude, o->run.rise, o->controller, o->world.posture);
     if (write_text(o->out, "summary.txt", text)) return -1;
+    world_text(o, text, sizeof text);
+    if (write_text(o->out, "world.txt", text)) return -1;
     if (!o->quiet)
         fprintf(stderr, WHO ": wrote %d rows (t = 0 .. %.10g s) to %s/\n", rc->nrow,
                 rc->nrow ? rc->tab[0].data[(size_t)(rc->nrow - 1) * (size_t)rc->tab[0].ncol] : 0.0,

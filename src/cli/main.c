@@ -13,7 +13,7 @@ typedef struct {
 } command;
 
 /* the commands whose output option is spelled -o; the others spell it --out */
-static const char *const short_out[] = { "import", "posture", "uff-static" };
+static const char *const short_out[] = { "import", "posture", "uff-static", "animate", "plot" };
 
 static const command commands[] = {
     { "import", stance_cmd_import, "convert an OpenSim .osim model into a stance model folder" },
@@ -23,6 +23,8 @@ static const command commands[] = {
     { "moment-arms", stance_cmd_moment_arms, "moment arms of every muscle about a coordinate" },
     { "posture", stance_cmd_posture, "find the initial quiet-standing posture (feet flat, weight carried at rest)" },
     { "simulate", stance_cmd_simulate, "one perturbed-stance simulation; summary line, OpenSim .sto files with --out" },
+    { "animate", stance_cmd_animate, "an animated SVG of a simulate --out run: sagittal and frontal views" },
+    { "plot", stance_cmd_plot, "SVG time plots of a simulate --out run: mass center, joints, muscles, floor" },
     { "optimize", stance_cmd_optimize, "CMA-ES over the 22 PD gains for one u_ff and direction (parallel, resumable)" },
     { "uff-candidates", stance_cmd_uff_candidates, "u_ff candidates from zero-delay runs on a (P, D) grid (Eq 7)" },
     { "uff-static", stance_cmd_uff_static, "u_ff that holds the posture at rest (static optimisation)" },
