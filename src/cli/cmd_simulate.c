@@ -13,6 +13,7 @@
  * foot carrying no more than COP_MIN_FY is off the floor: its row has zero force and
  * moment, and the last centre of pressure it had (or, before its first contact, the
  * projection of its body origin onto the floor), so the file never holds a NaN. */
+#include <dirent.h>
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -37,13 +38,17 @@
 #include "stance/sim/perturb.h"
 #include "stance/sim/sim.h"
 #include "stance/sim/stiff.h"
+#include "stance/view/animate.h"
 
 #define WHO "stance simulate"
 #define LABEL_MAX 128           /* bytes of one column label                         */
 #define COP_MIN_FY 1e-6         /* N: a foot carrying less is off the floor           */
 #define MAX_ROWS 10000000.0     /* duration / output_dt above this is refused        */
 #define MAX_TABLE_BYTES 1073741824.0   /* the recorded tables are held in memory: 1 GiB */
+#define STANCE_STUDY_DIR_STEP 30.0     /* degrees between the study's directions        */
 
+static const char *const default_study = "params/study/knee_limit/paper_40";
+#define DEFAULT_UFF_NORM 4.97   /* ||u_ff||^2 of the default study controller         */
 static const char *const default_controller = "params/controller/default.txt";
 static const char *const fallback_controller = "params/controller/zero-delay-p2d2.txt";
 
@@ -384,10 +389,26 @@ static int write_text(const char *dir, const char *file, const char *text)
     return out_commit(f, fputs(text, f) == EOF, tmp, path);
 }
 
-/* create DIR if needed (its parent must exist); 0, or -1 with a message */
-static int make_out_dir(const char *dir)
+/* the first file of a run that DIR holds, NULL if none */
+static const char *holds_run(const char *dir)
+{
+    static const char *const extra[] = { "summary.txt", "world.txt", "animation.svg" };
+    char path[4096];
+    int k;
+    for (k = 0; k < NTAB + 3; k++) {
+        const char *name = k < NTAB ? tab_file[k] : extra[k - NTAB];
+        snprintf(path, sizeof path, "%s/%s", dir, name);
+        if (stance_is_file(path)) return name;
+    }
+    return NULL;
+}
+
+/* create DIR if needed (its parent must exist); one that holds a run is refused unless
+ * force. 0, or -1 with a message */
+static int make_out_dir(const char *dir, int force)
 {
     struct stat st;
+    const char *held;
     if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
         fprintf(stderr, WHO ": --out %s: cannot create the folder: %s\n", dir, strerror(errno));
         return -1;
@@ -400,6 +421,11 @@ static int make_out_dir(const char *dir)
         fprintf(stderr, WHO ": --out %s: not writable: %s\n", dir, strerror(errno));
         return -1;
     }
+    if (!force && (held = holds_run(dir)) != NULL) {
+        fprintf(stderr, WHO ": --out %s: the folder already holds a run (%s); give --force to "
+                "replace it\n", dir, held);
+        return -1;
+    }
     return 0;
 }
 
@@ -407,9 +433,16 @@ static int make_out_dir(const char *dir)
 
 typedef struct {
     const char *controller, *out;
+    const char *study;                 /* --study: the study of the default controller  */
+    double uff_norm;                   /* --uff-norm: its u_ff                          */
     stance_cli_world world;            /* --model, --limits, --contact, --posture, --setup */
     stance_sim_settings run;           /* the run's settings; run.method see `method`  */
     int method, quiet, step_given;     /* method: STANCE_INT_* or STANCE_METHOD_IMPLICIT */
+    int zero_delay, study_given, uff_given, force;
+    int animate;                       /* -1: with --out when the controller is the study's */
+    double fps;                        /* --fps of the animation                        */
+    char study_ctl[4200];              /* the study controller's path                   */
+    char study_setup[4200];            /* the study's setup.txt                         */
 } options;
 
 static void options_default(options *o)
@@ -423,6 +456,11 @@ static void options_default(options *o)
     o->method = o->run.method;
     o->quiet = 0;
     o->step_given = 0;
+    o->study = default_study;
+    o->uff_norm = DEFAULT_UFF_NORM;
+    o->zero_delay = o->study_given = o->uff_given = o->force = 0;
+    o->animate = -1;
+    o->fps = STANCE_VIEW_FPS;
 }
 
 /* --method NAME; 0, or -1 after saying why */
@@ -468,6 +506,54 @@ static int check_options(options *o)
     return STANCE_EXIT_USAGE;
 }
 
+/* the uff_balanced_n* folders of the study, into buf ("1.00, 2.01, ...") */
+static int cmp_name(const void *a, const void *b)
+{
+    return strcmp(a, b);
+}
+
+static void study_norms(const char *study, char *buf, size_t len)
+{
+    DIR *dir = opendir(study);
+    struct dirent *e;
+    char name[32][16];
+    size_t n = 0;
+    int k = 0, i;
+    buf[0] = '\0';
+    if (!dir) return;
+    while ((e = readdir(dir)) != NULL && k < 32)
+        if (!strncmp(e->d_name, "uff_balanced_n", 14) && strlen(e->d_name + 14) < sizeof name[0])
+            strcpy(name[k++], e->d_name + 14);
+    closedir(dir);
+    qsort(name, (size_t)k, sizeof name[0], cmp_name);
+    for (i = 0; i < k && n < len; i++)
+        n += (size_t)snprintf(buf + n, len - n, "%s%s", i ? ", " : "", name[i]);
+}
+
+/* The study's controller for --uff-norm and the direction (taken modulo 360 already):
+ * STUDY/uff_balanced_nN.NN/DEG/best.txt. 0, or the exit status after saying why. */
+static int study_controller(options *o)
+{
+    double d = o->run.direction_deg, k = floor(d / STANCE_STUDY_DIR_STEP + 0.5);
+    char norms[512];
+    if (fabs(d - k * STANCE_STUDY_DIR_STEP) > 1e-9) {
+        fprintf(stderr, WHO ": direction %g deg: the study's controllers are for 0, 30, ..., "
+                "330 deg; give one of those, or --controller FILE (or --zero-delay) for another "
+                "direction\n", d);
+        return STANCE_EXIT_USAGE;
+    }
+    snprintf(o->study_ctl, sizeof o->study_ctl, "%s/uff_balanced_n%.2f/%d/best.txt", o->study,
+             o->uff_norm, (int)k % 12 * (int)STANCE_STUDY_DIR_STEP);
+    if (stance_is_file(o->study_ctl)) {
+        o->controller = o->study_ctl;
+        return 0;
+    }
+    study_norms(o->study, norms, sizeof norms);
+    fprintf(stderr, WHO ": --uff-norm %g: no controller %s (%s%s)\n", o->uff_norm, o->study_ctl,
+            norms[0] ? "the study's norms: " : "no uff_balanced_n* folder in ", norms[0] ? norms : o->study);
+    return STANCE_EXIT_INPUT;
+}
+
 /* parse argv into o; returns -1 to go on, else the exit status */
 static int parse_options(int argc, char **argv, options *o)
 {
@@ -475,7 +561,8 @@ static int parse_options(int argc, char **argv, options *o)
         { "--direction", &o->run.direction_deg }, { "--onset", &o->run.onset },
         { "--duration", &o->run.duration }, { "--rtol", &o->run.rtol }, { "--atol", &o->run.atol },
         { "--hmax", &o->run.hmax }, { "--step", &o->run.h }, { "--output-dt", &o->run.output_dt },
-        { "--amplitude", &o->run.amplitude }, { "--rise", &o->run.rise }
+        { "--amplitude", &o->run.amplitude }, { "--rise", &o->run.rise },
+        { "--uff-norm", &o->uff_norm }, { "--fps", &o->fps }
     };
     int i;
     options_default(o);
@@ -489,7 +576,12 @@ static int parse_options(int argc, char **argv, options *o)
         double *dst = NULL;
         if (!strcmp(a, "--no-perturbation")) { o->run.perturbed = 0; continue; }
         if (!strcmp(a, "--quiet")) { o->quiet = 1; continue; }
+        if (!strcmp(a, "--zero-delay")) { o->zero_delay = 1; continue; }
+        if (!strcmp(a, "--force")) { o->force = 1; continue; }
+        if (!strcmp(a, "--animate")) { o->animate = 1; continue; }
+        if (!strcmp(a, "--no-animate")) { o->animate = 0; continue; }
         if (!strcmp(a, "--controller")) str = &o->controller;
+        else if (!strcmp(a, "--study")) { str = &o->study; o->study_given = 1; }
         else if (!strcmp(a, "--out")) str = &o->out;
         else str = stance_cli_world_option(&o->world, a);
         if (!str) dst = stance_cli_num_find(num, (int)(sizeof num / sizeof num[0]), a);
@@ -505,13 +597,42 @@ static int parse_options(int argc, char **argv, options *o)
         } else if (dst) {
             if (stance_cli_number(WHO, a, v, 0, dst)) return STANCE_EXIT_USAGE;
             if (dst == &o->run.h) o->step_given = 1;
+            if (dst == &o->uff_norm) o->uff_given = 1;
         } else if (method_option(v, &o->method)) {
             return STANCE_EXIT_USAGE;
         }
     }
-    if (!o->controller) o->controller = controller_default();
+    if (o->controller && o->zero_delay) {
+        fprintf(stderr, WHO ": --zero-delay is a controller: not with --controller\n");
+        return STANCE_EXIT_USAGE;
+    }
+    if ((o->controller || o->zero_delay) && (o->uff_given || o->study_given)) {
+        fprintf(stderr, WHO ": --uff-norm and --study pick the study's controller: not with %s\n",
+                o->controller ? "--controller" : "--zero-delay");
+        return STANCE_EXIT_USAGE;
+    }
+    if (o->animate == 1 && !o->out) {
+        fprintf(stderr, WHO ": --animate writes DIR/animation.svg: it needs --out DIR\n");
+        return STANCE_EXIT_USAGE;
+    }
+    if (!(o->fps > 0 && o->fps <= STANCE_VIEW_FPS_MAX)) {
+        fprintf(stderr, WHO ": --fps must be in (0, %g]\n", STANCE_VIEW_FPS_MAX);
+        return STANCE_EXIT_USAGE;
+    }
+    if (o->zero_delay) o->controller = controller_default();
+    if (!o->controller && !o->world.setup_file) {
+        /* the paper's condition: the study's world */
+        snprintf(o->study_setup, sizeof o->study_setup, "%s/setup.txt", o->study);
+        o->world.setup_file = o->study_setup;
+    }
     if (stance_cli_world_setup(&o->world, WHO, o->quiet ? NULL : stderr)) return STANCE_EXIT_INPUT;
-    return check_options(o) ? STANCE_EXIT_USAGE : -1;
+    if (check_options(o)) return STANCE_EXIT_USAGE;
+    if (!o->controller) {
+        int r = study_controller(o);
+        if (r) return r;
+    }
+    if (o->animate < 0) o->animate = o->out && o->controller == o->study_ctl;
+    return -1;
 }
 
 /* ------------------------------------------------------------ the command */
@@ -639,6 +760,17 @@ static int write_outputs(const options *o, const recorder *rc, const stance_resu
         fprintf(stderr, WHO ": wrote %d rows (t = 0 .. %.10g s) to %s/\n", rc->nrow,
                 rc->nrow ? rc->tab[0].data[(size_t)(rc->nrow - 1) * (size_t)rc->tab[0].ncol] : 0.0,
                 o->out);
+    if (o->animate) {
+        char path[4096], err[2 * STANCE_ERR_MAX];
+        int nframes = 0;
+        snprintf(path, sizeof path, "%s/animation.svg", o->out);
+        if (stance_view_animate_file(o->out, path, o->fps, &nframes, err, sizeof err)) {
+            fprintf(stderr, WHO ": %s\n", err);
+            return -1;
+        }
+        if (!o->quiet)
+            fprintf(stderr, WHO ": wrote %s (%d frames at %g per second)\n", path, nframes, o->fps);
+    }
     return 0;
 }
 
@@ -656,7 +788,7 @@ static int run_recorded(const options *o, const stance_sim *s, recorder *rc, sta
                 table_bytes(s, cap) / 1073741824.0, MAX_TABLE_BYTES / 1073741824.0);
         return -1;
     }
-    if (o->out && make_out_dir(o->out)) return -1;
+    if (o->out && make_out_dir(o->out, o->force)) return -1;
     *rp = r = stance_run_create(s);
     if (!r) { fprintf(stderr, WHO ": out of memory\n"); return -1; }
     if (o->out) {

@@ -422,3 +422,73 @@ int stance_svg_stance_map(FILE *f, int nrow, const char *const *row_label, const
         text_at(f, 10, H - 14 - 16 * (nlegend - 1 - r), "start", 11, NULL, legend[r]);
     return doc_close(f);
 }
+
+/* ------------------------------------------------------------ time plot */
+
+int stance_svg_timeplot(FILE *f, const char *title, const char *ylabel, int n,
+                        const double *t, int nser, const char *const *name, const double *y)
+{
+    const int legend_h = 16 * nser;
+    const int W = 900, H = 60 + (legend_h > 360 ? legend_h : 360) + 60;
+    const double x0 = 80, x1 = 660, y0 = 50, y1 = H - 60.0;
+    double ymin = HUGE_VAL, ymax = -HUGE_VAL, tmin = t[0], tmax = t[n - 1], step, v;
+    char buf[96];
+    int s, k, first;
+    for (k = 0; k < n * nser; k++)
+        if (isfinite(y[k])) {
+            if (y[k] < ymin) ymin = y[k];
+            if (y[k] > ymax) ymax = y[k];
+        }
+    if (!(ymax >= ymin)) { ymin = 0.0; ymax = 1.0; }
+    if (ymax - ymin < 1e-12 * (1.0 + fabs(ymax))) { ymin -= 1.0; ymax += 1.0; }
+    step = nice_step(ymax - ymin, 6);
+    ymin = step * floor(ymin / step + 1e-9);
+    ymax = step * ceil(ymax / step - 1e-9);
+    if (!(tmax > tmin)) tmax = tmin + 1.0;
+#define PX(tt) (x0 + ((tt) - tmin) / (tmax - tmin) * (x1 - x0))
+#define PY(val) (y1 - ((val) - ymin) / (ymax - ymin) * (y1 - y0))
+    doc_open(f, W, H, title);
+    text_at(f, 0.5 * (x0 + x1), 24, "middle", 15, NULL, title);
+    fprintf(f, "<rect class=\"plot\" x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" "
+               "fill=\"none\" stroke=\"#000000\"/>\n", x0, y0, x1 - x0, y1 - y0);
+    for (v = ymin; v <= ymax + 1e-9 * step; v += step) {
+        fprintf(f, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" stroke=\"#dddddd\"/>\n",
+                x0, PY(v), x1, PY(v));
+        snprintf(buf, sizeof buf, "%g", fabs(v) < 1e-9 * step ? 0.0 : v);
+        text_at(f, x0 - 6, PY(v) + 4, "end", 11, NULL, buf);
+    }
+    step = nice_step(tmax - tmin, 8);
+    for (v = step * ceil(tmin / step - 1e-9); v <= tmax + 1e-9 * step; v += step) {
+        fprintf(f, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" stroke=\"#000000\"/>\n",
+                PX(v), y1, PX(v), y1 + 5);
+        snprintf(buf, sizeof buf, "%g", fabs(v) < 1e-9 * step ? 0.0 : v);
+        text_at(f, PX(v), y1 + 19, "middle", 11, NULL, buf);
+    }
+    text_at(f, 0.5 * (x0 + x1), y1 + 40, "middle", 13, NULL, "time (s)");
+    fprintf(f, "<text x=\"20\" y=\"%.2f\" text-anchor=\"middle\" font-size=\"13\" "
+               "transform=\"rotate(-90 20 %.2f)\">", 0.5 * (y0 + y1), 0.5 * (y0 + y1));
+    stance_svg_escape(f, ylabel);
+    fprintf(f, "</text>\n");
+    for (s = 0; s < nser; s++) {
+        const char *col = palette[s % 11];
+        const char *dash = s >= 11 ? " stroke-dasharray=\"6,3\"" : "";
+        fprintf(f, "<polyline class=\"series\" fill=\"none\" stroke=\"%s\" stroke-width=\"1.3\"%s points=\"",
+                col, dash);
+        first = 1;
+        for (k = 0; k < n; k++) {
+            double val = y[(size_t)s * (size_t)n + (size_t)k];
+            if (!isfinite(val)) continue;
+            fprintf(f, "%s%.2f,%.2f", first ? "" : " ", PX(t[k]), PY(val));
+            first = 0;
+        }
+        fprintf(f, "\"/>\n<g class=\"legend\"><line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" "
+                   "stroke=\"%s\" stroke-width=\"1.5\"%s/><text x=\"%.2f\" y=\"%.2f\" font-size=\"12\">",
+                x1 + 20, y0 + 8 + 16.0 * s, x1 + 50, y0 + 8 + 16.0 * s, col, dash, x1 + 56,
+                y0 + 12 + 16.0 * s);
+        stance_svg_escape(f, name[s]);
+        fprintf(f, "</text></g>\n");
+    }
+#undef PX
+#undef PY
+    return doc_close(f);
+}

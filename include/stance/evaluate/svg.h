@@ -12,6 +12,8 @@
  *           vector: 12 points), text.similarity (one per chart with a similarity)
  *   stance map  g.cell (one per row × direction) with a second class robust, stood,
  *           fell or none; text.still (one per standing cell that fell unperturbed)
+ *   time plot   polyline.series (one per series, its finite points only, in time
+ *           order), g.legend (one entry per series), rect.plot (the plot area)
  * Returns 0, or -1 if a write failed (ferror). */
 #ifndef STANCE_SVG_H
 #define STANCE_SVG_H
@@ -62,6 +64,14 @@ enum { STANCE_SVG_MARK_STILL = 1, STANCE_SVG_MARK_SMALL = 2, STANCE_SVG_MARK_LON
 int stance_svg_stance_map(FILE *f, int nrow, const char *const *row_label, const int *state,
                           const double *t_fall, const double *j, const int *marks,
                           int with_robust, const char *title);
+
+/* A time plot: nser series over the n samples t[k] (s, non-decreasing), series s
+ * having the values y[s * n + k] (NaN: no point), named name[s] in the legend. The y
+ * axis spans the finite values (a flat series gets ±1 around its value); title and
+ * ylabel label the plot. Series are coloured in turn by the palette of Fig 5, dashed
+ * from the twelfth on. n >= 1, nser >= 1. */
+int stance_svg_timeplot(FILE *f, const char *title, const char *ylabel, int n,
+                        const double *t, int nser, const char *const *name, const double *y);
 
 /* write s with the five XML special characters escaped */
 int stance_svg_escape(FILE *f, const char *s);
