@@ -7,8 +7,8 @@
 #   scripts/same_bytes.sh [BIN] > new.sha256           (BIN default bin/stance)
 #   scripts/same_bytes.sh OLD_BIN NEW_BIN               (both, then diff; exit 1 if any differs)
 #
-# The lines: simulate in 3 directions (default world and controller, the recorded
-# tables), simulate with --setup of the shipped 40 + 40 ms study and one of its
+# The lines: simulate in 3 directions (default world, the zero-delay controller
+# params/controller/default.txt given explicitly, the recorded tables), simulate with --setup of the shipped 40 + 40 ms study and one of its
 # controllers, optimize 3 generations (2 threads), evaluate on a small study (2 u_ff of
 # the shipped one, 1 s runs), import of the reference OpenSim model (when
 # ../shared/ref is there), fk, fd, muscles, moment-arms, posture, uff-static,
@@ -50,7 +50,8 @@ run() {
 }
 
 for d in 0 90 270; do
-    run sim$d "$S" simulate --direction $d --quiet --out "$O/sim$d"
+    run sim$d "$S" simulate --controller params/controller/default.txt --direction $d --quiet \
+        --out "$O/sim$d"
 done
 P40=params/study/knee_limit/paper_40
 run sim_setup "$S" simulate --setup $P40/setup.txt \

@@ -1,5 +1,8 @@
 #!/bin/sh
-# CLI tests of `stance simulate` on the shipped defaults (short runs, --duration 0.3): usage
+# CLI tests of `stance simulate` (short runs, --duration 0.3): the default, the paper's
+# condition (the study's 40 + 40 ms controller for --uff-norm and the direction, on the
+# study's world) and --zero-delay (the zero-delay controller on the default world, which
+# the checks below use); usage
 # and exit codes, write errors, the output files as Storage tables with the expected
 # columns, summary.txt, and values checked against independent computations —
 #  - platform.sto against Eq 6 computed here (3 cm in 200 ms, 10s^3 - 15s^4 + 6s^5,
@@ -43,7 +46,7 @@ storage_ok() {
 
 # ---- usage and exit codes
 "$S" simulate --help >"$T/o" 2>&1; rc=$?
-[ $rc -eq 0 ] && grep -q "usage: stance simulate" "$T/o" && grep -q "here and now: params/controller/" "$T/o" && ok || bad "--help: exit 0, usage, the controller in use"
+[ $rc -eq 0 ] && grep -q "usage: stance simulate" "$T/o" && grep -q "here and now:" "$T/o" && grep -q "^Examples:" "$T/o" && ok || bad "--help: exit 0, usage, the controller in use"
 "$S" --help | grep -q "simulate" && ok || bad "stance --help lists simulate"
 "$S" simulate --bogus >"$T/o" 2>&1; [ $? -eq 2 ] && grep -q "unknown option" "$T/o" && ok || bad "unknown option: exit 2"
 "$S" simulate --method leapfrog >"$T/o" 2>&1; [ $? -eq 2 ] && ok || bad "unknown method: exit 2"
@@ -79,7 +82,7 @@ sed 's/^coordinate pelvis_list .*/coordinate pelvis_list 1.5707963267948966/' $P
 # ---- the runs: 270 deg twice (determinism), 45 deg, no perturbation
 run() {  # run NAME OPTIONS...: writes $T/NAME/, stdout in $T/NAME.out
     n=$1; shift
-    "$S" simulate --duration 0.3 --onset 0.02 --quiet --out "$T/$n" "$@" >"$T/$n.out" 2>"$T/$n.err"
+    "$S" simulate --zero-delay --duration 0.3 --onset 0.02 --quiet --out "$T/$n" "$@" >"$T/$n.out" 2>"$T/$n.err"
     r=$?
     [ $r -eq 0 ] && ok || bad "run $n: exit $r: $(cat "$T/$n.err")"
 }
@@ -238,16 +241,16 @@ grep -q " steps 400 " "$T/o2" && ok || bad "ros2 --step 0.0005: 400 steps ($(cat
 
 # ---- --setup FILE: a study's world for the options not given (a given option wins)
 printf '# a study world\nlimits params/limits/demers2017.txt\nposture params/posture/knee_limit.txt\n' >"$T/setup.txt"
-"$S" simulate --setup "$T/setup.txt" --duration 0.3 --quiet >"$T/su1" 2>&1
-"$S" simulate --limits params/limits/demers2017.txt --posture params/posture/knee_limit.txt --duration 0.3 --quiet >"$T/su2" 2>&1
-"$S" simulate --duration 0.3 --quiet >"$T/su3" 2>&1
+"$S" simulate --zero-delay --setup "$T/setup.txt" --duration 0.3 --quiet >"$T/su1" 2>&1
+"$S" simulate --zero-delay --limits params/limits/demers2017.txt --posture params/posture/knee_limit.txt --duration 0.3 --quiet >"$T/su2" 2>&1
+"$S" simulate --zero-delay --duration 0.3 --quiet >"$T/su3" 2>&1
 cut -d' ' -f1-14 "$T/su1" >"$T/su1c"; cut -d' ' -f1-14 "$T/su2" >"$T/su2c"; cut -d' ' -f1-14 "$T/su3" >"$T/su3c"
 cmp -s "$T/su1c" "$T/su2c" && ok || bad "--setup = its limits and posture given as options ($(cat "$T/su1") / $(cat "$T/su2"))"
 cmp -s "$T/su1c" "$T/su3c" && bad "--setup changed nothing against the defaults ($(cat "$T/su1"))" || ok
-"$S" simulate --setup "$T/setup.txt" --posture $P --duration 0.3 >"$T/su4" 2>"$T/su4e"
+"$S" simulate --zero-delay --setup "$T/setup.txt" --posture $P --duration 0.3 >"$T/su4" 2>"$T/su4e"
 cut -d' ' -f1-14 "$T/su4" >"$T/su4c"
 grep -q "note: --posture $P replaces params/posture/knee_limit.txt of $T/setup.txt" "$T/su4e" && ok || bad "a given --posture wins with a note ($(cat "$T/su4e"))"
-"$S" simulate --limits params/limits/demers2017.txt --duration 0.3 --quiet >"$T/su5" 2>&1
+"$S" simulate --zero-delay --limits params/limits/demers2017.txt --duration 0.3 --quiet >"$T/su5" 2>&1
 cut -d' ' -f1-14 "$T/su5" >"$T/su5c"
 cmp -s "$T/su4c" "$T/su5c" && ok || bad "--setup with --posture given: the setup's limits, the given posture"
 "$S" simulate --setup "$T/nosetup.txt" --duration 0.01 >"$T/o" 2>&1; [ $? -eq 1 ] && grep -q "nosetup.txt: no such file" "$T/o" && ok || bad "--setup of a missing file: exit 1 ($(cat "$T/o"))"
@@ -258,6 +261,44 @@ printf 'limits a\nposture\n' >"$T/badsetup.txt"
 # a run recorded every 1 ms or every 13 ms is that of the unrecorded run, wall time
 # aside, here for a 40 + 40 ms controller of the study (1.2 s, perturbed at 0.5 s)
 P40=params/study/knee_limit/paper_40
+
+# ---- the default: the paper's condition, the study's controller for --uff-norm (4.97)
+# and the direction (270) on the study's world; the same run as spelled out in full
+cut14() { cut -d' ' -f1-14 "$1"; }
+"$S" simulate --duration 0.3 --quiet >"$T/p1" 2>&1
+"$S" simulate --setup $P40/setup.txt --controller $P40/uff_balanced_n4.97/270/best.txt --direction 270 \
+    --duration 0.3 --quiet >"$T/p2" 2>&1
+[ -s "$T/p1" ] && [ "$(cut14 "$T/p1")" = "$(cut14 "$T/p2")" ] && ok || bad "the default is not n4.97/270 of $P40: $(cat "$T/p1") / $(cat "$T/p2")"
+"$S" simulate --uff-norm 2.01 --direction 90 --duration 0.3 --quiet >"$T/p3" 2>&1
+"$S" simulate --setup $P40/setup.txt --controller $P40/uff_balanced_n2.01/90/best.txt --direction 90 \
+    --duration 0.3 --quiet >"$T/p4" 2>&1
+[ -s "$T/p3" ] && [ "$(cut14 "$T/p3")" = "$(cut14 "$T/p4")" ] && ok || bad "--uff-norm 2.01 --direction 90 is not n2.01/90: $(cat "$T/p3") / $(cat "$T/p4")"
+"$S" simulate --duration 0.3 --direction 90 >/dev/null 2>"$T/e"
+grep -q "controller $P40/uff_balanced_n4.97/90/best.txt, posture params/posture/knee_limit.txt" "$T/e" && ok || bad "the set-up line names the study's controller and posture: $(cat "$T/e")"
+"$S" simulate --zero-delay --duration 0.3 --quiet >"$T/p5" 2>&1
+"$S" simulate --controller params/controller/default.txt --duration 0.3 --quiet >"$T/p6" 2>&1
+[ "$(cut14 "$T/p5")" = "$(cut14 "$T/p6")" ] && [ "$(cut14 "$T/p5")" != "$(cut14 "$T/p1")" ] && ok || bad "--zero-delay is params/controller/default.txt on the default world"
+expect 2 "0, 30, ..., 330 deg.*--controller" "$S" simulate --direction 45 --duration 0.1
+expect 1 "uff_balanced_n3.00/270/best.txt (the study's norms: 1.00, 2.01" "$S" simulate --uff-norm 3 --duration 0.1
+expect 2 "not with --controller" "$S" simulate --uff-norm 2.01 --controller params/controller/default.txt
+expect 2 "not with --controller" "$S" simulate --zero-delay --controller params/controller/default.txt
+expect 2 "not with --zero-delay" "$S" simulate --zero-delay --study $P40
+expect 2 "needs --out" "$S" simulate --animate --duration 0.1
+# the animation beside the tables: by default for the paper's condition, on request else
+"$S" simulate --duration 0.2 --quiet --out "$T/pa" >/dev/null 2>"$T/e" && [ -s "$T/pa/animation.svg" ] && ok || bad "paper's condition --out: no animation.svg ($(cat "$T/e"))"
+grep -q "^limits  */.*params/limits/demers2017.txt$" "$T/pa/world.txt" && grep -q "^posture  */.*params/posture/knee_limit.txt$" "$T/pa/world.txt" \
+    && grep -q "^model  */.*params/model/gait2392_70$" "$T/pa/world.txt" && ok || bad "world.txt: the study's world, absolute paths: $(cat "$T/pa/world.txt")"
+"$S" simulate --zero-delay --duration 0.2 --quiet --out "$T/pz" >/dev/null 2>&1 && [ ! -e "$T/pz/animation.svg" ] && ok || bad "--zero-delay --out wrote an animation"
+"$S" simulate --zero-delay --animate --fps 10 --duration 0.2 --quiet --out "$T/pz2" >/dev/null 2>&1 \
+    && grep -q 'data-frames="3"' "$T/pz2/animation.svg" && ok || bad "--animate --fps 10 over 0.2 s: 3 frames"
+"$S" simulate --no-animate --duration 0.2 --quiet --out "$T/pn" >/dev/null 2>&1 && [ ! -e "$T/pn/animation.svg" ] && ok || bad "--no-animate wrote an animation"
+# a folder that holds a run: refused without --force, replaced with it
+expect 1 "$T/pz: the folder already holds a run (states.sto); give --force" "$S" simulate --zero-delay --duration 0.1 --quiet --out "$T/pz"
+"$S" simulate --zero-delay --duration 0.1 --quiet --out "$T/pz" --force >/dev/null 2>&1 \
+    && grep -q '^duration 0.10*1*$' "$T/pz/summary.txt" && ok || bad "--force: the run replaced ($(grep duration "$T/pz/summary.txt"))"
+mkdir "$T/empty"
+"$S" simulate --zero-delay --duration 0.1 --quiet --out "$T/empty" >/dev/null 2>&1 && ok || bad "an empty existing --out folder is taken without --force"
+
 if [ -f "$P40/uff_balanced_n6.39/60/best.txt" ]; then
     run40() { "$S" simulate --setup "$P40/setup.txt" --controller "$P40/uff_balanced_n6.39/60/best.txt" \
         --direction 60 --duration 1.2 --quiet "$@" | cut -d' ' -f1-14; }

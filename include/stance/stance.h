@@ -81,6 +81,9 @@
 #include "stance/evaluate/study_runs.h"
 #include "stance/evaluate/svg.h"
 #include "stance/evaluate/tables.h"
+#include "stance/view/run.h"
+#include "stance/view/animate.h"
+#include "stance/view/plot.h"
 
 /* import */
 #include "stance/import/osim.h"

@@ -70,9 +70,11 @@ static const char *controller_default(void)
 static void usage(FILE *f)
 {
     fprintf(f,
-        "usage: stance simulate [--model DIR] [--limits FILE] [--contact DIR] [--controller FILE]\n"
-        "                       [--posture FILE] [--direction DEG] [--onset S] [--duration S]\n"
-        "                       [--amplitude M] [--rise S] [--no-perturbation] [--setup FILE] [--out DIR]\n"
+        "usage: stance simulate [--uff-norm N] [--study DIR] [--zero-delay] [--controller FILE]\n"
+        "                       [--model DIR] [--limits FILE] [--contact DIR] [--posture FILE]\n"
+        "                       [--setup FILE] [--direction DEG] [--onset S] [--duration S]\n"
+        "                       [--amplitude M] [--rise S] [--no-perturbation] [--out DIR] [--force]\n"
+        "                       [--animate | --no-animate] [--fps N]\n"
         "                       [--method dopri5|merson|ros2|rk4|euler|implicit] [--rtol X] [--atol X]\n"
         "                       [--hmax S] [--step S] [--output-dt S] [--quiet]\n\n"
         "One simulation of the perturbed stance (Kaminishi et al. 2019): the model stands in\n"
@@ -80,13 +82,26 @@ static void usage(FILE *f)
         "in direction DEG (cos DEG right + sin DEG forward: 0 right, 90 forward, 180 left,\n"
         "270 backward) from time ONSET, its muscles driven by the controller. The run ends\n"
         "at DURATION or when the mass center falls below 0.9 m above the floor (Eq 11).\n\n"
+        "The controller. Without --controller or --zero-delay: the paper's condition, the\n"
+        "shipped study's controller for 40 + 40 ms delays (feedback and transmission) at the\n"
+        "direction (one of 0, 30, ..., 330) and ||u_ff||^2 = N, the file\n"
+        "STUDY/uff_balanced_nN/DEG/best.txt, on the world of STUDY/setup.txt (the knee\n"
+        "stops and the posture those controllers were optimised under).\n"
+        "  --uff-norm N       ||u_ff||^2 of the study's controller (default %.2f; the\n"
+        "                     shipped study has 1.00 2.01 2.98 4.02 4.97 5.95 6.39)\n"
+        "  --study DIR        the study (default %s)\n"
+        "  --zero-delay       the zero-delay controller %s if it\n"
+        "                     exists, else %s (here and now:\n"
+        "                     %s), on the default world below\n"
+        "  --controller FILE  any controller file, on the default world below\n\n",
+        DEFAULT_UFF_NORM, default_study, default_controller, fallback_controller,
+        controller_default());
+    fprintf(f,
+        "The world (the study's for the paper's condition, else these defaults):\n"
         "  --model DIR        model folder (default params/model/gait2392_70)\n"
         "  --limits FILE      coordinate limits replacing the model folder's (limits.txt\n"
         "                     format, params/README.md; e.g. params/limits/demers2017.txt)\n"
         "  --contact DIR      foot contact folder (default params/contact)\n"
-        "  --controller FILE  controller file: default %s if it\n"
-        "                     exists, else %s\n"
-        "                     (here and now: %s)\n"
         "  --posture FILE     initial posture (default params/posture/quiet_stance.txt)\n"
         "  --setup FILE       a study's world (setup.txt: model, limits, contact, posture;\n"
         "                     params/README.md) for those of the four not given here, e.g.\n"
@@ -113,9 +128,16 @@ static void usage(FILE *f)
         "                     70-muscle model). dopri5's rows are interpolated (order\n"
         "                     4): the steps, and so the run, are those of the unrecorded\n"
         "                     run; the fixed-step methods and merson land on these times\n"
-        "  --out DIR          write the run there (created if needed; its parent must exist)\n"
-        "  --quiet            no notes on stderr (errors and blow-ups are still reported)\n\n",
-        default_controller, fallback_controller, controller_default());
+        "  --out DIR          write the run there (created if needed; its parent must exist);\n"
+        "                     a folder that holds a run already is refused\n"
+        "  --force            replace the run of such a folder\n"
+        "  --animate          write DIR/animation.svg too (`stance animate`); the default\n"
+        "                     for the paper's condition\n"
+        "  --no-animate       do not\n"
+        "  --fps N            frames per second of the animation (default %g)\n"
+        "  --quiet            no notes on stderr (errors and blow-ups are still reported);\n"
+        "                     a run of more than 2 s on a terminal shows its progress there\n\n",
+        STANCE_VIEW_FPS);
     fprintf(f,
         "Prints one line on stdout:\n"
         "  stood 1 t_fall 5 j_fail 0 j_pos .. j .. steps N evaluations N wall_s .. rate ..\n"
@@ -139,10 +161,18 @@ static void usage(FILE *f)
         "  summary.txt       `key value` lines: stood t_fall j_fail j_pos j steps rejected\n"
         "                    evaluations muscle_faults blowup integrator_status com_min\n"
         "                    wall_s sim_per_wall direction onset duration perturbation\n"
-        "                    amplitude rise controller posture\n\n"
+        "                    amplitude rise controller posture\n"
+        "  world.txt         the world of the run (a setup file: model, limits, contact,\n"
+        "                    posture; absolute paths), read by `stance animate` and `plot`\n"
+        "  animation.svg     with --animate (the default for the paper's condition)\n\n"
         "A fall ends the run early; it is a result, not an error. A numerical blow-up (NaN,\n"
         "step-size underflow) is reported on stderr with its time, scored as a fall at the\n"
         "last good time (blowup 1 in summary.txt) and also exits 0.\n\n"
+        "Examples:\n"
+        "  stance simulate --out run                      the paper's condition, 270 deg\n"
+        "  stance simulate --uff-norm 2.01 --direction 90 --out run90 --force\n"
+        "  stance simulate --zero-delay --direction 45 --duration 2\n"
+        "  stance simulate --controller params/controller/zero-delay-p2d2.txt --no-perturbation\n\n"
         "exit status: 0 success (stood or fell), 1 bad input or write error, 2 usage error\n");
 }
 
