@@ -13,6 +13,7 @@
 #include "stance/base/bytes.h"
 #include "stance/base/clock.h"
 #include "stance/base/consts.h"
+#include "stance/base/data.h"
 #include "stance/base/error.h"
 #include "stance/base/file.h"
 #include "stance/base/parse.h"
@@ -59,6 +60,7 @@
 #include "stance/sim/setup.h"
 #include "stance/sim/sim.h"
 #include "stance/sim/stiff.h"
+#include "stance/sim/trial.h"
 #include "stance/sim/world.h"
 
 /* analysis */
@@ -87,5 +89,6 @@
 
 /* import */
 #include "stance/import/osim.h"
+#include "stance/import/osim_export.h"
 
 #endif

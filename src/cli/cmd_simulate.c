@@ -47,10 +47,9 @@
 #define MAX_TABLE_BYTES 1073741824.0   /* the recorded tables are held in memory: 1 GiB */
 #define STANCE_STUDY_DIR_STEP 30.0     /* degrees between the study's directions        */
 
-static const char *const default_study = "params/study/knee_limit/paper_40";
+#define DEFAULT_STUDY "knee_limit/paper_40"  /* of the data folder's study/: the default
+                                                 controller's study                  */
 #define DEFAULT_UFF_NORM 4.97   /* ||u_ff||^2 of the default study controller         */
-static const char *const default_controller = "params/controller/default.txt";
-static const char *const fallback_controller = "params/controller/zero-delay-p2d2.txt";
 
 /* the Storage tables written with --out */
 enum { T_STATES, T_ACT, T_CTRL, T_FORCE, T_CONTACT, T_PLATFORM, T_COM, NTAB };
@@ -62,13 +61,17 @@ static const char *const tab_name[NTAB] = {
     "states", "activations", "controls", "muscle_forces", "contact", "platform", "com"
 };
 
+/* the default controller (in the data folder): default.txt if it exists, else the
+ * zero-delay one */
 static const char *controller_default(void)
 {
-    return stance_is_file(default_controller) ? default_controller : fallback_controller;
+    const stance_cli_data *D = stance_cli_data_get();
+    return stance_is_file(D->controller) ? D->controller : D->zero_delay;
 }
 
 static void usage(FILE *f)
 {
+    const stance_cli_data *D = stance_cli_data_get();
     fprintf(f,
         "usage: stance simulate [--uff-norm N] [--study DIR] [--zero-delay] [--controller FILE]\n"
         "                       [--model DIR] [--limits FILE] [--contact DIR] [--posture FILE]\n"
@@ -89,23 +92,24 @@ static void usage(FILE *f)
         "stops and the posture those controllers were optimised under).\n"
         "  --uff-norm N       ||u_ff||^2 of the study's controller (default %.2f; the\n"
         "                     shipped study has 1.00 2.01 2.98 4.02 4.97 5.95 6.39)\n"
-        "  --study DIR        the study (default %s)\n"
-        "  --zero-delay       the zero-delay controller %s if it\n"
-        "                     exists, else %s (here and now:\n"
-        "                     %s), on the default world below\n"
+        "  --study DIR        the study (default %s/%s)\n"
+        "  --zero-delay       the zero-delay controller, on the default world below:\n"
+        "                     %s if it exists, else\n"
+        "                     %s\n"
+        "                     (here and now: %s)\n"
         "  --controller FILE  any controller file, on the default world below\n\n",
-        DEFAULT_UFF_NORM, default_study, default_controller, fallback_controller,
+        DEFAULT_UFF_NORM, D->study, DEFAULT_STUDY, D->controller, D->zero_delay,
         controller_default());
     fprintf(f,
         "The world (the study's for the paper's condition, else these defaults):\n"
-        "  --model DIR        model folder (default params/model/gait2392_70)\n"
+        "  --model DIR        model folder (default %s)\n"
         "  --limits FILE      coordinate limits replacing the model folder's (limits.txt\n"
-        "                     format, params/README.md; e.g. params/limits/demers2017.txt)\n"
-        "  --contact DIR      foot contact folder (default params/contact)\n"
-        "  --posture FILE     initial posture (default params/posture/quiet_stance.txt)\n"
+        "                     format, params/README.md; e.g. %s)\n"
+        "  --contact DIR      foot contact folder (default %s)\n"
+        "  --posture FILE     initial posture (default %s)\n"
         "  --setup FILE       a study's world (setup.txt: model, limits, contact, posture;\n"
         "                     params/README.md) for those of the four not given here, e.g.\n"
-        "                     params/study/knee_limit/study_40/setup.txt\n"
+        "                     %s/knee_limit/study_40/setup.txt\n"
         "  --direction DEG    perturbation direction (default 270)\n"
         "  --onset S          perturbation onset (default 0.5)\n"
         "  --amplitude M      how far the floor moves (default 0.03 m, the paper's)\n"
@@ -137,7 +141,7 @@ static void usage(FILE *f)
         "  --fps N            frames per second of the animation (default %g)\n"
         "  --quiet            no notes on stderr (errors and blow-ups are still reported);\n"
         "                     a run of more than 2 s on a terminal shows its progress there\n\n",
-        STANCE_VIEW_FPS);
+        D->model, D->limits, D->contact, D->posture, D->study, STANCE_VIEW_FPS);
     fprintf(f,
         "Prints one line on stdout:\n"
         "  stood 1 t_fall 5 j_fail 0 j_pos .. j .. steps N evaluations N wall_s .. rate ..\n"
@@ -471,6 +475,7 @@ typedef struct {
     int zero_delay, study_given, uff_given, force;
     int animate;                       /* -1: with --out when the controller is the study's */
     double fps;                        /* --fps of the animation                        */
+    char study_dir[4200];              /* the default study                             */
     char study_ctl[4200];              /* the study controller's path                   */
     char study_setup[4200];            /* the study's setup.txt                         */
 } options;
@@ -486,7 +491,9 @@ static void options_default(options *o)
     o->method = o->run.method;
     o->quiet = 0;
     o->step_given = 0;
-    o->study = default_study;
+    snprintf(o->study_dir, sizeof o->study_dir, "%s/%s", stance_cli_data_get()->study,
+             DEFAULT_STUDY);
+    o->study = o->study_dir;
     o->uff_norm = DEFAULT_UFF_NORM;
     o->zero_delay = o->study_given = o->uff_given = o->force = 0;
     o->animate = -1;
@@ -499,7 +506,8 @@ static int method_option(const char *v, int *method)
     static const struct { const char *name; int method; } known[] = {
         { "dopri5", STANCE_INT_DOPRI5 }, { "merson", STANCE_INT_MERSON },
         { "rk4", STANCE_INT_RK4 }, { "euler", STANCE_INT_EULER_SI },
-        { "implicit", STANCE_METHOD_IMPLICIT }, { "ros2", STANCE_INT_ROS2 }
+        { "implicit", STANCE_METHOD_IMPLICIT }, { "ros2", STANCE_INT_ROS2 },
+        { "ros34pw2", STANCE_INT_ROS3 }
     };
     size_t k;
     for (k = 0; k < sizeof known / sizeof known[0]; k++)

@@ -3,6 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "stance/base/data.h"
 #include "stance/base/error.h"
 #include "stance/sim/posture.h"
 #include "stance/sim/world.h"
@@ -13,17 +14,16 @@ stance_world *stance_world_load(const char *model_dir, const char *limits_file,
                                 char *err, size_t errlen)
 {
     stance_world *w = calloc(1, sizeof *w);
-    int i;
     if (!w) { stance_err_set(err, errlen, "out of memory"); return NULL; }
     w->m = stance_model_load(model_dir, err, errlen);
     if (!w->m) goto fail;
     if (limits_file && stance_model_load_limits(w->m, limits_file, err, errlen)) goto fail;
     w->mus = calloc((size_t)(w->m->nmtu > 0 ? w->m->nmtu : 1), sizeof *w->mus);
     if (!w->mus) { stance_err_set(err, errlen, "out of memory"); goto fail; }
-    for (i = 0; i < w->m->nmtu; i++) {
+    {
         char e[STANCE_ERR_MAX];
-        if (stance_muscle_params_build(w->m, i, &w->mus[i], e, sizeof e)) {
-            stance_err_set(err, errlen, "%s: muscle %s: %s", model_dir, w->m->mtu_name[i], e);
+        if (stance_muscle_params_build_all(w->m, w->mus, e, sizeof e)) {
+            stance_err_set(err, errlen, "%s: %s", model_dir, e);
             goto fail;
         }
     }
@@ -34,6 +34,23 @@ stance_world *stance_world_load(const char *model_dir, const char *limits_file,
 fail:
     stance_world_free(w);
     return NULL;
+}
+
+stance_world *stance_world_load_default(const char *data, char *err, size_t errlen)
+{
+    char dir[STANCE_DATA_PATH], model[STANCE_DATA_PATH], contact[STANCE_DATA_PATH],
+        posture[STANCE_DATA_PATH], why[STANCE_DATA_PATH];
+    int st = stance_data_find(data, NULL, dir, sizeof dir, why, sizeof why);
+    if (st < 0) return stance_err_set(err, errlen, "%s", why), NULL;
+    if (st > 0) {
+        stance_err_set(err, errlen, "%s: name one, or set %s", why, STANCE_DATA_ENV);
+        return NULL;
+    }
+    if (stance_data_join(model, sizeof model, dir, "model/gait2392_70", err, errlen)
+        || stance_data_join(contact, sizeof contact, dir, "contact", err, errlen)
+        || stance_data_join(posture, sizeof posture, dir, "posture/quiet_stance.txt", err, errlen))
+        return NULL;
+    return stance_world_load(model, NULL, contact, posture, err, errlen);
 }
 
 void stance_world_free(stance_world *w)

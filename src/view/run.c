@@ -25,8 +25,7 @@ static stance_world *load_world(const char *dir, char *err, size_t errlen)
     char path[4096];
     stance_setup s;
     int st;
-    const char *p[STANCE_SETUP_NKEY] = { "params/model/gait2392_70", NULL, "params/contact",
-                                         "params/posture/quiet_stance.txt" };
+    const char *p[STANCE_SETUP_NKEY] = { NULL, NULL, NULL, NULL };
     int k;
     if ((size_t)snprintf(path, sizeof path, "%s/world.txt", dir) >= sizeof path) {
         stance_err_set(err, errlen, "%s/world.txt: path too long", dir);
@@ -39,8 +38,14 @@ static stance_world *load_world(const char *dir, char *err, size_t errlen)
         return NULL;
     }
     if (st) return NULL;
-    for (k = 0; k < STANCE_SETUP_NKEY; k++)
+    for (k = 0; k < STANCE_SETUP_NKEY; k++) {
         if (s.has[k]) p[k] = s.path[k];
+        else if (k != STANCE_SETUP_LIMITS) {
+            stance_err_set(err, errlen, "%s: no %s line (a run's world names its model, contact "
+                           "and posture)", path, stance_setup_key(k));
+            return NULL;
+        }
+    }
     return stance_world_load(p[STANCE_SETUP_MODEL], p[STANCE_SETUP_LIMITS],
                              p[STANCE_SETUP_CONTACT], p[STANCE_SETUP_POSTURE], err, errlen);
 }
