@@ -17,6 +17,8 @@ strip() { sed 's/wall_s [0-9.eE+-]*//; s/ rate [0-9.eE+-]*//' "$1"; }
 # the reference: a short run in the tree
 "$SA" simulate --duration 0.2 --quiet > "$T/ref" 2>&1 && ok || bad "simulate in the tree: $(cat "$T/ref")"
 strip "$T/ref" > "$T/refc"
+"$SA" simulate --zero-delay --duration 0.2 --quiet > "$T/refz" 2>&1
+strip "$T/refz" > "$T/refzc"
 
 # ---- from a folder outside the tree: the defaults beside the binary
 mkdir -p "$T/away" && cd "$T/away" || exit 2
@@ -24,7 +26,8 @@ mkdir -p "$T/away" && cd "$T/away" || exit 2
 strip out > outc
 cmp -s outc "$T/refc" && ok || bad "away: not the tree's run ($(cat out) / $(cat "$T/ref"))"
 [ -f run/summary.txt ] && [ -f run/states.sto ] && ok || bad "away: no run/summary.txt, run/states.sto"
-grep -qx "controller $P/controller/default.txt" run/summary.txt && grep -qx "posture $P/posture/quiet_stance.txt" run/summary.txt \
+grep -qx "controller $P/study/knee_limit/paper_40/uff_balanced_n4.97/270/best.txt" run/summary.txt \
+    && grep -qx "posture $P/posture/knee_limit.txt" run/summary.txt \
     && ok || bad "away: summary.txt names the data's files ($(tail -n 2 run/summary.txt))"
 "$SA" simulate --help > help 2>&1
 grep -q "(default $P/model/gait2392_70)" help && grep -q "(here and now: $P/controller/default.txt)" help \
@@ -35,7 +38,7 @@ grep -q "(default $P/model/gait2392_70)" help && grep -q "(here and now: $P/cont
 mkdir -p ctl/c ctl/uff
 cp "$P/controller/default.txt" "$P/controller/groups.txt" ctl/c/ && cp "$P/uff/zero.txt" ctl/uff/
 "$SA" simulate --duration 0.2 --quiet --controller ctl/c/default.txt > out 2>&1 && ok || bad "copied controller: $(cat out)"
-strip out > outc; cmp -s outc "$T/refc" && ok || bad "copied controller: not the original's run ($(cat out))"
+strip out > outc; cmp -s outc "$T/refzc" && ok || bad "copied controller: not the original's run ($(cat out))"
 rm ctl/c/groups.txt
 expect 1 "ctl/c/groups.txt" "$SA" simulate --duration 0.2 --quiet --controller ctl/c/default.txt
 
@@ -57,12 +60,12 @@ grep -q "posture st/w/../knee_limit.txt" err && ok || bad "setup beside: the pos
 # ---- STANCE_DATA and --data: a data folder elsewhere (a link to the shipped one)
 ln -s "$P" data1 && ln -s "$P" data2
 STANCE_DATA=data1 "$SA" simulate --duration 0.2 --out r1 > out 2> err && ok || bad "STANCE_DATA: $(cat err)"
-grep -qx "posture data1/posture/quiet_stance.txt" r1/summary.txt && ok || bad "STANCE_DATA: summary names it ($(tail -n 1 r1/summary.txt))"
+grep -qx "posture data1/posture/knee_limit.txt" r1/summary.txt && ok || bad "STANCE_DATA: summary names it ($(tail -n 1 r1/summary.txt))"
 strip out > outc; cmp -s outc "$T/refc" && ok || bad "STANCE_DATA: not the same run ($(cat out))"
 STANCE_DATA=data1 "$SA" simulate --data data2 --duration 0.2 --out r2 > out 2>&1 && ok || bad "--data: $(cat out)"
-grep -qx "posture data2/posture/quiet_stance.txt" r2/summary.txt && ok || bad "--data wins over STANCE_DATA ($(tail -n 1 r2/summary.txt))"
+grep -qx "posture data2/posture/knee_limit.txt" r2/summary.txt && ok || bad "--data wins over STANCE_DATA ($(tail -n 1 r2/summary.txt))"
 "$SA" --data=data2 simulate --duration 0.2 --out r3 > out 2>&1 && ok || bad "--data= before the command: $(cat out)"
-grep -qx "posture data2/posture/quiet_stance.txt" r3/summary.txt && ok || bad "--data=DIR before the command ($(tail -n 1 r3/summary.txt))"
+grep -qx "posture data2/posture/knee_limit.txt" r3/summary.txt && ok || bad "--data=DIR before the command ($(tail -n 1 r3/summary.txt))"
 "$SA" simulate --data "$T/away/data1/" --help > help 2>&1
 grep -q "(default $T/away/data1/model/gait2392_70)" help && ok || bad "--data: help names its defaults ($(grep 'default.*model' help))"
 
@@ -78,12 +81,15 @@ STANCE_DATA= expect 0 "" "$SA" simulate --duration 0.2 --quiet
 # ---- an installed layout: BINDIR/../share/stance
 mkdir -p inst/bin inst/share && cp "$SA" inst/bin/stance && ln -s "$P" inst/share/stance
 (cd empty && "$T/away/inst/bin/stance" simulate --duration 0.2 --out r) > out 2>&1 && ok || bad "installed layout: $(cat out)"
-grep -qx "posture $T/away/inst/share/stance/posture/quiet_stance.txt" empty/r/summary.txt \
+grep -qx "posture $T/away/inst/share/stance/posture/knee_limit.txt" empty/r/summary.txt \
     && ok || bad "installed layout: the data of ../share/stance ($(tail -n 1 empty/r/summary.txt))"
 
 # ---- no data folder anywhere: the load fails and says how to give one
 mkdir -p lone/bin && cp "$SA" lone/bin/stance
 (cd empty && "$T/away/lone/bin/stance" simulate --duration 0.2) > out 2>&1; rc=$?
+[ $rc -eq 1 ] && grep -q "params/study/knee_limit/paper_40/setup.txt" out && grep -q "note: no data folder found" out \
+    && ok || bad "no data folder, the paper's condition: exit 1 with a note ($rc: $(cat out))"
+(cd empty && "$T/away/lone/bin/stance" simulate --zero-delay --duration 0.2) > out 2>&1; rc=$?
 [ $rc -eq 1 ] && grep -q "params/model/gait2392_70" out && grep -q "note: no data folder found" out \
     && grep -q "give the data folder with --data DIR or STANCE_DATA=DIR" out \
     && ok || bad "no data folder: exit 1 with a note ($rc: $(cat out))"

@@ -2,7 +2,7 @@
 # CLI tests of the examples (examples/*.c): each builds with only the public headers and
 # build/libstance.a (`cc -std=c99 -Iinclude X.c build/libstance.a -lm -lpthread`) and
 # runs; what they print agrees with `stance simulate` on the same trial: minimal's result
-# line is simulate's for 90 deg and 2 s; sweep's verdicts and J at 0 and 270 deg are
+# line is simulate --zero-delay's for 90 deg and 2 s; sweep's verdicts and J at 0 and 270 deg are
 # simulate's for its controller, world and translation, its count is its lines'; custom's
 # built-in trial is simulate's, the hook's Eqs 1-3 give its bits and the variant without
 # the speed term differs. Prints "cli_examples: N passed, N failed".
@@ -23,7 +23,7 @@ done
 # minimal: the shipped world and controller, 90 deg, 2 s
 "$T/minimal" > "$T/m" 2> "$T/err" && ok || bad "minimal: $(cat "$T/err")"
 [ "$(grep -c '^t .* mass center 0\.9[0-9]* m above the floor$' "$T/m")" -eq 3 ] && ok || bad "minimal: three heights ($(cat "$T/m"))"
-"$S" simulate --direction 90 --duration 2 --quiet > "$T/s"
+"$S" simulate --zero-delay --direction 90 --duration 2 --quiet > "$T/s"
 [ "$(tail -n 1 "$T/m")" = "$(first "$T/s")" ] && ok || bad "minimal: '$(tail -n 1 "$T/m")', simulate '$(first "$T/s")'"
 
 # sweep: the 270 deg controller of the study in 12 directions

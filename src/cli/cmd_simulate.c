@@ -663,7 +663,10 @@ static int parse_options(int argc, char **argv, options *o)
         snprintf(o->study_setup, sizeof o->study_setup, "%s/setup.txt", o->study);
         o->world.setup_file = o->study_setup;
     }
-    if (stance_cli_world_setup(&o->world, WHO, o->quiet ? NULL : stderr)) return STANCE_EXIT_INPUT;
+    if (stance_cli_world_setup(&o->world, WHO, o->quiet ? NULL : stderr)) {
+        if (o->world.setup_file == o->study_setup) stance_cli_data_hint(WHO);
+        return STANCE_EXIT_INPUT;
+    }
     if (check_options(o)) return STANCE_EXIT_USAGE;
     if (!o->controller) {
         int r = study_controller(o);
