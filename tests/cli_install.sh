@@ -39,7 +39,7 @@ mkdir -p "$T/away" && cd "$T/away" || exit 2
 "$I/bin/stance" simulate --duration 0.2 --out run > out 2> err && ok || bad "installed simulate: $(cat err)"
 strip out > outc; strip "$T/ref" > refc
 cmp -s outc refc && ok || bad "installed simulate: not the tree's run ($(cat out) / $(cat "$T/ref"))"
-grep -qx "posture $I/share/stance/posture/quiet_stance.txt" run/summary.txt \
+grep -qx "posture $I/share/stance/posture/knee_limit.txt" run/summary.txt \
     && ok || bad "installed simulate: the installed data ($(tail -n 1 run/summary.txt))"
 "$I/bin/stance" --version | grep -q '^stance [0-9]' && ok || bad "installed --version"
 
