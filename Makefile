@@ -21,7 +21,7 @@ HDR      = $(wildcard include/stance/*.h include/stance/*/*.h src/*/*.h) $(wildc
 
 REF     ?= ../shared/ref/opensim-models/gait2392_millard2012muscle.osim
 
-.PHONY: all check test bench models clean fuzz check-valgrind
+.PHONY: all check test bench models clean fuzz check-valgrind check-cluster
 # keep the sanitizer objects between runs
 .SECONDARY:
 all: bin/stance
@@ -72,6 +72,13 @@ check-valgrind: build/rel/stance-dyn
 	valgrind -q --error-exitcode=1 --leak-check=full ./build/rel/stance-dyn simulate --duration 0.05 >/dev/null
 	valgrind -q --error-exitcode=1 --leak-check=full ./build/rel/stance-dyn fk params/model/gait2392_70 params/motion/stand_and_squat.mot >/dev/null
 	@echo "check-valgrind: no errors"
+
+# a small study through a real single-node Slurm cluster (started and stopped by the
+# test) and GNU parallel, each with a job killed and resumed, against a serial run of
+# the same lines, byte for byte (tests/cluster_study.sh). Needs root, slurm-wlm, munge
+# and parallel; says SKIP and why for what it cannot run. About 3 min on 2 cores.
+check-cluster: bin/stance
+	@sh tests/cluster_study.sh
 
 build/rel/stance-dyn: build/rel/cli/main.o $(LIB_OBJ)
 	$(CC) $(CFLAGS) -o $@ $^ $(LDLIBS)

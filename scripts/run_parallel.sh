@@ -12,9 +12,13 @@
 #   --joblog FILE     default JOBLIST.log; rerunning this script skips the lines that
 #                     finished (--resume-failed reruns the failed and interrupted ones;
 #                     they continue from their checkpoints since the lines pass --resume)
-# Interrupting this script (Ctrl-C) makes GNU parallel send SIGTERM to the running jobs:
-# each abandons its current generation and exits 143 (a repeated signal kills it at
-# once); either way its last checkpoint is intact, as checkpoints are replaced by rename.
+# Interrupting this script (Ctrl-C, kill) makes GNU parallel send one SIGTERM to the
+# running jobs (--termseq: SIGKILL only after 30 s): each abandons its current
+# generation and exits 143, its last checkpoint intact (a repeated signal kills it at
+# once; checkpoints are replaced by rename, so even then it is intact). The jobs of the
+# folder run in the project folder, whatever the current one.
+# Exit status: 0 every line finished; N (1-100) lines failed or were interrupted:
+# rerun the same command to continue them; 255 GNU parallel itself was interrupted.
 set -e
 if [ $# -lt 1 ] || [ "$1" = -h ] || [ "$1" = --help ]; then
     sed -n '2,/^set -e/p' "$0" | sed 's/^# \{0,1\}//; /^set -e/d'
@@ -39,6 +43,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 if [ -n "$login" ]; then
     exec parallel --jobs "$n" --joblog "$log" --resume-failed --line-buffer --tagstring '{#}' \
-        --sshlogin "$login" --workdir "$root" < "$list"
+        --termseq TERM,30000,KILL,25 --sshlogin "$login" --workdir "$root" < "$list"
 fi
-exec parallel --jobs "$n" --joblog "$log" --resume-failed --line-buffer --tagstring '{#}' < "$list"
+exec parallel --jobs "$n" --joblog "$log" --resume-failed --line-buffer --tagstring '{#}' \
+    --termseq TERM,30000,KILL,25 < "$list"

@@ -8,8 +8,8 @@
 # starts it fresh) and a finished job returns at once.
 #
 # usage: sh scripts/study_jobs.sh [--out ROOT] [--jobs N] [--directions "D ..."]
-#                                 [--selected DIR/selected.tsv] [-- EXTRA OPTIONS]
-#                                 [UFF_FILE ...]
+#                                 [--selected DIR/selected.tsv] [UFF_FILE ...]
+#                                 [-- EXTRA OPTIONS]
 #   --out ROOT        outputs go to ROOT/<u_ff name>/<direction>/ (default out/study)
 #   --jobs N          threads per optimisation (default 1; lambda = 18 keeps up to 18 busy)
 #   --directions "…"  default "270 300 330 0 30 60 90"
@@ -22,7 +22,8 @@
 #                     the command names the snapshot as --controller-template, so that
 #                     a resume always finds the start it was hashed with; an existing
 #                     snapshot is kept (a warning says if the source has changed since)
-#   -- EXTRA          appended to every command (e.g. -- --max-iter 1500 --seed 1)
+#   -- EXTRA          appended to every command (e.g. -- --max-iter 1500 --seed 1);
+#                     everything after it is EXTRA, so the u_ff files come before it
 # Example:
 #   sh scripts/study_jobs.sh --selected out/uff-candidates/selected.tsv --jobs 2 > jobs.txt
 set -e
