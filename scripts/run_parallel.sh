@@ -15,9 +15,9 @@
 # Interrupting this script (Ctrl-C, kill) makes GNU parallel send one SIGTERM to the
 # running jobs (--termseq: SIGKILL only after 30 s): each abandons its current
 # generation and exits 143, its last checkpoint intact (a repeated signal kills it at
-# once; checkpoints are replaced by rename, so even then it is intact). The jobs of the
-# folder run in the project folder, whatever the current one.
-# Exit status: 0 every line finished; N (1-100) lines failed or were interrupted:
+# once; checkpoints are replaced by rename, so even then it is intact). The jobs run
+# in the project folder (where bin/stance is), whatever the current one.
+# Exit status: 0 every line finished; N lines failed or were interrupted (101: over 100):
 # rerun the same command to continue them; 255 GNU parallel itself was interrupted.
 set -e
 if [ $# -lt 1 ] || [ "$1" = -h ] || [ "$1" = --help ]; then

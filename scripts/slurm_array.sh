@@ -30,6 +30,7 @@ cd "${SLURM_SUBMIT_DIR:-.}"
 [ -f "$list" ] || { echo "slurm_array.sh: $list: no such file (in $(pwd))" >&2; exit 1; }
 line=$(sed -n "${SLURM_ARRAY_TASK_ID}p" "$list")
 [ -n "$line" ] || { echo "slurm_array.sh: $list has no line $SLURM_ARRAY_TASK_ID" >&2; exit 1; }
+set -f
 set -- $line
 [ -x "$1" ] || { echo "slurm_array.sh: $1: not an executable in $(pwd) (submit from the project folder)" >&2; exit 127; }
 # the optimisation's folder: the word after --out, and how far its record is

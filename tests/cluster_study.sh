@@ -12,7 +12,8 @@
 #             warning (SIGUSR1 to the batch script, which requeues the task); then the
 #             array resubmitted
 #   parallel  scripts/run_parallel.sh -j 2, job 1 killed (SIGTERM) after its second
-#             generation; the same command again (--resume-failed)
+#             generation, then GNU parallel itself (SIGTERM: it passes one to the jobs)
+#             once job 3 has one; the same command again (--resume-failed)
 # then scripts/merge_study.sh and stance evaluate on each. Every file of the study
 # folder, the merged study and the evaluation must be the bytes of the serial run's,
 # but for record.txt's wall_time_s, wall_time_total_s, core_time_total_s and
@@ -266,7 +267,8 @@ par_study() {
     joblist "$P/study" > "$P/jobs.txt"
     sh scripts/run_parallel.sh "$P/jobs.txt" -j 2 --joblog "$P/jobs.log" >"$P/run1.out" 2>&1 &
     par_pid=$!
-    d1=$P/study/$N1/270
+    d1=$P/study/$N1/270 d3=$P/study/$(basename "$U2" .txt)/270
+    # job 1 killed by itself (SIGTERM); then, once job 3 runs, GNU parallel itself
     if wait_for 120 at_least "$d1" 2; then
         pid=$(ps -eo pid=,args= | awk -v o="--out $d1 " '$2 == "bin/stance" && index($0 " ", o) { print $1 }')
         if [ -n "$pid" ]; then
@@ -274,20 +276,33 @@ par_study() {
             say "parallel: job 1 (pid $pid) sent SIGTERM at $(gens "$d1") generations done"
         else bad "parallel: no stance process for job 1"; fi
     else bad "parallel: job 1 did not reach 2 generations in 120 s: $(tail -n 3 "$P/run1.out")"; fi
+    if wait_for 120 at_least "$d3" 1; then
+        kill -TERM $par_pid
+        say "parallel: run_parallel.sh (GNU parallel) sent SIGTERM at $(gens "$d3") generations of job 3"
+    else bad "parallel: job 3 did not reach 1 generation in 120 s: $(tail -n 3 "$P/run1.out")"; fi
     rc=0; wait $par_pid || rc=$?
     par_pid=""
-    g1=$(gens "$d1")
-    [ $rc -eq 1 ] && ok || bad "run_parallel.sh with one job killed: exit $rc, expected 1 (one failed line): $(tail -n 3 "$P/run1.out")"
+    g1=$(gens "$d1") g3=$(gens "$d3")
+    [ $rc -ne 0 ] && ok || bad "run_parallel.sh interrupted: exit 0"
     awk -F '\t' 'NR > 1 && $1 == 1 && $7 == 143' "$P/jobs.log" | grep -q . && [ "$g1" -gt 0 ] && [ "$g1" -lt $GENS ] \
-        && grep -q "interrupted by signal 15" "$P/run1.out" \
+        && grep -q "^1[[:space:]].*interrupted by signal 15" "$P/run1.out" \
         && ok || bad "parallel: job 1 not logged with exit 143 after a clean stop at 0 < $g1 < $GENS generations"
+    # (GNU parallel prints nothing more of a job it stopped: its record says how it ended;
+    # a second signal would have killed it before it wrote "interrupted" there)
+    [ "$g3" -gt 0 ] && [ "$g3" -lt $GENS ] && grep -q '^stop_reason interrupted' "$d3/record.txt" \
+        && ok || bad "parallel: job 3 not stopped cleanly by one SIGTERM at 0 < $g3 < $GENS generations: $(grep stop_reason "$d3/record.txt")"
     sh scripts/run_parallel.sh "$P/jobs.txt" -j 2 --joblog "$P/jobs.log" >"$P/run2.out" 2>&1; rc=$?
-    [ $rc -eq 0 ] && [ "$(awk -F '\t' 'NR > 1' "$P/jobs.log" | wc -l)" -eq 5 ] \
-        && [ "$(field resumed_from "$d1/record.txt")" = "$g1" ] && [ "$(gens "$d1")" -eq $GENS ] \
-        && ok || bad "run_parallel.sh again: exit $rc, only job 1 rerun from generation $g1 expected: $(tail -n 3 "$P/run2.out")"
-    say "parallel: job 1 stopped at $g1 generations, rerun by --resume-failed from its checkpoint: $(field stop_reason "$d1/record.txt")"
+    notdone=""
+    for k in 1 2 3 4; do
+        awk -F '\t' -v k=$k 'NR > 1 && $1 == k { e = $7 } END { exit e != "0" }' "$P/jobs.log" || notdone="$notdone $k"
+    done
+    [ $rc -eq 0 ] && [ -z "$notdone" ] && ok || bad "run_parallel.sh again: exit $rc, lines not done:$notdone: $(tail -n 3 "$P/run2.out")"
+    [ "$(field resumed_from "$d1/record.txt")" = "$g1" ] && [ "$(field resumed_from "$d3/record.txt")" = "$g3" ] \
+        && [ "$(gens "$d1")" -eq $GENS ] && [ "$(gens "$d3")" -eq $GENS ] \
+        && ok || bad "run_parallel.sh again: jobs 1 and 3 not resumed from generations $g1 and $g3"
+    say "parallel: job 1 stopped at $g1 generations, job 3 at $g3; run again (--resume-failed): both resumed from their checkpoints, $(field stop_reason "$d1/record.txt")"
     merge_eval "$P"
-    say "parallel: study, kill, rerun, merge and evaluate in $(($(date +%s) - t0)) s"
+    say "parallel: study, kill, interrupt, rerun, merge and evaluate in $(($(date +%s) - t0)) s"
     for w in study merged eval; do same $w par; done
 }
 if ! parallel --version 2>/dev/null | grep -q 'GNU parallel'; then skip parallel "no GNU parallel (apt-get install parallel)"
