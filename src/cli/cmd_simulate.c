@@ -43,8 +43,6 @@
 #define MAX_ROWS 10000000.0     /* duration / output_dt above this is refused        */
 #define MAX_TABLE_BYTES 1073741824.0   /* the recorded tables are held in memory: 1 GiB */
 
-static const char *const default_controller = "params/controller/default.txt";
-static const char *const fallback_controller = "params/controller/zero-delay-p2d2.txt";
 
 /* the Storage tables written with --out */
 enum { T_STATES, T_ACT, T_CTRL, T_FORCE, T_CONTACT, T_PLATFORM, T_COM, NTAB };
@@ -56,60 +54,71 @@ static const char *const tab_name[NTAB] = {
     "states", "activations", "controls", "muscle_forces", "contact", "platform", "com"
 };
 
+/* the default controller (in the data folder): default.txt if it exists, else the
+ * zero-delay one */
 static const char *controller_default(void)
 {
-    return stance_is_file(default_controller) ? default_controller : fallback_controller;
+    const stance_cli_data *D = stance_cli_data_get();
+    return stance_is_file(D->controller) ? D->controller : D->zero_delay;
 }
 
 static void usage(FILE *f)
 {
+    const stance_cli_data *D = stance_cli_data_get();
     fprintf(f,
         "usage: stance simulate [--model DIR] [--limits FILE] [--contact DIR] [--controller FILE]\n"
         "                       [--posture FILE] [--direction DEG] [--onset S] [--duration S]\n"
         "                       [--amplitude M] [--rise S] [--no-perturbation] [--setup FILE] [--out DIR]\n"
-        "                       [--method dopri5|merson|ros2|rk4|euler|implicit] [--rtol X] [--atol X]\n"
+        "                       [--method dopri5|ros34pw2|merson|ros2|rk4|euler|implicit] [--rtol X] [--atol X]\n"
         "                       [--hmax S] [--step S] [--output-dt S] [--quiet]\n\n"
         "One simulation of the perturbed stance (Kaminishi et al. 2019): the model stands in\n"
         "the posture of the posture file on a floor that translates 3 cm in 200 ms (Eq 6)\n"
         "in direction DEG (cos DEG right + sin DEG forward: 0 right, 90 forward, 180 left,\n"
         "270 backward) from time ONSET, its muscles driven by the controller. The run ends\n"
         "at DURATION or when the mass center falls below 0.9 m above the floor (Eq 11).\n\n"
-        "  --model DIR        model folder (default params/model/gait2392_70)\n"
+        "  --model DIR        model folder (default %s)\n"
         "  --limits FILE      coordinate limits replacing the model folder's (limits.txt\n"
-        "                     format, params/README.md; e.g. params/limits/demers2017.txt)\n"
-        "  --contact DIR      foot contact folder (default params/contact)\n"
+        "                     format, params/README.md; e.g. %s)\n"
+        "  --contact DIR      foot contact folder (default %s)\n"
         "  --controller FILE  controller file: default %s if it\n"
         "                     exists, else %s\n"
         "                     (here and now: %s)\n"
-        "  --posture FILE     initial posture (default params/posture/quiet_stance.txt)\n"
+        "  --posture FILE     initial posture (default %s)\n"
         "  --setup FILE       a study's world (setup.txt: model, limits, contact, posture;\n"
         "                     params/README.md) for those of the four not given here, e.g.\n"
-        "                     params/study/knee_limit/study_40/setup.txt\n"
+        "                     %s/knee_limit/study_40/setup.txt\n"
         "  --direction DEG    perturbation direction (default 270)\n"
         "  --onset S          perturbation onset (default 0.5)\n"
         "  --amplitude M      how far the floor moves (default 0.03 m, the paper's)\n"
         "  --rise S           in how long (default 0.2 s, the paper's; Eq 6 scaled)\n"
         "  --duration S       simulated time T_simu (default 5)\n"
         "  --no-perturbation  the floor stays put\n"
-        "  --method M         dopri5 (default, error-controlled), merson (error-controlled),\n"
+        "  --method M         dopri5 (default, error-controlled), ros34pw2 (linearly\n"
+        "                     implicit Rosenbrock W-method, order 3, error-controlled, the\n"
+        "                     floor's stiffness and damping implicit; at rtol 1e-3 2-4x\n"
+        "                     faster than dopri5 but less accurate: make bench gives the\n"
+        "                     errors against a tight run),\n"
+        "                     merson (error-controlled),\n"
         "                     ros2 (linearly implicit Rosenbrock, order 2, the floor's\n"
         "                     stiffness and damping implicit; fixed step, default 1 ms:\n"
         "                     about 2x faster than dopri5, J_pos within 0.2-5 %%),\n"
         "                     rk4 or euler (semi-implicit; both fixed step), implicit\n"
         "                     (semi-implicit Euler with the contact's velocity dependence\n"
         "                     implicit: stable to 4 ms steps but first order)\n"
-        "  --rtol X, --atol X error tolerances of dopri5/merson (default 1e-4, 1e-5)\n"
+        "  --rtol X, --atol X error tolerances of dopri5/ros34pw2/merson (default 1e-4, 1e-5)\n"
         "  --hmax S           largest step (default: none; always capped at the delay)\n"
         "  --step S           fixed step of rk4/euler (default 1e-4) and ros2 (1e-3), first trial step of\n"
-        "                     dopri5/merson (default 0: automatic)\n"
+        "                     dopri5/ros34pw2/merson (default 0: automatic)\n"
         "  --output-dt S      recording interval with --out (default 0.01). The tables are\n"
         "                     held in memory, at most 1 GiB (3.2 KB a row for the\n"
-        "                     70-muscle model). dopri5's rows are interpolated (order\n"
-        "                     4): the steps, and so the run, are those of the unrecorded\n"
+        "                     70-muscle model). dopri5's and ros34pw2's rows are\n"
+        "                     interpolated (order 4 and 3): the steps, and so the run,\n"
+        "                     are those of the unrecorded\n"
         "                     run; the fixed-step methods and merson land on these times\n"
         "  --out DIR          write the run there (created if needed; its parent must exist)\n"
         "  --quiet            no notes on stderr (errors and blow-ups are still reported)\n\n",
-        default_controller, fallback_controller, controller_default());
+        D->model, D->limits, D->contact, D->controller, D->zero_delay, controller_default(),
+        D->posture, D->study);
     fprintf(f,
         "Prints one line on stdout:\n"
         "  stood 1 t_fall 5 j_fail 0 j_pos .. j .. steps N evaluations N wall_s .. rate ..\n"
@@ -430,7 +439,8 @@ static int method_option(const char *v, int *method)
     static const struct { const char *name; int method; } known[] = {
         { "dopri5", STANCE_INT_DOPRI5 }, { "merson", STANCE_INT_MERSON },
         { "rk4", STANCE_INT_RK4 }, { "euler", STANCE_INT_EULER_SI },
-        { "implicit", STANCE_METHOD_IMPLICIT }, { "ros2", STANCE_INT_ROS2 }
+        { "implicit", STANCE_METHOD_IMPLICIT }, { "ros2", STANCE_INT_ROS2 },
+        { "ros34pw2", STANCE_INT_ROS3 }
     };
     size_t k;
     for (k = 0; k < sizeof known / sizeof known[0]; k++)
@@ -438,7 +448,7 @@ static int method_option(const char *v, int *method)
             *method = known[k].method;
             return 0;
         }
-    fprintf(stderr, WHO ": --method: expected dopri5, merson, ros2, rk4, euler or implicit, got '%s'\n", v);
+    fprintf(stderr, WHO ": --method: expected dopri5, ros34pw2, merson, ros2, rk4, euler or implicit, got '%s'\n", v);
     return -1;
 }
 

@@ -170,6 +170,9 @@ int stance_osim_body_from_path(ctx *x, const stance_xml_node *n, int *fidx)
     if (!strncmp(w, "/bodyset/", 9)) {
         for (i = 0; i < x->nfb; i++)
             if (!strcmp(x->fbody_name[i], w + 9)) { *fidx = i; return 0; }
+        if (x->floor_body && !strcmp(w + 9, "platform"))
+            return stance_osim_fail(x, n, "<%s>: body 'platform' is the floor, which the import leaves out "
+                                    "(the engine's own floor; params/README.md)", n->name);
         return stance_osim_fail(x, n, "<%s>: no body '%s' in the BodySet", n->name, w + 9);
     }
     return stance_osim_fail(x, n, "<%s>: expected /ground or /bodyset/NAME, got '%s'", n->name, w);
@@ -333,6 +336,15 @@ static int read_coordinate(ctx *x, const stance_xml_node *cn, int b)
     return 0;
 }
 
+double stance_osim_unit_axis(const double v[3], double out[3])
+{
+    double norm = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    int i;
+    if (norm > 0.0)
+        for (i = 0; i < 3; i++) out[i] = v[i] / norm;
+    return norm;
+}
+
 static const char *const axis_names[6] = { "rotation1", "rotation2", "rotation3",
                                            "translation1", "translation2", "translation3" };
 
@@ -354,10 +366,9 @@ static int read_axis(ctx *x, const stance_xml_node *ta, const char *jname, int b
     }
     if (stance_osim_need(x, ta, ax, "axis")) return -1;
     if (stance_osim_get_nums(x, ax, v, 3)) return -1;
-    norm = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    norm = stance_osim_unit_axis(v, m->jnt_axis[b][k6]);
     if (!(norm > 0.0)) return stance_osim_fail(x, ax, "%s of joint %s: the axis is zero",
                                                stance_osim_desc(ta, a, sizeof a), jname);
-    for (i = 0; i < 3; i++) m->jnt_axis[b][k6][i] = v[i] / norm;
     cname[0] = '\0';
     if (co) {
         const char *s = co->text;
