@@ -9,7 +9,7 @@ SAN      = -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-re
 # the layers of src/, bottom up (src/README.md): a file includes only its own layer's
 # headers and those of layers before it (tests/cli_layers.sh checks it)
 LAYERS   = base math io integrate model dynamics muscle contact control sim analysis \
-           search evaluate import cli
+           search evaluate view import cli
 # the engine: every layer but cli, the library build/libstance.a; the command's own
 # objects (src/cli/*.c but its entry point) join them in bin/stance and the tests
 ENGINE_SRC = $(foreach l,$(filter-out cli,$(LAYERS)),$(wildcard src/$(l)/*.c))
