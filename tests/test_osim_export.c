@@ -5,7 +5,7 @@
  * line by line, not through the model loader); importing the export gives the model
  * back bit for bit (every field the files hold, NaN parameters included), also for
  * limits and axes whose OpenSim form needs a chosen number; the floor is left out on
- * import; the floor's names may not clash. */
+ * import (and only a body `platform` on ground); the floor's names may not clash. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -462,6 +462,207 @@ static void test_obj(const stance_contact *c)
     CHECK(nv == 999 && nf == 1994);
 }
 
+/* the import's floor rule on small inline models: a body `platform` on a joint from
+ * ground (sockets direct or through frames) is left out; on another body it is an
+ * ordinary body; a path point on a left-out floor is an error naming it */
+static const char floor_xml[] =
+    "<?xml version=\"1.0\" encoding=\"UTF-8\" ?>\n"
+    "<OpenSimDocument Version=\"40000\"><Model name=\"m\"><gravity>0 -9.8 0</gravity>\n"
+    "<BodySet><objects>\n"
+    "<Body name=\"rod\"><mass>2</mass><mass_center>0 -0.5 0</mass_center><inertia>0.2 0.01 0.2 0 0 0</inertia></Body>\n"
+    "<Body name=\"platform\"><mass>1</mass><mass_center>0 0 0</mass_center><inertia>1 1 1 0 0 0</inertia></Body>\n"
+    "</objects></BodySet><JointSet><objects>\n"
+    "<CustomJoint name=\"pin\"><socket_parent_frame>/ground</socket_parent_frame><socket_child_frame>/bodyset/rod</socket_child_frame>\n"
+    "<coordinates><Coordinate name=\"swing\"><range>-3 3</range></Coordinate></coordinates><SpatialTransform>\n"
+    "<TransformAxis name=\"rotation1\"><coordinates>swing</coordinates><axis>0 0 1</axis></TransformAxis>\n"
+    "<TransformAxis name=\"rotation2\"><axis>1 0 0</axis></TransformAxis><TransformAxis name=\"rotation3\"><axis>0 1 0</axis></TransformAxis>\n"
+    "<TransformAxis name=\"translation1\"><axis>1 0 0</axis></TransformAxis><TransformAxis name=\"translation2\"><axis>0 1 0</axis></TransformAxis>\n"
+    "<TransformAxis name=\"translation3\"><axis>0 0 1</axis></TransformAxis></SpatialTransform></CustomJoint>\n"
+    "<CustomJoint name=\"fl\"><socket_parent_frame>PARENT</socket_parent_frame><socket_child_frame>c</socket_child_frame>\n"
+    "<coordinates><Coordinate name=\"platform_y\"><range>-1 1</range></Coordinate></coordinates>\n"
+    "<frames><PhysicalOffsetFrame name=\"p\"><socket_parent>/ground</socket_parent><translation>0 0.1 0</translation></PhysicalOffsetFrame>\n"
+    "<PhysicalOffsetFrame name=\"c\"><socket_parent>/bodyset/platform</socket_parent></PhysicalOffsetFrame></frames><SpatialTransform>\n"
+    "<TransformAxis name=\"rotation1\"><axis>0 0 1</axis></TransformAxis>\n"
+    "<TransformAxis name=\"rotation2\"><axis>1 0 0</axis></TransformAxis><TransformAxis name=\"rotation3\"><axis>0 1 0</axis></TransformAxis>\n"
+    "<TransformAxis name=\"translation1\"><axis>1 0 0</axis></TransformAxis><TransformAxis name=\"translation2\"><coordinates>platform_y</coordinates><axis>0 1 0</axis></TransformAxis>\n"
+    "<TransformAxis name=\"translation3\"><axis>0 0 1</axis></TransformAxis></SpatialTransform></CustomJoint>\n"
+    "</objects></JointSet>FORCES</Model></OpenSimDocument>\n";
+
+static const char floor_muscle[] =
+    "<ForceSet><objects><Thelen2003Muscle name=\"mus\"><GeometryPath><PathPointSet><objects>\n"
+    "<PathPoint><socket_parent_frame>/bodyset/rod</socket_parent_frame><location>0.1 0 0</location></PathPoint>\n"
+    "<PathPoint><socket_parent_frame>/bodyset/platform</socket_parent_frame><location>0 -0.3 0</location></PathPoint>\n"
+    "</objects></PathPointSet></GeometryPath><max_isometric_force>100</max_isometric_force><optimal_fiber_length>0.1</optimal_fiber_length>\n"
+    "<tendon_slack_length>0.2</tendon_slack_length><pennation_angle_at_optimal>0</pennation_angle_at_optimal>\n"
+    "<max_contraction_velocity>10</max_contraction_velocity></Thelen2003Muscle></objects></ForceSet>\n";
+
+/* floor_xml with PARENT and FORCES replaced, imported into b; the import's status */
+static int import_floor(const char *parent, const char *forces, stance_model *b, char *err, size_t errlen)
+{
+    char path[128], *text = malloc(sizeof floor_xml + sizeof floor_muscle + 64), *p;
+    const char *t;
+    FILE *f;
+    int rc;
+    for (t = floor_xml, p = text; *t; ) {
+        if (!strncmp(t, "PARENT", 6)) { p += sprintf(p, "%s", parent); t += 6; }
+        else if (!strncmp(t, "FORCES", 6)) { p += sprintf(p, "%s", forces); t += 6; }
+        else *p++ = *t++;
+    }
+    *p = '\0';
+    snprintf(path, sizeof path, "%s/floor.osim", tmpdir);
+    f = fopen(path, "wb");
+    fputs(text, f);
+    fclose(f);
+    free(text);
+    rc = stance_osim_import(path, NULL, b, err, errlen);
+    return rc;
+}
+
+static void test_floor_rule(void)
+{
+    stance_model *b = calloc(1, sizeof *b);
+    char err[STANCE_ERR_MAX];
+    /* through the joint's frame p on ground: left out */
+    CHECK_MSG(import_floor("p", "", b, err, sizeof err) == 0, "%s", err);
+    CHECK(b->nbody == 2 && stance_body_index(b, "platform") < 0 && stance_coord_index(b, "platform_y") < 0);
+    /* directly on /ground: left out */
+    CHECK_MSG(import_floor("/ground", "", b, err, sizeof err) == 0, "%s", err);
+    CHECK(b->nbody == 2 && b->ncoord == 1);
+    /* on the rod: an ordinary body with its coordinate */
+    CHECK_MSG(import_floor("/bodyset/rod", "", b, err, sizeof err) == 0, "%s", err);
+    CHECK(b->nbody == 3 && stance_body_index(b, "platform") == 2 && stance_coord_index(b, "platform_y") == 1);
+    /* a muscle on the left-out floor: an error naming it, with its line */
+    CHECK(import_floor("p", floor_muscle, b, err, sizeof err) == -1);
+    CHECK_MSG(strstr(err, "floor.osim:23:") && strstr(err, "'platform' is the floor"), "%s", err);
+    /* on the rod, the same muscle is fine */
+    CHECK_MSG(import_floor("/bodyset/rod", floor_muscle, b, err, sizeof err) == 0, "%s", err);
+    free(b);
+}
+
+/* ------------------------------------------------------------ against OpenSim's file */
+
+#define REF_2392 "../shared/ref/opensim-models/gait2392_millard2012muscle.osim"
+
+typedef struct {
+    int numbers;        /* numbers compared                                         */
+    int words;          /* words (socket paths, names, true/false) compared         */
+    int differ;         /* leaves that differ                                        */
+    int unknown;        /* leaves of ours with no counterpart in OpenSim's file     */
+} ref_count;
+
+static int trimmed_eq(const char *a, const char *b)
+{
+    size_t na, nb;
+    while (*a == ' ' || *a == '\t' || *a == '\n' || *a == '\r') a++;
+    while (*b == ' ' || *b == '\t' || *b == '\n' || *b == '\r') b++;
+    na = strlen(a);
+    nb = strlen(b);
+    while (na && (a[na - 1] == ' ' || a[na - 1] == '\t' || a[na - 1] == '\n')) na--;
+    while (nb && (b[nb - 1] == ' ' || b[nb - 1] == '\t' || b[nb - 1] == '\n')) nb--;
+    return na == nb && !strncmp(a, b, na);
+}
+
+/* the numbers of a text (at most 64); -1 if it is not all numbers */
+static int parse_nums(const char *s, double *v)
+{
+    int n = 0;
+    for (;;) {
+        char *end;
+        while (*s == ' ' || *s == '\t' || *s == '\n' || *s == '\r') s++;
+        if (!*s) return n;
+        if (n == 64) return -1;
+        v[n] = strtod(s, &end);
+        if (end == s) return -1;
+        n++;
+        s = end;
+    }
+}
+
+/* the child of n with tag and name attribute (NULL: none) not yet used */
+static const stance_xml_node *partner(const stance_xml_node *n, const stance_xml_node *like)
+{
+    const char *nm = stance_xml_attr_get(like, "name");
+    const stance_xml_node *k;
+    for (k = n ? n->child : NULL; k; k = k->next) {
+        const char *kn = stance_xml_attr_get(k, "name");
+        if (strcmp(k->name, like->name)) continue;
+        if ((nm == NULL) != (kn == NULL) || (nm && strcmp(nm, kn))) continue;
+        return k;
+    }
+    return NULL;
+}
+
+/* Compare our element o with OpenSim's r, recursively: children are paired by tag and
+ * name; a leaf's numbers must be equal (an axis the same direction to 1e-15: ours is
+ * normalised), its words equal; `clamped` is ours by choice (false). */
+static void ref_compare(const stance_xml_node *o, const stance_xml_node *r, ref_count *c)
+{
+    const stance_xml_node *k;
+    for (k = o->child; k; k = k->next) {
+        const stance_xml_node *q = partner(r, k);
+        if (!q) {
+            c->unknown++;
+            fprintf(stderr, "    not in OpenSim's file: <%s name=\"%s\"> line %d\n", k->name,
+                    stance_xml_attr_get(k, "name") ? stance_xml_attr_get(k, "name") : "", k->line);
+            continue;
+        }
+        if (k->child) { ref_compare(k, q, c); continue; }
+        if (!strcmp(k->name, "clamped") || !strcmp(k->name, "credits")) continue;
+        {
+            double a[64], b[64];
+            int na = parse_nums(k->text, a), nb = parse_nums(q->text, b), i, same = na == nb;
+            if (na > 0 && nb > 0) {
+                if (!strcmp(k->name, "axis") && na == 3 && nb == 3) {
+                    /* OpenSim's axes need not be unit vectors: the same direction */
+                    double nrm = sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
+                    for (i = 0; same && i < 3; i++) same = fabs(a[i] - b[i] / nrm) <= 1e-15;
+                } else
+                    for (i = 0; same && i < na; i++) same = a[i] == b[i];
+                c->numbers += na;
+            } else {
+                same = trimmed_eq(k->text, q->text);
+                c->words++;
+            }
+            if (!same) {
+                c->differ++;
+                fprintf(stderr, "    <%s> line %d: '%s' vs OpenSim's '%s' (line %d)\n", k->name, k->line,
+                        k->text, q->text, q->line);
+            }
+        }
+    }
+}
+
+/* The reference gait2392 imported whole (92 muscles, no lock), exported without floor
+ * and meshes: every element and number of the export is where OpenSim's own file has
+ * it, with the same value. */
+static void test_against_opensim(void)
+{
+    stance_model *m = calloc(1, sizeof *m);
+    char path[128], err[STANCE_ERR_MAX];
+    stance_xml_node *ours, *ref;
+    ref_count c;
+    if (access(REF_2392, R_OK) != 0) {
+        printf("test_osim_export: %s not found: the comparison with OpenSim's file is skipped\n", REF_2392);
+        free(m);
+        return;
+    }
+    memset(&c, 0, sizeof c);
+    CHECK_MSG(stance_osim_import(REF_2392, NULL, m, err, sizeof err) == 0, "%s", err);
+    CHECK_MSG(export_to(m, NULL, "ref.osim", path, sizeof path, err, sizeof err) == 0, "%s", err);
+    ours = stance_xml_load(path, err, sizeof err);
+    ref = stance_xml_load(REF_2392, err, sizeof err);
+    CHECK(ours && ref);
+    if (ours && ref) {
+        ref_compare(ours, ref, &c);
+        CHECK_MSG(c.differ == 0 && c.unknown == 0, "%d differ, %d not in OpenSim's file", c.differ, c.unknown);
+        /* bodies, frames, coordinates, axes, functions, 92 muscles and their paths */
+        CHECK_MSG(c.numbers > 3000 && c.words > 500, "%d numbers, %d words compared", c.numbers, c.words);
+    }
+    stance_xml_free(ours);
+    stance_xml_free(ref);
+    free(m);
+}
+
 int main(void)
 {
     char err[STANCE_ERR_MAX];
@@ -470,6 +671,8 @@ int main(void)
     strcpy(tmpdir, "/tmp/stance_test_export.XXXXXX");
     if (!mkdtemp(tmpdir)) { perror("mkdtemp"); return 2; }
     test_writer();
+    test_floor_rule();
+    test_against_opensim();
     m = stance_model_load(MODEL_DIR, err, sizeof err);
     c = stance_contact_load(CONTACT_DIR, err, sizeof err);
     CHECK_MSG(m && c, "%s", err);
