@@ -24,6 +24,7 @@
 /* math */
 #include "stance/math/linalg.h"
 #include "stance/math/spatial.h"
+#include "stance/math/nspline.h"
 #include "stance/math/spline.h"
 
 /* io */
@@ -84,6 +85,9 @@
 #include "stance/evaluate/study_runs.h"
 #include "stance/evaluate/svg.h"
 #include "stance/evaluate/tables.h"
+#include "stance/view/run.h"
+#include "stance/view/animate.h"
+#include "stance/view/plot.h"
 
 /* import */
 #include "stance/import/osim.h"

@@ -16,6 +16,7 @@
  * Function and path point names follow the import's naming (JOINT.AXIS, MUSCLE-Pk,
  * POINT.x), so they come back as they were. */
 #include "stance/base/error.h"
+#include "stance/model/function.h"
 #include "stance/model/limit.h"
 #include "stance/import/osim_export.h"
 #include "import/osim_internal.h"
@@ -122,11 +123,27 @@ static void write_function(exporter *e, int f, const char *name)
         stance_xmlw_nums(w, "coefficients", ab, 2);
         break;
     case STANCE_FN_SIMM_SPLINE:
-    case STANCE_FN_NATURAL_SPLINE:
+    case STANCE_FN_PIECEWISE_LINEAR:
+    case STANCE_FN_PIECEWISE_CONSTANT:
         stance_xmlw_open(w, m->func_type[f] == STANCE_FN_SIMM_SPLINE ? "SimmSpline"
-                                                                     : "NaturalCubicSpline", name);
+                            : m->func_type[f] == STANCE_FN_PIECEWISE_LINEAR ? "PiecewiseLinearFunction"
+                            : "PiecewiseConstantFunction", name);
         stance_xmlw_nums(w, "x", m->knot_x + m->func_knotadr[f], m->func_nknot[f]);
         stance_xmlw_nums(w, "y", m->knot_y + m->func_knotadr[f], m->func_nknot[f]);
+        break;
+    case STANCE_FN_NATURAL_SPLINE:
+    case STANCE_FN_GCV_SPLINE:
+        /* OpenSim reads a NaturalCubicSpline as a SimmSpline; the natural cubic spline
+         * is its GCVSpline of half order 2 (error variance 0), read back as gcv_spline */
+        stance_xmlw_open(w, "GCVSpline", name);
+        num1(e, "half_order", m->func_type[f] == STANCE_FN_GCV_SPLINE ? m->func_order[f] : 2);
+        num1(e, "error_variance", 0.0);
+        stance_xmlw_nums(w, "x", m->knot_x + m->func_knotadr[f], m->func_nknot[f]);
+        stance_xmlw_nums(w, "y", m->knot_y + m->func_knotadr[f], m->func_nknot[f]);
+        break;
+    case STANCE_FN_POLYNOMIAL:
+        stance_xmlw_open(w, "PolynomialFunction", name);
+        stance_xmlw_nums(w, "coefficients", m->fcoef + m->func_coefadr[f], m->func_ncoef[f]);
         break;
     case STANCE_FN_MULTIPLIER:
         stance_xmlw_open(w, "MultiplierFunction", name);
@@ -257,7 +274,7 @@ static void write_axis(exporter *e, const char *jname, int k6, const double axis
         memcpy(v, axis, sizeof v);
     }
     stance_xmlw_nums(w, "axis", v, 3);
-    if (coord < 0 && func >= 0 && m->func_type[func] != STANCE_FN_CONSTANT)
+    if (coord < 0 && func >= 0 && !stance_fn_is_constant(m, func))
         problem(e, "joint %s, %s: an axis without a coordinate must be a constant", jname,
                 axis_names[k6]);
     write_function(e, func, "function");
