@@ -13,7 +13,9 @@
  *    sizes agree), dL/dt vs a difference along a motion;
  *  - the patella follows the knee: knee_angle_r_beta = knee_angle_r;
  *  - the model folder written, loaded and written again gives the same files, and the
- *    loaded model the same lengths and moment arms, bit for bit. */
+ *    loaded model the same lengths and moment arms, bit for bit;
+ *  - exported as an .osim (wrap objects, path wraps, couplers) and imported again: the
+ *    same folder. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -22,6 +24,7 @@
 
 #include "check.h"
 #include "stance/import/osim.h"
+#include "stance/import/osim_export.h"
 #include "stance/math/spatial.h"
 #include "stance/muscle/path.h"
 
@@ -331,6 +334,39 @@ static void test_round_trip(const stance_model *m)
     free(e);
 }
 
+/* import(export(M)) = M: the model exported as an .osim (no floor, no meshes), imported
+ * again and written as a folder gives the files the model itself gives */
+static void test_export_round_trip(const stance_model *m)
+{
+    static const char *const files[6] = { "model.txt", "bodies.txt", "functions.txt", "joints.txt",
+                                          "wraps.txt", "muscles.txt" };
+    char dir[] = "/tmp/stance_rajx_XXXXXX", osim[64], d1[64], d2[64], a[96], b[96], err[STANCE_ERR_MAX], cmd[96];
+    stance_model *m2 = malloc(sizeof *m2);
+    FILE *f;
+    int k;
+    if (!mkdtemp(dir)) { CHECK_MSG(0, "mkdtemp"); free(m2); return; }
+    snprintf(osim, sizeof osim, "%s/m.osim", dir);
+    snprintf(d1, sizeof d1, "%s/a", dir);
+    snprintf(d2, sizeof d2, "%s/b", dir);
+    f = fopen(osim, "w");
+    CHECK(f != NULL);
+    if (f) {
+        CHECK_MSG(stance_osim_export(m, NULL, f, err, sizeof err) == 0, "%s", err);
+        fclose(f);
+        CHECK_MSG(stance_osim_import(osim, NULL, m2, err, sizeof err) == 0, "%s", err);
+        CHECK_MSG(stance_model_write(m, d1, "test", err, sizeof err) == 0, "%s", err);
+        CHECK_MSG(stance_model_write(m2, d2, "test", err, sizeof err) == 0, "%s", err);
+        for (k = 0; k < 6; k++) {
+            snprintf(a, sizeof a, "%s/%s", d1, files[k]);
+            snprintf(b, sizeof b, "%s/%s", d2, files[k]);
+            CHECK_MSG(same_file(a, b), "%s differs after export -> import", files[k]);
+        }
+    }
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", dir);
+    free(m2);
+}
+
 /* the muscles of the file, read from its text (not by the importer): name, number of
  * PathWrap elements, and whether ignore_tendon_compliance is true */
 typedef struct {
@@ -407,6 +443,7 @@ int main(void)
         test_reference_lengths(m);
         test_moment_arms(m);
         test_round_trip(m);
+        test_export_round_trip(m);
     }
     free(fm);
     free(m);

@@ -197,6 +197,84 @@ static void write_mesh_geometry(exporter *e, const stance_osim_export_options *o
     if (any) stance_xmlw_close(w);
 }
 
+/* the wrap surfaces fixed in body b (0 = ground) as its WrapObjectSet, if it has any */
+static void write_wraps(exporter *e, int b)
+{
+    const stance_model *m = e->m;
+    stance_xmlw *w = &e->w;
+    int k, any = 0;
+    for (k = 0; k < m->nwrap; k++) {
+        int cyl = m->wrap_type[k] == STANCE_WRAP_CYLINDER;
+        if (m->wrap_body[k] != b) continue;
+        if (!any++) {
+            stance_xmlw_open(w, "WrapObjectSet", "wrapobjectset");
+            stance_xmlw_open(w, "objects", NULL);
+        }
+        stance_xmlw_open(w, cyl ? "WrapCylinder" : "WrapSphere", m->wrap_name[k]);
+        stance_xmlw_bool(w, "active", 1);
+        stance_xmlw_nums(w, "xyz_body_rotation", m->wrap_ori[k], 3);
+        stance_xmlw_nums(w, "translation", m->wrap_pos[k], 3);
+        stance_xmlw_text(w, "quadrant", stance_wrap_quadrant_name(m->wrap_axis[k], m->wrap_sign[k]));
+        num1(e, "radius", m->wrap_radius[k]);
+        if (cyl) num1(e, "length", m->wrap_length[k]);
+        stance_xmlw_close(w);
+    }
+    if (any) {
+        stance_xmlw_close(w);
+        stance_xmlw_close(w);
+    }
+}
+
+/* muscle u's path wraps as its PathWrapSet, if it has any */
+static void write_path_wraps(exporter *e, int u)
+{
+    const stance_model *m = e->m;
+    stance_xmlw *w = &e->w;
+    char name[32], range[32];
+    int k;
+    if (!m->mtu_nwrap[u]) return;
+    stance_xmlw_open(w, "PathWrapSet", NULL);
+    stance_xmlw_open(w, "objects", NULL);
+    for (k = 0; k < m->mtu_nwrap[u]; k++) {
+        int p = m->mtu_wrapadr[u] + k;
+        snprintf(name, sizeof name, "pathwrap%d", k + 1);
+        snprintf(range, sizeof range, "%d %d", m->pwrap_range[p][0], m->pwrap_range[p][1]);
+        stance_xmlw_open(w, "PathWrap", name);
+        stance_xmlw_text(w, "wrap_object", m->wrap_name[m->pwrap_wrap[p]]);
+        stance_xmlw_text(w, "method", "hybrid");
+        stance_xmlw_text(w, "range", range);
+        stance_xmlw_close(w);
+    }
+    stance_xmlw_close(w);
+    stance_xmlw_close(w);
+}
+
+/* each coupled coordinate as a CoordinateCouplerConstraint named for its function (the
+ * import names the function for the constraint) */
+static void write_couplers(exporter *e)
+{
+    const stance_model *m = e->m;
+    stance_xmlw *w = &e->w;
+    int c;
+    if (!m->ncoupled) return;
+    stance_xmlw_open(w, "ConstraintSet", "constraintset");
+    stance_xmlw_open(w, "objects", NULL);
+    for (c = 0; c < m->ncoord; c++) {
+        int f = m->coord_couple_func[c];
+        if (!m->coord_coupled[c]) continue;
+        stance_xmlw_open(w, "CoordinateCouplerConstraint", m->func_name[f]);
+        stance_xmlw_bool(w, "isEnforced", 1);
+        stance_xmlw_open(w, "coupled_coordinates_function", NULL);
+        write_function(e, f, NULL);
+        stance_xmlw_close(w);
+        stance_xmlw_text(w, "independent_coordinate_names", m->coord_name[m->coord_couple_coord[c]]);
+        stance_xmlw_text(w, "dependent_coordinate_name", m->coord_name[c]);
+        stance_xmlw_close(w);
+    }
+    stance_xmlw_close(w);
+    stance_xmlw_close(w);
+}
+
 static void write_body(exporter *e, const stance_osim_export_options *opt, int b)
 {
     const stance_model *m = e->m;
@@ -206,6 +284,7 @@ static void write_body(exporter *e, const stance_osim_export_options *opt, int b
     num1(e, "mass", m->body_mass[b]);
     stance_xmlw_nums(w, "mass_center", m->body_com[b], 3);
     stance_xmlw_nums(w, "inertia", m->body_inertia[b], 6);
+    write_wraps(e, b);
     stance_xmlw_close(w);
 }
 
@@ -499,6 +578,7 @@ static void write_muscle(exporter *e, int u)
     for (k = 0; k < m->mtu_npath[u]; k++) write_point(e, u, m->mtu_pathadr[u] + k, k);
     stance_xmlw_close(w);
     stance_xmlw_close(w);
+    write_path_wraps(e, u);
     stance_xmlw_close(w);
     num1(e, "max_isometric_force", m->mtu_fmax[u]);
     num1(e, "optimal_fiber_length", m->mtu_lopt[u]);
@@ -614,6 +694,7 @@ int stance_osim_export(const stance_model *m, const stance_osim_export_options *
     stance_xmlw_open_attr(w, "OpenSimDocument", "Version", "40000");
     stance_xmlw_open(w, "Model", m->name);
     stance_xmlw_open(w, "Ground", "ground");
+    write_wraps(e, 0);
     stance_xmlw_close(w);
     stance_xmlw_nums(w, "gravity", m->gravity, 3);
     if (opt->credits) stance_xmlw_text(w, "credits", opt->credits);
@@ -633,6 +714,8 @@ int stance_osim_export(const stance_model *m, const stance_osim_export_options *
     if (opt->floor) write_floor_joint(e, opt->floor_height);
     stance_xmlw_close(w);
     stance_xmlw_close(w);
+
+    write_couplers(e);
 
     stance_xmlw_open(w, "ForceSet", "forceset");
     stance_xmlw_open(w, "objects", NULL);

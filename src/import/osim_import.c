@@ -693,6 +693,7 @@ static int read_model(ctx *x, const stance_xml_node *root, const stance_osim_opt
     if (stance_osim_get_nums(x, p.grav, x->m->gravity, 3) || list_bodies(x, p.bodyset)
         || list_joints(x, p.jointset) || order_bodies(x) || read_tree(x) || apply_locks(x, opt))
         return -1;
+    stance_osim_order_wraps(x);
     if (p.constraints && stance_osim_read_constraints(x, p.constraints)) return -1;
     if (p.forceset) return read_forces(x, p.forceset, opt) ? -1 : 0;
     if (opt && opt->keep_muscles && opt->nkeep > 0)

@@ -136,6 +136,9 @@ int stance_osim_read_pin_joint(ctx *x, const stance_xml_node *jn, int b);
  * WrapSpheres into the model's wrap surfaces */
 int stance_osim_read_wrap_set(ctx *x, const stance_xml_node *set, int b);
 
+/* the wrap surfaces read so far in body order (each body's in file order) */
+void stance_osim_order_wraps(ctx *x);
+
 /* the PathWrapSet of muscle i (NULL: none) into its path wraps */
 int stance_osim_read_path_wraps(ctx *x, const stance_xml_node *set, int i);
 

@@ -98,6 +98,35 @@ int stance_osim_read_wrap_set(ctx *x, const stance_xml_node *set, int b)
     return 0;
 }
 
+/* the wrap surfaces in body order (stable: each body's in file order), as the export
+ * writes them, so that a folder comes back from export and import the same */
+void stance_osim_order_wraps(ctx *x)
+{
+    stance_model *m = x->m;
+    int i, j;
+    for (i = 1; i < m->nwrap; i++)
+        for (j = i; j > 0 && m->wrap_body[j - 1] > m->wrap_body[j]; j--) {
+            char nm[STANCE_NAME_MAX];
+            double t[3], r;
+            int k;
+            memcpy(nm, m->wrap_name[j], sizeof nm);
+            memcpy(m->wrap_name[j], m->wrap_name[j - 1], sizeof nm);
+            memcpy(m->wrap_name[j - 1], nm, sizeof nm);
+            k = m->wrap_type[j]; m->wrap_type[j] = m->wrap_type[j - 1]; m->wrap_type[j - 1] = k;
+            k = m->wrap_body[j]; m->wrap_body[j] = m->wrap_body[j - 1]; m->wrap_body[j - 1] = k;
+            k = m->wrap_axis[j]; m->wrap_axis[j] = m->wrap_axis[j - 1]; m->wrap_axis[j - 1] = k;
+            k = m->wrap_sign[j]; m->wrap_sign[j] = m->wrap_sign[j - 1]; m->wrap_sign[j - 1] = k;
+            memcpy(t, m->wrap_pos[j], sizeof t);
+            memcpy(m->wrap_pos[j], m->wrap_pos[j - 1], sizeof t);
+            memcpy(m->wrap_pos[j - 1], t, sizeof t);
+            memcpy(t, m->wrap_ori[j], sizeof t);
+            memcpy(m->wrap_ori[j], m->wrap_ori[j - 1], sizeof t);
+            memcpy(m->wrap_ori[j - 1], t, sizeof t);
+            r = m->wrap_radius[j]; m->wrap_radius[j] = m->wrap_radius[j - 1]; m->wrap_radius[j - 1] = r;
+            r = m->wrap_length[j]; m->wrap_length[j] = m->wrap_length[j - 1]; m->wrap_length[j - 1] = r;
+        }
+}
+
 /* is there a wrap object named nm (on a body of the BodySet or on ground) that is not
  * active */
 static int inactive_wrap(ctx *x, const char *nm)
