@@ -26,5 +26,5 @@ for side in r l; do
     for x in $m; do keep="$keep${keep:+,}${x}_$side"; done
 done
 
-"$root/bin/stance" import "$ref" -o "$root/params/model/gait2392_70" \
+"$root/bin/stance" import "$ref" -o "$root/params/model/gait2392_70" --force \
     --lock mtp_angle_r,mtp_angle_l --keep-muscles "$keep"

@@ -3,7 +3,12 @@
 # print the version of include/stance/base/version.h; `stance help CMD` is `stance CMD --help`
 # (and an unknown CMD a usage error); `--opt=value` is `--opt value` (the same bytes
 # from simulate, optimize-free commands and a -o command); `-o` and `--out` are one
-# option for the commands that write a folder or a file; a bare `--` ends the splitting.
+# option for the commands that write a folder or a file; a bare `--` ends the splitting;
+# every command's help has an Examples block whose command lines name known commands and
+# options that command's help lists; a folder that holds results is refused without
+# --force (evaluate, uff-candidates; simulate, plot and import in their own tests);
+# simulate's progress line on a terminal (with the time left), none on a pipe; a long
+# --duration without --out runs.
 # Prints "cli_conventions: N passed, N failed".
 cd "$(dirname "$0")/.." || exit 2
 . tests/common.sh
@@ -80,5 +85,51 @@ expect 1 "params: is a folder, expected a file" "$S" simulate --posture params -
 expect 1 "is a folder, expected a file" "$S" simulate --controller params/controller --quiet
 # the row limit is about what --out records
 expect 2 "rows to record" "$S" simulate --duration 1e6 --output-dt 1e-3 --out "$T/big" --quiet
+
+# Examples: every command's help has the block; each of its command lines (parts of an
+# `a && b` line too) is `stance CMD ...` with CMD a command and every --option one that
+# CMD's help names
+for c in $cmds; do
+    "$S" help "$c" > "$T/h" 2>&1
+    sed -n '/^Examples:$/,/^$/p' "$T/h" | grep '^  stance ' | sed 's/ && /\n/g' | sed 's/^ *//' > "$T/ex"
+    [ -s "$T/ex" ] && ok || bad "stance help $c: no Examples block with a command line"
+    while read -r line; do
+        set -- $line
+        [ "$1" = stance ] || { bad "$c example '$line' does not start with stance"; continue; }
+        sub=$2
+        echo "$cmds" | grep -qx "$sub" || { bad "$c example '$line': unknown command $sub"; continue; }
+        "$S" help "$sub" > "$T/hs" 2>&1
+        shift 2
+        for w in "$@"; do
+            case $w in
+                --*) o=${w%%=*}; grep -q -- "$o\b" "$T/hs" && ok || bad "$c example '$line': $sub has no option $o" ;;
+            esac
+        done
+    done < "$T/ex"
+done
+
+# --force: a folder that holds results is refused (naming it and --force) before any run
+mkdir -p "$T/held_e" "$T/held_u"
+: > "$T/held_e/responses.csv"; : > "$T/held_u/candidates.tsv"
+expect 1 "held_e: the folder already holds results (responses.csv); give --force" \
+    "$S" evaluate params/study/knee_limit/paper_40 --out "$T/held_e" --quiet
+expect 1 "held_u: the folder already holds candidates (candidates.tsv); give --force" \
+    "$S" uff-candidates --out "$T/held_u" --pmin 2 --pmax 2 --duration 0.1 --t1 0.05 --quiet
+expect 2 "give one" "$S" optimize --uff params/uff/uff_p2.70_d2.70.txt --direction 270 --resume --force --out "$T/o"
+
+# a long run without --out is not blamed on --output-dt: it runs (stopped here after 1 s)
+timeout 1 "$S" simulate --duration 1e9 > /dev/null 2> "$T/long"; rc=$?
+[ $rc -eq 124 ] && ! grep -q "output-dt" "$T/long" && ok || bad "--duration 1e9 without --out: exit $rc, $(cat "$T/long")"
+
+# the progress line: on a terminal after 2 s, with the time left; never on a pipe
+"$S" simulate --zero-delay --duration 0.3 2> "$T/pipe" > /dev/null
+grep -q "left" "$T/pipe" && bad "a progress line on a pipe: $(cat "$T/pipe")" || ok
+if command -v script > /dev/null 2>&1; then
+    script -qc "$SA simulate --zero-delay --method rk4 --step 5e-5 --duration 1.5" "$T/tty" > /dev/null 2>&1
+    grep -q "stance simulate: t = [0-9.]* of 1.5 s, [0-9]* s elapsed, ~[0-9]* s left" "$T/tty" && ok \
+        || bad "no progress line on a terminal: $(tr '\r' '\n' < "$T/tty" | tail -n 3)"
+else
+    echo "cli_conventions: no script(1): the terminal progress line is not checked"
+fi
 
 cli_end

@@ -120,7 +120,9 @@ expect 0 "--opt=value forms and repeated lists" "$T/m.osim" -o "$T/out2" --lock=
 grepf "repeated --lock adds up" "^coordinate swing rotational 0.1 0 -3 3 locked 0.1" "$T/out2/joints.txt"
 if [ "$(grep '^muscle' "$T/out2/muscles.txt" | tr '\n' ' ')" = "muscle mus_b thelen2003 muscle mus_a thelen2003 " ]; then ok
 else bad "--keep-muscles order"; fi
-expect 0 "re-import into an existing folder" "$T/m.osim" -o "$T/out2"
+expect 1 "re-import into a folder that holds a model, without --force" "$T/m.osim" -o "$T/out2"
+grep -q "$T/out2: the folder already holds a model (model.txt); give --force" "$T/err" && ok || bad "the refusal names the folder and --force: $(cat "$T/err")"
+expect 0 "re-import into an existing folder with --force" "$T/m.osim" -o "$T/out2" --force
 grepf "re-import replaced the files" "^muscle mus_a thelen2003" "$T/out2/muscles.txt"
 
 # the reference model, as make models does it

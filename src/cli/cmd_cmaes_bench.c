@@ -24,6 +24,9 @@ static void usage(FILE *f)
         "line every so many generations.\n\n"
         "Prints progress lines 'gen G evals E best F sigma S cond C' and ends with the line\n"
         "'evaluations N' (whole generations, up to the one that reached the target).\n\n"
+        "Examples:\n"
+        "  stance cmaes-bench rosenbrock --dim 10\n"
+        "  stance cmaes-bench sphere --seed 2\n\n"
         "exit status: 0 target reached, 1 stopped before reaching it, 2 usage error\n");
 }
 

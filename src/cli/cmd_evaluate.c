@@ -46,7 +46,7 @@ typedef struct {
     const char *study, *out, *experiment;
     const char *world[STANCE_SETUP_NKEY];  /* model, limits, contact, posture          */
     double onset, duration, output_dt, rtol, atol;
-    int jobs, quiet, robustness;
+    int jobs, quiet, robustness, force;
     int given[STANCE_SETUP_NKEY];  /* the world options given on the command line       */
     stance_setup setup;            /* STUDY/setup.txt, if there is one                  */
 } options;
@@ -57,13 +57,14 @@ static void usage_evaluate(FILE *f)
         "usage: stance evaluate STUDY_DIR [--out DIR] [--jobs N] [--experiment FILE]\n"
         "                       [--onset S] [--duration S] [--output-dt S] [--rtol X] [--atol X]\n"
         "                       [--model DIR] [--limits FILE] [--contact DIR] [--posture FILE] [--robustness]\n"
-        "                       [--quiet]\n\n"
+        "                       [--quiet] [--force]\n\n"
         "The evaluation of Kaminishi et al. (2019) on a study folder in the layout of\n"
         "scripts/merge_study.sh: STUDY_DIR/<u_ff name>/<deg>/best.txt, one controller file\n"
         "per u_ff and direction deg = 0, 30, ..., 330; a missing direction is derived from\n"
         "its mirror 180 - deg by swapping the sides of the controller. The u_ff are sorted\n"
         "by ||u_ff||^2. Runs the 12 perturbed simulations of every u_ff in parallel and\n"
-        "writes into DIR (default: evaluation):\n"
+        "writes into DIR (default: evaluation; a folder that holds results already is\n"
+        "refused unless --force):\n"
         "  runs.csv            every simulation: u_ff, direction, controller source, stood,\n"
         "                      t_fall, t_end, blowup, J\n"
         "  responses.csv       Eq 13 (70-270 ms after onset, baseline 50-150 ms before)\n"
@@ -114,7 +115,11 @@ static void usage_evaluate(FILE *f)
         "                      Under delays a controller can stand on one trajectory only\n"
         "                      (a chaotic fluke); this tells them apart. About 11x the\n"
         "                      simulated time.\n"
-        "  --quiet             no progress on stderr\n\n"
+        "  --quiet             no progress on stderr\n"
+        "  --force             replace the results of a DIR that holds them\n\n"
+        "Examples:\n"
+        "  stance evaluate params/study/knee_limit/paper_40 --out eval --jobs 2\n"
+        "  stance evaluate params/study/knee_limit/paper_40 --out eval --jobs 2 --robustness --force\n\n"
         "exit status: 0 success, 1 bad input or write error, 2 usage error\n");
 }
 
@@ -123,16 +128,19 @@ static void usage_reproduce(FILE *f)
     const stance_cli_data *D = stance_cli_data_get();
     fprintf(f,
         "usage: stance reproduce [--study DIR] [--out DIR] [--jobs N] [--experiment FILE]\n"
-        "                        [--robustness] [--quiet]\n\n"
+        "                        [--robustness] [--quiet] [--force]\n\n"
         "Runs `stance evaluate %s` (or --study DIR, e.g. %s/zero-delay:\n"
         "the study we can run today; default --out evaluation; --experiment\n"
         "defaults to %s if that file exists) and prints our\n"
         "Table 1, Fig 6B and Table 2 beside the values printed in Kaminishi et al. (2019),\n"
         "PLoS ONE 14(3): e0212613 (Tables 1 and 2, Fig 6B). If %s/ holds no\n"
         "controllers yet it says so and exits 1: nothing is compared with numbers that were\n"
-        "not computed. --robustness: as stance evaluate. The world (model, limits,\n"
+        "not computed. --robustness, --force: as stance evaluate. The world (model, limits,\n"
         "contact, posture) is STUDY/setup.txt's if there is one (see stance evaluate\n"
         "--help), else the defaults; the output's first lines name it.\n\n"
+        "Examples:\n"
+        "  stance reproduce --jobs 2\n"
+        "  stance reproduce --study params/study/zero-delay --out repro --jobs 2\n\n"
         "exit status: 0 success, 1 no study / bad input / write error, 2 usage error\n",
         D->study, D->study, D->experiment, D->study);
 }
@@ -224,6 +232,7 @@ static int parse_options(int argc, char **argv, options *o, int reproduce)
         double *num;
         if (!strcmp(a, "--quiet")) { o->quiet = 1; continue; }
         if (!strcmp(a, "--robustness")) { o->robustness = 1; continue; }
+        if (!strcmp(a, "--force")) { o->force = 1; continue; }
         option_slot(o, a, reproduce, &jobs, &str, &num);
         if (!str && !num) {
             if (a[0] == '-') {
@@ -323,6 +332,20 @@ static int load_study(const options *o, stance_eval_results *R, const char *who)
     return 0;
 }
 
+/* the first file of an evaluation that dir holds, NULL if none */
+static const char *holds_results(const char *dir)
+{
+    static const char *const name[] = { "responses.csv", "runs.csv", "table1.txt", "table2.txt",
+                                        "fig6a.svg", "stance.svg" };
+    char path[4200];
+    size_t k;
+    for (k = 0; k < sizeof name / sizeof name[0]; k++) {
+        snprintf(path, sizeof path, "%s/%s", dir, name[k]);
+        if (stance_is_file(path)) return name[k];
+    }
+    return NULL;
+}
+
 /* the runs' settings and the model's muscles and ankles; the study's controllers, the
  * u_ff sorted by ||u_ff||², and a run for each; and the output folder (no point in
  * running what cannot be written). 0, or -1 after saying why */
@@ -331,6 +354,12 @@ static int prepare(const options *o, const stance_world *w, stance_eval_results 
 {
     char err[STANCE_ERR_MAX];
     stance_sim_settings st;
+    const char *held = o->force ? NULL : holds_results(o->out);
+    if (held) {
+        fprintf(stderr, "%s: --out %s: the folder already holds results (%s); give --force to "
+                "replace them\n", who, o->out, held);
+        return -1;
+    }
     stance_sim_settings_default(&st);
     st.perturbed = 1;
     st.onset = o->onset;

@@ -31,6 +31,8 @@ static void usage(FILE *f)
         "coordinates and unknown columns are ignored.\n\n"
         "Writes to stdout a Storage table: time, then COORD_dudt for every free coordinate\n"
         "(rad/s^2 or m/s^2, inDegrees=no).\n\n"
+        "Examples:\n"
+        "  stance fd params/model/gait2392_70 run/states.sto\n\n"
         "exit status: 0 success, 1 bad input, singular joint or write error, 2 usage error\n");
 }
 

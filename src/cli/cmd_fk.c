@@ -30,6 +30,8 @@ static void usage(FILE *f)
         "time, then for ground and each body NAME_X NAME_Y NAME_Z (mass center in ground, m)\n"
         "and NAME_Ox NAME_Oy NAME_Oz (body-fixed X-Y-Z angles of the body frame, degrees),\n"
         "then center_of_mass_X/Y/Z (whole body, m); inDegrees=yes.\n\n"
+        "Examples:\n"
+        "  stance fk params/model/gait2392_70 params/motion/stand_and_squat.mot\n\n"
         "exit status: 0 success, 1 bad input or write error, 2 usage error\n");
 }
 

@@ -4,13 +4,14 @@
 #include <string.h>
 
 #include "cli/cmd.h"
+#include "stance/base/file.h"
 #include "stance/model/model.h"
 #include "stance/import/osim.h"
 
 static void usage(FILE *f)
 {
     fprintf(f,
-            "usage: stance import MODEL.osim -o DIR [--lock COORD,...] [--keep-muscles NAME,...]\n"
+            "usage: stance import MODEL.osim -o DIR [--lock COORD,...] [--keep-muscles NAME,...] [--force]\n"
             "\n"
             "Converts an OpenSim 4.0 model (gait2354/gait2392 family: CustomJoints,\n"
             "Millard2012EquilibriumMuscle / Thelen2003Muscle) into a stance model folder\n"
@@ -18,12 +19,18 @@ static void usage(FILE *f)
             "What is read, ignored or refused: params/README.md, \"OpenSim import rules\".\n"
             "\n"
             "options:\n"
-            "  -o DIR                   output folder (created if needed; its model files are replaced)\n"
+            "  -o DIR                   output folder (created if needed); one that holds a model\n"
+            "                           (model.txt) is refused\n"
+            "  --force                  replace the model files of such a folder\n"
             "  --lock COORD,...         lock these coordinates at their default value\n"
             "  --keep-muscles NAME,...  keep only these muscles, in this order (default: all, file order)\n"
             "  -h, --help               this help\n"
             "\n"
-            "Options may be repeated (lists add up). exit status: 0 success, 1 bad input, 2 usage error\n");
+            "Options may be repeated (lists add up).\n\n"
+            "Examples:\n"
+            "  stance import gait2392_millard2012muscle.osim -o mymodel\n"
+            "  stance import gait2392_millard2012muscle.osim -o mymodel --lock mtp_angle_r,mtp_angle_l --force\n\n"
+            "exit status: 0 success, 1 bad input, 2 usage error\n");
 }
 
 /* split a comma list into list (appending); items point into the string s (modified) */
@@ -54,7 +61,7 @@ int stance_cmd_import(int argc, char **argv)
 {
     const char *in = NULL, *out = NULL;
     char **lock = NULL, **keep = NULL, **copies = NULL;
-    int nlock = 0, nkeep = 0, ncopies = 0, i, rc = STANCE_EXIT_USAGE;
+    int nlock = 0, nkeep = 0, ncopies = 0, i, rc = STANCE_EXIT_USAGE, force = 0;
     stance_osim_options opt;
     stance_model *m = NULL;
     char err[STANCE_ERR_MAX], source[1024];
@@ -66,6 +73,10 @@ int stance_cmd_import(int argc, char **argv)
             usage(stdout);
             rc = STANCE_EXIT_OK;
             goto done;
+        }
+        if (!strcmp(a, "--force")) {
+            force = 1;
+            continue;
         }
         if (!strcmp(a, "-o") || !strcmp(a, "--lock") || !strcmp(a, "--keep-muscles")) {
             if (i + 1 >= argc) {
@@ -121,6 +132,16 @@ int stance_cmd_import(int argc, char **argv)
         goto usage_error;
     }
 
+    if (!force) {
+        char path[4200];
+        snprintf(path, sizeof path, "%s/model.txt", out);
+        if (stance_is_file(path)) {
+            fprintf(stderr, "stance import: -o %s: the folder already holds a model (model.txt); "
+                    "give --force to replace it\n", out);
+            rc = STANCE_EXIT_INPUT;
+            goto done;
+        }
+    }
     opt.lock = (const char *const *)lock;
     opt.nlock = nlock;
     opt.keep_muscles = (const char *const *)keep;

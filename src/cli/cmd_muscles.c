@@ -36,6 +36,9 @@ static void usage_muscles(FILE *f)
         "  passive_fiber_force  F0 fPE (N)                  | minimum activation), zero\n"
         "  active_fiber_force   F0 a fL fV (N)              | fiber velocity\n"
         "  norm_fiber_length    fiber length / optimal     /\n\n"
+        "Examples:\n"
+        "  stance muscles params/model/gait2392_70 params/motion/stand_and_squat.mot\n"
+        "  stance muscles params/model/gait2392_70 --quantity tendon_force --activation 0.2\n\n"
         "exit status: 0 success, 1 bad input or write error, 2 usage error\n");
 }
 
@@ -48,6 +51,9 @@ static void usage_arms(FILE *f)
         "pose or at every frame of MOTION_FILE, as a Storage table on stdout. For a locked\n"
         "coordinate the moment arm is that of the same model with the coordinate free at its\n"
         "held value.\n\n"
+        "Examples:\n"
+        "  stance moment-arms params/model/gait2392_70 knee_angle_r\n"
+        "  stance moment-arms params/model/gait2392_70 ankle_angle_r params/motion/stand_and_squat.mot\n\n"
         "exit status: 0 success, 1 bad input or write error, 2 usage error\n");
 }
 

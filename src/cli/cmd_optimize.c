@@ -26,7 +26,7 @@ static void usage(FILE *f)
     const stance_cli_data *D = stance_cli_data_get();
     fprintf(f,
         "usage: stance optimize --uff FILE --direction DEG [--lambda 18] [--sigma 0.005]\n"
-        "                       [--max-iter 1500] [--seed 1] [--jobs N] [--out DIR] [--resume]\n"
+        "                       [--max-iter 1500] [--seed 1] [--jobs N] [--out DIR] [--resume | --force]\n"
         "                       [--quiet] [--controller-template FILE] [--duration 5]\n"
         "                       [--stop-window 100] [--stop-rel 0.001] [--onset 0.5]\n"
         "                       [--amplitude 0.03] [--rise 0.2]\n"
@@ -90,7 +90,8 @@ static void usage(FILE *f)
         "record.txt. --resume continues from the checkpoint (a fresh start if there is none)\n"
         "and ends exactly where an uninterrupted run ends; it refuses a corrupted checkpoint\n"
         "or one made with other settings (max-iter, stop-window, stop-rel, stop-stood and jobs may\n"
-        "differ). Without --resume an existing checkpoint is never overwritten.\n\n"
+        "differ). Without --resume an existing checkpoint is never overwritten; --force\n"
+        "removes it and starts the run afresh.\n\n"
         "Stops at --max-iter generations; or when the best candidate stands and the best J\n"
         "improved by less than STOP-REL (relative) over the last STOP-WINDOW generations\n"
         "(0 disables); or, with --stop-stood N > 0, once at least half the candidates stood\n"
@@ -103,6 +104,9 @@ static void usage(FILE *f)
         "the model folder's coordinate limits (params/README.md, limits.txt) and is hashed with\n"
         "the settings; --setup FILE (a study's setup.txt) gives the model, limits, contact and\n"
         "posture that are not given as options (the paths it names are hashed, as if given)\n\n"
+        "Examples:\n"
+        "  stance optimize --uff params/uff/uff_p2.70_d2.70.txt --direction 270 --jobs 2 --out opt270\n"
+        "  stance optimize --uff params/uff/uff_p2.70_d2.70.txt --direction 270 --jobs 2 --out opt270 --resume\n\n"
         "exit status: 0 stopped, 1 bad input or checkpoint refused or write error, 2 usage\n"
         "error, 128+N interrupted by signal N\n", D->model, D->contact, D->posture);
 }
@@ -115,7 +119,7 @@ typedef struct {
                                     --amplitude, --rise, --rtol, --atol, --step (h) */
     double lambda, sigma, max_iter, jobs, stop_window, stop_rel, tau_fb, tau_trans, stop_stood;
     double stab_weight, stab_target, stab_duration, stab_margin;
-    int have_dir, resume, quiet, log_space, robust, still, stab_only, stab_on, ros2;
+    int have_dir, resume, quiet, log_space, robust, still, stab_only, stab_on, ros2, force;
     unsigned long long seed;
     char outbuf[600];            /* the default --out */
 } options;
@@ -203,6 +207,7 @@ static int parse_options(int argc, char **argv, options *o)
         double *num;
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) { usage(stdout); return STANCE_EXIT_OK; }
         if (!strcmp(a, "--resume")) { o->resume = 1; continue; }
+        if (!strcmp(a, "--force")) { o->force = 1; continue; }
         if (!strcmp(a, "--quiet")) { o->quiet = 1; continue; }
         if (!strcmp(a, "--robust")) { o->robust = 1; continue; }
         if (!strcmp(a, "--quiet-stance")) { o->still = 1; continue; }
@@ -242,6 +247,11 @@ static int check_options(options *o)
     if (!o->uff_file || !o->have_dir) {
         fprintf(stderr, WHO ": --uff FILE and --direction DEG are required\n");
         usage(stderr);
+        return STANCE_EXIT_USAGE;
+    }
+    if (o->resume && o->force) {
+        fprintf(stderr, WHO ": --resume continues the folder's run, --force starts it again: "
+                "give one\n");
         return STANCE_EXIT_USAGE;
     }
     o->run.direction_deg = stance_cli_direction(WHO, o->run.direction_deg, o->quiet);
@@ -495,6 +505,12 @@ static int run_search(const options *o, stance_opt_config *cfg)
     const volatile sig_atomic_t *stop_signal;
     int rc;
 
+    if (o->force && !o->resume) {       /* a fresh start over the folder's run */
+        char path[4200];
+        snprintf(path, sizeof path, "%s/checkpoint.bin", o->out);
+        if (remove(path) == 0 && !o->quiet)
+            fprintf(stderr, WHO ": --force: removed %s\n", path);
+    }
     stop_signal = cfg->cancel = stance_cli_signals_catch(&saved);
     if (!o->quiet)
         fprintf(stderr, WHO ": %s, direction %g deg, lambda %d, sigma %g, %d thread%s, out %s\n",

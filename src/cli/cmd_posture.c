@@ -24,6 +24,9 @@ static void usage(FILE *f)
         "center. Writes the posture file (default: stdout) and a report on stderr.\n"
         "Defaults: --model %s --contact %s --hip 0\n"
         "--knee 0 --lumbar 0 --com-ahead 0.04\n\n"
+        "Examples:\n"
+        "  stance posture -o quiet.txt\n"
+        "  stance posture --knee -5 -o knee_limit.txt\n\n"
         "exit status: 0 success, 1 bad input or no posture found, 2 usage error\n",
         D->model, D->contact);
 }

@@ -27,6 +27,7 @@
 
 /* --method implicit: semi-implicit Euler with implicit contact damping (sim.h) */
 #define STANCE_METHOD_IMPLICIT 100
+#include "stance/base/clock.h"
 #include "stance/base/error.h"
 #include "stance/base/file.h"
 #include "stance/contact/contact.h"
@@ -179,7 +180,7 @@ static void usage(FILE *f)
         "step-size underflow) is reported on stderr with its time, scored as a fall at the\n"
         "last good time (blowup 1 in summary.txt) and also exits 0.\n\n"
         "Examples:\n"
-        "  stance simulate --out run                      the paper's condition, 270 deg\n"
+        "  stance simulate --out run\n"
         "  stance simulate --uff-norm 2.01 --direction 90 --out run90 --force\n"
         "  stance simulate --zero-delay --direction 45 --duration 2\n"
         "  stance simulate --controller params/controller/zero-delay-p2d2.txt --no-perturbation\n\n"
@@ -821,13 +822,35 @@ static int write_outputs(const options *o, const recorder *rc, const stance_resu
     return 0;
 }
 
+/* the progress line on a terminal: from PROGRESS_AFTER s of wall time on, every
+ * PROGRESS_EVERY s, "t = .. of .. s, .. s elapsed, ~.. s left" rewritten in place */
+#define PROGRESS_AFTER 2.0
+#define PROGRESS_EVERY 0.5
+typedef struct {
+    double t0, last, duration;
+    int shown;
+} progress_ctx;
+
+static void on_progress(void *ctx, const stance_run *r)
+{
+    progress_ctx *p = ctx;
+    double now = stance_clock_seconds(), el = now - p->t0;
+    if (el < PROGRESS_AFTER || now - p->last < PROGRESS_EVERY || !(r->t > 0)) return;
+    p->last = now;
+    p->shown = 1;
+    fprintf(stderr, "\r" WHO ": t = %.2f of %g s, %.0f s elapsed, ~%.0f s left   ", r->t,
+            p->duration, el, el / r->t * (p->duration - r->t));
+    fflush(stderr);
+}
+
 /* the run, recorded when there is --out; its result in res. 0, or -1 after saying why */
 static int run_recorded(const options *o, const stance_sim *s, recorder *rc, stance_run **rp,
                         stance_result *res)
 {
     /* rows: t = 0, every output time, the final time, and a margin for rounding */
-    int cap = (int)ceil(o->run.duration / o->run.output_dt) + 3;
+    int cap = (int)ceil(o->run.duration / o->run.output_dt) + 3, failed;
     stance_run *r;
+    progress_ctx pc;
     if (o->out && table_bytes(s, cap) > MAX_TABLE_BYTES) {
         fprintf(stderr, WHO ": --output-dt %g: %d rows for %g s need %.3g GiB of memory for "
                 "the recorded tables, more than the %g GiB allowed: raise --output-dt or "
@@ -848,7 +871,17 @@ static int run_recorded(const options *o, const stance_sim *s, recorder *rc, sta
     }
     if (!o->quiet) say_setup(o);
     stance_run_reset(r);
-    if (stance_run_simulate(r, res)) {
+    if (!o->quiet && isatty(STDERR_FILENO)) {
+        pc.t0 = pc.last = stance_clock_seconds();
+        pc.duration = o->run.duration;
+        pc.shown = 0;
+        r->progress = on_progress;
+        r->progress_ctx = &pc;
+    }
+    failed = stance_run_simulate(r, res);
+    if (r->progress && pc.shown) fprintf(stderr, "\n");
+    r->progress = NULL;
+    if (failed) {
         fprintf(stderr, WHO ": recording failed at t = %.10g s (more rows than the %d "
                 "allotted)\n", r->t, rc->cap);
         return -1;

@@ -55,6 +55,9 @@ static void usage(FILE *f)
         "(R1, R2: the rate over the two halves of the window, a convergence check; F, Hz:\n"
         "the dominant coordinate's sign changes / 2 per second), and on stderr the shape\n"
         "of the mode: the coordinates with the largest deviation, signed, largest = 1.\n\n"
+        "Examples:\n"
+        "  stance stability --duration 2\n"
+        "  stance stability --controller params/controller/default.txt --delay 0.04\n\n"
         "exit status: 0 success, 1 bad input (not an equilibrium...), 2 usage error\n",
         D->controller, D->model, D->contact, D->posture);
 }

@@ -25,7 +25,7 @@ static void usage(FILE *f)
         "usage: stance uff-candidates [--out DIR] [--jobs N] [--pmin 1] [--pmax 3] [--step 0.1]\n"
         "                             [--duration 5] [--t1 3] [--count 7] [--gain-scale 1]\n"
         "                             [--model DIR] [--limits FILE] [--contact DIR] [--posture FILE]\n"
-        "                             [--ratios FILE] [--rtol 1e-4] [--atol 1e-5] [--quiet]\n\n"
+        "                             [--ratios FILE] [--rtol 1e-4] [--atol 1e-5] [--quiet] [--force]\n\n"
         "u_ff candidates (Eq 7): for every P and D on the grid PMIN, PMIN + STEP, ..., PMAX\n"
         "(21 x 21 = 441 runs by default, on N threads, default all processors), one unperturbed\n"
         "DURATION-second run with tau_fb = tau_trans = 0, u_ff = 0 and the Eq 8 gains\n"
@@ -42,13 +42,16 @@ static void usage(FILE *f)
         "exactly twice it).\n\n"
         "--gain-scale S multiplies both P and D by S (a deviation knob for a model that does\n"
         "not stand with the literal Eq 8 gains; default 1 = the paper).\n\n"
-        "Writes into DIR (default out/uff-candidates):\n"
+        "Writes into DIR (default out/uff-candidates; one that holds candidates.tsv is\n"
+        "refused unless --force):\n"
         "  uff_pP_dD.txt   each candidate, a params/uff file (accepted by optimize --uff)\n"
         "  candidates.tsv  every run: P, D, stood, t_fall, J, ||u_ff||^2 (- if it fell), file\n"
         "  selected.tsv    COUNT candidates at equal intervals of ||u_ff||^2 between the\n"
         "                  smallest and largest that stood (the nearest unused candidate to\n"
         "                  each of COUNT equally spaced targets; all of them if fewer)\n"
         "If no run stands, says so, writes the tables with an empty selection and exits 0.\n\n"
+        "Examples:\n"
+        "  stance uff-candidates --out candidates --jobs 2\n\n"
         "exit status: 0 success, 1 bad input or write error, 2 usage error, 128+N\n"
         "interrupted by signal N\n", D->zero_delay);
 }
@@ -75,7 +78,7 @@ typedef struct {
     stance_cli_world world;       /* --model, --limits, --contact, --posture */
     stance_sim_settings run;      /* each run: unperturbed, --duration, --rtol, --atol */
     double jobs, pmin, pmax, step, t1, count, gain_scale;
-    int quiet;
+    int quiet, force;
     int n;                        /* grid points per axis, from pmin, pmax and step */
 } options;
 
@@ -120,6 +123,7 @@ static int parse_options(int argc, char **argv, options *o)
         double *num;
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) { usage(stdout); return STANCE_EXIT_OK; }
         if (!strcmp(a, "--quiet")) { o->quiet = 1; continue; }
+        if (!strcmp(a, "--force")) { o->force = 1; continue; }
         str = path_option(o, a);
         num = str ? NULL : stance_cli_num_find(numbers, (int)(sizeof numbers / sizeof numbers[0]), a);
         if (!str && !num) {
@@ -245,6 +249,15 @@ static int grid_run(const options *o, grid *G)
     if (stance_mkdirs(o->out, err, sizeof err)) {
         fprintf(stderr, WHO ": %s\n", err);
         return STANCE_EXIT_INPUT;
+    }
+    if (!o->force) {
+        char path[4200];
+        snprintf(path, sizeof path, "%s/candidates.tsv", o->out);
+        if (stance_is_file(path)) {
+            fprintf(stderr, WHO ": --out %s: the folder already holds candidates (candidates.tsv); "
+                    "give --force to replace them\n", o->out);
+            return STANCE_EXIT_INPUT;
+        }
     }
     pool = stance_batch_create(G->sim, (int)o->jobs, err, sizeof err);
     if (!pool) { fprintf(stderr, WHO ": %s\n", err); return STANCE_EXIT_INPUT; }

@@ -40,6 +40,9 @@ static void usage(FILE *f)
         "Prints per joint coordinate the torque required, what the muscles give at their\n"
         "lowest activation and at the solution, and a summary (||u_ff||^2 over the muscle\n"
         "types, the pelvis residual the muscles cannot remove) on stderr.\n\n"
+        "Examples:\n"
+        "  stance uff-static -o uff_static.txt\n"
+        "  stance uff-static -o uff_n4.txt --norm 4\n\n"
         "exit status: 0 success, 1 bad input or no balancing activations, 2 usage error\n",
         D->model, D->contact, D->posture);
 }

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "stance/base/clock.h"
 #include "stance/base/pool.h"
 #include "stance/evaluate/study_runs.h"
 #include "stance/muscle/path.h"
@@ -243,12 +244,14 @@ static void progress(void *ctx, int ndone, int ntask)
 {
     stance_study_runs *E = ctx;
     int i;
-    (void)ntask;
+    double el = stance_clock_seconds() - E->t_start;
+    double left = ndone > 0 ? el / ndone * (ntask - ndone) : 0.0;
     for (i = 0; i < E->ntodo; i++) {
         stance_study_run *J = &E->run[E->todo[i]];
         if (!E->done[i] || J->reported) continue;
         J->reported = 1;
-        fprintf(E->progress, "stance evaluate: %d runs done (%s %3d deg: %s%s)\n", ndone,
+        fprintf(E->progress, "stance evaluate: %d of %d runs done, %.0f s elapsed, ~%.0f s left "
+                "(%s %3d deg: %s%s)\n", ndone, ntask, el, left,
                 E->S->name[J->uff], 30 * J->dir,
                 J->status ? "error" : J->res.blowup ? "blow-up" : J->res.stood ? "stood" : "fell",
                 J->source == STANCE_STUDY_SRC_MIRROR ? ", mirrored here" :
@@ -266,6 +269,7 @@ int stance_study_runs_run(stance_study_runs *R, int nthreads, FILE *progress_f, 
     if (!pool) pool = stance_pool_create(1, err, errlen);   /* no threads: run here */
     if (!pool) return -1;
     R->progress = progress_f;
+    R->t_start = stance_clock_seconds();
     stance_pool_run(pool, R->ntodo, run_task, R, R->done, NULL, progress_f ? progress : NULL, R);
     stance_pool_free(pool);
     return 0;

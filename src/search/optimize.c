@@ -391,8 +391,8 @@ static int resume_or_start(const stance_opt_config *c, opt_run *R, int *fresh, c
         return 0;
     }
     if (!c->resume) {
-        stance_err_set(err, errlen, "%s exists: pass --resume to continue that run, or use "
-                "another --out", R->path.ckpt);
+        stance_err_set(err, errlen, "%s exists: pass --resume to continue that run, --force "
+                "to start it again, or use another --out", R->path.ckpt);
         return -1;
     }
     if (stance_opt_ckpt_read(R->path.ckpt, &R->st, R->hash, R->lambda, R->es, err, errlen))

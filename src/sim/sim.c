@@ -504,6 +504,7 @@ static int after_step(void *ctx, double t, const double *y)
     h = stance_run_com_height(r);
     if (h < r->com_min) r->com_min = h;
     if (r->record && (rc = record_outputs(r, t)) != 0) return rc;
+    if (r->progress) r->progress(r->progress_ctx, r);
     if (stance_objective_fell(h)) {
         r->fell = 1;
         r->t_fall = t;

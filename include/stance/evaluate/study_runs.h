@@ -66,6 +66,7 @@ typedef struct stance_study_runs {
     int nrun;                      /* S->nuff x 12, u_ff-major                        */
     stance_study_run *run;
     FILE *progress;                /* one line per finished run; NULL: none           */
+    double t_start;                /* clock at the start of the runs (time left)      */
     int *todo, ntodo, *done;       /* the runs with a controller, and which finished  */
 } stance_study_runs;
 

@@ -140,6 +140,9 @@ typedef struct stance_run {
     void  *record_ctx;
     double next_output;                     /* noutput * output_dt                  */
     long   noutput;                         /* outputs recorded after t = 0         */
+    /* progress: called after every accepted step (NULL: none); it only reads the run */
+    void (*progress)(void *ctx, const struct stance_run *r);
+    void  *progress_ctx;
     double *yout;                           /* ny: a state interpolated for output  */
     /* the run's stage (stance_stage of dynamics.h) at the (q, qd) kin_y: VELOCITY once
      * r->d's kinematics and the paths (geom, lmt, vmt) are computed there, FORCE once
