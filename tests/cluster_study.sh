@@ -119,6 +119,19 @@ same() {
 }
 
 [ -x "$S" ] || { bad "$S: not built (make bin/stance)"; cli_end; exit; }
+# what each part lacks ("" if it can run); neither: no serial run either
+need_slurm() {
+    [ "$(id -u)" -eq 0 ] || { echo "not root (slurmd runs the tasks and munged its key as root)"; return; }
+    for c in munged munge slurmctld slurmd sbatch scancel squeue scontrol sinfo; do
+        command -v $c >/dev/null 2>&1 || { echo "no $c (apt-get install slurm-wlm munge)"; return; }
+    done
+}
+why_slurm=$(need_slurm)
+why_par=""
+parallel --version 2>/dev/null | grep -q 'GNU parallel' || why_par="no GNU parallel (apt-get install parallel)"
+if [ -n "$why_slurm" ] && [ -n "$why_par" ]; then
+    skip slurm "$why_slurm"; skip parallel "$why_par"; cli_end; exit
+fi
 
 # ------------------------------------------------------------ serial: the reference
 t0=$(date +%s)
@@ -131,12 +144,6 @@ ref_ok=0
 [ -f "$T/serial/eval/runs.csv" ] && ref_ok=1
 
 # ------------------------------------------------------------ Slurm
-need_slurm() {
-    [ "$(id -u)" -eq 0 ] || { echo "not root (slurmd runs the tasks and munged its key as root)"; return; }
-    for c in munged munge slurmctld slurmd sbatch scancel squeue scontrol sinfo; do
-        command -v $c >/dev/null 2>&1 || { echo "no $c (apt-get install slurm-wlm munge)"; return; }
-    done
-}
 # a free TCP port from $1 up (none listening on it in /proc/net/tcp)
 free_port() {
     p=$1
@@ -255,8 +262,7 @@ slurm_study() {
     say "slurm: study, cancel, requeue, resubmission, merge and evaluate in $(($(date +%s) - t0)) s"
     for w in study merged eval; do same $w slurm; done
 }
-why=$(need_slurm)
-if [ -n "$why" ]; then skip slurm "$why"
+if [ -n "$why_slurm" ]; then skip slurm "$why_slurm"
 elif [ $ref_ok -eq 0 ]; then skip slurm "no serial reference"
 else slurm_study; fi
 
@@ -305,7 +311,7 @@ par_study() {
     say "parallel: study, kill, interrupt, rerun, merge and evaluate in $(($(date +%s) - t0)) s"
     for w in study merged eval; do same $w par; done
 }
-if ! parallel --version 2>/dev/null | grep -q 'GNU parallel'; then skip parallel "no GNU parallel (apt-get install parallel)"
+if [ -n "$why_par" ]; then skip parallel "$why_par"
 elif [ $ref_ok -eq 0 ]; then skip parallel "no serial reference"
 else par_study; fi
 
