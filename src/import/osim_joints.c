@@ -19,7 +19,8 @@
 static int is_function_element(const char *name)
 {
     return !strcmp(name, "Constant") || !strcmp(name, "LinearFunction") || !strcmp(name, "SimmSpline")
-           || !strcmp(name, "NaturalCubicSpline") || !strcmp(name, "MultiplierFunction")
+           || !strcmp(name, "NaturalCubicSpline") || !strcmp(name, "natCubicSpline")
+           || !strcmp(name, "MultiplierFunction")
            || !strcmp(name, "GCVSpline") || !strcmp(name, "PiecewiseLinearFunction")
            || !strcmp(name, "PiecewiseConstantFunction") || !strcmp(name, "PolynomialFunction")
            || !strcmp(name, "StepFunction") || !strcmp(name, "Sine")
@@ -43,6 +44,9 @@ static int new_func(ctx *x, const stance_xml_node *n, const char *name, int type
     m->func_base[f] = -1;
     m->func_knotadr[f] = 0;
     m->func_nknot[f] = 0;
+    m->func_order[f] = 0;
+    m->func_coefadr[f] = 0;
+    m->func_ncoef[f] = 0;
     return f;
 }
 
@@ -61,8 +65,127 @@ int stance_osim_wrapped_function(ctx *x, const stance_xml_node *w, const stance_
     return 0;
 }
 
+int stance_osim_constant_function(const stance_xml_node *fn)
+{
+    while (fn && !strcmp(fn->name, "MultiplierFunction")) {
+        const stance_xml_node *k, *inner = NULL;
+        for (k = fn->child; k; k = k->next)
+            if (!strcmp(k->name, "function") || is_function_element(k->name)) inner = k;
+        if (inner && !strcmp(inner->name, "function")) inner = inner->child;
+        fn = inner;
+    }
+    return fn && !strcmp(fn->name, "Constant");
+}
+
+/* the knots <x> and <y> of a knotted function into knot_*: at least `least`, x
+ * strictly increasing; *nx gets how many */
+static int read_knots(ctx *x, const stance_xml_node *fn, const stance_xml_node *xs,
+                      const stance_xml_node *ys, const char *name, int least, int *nx)
+{
+    stance_model *m = x->m;
+    int ny = 0, room = STANCE_MAX_KNOT - m->nknot, k2;
+    char a[160];
+    if (stance_osim_need(x, fn, xs, "x") || stance_osim_need(x, fn, ys, "y")) return -1;
+    if (stance_osim_get_vec(x, xs, &m->knot_x[m->nknot], room, nx)) return -1;
+    if (stance_osim_get_vec(x, ys, &m->knot_y[m->nknot], room, &ny)) return -1;
+    if (*nx != ny) return stance_osim_fail(x, fn, "%s: %d x values but %d y values",
+                                           stance_osim_desc(fn, a, sizeof a), *nx, ny);
+    if (*nx < least) return stance_osim_fail(x, fn, "%s: needs at least %d knots, got %d",
+                                             stance_osim_desc(fn, a, sizeof a), least, *nx);
+    for (k2 = 1; k2 < *nx; k2++)
+        if (!(m->knot_x[m->nknot + k2] > m->knot_x[m->nknot + k2 - 1]))
+            return stance_osim_fail(x, xs, "%s (function %s): <x> must be strictly increasing (value %d: "
+                        "%.17g after %.17g)", stance_osim_desc(fn, a, sizeof a), name ? name : "?", k2 + 1,
+                        m->knot_x[m->nknot + k2],
+                        m->knot_x[m->nknot + k2 - 1]);
+    return 0;
+}
+
+/* SimmSpline (NaturalCubicSpline and natCubicSpline are OpenSim's old names for it),
+ * PiecewiseLinearFunction, PiecewiseConstantFunction: <x>, <y> */
+static int read_knotted(ctx *x, const stance_xml_node *fn, const char *name, int type)
+{
+    stance_model *m = x->m;
+    const stance_xml_node *k, *xs = NULL, *ys = NULL;
+    int nx = 0, f;
+    for (k = fn->child; k; k = k->next) {
+        if (!strcmp(k->name, "x")) { if (stance_osim_dup(x, k, xs)) return -1; xs = k; }
+        else if (!strcmp(k->name, "y")) { if (stance_osim_dup(x, k, ys)) return -1; ys = k; }
+        else return stance_osim_unsupported(x, k, fn, NULL);
+    }
+    if (read_knots(x, fn, xs, ys, name, type == STANCE_FN_SIMM_SPLINE ? 2 : 1, &nx)) return -1;
+    f = new_func(x, fn, name, type);
+    if (f < 0) return -1;
+    m->func_knotadr[f] = m->nknot;
+    m->func_nknot[f] = nx;
+    m->nknot += nx;
+    return f;
+}
+
+/* GCVSpline: half_order, x, y; error_variance must be 0 (OpenSim's default: the
+ * spline through the knots). OpenSim fits the spline anew with unit weights when it
+ * builds it, so <weights> and <coefficients> do not matter and are ignored. */
+static int read_gcv(ctx *x, const stance_xml_node *fn, const char *name)
+{
+    stance_model *m = x->m;
+    const stance_xml_node *k, *xs = NULL, *ys = NULL, *ho = NULL, *ev = NULL, *wt = NULL, *co = NULL;
+    double h = 0.0, var = 0.0;
+    int nx = 0, f;
+    char a[160];
+    for (k = fn->child; k; k = k->next) {
+        if (!strcmp(k->name, "x")) { if (stance_osim_dup(x, k, xs)) return -1; xs = k; }
+        else if (!strcmp(k->name, "y")) { if (stance_osim_dup(x, k, ys)) return -1; ys = k; }
+        else if (!strcmp(k->name, "half_order")) { if (stance_osim_dup(x, k, ho)) return -1; ho = k; }
+        else if (!strcmp(k->name, "error_variance")) { if (stance_osim_dup(x, k, ev)) return -1; ev = k; }
+        else if (!strcmp(k->name, "weights")) { if (stance_osim_dup(x, k, wt)) return -1; wt = k; }
+        else if (!strcmp(k->name, "coefficients")) { if (stance_osim_dup(x, k, co)) return -1; co = k; }
+        else return stance_osim_unsupported(x, k, fn, NULL);
+    }
+    if (stance_osim_need(x, fn, ho, "half_order")) return -1;
+    if (stance_osim_get_nums(x, ho, &h, 1)) return -1;
+    if (!(h >= 1 && h <= STANCE_GCV_MAX_HALF_ORDER && h == (int)h))
+        return stance_osim_fail(x, ho, "%s: <half_order>: expected an integer 1 to %d, got %.17g",
+                                stance_osim_desc(fn, a, sizeof a), STANCE_GCV_MAX_HALF_ORDER, h);
+    if (ev && stance_osim_get_nums(x, ev, &var, 1)) return -1;
+    if (var != 0.0)
+        return stance_osim_fail(x, ev, "%s: <error_variance> %.17g: only 0 is supported (the spline "
+                                "through the knots; a smoothing GCV fit is not)",
+                                stance_osim_desc(fn, a, sizeof a), var);
+    if (read_knots(x, fn, xs, ys, name, 2 * (int)h, &nx)) return -1;
+    f = new_func(x, fn, name, STANCE_FN_GCV_SPLINE);
+    if (f < 0) return -1;
+    m->func_knotadr[f] = m->nknot;
+    m->func_nknot[f] = nx;
+    m->func_order[f] = (int)h;
+    m->nknot += nx;
+    return f;
+}
+
+/* PolynomialFunction: <coefficients>, highest power first */
+static int read_polynomial(ctx *x, const stance_xml_node *fn, const char *name)
+{
+    stance_model *m = x->m;
+    const stance_xml_node *k, *c = NULL;
+    int n = 0, f;
+    char a[160];
+    for (k = fn->child; k; k = k->next) {
+        if (!strcmp(k->name, "coefficients")) { if (stance_osim_dup(x, k, c)) return -1; c = k; }
+        else return stance_osim_unsupported(x, k, fn, NULL);
+    }
+    if (stance_osim_need(x, fn, c, "coefficients")) return -1;
+    if (stance_osim_get_vec(x, c, &m->fcoef[m->nfcoef], STANCE_MAX_FCOEF - m->nfcoef, &n)) return -1;
+    if (n < 1) return stance_osim_fail(x, c, "%s: <coefficients>: expected at least one number",
+                                       stance_osim_desc(fn, a, sizeof a));
+    f = new_func(x, fn, name, STANCE_FN_POLYNOMIAL);
+    if (f < 0) return -1;
+    m->func_coefadr[f] = m->nfcoef;
+    m->func_ncoef[f] = n;
+    m->nfcoef += n;
+    return f;
+}
+
 /* Read a function element into the model. `name`: the name it gets if it must be
- * named (splines and multipliers always, constants and lines only if named != 0).
+ * named (all but constants and lines, which only get it if named != 0).
  * Returns the function index or -1. */
 int stance_osim_read_function(ctx *x, const stance_xml_node *fn, const char *name, int named)
 {
@@ -97,35 +220,15 @@ int stance_osim_read_function(ctx *x, const stance_xml_node *fn, const char *nam
         m->func_b[f] = ab[1];
         return f;
     }
-    if (!strcmp(fn->name, "SimmSpline") || !strcmp(fn->name, "NaturalCubicSpline")) {
-        const stance_xml_node *xs = NULL, *ys = NULL;
-        int nx = 0, ny = 0, room = STANCE_MAX_KNOT - m->nknot, k2;
-        for (k = fn->child; k; k = k->next) {
-            if (!strcmp(k->name, "x")) { if (stance_osim_dup(x, k, xs)) return -1; xs = k; }
-            else if (!strcmp(k->name, "y")) { if (stance_osim_dup(x, k, ys)) return -1; ys = k; }
-            else return stance_osim_unsupported(x, k, fn, NULL);
-        }
-        if (stance_osim_need(x, fn, xs, "x") || stance_osim_need(x, fn, ys, "y")) return -1;
-        if (stance_osim_get_vec(x, xs, &m->knot_x[m->nknot], room, &nx)) return -1;
-        if (stance_osim_get_vec(x, ys, &m->knot_y[m->nknot], room, &ny)) return -1;
-        if (nx != ny) return stance_osim_fail(x, fn, "%s: %d x values but %d y values",
-                                              stance_osim_desc(fn, a, sizeof a), nx, ny);
-        if (nx < 2) return stance_osim_fail(x, fn, "%s: a spline needs at least 2 knots, got %d",
-                                            stance_osim_desc(fn, a, sizeof a), nx);
-        for (k2 = 1; k2 < nx; k2++)
-            if (!(m->knot_x[m->nknot + k2] > m->knot_x[m->nknot + k2 - 1]))
-                return stance_osim_fail(x, xs, "%s (function %s): <x> must be strictly increasing (value %d: "
-                            "%.17g after %.17g)", stance_osim_desc(fn, a, sizeof a), name ? name : "?", k2 + 1,
-                            m->knot_x[m->nknot + k2],
-                            m->knot_x[m->nknot + k2 - 1]);
-        f = new_func(x, fn, name, !strcmp(fn->name, "SimmSpline") ? STANCE_FN_SIMM_SPLINE
-                                                                  : STANCE_FN_NATURAL_SPLINE);
-        if (f < 0) return -1;
-        m->func_knotadr[f] = m->nknot;
-        m->func_nknot[f] = nx;
-        m->nknot += nx;
-        return f;
-    }
+    if (!strcmp(fn->name, "SimmSpline") || !strcmp(fn->name, "NaturalCubicSpline")
+        || !strcmp(fn->name, "natCubicSpline"))
+        return read_knotted(x, fn, name, STANCE_FN_SIMM_SPLINE);
+    if (!strcmp(fn->name, "PiecewiseLinearFunction"))
+        return read_knotted(x, fn, name, STANCE_FN_PIECEWISE_LINEAR);
+    if (!strcmp(fn->name, "PiecewiseConstantFunction"))
+        return read_knotted(x, fn, name, STANCE_FN_PIECEWISE_CONSTANT);
+    if (!strcmp(fn->name, "PolynomialFunction")) return read_polynomial(x, fn, name);
+    if (!strcmp(fn->name, "GCVSpline")) return read_gcv(x, fn, name);
     if (!strcmp(fn->name, "MultiplierFunction")) {
         const stance_xml_node *inner = NULL, *scale = NULL, *innerfn = NULL;
         char base[STANCE_NAME_MAX + 8];
@@ -155,8 +258,10 @@ int stance_osim_read_function(ctx *x, const stance_xml_node *fn, const char *nam
         m->func_base[f] = b;
         return f;
     }
-    return stance_osim_fail(x, fn, "unsupported function type <%s> (supported: Constant, LinearFunction, "
-                       "SimmSpline, NaturalCubicSpline, MultiplierFunction)", fn->name);
+    return stance_osim_fail(x, fn, "unsupported function type %s (supported: Constant, LinearFunction, "
+                       "SimmSpline, NaturalCubicSpline, PiecewiseLinearFunction, "
+                       "PiecewiseConstantFunction, PolynomialFunction, MultiplierFunction, "
+                       "GCVSpline)", stance_osim_desc(fn, a, sizeof a));
 }
 
 /* ------------------------------------------------------------------ bodies */
@@ -178,25 +283,41 @@ int stance_osim_body_from_path(ctx *x, const stance_xml_node *n, int *fidx)
     return stance_osim_fail(x, n, "<%s>: expected /ground or /bodyset/NAME, got '%s'", n->name, w);
 }
 
+/* OpenSim 3 writes the inertia as six elements, in the order of OpenSim 4's <inertia> */
+static const char *const inertia3[6] = { "inertia_xx", "inertia_yy", "inertia_zz",
+                                         "inertia_xy", "inertia_xz", "inertia_yz" };
+
 int stance_osim_read_body(ctx *x, const stance_xml_node *bn, int b)
 {
     stance_model *m = x->m;
-    const stance_xml_node *k, *mass = NULL, *com = NULL, *in = NULL;
+    const stance_xml_node *k, *mass = NULL, *com = NULL, *in = NULL, *in3[6] = { 0 };
+    int i;
     for (k = bn->child; k; k = k->next) {
         if (!strcmp(k->name, "mass")) { if (stance_osim_dup(x, k, mass)) return -1; mass = k; }
         else if (!strcmp(k->name, "mass_center")) { if (stance_osim_dup(x, k, com)) return -1; com = k; }
-        else if (!strcmp(k->name, "inertia")) { if (stance_osim_dup(x, k, in)) return -1; in = k; }
-        else if (stance_osim_frame_child(x, k, bn)) return -1;
+        else if (!x->v3 && !strcmp(k->name, "inertia")) { if (stance_osim_dup(x, k, in)) return -1; in = k; }
+        else if (x->v3 && !strcmp(k->name, "Joint")) continue;   /* read by scan_joint3 */
+        else if (x->v3 && !strncmp(k->name, "inertia_", 8)) {
+            for (i = 0; i < 6; i++)
+                if (!strcmp(k->name, inertia3[i])) break;
+            if (i == 6) return stance_osim_unsupported(x, k, bn, NULL);
+            if (stance_osim_dup(x, k, in3[i])) return -1;
+            in3[i] = k;
+        } else if (stance_osim_frame_child(x, k, bn)) return -1;
     }
-    if (stance_osim_need(x, bn, mass, "mass") || stance_osim_need(x, bn, com, "mass_center") || stance_osim_need(x, bn, in, "inertia"))
-        return -1;
+    if (stance_osim_need(x, bn, mass, "mass") || stance_osim_need(x, bn, com, "mass_center")) return -1;
+    if (!x->v3 && stance_osim_need(x, bn, in, "inertia")) return -1;
+    for (i = 0; x->v3 && i < 6; i++)
+        if (stance_osim_need(x, bn, in3[i], inertia3[i])) return -1;
     strcpy(m->body_name[b], stance_xml_attr_get(bn, "name"));
     if (stance_osim_get_nums(x, mass, &m->body_mass[b], 1)) return -1;
     if (!(m->body_mass[b] > 0))
         return stance_osim_fail(x, mass, "<mass>: expected a value > 0, got %.17g",
                                 m->body_mass[b]);
     if (stance_osim_get_nums(x, com, m->body_com[b], 3)) return -1;
-    if (stance_osim_get_nums(x, in, m->body_inertia[b], 6)) return -1;
+    if (!x->v3) return stance_osim_get_nums(x, in, m->body_inertia[b], 6);
+    for (i = 0; i < 6; i++)
+        if (stance_osim_get_nums(x, in3[i], &m->body_inertia[b][i], 1)) return -1;
     return 0;
 }
 
@@ -275,6 +396,45 @@ int stance_osim_scan_joint(ctx *x, const stance_xml_node *jn)
     return 0;
 }
 
+int stance_osim_scan_joint3(ctx *x, const stance_xml_node *jn, int child)
+{
+    static const char *const props[4] = { "location_in_parent", "orientation_in_parent", "location",
+                                          "orientation" };
+    const stance_xml_node *k, *pb = NULL, *pr[4] = { 0 };
+    double v[4][3];
+    char w[STANCE_NAME_MAX + 16], a[160];
+    int parent = -2, i;
+    for (k = jn->child; k; k = k->next) {
+        if (!strcmp(k->name, "parent_body")) { if (stance_osim_dup(x, k, pb)) return -1; pb = k; continue; }
+        for (i = 0; i < 4; i++)
+            if (!strcmp(k->name, props[i])) {
+                if (stance_osim_dup(x, k, pr[i])) return -1;
+                pr[i] = k;
+            }
+    }
+    if (stance_osim_need(x, jn, pb, "parent_body")) return -1;
+    if (stance_osim_get_word(x, pb, w, sizeof w)) return -1;
+    if (!strcmp(w, "ground")) parent = -1;
+    for (i = 0; i < x->nfb && parent == -2; i++)
+        if (!strcmp(x->fbody_name[i], w)) parent = i;
+    if (parent == -2) return stance_osim_fail(x, pb, "%s: <parent_body>: no body '%s' in the BodySet",
+                                              stance_osim_desc(jn, a, sizeof a), w);
+    if (parent == child) return stance_osim_fail(x, pb, "%s: parent and child are the same body",
+                                                 stance_osim_desc(jn, a, sizeof a));
+    /* absent: zero, OpenSim's default */
+    for (i = 0; i < 4; i++) {
+        v[i][0] = v[i][1] = v[i][2] = 0.0;
+        if (pr[i] && stance_osim_get_nums(x, pr[i], v[i], 3)) return -1;
+    }
+    x->fjoint[child] = jn;
+    x->fparent[child] = parent;
+    memcpy(x->fppos[child], v[0], sizeof v[0]);
+    memcpy(x->fpori[child], v[1], sizeof v[1]);
+    memcpy(x->fcpos[child], v[2], sizeof v[2]);
+    memcpy(x->fcori[child], v[3], sizeof v[3]);
+    return 0;
+}
+
 /* only white space */
 static int is_blank(const char *s)
 {
@@ -301,7 +461,14 @@ static int read_coordinate(ctx *x, const stance_xml_node *cn, int b)
         else if (!strcmp(k->name, "default_speed_value")) { if (stance_osim_dup(x, k, ds)) return -1; ds = k; }
         else if (!strcmp(k->name, "range")) { if (stance_osim_dup(x, k, rg)) return -1; rg = k; }
         else if (!strcmp(k->name, "locked")) { if (stance_osim_dup(x, k, lk)) return -1; lk = k; }
-        else if (!strcmp(k->name, "clamped") || !strcmp(k->name, "is_free_to_satisfy_constraints")) {
+        else if (x->v3 && !strcmp(k->name, "motion_type")) {
+            /* OpenSim 4 derives it from the axes, as stance does (the motion type rule) */
+            char w[32];
+            if (stance_osim_get_word(x, k, w, sizeof w)) return -1;
+            if (strcmp(w, "rotational") && strcmp(w, "translational") && strcmp(w, "coupled"))
+                return stance_osim_fail(x, k, "%s: <motion_type>: expected rotational, translational or "
+                                        "coupled, got '%s'", stance_osim_desc(cn, a, sizeof a), w);
+        } else if (!strcmp(k->name, "clamped") || !strcmp(k->name, "is_free_to_satisfy_constraints")) {
             /* clamped limits values set through the API, not the dynamics; the other
              * only matters with constraints, which are rejected */
             int v;
@@ -396,13 +563,15 @@ static int read_axis(ctx *x, const stance_xml_node *ta, const char *jname, int b
     }
     if (c < 0) {
         /* an axis without a coordinate contributes a constant (0 if no function) */
-        if (fn && strcmp(fn->name, "Constant"))
-            return stance_osim_fail(x, fn, "%s of joint %s: an axis without a coordinate must have a Constant function, "
-                               "got <%s>", stance_osim_desc(ta, a, sizeof a), jname, fn->name);
+        if (fn && !stance_osim_constant_function(fn))
+            return stance_osim_fail(x, fn, "%s of joint %s: an axis without a coordinate must have a Constant function "
+                               "(or a MultiplierFunction of one), got <%s>", stance_osim_desc(ta, a, sizeof a),
+                               jname, fn->name);
         f = -1;   /* identically 0 (as the loader reads `axis ... - constant 0`) */
         if (fn) {
             f = stance_osim_read_function(x, fn, fname, 0);
-            if (f >= 0 && m->func_a[f] == 0.0 && f == m->nfunc - 1) {
+            if (f >= 0 && m->func_type[f] == STANCE_FN_CONSTANT && m->func_a[f] == 0.0
+                && f == m->nfunc - 1) {
                 m->nfunc--;
                 f = -1;
             }
@@ -432,10 +601,26 @@ int stance_osim_read_joint(ctx *x, const stance_xml_node *jn, int b)
                 "duplicate joint name '%s'", jname);
     strcpy(m->jnt_name[b], jname);
     for (k = jn->child; k; k = k->next) {
-        if (!strcmp(k->name, "socket_parent_frame") || !strcmp(k->name, "socket_child_frame")
-            || !strcmp(k->name, "frames") || stance_osim_is_display(k->name))
-            continue;   /* read by scan_joint */
-        else if (!strcmp(k->name, "coordinates")) { if (stance_osim_dup(x, k, coords)) return -1; coords = k; }
+        if ((!x->v3 && (!strcmp(k->name, "socket_parent_frame") || !strcmp(k->name, "socket_child_frame")
+                        || !strcmp(k->name, "frames")))
+            || (x->v3 && (!strcmp(k->name, "parent_body") || !strcmp(k->name, "location_in_parent")
+                          || !strcmp(k->name, "orientation_in_parent") || !strcmp(k->name, "location")
+                          || !strcmp(k->name, "orientation")))
+            || stance_osim_is_display(k->name))
+            continue;   /* read by scan_joint / scan_joint3 */
+        else if (!x->v3 && !strcmp(k->name, "coordinates")) { if (stance_osim_dup(x, k, coords)) return -1; coords = k; }
+        else if (x->v3 && !strcmp(k->name, "CoordinateSet")) {
+            const stance_xml_node *o;
+            if (stance_osim_dup(x, k, coords)) return -1;
+            coords = NULL;
+            for (o = k->child; o; o = o->next) {
+                if (!strcmp(o->name, "groups")) continue;
+                if (strcmp(o->name, "objects")) return stance_osim_unsupported(x, o, k, NULL);
+                if (coords) return stance_osim_dup(x, o, coords);
+                coords = o;
+            }
+            if (!coords) coords = k;   /* no <objects>: no coordinates */
+        }
         else if (!strcmp(k->name, "SpatialTransform")) { if (stance_osim_dup(x, k, st)) return -1; st = k; }
         else if (!strcmp(k->name, "reverse")) {
             int v;
@@ -447,7 +632,7 @@ int stance_osim_read_joint(ctx *x, const stance_xml_node *jn, int b)
         } else return stance_osim_unsupported(x, k, jn, NULL);
     }
     if (stance_osim_need(x, jn, st, "SpatialTransform")) return -1;
-    if (coords)
+    if (coords && strcmp(coords->name, "CoordinateSet"))
         for (k = coords->child; k; k = k->next) {
             if (strcmp(k->name, "Coordinate")) return stance_osim_unsupported(x, k, coords, NULL);
             if (read_coordinate(x, k, b)) return -1;
