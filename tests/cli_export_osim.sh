@@ -48,9 +48,9 @@ done
 [ ! -e "$T/rt/limits.txt" ] && ok || bad "round trip wrote a limits.txt the folder does not have"
 
 # an existing output is replaced only with --force (the .osim and each OBJ file)
-expect 1 "gait2392_millard2012muscle.osim exists; --force replaces it" "$S" export-osim $M -o "$O"
+expect 1 "gait2392_millard2012muscle.osim: the file exists; give --force to replace it" "$S" export-osim $M -o "$O"
 rm "$O"
-expect 1 "gait2392_millard2012muscle.foot_r.obj exists" "$S" export-osim $M -o "$O"
+expect 1 "gait2392_millard2012muscle.foot_r.obj: the file exists" "$S" export-osim $M -o "$O"
 [ ! -e "$O" ] && ok || bad "a refused export wrote $O"
 expect 0 "" "$S" export-osim $M -o "$O" --force
 expect 0 "" "$S" export-osim $M -o "$O" --force
@@ -111,9 +111,9 @@ cmp -s "$T/w1" "$T/s1" && ok || bad "model.states.sto: the states columns differ
 rows "$W" | cut -f $((ns + 1))- > "$T/w2"; rows "$T/run/platform.sto" | cut -f 2- > "$T/p2"
 cmp -s "$T/w2" "$T/p2" && ok || bad "model.states.sto: the floor columns differ from platform.sto"
 [ "$(rows "$W" | wc -l)" -ge 5 ] && ok || bad "model.states.sto: too few rows"
-expect 1 "model.osim exists" "$S" export-osim $M -o "$T/run/model.osim" --run "$T/run"
+expect 1 "model.osim: the file exists" "$S" export-osim $M -o "$T/run/model.osim" --run "$T/run"
 rm "$T/run/model.osim" "$T/run"/model.foot_*.obj
-expect 1 "model.states.sto exists" "$S" export-osim $M -o "$T/run/model.osim" --run "$T/run"
+expect 1 "model.states.sto: the file exists" "$S" export-osim $M -o "$T/run/model.osim" --run "$T/run"
 expect 0 "" "$S" export-osim $M -o "$T/run/model.osim" --run "$T/run" --force
 # a run of another model, a missing table, tables of other lengths
 mkdir -p "$T/run2"

@@ -328,7 +328,7 @@ int stance_cmd_export_osim(int argc, char **argv)
         for (k = 0; !exists && c && k < c->nmesh; k++)
             if (stance_is_file(obj_path[k])) exists = obj_path[k];
         if (exists) {
-            fprintf(stderr, WHO ": %s exists; --force replaces it\n", exists);
+            fprintf(stderr, WHO ": %s: the file exists; give --force to replace it\n", exists);
             goto done;
         }
     }
