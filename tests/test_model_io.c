@@ -784,8 +784,8 @@ static const broken_case cases[] = {
     { FB, 2, 1, "bdy pelvis 10 0 0 0 0.1 0.1 0.1 0 0 0", 2, "unknown keyword" },
     { FB, 1, 99, NULL, 1, "at least one" },                  /* empty file */
     /* functions.txt */
-    { FF, 2, 0, "knot 0 0", 2, "no spline open" },
-    { FF, 7, 0, "knot 3 3", 7, "no spline open" },
+    { FF, 2, 0, "knot 0 0", 2, "no knotted function open" },
+    { FF, 7, 0, "knot 3 3", 7, "no knotted function open" },
     { FF, 4, 1, "knot 0 0.01", 4, "strictly increasing" },
     { FF, 4, 2, NULL, 2, "at least 2 knots" },
     { FF, 6, 1, "function ktx linear 0.5 0", 6, "duplicate" },
