@@ -15,7 +15,9 @@
  *  - the model folder written, loaded and written again gives the same files, and the
  *    loaded model the same lengths and moment arms, bit for bit;
  *  - exported as an .osim (wrap objects, path wraps, couplers) and imported again: the
- *    same folder. */
+ *    same folder;
+ *  - (without the file) a PinJoint and a UniversalJoint between rotated frames: the body
+ *    orientations vs rotations multiplied out here. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -367,6 +369,99 @@ static void test_export_round_trip(const stance_model *m)
     free(m2);
 }
 
+/* ---- PinJoint and UniversalJoint against rotations built here */
+
+static void rot(int axis, double a, double R[9])
+{
+    double c = cos(a), s = sin(a);
+    int i;
+    for (i = 0; i < 9; i++) R[i] = (i % 4 == 0);
+    if (axis == 0) { R[4] = c; R[5] = -s; R[7] = s; R[8] = c; }
+    if (axis == 1) { R[0] = c; R[2] = s; R[6] = -s; R[8] = c; }
+    if (axis == 2) { R[0] = c; R[1] = -s; R[3] = s; R[4] = c; }
+}
+
+static void mul(const double A[9], const double B[9], double C[9])
+{
+    int i, j, k;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) {
+            C[3 * i + j] = 0;
+            for (k = 0; k < 3; k++) C[3 * i + j] += A[3 * i + k] * B[3 * k + j];
+        }
+}
+
+/* OpenSim's X-Y-Z body-fixed orientation */
+static void xyz(const double o[3], double R[9])
+{
+    double a[9], b[9], c[9], t[9];
+    rot(0, o[0], a);
+    rot(1, o[1], b);
+    rot(2, o[2], c);
+    mul(a, b, t);
+    mul(t, c, R);
+}
+
+static void test_pin_universal(void)
+{
+    static const char text[] =
+        "<OpenSimDocument Version=\"40000\"><Model name=\"pu\"><gravity>0 -9.8 0</gravity>"
+        "<BodySet><objects>"
+        "<Body name=\"a\"><mass>1</mass><mass_center>0 0 0</mass_center><inertia>1 1 1 0 0 0</inertia></Body>"
+        "<Body name=\"b\"><mass>1</mass><mass_center>0 0 0</mass_center><inertia>1 1 1 0 0 0</inertia></Body>"
+        "</objects></BodySet><JointSet><objects>"
+        "<PinJoint name=\"pin\"><socket_parent_frame>g_off</socket_parent_frame><socket_child_frame>a_off</socket_child_frame>"
+        "<coordinates><Coordinate name=\"qa\"><range>-3 3</range></Coordinate></coordinates>"
+        "<frames><PhysicalOffsetFrame name=\"g_off\"><socket_parent>/ground</socket_parent><translation>0.1 0.9 0</translation>"
+        "<orientation>0.3 -0.2 0.1</orientation></PhysicalOffsetFrame>"
+        "<PhysicalOffsetFrame name=\"a_off\"><socket_parent>/bodyset/a</socket_parent><translation>0 0 0</translation>"
+        "<orientation>-0.1 0.25 0.05</orientation></PhysicalOffsetFrame></frames></PinJoint>"
+        "<UniversalJoint name=\"uni\"><socket_parent_frame>/bodyset/a</socket_parent_frame><socket_child_frame>/bodyset/b</socket_child_frame>"
+        "<coordinates><Coordinate name=\"qx\"><range>-3 3</range></Coordinate><Coordinate name=\"qy\"><range>-3 3</range></Coordinate></coordinates>"
+        "</UniversalJoint></objects></JointSet></Model></OpenSimDocument>\n";
+    char path[] = "/tmp/stance_pin_XXXXXX", err[STANCE_ERR_MAX];
+    stance_model *m = malloc(sizeof *m);
+    stance_data *d = calloc(1, sizeof *d);
+    int fd = mkstemp(path), k, i;
+    double worst = 0;
+    FILE *f = fd >= 0 ? fdopen(fd, "w") : NULL;
+    CHECK(f != NULL);
+    if (!f) { free(m); free(d); return; }
+    fputs(text, f);
+    fclose(f);
+    CHECK_MSG(stance_osim_import(path, NULL, m, err, sizeof err) == 0, "%s", err);
+    remove(path);
+    CHECK(m->nq == 3);
+    for (k = 0; k < 3 && m->nq == 3; k++) {
+        static const double P[3] = { 0.3, -0.2, 0.1 }, C[3] = { -0.1, 0.25, 0.05 };
+        double q[3], RP[9], RC[9], RCt[9], Rz[9], Rx[9], Ry[9], t[9], Ra[9], Rb[9];
+        for (i = 0; i < 3; i++) q[i] = 0.4 * (k + 1) - 0.3 * i;
+        stance_data_init(m, d);
+        memcpy(d->q, q, sizeof q);
+        stance_kinematics(m, d);
+        /* a = parent frame * Rz(qa) * child frame^-1; b = a * Rx(qx) Ry(qy) */
+        xyz(P, RP);
+        xyz(C, RC);
+        for (i = 0; i < 9; i++) RCt[i] = RC[3 * (i % 3) + i / 3];
+        rot(2, q[0], Rz);
+        mul(RP, Rz, t);
+        mul(t, RCt, Ra);
+        rot(0, q[1], Rx);
+        rot(1, q[2], Ry);
+        mul(Rx, Ry, t);
+        mul(Ra, t, Rb);
+        for (i = 0; i < 9; i++) {
+            if (fabs(d->xmat[1][i] - Ra[i]) > worst) worst = fabs(d->xmat[1][i] - Ra[i]);
+            if (fabs(d->xmat[2][i] - Rb[i]) > worst) worst = fabs(d->xmat[2][i] - Rb[i]);
+        }
+        CHECK_NEAR(d->xpos[1][0], 0.1, 1e-15);
+        CHECK_NEAR(d->xpos[1][1], 0.9, 1e-15);
+    }
+    CHECK_MSG(worst < 1e-14, "PinJoint / UniversalJoint rotations vs built by hand: %.3g", worst);
+    free(m);
+    free(d);
+}
+
 /* the muscles of the file, read from its text (not by the importer): name, number of
  * PathWrap elements, and whether ignore_tendon_compliance is true */
 typedef struct {
@@ -416,6 +511,7 @@ int main(void)
     const char *keep[STANCE_MAX_MTU];
     char err[STANCE_ERR_MAX];
     int i, nkeep = 0, same = 1;
+    test_pin_universal();
     if (access(RAJ, R_OK) != 0) {
         printf("  %s not found: Rajagopal tests skipped\n", RAJ);
         return check_report("test_rajagopal");
