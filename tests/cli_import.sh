@@ -122,6 +122,16 @@ if [ "$(grep '^muscle' "$T/out2/muscles.txt" | tr '\n' ' ')" = "muscle mus_b the
 else bad "--keep-muscles order"; fi
 expect 0 "re-import into an existing folder" "$T/m.osim" -o "$T/out2"
 grepf "re-import replaced the files" "^muscle mus_a thelen2003" "$T/out2/muscles.txt"
+# --name: OpenSim lets a model's name be any text, a stance name may not
+sed 's/<Model name="pendulum">/<Model name="a pendulum">/' "$T/m.osim" >"$T/spaced.osim"
+expect 1 "a model name with a space" "$T/spaced.osim" -o "$T/x"
+grepf "model name: line and the way out" "spaced.osim:3: model name 'a pendulum'.*--name NAME" "$T/err"
+expect 0 "--name" "$T/spaced.osim" -o "$T/out3" --name pendulum2
+grepf "--name: the model's name" "^name pendulum2" "$T/out3/model.txt"
+grepf "--name: in the source line" "^# source: spaced.osim (OpenSim) via stance import --name pendulum2" "$T/out3/model.txt"
+expect 1 "--name that is no stance name" "$T/m.osim" -o "$T/x" --name "a b"
+grepf "--name: message" "model (--name) name 'a b'" "$T/err"
+expect 2 "--name twice" "$T/m.osim" -o "$T/x" --name=a --name b
 
 # the reference model, as make models does it
 if [ -f "$REF" ]; then

@@ -556,6 +556,7 @@ static void test_tiny(const char *tiny)
         const char *keep[] = { "x", "y", "z" };
         stance_osim_options o;
         char line[256];
+        memset(&o, 0, sizeof o);
         o.lock = lock;
         o.nlock = 2;
         o.keep_muscles = keep;
@@ -1019,6 +1020,7 @@ static void test_reference(void)
         const char *keep[70];
         stance_osim_options o;
         int s, k;
+        memset(&o, 0, sizeof o);
         for (s = 0; s < 2; s++)
             for (k = 0; k < 35; k++) {
                 snprintf(names[s * 35 + k], STANCE_NAME_MAX, "%s_%c", paper35[k], s ? 'l' : 'r');

@@ -6,8 +6,9 @@
  * converter from the 4.0 files' XML trees (gait2392 and gait2354 of ../shared/ref,
  * skipped when absent, and a small model with every path point kind, a
  * MultiplierFunction, a GCVSpline and a CoordinateLimitForce); then the errors
- * special to the 3.x reader, and <defaults> (templates OpenSim applies to properties
- * an object leaves out: accepted when no object leaves one out). */
+ * special to the 3.x reader, <defaults> (templates OpenSim applies to properties an
+ * object leaves out: accepted when no object leaves one out), and the real 3.x file of
+ * DeMers et al. 2017 less the elements the import refuses. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -406,6 +407,7 @@ static const char *const small4_parts[3] = {
     "      <max_isometric_force>500</max_isometric_force><optimal_fiber_length>0.1</optimal_fiber_length>"
     "<tendon_slack_length>0.2</tendon_slack_length><pennation_angle_at_optimal>0</pennation_angle_at_optimal>"
     "<max_contraction_velocity>10</max_contraction_velocity><KshapeActive>0.5</KshapeActive>\n"
+    "      <min_control>0.01</min_control><max_control>1</max_control><default_activation>0.05</default_activation>\n"
     "    </Thelen2003Muscle>\n"
     "    <CoordinateLimitForce name=\"knee_stop\"><coordinate>knee_angle</coordinate><lower_limit>-120</lower_limit>"
     "<upper_limit>-5</upper_limit><lower_stiffness>10</lower_stiffness><upper_stiffness>20</upper_stiffness>"
@@ -509,6 +511,73 @@ static void test_reference(const char *name)
     free(text);
 }
 
+/* cut the first element starting with `open` (up to its </TAG>) out of s, or replace it
+ * by `with` */
+static void cut(char *s, const char *open, const char *tag, const char *with)
+{
+    char close[64], *a = strstr(s, open), *b;
+    snprintf(close, sizeof close, "</%s>", tag);
+    if (!a || !(b = strstr(a, close))) { fprintf(stderr, "cut: %s not found\n", open); exit(2); }
+    b += strlen(close);
+    memmove(a + strlen(with), b, strlen(b) + 1);
+    memcpy(a, with, strlen(with));
+}
+
+/* DeMers, Hicks and Delp 2017 (a real OpenSim 3 file: a platform body, patellae,
+ * Thelen muscles with <defaults>, control bounds): with what the import refuses taken
+ * out (its two CoordinateCouplerConstraints, five MuscleFiberStretchControllers, the
+ * ElasticFoundationForce, BushingForce and two ExpressionBasedBushingForces) the rest
+ * is read to the end, where the toes' inertias (Ixx + Iyy < Izz) are refused; with
+ * those made physical it imports */
+static void test_demers(void)
+{
+    static const char *const path = "../shared/ref/DeMers2017_optimized_level_landing_model_with_stretch_controllers.osim";
+    char err[STANCE_ERR_MAX], *t = slurp(path), *toes;
+    stance_model *m;
+    stance_osim_options o;
+    char p[160];
+    int rc, i;
+    if (!t) {
+        printf("test_osim3: %s absent, skipped\n", path);
+        return;
+    }
+    m = calloc(1, sizeof *m);
+    t = realloc(t, strlen(t) + 64);
+    cut(t, "<ConstraintSet>", "ConstraintSet", "<ConstraintSet><objects /></ConstraintSet>");
+    cut(t, "<ControllerSet", "ControllerSet", "<ControllerSet><objects /></ControllerSet>");
+    cut(t, "<ElasticFoundationForce name", "ElasticFoundationForce", "");
+    cut(t, "<BushingForce name", "BushingForce", "");
+    cut(t, "<ExpressionBasedBushingForce name", "ExpressionBasedBushingForce", "");
+    cut(t, "<ExpressionBasedBushingForce name", "ExpressionBasedBushingForce", "");
+    memset(&o, 0, sizeof o);
+    o.name = "demers2017";
+    snprintf(p, sizeof p, "%s/demers.osim", tmpdir);
+    write_text(p, t);
+    rc = stance_osim_import(p, NULL, m, err, sizeof err);
+    CHECK_MSG(rc != 0 && strstr(err, "demers.osim:3: model name 'Optimized strech control for level landing'")
+              && strstr(err, "--name"), "%s", err);
+    rc = stance_osim_import(p, &o, m, err, sizeof err);
+    CHECK_MSG(rc != 0 && strstr(err, "body toes_r: principal moments of inertia violate the triangle inequality"),
+              "%s", err);
+    for (i = 0; i < 2; i++) {
+        toes = strstr(t, i ? "<Body name=\"toes_l\">" : "<Body name=\"toes_r\">");
+        CHECK(toes != NULL);
+        if (toes) cut(toes, "<inertia_xx>", "inertia_xx", "<inertia_xx>0.0009</inertia_xx>");
+    }
+    write_text(p, t);
+    rc = stance_osim_import(p, &o, m, err, sizeof err);
+    CHECK_MSG(rc == 0, "%s", err);
+    if (rc == 0) {
+        CHECK(m->nbody == 24 && m->ncoord == 43 && m->nq == 17 && m->nmtu == 49);
+        CHECK(stance_body_index(m, "platform") > 0 && stance_body_index(m, "patella_r") > 0);
+        printf("test_osim3: DeMers 2017 less what is refused: %d bodies, %d coordinates (%d free), %d muscles, "
+               "%d limits\n", m->nbody - 1, m->ncoord, m->nq, m->nmtu, m->nlimit);
+    }
+    remove(p);
+    free(t);
+    free(m);
+}
+
 int main(void)
 {
     strcpy(tmpdir, "/tmp/stance_test_osim3_XXXXXX");
@@ -522,6 +591,7 @@ int main(void)
     test_reference("gait2354_simbody.osim");
     test_errors();
     test_defaults();
+    test_demers();
     rmdir(tmpdir);
     return check_report("test_osim3");
 }

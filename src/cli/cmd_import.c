@@ -11,6 +11,7 @@ static void usage(FILE *f)
 {
     fprintf(f,
             "usage: stance import MODEL.osim -o DIR [--lock COORD,...] [--keep-muscles NAME,...]\n"
+            "                    [--name NAME]\n"
             "\n"
             "Converts an OpenSim 4.0 or 3.x model (gait2354/gait2392 family: CustomJoints,\n"
             "Millard2012EquilibriumMuscle / Thelen2003Muscle) into a stance model folder\n"
@@ -21,6 +22,8 @@ static void usage(FILE *f)
             "  -o DIR                   output folder (created if needed; its model files are replaced)\n"
             "  --lock COORD,...         lock these coordinates at their default value\n"
             "  --keep-muscles NAME,...  keep only these muscles, in this order (default: all, file order)\n"
+            "  --name NAME              the model's name (default: the file's; OpenSim allows any text,\n"
+            "                           a stance name is letters, digits and _ . -)\n"
             "  -h, --help               this help\n"
             "\n"
             "Options may be repeated (lists add up). exit status: 0 success, 1 bad input, 2 usage error\n");
@@ -52,7 +55,7 @@ static int add_list(char *s, char ***list, int *n, const char *opt)
 
 int stance_cmd_import(int argc, char **argv)
 {
-    const char *in = NULL, *out = NULL;
+    const char *in = NULL, *out = NULL, *name = NULL;
     char **lock = NULL, **keep = NULL, **copies = NULL;
     int nlock = 0, nkeep = 0, ncopies = 0, i, rc = STANCE_EXIT_USAGE;
     stance_osim_options opt;
@@ -67,7 +70,7 @@ int stance_cmd_import(int argc, char **argv)
             rc = STANCE_EXIT_OK;
             goto done;
         }
-        if (!strcmp(a, "-o") || !strcmp(a, "--lock") || !strcmp(a, "--keep-muscles")) {
+        if (!strcmp(a, "-o") || !strcmp(a, "--lock") || !strcmp(a, "--keep-muscles") || !strcmp(a, "--name")) {
             if (i + 1 >= argc) {
                 fprintf(stderr, "stance import: %s needs a value\n", a);
                 goto usage_error;
@@ -76,6 +79,9 @@ int stance_cmd_import(int argc, char **argv)
         } else if (!strncmp(a, "--lock=", 7)) {
             val = a + 7;
             a = "--lock";
+        } else if (!strncmp(a, "--name=", 7)) {
+            val = a + 7;
+            a = "--name";
         } else if (!strncmp(a, "--keep-muscles=", 15)) {
             val = a + 15;
             a = "--keep-muscles";
@@ -92,6 +98,18 @@ int stance_cmd_import(int argc, char **argv)
         }
         is_lock = !strcmp(a, "--lock");
         is_keep = !strcmp(a, "--keep-muscles");
+        if (!strcmp(a, "--name")) {
+            if (name) {
+                fprintf(stderr, "stance import: --name given twice\n");
+                goto usage_error;
+            }
+            if (!*val) {
+                fprintf(stderr, "stance import: --name needs a value\n");
+                goto usage_error;
+            }
+            name = val;
+            continue;
+        }
         if (!is_lock && !is_keep) {
             if (out) {
                 fprintf(stderr, "stance import: -o given twice\n");
@@ -125,6 +143,7 @@ int stance_cmd_import(int argc, char **argv)
     opt.nlock = nlock;
     opt.keep_muscles = (const char *const *)keep;
     opt.nkeep = nkeep;
+    opt.name = name;
     m = calloc(1, sizeof *m);
     if (!m) goto oom;
     rc = STANCE_EXIT_INPUT;
@@ -151,6 +170,7 @@ oom:
     goto done;
 usage_error:
     fprintf(stderr, "usage: stance import MODEL.osim -o DIR [--lock COORD,...] [--keep-muscles NAME,...]\n"
+                    "                    [--name NAME]\n"
                     "       stance import --help\n");
     rc = STANCE_EXIT_USAGE;
 done:

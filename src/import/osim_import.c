@@ -305,7 +305,7 @@ typedef struct {
 } model_parts;
 
 /* <OpenSimDocument Version >= 40000> holding exactly one <Model>; the model's name */
-static int find_model(ctx *x, const stance_xml_node *root, model_parts *p)
+static int find_model(ctx *x, const stance_xml_node *root, model_parts *p, const char *rename)
 {
     const stance_xml_node *k;
     const char *ver, *mname;
@@ -324,8 +324,16 @@ static int find_model(ctx *x, const stance_xml_node *root, model_parts *p)
         p->model = k;
     }
     if (!p->model) return stance_osim_fail(x, root, "no <Model> in <OpenSimDocument>");
-    mname = stance_xml_attr_get(p->model, "name");
-    if (stance_osim_check_name(x, p->model, mname, "model")) return -1;
+    if (rename && !*rename) return stance_osim_fail(x, NULL, "--name: the model name is empty");
+    mname = rename ? rename : stance_xml_attr_get(p->model, "name");
+    if (rename ? stance_osim_check_name(x, NULL, mname, "model (--name)")
+               : stance_osim_check_name(x, p->model, mname, "model")) {
+        if (!rename) {
+            size_t k = strlen(x->err);
+            snprintf(x->err + k, x->errlen > k ? x->errlen - k : 0, " (give it another with --name NAME)");
+        }
+        return -1;
+    }
     strcpy(x->m->name, mname);
     return 0;
 }
@@ -639,7 +647,7 @@ static int read_model(ctx *x, const stance_xml_node *root, const stance_osim_opt
     const stance_xml_node *k;
 
     memset(&p, 0, sizeof p);
-    if (find_model(x, root, &p)) return -1;
+    if (find_model(x, root, &p, opt ? opt->name : NULL)) return -1;
     for (k = p.model->child; k; k = k->next)
         if (model_child(x, k, &p)) return -1;
     if (p.ground && check_ground(x, p.ground)) return -1;
@@ -716,6 +724,11 @@ int stance_osim_source_line(const char *osim_path, const stance_osim_options *op
             if (r < 0 || (size_t)r >= n - k) return -1;
             k += (size_t)r;
         }
+    }
+    if (opt && opt->name) {
+        r = snprintf(buf + k, n - k, " --name %s", opt->name);
+        if (r < 0 || (size_t)r >= n - k) return -1;
+        k += (size_t)r;
     }
     if (opt && opt->keep_muscles && opt->nkeep > 0) {
         r = snprintf(buf + k, n - k, " --keep-muscles <%d muscles>", opt->nkeep);

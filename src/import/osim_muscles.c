@@ -291,9 +291,13 @@ int stance_osim_read_muscle(ctx *x, const stance_xml_node *mn)
                                            stance_osim_desc(mn, a, sizeof a), k->name);
             continue;
         }
-        /* optimal_force only scales static-optimization/CMC controls; default_fiber_length
-         * is an initial guess of a state that the muscle module computes itself */
-        if (!strcmp(k->name, "optimal_force") || !strcmp(k->name, "default_fiber_length")) {
+        /* optimal_force only scales static-optimization/CMC controls; min_control and
+         * max_control only bound what a controller may choose (OpenSim's muscles do not
+         * clamp their excitation to them); default_fiber_length, and a Thelen muscle's
+         * default_activation, are initial values of states the simulation sets itself */
+        if (!strcmp(k->name, "optimal_force") || !strcmp(k->name, "default_fiber_length")
+            || !strcmp(k->name, "min_control") || !strcmp(k->name, "max_control")
+            || (!millard && !strcmp(k->name, "default_activation"))) {
             double v;
             if (stance_osim_get_nums(x, k, &v, 1)) return -1;
             continue;

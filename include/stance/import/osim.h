@@ -25,6 +25,9 @@ typedef struct stance_osim_options {
      * once. NULL or nkeep = 0: all muscles, in file order */
     const char *const *keep_muscles;
     int nkeep;
+    /* the model's name instead of the file's (which OpenSim lets be any text, a stance
+     * name may not); NULL: the file's */
+    const char *name;
 } stance_osim_options;
 
 /* Import osim_path into *m (caller-allocated, ~1 MB: heap it). opt may be NULL
