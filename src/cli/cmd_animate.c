@@ -27,7 +27,7 @@ static void usage(FILE *f)
         "pressure (0.4 m per 1000 N).\n\n"
         "  -o FILE, --out FILE  the SVG (default RUN_DIR/animation.svg; replaced if there)\n"
         "  --fps N              frames per second (default %g, at most %g): a 5 s run\n"
-        "                       at 25 fps is 126 frames, about 1.3 MB\n\n"
+        "                       at 25 fps is 126 frames, 1.3 to 1.5 MB\n\n"
         "Prints one line on stdout: `frames N fps N file PATH`.\n\n"
         "Examples:\n"
         "  stance simulate --out run && stance animate run\n"
