@@ -1,11 +1,11 @@
 #!/bin/sh
 # CLI tests of `stance animate` and `stance plot` on a 1 s run of the paper's condition
 # (simulate --out writes animation.svg by default there): frame counts at two frame
-# rates, the elements of the frames, the size a 5 s run's animation would have, the
-# plots, the refusals (no run folder, no world.txt, a bad --fps, plots there already)
-# and, when a Chromium is installed, two headless screenshots at two virtual times:
-# neither blank, and not the same picture. Structure and coordinates are checked by
-# tests/test_view.c. Prints "cli_view: N passed, N failed".
+# rates, the elements of the frames, every coordinate inside the viewBox, the size a
+# 5 s run's animation would have, the plots, the refusals (no run folder, no world.txt,
+# a bad --fps, plots there already) and, when a Chromium is installed, two headless
+# screenshots at two virtual times: neither blank, and not the same picture. The SVG
+# parsed back with our XML reader: tests/test_view.c. Prints "cli_view: N passed, N failed".
 cd "$(dirname "$0")/.." || exit 2
 . tests/common.sh
 cli_begin cli_view
@@ -22,6 +22,30 @@ done
 [ "$(count '<polygon class="foot"' "$A")" = 104 ] && ok || bad "two foot outlines in each view of each frame: $(count '<polygon class="foot"' "$A")"
 [ "$(count '<animate attributeName="visibility" calcMode="discrete"' "$A")" = 26 ] && ok || bad "one discrete visibility animation per frame"
 [ "$(count '<path class="muscles"' "$A")" -ge 52 ] && ok || bad "muscle paths in every view of every frame"
+# every coordinate of the real run's frames inside the viewBox: x, y, cx, cy, x1..y2
+# attributes, rect extents, and the x y pairs of points and d
+r=$(awk '
+    match($0, /viewBox="0 0 [0-9.]+ [0-9.]+"/) { split(substr($0, RSTART + 9, RLENGTH - 10), v, " "); W = v[3]; H = v[4] }
+    /class="frame"/ { inframe = 1 }
+    inframe {
+        line = $0
+        while (match(line, / (x|y|cx|cy|x1|y1|x2|y2)="-?[0-9.]+"/)) {
+            a = substr(line, RSTART + 1, RLENGTH - 1); line = substr(line, RSTART + RLENGTH)
+            split(a, kv, "="); val = kv[2]; gsub(/"/, "", val); n++
+            lim = (kv[1] ~ /x/) ? W : H
+            if (val + 0 < 0 || val + 0 > lim) out++
+        }
+        line = $0
+        while (match(line, / (points|d)="[^"]*"/)) {
+            a = substr(line, RSTART, RLENGTH); line = substr(line, RSTART + RLENGTH)
+            sub(/^ (points|d)="/, "", a); gsub(/[^-0-9.]+/, " ", a)
+            k = split(a, num, " ")
+            for (i = 1; i <= k; i++) { n++; lim = (i % 2) ? W : H; if (num[i] + 0 < 0 || num[i] + 0 > lim) out++ }
+        }
+    }
+    END { print n + 0, out + 0 }' "$A")
+set -- $r
+[ "$1" -gt 20000 ] && [ "$2" = 0 ] && ok || bad "coordinates inside the viewBox: $2 of $1 outside"
 # a 5 s run (126 frames) stays under 2 MB
 b=$(wc -c < "$A")
 awk -v b="$b" 'BEGIN { exit !(b / 26 * 126 < 2e6) }' && ok || bad "$b bytes for 26 frames: a 5 s run would pass 2 MB"
