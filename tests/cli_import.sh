@@ -124,6 +124,16 @@ expect 1 "re-import into a folder that holds a model, without --force" "$T/m.osi
 grep -q "$T/out2: the folder already holds a model (model.txt); give --force" "$T/err" && ok || bad "the refusal names the folder and --force: $(cat "$T/err")"
 expect 0 "re-import into an existing folder with --force" "$T/m.osim" -o "$T/out2" --force
 grepf "re-import replaced the files" "^muscle mus_a thelen2003" "$T/out2/muscles.txt"
+# --name: OpenSim lets a model's name be any text, a stance name may not
+sed 's/<Model name="pendulum">/<Model name="a pendulum">/' "$T/m.osim" >"$T/spaced.osim"
+expect 1 "a model name with a space" "$T/spaced.osim" -o "$T/x"
+grepf "model name: line and the way out" "spaced.osim:3: model name 'a pendulum'.*--name NAME" "$T/err"
+expect 0 "--name" "$T/spaced.osim" -o "$T/out3" --name pendulum2
+grepf "--name: the model's name" "^name pendulum2" "$T/out3/model.txt"
+grepf "--name: in the source line" "^# source: spaced.osim (OpenSim) via stance import --name pendulum2" "$T/out3/model.txt"
+expect 1 "--name that is no stance name" "$T/m.osim" -o "$T/x" --name "a b"
+grepf "--name: message" "model (--name) name 'a b'" "$T/err"
+expect 2 "--name twice" "$T/m.osim" -o "$T/x" --name=a --name b
 
 # the reference model, as make models does it
 if [ -f "$REF" ]; then
