@@ -282,6 +282,74 @@ static void test_inactive_and_quadrants(void)
     }
 }
 
+/* OpenSim's own choice of the way round a cylinder with a quadrant (WrapCylinder.cpp,
+ * written out again here): the tangent candidates r1a, r1b (from P) and r2a, r2b (to S),
+ * the pair taken by which candidates lie on the active side, then the turn the spiral
+ * makes (the short angle from r1 to r2, reversed for a long wrap). Returns the pair's
+ * way round (+1 counter-clockwise about z: r1a, r2b) and *turn the spiral's. */
+static int opensim_way(double r, int ax, int sg, const double p[3], const double s[3], int *turn)
+{
+    double fp = atan2(p[1], p[0]), fs = atan2(s[1], s[0]);
+    double ap = acos(r / hypot(p[0], p[1])), as = acos(r / hypot(s[0], s[1]));
+    double r1a[2], r1b[2], r2a[2], r2b[2], *t1, *t2, sm[2], sr[2], th;
+    int pair, a1a, a1b, a2a, a2b;
+    r1a[0] = r * cos(fp + ap); r1a[1] = r * sin(fp + ap);
+    r1b[0] = r * cos(fp - ap); r1b[1] = r * sin(fp - ap);
+    r2a[0] = r * cos(fs + as); r2a[1] = r * sin(fs + as);
+    r2b[0] = r * cos(fs - as); r2b[1] = r * sin(fs - as);
+    a1a = (r1a[ax] >= 0 ? 1 : -1) == sg; a1b = (r1b[ax] >= 0 ? 1 : -1) == sg;
+    a2a = (r2a[ax] >= 0 ? 1 : -1) == sg; a2b = (r2b[ax] >= 0 ? 1 : -1) == sg;
+    if (a1a && a1b) pair = a2a ? -1 : 1;
+    else if (a1a) pair = 1;
+    else if (a1b) pair = -1;
+    else if (a2a) pair = -1;
+    else if (a2b) pair = 1;
+    else {
+        double alpha = acos((r1a[0] * r2b[0] + r1a[1] * r2b[1]) / (r * r));
+        double beta = acos((r1b[0] * r2a[0] + r1b[1] * r2a[1]) / (r * r));
+        pair = alpha > beta ? 1 : -1;
+    }
+    t1 = pair > 0 ? r1a : r1b;
+    t2 = pair > 0 ? r2b : r2a;
+    sm[0] = t1[0] - p[0] + t2[0] - s[0]; sm[1] = t1[1] - p[1] + t2[1] - s[1];
+    sr[0] = t1[0] + t2[0]; sr[1] = t1[1] + t2[1];
+    th = atan2(t1[0] * t2[1] - t1[1] * t2[0], t1[0] * t2[0] + t1[1] * t2[1]);
+    *turn = th >= 0 ? 1 : -1;
+    if (sm[0] * sr[0] + sm[1] * sr[1] < 0) *turn = -*turn;   /* a long wrap */
+    return pair;
+}
+
+/* the way round a quadrant makes the path take, against OpenSim's rule written out
+ * above, at random ends about a unit cylinder (cases where OpenSim's pair and turn
+ * disagree, a kinked path, are counted and left out) */
+static void test_quadrant_side(void)
+{
+    unsigned long long seed = 77;
+    int k, q, n = 0, same = 0, kinked = 0;
+    for (q = 0; q < 4; q++)
+        for (k = 0; k < 4000; k++) {
+            double p[3], s[3], u[6];
+            stance_wrap_result w;
+            int j, ax = q / 2, sg = q % 2 ? -1 : 1, turn, pair, mine;
+            for (j = 0; j < 6; j++) {
+                seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+                u[j] = -3.0 + 6.0 * (double)(seed >> 11) / 9007199254740992.0;
+            }
+            p[0] = u[0]; p[1] = u[1]; p[2] = 0.2 * u[2];
+            s[0] = u[3]; s[1] = u[4]; s[2] = 0.2 * u[5];
+            if (stance_wrap_cylinder(1.0, 10.0, ax, sg, p, s, &w) < STANCE_WRAP_WRAPPED) continue;
+            pair = opensim_way(1.0, ax, sg, p, s, &turn);
+            if (pair != turn) { kinked++; continue; }
+            /* ours: the way the path leaves t1, seen from the axis */
+            mine = (w.t1[0] - p[0]) * -w.t1[1] + (w.t1[1] - p[1]) * w.t1[0] > 0 ? 1 : -1;
+            n++;
+            if (mine == pair) same++;
+        }
+    CHECK_MSG(n > 1000 && same == n, "quadrant side: %d of %d as OpenSim's rule", same, n);
+    printf("  quadrants: %d forced or crossing wraps at random ends, %d the same way round as "
+           "OpenSim's rule (%d where OpenSim's own path kinks, left out)\n", n, same, kinked);
+}
+
 /* ---------------------------------------------------------- a model with wraps */
 
 static int write_file(const char *dir, const char *name, const char *text)
@@ -642,6 +710,7 @@ int main(void)
     test_cylinder_brute_force();
     test_sphere();
     test_inactive_and_quadrants();
+    test_quadrant_side();
     test_broken();
     m = wrap_model(dir);
     if (m) {

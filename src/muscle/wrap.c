@@ -62,6 +62,27 @@ static int no_wrap(stance_wrap_result *w, int status, const double p[3], const d
     return status;
 }
 
+/* OpenSim's choice of the way round a cylinder with a quadrant, from which tangent
+ * candidates lie on the active side: r1a, r1b are the counter-clockwise and clockwise
+ * tangent points from P, r2b, r2a those toward S; 0 = counter-clockwise (r1a, r2b) */
+static int quadrant_way(int axis, int sign, const two_ways *tw)
+{
+    int a1a = dsign(tw->t1[0][axis]) == sign, a1b = dsign(tw->t1[1][axis]) == sign;
+    int a2a = dsign(tw->t2[1][axis]) == sign, a2b = dsign(tw->t2[0][axis]) == sign;
+    double alpha, beta;
+    if (a1a && a1b) return a2a ? 1 : 0;
+    if (a1a) return 0;
+    if (a1b) return 1;
+    if (a2a) return 1;
+    if (a2b) return 0;
+    /* no candidate is active: the pair with the wider angle between its points */
+    alpha = acos(fmax(-1.0, fmin(1.0, (tw->t1[0][0] * tw->t2[0][0] + tw->t1[0][1] * tw->t2[0][1])
+                                      / (hypot(tw->t1[0][0], tw->t1[0][1]) * hypot(tw->t2[0][0], tw->t2[0][1])))));
+    beta = acos(fmax(-1.0, fmin(1.0, (tw->t1[1][0] * tw->t2[1][0] + tw->t1[1][1] * tw->t2[1][1])
+                                     / (hypot(tw->t1[1][0], tw->t1[1][1]) * hypot(tw->t2[1][0], tw->t2[1][1])))));
+    return alpha > beta ? 0 : 1;
+}
+
 int stance_wrap_cylinder(double r, double length, int axis, int sign, const double p[3],
                          const double s[3], stance_wrap_result *w)
 {
@@ -92,14 +113,7 @@ int stance_wrap_cylinder(double r, double length, int axis, int sign, const doub
     if (sign == 0) {
         way = tw.theta[1] < tw.theta[0];
     } else {
-        /* the way whose arc midpoint lies furthest into the active half */
-        double m[2];
-        for (k = 0; k < 2; k++) {
-            double a1 = atan2(tw.t1[k][1], tw.t1[k][0]);
-            double am = a1 + (k == 0 ? 0.5 : -0.5) * tw.theta[k];
-            m[k] = sign * (axis == 0 ? cos(am) : sin(am));
-        }
-        way = m[1] > m[0] || (m[1] == m[0] && tw.theta[1] < tw.theta[0]);
+        way = quadrant_way(axis, sign, &tw);
     }
     /* unrolled, the path is one straight line: z grows in proportion to the distance
      * travelled across the axis */

@@ -23,8 +23,9 @@
  *    cylinder — if either end is on the active side: MANDATORY if the segment crosses
  *    the cylinder, else WRAPPED if the ends are on opposite sides and the point of the
  *    segment's line nearest the axis is on the inactive side, else no wrap; if neither
- *    end is on the active side: WRAPPED. The path goes the way round whose arc midpoint
- *    lies furthest into the active half;
+ *    end is on the active side: WRAPPED. The way round is OpenSim's: the one whose
+ *    tangent point from P lies on the active side (if both or neither do, the one whose
+ *    tangent point toward S does; if none of the four does, the pair further apart);
  *    sphere — the segment must cross the sphere; MANDATORY if either end is on the
  *    active side, else WRAPPED; unless both ends are on the active side (then the
  *    shorter way) the path goes the way round whose bulge (T1 - P) + (T2 - S) points
