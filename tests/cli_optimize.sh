@@ -240,10 +240,18 @@ printf 'limit k knee_angle_r -120 -5 10 20 0.25 -1\n' >"$T/lim_bad.txt"
 "$S" optimize $Q --max-iter 1 --limits "$T/lim_bad.txt" --quiet --out "$T/limbad" >"$T/o" 2>&1; [ $? -eq 1 ] && grep -q "lim_bad.txt:1: limit: TRANSITION must be > 0" "$T/o" && ok || bad "optimize --limits bad file: $(cat "$T/o")"
 # --method ros2: fixed steps, named in the settings; best.txt's J reproduced by simulate
 "$S" optimize $Q --step 0.001 >"$T/o" 2>&1; [ $? -eq 2 ] && grep -q "goes with --method ros2" "$T/o" && ok || bad "--step without ros2: exit 2 ($(cat "$T/o"))"
-"$S" optimize $Q --method rk4 >"$T/o" 2>&1; [ $? -eq 2 ] && grep -q "expected dopri5 or ros2" "$T/o" && ok || bad "--method rk4: exit 2"
+"$S" optimize $Q --method rk4 >"$T/o" 2>&1; [ $? -eq 2 ] && grep -q "expected dopri5, ros34pw2 or ros2" "$T/o" && ok || bad "--method rk4: exit 2"
 "$S" optimize $Q --method ros2 --step 0.02 >"$T/o" 2>&1; [ $? -eq 2 ] && ok || bad "--step 0.02: exit 2"
 "$S" optimize $Q --max-iter 2 --jobs 2 --method ros2 --step 0.002 --quiet --out "$T/ros2" 2>"$T/e"; rc=$?
 [ $rc -eq 0 ] && grep -q -- "--method ros2 --step 0.002" "$T/ros2/best.txt" && ok || bad "optimize --method ros2: exit $rc, settings ($(cat "$T/e"))"
+# ros34pw2: error-controlled like dopri5; the settings name it with its tolerances, and
+# the run's J reproduces with simulate --method ros34pw2 at the same tolerances
+"$S" optimize $Q --max-iter 2 --jobs 2 --method ros34pw2 --rtol 1e-3 --atol 1e-4 --quiet --out "$T/ros3" 2>"$T/e"; rc=$?
+[ $rc -eq 0 ] && grep -q -- "--method ros34pw2 --rtol 0.001 --atol 0.0001" "$T/ros3/best.txt" && ok || bad "optimize --method ros34pw2: exit $rc, settings ($(cat "$T/e"))"
+"$S" simulate --controller "$T/ros3/best.txt" --direction 300 --duration 0.3 --onset 0.1 --method ros34pw2 --rtol 1e-3 --atol 1e-4 >"$T/sim" 2>"$T/e"
+jr=$(awk '$1 == "best_j" { printf "%.9g", $2 }' "$T/ros3/record.txt")
+js=$(awk '{ for (i = 1; i < NF; i++) if ($i == "j") printf "%.9g", $(i + 1) }' "$T/sim")
+[ -n "$jr" ] && [ "$jr" = "$js" ] && ok || bad "ros34pw2 best.txt J: simulate $js, record $jr"
 "$S" simulate --controller "$T/ros2/best.txt" --direction 300 --duration 0.3 --onset 0.1 --method ros2 --step 0.002 >"$T/sim" 2>"$T/e"
 jr=$(awk '$1 == "best_j" { printf "%.6g", $2 }' "$T/ros2/record.txt")
 js=$(awk '{ for (i = 1; i < NF; i++) if ($i == "j") printf "%.6g", $(i + 1) }' "$T/sim")

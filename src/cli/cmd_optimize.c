@@ -32,7 +32,7 @@ static void usage(FILE *f)
         "                       [--amplitude 0.03] [--rise 0.2]\n"
         "                       [--model DIR] [--limits FILE] [--contact DIR] [--posture FILE]\n"
         "                       [--setup FILE]\n"
-        "                       [--rtol 1e-4] [--atol 1e-5] [--method dopri5|ros2] [--step S]\n"
+        "                       [--rtol 1e-4] [--atol 1e-5] [--method dopri5|ros34pw2|ros2] [--step S]\n"
         "                       [--space gains|log]\n"
         "                       [--delay-feedback 0.04] [--delay-transmission 0.04]\n"
         "                       [--stop-stood N] [--robust] [--quiet-stance]\n"
@@ -56,6 +56,10 @@ static void usage(FILE *f)
         "%s: the Eq 8 ratios x P = D = 2, our own ratios\n"
         "for this model (params/controller/README.md; the paper's printed ones are in\n"
         "zero-delay-p2d2-paper.txt).\n\n"
+        "--method ros34pw2: the linearly implicit Rosenbrock W-method of order 3 with the\n"
+        "floor's stiffness and damping implicit, error-controlled by --rtol/--atol like\n"
+        "DOPRI5 (make bench: 2-4x the simulations per second at rtol 1e-3, less accurate;\n"
+        "verify what it finds with DOPRI5).\n\n"
         "--method ros2 [--step 0.001]: the linearly implicit Rosenbrock method with the\n"
         "floor's stiffness and damping implicit (include/stance/sim/stiff.h), fixed steps of S\n"
         "instead of DOPRI5's error control: about 2x the simulations per second, at about\n"
@@ -115,7 +119,7 @@ typedef struct {
                                     --amplitude, --rise, --rtol, --atol, --step (h) */
     double lambda, sigma, max_iter, jobs, stop_window, stop_rel, tau_fb, tau_trans, stop_stood;
     double stab_weight, stab_target, stab_duration, stab_margin;
-    int have_dir, resume, quiet, log_space, robust, still, stab_only, stab_on, ros2;
+    int have_dir, resume, quiet, log_space, robust, still, stab_only, stab_on, ros2, ros3;
     unsigned long long seed;
     char outbuf[600];            /* the default --out */
 } options;
@@ -183,7 +187,7 @@ static int parse_seed(const char *s, unsigned long long *seed)
     return (end == s || *end || errno || s[0] == '-') ? -1 : 0;
 }
 
-/* one of the two options that take a word: --method dopri5|ros2, --space gains|log */
+/* an option that takes one of two words: --space gains|log */
 static int word_option(const char *a, const char *v, const char *no, const char *yes, int *flag)
 {
     if (!v || (strcmp(v, no) && strcmp(v, yes))) {
@@ -207,10 +211,18 @@ static int parse_options(int argc, char **argv, options *o)
         if (!strcmp(a, "--robust")) { o->robust = 1; continue; }
         if (!strcmp(a, "--quiet-stance")) { o->still = 1; continue; }
         if (!strcmp(a, "--stability-only")) { o->stab_only = 1; continue; }
-        if (!strcmp(a, "--method") || !strcmp(a, "--space")) {
-            int bad = !strcmp(a, "--method") ? word_option(a, v, "dopri5", "ros2", &o->ros2)
-                                             : word_option(a, v, "gains", "log", &o->log_space);
-            if (bad) return STANCE_EXIT_USAGE;
+        if (!strcmp(a, "--method")) {
+            if (!v || (strcmp(v, "dopri5") && strcmp(v, "ros34pw2") && strcmp(v, "ros2"))) {
+                fprintf(stderr, WHO ": --method: expected dopri5, ros34pw2 or ros2\n");
+                return STANCE_EXIT_USAGE;
+            }
+            o->ros2 = !strcmp(v, "ros2");
+            o->ros3 = !strcmp(v, "ros34pw2");
+            i++;
+            continue;
+        }
+        if (!strcmp(a, "--space")) {
+            if (word_option(a, v, "gains", "log", &o->log_space)) return STANCE_EXIT_USAGE;
             i++;
             continue;
         }
@@ -310,6 +322,7 @@ static void sim_settings(const options *o, stance_sim_settings *st)
 {
     *st = o->run;                /* h > 0 only with --method ros2 (check_options) */
     if (o->ros2) st->method = STANCE_INT_ROS2;
+    if (o->ros3) st->method = STANCE_INT_ROS3;
 }
 
 /* --robust: the direction + 1 deg and half the error tolerances; --quiet-stance: no
@@ -448,6 +461,9 @@ static void settings_text(const options *o, const problem *p, char *buf, size_t 
                  "--stability-duration %g%s", o->stab_weight, o->stab_target, o->stab_duration,
                  margin_text);
     if (o->ros2) snprintf(method_text, sizeof method_text, "--method ros2 --step %g", o->run.h);
+    else if (o->ros3)
+        snprintf(method_text, sizeof method_text, "--method ros34pw2 --rtol %g --atol %g",
+                 o->run.rtol, o->run.atol);
     else snprintf(method_text, sizeof method_text, "--rtol %g --atol %g", o->run.rtol, o->run.atol);
     /* the translation's size only when it is not the paper's: older records stay as they were */
     size_text[0] = '\0';
