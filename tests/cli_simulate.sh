@@ -119,7 +119,8 @@ for l in foot_r_ground_force_vx foot_r_ground_force_vy foot_r_ground_force_vz fo
     col "$T/a/contact.sto" "$l" >/dev/null && ok || bad "contact.sto has no column $l"
 done
 for k in stood t_fall j_fail j_pos j steps rejected evaluations muscle_faults blowup integrator_status \
-         com_min wall_s sim_per_wall direction onset duration amplitude rise controller posture; do
+         com_min wall_s sim_per_wall direction onset duration amplitude rise controller posture \
+         method rtol atol step; do
     grep -q "^$k [^ ]" "$T/a/summary.txt" && ok || bad "summary.txt has no key $k"
 done
 # the stdout line: the format, and the values of summary.txt
@@ -266,5 +267,19 @@ if [ -f "$P40/uff_balanced_n6.39/60/best.txt" ]; then
     n1=$(grep -c '^[0-9]' "$T/rec1/states.sto"); n13=$(grep -c '^[0-9]' "$T/rec13/states.sto")
     [ "$n1" -eq 1201 ] && [ "$n13" -eq 94 ] && ok || bad "rows every 1 ms and 13 ms over 1.2 s: $n1, $n13 (1201, 94 expected)"
 fi
+
+# a setup's method and tolerances: taken where the command line gives none, recorded in
+# summary.txt, the same run as the options would give; a given option wins
+mkdir -p "$T/su"
+printf 'posture params/posture/knee_limit.txt\nmethod ros34pw2\nrtol 1e-3\natol 1e-4\n' > "$T/su/setup.txt"
+a=$("$S" simulate --setup "$T/su/setup.txt" --duration 0.6 --quiet --out "$T/su/run" | cut -d' ' -f1-14)
+b=$("$S" simulate --posture params/posture/knee_limit.txt --method ros34pw2 --rtol 1e-3 --atol 1e-4 --duration 0.6 --quiet | cut -d' ' -f1-14)
+[ -n "$a" ] && [ "$a" = "$b" ] && ok || bad "setup's method: $a | options: $b"
+grep -q '^method ros34pw2$' "$T/su/run/summary.txt" && grep -q '^rtol 0.001$' "$T/su/run/summary.txt" \
+    && grep -q '^atol 0.0001$' "$T/su/run/summary.txt" && ok || bad "summary.txt: method, rtol, atol of the setup"
+"$S" simulate --setup "$T/su/setup.txt" --method dopri5 --duration 0.05 >/dev/null 2>"$T/e"
+grep -q "note: --method dopri5 replaces ros34pw2 of $T/su/setup.txt" "$T/e" && ok || bad "no note for --method over the setup's: $(cat "$T/e")"
+printf 'method rk4\n' > "$T/su/bad.txt"
+expect 1 "bad.txt:1: method: expected dopri5, ros34pw2 or merson, got 'rk4'" "$S" simulate --setup "$T/su/bad.txt" --duration 0.05
 
 cli_end

@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "stance/integrate/integrator.h"
 #include "stance/sim/setup.h"
 
 static char root[] = "/tmp/stance_test_setup.XXXXXX";
@@ -84,7 +85,8 @@ static void test_refusals(void)
     int st;
     st = read_text("model m\nposterior p\n", &s, err, sizeof err);
     CHECK(st == -1);
-    check_error(err, 2, "unknown key 'posterior': expected model, limits, contact or posture");
+    check_error(err, 2, "unknown key 'posterior': expected model, limits, contact, posture, "
+                "method, rtol or atol");
     CHECK(!s.has[STANCE_SETUP_MODEL]);
 
     st = read_text("posture a.txt\n# again\nposture b.txt\n", &s, err, sizeof err);
@@ -197,6 +199,53 @@ static void test_apply(void)
     }
 }
 
+/* method, rtol, atol: read, refused with PATH:LINE, applied where the command line left
+ * them alone, with a note where it did not */
+static void test_integration(void)
+{
+    stance_setup s;
+    char err[1024], notes[512];
+    int method, st;
+    double rtol, atol;
+    FILE *f;
+    st = read_text("posture p.txt\nmethod ros34pw2\nrtol 1e-3\n# no atol\n", &s, err, sizeof err);
+    CHECK(st == 0 && s.has_method && s.has_rtol && !s.has_atol);
+    CHECK(s.method == STANCE_INT_ROS3 && s.rtol == 1e-3 && s.line_method == 2 && s.line_rtol == 3);
+    method = STANCE_INT_DOPRI5;
+    rtol = 1e-4;
+    atol = 1e-5;
+    stance_setup_integration(&s, &method, &rtol, &atol, 0, 0, 0, path, "who", NULL);
+    CHECK(method == STANCE_INT_ROS3 && rtol == 1e-3 && atol == 1e-5);
+    /* given on the command line: kept, with a note naming both */
+    f = tmpfile();
+    if (!f) { CHECK(!"tmpfile"); return; }
+    method = STANCE_INT_DOPRI5;
+    rtol = 2e-4;
+    stance_setup_integration(&s, &method, &rtol, &atol, 1, 1, 0, path, "who", f);
+    CHECK(method == STANCE_INT_DOPRI5 && rtol == 2e-4);
+    read_notes(f, notes, sizeof notes);
+    fclose(f);
+    CHECK_MSG(strstr(notes, "who: note: --method dopri5 replaces ros34pw2 of ") != NULL
+              && strstr(notes, "who: note: --rtol 0.0002 replaces 0.001 of ") != NULL,
+              "notes: %s", notes);
+
+    st = read_text("method rk4\n", &s, err, sizeof err);
+    CHECK(st == -1 && !s.has_method);
+    check_error(err, 1, "method: expected dopri5, ros34pw2 or merson, got 'rk4'");
+    st = read_text("atol 1e-5\nrtol 0\n", &s, err, sizeof err);
+    CHECK(st == -1 && !s.has_atol);
+    check_error(err, 2, "rtol: expected a number in (0, 1), got '0'");
+    st = read_text("rtol x\n", &s, err, sizeof err);
+    CHECK(st == -1);
+    check_error(err, 1, "rtol: expected a number in (0, 1), got 'x'");
+    st = read_text("method dopri5\nmethod dopri5\n", &s, err, sizeof err);
+    CHECK(st == -1);
+    check_error(err, 2, "method given twice (first on line 1)");
+    st = read_text("atol 1e-5 1e-6\n", &s, err, sizeof err);
+    CHECK(st == -1);
+    check_error(err, 1, "atol: expected one value, got 2 fields");
+}
+
 int main(void)
 {
     if (!mkdtemp(root)) { perror("mkdtemp"); return 2; }
@@ -205,6 +254,7 @@ int main(void)
     test_missing_file();
     test_refusals();
     test_apply();
+    test_integration();
     unlink(path);
     CHECK_MSG(rmdir(root) == 0, "%s: not empty after the tests", root);
     return check_report("test_setup");

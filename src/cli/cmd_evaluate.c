@@ -33,6 +33,7 @@
 #include "stance/base/pool.h"
 #include "stance/search/uff_stage.h"
 #include "stance/sim/world.h"
+#include "stance/integrate/integrator.h"
 #include "stance/sim/setup.h"
 
 /* ------------------------------------------------------------ options */
@@ -46,6 +47,8 @@ typedef struct {
     const char *study, *out, *experiment;
     const char *world[STANCE_SETUP_NKEY];  /* model, limits, contact, posture          */
     double onset, duration, output_dt, rtol, atol;
+    int method;                    /* STANCE_INT_*: DOPRI5, or the setup's               */
+    int rtol_given, atol_given;    /* over the setup's                                   */
     int jobs, quiet, robustness;
     int given[STANCE_SETUP_NKEY];  /* the world options given on the command line       */
     stance_setup setup;            /* STUDY/setup.txt, if there is one                  */
@@ -97,7 +100,8 @@ static void usage_evaluate(FILE *f)
         "                      within the integrator's steps, so every run is bit for bit\n"
         "                      the optimizer's (same steps, stance and J)\n");
     fprintf(f,
-        "  --rtol X, --atol X  integrator tolerances (default 1e-4, 1e-5)\n"
+        "  --rtol X, --atol X  integrator tolerances (default: the study setup.txt's, else\n"
+        "                      1e-4, 1e-5; the method is the setup's, else dopri5)\n"
         "  --model DIR, --limits FILE, --contact DIR, --posture FILE  as stance simulate;\n"
         "                      defaults from STUDY_DIR/setup.txt if there is one (the world\n"
         "                      the controllers were optimised under: lines `model DIR`,\n"
@@ -149,6 +153,7 @@ static void options_default(options *o)
     o->output_dt = 0.001;
     o->rtol = 1e-4;
     o->atol = 1e-5;
+    o->method = STANCE_INT_DOPRI5;
 }
 
 /* the option a takes a string or a number: *str or *num set to where it goes (NULL
@@ -167,8 +172,8 @@ static void option_slot(options *o, const char *a, int reproduce, double *jobs,
     } else if (!strcmp(a, "--onset")) *num = &o->onset;
     else if (!strcmp(a, "--duration")) *num = &o->duration;
     else if (!strcmp(a, "--output-dt")) *num = &o->output_dt;
-    else if (!strcmp(a, "--rtol")) *num = &o->rtol;
-    else if (!strcmp(a, "--atol")) *num = &o->atol;
+    else if (!strcmp(a, "--rtol")) { *num = &o->rtol; o->rtol_given = 1; }
+    else if (!strcmp(a, "--atol")) { *num = &o->atol; o->atol_given = 1; }
     else
         for (k = 0; k < STANCE_SETUP_NKEY; k++)
             if (!strcmp(a, world_option[k])) {
@@ -279,7 +284,11 @@ static int apply_setup(options *o, const char *who)
         fprintf(stderr, "%s: %s\n", who, err);
         return STANCE_EXIT_INPUT;
     }
-    if (st == 0) stance_setup_apply(&o->setup, slot, o->given, path, who, stderr);
+    if (st == 0) {
+        stance_setup_apply(&o->setup, slot, o->given, path, who, stderr);
+        stance_setup_integration(&o->setup, &o->method, &o->rtol, &o->atol, 0, o->rtol_given,
+                                 o->atol_given, path, who, stderr);
+    }
     return -1;
 }
 
@@ -336,6 +345,7 @@ static int prepare(const options *o, const stance_world *w, stance_eval_results 
     st.onset = o->onset;
     st.duration = o->duration;
     st.output_dt = o->output_dt;
+    st.method = o->method;
     st.rtol = o->rtol;
     st.atol = o->atol;
     if (stance_study_runs_init(E, w, &st, o->robustness, err, sizeof err)

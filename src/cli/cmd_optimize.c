@@ -105,8 +105,8 @@ static void usage(FILE *f)
         "Defaults: --out out/optimize-UFFNAME-DEG --model %s\n"
         "--contact %s --posture %s; --limits FILE replaces\n"
         "the model folder's coordinate limits (params/README.md, limits.txt) and is hashed with\n"
-        "the settings; --setup FILE (a study's setup.txt) gives the model, limits, contact and\n"
-        "posture that are not given as options (the paths it names are hashed, as if given)\n\n"
+        "the settings; --setup FILE (a study's setup.txt) gives the model, limits, contact,\n"
+        "posture, method, rtol and atol that are not given as options (hashed as if given)\n\n"
         "exit status: 0 stopped, 1 bad input or checkpoint refused or write error, 2 usage\n"
         "error, 128+N interrupted by signal N\n", D->model, D->contact, D->posture);
 }
@@ -120,6 +120,7 @@ typedef struct {
     double lambda, sigma, max_iter, jobs, stop_window, stop_rel, tau_fb, tau_trans, stop_stood;
     double stab_weight, stab_target, stab_duration, stab_margin;
     int have_dir, resume, quiet, log_space, robust, still, stab_only, stab_on, ros2, ros3;
+    int method_given, rtol_given, atol_given;   /* over a --setup's */
     unsigned long long seed;
     char outbuf[600];            /* the default --out */
 } options;
@@ -198,6 +199,24 @@ static int word_option(const char *a, const char *v, const char *no, const char 
     return 0;
 }
 
+/* the method and tolerances of --setup that the command line left alone; 0, or -1 after
+ * saying why (a method optimize does not run) */
+static int setup_integration(options *o)
+{
+    int method = o->ros3 ? STANCE_INT_ROS3 : o->ros2 ? STANCE_INT_ROS2 : STANCE_INT_DOPRI5;
+    stance_setup_integration(&o->world.setup, &method, &o->run.rtol, &o->run.atol,
+                             o->method_given, o->rtol_given, o->atol_given, o->world.setup_file,
+                             WHO, o->quiet ? NULL : stderr);
+    if (method != STANCE_INT_DOPRI5 && method != STANCE_INT_ROS3 && method != STANCE_INT_ROS2) {
+        fprintf(stderr, WHO ": %s:%d: method %s: optimize runs dopri5, ros34pw2 or ros2\n",
+                o->world.setup_file, o->world.setup.line_method, stance_integrator_method_name(method));
+        return -1;
+    }
+    o->ros3 = method == STANCE_INT_ROS3;
+    o->ros2 = method == STANCE_INT_ROS2;
+    return 0;
+}
+
 /* the command line into o; -1 to go on, else the exit status (--help: 0) */
 static int parse_options(int argc, char **argv, options *o)
 {
@@ -218,6 +237,7 @@ static int parse_options(int argc, char **argv, options *o)
             }
             o->ros2 = !strcmp(v, "ros2");
             o->ros3 = !strcmp(v, "ros34pw2");
+            o->method_given = 1;
             i++;
             continue;
         }
@@ -239,6 +259,9 @@ static int parse_options(int argc, char **argv, options *o)
             stance_cli_world_mark(&o->world, str);
         } else if (num && stance_cli_number(WHO, a, v, STANCE_CLI_INF, num)) {
             return STANCE_EXIT_USAGE;
+        } else if (num == &o->run.rtol || num == &o->run.atol) {
+            if (num == &o->run.rtol) o->rtol_given = 1;
+            else o->atol_given = 1;
         } else if (!num && parse_seed(v, &o->seed)) {
             fprintf(stderr, WHO ": --seed: expected a non-negative integer, got '%s'\n", v);
             return STANCE_EXIT_USAGE;
@@ -553,6 +576,7 @@ int stance_cmd_optimize(int argc, char **argv)
     /* the study's world: what --model, --limits, ... left alone */
     if (status < 0 && stance_cli_world_setup(&o->world, WHO, o->quiet ? NULL : stderr))
         status = STANCE_EXIT_INPUT;
+    if (status < 0 && o->world.setup_file && setup_integration(o)) status = STANCE_EXIT_INPUT;
     if (status < 0 && (status = check_options(o)) == 0) {
         if (load_problem(o, &st, &p)) {
             status = STANCE_EXIT_INPUT;

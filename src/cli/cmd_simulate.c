@@ -84,8 +84,9 @@ static void usage(FILE *f)
         "                     exists, else %s\n"
         "                     (here and now: %s)\n"
         "  --posture FILE     initial posture (default %s)\n"
-        "  --setup FILE       a study's world (setup.txt: model, limits, contact, posture;\n"
-        "                     params/README.md) for those of the four not given here, e.g.\n"
+        "  --setup FILE       a study's world (setup.txt: model, limits, contact, posture,\n"
+        "                     method, rtol, atol; params/README.md) for those not given\n"
+        "                     here, e.g.\n"
         "                     %s/knee_limit/study_40/setup.txt\n"
         "  --direction DEG    perturbation direction (default 270)\n"
         "  --onset S          perturbation onset (default 0.5)\n"
@@ -142,7 +143,7 @@ static void usage(FILE *f)
         "  summary.txt       `key value` lines: stood t_fall j_fail j_pos j steps rejected\n"
         "                    evaluations muscle_faults blowup integrator_status com_min\n"
         "                    wall_s sim_per_wall direction onset duration perturbation\n"
-        "                    amplitude rise controller posture\n\n"
+        "                    amplitude rise controller posture method rtol atol step\n\n"
         "A fall ends the run early; it is a result, not an error. A numerical blow-up (NaN,\n"
         "step-size underflow) is reported on stderr with its time, scored as a fall at the\n"
         "last good time (blowup 1 in summary.txt) and also exits 0.\n\n"
@@ -418,6 +419,7 @@ typedef struct {
     stance_cli_world world;            /* --model, --limits, --contact, --posture, --setup */
     stance_sim_settings run;           /* the run's settings; run.method see `method`  */
     int method, quiet, step_given;     /* method: STANCE_INT_* or STANCE_METHOD_IMPLICIT */
+    int method_given, rtol_given, atol_given;   /* over a --setup's */
 } options;
 
 static void options_default(options *o)
@@ -431,6 +433,7 @@ static void options_default(options *o)
     o->method = o->run.method;
     o->quiet = 0;
     o->step_given = 0;
+    o->method_given = o->rtol_given = o->atol_given = 0;
 }
 
 /* --method NAME; 0, or -1 after saying why */
@@ -514,16 +517,31 @@ static int parse_options(int argc, char **argv, options *o)
         } else if (dst) {
             if (stance_cli_number(WHO, a, v, 0, dst)) return STANCE_EXIT_USAGE;
             if (dst == &o->run.h) o->step_given = 1;
+            if (dst == &o->run.rtol) o->rtol_given = 1;
+            if (dst == &o->run.atol) o->atol_given = 1;
         } else if (method_option(v, &o->method)) {
             return STANCE_EXIT_USAGE;
+        } else {
+            o->method_given = 1;
         }
     }
     if (!o->controller) o->controller = controller_default();
     if (stance_cli_world_setup(&o->world, WHO, o->quiet ? NULL : stderr)) return STANCE_EXIT_INPUT;
+    if (o->world.setup_file)
+        stance_setup_integration(&o->world.setup, &o->method, &o->run.rtol, &o->run.atol,
+                                 o->method_given, o->rtol_given, o->atol_given,
+                                 o->world.setup_file, WHO, o->quiet ? NULL : stderr);
     return check_options(o) ? STANCE_EXIT_USAGE : -1;
 }
 
 /* ------------------------------------------------------------ the command */
+
+/* the --method name of a method */
+static const char *method_name(int method)
+{
+    return method == STANCE_METHOD_IMPLICIT ? "implicit"
+         : method == STANCE_INT_EULER_SI ? "euler" : stance_integrator_method_name(method);
+}
 
 /* a status name without spaces, for summary.txt */
 static void status_token(int status, char *buf, size_t len)
@@ -580,7 +598,7 @@ static void say_setup(const options *o)
                  o->run.amplitude, o->run.rise, o->run.onset, o->run.direction_deg);
     else snprintf(text, sizeof text, "no perturbation");
     fprintf(stderr, WHO ": controller %s, posture %s, %s, %g s, %s (rtol %g, atol %g)\n",
-            o->controller, o->world.posture, text, o->run.duration, stance_integrator_method_name(o->method),
+            o->controller, o->world.posture, text, o->run.duration, method_name(o->method),
             o->run.rtol, o->run.atol);
 }
 
@@ -613,11 +631,13 @@ static int write_outputs(const options *o, const recorder *rc, const stance_resu
              "rejected %ld\nevaluations %ld\nmuscle_faults %ld\nblowup %d\n"
              "integrator_status %s\ncom_min %.17g\nwall_s %.6g\nsim_per_wall %.6g\n"
              "direction %.17g\nonset %.17g\nduration %.17g\nperturbation %d\n"
-             "amplitude %.17g\nrise %.17g\ncontroller %s\nposture %s\n",
+             "amplitude %.17g\nrise %.17g\ncontroller %s\nposture %s\n"
+             "method %s\nrtol %.17g\natol %.17g\nstep %.17g\n",
              res->stood, res->t_fall, res->j_fail, res->j_pos, res->j, res->steps, res->rejected,
              res->evaluations, res->muscle_faults, res->blowup, stat_tok, res->com_min,
              res->wall_s, rate, o->run.direction_deg, o->run.onset, o->run.duration, o->run.perturbed,
-             o->run.amplitude, o->run.rise, o->controller, o->world.posture);
+             o->run.amplitude, o->run.rise, o->controller, o->world.posture, method_name(o->method),
+             o->run.rtol, o->run.atol, o->run.h);
     if (write_text(o->out, "summary.txt", text)) return -1;
     if (!o->quiet)
         fprintf(stderr, WHO ": wrote %d rows (t = 0 .. %.10g s) to %s/\n", rc->nrow,

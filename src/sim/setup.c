@@ -5,6 +5,8 @@
 
 #include "stance/base/data.h"
 #include "stance/base/error.h"
+#include "stance/base/parse.h"
+#include "stance/integrate/integrator.h"
 #include "stance/io/textline.h"
 
 static const char *const key_name[STANCE_SETUP_NKEY] = { "model", "limits", "contact",
@@ -23,13 +25,51 @@ static int key_of(const char *word)
     return -1;
 }
 
+/* the error-controlled methods a setup may name */
+static const struct { const char *name; int method; } setup_methods[] = {
+    { "dopri5", STANCE_INT_DOPRI5 }, { "ros34pw2", STANCE_INT_ROS3 }, { "merson", STANCE_INT_MERSON }
+};
+
+/* one "method NAME", "rtol X" or "atol X" line into s; 1 if the line is none of them */
+static int read_integration(stance_textline_reader *r, stance_setup *s)
+{
+    const char *key = r->tok[0];
+    int *has, *line;
+    if (!strcmp(key, "method")) { has = &s->has_method; line = &s->line_method; }
+    else if (!strcmp(key, "rtol")) { has = &s->has_rtol; line = &s->line_rtol; }
+    else if (!strcmp(key, "atol")) { has = &s->has_atol; line = &s->line_atol; }
+    else return 1;
+    if (*has) return stance_textline_fail(r, "%s given twice (first on line %d)", key, *line);
+    if (r->ntok != 2)
+        return stance_textline_fail(r, "%s: expected one value, got %d fields", key, r->ntok - 1);
+    if (!strcmp(key, "method")) {
+        size_t k;
+        for (k = 0; k < sizeof setup_methods / sizeof setup_methods[0]; k++)
+            if (!strcmp(r->tok[1], setup_methods[k].name)) break;
+        if (k == sizeof setup_methods / sizeof setup_methods[0])
+            return stance_textline_fail(r, "method: expected dopri5, ros34pw2 or merson, got '%s'",
+                                        r->tok[1]);
+        s->method = setup_methods[k].method;
+    } else {
+        double v;
+        if (stance_parse_double(r->tok[1], &v) || !(v > 0) || !(v < 1))
+            return stance_textline_fail(r, "%s: expected a number in (0, 1), got '%s'", key, r->tok[1]);
+        if (!strcmp(key, "rtol")) s->rtol = v;
+        else s->atol = v;
+    }
+    *has = 1;
+    *line = r->line;
+    return 0;
+}
+
 /* one "KEY VALUE" line into s */
 static int read_line(stance_textline_reader *r, stance_setup *s)
 {
-    int k = key_of(r->tok[0]);
+    int k = key_of(r->tok[0]), st;
+    if (k < 0 && (st = read_integration(r, s)) != 1) return st;
     if (k < 0)
-        return stance_textline_fail(r, "unknown key '%s': expected model, limits, contact or posture",
-                              r->tok[0]);
+        return stance_textline_fail(r, "unknown key '%s': expected model, limits, contact, "
+                                    "posture, method, rtol or atol", r->tok[0]);
     if (s->has[k])
         return stance_textline_fail(r, "%s given twice (first on line %d)", key_name[k], s->line[k]);
     if (r->ntok != 2)
@@ -58,8 +98,34 @@ int stance_setup_read(const char *path, stance_setup *s, char *err, size_t errle
         if (read_line(&r, s)) break;
     st = got == 0 ? 0 : -1;
     stance_textline_close(&r);
-    if (st) memset(s->has, 0, sizeof s->has);
+    if (st) {
+        memset(s->has, 0, sizeof s->has);
+        s->has_method = s->has_rtol = s->has_atol = 0;
+    }
     return st;
+}
+
+void stance_setup_integration(const stance_setup *s, int *method, double *rtol, double *atol,
+                              int given_method, int given_rtol, int given_atol,
+                              const char *path, const char *who, FILE *f)
+{
+    if (s->has_method) {
+        if (!given_method) *method = s->method;
+        else if (f && *method != s->method)
+            fprintf(f, "%s: note: --method %s replaces %s of %s\n", who,
+                    stance_integrator_method_name(*method), stance_integrator_method_name(s->method),
+                    path);
+    }
+    if (s->has_rtol) {
+        if (!given_rtol) *rtol = s->rtol;
+        else if (f && *rtol != s->rtol)
+            fprintf(f, "%s: note: --rtol %g replaces %g of %s\n", who, *rtol, s->rtol, path);
+    }
+    if (s->has_atol) {
+        if (!given_atol) *atol = s->atol;
+        else if (f && *atol != s->atol)
+            fprintf(f, "%s: note: --atol %g replaces %g of %s\n", who, *atol, s->atol, path);
+    }
 }
 
 int stance_setup_resolve(stance_setup *s, const char *path, const char *data,

@@ -9,6 +9,11 @@
  *                     model folder's own)
  *     contact DIR     the contact folder       (default params/contact)
  *     posture FILE    the initial posture      (default params/posture/quiet_stance.txt)
+ * and how its runs were integrated (a study's stances are needles: another method or
+ * tolerance changes them, so a study names the ones it was optimised with):
+ *     method  NAME    dopri5, ros34pw2 or merson (the error-controlled methods)
+ *     rtol    X       relative tolerance, > 0
+ *     atol    X       absolute tolerance, > 0
  * A path is resolved against the file (stance_setup_resolve, stance_data_resolve of
  * stance/base/data.h): "params/REST" names REST in the data folder (the shipped data,
  * wherever it is installed), any other relative path is relative to the setup file's
@@ -34,7 +39,19 @@ typedef struct {
     int  has[STANCE_SETUP_NKEY];                     /* the key was given          */
     int  line[STANCE_SETUP_NKEY];                    /* where (for messages)       */
     char path[STANCE_SETUP_NKEY][STANCE_SETUP_PATH]; /* its value                  */
+    /* the integration: method (STANCE_INT_*), rtol, atol, each with has_ and line_ */
+    int    has_method, has_rtol, has_atol;
+    int    line_method, line_rtol, line_atol;
+    int    method;
+    double rtol, atol;
 } stance_setup;
+
+/* The integration settings the setup names into *method, *rtol, *atol, each only if the
+ * setup has it and the command line did not give it (given_*: nonzero if given). A note
+ * naming both goes to f (NULL: none) where a given one differs from the setup's. */
+void stance_setup_integration(const stance_setup *s, int *method, double *rtol, double *atol,
+                              int given_method, int given_rtol, int given_atol,
+                              const char *path, const char *who, FILE *f);
 
 /* The key's name in the file ("model", "limits", "contact", "posture"). */
 const char *stance_setup_key(int key);
