@@ -17,6 +17,8 @@ strip() { sed 's/wall_s [0-9.eE+-]*//; s/ rate [0-9.eE+-]*//' "$1"; }
 # the reference: a short run in the tree
 "$SA" simulate --duration 0.2 --quiet > "$T/ref" 2>&1 && ok || bad "simulate in the tree: $(cat "$T/ref")"
 strip "$T/ref" > "$T/refc"
+"$SA" simulate --controller "$P/controller/default.txt" --duration 0.2 --quiet > "$T/refd" 2>&1
+strip "$T/refd" > "$T/refdc"
 
 # ---- from a folder outside the tree: the defaults beside the binary
 mkdir -p "$T/away" && cd "$T/away" || exit 2
@@ -35,7 +37,7 @@ grep -q "(default $P/model/gait2392_70)" help && grep -q "(default $P/contact)" 
 mkdir -p ctl/c ctl/uff
 cp "$P/controller/default.txt" "$P/controller/groups.txt" ctl/c/ && cp "$P/uff/zero.txt" ctl/uff/
 "$SA" simulate --duration 0.2 --quiet --controller ctl/c/default.txt > out 2>&1 && ok || bad "copied controller: $(cat out)"
-strip out > outc; cmp -s outc "$T/refc" && ok || bad "copied controller: not the original's run ($(cat out))"
+strip out > outc; cmp -s outc "$T/refdc" && ok || bad "copied controller: not the original's run ($(cat out))"
 rm ctl/c/groups.txt
 expect 1 "ctl/c/groups.txt" "$SA" simulate --duration 0.2 --quiet --controller ctl/c/default.txt
 
