@@ -313,8 +313,8 @@ fi
 # summary.txt, the same run as the options would give; a given option wins
 mkdir -p "$T/su"
 printf 'posture params/posture/knee_limit.txt\nmethod ros34pw2\nrtol 1e-3\natol 1e-4\n' > "$T/su/setup.txt"
-a=$("$S" simulate --setup "$T/su/setup.txt" --duration 0.6 --quiet --out "$T/su/run" | cut -d' ' -f1-14)
-b=$("$S" simulate --posture params/posture/knee_limit.txt --method ros34pw2 --rtol 1e-3 --atol 1e-4 --duration 0.6 --quiet | cut -d' ' -f1-14)
+a=$("$S" simulate --setup "$T/su/setup.txt" --zero-delay --duration 0.6 --quiet --out "$T/su/run" | cut -d' ' -f1-14)
+b=$("$S" simulate --zero-delay --posture params/posture/knee_limit.txt --method ros34pw2 --rtol 1e-3 --atol 1e-4 --duration 0.6 --quiet | cut -d' ' -f1-14)
 [ -n "$a" ] && [ "$a" = "$b" ] && ok || bad "setup's method: $a | options: $b"
 grep -q '^method ros34pw2$' "$T/su/run/summary.txt" && grep -q '^rtol 0.001$' "$T/su/run/summary.txt" \
     && grep -q '^atol 0.0001$' "$T/su/run/summary.txt" && ok || bad "summary.txt: method, rtol, atol of the setup"
