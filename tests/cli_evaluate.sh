@@ -59,8 +59,14 @@ printf 'ESP 1 2 3 4 5 6 7 8 9 10 11 12\n' > "$T/bad_exp2.txt"
 "$S" evaluate "$T/study" $FAST --out /dev/full >"$T/o" 2>&1; [ $? -eq 1 ] && ok || bad "--out /dev/full: exit 1"
 printf 'limit k knee_angle_r -120 -5 10 20 0.25 10\nlimit k knee_angle_l -120 -5 10 20 0.25 10\n' > "$T/lim_dup.txt"
 "$S" evaluate "$T/study" $FAST --limits "$T/lim_dup.txt" >"$T/o" 2>&1; [ $? -eq 1 ] && grep -q 'lim_dup.txt:2: limit: duplicate name "k"' "$T/o" && ok || bad "evaluate --limits bad file: exit 1 naming file:line ($(cat "$T/o"))"
-# reproduce where there is no params/study: says so, exit 1 (from an empty folder)
-(cd "$T/empty" && "$SA" reproduce >"$T/o" 2>&1); [ $? -eq 1 ] && grep -q "has no controllers yet" "$T/o" && ok || bad "reproduce without a study: exit 1 and says so ($(cat "$T/o"))"
+# reproduce with a data folder that holds no study: says so, exit 1 (from an empty
+# folder; the shipped data is found beside the binary, so point --data at one without
+# study/)
+mkdir -p "$T/nostudy"
+for d in params/*/; do
+    [ "$(basename "$d")" = study ] || ln -s "$PWD/$d" "$T/nostudy/$(basename "$d")"
+done
+(cd "$T/empty" && "$SA" --data "$T/nostudy" reproduce >"$T/o" 2>&1); [ $? -eq 1 ] && grep -q "has no controllers yet" "$T/o" && ok || bad "reproduce without a study: exit 1 and says so ($(cat "$T/o"))"
 
 # ---- evaluate without an experiment file
 O=$T/out2
