@@ -111,7 +111,6 @@ static void usage(FILE *f)
         "Examples:\n"
         "  stance optimize --uff params/uff/uff_p2.70_d2.70.txt --direction 270 --jobs 2 --out opt270\n"
         "  stance optimize --uff params/uff/uff_p2.70_d2.70.txt --direction 270 --jobs 2 --out opt270 --resume\n\n"
-
         "exit status: 0 stopped, 1 bad input or checkpoint refused or write error, 2 usage\n"
         "error, 128+N interrupted by signal N\n", D->model, D->contact, D->posture);
 }
