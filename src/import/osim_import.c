@@ -201,7 +201,7 @@ int stance_osim_frame_child(ctx *x, const stance_xml_node *k, const stance_xml_n
 {
     if (stance_osim_is_display(k->name)) return 0;
     if (!strcmp(k->name, "WrapObjectSet")) return stance_osim_set_empty(x, k,
-            "wrap objects are not supported");
+            "wrap objects are supported on bodies and ground only");
     if (!strcmp(k->name, "components")) return stance_osim_components_empty(x, k);
     return stance_osim_unsupported(x, k, in, NULL);
 }
@@ -240,9 +240,17 @@ static int scan_force(ctx *x, const stance_xml_node *fs, const stance_xml_node *
     const char *nm = stance_xml_attr_get(o, "name");
     const stance_xml_node *first;
     int limit = !strcmp(o->name, "CoordinateLimitForce");
+    if (!strcmp(o->name, "CoordinateActuator") || !strcmp(o->name, "TorqueActuator")
+        || !strcmp(o->name, "PointActuator")) {
+        /* actuators other than muscles act only through a control signal, which stance
+         * gives to the muscles alone: without one (OpenSim's default control 0) they
+         * apply no force */
+        return 0;
+    }
     if (!limit && !stance_osim_is_muscle_element(o->name))
-        return stance_osim_unsupported(x, o, fs, "only Millard2012EquilibriumMuscle, Thelen2003Muscle and "
-                                     "CoordinateLimitForce are supported");
+        return stance_osim_unsupported(x, o, fs, "only Millard2012EquilibriumMuscle, Thelen2003Muscle, "
+                                     "CoordinateLimitForce and (ignored) CoordinateActuator, TorqueActuator "
+                                     "and PointActuator are supported");
     if (stance_osim_check_name(x, o, nm, limit ? "limit" : "muscle")) return -1;
     first = limit ? find_named(*lims, *nlims, nm) : find_named(*mus, *nmus, nm);
     if (first)
@@ -301,11 +309,11 @@ out:
 
 /* the parts of <Model> the import reads */
 typedef struct {
-    const stance_xml_node *model, *ground, *grav, *bodyset, *jointset, *forceset, *defaults;
+    const stance_xml_node *model, *ground, *grav, *bodyset, *jointset, *forceset, *defaults, *constraints;
 } model_parts;
 
 /* <OpenSimDocument Version >= 40000> holding exactly one <Model>; the model's name */
-static int find_model(ctx *x, const stance_xml_node *root, model_parts *p)
+static int find_model(ctx *x, const stance_xml_node *root, model_parts *p, const char *rename)
 {
     const stance_xml_node *k;
     const char *ver, *mname;
@@ -324,8 +332,16 @@ static int find_model(ctx *x, const stance_xml_node *root, model_parts *p)
         p->model = k;
     }
     if (!p->model) return stance_osim_fail(x, root, "no <Model> in <OpenSimDocument>");
-    mname = stance_xml_attr_get(p->model, "name");
-    if (stance_osim_check_name(x, p->model, mname, "model")) return -1;
+    if (rename && !*rename) return stance_osim_fail(x, NULL, "--name: the model name is empty");
+    mname = rename ? rename : stance_xml_attr_get(p->model, "name");
+    if (rename ? stance_osim_check_name(x, NULL, mname, "model (--name)")
+               : stance_osim_check_name(x, p->model, mname, "model")) {
+        if (!rename) {
+            size_t k = strlen(x->err);
+            snprintf(x->err + k, x->errlen > k ? x->errlen - k : 0, " (give it another with --name NAME)");
+        }
+        return -1;
+    }
     strcpy(x->m->name, mname);
     return 0;
 }
@@ -355,7 +371,8 @@ static int model_child(ctx *x, const stance_xml_node *k, model_parts *p)
     } else if (!strcmp(kn, "ControllerSet")) {
         return stance_osim_set_empty(x, k, "controllers are not supported");
     } else if (!strcmp(kn, "ConstraintSet")) {
-        return stance_osim_set_empty(x, k, "constraints are not supported");
+        if (stance_osim_dup(x, k, p->constraints)) return -1;
+        p->constraints = k;   /* osim_coupler.c */
     } else if (!strcmp(kn, "ComponentSet")) {
         return stance_osim_set_empty(x, k, "components are not supported");
     } else if (!strcmp(kn, "components")) {
@@ -378,7 +395,35 @@ static const stance_xml_node *next_node(const stance_xml_node *root, const stanc
 /* <defaults>: OpenSim registers each object in it as the template of its type, so a
  * property that an object of that type leaves out takes the template's value. The
  * import does not apply templates: it accepts <defaults> when no object of the model
- * leaves out a property (display ones aside) that its type's template sets. */
+ * leaves out a property (display and harmless ones aside) that its type's template
+ * sets. */
+/* a template property that changes nothing the import reads: every property of an
+ * actuator the import leaves out (no control, no force), a muscle's control bounds and
+ * optimal_force (read by OpenSim's optimizers only), and a value the import itself takes
+ * when the property is absent */
+static int template_harmless(const stance_xml_node *tmpl, const stance_xml_node *prop)
+{
+    char v[32];
+    const char *s = prop->text, *e;
+    size_t n;
+    if (!strcmp(tmpl->name, "CoordinateActuator") || !strcmp(tmpl->name, "TorqueActuator")
+        || !strcmp(tmpl->name, "PointActuator"))
+        return 1;
+    if (!stance_osim_is_muscle_element(tmpl->name)) return 0;
+    if (!strcmp(prop->name, "min_control") || !strcmp(prop->name, "max_control")
+        || !strcmp(prop->name, "optimal_force"))
+        return 1;
+    while (*s == ' ' || *s == '\t' || *s == '\n' || *s == '\r') s++;
+    for (e = s + strlen(s); e > s && (e[-1] == ' ' || e[-1] == '\t' || e[-1] == '\n' || e[-1] == '\r'); e--) {}
+    n = (size_t)(e - s);
+    if (n >= sizeof v) return 0;
+    memcpy(v, s, n);
+    v[n] = '\0';
+    if (!strcmp(prop->name, "appliesForce")) return !strcmp(v, "true");
+    if (!strcmp(prop->name, "max_contraction_velocity")) return strtod(v, NULL) == 10.0;
+    return 0;
+}
+
 static int check_defaults(ctx *x, const stance_xml_node *model, const stance_xml_node *defs)
 {
     const stance_xml_node *d, *e, *pr, *k;
@@ -392,7 +437,7 @@ static int check_defaults(ctx *x, const stance_xml_node *model, const stance_xml
             }
             if (strcmp(e->name, d->name)) continue;
             for (pr = d->child; pr; pr = pr->next) {
-                if (stance_osim_is_display(pr->name)) continue;
+                if (stance_osim_is_display(pr->name) || template_harmless(d, pr)) continue;
                 for (k = e->child; k; k = k->next)
                     if (!strcmp(k->name, pr->name)) break;
                 if (!k)
@@ -409,7 +454,9 @@ static int check_ground(ctx *x, const stance_xml_node *ground)
 {
     const stance_xml_node *k;
     for (k = ground->child; k; k = k->next) {
-        if (stance_osim_frame_child(x, k, ground)) return -1;
+        if (!strcmp(k->name, "WrapObjectSet")) {
+            if (stance_osim_read_wrap_set(x, k, 0)) return -1;
+        } else if (stance_osim_frame_child(x, k, ground)) return -1;
     }
     return 0;
 }
@@ -556,8 +603,9 @@ static int list_joints(ctx *x, const stance_xml_node *jointset)
         if (strcmp(k->name, "objects")) return stance_osim_unsupported(x, k, jointset, NULL);
         for (o = k->child; o; o = o->next) {
             if (o == x->floor_joint) continue;
-            if (strcmp(o->name, "CustomJoint"))
-                return stance_osim_unsupported(x, o, jointset, "only CustomJoint is supported");
+            if (strcmp(o->name, "CustomJoint") && strcmp(o->name, "PinJoint") && strcmp(o->name, "UniversalJoint"))
+                return stance_osim_unsupported(x, o, jointset, "only CustomJoint, PinJoint and UniversalJoint "
+                                               "are supported");
             if (stance_osim_scan_joint(x, o)) return -1;
         }
     }
@@ -639,9 +687,11 @@ static int read_model(ctx *x, const stance_xml_node *root, const stance_osim_opt
     const stance_xml_node *k;
 
     memset(&p, 0, sizeof p);
-    if (find_model(x, root, &p)) return -1;
+    if (find_model(x, root, &p, opt ? opt->name : NULL)) return -1;
     for (k = p.model->child; k; k = k->next)
         if (model_child(x, k, &p)) return -1;
+    x->ground = p.ground;
+    x->m->nbody = 1;   /* ground, for a WrapObjectSet of its own */
     if (p.ground && check_ground(x, p.ground)) return -1;
     if (p.defaults && check_defaults(x, p.model, p.defaults)) return -1;
     if (stance_osim_need(x, p.model, p.grav, "gravity") || stance_osim_need(x, p.model, p.bodyset, "BodySet")
@@ -651,6 +701,8 @@ static int read_model(ctx *x, const stance_xml_node *root, const stance_osim_opt
     if (stance_osim_get_nums(x, p.grav, x->m->gravity, 3) || list_bodies(x, p.bodyset)
         || list_joints(x, p.jointset) || order_bodies(x) || read_tree(x) || apply_locks(x, opt))
         return -1;
+    stance_osim_order_wraps(x);
+    if (p.constraints && stance_osim_read_constraints(x, p.constraints)) return -1;
     if (p.forceset) return read_forces(x, p.forceset, opt) ? -1 : 0;
     if (opt && opt->keep_muscles && opt->nkeep > 0)
         return stance_osim_fail(x, p.model, "keep-muscles: the model has no ForceSet");
@@ -716,6 +768,11 @@ int stance_osim_source_line(const char *osim_path, const stance_osim_options *op
             if (r < 0 || (size_t)r >= n - k) return -1;
             k += (size_t)r;
         }
+    }
+    if (opt && opt->name) {
+        r = snprintf(buf + k, n - k, " --name %s", opt->name);
+        if (r < 0 || (size_t)r >= n - k) return -1;
+        k += (size_t)r;
     }
     if (opt && opt->keep_muscles && opt->nkeep > 0) {
         r = snprintf(buf + k, n - k, " --keep-muscles <%d muscles>", opt->nkeep);
