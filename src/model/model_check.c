@@ -577,10 +577,23 @@ static int check_path_wraps(const stance_model *m, char *err, size_t errlen)
                 return -1;
             }
         }
+        if (m->mtu_nwrap[i] > 0 && m->mtu_npath[i] + 2 * m->mtu_nwrap[i] > STANCE_MAX_MTU_POINTS) {
+            stance_err_set(err, errlen, "muscle %s: %d path points and %d path wraps (2 tangent points "
+                    "each) exceed the %d points of one path (STANCE_MAX_MTU_POINTS)", mn,
+                    m->mtu_npath[i], m->mtu_nwrap[i], STANCE_MAX_MTU_POINTS);
+            return -1;
+        }
         top += m->mtu_nwrap[i];
     }
     if (top != m->npwrap) {
         stance_err_set(err, errlen, "path wraps: the muscles use %d of the %d", top, m->npwrap);
+        return -1;
+    }
+    /* each wrap that acts adds two points to the path: all of them must fit the path
+     * points' capacity */
+    if (m->npath + 2 * m->npwrap > STANCE_MAX_PATH) {
+        stance_err_set(err, errlen, "path wraps: %d path points and %d path wraps (2 tangent points "
+                "each) exceed the capacity STANCE_MAX_PATH = %d", m->npath, m->npwrap, STANCE_MAX_PATH);
         return -1;
     }
     return 0;

@@ -40,6 +40,7 @@ extern "C" {
 #define STANCE_MAX_LIMIT  64     /* coordinate limit forces */
 #define STANCE_MAX_WRAP   64     /* wrap surfaces */
 #define STANCE_MAX_PWRAP  256    /* path wraps, all muscles together */
+#define STANCE_MAX_MTU_POINTS 32 /* points of one muscle's path, 2 per acting wrap included */
 #define STANCE_ERR_MAX    512    /* size of a caller's error buffer that never truncates */
 
 /* kinds of function of one coordinate */

@@ -20,7 +20,7 @@
 extern "C" {
 #endif
 
-#define STANCE_PATH_MAX_POINTS 32      /* path points of one muscle */
+#define STANCE_PATH_MAX_POINTS STANCE_MAX_MTU_POINTS   /* path points of one muscle */
 
 /* Length of muscle i's path; *speed (if not NULL) gets dL/dt. If gen is not NULL the
  * moment arms -dL/dq are ADDED to gen[nq] (the generalized force of a unit tension). */
