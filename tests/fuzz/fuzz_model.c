@@ -1,5 +1,5 @@
 /* fuzz target: a model folder (stance_model_load, src/model/model_read.c). Sections, in order:
- * model.txt, bodies.txt, functions.txt, joints.txt, muscles.txt (see fuzz.h).
+ * model.txt, bodies.txt, functions.txt, joints.txt, muscles.txt, wraps.txt (see fuzz.h).
  * An accepted model must also survive the writer: stance_model_write to a second
  * folder, loaded again, gives the same counts and the same numbers, bit for bit (the
  * writer prints the shortest exact form) — a model the reader accepts but its own
@@ -7,7 +7,7 @@
 #include "fuzz.h"
 
 static const char *const names[] = { "model.txt", "bodies.txt", "functions.txt",
-                                      "joints.txt", "muscles.txt" };
+                                      "joints.txt", "muscles.txt", "wraps.txt" };
 
 static int same(const double *a, const double *b, size_t n)
 {
@@ -31,7 +31,15 @@ static void round_trip(const char *dir, const stance_model *m)
         abort();
     }
     if (l->nbody != m->nbody || l->ncoord != m->ncoord || l->nq != m->nq || l->nmtu != m->nmtu
-        || l->npath != m->npath || !same(l->gravity, m->gravity, 3)) abort();
+        || l->npath != m->npath || !same(l->gravity, m->gravity, 3) || l->nwrap != m->nwrap
+        || l->npwrap != m->npwrap || l->ncoupled != m->ncoupled) abort();
+    for (i = 0; i < m->nwrap; i++)
+        if (!same(l->wrap_pos[i], m->wrap_pos[i], 3) || !same(l->wrap_ori[i], m->wrap_ori[i], 3)
+            || !same(&l->wrap_radius[i], &m->wrap_radius[i], 1) || l->wrap_sign[i] != m->wrap_sign[i])
+            abort();
+    for (i = 0; i < m->npwrap; i++)
+        if (l->pwrap_wrap[i] != m->pwrap_wrap[i] || l->pwrap_range[i][0] != m->pwrap_range[i][0]
+            || l->pwrap_range[i][1] != m->pwrap_range[i][1]) abort();
     for (b = 0; b < m->nbody; b++)
         if (!same(&l->body_mass[b], &m->body_mass[b], 1) || !same(l->body_com[b], m->body_com[b], 3)
             || !same(l->body_inertia[b], m->body_inertia[b], 6)
@@ -39,12 +47,14 @@ static void round_trip(const char *dir, const stance_model *m)
             || !same(l->jnt_child_ori[b], m->jnt_child_ori[b], 3)) abort();
     for (c = 0; c < m->ncoord; c++)
         if (!same(l->coord_range[c], m->coord_range[c], 2) || l->coord_locked[c] != m->coord_locked[c]
-            || !same(&l->coord_default[c], &m->coord_default[c], 1)) abort();
+            || !same(&l->coord_default[c], &m->coord_default[c], 1)
+            || l->coord_coupled[c] != m->coord_coupled[c]
+            || (m->coord_coupled[c] && l->coord_couple_coord[c] != m->coord_couple_coord[c])) abort();
     for (i = 0; i < m->nmtu; i++)
         if (!same(&l->mtu_fmax[i], &m->mtu_fmax[i], 1) || !same(&l->mtu_lts[i], &m->mtu_lts[i], 1))
             abort();
     stance_model_free(l);
-    for (i = 0; i < 5; i++) {
+    for (i = 0; i < 6; i++) {
         snprintf(p, sizeof p, "%s/%s", dir2, names[i]);
         unlink(p);
     }
@@ -54,9 +64,9 @@ static void round_trip(const char *dir, const stance_model *m)
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     char err[STANCE_ERR_MAX];
-    const char *dir = fuzz_dir(names, 5);
+    const char *dir = fuzz_dir(names, 6);
     stance_model *m;
-    fuzz_write_sections(data, size, names, 5);
+    fuzz_write_sections(data, size, names, 6);
     err[0] = '\0';
     m = stance_model_load(dir, err, sizeof err);
     if (!m) fuzz_check_msg(err);

@@ -8,7 +8,7 @@
 
 static const char *const names[] = { "model.osim" };
 static const char *const files[] = { "model.txt", "bodies.txt", "functions.txt", "joints.txt",
-                                     "muscles.txt" };
+                                     "muscles.txt", "wraps.txt" };
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
@@ -35,9 +35,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         abort();
     }
     if (l->nbody != m->nbody || l->ncoord != m->ncoord || l->nq != m->nq || l->nmtu != m->nmtu
-        || l->npath != m->npath) abort();
+        || l->npath != m->npath || l->nwrap != m->nwrap || l->npwrap != m->npwrap
+        || l->ncoupled != m->ncoupled) abort();
     stance_model_free(l);
-    for (i = 0; i < 5; i++) {
+    for (i = 0; i < 6; i++) {
         snprintf(p, sizeof p, "%s/%s", dir2, files[i]);
         unlink(p);
     }
