@@ -6,9 +6,10 @@
  * converter from the 4.0 files' XML trees (gait2392 and gait2354 of ../shared/ref,
  * skipped when absent, and a small model with every path point kind, a
  * MultiplierFunction, a GCVSpline and a CoordinateLimitForce); then the errors
- * special to the 3.x reader, <defaults> (templates OpenSim applies to properties an
- * object leaves out: accepted when no object leaves one out), and the real 3.x file of
+ * special to the 3.x reader, <defaults> (templates whose properties an object of their
+ * type takes when it leaves them out, as in OpenSim), and the real 3.x file of
  * DeMers et al. 2017 less the elements the import refuses. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -455,46 +456,77 @@ static void test_errors(void)
     bad3("<OpenSimDocument Version=\"30000\">", "<OpenSimDocument Version=\"20302\">", "Version >= 30000");
 }
 
-/* <defaults>: accepted when every object sets what its template sets */
+/* <defaults>: a property an object leaves out is its type's template's, as in OpenSim */
 static void test_defaults(void)
 {
     static const char *const defs =
         "<defaults><Thelen2003Muscle name=\"default\"><max_isometric_force>1</max_isometric_force>"
-        "<KshapeActive>0.5</KshapeActive><VisibleObject /></Thelen2003Muscle>"
-        "<CMC_Joint name=\"default\"><on>false</on></CMC_Joint></defaults>\n<gravity>";
+        "<KshapeActive>0.7</KshapeActive><FmaxMuscleStrain>0.55</FmaxMuscleStrain><VisibleObject />"
+        "</Thelen2003Muscle><CMC_Joint name=\"default\"><on>false</on></CMC_Joint></defaults>\n<gravity>";
+    static const char *const ka = "<KshapeActive>0.5</KshapeActive>";
     char err[STANCE_ERR_MAX];
-    char *t3 = to_v3(small4), *at = strstr(t3, "<gravity>"), *t;
     stance_model *m = calloc(1, sizeof *m);
-    int rc;
-    t = malloc(strlen(t3) + strlen(defs) + 1);
-    memcpy(t, t3, (size_t)(at - t3));
-    strcpy(t + (at - t3), defs);
-    strcat(t, at + strlen("<gravity>"));
-    rc = import_text(t, "d.osim", m, err);
-    CHECK_MSG(rc == 0, "%s", err);
-    free(t);
-    free(t3);
-    /* a muscle that leaves out KshapeActive would take the template's: refused */
-    {
-        char *t4 = to_v3(small4), *a = strstr(t4, "<KshapeActive>0.5</KshapeActive>"), *u;
-        char *g, pre[160];
-        int line = 1;
-        const char *s;
-        memmove(a, a + strlen("<KshapeActive>0.5</KshapeActive>"), strlen(a + strlen("<KshapeActive>0.5</KshapeActive>")) + 1);
-        g = strstr(t4, "<gravity>");
-        u = malloc(strlen(t4) + strlen(defs) + 1);
-        memcpy(u, t4, (size_t)(g - t4));
-        strcpy(u + (g - t4), defs);
-        strcat(u, g + strlen("<gravity>"));
-        for (s = u; s < strstr(u, "<Thelen2003Muscle name=\"m1\">"); s++) line += *s == '\n';
-        rc = import_text(u, "d.osim", m, err);
-        snprintf(pre, sizeof pre, "%s/d.osim:%d:", tmpdir, line);
-        CHECK_MSG(rc != 0 && !strncmp(err, pre, strlen(pre)) && strstr(err, "leaves out <KshapeActive>"),
-                  "expected '%s ... leaves out <KshapeActive>', got '%s'", pre, err);
-        free(u);
-        free(t4);
+    int rc, pass;
+    for (pass = 0; pass < 2; pass++) {
+        char *t3 = to_v3(small4), *at, *t;
+        if (pass == 1) {   /* the muscle leaves out KshapeActive */
+            at = strstr(t3, ka);
+            memmove(at, at + strlen(ka), strlen(at + strlen(ka)) + 1);
+        }
+        at = strstr(t3, "<gravity>");
+        t = malloc(strlen(t3) + strlen(defs) + 1);
+        memcpy(t, t3, (size_t)(at - t3));
+        strcpy(t + (at - t3), defs);
+        strcat(t, at + strlen("<gravity>"));
+        rc = import_text(t, "d.osim", m, err);
+        CHECK_MSG(rc == 0, "%s", err);
+        if (rc == 0) {
+            /* its own value wins; what it leaves out is the template's; the rest are unset */
+            CHECK(m->mtu_fmax[0] == 500);
+            CHECK(m->mtu_param[0][STANCE_MP_THELEN_KSHAPE_ACTIVE] == (pass ? 0.7 : 0.5));
+            CHECK(m->mtu_param[0][STANCE_MP_THELEN_FMAX_MUSCLE_STRAIN] == 0.55);
+            CHECK(isnan(m->mtu_param[0][STANCE_MP_THELEN_AF]));
+        }
+        free(t);
+        free(t3);
     }
     free(m);
+}
+
+/* two trees have the same names, lines, texts, attributes and shape */
+static int same_tree(const stance_xml_node *a, const stance_xml_node *b)
+{
+    const stance_xml_node *x, *y;
+    int i;
+    if (strcmp(a->name, b->name) || a->line != b->line || strcmp(a->text, b->text) || a->nattr != b->nattr
+        || a->nchild != b->nchild)
+        return 0;
+    for (i = 0; i < a->nattr; i++)
+        if (strcmp(a->attr[i].name, b->attr[i].name) || strcmp(a->attr[i].value, b->attr[i].value)) return 0;
+    for (x = a->child, y = b->child; x && y; x = x->next, y = y->next)
+        if (y->parent != b || !same_tree(x, y)) return 0;
+    return !x && !y;
+}
+
+/* stance_xml_copy and stance_xml_append, which <defaults> uses */
+static void test_xml_copy(void)
+{
+    static const char *const text = "<r><a x=\"1\" y=\"&lt;2\">t<b>u</b>\n<c><d/><e z=\"3\">v</e></c></a><f/></r>";
+    char err[STANCE_ERR_MAX];
+    stance_xml_node *r = stance_xml_parse(text, strlen(text), "c.xml", err, sizeof err), *c;
+    CHECK_MSG(r != NULL, "%s", err);
+    if (!r) return;
+    c = stance_xml_copy(r->child);
+    CHECK(c && same_tree(r->child, c) && !c->parent && !c->next && c != r->child);
+    if (c) {
+        stance_xml_append(r->child->next, c);   /* under <f> */
+        CHECK(r->child->next->nchild == 1 && r->child->next->child == c && c->parent == r->child->next);
+        CHECK(same_tree(r->child, r->child->next->child));
+    }
+    c = stance_xml_copy(r->child->next->next ? r->child->next->next : r->child->child);
+    CHECK(c && !strcmp(c->name, "b") && !strcmp(c->text, "u") && c->nchild == 0);
+    stance_xml_free(c);
+    stance_xml_free(r);
 }
 
 static void test_reference(const char *name)
@@ -590,6 +622,7 @@ int main(void)
     test_reference("gait2392_millard2012muscle.osim");
     test_reference("gait2354_simbody.osim");
     test_errors();
+    test_xml_copy();
     test_defaults();
     test_demers();
     rmdir(tmpdir);

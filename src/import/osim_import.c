@@ -373,7 +373,7 @@ static int model_child(ctx *x, const stance_xml_node *k, model_parts *p)
 }
 
 /* the node after n in document order within root's subtree, NULL at the end */
-static const stance_xml_node *next_node(const stance_xml_node *root, const stance_xml_node *n)
+static stance_xml_node *next_node(const stance_xml_node *root, stance_xml_node *n)
 {
     if (n->child) return n->child;
     while (n && n != root) {
@@ -383,30 +383,30 @@ static const stance_xml_node *next_node(const stance_xml_node *root, const stanc
     return NULL;
 }
 
-/* <defaults>: OpenSim registers each object in it as the template of its type, so a
- * property that an object of that type leaves out takes the template's value. The
- * import does not apply templates: it accepts <defaults> when no object of the model
- * leaves out a property (display ones aside) that its type's template sets. */
-static int check_defaults(ctx *x, const stance_xml_node *model, const stance_xml_node *defs)
+/* <defaults>: OpenSim registers each object in it as the template of its type, so an
+ * object of that type that leaves out a property takes the template's. So does the
+ * import: each such object gets a copy of the template's property (display ones
+ * aside), which keeps the template's line for messages. */
+static int apply_defaults(ctx *x, stance_xml_node *model, const stance_xml_node *defs)
 {
-    const stance_xml_node *d, *e, *pr, *k;
-    char a[160];
+    const stance_xml_node *d, *pr, *k;
+    stance_xml_node *e;
     for (d = defs->child; d; d = d->next)
         for (e = model->child; e; e = next_node(model, e)) {
             if (e == defs) {          /* not the templates themselves */
-                while (e && e != model && !e->next) e = e->parent;
-                if (!e || e == model) break;
+                while (e != model && !e->next) e = e->parent;
+                if (e == model) break;
                 e = e->next;
             }
             if (strcmp(e->name, d->name)) continue;
             for (pr = d->child; pr; pr = pr->next) {
+                stance_xml_node *c;
                 if (stance_osim_is_display(pr->name)) continue;
                 for (k = e->child; k; k = k->next)
                     if (!strcmp(k->name, pr->name)) break;
-                if (!k)
-                    return stance_osim_fail(x, e, "%s leaves out <%s>, which the <defaults> template of line "
-                                            "%d sets: templates are not applied (set it in the element)",
-                                            stance_osim_desc(e, a, sizeof a), pr->name, d->line);
+                if (k) continue;
+                if (!(c = stance_xml_copy(pr))) return stance_osim_fail(x, e, "out of memory");
+                stance_xml_append(e, c);
             }
         }
     return 0;
@@ -641,17 +641,19 @@ static int apply_locks(ctx *x, const stance_osim_options *opt)
     return 0;
 }
 
-static int read_model(ctx *x, const stance_xml_node *root, const stance_osim_options *opt)
+static int read_model(ctx *x, stance_xml_node *root, const stance_osim_options *opt)
 {
     model_parts p;
     const stance_xml_node *k;
+    stance_xml_node *model;
 
     memset(&p, 0, sizeof p);
     if (find_model(x, root, &p, opt ? opt->name : NULL)) return -1;
+    for (model = root->child; model != p.model; model = model->next) {}   /* p.model, writable */
     for (k = p.model->child; k; k = k->next)
         if (model_child(x, k, &p)) return -1;
     if (p.ground && check_ground(x, p.ground)) return -1;
-    if (p.defaults && check_defaults(x, p.model, p.defaults)) return -1;
+    if (p.defaults && apply_defaults(x, model, p.defaults)) return -1;
     if (stance_osim_need(x, p.model, p.grav, "gravity") || stance_osim_need(x, p.model, p.bodyset, "BodySet")
         || (!x->v3 && stance_osim_need(x, p.model, p.jointset, "JointSet")))
         return -1;

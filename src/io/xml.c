@@ -205,6 +205,80 @@ void stance_xml_free(stance_xml_node *root)
     }
 }
 
+/* ------------------------------------------------------------ copy, append */
+
+static char *dup_str(const char *s)
+{
+    size_t n = strlen(s) + 1;
+    char *r = malloc(n);
+    if (r) memcpy(r, s, n);
+    return r;
+}
+
+/* n's name, line, text and attributes, unlinked; NULL if out of memory */
+static stance_xml_node *copy_fields(const stance_xml_node *n)
+{
+    stance_xml_node *c = calloc(1, sizeof *c);
+    int i;
+    if (!c) return NULL;
+    c->line = n->line;
+    c->name = dup_str(n->name);
+    c->text = dup_str(n->text);
+    if (n->nattr > 0) c->attr = calloc((size_t)n->nattr, sizeof *c->attr);
+    if (!c->name || !c->text || (n->nattr > 0 && !c->attr)) {
+        free_node_fields(c);
+        return NULL;
+    }
+    for (i = 0; i < n->nattr; i++) {
+        c->attr[i].name = dup_str(n->attr[i].name);
+        c->attr[i].value = dup_str(n->attr[i].value);
+        c->nattr = i + 1;
+        if (!c->attr[i].name || !c->attr[i].value) {
+            free_node_fields(c);
+            return NULL;
+        }
+    }
+    return c;
+}
+
+void stance_xml_append(stance_xml_node *parent, stance_xml_node *child)
+{
+    stance_xml_node **at = &parent->child;
+    while (*at) at = &(*at)->next;
+    *at = child;
+    child->parent = parent;
+    child->next = NULL;
+    parent->nchild++;
+}
+
+stance_xml_node *stance_xml_copy(const stance_xml_node *n)
+{
+    const stance_xml_node *src = n;
+    stance_xml_node *root = copy_fields(n), *dst = root, *c;
+    if (!root) return NULL;
+    /* walk the source in document order, the copy alongside (no recursion) */
+    for (;;) {
+        if (src->child) {
+            src = src->child;
+            if (!(c = copy_fields(src))) break;
+            stance_xml_append(dst, c);
+            dst = c;
+            continue;
+        }
+        while (src != n && !src->next) {
+            src = src->parent;
+            dst = dst->parent;
+        }
+        if (src == n) return root;
+        src = src->next;
+        if (!(c = copy_fields(src))) break;
+        stance_xml_append(dst->parent, c);
+        dst = c;
+    }
+    stance_xml_free(root);
+    return NULL;
+}
+
 /* read the attributes and the end of a start tag; *empty = 1 for "/>" */
 static int read_attributes(cursor *c, stance_xml_node *n, int *empty)
 {

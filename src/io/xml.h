@@ -48,6 +48,13 @@ stance_xml_node *stance_xml_load(const char *path, char *err, size_t errlen);
  * if it is not the root). NULL is fine. */
 void stance_xml_free(stance_xml_node *root);
 
+/* A deep copy of n and its descendants (lines kept; no parent, no sibling), or NULL if
+ * out of memory. */
+stance_xml_node *stance_xml_copy(const stance_xml_node *n);
+
+/* Make child (a detached tree) the last child of parent. */
+void stance_xml_append(stance_xml_node *parent, stance_xml_node *child);
+
 /* value of attribute `name`, NULL if absent */
 const char *stance_xml_attr_get(const stance_xml_node *n, const char *name);
 
