@@ -784,8 +784,8 @@ static const broken_case cases[] = {
     { FB, 2, 1, "bdy pelvis 10 0 0 0 0.1 0.1 0.1 0 0 0", 2, "unknown keyword" },
     { FB, 1, 99, NULL, 1, "at least one" },                  /* empty file */
     /* functions.txt */
-    { FF, 2, 0, "knot 0 0", 2, "no spline open" },
-    { FF, 7, 0, "knot 3 3", 7, "no spline open" },
+    { FF, 2, 0, "knot 0 0", 2, "no knotted function open" },
+    { FF, 7, 0, "knot 3 3", 7, "no knotted function open" },
     { FF, 4, 1, "knot 0 0.01", 4, "strictly increasing" },
     { FF, 4, 2, NULL, 2, "at least 2 knots" },
     { FF, 6, 1, "function ktx linear 0.5 0", 6, "duplicate" },
@@ -819,9 +819,9 @@ static const broken_case cases[] = {
     { FJ, 13, 1, NULL, 12, "missing the parent_frame" },
     { FJ, 14, 0, "child_frame 0 0 0 0 0 0", 15, "duplicate" },
     { FJ, 12, 1, "joint gp pelvis thigh", 12, "duplicate" },
-    { FJ, 5, 1, "coordinate tilt rotational 0 0 -1.57 1.57", 5, "expected 7 or 8 fields" },
+    { FJ, 5, 1, "coordinate tilt rotational 0 0 -1.57 1.57", 5, "expected 7 to 9 fields" },
     { FJ, 5, 1, "coordinate tilt angular 0 0 -1.57 1.57 free", 5, "rotational or translational" },
-    { FJ, 5, 1, "coordinate tilt rotational 0 0 -1.57 1.57 stuck", 5, "free or locked" },
+    { FJ, 5, 1, "coordinate tilt rotational 0 0 -1.57 1.57 stuck", 5, "free, locked or coupled" },
     { FJ, 23, 0, "joint extra thigh pelvis", 23, "more joints than bodies" },
     { FJ, 19, 1, "axis rotation3 0 1 0 - constant 0 1", 19, "expected 7 fields" },
     { FJ, 19, 1, "axis rotation3 0 1 0 - spline 0", 19, "unknown FUNCTION" },
