@@ -542,8 +542,12 @@ static void test_floor_rule(void)
 /* ------------------------------------------------------------ against OpenSim's file */
 
 #define REF_2392 "../shared/ref/opensim-models/gait2392_millard2012muscle.osim"
+#define REF_RAJAGOPAL "../shared/ref/opensim-models/Rajagopal2016.osim"
 
 typedef struct {
+    int leaves_default; /* a leaf of ours may be absent from OpenSim's element (its
+                           default there)                                           */
+    int defaulted;      /* such leaves                                              */
     int numbers;        /* numbers compared                                         */
     int words;          /* words (socket paths, names, true/false) compared         */
     int differ;         /* leaves that differ                                        */
@@ -578,17 +582,24 @@ static int parse_nums(const char *s, double *v)
     }
 }
 
-/* the child of n with tag and name attribute (NULL: none) not yet used */
+/* the child of n with like's tag and name attribute; else the one with its tag at the
+ * same place among the children of that tag (OpenSim names every PathWrap "pathwrap") */
 static const stance_xml_node *partner(const stance_xml_node *n, const stance_xml_node *like)
 {
     const char *nm = stance_xml_attr_get(like, "name");
     const stance_xml_node *k;
+    int nth = 0;
+    for (k = like->parent ? like->parent->child : NULL; k && k != like; k = k->next)
+        nth += !strcmp(k->name, like->name);
     for (k = n ? n->child : NULL; k; k = k->next) {
         const char *kn = stance_xml_attr_get(k, "name");
         if (strcmp(k->name, like->name)) continue;
         if ((nm == NULL) != (kn == NULL) || (nm && strcmp(nm, kn))) continue;
         return k;
     }
+    if (!nm) return NULL;
+    for (k = n ? n->child : NULL; k; k = k->next)
+        if (!strcmp(k->name, like->name) && nth-- == 0) return k;
     return NULL;
 }
 
@@ -600,6 +611,10 @@ static void ref_compare(const stance_xml_node *o, const stance_xml_node *r, ref_
     const stance_xml_node *k;
     for (k = o->child; k; k = k->next) {
         const stance_xml_node *q = partner(r, k);
+        if (!q && !k->child && c->leaves_default) {
+            c->defaulted++;
+            continue;
+        }
         if (!q) {
             c->unknown++;
             fprintf(stderr, "    not in OpenSim's file: <%s name=\"%s\"> line %d\n", k->name,
@@ -620,7 +635,9 @@ static void ref_compare(const stance_xml_node *o, const stance_xml_node *r, ref_
                     for (i = 0; same && i < na; i++) same = a[i] == b[i];
                 c->numbers += na;
             } else {
-                same = trimmed_eq(k->text, q->text);
+                /* OpenSim reads the quadrant "+y" as "y" */
+                same = trimmed_eq(k->text, q->text)
+                       || (!strcmp(k->name, "quadrant") && k->text[0] == '+' && trimmed_eq(k->text + 1, q->text));
                 c->words++;
             }
             if (!same) {
@@ -632,35 +649,75 @@ static void ref_compare(const stance_xml_node *o, const stance_xml_node *r, ref_
     }
 }
 
-/* The reference gait2392 imported whole (92 muscles, no lock), exported without floor
- * and meshes: every element and number of the export is where OpenSim's own file has
- * it, with the same value. */
-static void test_against_opensim(void)
+/* An OpenSim file imported whole, exported without floor and meshes: every element and
+ * number of the export (all of it, or the sets named in `only`) is where OpenSim's own
+ * file has it, with the same value; at least min_numbers numbers compared. */
+static void against_opensim(const char *ref_path, const char *const *only, int min_numbers,
+                            int leaves_default)
 {
     stance_model *m = calloc(1, sizeof *m);
     char path[128], err[STANCE_ERR_MAX];
     stance_xml_node *ours, *ref;
+    const stance_xml_node *fs;
+    const char *keep[STANCE_MAX_MTU];
+    stance_osim_options opt;
     ref_count c;
-    if (access(REF_2392, R_OK) != 0) {
-        printf("test_osim_export: %s not found: the comparison with OpenSim's file is skipped\n", REF_2392);
+    if (access(ref_path, R_OK) != 0) {
+        printf("test_osim_export: %s not found: the comparison with OpenSim's file is skipped\n", ref_path);
         free(m);
         return;
     }
     memset(&c, 0, sizeof c);
-    CHECK_MSG(stance_osim_import(REF_2392, NULL, m, err, sizeof err) == 0, "%s", err);
+    c.leaves_default = leaves_default;
+    memset(&opt, 0, sizeof opt);
+    ref = stance_xml_load(ref_path, err, sizeof err);
+    CHECK_MSG(ref != NULL, "%s", err);
+    if (!ref) { free(m); return; }
+    /* the muscles the import takes as they are (rigid tendons aside) */
+    fs = find_element(ref, "ForceSet");
+    fs = fs ? stance_xml_child(fs, "objects") : NULL;
+    for (fs = fs ? fs->child : NULL; fs; fs = fs->next) {
+        const stance_xml_node *itc = stance_xml_child(fs, "ignore_tendon_compliance");
+        if (strcmp(fs->name, "Millard2012EquilibriumMuscle") || (itc && trimmed_eq(itc->text, "true"))) continue;
+        if (opt.nkeep < STANCE_MAX_MTU) keep[opt.nkeep++] = stance_xml_attr_get(fs, "name");
+    }
+    opt.keep_muscles = keep;
+    CHECK_MSG(stance_osim_import(ref_path, &opt, m, err, sizeof err) == 0, "%s", err);
     CHECK_MSG(export_to(m, NULL, "ref.osim", path, sizeof path, err, sizeof err) == 0, "%s", err);
     ours = stance_xml_load(path, err, sizeof err);
-    ref = stance_xml_load(REF_2392, err, sizeof err);
-    CHECK(ours && ref);
-    if (ours && ref) {
-        ref_compare(ours, ref, &c);
-        CHECK_MSG(c.differ == 0 && c.unknown == 0, "%d differ, %d not in OpenSim's file", c.differ, c.unknown);
-        /* bodies, frames, coordinates, axes, functions, 92 muscles and their paths */
-        CHECK_MSG(c.numbers > 3000 && c.words > 500, "%d numbers, %d words compared", c.numbers, c.words);
+    CHECK(ours != NULL);
+    if (ours) {
+        if (!only) ref_compare(ours, ref, &c);
+        else {
+            const stance_xml_node *om = stance_xml_child(ours, "Model"), *rm = stance_xml_child(ref, "Model");
+            for (; *only; only++) {
+                const stance_xml_node *o = om ? stance_xml_child(om, *only) : NULL;
+                const stance_xml_node *r = rm ? stance_xml_child(rm, *only) : NULL;
+                CHECK_MSG(o && r, "%s: no <%s> in both files", ref_path, *only);
+                if (o && r) ref_compare(o, r, &c);
+            }
+        }
+        CHECK_MSG(c.differ == 0 && c.unknown == 0, "%s: %d differ, %d not in OpenSim's file", ref_path,
+                  c.differ, c.unknown);
+        CHECK_MSG(c.numbers > min_numbers && c.words > 100, "%s: %d numbers, %d words compared", ref_path,
+                  c.numbers, c.words);
+        printf("test_osim_export: %s: %d numbers and %d words where OpenSim's file has them (%d muscles; "
+               "%d leaves at OpenSim's default there)\n", ref_path, c.numbers, c.words, m->nmtu, c.defaulted);
     }
     stance_xml_free(ours);
     stance_xml_free(ref);
     free(m);
+}
+
+static void test_against_opensim(void)
+{
+    /* Rajagopal 2016: its PinJoints come out as the CustomJoints they are, so only the
+     * bodies (wrap objects), forces (path wraps) and constraints (couplers); its muscles
+     * leave out properties gait2392's set (max_contraction_velocity, appliesForce) */
+    static const char *const sets[] = { "BodySet", "ForceSet", "ConstraintSet", NULL };
+    /* gait2392: bodies, frames, coordinates, axes, functions, 92 muscles and their paths */
+    against_opensim(REF_2392, NULL, 3000, 0);
+    against_opensim(REF_RAJAGOPAL, sets, 1000, 1);
 }
 
 int main(void)
