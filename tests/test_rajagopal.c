@@ -11,7 +11,8 @@
  *  - the moment arms of every muscle about every degree of freedom vs central
  *    differences of the length (at the points where the length is smooth: two step
  *    sizes agree), dL/dt vs a difference along a motion;
- *  - the patella follows the knee: knee_angle_r_beta = knee_angle_r;
+ *  - the patella follows the knee: knee_angle_r_beta = knee_angle_r; in free fall at
+ *    rest every body falls alike (joint accelerations 0, the pelvis's translations g);
  *  - the model folder written, loaded and written again gives the same files, and the
  *    loaded model the same lengths and moment arms, bit for bit;
  *  - exported as an .osim (wrap objects, path wraps, couplers) and imported again: the
@@ -261,6 +262,33 @@ static void test_moment_arms(const stance_model *m)
            "(%d smooth, %d at a kink); dL/dt %.1e m/s\n", m->nmtu, m->nq, worst, nsmooth, nkink, worst_v);
     free(d);
     free(e);
+}
+
+/* free fall: at any pose at rest, with no forces but gravity, every body falls alike,
+ * so the joints do not accelerate and the pelvis's translations take gravity (the
+ * coupled patella included: the equations of src/dynamics/coupled.c) */
+static void test_free_fall(const stance_model *m)
+{
+    stance_data *d = calloc(1, sizeof *d);
+    unsigned long long s = 11;
+    double worst = 0;
+    int t, k;
+    for (t = 0; t < 3; t++) {
+        random_pose(m, d, &s);
+        memset(d->qd, 0, sizeof d->qd);
+        CHECK(stance_aba(m, d) == 0);
+        for (k = 0; k < m->nq; k++) {
+            const char *cn = m->coord_name[m->dof_coord[k]];
+            double want = !strcmp(cn, "pelvis_ty") ? m->gravity[1]
+                        : !strcmp(cn, "pelvis_tx") ? m->gravity[0]
+                        : !strcmp(cn, "pelvis_tz") ? m->gravity[2] : 0.0;
+            if (fabs(d->qdd[k] - want) > worst) worst = fabs(d->qdd[k] - want);
+        }
+    }
+    CHECK_MSG(worst < 1e-9, "free fall: qdd off by %.3g", worst);
+    printf("  free fall at 3 random poses (coupled patellae): qdd = gravity on the pelvis "
+           "translations, 0 elsewhere, within %.1e\n", worst);
+    free(d);
 }
 
 static void test_structure(const stance_model *m)
@@ -536,6 +564,7 @@ int main(void)
         }
         CHECK_MSG(same, "a muscle's path wraps differ from the file's PathWrap elements");
         test_structure(m);
+        test_free_fall(m);
         test_reference_lengths(m);
         test_moment_arms(m);
         test_round_trip(m);

@@ -11,7 +11,8 @@
  *    a muscle over two surfaces and a coordinate coupled through a spline: moment arms
  *    vs central differences of L over every dof, dL/dt vs a difference along a motion,
  *    the power of the path forces vs -T dL/dt, kinematics of the coupled body vs the
- *    same body driven by a free coordinate, and write -> load -> write byte for byte. */
+ *    same body driven by a free coordinate, forward dynamics vs the free model's CRBA
+ *    and RNEA constrained by the coupling, and write -> load -> write byte for byte. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -20,6 +21,8 @@
 
 #include "check.h"
 #include "stance/muscle/path.h"
+#include "stance/math/linalg.h"
+#include "stance/model/function.h"
 #include "stance/muscle/wrap.h"
 
 #define PI 3.14159265358979323846
@@ -567,10 +570,84 @@ static void test_coupled_kinematics(const stance_model *m)
             if (fabs(d->v[pat][j] - d->v[twin][j]) > 1e-8 + worst) worst = fabs(d->v[pat][j] - d->v[twin][j]);
     }
     CHECK_MSG(worst < 1e-8, "coupled patella vs twin on a free coordinate: %.3g", worst);
-    /* ABA refuses a coupled model */
-    pose(m, d, 0);
-    CHECK(stance_aba(m, d) == -1 && (d->warning & STANCE_WARN_COUPLED));
     free(d);
+}
+
+/* forward dynamics with the coupled patella vs the same model with the patella's
+ * coordinate free, constrained by the coupling: (G^T M G) qdd = G^T (tau - C - M gamma),
+ * M and C of the free model by CRBA and RNEA, G = d q_free / d q (f' in the patella's
+ * row), gamma = f'' qd_knee^2 */
+static void test_coupled_dynamics(const stance_model *m)
+{
+    stance_model *r = malloc(sizeof *r);
+    stance_data *d = calloc(1, sizeof *d), *e = calloc(1, sizeof *e);
+    int cp = stance_coord_index(m, "pat"), ck = stance_coord_index(m, "knee"), shank = stance_body_index(m, "shank");
+    double worst = 0, scale = 0;
+    char err[STANCE_ERR_MAX];
+    int t, n, nr, i, j, k, c;
+    memcpy(r, m, sizeof *r);
+    r->coord_coupled[cp] = 0;
+    r->coord_couple_coord[cp] = r->coord_couple_func[cp] = -1;
+    CHECK_MSG(stance_model_finalize(r, err, sizeof err) == 0, "%s", err);
+    n = m->nq;
+    nr = r->nq;
+    CHECK(nr == n + 1);
+    for (t = 0; t < 4 && nr == n + 1; t++) {
+        double G[STANCE_MAX_COORD][STANCE_MAX_COORD], MR[STANCE_MAX_COORD * STANCE_MAX_COORD];
+        double CR[STANCE_MAX_COORD], zero[STANCE_MAX_COORD] = { 0 }, gam[STANCE_MAX_COORD] = { 0 };
+        double A[STANCE_MAX_COORD * STANCE_MAX_COORD], b[STANCE_MAX_COORD], LU[STANCE_MAX_COORD * STANCE_MAX_COORD];
+        double d1, d2, x[STANCE_MAX_COORD], Mg[STANCE_MAX_COORD];
+        int piv[STANCE_MAX_COORD];
+        pose(m, d, 10 * t + 3);
+        for (k = 0; k < n; k++) d->tau[k] = 3.0 * k - 4.0;
+        d->fext[shank][0] = 1.5; d->fext[shank][4] = -20.0; d->fext[shank][5] = 7.0;
+        CHECK(stance_aba(m, d) == 0);
+        /* the free model's state: every coordinate's value and rate as the coupled model has them */
+        stance_data_init(r, e);
+        for (c = 0; c < r->ncoord; c++)
+            if (r->coord_dof[c] >= 0) { e->q[r->coord_dof[c]] = d->coord_q[c]; e->qd[r->coord_dof[c]] = d->coord_qd[c]; }
+        memcpy(e->fext, d->fext, sizeof e->fext);
+        stance_crba(r, e, MR);
+        stance_rnea(r, e, zero, CR);
+        stance_fn_eval(m, m->coord_couple_func[cp], d->coord_q[ck], &d1, &d2);
+        memset(G, 0, sizeof G);
+        for (c = 0; c < m->ncoord; c++)
+            if (m->coord_dof[c] >= 0) G[r->coord_dof[c]][m->coord_dof[c]] = 1.0;
+        G[r->coord_dof[cp]][m->coord_dof[ck]] = d1;
+        gam[r->coord_dof[cp]] = d2 * d->coord_qd[ck] * d->coord_qd[ck];
+        for (i = 0; i < nr; i++) {
+            Mg[i] = 0;
+            for (j = 0; j < nr; j++) Mg[i] += MR[nr * i + j] * gam[j];
+        }
+        for (i = 0; i < n; i++) {
+            /* tau acts on the model's dofs; the patella's coordinate has none */
+            b[i] = d->tau[i];
+            for (j = 0; j < nr; j++) b[i] -= G[j][i] * (CR[j] + Mg[j]);
+            for (k = 0; k < n; k++) {
+                double s = 0;
+                for (j = 0; j < nr; j++) {
+                    int l;
+                    for (l = 0; l < nr; l++) s += G[j][i] * MR[nr * j + l] * G[l][k];
+                }
+                A[n * i + k] = s;
+            }
+        }
+        memcpy(LU, A, sizeof LU);
+        CHECK(stance_lu_factor(n, LU, piv) == 0);
+        memcpy(x, b, sizeof x);
+        stance_lu_solve(n, LU, piv, x);
+        for (k = 0; k < n; k++) {
+            if (fabs(x[k] - d->qdd[k]) > worst) worst = fabs(x[k] - d->qdd[k]);
+            if (fabs(x[k]) > scale) scale = fabs(x[k]);
+        }
+    }
+    CHECK_MSG(worst < 1e-9 * (1 + scale), "coupled forward dynamics vs constrained CRBA/RNEA: %.3g (scale %.3g)",
+              worst, scale);
+    printf("  forward dynamics with the coupled patella, 4 states: qdd vs the free model's CRBA/RNEA "
+           "constrained by the coupling within %.1e rad/s^2 (largest %.1f)\n", worst, scale);
+    free(r);
+    free(d);
+    free(e);
 }
 
 static int same_file(const char *a, const char *b)
@@ -716,6 +793,7 @@ int main(void)
     if (m) {
         test_model_paths(m);
         test_coupled_kinematics(m);
+        test_coupled_dynamics(m);
         test_round_trip(m, dir);
         stance_model_free(m);
     }

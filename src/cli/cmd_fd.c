@@ -155,12 +155,6 @@ int stance_cmd_fd(int argc, char **argv)
     memset(&out, 0, sizeof out);
     r = stance_motion_input_open(argc, argv, "stance fd", "MODEL_DIR and STATES_FILE", usage, &io);
     if (r >= 0) return r;
-    if (io.m->ncoupled > 0) {
-        fprintf(stderr, "stance fd: model '%s' has %d coupled coordinates (CoordinateCouplerConstraint): "
-                "its forward dynamics is not supported (fk, muscles and moment-arms are)\n",
-                io.m->name, io.m->ncoupled);
-        goto done;
-    }
     memcpy(in.q0, io.d->q, sizeof in.q0);
     memcpy(in.qd0, io.d->qd, sizeof in.qd0);
     in.file = io.file;

@@ -5,6 +5,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "dynamics/coupled.h"
 #include "dynamics/inertia.h"
 #include "stance/math/linalg.h"
 
@@ -33,8 +34,9 @@ int stance_aba_current(const stance_model *m, stance_data *d)
     if (d->stage < STANCE_STAGE_FORCE) return STANCE_STAGE_ERR;
     if (m->ncoupled) {
         /* a coupled coordinate moves bodies of two subtrees with one dof: not a tree */
-        d->warning |= STANCE_WARN_COUPLED;
-        return -1;
+        int rc = stance_coupled_fd(m, d);
+        d->stage = STANCE_STAGE_ACCELERATION;
+        return rc;
     }
 
     /* pass 1: rigid-body inertias and bias forces; a welded leaf moves with its parent

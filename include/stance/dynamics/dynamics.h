@@ -8,8 +8,10 @@
  * Coupled coordinates (OpenSim's CoordinateCouplerConstraint, model.h) are not in q:
  * the kinematics gives each the value f(q_i) and rate f'(q_i) q̇_i of its independent
  * coordinate i, so body poses and velocities, points and stance_point_force_gen (the
- * chain rule J^T f through f') honour them. The dynamics (ABA, RNEA, CRBA) do not:
- * stance_aba refuses such a model.
+ * chain rule J^T f through f') honour them. So does stance_aba, by the equations of
+ * motion formed from the body Jacobians (src/dynamics/coupled.c: the tree recursion
+ * cannot carry a body that moves with another joint's degree of freedom); RNEA and CRBA
+ * do not.
  *
  * Usage: stance_data_init(m, d); set d->q, d->qd; stance_kinematics(m, d); then any of
  * the queries below. stance_aba / stance_rnea / stance_crba call stance_kinematics
@@ -54,7 +56,6 @@ typedef enum stance_stage {
 /* warnings set in stance_data.warning (bit flags), never fatal */
 #define STANCE_WARN_SINGULAR_JOINT 1   /* a joint's motion subspace lost rank (e.g. pelvis_list = ±90°) */
 #define STANCE_WARN_NONFINITE      2   /* NaN/Inf in inputs or results                                */
-#define STANCE_WARN_COUPLED        4   /* ABA asked of a model with coupled coordinates (unsupported) */
 
 typedef struct stance_data {
     /* inputs */
@@ -124,8 +125,9 @@ void stance_kinematics(const stance_model *m, stance_data *d);
 
 /* Forward dynamics by the articulated-body algorithm: d->qdd from q, qd, tau, fext,
  * gravity (runs the kinematics, takes tau and fext as applied). Returns 0, or -1 (and a
- * warning bit) if a joint is singular or the model has coupled coordinates (then
- * nothing is computed). The stage becomes ACCELERATION. */
+ * warning bit) if a joint is singular. The stage becomes ACCELERATION. A model with
+ * coupled coordinates takes the equations of motion of src/dynamics/coupled.c instead
+ * (d->a and the articulated-body scratch are then not filled). */
 int  stance_aba(const stance_model *m, stance_data *d);
 
 /* The same without recomputing the kinematics: d must be at stage FORCE or later (its
