@@ -555,9 +555,9 @@ static void cut(char *s, const char *open, const char *tag, const char *with)
     memcpy(a, with, strlen(with));
 }
 
-/* DeMers, Hicks and Delp 2017 (a real OpenSim 3 file: a platform body, patellae,
- * Thelen muscles with <defaults>, control bounds): with what the import refuses taken
- * out (its two CoordinateCouplerConstraints, five MuscleFiberStretchControllers, the
+/* DeMers, Hicks and Delp 2017 (a real OpenSim 3 file: a platform body, patellae
+ * coupled to the knees, Thelen muscles with <defaults>, control bounds): with what the
+ * import refuses taken out (its five MuscleFiberStretchControllers, the
  * ElasticFoundationForce, BushingForce and two ExpressionBasedBushingForces) the rest
  * is read to the end, where the toes' inertias (Ixx + Iyy < Izz) are refused; with
  * those made physical it imports */
@@ -575,7 +575,6 @@ static void test_demers(void)
     }
     m = calloc(1, sizeof *m);
     t = realloc(t, strlen(t) + 64);
-    cut(t, "<ConstraintSet>", "ConstraintSet", "<ConstraintSet><objects /></ConstraintSet>");
     cut(t, "<ControllerSet", "ControllerSet", "<ControllerSet><objects /></ControllerSet>");
     cut(t, "<ElasticFoundationForce name", "ElasticFoundationForce", "");
     cut(t, "<BushingForce name", "BushingForce", "");
@@ -600,7 +599,8 @@ static void test_demers(void)
     rc = stance_osim_import(p, &o, m, err, sizeof err);
     CHECK_MSG(rc == 0, "%s", err);
     if (rc == 0) {
-        CHECK(m->nbody == 24 && m->ncoord == 43 && m->nq == 17 && m->nmtu == 49);
+        /* 43 coordinates: 15 free, the two patellae's coupled to the knees, the rest locked */
+        CHECK(m->nbody == 24 && m->ncoord == 43 && m->nq == 15 && m->nmtu == 49);
         CHECK(stance_body_index(m, "platform") > 0 && stance_body_index(m, "patella_r") > 0);
         printf("test_osim3: DeMers 2017 less what is refused: %d bodies, %d coordinates (%d free), %d muscles, "
                "%d limits\n", m->nbody - 1, m->ncoord, m->nq, m->nmtu, m->nlimit);
