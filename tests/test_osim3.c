@@ -4,7 +4,8 @@
  * with <body>, <coordinate>, <x_coordinate>) import to the same model folder as their
  * OpenSim 4 equivalent, byte for byte. The 3.3 renditions are written here by a small
  * converter from the 4.0 files' XML trees (gait2392 and gait2354 of ../shared/ref,
- * skipped when absent, and a small model with every path point kind, a
+ * skipped when absent; Rajagopal 2016, or the same refusal while the import refuses the
+ * 4.0 file; and a small model with every path point kind, a PinJoint, a
  * MultiplierFunction, a GCVSpline and a CoordinateLimitForce); then the errors
  * special to the 3.x reader, <defaults> (templates whose properties an object of their
  * type takes when it leaves them out, as in OpenSim), and the real 3.x file of
@@ -123,7 +124,7 @@ static void put_joint3(buf *b, const stance_xml_node *jn)
     char pbody[128], cbody[128];
     frame_of(jn, "socket_parent_frame", pbody, &ptr, &por);
     frame_of(jn, "socket_child_frame", cbody, &ctr, &cor);
-    put(b, "<Joint><CustomJoint name=\""); put(b, stance_xml_attr_get(jn, "name")); put(b, "\">\n");
+    put(b, "<Joint><"); put(b, jn->name); put(b, " name=\""); put(b, stance_xml_attr_get(jn, "name")); put(b, "\">\n");
     put_elem(b, "parent_body", pbody);
     put_elem(b, "location_in_parent", ptr);
     put_elem(b, "orientation_in_parent", por);
@@ -142,7 +143,7 @@ static void put_joint3(buf *b, const stance_xml_node *jn)
     put(b, "</objects><groups /></CoordinateSet>\n");
     for (k = jn->child; k; k = k->next)
         if (!strcmp(k->name, "reverse") || !strcmp(k->name, "SpatialTransform")) put_tree(b, k);
-    put(b, "</CustomJoint></Joint>\n");
+    put(b, "</"); put(b, jn->name); put(b, "></Joint>\n");
 }
 
 /* the joint of the JointSet whose child frame is on body `name` */
@@ -297,15 +298,35 @@ static void remove_folder(const char *dir)
     rmdir(dir);
 }
 
-/* the 4.0 text and its 3.3 rendition import to byte-identical folders */
-static void same_folder(const char *what, const char *text4)
+/* the message after "FILE:LINE: " */
+static const char *after_line(const char *err)
 {
-    char err[STANCE_ERR_MAX], d4[128], d3[128], p[256], q[256];
+    const char *s = strstr(err, ".osim:");
+    if (!s) return err;
+    s = strchr(s + 6, ':');
+    return s ? s + 1 : err;
+}
+
+/* The 4.0 text and its 3.3 rendition import to byte-identical folders. refused_ok: a
+ * file the import refuses today (an element it does not read yet): then the rendition
+ * must be refused with the same message, at its own line. */
+static void same_folder_or_refused(const char *what, const char *text4, int refused_ok)
+{
+    char err[STANCE_ERR_MAX], err4[STANCE_ERR_MAX], d4[128], d3[128], p[256], q[256];
     char *text3 = to_v3(text4);
     stance_model *m4 = calloc(1, sizeof *m4), *m3 = calloc(1, sizeof *m3);
-    int r4 = import_text(text4, "v4.osim", m4, err), r3, k, nfiles = 0;
-    CHECK_MSG(r4 == 0, "%s (4.0): %s", what, err);
+    int r4 = import_text(text4, "v4.osim", m4, err4), r3, k, nfiles = 0;
     r3 = import_text(text3, "v3.osim", m3, err);
+    if (refused_ok && r4 != 0) {
+        CHECK_MSG(r3 != 0 && !strcmp(after_line(err), after_line(err4)), "%s: 4.0 refused with '%s', the 3.3 "
+                  "rendition with '%s'", what, err4, r3 ? err : "(accepted)");
+        printf("test_osim3: %s: refused by both readers alike:%s\n", what, after_line(err4));
+        free(m4);
+        free(m3);
+        free(text3);
+        return;
+    }
+    CHECK_MSG(r4 == 0, "%s (4.0): %s", what, err4);
     CHECK_MSG(r3 == 0, "%s (3.3 rendition): %s", what, err);
     if (r3 || r4) {
         snprintf(p, sizeof p, "/tmp/%s_v3.osim", what);
@@ -341,6 +362,11 @@ static void same_folder(const char *what, const char *text4)
     free(text3);
 }
 
+static void same_folder(const char *what, const char *text4)
+{
+    same_folder_or_refused(what, text4, 0);
+}
+
 static const char *const small4_parts[3] = {
     "<?xml version=\"1.0\" encoding=\"UTF-8\" ?>\n"
     "<OpenSimDocument Version=\"40000\">\n"
@@ -349,6 +375,7 @@ static const char *const small4_parts[3] = {
     "  <BodySet><objects>\n"
     "    <Body name=\"thigh\"><mass>8</mass><mass_center>0 -0.17 0</mass_center><inertia>0.13 0.035 0.14 0.001 0.002 0.003</inertia></Body>\n"
     "    <Body name=\"shank\"><mass>3</mass><mass_center>0 -0.2 0</mass_center><inertia>0.05 0.005 0.05 0 0 0</inertia></Body>\n"
+    "    <Body name=\"foot\"><mass>1</mass><mass_center>0.05 -0.02 0</mass_center><inertia>0.002 0.004 0.005 0 0 0</inertia></Body>\n"
     "  </objects></BodySet>\n"
     "  <JointSet><objects>\n"
     "    <CustomJoint name=\"knee\">\n"
@@ -388,6 +415,12 @@ static const char *const small4_parts[3] = {
     "        <TransformAxis name=\"translation3\"><axis>0 0 1</axis></TransformAxis>\n"
     "      </SpatialTransform>\n"
     "    </CustomJoint>\n"
+    "    <PinJoint name=\"ankle\">\n"
+    "      <socket_parent_frame>shank_offset</socket_parent_frame><socket_child_frame>/bodyset/foot</socket_child_frame>\n"
+    "      <coordinates><Coordinate name=\"ankle_angle\"><default_value>0.1</default_value><range>-1 1</range></Coordinate></coordinates>\n"
+    "      <frames><PhysicalOffsetFrame name=\"shank_offset\"><socket_parent>/bodyset/shank</socket_parent>"
+    "<translation>0 -0.43 0</translation><orientation>0.1 -0.2 0.05</orientation></PhysicalOffsetFrame></frames>\n"
+    "    </PinJoint>\n"
     "  </objects></JointSet>\n",
     "  <ForceSet><objects>\n"
     "    <Thelen2003Muscle name=\"m1\">\n"
@@ -529,7 +562,7 @@ static void test_xml_copy(void)
     stance_xml_free(r);
 }
 
-static void test_reference(const char *name)
+static void test_reference(const char *name, int refused_ok)
 {
     char path[256];
     char *text;
@@ -539,7 +572,7 @@ static void test_reference(const char *name)
         printf("test_osim3: %s absent, skipped\n", path);
         return;
     }
-    same_folder(name, text);
+    same_folder_or_refused(name, text, refused_ok);
     free(text);
 }
 
@@ -619,8 +652,9 @@ int main(void)
     }
     snprintf(small4, sizeof small4, "%s%s%s", small4_parts[0], small4_parts[1], small4_parts[2]);
     same_folder("small", small4);
-    test_reference("gait2392_millard2012muscle.osim");
-    test_reference("gait2354_simbody.osim");
+    test_reference("gait2392_millard2012muscle.osim", 0);
+    test_reference("gait2354_simbody.osim", 0);
+    test_reference("Rajagopal2016.osim", 1);   /* wrap objects, PinJoints, couplers */
     test_errors();
     test_xml_copy();
     test_defaults();

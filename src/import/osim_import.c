@@ -553,8 +553,8 @@ static int list_joints3(ctx *x)
         o = jw->child;
         if (o->next) return stance_osim_fail(x, o->next, "<Joint> of body '%s' holds more than one joint",
                                              x->fbody_name[i]);
-        if (strcmp(o->name, "CustomJoint"))
-            return stance_osim_unsupported(x, o, jw, "only CustomJoint is supported");
+        if (strcmp(o->name, "CustomJoint") && strcmp(o->name, "PinJoint") && strcmp(o->name, "UniversalJoint"))
+            return stance_osim_unsupported(x, o, jw, "only CustomJoint, PinJoint and UniversalJoint are supported");
         if (stance_osim_scan_joint3(x, o, i)) return -1;
     }
     return 0;

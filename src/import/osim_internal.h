@@ -110,6 +110,11 @@ int stance_osim_read_limit(ctx *x, const stance_xml_node *ln);
 /* first pass over a joint: its child body, parent body and frames */
 int stance_osim_scan_joint(ctx *x, const stance_xml_node *jn);
 
+/* OpenSim 3: a child k of a joint that scan_joint3 reads (1), its CoordinateSet (1:
+ * *cset = k, *objs = its <objects>, NULL if none), or neither (0); -1 on a duplicate */
+int stance_osim_joint_child3(ctx *x, const stance_xml_node *k, const stance_xml_node **cset,
+                             const stance_xml_node **objs);
+
 /* the same for an OpenSim 3 joint, the CustomJoint inside the <Joint> of BodySet body
  * `child` (file index): parent_body, location_in_parent, orientation_in_parent,
  * location, orientation */

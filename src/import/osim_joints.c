@@ -589,10 +589,30 @@ static int read_axis(ctx *x, const stance_xml_node *ta, const char *jname, int b
     return 0;
 }
 
+int stance_osim_joint_child3(ctx *x, const stance_xml_node *k, const stance_xml_node **cset,
+                             const stance_xml_node **objs)
+{
+    const stance_xml_node *o;
+    if (!strcmp(k->name, "parent_body") || !strcmp(k->name, "location_in_parent")
+        || !strcmp(k->name, "orientation_in_parent") || !strcmp(k->name, "location")
+        || !strcmp(k->name, "orientation"))
+        return 1;
+    if (strcmp(k->name, "CoordinateSet")) return 0;
+    if (stance_osim_dup(x, k, *cset)) return -1;
+    *cset = k;
+    for (o = k->child; o; o = o->next) {
+        if (!strcmp(o->name, "groups")) continue;
+        if (strcmp(o->name, "objects")) return stance_osim_unsupported(x, o, k, NULL);
+        if (stance_osim_dup(x, o, *objs)) return -1;
+        *objs = o;
+    }
+    return 1;
+}
+
 int stance_osim_read_joint(ctx *x, const stance_xml_node *jn, int b)
 {
     stance_model *m = x->m;
-    const stance_xml_node *k, *coords = NULL, *st = NULL, *axes[6] = { 0 };
+    const stance_xml_node *k, *coords = NULL, *cset = NULL, *st = NULL, *axes[6] = { 0 };
     const char *jname = stance_xml_attr_get(jn, "name");
     int first = m->ncoord, i, c;
     char a[160];
@@ -603,26 +623,14 @@ int stance_osim_read_joint(ctx *x, const stance_xml_node *jn, int b)
                 "duplicate joint name '%s'", jname);
     strcpy(m->jnt_name[b], jname);
     for (k = jn->child; k; k = k->next) {
+        int r3 = x->v3 ? stance_osim_joint_child3(x, k, &cset, &coords) : 0;
+        if (r3 < 0) return -1;
+        if (r3) continue;   /* frames (read by scan_joint3) or the CoordinateSet */
         if ((!x->v3 && (!strcmp(k->name, "socket_parent_frame") || !strcmp(k->name, "socket_child_frame")
                         || !strcmp(k->name, "frames")))
-            || (x->v3 && (!strcmp(k->name, "parent_body") || !strcmp(k->name, "location_in_parent")
-                          || !strcmp(k->name, "orientation_in_parent") || !strcmp(k->name, "location")
-                          || !strcmp(k->name, "orientation")))
             || stance_osim_is_display(k->name))
-            continue;   /* read by scan_joint / scan_joint3 */
+            continue;   /* read by scan_joint */
         else if (!x->v3 && !strcmp(k->name, "coordinates")) { if (stance_osim_dup(x, k, coords)) return -1; coords = k; }
-        else if (x->v3 && !strcmp(k->name, "CoordinateSet")) {
-            const stance_xml_node *o;
-            if (stance_osim_dup(x, k, coords)) return -1;
-            coords = NULL;
-            for (o = k->child; o; o = o->next) {
-                if (!strcmp(o->name, "groups")) continue;
-                if (strcmp(o->name, "objects")) return stance_osim_unsupported(x, o, k, NULL);
-                if (coords) return stance_osim_dup(x, o, coords);
-                coords = o;
-            }
-            if (!coords) coords = k;   /* no <objects>: no coordinates */
-        }
         else if (!strcmp(k->name, "SpatialTransform")) { if (stance_osim_dup(x, k, st)) return -1; st = k; }
         else if (!strcmp(k->name, "reverse")) {
             int v;
@@ -634,7 +642,7 @@ int stance_osim_read_joint(ctx *x, const stance_xml_node *jn, int b)
         } else return stance_osim_unsupported(x, k, jn, NULL);
     }
     if (stance_osim_need(x, jn, st, "SpatialTransform")) return -1;
-    if (coords && strcmp(coords->name, "CoordinateSet"))
+    if (coords)
         for (k = coords->child; k; k = k->next) {
             if (strcmp(k->name, "Coordinate")) return stance_osim_unsupported(x, k, coords, NULL);
             if (stance_osim_read_coordinate(x, k, b)) return -1;

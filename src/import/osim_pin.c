@@ -33,7 +33,7 @@ int stance_osim_read_pin_joint(ctx *x, const stance_xml_node *jn, int b)
     static const double uni_axes[3][3] = { { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };
     static const double tr_axes[3][3] = { { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };
     stance_model *m = x->m;
-    const stance_xml_node *k, *coords = NULL;
+    const stance_xml_node *k, *coords = NULL, *cset = NULL;
     const char *jname = stance_xml_attr_get(jn, "name");
     int pin = !strcmp(jn->name, "PinJoint"), want, first = m->ncoord, i;
     const double (*rax)[3];
@@ -47,10 +47,14 @@ int stance_osim_read_pin_joint(ctx *x, const stance_xml_node *jn, int b)
         if (!strcmp(m->jnt_name[i], jname)) return stance_osim_fail(x, jn, "duplicate joint name '%s'", jname);
     strcpy(m->jnt_name[b], jname);
     for (k = jn->child; k; k = k->next) {
-        if (!strcmp(k->name, "socket_parent_frame") || !strcmp(k->name, "socket_child_frame")
-            || !strcmp(k->name, "frames") || stance_osim_is_display(k->name))
+        int r3 = x->v3 ? stance_osim_joint_child3(x, k, &cset, &coords) : 0;   /* OpenSim 3 */
+        if (r3 < 0) return -1;
+        if (r3) continue;
+        if ((!x->v3 && (!strcmp(k->name, "socket_parent_frame") || !strcmp(k->name, "socket_child_frame")
+                        || !strcmp(k->name, "frames")))
+            || stance_osim_is_display(k->name))
             continue;   /* read by scan_joint */
-        else if (!strcmp(k->name, "coordinates")) { if (stance_osim_dup(x, k, coords)) return -1; coords = k; }
+        else if (!x->v3 && !strcmp(k->name, "coordinates")) { if (stance_osim_dup(x, k, coords)) return -1; coords = k; }
         else if (!strcmp(k->name, "reverse")) {
             int v;
             if (stance_osim_get_bool(x, k, &v)) return -1;
@@ -60,7 +64,8 @@ int stance_osim_read_pin_joint(ctx *x, const stance_xml_node *jn, int b)
             if (stance_osim_components_empty(x, k)) return -1;
         } else return stance_osim_unsupported(x, k, jn, NULL);
     }
-    if (stance_osim_need(x, jn, coords, "coordinates")) return -1;
+    if (stance_osim_need(x, cset ? cset : jn, coords, x->v3 ? (cset ? "objects" : "CoordinateSet") : "coordinates"))
+        return -1;
     for (k = coords->child; k; k = k->next) {
         if (strcmp(k->name, "Coordinate")) return stance_osim_unsupported(x, k, coords, NULL);
         if (m->ncoord - first >= want)
