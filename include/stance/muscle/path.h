@@ -35,7 +35,8 @@ void stance_path_apply(const stance_model *m, const stance_data *d, int i, doubl
                        double (*fbody)[6], double *gen);
 
 /* moment arm -dL/dq of muscle i about coordinate c; NaN for a locked coordinate
- * (not in q: unlock it in a copy of the model to get its moment arm) */
+ * (not in q: unlock it in a copy of the model to get its moment arm) and for a coupled
+ * one (its share is in the moment arm about the coordinate it follows) */
 double stance_path_moment_arm(const stance_model *m, const stance_data *d, int i, int c);
 
 /* Geometry of every muscle's path at the current kinematics, kept between the length
