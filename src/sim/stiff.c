@@ -19,6 +19,9 @@ struct stance_stiff {
     double *Jg, *Jo;        /* 6 x nq: a mesh body's twist, and about the ground origin */
     double *tmp;            /* 6 x nq                                                  */
     double  g;
+    int     age;            /* W prepares since M, K, D were computed (-1: never)      */
+    double  tj;             /* the time of the last prepare                            */
+    double  qj[STANCE_MAX_COORD];  /* the q M, K, D were computed at                  */
 };
 
 stance_stiff *stance_stiff_create(const stance_sim *s)
@@ -27,6 +30,7 @@ stance_stiff *stance_stiff_create(const stance_sim *s)
     stance_stiff *w = calloc(1, sizeof *w);
     if (!w) return NULL;
     w->nq = (int)nq;
+    w->age = -1;
     /* one block: M, K, D, W (nq x nq each), then Jg, Jo, tmp (6 x nq each) */
     w->M = calloc(4 * nq * nq + 18 * nq, sizeof *w->M);
     w->piv = calloc(nq, sizeof *w->piv);
@@ -155,6 +159,24 @@ static void floor_terms(const stance_run *r, stance_stiff *w, double t, double *
     }
 }
 
+/* must M, K, D be computed afresh at (t, y)? Yes for the first step, after
+ * STANCE_STIFF_REUSE steps, once a coordinate has moved by more than STANCE_STIFF_REUSE_DQ
+ * (rad or m) since they were, while the floor accelerates (df/dt needs them), and when
+ * the integrator retries a step from the same t (the last trial was rejected: the old J
+ * may be what failed). Otherwise the last ones are used again: a W-method keeps its order
+ * with any J, and a J only needs to hold the stiff terms for stability. */
+static int jacobian_stale(const stance_run *r, const stance_stiff *w, double t, const double *y)
+{
+    double pos[3], vel[3], acc[3];
+    int i;
+    if (w->age < 0 || w->age + 1 >= STANCE_STIFF_REUSE || t == w->tj) return 1;
+    stance_perturb_eval(&r->s->pert, t, pos, vel, acc);
+    if (acc[0] != 0.0 || acc[1] != 0.0 || acc[2] != 0.0) return 1;
+    for (i = 0; i < w->nq; i++)
+        if (fabs(y[i] - w->qj[i]) > STANCE_STIFF_REUSE_DQ) return 1;
+    return 0;
+}
+
 int stance_stiff_prepare(void *ctx, double t, const double *y, double g, double *ft)
 {
     stance_run *r = ctx;
@@ -165,9 +187,17 @@ int stance_stiff_prepare(void *ctx, double t, const double *y, double g, double 
     int i;
     /* the kinematics of (q, qd), computed by the CRBA into r->d, move r->d's kin_epoch
      * on: the run's stage (its paths at kin_y) lapses by itself (stance_run_stage) */
-    stance_data_set_state(m, r->d, y, y + nq);
-    stance_crba(m, r->d, w->M);
-    floor_terms(r, w, t, Qt);
+    if (jacobian_stale(r, w, t, y)) {
+        stance_data_set_state(m, r->d, y, y + nq);
+        stance_crba(m, r->d, w->M);
+        floor_terms(r, w, t, Qt);
+        memcpy(w->qj, y, (size_t)nq * sizeof *y);
+        w->age = 0;
+    } else {
+        w->age++;
+        memset(Qt, 0, sizeof Qt);     /* stale only while the floor does not accelerate */
+    }
+    w->tj = t;
     w->g = g;
     /* df/dt: M^-1 Qt, through the LU of M; none while the floor does not accelerate
      * (ft stays the caller's zeros: the same bits as M^-1 0 would give) */
