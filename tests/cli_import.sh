@@ -124,10 +124,14 @@ expect 1 "re-import into a folder that holds a model, without --force" "$T/m.osi
 grep -q "$T/out2: the folder already holds a model (model.txt); give --force" "$T/err" && ok || bad "the refusal names the folder and --force: $(cat "$T/err")"
 expect 0 "re-import into an existing folder with --force" "$T/m.osim" -o "$T/out2" --force
 grepf "re-import replaced the files" "^muscle mus_a thelen2003" "$T/out2/muscles.txt"
-# --name: OpenSim lets a model's name be any text, a stance name may not
+# --name: OpenSim lets a model's name be any text, a stance name may not; spaces become _
 sed 's/<Model name="pendulum">/<Model name="a pendulum">/' "$T/m.osim" >"$T/spaced.osim"
-expect 1 "a model name with a space" "$T/spaced.osim" -o "$T/x"
-grepf "model name: line and the way out" "spaced.osim:3: model name 'a pendulum'.*--name NAME" "$T/err"
+expect 0 "a model name with a space" "$T/spaced.osim" -o "$T/xs"
+grepf "model name with a space: _" "^name a_pendulum$" "$T/xs/model.txt"
+grepf "model name with a space: the note" "^stance import: note: .*spaced.osim:3: model name 'a pendulum' imported as 'a_pendulum' (spaces become _; --name NAME gives another)$" "$T/err"
+sed 's/<Model name="pendulum">/<Model name="a pendulum\/2">/' "$T/m.osim" >"$T/slash.osim"
+expect 1 "a model name with a slash" "$T/slash.osim" -o "$T/x2"
+grepf "model name: line and the way out" "slash.osim:3: model name 'a pendulum/2'.*--name NAME" "$T/err"
 expect 0 "--name" "$T/spaced.osim" -o "$T/out3" --name pendulum2
 grepf "--name: the model's name" "^name pendulum2" "$T/out3/model.txt"
 grepf "--name: in the source line" "^# source: spaced.osim (OpenSim) via stance import --name pendulum2" "$T/out3/model.txt"

@@ -779,7 +779,7 @@ static const broken_case cases[] = {
     { FB, 3, 1, "body pelvis 5 0 -0.2 0 0.05 0.01 0.05 0 0 0", 3, "duplicate" },
     { FB, 2, 1, "body pelvis 0 0 0 0 0.1 0.1 0.1 0 0 0", 2, "MASS must be > 0" },
     { FB, 2, 1, "body pelvis 10 0 0 0 0.1 -0.1 0.1 0 0 0", 2, "positive definite" },
-    { FB, 2, 1, "body pelvis 10 0 0 0 0.1 0.1 0.3 0 0 0", 2, "triangle" },
+    { FB, 2, 1, "body pelvis 10 0 0 0 0.1 0.1 0.3 0 0 0", 0, NULL },   /* Ixx + Iyy < Izz: OpenSim keeps it too */
     { FB, 2, 1, "body ground 10 0 0 0 0.1 0.1 0.1 0 0 0", 2, "implicit" },
     { FB, 2, 1, "bdy pelvis 10 0 0 0 0.1 0.1 0.1 0 0 0", 2, "unknown keyword" },
     { FB, 1, 99, NULL, 1, "at least one" },                  /* empty file */

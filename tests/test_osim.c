@@ -380,6 +380,122 @@ static void import_bad_replace(const char *tiny, const char *old, const char *ne
     free(t);
 }
 
+/* the notes of one import, one per line */
+typedef struct {
+    char text[8192];
+    int n;
+} notes;
+
+static void take_note(void *arg, const char *msg)
+{
+    notes *nt = arg;
+    size_t k = strlen(nt->text);
+    snprintf(nt->text + k, sizeof nt->text - k, "%s\n", msg);
+    nt->n++;
+}
+
+/* import text with notes (and --skip-forces if skip) into m: 0 or -1, the notes in *nt */
+static int import_noted(const char *text, int skip, stance_model *m, char *err, notes *nt)
+{
+    stance_osim_options o;
+    memset(&o, 0, sizeof o);
+    memset(nt, 0, sizeof *nt);
+    o.skip_forces = skip;
+    o.note = take_note;
+    o.note_arg = nt;
+    return import_text(text, &o, m, err);
+}
+
+/* what the import skips with a note (controllers, contact forces and geometry, with
+ * --skip-forces a force it does not read) leaves the model it reads unchanged, and the
+ * note names the element and its line; an inertia whose principal moments violate the
+ * triangle inequality is kept, bits and all, with a note naming the body and values */
+static void test_notes(const char *tiny)
+{
+    stance_model *m0 = calloc(1, sizeof *m0), *m = calloc(1, sizeof *m);
+    char err[STANCE_ERR_MAX], want[2048], *t, *t2;
+    notes nt;
+    int rc;
+
+    rc = import_noted(tiny, 0, m0, err, &nt);
+    CHECK_MSG(rc == 0 && nt.n == 0, "%s %s", err, nt.text);
+
+    t = replace(tiny, "<ControllerSet name=\"controllerset\"><objects />",
+                "<ControllerSet name=\"controllerset\"><objects><PrescribedController name=\"pc\" />"
+                "<MuscleFiberStretchController name=\"sc\"><gain_length>1</gain_length></MuscleFiberStretchController>"
+                "</objects>");
+    rc = import_noted(t, 0, m, err, &nt);
+    CHECK_MSG(rc == 0, "%s", err);
+    snprintf(want, sizeof want, "%s/t.osim:%d: <PrescribedController name=\"pc\"> skipped: stance's controller drives "
+             "the muscles\n%s/t.osim:%d: <MuscleFiberStretchController name=\"sc\"> skipped: stance's controller drives "
+             "the muscles\n", tmpdir, line_of(t, "<PrescribedController"), tmpdir, line_of(t, "<PrescribedController"));
+    CHECK_MSG(nt.n == 2 && !strcmp(nt.text, want), "got '%s', expected '%s'", nt.text, want);
+    CHECK(rc == 0 && !memcmp(m, m0, sizeof *m));
+    free(t);
+
+    t = replace(tiny, "  </objects><groups /></ForceSet>",
+                "    <HuntCrossleyForce name=\"hc\"><stiffness>1e6</stiffness></HuntCrossleyForce>\n"
+                "    <BushingForce name=\"bush\"><body_1>pelvis</body_1></BushingForce>\n"
+                "  </objects><groups /></ForceSet>\n"
+                "  <ContactGeometrySet><objects><ContactSphere name=\"heel\"><radius>0.03</radius></ContactSphere>"
+                "</objects><groups /></ContactGeometrySet>");
+    rc = import_noted(t, 0, m, err, &nt);
+    snprintf(want, sizeof want, "%s/t.osim:%d: unsupported element <BushingForce name=\"bush\">", tmpdir,
+             line_of(t, "<BushingForce"));
+    CHECK_MSG(rc != 0 && !strncmp(err, want, strlen(want)) && strstr(err, "--skip-forces drops it"), "%s", err);
+    rc = import_noted(t, 1, m, err, &nt);
+    CHECK_MSG(rc == 0, "%s", err);
+    CHECK(rc == 0 && !memcmp(m, m0, sizeof *m));
+    snprintf(want, sizeof want, "%s/t.osim:%d: <ContactSphere name=\"heel\"> skipped: stance's foot contact comes from "
+             "a contact folder (params/contact, --contact)\n"
+             "%s/t.osim:%d: <HuntCrossleyForce name=\"hc\"> skipped: stance's foot contact comes from a contact folder "
+             "(params/contact, --contact)\n"
+             "%s/t.osim:%d: <BushingForce name=\"bush\"> skipped (--skip-forces): stance does not model this force\n",
+             tmpdir, line_of(t, "<ContactGeometrySet"), tmpdir, line_of(t, "<HuntCrossleyForce"), tmpdir,
+             line_of(t, "<BushingForce"));
+    CHECK_MSG(nt.n == 3 && !strcmp(nt.text, want), "got '%s', expected '%s'", nt.text, want);
+    free(t);
+
+    /* a muscle of a type the import does not read is refused even with --skip-forces */
+    t = replace(tiny, "<Thelen2003Muscle name=\"m2\">", "<DeGrooteFregly2016Muscle name=\"m2\">");
+    t2 = replace(t, "</Thelen2003Muscle>", "</DeGrooteFregly2016Muscle>");
+    rc = import_noted(t2, 1, m, err, &nt);
+    CHECK_MSG(rc != 0 && strstr(err, "unsupported element <DeGrooteFregly2016Muscle name=\"m2\">")
+              && !strstr(err, "--skip-forces"), "%s", err);
+    free(t);
+    free(t2);
+
+    /* Ixx + Iyy < Izz: kept as written */
+    t = replace(tiny, "<inertia>0.13 0.035 0.14 0 0 0</inertia>", "<inertia>0.013 0.035 0.14 0 0 0</inertia>");
+    rc = import_noted(t, 0, m, err, &nt);
+    CHECK_MSG(rc == 0, "%s", err);
+    snprintf(want, sizeof want, "%s/t.osim:%d: body 'thigh': inertia 0.013 0.035 0.14 0 0 0 (xx yy zz xy xz yz): "
+             "its principal moments violate the triangle inequality; kept as OpenSim keeps it\n", tmpdir,
+             line_of(t, "<inertia>0.013"));
+    CHECK_MSG(nt.n == 1 && !strcmp(nt.text, want), "got '%s', expected '%s'", nt.text, want);
+    if (rc == 0) {
+        int b = stance_body_index(m, "thigh");
+        CHECK(b > 0 && m->body_inertia[b][0] == 0.013 && m->body_inertia[b][1] == 0.035 && m->body_inertia[b][2] == 0.14);
+    }
+    free(t);
+
+    /* a model name with spaces: '_' for each, with a note; another bad character stays an error */
+    t = replace(tiny, "<Model name=\"tiny\">", "<Model name=\"a tiny  model\">");
+    rc = import_noted(t, 0, m, err, &nt);
+    CHECK_MSG(rc == 0 && !strcmp(m->name, "a_tiny__model"), "%s", err);
+    snprintf(want, sizeof want, "%s/t.osim:%d: model name 'a tiny  model' imported as 'a_tiny__model' (spaces become _; "
+             "--name NAME gives another)\n", tmpdir, line_of(t, "<Model"));
+    CHECK_MSG(nt.n == 1 && !strcmp(nt.text, want), "got '%s', expected '%s'", nt.text, want);
+    free(t);
+    t = replace(tiny, "<Model name=\"tiny\">", "<Model name=\"a tiny/model\">");
+    rc = import_noted(t, 0, m, err, &nt);
+    CHECK_MSG(rc != 0 && strstr(err, "model name 'a tiny/model': only letters") && strstr(err, "--name NAME")
+              && nt.n == 0, "%s", err);
+    free(t);
+    free(m0);
+    free(m);
+}
+
 static void test_tiny(const char *tiny)
 {
     stance_model *m = calloc(1, sizeof *m);
@@ -594,9 +710,6 @@ static void test_tiny_errors(const char *tiny)
     import_bad_replace(tiny, "<WrapObjectSet name=\"wrapobjectset\"><objects />",
                        "<WrapObjectSet name=\"wrapobjectset\"><objects><WrapEllipsoid name=\"e\" /></objects>",
                        "unsupported element <WrapEllipsoid name=\"e\">");
-    import_bad_replace(tiny, "<ControllerSet name=\"controllerset\"><objects />",
-                       "<ControllerSet name=\"controllerset\"><objects><PrescribedController name=\"pc\" /></objects>",
-                       "controllers are not supported");
     import_bad_replace(tiny, "<NaturalCubicSpline><x>-2 -1 0.2</x><y>-0.42 -0.40 -0.39</y></NaturalCubicSpline>",
                        "<StepFunction>\n<transition_start_time>0</transition_start_time></StepFunction>",
                        "unsupported function type <StepFunction>");
@@ -610,6 +723,10 @@ static void test_tiny_errors(const char *tiny)
     }
     import_bad_insert(tiny, "  </objects><groups /></ForceSet>", "    <PathActuator name=\"act\" />\n",
                       "unsupported element <PathActuator name=\"act\"> in <ForceSet");
+    import_bad_insert(tiny, "  </objects><groups /></ForceSet>", "    <BushingForce name=\"bush\" />\n",
+                      "unsupported element <BushingForce name=\"bush\"> in <ForceSet name=\"forceset\">: only "
+                      "Millard2012EquilibriumMuscle, Thelen2003Muscle, CoordinateLimitForce and (ignored) "
+                      "CoordinateActuator, TorqueActuator and PointActuator are supported; --skip-forces drops it");
     import_bad_replace(tiny, "<mass>8</mass>", "<mass_centre>8</mass_centre>", "unsupported element <mass_centre>");
     import_bad_replace(tiny, "<mass>8</mass>", "<mass>8 9</mass>", "<mass>: expected 1 number, got 2");
     import_bad_replace(tiny, "<mass>8</mass>", "<mass>eight</mass>", "<mass>: expected a number, got 'eight'");
@@ -1086,6 +1203,7 @@ int main(void)
     {
         char *tiny = tiny_text();
         test_tiny(tiny);
+        test_notes(tiny);
         test_tiny_errors(tiny);
         test_limits(tiny);
         test_limit_errors(tiny);

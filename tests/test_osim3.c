@@ -576,70 +576,71 @@ static void test_reference(const char *name, int refused_ok)
     free(text);
 }
 
-/* cut the first element starting with `open` (up to its </TAG>) out of s, or replace it
- * by `with` */
-static void cut(char *s, const char *open, const char *tag, const char *with)
+/* the notes of an import, counted and kept */
+typedef struct {
+    char text[16384];
+    int n;
+} notes;
+
+static void take_note(void *arg, const char *msg)
 {
-    char close[64], *a = strstr(s, open), *b;
-    snprintf(close, sizeof close, "</%s>", tag);
-    if (!a || !(b = strstr(a, close))) { fprintf(stderr, "cut: %s not found\n", open); exit(2); }
-    b += strlen(close);
-    memmove(a + strlen(with), b, strlen(b) + 1);
-    memcpy(a, with, strlen(with));
+    notes *nt = arg;
+    size_t k = strlen(nt->text);
+    snprintf(nt->text + k, sizeof nt->text - k, "%s\n", msg);
+    nt->n++;
 }
 
 /* DeMers, Hicks and Delp 2017 (a real OpenSim 3 file: a platform body, patellae
- * coupled to the knees, Thelen muscles with <defaults>, control bounds): with what the
- * import refuses taken out (its five MuscleFiberStretchControllers, the
- * ElasticFoundationForce, BushingForce and two ExpressionBasedBushingForces) the rest
- * is read to the end, where the toes' inertias (Ixx + Iyy < Izz) are refused; with
- * those made physical it imports */
+ * coupled to the knees, Thelen muscles with <defaults>, control bounds) as shipped: its
+ * BushingForce is refused unless --skip-forces; with it the file imports, its five
+ * MuscleFiberStretchControllers, ElasticFoundationForce, eight contact geometries and
+ * three bushings skipped and its toes' inertias (Ixx + Iyy < Izz) kept, each with a
+ * note; the spaces of its name become '_' */
 static void test_demers(void)
 {
     static const char *const path = "../shared/ref/DeMers2017_optimized_level_landing_model_with_stretch_controllers.osim";
-    char err[STANCE_ERR_MAX], *t = slurp(path), *toes;
+    char err[STANCE_ERR_MAX], *t = slurp(path);
     stance_model *m;
     stance_osim_options o;
-    char p[160];
-    int rc, i;
+    static notes nt;
+    int rc, b;
     if (!t) {
         printf("test_osim3: %s absent, skipped\n", path);
         return;
     }
+    free(t);
     m = calloc(1, sizeof *m);
-    t = realloc(t, strlen(t) + 64);
-    cut(t, "<ControllerSet", "ControllerSet", "<ControllerSet><objects /></ControllerSet>");
-    cut(t, "<ElasticFoundationForce name", "ElasticFoundationForce", "");
-    cut(t, "<BushingForce name", "BushingForce", "");
-    cut(t, "<ExpressionBasedBushingForce name", "ExpressionBasedBushingForce", "");
-    cut(t, "<ExpressionBasedBushingForce name", "ExpressionBasedBushingForce", "");
     memset(&o, 0, sizeof o);
-    o.name = "demers2017";
-    snprintf(p, sizeof p, "%s/demers.osim", tmpdir);
-    write_text(p, t);
-    rc = stance_osim_import(p, NULL, m, err, sizeof err);
-    CHECK_MSG(rc != 0 && strstr(err, "demers.osim:3: model name 'Optimized strech control for level landing'")
-              && strstr(err, "--name"), "%s", err);
-    rc = stance_osim_import(p, &o, m, err, sizeof err);
-    CHECK_MSG(rc != 0 && strstr(err, "body toes_r: principal moments of inertia violate the triangle inequality"),
-              "%s", err);
-    for (i = 0; i < 2; i++) {
-        toes = strstr(t, i ? "<Body name=\"toes_l\">" : "<Body name=\"toes_r\">");
-        CHECK(toes != NULL);
-        if (toes) cut(toes, "<inertia_xx>", "inertia_xx", "<inertia_xx>0.0009</inertia_xx>");
-    }
-    write_text(p, t);
-    rc = stance_osim_import(p, &o, m, err, sizeof err);
+    o.note = take_note;
+    o.note_arg = &nt;
+    rc = stance_osim_import(path, &o, m, err, sizeof err);
+    CHECK_MSG(rc != 0 && strstr(err, ".osim:5684: unsupported element <BushingForce name=\"BackBushing\">")
+              && strstr(err, "--skip-forces drops it"), "%s", err);
+    memset(&nt, 0, sizeof nt);
+    o.skip_forces = 1;
+    rc = stance_osim_import(path, &o, m, err, sizeof err);
     CHECK_MSG(rc == 0, "%s", err);
+    /* 1 name, 8 contact geometries, 5 controllers, 2 inertias, 1 contact force, 3 bushings */
+    CHECK_MSG(nt.n == 20, "%d notes:\n%s", nt.n, nt.text);
+    CHECK(strstr(nt.text, ".osim:10631: <MuscleFiberStretchController name=\"rightHipStretchController\"> skipped: "
+                 "stance's controller drives the muscles\n") != NULL);
+    CHECK(strstr(nt.text, ".osim:5663: <ElasticFoundationForce name=\"foot_floor_r\"> skipped: stance's foot contact "
+                 "comes from a contact folder (params/contact, --contact)\n") != NULL);
+    CHECK(strstr(nt.text, ".osim:5746: <ExpressionBasedBushingForce name=\"cubic_ankle_bushing_l\"> skipped "
+                 "(--skip-forces)") != NULL);
+    CHECK(strstr(nt.text, ".osim:1673: body 'toes_r': inertia 9.81682521716739e-05 0.000196336504343348 "
+                 "0.000981682521716739 0 0 0") != NULL);
     if (rc == 0) {
         /* 43 coordinates: 15 free, the two patellae's coupled to the knees, the rest locked */
         CHECK(m->nbody == 24 && m->ncoord == 43 && m->nq == 15 && m->nmtu == 49);
         CHECK(stance_body_index(m, "platform") > 0 && stance_body_index(m, "patella_r") > 0);
-        printf("test_osim3: DeMers 2017 less what is refused: %d bodies, %d coordinates (%d free), %d muscles, "
-               "%d limits\n", m->nbody - 1, m->ncoord, m->nq, m->nmtu, m->nlimit);
+        CHECK(!strcmp(m->name, "Optimized_strech_control_for_level_landing"));
+        b = stance_body_index(m, "toes_r");
+        CHECK(b > 0 && m->body_inertia[b][0] == 9.81682521716739e-005 && m->body_inertia[b][1] == 0.000196336504343348
+              && m->body_inertia[b][2] == 0.000981682521716739);
+        printf("test_osim3: DeMers 2017 with --skip-forces: %d bodies, %d coordinates (%d free), %d muscles, "
+               "%d limits, %d notes\n", m->nbody - 1, m->ncoord, m->nq, m->nmtu, m->nlimit, nt.n);
     }
-    remove(p);
-    free(t);
     free(m);
 }
 

@@ -12,7 +12,7 @@ static void usage(FILE *f)
 {
     fprintf(f,
             "usage: stance import MODEL.osim -o DIR [--lock COORD,...] [--keep-muscles NAME,...] [--force]\n"
-            "                    [--name NAME]\n"
+            "                    [--name NAME] [--skip-forces]\n"
             "\n"
             "Converts an OpenSim 4.0 or 3.x model (CustomJoint, PinJoint, UniversalJoint;\n"
             "Millard2012EquilibriumMuscle / Thelen2003Muscle; WrapCylinder, WrapSphere;\n"
@@ -28,13 +28,29 @@ static void usage(FILE *f)
             "  --keep-muscles NAME,...  keep only these muscles, in this order (default: all, file order)\n"
             "  --name NAME              the model's name (default: the file's; OpenSim allows any text,\n"
             "                           a stance name is letters, digits and _ . -)\n"
+            "  --skip-forces            drop every force the import does not read (BushingForce,\n"
+            "                           ExpressionBasedBushingForce, ...; muscles aside) with a note,\n"
+            "                           instead of refusing the file\n"
             "  -h, --help               this help\n"
             "\n"
             "Options may be repeated (lists add up).\n\n"
+            "Skipped with a note on stderr (FILE:LINE: the element): every controller of the\n"
+            "ControllerSet (stance's controller drives the muscles); ElasticFoundationForce,\n"
+            "HuntCrossleyForce, SmoothSphereHalfSpaceForce and the ContactGeometrySet (stance's foot\n"
+            "contact comes from a contact folder, params/contact, --contact). Noted, kept: an inertia\n"
+            "whose principal moments violate the triangle inequality (OpenSim keeps it); spaces in\n"
+            "the model's name become _.\n\n"
             "Examples:\n"
             "  stance import gait2392_millard2012muscle.osim -o mymodel\n"
             "  stance import gait2392_millard2012muscle.osim -o mymodel --lock mtp_angle_r,mtp_angle_l --force\n\n"
             "exit status: 0 success, 1 bad input, 2 usage error\n");
+}
+
+/* a note of the import on stderr */
+static void note(void *arg, const char *msg)
+{
+    (void)arg;
+    fprintf(stderr, "stance import: note: %s\n", msg);
 }
 
 /* split a comma list into list (appending); items point into the string s (modified) */
@@ -65,7 +81,7 @@ int stance_cmd_import(int argc, char **argv)
 {
     const char *in = NULL, *out = NULL, *name = NULL;
     char **lock = NULL, **keep = NULL, **copies = NULL;
-    int nlock = 0, nkeep = 0, ncopies = 0, i, rc = STANCE_EXIT_USAGE, force = 0;
+    int nlock = 0, nkeep = 0, ncopies = 0, i, rc = STANCE_EXIT_USAGE, force = 0, skip_forces = 0;
     stance_osim_options opt;
     stance_model *m = NULL;
     char err[STANCE_ERR_MAX], source[1024];
@@ -80,6 +96,10 @@ int stance_cmd_import(int argc, char **argv)
         }
         if (!strcmp(a, "--force")) {
             force = 1;
+            continue;
+        }
+        if (!strcmp(a, "--skip-forces")) {
+            skip_forces = 1;
             continue;
         }
         if (!strcmp(a, "-o") || !strcmp(a, "--lock") || !strcmp(a, "--keep-muscles") || !strcmp(a, "--name")) {
@@ -166,6 +186,9 @@ int stance_cmd_import(int argc, char **argv)
     opt.keep_muscles = (const char *const *)keep;
     opt.nkeep = nkeep;
     opt.name = name;
+    opt.skip_forces = skip_forces;
+    opt.note = note;
+    opt.note_arg = NULL;
     m = calloc(1, sizeof *m);
     if (!m) goto oom;
     rc = STANCE_EXIT_INPUT;
@@ -192,7 +215,7 @@ oom:
     goto done;
 usage_error:
     fprintf(stderr, "usage: stance import MODEL.osim -o DIR [--lock COORD,...] [--keep-muscles NAME,...] [--force]\n"
-                    "                    [--name NAME]\n"
+                    "                    [--name NAME] [--skip-forces]\n"
                     "       stance import --help\n");
     rc = STANCE_EXIT_USAGE;
 done:

@@ -32,6 +32,17 @@ int stance_osim_fail(ctx *x, const stance_xml_node *n, const char *fmt, ...)
     return -1;
 }
 
+void stance_osim_note(ctx *x, const stance_xml_node *n, const char *fmt, ...)
+{
+    char msg[STANCE_ERR_MAX];
+    va_list ap;
+    if (!x->opt || !x->opt->note) return;
+    va_start(ap, fmt);
+    stance_err_vat(msg, sizeof msg, x->file, n ? n->line : 0, fmt, ap);
+    va_end(ap);
+    x->opt->note(x->opt->note_arg, msg);
+}
+
 /* `<Tag name="x">` or `<Tag>` into buf */
 const char *stance_osim_desc(const stance_xml_node *n, char *buf, size_t len)
 {
@@ -231,6 +242,26 @@ static int push_node(ctx *x, const stance_xml_node ***list, int *n, int *cap, co
     return 0;
 }
 
+/* contact forces between contact geometries, which stance's contact folder replaces */
+static int is_contact_force(const char *name)
+{
+    return !strcmp(name, "ElasticFoundationForce") || !strcmp(name, "HuntCrossleyForce")
+           || !strcmp(name, "SmoothSphereHalfSpaceForce");
+}
+
+/* each object of a ControllerSet or ContactGeometrySet, skipped with a note (why) */
+static int skip_set(ctx *x, const stance_xml_node *set, const char *why)
+{
+    const stance_xml_node *k, *o;
+    char a[160];
+    for (k = set->child; k; k = k->next) {
+        if (!strcmp(k->name, "groups")) continue;
+        if (strcmp(k->name, "objects")) return stance_osim_unsupported(x, k, set, NULL);
+        for (o = k->child; o; o = o->next) stance_osim_note(x, o, "%s skipped: %s", stance_osim_desc(o, a, sizeof a), why);
+    }
+    return 0;
+}
+
 /* One object of the ForceSet: a limit is read at once (coordinates and locks are known
  * by now); a muscle only joins `mus`, read later in --keep-muscles order. `lims` holds
  * every limit element seen, skipped ones too, for the duplicate-name check. */
@@ -240,6 +271,7 @@ static int scan_force(ctx *x, const stance_xml_node *fs, const stance_xml_node *
     const char *nm = stance_xml_attr_get(o, "name");
     const stance_xml_node *first;
     int limit = !strcmp(o->name, "CoordinateLimitForce");
+    char a[160];
     if (!strcmp(o->name, "CoordinateActuator") || !strcmp(o->name, "TorqueActuator")
         || !strcmp(o->name, "PointActuator")) {
         /* actuators other than muscles act only through a control signal, which stance
@@ -247,10 +279,25 @@ static int scan_force(ctx *x, const stance_xml_node *fs, const stance_xml_node *
          * apply no force */
         return 0;
     }
-    if (!limit && !stance_osim_is_muscle_element(o->name))
+    if (is_contact_force(o->name)) {
+        stance_osim_note(x, o, "%s skipped: stance's foot contact comes from a contact folder "
+                         "(params/contact, --contact)", stance_osim_desc(o, a, sizeof a));
+        return 0;
+    }
+    if (!limit && !stance_osim_is_muscle_element(o->name)) {
+        if (strstr(o->name, "Muscle"))   /* a muscle stance does not read: never dropped */
+            return stance_osim_unsupported(x, o, fs, "only Millard2012EquilibriumMuscle, Thelen2003Muscle, "
+                                         "CoordinateLimitForce and (ignored) CoordinateActuator, TorqueActuator "
+                                         "and PointActuator are supported");
+        if (x->opt && x->opt->skip_forces) {
+            stance_osim_note(x, o, "%s skipped (--skip-forces): stance does not model this force",
+                             stance_osim_desc(o, a, sizeof a));
+            return 0;
+        }
         return stance_osim_unsupported(x, o, fs, "only Millard2012EquilibriumMuscle, Thelen2003Muscle, "
                                      "CoordinateLimitForce and (ignored) CoordinateActuator, TorqueActuator "
-                                     "and PointActuator are supported");
+                                     "and PointActuator are supported; --skip-forces drops it");
+    }
     if (stance_osim_check_name(x, o, nm, limit ? "limit" : "muscle")) return -1;
     first = limit ? find_named(*lims, *nlims, nm) : find_named(*mus, *nmus, nm);
     if (first)
@@ -317,6 +364,7 @@ static int find_model(ctx *x, const stance_xml_node *root, model_parts *p, const
 {
     const stance_xml_node *k;
     const char *ver, *mname;
+    char spaced[STANCE_NAME_MAX];
     if (strcmp(root->name, "OpenSimDocument"))
         return stance_osim_fail(x, root,
                 "expected <OpenSimDocument> as the root element, got <%s>", root->name);
@@ -334,6 +382,19 @@ static int find_model(ctx *x, const stance_xml_node *root, model_parts *p, const
     if (!p->model) return stance_osim_fail(x, root, "no <Model> in <OpenSimDocument>");
     if (rename && !*rename) return stance_osim_fail(x, NULL, "--name: the model name is empty");
     mname = rename ? rename : stance_xml_attr_get(p->model, "name");
+    if (!rename && mname && strchr(mname, ' ') && strlen(mname) < sizeof spaced) {
+        /* OpenSim lets a name be any text: its spaces become '_' */
+        char *c;
+        strcpy(spaced, mname);
+        for (c = spaced; *c; c++)
+            if (*c == ' ') *c = '_';
+        if (!stance_osim_check_name(x, p->model, spaced, "model")) {
+            stance_osim_note(x, p->model, "model name '%s' imported as '%s' (spaces become _; "
+                             "--name NAME gives another)", mname, spaced);
+            mname = spaced;
+        }
+        if (x->err && x->errlen) x->err[0] = '\0';
+    }
     if (rename ? stance_osim_check_name(x, NULL, mname, "model (--name)")
                : stance_osim_check_name(x, p->model, mname, "model")) {
         if (!rename) {
@@ -359,17 +420,18 @@ static int model_child(ctx *x, const stance_xml_node *k, model_parts *p)
     else if (!strcmp(kn, "ForceSet")) { if (stance_osim_dup(x, k, p->forceset)) return -1; p->forceset = k; }
     else if (!strcmp(kn, "defaults")) { if (stance_osim_dup(x, k, p->defaults)) return -1; p->defaults = k; }
     else if (!strcmp(kn, "credits") || !strcmp(kn, "publications") || stance_osim_is_display(kn)) return 0;
-    else if (!strcmp(kn, "MarkerSet") || !strcmp(kn, "ContactGeometrySet") || !strcmp(kn, "ProbeSet")) {
-        /* markers, probes and contact geometry (without a contact force, which the
-         * ForceSet would reject) do not act on the model */
+    else if (!strcmp(kn, "MarkerSet") || !strcmp(kn, "ProbeSet")) {
+        /* markers and probes do not act on the model */
         return 0;
+    } else if (!strcmp(kn, "ContactGeometrySet")) {
+        return skip_set(x, k, "stance's foot contact comes from a contact folder (params/contact, --contact)");
     } else if (!strcmp(kn, "length_units") || !strcmp(kn, "force_units")) {
         const char *want = kn[0] == 'l' ? "meters" : "N";
         if (stance_osim_get_word(x, k, w, sizeof w)) return -1;
         if (strcmp(w, want)) return stance_osim_fail(x, k, "<%s> must be %s, got '%s'", kn, want,
                                                      w);
     } else if (!strcmp(kn, "ControllerSet")) {
-        return stance_osim_set_empty(x, k, "controllers are not supported");
+        return skip_set(x, k, "stance's controller drives the muscles");
     } else if (!strcmp(kn, "ConstraintSet")) {
         if (stance_osim_dup(x, k, p->constraints)) return -1;
         p->constraints = k;   /* osim_coupler.c */
@@ -699,6 +761,7 @@ int stance_osim_import(const char *osim_path, const stance_osim_options *opt,
         return -1;
     }
     x->file = osim_path;
+    x->opt = opt;
     x->err = err;
     x->errlen = errlen;
     x->m = m;
@@ -745,6 +808,11 @@ int stance_osim_source_line(const char *osim_path, const stance_osim_options *op
     }
     if (opt && opt->name) {
         r = snprintf(buf + k, n - k, " --name %s", opt->name);
+        if (r < 0 || (size_t)r >= n - k) return -1;
+        k += (size_t)r;
+    }
+    if (opt && opt->skip_forces) {
+        r = snprintf(buf + k, n - k, " --skip-forces");
         if (r < 0 || (size_t)r >= n - k) return -1;
         k += (size_t)r;
     }

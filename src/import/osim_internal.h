@@ -16,6 +16,7 @@
  * the bodies of the BodySet before they are put in tree order */
 typedef struct {
     const char *file;
+    const struct stance_osim_options *opt;   /* the caller's options, NULL: none */
     int v3;                /* OpenSim 3 layout (Version 30000 .. 39999): joints inside bodies */
     char *err;
     size_t errlen;
@@ -51,6 +52,9 @@ int stance_osim_dup(ctx *x, const stance_xml_node *k, const stance_xml_node *see
 /* "FILE:LINE: message" (the line of n; none if n is NULL) into the caller's buffer;
  * returns -1 */
 int stance_osim_fail(ctx *x, const stance_xml_node *n, const char *fmt, ...);
+
+/* a note "FILE:LINE: message" (the line of n) to the options' note callback, if any */
+void stance_osim_note(ctx *x, const stance_xml_node *n, const char *fmt, ...);
 
 /* a child of a body, a frame or ground besides its own properties: display elements
  * (ignored), an empty WrapObjectSet, empty <components>; anything else is unsupported */

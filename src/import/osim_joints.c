@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "io/xml.h"
+#include "model/model_internal.h"
 
 /* --------------------------------------------------------------- functions */
 
@@ -287,6 +288,16 @@ int stance_osim_body_from_path(ctx *x, const stance_xml_node *n, int *fidx)
 static const char *const inertia3[6] = { "inertia_xx", "inertia_yy", "inertia_zz",
                                          "inertia_xy", "inertia_xz", "inertia_yz" };
 
+/* a positive definite inertia whose principal moments violate the triangle inequality
+ * (no rigid body has one) is kept as the file has it, as OpenSim keeps it, with a note */
+static void note_inertia(ctx *x, const stance_xml_node *n, const char *body, const double I[6])
+{
+    if (stance_inertia_problem(I) || stance_inertia_physical(I)) return;   /* the model check's, or fine */
+    stance_osim_note(x, n, "body '%s': inertia %.15g %.15g %.15g %.15g %.15g %.15g (xx yy zz xy xz yz): "
+                     "its principal moments violate the triangle inequality; kept as OpenSim keeps it",
+                     body, I[0], I[1], I[2], I[3], I[4], I[5]);
+}
+
 int stance_osim_read_body(ctx *x, const stance_xml_node *bn, int b)
 {
     stance_model *m = x->m;
@@ -316,9 +327,12 @@ int stance_osim_read_body(ctx *x, const stance_xml_node *bn, int b)
         return stance_osim_fail(x, mass, "<mass>: expected a value > 0, got %.17g",
                                 m->body_mass[b]);
     if (stance_osim_get_nums(x, com, m->body_com[b], 3)) return -1;
-    if (!x->v3) return stance_osim_get_nums(x, in, m->body_inertia[b], 6);
-    for (i = 0; i < 6; i++)
-        if (stance_osim_get_nums(x, in3[i], &m->body_inertia[b][i], 1)) return -1;
+    if (!x->v3) {
+        if (stance_osim_get_nums(x, in, m->body_inertia[b], 6)) return -1;
+    } else
+        for (i = 0; i < 6; i++)
+            if (stance_osim_get_nums(x, in3[i], &m->body_inertia[b][i], 1)) return -1;
+    note_inertia(x, x->v3 ? in3[0] : in, m->body_name[b], m->body_inertia[b]);
     return 0;
 }
 

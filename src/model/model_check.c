@@ -19,7 +19,7 @@
 const char *stance_inertia_problem(const double I[6])
 {
     double xx = I[0], yy = I[1], zz = I[2], xy = I[3], xz = I[4], yz = I[5];
-    double m2, det, p1, q, p2, p, e1, e2, e3, tol;
+    double m2, det;
     int i;
     for (i = 0; i < 6; i++)
         if (!isfinite(I[i])) return "inertia is not finite";
@@ -27,6 +27,13 @@ const char *stance_inertia_problem(const double I[6])
     det = xx * (yy * zz - yz * yz) - xy * (xy * zz - yz * xz) + xz * (xy * yz - yy * xz);
     if (!(xx > 0) || !(m2 > 0) || !(det > 0))
         return "inertia is not positive definite";
+    return NULL;
+}
+
+int stance_inertia_physical(const double I[6])
+{
+    double xx = I[0], yy = I[1], zz = I[2], xy = I[3], xz = I[4], yz = I[5];
+    double p1, q, p2, p, e1, e2, e3, tol;
     /* principal moments: eigenvalues of the symmetric matrix (trigonometric form) */
     p1 = xy * xy + xz * xz + yz * yz;
     q = (xx + yy + zz) / 3.0;
@@ -48,9 +55,7 @@ const char *stance_inertia_problem(const double I[6])
         e2 = 3.0 * q - e1 - e3;
     }
     tol = 1e-9 * 3.0 * q;
-    if (e1 + e2 < e3 - tol || e1 + e3 < e2 - tol || e2 + e3 < e1 - tol)
-        return "principal moments of inertia violate the triangle inequality";
-    return NULL;
+    return !(e1 + e2 < e3 - tol || e1 + e3 < e2 - tol || e2 + e3 < e1 - tol);
 }
 
 const char *stance_mtu_core_problem(int k, double v)

@@ -26,8 +26,9 @@ const char *stance_model_name_problem(const char *s);
 /* index of the joint named name among joints 1 .. upto-1; -1 if absent (model_names.c) */
 int stance_joint_index(const stance_model *m, int upto, const char *name);
 
-/* NULL if the inertia (xx yy zz xy xz yz) is acceptable: finite, positive definite, its
- * principal moments obeying the triangle inequality; else what is wrong (model_check.c) */
+/* NULL if the inertia (xx yy zz xy xz yz) is acceptable: finite and positive definite
+ * (its principal moments may violate the triangle inequality, as OpenSim accepts:
+ * stance_inertia_physical); else what is wrong (model_check.c) */
 const char *stance_inertia_problem(const double I[6]);
 
 /* NULL if core muscle parameter k (stance_mtu_core_name order) has an acceptable value v:

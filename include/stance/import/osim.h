@@ -28,6 +28,15 @@ typedef struct stance_osim_options {
     /* the model's name instead of the file's (which OpenSim lets be any text, a stance
      * name may not); NULL: the file's */
     const char *name;
+    /* nonzero: a force element of a type the import does not read (BushingForce,
+     * ExpressionBasedBushingForce, ...; muscles aside) is dropped with a note instead
+     * of refusing the file */
+    int skip_forces;
+    /* where the notes go (what was skipped, or accepted that a stance model folder would
+     * not say by itself): one call per note, "FILE:LINE: message" without a newline;
+     * NULL: no notes */
+    void (*note)(void *arg, const char *msg);
+    void *note_arg;
 } stance_osim_options;
 
 /* Import osim_path into *m (caller-allocated, ~1 MB: heap it). opt may be NULL
