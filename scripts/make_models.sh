@@ -1,10 +1,14 @@
 #!/bin/sh
-# Regenerates the committed model folder params/model/gait2392_70 from OpenSim's
-# gait2392 (see params/model/gait2392_70/README.md for every choice made here).
+# Regenerates the committed model folders params/model/gait2392_70 (tendons as the file
+# says: all 70 compliant) and params/model/gait2392_70_rigid22 (the same with
+# --rigid-tendons 1: the 22 muscles whose tendon slack length is shorter than their
+# optimal fiber length get a rigid tendon; the model the shipped study was optimised
+# on) from OpenSim's gait2392 (see params/model/gait2392_70/README.md for every choice
+# made here).
 # Called by `make models` as: sh scripts/make_models.sh PATH/gait2392_millard2012muscle.osim
 # The output does not depend on where the .osim file lives (its source lines name only
 # the file's basename); tests/test_osim.c checks that this command reproduces the
-# committed files byte for byte.
+# committed files of both folders byte for byte.
 set -e
 if [ $# -ne 1 ]; then
     echo "usage: sh scripts/make_models.sh PATH/gait2392_millard2012muscle.osim" >&2
@@ -28,3 +32,5 @@ done
 
 "$root/bin/stance" import "$ref" -o "$root/params/model/gait2392_70" \
     --lock mtp_angle_r,mtp_angle_l --keep-muscles "$keep"
+"$root/bin/stance" import "$ref" -o "$root/params/model/gait2392_70_rigid22" \
+    --lock mtp_angle_r,mtp_angle_l --keep-muscles "$keep" --rigid-tendons 1

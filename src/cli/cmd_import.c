@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "cli/cmd.h"
+#include "cli/options.h"
 #include "stance/model/model.h"
 #include "stance/import/osim.h"
 
@@ -11,6 +12,7 @@ static void usage(FILE *f)
 {
     fprintf(f,
             "usage: stance import MODEL.osim -o DIR [--lock COORD,...] [--keep-muscles NAME,...]\n"
+            "                     [--rigid-tendons RATIO]\n"
             "\n"
             "Converts an OpenSim 4.0 model (gait2354/gait2392 family: CustomJoints,\n"
             "Millard2012EquilibriumMuscle / Thelen2003Muscle) into a stance model folder\n"
@@ -20,7 +22,11 @@ static void usage(FILE *f)
             "options:\n"
             "  -o DIR                   output folder (created if needed; its model files are replaced)\n"
             "  --lock COORD,...         lock these coordinates at their default value\n"
-            "  --keep-muscles NAME,...  keep only these muscles, in this order (default: all, file order)\n"
+            "  --keep-muscles NAME,...  keep only these muscles, in this order (default: all, file order)\n"            "  --rigid-tendons RATIO    give a rigid tendon to every muscle whose tendon slack length is\n"
+            "                           shorter than RATIO optimal fiber lengths (default: none; tendons\n"
+            "                           are compliant unless the file says ignore_tendon_compliance\n"
+            "                           true, as in OpenSim; params/model/gait2392_70_rigid22 is\n"
+            "                           gait2392_70 with --rigid-tendons 1)\n"
             "  -h, --help               this help\n"
             "\n"
             "Options may be repeated (lists add up). exit status: 0 success, 1 bad input, 2 usage error\n");
@@ -56,6 +62,7 @@ int stance_cmd_import(int argc, char **argv)
     char **lock = NULL, **keep = NULL, **copies = NULL;
     int nlock = 0, nkeep = 0, ncopies = 0, i, rc = STANCE_EXIT_USAGE;
     stance_osim_options opt;
+    double ratio = 0.0;
     stance_model *m = NULL;
     char err[STANCE_ERR_MAX], source[1024];
 
@@ -66,6 +73,21 @@ int stance_cmd_import(int argc, char **argv)
             usage(stdout);
             rc = STANCE_EXIT_OK;
             goto done;
+        }
+        if (!strcmp(a, "--rigid-tendons") || !strncmp(a, "--rigid-tendons=", 16)) {
+            const char *v = a[15] == '=' ? a + 16 : NULL;
+            if (!v) {
+                if (i + 1 >= argc) {
+                    fprintf(stderr, "stance import: %s needs a value\n", a);
+                    goto usage_error;
+                }
+                v = argv[++i];
+            }
+            if (stance_cli_parse(v, 0, &ratio) || !(ratio >= 0.0)) {
+                fprintf(stderr, "stance import: --rigid-tendons: expected a number >= 0, got '%s'\n", v);
+                goto usage_error;
+            }
+            continue;
         }
         if (!strcmp(a, "-o") || !strcmp(a, "--lock") || !strcmp(a, "--keep-muscles")) {
             if (i + 1 >= argc) {
@@ -125,6 +147,7 @@ int stance_cmd_import(int argc, char **argv)
     opt.nlock = nlock;
     opt.keep_muscles = (const char *const *)keep;
     opt.nkeep = nkeep;
+    opt.rigid_tendon_ratio = ratio;
     m = calloc(1, sizeof *m);
     if (!m) goto oom;
     rc = STANCE_EXIT_INPUT;
@@ -151,6 +174,7 @@ oom:
     goto done;
 usage_error:
     fprintf(stderr, "usage: stance import MODEL.osim -o DIR [--lock COORD,...] [--keep-muscles NAME,...]\n"
+                    "                     [--rigid-tendons RATIO]\n"
                     "       stance import --help\n");
     rc = STANCE_EXIT_USAGE;
 done:

@@ -530,10 +530,21 @@ int stance_osim_import(const char *osim_path, const stance_osim_options *opt,
     x->errlen = errlen;
     x->m = m;
     memset(m, 0, sizeof *m);
-    rc = read_model(x, root, opt);
+    if (opt && !(isfinite(opt->rigid_tendon_ratio) && opt->rigid_tendon_ratio >= 0.0)) {
+        rc = stance_osim_fail(x, NULL, "rigid-tendons: RATIO must be a finite number >= 0, got %g",
+                              opt->rigid_tendon_ratio);
+    } else {
+        rc = read_model(x, root, opt);
+    }
     stance_xml_free(root);
     free(x);
     if (rc) return -1;
+    if (opt && opt->rigid_tendon_ratio > 0.0) {
+        int i;
+        for (i = 0; i < m->nmtu; i++)
+            if (m->mtu_lts[i] < opt->rigid_tendon_ratio * m->mtu_lopt[i])
+                m->mtu_tendon[i] = STANCE_TENDON_RIGID;
+    }
     if (stance_model_finalize(m, err, errlen)) {
         /* name the input: the model's own message does not know the file */
         if (err && errlen) {
@@ -572,6 +583,18 @@ int stance_osim_source_line(const char *osim_path, const stance_osim_options *op
     }
     if (opt && opt->keep_muscles && opt->nkeep > 0) {
         r = snprintf(buf + k, n - k, " --keep-muscles <%d muscles>", opt->nkeep);
+        if (r < 0 || (size_t)r >= n - k) return -1;
+        k += (size_t)r;
+    }
+    if (opt && opt->rigid_tendon_ratio > 0.0) {
+        int p = 1;                      /* the fewest digits that give the ratio back */
+        while (p < 17) {
+            char t[40];
+            snprintf(t, sizeof t, "%.*g", p, opt->rigid_tendon_ratio);
+            if (strtod(t, NULL) == opt->rigid_tendon_ratio) break;
+            p++;
+        }
+        r = snprintf(buf + k, n - k, " --rigid-tendons %.*g", p, opt->rigid_tendon_ratio);
         if (r < 0 || (size_t)r >= n - k) return -1;
     }
     return 0;

@@ -241,6 +241,7 @@ int stance_osim_read_muscle(ctx *x, const stance_xml_node *mn)
     strcpy(m->mtu_name[u], name);
     m->mtu_type[u] = millard ? STANCE_MTU_MILLARD2012 : STANCE_MTU_THELEN2003;
     for (i = 0; i < STANCE_MP_COUNT; i++) m->mtu_param[u][i] = NAN;
+    m->mtu_tendon[u] = STANCE_TENDON_COMPLIANT;
     for (k = mn->child; k; k = k->next) {
         int r;
         for (i = 0; i < 5; i++)
@@ -258,7 +259,13 @@ int stance_osim_read_muscle(ctx *x, const stance_xml_node *mn)
                                       "out with --keep-muscles", stance_osim_desc(mn, a, sizeof a));
             continue;
         }
-        if (!strcmp(k->name, "ignore_tendon_compliance") || !strcmp(k->name, "ignore_activation_dynamics")) {
+        if (!strcmp(k->name, "ignore_tendon_compliance")) {
+            int v;
+            if (stance_osim_get_bool(x, k, &v)) return -1;
+            m->mtu_tendon[u] = v ? STANCE_TENDON_RIGID : STANCE_TENDON_COMPLIANT;
+            continue;
+        }
+        if (!strcmp(k->name, "ignore_activation_dynamics")) {
             int v;
             if (stance_osim_get_bool(x, k, &v)) return -1;
             if (v) return stance_osim_fail(x, k, "%s: <%s> true is not supported",

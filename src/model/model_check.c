@@ -432,6 +432,10 @@ static int check_muscles(const stance_model *m, char *err, size_t errlen)
             stance_err_set(err, errlen, "muscle %s: unknown type %d", mn, m->mtu_type[i]);
             return -1;
         }
+        if (m->mtu_tendon[i] != STANCE_TENDON_COMPLIANT && m->mtu_tendon[i] != STANCE_TENDON_RIGID) {
+            stance_err_set(err, errlen, "muscle %s: unknown tendon kind %d", mn, m->mtu_tendon[i]);
+            return -1;
+        }
         core[0] = m->mtu_fmax[i]; core[1] = m->mtu_lopt[i]; core[2] = m->mtu_lts[i];
         core[3] = m->mtu_penn[i]; core[4] = m->mtu_vmax[i];
         for (k = 0; k < 5; k++)

@@ -463,6 +463,7 @@ typedef struct {
     int line;
     int core_line[5];
     int param_line[STANCE_MP_COUNT];
+    int tendon_line;
 } muscle_block;
 
 static int close_muscle(stance_textline_reader *r, stance_model *m, muscle_block *mb)
@@ -522,6 +523,7 @@ static int parse_muscles(stance_textline_reader *r, stance_model *m)
             else return stance_textline_fail(r, "muscle: TYPE must be millard2012 or "
                                        "thelen2003, got \"%s\"", r->tok[2]);
             for (a = 0; a < STANCE_MP_COUNT; a++) m->mtu_param[i][a] = NAN;
+            m->mtu_tendon[i] = STANCE_TENDON_COMPLIANT;
             m->mtu_pathadr[i] = m->npath;
             m->mtu_npath[i] = 0;
             memset(&mb, 0, sizeof mb);
@@ -530,12 +532,13 @@ static int parse_muscles(stance_textline_reader *r, stance_model *m)
             m->nmtu++;
             continue;
         }
-        if (ck == 5 && strcmp(kw, "param") != 0 && strcmp(kw, "point") != 0
-            && strcmp(kw, "conditional_point") != 0 && strcmp(kw, "moving_point") != 0)
+        if (ck == 5 && strcmp(kw, "param") != 0 && strcmp(kw, "tendon") != 0
+            && strcmp(kw, "point") != 0 && strcmp(kw, "conditional_point") != 0
+            && strcmp(kw, "moving_point") != 0)
             return stance_textline_fail(r, "unknown keyword \"%s\" (expected muscle, "
                                   "max_isometric_force, optimal_fiber_length, tendon_slack_length, "
-                                  "pennation_angle_at_optimal, max_contraction_velocity, param, "
-                                  "point, conditional_point or moving_point)", kw);
+                                  "pennation_angle_at_optimal, max_contraction_velocity, tendon, "
+                                  "param, point, conditional_point or moving_point)", kw);
         if (i < 0) return stance_textline_fail(r, "%s: no open muscle (expected a `muscle NAME TYPE` line first)", kw);
         if (ck < 5) {
             static const char *const w[1] = { "VALUE" };
@@ -551,6 +554,15 @@ static int parse_muscles(stance_textline_reader *r, stance_model *m)
                 return stance_textline_fail(r, "%s: %s, got %s", kw, why, r->tok[1]);
             *dst[ck] = v;
             mb.core_line[ck] = r->line;
+        } else if (strcmp(kw, "tendon") == 0) {
+            if (stance_textline_arity(r, 1, "KIND")) return -1;
+            if (mb.tendon_line)
+                return stance_textline_fail(r, "tendon: duplicate (first on line %d)", mb.tendon_line);
+            if (strcmp(r->tok[1], "compliant") == 0) m->mtu_tendon[i] = STANCE_TENDON_COMPLIANT;
+            else if (strcmp(r->tok[1], "rigid") == 0) m->mtu_tendon[i] = STANCE_TENDON_RIGID;
+            else return stance_textline_fail(r, "tendon: KIND must be compliant or rigid, got \"%s\"",
+                                       r->tok[1]);
+            mb.tendon_line = r->line;
         } else if (strcmp(kw, "param") == 0) {
             static const char *const w[1] = { "VALUE" };
             int a;

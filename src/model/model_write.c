@@ -223,6 +223,7 @@ static void write_muscles(writer *w, const stance_model *m)
             wn(w, core[k]);
             wp(w, "\n");
         }
+        wp(w, "tendon %s\n", m->mtu_tendon[i] == STANCE_TENDON_RIGID ? "rigid" : "compliant");
         for (k = 0; k < STANCE_MP_COUNT; k++) {
             if (isnan(m->mtu_param[i][k])) continue;
             wp(w, "param %s", stance_mtu_param_name[k]);

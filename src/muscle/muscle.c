@@ -178,7 +178,7 @@ int stance_muscle_params_init(stance_muscle_params *p, const char *name, double 
     p->lmin = s->fl_min_active * lopt;
     if (p->h / sin(p->alpha_max) > p->lmin) p->lmin = p->h / sin(p->alpha_max);
     if (p->lmin < 1e-9 * lopt) p->lmin = 1e-9 * lopt;
-    p->rigid = lts < STANCE_RIGID_TENDON_RATIO * lopt;
+    p->rigid = 0;
     return 0;
 }
 
@@ -190,9 +190,12 @@ int stance_muscle_params_build(const stance_model *m, int i, stance_muscle_param
     if (m->mtu_type[i] != STANCE_MTU_MILLARD2012)
         return stance_err_fail(err, errlen, "muscle %s: type is not millard2012 (not simulated)",
                     m->mtu_name[i]);
-    return stance_muscle_params_init(p, m->mtu_name[i], m->mtu_fmax[i], m->mtu_lopt[i],
-                                     m->mtu_lts[i], m->mtu_penn[i], m->mtu_vmax[i],
-                                     m->mtu_param[i], err, errlen);
+    if (stance_muscle_params_init(p, m->mtu_name[i], m->mtu_fmax[i], m->mtu_lopt[i],
+                                  m->mtu_lts[i], m->mtu_penn[i], m->mtu_vmax[i],
+                                  m->mtu_param[i], err, errlen))
+        return -1;
+    p->rigid = m->mtu_tendon[i] == STANCE_TENDON_RIGID;
+    return 0;
 }
 
 /* ---------------------------------------------------------------------------- */

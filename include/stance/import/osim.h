@@ -25,10 +25,15 @@ typedef struct stance_osim_options {
      * once. NULL or nkeep = 0: all muscles, in file order */
     const char *const *keep_muscles;
     int nkeep;
+    /* > 0: a muscle whose tendon slack length is shorter than rigid_tendon_ratio optimal
+     * fiber lengths gets a rigid tendon (as if the file said ignore_tendon_compliance
+     * true); 0: the tendons are as the file says (compliant unless it says
+     * ignore_tendon_compliance true, OpenSim's default). Must be finite and >= 0. */
+    double rigid_tendon_ratio;
 } stance_osim_options;
 
 /* Import osim_path into *m (caller-allocated, ~1 MB: heap it). opt may be NULL
- * (no locks, all muscles). Returns 0, or -1 with "FILE:LINE: message" in err
+ * (no locks, all muscles, tendons as the file says). Returns 0, or -1 with "FILE:LINE: message" in err
  * (errlen >= STANCE_ERR_MAX never truncates). */
 int stance_osim_import(const char *osim_path, const stance_osim_options *opt,
                        stance_model *m, char *err, size_t errlen);
@@ -36,7 +41,8 @@ int stance_osim_import(const char *osim_path, const stance_osim_options *opt,
 /* The `source` line that `stance import` passes to stance_model_write: it names the
  * input by its basename only (so output does not depend on where the file lives) and
  * the options, e.g. "gait2392_millard2012muscle.osim (OpenSim) via stance import
- * --lock mtp_angle_r,mtp_angle_l --keep-muscles <70 muscles>". Returns 0, or -1 if
+ * --lock mtp_angle_r,mtp_angle_l --keep-muscles <70 muscles>", with
+ * " --rigid-tendons RATIO" after them when the ratio is > 0. Returns 0, or -1 if
  * buf is too small. */
 int stance_osim_source_line(const char *osim_path, const stance_osim_options *opt,
                             char *buf, size_t n);

@@ -60,6 +60,14 @@ typedef enum {
     STANCE_PATH_MOVING = 2       /* MovingPathPoint: x, y, z are functions of coords */
 } stance_path_type;
 
+/* How a muscle's tendon is simulated (muscles.txt `tendon compliant|rigid`). Compliant is
+ * OpenSim's default; rigid is OpenSim's ignore_tendon_compliance true: the fiber length
+ * follows from the path length, with no fiber-length state (src/muscle/muscle.c). */
+typedef enum {
+    STANCE_TENDON_COMPLIANT = 0, /* elastic tendon, fiber length a state             */
+    STANCE_TENDON_RIGID = 1      /* inextensible tendon at its slack length          */
+} stance_tendon;
+
 /* Muscle parameters beyond the five core ones, by index into mtu_param.
  * NaN means "not set by the model file": the muscle module then uses OpenSim's default
  * (documented in params/README.md). Names are those of the OpenSim XML elements. */
@@ -186,6 +194,7 @@ typedef struct stance_model {
     double mtu_penn[STANCE_MAX_MTU];            /* pennation angle at optimal length (rad) */
     double mtu_vmax[STANCE_MAX_MTU];            /* max contraction velocity (optimal fiber lengths/s) */
     double mtu_param[STANCE_MAX_MTU][STANCE_MP_COUNT]; /* further parameters; NaN = unset */
+    int    mtu_tendon[STANCE_MAX_MTU];          /* stance_tendon                       */
     int    mtu_pathadr[STANCE_MAX_MTU];         /* first path point of the muscle      */
     int    mtu_npath[STANCE_MAX_MTU];           /* number of path points (>= 2)        */
 

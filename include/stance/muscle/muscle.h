@@ -191,19 +191,13 @@ static inline double stance_curve_eval(const stance_curve *c, double x, double *
 /* muscle parameters                                                               */
 /* ------------------------------------------------------------------------------ */
 
-/* Rigid-tendon rule: a muscle whose tendon slack length is shorter than
- * STANCE_RIGID_TENDON_RATIO optimal fiber lengths (l_ts < 1.0 l_opt) is simulated with
- * a rigid tendon: l_M = sqrt(h^2 + (l_MT - l_ts)^2), dl_M/dt = v_MT cos(alpha), no
- * fiber-length state, tendon force = fiber force along the tendon (>= 0: the damping
- * force is saturated so that the fiber never pushes, as OpenSim does).
- * Rationale: at F0 the tendon stretches by e_T l_ts (e_T = 0.049), i.e. by less than
- * 4.9 % of l_opt for these muscles, so ignoring it moves the fiber on its curves by
- * less than 0.05 l_opt / cos(alpha); and such short, stiff tendons make the elastic
- * fiber-length state numerically stiff. In gait2392_70 this makes 22 of the 70 muscles
- * rigid (glut_med2/3, bifemsh, sar, add_mag2, pect, grac, glut_max1/2, quad_fem,
- * ercspn, both sides). The caller may override p->rigid after building and before the
- * run (0 = elastic for every muscle, as in OpenSim). */
-#define STANCE_RIGID_TENDON_RATIO 1.0
+/* Rigid tendon (model field mtu_tendon STANCE_TENDON_RIGID, OpenSim's
+ * ignore_tendon_compliance true): l_M = sqrt(h^2 + (l_MT - l_ts)^2),
+ * dl_M/dt = v_MT cos(alpha), no fiber-length state, tendon force = fiber force along the
+ * tendon (>= 0: the damping force is saturated so that the fiber never pushes, as OpenSim
+ * does). Compliant (the default, as in OpenSim): the elastic-tendon equilibrium above.
+ * `stance import --rigid-tendons RATIO` makes the muscles with l_ts < RATIO l_opt rigid
+ * (params/README.md, "OpenSim import rules"). */
 
 /* OpenSim 4.0: fiber damping below this is treated as 0 (undamped model). */
 #define STANCE_MIN_DAMPING 0.001
@@ -243,13 +237,14 @@ typedef struct stance_muscle_params {
  *     stiffness_at_one_norm_force, curviness) must all be set or all unset, and
  *     likewise the TendonForceLengthCurve ones (stiffness, norm_force_at_toe_end,
  *     curviness).
- * rigid is set by the rule STANCE_RIGID_TENDON_RATIO.
- * Returns 0, or -1 with a message in err. */
+ * rigid is 0 (compliant tendon); the caller may set it to 1 after building and before
+ * the run. Returns 0, or -1 with a message in err. */
 int stance_muscle_params_init(stance_muscle_params *p, const char *name, double fmax,
                               double lopt, double lts, double alpha0, double vmax,
                               const double *mp, char *err, size_t errlen);
 
-/* The same for muscle i of a model (must be of type millard2012). */
+/* The same for muscle i of a model (must be of type millard2012), rigid from the
+ * model's mtu_tendon. */
 int stance_muscle_params_build(const stance_model *m, int i, stance_muscle_params *p,
                                char *err, size_t errlen);
 
