@@ -291,6 +291,7 @@ static stance_model *build_model(void)
     add_point(m, STANCE_PATH_FIXED, 3, 0.05, -0.45, 0);
 
     i = add_mtu(m, "glut_max", STANCE_MTU_THELEN2003, 382, 0.142, 0.125, 0, 10);
+    m->mtu_tendon[i] = STANCE_TENDON_RIGID;
     m->mtu_param[i][STANCE_MP_THELEN_KSHAPE_ACTIVE] = 0.5;
     m->mtu_param[i][STANCE_MP_THELEN_ACTIVATION_TIME_CONSTANT] = 0.02;
     add_point(m, STANCE_PATH_FIXED, 1, -0.1195, 0.0612, 0.07);
@@ -400,6 +401,7 @@ static void compare_models(const stance_model *a, const stance_model *b)
     CD(knot_d, a->nknot);
     CS(mtu_name, a->nmtu);
     CI(mtu_type, a->nmtu);
+    CI(mtu_tendon, a->nmtu);
     CD(mtu_fmax, a->nmtu);
     CD(mtu_lopt, a->nmtu);
     CD(mtu_lts, a->nmtu);
@@ -580,6 +582,7 @@ static void test_round_trip(const char *root)
     CHECK(s && strstr(s, "muscle rect_fem millard2012\nmax_isometric_force 1169\n"
                          "optimal_fiber_length 0.114\ntendon_slack_length 0.31\n"
                          "pennation_angle_at_optimal 0.0872665\nmax_contraction_velocity 10\n"
+                         "tendon compliant\n"
                          "param fiber_damping 0.01\nparam minimum_value 0.1\n"
                          "param tendon_strain_at_one_norm_force 0.049\n"
                          "point pelvis -0.0295 -0.0311 0.0968\n"
@@ -587,6 +590,7 @@ static void test_round_trip(const char *root)
                          "moving_point thigh knee_angle mp_x knee_angle knee_ty knee_lock mp_x\n")
                 != NULL);
     CHECK(s && strstr(s, "point ground 0.5 0 0\n") != NULL);
+    CHECK(s && strstr(s, "muscle glut_max thelen2003\n") && strstr(s, "max_contraction_velocity 10\ntendon rigid\n"));
     free(s);
 
     /* writer errors: an anonymous spline on an axis; a folder whose parent is missing */
@@ -625,7 +629,7 @@ static void test_finalize_checks(void)
         { "mass", 4 }, { "zero", 5 }, { "range", 6 }, { "positive definite", 7 },
         { "conditional path point", 8 }, { "coordinate of this joint", 9 },
         { "must be constant", 10 }, { "duplicate", 11 }, { "bad character", 12 },
-        { "increasing", 13 }
+        { "increasing", 13 }, { "unknown tendon kind 2", 14 }
     };
     char err[STANCE_ERR_MAX];
     int i;
@@ -647,6 +651,7 @@ static void test_finalize_checks(void)
         case 11: strcpy(m->body_name[3], "thigh"); break;
         case 12: strcpy(m->coord_name[1], "pelvis list"); break;
         case 13: m->knot_x[3] = m->knot_x[2]; break;
+        case 14: m->mtu_tendon[1] = 2; break;
         }
         err[0] = '\0';
         CHECK_MSG(stance_model_finalize(m, err, sizeof err) == -1, "case %d", cases[i].which);
@@ -849,6 +854,12 @@ static const broken_case cases[] = {
     { FU, 3, 1, "max_isometric_force", 3, "expected 1 field" },
     { FU, 8, 1, "param fiber_damping nan", 8, "finite" },
     { FU, 9, 1, "origin pelvis 0 0 0", 9, "unknown keyword" },
+    { FU, 8, 0, "tendon stiff", 8, "tendon: KIND must be compliant or rigid, got \"stiff\"" },
+    { FU, 8, 0, "tendon", 8, "expected 1 field" },
+    { FU, 8, 0, "tendon rigid\ntendon compliant", 9, "tendon: duplicate (first on line 8)" },
+    { FU, 2, 0, "tendon rigid", 2, "no open muscle" },
+    { FU, 8, 0, "tendon rigid", 0, NULL },
+    { FU, 8, 0, "tendon compliant", 0, NULL },
     { FU, 1, 99, NULL, 0, NULL },                            /* empty: no muscles */
     { FU, 8, 1, "param thelen_deactivation_time_constant 0.06", 0, NULL },
 };
@@ -896,6 +907,7 @@ static void test_broken_files(const char *root)
         CHECK(m->coord_locked[2] == 1 && m->coord_lock_value[2] == 0.1);
         CHECK(isnan(m->mtu_param[0][STANCE_MP_DEFAULT_ACTIVATION]));
         CHECK(m->mtu_param[0][STANCE_MP_FIBER_DAMPING] == 0.01);
+        CHECK(m->mtu_tendon[0] == STANCE_TENDON_COMPLIANT);   /* no tendon line: compliant */
         stance_model_free(m);
     }
 

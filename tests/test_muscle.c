@@ -337,9 +337,9 @@ int main(void)
     /* --- rigid tendon mode --- */
     printf("rigid tendon\n");
     CHECK(stance_muscle_params_init(p, "sar", 156, 0.52, 0.1, 0.0, 10, NULL, err, sizeof err) == 0);
-    CHECK(p->rigid);                           /* l_ts < l_opt */
+    CHECK(!p->rigid);                          /* compliant unless told: l_ts < l_opt too */
     CHECK(stance_muscle_params_init(p, "rigid", 1000, 0.1, 0.08, 0.2, 10, NULL, err, sizeof err) == 0);
-    CHECK(p->rigid);
+    p->rigid = 1;
     {
         double x = 0.17 - 0.08, lmg = sqrt(p->h * p->h + x * x), ca = x / lmg, vm = -0.3 * ca;
         double vn = vm / (10 * 0.1), d;
@@ -415,14 +415,18 @@ int main(void)
     CHECK(stance_muscle_params_init(p, "act", 1000, 0.1, 0.3, 0.0, 10, NULL, err, sizeof err) == 0);
     test_activation(p);
 
-    /* --- the 70-muscle model --- */
+    /* --- the 70-muscle models: all compliant, and the 22 short tendons rigid --- */
     {
-        stance_model *m = stance_model_load(MODEL70, err, sizeof err);
-        if (!m) {
-            printf("(%s not loadable, skipped: %s)\n", MODEL70, err);
-        } else {
-            int nrigid = 0, nbad = 0;
-            printf("gait2392_70 muscles\n");
+        static const char *const dirs[2] = { MODEL70, MODEL70 "_rigid22" };
+        int v;
+        for (v = 0; v < 2; v++) {
+            stance_model *m = stance_model_load(dirs[v], err, sizeof err);
+            int nrigid = 0, nbad = 0, nshort = 0;
+            if (!m) {
+                printf("(%s not loadable, skipped: %s)\n", dirs[v], err);
+                continue;
+            }
+            printf("%s muscles\n", dirs[v]);
             CHECK(m->nmtu == 70);
             for (i = 0; i < m->nmtu; i++) {
                 double fib, ten;
@@ -432,15 +436,21 @@ int main(void)
                     continue;
                 }
                 nrigid += p->rigid;
-                if (p->rigid) continue;
+                nshort += p->lts < p->lopt;
+                if (p->rigid != (m->mtu_tendon[i] == STANCE_TENDON_RIGID)) nbad++;
+                if (p->rigid) {
+                    if (p->lts >= p->lopt) nbad++;   /* rigid22: exactly the short ones */
+                    continue;
+                }
                 lmt = p->lts * 1.02 + p->lopt * cos(p->alpha0);
                 f = stance_muscle_equilibrium(p, lmt, 0.2, &lm, &o);
                 static_balance(p, lmt, 0.2, lm, &fib, &ten);
                 if (f || fabs(fib - ten) > 1e-8 * ten) nbad++;
             }
-            printf("  %d muscles, %d rigid-tendon\n", m->nmtu, nrigid);
+            printf("  %d muscles, %d rigid-tendon, %d with l_ts < l_opt\n", m->nmtu, nrigid, nshort);
             CHECK(nbad == 0);
-            CHECK(nrigid == 22);
+            CHECK(nshort == 22);
+            CHECK(nrigid == (v ? 22 : 0));
             stance_model_free(m);
         }
     }

@@ -549,6 +549,50 @@ static void test_tiny(const char *tiny)
         o.nlock = 1;
         rc = import_text(tiny, &o, m, err);
         CHECK(rc != 0 && strstr(err, "no coordinate named 'nope'") != NULL);
+        o.nlock = 0;
+        /* tendons: as the file says (m1 l_ts 0.31 > l_opt 0.114, m2 0.2 > 0.1: both
+         * compliant), ignore_tendon_compliance true makes one rigid, --rigid-tendons R
+         * those with l_ts < R l_opt */
+        rc = import_text(tiny, &o, m, err);
+        CHECK_MSG(rc == 0, "%s", err);
+        CHECK(m->mtu_tendon[0] == STANCE_TENDON_COMPLIANT && m->mtu_tendon[1] == STANCE_TENDON_COMPLIANT);
+        {
+            char *t = replace(tiny, "<fiber_damping>0.01</fiber_damping>",
+                              "<fiber_damping>0.01</fiber_damping><ignore_tendon_compliance>true</ignore_tendon_compliance>");
+            rc = import_text(t, &o, m, err);
+            CHECK_MSG(rc == 0, "%s", err);
+            CHECK(m->mtu_tendon[0] == STANCE_TENDON_RIGID && m->mtu_tendon[1] == STANCE_TENDON_COMPLIANT);
+            free(t);
+            t = replace(tiny, "<fiber_damping>0.01</fiber_damping>",
+                        "<fiber_damping>0.01</fiber_damping><ignore_tendon_compliance>false</ignore_tendon_compliance>");
+            rc = import_text(t, &o, m, err);
+            CHECK(rc == 0 && m->mtu_tendon[0] == STANCE_TENDON_COMPLIANT);
+            free(t);
+            t = replace(tiny, "<fiber_damping>0.01</fiber_damping>",
+                        "<fiber_damping>0.01</fiber_damping><ignore_tendon_compliance>maybe</ignore_tendon_compliance>");
+            rc = import_text(t, &o, m, err);
+            CHECK_MSG(rc != 0 && strstr(err, "ignore_tendon_compliance") != NULL, "%s", err);
+            free(t);
+            t = replace(tiny, "<fiber_damping>0.01</fiber_damping>",
+                        "<fiber_damping>0.01</fiber_damping><ignore_activation_dynamics>true</ignore_activation_dynamics>");
+            rc = import_text(t, &o, m, err);
+            CHECK_MSG(rc != 0 && strstr(err, "<ignore_activation_dynamics> true is not supported") != NULL, "%s", err);
+            free(t);
+        }
+        o.rigid_tendon_ratio = 2.5;   /* m1: 0.31 > 2.5 * 0.114 = 0.285; m2: 0.2 < 0.25: m2 only */
+        rc = import_text(tiny, &o, m, err);
+        CHECK_MSG(rc == 0, "%s", err);
+        CHECK(m->mtu_tendon[0] == STANCE_TENDON_COMPLIANT && m->mtu_tendon[1] == STANCE_TENDON_RIGID);
+        o.rigid_tendon_ratio = 2.72;  /* m1: 0.31 < 0.31008 too */
+        rc = import_text(tiny, &o, m, err);
+        CHECK(rc == 0 && m->mtu_tendon[0] == STANCE_TENDON_RIGID && m->mtu_tendon[1] == STANCE_TENDON_RIGID);
+        o.rigid_tendon_ratio = -1.0;
+        rc = import_text(tiny, &o, m, err);
+        CHECK_MSG(rc != 0 && strstr(err, "rigid-tendons: RATIO must be a finite number >= 0") != NULL, "%s", err);
+        o.rigid_tendon_ratio = NAN;
+        rc = import_text(tiny, &o, m, err);
+        CHECK(rc != 0 && strstr(err, "rigid-tendons") != NULL);
+        o.rigid_tendon_ratio = 0.0;
     }
     /* the source line names the basename and the options */
     {
@@ -556,6 +600,7 @@ static void test_tiny(const char *tiny)
         const char *keep[] = { "x", "y", "z" };
         stance_osim_options o;
         char line[256];
+        memset(&o, 0, sizeof o);
         o.lock = lock;
         o.nlock = 2;
         o.keep_muscles = keep;
@@ -563,6 +608,17 @@ static void test_tiny(const char *tiny)
         CHECK(stance_osim_source_line("/abs/dir/model.osim", &o, line, sizeof line) == 0);
         CHECK_MSG(!strcmp(line, "model.osim (OpenSim) via stance import --lock a,b --keep-muscles <3 muscles>"),
                   "%s", line);
+        /* the rigid-tendon ratio in the fewest digits that give it back */
+        o.rigid_tendon_ratio = 1.0;
+        CHECK(stance_osim_source_line("model.osim", &o, line, sizeof line) == 0);
+        CHECK_MSG(!strcmp(line, "model.osim (OpenSim) via stance import --lock a,b --keep-muscles <3 muscles> "
+                          "--rigid-tendons 1"), "%s", line);
+        o.rigid_tendon_ratio = 0.1;
+        CHECK(stance_osim_source_line("model.osim", &o, line, sizeof line) == 0);
+        CHECK_MSG(strstr(line, " --rigid-tendons 0.1") && !strstr(line, "0.10"), "%s", line);
+        o.rigid_tendon_ratio = 2.0 / 3.0;
+        CHECK(stance_osim_source_line("model.osim", &o, line, sizeof line) == 0);
+        CHECK_MSG(strstr(line, " --rigid-tendons 0.6666666666666666") != NULL, "%s", line);
         CHECK(stance_osim_source_line("m.osim", NULL, line, sizeof line) == 0
               && !strcmp(line, "m.osim (OpenSim) via stance import"));
         CHECK(stance_osim_source_line("/abs/dir/model.osim", &o, line, 20) == -1);
@@ -1005,38 +1061,62 @@ static void test_reference(void)
         CHECK(u >= 0 && m->mtu_fmax[u] == 1169);
     }
 
-    /* the committed paper model is what scripts/make_models.sh produces */
+    /* the committed paper models are what scripts/make_models.sh produces: tendons as the
+     * file says (all compliant), and with --rigid-tendons 1 the 22 short ones rigid */
     {
         static const char *const files[5] = { "model.txt", "bodies.txt", "functions.txt", "joints.txt",
                                                "muscles.txt" };
+        static const char *const dirs[2] = { "gait2392_70", "gait2392_70_rigid22" };
+        static const char *const rigid22[11] = { "glut_med2", "glut_med3", "bifemsh", "sar", "add_mag2",
+                                                 "pect", "grac", "glut_max1", "glut_max2", "quad_fem",
+                                                 "ercspn" };
         const char *lock[2] = { "mtp_angle_r", "mtp_angle_l" };
         char names[70][STANCE_NAME_MAX], src[1024], out[128], a[256], b[256];
         const char *keep[70];
         stance_osim_options o;
-        int s, k;
+        int s, k, v;
         for (s = 0; s < 2; s++)
             for (k = 0; k < 35; k++) {
                 snprintf(names[s * 35 + k], STANCE_NAME_MAX, "%s_%c", paper35[k], s ? 'l' : 'r');
                 keep[s * 35 + k] = names[s * 35 + k];
             }
-        o.lock = lock;
-        o.nlock = 2;
-        o.keep_muscles = keep;
-        o.nkeep = 70;
-        rc = stance_osim_import(REF_2392, &o, m, err, sizeof err);
-        CHECK_MSG(rc == 0, "%s", err);
-        if (rc == 0) {
+        for (v = 0; v < 2; v++) {
+            int nrigid = 0, nlisted = 0;
+            memset(&o, 0, sizeof o);
+            o.lock = lock;
+            o.nlock = 2;
+            o.keep_muscles = keep;
+            o.nkeep = 70;
+            o.rigid_tendon_ratio = v;
+            rc = stance_osim_import(REF_2392, &o, m, err, sizeof err);
+            CHECK_MSG(rc == 0, "%s", err);
+            if (rc) continue;
             CHECK(m->nbody == 13 && m->ncoord == 23 && m->nq == 21 && m->nmtu == 70);
             CHECK(!strcmp(m->mtu_name[0], "glut_med1_r") && !strcmp(m->mtu_name[34], "extobl_r")
                   && !strcmp(m->mtu_name[35], "glut_med1_l") && !strcmp(m->mtu_name[69], "extobl_l"));
+            /* rigid: exactly the muscles with l_ts < l_opt, named here by hand */
+            for (k = 0; k < 70; k++) {
+                int listed = 0, j;
+                for (j = 0; j < 11; j++)
+                    if (!strncmp(m->mtu_name[k], rigid22[j], strlen(rigid22[j]))
+                        && m->mtu_name[k][strlen(rigid22[j])] == '_')
+                        listed = 1;
+                nrigid += m->mtu_tendon[k] == STANCE_TENDON_RIGID;
+                nlisted += listed;
+                CHECK_MSG(m->mtu_tendon[k] == (v && listed ? STANCE_TENDON_RIGID : STANCE_TENDON_COMPLIANT),
+                          "%s: tendon %d", m->mtu_name[k], m->mtu_tendon[k]);
+                CHECK((m->mtu_lts[k] < m->mtu_lopt[k]) == listed);
+            }
+            CHECK(nlisted == 22 && nrigid == (v ? 22 : 0));
             CHECK(stance_osim_source_line(REF_2392, &o, src, sizeof src) == 0);
             CHECK(strstr(src, "shared") == NULL);
-            path_in_tmp(out, sizeof out, "gait2392_70");
+            CHECK((strstr(src, " --rigid-tendons 1") != NULL) == v);
+            path_in_tmp(out, sizeof out, dirs[v]);
             rc = stance_model_write(m, out, src, err, sizeof err);
             CHECK_MSG(rc == 0, "%s", err);
             for (k = 0; k < 5; k++) {
                 snprintf(a, sizeof a, "%s/%s", out, files[k]);
-                snprintf(b, sizeof b, "params/model/gait2392_70/%s", files[k]);
+                snprintf(b, sizeof b, "params/model/%s/%s", dirs[v], files[k]);
                 CHECK_MSG(same_file(a, b), "%s differs from %s (run make models)", a, b);
             }
             /* and the folder loads back to the same model */
@@ -1048,6 +1128,7 @@ static void test_reference(void)
                           && l->nmtu == m->nmtu && l->npath == m->npath && l->nknot == m->nknot
                           && l->nfunc == m->nfunc);
                     CHECK(l->mtu_fmax[19] == m->mtu_fmax[19] && !strcmp(l->mtu_name[19], "vas_med_r"));
+                    CHECK(!memcmp(l->mtu_tendon, m->mtu_tendon, sizeof l->mtu_tendon));
                     stance_model_free(l);
                 }
             }

@@ -27,7 +27,8 @@
 static stance_world *load_world(void)
 {
     char err[STANCE_ERR_MAX];
-    stance_world *w = stance_world_load("params/model/gait2392_70", NULL, "params/contact",
+    /* the study's model (the 22 short tendons rigid), on which the runs below were measured */
+    stance_world *w = stance_world_load("params/model/gait2392_70_rigid22", NULL, "params/contact",
                                         "params/posture/quiet_stance.txt", err, sizeof err);
     if (!w) fprintf(stderr, "test_search: %s\n", err);
     return w;

@@ -20,7 +20,8 @@
 #include "stance/sim/world.h"
 #include "stance/analysis/stability.h"
 
-#define MODEL70 "params/model/gait2392_70"
+/* the study's model (the 22 short tendons rigid): the balanced u_ff files hold its posture */
+#define MODEL70 "params/model/gait2392_70_rigid22"
 
 /* ------------------------------------------------------------ scalar DDE */
 

@@ -17,6 +17,11 @@
 #include "stance/sim/sim.h"
 #include "stance/sim/world.h"
 
+/* the model the shipped study was optimised on (the 22 short tendons rigid): the
+ * behaviours these tests assert (a controller stands, how fast runs converge) were
+ * measured on it */
+#define WORLD70_MODEL "params/model/gait2392_70_rigid22"
+
 typedef struct {
     stance_world *w;
     stance_model *m;                    /* w's, for short */
@@ -34,7 +39,7 @@ static inline int world70_load(world70 *f, const char *controller, char *err)
     int rc = -1;
     memset(f, 0, sizeof *f);
     if (!ctl) { snprintf(err, STANCE_ERR_MAX, "out of memory"); return -1; }
-    f->w = stance_world_load("params/model/gait2392_70", NULL, "params/contact",
+    f->w = stance_world_load(WORLD70_MODEL, NULL, "params/contact",
                              "params/posture/quiet_stance.txt", err, STANCE_ERR_MAX);
     if (f->w) {
         f->m = f->w->m;
