@@ -4,7 +4,9 @@
 # the moment arms about both knees and ankles add up to minus the central difference of
 # the lengths `stance muscles` reports at q ± h; norm_fiber_length = fiber_length /
 # optimal_fiber_length of muscles.txt; the tendon balances the fiber along it;
-# l_MT = l_T + l_M cos(alpha); pennation reported in degrees.
+# l_MT = l_T + l_M cos(alpha); pennation reported in degrees; on the rigid-tendon model
+# too, whose rigid tendons stay at their slack length and whose compliant muscles give
+# the default model's numbers.
 # Prints "cli_muscles: N passed, N failed".
 cd "$(dirname "$0")/.." || exit 2
 . tests/common.sh
@@ -51,14 +53,18 @@ set -- $n
 [ "$1" = 70 ] && ok || bad "expected 70 muscles, got $1"
 awk -v w="$2" 'BEGIN { exit !(w < 1e-7) }' && ok || bad "moment arms vs -dL/dq central difference: worst $2 m"
 
-# fiber quantities at equilibrium, activation 0.3
+# fiber quantities at equilibrium, activation 0.3, on the default model (all tendons
+# compliant) and on the rigid-tendon one (22 rigid)
+R22=params/model/gait2392_70_rigid22
+for MM in $M $R22; do
+tag=$(basename $MM)
 Q="fiber_length norm_fiber_length tendon_length pennation tendon_force passive_fiber_force active_fiber_force length"
 for q in $Q; do
-    "$S" muscles $M "$T/mid.mot" --quantity $q --activation 0.3 >"$T/$q.sto" 2>"$T/e" && ok || bad "quantity $q: $(cat "$T/e")"
+    "$S" muscles $MM "$T/mid.mot" --quantity $q --activation 0.3 >"$T/$tag.$q.sto" 2>"$T/e" && ok || bad "$tag quantity $q: $(cat "$T/e")"
 done
-grep -q "inDegrees=yes" "$T/pennation.sto" && ok || bad "pennation table says inDegrees=yes"
-r=$( { awk '$1 == "optimal_fiber_length" { print $2 }' $M/muscles.txt; echo "--";
-       for q in $Q; do body "$T/$q.sto" | tail -n 1; done; } | awk '
+grep -q "inDegrees=yes" "$T/$tag.pennation.sto" && ok || bad "pennation table says inDegrees=yes"
+r=$( { awk '$1 == "optimal_fiber_length" { print $2 }' $MM/muscles.txt; echo "--";
+       for q in $Q; do body "$T/$tag.$q.sto" | tail -n 1; done; } | awk '
     $0 == "--" { part = 1; next }
     !part { lopt[++k] = $1; next }
     { row++; for (i = 2; i <= NF; i++) v[row, i - 1] = $i; nf = NF - 1 }
@@ -74,10 +80,35 @@ r=$( { awk '$1 == "optimal_fiber_length" { print $2 }' $M/muscles.txt; echo "--"
         printf "%d %.3g %.3g %.3g\n", nf, wn, wb, wg
     }')
 set -- $r
-[ "$1" = 70 ] && ok || bad "70 muscles in the fiber tables, got $1"
-awk -v w="$2" 'BEGIN { exit !(w < 1e-12) }' && ok || bad "norm_fiber_length vs fiber_length/lopt: $2"
-awk -v w="$3" 'BEGIN { exit !(w < 1e-7) }' && ok || bad "tendon force vs fiber force along the tendon: relative $3"
-awk -v w="$4" 'BEGIN { exit !(w < 1e-9) }' && ok || bad "l_MT = l_T + l_M cos(alpha): $4 m"
+[ "$1" = 70 ] && ok || bad "$tag: 70 muscles in the fiber tables, got $1"
+awk -v w="$2" 'BEGIN { exit !(w < 1e-12) }' && ok || bad "$tag: norm_fiber_length vs fiber_length/lopt: $2"
+awk -v w="$3" 'BEGIN { exit !(w < 1e-7) }' && ok || bad "$tag: tendon force vs fiber force along the tendon: relative $3"
+awk -v w="$4" 'BEGIN { exit !(w < 1e-9) }' && ok || bad "$tag: l_MT = l_T + l_M cos(alpha): $4 m"
+
+done
+# the rigid tendons are at their slack length; the compliant ones stretch. A compliant
+# muscle has the same parameters in both folders, so the same numbers; a rigid one
+# differs (its tendon does not stretch)
+r=$( { awk '$1 == "muscle" { n++ } $1 == "tendon_slack_length" { l[n] = $2 } $1 == "tendon" { print l[n], $2 }' $R22/muscles.txt; echo "--";
+       body "$T/gait2392_70_rigid22.tendon_length.sto" | tail -n 1; echo "--";
+       body "$T/gait2392_70.tendon_force.sto" | tail -n 1; body "$T/gait2392_70_rigid22.tendon_force.sto" | tail -n 1; } | awk '
+    $0 == "--" { part++; next }
+    part == 0 { lts[++k] = $1; kind[k] = $2; next }
+    part == 1 { for (i = 2; i <= NF; i++) lt[i - 1] = $i; next }
+    { row++; for (i = 2; i <= NF; i++) f[row, i - 1] = $i }
+    END {
+        nr = 0; bad = 0
+        for (i = 1; i <= k; i++) {
+            if (kind[i] == "rigid") { nr++; d = lt[i] - lts[i]; if (d < 0) d = -d; if (d > 1e-12 || f[1, i] == f[2, i]) bad++ }
+            else if (f[1, i] != f[2, i] || lt[i] <= lts[i]) bad++
+        }
+        printf "%d %d\n", nr, bad
+    }')
+set -- $r
+[ "$1" = 22 ] && [ "$2" = 0 ] && ok || bad "rigid22: $1 rigid tendons at their slack length, compliant ones as in gait2392_70 ($2 wrong)"
+"$S" moment-arms $R22 knee_angle_r "$T/mid.mot" >"$T/r22_knee.sto" 2>"$T/e" && ok || bad "moment-arms on $R22: $(cat "$T/e")"
+body "$T/r22_knee.sto" >"$T/r22b"; body "$T/r_knee_angle_r.sto" >"$T/r70b"
+cmp -s "$T/r22b" "$T/r70b" && ok || bad "moment arms depend on the tendons"
 
 # a locked coordinate gets the moment arm of the freed model (mtp: toe muscles only)
 "$S" moment-arms $M mtp_angle_r >"$T/mtp.sto" 2>"$T/e" && ok || bad "moment-arms about locked mtp_angle_r"

@@ -9,8 +9,9 @@
 #  - the floor's vertical force at t = 0 against the body weight (bodies.txt masses);
 #  - com.sto at t = 0 against `stance fk` of the posture file, and at every row against
 #    `stance fk` of the written states.sto (which `stance fk` reads by its state paths);
-#  - the number of fiber_length states against the rigid-tendon rule applied to
-#    muscles.txt (l_ts < l_opt: rigid);
+#  - the number of fiber_length states against muscles.txt's `tendon compliant` lines,
+#    on the default model (all 70 compliant) and on the rigid-tendon one (22 rigid, the
+#    muscles with l_ts < l_opt);
 # --no-perturbation keeps the floor at 0; two identical runs write identical files.
 # Nothing here needs the model to stand: every check uses the rows the run produced.
 # Prints "cli_simulate: N passed, N failed".
@@ -60,9 +61,9 @@ printf '# a controller file with a bad second line\nbogus 1 2\n' >"$T/bad_ctl.tx
 "$S" simulate --duration 0.01 --out /dev/full >"$T/o" 2>&1; [ $? -eq 1 ] && ok || bad "--out /dev/full (not a folder): exit 1"
 "$S" simulate --duration 0.01 --quiet >/dev/full 2>"$T/e"; [ $? -eq 1 ] && ok || bad "summary line to /dev/full: exit 1"
 # tables that would not fit in memory are refused before anything runs or is written
-# (1 s at 1e-6 s: 10^6 rows of 403 numbers, 3 GiB; the limit is 1 GiB)
+# (1 s at 1e-6 s: 10^6 rows of 425 numbers, 3.2 GiB; the limit is 1 GiB)
 "$S" simulate --duration 1 --output-dt 1e-6 --out "$T/huge" >"$T/o" 2>&1; rc=$?
-[ $rc -eq 1 ] && grep -q "output-dt 1e-06: 1000003 rows for 1 s need 3 GiB .* more than the 1 GiB allowed" "$T/o" \
+[ $rc -eq 1 ] && grep -q "output-dt 1e-06: 1000003 rows for 1 s need 3.17 GiB .* more than the 1 GiB allowed" "$T/o" \
     && [ ! -e "$T/huge" ] && ok || bad "--output-dt 1e-6 over 1 s: exit 1 before the run, no folder (exit $rc: $(cat "$T/o"))"
 if [ "$(id -u)" != 0 ]; then    # root writes into read-only folders
     mkdir "$T/ro" && chmod a-w "$T/ro"
@@ -89,12 +90,15 @@ run c --direction 45
 run d --no-perturbation
 run amp --direction 120 --amplitude 0.012 --rise 0.15
 run paper --direction 270 --amplitude 0.03 --rise 0.2
+R22=params/model/gait2392_70_rigid22
+run r22 --direction 270 --model $R22
 
 # ---- files, columns, summary
 nq=$(grep -c '^coordinate ' $P)
 nmtu=$(grep -c '^muscle ' $M/muscles.txt)
-# elastic tendons by the rigid-tendon rule (rigid if tendon slack length < optimal fiber length)
-nlm=$(awk '$1 == "optimal_fiber_length" { lo = $2 } $1 == "tendon_slack_length" { if ($2 + 0 >= lo + 0) n++ } END { print n + 0 }' $M/muscles.txt)
+# elastic tendons: the model folder's `tendon compliant` lines (all 70 in the default model)
+nlm=$(grep -c '^tendon compliant$' $M/muscles.txt)
+[ "$nlm" = 70 ] && [ "$(grep -c '^tendon ' $M/muscles.txt)" = 70 ] && ok || bad "$M: $nlm compliant tendons of $(grep -c '^tendon ' $M/muscles.txt), expected 70 of 70"
 [ "$nmtu" = 70 ] && [ "$nq" -ge 15 ] && ok || bad "expected 70 muscles and >= 15 coordinates, got $nmtu, $nq"
 for f in states:$((1 + 2 * nq + nmtu + nlm)) activations:$((1 + nmtu)) controls:$((1 + nmtu)) \
          muscle_forces:$((1 + nmtu)) contact:15 platform:7 com:7; do
@@ -106,9 +110,18 @@ for l in /jointset/knee_r/knee_angle_r/value /jointset/knee_r/knee_angle_r/speed
          /forceset/soleus_r/activation /forceset/soleus_r/fiber_length /forceset/glut_max1_l/activation; do
     col "$T/a/states.sto" "$l" >/dev/null && ok || bad "states.sto has no column $l"
 done
-col "$T/a/states.sto" /forceset/glut_max1_l/fiber_length >/dev/null && bad "rigid-tendon glut_max1_l has a fiber_length state" || ok
+col "$T/a/states.sto" /forceset/glut_max1_l/fiber_length >/dev/null && ok || bad "compliant glut_max1_l has no fiber_length state"
 n=$(body "$T/a/states.sto" | head -n 1 | tr '\t' '\n' | grep -c '/fiber_length$')
-[ "$n" = "$nlm" ] && ok || bad "fiber_length states: $n, the rigid-tendon rule says $nlm"
+[ "$n" = "$nlm" ] && ok || bad "fiber_length states: $n, muscles.txt has $nlm compliant tendons"
+# the rigid-tendon model: a fiber_length state for each compliant tendon of its folder,
+# which are the muscles whose tendon slack length is not shorter than their optimal
+# fiber length (the rule `stance import --rigid-tendons 1` made it with)
+n22=$(grep -c '^tendon compliant$' $R22/muscles.txt)
+nrule=$(awk '$1 == "optimal_fiber_length" { lo = $2 } $1 == "tendon_slack_length" { if ($2 + 0 >= lo + 0) n++ } END { print n + 0 }' $R22/muscles.txt)
+[ "$n22" = 48 ] && [ "$nrule" = 48 ] && ok || bad "$R22: $n22 compliant tendons, $nrule by the rule, expected 48"
+n=$(body "$T/r22/states.sto" | head -n 1 | tr '\t' '\n' | grep -c '/fiber_length$')
+[ "$n" = 48 ] && ok || bad "rigid-tendon model: $n fiber_length states, expected 48"
+col "$T/r22/states.sto" /forceset/glut_max1_l/fiber_length >/dev/null && bad "rigid-tendon glut_max1_l has a fiber_length state" || ok
 grep -q '^inDegrees=no$' "$T/a/states.sto" && ok || bad "states.sto: inDegrees=no"
 awk '$1 == "muscle" { print $2 }' $M/muscles.txt >"$T/names"
 for name in activations controls muscle_forces; do

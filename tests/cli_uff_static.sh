@@ -71,16 +71,18 @@ db=$(drift "$T/bal"); de=$(drift "$T/eq7")
 awk -v d="$db" 'BEGIN { exit !(d != "" && d + 0 < 1e-6) }' && ok || bad "balanced u_ff: joints drift $db rad in 50 ms"
 awk -v d="$de" 'BEGIN { exit !(d != "" && d + 0 > 1e-4) }' && ok || bad "Eq 7 u_ff: joints drift only $de rad in 50 ms"
 
-# the shipped balanced candidates are what the command makes of the Eq 7 ones
+# the shipped balanced candidates are what the command makes of the Eq 7 ones, on the
+# model they were made for (the study's: the 22 short tendons rigid)
+R22=params/model/gait2392_70_rigid22
 for f in params/uff/balanced/uff_p*.txt; do
-    $S uff-static --near "params/uff/$(basename "$f")" -o "$T/b.txt" 2>/dev/null
+    $S uff-static --model $R22 --near "params/uff/$(basename "$f")" -o "$T/b.txt" 2>/dev/null
     cmp -s "$T/b.txt" "$f" && ok || bad "$f is not reproduced"
 done
 
 # the knee-limit study's balanced u_ff is what the command makes of its Eq 7 candidate
 K=params/study/knee_limit
 if [ -f "$K/uff/uff_p3.00_d3.00_balanced.txt" ]; then
-    $S uff-static --limits params/limits/demers2017.txt --posture params/posture/knee_limit.txt \
+    $S uff-static --model $R22 --limits params/limits/demers2017.txt --posture params/posture/knee_limit.txt \
         --near "$K/uff/uff_p3.00_d3.00.txt" -o "$T/kb.txt" 2>/dev/null
     cmp -s "$T/kb.txt" "$K/uff/uff_p3.00_d3.00_balanced.txt" && ok || bad "$K/uff/uff_p3.00_d3.00_balanced.txt is not reproduced"
 fi
