@@ -116,14 +116,14 @@ if ls -d params/study/uff_*/ >/dev/null 2>&1; then
     #    stance
     C270=params/study/uff_p2.70_d2.70/270/best.txt
     if [ -f "$C270" ]; then
-        "$S" simulate --controller "$C270" --quiet >"$T/f0" 2>&1
+        "$S" simulate --setup params/study/setup.txt --controller "$C270" --quiet >"$T/f0" 2>&1
         jr=$(sed -n 's/^# J \([^ ]*\) .*/\1/p' "$C270" | awk '{ printf "%.6g", $1 }')
         js=$(awk '{ for (i = 1; i < NF; i++) if ($i == "j") printf "%.6g", $(i + 1) }' "$T/f0")
         grep -q "^stood 1 " "$T/f0" && [ "$jr" = "$js" ] && ok || bad "270 deg: the optimizer's run stands with J $jr: $(cut -d' ' -f1-10 "$T/f0")"
         je=$(awk -F, '$1 == "uff_p2.70_d2.70" && $3 == 270 && $6 == 1 { printf "%.6g", $10 }' "$R2")
         [ "$je" = "$jr" ] && ok || bad "270 deg: evaluate's J $je, the optimizer's $jr"
-        "$S" simulate --controller "$C270" --direction 271 --quiet >"$T/f1" 2>&1
-        "$S" simulate --controller "$C270" --rtol 5e-5 --atol 5e-6 --quiet >"$T/f2" 2>&1
+        "$S" simulate --setup params/study/setup.txt --controller "$C270" --direction 271 --quiet >"$T/f1" 2>&1
+        "$S" simulate --setup params/study/setup.txt --controller "$C270" --rtol 5e-5 --atol 5e-6 --quiet >"$T/f2" 2>&1
         grep -q "^stood 0 " "$T/f1" && grep -q "^stood 0 " "$T/f2" && ok \
             || bad "the 270 deg controller was expected to fall at 271 deg and at tolerances / 2: $(cut -d' ' -f1-4 "$T/f1") | $(cut -d' ' -f1-4 "$T/f2")"
     fi
