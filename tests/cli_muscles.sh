@@ -89,7 +89,8 @@ done
 # the rigid tendons are at their slack length; the compliant ones stretch. A compliant
 # muscle has the same parameters in both folders, so the same numbers; a rigid one
 # differs (its tendon does not stretch)
-r=$( { awk '$1 == "muscle" { n++ } $1 == "tendon_slack_length" { l[n] = $2 } $1 == "tendon" { print l[n], $2 }' $R22/muscles.txt; echo "--";
+r=$( { awk 'NR == FNR { if ($1 == "muscle") n++; if ($1 == "tendon_slack_length") l[n] = $2; next }
+            $1 == "tendon" { print l[++k], $3 }' $R22/muscles.txt $R22/tendons.txt; echo "--";
        body "$T/gait2392_70_rigid22.tendon_length.sto" | tail -n 1; echo "--";
        body "$T/gait2392_70.tendon_force.sto" | tail -n 1; body "$T/gait2392_70_rigid22.tendon_force.sto" | tail -n 1; } | awk '
     $0 == "--" { part++; next }

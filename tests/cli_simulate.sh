@@ -9,9 +9,9 @@
 #  - the floor's vertical force at t = 0 against the body weight (bodies.txt masses);
 #  - com.sto at t = 0 against `stance fk` of the posture file, and at every row against
 #    `stance fk` of the written states.sto (which `stance fk` reads by its state paths);
-#  - the number of fiber_length states against muscles.txt's `tendon compliant` lines,
-#    on the default model (all 70 compliant) and on the rigid-tendon one (22 rigid, the
-#    muscles with l_ts < l_opt);
+#  - the number of fiber_length states against the model folder's tendons: the default
+#    model has no tendons.txt (all 70 compliant), the rigid-tendon one lists 22 rigid,
+#    the muscles with l_ts < l_opt;
 # --no-perturbation keeps the floor at 0; two identical runs write identical files.
 # Nothing here needs the model to stand: every check uses the rows the run produced.
 # Prints "cli_simulate: N passed, N failed".
@@ -96,9 +96,9 @@ run r22 --direction 270 --model $R22
 # ---- files, columns, summary
 nq=$(grep -c '^coordinate ' $P)
 nmtu=$(grep -c '^muscle ' $M/muscles.txt)
-# elastic tendons: the model folder's `tendon compliant` lines (all 70 in the default model)
-nlm=$(grep -c '^tendon compliant$' $M/muscles.txt)
-[ "$nlm" = 70 ] && [ "$(grep -c '^tendon ' $M/muscles.txt)" = 70 ] && ok || bad "$M: $nlm compliant tendons of $(grep -c '^tendon ' $M/muscles.txt), expected 70 of 70"
+# elastic tendons: all of them in the default model (it has no tendons.txt)
+[ ! -e $M/tendons.txt ] && ok || bad "$M has a tendons.txt"
+nlm=$nmtu
 [ "$nmtu" = 70 ] && [ "$nq" -ge 15 ] && ok || bad "expected 70 muscles and >= 15 coordinates, got $nmtu, $nq"
 for f in states:$((1 + 2 * nq + nmtu + nlm)) activations:$((1 + nmtu)) controls:$((1 + nmtu)) \
          muscle_forces:$((1 + nmtu)) contact:15 platform:7 com:7; do
@@ -112,11 +112,11 @@ for l in /jointset/knee_r/knee_angle_r/value /jointset/knee_r/knee_angle_r/speed
 done
 col "$T/a/states.sto" /forceset/glut_max1_l/fiber_length >/dev/null && ok || bad "compliant glut_max1_l has no fiber_length state"
 n=$(body "$T/a/states.sto" | head -n 1 | tr '\t' '\n' | grep -c '/fiber_length$')
-[ "$n" = "$nlm" ] && ok || bad "fiber_length states: $n, muscles.txt has $nlm compliant tendons"
+[ "$n" = "$nlm" ] && ok || bad "fiber_length states: $n, the model has $nlm compliant tendons"
 # the rigid-tendon model: a fiber_length state for each compliant tendon of its folder,
 # which are the muscles whose tendon slack length is not shorter than their optimal
 # fiber length (the rule `stance import --rigid-tendons 1` made it with)
-n22=$(grep -c '^tendon compliant$' $R22/muscles.txt)
+n22=$(grep -c '^tendon [^ ]* compliant$' $R22/tendons.txt)
 nrule=$(awk '$1 == "optimal_fiber_length" { lo = $2 } $1 == "tendon_slack_length" { if ($2 + 0 >= lo + 0) n++ } END { print n + 0 }' $R22/muscles.txt)
 [ "$n22" = 48 ] && [ "$nrule" = 48 ] && ok || bad "$R22: $n22 compliant tendons, $nrule by the rule, expected 48"
 n=$(body "$T/r22/states.sto" | head -n 1 | tr '\t' '\n' | grep -c '/fiber_length$')

@@ -65,10 +65,11 @@ static void rm_model_dir(const char *dir)
 {
     char p[1024], t[128];
     int i;
-    for (i = 0; i < 5; i++) {
-        path2(p, sizeof p, dir, model_files[i]);
+    for (i = 0; i < 7; i++) {
+        const char *f = i < 5 ? model_files[i] : i == 5 ? "limits.txt" : "tendons.txt";
+        path2(p, sizeof p, dir, f);
         unlink(p);
-        snprintf(t, sizeof t, ".%s.tmp", model_files[i]);
+        snprintf(t, sizeof t, ".%s.tmp", f);
         path2(p, sizeof p, dir, t);
         unlink(p);
     }
@@ -539,7 +540,7 @@ static void test_round_trip(const char *root)
 
     rc = stance_model_write(m, d1, "test_model_io build_model()", err, sizeof err);
     CHECK_MSG(rc == 0, "write: %s", err);
-    CHECK(dir_entries(d1) == 5);   /* no temporaries left */
+    CHECK(dir_entries(d1) == 6);   /* the five files and tendons.txt, no temporaries left */
     l = stance_model_load(d1, err, sizeof err);
     CHECK_MSG(l != NULL, "load: %s", err);
     if (l) {
@@ -582,7 +583,6 @@ static void test_round_trip(const char *root)
     CHECK(s && strstr(s, "muscle rect_fem millard2012\nmax_isometric_force 1169\n"
                          "optimal_fiber_length 0.114\ntendon_slack_length 0.31\n"
                          "pennation_angle_at_optimal 0.0872665\nmax_contraction_velocity 10\n"
-                         "tendon compliant\n"
                          "param fiber_damping 0.01\nparam minimum_value 0.1\n"
                          "param tendon_strain_at_one_norm_force 0.049\n"
                          "point pelvis -0.0295 -0.0311 0.0968\n"
@@ -590,7 +590,11 @@ static void test_round_trip(const char *root)
                          "moving_point thigh knee_angle mp_x knee_angle knee_ty knee_lock mp_x\n")
                 != NULL);
     CHECK(s && strstr(s, "point ground 0.5 0 0\n") != NULL);
-    CHECK(s && strstr(s, "muscle glut_max thelen2003\n") && strstr(s, "max_contraction_velocity 10\ntendon rigid\n"));
+    free(s);
+    /* tendons.txt: every muscle, written because glut_max's tendon is rigid */
+    s = slurp(d1, "tendons.txt", NULL);
+    CHECK(s && strstr(s, "# format: params/README.md (stance model folder, tendons.txt)\n"
+                         "tendon rect_fem compliant\ntendon glut_max rigid\n") != NULL);
     free(s);
 
     /* writer errors: an anonymous spline on an axis; a folder whose parent is missing */
@@ -612,6 +616,14 @@ static void test_round_trip(const char *root)
         CHECK(stance_model_write(m, d3, "x", err, sizeof err) == -1);
         CHECK_MSG(strstr(err, "cannot create directory") != NULL, "%s", err);
         free(bad);
+    }
+
+    /* written again with every tendon compliant: the older tendons.txt goes */
+    if (l) {
+        l->mtu_tendon[1] = STANCE_TENDON_COMPLIANT;
+        rc = stance_model_write(l, d1, "test_model_io build_model()", err, sizeof err);
+        CHECK_MSG(rc == 0, "all compliant: %s", err);
+        CHECK(dir_entries(d1) == 5);
     }
 
     stance_model_free(l2);
@@ -854,12 +866,6 @@ static const broken_case cases[] = {
     { FU, 3, 1, "max_isometric_force", 3, "expected 1 field" },
     { FU, 8, 1, "param fiber_damping nan", 8, "finite" },
     { FU, 9, 1, "origin pelvis 0 0 0", 9, "unknown keyword" },
-    { FU, 8, 0, "tendon stiff", 8, "tendon: KIND must be compliant or rigid, got \"stiff\"" },
-    { FU, 8, 0, "tendon", 8, "expected 1 field" },
-    { FU, 8, 0, "tendon rigid\ntendon compliant", 9, "tendon: duplicate (first on line 8)" },
-    { FU, 2, 0, "tendon rigid", 2, "no open muscle" },
-    { FU, 8, 0, "tendon rigid", 0, NULL },
-    { FU, 8, 0, "tendon compliant", 0, NULL },
     { FU, 1, 99, NULL, 0, NULL },                            /* empty: no muscles */
     { FU, 8, 1, "param thelen_deactivation_time_constant 0.06", 0, NULL },
 };
@@ -907,7 +913,7 @@ static void test_broken_files(const char *root)
         CHECK(m->coord_locked[2] == 1 && m->coord_lock_value[2] == 0.1);
         CHECK(isnan(m->mtu_param[0][STANCE_MP_DEFAULT_ACTIVATION]));
         CHECK(m->mtu_param[0][STANCE_MP_FIBER_DAMPING] == 0.01);
-        CHECK(m->mtu_tendon[0] == STANCE_TENDON_COMPLIANT);   /* no tendon line: compliant */
+        CHECK(m->mtu_tendon[0] == STANCE_TENDON_COMPLIANT);   /* no tendons.txt: compliant */
         stance_model_free(m);
     }
 
@@ -976,6 +982,35 @@ static void test_broken_files(const char *root)
             CHECK(put_file(dir, "functions.txt", t) == 0);
             expect_error(dir, "functions.txt", STANCE_MAX_KNOT + 3, "too many knots", "knot cap");
             free(t);
+        }
+    }
+    /* tendons.txt: `tendon MUSCLE compliant|rigid`, each muscle at most once */
+    {
+        static const struct { const char *text; int line; const char *word; } tc[] = {
+            { "# t\ntendon m1 stiff\n", 2, "tendon: KIND must be compliant or rigid, got \"stiff\"" },
+            { "# t\ntendon m1\n", 2, "expected 2 fields" },
+            { "# t\ntendon m2 rigid\n", 2, "unknown muscle \"m2\"" },
+            { "# t\ntendon m1 rigid\ntendon m1 compliant\n", 3, "tendon: duplicate m1 (first on line 2)" },
+            { "# t\nrigid m1\n", 2, "unknown keyword \"rigid\" (expected tendon)" },
+        };
+        for (i = 0; i < (int)(sizeof tc / sizeof tc[0]); i++) {
+            write_base(dir, -1);
+            CHECK(put_file(dir, "tendons.txt", tc[i].text) == 0);
+            snprintf(label, sizeof label, "tendons.txt case %d", i);
+            expect_error(dir, "tendons.txt", tc[i].line, tc[i].word, label);
+        }
+        CHECK(put_file(dir, "tendons.txt", "# t\ntendon m1 rigid\n") == 0);
+        m = stance_model_load(dir, err, sizeof err);
+        CHECK_MSG(m && m->mtu_tendon[0] == STANCE_TENDON_RIGID, "rigid: %s", m ? "compliant" : err);
+        stance_model_free(m);
+        CHECK(put_file(dir, "tendons.txt", "# t\ntendon m1 compliant\n") == 0);
+        m = stance_model_load(dir, err, sizeof err);
+        CHECK_MSG(m && m->mtu_tendon[0] == STANCE_TENDON_COMPLIANT, "compliant: %s", m ? "rigid" : err);
+        stance_model_free(m);
+        {
+            char p[600];
+            snprintf(p, sizeof p, "%s/tendons.txt", dir);
+            unlink(p);
         }
     }
     /* a 47-byte name is fine */

@@ -1119,6 +1119,11 @@ static void test_reference(void)
                 snprintf(b, sizeof b, "params/model/%s/%s", dirs[v], files[k]);
                 CHECK_MSG(same_file(a, b), "%s differs from %s (run make models)", a, b);
             }
+            /* tendons.txt: only in the folder with rigid tendons */
+            snprintf(a, sizeof a, "%s/tendons.txt", out);
+            snprintf(b, sizeof b, "params/model/%s/tendons.txt", dirs[v]);
+            if (v) CHECK_MSG(same_file(a, b), "%s differs from %s (run make models)", a, b);
+            else CHECK(access(a, F_OK) != 0 && access(b, F_OK) != 0);
             /* and the folder loads back to the same model */
             {
                 stance_model *l = stance_model_load(out, err, sizeof err);
@@ -1136,6 +1141,8 @@ static void test_reference(void)
                 snprintf(a, sizeof a, "%s/%s", out, files[k]);
                 remove(a);
             }
+            snprintf(a, sizeof a, "%s/tendons.txt", out);
+            remove(a);
             rmdir(out);
         }
     }

@@ -2,7 +2,8 @@
  * (include/stance/model/model.h; file format in params/README.md).
  *
  * Load = parse model.txt, bodies.txt, functions.txt (optional), joints.txt,
- * muscles.txt (optional), limits.txt (optional) into a heap model, then
+ * muscles.txt (optional), limits.txt (optional), tendons.txt (optional) into a heap
+ * model, then
  * stance_model_finalize (model_check.c). Every parse error names
  * "PATH:LINE: what was expected".
  *
@@ -463,7 +464,6 @@ typedef struct {
     int line;
     int core_line[5];
     int param_line[STANCE_MP_COUNT];
-    int tendon_line;
 } muscle_block;
 
 static int close_muscle(stance_textline_reader *r, stance_model *m, muscle_block *mb)
@@ -532,13 +532,12 @@ static int parse_muscles(stance_textline_reader *r, stance_model *m)
             m->nmtu++;
             continue;
         }
-        if (ck == 5 && strcmp(kw, "param") != 0 && strcmp(kw, "tendon") != 0
-            && strcmp(kw, "point") != 0 && strcmp(kw, "conditional_point") != 0
-            && strcmp(kw, "moving_point") != 0)
+        if (ck == 5 && strcmp(kw, "param") != 0 && strcmp(kw, "point") != 0
+            && strcmp(kw, "conditional_point") != 0 && strcmp(kw, "moving_point") != 0)
             return stance_textline_fail(r, "unknown keyword \"%s\" (expected muscle, "
                                   "max_isometric_force, optimal_fiber_length, tendon_slack_length, "
-                                  "pennation_angle_at_optimal, max_contraction_velocity, tendon, "
-                                  "param, point, conditional_point or moving_point)", kw);
+                                  "pennation_angle_at_optimal, max_contraction_velocity, param, "
+                                  "point, conditional_point or moving_point)", kw);
         if (i < 0) return stance_textline_fail(r, "%s: no open muscle (expected a `muscle NAME TYPE` line first)", kw);
         if (ck < 5) {
             static const char *const w[1] = { "VALUE" };
@@ -554,15 +553,6 @@ static int parse_muscles(stance_textline_reader *r, stance_model *m)
                 return stance_textline_fail(r, "%s: %s, got %s", kw, why, r->tok[1]);
             *dst[ck] = v;
             mb.core_line[ck] = r->line;
-        } else if (strcmp(kw, "tendon") == 0) {
-            if (stance_textline_arity(r, 1, "KIND")) return -1;
-            if (mb.tendon_line)
-                return stance_textline_fail(r, "tendon: duplicate (first on line %d)", mb.tendon_line);
-            if (strcmp(r->tok[1], "compliant") == 0) m->mtu_tendon[i] = STANCE_TENDON_COMPLIANT;
-            else if (strcmp(r->tok[1], "rigid") == 0) m->mtu_tendon[i] = STANCE_TENDON_RIGID;
-            else return stance_textline_fail(r, "tendon: KIND must be compliant or rigid, got \"%s\"",
-                                       r->tok[1]);
-            mb.tendon_line = r->line;
         } else if (strcmp(kw, "param") == 0) {
             static const char *const w[1] = { "VALUE" };
             int a;
@@ -623,6 +613,32 @@ static int parse_muscles(stance_textline_reader *r, stance_model *m)
     }
     if (k < 0) return -1;
     return close_muscle(r, m, &mb);
+}
+
+/* ---- tendons.txt: how each muscle's tendon is simulated (a muscle not listed, or a
+ * folder without the file: compliant) */
+static int parse_tendons(stance_textline_reader *r, stance_model *m)
+{
+    int k, first[STANCE_MAX_MTU];
+    memset(first, 0, sizeof first);
+    while ((k = stance_textline_next(r)) > 0) {
+        int i;
+        if (strcmp(r->tok[0], "tendon") != 0)
+            return stance_textline_fail(r, "unknown keyword \"%s\" (expected tendon)", r->tok[0]);
+        if (stance_textline_arity(r, 2, "MUSCLE KIND")) return -1;
+        i = stance_mtu_index(m, r->tok[1]);
+        if (i < 0)
+            return stance_textline_fail(r, "tendon: MUSCLE: unknown muscle \"%s\" (not in muscles.txt)",
+                                  r->tok[1]);
+        if (first[i])
+            return stance_textline_fail(r, "tendon: duplicate %s (first on line %d)", r->tok[1], first[i]);
+        if (strcmp(r->tok[2], "compliant") == 0) m->mtu_tendon[i] = STANCE_TENDON_COMPLIANT;
+        else if (strcmp(r->tok[2], "rigid") == 0) m->mtu_tendon[i] = STANCE_TENDON_RIGID;
+        else return stance_textline_fail(r, "tendon: KIND must be compliant or rigid, got \"%s\"",
+                                   r->tok[2]);
+        first[i] = r->line;
+    }
+    return k < 0 ? -1 : 0;
 }
 
 /* ---- limits.txt: coordinate limit forces, in OpenSim's units (degrees for rotations) */
@@ -707,11 +723,12 @@ typedef int (*parse_fn)(stance_textline_reader *r, stance_model *m);
 
 stance_model *stance_model_load(const char *dir, char *err, size_t errlen)
 {
-    static const char *const file[6] = { "model.txt", "bodies.txt", "functions.txt",
-                                         "joints.txt", "muscles.txt", "limits.txt" };
-    static const int optional[6] = { 0, 0, 1, 0, 1, 1 };
-    const parse_fn parse[6] = { parse_model_txt, parse_bodies, parse_functions, parse_joints,
-                                parse_muscles, parse_limits };
+    static const char *const file[7] = { "model.txt", "bodies.txt", "functions.txt",
+                                         "joints.txt", "muscles.txt", "limits.txt",
+                                         "tendons.txt" };
+    static const int optional[7] = { 0, 0, 1, 0, 1, 1, 1 };
+    const parse_fn parse[7] = { parse_model_txt, parse_bodies, parse_functions, parse_joints,
+                                parse_muscles, parse_limits, parse_tendons };
     stance_model *m = calloc(1, sizeof *m);
     stance_textline_reader *r = malloc(sizeof *r);
     char msg[STANCE_ERR_MAX], path[PATHBUF];
@@ -725,7 +742,7 @@ stance_model *stance_model_load(const char *dir, char *err, size_t errlen)
     memcpy(m->body_name[0], "ground", 7);
     m->body_parent[0] = -1;
     m->nbody = 1;
-    for (i = 0; i < 6; i++) {
+    for (i = 0; i < 7; i++) {
         int absent, rc;
         if (rd_open(r, path, dir, file[i], optional[i], &absent, err, errlen)) goto fail;
         if (absent) continue;

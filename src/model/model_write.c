@@ -223,7 +223,6 @@ static void write_muscles(writer *w, const stance_model *m)
             wn(w, core[k]);
             wp(w, "\n");
         }
-        wp(w, "tendon %s\n", m->mtu_tendon[i] == STANCE_TENDON_RIGID ? "rigid" : "compliant");
         for (k = 0; k < STANCE_MP_COUNT; k++) {
             if (isnan(m->mtu_param[i][k])) continue;
             wp(w, "param %s", stance_mtu_param_name[k]);
@@ -295,16 +294,36 @@ static void write_limits(writer *w, const stance_model *m)
     }
 }
 
+/* tendons.txt: every muscle's tendon, written when one of them is rigid */
+static void write_tendons(writer *w, const stance_model *m)
+{
+    int i;
+    for (i = 0; i < m->nmtu; i++)
+        wp(w, "tendon %s %s\n", m->mtu_name[i],
+           m->mtu_tendon[i] == STANCE_TENDON_RIGID ? "rigid" : "compliant");
+}
+
+static int any_rigid(const stance_model *m)
+{
+    int i;
+    for (i = 0; i < m->nmtu; i++)
+        if (m->mtu_tendon[i] == STANCE_TENDON_RIGID) return 1;
+    return 0;
+}
+
 typedef void (*write_fn)(writer *w, const stance_model *m);
 
 int stance_model_write(const stance_model *m, const char *dir, const char *source,
                        char *err, size_t errlen)
 {
-    static const char *const file[6] = { "model.txt", "bodies.txt", "functions.txt",
-                                         "joints.txt", "muscles.txt", "limits.txt" };
-    const write_fn body[6] = { write_model_txt, write_bodies, write_functions, write_joints,
-                               write_muscles, write_limits };
-    const int nfile = m->nlimit > 0 ? 6 : 5;   /* limits.txt only for a model with limits */
+    static const char *const file[7] = { "model.txt", "bodies.txt", "functions.txt",
+                                         "joints.txt", "muscles.txt", "limits.txt",
+                                         "tendons.txt" };
+    const write_fn body[7] = { write_model_txt, write_bodies, write_functions, write_joints,
+                               write_muscles, write_limits, write_tendons };
+    /* limits.txt only for a model with limits, tendons.txt only for one with a rigid
+     * tendon (absent: every tendon compliant) */
+    int want[7] = { 1, 1, 1, 1, 1, 0, 0 };
     char tmp[PATHBUF], fin[PATHBUF];
     struct stat st;
     int i, made = 0, rc = -1, fd;
@@ -317,6 +336,8 @@ int stance_model_write(const stance_model *m, const char *dir, const char *sourc
         stance_err_set(err, errlen, "%s: the model's counts are out of range (not finalized?)", dir);
         return -1;
     }
+    want[5] = m->nlimit > 0;
+    want[6] = any_rigid(m);
     if (mkdir(dir, 0755) != 0) {
         int e = errno;
         if (e != EEXIST || stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
@@ -325,8 +346,9 @@ int stance_model_write(const stance_model *m, const char *dir, const char *sourc
             return -1;
         }
     }
-    for (i = 0; i < nfile; i++) {
+    for (i = 0; i < 7; i++) {
         writer w;
+        if (!want[i]) continue;
         if (stance_model_join_path(tmp, sizeof tmp, dir, ".", file[i], ".tmp")) {
             stance_err_set(err, errlen, "%s: path too long", dir);
             goto cleanup;
@@ -356,7 +378,8 @@ int stance_model_write(const stance_model *m, const char *dir, const char *sourc
             goto cleanup;
         }
     }
-    for (i = 0; i < nfile; i++) {
+    for (i = 0; i < 7; i++) {
+        if (!want[i]) continue;
         if (stance_model_join_path(tmp, sizeof tmp, dir, ".", file[i], ".tmp")
             || stance_model_join_path(fin, sizeof fin, dir, "", file[i], "")) {
             stance_err_set(err, errlen, "%s: path too long", dir);
@@ -368,8 +391,10 @@ int stance_model_write(const stance_model *m, const char *dir, const char *sourc
         }
     }
     made = 0;
-    if (nfile == 5 && stance_model_join_path(fin, sizeof fin, dir, "", file[5], "") == 0) {
-        /* a folder re-imported without limits must not keep an older limits.txt */
+    for (i = 5; i < 7; i++) {
+        /* a folder re-imported without limits (rigid tendons) must not keep an older
+         * limits.txt (tendons.txt) */
+        if (want[i] || stance_model_join_path(fin, sizeof fin, dir, "", file[i], "")) continue;
         if (remove(fin) != 0 && errno != ENOENT) {
             stance_err_set(err, errlen, "%s: cannot remove: %s", fin, strerror(errno));
             goto cleanup;
@@ -384,6 +409,6 @@ int stance_model_write(const stance_model *m, const char *dir, const char *sourc
     }
 cleanup:
     for (i = 0; i < made; i++)
-        if (stance_model_join_path(tmp, sizeof tmp, dir, ".", file[i], ".tmp") == 0) remove(tmp);
+        if (want[i] && stance_model_join_path(tmp, sizeof tmp, dir, ".", file[i], ".tmp") == 0) remove(tmp);
     return rc;
 }

@@ -60,7 +60,8 @@ typedef enum {
     STANCE_PATH_MOVING = 2       /* MovingPathPoint: x, y, z are functions of coords */
 } stance_path_type;
 
-/* How a muscle's tendon is simulated (muscles.txt `tendon compliant|rigid`). Compliant is
+/* How a muscle's tendon is simulated (a model folder's tendons.txt: `tendon MUSCLE
+ * compliant|rigid`; no line, or no file, is compliant). Compliant is
  * OpenSim's default; rigid is OpenSim's ignore_tendon_compliance true: the fiber length
  * follows from the path length, with no fiber-length state (src/muscle/muscle.c). */
 typedef enum {
@@ -225,7 +226,7 @@ typedef struct stance_model {
 } stance_model;
 
 /* Load a model folder (bodies.txt, joints.txt, functions.txt, muscles.txt, model.txt,
- * limits.txt; functions, muscles and limits optional).
+ * limits.txt, tendons.txt; functions, muscles, limits and tendons optional).
  * Returns a heap model (free with stance_model_free) or NULL with a message
  * "FILE:LINE: what was expected" in err. */
 stance_model *stance_model_load(const char *dir, char *err, size_t errlen);
@@ -236,8 +237,10 @@ void          stance_model_free(stance_model *m);
  * with "FILE:LINE: what was expected" in err (the model is then unchanged). */
 int stance_model_load_limits(stance_model *m, const char *path, char *err, size_t errlen);
 
-/* Write a model as a folder of our text files (creating dir). `source` is a line
- * naming where the numbers come from, written at the top of every file.
+/* Write a model as a folder of our text files (creating dir; limits.txt only if the
+ * model has limits, tendons.txt only if a tendon is rigid, an older one removed
+ * otherwise). `source` is a line naming where the numbers come from, written at the top
+ * of every file.
  * Returns 0, or -1 with a message in err. */
 int stance_model_write(const stance_model *m, const char *dir, const char *source,
                        char *err, size_t errlen);
