@@ -7,12 +7,14 @@
 #   scripts/same_bytes.sh [BIN] > new.sha256           (BIN default bin/stance)
 #   scripts/same_bytes.sh OLD_BIN NEW_BIN               (both, then diff; exit 1 if any differs)
 #
-# The lines: simulate in 3 directions (default world and controller, the recorded
-# tables), simulate with --setup of the shipped 40 + 40 ms study and one of its
+# The lines: simulate in 3 directions (the default controller on the shipped study's
+# model, params/model/gait2392_70_rigid22, the recorded tables), simulate with --setup of the shipped 40 + 40 ms study and one of its
 # controllers, optimize 3 generations (2 threads), evaluate on a small study (2 u_ff of
 # the shipped one, 1 s runs), import of the reference OpenSim model (when
 # ../shared/ref is there), fk, fd, muscles, moment-arms, posture, uff-static,
-# stability and cmaes-bench. Needs about two minutes on two cores.
+# stability and cmaes-bench. Every line that loads a model names the study's model
+# (R22 below) but posture, whose result does not depend on the muscles (it takes the
+# default model). Needs about two minutes on two cores.
 cd "$(dirname "$0")/.." || exit 2
 REF=${REF:-../shared/ref/opensim-models/gait2392_millard2012muscle.osim}
 
@@ -49,13 +51,14 @@ run() {
     echo "exit $?" >> "$O/$name.stdout"
 }
 
+R22=params/model/gait2392_70_rigid22
 for d in 0 90 270; do
-    run sim$d "$S" simulate --direction $d --quiet --out "$O/sim$d"
+    run sim$d "$S" simulate --model $R22 --direction $d --quiet --out "$O/sim$d"
 done
 P40=params/study/knee_limit/paper_40
 run sim_setup "$S" simulate --setup $P40/setup.txt \
     --controller $P40/uff_balanced_n4.97/270/best.txt --direction 270 --quiet --out "$O/sim_setup"
-run optimize "$S" optimize --uff params/uff/uff_p2.70_d2.70.txt --direction 270 --max-iter 3 \
+run optimize "$S" optimize --model $R22 --uff params/uff/uff_p2.70_d2.70.txt --direction 270 --max-iter 3 \
     --duration 1 --jobs 2 --quiet --out "$O/optimize"
 # the small study: 2 u_ff of the shipped one, their controllers only (outside $T/out)
 mkdir -p "$T/study"
@@ -71,14 +74,14 @@ run evaluate "$S" evaluate "$T/study" --out "$O/evaluate" --duration 1 --jobs 2 
 if [ -f "$REF" ]; then
     run import "$S" import "$REF" -o "$O/import"
 fi
-M=params/model/gait2392_70
+M=$R22
 run fk "$S" fk $M params/motion/stand_and_squat.mot
 run fd "$S" fd $M "$O/sim270/states.sto"
 run muscles "$S" muscles $M params/motion/stand_and_squat.mot
 run moment_arms "$S" moment-arms $M knee_angle_r params/motion/stand_and_squat.mot
 run posture "$S" posture -o "$O/posture.txt"
-run uff_static "$S" uff-static -o "$O/uff_static.txt"
-run stability "$S" stability --duration 2
+run uff_static "$S" uff-static --model $R22 -o "$O/uff_static.txt"
+run stability "$S" stability --model $R22 --duration 2
 run cmaes "$S" cmaes-bench rosenbrock --dim 10
 
 cd "$O" || exit 2
