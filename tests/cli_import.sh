@@ -86,6 +86,10 @@ grepf "unknown option: message" "unknown option '--frobnicate'" "$T/err"
 expect 2 "two model files" "$T/m.osim" "$T/m.osim" -o "$T/x"
 expect 2 "empty name in --lock" "$T/m.osim" -o "$T/x" --lock swing,,slide
 expect 2 "--keep-muscles without value" "$T/m.osim" -o "$T/x" --keep-muscles
+expect 2 "--rigid-tendons without value" "$T/m.osim" -o "$T/x" --rigid-tendons
+expect 2 "--rigid-tendons -1" "$T/m.osim" -o "$T/x" --rigid-tendons -1
+grepf "--rigid-tendons -1: message" "rigid-tendons: expected a number >= 0, got '-1'" "$T/err"
+expect 2 "--rigid-tendons=abc" "$T/m.osim" -o "$T/x" --rigid-tendons=abc
 
 # bad input: 1
 expect 1 "missing file" "$T/nope.osim" -o "$T/x"
@@ -123,6 +127,23 @@ else bad "--keep-muscles order"; fi
 expect 0 "re-import into an existing folder" "$T/m.osim" -o "$T/out2"
 grepf "re-import replaced the files" "^muscle mus_a thelen2003" "$T/out2/muscles.txt"
 
+# tendons: as the file says (no ignore_tendon_compliance: compliant, no tendons.txt);
+# true makes that muscle's tendon rigid; --rigid-tendons R those with l_ts < R l_opt
+# (both here have l_ts 0.2, l_opt 0.1)
+if [ ! -e "$T/out2/tendons.txt" ]; then ok; else bad "all-compliant import wrote tendons.txt"; fi
+sed 's|<max_isometric_force>200</max_isometric_force>|<ignore_tendon_compliance>true</ignore_tendon_compliance><max_isometric_force>200</max_isometric_force>|' "$T/m.osim" >"$T/itc.osim"
+expect 0 "ignore_tendon_compliance true" "$T/itc.osim" -o "$T/t1"
+if [ "$(grep -v '^#' "$T/t1/tendons.txt" | tr '\n' ' ')" = "tendon mus_a compliant tendon mus_b rigid " ]; then ok
+else bad "ignore_tendon_compliance true: tendons.txt $(cat "$T/t1/tendons.txt" 2>&1)"; fi
+expect 0 "--rigid-tendons 2" "$T/m.osim" -o "$T/t2" --rigid-tendons 2
+if [ ! -e "$T/t2/tendons.txt" ]; then ok; else bad "--rigid-tendons 2: 0.2 is not shorter than 2 x 0.1, yet tendons.txt"; fi
+expect 0 "--rigid-tendons=2.5" "$T/m.osim" -o "$T/t2" --rigid-tendons=2.5
+grepf "--rigid-tendons 2.5: both rigid" "^tendon mus_b rigid" "$T/t2/tendons.txt"
+grepf "--rigid-tendons 2.5: both rigid" "^tendon mus_a rigid" "$T/t2/tendons.txt"
+grepf "--rigid-tendons in the source line" "^# source: m.osim (OpenSim) via stance import --rigid-tendons 2.5$" "$T/t2/muscles.txt"
+expect 0 "re-import without --rigid-tendons" "$T/m.osim" -o "$T/t2"
+if [ ! -e "$T/t2/tendons.txt" ]; then ok; else bad "a re-import with every tendon compliant kept the older tendons.txt"; fi
+
 # the reference model, as make models does it
 if [ -f "$REF" ]; then
     expect 0 "import gait2392" "$REF" -o "$T/g" --lock mtp_angle_r,mtp_angle_l
@@ -130,6 +151,14 @@ if [ -f "$REF" ]; then
     if [ "$n" -eq 92 ]; then ok; else bad "gait2392: $n muscles, expected 92"; fi
     n=$(grep -c ' locked ' "$T/g/joints.txt")
     if [ "$n" -eq 2 ]; then ok; else bad "gait2392: $n locked coordinates, expected 2"; fi
+    if [ ! -e "$T/g/tendons.txt" ]; then ok; else bad "gait2392: every tendon compliant, yet tendons.txt"; fi
+    expect 0 "import gait2392 --rigid-tendons 1" "$REF" -o "$T/g1" --lock mtp_angle_r,mtp_angle_l --rigid-tendons 1
+    # rigid: exactly the muscles whose tendon_slack_length < optimal_fiber_length
+    want=$(awk '$1 == "muscle" { m = $2 } $1 == "optimal_fiber_length" { lo = $2 }
+        $1 == "tendon_slack_length" && $2 + 0 < lo + 0 { print m }' "$T/g1/muscles.txt" | tr '\n' ' ')
+    got=$(awk '$3 == "rigid" { print $2 }' "$T/g1/tendons.txt" | tr '\n' ' ')
+    n=$(echo "$got" | wc -w)
+    if [ "$got" = "$want" ] && [ "$n" -eq 32 ]; then ok; else bad "gait2392 --rigid-tendons 1: rigid $got, expected $want (32)"; fi
 else
     echo "cli_import: NOTICE: $REF not found, reference import skipped"
 fi
