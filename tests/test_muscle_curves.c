@@ -126,7 +126,8 @@ static void check_joins(const char *what, const stance_curve *c)
 
 /* stance_muscle_params_build_all shares the curves of muscles whose curve inputs are
  * the same: every muscle must come out bit for bit as built alone, also with one
- * muscle's passive curve and another's tendon curve made different from the rest */
+ * muscle's passive curve and another's tendon curve made different from the rest, and
+ * a third's tendon rigid */
 static void test_build_all(void)
 {
     char err[STANCE_ERR_MAX];
@@ -145,6 +146,7 @@ static void test_build_all(void)
         if (round == 1) {
             m->mtu_param[5][STANCE_MP_FPE_STRAIN_AT_ONE_NORM_FORCE] = 0.6;
             m->mtu_param[9][STANCE_MP_FV_MAX_ECCENTRIC_MULTIPLIER] = 1.5;
+            m->mtu_tendon[3] = STANCE_TENDON_RIGID;
         }
         CHECK(stance_muscle_params_build_all(m, all, err, sizeof err) == 0);
         nsame = 0;
@@ -158,6 +160,7 @@ static void test_build_all(void)
             CHECK(memcmp(&all[5].fpe, &all[0].fpe, sizeof all[0].fpe) != 0);
             CHECK(memcmp(&all[9].fv, &all[0].fv, sizeof all[0].fv) != 0);
             CHECK(memcmp(&all[5].fl, &all[0].fl, sizeof all[0].fl) == 0);
+            CHECK(all[3].rigid && !all[0].rigid);   /* the tendon as the model says */
         }
     }
     free(all);

@@ -255,6 +255,7 @@ int stance_muscle_params_build_all(const stance_model *m, stance_muscle_params *
         if (params_init(&p[i], m->mtu_name[i], m->mtu_fmax[i], m->mtu_lopt[i], m->mtu_lts[i],
                         m->mtu_penn[i], m->mtu_vmax[i], m->mtu_param[i], p, i, e, sizeof e))
             return stance_err_fail(err, errlen, "muscle %s: %s", m->mtu_name[i], e);
+        p[i].rigid = m->mtu_tendon[i] == STANCE_TENDON_RIGID;
     }
     return 0;
 }
