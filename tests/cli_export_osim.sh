@@ -46,6 +46,18 @@ for f in $FILES; do
     cmp -s $M/$f "$T/rt/$f" && ok || bad "round trip: $f differs: $(diff $M/$f "$T/rt/$f" | head -5)"
 done
 [ ! -e "$T/rt/limits.txt" ] && ok || bad "round trip wrote a limits.txt the folder does not have"
+[ ! -e "$T/rt/tendons.txt" ] && ok || bad "round trip wrote a tendons.txt the folder does not have"
+# the rigid tendons travel as ignore_tendon_compliance: the rigid-tendon model comes back
+# from its export imported without --rigid-tendons (the source lines aside)
+R22=params/model/gait2392_70_rigid22
+mkdir -p "$T/r22"
+expect 0 "" "$S" export-osim $R22 -o "$T/r22/r22.osim"
+[ "$(grep -c '<ignore_tendon_compliance>true</ignore_tendon_compliance>' "$T/r22/r22.osim")" -eq 22 ] && ok || bad "rigid22 export: 22 ignore_tendon_compliance true"
+expect 0 "" "$S" import "$T/r22/r22.osim" -o "$T/rt22" --lock "$locks" --keep-muscles "$keep"
+for f in $FILES tendons.txt; do
+    sed 1d $R22/$f > "$T/want"; sed 1d "$T/rt22/$f" > "$T/got"
+    cmp -s "$T/want" "$T/got" && ok || bad "rigid22 round trip: $f differs: $(diff "$T/want" "$T/got" | head -5)"
+done
 
 # an existing output is replaced only with --force (the .osim and each OBJ file)
 expect 1 "gait2392_millard2012muscle.osim exists; --force replaces it" "$S" export-osim $M -o "$O"

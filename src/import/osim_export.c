@@ -488,6 +488,7 @@ static void write_muscle(exporter *e, int u)
     num1(e, "tendon_slack_length", m->mtu_lts[u]);
     num1(e, "pennation_angle_at_optimal", m->mtu_penn[u]);
     num1(e, "max_contraction_velocity", m->mtu_vmax[u]);
+    if (m->mtu_tendon[u] == STANCE_TENDON_RIGID) stance_xmlw_bool(w, "ignore_tendon_compliance", 1);
     if (millard) {
         write_params(e, u, millard_p, millard_t, N_OF(millard_p));
         write_curve(e, u, "ActiveForceLengthCurve", afl_p, afl_t, N_OF(afl_p));
