@@ -1,7 +1,8 @@
 /* custom — your own controller through the hook of the embedding API: a C function
  * that gets the muscles' lengths and lengthening speeds as the paper's controller sees
  * them (delayed by tau_fb + tau_trans = 80 ms) and the time, and returns u for every
- * muscle. Three trials of the shipped study's 270 deg controller on its world, the floor
+ * muscle. Three trials of the shipped study's 270 deg controller on its world (its
+ * model gait2392_70_rigid22, the knee stops, the knee_limit posture), the floor
  * moving 3 cm backward, 1.5 s:
  *   builtin   the engine's Eqs 1-3;
  *   hook      Eqs 1-3 written here: the same bits as the engine's;
@@ -62,7 +63,7 @@ int main(void)
     stance_result r0, r1, r2;
     my_controller eqs = { &c, 1.0 }, no_d = { &c, 0.0 };
     if (stance_data_find(NULL, NULL, dir, sizeof dir, err, sizeof err)
-        || stance_data_join(path[0], sizeof path[0], dir, "model/gait2392_70", err, sizeof err)
+        || stance_data_join(path[0], sizeof path[0], dir, "model/gait2392_70_rigid22", err, sizeof err)
         || stance_data_join(path[1], sizeof path[1], dir, "limits/demers2017.txt", err, sizeof err)
         || stance_data_join(path[2], sizeof path[2], dir, "contact", err, sizeof err)
         || stance_data_join(path[3], sizeof path[3], dir, "posture/knee_limit.txt", err, sizeof err)

@@ -1,7 +1,7 @@
 /* sweep — how the response depends on the direction of the floor's translation: the
  * controller the shipped study optimised for 270 deg (backward; 40 + 40 ms delays,
- * ||u_ff||^2 = 4.97) on its world (the knee stops of DeMers 2017, the knee_limit
- * posture), the floor moved 12 cm in 150 ms at 0.2 s in each of the 12 directions 0, 30,
+ * ||u_ff||^2 = 4.97) on its world (its model with the 22 short tendons rigid, the knee
+ * stops of DeMers 2017, the knee_limit posture), the floor moved 12 cm in 150 ms at 0.2 s in each of the 12 directions 0, 30,
  * ..., 330 deg, 1.2 s each. Prints one line per direction and how many stood.
  *     cc sweep.c $(pkg-config --cflags --libs stance) -o sweep && ./sweep */
 #include <stdio.h>
@@ -19,7 +19,7 @@ int main(void)
     stance_trial_spec sp;
     int d, nstood = 0;
     if (stance_data_find(NULL, NULL, dir, sizeof dir, err, sizeof err)
-        || stance_data_join(model, sizeof model, dir, "model/gait2392_70", err, sizeof err)
+        || stance_data_join(model, sizeof model, dir, "model/gait2392_70_rigid22", err, sizeof err)
         || stance_data_join(limits, sizeof limits, dir, "limits/demers2017.txt", err, sizeof err)
         || stance_data_join(contact, sizeof contact, dir, "contact", err, sizeof err)
         || stance_data_join(posture, sizeof posture, dir, "posture/knee_limit.txt", err, sizeof err)
