@@ -48,7 +48,7 @@ strip "$T/s40" > "$T/s40c"
 strip out > outc; cmp -s outc "$T/s40c" && ok || bad "setup away: not the tree's run ($(cat out) / $(cat "$T/s40"))"
 mkdir -p st/w
 cp "$P/posture/knee_limit.txt" st/
-printf 'limits params/limits/demers2017.txt\nposture ../knee_limit.txt\n' > st/w/setup.txt
+printf 'model params/model/gait2392_70_rigid22\nlimits params/limits/demers2017.txt\nposture ../knee_limit.txt\n' > st/w/setup.txt
 "$SA" simulate --setup st/w/setup.txt --controller "$C40" --duration 0.2 --quiet > out 2>&1 && ok || bad "setup beside: $(cat out)"
 strip out > outc; cmp -s outc "$T/s40c" && ok || bad "setup naming ../knee_limit.txt: not the run of the shipped one ($(cat out))"
 "$SA" simulate --setup st/w/setup.txt --controller "$C40" --duration 0.2 > out 2> err

@@ -1,7 +1,7 @@
 #!/bin/sh
 # CLI tests of `stance evaluate` and `stance reproduce` on a tiny synthetic study made
-# here (2 u_ff x the 7 optimised directions 270..90, zero-delay Eq 8 gains of
-# params/controller/zero-delay-p2d2.txt with u_ff = 0.02 and 0.05 for every muscle, 0.8 s
+# here (2 u_ff x the 7 optimised directions 270..90, the zero-delay gains of
+# params/controller/default.txt with u_ff = 0.02 and 0.05 for every muscle, 0.8 s
 # runs): usage and exit codes, the mirrored directions, the files written, the SVGs
 # well-formed (xmllint when present; our own reader always checks them inside the
 # command) with the expected numbers of charts and polygons, the refusal to compute
@@ -29,7 +29,7 @@ mk_uff() {  # NAME VALUE
         mkdir -p "$T/study/$1/$d"
         cp params/controller/groups.txt "$T/study/$1/$d/groups.txt"
         { echo "groups groups.txt"
-          grep '^gain' params/controller/zero-delay-p2d2.txt | sed 's/#.*//'
+          grep '^gain' params/controller/default.txt | sed 's/#.*//'
           echo "delay_feedback 0"; echo "delay_transmission 0"; echo "uff_all $2"; } > "$T/study/$1/$d/best.txt"
     done
 }

@@ -21,7 +21,10 @@
 cd "$(dirname "$0")/.." || exit 2
 . tests/common.sh
 K=params/study/knee_limit
-LIM="--limits params/limits/demers2017.txt --posture params/posture/knee_limit.txt"
+# the world of the knee-limit study: its model (the 22 short tendons rigid), the stops,
+# the knee at the stop
+R22=params/model/gait2392_70_rigid22
+LIM="--model $R22 --limits params/limits/demers2017.txt --posture params/posture/knee_limit.txt"
 cli_begin cli_knee_limit cli_knee
 field() { awk -v k="$1" '{ for (i = 1; i < NF; i++) if ($i == k) { print $(i + 1); exit } }' "$2"; }
 # maxcol STO LABEL: the largest value of that column
@@ -45,7 +48,7 @@ KNEE=/jointset/knee_r/knee_angle_r/value
 
 # ---- diagnosis: no stop, straight knee
 scaled 0.03 "$PWD/params/uff/uff_p2.70_d2.70.txt" "$T/c003.txt"
-"$S" simulate --quiet --controller "$T/c003.txt" --out "$T/free" >"$T/r" 2>"$T/e" && ok || bad "no stop: $(cat "$T/e")"
+"$S" simulate --quiet --model $R22 --controller "$T/c003.txt" --out "$T/free" >"$T/r" 2>"$T/e" && ok || bad "no stop: $(cat "$T/e")"
 tf=$(field t_fall "$T/r"); kmax=$(maxcol "$T/free/states.sto" $KNEE)
 awk -v t="$tf" -v k="$kmax" 'BEGIN { exit !(t < 1 && k > 0.5) }' && ok \
     || bad "without a stop the knee was expected to hyperextend past 0.5 rad and the model to fall within 1 s: t_fall $tf, max knee $kmax"

@@ -8,7 +8,8 @@ cd "$(dirname "$0")/.." || exit 2
 . tests/common.sh
 cli_begin cli_stability cli_stab
 K=params/study/knee_limit
-W="--limits params/limits/demers2017.txt --posture params/posture/knee_limit.txt"
+# the world of the knee-limit study, its model (the 22 short tendons rigid) included
+W="--model params/model/gait2392_70_rigid22 --limits params/limits/demers2017.txt --posture params/posture/knee_limit.txt"
 C=$K/template_uniform_k3.txt
 field() { awk -v k="$1" '{ for (i = 1; i < NF; i++) if ($i == k) { print $(i + 1); exit } }' "$2"; }
 
