@@ -7,9 +7,10 @@
 #   scripts/same_bytes.sh [BIN] > new.sha256           (BIN default bin/stance)
 #   scripts/same_bytes.sh OLD_BIN NEW_BIN               (both, then diff; exit 1 if any differs)
 #
-# The lines: simulate in 3 directions (the default controller on the shipped study's
-# model, params/model/gait2392_70_rigid22, the recorded tables), simulate with --setup of the shipped 40 + 40 ms study and one of its
-# controllers, optimize 3 generations (2 threads), evaluate on a small study (2 u_ff of
+# The lines: simulate in 3 directions (the zero-delay controller
+# params/controller/default.txt given explicitly, on the shipped study's model
+# params/model/gait2392_70_rigid22, the recorded tables), simulate with --setup of the
+# shipped 40 + 40 ms study and one of its controllers, optimize 3 generations (2 threads), evaluate on a small study (2 u_ff of
 # the shipped one, 1 s runs), import of the reference OpenSim model (when
 # ../shared/ref is there), fk, fd, muscles, moment-arms, posture, uff-static,
 # stability and cmaes-bench. Every line that loads a model names the study's model
@@ -53,7 +54,8 @@ run() {
 
 R22=params/model/gait2392_70_rigid22
 for d in 0 90 270; do
-    run sim$d "$S" simulate --model $R22 --direction $d --quiet --out "$O/sim$d"
+    run sim$d "$S" simulate --model $R22 --controller params/controller/default.txt --direction $d \
+        --quiet --out "$O/sim$d"
 done
 P40=params/study/knee_limit/paper_40
 run sim_setup "$S" simulate --setup $P40/setup.txt \

@@ -13,6 +13,7 @@
  * foot carrying no more than COP_MIN_FY is off the floor: its row has zero force and
  * moment, and the last centre of pressure it had (or, before its first contact, the
  * projection of its body origin onto the floor), so the file never holds a NaN. */
+#include <dirent.h>
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -32,17 +33,23 @@
 #include "stance/control/controller.h"
 #include "stance/integrate/integrator.h"
 #include "stance/io/storage.h"
+#include "stance/sim/setup.h"
 #include "stance/sim/world.h"
 #include "stance/sim/perturb.h"
 #include "stance/sim/sim.h"
 #include "stance/sim/stiff.h"
+#include "stance/view/animate.h"
 
 #define WHO "stance simulate"
 #define LABEL_MAX 128           /* bytes of one column label                         */
 #define COP_MIN_FY 1e-6         /* N: a foot carrying less is off the floor           */
 #define MAX_ROWS 10000000.0     /* duration / output_dt above this is refused        */
 #define MAX_TABLE_BYTES 1073741824.0   /* the recorded tables are held in memory: 1 GiB */
+#define STANCE_STUDY_DIR_STEP 30.0     /* degrees between the study's directions        */
 
+#define DEFAULT_STUDY "knee_limit/paper_40"  /* of the data folder's study/: the default
+                                                 controller's study                  */
+#define DEFAULT_UFF_NORM 4.97   /* ||u_ff||^2 of the default study controller         */
 
 /* the Storage tables written with --out */
 enum { T_STATES, T_ACT, T_CTRL, T_FORCE, T_CONTACT, T_PLATFORM, T_COM, NTAB };
@@ -66,23 +73,39 @@ static void usage(FILE *f)
 {
     const stance_cli_data *D = stance_cli_data_get();
     fprintf(f,
-        "usage: stance simulate [--model DIR] [--limits FILE] [--contact DIR] [--controller FILE]\n"
-        "                       [--posture FILE] [--direction DEG] [--onset S] [--duration S]\n"
-        "                       [--amplitude M] [--rise S] [--no-perturbation] [--setup FILE] [--out DIR]\n"
-        "                       [--method dopri5|merson|ros2|rk4|euler|implicit] [--rtol X] [--atol X]\n"
+        "usage: stance simulate [--uff-norm N] [--study DIR] [--zero-delay] [--controller FILE]\n"
+        "                       [--model DIR] [--limits FILE] [--contact DIR] [--posture FILE]\n"
+        "                       [--setup FILE] [--direction DEG] [--onset S] [--duration S]\n"
+        "                       [--amplitude M] [--rise S] [--no-perturbation] [--out DIR] [--force]\n"
+        "                       [--animate | --no-animate] [--fps N]\n"
+        "                       [--method dopri5|ros34pw2|merson|ros2|rk4|euler|implicit] [--rtol X] [--atol X]\n"
         "                       [--hmax S] [--step S] [--output-dt S] [--quiet]\n\n"
         "One simulation of the perturbed stance (Kaminishi et al. 2019): the model stands in\n"
         "the posture of the posture file on a floor that translates 3 cm in 200 ms (Eq 6)\n"
         "in direction DEG (cos DEG right + sin DEG forward: 0 right, 90 forward, 180 left,\n"
         "270 backward) from time ONSET, its muscles driven by the controller. The run ends\n"
         "at DURATION or when the mass center falls below 0.9 m above the floor (Eq 11).\n\n"
+        "The controller. Without --controller or --zero-delay: the paper's condition, the\n"
+        "shipped study's controller for 40 + 40 ms delays (feedback and transmission) at the\n"
+        "direction (one of 0, 30, ..., 330) and ||u_ff||^2 = N, the file\n"
+        "STUDY/uff_balanced_nN/DEG/best.txt, on the world of STUDY/setup.txt (the knee\n"
+        "stops and the posture those controllers were optimised under).\n"
+        "  --uff-norm N       ||u_ff||^2 of the study's controller (default %.2f; the\n"
+        "                     shipped study has 1.00 2.01 2.98 4.02 4.97 5.95 6.39)\n"
+        "  --study DIR        the study (default %s/%s)\n"
+        "  --zero-delay       the zero-delay controller, on the default world below:\n"
+        "                     %s if it exists, else\n"
+        "                     %s\n"
+        "                     (here and now: %s)\n"
+        "  --controller FILE  any controller file, on the default world below\n\n",
+        DEFAULT_UFF_NORM, D->study, DEFAULT_STUDY, D->controller, D->zero_delay,
+        controller_default());
+    fprintf(f,
+        "The world (the study's for the paper's condition, else these defaults):\n"
         "  --model DIR        model folder (default %s)\n"
         "  --limits FILE      coordinate limits replacing the model folder's (limits.txt\n"
         "                     format, params/README.md; e.g. %s)\n"
         "  --contact DIR      foot contact folder (default %s)\n"
-        "  --controller FILE  controller file: default %s if it\n"
-        "                     exists, else %s\n"
-        "                     (here and now: %s)\n"
         "  --posture FILE     initial posture (default %s)\n"
         "  --setup FILE       a study's world (setup.txt: model, limits, contact, posture;\n"
         "                     params/README.md) for those of the four not given here, e.g.\n"
@@ -93,26 +116,38 @@ static void usage(FILE *f)
         "  --rise S           in how long (default 0.2 s, the paper's; Eq 6 scaled)\n"
         "  --duration S       simulated time T_simu (default 5)\n"
         "  --no-perturbation  the floor stays put\n"
-        "  --method M         dopri5 (default, error-controlled), merson (error-controlled),\n"
+        "  --method M         dopri5 (default, error-controlled), ros34pw2 (linearly\n"
+        "                     implicit Rosenbrock W-method, order 3, error-controlled, the\n"
+        "                     floor's stiffness and damping implicit; at rtol 1e-3 2-4x\n"
+        "                     faster than dopri5 but less accurate: make bench gives the\n"
+        "                     errors against a tight run),\n"
+        "                     merson (error-controlled),\n"
         "                     ros2 (linearly implicit Rosenbrock, order 2, the floor's\n"
         "                     stiffness and damping implicit; fixed step, default 1 ms:\n"
         "                     about 2x faster than dopri5, J_pos within 0.2-5 %%),\n"
         "                     rk4 or euler (semi-implicit; both fixed step), implicit\n"
         "                     (semi-implicit Euler with the contact's velocity dependence\n"
         "                     implicit: stable to 4 ms steps but first order)\n"
-        "  --rtol X, --atol X error tolerances of dopri5/merson (default 1e-4, 1e-5)\n"
+        "  --rtol X, --atol X error tolerances of dopri5/ros34pw2/merson (default 1e-4, 1e-5)\n"
         "  --hmax S           largest step (default: none; always capped at the delay)\n"
         "  --step S           fixed step of rk4/euler (default 1e-4) and ros2 (1e-3), first trial step of\n"
-        "                     dopri5/merson (default 0: automatic)\n"
+        "                     dopri5/ros34pw2/merson (default 0: automatic)\n"
         "  --output-dt S      recording interval with --out (default 0.01). The tables are\n"
         "                     held in memory, at most 1 GiB (3.2 KB a row for the\n"
-        "                     70-muscle model). dopri5's rows are interpolated (order\n"
-        "                     4): the steps, and so the run, are those of the unrecorded\n"
+        "                     70-muscle model). dopri5's and ros34pw2's rows are\n"
+        "                     interpolated (order 4 and 3): the steps, and so the run,\n"
+        "                     are those of the unrecorded\n"
         "                     run; the fixed-step methods and merson land on these times\n"
-        "  --out DIR          write the run there (created if needed; its parent must exist)\n"
-        "  --quiet            no notes on stderr (errors and blow-ups are still reported)\n\n",
-        D->model, D->limits, D->contact, D->controller, D->zero_delay, controller_default(),
-        D->posture, D->study);
+        "  --out DIR          write the run there (created if needed; its parent must exist);\n"
+        "                     a folder that holds a run already is refused\n"
+        "  --force            replace the run of such a folder\n"
+        "  --animate          write DIR/animation.svg too (`stance animate`); the default\n"
+        "                     for the paper's condition\n"
+        "  --no-animate       do not\n"
+        "  --fps N            frames per second of the animation (default %g)\n"
+        "  --quiet            no notes on stderr (errors and blow-ups are still reported);\n"
+        "                     a run of more than 2 s on a terminal shows its progress there\n\n",
+        D->model, D->limits, D->contact, D->posture, D->study, STANCE_VIEW_FPS);
     fprintf(f,
         "Prints one line on stdout:\n"
         "  stood 1 t_fall 5 j_fail 0 j_pos .. j .. steps N evaluations N wall_s .. rate ..\n"
@@ -136,10 +171,18 @@ static void usage(FILE *f)
         "  summary.txt       `key value` lines: stood t_fall j_fail j_pos j steps rejected\n"
         "                    evaluations muscle_faults blowup integrator_status com_min\n"
         "                    wall_s sim_per_wall direction onset duration perturbation\n"
-        "                    amplitude rise controller posture\n\n"
+        "                    amplitude rise controller posture\n"
+        "  world.txt         the world of the run (a setup file: model, limits, contact,\n"
+        "                    posture; absolute paths), read by `stance animate` and `plot`\n"
+        "  animation.svg     with --animate (the default for the paper's condition)\n\n"
         "A fall ends the run early; it is a result, not an error. A numerical blow-up (NaN,\n"
         "step-size underflow) is reported on stderr with its time, scored as a fall at the\n"
         "last good time (blowup 1 in summary.txt) and also exits 0.\n\n"
+        "Examples:\n"
+        "  stance simulate --out run                      the paper's condition, 270 deg\n"
+        "  stance simulate --uff-norm 2.01 --direction 90 --out run90 --force\n"
+        "  stance simulate --zero-delay --direction 45 --duration 2\n"
+        "  stance simulate --controller params/controller/zero-delay-p2d2.txt --no-perturbation\n\n"
         "exit status: 0 success (stood or fell), 1 bad input or write error, 2 usage error\n");
 }
 
@@ -386,10 +429,26 @@ static int write_text(const char *dir, const char *file, const char *text)
     return out_commit(f, fputs(text, f) == EOF, tmp, path);
 }
 
-/* create DIR if needed (its parent must exist); 0, or -1 with a message */
-static int make_out_dir(const char *dir)
+/* the first file of a run that DIR holds, NULL if none */
+static const char *holds_run(const char *dir)
+{
+    static const char *const extra[] = { "summary.txt", "world.txt", "animation.svg" };
+    char path[4096];
+    int k;
+    for (k = 0; k < NTAB + 3; k++) {
+        const char *name = k < NTAB ? tab_file[k] : extra[k - NTAB];
+        snprintf(path, sizeof path, "%s/%s", dir, name);
+        if (stance_is_file(path)) return name;
+    }
+    return NULL;
+}
+
+/* create DIR if needed (its parent must exist); one that holds a run is refused unless
+ * force. 0, or -1 with a message */
+static int make_out_dir(const char *dir, int force)
 {
     struct stat st;
+    const char *held;
     if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
         fprintf(stderr, WHO ": --out %s: cannot create the folder: %s\n", dir, strerror(errno));
         return -1;
@@ -402,6 +461,11 @@ static int make_out_dir(const char *dir)
         fprintf(stderr, WHO ": --out %s: not writable: %s\n", dir, strerror(errno));
         return -1;
     }
+    if (!force && (held = holds_run(dir)) != NULL) {
+        fprintf(stderr, WHO ": --out %s: the folder already holds a run (%s); give --force to "
+                "replace it\n", dir, held);
+        return -1;
+    }
     return 0;
 }
 
@@ -409,9 +473,17 @@ static int make_out_dir(const char *dir)
 
 typedef struct {
     const char *controller, *out;
+    const char *study;                 /* --study: the study of the default controller  */
+    double uff_norm;                   /* --uff-norm: its u_ff                          */
     stance_cli_world world;            /* --model, --limits, --contact, --posture, --setup */
     stance_sim_settings run;           /* the run's settings; run.method see `method`  */
     int method, quiet, step_given;     /* method: STANCE_INT_* or STANCE_METHOD_IMPLICIT */
+    int zero_delay, study_given, uff_given, force;
+    int animate;                       /* -1: with --out when the controller is the study's */
+    double fps;                        /* --fps of the animation                        */
+    char study_dir[4200];              /* the default study                             */
+    char study_ctl[4200];              /* the study controller's path                   */
+    char study_setup[4200];            /* the study's setup.txt                         */
 } options;
 
 static void options_default(options *o)
@@ -425,6 +497,13 @@ static void options_default(options *o)
     o->method = o->run.method;
     o->quiet = 0;
     o->step_given = 0;
+    snprintf(o->study_dir, sizeof o->study_dir, "%s/%s", stance_cli_data_get()->study,
+             DEFAULT_STUDY);
+    o->study = o->study_dir;
+    o->uff_norm = DEFAULT_UFF_NORM;
+    o->zero_delay = o->study_given = o->uff_given = o->force = 0;
+    o->animate = -1;
+    o->fps = STANCE_VIEW_FPS;
 }
 
 /* --method NAME; 0, or -1 after saying why */
@@ -442,7 +521,7 @@ static int method_option(const char *v, int *method)
             *method = known[k].method;
             return 0;
         }
-    fprintf(stderr, WHO ": --method: expected dopri5, merson, ros2, rk4, euler or implicit, got '%s'\n", v);
+    fprintf(stderr, WHO ": --method: expected dopri5, ros34pw2, merson, ros2, rk4, euler or implicit, got '%s'\n", v);
     return -1;
 }
 
@@ -471,6 +550,54 @@ static int check_options(options *o)
     return STANCE_EXIT_USAGE;
 }
 
+/* the uff_balanced_n* folders of the study, into buf ("1.00, 2.01, ...") */
+static int cmp_name(const void *a, const void *b)
+{
+    return strcmp(a, b);
+}
+
+static void study_norms(const char *study, char *buf, size_t len)
+{
+    DIR *dir = opendir(study);
+    struct dirent *e;
+    char name[32][16];
+    size_t n = 0;
+    int k = 0, i;
+    buf[0] = '\0';
+    if (!dir) return;
+    while ((e = readdir(dir)) != NULL && k < 32)
+        if (!strncmp(e->d_name, "uff_balanced_n", 14) && strlen(e->d_name + 14) < sizeof name[0])
+            strcpy(name[k++], e->d_name + 14);
+    closedir(dir);
+    qsort(name, (size_t)k, sizeof name[0], cmp_name);
+    for (i = 0; i < k && n < len; i++)
+        n += (size_t)snprintf(buf + n, len - n, "%s%s", i ? ", " : "", name[i]);
+}
+
+/* The study's controller for --uff-norm and the direction (taken modulo 360 already):
+ * STUDY/uff_balanced_nN.NN/DEG/best.txt. 0, or the exit status after saying why. */
+static int study_controller(options *o)
+{
+    double d = o->run.direction_deg, k = floor(d / STANCE_STUDY_DIR_STEP + 0.5);
+    char norms[512];
+    if (fabs(d - k * STANCE_STUDY_DIR_STEP) > 1e-9) {
+        fprintf(stderr, WHO ": direction %g deg: the study's controllers are for 0, 30, ..., "
+                "330 deg; give one of those, or --controller FILE (or --zero-delay) for another "
+                "direction\n", d);
+        return STANCE_EXIT_USAGE;
+    }
+    snprintf(o->study_ctl, sizeof o->study_ctl, "%s/uff_balanced_n%.2f/%d/best.txt", o->study,
+             o->uff_norm, (int)k % 12 * (int)STANCE_STUDY_DIR_STEP);
+    if (stance_is_file(o->study_ctl)) {
+        o->controller = o->study_ctl;
+        return 0;
+    }
+    study_norms(o->study, norms, sizeof norms);
+    fprintf(stderr, WHO ": --uff-norm %g: no controller %s (%s%s)\n", o->uff_norm, o->study_ctl,
+            norms[0] ? "the study's norms: " : "no uff_balanced_n* folder in ", norms[0] ? norms : o->study);
+    return STANCE_EXIT_INPUT;
+}
+
 /* parse argv into o; returns -1 to go on, else the exit status */
 static int parse_options(int argc, char **argv, options *o)
 {
@@ -478,7 +605,8 @@ static int parse_options(int argc, char **argv, options *o)
         { "--direction", &o->run.direction_deg }, { "--onset", &o->run.onset },
         { "--duration", &o->run.duration }, { "--rtol", &o->run.rtol }, { "--atol", &o->run.atol },
         { "--hmax", &o->run.hmax }, { "--step", &o->run.h }, { "--output-dt", &o->run.output_dt },
-        { "--amplitude", &o->run.amplitude }, { "--rise", &o->run.rise }
+        { "--amplitude", &o->run.amplitude }, { "--rise", &o->run.rise },
+        { "--uff-norm", &o->uff_norm }, { "--fps", &o->fps }
     };
     int i;
     options_default(o);
@@ -492,7 +620,12 @@ static int parse_options(int argc, char **argv, options *o)
         double *dst = NULL;
         if (!strcmp(a, "--no-perturbation")) { o->run.perturbed = 0; continue; }
         if (!strcmp(a, "--quiet")) { o->quiet = 1; continue; }
+        if (!strcmp(a, "--zero-delay")) { o->zero_delay = 1; continue; }
+        if (!strcmp(a, "--force")) { o->force = 1; continue; }
+        if (!strcmp(a, "--animate")) { o->animate = 1; continue; }
+        if (!strcmp(a, "--no-animate")) { o->animate = 0; continue; }
         if (!strcmp(a, "--controller")) str = &o->controller;
+        else if (!strcmp(a, "--study")) { str = &o->study; o->study_given = 1; }
         else if (!strcmp(a, "--out")) str = &o->out;
         else str = stance_cli_world_option(&o->world, a);
         if (!str) dst = stance_cli_num_find(num, (int)(sizeof num / sizeof num[0]), a);
@@ -508,13 +641,45 @@ static int parse_options(int argc, char **argv, options *o)
         } else if (dst) {
             if (stance_cli_number(WHO, a, v, 0, dst)) return STANCE_EXIT_USAGE;
             if (dst == &o->run.h) o->step_given = 1;
+            if (dst == &o->uff_norm) o->uff_given = 1;
         } else if (method_option(v, &o->method)) {
             return STANCE_EXIT_USAGE;
         }
     }
-    if (!o->controller) o->controller = controller_default();
-    if (stance_cli_world_setup(&o->world, WHO, o->quiet ? NULL : stderr)) return STANCE_EXIT_INPUT;
-    return check_options(o) ? STANCE_EXIT_USAGE : -1;
+    if (o->controller && o->zero_delay) {
+        fprintf(stderr, WHO ": --zero-delay is a controller: not with --controller\n");
+        return STANCE_EXIT_USAGE;
+    }
+    if ((o->controller || o->zero_delay) && (o->uff_given || o->study_given)) {
+        fprintf(stderr, WHO ": --uff-norm and --study pick the study's controller: not with %s\n",
+                o->controller ? "--controller" : "--zero-delay");
+        return STANCE_EXIT_USAGE;
+    }
+    if (o->animate == 1 && !o->out) {
+        fprintf(stderr, WHO ": --animate writes DIR/animation.svg: it needs --out DIR\n");
+        return STANCE_EXIT_USAGE;
+    }
+    if (!(o->fps > 0 && o->fps <= STANCE_VIEW_FPS_MAX)) {
+        fprintf(stderr, WHO ": --fps must be in (0, %g]\n", STANCE_VIEW_FPS_MAX);
+        return STANCE_EXIT_USAGE;
+    }
+    if (o->zero_delay) o->controller = controller_default();
+    if (!o->controller && !o->world.setup_file) {
+        /* the paper's condition: the study's world */
+        snprintf(o->study_setup, sizeof o->study_setup, "%s/setup.txt", o->study);
+        o->world.setup_file = o->study_setup;
+    }
+    if (stance_cli_world_setup(&o->world, WHO, o->quiet ? NULL : stderr)) {
+        if (o->world.setup_file == o->study_setup) stance_cli_data_hint(WHO);
+        return STANCE_EXIT_INPUT;
+    }
+    if (check_options(o)) return STANCE_EXIT_USAGE;
+    if (!o->controller) {
+        int r = study_controller(o);
+        if (r) return r;
+    }
+    if (o->animate < 0) o->animate = o->out && o->controller == o->study_ctl;
+    return -1;
 }
 
 /* ------------------------------------------------------------ the command */
@@ -593,7 +758,30 @@ static void say_outcome(const options *o, const stance_run *r, const stance_resu
         fprintf(stderr, WHO ": note: %ld muscle solves did not converge\n", res->muscle_faults);
 }
 
-/* the .sto tables and summary.txt in --out. 0, or -1 after saying why */
+/* world.txt: the run's world as a setup file (include/stance/sim/setup.h), each path
+ * made absolute (the working folder before a relative one), so that `stance animate` and `stance plot` find it
+ * from any folder */
+static void world_text(const options *o, char *text, size_t len)
+{
+    const char *key[STANCE_SETUP_NKEY], *val[STANCE_SETUP_NKEY];
+    char cwd[2048];
+    size_t n;
+    int k, have_cwd = getcwd(cwd, sizeof cwd) != NULL;
+    key[0] = "model"; val[0] = o->world.model;
+    key[1] = "limits"; val[1] = o->world.limits;
+    key[2] = "contact"; val[2] = o->world.contact;
+    key[3] = "posture"; val[3] = o->world.posture;
+    n = (size_t)snprintf(text, len, "# the world of this run (format of a study's setup.txt)\n");
+    for (k = 0; k < STANCE_SETUP_NKEY && n < len; k++) {
+        int rel;
+        if (!val[k]) continue;
+        rel = val[k][0] != '/' && have_cwd;
+        n += (size_t)snprintf(text + n, len - n, "%-8s %s%s%s\n", key[k], rel ? cwd : "",
+                              rel ? "/" : "", val[k]);
+    }
+}
+
+/* the .sto tables, summary.txt and world.txt in --out. 0, or -1 after saying why */
 static int write_outputs(const options *o, const recorder *rc, const stance_result *res,
                          double rate)
 {
@@ -613,10 +801,23 @@ static int write_outputs(const options *o, const recorder *rc, const stance_resu
              res->wall_s, rate, o->run.direction_deg, o->run.onset, o->run.duration, o->run.perturbed,
              o->run.amplitude, o->run.rise, o->controller, o->world.posture);
     if (write_text(o->out, "summary.txt", text)) return -1;
+    world_text(o, text, sizeof text);
+    if (write_text(o->out, "world.txt", text)) return -1;
     if (!o->quiet)
         fprintf(stderr, WHO ": wrote %d rows (t = 0 .. %.10g s) to %s/\n", rc->nrow,
                 rc->nrow ? rc->tab[0].data[(size_t)(rc->nrow - 1) * (size_t)rc->tab[0].ncol] : 0.0,
                 o->out);
+    if (o->animate) {
+        char path[4096], err[2 * STANCE_ERR_MAX];
+        int nframes = 0;
+        snprintf(path, sizeof path, "%s/animation.svg", o->out);
+        if (stance_view_animate_file(o->out, path, o->fps, &nframes, err, sizeof err)) {
+            fprintf(stderr, WHO ": %s\n", err);
+            return -1;
+        }
+        if (!o->quiet)
+            fprintf(stderr, WHO ": wrote %s (%d frames at %g per second)\n", path, nframes, o->fps);
+    }
     return 0;
 }
 
@@ -634,7 +835,7 @@ static int run_recorded(const options *o, const stance_sim *s, recorder *rc, sta
                 table_bytes(s, cap) / 1073741824.0, MAX_TABLE_BYTES / 1073741824.0);
         return -1;
     }
-    if (o->out && make_out_dir(o->out)) return -1;
+    if (o->out && make_out_dir(o->out, o->force)) return -1;
     *rp = r = stance_run_create(s);
     if (!r) { fprintf(stderr, WHO ": out of memory\n"); return -1; }
     if (o->out) {
