@@ -10,8 +10,8 @@
 # The lines: simulate in 3 directions (the zero-delay controller
 # params/controller/default.txt given explicitly, on the shipped study's model
 # params/model/gait2392_70_rigid22, the recorded tables), simulate with --setup of the
-# shipped 40 + 40 ms study and one of its controllers, optimize 3 generations (2 threads), evaluate on a small study (2 u_ff of
-# the shipped one, 1 s runs), import of the reference OpenSim model (when
+# shipped 40 + 40 ms study and one of its controllers, optimize 3 generations (2
+# threads), evaluate on a small study (2 u_ff of the shipped one, 1 s runs), import of the reference OpenSim model (when
 # ../shared/ref is there), fk, fd, muscles, moment-arms, posture, uff-static,
 # stability and cmaes-bench. Every line that loads a model names the study's model
 # (R22 below) but posture, whose result does not depend on the muscles (it takes the
