@@ -64,9 +64,10 @@ printf '# a controller file with a bad second line\nbogus 1 2\n' >"$T/bad_ctl.tx
 "$S" simulate --duration 0.01 --out /dev/full >"$T/o" 2>&1; [ $? -eq 1 ] && ok || bad "--out /dev/full (not a folder): exit 1"
 "$S" simulate --duration 0.01 --quiet >/dev/full 2>"$T/e"; [ $? -eq 1 ] && ok || bad "summary line to /dev/full: exit 1"
 # tables that would not fit in memory are refused before anything runs or is written
-# (1 s at 1e-6 s: 10^6 rows of 425 numbers, 3.2 GiB; the limit is 1 GiB)
+# (1 s at 1e-6 s: 10^6 rows of 403 numbers on the study's model, whose 22 rigid tendons
+# have no fiber length, 3 GiB; the limit is 1 GiB)
 "$S" simulate --duration 1 --output-dt 1e-6 --out "$T/huge" >"$T/o" 2>&1; rc=$?
-[ $rc -eq 1 ] && grep -q "output-dt 1e-06: 1000003 rows for 1 s need 3.17 GiB .* more than the 1 GiB allowed" "$T/o" \
+[ $rc -eq 1 ] && grep -q "output-dt 1e-06: 1000003 rows for 1 s need 3 GiB .* more than the 1 GiB allowed" "$T/o" \
     && [ ! -e "$T/huge" ] && ok || bad "--output-dt 1e-6 over 1 s: exit 1 before the run, no folder (exit $rc: $(cat "$T/o"))"
 if [ "$(id -u)" != 0 ]; then    # root writes into read-only folders
     mkdir "$T/ro" && chmod a-w "$T/ro"
@@ -300,7 +301,7 @@ expect 2 "needs --out" "$S" simulate --animate --duration 0.1
 # the animation beside the tables: by default for the paper's condition, on request else
 "$S" simulate --duration 0.2 --quiet --out "$T/pa" >/dev/null 2>"$T/e" && [ -s "$T/pa/animation.svg" ] && ok || bad "paper's condition --out: no animation.svg ($(cat "$T/e"))"
 grep -q "^limits  */.*params/limits/demers2017.txt$" "$T/pa/world.txt" && grep -q "^posture  */.*params/posture/knee_limit.txt$" "$T/pa/world.txt" \
-    && grep -q "^model  */.*params/model/gait2392_70$" "$T/pa/world.txt" && ok || bad "world.txt: the study's world, absolute paths: $(cat "$T/pa/world.txt")"
+    && grep -q "^model  */.*params/model/gait2392_70_rigid22$" "$T/pa/world.txt" && ok || bad "world.txt: the study's world, absolute paths: $(cat "$T/pa/world.txt")"
 "$S" simulate --zero-delay --duration 0.2 --quiet --out "$T/pz" >/dev/null 2>&1 && [ ! -e "$T/pz/animation.svg" ] && ok || bad "--zero-delay --out wrote an animation"
 "$S" simulate --zero-delay --animate --fps 10 --duration 0.2 --quiet --out "$T/pz2" >/dev/null 2>&1 \
     && grep -q 'data-frames="3"' "$T/pz2/animation.svg" && ok || bad "--animate --fps 10 over 0.2 s: 3 frames"
