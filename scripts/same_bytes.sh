@@ -17,6 +17,10 @@
 # (R22 below) but posture, whose result does not depend on the muscles (it takes the
 # default model). Needs about two minutes on two cores.
 cd "$(dirname "$0")/.." || exit 2
+# both binaries read this tree's data folder, wherever they were built (a binary finds
+# the params/ beside itself first)
+STANCE_DATA=params
+export STANCE_DATA
 REF=${REF:-../shared/ref/opensim-models/gait2392_millard2012muscle.osim}
 
 if [ $# -eq 2 ]; then
