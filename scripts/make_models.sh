@@ -30,7 +30,7 @@ for side in r l; do
     for x in $m; do keep="$keep${keep:+,}${x}_$side"; done
 done
 
-"$root/bin/stance" import "$ref" -o "$root/params/model/gait2392_70" \
+"$root/bin/stance" import "$ref" -o "$root/params/model/gait2392_70" --force \
     --lock mtp_angle_r,mtp_angle_l --keep-muscles "$keep"
-"$root/bin/stance" import "$ref" -o "$root/params/model/gait2392_70_rigid22" \
+"$root/bin/stance" import "$ref" -o "$root/params/model/gait2392_70_rigid22" --force \
     --lock mtp_angle_r,mtp_angle_l --keep-muscles "$keep" --rigid-tendons 1

@@ -101,9 +101,9 @@ grepf "unknown muscle: message" "no muscle named 'mus_c'" "$T/err"
 sed 's/<\/Body>/<\/Bodyy>/' "$T/m.osim" >"$T/broken.osim"
 expect 1 "malformed XML" "$T/broken.osim" -o "$T/x"
 grepf "malformed XML: file and line" "broken.osim:6: expected </Body>" "$T/err"
-sed 's/<CustomJoint name="pin">/<PinJoint name="pin">/; s/<\/CustomJoint>/<\/PinJoint>/' "$T/m.osim" >"$T/pin.osim"
+sed 's/<CustomJoint name="pin">/<BallJoint name="pin">/; s/<\/CustomJoint>/<\/BallJoint>/' "$T/m.osim" >"$T/pin.osim"
 expect 1 "unsupported joint" "$T/pin.osim" -o "$T/x"
-grepf "unsupported joint: element and line" "pin.osim:9: unsupported element <PinJoint name=\"pin\">" "$T/err"
+grepf "unsupported joint: element and line" "pin.osim:9: unsupported element <BallJoint name=\"pin\">" "$T/err"
 if [ ! -e "$T/x" ]; then ok; else bad "a failed import created its output folder"; fi
 : >"$T/file"
 expect 1 "output is a file" "$T/m.osim" -o "$T/file"
@@ -124,8 +124,20 @@ expect 0 "--opt=value forms and repeated lists" "$T/m.osim" -o "$T/out2" --lock=
 grepf "repeated --lock adds up" "^coordinate swing rotational 0.1 0 -3 3 locked 0.1" "$T/out2/joints.txt"
 if [ "$(grep '^muscle' "$T/out2/muscles.txt" | tr '\n' ' ')" = "muscle mus_b thelen2003 muscle mus_a thelen2003 " ]; then ok
 else bad "--keep-muscles order"; fi
-expect 0 "re-import into an existing folder" "$T/m.osim" -o "$T/out2"
+expect 1 "re-import into a folder that holds a model, without --force" "$T/m.osim" -o "$T/out2"
+grep -q "$T/out2: the folder already holds a model (model.txt); give --force" "$T/err" && ok || bad "the refusal names the folder and --force: $(cat "$T/err")"
+expect 0 "re-import into an existing folder with --force" "$T/m.osim" -o "$T/out2" --force
 grepf "re-import replaced the files" "^muscle mus_a thelen2003" "$T/out2/muscles.txt"
+# --name: OpenSim lets a model's name be any text, a stance name may not
+sed 's/<Model name="pendulum">/<Model name="a pendulum">/' "$T/m.osim" >"$T/spaced.osim"
+expect 1 "a model name with a space" "$T/spaced.osim" -o "$T/x"
+grepf "model name: line and the way out" "spaced.osim:3: model name 'a pendulum'.*--name NAME" "$T/err"
+expect 0 "--name" "$T/spaced.osim" -o "$T/out3" --name pendulum2
+grepf "--name: the model's name" "^name pendulum2" "$T/out3/model.txt"
+grepf "--name: in the source line" "^# source: spaced.osim (OpenSim) via stance import --name pendulum2" "$T/out3/model.txt"
+expect 1 "--name that is no stance name" "$T/m.osim" -o "$T/x" --name "a b"
+grepf "--name: message" "model (--name) name 'a b'" "$T/err"
+expect 2 "--name twice" "$T/m.osim" -o "$T/x" --name=a --name b
 
 # tendons: as the file says (no ignore_tendon_compliance: compliant, no tendons.txt);
 # true makes that muscle's tendon rigid; --rigid-tendons R those with l_ts < R l_opt

@@ -539,6 +539,187 @@ static void test_floor_rule(void)
     free(b);
 }
 
+/* ------------------------------------------------------------ against OpenSim's file */
+
+#define REF_2392 "../shared/ref/opensim-models/gait2392_millard2012muscle.osim"
+#define REF_RAJAGOPAL "../shared/ref/opensim-models/Rajagopal2016.osim"
+
+typedef struct {
+    int leaves_default; /* a leaf of ours may be absent from OpenSim's element (its
+                           default there)                                           */
+    int defaulted;      /* such leaves                                              */
+    int numbers;        /* numbers compared                                         */
+    int words;          /* words (socket paths, names, true/false) compared         */
+    int differ;         /* leaves that differ                                        */
+    int unknown;        /* leaves of ours with no counterpart in OpenSim's file     */
+} ref_count;
+
+static int trimmed_eq(const char *a, const char *b)
+{
+    size_t na, nb;
+    while (*a == ' ' || *a == '\t' || *a == '\n' || *a == '\r') a++;
+    while (*b == ' ' || *b == '\t' || *b == '\n' || *b == '\r') b++;
+    na = strlen(a);
+    nb = strlen(b);
+    while (na && (a[na - 1] == ' ' || a[na - 1] == '\t' || a[na - 1] == '\n')) na--;
+    while (nb && (b[nb - 1] == ' ' || b[nb - 1] == '\t' || b[nb - 1] == '\n')) nb--;
+    return na == nb && !strncmp(a, b, na);
+}
+
+/* the numbers of a text (at most 64); -1 if it is not all numbers */
+static int parse_nums(const char *s, double *v)
+{
+    int n = 0;
+    for (;;) {
+        char *end;
+        while (*s == ' ' || *s == '\t' || *s == '\n' || *s == '\r') s++;
+        if (!*s) return n;
+        if (n == 64) return -1;
+        v[n] = strtod(s, &end);
+        if (end == s) return -1;
+        n++;
+        s = end;
+    }
+}
+
+/* the child of n with like's tag and name attribute; else the one with its tag at the
+ * same place among the children of that tag (OpenSim names every PathWrap "pathwrap") */
+static const stance_xml_node *partner(const stance_xml_node *n, const stance_xml_node *like)
+{
+    const char *nm = stance_xml_attr_get(like, "name");
+    const stance_xml_node *k;
+    int nth = 0;
+    for (k = like->parent ? like->parent->child : NULL; k && k != like; k = k->next)
+        nth += !strcmp(k->name, like->name);
+    for (k = n ? n->child : NULL; k; k = k->next) {
+        const char *kn = stance_xml_attr_get(k, "name");
+        if (strcmp(k->name, like->name)) continue;
+        if ((nm == NULL) != (kn == NULL) || (nm && strcmp(nm, kn))) continue;
+        return k;
+    }
+    if (!nm) return NULL;
+    for (k = n ? n->child : NULL; k; k = k->next)
+        if (!strcmp(k->name, like->name) && nth-- == 0) return k;
+    return NULL;
+}
+
+/* Compare our element o with OpenSim's r, recursively: children are paired by tag and
+ * name; a leaf's numbers must be equal (an axis the same direction to 1e-15: ours is
+ * normalised), its words equal; `clamped` is ours by choice (false). */
+static void ref_compare(const stance_xml_node *o, const stance_xml_node *r, ref_count *c)
+{
+    const stance_xml_node *k;
+    for (k = o->child; k; k = k->next) {
+        const stance_xml_node *q = partner(r, k);
+        if (!q && !k->child && c->leaves_default) {
+            c->defaulted++;
+            continue;
+        }
+        if (!q) {
+            c->unknown++;
+            fprintf(stderr, "    not in OpenSim's file: <%s name=\"%s\"> line %d\n", k->name,
+                    stance_xml_attr_get(k, "name") ? stance_xml_attr_get(k, "name") : "", k->line);
+            continue;
+        }
+        if (k->child) { ref_compare(k, q, c); continue; }
+        if (!strcmp(k->name, "clamped") || !strcmp(k->name, "credits")) continue;
+        {
+            double a[64], b[64];
+            int na = parse_nums(k->text, a), nb = parse_nums(q->text, b), i, same = na == nb;
+            if (na > 0 && nb > 0) {
+                if (!strcmp(k->name, "axis") && na == 3 && nb == 3) {
+                    /* OpenSim's axes need not be unit vectors: the same direction */
+                    double nrm = sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
+                    for (i = 0; same && i < 3; i++) same = fabs(a[i] - b[i] / nrm) <= 1e-15;
+                } else
+                    for (i = 0; same && i < na; i++) same = a[i] == b[i];
+                c->numbers += na;
+            } else {
+                /* OpenSim reads the quadrant "+y" as "y" */
+                same = trimmed_eq(k->text, q->text)
+                       || (!strcmp(k->name, "quadrant") && k->text[0] == '+' && trimmed_eq(k->text + 1, q->text));
+                c->words++;
+            }
+            if (!same) {
+                c->differ++;
+                fprintf(stderr, "    <%s> line %d: '%s' vs OpenSim's '%s' (line %d)\n", k->name, k->line,
+                        k->text, q->text, q->line);
+            }
+        }
+    }
+}
+
+/* An OpenSim file imported whole, exported without floor and meshes: every element and
+ * number of the export (all of it, or the sets named in `only`) is where OpenSim's own
+ * file has it, with the same value; at least min_numbers numbers compared. */
+static void against_opensim(const char *ref_path, const char *const *only, int min_numbers,
+                            int leaves_default)
+{
+    stance_model *m = calloc(1, sizeof *m);
+    char path[128], err[STANCE_ERR_MAX];
+    stance_xml_node *ours, *ref;
+    const stance_xml_node *fs;
+    const char *keep[STANCE_MAX_MTU];
+    stance_osim_options opt;
+    ref_count c;
+    if (access(ref_path, R_OK) != 0) {
+        printf("test_osim_export: %s not found: the comparison with OpenSim's file is skipped\n", ref_path);
+        free(m);
+        return;
+    }
+    memset(&c, 0, sizeof c);
+    c.leaves_default = leaves_default;
+    memset(&opt, 0, sizeof opt);
+    ref = stance_xml_load(ref_path, err, sizeof err);
+    CHECK_MSG(ref != NULL, "%s", err);
+    if (!ref) { free(m); return; }
+    /* the muscles the import takes as they are (rigid tendons aside) */
+    fs = find_element(ref, "ForceSet");
+    fs = fs ? stance_xml_child(fs, "objects") : NULL;
+    for (fs = fs ? fs->child : NULL; fs; fs = fs->next) {
+        const stance_xml_node *itc = stance_xml_child(fs, "ignore_tendon_compliance");
+        if (strcmp(fs->name, "Millard2012EquilibriumMuscle") || (itc && trimmed_eq(itc->text, "true"))) continue;
+        if (opt.nkeep < STANCE_MAX_MTU) keep[opt.nkeep++] = stance_xml_attr_get(fs, "name");
+    }
+    opt.keep_muscles = keep;
+    CHECK_MSG(stance_osim_import(ref_path, &opt, m, err, sizeof err) == 0, "%s", err);
+    CHECK_MSG(export_to(m, NULL, "ref.osim", path, sizeof path, err, sizeof err) == 0, "%s", err);
+    ours = stance_xml_load(path, err, sizeof err);
+    CHECK(ours != NULL);
+    if (ours) {
+        if (!only) ref_compare(ours, ref, &c);
+        else {
+            const stance_xml_node *om = stance_xml_child(ours, "Model"), *rm = stance_xml_child(ref, "Model");
+            for (; *only; only++) {
+                const stance_xml_node *o = om ? stance_xml_child(om, *only) : NULL;
+                const stance_xml_node *r = rm ? stance_xml_child(rm, *only) : NULL;
+                CHECK_MSG(o && r, "%s: no <%s> in both files", ref_path, *only);
+                if (o && r) ref_compare(o, r, &c);
+            }
+        }
+        CHECK_MSG(c.differ == 0 && c.unknown == 0, "%s: %d differ, %d not in OpenSim's file", ref_path,
+                  c.differ, c.unknown);
+        CHECK_MSG(c.numbers > min_numbers && c.words > 100, "%s: %d numbers, %d words compared", ref_path,
+                  c.numbers, c.words);
+        printf("test_osim_export: %s: %d numbers and %d words where OpenSim's file has them (%d muscles; "
+               "%d leaves at OpenSim's default there)\n", ref_path, c.numbers, c.words, m->nmtu, c.defaulted);
+    }
+    stance_xml_free(ours);
+    stance_xml_free(ref);
+    free(m);
+}
+
+static void test_against_opensim(void)
+{
+    /* Rajagopal 2016: its PinJoints come out as the CustomJoints they are, so only the
+     * bodies (wrap objects), forces (path wraps) and constraints (couplers); its muscles
+     * leave out properties gait2392's set (max_contraction_velocity, appliesForce) */
+    static const char *const sets[] = { "BodySet", "ForceSet", "ConstraintSet", NULL };
+    /* gait2392: bodies, frames, coordinates, axes, functions, 92 muscles and their paths */
+    against_opensim(REF_2392, NULL, 3000, 0);
+    against_opensim(REF_RAJAGOPAL, sets, 1000, 1);
+}
+
 int main(void)
 {
     char err[STANCE_ERR_MAX];
@@ -548,6 +729,7 @@ int main(void)
     if (!mkdtemp(tmpdir)) { perror("mkdtemp"); return 2; }
     test_writer();
     test_floor_rule();
+    test_against_opensim();
     m = stance_model_load(MODEL_DIR, err, sizeof err);
     c = stance_contact_load(CONTACT_DIR, err, sizeof err);
     CHECK_MSG(m && c, "%s", err);

@@ -24,6 +24,7 @@
 /* math */
 #include "stance/math/linalg.h"
 #include "stance/math/spatial.h"
+#include "stance/math/nspline.h"
 #include "stance/math/spline.h"
 
 /* io */
@@ -44,6 +45,7 @@
 /* muscle */
 #include "stance/muscle/muscle.h"
 #include "stance/muscle/path.h"
+#include "stance/muscle/wrap.h"
 
 /* contact */
 #include "stance/contact/mesh.h"

@@ -31,6 +31,8 @@ static void usage(FILE *f)
         "coordinates and unknown columns are ignored.\n\n"
         "Writes to stdout a Storage table: time, then COORD_dudt for every free coordinate\n"
         "(rad/s^2 or m/s^2, inDegrees=no).\n\n"
+        "Examples:\n"
+        "  stance fd params/model/gait2392_70 run/states.sto\n\n"
         "exit status: 0 success, 1 bad input, singular joint or write error, 2 usage error\n");
 }
 
@@ -153,6 +155,12 @@ int stance_cmd_fd(int argc, char **argv)
     memset(&out, 0, sizeof out);
     r = stance_motion_input_open(argc, argv, "stance fd", "MODEL_DIR and STATES_FILE", usage, &io);
     if (r >= 0) return r;
+    if (io.m->ncoupled > 0) {
+        fprintf(stderr, "stance fd: model '%s' has %d coupled coordinates (CoordinateCouplerConstraint): "
+                "its forward dynamics is not supported (fk, muscles and moment-arms are)\n",
+                io.m->name, io.m->ncoupled);
+        goto done;
+    }
     memcpy(in.q0, io.d->q, sizeof in.q0);
     memcpy(in.qd0, io.d->qd, sizeof in.qd0);
     in.file = io.file;

@@ -5,31 +5,41 @@
 
 #include "cli/cmd.h"
 #include "cli/options.h"
+#include "stance/base/file.h"
 #include "stance/model/model.h"
 #include "stance/import/osim.h"
 
 static void usage(FILE *f)
 {
     fprintf(f,
-            "usage: stance import MODEL.osim -o DIR [--lock COORD,...] [--keep-muscles NAME,...]\n"
-            "                     [--rigid-tendons RATIO]\n"
+            "usage: stance import MODEL.osim -o DIR [--lock COORD,...] [--keep-muscles NAME,...] [--force]\n"
+            "                    [--name NAME] [--rigid-tendons RATIO]\n"
             "\n"
-            "Converts an OpenSim 4.0 model (gait2354/gait2392 family: CustomJoints,\n"
+            "Converts an OpenSim 4.0 or 3.x model (gait2354/gait2392 family: CustomJoints,\n"
             "Millard2012EquilibriumMuscle / Thelen2003Muscle) into a stance model folder\n"
             "(model.txt bodies.txt joints.txt functions.txt muscles.txt, params/README.md).\n"
             "What is read, ignored or refused: params/README.md, \"OpenSim import rules\".\n"
             "\n"
             "options:\n"
-            "  -o DIR                   output folder (created if needed; its model files are replaced)\n"
+            "  -o DIR                   output folder (created if needed); one that holds a model\n"
+            "                           (model.txt) is refused\n"
+            "  --force                  replace the model files of such a folder\n"
             "  --lock COORD,...         lock these coordinates at their default value\n"
-            "  --keep-muscles NAME,...  keep only these muscles, in this order (default: all, file order)\n"            "  --rigid-tendons RATIO    give a rigid tendon to every muscle whose tendon slack length is\n"
+            "  --keep-muscles NAME,...  keep only these muscles, in this order (default: all, file order)\n"
+            "  --name NAME              the model's name (default: the file's; OpenSim allows any text,\n"
+            "                           a stance name is letters, digits and _ . -)\n"
+            "  --rigid-tendons RATIO    give a rigid tendon to every muscle whose tendon slack length is\n"
             "                           shorter than RATIO optimal fiber lengths (default: none; tendons\n"
             "                           are compliant unless the file says ignore_tendon_compliance\n"
             "                           true, as in OpenSim; params/model/gait2392_70_rigid22 is\n"
             "                           gait2392_70 with --rigid-tendons 1)\n"
             "  -h, --help               this help\n"
             "\n"
-            "Options may be repeated (lists add up). exit status: 0 success, 1 bad input, 2 usage error\n");
+            "Options may be repeated (lists add up).\n\n"
+            "Examples:\n"
+            "  stance import gait2392_millard2012muscle.osim -o mymodel\n"
+            "  stance import gait2392_millard2012muscle.osim -o mymodel --lock mtp_angle_r,mtp_angle_l --force\n\n"
+            "exit status: 0 success, 1 bad input, 2 usage error\n");
 }
 
 /* split a comma list into list (appending); items point into the string s (modified) */
@@ -58,9 +68,9 @@ static int add_list(char *s, char ***list, int *n, const char *opt)
 
 int stance_cmd_import(int argc, char **argv)
 {
-    const char *in = NULL, *out = NULL;
+    const char *in = NULL, *out = NULL, *name = NULL;
     char **lock = NULL, **keep = NULL, **copies = NULL;
-    int nlock = 0, nkeep = 0, ncopies = 0, i, rc = STANCE_EXIT_USAGE;
+    int nlock = 0, nkeep = 0, ncopies = 0, i, rc = STANCE_EXIT_USAGE, force = 0;
     stance_osim_options opt;
     double ratio = 0.0;
     stance_model *m = NULL;
@@ -89,7 +99,11 @@ int stance_cmd_import(int argc, char **argv)
             }
             continue;
         }
-        if (!strcmp(a, "-o") || !strcmp(a, "--lock") || !strcmp(a, "--keep-muscles")) {
+        if (!strcmp(a, "--force")) {
+            force = 1;
+            continue;
+        }
+        if (!strcmp(a, "-o") || !strcmp(a, "--lock") || !strcmp(a, "--keep-muscles") || !strcmp(a, "--name")) {
             if (i + 1 >= argc) {
                 fprintf(stderr, "stance import: %s needs a value\n", a);
                 goto usage_error;
@@ -98,6 +112,9 @@ int stance_cmd_import(int argc, char **argv)
         } else if (!strncmp(a, "--lock=", 7)) {
             val = a + 7;
             a = "--lock";
+        } else if (!strncmp(a, "--name=", 7)) {
+            val = a + 7;
+            a = "--name";
         } else if (!strncmp(a, "--keep-muscles=", 15)) {
             val = a + 15;
             a = "--keep-muscles";
@@ -114,6 +131,18 @@ int stance_cmd_import(int argc, char **argv)
         }
         is_lock = !strcmp(a, "--lock");
         is_keep = !strcmp(a, "--keep-muscles");
+        if (!strcmp(a, "--name")) {
+            if (name) {
+                fprintf(stderr, "stance import: --name given twice\n");
+                goto usage_error;
+            }
+            if (!*val) {
+                fprintf(stderr, "stance import: --name needs a value\n");
+                goto usage_error;
+            }
+            name = val;
+            continue;
+        }
         if (!is_lock && !is_keep) {
             if (out) {
                 fprintf(stderr, "stance import: -o given twice\n");
@@ -143,11 +172,22 @@ int stance_cmd_import(int argc, char **argv)
         goto usage_error;
     }
 
+    if (!force) {
+        char path[4200];
+        snprintf(path, sizeof path, "%s/model.txt", out);
+        if (stance_is_file(path)) {
+            fprintf(stderr, "stance import: -o %s: the folder already holds a model (model.txt); "
+                    "give --force to replace it\n", out);
+            rc = STANCE_EXIT_INPUT;
+            goto done;
+        }
+    }
     opt.lock = (const char *const *)lock;
     opt.nlock = nlock;
     opt.keep_muscles = (const char *const *)keep;
     opt.nkeep = nkeep;
     opt.rigid_tendon_ratio = ratio;
+    opt.name = name;
     m = calloc(1, sizeof *m);
     if (!m) goto oom;
     rc = STANCE_EXIT_INPUT;
@@ -173,8 +213,8 @@ oom:
     rc = STANCE_EXIT_INPUT;
     goto done;
 usage_error:
-    fprintf(stderr, "usage: stance import MODEL.osim -o DIR [--lock COORD,...] [--keep-muscles NAME,...]\n"
-                    "                     [--rigid-tendons RATIO]\n"
+    fprintf(stderr, "usage: stance import MODEL.osim -o DIR [--lock COORD,...] [--keep-muscles NAME,...] [--force]\n"
+                    "                    [--name NAME] [--rigid-tendons RATIO]\n"
                     "       stance import --help\n");
     rc = STANCE_EXIT_USAGE;
 done:

@@ -36,6 +36,9 @@ static void usage_muscles(FILE *f)
         "  passive_fiber_force  F0 fPE (N)                  | minimum activation), zero\n"
         "  active_fiber_force   F0 a fL fV (N)              | fiber velocity\n"
         "  norm_fiber_length    fiber length / optimal     /\n\n"
+        "Examples:\n"
+        "  stance muscles params/model/gait2392_70 params/motion/stand_and_squat.mot\n"
+        "  stance muscles params/model/gait2392_70 --quantity tendon_force --activation 0.2\n\n"
         "exit status: 0 success, 1 bad input or write error, 2 usage error\n");
 }
 
@@ -48,6 +51,9 @@ static void usage_arms(FILE *f)
         "pose or at every frame of MOTION_FILE, as a Storage table on stdout. For a locked\n"
         "coordinate the moment arm is that of the same model with the coordinate free at its\n"
         "held value.\n\n"
+        "Examples:\n"
+        "  stance moment-arms params/model/gait2392_70 knee_angle_r\n"
+        "  stance moment-arms params/model/gait2392_70 ankle_angle_r params/motion/stand_and_squat.mot\n\n"
         "exit status: 0 success, 1 bad input or write error, 2 usage error\n");
 }
 
@@ -119,6 +125,12 @@ static int run(const char *who, const char *model_dir, const char *motion, int q
         coord = stance_coord_index(m, coord_name);
         if (coord < 0) {
             fprintf(stderr, "%s: model %s has no coordinate '%s'\n", who, model_dir, coord_name);
+            goto done;
+        }
+        if (m->coord_coupled[coord]) {
+            fprintf(stderr, "%s: coordinate '%s' follows '%s' (a coupler): its moment arms are "
+                    "part of those about '%s'\n", who, coord_name,
+                    m->coord_name[m->coord_couple_coord[coord]], m->coord_name[m->coord_couple_coord[coord]]);
             goto done;
         }
         if (m->coord_dof[coord] < 0) {

@@ -27,6 +27,7 @@
 
 /* --method implicit: semi-implicit Euler with implicit contact damping (sim.h) */
 #define STANCE_METHOD_IMPLICIT 100
+#include "stance/base/clock.h"
 #include "stance/base/error.h"
 #include "stance/base/file.h"
 #include "stance/contact/contact.h"
@@ -89,7 +90,8 @@ static void usage(FILE *f)
         "shipped study's controller for 40 + 40 ms delays (feedback and transmission) at the\n"
         "direction (one of 0, 30, ..., 330) and ||u_ff||^2 = N, the file\n"
         "STUDY/uff_balanced_nN/DEG/best.txt, on the world of STUDY/setup.txt (the knee\n"
-        "stops and the posture those controllers were optimised under).\n"
+        "stops and the posture those controllers were optimised under; --setup FILE and\n"
+        "the world options below replace it).\n"
         "  --uff-norm N       ||u_ff||^2 of the study's controller (default %.2f; the\n"
         "                     shipped study has 1.00 2.01 2.98 4.02 4.97 5.95 6.39)\n"
         "  --study DIR        the study (default %s/%s)\n"
@@ -107,8 +109,9 @@ static void usage(FILE *f)
         "                     format, params/README.md; e.g. %s)\n"
         "  --contact DIR      foot contact folder (default %s)\n"
         "  --posture FILE     initial posture (default %s)\n"
-        "  --setup FILE       a study's world (setup.txt: model, limits, contact, posture;\n"
-        "                     params/README.md) for those of the four not given here, e.g.\n"
+        "  --setup FILE       a study's world (setup.txt: model, limits, contact, posture,\n"
+        "                     method, rtol, atol; params/README.md) for those not given\n"
+        "                     here, e.g.\n"
         "                     %s/knee_limit/study_40/setup.txt\n"
         "  --direction DEG    perturbation direction (default 270)\n"
         "  --onset S          perturbation onset (default 0.5)\n"
@@ -171,7 +174,7 @@ static void usage(FILE *f)
         "  summary.txt       `key value` lines: stood t_fall j_fail j_pos j steps rejected\n"
         "                    evaluations muscle_faults blowup integrator_status com_min\n"
         "                    wall_s sim_per_wall direction onset duration perturbation\n"
-        "                    amplitude rise controller posture\n"
+        "                    amplitude rise controller posture method rtol atol step\n"
         "  world.txt         the world of the run (a setup file: model, limits, contact,\n"
         "                    posture; absolute paths), read by `stance animate` and `plot`\n"
         "  animation.svg     with --animate (the default for the paper's condition)\n\n"
@@ -179,7 +182,7 @@ static void usage(FILE *f)
         "step-size underflow) is reported on stderr with its time, scored as a fall at the\n"
         "last good time (blowup 1 in summary.txt) and also exits 0.\n\n"
         "Examples:\n"
-        "  stance simulate --out run                      the paper's condition, 270 deg\n"
+        "  stance simulate --out run\n"
         "  stance simulate --uff-norm 2.01 --direction 90 --out run90 --force\n"
         "  stance simulate --zero-delay --direction 45 --duration 2\n"
         "  stance simulate --controller params/controller/zero-delay-p2d2.txt --no-perturbation\n\n"
@@ -478,6 +481,7 @@ typedef struct {
     stance_cli_world world;            /* --model, --limits, --contact, --posture, --setup */
     stance_sim_settings run;           /* the run's settings; run.method see `method`  */
     int method, quiet, step_given;     /* method: STANCE_INT_* or STANCE_METHOD_IMPLICIT */
+    int method_given, rtol_given, atol_given;   /* over a --setup's */
     int zero_delay, study_given, uff_given, force;
     int animate;                       /* -1: with --out when the controller is the study's */
     double fps;                        /* --fps of the animation                        */
@@ -497,6 +501,7 @@ static void options_default(options *o)
     o->method = o->run.method;
     o->quiet = 0;
     o->step_given = 0;
+    o->method_given = o->rtol_given = o->atol_given = 0;
     snprintf(o->study_dir, sizeof o->study_dir, "%s/%s", stance_cli_data_get()->study,
              DEFAULT_STUDY);
     o->study = o->study_dir;
@@ -641,9 +646,13 @@ static int parse_options(int argc, char **argv, options *o)
         } else if (dst) {
             if (stance_cli_number(WHO, a, v, 0, dst)) return STANCE_EXIT_USAGE;
             if (dst == &o->run.h) o->step_given = 1;
+            if (dst == &o->run.rtol) o->rtol_given = 1;
+            if (dst == &o->run.atol) o->atol_given = 1;
             if (dst == &o->uff_norm) o->uff_given = 1;
         } else if (method_option(v, &o->method)) {
             return STANCE_EXIT_USAGE;
+        } else {
+            o->method_given = 1;
         }
     }
     if (o->controller && o->zero_delay) {
@@ -673,6 +682,10 @@ static int parse_options(int argc, char **argv, options *o)
         if (o->world.setup_file == o->study_setup) stance_cli_data_hint(WHO);
         return STANCE_EXIT_INPUT;
     }
+    if (o->world.setup_file)
+        stance_setup_integration(&o->world.setup, &o->method, &o->run.rtol, &o->run.atol,
+                                 o->method_given, o->rtol_given, o->atol_given,
+                                 o->world.setup_file, WHO, o->quiet ? NULL : stderr);
     if (check_options(o)) return STANCE_EXIT_USAGE;
     if (!o->controller) {
         int r = study_controller(o);
@@ -683,6 +696,13 @@ static int parse_options(int argc, char **argv, options *o)
 }
 
 /* ------------------------------------------------------------ the command */
+
+/* the --method name of a method */
+static const char *method_name(int method)
+{
+    return method == STANCE_METHOD_IMPLICIT ? "implicit"
+         : method == STANCE_INT_EULER_SI ? "euler" : stance_integrator_method_name(method);
+}
 
 /* a status name without spaces, for summary.txt */
 static void status_token(int status, char *buf, size_t len)
@@ -739,7 +759,7 @@ static void say_setup(const options *o)
                  o->run.amplitude, o->run.rise, o->run.onset, o->run.direction_deg);
     else snprintf(text, sizeof text, "no perturbation");
     fprintf(stderr, WHO ": controller %s, posture %s, %s, %g s, %s (rtol %g, atol %g)\n",
-            o->controller, o->world.posture, text, o->run.duration, stance_integrator_method_name(o->method),
+            o->controller, o->world.posture, text, o->run.duration, method_name(o->method),
             o->run.rtol, o->run.atol);
 }
 
@@ -795,11 +815,13 @@ static int write_outputs(const options *o, const recorder *rc, const stance_resu
              "rejected %ld\nevaluations %ld\nmuscle_faults %ld\nblowup %d\n"
              "integrator_status %s\ncom_min %.17g\nwall_s %.6g\nsim_per_wall %.6g\n"
              "direction %.17g\nonset %.17g\nduration %.17g\nperturbation %d\n"
-             "amplitude %.17g\nrise %.17g\ncontroller %s\nposture %s\n",
+             "amplitude %.17g\nrise %.17g\ncontroller %s\nposture %s\n"
+             "method %s\nrtol %.17g\natol %.17g\nstep %.17g\n",
              res->stood, res->t_fall, res->j_fail, res->j_pos, res->j, res->steps, res->rejected,
              res->evaluations, res->muscle_faults, res->blowup, stat_tok, res->com_min,
              res->wall_s, rate, o->run.direction_deg, o->run.onset, o->run.duration, o->run.perturbed,
-             o->run.amplitude, o->run.rise, o->controller, o->world.posture);
+             o->run.amplitude, o->run.rise, o->controller, o->world.posture, method_name(o->method),
+             o->run.rtol, o->run.atol, o->run.h);
     if (write_text(o->out, "summary.txt", text)) return -1;
     world_text(o, text, sizeof text);
     if (write_text(o->out, "world.txt", text)) return -1;
@@ -821,13 +843,35 @@ static int write_outputs(const options *o, const recorder *rc, const stance_resu
     return 0;
 }
 
+/* the progress line on a terminal: from PROGRESS_AFTER s of wall time on, every
+ * PROGRESS_EVERY s, "t = .. of .. s, .. s elapsed, ~.. s left" rewritten in place */
+#define PROGRESS_AFTER 2.0
+#define PROGRESS_EVERY 0.5
+typedef struct {
+    double t0, last, duration;
+    int shown;
+} progress_ctx;
+
+static void on_progress(void *ctx, const stance_run *r)
+{
+    progress_ctx *p = ctx;
+    double now = stance_clock_seconds(), el = now - p->t0;
+    if (el < PROGRESS_AFTER || now - p->last < PROGRESS_EVERY || !(r->t > 0)) return;
+    p->last = now;
+    p->shown = 1;
+    fprintf(stderr, "\r" WHO ": t = %.2f of %g s, %.0f s elapsed, ~%.0f s left   ", r->t,
+            p->duration, el, el / r->t * (p->duration - r->t));
+    fflush(stderr);
+}
+
 /* the run, recorded when there is --out; its result in res. 0, or -1 after saying why */
 static int run_recorded(const options *o, const stance_sim *s, recorder *rc, stance_run **rp,
                         stance_result *res)
 {
     /* rows: t = 0, every output time, the final time, and a margin for rounding */
-    int cap = (int)ceil(o->run.duration / o->run.output_dt) + 3;
+    int cap = (int)ceil(o->run.duration / o->run.output_dt) + 3, failed;
     stance_run *r;
+    progress_ctx pc;
     if (o->out && table_bytes(s, cap) > MAX_TABLE_BYTES) {
         fprintf(stderr, WHO ": --output-dt %g: %d rows for %g s need %.3g GiB of memory for "
                 "the recorded tables, more than the %g GiB allowed: raise --output-dt or "
@@ -848,7 +892,17 @@ static int run_recorded(const options *o, const stance_sim *s, recorder *rc, sta
     }
     if (!o->quiet) say_setup(o);
     stance_run_reset(r);
-    if (stance_run_simulate(r, res)) {
+    if (!o->quiet && isatty(STDERR_FILENO)) {
+        pc.t0 = pc.last = stance_clock_seconds();
+        pc.duration = o->run.duration;
+        pc.shown = 0;
+        r->progress = on_progress;
+        r->progress_ctx = &pc;
+    }
+    failed = stance_run_simulate(r, res);
+    if (r->progress && pc.shown) fprintf(stderr, "\n");
+    r->progress = NULL;
+    if (failed) {
         fprintf(stderr, WHO ": recording failed at t = %.10g s (more rows than the %d "
                 "allotted)\n", r->t, rc->cap);
         return -1;

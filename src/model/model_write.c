@@ -119,16 +119,38 @@ static void write_functions(writer *w, const stance_model *m)
             break;
         case STANCE_FN_SIMM_SPLINE:
         case STANCE_FN_NATURAL_SPLINE:
+        case STANCE_FN_PIECEWISE_LINEAR:
+        case STANCE_FN_PIECEWISE_CONSTANT:
+        case STANCE_FN_GCV_SPLINE:
             if (m->func_knotadr[f] < 0 || m->func_nknot[f] < 0
                 || m->func_knotadr[f] > m->nknot - m->func_nknot[f]) {
-                if (!w->what) w->what = "a spline's knots are out of range";
+                if (!w->what) w->what = "a knotted function's knots are out of range";
                 return;
             }
-            wp(w, m->func_type[f] == STANCE_FN_SIMM_SPLINE ? " simm_spline\n" : " natural_spline\n");
+            switch (m->func_type[f]) {
+            case STANCE_FN_SIMM_SPLINE: wp(w, " simm_spline\n"); break;
+            case STANCE_FN_NATURAL_SPLINE: wp(w, " natural_spline\n"); break;
+            case STANCE_FN_PIECEWISE_LINEAR: wp(w, " piecewise_linear\n"); break;
+            case STANCE_FN_PIECEWISE_CONSTANT: wp(w, " piecewise_constant\n"); break;
+            default: wp(w, " gcv_spline %d\n", m->func_order[f]); break;
+            }
             for (i = m->func_knotadr[f]; i < m->func_knotadr[f] + m->func_nknot[f]; i++) {
                 wp(w, "knot");
                 wn(w, m->knot_x[i]);
                 wn(w, m->knot_y[i]);
+                wp(w, "\n");
+            }
+            break;
+        case STANCE_FN_POLYNOMIAL:
+            if (m->func_coefadr[f] < 0 || m->func_ncoef[f] < 0
+                || m->func_coefadr[f] > m->nfcoef - m->func_ncoef[f]) {
+                if (!w->what) w->what = "a polynomial's coefficients are out of range";
+                return;
+            }
+            wp(w, " polynomial\n");
+            for (i = m->func_coefadr[f]; i < m->func_coefadr[f] + m->func_ncoef[f]; i++) {
+                wp(w, "coefficient");
+                wn(w, m->fcoef[i]);
                 wp(w, "\n");
             }
             break;
@@ -185,7 +207,15 @@ static void write_joints(writer *w, const stance_model *m)
             wn(w, m->coord_default[c]);
             wn(w, m->coord_default_speed[c]);
             wns(w, m->coord_range[c], 2);
-            if (m->coord_locked[c]) {
+            if (m->coord_coupled[c]) {
+                int ic = m->coord_couple_coord[c], f = m->coord_couple_func[c];
+                if (!ok_index(ic, m->ncoord) || !ok_index(f, m->nfunc) || !m->func_name[f][0]) {
+                    if (!w->what) w->what = "a coupled coordinate needs an existing independent "
+                                            "coordinate and a named function";
+                    return;
+                }
+                wp(w, " coupled %s %s", m->coord_name[ic], m->func_name[f]);
+            } else if (m->coord_locked[c]) {
                 wp(w, " locked");
                 wn(w, m->coord_lock_value[c]);
             } else {
@@ -267,6 +297,36 @@ static void write_muscles(writer *w, const stance_model *m)
             }
             wp(w, "\n");
         }
+        for (p = m->mtu_wrapadr[i]; p < m->mtu_wrapadr[i] + m->mtu_nwrap[i]; p++) {
+            if (!ok_index(p, m->npwrap) || !ok_index(m->pwrap_wrap[p], m->nwrap)) {
+                if (!w->what) w->what = "a muscle's path wrap refers to no wrap surface";
+                return;
+            }
+            wp(w, "wrap %s %d %d\n", m->wrap_name[m->pwrap_wrap[p]], m->pwrap_range[p][0],
+               m->pwrap_range[p][1]);
+        }
+    }
+}
+
+/* wraps.txt: the wrap surfaces */
+static void write_wraps(writer *w, const stance_model *m)
+{
+    int k;
+    wp(w, "# cylinder NAME BODY X Y Z OX OY OZ QUADRANT RADIUS LENGTH\n"
+          "# sphere   NAME BODY X Y Z OX OY OZ QUADRANT RADIUS\n");
+    for (k = 0; k < m->nwrap; k++) {
+        int cyl = m->wrap_type[k] == STANCE_WRAP_CYLINDER;
+        if (!ok_index(m->wrap_body[k], m->nbody)) {
+            if (!w->what) w->what = "a wrap surface's body does not exist";
+            return;
+        }
+        wp(w, "%s %s %s", cyl ? "cylinder" : "sphere", m->wrap_name[k], m->body_name[m->wrap_body[k]]);
+        wns(w, m->wrap_pos[k], 3);
+        wns(w, m->wrap_ori[k], 3);
+        wp(w, " %s", stance_wrap_quadrant_name(m->wrap_axis[k], m->wrap_sign[k]));
+        wn(w, m->wrap_radius[k]);
+        if (cyl) wn(w, m->wrap_length[k]);
+        wp(w, "\n");
     }
 }
 
@@ -316,14 +376,14 @@ typedef void (*write_fn)(writer *w, const stance_model *m);
 int stance_model_write(const stance_model *m, const char *dir, const char *source,
                        char *err, size_t errlen)
 {
-    static const char *const file[7] = { "model.txt", "bodies.txt", "functions.txt",
-                                         "joints.txt", "muscles.txt", "limits.txt",
+    static const char *const file[8] = { "model.txt", "bodies.txt", "functions.txt",
+                                         "joints.txt", "wraps.txt", "muscles.txt", "limits.txt",
                                          "tendons.txt" };
-    const write_fn body[7] = { write_model_txt, write_bodies, write_functions, write_joints,
-                               write_muscles, write_limits, write_tendons };
-    /* limits.txt only for a model with limits, tendons.txt only for one with a rigid
-     * tendon (absent: every tendon compliant) */
-    int want[7] = { 1, 1, 1, 1, 1, 0, 0 };
+    const write_fn body[8] = { write_model_txt, write_bodies, write_functions, write_joints,
+                               write_wraps, write_muscles, write_limits, write_tendons };
+    /* wraps.txt and limits.txt only for a model with wrap surfaces or limits, tendons.txt
+     * only for one with a rigid tendon (absent: every tendon compliant) */
+    const int want[8] = { 1, 1, 1, 1, m->nwrap > 0, 1, m->nlimit > 0, any_rigid(m) };
     char tmp[PATHBUF], fin[PATHBUF];
     struct stat st;
     int i, made = 0, rc = -1, fd;
@@ -332,12 +392,11 @@ int stance_model_write(const stance_model *m, const char *dir, const char *sourc
         || m->ncoord > STANCE_MAX_COORD || m->nfunc < 0 || m->nfunc > STANCE_MAX_FUNC
         || m->nknot < 0 || m->nknot > STANCE_MAX_KNOT || m->nmtu < 0
         || m->nmtu > STANCE_MAX_MTU || m->npath < 0 || m->npath > STANCE_MAX_PATH
-        || m->nlimit < 0 || m->nlimit > STANCE_MAX_LIMIT) {
+        || m->nlimit < 0 || m->nlimit > STANCE_MAX_LIMIT || m->nwrap < 0
+        || m->nwrap > STANCE_MAX_WRAP || m->npwrap < 0 || m->npwrap > STANCE_MAX_PWRAP) {
         stance_err_set(err, errlen, "%s: the model's counts are out of range (not finalized?)", dir);
         return -1;
     }
-    want[5] = m->nlimit > 0;
-    want[6] = any_rigid(m);
     if (mkdir(dir, 0755) != 0) {
         int e = errno;
         if (e != EEXIST || stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
@@ -346,7 +405,7 @@ int stance_model_write(const stance_model *m, const char *dir, const char *sourc
             return -1;
         }
     }
-    for (i = 0; i < 7; i++) {
+    for (i = 0; i < 8; i++) {
         writer w;
         if (!want[i]) continue;
         if (stance_model_join_path(tmp, sizeof tmp, dir, ".", file[i], ".tmp")) {
@@ -378,7 +437,7 @@ int stance_model_write(const stance_model *m, const char *dir, const char *sourc
             goto cleanup;
         }
     }
-    for (i = 0; i < 7; i++) {
+    for (i = 0; i < 8; i++) {
         if (!want[i]) continue;
         if (stance_model_join_path(tmp, sizeof tmp, dir, ".", file[i], ".tmp")
             || stance_model_join_path(fin, sizeof fin, dir, "", file[i], "")) {
@@ -391,15 +450,15 @@ int stance_model_write(const stance_model *m, const char *dir, const char *sourc
         }
     }
     made = 0;
-    for (i = 5; i < 7; i++) {
-        /* a folder re-imported without limits (rigid tendons) must not keep an older
-         * limits.txt (tendons.txt) */
-        if (want[i] || stance_model_join_path(fin, sizeof fin, dir, "", file[i], "")) continue;
-        if (remove(fin) != 0 && errno != ENOENT) {
-            stance_err_set(err, errlen, "%s: cannot remove: %s", fin, strerror(errno));
-            goto cleanup;
+    for (i = 0; i < 8; i++)
+        if (!want[i] && stance_model_join_path(fin, sizeof fin, dir, "", file[i], "") == 0) {
+            /* a folder re-imported without limits (wraps, rigid tendons) must not keep an
+             * older file */
+            if (remove(fin) != 0 && errno != ENOENT) {
+                stance_err_set(err, errlen, "%s: cannot remove: %s", fin, strerror(errno));
+                goto cleanup;
+            }
         }
-    }
     rc = 0;
     /* make the renames durable too (best effort: not every file system syncs a folder) */
     fd = open(dir, O_RDONLY);

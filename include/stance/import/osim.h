@@ -1,4 +1,4 @@
-/* stance — OpenSim 4.0 model import (.osim, gait2354/gait2392 family).
+/* stance — OpenSim 4.0 and 3.x model import (.osim, gait2354/gait2392 family).
  *
  * Reads bodies, CustomJoints (SpatialTransform, PhysicalOffsetFrames), coordinates,
  * and Millard2012EquilibriumMuscle / Thelen2003Muscle with their path points
@@ -25,6 +25,9 @@ typedef struct stance_osim_options {
      * once. NULL or nkeep = 0: all muscles, in file order */
     const char *const *keep_muscles;
     int nkeep;
+    /* the model's name instead of the file's (which OpenSim lets be any text, a stance
+     * name may not); NULL: the file's */
+    const char *name;
     /* > 0: a muscle whose tendon slack length is shorter than rigid_tendon_ratio optimal
      * fiber lengths gets a rigid tendon (as if the file said ignore_tendon_compliance
      * true); 0: the tendons are as the file says (compliant unless it says

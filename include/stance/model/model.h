@@ -33,9 +33,14 @@ extern "C" {
 #define STANCE_MAX_COORD  64
 #define STANCE_MAX_FUNC   1024
 #define STANCE_MAX_KNOT   8192
+#define STANCE_MAX_FCOEF  16384  /* polynomial coefficients and GCVSpline Taylor coefficients */
+#define STANCE_GCV_MAX_HALF_ORDER 4   /* GCVSpline half_order 1..4 (degree 1, 3, 5, 7) */
 #define STANCE_MAX_MTU    128
 #define STANCE_MAX_PATH   1024   /* path points, all muscles together */
 #define STANCE_MAX_LIMIT  64     /* coordinate limit forces */
+#define STANCE_MAX_WRAP   64     /* wrap surfaces */
+#define STANCE_MAX_PWRAP  256    /* path wraps, all muscles together */
+#define STANCE_MAX_MTU_POINTS 32 /* points of one muscle's path, 2 per acting wrap included */
 #define STANCE_ERR_MAX    512    /* size of a caller's error buffer that never truncates */
 
 /* kinds of function of one coordinate */
@@ -43,8 +48,13 @@ typedef enum {
     STANCE_FN_CONSTANT = 0,   /* f = a                                              */
     STANCE_FN_LINEAR,         /* f = a x + b                                        */
     STANCE_FN_SIMM_SPLINE,    /* OpenSim SimmSpline: cubic, FMM end conditions      */
-    STANCE_FN_NATURAL_SPLINE, /* OpenSim NaturalCubicSpline: f'' = 0 at both ends   */
-    STANCE_FN_MULTIPLIER      /* f = a * base(x)                                    */
+    STANCE_FN_NATURAL_SPLINE, /* natural cubic spline: f'' = 0 at both ends         */
+    STANCE_FN_MULTIPLIER,     /* f = a * base(x) (OpenSim MultiplierFunction)       */
+    STANCE_FN_PIECEWISE_LINEAR,   /* OpenSim PiecewiseLinearFunction (knots)        */
+    STANCE_FN_PIECEWISE_CONSTANT, /* OpenSim PiecewiseConstantFunction (knots)      */
+    STANCE_FN_POLYNOMIAL,     /* OpenSim PolynomialFunction: coefficients in fcoef  */
+    STANCE_FN_GCV_SPLINE      /* OpenSim GCVSpline (error_variance 0): the natural
+                                 interpolating spline of degree 2 order - 1        */
 } stance_fn_type;
 
 typedef enum { STANCE_COORD_ROTATIONAL = 0, STANCE_COORD_TRANSLATIONAL = 1 } stance_coord_type;
@@ -53,6 +63,12 @@ typedef enum {
     STANCE_MTU_MILLARD2012 = 0,  /* Millard2012EquilibriumMuscle */
     STANCE_MTU_THELEN2003 = 1    /* Thelen2003Muscle (imported and kept, not simulated) */
 } stance_mtu_type;
+
+/* kinds of wrap surface (src/muscle/wrap.c) */
+typedef enum {
+    STANCE_WRAP_CYLINDER = 0,    /* WrapCylinder: axis z of its frame, centred      */
+    STANCE_WRAP_SPHERE = 1       /* WrapSphere: centred on its frame's origin       */
+} stance_wrap_type;
 
 typedef enum {
     STANCE_PATH_FIXED = 0,       /* PathPoint: fixed in its body                     */
@@ -148,6 +164,8 @@ typedef struct stance_model {
     int    jnt_ndof[STANCE_MAX_BODY];           /* derived: number of free coordinates (0..6) */
     int    jnt_child_trivial[STANCE_MAX_BODY];  /* derived: 1 if the joint's child frame is the body frame */
     int    jnt_parent_trivial[STANCE_MAX_BODY]; /* derived: 1 if the joint's parent frame is not rotated */
+    int    jnt_ncoupled[STANCE_MAX_BODY];       /* derived: coupled coordinates of the joint */
+    int    ncoupled;                            /* derived: coupled coordinates in all   */
 
     /* coordinates (generalized coordinates of OpenSim, locked ones included), listed
      * joint by joint in body order, so each joint's dofs are contiguous in q */
@@ -160,7 +178,12 @@ typedef struct stance_model {
     double coord_range[STANCE_MAX_COORD][2];    /* [min, max]                          */
     int    coord_locked[STANCE_MAX_COORD];      /* 1 = held at coord_lock_value         */
     double coord_lock_value[STANCE_MAX_COORD];  /* value while locked                  */
-    int    coord_dof[STANCE_MAX_COORD];         /* derived: index in q (free coords), -1 if locked */
+    int    coord_coupled[STANCE_MAX_COORD];     /* 1 = follows another coordinate (OpenSim's
+                                                   CoordinateCouplerConstraint): its value is
+                                                   func(value of coord_couple_coord); not in q */
+    int    coord_couple_coord[STANCE_MAX_COORD];/* coupled: the independent coordinate (not coupled) */
+    int    coord_couple_func[STANCE_MAX_COORD]; /* coupled: the function of it               */
+    int    coord_dof[STANCE_MAX_COORD];         /* derived: index in q (free coords), -1 if locked or coupled */
 
     /* degrees of freedom = free coordinates, in coordinate order */
     int    nq;
@@ -173,8 +196,11 @@ typedef struct stance_model {
     double func_a[STANCE_MAX_FUNC];             /* constant value / slope / multiplier scale */
     double func_b[STANCE_MAX_FUNC];             /* intercept of a linear function       */
     int    func_base[STANCE_MAX_FUNC];          /* multiplier: the function it scales   */
-    int    func_knotadr[STANCE_MAX_FUNC];       /* splines: first knot in knot_*        */
-    int    func_nknot[STANCE_MAX_FUNC];         /* splines: number of knots (>= 2)      */
+    int    func_knotadr[STANCE_MAX_FUNC];       /* knotted kinds: first knot in knot_*  */
+    int    func_nknot[STANCE_MAX_FUNC];         /* knotted kinds: number of knots       */
+    int    func_order[STANCE_MAX_FUNC];         /* GCVSpline: half order m (degree 2m-1) */
+    int    func_coefadr[STANCE_MAX_FUNC];       /* polynomial, GCVSpline: first in fcoef */
+    int    func_ncoef[STANCE_MAX_FUNC];         /* polynomial, GCVSpline: how many       */
 
     /* spline knots and cubic coefficients on [x_i, x_{i+1}]:
      * f = y_i + b_i dx + c_i dx^2 + d_i dx^3, dx = x - x_i (b, c, d derived) */
@@ -184,6 +210,12 @@ typedef struct stance_model {
     double knot_b[STANCE_MAX_KNOT];
     double knot_c[STANCE_MAX_KNOT];
     double knot_d[STANCE_MAX_KNOT];
+
+    /* coefficients: a polynomial's, highest power first (read); a GCVSpline's Taylor
+     * coefficients, 2m - 1 per knot: f = y_i + sum_j e_ij dx^j on [x_i, x_{i+1}),
+     * the last knot's (j < m) continuing the spline beyond it (derived by the fit) */
+    int    nfcoef;
+    double fcoef[STANCE_MAX_FCOEF];
 
     /* muscle-tendon units */
     int    nmtu;
@@ -198,6 +230,8 @@ typedef struct stance_model {
     int    mtu_tendon[STANCE_MAX_MTU];          /* stance_tendon                       */
     int    mtu_pathadr[STANCE_MAX_MTU];         /* first path point of the muscle      */
     int    mtu_npath[STANCE_MAX_MTU];           /* number of path points (>= 2)        */
+    int    mtu_wrapadr[STANCE_MAX_MTU];         /* first path wrap of the muscle       */
+    int    mtu_nwrap[STANCE_MAX_MTU];           /* number of path wraps (0 = straight segments) */
 
     /* path points, muscle by muscle, origin to insertion */
     int    npath;
@@ -208,6 +242,27 @@ typedef struct stance_model {
     double path_range[STANCE_MAX_PATH][2];      /* conditional: active range [min, max] */
     int    path_mcoord[STANCE_MAX_PATH][3];     /* moving: coordinate of x, y, z       */
     int    path_mfunc[STANCE_MAX_PATH][3];      /* moving: function of x, y, z         */
+
+    /* wrap surfaces (OpenSim's WrapObjectSet of each body), each fixed in a body: its
+     * frame has its origin at wrap_pos and the XYZ body-fixed angles wrap_ori there */
+    int    nwrap;
+    char   wrap_name[STANCE_MAX_WRAP][STANCE_NAME_MAX];
+    int    wrap_type[STANCE_MAX_WRAP];          /* stance_wrap_type                    */
+    int    wrap_body[STANCE_MAX_WRAP];          /* body it is fixed in                 */
+    double wrap_pos[STANCE_MAX_WRAP][3];        /* its frame's origin in the body (m)  */
+    double wrap_ori[STANCE_MAX_WRAP][3];        /* its frame's XYZ body-fixed angles (rad) */
+    double wrap_rot[STANCE_MAX_WRAP][9];        /* derived: row-major R, v_body = R v_surface */
+    double wrap_radius[STANCE_MAX_WRAP];        /* radius (m, > 0)                      */
+    double wrap_length[STANCE_MAX_WRAP];        /* cylinder: length along its axis (m, > 0); sphere: 0 */
+    int    wrap_axis[STANCE_MAX_WRAP];          /* quadrant: axis 0, 1, 2 (x, y, z)     */
+    int    wrap_sign[STANCE_MAX_WRAP];          /* quadrant: +1, -1 (the active half), 0 = all */
+
+    /* path wraps (OpenSim's PathWrapSet), muscle by muscle in the order applied */
+    int    npwrap;
+    int    pwrap_wrap[STANCE_MAX_PWRAP];        /* the wrap surface                    */
+    int    pwrap_range[STANCE_MAX_PWRAP][2];    /* first and last path point it may wrap between,
+                                                   1-based among the muscle's points; -1 = the
+                                                   path's first / last point               */
 
     /* coordinate limit forces (OpenSim's CoordinateLimitForce; src/model/limit.c): a passive
      * spring-damper on one free coordinate that acts only outside [lower, upper], its
@@ -225,8 +280,9 @@ typedef struct stance_model {
     double lim_transition[STANCE_MAX_LIMIT];    /* ramp width beyond each limit (> 0)  */
 } stance_model;
 
-/* Load a model folder (bodies.txt, joints.txt, functions.txt, muscles.txt, model.txt,
- * limits.txt, tendons.txt; functions, muscles, limits and tendons optional).
+/* Load a model folder (bodies.txt, joints.txt, functions.txt, wraps.txt, muscles.txt,
+ * model.txt, limits.txt, tendons.txt; functions, wraps, muscles, limits and tendons
+ * optional).
  * Returns a heap model (free with stance_model_free) or NULL with a message
  * "FILE:LINE: what was expected" in err. */
 stance_model *stance_model_load(const char *dir, char *err, size_t errlen);
@@ -260,6 +316,15 @@ int stance_body_index(const stance_model *m, const char *name);
 int stance_coord_index(const stance_model *m, const char *name);
 int stance_func_index(const stance_model *m, const char *name);
 int stance_mtu_index(const stance_model *m, const char *name);
+int stance_wrap_index(const stance_model *m, const char *name);
+
+/* A wrap surface's quadrant from OpenSim's names ("all", "+x", "x", "-X", ...): axis
+ * 0, 1, 2 (x, y, z) and sign +1 or -1, sign 0 for all. Returns 0, or -1 if s is none of
+ * them. */
+int stance_wrap_quadrant_parse(const char *s, int *axis, int *sign);
+
+/* the name the model folder writes for a quadrant: "all", "+x", "-x", ... "-z" */
+const char *stance_wrap_quadrant_name(int axis, int sign);
 
 #ifdef __cplusplus
 }
