@@ -149,11 +149,11 @@ if [ "$(grep -v '^#' "$T/t1/tendons.txt" | tr '\n' ' ')" = "tendon mus_a complia
 else bad "ignore_tendon_compliance true: tendons.txt $(cat "$T/t1/tendons.txt" 2>&1)"; fi
 expect 0 "--rigid-tendons 2" "$T/m.osim" -o "$T/t2" --rigid-tendons 2
 if [ ! -e "$T/t2/tendons.txt" ]; then ok; else bad "--rigid-tendons 2: 0.2 is not shorter than 2 x 0.1, yet tendons.txt"; fi
-expect 0 "--rigid-tendons=2.5" "$T/m.osim" -o "$T/t2" --rigid-tendons=2.5
+expect 0 "--rigid-tendons=2.5" "$T/m.osim" -o "$T/t2" --force --rigid-tendons=2.5
 grepf "--rigid-tendons 2.5: both rigid" "^tendon mus_b rigid" "$T/t2/tendons.txt"
 grepf "--rigid-tendons 2.5: both rigid" "^tendon mus_a rigid" "$T/t2/tendons.txt"
 grepf "--rigid-tendons in the source line" "^# source: m.osim (OpenSim) via stance import --rigid-tendons 2.5$" "$T/t2/muscles.txt"
-expect 0 "re-import without --rigid-tendons" "$T/m.osim" -o "$T/t2"
+expect 0 "re-import without --rigid-tendons" "$T/m.osim" -o "$T/t2" --force
 if [ ! -e "$T/t2/tendons.txt" ]; then ok; else bad "a re-import with every tendon compliant kept the older tendons.txt"; fi
 
 # the reference model, as make models does it
