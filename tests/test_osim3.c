@@ -4,11 +4,13 @@
  * with <body>, <coordinate>, <x_coordinate>) import to the same model folder as their
  * OpenSim 4 equivalent, byte for byte. The 3.3 renditions are written here by a small
  * converter from the 4.0 files' XML trees (gait2392 and gait2354 of ../shared/ref,
- * skipped when absent, and a small model with every path point kind, a
+ * skipped when absent; Rajagopal 2016, or the same refusal while the import refuses the
+ * 4.0 file; and a small model with every path point kind, a PinJoint, a
  * MultiplierFunction, a GCVSpline and a CoordinateLimitForce); then the errors
- * special to the 3.x reader, <defaults> (templates OpenSim applies to properties an
- * object leaves out: accepted when no object leaves one out), and the real 3.x file of
+ * special to the 3.x reader, <defaults> (templates whose properties an object of their
+ * type takes when it leaves them out, as in OpenSim), and the real 3.x file of
  * DeMers et al. 2017 less the elements the import refuses. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -122,7 +124,7 @@ static void put_joint3(buf *b, const stance_xml_node *jn)
     char pbody[128], cbody[128];
     frame_of(jn, "socket_parent_frame", pbody, &ptr, &por);
     frame_of(jn, "socket_child_frame", cbody, &ctr, &cor);
-    put(b, "<Joint><CustomJoint name=\""); put(b, stance_xml_attr_get(jn, "name")); put(b, "\">\n");
+    put(b, "<Joint><"); put(b, jn->name); put(b, " name=\""); put(b, stance_xml_attr_get(jn, "name")); put(b, "\">\n");
     put_elem(b, "parent_body", pbody);
     put_elem(b, "location_in_parent", ptr);
     put_elem(b, "orientation_in_parent", por);
@@ -141,7 +143,7 @@ static void put_joint3(buf *b, const stance_xml_node *jn)
     put(b, "</objects><groups /></CoordinateSet>\n");
     for (k = jn->child; k; k = k->next)
         if (!strcmp(k->name, "reverse") || !strcmp(k->name, "SpatialTransform")) put_tree(b, k);
-    put(b, "</CustomJoint></Joint>\n");
+    put(b, "</"); put(b, jn->name); put(b, "></Joint>\n");
 }
 
 /* the joint of the JointSet whose child frame is on body `name` */
@@ -296,15 +298,35 @@ static void remove_folder(const char *dir)
     rmdir(dir);
 }
 
-/* the 4.0 text and its 3.3 rendition import to byte-identical folders */
-static void same_folder(const char *what, const char *text4)
+/* the message after "FILE:LINE: " */
+static const char *after_line(const char *err)
 {
-    char err[STANCE_ERR_MAX], d4[128], d3[128], p[256], q[256];
+    const char *s = strstr(err, ".osim:");
+    if (!s) return err;
+    s = strchr(s + 6, ':');
+    return s ? s + 1 : err;
+}
+
+/* The 4.0 text and its 3.3 rendition import to byte-identical folders. refused_ok: a
+ * file the import refuses today (an element it does not read yet): then the rendition
+ * must be refused with the same message, at its own line. */
+static void same_folder_or_refused(const char *what, const char *text4, int refused_ok)
+{
+    char err[STANCE_ERR_MAX], err4[STANCE_ERR_MAX], d4[128], d3[128], p[256], q[256];
     char *text3 = to_v3(text4);
     stance_model *m4 = calloc(1, sizeof *m4), *m3 = calloc(1, sizeof *m3);
-    int r4 = import_text(text4, "v4.osim", m4, err), r3, k, nfiles = 0;
-    CHECK_MSG(r4 == 0, "%s (4.0): %s", what, err);
+    int r4 = import_text(text4, "v4.osim", m4, err4), r3, k, nfiles = 0;
     r3 = import_text(text3, "v3.osim", m3, err);
+    if (refused_ok && r4 != 0) {
+        CHECK_MSG(r3 != 0 && !strcmp(after_line(err), after_line(err4)), "%s: 4.0 refused with '%s', the 3.3 "
+                  "rendition with '%s'", what, err4, r3 ? err : "(accepted)");
+        printf("test_osim3: %s: refused by both readers alike:%s\n", what, after_line(err4));
+        free(m4);
+        free(m3);
+        free(text3);
+        return;
+    }
+    CHECK_MSG(r4 == 0, "%s (4.0): %s", what, err4);
     CHECK_MSG(r3 == 0, "%s (3.3 rendition): %s", what, err);
     if (r3 || r4) {
         snprintf(p, sizeof p, "/tmp/%s_v3.osim", what);
@@ -340,6 +362,11 @@ static void same_folder(const char *what, const char *text4)
     free(text3);
 }
 
+static void same_folder(const char *what, const char *text4)
+{
+    same_folder_or_refused(what, text4, 0);
+}
+
 static const char *const small4_parts[3] = {
     "<?xml version=\"1.0\" encoding=\"UTF-8\" ?>\n"
     "<OpenSimDocument Version=\"40000\">\n"
@@ -348,6 +375,7 @@ static const char *const small4_parts[3] = {
     "  <BodySet><objects>\n"
     "    <Body name=\"thigh\"><mass>8</mass><mass_center>0 -0.17 0</mass_center><inertia>0.13 0.035 0.14 0.001 0.002 0.003</inertia></Body>\n"
     "    <Body name=\"shank\"><mass>3</mass><mass_center>0 -0.2 0</mass_center><inertia>0.05 0.005 0.05 0 0 0</inertia></Body>\n"
+    "    <Body name=\"foot\"><mass>1</mass><mass_center>0.05 -0.02 0</mass_center><inertia>0.002 0.004 0.005 0 0 0</inertia></Body>\n"
     "  </objects></BodySet>\n"
     "  <JointSet><objects>\n"
     "    <CustomJoint name=\"knee\">\n"
@@ -387,6 +415,12 @@ static const char *const small4_parts[3] = {
     "        <TransformAxis name=\"translation3\"><axis>0 0 1</axis></TransformAxis>\n"
     "      </SpatialTransform>\n"
     "    </CustomJoint>\n"
+    "    <PinJoint name=\"ankle\">\n"
+    "      <socket_parent_frame>shank_offset</socket_parent_frame><socket_child_frame>/bodyset/foot</socket_child_frame>\n"
+    "      <coordinates><Coordinate name=\"ankle_angle\"><default_value>0.1</default_value><range>-1 1</range></Coordinate></coordinates>\n"
+    "      <frames><PhysicalOffsetFrame name=\"shank_offset\"><socket_parent>/bodyset/shank</socket_parent>"
+    "<translation>0 -0.43 0</translation><orientation>0.1 -0.2 0.05</orientation></PhysicalOffsetFrame></frames>\n"
+    "    </PinJoint>\n"
     "  </objects></JointSet>\n",
     "  <ForceSet><objects>\n"
     "    <Thelen2003Muscle name=\"m1\">\n"
@@ -455,49 +489,80 @@ static void test_errors(void)
     bad3("<OpenSimDocument Version=\"30000\">", "<OpenSimDocument Version=\"20302\">", "Version >= 30000");
 }
 
-/* <defaults>: accepted when every object sets what its template sets */
+/* <defaults>: a property an object leaves out is its type's template's, as in OpenSim */
 static void test_defaults(void)
 {
     static const char *const defs =
         "<defaults><Thelen2003Muscle name=\"default\"><max_isometric_force>1</max_isometric_force>"
-        "<KshapeActive>0.5</KshapeActive><VisibleObject /></Thelen2003Muscle>"
-        "<CMC_Joint name=\"default\"><on>false</on></CMC_Joint></defaults>\n<gravity>";
+        "<KshapeActive>0.7</KshapeActive><FmaxMuscleStrain>0.55</FmaxMuscleStrain><VisibleObject />"
+        "</Thelen2003Muscle><CMC_Joint name=\"default\"><on>false</on></CMC_Joint></defaults>\n<gravity>";
+    static const char *const ka = "<KshapeActive>0.5</KshapeActive>";
     char err[STANCE_ERR_MAX];
-    char *t3 = to_v3(small4), *at = strstr(t3, "<gravity>"), *t;
     stance_model *m = calloc(1, sizeof *m);
-    int rc;
-    t = malloc(strlen(t3) + strlen(defs) + 1);
-    memcpy(t, t3, (size_t)(at - t3));
-    strcpy(t + (at - t3), defs);
-    strcat(t, at + strlen("<gravity>"));
-    rc = import_text(t, "d.osim", m, err);
-    CHECK_MSG(rc == 0, "%s", err);
-    free(t);
-    free(t3);
-    /* a muscle that leaves out KshapeActive would take the template's: refused */
-    {
-        char *t4 = to_v3(small4), *a = strstr(t4, "<KshapeActive>0.5</KshapeActive>"), *u;
-        char *g, pre[160];
-        int line = 1;
-        const char *s;
-        memmove(a, a + strlen("<KshapeActive>0.5</KshapeActive>"), strlen(a + strlen("<KshapeActive>0.5</KshapeActive>")) + 1);
-        g = strstr(t4, "<gravity>");
-        u = malloc(strlen(t4) + strlen(defs) + 1);
-        memcpy(u, t4, (size_t)(g - t4));
-        strcpy(u + (g - t4), defs);
-        strcat(u, g + strlen("<gravity>"));
-        for (s = u; s < strstr(u, "<Thelen2003Muscle name=\"m1\">"); s++) line += *s == '\n';
-        rc = import_text(u, "d.osim", m, err);
-        snprintf(pre, sizeof pre, "%s/d.osim:%d:", tmpdir, line);
-        CHECK_MSG(rc != 0 && !strncmp(err, pre, strlen(pre)) && strstr(err, "leaves out <KshapeActive>"),
-                  "expected '%s ... leaves out <KshapeActive>', got '%s'", pre, err);
-        free(u);
-        free(t4);
+    int rc, pass;
+    for (pass = 0; pass < 2; pass++) {
+        char *t3 = to_v3(small4), *at, *t;
+        if (pass == 1) {   /* the muscle leaves out KshapeActive */
+            at = strstr(t3, ka);
+            memmove(at, at + strlen(ka), strlen(at + strlen(ka)) + 1);
+        }
+        at = strstr(t3, "<gravity>");
+        t = malloc(strlen(t3) + strlen(defs) + 1);
+        memcpy(t, t3, (size_t)(at - t3));
+        strcpy(t + (at - t3), defs);
+        strcat(t, at + strlen("<gravity>"));
+        rc = import_text(t, "d.osim", m, err);
+        CHECK_MSG(rc == 0, "%s", err);
+        if (rc == 0) {
+            /* its own value wins; what it leaves out is the template's; the rest are unset */
+            CHECK(m->mtu_fmax[0] == 500);
+            CHECK(m->mtu_param[0][STANCE_MP_THELEN_KSHAPE_ACTIVE] == (pass ? 0.7 : 0.5));
+            CHECK(m->mtu_param[0][STANCE_MP_THELEN_FMAX_MUSCLE_STRAIN] == 0.55);
+            CHECK(isnan(m->mtu_param[0][STANCE_MP_THELEN_AF]));
+        }
+        free(t);
+        free(t3);
     }
     free(m);
 }
 
-static void test_reference(const char *name)
+/* two trees have the same names, lines, texts, attributes and shape */
+static int same_tree(const stance_xml_node *a, const stance_xml_node *b)
+{
+    const stance_xml_node *x, *y;
+    int i;
+    if (strcmp(a->name, b->name) || a->line != b->line || strcmp(a->text, b->text) || a->nattr != b->nattr
+        || a->nchild != b->nchild)
+        return 0;
+    for (i = 0; i < a->nattr; i++)
+        if (strcmp(a->attr[i].name, b->attr[i].name) || strcmp(a->attr[i].value, b->attr[i].value)) return 0;
+    for (x = a->child, y = b->child; x && y; x = x->next, y = y->next)
+        if (y->parent != b || !same_tree(x, y)) return 0;
+    return !x && !y;
+}
+
+/* stance_xml_copy and stance_xml_append, which <defaults> uses */
+static void test_xml_copy(void)
+{
+    static const char *const text = "<r><a x=\"1\" y=\"&lt;2\">t<b>u</b>\n<c><d/><e z=\"3\">v</e></c></a><f/></r>";
+    char err[STANCE_ERR_MAX];
+    stance_xml_node *r = stance_xml_parse(text, strlen(text), "c.xml", err, sizeof err), *c;
+    CHECK_MSG(r != NULL, "%s", err);
+    if (!r) return;
+    c = stance_xml_copy(r->child);
+    CHECK(c && same_tree(r->child, c) && !c->parent && !c->next && c != r->child);
+    if (c) {
+        stance_xml_append(r->child->next, c);   /* under <f> */
+        CHECK(r->child->next->nchild == 1 && r->child->next->child == c && c->parent == r->child->next);
+        CHECK(same_tree(r->child, r->child->next->child));
+    }
+    c = stance_xml_copy(r->child->next->next ? r->child->next->next : r->child->child);
+    CHECK(c && !strcmp(c->name, "b") && !strcmp(c->text, "u") && c->nchild == 0);
+    stance_xml_free(c);
+    stance_xml_free(r);
+}
+
+static void test_reference(const char *name, int refused_ok)
 {
     char path[256];
     char *text;
@@ -507,7 +572,7 @@ static void test_reference(const char *name)
         printf("test_osim3: %s absent, skipped\n", path);
         return;
     }
-    same_folder(name, text);
+    same_folder_or_refused(name, text, refused_ok);
     free(text);
 }
 
@@ -523,9 +588,9 @@ static void cut(char *s, const char *open, const char *tag, const char *with)
     memcpy(a, with, strlen(with));
 }
 
-/* DeMers, Hicks and Delp 2017 (a real OpenSim 3 file: a platform body, patellae,
- * Thelen muscles with <defaults>, control bounds): with what the import refuses taken
- * out (its two CoordinateCouplerConstraints, five MuscleFiberStretchControllers, the
+/* DeMers, Hicks and Delp 2017 (a real OpenSim 3 file: a platform body, patellae
+ * coupled to the knees, Thelen muscles with <defaults>, control bounds): with what the
+ * import refuses taken out (its five MuscleFiberStretchControllers, the
  * ElasticFoundationForce, BushingForce and two ExpressionBasedBushingForces) the rest
  * is read to the end, where the toes' inertias (Ixx + Iyy < Izz) are refused; with
  * those made physical it imports */
@@ -543,7 +608,6 @@ static void test_demers(void)
     }
     m = calloc(1, sizeof *m);
     t = realloc(t, strlen(t) + 64);
-    cut(t, "<ConstraintSet>", "ConstraintSet", "<ConstraintSet><objects /></ConstraintSet>");
     cut(t, "<ControllerSet", "ControllerSet", "<ControllerSet><objects /></ControllerSet>");
     cut(t, "<ElasticFoundationForce name", "ElasticFoundationForce", "");
     cut(t, "<BushingForce name", "BushingForce", "");
@@ -568,7 +632,8 @@ static void test_demers(void)
     rc = stance_osim_import(p, &o, m, err, sizeof err);
     CHECK_MSG(rc == 0, "%s", err);
     if (rc == 0) {
-        CHECK(m->nbody == 24 && m->ncoord == 43 && m->nq == 17 && m->nmtu == 49);
+        /* 43 coordinates: 15 free, the two patellae's coupled to the knees, the rest locked */
+        CHECK(m->nbody == 24 && m->ncoord == 43 && m->nq == 15 && m->nmtu == 49);
         CHECK(stance_body_index(m, "platform") > 0 && stance_body_index(m, "patella_r") > 0);
         printf("test_osim3: DeMers 2017 less what is refused: %d bodies, %d coordinates (%d free), %d muscles, "
                "%d limits\n", m->nbody - 1, m->ncoord, m->nq, m->nmtu, m->nlimit);
@@ -587,9 +652,11 @@ int main(void)
     }
     snprintf(small4, sizeof small4, "%s%s%s", small4_parts[0], small4_parts[1], small4_parts[2]);
     same_folder("small", small4);
-    test_reference("gait2392_millard2012muscle.osim");
-    test_reference("gait2354_simbody.osim");
+    test_reference("gait2392_millard2012muscle.osim", 0);
+    test_reference("gait2354_simbody.osim", 0);
+    test_reference("Rajagopal2016.osim", 1);   /* wrap objects, PinJoints, couplers */
     test_errors();
+    test_xml_copy();
     test_defaults();
     test_demers();
     rmdir(tmpdir);
