@@ -55,23 +55,9 @@ int stance_cmd_animate(int argc, char **argv)
             else if (stance_cli_number(WHO, a, v, 0, &fps)) return STANCE_EXIT_USAGE;
             continue;
         }
-        if (!literal && a[0] == '-' && a[1]) {
-            fprintf(stderr, WHO ": unknown option '%s'\n", a);
-            usage(stderr);
-            return STANCE_EXIT_USAGE;
-        }
-        if (dir) {
-            fprintf(stderr, WHO ": unexpected argument '%s' (one RUN_DIR)\n", a);
-            usage(stderr);
-            return STANCE_EXIT_USAGE;
-        }
-        dir = a;
+        if (stance_cli_run_dir_arg(WHO, a, literal, &dir, usage)) return STANCE_EXIT_USAGE;
     }
-    if (!dir) {
-        fprintf(stderr, WHO ": expected RUN_DIR, a folder of `stance simulate --out`\n");
-        usage(stderr);
-        return STANCE_EXIT_USAGE;
-    }
+    if (stance_cli_run_dir_given(WHO, dir, usage)) return STANCE_EXIT_USAGE;
     if (!(fps > 0 && fps <= STANCE_VIEW_FPS_MAX)) {
         fprintf(stderr, WHO ": --fps must be in (0, %g]\n", STANCE_VIEW_FPS_MAX);
         return STANCE_EXIT_USAGE;

@@ -79,23 +79,9 @@ int stance_cmd_plot(int argc, char **argv)
             continue;
         }
         if (!literal && !strcmp(a, "--force")) { force = 1; continue; }
-        if (!literal && a[0] == '-' && a[1]) {
-            fprintf(stderr, WHO ": unknown option '%s'\n", a);
-            usage(stderr);
-            return STANCE_EXIT_USAGE;
-        }
-        if (dir) {
-            fprintf(stderr, WHO ": unexpected argument '%s' (one RUN_DIR)\n", a);
-            usage(stderr);
-            return STANCE_EXIT_USAGE;
-        }
-        dir = a;
+        if (stance_cli_run_dir_arg(WHO, a, literal, &dir, usage)) return STANCE_EXIT_USAGE;
     }
-    if (!dir) {
-        fprintf(stderr, WHO ": expected RUN_DIR, a folder of `stance simulate --out`\n");
-        usage(stderr);
-        return STANCE_EXIT_USAGE;
-    }
+    if (stance_cli_run_dir_given(WHO, dir, usage)) return STANCE_EXIT_USAGE;
     if (!stance_is_dir(dir)) {
         fprintf(stderr, WHO ": %s: not a folder (expected a run folder of `stance simulate --out`)\n", dir);
         return STANCE_EXIT_INPUT;

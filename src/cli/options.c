@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli/cmd.h"
 #include "cli/options.h"
 #include "stance/base/parse.h"
 
@@ -251,4 +252,29 @@ double stance_cli_direction(const char *who, double deg, int quiet)
     if (d != deg && !quiet)
         fprintf(stderr, "%s: note: direction %g deg taken as %g deg\n", who, deg, d);
     return d;
+}
+
+int stance_cli_run_dir_arg(const char *who, const char *a, int literal, const char **dir,
+                           void (*usage)(FILE *))
+{
+    if (!literal && a[0] == '-' && a[1]) {
+        fprintf(stderr, "%s: unknown option '%s'\n", who, a);
+        usage(stderr);
+        return STANCE_EXIT_USAGE;
+    }
+    if (*dir) {
+        fprintf(stderr, "%s: unexpected argument '%s' (one RUN_DIR)\n", who, a);
+        usage(stderr);
+        return STANCE_EXIT_USAGE;
+    }
+    *dir = a;
+    return 0;
+}
+
+int stance_cli_run_dir_given(const char *who, const char *dir, void (*usage)(FILE *))
+{
+    if (dir) return 0;
+    fprintf(stderr, "%s: expected RUN_DIR, a folder of `stance simulate --out`\n", who);
+    usage(stderr);
+    return STANCE_EXIT_USAGE;
 }

@@ -72,6 +72,16 @@ double *stance_cli_num_find(const stance_cli_num *t, int n, const char *a);
  * "WHO: OPT needs a value" if there is none */
 const char *stance_cli_value(int argc, char **argv, int *i, const char *who);
 
+/* The one positional RUN_DIR of a command that reads a run folder (animate, plot): an
+ * argument a that is no option it knows. literal: after "--", where a dash is no
+ * option. Sets *dir; 0, or STANCE_EXIT_USAGE after saying why (an unknown option, a
+ * second folder) and printing usage(stderr). */
+int stance_cli_run_dir_arg(const char *who, const char *a, int literal, const char **dir,
+                           void (*usage)(FILE *));
+
+/* The folder was given: 0, or STANCE_EXIT_USAGE after saying so and printing usage. */
+int stance_cli_run_dir_given(const char *who, const char *dir, void (*usage)(FILE *));
+
 /* 1 if argv[1..argc) holds --help or -h */
 int stance_cli_help_requested(int argc, char **argv);
 
