@@ -658,9 +658,6 @@ static void against_opensim(const char *ref_path, const char *const *only, int m
     stance_model *m = calloc(1, sizeof *m);
     char path[128], err[STANCE_ERR_MAX];
     stance_xml_node *ours, *ref;
-    const stance_xml_node *fs;
-    const char *keep[STANCE_MAX_MTU];
-    stance_osim_options opt;
     ref_count c;
     if (access(ref_path, R_OK) != 0) {
         printf("test_osim_export: %s not found: the comparison with OpenSim's file is skipped\n", ref_path);
@@ -669,20 +666,10 @@ static void against_opensim(const char *ref_path, const char *const *only, int m
     }
     memset(&c, 0, sizeof c);
     c.leaves_default = leaves_default;
-    memset(&opt, 0, sizeof opt);
     ref = stance_xml_load(ref_path, err, sizeof err);
     CHECK_MSG(ref != NULL, "%s", err);
     if (!ref) { free(m); return; }
-    /* the muscles the import takes as they are (rigid tendons aside) */
-    fs = find_element(ref, "ForceSet");
-    fs = fs ? stance_xml_child(fs, "objects") : NULL;
-    for (fs = fs ? fs->child : NULL; fs; fs = fs->next) {
-        const stance_xml_node *itc = stance_xml_child(fs, "ignore_tendon_compliance");
-        if (strcmp(fs->name, "Millard2012EquilibriumMuscle") || (itc && trimmed_eq(itc->text, "true"))) continue;
-        if (opt.nkeep < STANCE_MAX_MTU) keep[opt.nkeep++] = stance_xml_attr_get(fs, "name");
-    }
-    opt.keep_muscles = keep;
-    CHECK_MSG(stance_osim_import(ref_path, &opt, m, err, sizeof err) == 0, "%s", err);
+    CHECK_MSG(stance_osim_import(ref_path, NULL, m, err, sizeof err) == 0, "%s", err);
     CHECK_MSG(export_to(m, NULL, "ref.osim", path, sizeof path, err, sizeof err) == 0, "%s", err);
     ours = stance_xml_load(path, err, sizeof err);
     CHECK(ours != NULL);
@@ -712,8 +699,9 @@ static void against_opensim(const char *ref_path, const char *const *only, int m
 static void test_against_opensim(void)
 {
     /* Rajagopal 2016: its PinJoints come out as the CustomJoints they are, so only the
-     * bodies (wrap objects), forces (path wraps) and constraints (couplers); its muscles
-     * leave out properties gait2392's set (max_contraction_velocity, appliesForce) */
+     * bodies (wrap objects), forces (path wraps, rigid tendons) and constraints
+     * (couplers); its muscles leave out properties gait2392's set
+     * (max_contraction_velocity, appliesForce) */
     static const char *const sets[] = { "BodySet", "ForceSet", "ConstraintSet", NULL };
     /* gait2392: bodies, frames, coordinates, axes, functions, 92 muscles and their paths */
     against_opensim(REF_2392, NULL, 3000, 0);
