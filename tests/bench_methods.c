@@ -8,8 +8,9 @@
  * relative error of J (Eq 9). The recorded runs take the same steps as the unrecorded
  * ones (dopri5 and ros34pw2 interpolate their rows; the fixed-step ros2 lands on them).
  *
- * The cases: the default controller (zero delay) at 90 and 270 deg on the default
- * world, and one controller of the shipped 40 + 40 ms study (its setup.txt world).
+ * The cases: the default controller (zero delay) at 270 deg on the default world (every
+ * tendon compliant) and at 270 and 90 deg on the study's model (22 rigid tendons), and
+ * one controller of the shipped 40 + 40 ms study (its setup.txt world).
  * Run from the repository root (make bench). */
 #include <math.h>
 #include <stdio.h>
@@ -94,10 +95,10 @@ static int run_once(stance_sim *s, const method_case *mc, trace *tr, stance_resu
     return 0;
 }
 
-static int one_case(const char *label, const char *setup_file, const char *ctl_file,
-                    double direction)
+static int one_case(const char *label, const char *model, const char *setup_file,
+                    const char *ctl_file, double direction)
 {
-    const char *model = "params/model/gait2392_70", *limits = NULL, *contact = "params/contact";
+    const char *limits = NULL, *contact = "params/contact";
     const char *posture = "params/posture/quiet_stance.txt";
     char err[STANCE_ERR_MAX];
     stance_setup su;
@@ -178,10 +179,16 @@ int main(void)
     const char *study = "params/study/knee_limit/paper_40";
     char setup[512], ctl[512];
     printf("bench_methods: 5 s runs, one core; ratio = dopri5 wall / method wall (same process)\n");
-    if (one_case("default world", NULL, "params/controller/default.txt", 270.0)) return 1;
-    if (one_case("default world", NULL, "params/controller/default.txt", 90.0)) return 1;
+    if (one_case("default world (every tendon compliant)", "params/model/gait2392_70", NULL,
+                 "params/controller/default.txt", 270.0))
+        return 1;
+    if (one_case("22 rigid tendons (the study's model)", "params/model/gait2392_70_rigid22", NULL,
+                 "params/controller/default.txt", 270.0)
+        || one_case("22 rigid tendons (the study's model)", "params/model/gait2392_70_rigid22", NULL,
+                    "params/controller/default.txt", 90.0))
+        return 1;
     snprintf(setup, sizeof setup, "%s/setup.txt", study);
     snprintf(ctl, sizeof ctl, "%s/uff_balanced_n4.97/300/best.txt", study);
-    if (one_case("study 40 + 40 ms", setup, ctl, 300.0)) return 1;
+    if (one_case("study 40 + 40 ms", "params/model/gait2392_70", setup, ctl, 300.0)) return 1;
     return 0;
 }
