@@ -31,6 +31,7 @@ sed '3s/^body pelvis 11.777/body pelvis -1/' $M/bodies.txt > "$T/badm/bodies.txt
 expect 1 "badm/bodies.txt:3:" "$S" export-osim "$T/badm" -o "$T/x.osim"
 [ ! -e "$T/x.osim" ] && ok || bad "a failed export left $T/x.osim"
 expect 1 "is a folder, expected a file" "$S" export-osim $M -o "$T"
+expect 1 "the folder $T/nodir does not exist" "$S" export-osim $M -o "$T/nodir/x.osim"
 expect 1 "nosuchc/contact.txt" "$S" export-osim $M -o "$T/x.osim" --contact "$T/nosuchc"
 
 # the round trip: export, import with the folder's own options, same bytes

@@ -304,6 +304,21 @@ int stance_cmd_export_osim(int argc, char **argv)
         fprintf(stderr, WHO ": %s: path too long\n", out);
         return rc;
     }
+    {
+        /* the folder the files go to must exist */
+        char folder[PATHBUF];
+        const char *slash = strrchr(out, '/');
+        size_t n = slash ? (size_t)(slash - out) : 0;
+        if (slash && n == 0) n = 1;                 /* "/x.osim": the root */
+        if (slash && n < sizeof folder) {
+            memcpy(folder, out, n);
+            folder[n] = '\0';
+            if (!stance_is_dir(folder)) {
+                fprintf(stderr, WHO ": -o %s: the folder %s does not exist\n", out, folder);
+                return rc;
+            }
+        }
+    }
     m = stance_model_load(dir, err, sizeof err);
     if (!m) {
         fprintf(stderr, WHO ": %s\n", err);
