@@ -1,7 +1,7 @@
 /* Tests of the Rajagopal et al. (2016) model as imported from OpenSim's file (run when
  * ../shared/ref/opensim-models exists): its 40 WrapCylinders, 2 coordinate couplers and
- * PinJoints, and the lengths and moment arms of its muscles (those with a compliant
- * tendon) against independent computations:
+ * PinJoints, and the lengths and moment arms of its 80 muscles against independent
+ * computations:
  *  - every muscle with one wrap over a cylinder without a quadrant, at random poses:
  *    its length vs a reference that knows only the path points and the cylinder: the
  *    first segment in the wrap's range found (by sampling it) to pass through the
@@ -208,7 +208,7 @@ static void test_reference_lengths(const stance_model *m)
             if (fabs(L - R) > worst) worst = fabs(L - R);
         }
     }
-    CHECK_MSG(nmus >= 12, "%d muscles with one unconstrained cylinder", nmus);
+    CHECK_MSG(nmus >= 25, "%d muscles with one unconstrained cylinder", nmus);
     CHECK_MSG(nwrapped >= 20, "only %d wrapped cases", nwrapped);
     CHECK_MSG(worst < 1e-9, "length vs brute-force reference: %.3g m", worst);
     printf("  %d muscles over one unconstrained cylinder, 4 random poses (%d wrapped, %d straight): "
@@ -300,7 +300,7 @@ static void test_structure(const stance_model *m)
     CHECK(m->nwrap == 40);
     CHECK(m->ncoupled == 2);
     CHECK(br >= 0 && m->coord_coupled[br] && m->coord_couple_coord[br] == kr);
-    CHECK_MSG(m->npwrap >= 20, "%d path wraps", m->npwrap);
+    CHECK_MSG(m->npwrap == 46, "%d path wraps", m->npwrap);
     random_pose(m, d, &s);
     stance_kinematics(m, d);
     CHECK(d->coord_q[br] == d->coord_q[kr] && d->coord_qd[br] == d->coord_qd[kr]);
@@ -535,10 +535,8 @@ int main(void)
 {
     stance_model *m;
     file_muscles *fm;
-    stance_osim_options opt;
-    const char *keep[STANCE_MAX_MTU];
     char err[STANCE_ERR_MAX];
-    int i, nkeep = 0, same = 1;
+    int i, nrigid = 0, same = 1;
     test_pin_universal();
     if (access(RAJ, R_OK) != 0) {
         printf("  %s not found: Rajagopal tests skipped\n", RAJ);
@@ -547,16 +545,17 @@ int main(void)
     m = malloc(sizeof *m);
     fm = malloc(sizeof *fm);
     CHECK(scan_muscles(RAJ, fm) == 0 && fm->n == 80);
-    /* the muscles with a compliant tendon (ignore_tendon_compliance false): the ones the
-     * importer reads */
-    for (i = 0; i < fm->n; i++)
-        if (!fm->rigid[i]) keep[nkeep++] = fm->name[i];
-    memset(&opt, 0, sizeof opt);
-    opt.keep_muscles = keep;
-    opt.nkeep = nkeep;
-    CHECK_MSG(stance_osim_import(RAJ, &opt, m, err, sizeof err) == 0, "%s", err);
-    CHECK_MSG(m->nmtu == nkeep && nkeep >= 40, "%d muscles imported of %d kept", m->nmtu, nkeep);
-    if (m->nmtu == nkeep) {
+    CHECK_MSG(stance_osim_import(RAJ, NULL, m, err, sizeof err) == 0, "%s", err);
+    CHECK_MSG(m->nmtu == fm->n, "%d muscles imported of the file's %d", m->nmtu, fm->n);
+    /* the file's rigid tendons (ignore_tendon_compliance true) are rigid in the model */
+    for (i = 0; i < fm->n; i++) {
+        int u = stance_mtu_index(m, fm->name[i]);
+        if (u >= 0 && (m->mtu_tendon[u] == STANCE_TENDON_RIGID) != fm->rigid[i]) same = 0;
+        if (fm->rigid[i]) nrigid++;
+    }
+    CHECK_MSG(same && nrigid == 34, "the tendons differ from the file's ignore_tendon_compliance (%d rigid)", nrigid);
+    same = 1;
+    if (m->nmtu == fm->n) {
         /* each muscle's path wraps: as many as the file's PathWrap elements */
         for (i = 0; i < fm->n; i++) {
             int u = stance_mtu_index(m, fm->name[i]);
