@@ -31,6 +31,7 @@ sed '3s/^body pelvis 11.777/body pelvis -1/' $M/bodies.txt > "$T/badm/bodies.txt
 expect 1 "badm/bodies.txt:3:" "$S" export-osim "$T/badm" -o "$T/x.osim"
 [ ! -e "$T/x.osim" ] && ok || bad "a failed export left $T/x.osim"
 expect 1 "is a folder, expected a file" "$S" export-osim $M -o "$T"
+expect 1 "the folder $T/nodir does not exist" "$S" export-osim $M -o "$T/nodir/x.osim"
 expect 1 "nosuchc/contact.txt" "$S" export-osim $M -o "$T/x.osim" --contact "$T/nosuchc"
 
 # the round trip: export, import with the folder's own options, same bytes
@@ -46,6 +47,18 @@ for f in $FILES; do
     cmp -s $M/$f "$T/rt/$f" && ok || bad "round trip: $f differs: $(diff $M/$f "$T/rt/$f" | head -5)"
 done
 [ ! -e "$T/rt/limits.txt" ] && ok || bad "round trip wrote a limits.txt the folder does not have"
+[ ! -e "$T/rt/tendons.txt" ] && ok || bad "round trip wrote a tendons.txt the folder does not have"
+# the rigid tendons travel as ignore_tendon_compliance: the rigid-tendon model comes back
+# from its export imported without --rigid-tendons (the source lines aside)
+R22=params/model/gait2392_70_rigid22
+mkdir -p "$T/r22"
+expect 0 "" "$S" export-osim $R22 -o "$T/r22/r22.osim"
+[ "$(grep -c '<ignore_tendon_compliance>true</ignore_tendon_compliance>' "$T/r22/r22.osim")" -eq 22 ] && ok || bad "rigid22 export: 22 ignore_tendon_compliance true"
+expect 0 "" "$S" import "$T/r22/r22.osim" -o "$T/rt22" --lock "$locks" --keep-muscles "$keep"
+for f in $FILES tendons.txt; do
+    sed 1d $R22/$f > "$T/want"; sed 1d "$T/rt22/$f" > "$T/got"
+    cmp -s "$T/want" "$T/got" && ok || bad "rigid22 round trip: $f differs: $(diff "$T/want" "$T/got" | head -5)"
+done
 
 # an existing output is replaced only with --force (the .osim and each OBJ file)
 expect 1 "gait2392_millard2012muscle.osim: the file exists; give --force to replace it" "$S" export-osim $M -o "$O"

@@ -12,8 +12,9 @@
 #  - the floor's vertical force at t = 0 against the body weight (bodies.txt masses);
 #  - com.sto at t = 0 against `stance fk` of the posture file, and at every row against
 #    `stance fk` of the written states.sto (which `stance fk` reads by its state paths);
-#  - the number of fiber_length states against the rigid-tendon rule applied to
-#    muscles.txt (l_ts < l_opt: rigid);
+#  - the number of fiber_length states against the model folder's tendons: the default
+#    model has no tendons.txt (all 70 compliant), the rigid-tendon one lists 22 rigid,
+#    the muscles with l_ts < l_opt;
 # --no-perturbation keeps the floor at 0; two identical runs write identical files.
 # Nothing here needs the model to stand: every check uses the rows the run produced.
 # Prints "cli_simulate: N passed, N failed".
@@ -63,7 +64,8 @@ printf '# a controller file with a bad second line\nbogus 1 2\n' >"$T/bad_ctl.tx
 "$S" simulate --duration 0.01 --out /dev/full >"$T/o" 2>&1; [ $? -eq 1 ] && ok || bad "--out /dev/full (not a folder): exit 1"
 "$S" simulate --duration 0.01 --quiet >/dev/full 2>"$T/e"; [ $? -eq 1 ] && ok || bad "summary line to /dev/full: exit 1"
 # tables that would not fit in memory are refused before anything runs or is written
-# (1 s at 1e-6 s: 10^6 rows of 403 numbers, 3 GiB; the limit is 1 GiB)
+# (1 s at 1e-6 s: 10^6 rows of 403 numbers on the study's model, whose 22 rigid tendons
+# have no fiber length, 3 GiB; the limit is 1 GiB)
 "$S" simulate --duration 1 --output-dt 1e-6 --out "$T/huge" >"$T/o" 2>&1; rc=$?
 [ $rc -eq 1 ] && grep -q "output-dt 1e-06: 1000003 rows for 1 s need 3 GiB .* more than the 1 GiB allowed" "$T/o" \
     && [ ! -e "$T/huge" ] && ok || bad "--output-dt 1e-6 over 1 s: exit 1 before the run, no folder (exit $rc: $(cat "$T/o"))"
@@ -92,12 +94,15 @@ run c --direction 45
 run d --no-perturbation
 run amp --direction 120 --amplitude 0.012 --rise 0.15
 run paper --direction 270 --amplitude 0.03 --rise 0.2
+R22=params/model/gait2392_70_rigid22
+run r22 --direction 270 --model $R22
 
 # ---- files, columns, summary
 nq=$(grep -c '^coordinate ' $P)
 nmtu=$(grep -c '^muscle ' $M/muscles.txt)
-# elastic tendons by the rigid-tendon rule (rigid if tendon slack length < optimal fiber length)
-nlm=$(awk '$1 == "optimal_fiber_length" { lo = $2 } $1 == "tendon_slack_length" { if ($2 + 0 >= lo + 0) n++ } END { print n + 0 }' $M/muscles.txt)
+# elastic tendons: all of them in the default model (it has no tendons.txt)
+[ ! -e $M/tendons.txt ] && ok || bad "$M has a tendons.txt"
+nlm=$nmtu
 [ "$nmtu" = 70 ] && [ "$nq" -ge 15 ] && ok || bad "expected 70 muscles and >= 15 coordinates, got $nmtu, $nq"
 for f in states:$((1 + 2 * nq + nmtu + nlm)) activations:$((1 + nmtu)) controls:$((1 + nmtu)) \
          muscle_forces:$((1 + nmtu)) contact:15 platform:7 com:7; do
@@ -109,9 +114,18 @@ for l in /jointset/knee_r/knee_angle_r/value /jointset/knee_r/knee_angle_r/speed
          /forceset/soleus_r/activation /forceset/soleus_r/fiber_length /forceset/glut_max1_l/activation; do
     col "$T/a/states.sto" "$l" >/dev/null && ok || bad "states.sto has no column $l"
 done
-col "$T/a/states.sto" /forceset/glut_max1_l/fiber_length >/dev/null && bad "rigid-tendon glut_max1_l has a fiber_length state" || ok
+col "$T/a/states.sto" /forceset/glut_max1_l/fiber_length >/dev/null && ok || bad "compliant glut_max1_l has no fiber_length state"
 n=$(body "$T/a/states.sto" | head -n 1 | tr '\t' '\n' | grep -c '/fiber_length$')
-[ "$n" = "$nlm" ] && ok || bad "fiber_length states: $n, the rigid-tendon rule says $nlm"
+[ "$n" = "$nlm" ] && ok || bad "fiber_length states: $n, the model has $nlm compliant tendons"
+# the rigid-tendon model: a fiber_length state for each compliant tendon of its folder,
+# which are the muscles whose tendon slack length is not shorter than their optimal
+# fiber length (the rule `stance import --rigid-tendons 1` made it with)
+n22=$(grep -c '^tendon [^ ]* compliant$' $R22/tendons.txt)
+nrule=$(awk '$1 == "optimal_fiber_length" { lo = $2 } $1 == "tendon_slack_length" { if ($2 + 0 >= lo + 0) n++ } END { print n + 0 }' $R22/muscles.txt)
+[ "$n22" = 48 ] && [ "$nrule" = 48 ] && ok || bad "$R22: $n22 compliant tendons, $nrule by the rule, expected 48"
+n=$(body "$T/r22/states.sto" | head -n 1 | tr '\t' '\n' | grep -c '/fiber_length$')
+[ "$n" = 48 ] && ok || bad "rigid-tendon model: $n fiber_length states, expected 48"
+col "$T/r22/states.sto" /forceset/glut_max1_l/fiber_length >/dev/null && bad "rigid-tendon glut_max1_l has a fiber_length state" || ok
 grep -q '^inDegrees=no$' "$T/a/states.sto" && ok || bad "states.sto: inDegrees=no"
 awk '$1 == "muscle" { print $2 }' $M/muscles.txt >"$T/names"
 for name in activations controls muscle_forces; do
@@ -288,7 +302,7 @@ expect 2 "needs --out" "$S" simulate --animate --duration 0.1
 # the animation beside the tables: by default for the paper's condition, on request else
 "$S" simulate --duration 0.2 --quiet --out "$T/pa" >/dev/null 2>"$T/e" && [ -s "$T/pa/animation.svg" ] && ok || bad "paper's condition --out: no animation.svg ($(cat "$T/e"))"
 grep -q "^limits  */.*params/limits/demers2017.txt$" "$T/pa/world.txt" && grep -q "^posture  */.*params/posture/knee_limit.txt$" "$T/pa/world.txt" \
-    && grep -q "^model  */.*params/model/gait2392_70$" "$T/pa/world.txt" && ok || bad "world.txt: the study's world, absolute paths: $(cat "$T/pa/world.txt")"
+    && grep -q "^model  */.*params/model/gait2392_70_rigid22$" "$T/pa/world.txt" && ok || bad "world.txt: the study's world, absolute paths: $(cat "$T/pa/world.txt")"
 "$S" simulate --zero-delay --duration 0.2 --quiet --out "$T/pz" >/dev/null 2>&1 && [ ! -e "$T/pz/animation.svg" ] && ok || bad "--zero-delay --out wrote an animation"
 "$S" simulate --zero-delay --animate --fps 10 --duration 0.2 --quiet --out "$T/pz2" >/dev/null 2>&1 \
     && grep -q 'data-frames="3"' "$T/pz2/animation.svg" && ok || bad "--animate --fps 10 over 0.2 s: 3 frames"

@@ -65,10 +65,11 @@ static void rm_model_dir(const char *dir)
 {
     char p[1024], t[128];
     int i;
-    for (i = 0; i < 5; i++) {
-        path2(p, sizeof p, dir, model_files[i]);
+    for (i = 0; i < 7; i++) {
+        const char *f = i < 5 ? model_files[i] : i == 5 ? "limits.txt" : "tendons.txt";
+        path2(p, sizeof p, dir, f);
         unlink(p);
-        snprintf(t, sizeof t, ".%s.tmp", model_files[i]);
+        snprintf(t, sizeof t, ".%s.tmp", f);
         path2(p, sizeof p, dir, t);
         unlink(p);
     }
@@ -291,6 +292,7 @@ static stance_model *build_model(void)
     add_point(m, STANCE_PATH_FIXED, 3, 0.05, -0.45, 0);
 
     i = add_mtu(m, "glut_max", STANCE_MTU_THELEN2003, 382, 0.142, 0.125, 0, 10);
+    m->mtu_tendon[i] = STANCE_TENDON_RIGID;
     m->mtu_param[i][STANCE_MP_THELEN_KSHAPE_ACTIVE] = 0.5;
     m->mtu_param[i][STANCE_MP_THELEN_ACTIVATION_TIME_CONSTANT] = 0.02;
     add_point(m, STANCE_PATH_FIXED, 1, -0.1195, 0.0612, 0.07);
@@ -400,6 +402,7 @@ static void compare_models(const stance_model *a, const stance_model *b)
     CD(knot_d, a->nknot);
     CS(mtu_name, a->nmtu);
     CI(mtu_type, a->nmtu);
+    CI(mtu_tendon, a->nmtu);
     CD(mtu_fmax, a->nmtu);
     CD(mtu_lopt, a->nmtu);
     CD(mtu_lts, a->nmtu);
@@ -537,7 +540,7 @@ static void test_round_trip(const char *root)
 
     rc = stance_model_write(m, d1, "test_model_io build_model()", err, sizeof err);
     CHECK_MSG(rc == 0, "write: %s", err);
-    CHECK(dir_entries(d1) == 5);   /* no temporaries left */
+    CHECK(dir_entries(d1) == 6);   /* the five files and tendons.txt, no temporaries left */
     l = stance_model_load(d1, err, sizeof err);
     CHECK_MSG(l != NULL, "load: %s", err);
     if (l) {
@@ -588,6 +591,11 @@ static void test_round_trip(const char *root)
                 != NULL);
     CHECK(s && strstr(s, "point ground 0.5 0 0\n") != NULL);
     free(s);
+    /* tendons.txt: every muscle, written because glut_max's tendon is rigid */
+    s = slurp(d1, "tendons.txt", NULL);
+    CHECK(s && strstr(s, "# format: params/README.md (stance model folder, tendons.txt)\n"
+                         "tendon rect_fem compliant\ntendon glut_max rigid\n") != NULL);
+    free(s);
 
     /* writer errors: an anonymous spline on an axis; a folder whose parent is missing */
     bad = malloc(sizeof *bad);
@@ -610,6 +618,14 @@ static void test_round_trip(const char *root)
         free(bad);
     }
 
+    /* written again with every tendon compliant: the older tendons.txt goes */
+    if (l) {
+        l->mtu_tendon[1] = STANCE_TENDON_COMPLIANT;
+        rc = stance_model_write(l, d1, "test_model_io build_model()", err, sizeof err);
+        CHECK_MSG(rc == 0, "all compliant: %s", err);
+        CHECK(dir_entries(d1) == 5);
+    }
+
     stance_model_free(l2);
     stance_model_free(l);
     stance_model_free(m);
@@ -625,7 +641,7 @@ static void test_finalize_checks(void)
         { "mass", 4 }, { "zero", 5 }, { "range", 6 }, { "positive definite", 7 },
         { "conditional path point", 8 }, { "coordinate of this joint", 9 },
         { "must be constant", 10 }, { "duplicate", 11 }, { "bad character", 12 },
-        { "increasing", 13 }
+        { "increasing", 13 }, { "unknown tendon kind 2", 14 }
     };
     char err[STANCE_ERR_MAX];
     int i;
@@ -647,6 +663,7 @@ static void test_finalize_checks(void)
         case 11: strcpy(m->body_name[3], "thigh"); break;
         case 12: strcpy(m->coord_name[1], "pelvis list"); break;
         case 13: m->knot_x[3] = m->knot_x[2]; break;
+        case 14: m->mtu_tendon[1] = 2; break;
         }
         err[0] = '\0';
         CHECK_MSG(stance_model_finalize(m, err, sizeof err) == -1, "case %d", cases[i].which);
@@ -896,6 +913,7 @@ static void test_broken_files(const char *root)
         CHECK(m->coord_locked[2] == 1 && m->coord_lock_value[2] == 0.1);
         CHECK(isnan(m->mtu_param[0][STANCE_MP_DEFAULT_ACTIVATION]));
         CHECK(m->mtu_param[0][STANCE_MP_FIBER_DAMPING] == 0.01);
+        CHECK(m->mtu_tendon[0] == STANCE_TENDON_COMPLIANT);   /* no tendons.txt: compliant */
         stance_model_free(m);
     }
 
@@ -964,6 +982,35 @@ static void test_broken_files(const char *root)
             CHECK(put_file(dir, "functions.txt", t) == 0);
             expect_error(dir, "functions.txt", STANCE_MAX_KNOT + 3, "too many knots", "knot cap");
             free(t);
+        }
+    }
+    /* tendons.txt: `tendon MUSCLE compliant|rigid`, each muscle at most once */
+    {
+        static const struct { const char *text; int line; const char *word; } tc[] = {
+            { "# t\ntendon m1 stiff\n", 2, "tendon: KIND must be compliant or rigid, got \"stiff\"" },
+            { "# t\ntendon m1\n", 2, "expected 2 fields" },
+            { "# t\ntendon m2 rigid\n", 2, "unknown muscle \"m2\"" },
+            { "# t\ntendon m1 rigid\ntendon m1 compliant\n", 3, "tendon: duplicate m1 (first on line 2)" },
+            { "# t\nrigid m1\n", 2, "unknown keyword \"rigid\" (expected tendon)" },
+        };
+        for (i = 0; i < (int)(sizeof tc / sizeof tc[0]); i++) {
+            write_base(dir, -1);
+            CHECK(put_file(dir, "tendons.txt", tc[i].text) == 0);
+            snprintf(label, sizeof label, "tendons.txt case %d", i);
+            expect_error(dir, "tendons.txt", tc[i].line, tc[i].word, label);
+        }
+        CHECK(put_file(dir, "tendons.txt", "# t\ntendon m1 rigid\n") == 0);
+        m = stance_model_load(dir, err, sizeof err);
+        CHECK_MSG(m && m->mtu_tendon[0] == STANCE_TENDON_RIGID, "rigid: %s", m ? "compliant" : err);
+        stance_model_free(m);
+        CHECK(put_file(dir, "tendons.txt", "# t\ntendon m1 compliant\n") == 0);
+        m = stance_model_load(dir, err, sizeof err);
+        CHECK_MSG(m && m->mtu_tendon[0] == STANCE_TENDON_COMPLIANT, "compliant: %s", m ? "rigid" : err);
+        stance_model_free(m);
+        {
+            char p[600];
+            snprintf(p, sizeof p, "%s/tendons.txt", dir);
+            unlink(p);
         }
     }
     /* a 47-byte name is fine */

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "cli/cmd.h"
+#include "cli/options.h"
 #include "stance/base/file.h"
 #include "stance/model/model.h"
 #include "stance/import/osim.h"
@@ -12,7 +13,7 @@ static void usage(FILE *f)
 {
     fprintf(f,
             "usage: stance import MODEL.osim -o DIR [--lock COORD,...] [--keep-muscles NAME,...] [--force]\n"
-            "                    [--name NAME] [--skip-forces]\n"
+            "                    [--name NAME] [--rigid-tendons RATIO] [--skip-forces]\n"
             "\n"
             "Converts an OpenSim 4.0 or 3.x model (CustomJoint, PinJoint, UniversalJoint;\n"
             "Millard2012EquilibriumMuscle / Thelen2003Muscle; WrapCylinder, WrapSphere;\n"
@@ -28,6 +29,11 @@ static void usage(FILE *f)
             "  --keep-muscles NAME,...  keep only these muscles, in this order (default: all, file order)\n"
             "  --name NAME              the model's name (default: the file's; OpenSim allows any text,\n"
             "                           a stance name is letters, digits and _ . -)\n"
+            "  --rigid-tendons RATIO    give a rigid tendon to every muscle whose tendon slack length is\n"
+            "                           shorter than RATIO optimal fiber lengths (default: none; tendons\n"
+            "                           are compliant unless the file says ignore_tendon_compliance\n"
+            "                           true, as in OpenSim; params/model/gait2392_70_rigid22 is\n"
+            "                           gait2392_70 with --rigid-tendons 1)\n"
             "  --skip-forces            drop every force the import does not read (BushingForce,\n"
             "                           ExpressionBasedBushingForce, ...; muscles aside) with a note,\n"
             "                           instead of refusing the file\n"
@@ -83,6 +89,7 @@ int stance_cmd_import(int argc, char **argv)
     char **lock = NULL, **keep = NULL, **copies = NULL;
     int nlock = 0, nkeep = 0, ncopies = 0, i, rc = STANCE_EXIT_USAGE, force = 0, skip_forces = 0;
     stance_osim_options opt;
+    double ratio = 0.0;
     stance_model *m = NULL;
     char err[STANCE_ERR_MAX], source[1024];
 
@@ -93,6 +100,21 @@ int stance_cmd_import(int argc, char **argv)
             usage(stdout);
             rc = STANCE_EXIT_OK;
             goto done;
+        }
+        if (!strcmp(a, "--rigid-tendons") || !strncmp(a, "--rigid-tendons=", 16)) {
+            const char *v = a[15] == '=' ? a + 16 : NULL;
+            if (!v) {
+                if (i + 1 >= argc) {
+                    fprintf(stderr, "stance import: %s needs a value\n", a);
+                    goto usage_error;
+                }
+                v = argv[++i];
+            }
+            if (stance_cli_parse(v, 0, &ratio) || !(ratio >= 0.0)) {
+                fprintf(stderr, "stance import: --rigid-tendons: expected a number >= 0, got '%s'\n", v);
+                goto usage_error;
+            }
+            continue;
         }
         if (!strcmp(a, "--force")) {
             force = 1;
@@ -185,6 +207,7 @@ int stance_cmd_import(int argc, char **argv)
     opt.nlock = nlock;
     opt.keep_muscles = (const char *const *)keep;
     opt.nkeep = nkeep;
+    opt.rigid_tendon_ratio = ratio;
     opt.name = name;
     opt.skip_forces = skip_forces;
     opt.note = note;
@@ -215,7 +238,7 @@ oom:
     goto done;
 usage_error:
     fprintf(stderr, "usage: stance import MODEL.osim -o DIR [--lock COORD,...] [--keep-muscles NAME,...] [--force]\n"
-                    "                    [--name NAME] [--skip-forces]\n"
+                    "                    [--name NAME] [--rigid-tendons RATIO] [--skip-forces]\n"
                     "       stance import --help\n");
     rc = STANCE_EXIT_USAGE;
 done:

@@ -354,17 +354,36 @@ static void write_limits(writer *w, const stance_model *m)
     }
 }
 
+/* tendons.txt: every muscle's tendon, written when one of them is rigid */
+static void write_tendons(writer *w, const stance_model *m)
+{
+    int i;
+    for (i = 0; i < m->nmtu; i++)
+        wp(w, "tendon %s %s\n", m->mtu_name[i],
+           m->mtu_tendon[i] == STANCE_TENDON_RIGID ? "rigid" : "compliant");
+}
+
+static int any_rigid(const stance_model *m)
+{
+    int i;
+    for (i = 0; i < m->nmtu; i++)
+        if (m->mtu_tendon[i] == STANCE_TENDON_RIGID) return 1;
+    return 0;
+}
+
 typedef void (*write_fn)(writer *w, const stance_model *m);
 
 int stance_model_write(const stance_model *m, const char *dir, const char *source,
                        char *err, size_t errlen)
 {
-    static const char *const file[7] = { "model.txt", "bodies.txt", "functions.txt",
-                                         "joints.txt", "wraps.txt", "muscles.txt", "limits.txt" };
-    const write_fn body[7] = { write_model_txt, write_bodies, write_functions, write_joints,
-                               write_wraps, write_muscles, write_limits };
-    /* wraps.txt and limits.txt only for a model with wrap surfaces or limits */
-    const int want[7] = { 1, 1, 1, 1, m->nwrap > 0, 1, m->nlimit > 0 };
+    static const char *const file[8] = { "model.txt", "bodies.txt", "functions.txt",
+                                         "joints.txt", "wraps.txt", "muscles.txt", "limits.txt",
+                                         "tendons.txt" };
+    const write_fn body[8] = { write_model_txt, write_bodies, write_functions, write_joints,
+                               write_wraps, write_muscles, write_limits, write_tendons };
+    /* wraps.txt and limits.txt only for a model with wrap surfaces or limits, tendons.txt
+     * only for one with a rigid tendon (absent: every tendon compliant) */
+    const int want[8] = { 1, 1, 1, 1, m->nwrap > 0, 1, m->nlimit > 0, any_rigid(m) };
     char tmp[PATHBUF], fin[PATHBUF];
     struct stat st;
     int i, made = 0, rc = -1, fd;
@@ -386,7 +405,7 @@ int stance_model_write(const stance_model *m, const char *dir, const char *sourc
             return -1;
         }
     }
-    for (i = 0; i < 7; i++) {
+    for (i = 0; i < 8; i++) {
         writer w;
         if (!want[i]) continue;
         if (stance_model_join_path(tmp, sizeof tmp, dir, ".", file[i], ".tmp")) {
@@ -418,7 +437,7 @@ int stance_model_write(const stance_model *m, const char *dir, const char *sourc
             goto cleanup;
         }
     }
-    for (i = 0; i < 7; i++) {
+    for (i = 0; i < 8; i++) {
         if (!want[i]) continue;
         if (stance_model_join_path(tmp, sizeof tmp, dir, ".", file[i], ".tmp")
             || stance_model_join_path(fin, sizeof fin, dir, "", file[i], "")) {
@@ -431,9 +450,10 @@ int stance_model_write(const stance_model *m, const char *dir, const char *sourc
         }
     }
     made = 0;
-    for (i = 0; i < 7; i++)
+    for (i = 0; i < 8; i++)
         if (!want[i] && stance_model_join_path(fin, sizeof fin, dir, "", file[i], "") == 0) {
-            /* a folder re-imported without limits (wraps) must not keep an older file */
+            /* a folder re-imported without limits (wraps, rigid tendons) must not keep an
+             * older file */
             if (remove(fin) != 0 && errno != ENOENT) {
                 stance_err_set(err, errlen, "%s: cannot remove: %s", fin, strerror(errno));
                 goto cleanup;

@@ -76,6 +76,15 @@ typedef enum {
     STANCE_PATH_MOVING = 2       /* MovingPathPoint: x, y, z are functions of coords */
 } stance_path_type;
 
+/* How a muscle's tendon is simulated (a model folder's tendons.txt: `tendon MUSCLE
+ * compliant|rigid`; no line, or no file, is compliant). Compliant is
+ * OpenSim's default; rigid is OpenSim's ignore_tendon_compliance true: the fiber length
+ * follows from the path length, with no fiber-length state (src/muscle/muscle.c). */
+typedef enum {
+    STANCE_TENDON_COMPLIANT = 0, /* elastic tendon, fiber length a state             */
+    STANCE_TENDON_RIGID = 1      /* inextensible tendon at its slack length          */
+} stance_tendon;
+
 /* Muscle parameters beyond the five core ones, by index into mtu_param.
  * NaN means "not set by the model file": the muscle module then uses OpenSim's default
  * (documented in params/README.md). Names are those of the OpenSim XML elements. */
@@ -218,6 +227,7 @@ typedef struct stance_model {
     double mtu_penn[STANCE_MAX_MTU];            /* pennation angle at optimal length (rad) */
     double mtu_vmax[STANCE_MAX_MTU];            /* max contraction velocity (optimal fiber lengths/s) */
     double mtu_param[STANCE_MAX_MTU][STANCE_MP_COUNT]; /* further parameters; NaN = unset */
+    int    mtu_tendon[STANCE_MAX_MTU];          /* stance_tendon                       */
     int    mtu_pathadr[STANCE_MAX_MTU];         /* first path point of the muscle      */
     int    mtu_npath[STANCE_MAX_MTU];           /* number of path points (>= 2)        */
     int    mtu_wrapadr[STANCE_MAX_MTU];         /* first path wrap of the muscle       */
@@ -271,7 +281,8 @@ typedef struct stance_model {
 } stance_model;
 
 /* Load a model folder (bodies.txt, joints.txt, functions.txt, wraps.txt, muscles.txt,
- * model.txt, limits.txt; functions, wraps, muscles and limits optional).
+ * model.txt, limits.txt, tendons.txt; functions, wraps, muscles, limits and tendons
+ * optional).
  * Returns a heap model (free with stance_model_free) or NULL with a message
  * "FILE:LINE: what was expected" in err. */
 stance_model *stance_model_load(const char *dir, char *err, size_t errlen);
@@ -282,8 +293,10 @@ void          stance_model_free(stance_model *m);
  * with "FILE:LINE: what was expected" in err (the model is then unchanged). */
 int stance_model_load_limits(stance_model *m, const char *path, char *err, size_t errlen);
 
-/* Write a model as a folder of our text files (creating dir). `source` is a line
- * naming where the numbers come from, written at the top of every file.
+/* Write a model as a folder of our text files (creating dir; limits.txt only if the
+ * model has limits, tendons.txt only if a tendon is rigid, an older one removed
+ * otherwise). `source` is a line naming where the numbers come from, written at the top
+ * of every file.
  * Returns 0, or -1 with a message in err. */
 int stance_model_write(const stance_model *m, const char *dir, const char *source,
                        char *err, size_t errlen);
