@@ -3,7 +3,10 @@
  * and that OpenSim 4.0 loads. The layout follows OpenSim's gait2392 file (4.0 format):
  * a joint's frames are PhysicalOffsetFrames named BODY_offset; a TransformAxis holds its
  * function directly (`<LinearFunction name="function">`), a MultiplierFunction and a
- * MovingPathPoint in a wrapper (`<function>`, `<x_location>`).
+ * MovingPathPoint in a wrapper (`<function>`, `<x_location>`); wrap surfaces sit in
+ * their body's (or ground's) WrapObjectSet, in body order as the import orders them.
+ * tests/test_osim_export.c checks the layout element for element against OpenSim's own
+ * gait2392 and Rajagopal 2016 files.
  *
  * Where the import would not give back the same doubles by itself, the export chooses
  * the number it writes:

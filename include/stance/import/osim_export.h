@@ -3,9 +3,12 @@
  * Writes a stance_model as an OpenSim 4.0 document in the layout of OpenSim's own
  * gait2392 file: bodies (mass, mass_center, inertia), CustomJoints with their
  * PhysicalOffsetFrames (PARENT_offset, CHILD_offset) and SpatialTransforms, coordinates
- * (default value and speed, range, locked), Millard2012EquilibriumMuscle /
- * Thelen2003Muscle with the parameters the model sets and their GeometryPaths
- * (PathPoint, ConditionalPathPoint, MovingPathPoint), and CoordinateLimitForces.
+ * (default value and speed, range, locked) and every function kind of the model,
+ * wrap surfaces (WrapCylinder, WrapSphere in the WrapObjectSets of bodies and ground),
+ * CoordinateCouplerConstraints for coupled coordinates, Millard2012EquilibriumMuscle /
+ * Thelen2003Muscle with the parameters the model sets (ignore_tendon_compliance for a
+ * rigid tendon) and their GeometryPaths (PathPoint, ConditionalPathPoint,
+ * MovingPathPoint, PathWrapSet), and CoordinateLimitForces.
  * Optionally the floor, as a body `platform` on the CustomJoint `ground_platform` with the
  * translational coordinates platform_x, platform_y, platform_z (the column names of
  * `stance simulate`'s platform.sto), and the foot contact meshes as ContactMeshes and as
