@@ -673,6 +673,55 @@ static void test_finalize_checks(void)
     }
 }
 
+/* stance_inertia_physical against principal moments known by construction: I = R D R^T
+ * for a rotation R (Rodrigues, random axis and angle) and D = diag(d) with random d; the
+ * answer is whether d obeys the triangle inequality (cases within 1e-6 of the trace of
+ * the boundary left out), including DeMers 2017's toes (d0 + d1 < d2) */
+static void test_inertia_physical(void)
+{
+    unsigned long s = 12345;
+    int t, agree = 1, n = 0, nbad = 0;
+    static const double toes[6] = { 9.81682521716739e-005, 0.000196336504343348, 0.000981682521716739, 0, 0, 0 };
+    CHECK(stance_inertia_physical(toes) == 0);
+    for (t = 0; t < 2000; t++) {
+        double u[7], ax[3], an, c, sn, nr, R[3][3], d[3], I[6], full[3][3], margin, tr;
+        int i, j, k, want;
+        for (i = 0; i < 7; i++) {
+            s = s * 6364136223846793005UL + 1442695040888963407UL;
+            u[i] = (double)((s >> 11) & 0xFFFFFFFFUL) / 4294967296.0;
+        }
+        ax[0] = u[0] - 0.5; ax[1] = u[1] - 0.5; ax[2] = u[2] - 0.5;
+        nr = sqrt(ax[0] * ax[0] + ax[1] * ax[1] + ax[2] * ax[2]);
+        if (nr < 1e-3) continue;
+        for (i = 0; i < 3; i++) ax[i] /= nr;
+        an = 6.0 * u[3];
+        c = cos(an); sn = sin(an);
+        for (i = 0; i < 3; i++)
+            for (j = 0; j < 3; j++) R[i][j] = (1 - c) * ax[i] * ax[j] + (i == j ? c : 0);
+        R[0][1] -= sn * ax[2]; R[1][0] += sn * ax[2];
+        R[0][2] += sn * ax[1]; R[2][0] -= sn * ax[1];
+        R[1][2] -= sn * ax[0]; R[2][1] += sn * ax[0];
+        d[0] = 0.01 + u[4]; d[1] = 0.01 + u[5]; d[2] = 0.01 + 2.0 * u[6];
+        for (i = 0; i < 3; i++)
+            for (j = 0; j < 3; j++) {
+                full[i][j] = 0;
+                for (k = 0; k < 3; k++) full[i][j] += R[i][k] * d[k] * R[j][k];
+            }
+        I[0] = full[0][0]; I[1] = full[1][1]; I[2] = full[2][2];
+        I[3] = full[0][1]; I[4] = full[0][2]; I[5] = full[1][2];
+        tr = d[0] + d[1] + d[2];
+        margin = d[0] + d[1] - d[2];
+        if (d[0] + d[2] - d[1] < margin) margin = d[0] + d[2] - d[1];
+        if (d[1] + d[2] - d[0] < margin) margin = d[1] + d[2] - d[0];
+        if (fabs(margin) < 1e-6 * tr) continue;
+        want = margin > 0;
+        if (stance_inertia_physical(I) != want) agree = 0;
+        n++;
+        nbad += !want;
+    }
+    CHECK_MSG(agree && n > 1500 && nbad > 200 && n - nbad > 200, "%d cases, %d unphysical", n, nbad);
+}
+
 /* ------------------------------------------------------------------ broken files */
 
 static const char base_model[] =
@@ -1068,6 +1117,7 @@ int main(void)
     test_rotations();
     test_round_trip(root);
     test_finalize_checks();
+    test_inertia_physical();
     test_broken_files(root);
     test_committed_model(root);
     rmdir(root);
