@@ -456,6 +456,23 @@ static void test_notes(const char *tiny)
     CHECK_MSG(nt.n == 3 && !strcmp(nt.text, want), "got '%s', expected '%s'", nt.text, want);
     free(t);
 
+    /* a force the file disables is skipped with a note, --skip-forces or not */
+    t = replace(tiny, "  </objects><groups /></ForceSet>",
+                "    <BushingForce name=\"off\"><appliesForce>false</appliesForce></BushingForce>\n"
+                "  </objects><groups /></ForceSet>");
+    rc = import_noted(t, 0, m, err, &nt);
+    CHECK_MSG(rc == 0, "%s", err);
+    CHECK(rc == 0 && !memcmp(m, m0, sizeof *m));
+    snprintf(want, sizeof want, "%s/t.osim:%d: <BushingForce name=\"off\"> skipped: the file disables it "
+             "(appliesForce false)\n", tmpdir, line_of(t, "<BushingForce"));
+    CHECK_MSG(nt.n == 1 && !strcmp(nt.text, want), "got '%s', expected '%s'", nt.text, want);
+    free(t);
+    t = replace(tiny, "  </objects><groups /></ForceSet>",
+                "    <BushingForce name=\"off\"><appliesForce>no</appliesForce></BushingForce>\n"
+                "  </objects><groups /></ForceSet>");
+    import_bad(t, line_of(t, "<BushingForce") , "<appliesForce>: expected true or false, got 'no'");
+    free(t);
+
     /* a muscle of a type the import does not read is refused even with --skip-forces */
     t = replace(tiny, "<Thelen2003Muscle name=\"m2\">", "<DeGrooteFregly2016Muscle name=\"m2\">");
     t2 = replace(t, "</Thelen2003Muscle>", "</DeGrooteFregly2016Muscle>");

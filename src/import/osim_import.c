@@ -249,6 +249,17 @@ static int is_contact_force(const char *name)
            || !strcmp(name, "SmoothSphereHalfSpaceForce");
 }
 
+/* 1 if the force element o says it applies no force (OpenSim 4 appliesForce false,
+ * OpenSim 3 isDisabled true), 0 if not, -1 on a bad value */
+static int disabled_force(ctx *x, const stance_xml_node *o)
+{
+    const stance_xml_node *k = stance_xml_child(o, x->v3 ? "isDisabled" : "appliesForce");
+    int v;
+    if (!k) return 0;
+    if (stance_osim_get_bool(x, k, &v)) return -1;
+    return x->v3 ? v : !v;
+}
+
 /* each object of a ControllerSet or ContactGeometrySet, skipped with a note (why) */
 static int skip_set(ctx *x, const stance_xml_node *set, const char *why)
 {
@@ -270,7 +281,7 @@ static int scan_force(ctx *x, const stance_xml_node *fs, const stance_xml_node *
 {
     const char *nm = stance_xml_attr_get(o, "name");
     const stance_xml_node *first;
-    int limit = !strcmp(o->name, "CoordinateLimitForce");
+    int limit = !strcmp(o->name, "CoordinateLimitForce"), rc;
     char a[160];
     if (!strcmp(o->name, "CoordinateActuator") || !strcmp(o->name, "TorqueActuator")
         || !strcmp(o->name, "PointActuator")) {
@@ -289,6 +300,12 @@ static int scan_force(ctx *x, const stance_xml_node *fs, const stance_xml_node *
             return stance_osim_unsupported(x, o, fs, "only Millard2012EquilibriumMuscle, Thelen2003Muscle, "
                                          "CoordinateLimitForce and (ignored) CoordinateActuator, TorqueActuator "
                                          "and PointActuator are supported");
+        if ((rc = disabled_force(x, o)) != 0) {
+            if (rc < 0) return -1;
+            stance_osim_note(x, o, "%s skipped: the file disables it (%s)", stance_osim_desc(o, a, sizeof a),
+                             x->v3 ? "isDisabled true" : "appliesForce false");
+            return 0;
+        }
         if (x->opt && x->opt->skip_forces) {
             stance_osim_note(x, o, "%s skipped (--skip-forces): stance does not model this force",
                              stance_osim_desc(o, a, sizeof a));
