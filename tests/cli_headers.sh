@@ -47,4 +47,18 @@ else
     bad "a program including stance/stance.h: $(head -3 "$T/err")"
 fi
 
+# the umbrella header after every standard header a C99 program may include first: no
+# public name (a parameter called I, a macro of <complex.h>) may clash with theirs
+{
+    for s in assert complex ctype errno fenv float inttypes iso646 limits locale math \
+             setjmp signal stdarg stdbool stddef stdint stdio stdlib string tgmath time \
+             wchar wctype; do
+        printf '#include <%s.h>\n' "$s"
+    done
+    printf '#include "stance/stance.h"\nint stance_header_check_std;\n'
+} > "$T/std.c"
+$CC -std=c99 -Wall -Wextra -pedantic -Werror -D_POSIX_C_SOURCE=200809L -Iinclude -c \
+    -o "$T/std.o" "$T/std.c" 2> "$T/err" && ok \
+    || bad "stance/stance.h after the standard headers: $(head -3 "$T/err")"
+
 cli_end

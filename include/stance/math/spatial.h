@@ -185,7 +185,7 @@ static inline void stm_sp_xform_force_inv(const double E[9], const double r[3], 
 /* Spatial inertia (6x6) about the frame origin of a body of mass m, mass center c and
  * rotational inertia Ic about the mass center (all in the frame's coordinates):
  * [Ic - m c× c×, m c×; -m c×, m 1] */
-void stm_sp_inertia(double mass, const double c[3], const double Ic[9], double I[36]);
+void stm_sp_inertia(double mass, const double c[3], const double Ic[9], double inertia[36]);
 
 /* Ia_parent += X^T Ia X for X = (E, r): congruence of a 6x6 symmetric matrix from
  * B coordinates to A coordinates, accumulated into out (which may not alias Ia) */

@@ -311,11 +311,11 @@ int stance_model_finalize(stance_model *m, char *err, size_t errlen);
  * wrong with it, as a phrase ("is empty", ...) to follow the name in a message */
 const char *stance_name_problem(const char *s);
 
-/* 1 if the principal moments of the positive definite inertia I (xx yy zz xy xz yz)
+/* 1 if the principal moments of the positive definite inertia (xx yy zz xy xz yz)
  * obey the triangle inequality (each at most the sum of the other two, to 1e-9 of the
  * trace), as a rigid body's do; 0 if not. A model accepts such an inertia (OpenSim
  * does too): the dynamics need only a positive definite one. */
-int stance_inertia_physical(const double I[6]);
+int stance_inertia_physical(const double inertia[6]);
 
 /* lookups by name; -1 if absent */
 int stance_body_index(const stance_model *m, const char *name);
