@@ -119,6 +119,15 @@ int stance_osim_scan_joint(ctx *x, const stance_xml_node *jn);
 int stance_osim_joint_child3(ctx *x, const stance_xml_node *k, const stance_xml_node **cset,
                              const stance_xml_node **objs);
 
+/* One child k of a joint element jn that every joint type reads alike: the 3.x frames
+ * and CoordinateSet (stance_osim_joint_child3, into *cset and *coords), the 4.0 frames
+ * and sockets (read by the joint's scan), display elements, the 4.0 <coordinates>
+ * (into *coords), <reverse> (refused when true) and an empty <components>. Returns 1
+ * when it took k, 0 when k is none of these (the joint type's own, or unsupported),
+ * -1 after an error. */
+int stance_osim_joint_child(ctx *x, const stance_xml_node *k, const stance_xml_node *jn,
+                            const stance_xml_node **cset, const stance_xml_node **coords);
+
 /* the same for an OpenSim 3 joint, the CustomJoint inside the <Joint> of BodySet body
  * `child` (file index): parent_body, location_in_parent, orientation_in_parent,
  * location, orientation */

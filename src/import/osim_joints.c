@@ -623,6 +623,32 @@ int stance_osim_joint_child3(ctx *x, const stance_xml_node *k, const stance_xml_
     return 1;
 }
 
+int stance_osim_joint_child(ctx *x, const stance_xml_node *k, const stance_xml_node *jn,
+                            const stance_xml_node **cset, const stance_xml_node **coords)
+{
+    char a[160];
+    int r3 = x->v3 ? stance_osim_joint_child3(x, k, cset, coords) : 0;
+    if (r3) return r3 < 0 ? -1 : 1;    /* frames (read by the 3.x scan) or the CoordinateSet */
+    if ((!x->v3 && (!strcmp(k->name, "socket_parent_frame") || !strcmp(k->name, "socket_child_frame")
+                    || !strcmp(k->name, "frames")))
+        || stance_osim_is_display(k->name))
+        return 1;                      /* read by the joint's scan */
+    if (!x->v3 && !strcmp(k->name, "coordinates")) {
+        if (stance_osim_dup(x, k, *coords)) return -1;
+        *coords = k;
+        return 1;
+    }
+    if (!strcmp(k->name, "reverse")) {
+        int v;
+        if (stance_osim_get_bool(x, k, &v)) return -1;
+        if (v) return stance_osim_fail(x, k, "%s: reversed joints are not supported",
+                                       stance_osim_desc(jn, a, sizeof a));
+        return 1;
+    }
+    if (!strcmp(k->name, "components")) return stance_osim_components_empty(x, k) ? -1 : 1;
+    return 0;
+}
+
 int stance_osim_read_joint(ctx *x, const stance_xml_node *jn, int b)
 {
     stance_model *m = x->m;
@@ -637,23 +663,11 @@ int stance_osim_read_joint(ctx *x, const stance_xml_node *jn, int b)
                 "duplicate joint name '%s'", jname);
     strcpy(m->jnt_name[b], jname);
     for (k = jn->child; k; k = k->next) {
-        int r3 = x->v3 ? stance_osim_joint_child3(x, k, &cset, &coords) : 0;
-        if (r3 < 0) return -1;
-        if (r3) continue;   /* frames (read by scan_joint3) or the CoordinateSet */
-        if ((!x->v3 && (!strcmp(k->name, "socket_parent_frame") || !strcmp(k->name, "socket_child_frame")
-                        || !strcmp(k->name, "frames")))
-            || stance_osim_is_display(k->name))
-            continue;   /* read by scan_joint */
-        else if (!x->v3 && !strcmp(k->name, "coordinates")) { if (stance_osim_dup(x, k, coords)) return -1; coords = k; }
-        else if (!strcmp(k->name, "SpatialTransform")) { if (stance_osim_dup(x, k, st)) return -1; st = k; }
-        else if (!strcmp(k->name, "reverse")) {
-            int v;
-            if (stance_osim_get_bool(x, k, &v)) return -1;
-            if (v) return stance_osim_fail(x, k, "%s: reversed joints are not supported",
-                                           stance_osim_desc(jn, a, sizeof a));
-        } else if (!strcmp(k->name, "components")) {
-            if (stance_osim_components_empty(x, k)) return -1;
-        } else return stance_osim_unsupported(x, k, jn, NULL);
+        int r = stance_osim_joint_child(x, k, jn, &cset, &coords);
+        if (r < 0) return -1;
+        if (r) continue;
+        if (!strcmp(k->name, "SpatialTransform")) { if (stance_osim_dup(x, k, st)) return -1; st = k; }
+        else return stance_osim_unsupported(x, k, jn, NULL);
     }
     if (stance_osim_need(x, jn, st, "SpatialTransform")) return -1;
     if (coords)

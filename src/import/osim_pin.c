@@ -47,22 +47,9 @@ int stance_osim_read_pin_joint(ctx *x, const stance_xml_node *jn, int b)
         if (!strcmp(m->jnt_name[i], jname)) return stance_osim_fail(x, jn, "duplicate joint name '%s'", jname);
     strcpy(m->jnt_name[b], jname);
     for (k = jn->child; k; k = k->next) {
-        int r3 = x->v3 ? stance_osim_joint_child3(x, k, &cset, &coords) : 0;   /* OpenSim 3 */
-        if (r3 < 0) return -1;
-        if (r3) continue;
-        if ((!x->v3 && (!strcmp(k->name, "socket_parent_frame") || !strcmp(k->name, "socket_child_frame")
-                        || !strcmp(k->name, "frames")))
-            || stance_osim_is_display(k->name))
-            continue;   /* read by scan_joint */
-        else if (!x->v3 && !strcmp(k->name, "coordinates")) { if (stance_osim_dup(x, k, coords)) return -1; coords = k; }
-        else if (!strcmp(k->name, "reverse")) {
-            int v;
-            if (stance_osim_get_bool(x, k, &v)) return -1;
-            if (v) return stance_osim_fail(x, k, "%s: reversed joints are not supported",
-                                           stance_osim_desc(jn, a, sizeof a));
-        } else if (!strcmp(k->name, "components")) {
-            if (stance_osim_components_empty(x, k)) return -1;
-        } else return stance_osim_unsupported(x, k, jn, NULL);
+        int r = stance_osim_joint_child(x, k, jn, &cset, &coords);
+        if (r < 0) return -1;
+        if (!r) return stance_osim_unsupported(x, k, jn, NULL);
     }
     if (stance_osim_need(x, cset ? cset : jn, coords, x->v3 ? (cset ? "objects" : "CoordinateSet") : "coordinates"))
         return -1;
