@@ -1,6 +1,7 @@
 /* Benchmark: one generation of the real optimisation problem — lambda = 18 candidates
  * sampled by CMA-ES around the gains of params/controller/zero-delay-p2d2.txt (our Eq 8
- * ratios x P = D = 2, the default start of `stance optimize`; sigma 0.005), the u_ff
+ * ratios x P = D = 2, the default start of `stance optimize`; sigma 0.005) on the model
+ * they were made for (params/model/gait2392_70_rigid22, 22 rigid tendons), the u_ff
  * candidate of that controller (Eq 7: mean activations over 3-5 s of its zero-delay
  * unperturbed 5 s run, computed first; params/uff/zero.txt if that run falls),
  * tau_fb = tau_trans = 0.04 s, 5 s runs perturbed at 270 deg from
@@ -35,7 +36,7 @@ static double cpu_now(void)
 int main(void)
 {
     char err[STANCE_ERR_MAX];
-    stance_world *w = stance_world_load("params/model/gait2392_70", NULL, "params/contact",
+    stance_world *w = stance_world_load("params/model/gait2392_70_rigid22", NULL, "params/contact",
                                         "params/posture/quiet_stance.txt", err, sizeof err);
     stance_controller *base = calloc(1, sizeof *base), *ctl = calloc(LAM, sizeof *ctl);
     stance_job *jobs = calloc(LAM, sizeof *jobs);

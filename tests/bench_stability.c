@@ -1,6 +1,7 @@
 /* Benchmark of the growth-rate analysis (src/analysis/stability.c) against an ordinary run of the
  * same length: the knee-limit study's uniform gains (kp 3, kd 0.3) with the balanced
- * u_ff ||u_ff||^2 = 2.01, unperturbed, at zero delay and at 40 + 40 ms; one core. */
+ * u_ff ||u_ff||^2 = 2.01, both of the study's model (22 rigid tendons), unperturbed, at
+ * zero delay and at 40 + 40 ms; one core. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,8 +12,9 @@
 int main(void)
 {
     char err[STANCE_ERR_MAX];
-    stance_world *w = stance_world_load("params/model/gait2392_70", "params/limits/demers2017.txt",
-                                        "params/contact", "params/posture/knee_limit.txt",
+    stance_world *w = stance_world_load("params/model/gait2392_70_rigid22",
+                                        "params/limits/demers2017.txt", "params/contact",
+                                        "params/posture/knee_limit.txt",
                                         err, sizeof err);
     stance_controller c;
     stance_sim_settings st;
