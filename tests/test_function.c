@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "files.h"
 #include "fixture.h"
 #include "stance/import/osim.h"
 #include "stance/import/osim_export.h"
@@ -384,22 +385,6 @@ static int import_text(const char *text, stance_model *m, char *err)
     return rc;
 }
 
-static char *slurp(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    char *s;
-    long n;
-    if (!f) return NULL;
-    fseek(f, 0, SEEK_END);
-    n = ftell(f);
-    rewind(f);
-    s = malloc((size_t)n + 1);
-    if (!s || fread(s, 1, (size_t)n, f) != (size_t)n) exit(2);
-    s[n] = '\0';
-    fclose(f);
-    return s;
-}
-
 /* the named functions of two models are the same, bit for bit, wherever they sit */
 static int same_functions(const stance_model *a, const stance_model *b)
 {
@@ -521,8 +506,8 @@ static void test_osim_round_trip(void)
             char *a, *b;
             snprintf(p, sizeof p, "%s/%s", dir, files[k]);
             snprintf(q, sizeof q, "%s/%s", dir2, files[k]);
-            a = slurp(p);
-            b = slurp(q);
+            a = tf_slurp(p);
+            b = tf_slurp(q);
             CHECK_MSG(a && b && !strcmp(a, b), "%s and %s differ", p, q);
             if (k == 2 && a)
                 CHECK(strstr(a, "gcv_spline 3") && strstr(a, "polynomial") && strstr(a, "piecewise_linear")

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "files.h"
 #include "io/xml.h"
 #include "stance/model/model.h"
 #include "stance/import/osim.h"
@@ -1130,21 +1131,6 @@ static const char *const paper35[35] = {
     "tib_ant", "per_brev", "per_long", "per_tert", "ext_dig", "ext_hal", "ercspn", "intobl", "extobl"
 };
 
-static int same_file(const char *a, const char *b)
-{
-    FILE *fa = fopen(a, "rb"), *fb = fopen(b, "rb");
-    int same = fa && fb, ca, cb;
-    while (same) {
-        ca = fgetc(fa);
-        cb = fgetc(fb);
-        if (ca != cb) same = 0;
-        if (ca == EOF || cb == EOF) break;
-    }
-    if (fa) fclose(fa);
-    if (fb) fclose(fb);
-    return same;
-}
-
 static void test_reference(void)
 {
     stance_model *m;
@@ -1263,12 +1249,12 @@ static void test_reference(void)
             for (k = 0; k < 5; k++) {
                 snprintf(a, sizeof a, "%s/%s", out, files[k]);
                 snprintf(b, sizeof b, "params/model/%s/%s", dirs[v], files[k]);
-                CHECK_MSG(same_file(a, b), "%s differs from %s (run make models)", a, b);
+                CHECK_MSG(tf_same_file(a, b), "%s differs from %s (run make models)", a, b);
             }
             /* tendons.txt: only in the folder with rigid tendons */
             snprintf(a, sizeof a, "%s/tendons.txt", out);
             snprintf(b, sizeof b, "params/model/%s/tendons.txt", dirs[v]);
-            if (v) CHECK_MSG(same_file(a, b), "%s differs from %s (run make models)", a, b);
+            if (v) CHECK_MSG(tf_same_file(a, b), "%s differs from %s (run make models)", a, b);
             else CHECK(access(a, F_OK) != 0 && access(b, F_OK) != 0);
             /* and the folder loads back to the same model */
             {

@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "files.h"
 #include "io/xml.h"
 #include "stance/import/osim.h"
 #include "stance/model/model.h"
@@ -251,22 +252,6 @@ static char *to_v3(const char *text4)
 
 /* ------------------------------------------------------------- the checks */
 
-static char *slurp(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    char *s;
-    long n;
-    if (!f) return NULL;
-    fseek(f, 0, SEEK_END);
-    n = ftell(f);
-    rewind(f);
-    s = malloc((size_t)n + 1);
-    if (!s || fread(s, 1, (size_t)n, f) != (size_t)n) exit(2);
-    s[n] = '\0';
-    fclose(f);
-    return s;
-}
-
 static void write_text(const char *path, const char *text)
 {
     FILE *f = fopen(path, "w");
@@ -342,8 +327,8 @@ static void same_folder_or_refused(const char *what, const char *text4, int refu
             char *a, *c;
             snprintf(p, sizeof p, "%s/%s", d4, files[k]);
             snprintf(q, sizeof q, "%s/%s", d3, files[k]);
-            a = slurp(p);
-            c = slurp(q);
+            a = tf_slurp(p);
+            c = tf_slurp(q);
             CHECK_MSG((!a && !c) || (a && c && !strcmp(a, c)), "%s: %s differs between the 4.0 file and its 3.3 "
                       "rendition", what, files[k]);
             nfiles += a != NULL;
@@ -567,7 +552,7 @@ static void test_reference(const char *name, int refused_ok)
     char path[256];
     char *text;
     snprintf(path, sizeof path, "%s%s", REF_DIR, name);
-    text = slurp(path);
+    text = tf_slurp(path);
     if (!text) {
         printf("test_osim3: %s absent, skipped\n", path);
         return;
@@ -599,7 +584,7 @@ static void take_note(void *arg, const char *msg)
 static void test_demers(void)
 {
     static const char *const path = "../shared/ref/DeMers2017_optimized_level_landing_model_with_stretch_controllers.osim";
-    char err[STANCE_ERR_MAX], *t = slurp(path);
+    char err[STANCE_ERR_MAX], *t = tf_slurp(path);
     stance_model *m;
     stance_osim_options o;
     static notes nt;

@@ -26,6 +26,7 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "files.h"
 #include "stance/import/osim.h"
 #include "stance/import/osim_export.h"
 #include "stance/math/spatial.h"
@@ -307,21 +308,6 @@ static void test_structure(const stance_model *m)
     free(d);
 }
 
-static int same_file(const char *a, const char *b)
-{
-    FILE *fa = fopen(a, "rb"), *fb = fopen(b, "rb");
-    int same = fa && fb, ca, cb;
-    while (same) {
-        ca = fgetc(fa);
-        cb = fgetc(fb);
-        if (ca != cb) same = 0;
-        if (ca == EOF || cb == EOF) break;
-    }
-    if (fa) fclose(fa);
-    if (fb) fclose(fb);
-    return same;
-}
-
 /* the imported model written, loaded and written again: the same files, and the loaded
  * model's lengths and moment arms the same bits as the imported one's */
 static void test_round_trip(const stance_model *m)
@@ -344,7 +330,7 @@ static void test_round_trip(const stance_model *m)
         for (k = 0; k < 6; k++) {
             snprintf(a, sizeof a, "%s/%s", d1, files[k]);
             snprintf(b, sizeof b, "%s/%s", d2, files[k]);
-            CHECK_MSG(same_file(a, b), "%s differs after write -> load -> write", files[k]);
+            CHECK_MSG(tf_same_file(a, b), "%s differs after write -> load -> write", files[k]);
         }
         random_pose(m, d, &s);
         memcpy(e, d, sizeof *e);
@@ -389,7 +375,7 @@ static void test_export_round_trip(const stance_model *m)
         for (k = 0; k < 6; k++) {
             snprintf(a, sizeof a, "%s/%s", d1, files[k]);
             snprintf(b, sizeof b, "%s/%s", d2, files[k]);
-            CHECK_MSG(same_file(a, b), "%s differs after export -> import", files[k]);
+            CHECK_MSG(tf_same_file(a, b), "%s differs after export -> import", files[k]);
         }
     }
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);

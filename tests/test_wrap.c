@@ -20,6 +20,7 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "files.h"
 #include "stance/muscle/path.h"
 #include "stance/math/linalg.h"
 #include "stance/model/function.h"
@@ -650,21 +651,6 @@ static void test_coupled_dynamics(const stance_model *m)
     free(e);
 }
 
-static int same_file(const char *a, const char *b)
-{
-    FILE *fa = fopen(a, "rb"), *fb = fopen(b, "rb");
-    int same = fa && fb, ca, cb;
-    while (same) {
-        ca = fgetc(fa);
-        cb = fgetc(fb);
-        if (ca != cb) same = 0;
-        if (ca == EOF || cb == EOF) break;
-    }
-    if (fa) fclose(fa);
-    if (fb) fclose(fb);
-    return same;
-}
-
 static void test_round_trip(const stance_model *m, const char *dir)
 {
     static const char *const files[6] = { "model.txt", "bodies.txt", "functions.txt", "joints.txt",
@@ -683,7 +669,7 @@ static void test_round_trip(const stance_model *m, const char *dir)
     for (k = 0; k < 6; k++) {
         snprintf(a, sizeof a, "%s/%s", d1, files[k]);
         snprintf(b, sizeof b, "%s/%s", d2, files[k]);
-        CHECK_MSG(same_file(a, b), "%s differs after write -> load -> write", files[k]);
+        CHECK_MSG(tf_same_file(a, b), "%s differs after write -> load -> write", files[k]);
     }
     CHECK(memcmp(m->wrap_pos, m2->wrap_pos, sizeof m->wrap_pos) == 0);
     CHECK(memcmp(m->pwrap_range, m2->pwrap_range, sizeof m->pwrap_range) == 0);
