@@ -159,8 +159,12 @@ int main(void)
     unsigned long seed = 26;
     double q[STANCE_MAX_COORD], worst[4] = { 0, 0, 0, 0 };
     int rc, i, c, b;
-    if (!probe) {
-        printf("test_osim_scaled: %s absent, skipped\n", REF_SCALED);
+    if (!probe || !u || !s) {
+        if (probe) fclose(probe);
+        else printf("test_osim_scaled: %s absent, skipped\n", REF_SCALED);
+        CHECK(probe == NULL);     /* out of memory otherwise */
+        free(u);
+        free(s);
         return check_report("test_osim_scaled");
     }
     fclose(probe);
@@ -168,7 +172,11 @@ int main(void)
     CHECK_MSG(rc == 0, "%s", err);
     rc = rc || stance_osim_import(REF_SCALED, NULL, s, err, sizeof err);
     CHECK_MSG(rc == 0, "%s", err);
-    if (rc) return check_report("test_osim_scaled");
+    if (rc) {
+        free(u);
+        free(s);
+        return check_report("test_osim_scaled");
+    }
     /* the same tree, coordinates and muscles; a frame as the file gives it */
     CHECK(s->nbody == u->nbody && s->ncoord == u->ncoord && s->nmtu == u->nmtu && s->nq == 23);
     b = stance_body_index(s, "femur_r");
