@@ -207,18 +207,19 @@ static void write_wraps(exporter *e, int b)
     stance_xmlw *w = &e->w;
     int k, any = 0;
     for (k = 0; k < m->nwrap; k++) {
-        int cyl = m->wrap_type[k] == STANCE_WRAP_CYLINDER;
+        int cyl = m->wrap_type[k] == STANCE_WRAP_CYLINDER, ell = m->wrap_type[k] == STANCE_WRAP_ELLIPSOID;
         if (m->wrap_body[k] != b) continue;
         if (!any++) {
             stance_xmlw_open(w, "WrapObjectSet", "wrapobjectset");
             stance_xmlw_open(w, "objects", NULL);
         }
-        stance_xmlw_open(w, cyl ? "WrapCylinder" : "WrapSphere", m->wrap_name[k]);
+        stance_xmlw_open(w, cyl ? "WrapCylinder" : ell ? "WrapEllipsoid" : "WrapSphere", m->wrap_name[k]);
         stance_xmlw_bool(w, "active", 1);
         stance_xmlw_nums(w, "xyz_body_rotation", m->wrap_ori[k], 3);
         stance_xmlw_nums(w, "translation", m->wrap_pos[k], 3);
         stance_xmlw_text(w, "quadrant", stance_wrap_quadrant_name(m->wrap_axis[k], m->wrap_sign[k]));
-        num1(e, "radius", m->wrap_radius[k]);
+        if (ell) stance_xmlw_nums(w, "dimensions", m->wrap_dim[k], 3);
+        else num1(e, "radius", m->wrap_radius[k]);
         if (cyl) num1(e, "length", m->wrap_length[k]);
         stance_xmlw_close(w);
     }
@@ -244,7 +245,7 @@ static void write_path_wraps(exporter *e, int u)
         snprintf(range, sizeof range, "%d %d", m->pwrap_range[p][0], m->pwrap_range[p][1]);
         stance_xmlw_open(w, "PathWrap", name);
         stance_xmlw_text(w, "wrap_object", m->wrap_name[m->pwrap_wrap[p]]);
-        stance_xmlw_text(w, "method", "hybrid");
+        stance_xmlw_text(w, "method", stance_wrap_method_name(m->pwrap_method[p]));
         stance_xmlw_text(w, "range", range);
         stance_xmlw_close(w);
     }

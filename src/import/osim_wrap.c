@@ -1,11 +1,11 @@
 /* stance — OpenSim import, wrapping: the WrapObjectSet of a body (WrapCylinder,
- * WrapSphere) and the PathWrapSet of a muscle's GeometryPath (src/import/osim_import.c
- * has the entry point and the rules).
+ * WrapSphere, WrapEllipsoid) and the PathWrapSet of a muscle's GeometryPath
+ * (src/import/osim_import.c has the entry point and the rules).
  *
  * A wrap object that is not <active> never acts (OpenSim skips it when it computes a
  * path), so it is not imported and the path wraps that name it are dropped. A PathWrap's
- * <method> (hybrid, midpoint, axial) chooses how OpenSim wraps an ellipsoid; for the
- * cylinders and spheres read here it has no effect and is only checked. */
+ * <method> (hybrid, midpoint, axial) chooses how OpenSim wraps an ellipsoid; it is kept
+ * for every path wrap and has no effect on a cylinder or sphere. */
 #include "stance/import/osim.h"
 #include "import/osim_internal.h"
 
@@ -28,23 +28,28 @@ static int wrap_active(ctx *x, const stance_xml_node *o, int *active)
     return k ? stance_osim_get_bool(x, k, active) : 0;
 }
 
-/* one WrapCylinder / WrapSphere into the model's wrap surfaces, fixed in body b */
+/* one WrapCylinder / WrapSphere / WrapEllipsoid into the model's wrap surfaces, fixed
+ * in body b */
 static int read_wrap_object(ctx *x, const stance_xml_node *o, int b)
 {
     stance_model *m = x->m;
     const stance_xml_node *k, *rot = NULL, *tr = NULL, *quad = NULL, *rad = NULL, *len = NULL, *act = NULL;
+    const stance_xml_node *dims = NULL;
     const char *nm = stance_xml_attr_get(o, "name");
-    int cyl = !strcmp(o->name, "WrapCylinder"), w = m->nwrap, active = 1;
+    int cyl = !strcmp(o->name, "WrapCylinder"), ell = !strcmp(o->name, "WrapEllipsoid"), w = m->nwrap;
+    int active = 1, j;
     char q[16], a[160];
-    if (!cyl && strcmp(o->name, "WrapSphere"))
-        return stance_osim_unsupported(x, o, o->parent, "only WrapCylinder and WrapSphere are supported");
+    if (!cyl && !ell && strcmp(o->name, "WrapSphere"))
+        return stance_osim_unsupported(x, o, o->parent,
+                                       "only WrapCylinder, WrapSphere and WrapEllipsoid are supported");
     if (stance_osim_check_name(x, o, nm, "wrap object")) return -1;
     for (k = o->child; k; k = k->next) {
         if (!strcmp(k->name, "active")) { if (stance_osim_dup(x, k, act)) return -1; act = k; }
         else if (!strcmp(k->name, "xyz_body_rotation")) { if (stance_osim_dup(x, k, rot)) return -1; rot = k; }
         else if (!strcmp(k->name, "translation")) { if (stance_osim_dup(x, k, tr)) return -1; tr = k; }
         else if (!strcmp(k->name, "quadrant")) { if (stance_osim_dup(x, k, quad)) return -1; quad = k; }
-        else if (!strcmp(k->name, "radius")) { if (stance_osim_dup(x, k, rad)) return -1; rad = k; }
+        else if (!ell && !strcmp(k->name, "radius")) { if (stance_osim_dup(x, k, rad)) return -1; rad = k; }
+        else if (ell && !strcmp(k->name, "dimensions")) { if (stance_osim_dup(x, k, dims)) return -1; dims = k; }
         else if (cyl && !strcmp(k->name, "length")) { if (stance_osim_dup(x, k, len)) return -1; len = k; }
         else if (wrap_display(k->name)) continue;
         else return stance_osim_unsupported(x, k, o, NULL);
@@ -59,6 +64,8 @@ static int read_wrap_object(ctx *x, const stance_xml_node *o, int b)
     memset(m->wrap_ori[w], 0, sizeof m->wrap_ori[w]);
     m->wrap_axis[w] = m->wrap_sign[w] = 0;
     m->wrap_length[w] = 0.0;
+    m->wrap_radius[w] = 0.0;
+    memset(m->wrap_dim[w], 0, sizeof m->wrap_dim[w]);
     if (rot && stance_osim_get_nums(x, rot, m->wrap_ori[w], 3)) return -1;
     if (tr && stance_osim_get_nums(x, tr, m->wrap_pos[w], 3)) return -1;
     if (quad) {
@@ -70,17 +77,27 @@ static int read_wrap_object(ctx *x, const stance_xml_node *o, int b)
             return stance_osim_fail(x, quad, "%s: a cylinder's quadrant must be across its axis (x or y), "
                                     "got '%s'", stance_osim_desc(o, a, sizeof a), q);
     }
-    if (stance_osim_need(x, o, rad, "radius") || (cyl && stance_osim_need(x, o, len, "length"))) return -1;
-    if (stance_osim_get_nums(x, rad, &m->wrap_radius[w], 1)) return -1;
-    if (!(m->wrap_radius[w] > 0.0))
-        return stance_osim_fail(x, rad, "%s: <radius> must be > 0", stance_osim_desc(o, a, sizeof a));
+    if (ell) {
+        /* OpenSim's default: 0.05 m along each axis */
+        for (j = 0; j < 3; j++) m->wrap_dim[w][j] = 0.05;
+        if (dims && stance_osim_get_nums(x, dims, m->wrap_dim[w], 3)) return -1;
+        for (j = 0; j < 3; j++)
+            if (!(m->wrap_dim[w][j] > 0.0))
+                return stance_osim_fail(x, dims, "%s: <dimensions> must be three numbers > 0",
+                                        stance_osim_desc(o, a, sizeof a));
+    } else {
+        if (stance_osim_need(x, o, rad, "radius") || (cyl && stance_osim_need(x, o, len, "length"))) return -1;
+        if (stance_osim_get_nums(x, rad, &m->wrap_radius[w], 1)) return -1;
+        if (!(m->wrap_radius[w] > 0.0))
+            return stance_osim_fail(x, rad, "%s: <radius> must be > 0", stance_osim_desc(o, a, sizeof a));
+    }
     if (cyl) {
         if (stance_osim_get_nums(x, len, &m->wrap_length[w], 1)) return -1;
         if (!(m->wrap_length[w] > 0.0))
             return stance_osim_fail(x, len, "%s: <length> must be > 0", stance_osim_desc(o, a, sizeof a));
     }
     strcpy(m->wrap_name[w], nm);
-    m->wrap_type[w] = cyl ? STANCE_WRAP_CYLINDER : STANCE_WRAP_SPHERE;
+    m->wrap_type[w] = cyl ? STANCE_WRAP_CYLINDER : ell ? STANCE_WRAP_ELLIPSOID : STANCE_WRAP_SPHERE;
     m->wrap_body[w] = b;
     m->nwrap++;
     return 0;
@@ -124,6 +141,9 @@ void stance_osim_order_wraps(ctx *x)
             memcpy(m->wrap_ori[j - 1], t, sizeof t);
             r = m->wrap_radius[j]; m->wrap_radius[j] = m->wrap_radius[j - 1]; m->wrap_radius[j - 1] = r;
             r = m->wrap_length[j]; m->wrap_length[j] = m->wrap_length[j - 1]; m->wrap_length[j - 1] = r;
+            memcpy(t, m->wrap_dim[j], sizeof t);
+            memcpy(m->wrap_dim[j], m->wrap_dim[j - 1], sizeof t);
+            memcpy(m->wrap_dim[j - 1], t, sizeof t);
         }
 }
 
@@ -155,7 +175,7 @@ static int read_path_wrap(ctx *x, const stance_xml_node *pw, int i)
     const stance_xml_node *k, *wo = NULL, *me = NULL, *rg = NULL;
     char wn[STANCE_NAME_MAX + 16], meth[32], a[160];
     double r[2];
-    int w, e = m->npwrap, j;
+    int w, e = m->npwrap, j, method = STANCE_WRAP_HYBRID;
     if (strcmp(pw->name, "PathWrap")) return stance_osim_unsupported(x, pw, pw->parent, NULL);
     for (k = pw->child; k; k = k->next) {
         if (!strcmp(k->name, "wrap_object")) { if (stance_osim_dup(x, k, wo)) return -1; wo = k; }
@@ -167,10 +187,7 @@ static int read_path_wrap(ctx *x, const stance_xml_node *pw, int i)
     if (stance_osim_need(x, pw, wo, "wrap_object")) return -1;
     if (me) {
         if (stance_osim_get_word(x, me, meth, sizeof meth)) return -1;
-        if (strcmp(meth, "hybrid") && strcmp(meth, "Hybrid") && strcmp(meth, "HYBRID")
-            && strcmp(meth, "midpoint") && strcmp(meth, "Midpoint") && strcmp(meth, "MIDPOINT")
-            && strcmp(meth, "axial") && strcmp(meth, "Axial") && strcmp(meth, "AXIAL")
-            && strcmp(meth, "Unassigned"))
+        if (strcmp(meth, "Unassigned") && stance_wrap_method_parse(meth, &method))
             return stance_osim_fail(x, me, "%s: <method> must be hybrid, midpoint or axial, got '%s'",
                                     stance_osim_desc(pw, a, sizeof a), meth);
     }
@@ -200,6 +217,7 @@ static int read_path_wrap(ctx *x, const stance_xml_node *pw, int i)
                                     stance_osim_desc(pw, a, sizeof a), wn);
     if (e >= STANCE_MAX_PWRAP) return stance_osim_fail(x, pw, "too many path wraps (max %d)", STANCE_MAX_PWRAP);
     m->pwrap_wrap[e] = w;
+    m->pwrap_method[e] = method;
     m->pwrap_range[e][0] = (int)r[0];
     m->pwrap_range[e][1] = (int)r[1];
     m->npwrap++;

@@ -516,7 +516,7 @@ static int check_wraps(stance_model *m, char *err, size_t errlen)
         const char *wn = m->wrap_name[w];
         int t = m->wrap_type[w];
         if (check_name("wrap surface", w, wn, stance_wrap_index(m, wn), err, errlen)) return -1;
-        if (t != STANCE_WRAP_CYLINDER && t != STANCE_WRAP_SPHERE) {
+        if (t != STANCE_WRAP_CYLINDER && t != STANCE_WRAP_SPHERE && t != STANCE_WRAP_ELLIPSOID) {
             stance_err_set(err, errlen, "wrap surface %s: unknown type %d", wn, t);
             return -1;
         }
@@ -529,11 +529,20 @@ static int check_wraps(stance_model *m, char *err, size_t errlen)
                 stance_err_set(err, errlen, "wrap surface %s: its frame is not finite", wn);
                 return -1;
             }
-        if (!(m->wrap_radius[w] > 0.0) || !isfinite(m->wrap_radius[w])
+        if (t == STANCE_WRAP_ELLIPSOID) {
+            if (m->wrap_radius[w] != 0.0 || m->wrap_length[w] != 0.0 || !(m->wrap_dim[w][0] > 0.0)
+                || !(m->wrap_dim[w][1] > 0.0) || !(m->wrap_dim[w][2] > 0.0) || !isfinite(m->wrap_dim[w][0])
+                || !isfinite(m->wrap_dim[w][1]) || !isfinite(m->wrap_dim[w][2])) {
+                stance_err_set(err, errlen, "wrap surface %s: an ellipsoid's semi-axes must be finite and "
+                        "> 0, its radius and length 0", wn);
+                return -1;
+            }
+        } else if (!(m->wrap_radius[w] > 0.0) || !isfinite(m->wrap_radius[w])
             || (t == STANCE_WRAP_CYLINDER && !(m->wrap_length[w] > 0.0 && isfinite(m->wrap_length[w])))
-            || (t == STANCE_WRAP_SPHERE && m->wrap_length[w] != 0.0)) {
+            || (t == STANCE_WRAP_SPHERE && m->wrap_length[w] != 0.0)
+            || m->wrap_dim[w][0] != 0.0 || m->wrap_dim[w][1] != 0.0 || m->wrap_dim[w][2] != 0.0) {
             stance_err_set(err, errlen, "wrap surface %s: the radius (and a cylinder's length) must be "
-                    "finite and > 0, a sphere's length 0", wn);
+                    "finite and > 0, a sphere's length 0, the semi-axes of either 0", wn);
             return -1;
         }
         if (m->wrap_axis[w] < 0 || m->wrap_axis[w] > (t == STANCE_WRAP_CYLINDER ? 1 : 2)
@@ -565,6 +574,11 @@ static int check_path_wraps(const stance_model *m, char *err, size_t errlen)
             if (m->pwrap_wrap[e] < 0 || m->pwrap_wrap[e] >= m->nwrap) {
                 stance_err_set(err, errlen, "muscle %s: path wrap %d: wrap surface %d does not exist",
                         mn, e - top + 1, m->pwrap_wrap[e]);
+                return -1;
+            }
+            if (m->pwrap_method[e] < STANCE_WRAP_HYBRID || m->pwrap_method[e] > STANCE_WRAP_AXIAL) {
+                stance_err_set(err, errlen, "muscle %s: path wrap %d: unknown method %d", mn, e - top + 1,
+                        m->pwrap_method[e]);
                 return -1;
             }
             for (k = top; k < e; k++)

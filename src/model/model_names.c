@@ -152,6 +152,27 @@ const char *stance_wrap_quadrant_name(int axis, int sign)
     return sign > 0 ? pos[axis] : neg[axis];
 }
 
+int stance_wrap_method_parse(const char *s, int *method)
+{
+    static const char *const names[3][3] = { { "hybrid", "Hybrid", "HYBRID" },
+                                             { "midpoint", "Midpoint", "MIDPOINT" },
+                                             { "axial", "Axial", "AXIAL" } };
+    int k, j;
+    for (k = 0; k < 3; k++)
+        for (j = 0; j < 3; j++)
+            if (!strcmp(s, names[k][j])) {
+                *method = k;
+                return 0;
+            }
+    return -1;
+}
+
+const char *stance_wrap_method_name(int method)
+{
+    static const char *const names[3] = { "hybrid", "midpoint", "axial" };
+    return method >= 0 && method < 3 ? names[method] : "hybrid";
+}
+
 int stance_joint_index(const stance_model *m, int upto, const char *name)
 {
     return name_find(m->jnt_name, 1, upto, name);

@@ -588,12 +588,14 @@ static int parse_wraps(stance_textline_reader *r, stance_model *m)
     int k;
     while ((k = stance_textline_next(r)) > 0) {
         const char *kw = r->tok[0];
-        int w = m->nwrap, cyl = !strcmp(kw, "cylinder"), b;
+        int w = m->nwrap, cyl = !strcmp(kw, "cylinder"), ell = !strcmp(kw, "ellipsoid"), b;
         double v[6], dim[2] = { 0.0, 0.0 };
-        if (!cyl && strcmp(kw, "sphere"))
-            return stance_textline_fail(r, "unknown keyword \"%s\" (expected cylinder or sphere)", kw);
+        if (!cyl && !ell && strcmp(kw, "sphere"))
+            return stance_textline_fail(r, "unknown keyword \"%s\" (expected cylinder, sphere or ellipsoid)",
+                                        kw);
         if (cyl ? stance_textline_arity(r, 11, "NAME BODY X Y Z OX OY OZ QUADRANT RADIUS LENGTH")
-                : stance_textline_arity(r, 10, "NAME BODY X Y Z OX OY OZ QUADRANT RADIUS"))
+                : ell ? stance_textline_arity(r, 12, "NAME BODY X Y Z OX OY OZ QUADRANT A B C")
+                      : stance_textline_arity(r, 10, "NAME BODY X Y Z OX OY OZ QUADRANT RADIUS"))
             return -1;
         if (w >= STANCE_MAX_WRAP)
             return stance_textline_fail(r, "%s: too many wrap surfaces (capacity STANCE_MAX_WRAP = %d)",
@@ -610,14 +612,24 @@ static int parse_wraps(stance_textline_reader *r, stance_model *m)
         if (cyl && m->wrap_sign[w] != 0 && m->wrap_axis[w] == 2)
             return stance_textline_fail(r, "cylinder: QUADRANT must be across the axis (x or y), got "
                                         "\"%s\"", r->tok[9]);
-        if (stance_textline_num(r, 10, "RADIUS", &dim[0])) return -1;
-        if (!(dim[0] > 0.0)) return stance_textline_fail(r, "%s: RADIUS must be > 0, got %s", kw, r->tok[10]);
+        memset(m->wrap_dim[w], 0, sizeof m->wrap_dim[w]);
+        if (ell) {
+            static const char *const fa[3] = { "A", "B", "C" };
+            int j;
+            if (nums(r, 10, 3, fa, m->wrap_dim[w])) return -1;
+            for (j = 0; j < 3; j++)
+                if (!(m->wrap_dim[w][j] > 0.0))
+                    return stance_textline_fail(r, "ellipsoid: %s must be > 0, got %s", fa[j], r->tok[10 + j]);
+        } else {
+            if (stance_textline_num(r, 10, "RADIUS", &dim[0])) return -1;
+            if (!(dim[0] > 0.0)) return stance_textline_fail(r, "%s: RADIUS must be > 0, got %s", kw, r->tok[10]);
+        }
         if (cyl) {
             if (stance_textline_num(r, 11, "LENGTH", &dim[1])) return -1;
             if (!(dim[1] > 0.0))
                 return stance_textline_fail(r, "cylinder: LENGTH must be > 0, got %s", r->tok[11]);
         }
-        m->wrap_type[w] = cyl ? STANCE_WRAP_CYLINDER : STANCE_WRAP_SPHERE;
+        m->wrap_type[w] = cyl ? STANCE_WRAP_CYLINDER : ell ? STANCE_WRAP_ELLIPSOID : STANCE_WRAP_SPHERE;
         m->wrap_body[w] = b;
         memcpy(m->wrap_pos[w], v, sizeof m->wrap_pos[w]);
         memcpy(m->wrap_ori[w], v + 3, sizeof m->wrap_ori[w]);
@@ -628,14 +640,15 @@ static int parse_wraps(stance_textline_reader *r, stance_model *m)
     return k < 0 ? -1 : 0;
 }
 
-/* `wrap SURFACE FIRST LAST` in a muscle block: the path may wrap over SURFACE between its
- * points FIRST and LAST (1-based; -1 = the first / last point) */
+/* `wrap SURFACE FIRST LAST [METHOD]` in a muscle block: the path may wrap over SURFACE
+ * between its points FIRST and LAST (1-based; -1 = the first / last point); METHOD
+ * (hybrid, midpoint, axial; absent: hybrid) picks an ellipsoid's wrapping plane */
 static int parse_path_wrap(stance_textline_reader *r, stance_model *m, int i)
 {
     static const char *const w[2] = { "FIRST", "LAST" };
     int e = m->npwrap, k, sw;
     double v[2];
-    if (stance_textline_arity(r, 3, "SURFACE FIRST LAST")) return -1;
+    if (r->ntok != 5 && stance_textline_arity(r, 3, "SURFACE FIRST LAST [METHOD]")) return -1;
     if (e >= STANCE_MAX_PWRAP)
         return stance_textline_fail(r, "wrap: too many path wraps (capacity STANCE_MAX_PWRAP = %d, all "
                                     "muscles together)", STANCE_MAX_PWRAP);
@@ -653,6 +666,9 @@ static int parse_path_wrap(stance_textline_reader *r, stance_model *m, int i)
                                         "got %s", w[k], r->tok[2 + k]);
     if (v[0] > 0 && v[1] > 0 && !(v[0] < v[1]))
         return stance_textline_fail(r, "wrap: FIRST %s must be before LAST %s", r->tok[2], r->tok[3]);
+    m->pwrap_method[e] = STANCE_WRAP_HYBRID;
+    if (r->ntok == 5 && stance_wrap_method_parse(r->tok[4], &m->pwrap_method[e]))
+        return stance_textline_fail(r, "wrap: METHOD must be hybrid, midpoint or axial, got \"%s\"", r->tok[4]);
     m->pwrap_wrap[e] = sw;
     m->pwrap_range[e][0] = (int)v[0];
     m->pwrap_range[e][1] = (int)v[1];

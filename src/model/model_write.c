@@ -302,8 +302,11 @@ static void write_muscles(writer *w, const stance_model *m)
                 if (!w->what) w->what = "a muscle's path wrap refers to no wrap surface";
                 return;
             }
-            wp(w, "wrap %s %d %d\n", m->wrap_name[m->pwrap_wrap[p]], m->pwrap_range[p][0],
+            wp(w, "wrap %s %d %d", m->wrap_name[m->pwrap_wrap[p]], m->pwrap_range[p][0],
                m->pwrap_range[p][1]);
+            if (m->pwrap_method[p] != STANCE_WRAP_HYBRID)
+                wp(w, " %s", stance_wrap_method_name(m->pwrap_method[p]));
+            wp(w, "\n");
         }
     }
 }
@@ -311,20 +314,24 @@ static void write_muscles(writer *w, const stance_model *m)
 /* wraps.txt: the wrap surfaces */
 static void write_wraps(writer *w, const stance_model *m)
 {
-    int k;
+    int k, any_ell = 0;
+    for (k = 0; k < m->nwrap; k++) any_ell |= m->wrap_type[k] == STANCE_WRAP_ELLIPSOID;
     wp(w, "# cylinder NAME BODY X Y Z OX OY OZ QUADRANT RADIUS LENGTH\n"
           "# sphere   NAME BODY X Y Z OX OY OZ QUADRANT RADIUS\n");
+    if (any_ell) wp(w, "# ellipsoid NAME BODY X Y Z OX OY OZ QUADRANT A B C\n");
     for (k = 0; k < m->nwrap; k++) {
-        int cyl = m->wrap_type[k] == STANCE_WRAP_CYLINDER;
+        int cyl = m->wrap_type[k] == STANCE_WRAP_CYLINDER, ell = m->wrap_type[k] == STANCE_WRAP_ELLIPSOID;
         if (!ok_index(m->wrap_body[k], m->nbody)) {
             if (!w->what) w->what = "a wrap surface's body does not exist";
             return;
         }
-        wp(w, "%s %s %s", cyl ? "cylinder" : "sphere", m->wrap_name[k], m->body_name[m->wrap_body[k]]);
+        wp(w, "%s %s %s", cyl ? "cylinder" : ell ? "ellipsoid" : "sphere", m->wrap_name[k],
+           m->body_name[m->wrap_body[k]]);
         wns(w, m->wrap_pos[k], 3);
         wns(w, m->wrap_ori[k], 3);
         wp(w, " %s", stance_wrap_quadrant_name(m->wrap_axis[k], m->wrap_sign[k]));
-        wn(w, m->wrap_radius[k]);
+        if (ell) wns(w, m->wrap_dim[k], 3);
+        else wn(w, m->wrap_radius[k]);
         if (cyl) wn(w, m->wrap_length[k]);
         wp(w, "\n");
     }

@@ -86,6 +86,7 @@ static int wrapped_points(const stance_model *m, const stance_data *d, int i, pa
             ln[n].wrap = -1;
             ln[n].on_arc = 0;
             ln[n].arc = 0.0;
+            ln[n].exact = 0;
             point_eval(m, d, k, &pts[n++]);
         }
     stance_path_wrap(m, d, i, pts, ln, &n, STANCE_PATH_MAX_POINTS);
@@ -129,16 +130,58 @@ static double wrapped_segments(int n, const path_point *pts, const path_link *ln
     return L;
 }
 
+/* is the run from point j over an ellipsoid with its exact gradient */
+static int exact_run(const path_link *ln, int n, int j)
+{
+    return j >= 0 && j + 1 < n && ln[j].on_arc && ln[j].exact;
+}
+
+/* The runs over ellipsoids: their length depends on the points before (P) and after
+ * (S) through the wrapping plane as well as the tangent points, so the straight
+ * segments' unit vectors are replaced by the exact gradient: e = -dL/dP on P -> T1 and
+ * dL/dS on T2 -> S. The reaction on the ellipsoid's body, dL/dP + dL/dS, must act on
+ * the lines of those gradients through P and S (the length is unchanged by a rigid
+ * motion of the three together, so its moment about any point is that of the two
+ * pulls): T1 and T2 become the surface body's points at P and at S, moving with that
+ * body. Two such runs meeting on one straight segment keep the tangent-point form
+ * (the envelope theorem's pulls) there. */
+static void exact_runs(const stance_model *m, const stance_data *d, path_point *pts,
+                       const path_link *ln, double (*e)[3], int n)
+{
+    double at[STANCE_PATH_MAX_POINTS][3];
+    int j, a;
+    for (j = 0; j < n; j++) memcpy(at[j], pts[j].pos, sizeof at[j]);
+    for (j = 1; j + 2 < n; j++) {
+        int b = pts[j].body, k;
+        if (!exact_run(ln, n, j) || exact_run(ln, n, j - 2) || exact_run(ln, n, j + 2)) continue;
+        for (k = 0; k < 2; k++) {
+            path_point *t = &pts[j + k];
+            const double *x = at[k ? j + 2 : j - 1];
+            double r[3];
+            for (a = 0; a < 3; a++) {
+                e[k ? j + 1 : j - 1][a] = k ? ln[j].grad[1][a] : -ln[j].grad[0][a];
+                r[a] = x[a] - d->xpos[b][a];
+            }
+            stm_m3_tmulv(d->xmat[b], r, t->local);
+            memcpy(t->pos, x, sizeof t->pos);
+            stance_point_vel(m, d, b, t->local, t->vel);
+        }
+    }
+}
+
 /* the current path of muscle i into pts (and ln), its length; *n its number of points */
 static double current_path(const stance_model *m, const stance_data *d, int i, path_point *pts,
                            path_link *ln, double (*e)[3], int *n)
 {
+    double L;
     if (!m->mtu_nwrap[i]) {
         *n = active_points(m, d, i, pts);
         return segments(*n, pts, e);
     }
     *n = wrapped_points(m, d, i, pts, ln);
-    return wrapped_segments(*n, pts, ln, e);
+    L = wrapped_segments(*n, pts, ln, e);
+    exact_runs(m, d, pts, ln, e, *n);
+    return L;
 }
 
 /* net pull on point s per unit tension: toward the next point and toward the previous */

@@ -24,6 +24,9 @@ typedef struct {
     int wrap;               /* tangent point: its path wrap (index in pwrap_*); else -1 */
     int on_arc;             /* 1 if the path runs on a wrap surface from here to the next point */
     double arc;             /* that run's length (m)                          */
+    int exact;              /* on_arc over an ellipsoid: grad holds the run's exact gradient */
+    double grad[2][3];      /* d(length from the point before to the one after the run) /
+                               d(those two points), ground frame                          */
 } path_link;
 
 /* Wrap muscle i's current path pts[0..*n) (its active path points, in order; ln[k].src

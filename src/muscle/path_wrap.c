@@ -29,17 +29,29 @@ static void to_surface(const stance_model *m, const stance_data *d, int w, const
     stm_m3_tmulv(m->wrap_rot[w], u, out);
 }
 
-/* segment p -> s over surface w, both in ground */
-static int wrap_segment(const stance_model *m, const stance_data *d, int w, const double p[3],
-                        const double s[3], stance_wrap_result *r)
+/* segment p -> s over path wrap e's surface w, both in ground; an ellipsoid's exact
+ * gradient into grad (ground frame) if grad is not NULL */
+static int wrap_segment(const stance_model *m, const stance_data *d, int e, const double p[3],
+                        const double s[3], stance_wrap_result *r, double grad[2][3])
 {
-    double pl[3], sl[3];
+    int w = m->pwrap_wrap[e], st, j;
+    double pl[3], sl[3], g[6], u[3];
     to_surface(m, d, w, p, pl);
     to_surface(m, d, w, s, sl);
     if (m->wrap_type[w] == STANCE_WRAP_CYLINDER)
         return stance_wrap_cylinder(m->wrap_radius[w], m->wrap_length[w], m->wrap_axis[w],
                                     m->wrap_sign[w], pl, sl, r);
-    return stance_wrap_sphere(m->wrap_radius[w], m->wrap_axis[w], m->wrap_sign[w], pl, sl, r);
+    if (m->wrap_type[w] == STANCE_WRAP_SPHERE)
+        return stance_wrap_sphere(m->wrap_radius[w], m->wrap_axis[w], m->wrap_sign[w], pl, sl, r);
+    st = stance_wrap_ellipsoid(m->wrap_dim[w], m->wrap_axis[w], m->wrap_sign[w], m->pwrap_method[e],
+                               pl, sl, r, grad ? g : NULL);
+    if (grad)
+        for (j = 0; j < 2; j++) {
+            /* L depends on the surface-frame points W^T (R^T (x - o) - pos): dL/dx = R W g */
+            stm_m3_mulv(m->wrap_rot[w], g + 3 * j, u);
+            stm_m3_mulv(d->xmat[m->wrap_body[w]], u, grad[j]);
+        }
+    return st;
 }
 
 /* tangent point t (surface frame of w) as a point of the surface's body */
@@ -117,7 +129,7 @@ static int apply_one(const stance_model *m, const stance_data *d, int i, int e, 
     if (start < 0 || end < 0) return -1;
     for (s = start; s < end; s++) {
         if (ln[s].wrap >= 0 && ln[s].wrap == ln[s + 1].wrap) continue;  /* another wrap's arc */
-        status = wrap_segment(m, d, w, pts[s].pos, pts[s + 1].pos, &r);
+        status = wrap_segment(m, d, e, pts[s].pos, pts[s + 1].pos, &r, NULL);
         if (status == STANCE_WRAP_MANDATORY) {
             best = s;
             rb = r;
@@ -143,6 +155,11 @@ static int apply_one(const stance_model *m, const stance_data *d, int i, int e, 
         tangent_point(m, d, e, rb.t2, &pts[best + 2], &ln[best + 2]);
         ln[best + 1].on_arc = 1;
         ln[best + 1].arc = rb.arc;
+        if (m->wrap_type[w] == STANCE_WRAP_ELLIPSOID) {
+            /* the length through the plane as well as the tangent points: its gradient */
+            wrap_segment(m, d, e, pts[best].pos, pts[best + 3].pos, &r, ln[best + 1].grad);
+            ln[best + 1].exact = 1;
+        }
         *n += 2;
     }
     return status;

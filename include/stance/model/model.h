@@ -67,8 +67,16 @@ typedef enum {
 /* kinds of wrap surface (src/muscle/wrap.c) */
 typedef enum {
     STANCE_WRAP_CYLINDER = 0,    /* WrapCylinder: axis z of its frame, centred      */
-    STANCE_WRAP_SPHERE = 1       /* WrapSphere: centred on its frame's origin       */
+    STANCE_WRAP_SPHERE = 1,      /* WrapSphere: centred on its frame's origin       */
+    STANCE_WRAP_ELLIPSOID = 2    /* WrapEllipsoid: centred, semi-axes along x, y, z */
 } stance_wrap_type;
+
+/* how a path wrap picks an ellipsoid's wrapping plane (OpenSim's PathWrap method) */
+typedef enum {
+    STANCE_WRAP_HYBRID = 0,      /* the most parallel axis, the fan, or their blend  */
+    STANCE_WRAP_MIDPOINT = 1,    /* the closest point to the chord's midpoint        */
+    STANCE_WRAP_AXIAL = 2        /* the most parallel axis alone                      */
+} stance_wrap_method;
 
 typedef enum {
     STANCE_PATH_FIXED = 0,       /* PathPoint: fixed in its body                     */
@@ -252,8 +260,9 @@ typedef struct stance_model {
     double wrap_pos[STANCE_MAX_WRAP][3];        /* its frame's origin in the body (m)  */
     double wrap_ori[STANCE_MAX_WRAP][3];        /* its frame's XYZ body-fixed angles (rad) */
     double wrap_rot[STANCE_MAX_WRAP][9];        /* derived: row-major R, v_body = R v_surface */
-    double wrap_radius[STANCE_MAX_WRAP];        /* radius (m, > 0)                      */
-    double wrap_length[STANCE_MAX_WRAP];        /* cylinder: length along its axis (m, > 0); sphere: 0 */
+    double wrap_radius[STANCE_MAX_WRAP];        /* radius (m, > 0); ellipsoid: 0        */
+    double wrap_length[STANCE_MAX_WRAP];        /* cylinder: length along its axis (m, > 0); else 0 */
+    double wrap_dim[STANCE_MAX_WRAP][3];        /* ellipsoid: semi-axes along x, y, z (m, > 0); else 0 */
     int    wrap_axis[STANCE_MAX_WRAP];          /* quadrant: axis 0, 1, 2 (x, y, z)     */
     int    wrap_sign[STANCE_MAX_WRAP];          /* quadrant: +1, -1 (the active half), 0 = all */
 
@@ -263,6 +272,9 @@ typedef struct stance_model {
     int    pwrap_range[STANCE_MAX_PWRAP][2];    /* first and last path point it may wrap between,
                                                    1-based among the muscle's points; -1 = the
                                                    path's first / last point               */
+    int    pwrap_method[STANCE_MAX_PWRAP];      /* stance_wrap_method: how an ellipsoid's
+                                                   wrapping plane is chosen (no effect on a
+                                                   cylinder or sphere)                     */
 
     /* coordinate limit forces (OpenSim's CoordinateLimitForce; src/model/limit.c): a passive
      * spring-damper on one free coordinate that acts only outside [lower, upper], its
@@ -331,6 +343,13 @@ int stance_wrap_quadrant_parse(const char *s, int *axis, int *sign);
 
 /* the name the model folder writes for a quadrant: "all", "+x", "-x", ... "-z" */
 const char *stance_wrap_quadrant_name(int axis, int sign);
+
+/* A path wrap's method from OpenSim's names (hybrid, midpoint, axial, each also
+ * capitalised or in capitals): a stance_wrap_method. Returns 0, or -1 if s is none. */
+int stance_wrap_method_parse(const char *s, int *method);
+
+/* the name the model folder writes for a method: "hybrid", "midpoint" or "axial" */
+const char *stance_wrap_method_name(int method);
 
 #ifdef __cplusplus
 }

@@ -76,6 +76,16 @@ int stance_wrap_cylinder(double r, double length, int axis, int sign, const doub
 int stance_wrap_sphere(double r, int axis, int sign, const double p[3], const double s[3],
                        stance_wrap_result *w);
 
+/* Wrap the segment p -> s over the ellipsoid of semi-axes dim (along x, y, z, centred
+ * on the origin; OpenSim's WrapEllipsoid), quadrant (axis, sign), plane by `method`
+ * (stance_wrap_method of stance/model/model.h). Fills w and returns its status (MANDATORY when it wraps: an
+ * ellipsoid wraps only a segment that crosses it). If grad is not NULL it gets the
+ * exact derivatives of w->length: dL/dp (grad[0..2]) and dL/ds (grad[3..5]), through
+ * the tangent points and the plane alike (the straight segment's when it does not
+ * wrap). */
+int stance_wrap_ellipsoid(const double dim[3], int axis, int sign, int method, const double p[3],
+                          const double s[3], stance_wrap_result *w, double grad[6]);
+
 #ifdef __cplusplus
 }
 #endif
