@@ -255,9 +255,11 @@ static void lerp3(const cx a[3], cx t, const cx d[3], cx out[3])
 }
 
 /* c1 from the chord r1 -> r2; *fan gets OpenSim's fan weight (-inf when the fan was not
- * used), *mub the blended parallelism of the most parallel axis */
-static void plane_point(ell *E, const cx P[3], const cx S[3], const cx r1[3], const cx r2[3],
-                        cx c1[3], cx *fan, int *has_fan, cx *mub)
+ * used), *mub the blended parallelism of the most parallel axis. Returns 0 when OpenSim
+ * starts its tangent search from the chord's ends rather than from c1 (axial, the
+ * point of the most parallel axis's plane off the chord), else 1. */
+static int plane_point(ell *E, const cx P[3], const cx S[3], const cx r1[3], const cx r2[3],
+                       cx c1[3], cx *fan, int *has_fan, cx *mub)
 {
     cx d[3], u[3], mu[3], tb, sv[3], tc1[3], mid[3];
     int k, b = 0;
@@ -275,7 +277,7 @@ static void plane_point(ell *E, const cx P[3], const cx S[3], const cx r1[3], co
     if (E->method == STANCE_WRAP_MIDPOINT) {
         *mub = mu[b];
         closest(E, mid, -1, c1);
-        return;
+        return 1;
     }
     /* the Frans point: where the chord's line crosses the plane of the most parallel axis */
     tb = cdiv(-r1[b], d[b]);
@@ -316,6 +318,7 @@ static void plane_point(ell *E, const cx P[3], const cx S[3], const cx r1[3], co
             *fan = 1.0 - tt;
         }
     }
+    return E->method != STANCE_WRAP_AXIAL || (creal(tb) > 0.0 && creal(tb) < 1.0);
 }
 
 /* ---- the path in the plane */
@@ -454,7 +457,7 @@ static int ell_eval(ell *E, const cx P[3], const cx S[3], ell_path *o)
     cx c1[3], fan, mub, d[3], pc[3], n[3], e1[3], e2[3], M11 = 0, M12 = 0, M22 = 0, g1 = 0, g2 = 0;
     cx det, w0[2], kap, sqk, L11, L21, L22, rho, zp[2], zs[2], zc[2], wsx, wcx, wcy, ang[2], z[2][2];
     double side, t1r[3], t2r[3], pr[3], sr[3], nr[3], lam, dis, ratio;
-    int k, has_fan, dir, way, j;
+    int k, has_fan, dir, way, j, from_c1;
     E->iroot = 0;
     for (k = 0; k < 3; k++) {
         p1e += csq(P[k] / a[k]);
@@ -482,13 +485,14 @@ static int ell_eval(ell *E, const cx P[3], const cx S[3], ell_path *o)
         r1[k] = S[k] + l1 * (P[k] - S[k]);
         r2[k] = S[k] + l2 * (P[k] - S[k]);
     }
-    plane_point(E, P, S, r1, r2, c1, &fan, &has_fan, &mub);
+    from_c1 = plane_point(E, P, S, r1, r2, c1, &fan, &has_fan, &mub);
     /* a quadrant: c1 on the inactive side is mirrored across the plane; after the fan
      * (OpenSim tests its weight against -infinity in a way that is never true, so an
      * unset weight stays unset) it is moved toward that plane by the fan weight and put
      * back on the surface */
     if (E->sign != 0 && (creal(c1[E->axis]) >= 0.0 ? 1 : -1) != E->sign) {
         c1[E->axis] = -c1[E->axis];
+        from_c1 = 1;
         if (has_fan && creal(fan) > 0.0) {
             cx tc[3];
             if (creal(fan) > 1.0) fan = 1.0;
@@ -540,8 +544,14 @@ static int ell_eval(ell *E, const cx P[3], const cx S[3], ell_path *o)
     zc[0] = cdiv(L11 * (wcx - w0[0]) + L21 * (wcy - w0[1]), sqk);
     zc[1] = cdiv(L22 * (wcy - w0[1]), sqk);
     /* the tangent points on c1's side of the chord: counter-clockwise round the circle
-     * when c1 is right of P -> S */
-    side = creal(zs[0] - zp[0]) * creal(zc[1] - zp[1]) - creal(zs[1] - zp[1]) * creal(zc[0] - zp[0]);
+     * when c1 is right of P -> S. When OpenSim starts its tangent search from the
+     * chord's ends instead (axial, see plane_point), the side away from the section's
+     * centre (z = 0): the shorter way. */
+    if (from_c1) {
+        side = creal(zs[0] - zp[0]) * creal(zc[1] - zp[1]) - creal(zs[1] - zp[1]) * creal(zc[0] - zp[0]);
+    } else {
+        side = -(creal(zs[0] - zp[0]) * creal(-zp[1]) - creal(zs[1] - zp[1]) * creal(-zp[0]));
+    }
     if (side == 0.0) return ell_none(o, STANCE_WRAP_NONE);
     dir = side < 0.0 ? 1 : -1;
     for (j = 0; j < 2; j++) {
