@@ -781,8 +781,8 @@ static void test_tiny_errors(const char *tiny)
                        "<WrapObjectSet name=\"wrapobjectset\"><objects><WrapCylinder name=\"c\" /></objects>",
                        "<WrapCylinder name=\"c\">: missing <radius>");
     import_bad_replace(tiny, "<WrapObjectSet name=\"wrapobjectset\"><objects />",
-                       "<WrapObjectSet name=\"wrapobjectset\"><objects><WrapEllipsoid name=\"e\" /></objects>",
-                       "unsupported element <WrapEllipsoid name=\"e\">");
+                       "<WrapObjectSet name=\"wrapobjectset\"><objects><WrapTorus name=\"e\" /></objects>",
+                       "unsupported element <WrapTorus name=\"e\">");
     import_bad_replace(tiny, "<NaturalCubicSpline><x>-2 -1 0.2</x><y>-0.42 -0.40 -0.39</y></NaturalCubicSpline>",
                        "<StepFunction>\n<transition_start_time>0</transition_start_time></StepFunction>",
                        "unsupported function type <StepFunction>");

@@ -1,5 +1,5 @@
 /* stance — muscle paths: OpenSim's GeometryPath of fixed, conditional and moving path
- * points, wrapping over the surfaces of its PathWrapSet (cylinders, spheres:
+ * points, wrapping over the surfaces of its PathWrapSet (cylinders, spheres, ellipsoids:
  * include/stance/muscle/wrap.h). Everything here is evaluated at the kinematics last
  * computed by stance_kinematics (positions and velocities of the bodies).
  *
@@ -9,8 +9,15 @@
  * surface's body), not a difference quotient. A tension T pulls each point toward its
  * neighbours (a tangent point only toward its straight neighbour: the rest is the
  * surface's reaction); its generalized force is -T dL^MT/dq, so the moment arm about
- * a coordinate is r = -dL^MT/dq (OpenSim's convention). A path without wraps costs
- * what it did before there were any. */
+ * a coordinate is r = -dL^MT/dq (OpenSim's convention). A run over an ellipsoid is not
+ * a geodesic: its length depends on the points before and after it through the
+ * wrapping plane too, so those two are pulled by its exact gradient and the ellipsoid's
+ * body takes the reaction on the lines of those pulls. That is exact when those two
+ * points are path points of the model; when one is another wrap's tangent point, the
+ * other wrap's tangent point is held fixed in its body (the plane's effect on it is
+ * left out), and two ellipsoid runs sharing one straight segment are pulled as a
+ * geodesic's would be on it. A path without wraps costs what it did before there were
+ * any. */
 #ifndef STANCE_PATH_H
 #define STANCE_PATH_H
 

@@ -1,5 +1,6 @@
-/* stance — wrapping one straight path segment over a surface: OpenSim's WrapCylinder
- * and WrapSphere (the geometry only; the muscle paths that use it are in path.h).
+/* stance — wrapping one straight path segment over a surface: OpenSim's WrapCylinder,
+ * WrapSphere and WrapEllipsoid (the geometry only; the muscle paths that use it are in
+ * path.h).
  *
  * Everything here is in the surface's own frame: the cylinder's axis is its z axis
  * through the origin (it is `length` long, centred on z = 0), the sphere is centred on
@@ -33,7 +34,43 @@
  *  - cylinder only: no wrap if both tangent points lie beyond the cylinder's ends
  *    (|z| > length / 2).
  * OpenSim finds the cylinder's tangent points by sliding them until the path is
- * tangent to within a degree; here they are exact, from the unrolled cylinder. */
+ * tangent to within a degree; here they are exact, from the unrolled cylinder.
+ *
+ * The ellipsoid (semi-axes a, b, c along x, y, z, centred on the origin) follows
+ * OpenSim's WrapEllipsoid, whose path is not a geodesic: it lies in a plane through P,
+ * S and a point c1 on the surface, and its length depends on P and S through that plane
+ * as well as the tangent points, so stance_wrap_ellipsoid returns its exact gradient.
+ * Its decisions, OpenSim's, in coordinates scaled by 3 / (a + b + c):
+ *  - an end with (x/a)^2 + (y/b)^2 + (z/c)^2 - 1 < -1e-4: INSIDE; the unit vectors to
+ *    P and S within 1e-4 of parallel (|p.s - 1| < 1e-4): NONE; the line P + l (S - P)
+ *    must meet the surface at two l in (0, 1), else NONE; otherwise MANDATORY (an
+ *    ellipsoid never wraps a segment that misses it, quadrant or not);
+ *  - c1 by the path wrap's method: midpoint — the closest surface point to the chord's
+ *    midpoint; axial — the closest point, in the plane where the coordinate most
+ *    parallel to the chord is 0, to where the chord's line crosses that plane; hybrid —
+ *    that point while the chord's largest direction cosine mu exceeds 0.9, the fan
+ *    (the closest point to the chord's midpoint plus the mean unit vector from 298 of
+ *    its points to their closest points) below 0.7073, the closest point to a blend of
+ *    the two between (mu reduced toward 0.7073 when the axial point falls off the
+ *    chord or within 0.3 of its ends); closest points as OpenSim computes them (a
+ *    point within 2e-13 of a coordinate plane goes to that plane's ellipse, with its
+ *    special cases on the axes);
+ *  - quadrant (axis, sign): c1 on the inactive side (DSIGN) is mirrored; if the fan was
+ *    used it is then moved toward the plane by the fan weight and put back on the
+ *    surface (OpenSim never sets the weight otherwise);
+ *  - the tangent points lie on c1's side of P -> S (axial with the crossing off the
+ *    chord, where OpenSim starts its search from the chord's ends: the side away from
+ *    the section's centre); an end within 1e-4 of the surface is its own tangent point
+ *    (the run starts at its radial projection onto the section);
+ *  - the run turns from T1 to T2 the shorter way as seen from a0, where the coordinate
+ *    axis most normal to the plane meets it; with a quadrant, the other way if the
+ *    first or last chord of OpenSim's ~1 mm polyline (at least two chords) turns back
+ *    toward its end point.
+ * The run's length is the exact arc length of the section (Gauss-Legendre panels over
+ * its parametrisation), where OpenSim sums at most 499 chords of about 1 mm (shorter by
+ * about 1e-3 of the arc); OpenSim's tangent points solve tangency to residuals of 1e-4,
+ * here they are exact; its closest points stop at a polynomial residual of 1e-9, here
+ * at convergence. */
 #ifndef STANCE_WRAP_H
 #define STANCE_WRAP_H
 
