@@ -22,6 +22,7 @@
 #include "stance/base/version.h"
 
 /* math */
+#include "stance/math/expr.h"
 #include "stance/math/linalg.h"
 #include "stance/math/spatial.h"
 #include "stance/math/nspline.h"
@@ -40,6 +41,7 @@
 #include "stance/model/model.h"
 
 /* dynamics */
+#include "stance/dynamics/bushing.h"
 #include "stance/dynamics/dynamics.h"
 
 /* muscle */

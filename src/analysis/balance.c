@@ -11,6 +11,7 @@
 
 #include "stance/math/linalg.h"
 #include "stance/model/limit.h"
+#include "stance/dynamics/bushing.h"
 #include "stance/muscle/muscle.h"
 #include "stance/muscle/path.h"
 
@@ -193,6 +194,7 @@ void stance_balance_required(const stance_model *m, const stance_contact *c,
     pl.pos[1] = floor_y;
     memset(d->fext, 0, sizeof d->fext);
     stance_contact_apply(m, c, &pl, d, NULL);
+    stance_bushings_apply(m, d);
     memset(qdd, 0, sizeof qdd);
     stance_rnea(m, d, qdd, tau_req);
     memset(tau_lim, 0, sizeof tau_lim);

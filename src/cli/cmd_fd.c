@@ -12,6 +12,7 @@
 #include "cli/motion.h"
 #include "stance/dynamics/dynamics.h"
 #include "stance/model/limit.h"
+#include "stance/dynamics/bushing.h"
 #include "stance/model/model.h"
 #include "stance/io/storage.h"
 
@@ -128,6 +129,10 @@ static int fd_row(const stance_model *m, stance_data *d, const stance_table *st,
         if (in->cfrc[c] >= 0) d->tau[dof] = row[in->cfrc[c]];
     }
     stance_limits_apply(m, d->q, d->qd, d->tau);   /* the model's own passive stops */
+    if (m->nbush > 0) {                            /* and its bushings, at this state */
+        stance_kinematics(m, d);
+        stance_bushings_apply(m, d);
+    }
     if (stance_aba(m, d)) {
         fprintf(stderr, "stance fd: %s: time %.10g (row %d): a joint is singular at "
                 "this pose; the accelerations are undefined\n", file, row[0], r + 1);

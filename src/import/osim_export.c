@@ -626,6 +626,36 @@ static void write_limit(exporter *e, int k)
     stance_xmlw_close(w);
 }
 
+/* a BushingForce or ExpressionBasedBushingForce: its two frames as PhysicalOffsetFrames
+ * of its own (BODY_offset), then its law */
+static void write_bushing(exporter *e, int k)
+{
+    static const char *const expr_tag[6] = { "Mx_expression", "My_expression", "Mz_expression",
+                                             "Fx_expression", "Fy_expression", "Fz_expression" };
+    const stance_model *m = e->m;
+    stance_xmlw *w = &e->w;
+    const int lin = m->bush_type[k] == STANCE_BUSH_LINEAR;
+    char fname[2][STANCE_NAME_MAX + 8];
+    int j;
+    for (j = 0; j < 2; j++) snprintf(fname[j], sizeof fname[j], "%s_offset", m->body_name[m->bush_body[k][j]]);
+    stance_xmlw_open(w, lin ? "BushingForce" : "ExpressionBasedBushingForce", m->bush_name[k]);
+    stance_xmlw_text(w, "socket_frame1", fname[0]);
+    stance_xmlw_text(w, "socket_frame2", fname[1]);
+    stance_xmlw_bool(w, "appliesForce", 1);
+    stance_xmlw_open(w, "frames", NULL);
+    for (j = 0; j < 2; j++)
+        write_offset_frame(e, fname[j], m->bush_body[k][j], m->bush_pos[k][j], m->bush_ori[k][j]);
+    stance_xmlw_close(w);
+    if (lin) {
+        stance_xmlw_nums(w, "rotational_stiffness", m->bush_k[k], 3);
+        stance_xmlw_nums(w, "translational_stiffness", m->bush_k[k] + 3, 3);
+    } else
+        for (j = 0; j < 6; j++) stance_xmlw_text(w, expr_tag[j], m->bush_expr[k][j]);
+    stance_xmlw_nums(w, "rotational_damping", m->bush_c[k], 3);
+    stance_xmlw_nums(w, "translational_damping", m->bush_c[k] + 3, 3);
+    stance_xmlw_close(w);
+}
+
 /* the floor surface (normal +y of the platform) and the foot meshes */
 static void write_contact(exporter *e, const stance_osim_export_options *opt)
 {
@@ -725,6 +755,7 @@ int stance_osim_export(const stance_model *m, const stance_osim_export_options *
     stance_xmlw_open(w, "objects", NULL);
     for (u = 0; u < m->nmtu; u++) write_muscle(e, u);
     for (k = 0; k < m->nlimit; k++) write_limit(e, k);
+    for (k = 0; k < m->nbush; k++) write_bushing(e, k);
     stance_xmlw_close(w);
     stance_xmlw_close(w);
 

@@ -295,11 +295,13 @@ static int scan_force(ctx *x, const stance_xml_node *fs, const stance_xml_node *
                          "(params/contact, --contact)", stance_osim_desc(o, a, sizeof a));
         return 0;
     }
+    if (stance_osim_is_bushing_element(o->name)) return stance_osim_read_bushing(x, o);
     if (!limit && !stance_osim_is_muscle_element(o->name)) {
         if (strstr(o->name, "Muscle"))   /* a muscle stance does not read: never dropped */
             return stance_osim_unsupported(x, o, fs, "only Millard2012EquilibriumMuscle, Thelen2003Muscle, "
-                                         "CoordinateLimitForce and (ignored) CoordinateActuator, TorqueActuator "
-                                         "and PointActuator are supported");
+                                         "CoordinateLimitForce, BushingForce, ExpressionBasedBushingForce and "
+                                         "(ignored) CoordinateActuator, TorqueActuator and PointActuator are "
+                                         "supported");
         if ((rc = disabled_force(x, o)) != 0) {
             if (rc < 0) return -1;
             stance_osim_note(x, o, "%s skipped: the file disables it (%s)", stance_osim_desc(o, a, sizeof a),
@@ -312,8 +314,9 @@ static int scan_force(ctx *x, const stance_xml_node *fs, const stance_xml_node *
             return 0;
         }
         return stance_osim_unsupported(x, o, fs, "only Millard2012EquilibriumMuscle, Thelen2003Muscle, "
-                                     "CoordinateLimitForce and (ignored) CoordinateActuator, TorqueActuator "
-                                     "and PointActuator are supported; --skip-forces drops it");
+                                     "CoordinateLimitForce, BushingForce, ExpressionBasedBushingForce and "
+                                     "(ignored) CoordinateActuator, TorqueActuator and PointActuator are "
+                                     "supported; --skip-forces drops it");
     }
     if (stance_osim_check_name(x, o, nm, limit ? "limit" : "muscle")) return -1;
     first = limit ? find_named(*lims, *nlims, nm) : find_named(*mus, *nmus, nm);

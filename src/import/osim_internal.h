@@ -2,7 +2,8 @@
  * the entry point, the walk over <Model> and its ForceSet, messages and text values;
  * osim_joints.c: functions, bodies, joints and coordinate limits; osim_pin.c: PinJoint
  * and UniversalJoint; osim_wrap.c: wrap objects and path wraps; osim_coupler.c:
- * coordinate couplers; osim_muscles.c: muscles and their paths). Private to the import layer. Every function returning int
+ * coordinate couplers; osim_muscles.c: muscles and their paths; osim_bushing.c:
+ * bushings). Private to the import layer. Every function returning int
  * returns 0, or -1 with "FILE:LINE: what is wrong" in the context's buffer. */
 #ifndef STANCE_OSIM_INTERNAL_H
 #define STANCE_OSIM_INTERNAL_H
@@ -90,6 +91,13 @@ int stance_osim_unsupported(ctx *x, const stance_xml_node *k, const stance_xml_n
  * the BodySet */
 int stance_osim_body_from_path(ctx *x, const stance_xml_node *n, int *fidx);
 
+/* Resolve a socket (a joint's socket_parent_frame / socket_child_frame, a bushing's
+ * socket_frame1 / socket_frame2) of element jn: the name of one of its <frames> (a
+ * PhysicalOffsetFrame: *fidx its body, pos and ori its translation and orientation), or
+ * directly /ground or /bodyset/NAME (pos = ori = 0). *fidx as stance_osim_body_from_path. */
+int stance_osim_resolve_frame(ctx *x, const stance_xml_node *jn, const stance_xml_node *sock,
+                              const stance_xml_node *frames, int *fidx, double pos[3], double ori[3]);
+
 /* the <Body> bn into model body b: mass, mass center, inertia */
 int stance_osim_read_body(ctx *x, const stance_xml_node *bn, int b);
 
@@ -165,6 +173,15 @@ int stance_osim_read_path_wraps(ctx *x, const stance_xml_node *set, int i);
 /* the ConstraintSet: each enforced CoordinateCouplerConstraint makes its dependent
  * coordinate follow its function of the independent one */
 int stance_osim_read_constraints(ctx *x, const stance_xml_node *set);
+
+/* ---- osim_bushing.c: BushingForce and ExpressionBasedBushingForce */
+
+/* 1 if name is a bushing element the import reads */
+int stance_osim_is_bushing_element(const char *name);
+
+/* a bushing element into the model's bushings (one the file disables is skipped with a
+ * note) */
+int stance_osim_read_bushing(ctx *x, const stance_xml_node *bn);
 
 /* ---- osim_muscles.c: muscles and their paths */
 

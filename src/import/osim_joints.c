@@ -338,10 +338,8 @@ int stance_osim_read_body(ctx *x, const stance_xml_node *bn, int b)
 
 /* ------------------------------------------------------------------ joints */
 
-/* Resolve a joint's socket_parent_frame / socket_child_frame: the name of one of
- * its <frames> (a PhysicalOffsetFrame), or directly /ground or /bodyset/NAME. */
-static int resolve_frame(ctx *x, const stance_xml_node *jn, const stance_xml_node *sock,
-                         const stance_xml_node *frames, int *fidx, double pos[3], double ori[3])
+int stance_osim_resolve_frame(ctx *x, const stance_xml_node *jn, const stance_xml_node *sock,
+                              const stance_xml_node *frames, int *fidx, double pos[3], double ori[3])
 {
     char w[128];
     const stance_xml_node *f, *k;
@@ -367,7 +365,7 @@ static int resolve_frame(ctx *x, const stance_xml_node *jn, const stance_xml_nod
             sock, fidx);
     {
         char a[160];
-        return stance_osim_fail(x, sock, "%s: frame '%s' is neither one of the joint's <frames> nor /ground or "
+        return stance_osim_fail(x, sock, "%s: frame '%s' is neither one of its <frames> nor /ground or "
                              "/bodyset/NAME", stance_osim_desc(jn, a, sizeof a), w);
     }
 }
@@ -393,8 +391,8 @@ int stance_osim_scan_joint(ctx *x, const stance_xml_node *jn)
         }
     }
     if (stance_osim_need(x, jn, ps, "socket_parent_frame") || stance_osim_need(x, jn, cs, "socket_child_frame")) return -1;
-    if (resolve_frame(x, jn, ps, frames, &parent, pp, po)) return -1;
-    if (resolve_frame(x, jn, cs, frames, &child, cp, co)) return -1;
+    if (stance_osim_resolve_frame(x, jn, ps, frames, &parent, pp, po)) return -1;
+    if (stance_osim_resolve_frame(x, jn, cs, frames, &child, cp, co)) return -1;
     if (child < 0) return stance_osim_fail(x, cs, "%s: the child frame is on ground (reversed joints are not supported)",
                                stance_osim_desc(jn, a, sizeof a));
     if (child == parent) return stance_osim_fail(x, cs, "%s: parent and child are the same body",

@@ -115,10 +115,10 @@ static int check_header(const stance_model *m, char *err, size_t errlen)
         || m->nfunc > STANCE_MAX_FUNC || m->nknot < 0 || m->nknot > STANCE_MAX_KNOT
         || m->nfcoef < 0 || m->nfcoef > STANCE_MAX_FCOEF
         || m->nmtu < 0 || m->nmtu > STANCE_MAX_MTU || m->npath < 0
-        || m->npath > STANCE_MAX_PATH) {
-        stance_err_set(err, errlen, "a count (ncoord %d, nfunc %d, nknot %d, nmtu %d, npath %d) "
-                "is negative or exceeds its capacity", m->ncoord, m->nfunc, m->nknot,
-                m->nmtu, m->npath);
+        || m->npath > STANCE_MAX_PATH || m->nbush < 0 || m->nbush > STANCE_MAX_BUSH) {
+        stance_err_set(err, errlen, "a count (ncoord %d, nfunc %d, nknot %d, nmtu %d, npath %d, "
+                "nbush %d) is negative or exceeds its capacity", m->ncoord, m->nfunc, m->nknot,
+                m->nmtu, m->npath, m->nbush);
         return -1;
     }
     if ((why = stance_model_name_problem(m->name)) != NULL) {
@@ -668,5 +668,6 @@ int stance_model_finalize(stance_model *m, char *err, size_t errlen)
         return -1;
     derive_inertias(m);
     fold_welded_leaves(m);
-    return check_limits(m, err, errlen);
+    if (check_limits(m, err, errlen)) return -1;
+    return stance_bush_finalize(m, err, errlen);
 }

@@ -35,4 +35,8 @@ const char *stance_inertia_problem(const double I[6]);
  * finite, the pennation angle in [0, pi/2), the others > 0 (model_check.c) */
 const char *stance_mtu_core_problem(int k, double v);
 
+/* the bushings' checks and derived fields (frame rotations, compiled expressions);
+ * stance_model_finalize's last step (bush.c) */
+int stance_bush_finalize(stance_model *m, char *err, size_t errlen);
+
 #endif

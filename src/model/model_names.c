@@ -126,6 +126,11 @@ int stance_wrap_index(const stance_model *m, const char *name)
     return name_find(m->wrap_name, 0, m->nwrap, name);
 }
 
+int stance_bush_index(const stance_model *m, const char *name)
+{
+    return name_find(m->bush_name, 0, m->nbush, name);
+}
+
 int stance_wrap_quadrant_parse(const char *s, int *axis, int *sign)
 {
     const char *c = s;

@@ -3,7 +3,7 @@
  *
  * Load = parse model.txt, bodies.txt, functions.txt (optional), joints.txt,
  * wraps.txt (optional), muscles.txt (optional), limits.txt (optional), tendons.txt
- * (optional) into a heap model, then
+ * (optional), bushings.txt (optional) into a heap model, then
  * stance_model_finalize (model_check.c). Every parse error names
  * "PATH:LINE: what was expected".
  *
@@ -928,16 +928,158 @@ out:
     return rc;
 }
 
+/* ---- bushings.txt: bushings, a block each */
+
+/* the lines of a bushing block, and on which line each came (0: not yet) */
+enum { BL_FRAME1, BL_FRAME2, BL_STIFFNESS, BL_DAMPING, BL_EXPR0, BL_N = BL_EXPR0 + 6 };
+
+/* the block of bushing k is complete (at the line of the next block or the end) */
+static int bushing_done(stance_textline_reader *r, const stance_model *m, int k, const int seen[BL_N],
+                        int start)
+{
+    static const char *const need[4] = { "frame1", "frame2", "stiffness", "damping" };
+    int j;
+    for (j = 0; j < 4; j++) {
+        if (j == BL_STIFFNESS && m->bush_type[k] != STANCE_BUSH_LINEAR) continue;
+        if (!seen[j])
+            return stance_textline_fail_at(r, start, "bushing %s: no %s line", m->bush_name[k], need[j]);
+    }
+    for (j = 0; m->bush_type[k] == STANCE_BUSH_EXPRESSION && j < 6; j++)
+        if (!seen[BL_EXPR0 + j])
+            return stance_textline_fail_at(r, start, "bushing %s: no expression %s line", m->bush_name[k],
+                                     stance_bush_expr_name[j]);
+    return 0;
+}
+
+/* `frame1 BODY X Y Z OX OY OZ` / `frame2 ...` of bushing k */
+static int parse_bushing_frame(stance_textline_reader *r, stance_model *m, int k, int j)
+{
+    static const char *const w[6] = { "X", "Y", "Z", "OX", "OY", "OZ" };
+    double v[6];
+    int b;
+    if (stance_textline_arity(r, 7, "BODY X Y Z OX OY OZ")) return -1;
+    b = stance_body_index(m, r->tok[1]);
+    if (b < 0)
+        return stance_textline_fail(r, "%s: unknown body \"%s\" (not ground nor in bodies.txt)", r->tok[0],
+                              r->tok[1]);
+    if (nums(r, 2, 6, w, v)) return -1;
+    if (j == 1 && b == m->bush_body[k][0])
+        return stance_textline_fail(r, "frame2: body \"%s\" is frame1's too (a bushing joins two bodies)",
+                              r->tok[1]);
+    m->bush_body[k][j] = b;
+    memcpy(m->bush_pos[k][j], v, sizeof m->bush_pos[k][j]);
+    memcpy(m->bush_ori[k][j], v + 3, sizeof m->bush_ori[k][j]);
+    return 0;
+}
+
+/* `stiffness ...` / `damping ...`: six values >= 0 */
+static int parse_bushing_six(stance_textline_reader *r, double out[6])
+{
+    static const char *const w[6] = { "RX", "RY", "RZ", "TX", "TY", "TZ" };
+    int j;
+    if (stance_textline_arity(r, 6, "RX RY RZ TX TY TZ")) return -1;
+    if (nums(r, 1, 6, w, out)) return -1;
+    for (j = 0; j < 6; j++)
+        if (!(out[j] >= 0.0))
+            return stance_textline_fail(r, "%s: %s must be >= 0, got %s", r->tok[0], w[j], r->tok[1 + j]);
+    return 0;
+}
+
+/* `expression NAME EXPR`, checked by compiling it (finalize compiles it again) */
+static int parse_bushing_expr(stance_textline_reader *r, stance_model *m, int k, int seen[BL_N])
+{
+    char why[200];
+    int e, pos, n0 = m->nexop;
+    if (stance_textline_arity(r, 2, "NAME EXPR")) return -1;
+    for (e = 0; e < 6; e++)
+        if (!strcmp(r->tok[1], stance_bush_expr_name[e])) break;
+    if (e == 6)
+        return stance_textline_fail(r, "expression: NAME must be Mx, My, Mz, Fx, Fy or Fz, got \"%s\"",
+                              r->tok[1]);
+    if (seen[BL_EXPR0 + e])
+        return stance_textline_fail(r, "expression: duplicate %s (first on line %d)", r->tok[1],
+                              seen[BL_EXPR0 + e]);
+    if (strlen(r->tok[2]) >= STANCE_BUSH_EXPR)
+        return stance_textline_fail(r, "expression: %s longer than %d bytes", r->tok[1], STANCE_BUSH_EXPR - 1);
+    strcpy(m->bush_expr[k][e], r->tok[2]);
+    if (stance_bush_compile(m, k, e, &pos, why, sizeof why))
+        return stance_textline_fail(r, "expression: %s \"%s\": character %d: %s", r->tok[1], r->tok[2], pos, why);
+    m->nexop = n0;
+    seen[BL_EXPR0 + e] = r->line;
+    return 0;
+}
+
+static int parse_bushings(stance_textline_reader *r, stance_model *m)
+{
+    int rc, k = -1, start = 0, seen[BL_N];
+    m->nbush = 0;
+    m->nexop = 0;
+    while ((rc = stance_textline_next(r)) > 0) {
+        const char *kw = r->tok[0];
+        int j = -1;
+        if (!strcmp(kw, "bushing")) {
+            if (k >= 0 && bushing_done(r, m, k, seen, start)) return -1;
+            if (stance_textline_arity(r, 2, "NAME TYPE")) return -1;
+            if (m->nbush >= STANCE_MAX_BUSH)
+                return stance_textline_fail(r, "bushing: too many bushings (capacity STANCE_MAX_BUSH = %d)",
+                                      STANCE_MAX_BUSH);
+            k = m->nbush;
+            memset(m->bush_expr[k], 0, sizeof m->bush_expr[k]);
+            memset(m->bush_k[k], 0, sizeof m->bush_k[k]);
+            if (name_tok(r, 1, "NAME", m->bush_name[k])) return -1;
+            if (stance_bush_index(m, m->bush_name[k]) >= 0)
+                return stance_textline_fail(r, "bushing: duplicate name \"%s\"", m->bush_name[k]);
+            if (!strcmp(r->tok[2], "linear")) m->bush_type[k] = STANCE_BUSH_LINEAR;
+            else if (!strcmp(r->tok[2], "expression")) m->bush_type[k] = STANCE_BUSH_EXPRESSION;
+            else return stance_textline_fail(r, "bushing: TYPE must be linear or expression, got \"%s\"", r->tok[2]);
+            m->bush_body[k][0] = m->bush_body[k][1] = -1;
+            m->nbush++;
+            memset(seen, 0, sizeof seen);
+            start = r->line;
+            continue;
+        }
+        if (k < 0)
+            return stance_textline_fail(r, "\"%s\" before the first bushing line", kw);
+        if (!strcmp(kw, "frame1")) j = BL_FRAME1;
+        else if (!strcmp(kw, "frame2")) j = BL_FRAME2;
+        else if (!strcmp(kw, "stiffness")) j = BL_STIFFNESS;
+        else if (!strcmp(kw, "damping")) j = BL_DAMPING;
+        else if (!strcmp(kw, "expression")) {
+            if (m->bush_type[k] != STANCE_BUSH_EXPRESSION)
+                return stance_textline_fail(r, "expression: bushing %s is linear (its law is stiffness and damping)",
+                                      m->bush_name[k]);
+            if (parse_bushing_expr(r, m, k, seen)) return -1;
+            continue;
+        } else
+            return stance_textline_fail(r, "unknown keyword \"%s\" (expected bushing, frame1, frame2, "
+                                  "stiffness, damping or expression)", kw);
+        if (seen[j]) return stance_textline_fail(r, "%s: duplicate line (first on line %d)", kw, seen[j]);
+        if (j == BL_FRAME2 && !seen[BL_FRAME1])
+            return stance_textline_fail(r, "frame2 before frame1");
+        if (j == BL_STIFFNESS && m->bush_type[k] != STANCE_BUSH_LINEAR)
+            return stance_textline_fail(r, "stiffness: bushing %s is an expression bushing (its law is the "
+                                  "expressions)", m->bush_name[k]);
+        if (j <= BL_FRAME2 ? parse_bushing_frame(r, m, k, j)
+                           : parse_bushing_six(r, j == BL_STIFFNESS ? m->bush_k[k] : m->bush_c[k]))
+            return -1;
+        seen[j] = r->line;
+    }
+    if (rc < 0) return -1;
+    if (k >= 0 && bushing_done(r, m, k, seen, start)) return -1;
+    return 0;
+}
+
 typedef int (*parse_fn)(stance_textline_reader *r, stance_model *m);
 
 stance_model *stance_model_load(const char *dir, char *err, size_t errlen)
 {
-    static const char *const file[8] = { "model.txt", "bodies.txt", "functions.txt",
+    static const char *const file[9] = { "model.txt", "bodies.txt", "functions.txt",
                                          "joints.txt", "wraps.txt", "muscles.txt", "limits.txt",
-                                         "tendons.txt" };
-    static const int optional[8] = { 0, 0, 1, 0, 1, 1, 1, 1 };
-    const parse_fn parse[8] = { parse_model_txt, parse_bodies, parse_functions, parse_joints,
-                                parse_wraps, parse_muscles, parse_limits, parse_tendons };
+                                         "tendons.txt", "bushings.txt" };
+    static const int optional[9] = { 0, 0, 1, 0, 1, 1, 1, 1, 1 };
+    const parse_fn parse[9] = { parse_model_txt, parse_bodies, parse_functions, parse_joints,
+                                parse_wraps, parse_muscles, parse_limits, parse_tendons,
+                                parse_bushings };
     stance_model *m = calloc(1, sizeof *m);
     stance_textline_reader *r = malloc(sizeof *r);
     char msg[STANCE_ERR_MAX], path[PATHBUF];
@@ -951,7 +1093,7 @@ stance_model *stance_model_load(const char *dir, char *err, size_t errlen)
     memcpy(m->body_name[0], "ground", 7);
     m->body_parent[0] = -1;
     m->nbody = 1;
-    for (i = 0; i < 8; i++) {
+    for (i = 0; i < 9; i++) {
         int absent, rc;
         if (rd_open(r, path, dir, file[i], optional[i], &absent, err, errlen)) goto fail;
         if (absent) continue;

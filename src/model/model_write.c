@@ -371,19 +371,64 @@ static int any_rigid(const stance_model *m)
     return 0;
 }
 
+/* bushings.txt: a block per bushing */
+static void write_bushings(writer *w, const stance_model *m)
+{
+    int k, j;
+    for (k = 0; k < m->nbush; k++) {
+        const int lin = m->bush_type[k] == STANCE_BUSH_LINEAR;
+        for (j = 0; j < 2; j++)
+            if (!ok_index(m->bush_body[k][j], m->nbody)) {
+                if (!w->what) w->what = "a bushing's body does not exist";
+                return;
+            }
+        wp(w, "bushing %s %s\n", m->bush_name[k], lin ? "linear" : "expression");
+        for (j = 0; j < 2; j++) {
+            wp(w, "frame%d %s", j + 1, m->body_name[m->bush_body[k][j]]);
+            wns(w, m->bush_pos[k][j], 3);
+            wns(w, m->bush_ori[k][j], 3);
+            wp(w, "\n");
+        }
+        if (lin) {
+            wp(w, "stiffness");
+            wns(w, m->bush_k[k], 6);
+            wp(w, "\n");
+        }
+        wp(w, "damping");
+        wns(w, m->bush_c[k], 6);
+        wp(w, "\n");
+        for (j = 0; !lin && j < 6; j++) {
+            const char *e = m->bush_expr[k][j], *c;
+            for (c = e; *c; c++)
+                if (*c == ' ' || *c == '\t' || *c == '\n' || *c == '\r' || *c == '\v' || *c == '\f'
+                    || *c == '#') {
+                    if (!w->what) w->what = "a bushing expression holds white space or '#'";
+                    return;
+                }
+            if (!*e) {
+                if (!w->what) w->what = "a bushing expression is empty";
+                return;
+            }
+            wp(w, "expression %s %s\n", stance_bush_expr_name[j], e);
+        }
+    }
+}
+
 typedef void (*write_fn)(writer *w, const stance_model *m);
 
 int stance_model_write(const stance_model *m, const char *dir, const char *source,
                        char *err, size_t errlen)
 {
-    static const char *const file[8] = { "model.txt", "bodies.txt", "functions.txt",
+    static const char *const file[9] = { "model.txt", "bodies.txt", "functions.txt",
                                          "joints.txt", "wraps.txt", "muscles.txt", "limits.txt",
-                                         "tendons.txt" };
-    const write_fn body[8] = { write_model_txt, write_bodies, write_functions, write_joints,
-                               write_wraps, write_muscles, write_limits, write_tendons };
-    /* wraps.txt and limits.txt only for a model with wrap surfaces or limits, tendons.txt
-     * only for one with a rigid tendon (absent: every tendon compliant) */
-    const int want[8] = { 1, 1, 1, 1, m->nwrap > 0, 1, m->nlimit > 0, any_rigid(m) };
+                                         "tendons.txt", "bushings.txt" };
+    const write_fn body[9] = { write_model_txt, write_bodies, write_functions, write_joints,
+                               write_wraps, write_muscles, write_limits, write_tendons,
+                               write_bushings };
+    /* wraps.txt, limits.txt and bushings.txt only for a model with wrap surfaces, limits
+     * or bushings, tendons.txt only for one with a rigid tendon (absent: every tendon
+     * compliant) */
+    const int want[9] = { 1, 1, 1, 1, m->nwrap > 0, 1, m->nlimit > 0, any_rigid(m), m->nbush > 0 };
     char tmp[PATHBUF], fin[PATHBUF];
     struct stat st;
     int i, made = 0, rc = -1, fd;
@@ -393,7 +438,8 @@ int stance_model_write(const stance_model *m, const char *dir, const char *sourc
         || m->nknot < 0 || m->nknot > STANCE_MAX_KNOT || m->nmtu < 0
         || m->nmtu > STANCE_MAX_MTU || m->npath < 0 || m->npath > STANCE_MAX_PATH
         || m->nlimit < 0 || m->nlimit > STANCE_MAX_LIMIT || m->nwrap < 0
-        || m->nwrap > STANCE_MAX_WRAP || m->npwrap < 0 || m->npwrap > STANCE_MAX_PWRAP) {
+        || m->nwrap > STANCE_MAX_WRAP || m->npwrap < 0 || m->npwrap > STANCE_MAX_PWRAP
+        || m->nbush < 0 || m->nbush > STANCE_MAX_BUSH) {
         stance_err_set(err, errlen, "%s: the model's counts are out of range (not finalized?)", dir);
         return -1;
     }
@@ -405,7 +451,7 @@ int stance_model_write(const stance_model *m, const char *dir, const char *sourc
             return -1;
         }
     }
-    for (i = 0; i < 8; i++) {
+    for (i = 0; i < 9; i++) {
         writer w;
         if (!want[i]) continue;
         if (stance_model_join_path(tmp, sizeof tmp, dir, ".", file[i], ".tmp")) {
@@ -437,7 +483,7 @@ int stance_model_write(const stance_model *m, const char *dir, const char *sourc
             goto cleanup;
         }
     }
-    for (i = 0; i < 8; i++) {
+    for (i = 0; i < 9; i++) {
         if (!want[i]) continue;
         if (stance_model_join_path(tmp, sizeof tmp, dir, ".", file[i], ".tmp")
             || stance_model_join_path(fin, sizeof fin, dir, "", file[i], "")) {
@@ -450,7 +496,7 @@ int stance_model_write(const stance_model *m, const char *dir, const char *sourc
         }
     }
     made = 0;
-    for (i = 0; i < 8; i++)
+    for (i = 0; i < 9; i++)
         if (!want[i] && stance_model_join_path(fin, sizeof fin, dir, "", file[i], "") == 0) {
             /* a folder re-imported without limits (wraps, rigid tendons) must not keep an
              * older file */

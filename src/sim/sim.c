@@ -2,6 +2,7 @@
 #include "stance/base/clock.h"
 #include "stance/sim/sim.h"
 #include "stance/model/limit.h"
+#include "stance/dynamics/bushing.h"
 
 #include "stance/math/spatial.h"
 #include "stance/sim/stiff.h"
@@ -311,12 +312,13 @@ static int forces_at(stance_run *r, double t, const double *y, double *dydt)
         if (s->lmadr[i] >= 0) dydt[s->lmadr[i]] = r->mo[i].fiber_velocity;
     }
 
-    /* forces on the skeleton: muscles along their paths, the coordinate limits, the floor
-     * under the feet */
+    /* forces on the skeleton: muscles along their paths, the coordinate limits, the
+     * bushings, the floor under the feet */
     memset(d->fext, 0, sizeof d->fext);
     memset(d->tau, 0, sizeof d->tau);
     stance_paths_apply(m, r->geom, F, d->fext, d->tau);
     stance_limits_apply(m, d->q, d->qd, d->tau);
+    stance_bushings_apply(m, d);
     contact_forces(r, t);
     stance_data_mark_forces(d);
     r->stage = STANCE_STAGE_FORCE;

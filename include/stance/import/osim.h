@@ -33,9 +33,9 @@ typedef struct stance_osim_options {
      * true); 0: the tendons are as the file says (compliant unless it says
      * ignore_tendon_compliance true, OpenSim's default). Must be finite and >= 0. */
     double rigid_tendon_ratio;
-    /* nonzero: a force element of a type the import does not read (BushingForce,
-     * ExpressionBasedBushingForce, ...; muscles aside) is dropped with a note instead
-     * of refusing the file */
+    /* nonzero: a force element of a type the import does not read (PathSpring,
+     * ExternalForce, ...; muscles aside) is dropped with a note instead of refusing the
+     * file */
     int skip_forces;
     /* where the notes go (what was skipped, or accepted that a stance model folder would
      * not say by itself): one call per note, "FILE:LINE: message" without a newline;

@@ -41,6 +41,9 @@ extern "C" {
 #define STANCE_MAX_WRAP   64     /* wrap surfaces */
 #define STANCE_MAX_PWRAP  256    /* path wraps, all muscles together */
 #define STANCE_MAX_MTU_POINTS 32 /* points of one muscle's path, 2 per acting wrap included */
+#define STANCE_MAX_BUSH   16     /* bushings                                          */
+#define STANCE_BUSH_EXPR  256    /* bytes of a bushing's expression, NUL included      */
+#define STANCE_MAX_EXOP   4096   /* compiled expression instructions, all bushings together */
 #define STANCE_ERR_MAX    512    /* size of a caller's error buffer that never truncates */
 
 /* kinds of function of one coordinate */
@@ -69,6 +72,12 @@ typedef enum {
     STANCE_WRAP_CYLINDER = 0,    /* WrapCylinder: axis z of its frame, centred      */
     STANCE_WRAP_SPHERE = 1       /* WrapSphere: centred on its frame's origin       */
 } stance_wrap_type;
+
+/* kinds of bushing (src/dynamics/bushing.c) */
+typedef enum {
+    STANCE_BUSH_LINEAR = 0,      /* BushingForce: f = -(k q + c qdot)                  */
+    STANCE_BUSH_EXPRESSION = 1   /* ExpressionBasedBushingForce: f_i = -(E_i(q) + c_i qdot_i) */
+} stance_bush_type;
 
 typedef enum {
     STANCE_PATH_FIXED = 0,       /* PathPoint: fixed in its body                     */
@@ -278,11 +287,34 @@ typedef struct stance_model {
     double lim_k_upper[STANCE_MAX_LIMIT];       /* stiffness above upper (>= 0)        */
     double lim_damping[STANCE_MAX_LIMIT];       /* damping outside the range (>= 0)    */
     double lim_transition[STANCE_MAX_LIMIT];    /* ramp width beyond each limit (> 0)  */
+
+    /* bushings (OpenSim's BushingForce and ExpressionBasedBushingForce; src/dynamics/
+     * bushing.c): a six-component spring-damper between frame 1 (F, fixed in body 1)
+     * and frame 2 (M, fixed in body 2). Its deflection q is the X-Y-Z body-fixed angles
+     * of M in F, then the origin of M in F coordinates; index 0..5 of the per-component
+     * arrays is rotation x y z, translation x y z. */
+    int    nbush;
+    char   bush_name[STANCE_MAX_BUSH][STANCE_NAME_MAX];
+    int    bush_type[STANCE_MAX_BUSH];          /* stance_bush_type                    */
+    int    bush_body[STANCE_MAX_BUSH][2];       /* body of frame 1, of frame 2 (0 = ground) */
+    double bush_pos[STANCE_MAX_BUSH][2][3];     /* each frame's origin in its body (m) */
+    double bush_ori[STANCE_MAX_BUSH][2][3];     /* each frame's XYZ body-fixed angles (rad) */
+    double bush_rot[STANCE_MAX_BUSH][2][9];     /* derived: row-major R, v_body = R v_frame */
+    double bush_k[STANCE_MAX_BUSH][6];          /* linear: stiffness (Nm/rad, N/m; >= 0); expression: 0 */
+    double bush_c[STANCE_MAX_BUSH][6];          /* damping (Nm s/rad, N s/m; >= 0)     */
+    char   bush_expr[STANCE_MAX_BUSH][6][STANCE_BUSH_EXPR]; /* expression: Mx My Mz Fx Fy Fz of
+                                                   theta_x..z, delta_x..z (Lepton syntax,
+                                                   stance/math/expr.h); linear: "" */
+    int    bush_exadr[STANCE_MAX_BUSH][6];      /* derived: first instruction in exop_* */
+    int    bush_exlen[STANCE_MAX_BUSH][6];      /* derived: its number of instructions (0: linear) */
+    int    nexop;                               /* derived: instructions in all        */
+    int    exop_code[STANCE_MAX_EXOP];          /* derived: compiled expressions (expr.h) */
+    double exop_val[STANCE_MAX_EXOP];
 } stance_model;
 
 /* Load a model folder (bodies.txt, joints.txt, functions.txt, wraps.txt, muscles.txt,
- * model.txt, limits.txt, tendons.txt; functions, wraps, muscles, limits and tendons
- * optional).
+ * model.txt, limits.txt, tendons.txt, bushings.txt; functions, wraps, muscles, limits,
+ * tendons and bushings optional).
  * Returns a heap model (free with stance_model_free) or NULL with a message
  * "FILE:LINE: what was expected" in err. */
 stance_model *stance_model_load(const char *dir, char *err, size_t errlen);
@@ -294,15 +326,16 @@ void          stance_model_free(stance_model *m);
 int stance_model_load_limits(stance_model *m, const char *path, char *err, size_t errlen);
 
 /* Write a model as a folder of our text files (creating dir; limits.txt only if the
- * model has limits, tendons.txt only if a tendon is rigid, an older one removed
- * otherwise). `source` is a line naming where the numbers come from, written at the top
+ * model has limits, tendons.txt only if a tendon is rigid, bushings.txt only if it has
+ * bushings, an older one removed otherwise). `source` is a line naming where the numbers come from, written at the top
  * of every file.
  * Returns 0, or -1 with a message in err. */
 int stance_model_write(const stance_model *m, const char *dir, const char *source,
                        char *err, size_t errlen);
 
 /* Fill the derived fields (jnt_*_rot, coord_dof, nq, dof_coord, jnt_dofadr, jnt_ndof,
- * jnt_child_trivial, body_spI, spline coefficients)
+ * jnt_child_trivial, body_spI, spline coefficients, bush_rot and the compiled bushing
+ * expressions)
  * and check consistency (tree order, references). Importer and loader both call it.
  * Returns 0, or -1 with a message in err. */
 int stance_model_finalize(stance_model *m, char *err, size_t errlen);
@@ -323,6 +356,19 @@ int stance_coord_index(const stance_model *m, const char *name);
 int stance_func_index(const stance_model *m, const char *name);
 int stance_mtu_index(const stance_model *m, const char *name);
 int stance_wrap_index(const stance_model *m, const char *name);
+int stance_bush_index(const stance_model *m, const char *name);
+
+/* the names of a bushing expression's six variables, in deflection order:
+ * theta_x theta_y theta_z delta_x delta_y delta_z */
+extern const char *const stance_bush_var[6];
+
+/* the names of its six expressions, in the same order: Mx My Mz Fx Fy Fz */
+extern const char *const stance_bush_expr_name[6];
+
+/* Compile expression e (0..5) of bushing k's text into the model's program arrays at
+ * nexop (advanced). Returns 0, or -1 with the 1-based character in *pos (0: the
+ * arrays are full) and the reason in why. */
+int stance_bush_compile(stance_model *m, int k, int e, int *pos, char *why, size_t whylen);
 
 /* A wrap surface's quadrant from OpenSim's names ("all", "+x", "x", "-X", ...): axis
  * 0, 1, 2 (x, y, z) and sign +1 or -1, sign 0 for all. Returns 0, or -1 if s is none of
