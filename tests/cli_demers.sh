@@ -3,11 +3,12 @@
 # keeps with a note: a body whose inertia violates the triangle inequality (kept;
 # forward dynamics against the closed form of a pendulum), and DeMers, Hicks & Delp
 # 2017, a real OpenSim 3 file (../shared/ref, skipped when absent, as cli_import.sh
-# does): refused naming FILE:LINE and --skip-forces, imported with it, one note per
-# skipped controller, contact force, contact geometry and bushing, the counts of
-# bodies, coordinates (free ones too) and muscles those of the file (counted here from
-# its XML), fk, fd (free fall) and muscles on the folder. Prints
-# "cli_demers: N passed, N failed".
+# does): imported with its three bushings (their lines in bushings.txt, the numbers of
+# the file), the same folder with --skip-forces (nothing left to drop), one note per
+# skipped controller, contact force and contact geometry, the counts of bodies,
+# coordinates (free ones too) and muscles those of the file (counted here from its
+# XML), fk, fd (the bushings aside a free fall; with them finite, and not one) and
+# muscles on the folder. Prints "cli_demers: N passed, N failed".
 cd "$(dirname "$0")/.." || exit 2
 . tests/common.sh
 REF=../shared/ref/DeMers2017_optimized_level_landing_model_with_stretch_controllers.osim
@@ -71,11 +72,44 @@ fi
 B=$(basename "$REF")
 line() { grep -n -F -- "$1" "$REF" | head -1 | cut -d: -f1; }
 
-# refused by default, naming the bushing's line and the way out
-expect 1 "" "$S" import "$REF" -o "$T/d0"
-grepf "refusal: FILE:LINE and element" "stance import: $REF:$(line '<BushingForce name="BackBushing">'): unsupported element <BushingForce name=\"BackBushing\"> in <ForceSet>" "$T/err"
-grepf "refusal: the way out" "; --skip-forces drops it" "$T/err"
-[ ! -e "$T/d0/model.txt" ] && ok || bad "a refused import wrote a model"
+# imported as shipped, its bushings read: BushingForce (pelvis-torso) and the two
+# ExpressionBasedBushingForces (tibia-calcn), with the numbers and strings of the file
+expect 0 "" "$S" import "$REF" -o "$T/d0"
+grep -q Bushing "$T/err" && bad "a note names a bushing: $(grep Bushing "$T/err")" || ok
+cat >"$T/bush_want" <<'EOF'
+bushing BackBushing linear
+frame1 pelvis -0.1007 0.0815 0 0 0 0
+frame2 torso 0 0 0 0 0 0
+stiffness 50 50 10 0 0 0
+damping 1 1 0 0 0 0
+bushing cubic_ankle_bushing_r expression
+frame1 tibia_r 0 -0.43 0 0 0 0
+frame2 calcn_r 0.04877 0.04195 -0.00792 0 0 0
+damping 0 0 0 0 0 0
+expression Mx 9.52095038*theta_x-29.57608094*theta_x^2+169.01588105*theta_x^3
+expression My 3.61796125*theta_y-10.1612135*theta_y^2+64.5279144*theta_y^3
+expression Mz 5.98187224*theta_z+15.74951827*theta_z^2+33.6780792*theta_z^3
+expression Fx 0.0
+expression Fy 0.0
+expression Fz 0.0
+bushing cubic_ankle_bushing_l expression
+frame1 tibia_l 0 -0.43 0 0 0 0
+frame2 calcn_l 0.04877 0.04195 0.00792 0 0 0
+damping 0 0 0 0 0 0
+expression Mx 9.52095038*theta_x+29.57608094*theta_x^2+169.01588105*theta_x^3
+expression My 3.61796125*theta_y+10.1612135*theta_y^2+64.5279144*theta_y^3
+expression Mz 5.98187224*theta_z+15.74951827*theta_z^2+33.6780792*theta_z^3
+expression Fx 0.0
+expression Fy 0.0
+expression Fz 0.0
+EOF
+grep -v '^#' "$T/d0/bushings.txt" >"$T/bush_got"
+cmp -s "$T/bush_got" "$T/bush_want" && ok || bad "bushings.txt: $(diff "$T/bush_want" "$T/bush_got" | head -20)"
+# the expressions as the file writes them (white space aside), each on its line
+for e in Mx My Mz Fx; do
+    fe=$(awk -v t="<${e}_expression>" 'index($0, t) { v = $0; gsub(/<[^>]*>|[ \t]/, "", v); print v; exit }' "$REF")
+    grep -qxF "expression $e $fe" "$T/d0/bushings.txt" && ok || bad "expression $e: '$fe' not in bushings.txt"
+done
 
 expect 0 "" "$S" import "$REF" -o "$T/d" --skip-forces
 cp "$T/err" "$T/notes"
@@ -94,11 +128,6 @@ for g in $(awk '/<ContactGeometrySet>/ { on = 1 } /<\/ContactGeometrySet>/ { on 
     grepf "contact geometry note $nm" "$REF:$(line "<$ty name=$nm>"): <$ty name=$nm> skipped: stance's foot contact comes from a contact folder" "$T/notes"
     n=$((n + 1))
 done
-for f in '<BushingForce name="BackBushing">' '<ExpressionBasedBushingForce name="cubic_ankle_bushing_r">' \
-         '<ExpressionBasedBushingForce name="cubic_ankle_bushing_l">'; do
-    grepf "bushing note $f" "stance import: note: $REF:$(line "$f"): $f skipped (--skip-forces): stance does not model this force" "$T/notes"
-    n=$((n + 1))
-done
 for b in toes_r toes_l; do
     vals=$(awk -v b="<Body name=\"$b\">" 'index($0, b) { on = 1 }
         on && /<inertia_(xx|yy|zz|xy|xz|yz)>/ { v = $0; gsub(/<[^>]*>|[ \t]/, "", v); s = s " " v; if (++k == 6) { print s; exit } }' "$REF")
@@ -110,6 +139,9 @@ n=$((n + 1))
 got=$(grep -c '^stance import: note: ' "$T/notes")
 [ "$got" -eq "$n" ] && ok || bad "$got notes, expected $n: $(cat "$T/notes")"
 grepf "the source line names --skip-forces" "# source: $B (OpenSim) via stance import --skip-forces" "$T/d/model.txt"
+for f in bodies.txt joints.txt functions.txt muscles.txt limits.txt bushings.txt; do
+    [ "$(grep -v '^# source' "$T/d/$f")" = "$(grep -v '^# source' "$T/d0/$f")" ] && ok || bad "--skip-forces changed $f"
+done
 
 # the file's own counts: bodies (ground aside), coordinates, free ones (neither locked nor
 # a coupler's dependent one), muscles (the <defaults> template aside)
@@ -136,11 +168,21 @@ expect 0 "" "$S" fk "$T/d" "$T/q.sto"
 rows=$(awk '/^endheader/ { h = NR } h && NR > h + 1 && NF > 1 { n++ } END { print n + 0 }' "$T/out")
 cols=$(awk '/^endheader/ { h = NR } h && NR == h + 1 { print NF }' "$T/out")
 [ "$rows" -eq 2 ] && [ "$cols" -eq $((1 + 6 * (xb + 1) + 3)) ] && ok || bad "fk: $rows rows of $cols columns, expected 2 of $((1 + 6 * (xb + 1) + 3))"
-expect 0 "" "$S" fd "$T/d" "$T/q.sto"
+# the bushings aside (a copy without bushings.txt), fd at rest is a free fall
+cp -R "$T/d" "$T/dnb" && rm -f "$T/dnb/bushings.txt"
+expect 0 "" "$S" fd "$T/dnb" "$T/q.sto"
 awk '/^endheader/ { h = NR; next } h && NR == h + 1 { for (i = 1; i <= NF; i++) name[i] = $i; next }
      h && NF > 1 { for (i = 2; i <= NF; i++) { w = name[i] == "pelvis_ty_dudt" ? -9.80665 : 0; d = $i - w; if (d < 0) d = -d;
                    if (d > 1e-9) { print "fd: " name[i] " = " $i " at row " $1 ", expected " w; bad = 1 } }; n++ }
      END { exit bad || n != 2 || NF != 16 }' "$T/out" >"$T/fdbad" && ok || bad "fd free fall: $(cat "$T/fdbad")"
+# with them fd runs, finite, and the bushings move the right ankle and the back (at the
+# file's default ankle and lumbar angles they are deflected)
+expect 0 "" "$S" fd "$T/d" "$T/q.sto"
+cp "$T/out" "$T/fdb"
+awk '/^endheader/ { h = NR; next } h && NR == h + 1 { for (i = 1; i <= NF; i++) name[i] = $i; next }
+     h && NF > 1 { for (i = 2; i <= NF; i++) { if ($i != $i + 0) bad = 1;
+                   if ((name[i] == "ankle_angle_r_dudt" || name[i] == "lumbar_extension_dudt") && ($i > 1 || $i < -1)) moved++ }; n++ }
+     END { exit bad || n != 2 || moved != 4 }' "$T/fdb" && ok || bad "fd with the bushings: $(tail -2 "$T/fdb")"
 expect 0 "" "$S" muscles "$T/d"
 awk '/^endheader/ { h = NR; next } h && NR == h + 1 { nc = NF - 1; next }
      h && NF > 1 { for (i = 2; i <= NF; i++) if (!($i > 0.05 && $i < 1)) bad = 1; n++ }

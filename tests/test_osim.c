@@ -436,13 +436,13 @@ static void test_notes(const char *tiny)
 
     t = replace(tiny, "  </objects><groups /></ForceSet>",
                 "    <HuntCrossleyForce name=\"hc\"><stiffness>1e6</stiffness></HuntCrossleyForce>\n"
-                "    <BushingForce name=\"bush\"><body_1>pelvis</body_1></BushingForce>\n"
+                "    <PathSpring name=\"spring\"><stiffness>10</stiffness></PathSpring>\n"
                 "  </objects><groups /></ForceSet>\n"
                 "  <ContactGeometrySet><objects><ContactSphere name=\"heel\"><radius>0.03</radius></ContactSphere>"
                 "</objects><groups /></ContactGeometrySet>");
     rc = import_noted(t, 0, m, err, &nt);
-    snprintf(want, sizeof want, "%s/t.osim:%d: unsupported element <BushingForce name=\"bush\">", tmpdir,
-             line_of(t, "<BushingForce"));
+    snprintf(want, sizeof want, "%s/t.osim:%d: unsupported element <PathSpring name=\"spring\">", tmpdir,
+             line_of(t, "<PathSpring"));
     CHECK_MSG(rc != 0 && !strncmp(err, want, strlen(want)) && strstr(err, "--skip-forces drops it"), "%s", err);
     rc = import_noted(t, 1, m, err, &nt);
     CHECK_MSG(rc == 0, "%s", err);
@@ -451,9 +451,9 @@ static void test_notes(const char *tiny)
              "a contact folder (params/contact, --contact)\n"
              "%s/t.osim:%d: <HuntCrossleyForce name=\"hc\"> skipped: stance's foot contact comes from a contact folder "
              "(params/contact, --contact)\n"
-             "%s/t.osim:%d: <BushingForce name=\"bush\"> skipped (--skip-forces): stance does not model this force\n",
+             "%s/t.osim:%d: <PathSpring name=\"spring\"> skipped (--skip-forces): stance does not model this force\n",
              tmpdir, line_of(t, "<ContactGeometrySet"), tmpdir, line_of(t, "<HuntCrossleyForce"), tmpdir,
-             line_of(t, "<BushingForce"));
+             line_of(t, "<PathSpring"));
     CHECK_MSG(nt.n == 3 && !strcmp(nt.text, want), "got '%s', expected '%s'", nt.text, want);
     free(t);
 
@@ -796,10 +796,11 @@ static void test_tiny_errors(const char *tiny)
     }
     import_bad_insert(tiny, "  </objects><groups /></ForceSet>", "    <PathActuator name=\"act\" />\n",
                       "unsupported element <PathActuator name=\"act\"> in <ForceSet");
-    import_bad_insert(tiny, "  </objects><groups /></ForceSet>", "    <BushingForce name=\"bush\" />\n",
-                      "unsupported element <BushingForce name=\"bush\"> in <ForceSet name=\"forceset\">: only "
-                      "Millard2012EquilibriumMuscle, Thelen2003Muscle, CoordinateLimitForce and (ignored) "
-                      "CoordinateActuator, TorqueActuator and PointActuator are supported; --skip-forces drops it");
+    import_bad_insert(tiny, "  </objects><groups /></ForceSet>", "    <PathSpring name=\"spring\" />\n",
+                      "unsupported element <PathSpring name=\"spring\"> in <ForceSet name=\"forceset\">: only "
+                      "Millard2012EquilibriumMuscle, Thelen2003Muscle, CoordinateLimitForce, BushingForce, "
+                      "ExpressionBasedBushingForce and (ignored) CoordinateActuator, TorqueActuator and "
+                      "PointActuator are supported; --skip-forces drops it");
     import_bad_replace(tiny, "<mass>8</mass>", "<mass_centre>8</mass_centre>", "unsupported element <mass_centre>");
     import_bad_replace(tiny, "<mass>8</mass>", "<mass>8 9</mass>", "<mass>: expected 1 number, got 2");
     import_bad_replace(tiny, "<mass>8</mass>", "<mass>eight</mass>", "<mass>: expected a number, got 'eight'");

@@ -576,18 +576,19 @@ static void take_note(void *arg, const char *msg)
 }
 
 /* DeMers, Hicks and Delp 2017 (a real OpenSim 3 file: a platform body, patellae
- * coupled to the knees, Thelen muscles with <defaults>, control bounds) as shipped: its
- * BushingForce is refused unless --skip-forces; with it the file imports, its five
- * MuscleFiberStretchControllers, ElasticFoundationForce, eight contact geometries and
- * three bushings skipped and its toes' inertias (Ixx + Iyy < Izz) kept, each with a
- * note; the spaces of its name become '_' */
+ * coupled to the knees, Thelen muscles with <defaults>, control bounds, a BushingForce
+ * and two ExpressionBasedBushingForces) as shipped: the file imports, its three bushings
+ * read (tests/test_bushing.c checks their numbers), its five
+ * MuscleFiberStretchControllers, ElasticFoundationForce and eight contact geometries
+ * skipped and its toes' inertias (Ixx + Iyy < Izz) kept, each with a note; the spaces
+ * of its name become '_'; --skip-forces gives the same model (nothing left to drop) */
 static void test_demers(void)
 {
     static const char *const path = "../shared/ref/DeMers2017_optimized_level_landing_model_with_stretch_controllers.osim";
     char err[STANCE_ERR_MAX], *t = tf_slurp(path);
-    stance_model *m;
+    stance_model *m, *m2;
     stance_osim_options o;
-    static notes nt;
+    static notes nt, nt2;
     int rc, b;
     if (!t) {
         printf("test_osim3: %s absent, skipped\n", path);
@@ -595,38 +596,40 @@ static void test_demers(void)
     }
     free(t);
     m = calloc(1, sizeof *m);
+    m2 = calloc(1, sizeof *m2);
     memset(&o, 0, sizeof o);
     o.note = take_note;
     o.note_arg = &nt;
-    rc = stance_osim_import(path, &o, m, err, sizeof err);
-    CHECK_MSG(rc != 0 && strstr(err, ".osim:5684: unsupported element <BushingForce name=\"BackBushing\">")
-              && strstr(err, "--skip-forces drops it"), "%s", err);
     memset(&nt, 0, sizeof nt);
-    o.skip_forces = 1;
     rc = stance_osim_import(path, &o, m, err, sizeof err);
     CHECK_MSG(rc == 0, "%s", err);
-    /* 1 name, 8 contact geometries, 5 controllers, 2 inertias, 1 contact force, 3 bushings */
-    CHECK_MSG(nt.n == 20, "%d notes:\n%s", nt.n, nt.text);
+    /* 1 name, 8 contact geometries, 5 controllers, 2 inertias, 1 contact force */
+    CHECK_MSG(nt.n == 17, "%d notes:\n%s", nt.n, nt.text);
     CHECK(strstr(nt.text, ".osim:10631: <MuscleFiberStretchController name=\"rightHipStretchController\"> skipped: "
                  "stance's controller drives the muscles\n") != NULL);
     CHECK(strstr(nt.text, ".osim:5663: <ElasticFoundationForce name=\"foot_floor_r\"> skipped: stance's foot contact "
                  "comes from a contact folder (params/contact, --contact)\n") != NULL);
-    CHECK(strstr(nt.text, ".osim:5746: <ExpressionBasedBushingForce name=\"cubic_ankle_bushing_l\"> skipped "
-                 "(--skip-forces)") != NULL);
+    CHECK(strstr(nt.text, "Bushing") == NULL);
     CHECK(strstr(nt.text, ".osim:1673: body 'toes_r': inertia 9.81682521716739e-05 0.000196336504343348 "
                  "0.000981682521716739 0 0 0") != NULL);
+    o.skip_forces = 1;
+    o.note_arg = &nt2;
+    memset(&nt2, 0, sizeof nt2);
+    CHECK(stance_osim_import(path, &o, m2, err, sizeof err) == 0 && !memcmp(m, m2, sizeof *m));
+    CHECK(nt2.n == 17 && !strcmp(nt.text, nt2.text));
     if (rc == 0) {
         /* 43 coordinates: 15 free, the two patellae's coupled to the knees, the rest locked */
-        CHECK(m->nbody == 24 && m->ncoord == 43 && m->nq == 15 && m->nmtu == 49);
+        CHECK(m->nbody == 24 && m->ncoord == 43 && m->nq == 15 && m->nmtu == 49 && m->nbush == 3);
         CHECK(stance_body_index(m, "platform") > 0 && stance_body_index(m, "patella_r") > 0);
         CHECK(!strcmp(m->name, "Optimized_strech_control_for_level_landing"));
         b = stance_body_index(m, "toes_r");
         CHECK(b > 0 && m->body_inertia[b][0] == 9.81682521716739e-005 && m->body_inertia[b][1] == 0.000196336504343348
               && m->body_inertia[b][2] == 0.000981682521716739);
-        printf("test_osim3: DeMers 2017 with --skip-forces: %d bodies, %d coordinates (%d free), %d muscles, "
-               "%d limits, %d notes\n", m->nbody - 1, m->ncoord, m->nq, m->nmtu, m->nlimit, nt.n);
+        printf("test_osim3: DeMers 2017: %d bodies, %d coordinates (%d free), %d muscles, %d limits, %d bushings, "
+               "%d notes\n", m->nbody - 1, m->ncoord, m->nq, m->nmtu, m->nlimit, m->nbush, nt.n);
     }
     free(m);
+    free(m2);
 }
 
 int main(void)
