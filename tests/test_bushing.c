@@ -524,6 +524,154 @@ static void test_folder(void)
     free(m);
 }
 
+/* text with the first `old` replaced by `new_` (malloc'ed), NULL if old is absent */
+static char *replaced(const char *text, const char *old, const char *new_)
+{
+    const char *p = strstr(text, old);
+    char *t;
+    if (!p) return NULL;
+    t = malloc(strlen(text) - strlen(old) + strlen(new_) + 1);
+    if (!t) return NULL;
+    memcpy(t, text, (size_t)(p - text));
+    strcpy(t + (p - text), new_);
+    strcat(t, p + strlen(old));
+    return t;
+}
+
+/* the notes of an import, one a line */
+typedef struct { int n; char text[4096]; } notes;
+
+static void take_note(void *arg, const char *msg)
+{
+    notes *nt = arg;
+    size_t k = strlen(nt->text);
+    snprintf(nt->text + k, sizeof nt->text - k, "%s\n", msg);
+    nt->n++;
+}
+
+/* import text (written to NAME.osim in tmpdir) into m: its return code, err and notes */
+static int import_text(const char *text, const char *name, stance_model *m, char *err, notes *nt)
+{
+    char path[128];
+    stance_osim_options o;
+    FILE *f;
+    snprintf(path, sizeof path, "%s/%s.osim", tmpdir, name);
+    f = fopen(path, "w");
+    if (!f) return -2;
+    fputs(text, f);
+    fclose(f);
+    memset(&o, 0, sizeof o);
+    memset(nt, 0, sizeof *nt);
+    o.note = take_note;
+    o.note_arg = nt;
+    return stance_osim_import(path, &o, m, err, STANCE_ERR_MAX);
+}
+
+/* text with old replaced by new_ must fail to import with a message holding want, at
+ * the line of `at` in the new text */
+static void import_bad(const char *text, const char *old, const char *new_, const char *at, const char *want)
+{
+    char *t = replaced(text, old, new_), err[STANCE_ERR_MAX], loc[64];
+    stance_model *m = calloc(1, sizeof *m);
+    notes *nt = calloc(1, sizeof *nt);
+    int line = 1;
+    const char *c, *p;
+    if (!t || !m || !nt) { CHECK_MSG(t && m && nt, "'%s' not in the file", old); free(t); free(m); free(nt); return; }
+    p = strstr(t, at);
+    for (c = t; p && c < p; c++) line += *c == '\n';
+    snprintf(loc, sizeof loc, "bad.osim:%d: ", line);
+    CHECK_MSG(import_text(t, "bad", m, err, nt) == -1 && p && strstr(err, loc) && strstr(err, want),
+              "want '%s%s', got '%s'", loc, want, err);
+    free(t);
+    free(m);
+    free(nt);
+}
+
+/* OpenSim 4 variants on the exported fixture: a socket straight to a body, a disabled
+ * bushing, and the errors */
+static void test_import4(const char *text)
+{
+    stance_model *m = calloc(1, sizeof *m);
+    notes *nt = calloc(1, sizeof *nt);
+    char err[STANCE_ERR_MAX], *t;
+    if (!m || !nt) { CHECK(m && nt); free(m); free(nt); return; }
+    t = replaced(text, "<socket_frame2>torso_offset</socket_frame2>", "<socket_frame2>/bodyset/torso</socket_frame2>");
+    CHECK(t && import_text(t, "direct", m, err, nt) == 0);
+    if (t && m->nbush == 3) {
+        CHECK(m->bush_body[0][1] == stance_body_index(m, "torso"));
+        CHECK(m->bush_pos[0][1][0] == 0 && m->bush_pos[0][1][1] == 0 && m->bush_ori[0][1][2] == 0);
+        CHECK(m->bush_pos[0][0][0] == -0.1);   /* frame 1 still its offset frame */
+    }
+    free(t);
+    t = NULL;
+    {
+        /* the back bushing's own appliesForce */
+        const char *b = strstr(text, "<BushingForce name=\"back\">"), *a = b ? strstr(b, "<appliesForce>true") : NULL;
+        if (a && (t = malloc(strlen(text) + 2)) != NULL) {
+            memcpy(t, text, (size_t)(a - text));
+            sprintf(t + (a - text), "<appliesForce>false%s", a + strlen("<appliesForce>true"));
+        }
+    }
+    CHECK_MSG(t && import_text(t, "off", m, err, nt) == 0, "%s", err);
+    CHECK_MSG(t && m->nbush == 2 && !strcmp(m->bush_name[0], "hip_strap") && nt->n == 1
+              && strstr(nt->text, "<BushingForce name=\"back\"> skipped: the file disables it (appliesForce false)"),
+              "%d bushings, notes: %s", m->nbush, nt->text);
+    free(t);
+    import_bad(text, "<rotational_stiffness>50 40 10</rotational_stiffness>",
+               "<rotational_stiffness>50 -40 10</rotational_stiffness>", "<rotational_stiffness>50 -40",
+               "<BushingForce name=\"back\">: <rotational_stiffness>: expected values >= 0, got 50 -40 10");
+    import_bad(text, "<socket_frame1>pelvis_offset</socket_frame1>", "<socket_frame1>pelvic_offset</socket_frame1>",
+               "<socket_frame1>pelvic", "frame 'pelvic_offset' is neither one of its <frames> nor /ground or /bodyset/NAME");
+    import_bad(text, "<socket_frame2>torso_offset</socket_frame2>", "<socket_frame2>/bodyset/pelvis</socket_frame2>",
+               "<BushingForce name=\"back\">", "<BushingForce name=\"back\">: both frames are on body 'pelvis'");
+    import_bad(text, "<socket_frame2>torso_offset</socket_frame2>", "<socket_frame2>torso_offset</socket_frame2><stiffness>1</stiffness>",
+               "<stiffness>1", "unsupported element <stiffness> in <BushingForce name=\"back\">");
+    import_bad(text, "<BushingForce name=\"hip_strap\">", "<BushingForce name=\"back\">",
+               "<BushingForce name=\"back\">\n\t\t\t\t\t<socket_frame1>ground", "duplicate bushing name 'back'");
+    import_bad(text, "<Fx_expression>", "<Fx_expression>2*delta_w+", "<Fx_expression>2*delta_w",
+               "<Fx_expression>: character 3 of '2*delta_w+");
+    import_bad(text, "<socket_frame1>pelvis_offset</socket_frame1>", "", "<BushingForce name=\"back\">",
+               "<BushingForce name=\"back\">: missing <socket_frame1>");
+    free(m);
+    free(nt);
+}
+
+/* OpenSim 3 variants on DeMers's text: white space in an expression, a disabled
+ * bushing, an absent property (OpenSim's default), the errors */
+static void test_import3(const char *text)
+{
+    stance_model *m = calloc(1, sizeof *m);
+    notes *nt = calloc(1, sizeof *nt);
+    char err[STANCE_ERR_MAX], *t, *t2;
+    if (!m || !nt) { CHECK(m && nt); free(m); free(nt); return; }
+    t = replaced(text, "<Mx_expression>9.52095038*theta_x-29.57608094*theta_x^2", "<Mx_expression> 9.52095038 * theta_x\n - 29.57608094*theta_x ^ 2");
+    t2 = t ? replaced(t, "<rotational_stiffness>50 50 10</rotational_stiffness>", "") : NULL;
+    CHECK(t2 && import_text(t2, "d3", m, err, nt) == 0);
+    if (t2 && m->nbush == 3) {
+        CHECK(!strcmp(m->bush_expr[1][0], "9.52095038*theta_x-29.57608094*theta_x^2+169.01588105*theta_x^3"));
+        CHECK(m->bush_k[0][0] == 0 && m->bush_k[0][1] == 0 && m->bush_k[0][2] == 0 && m->bush_c[0][0] == 1);
+    }
+    free(t);
+    free(t2);
+    t = replaced(text, "<isDisabled>false</isDisabled>\n\t\t\t\t\t<!--One of the two bodies connected by the bushing.-->\n\t\t\t\t\t<body_1>pelvis",
+                 "<isDisabled>true</isDisabled>\n\t\t\t\t\t<!--One of the two bodies connected by the bushing.-->\n\t\t\t\t\t<body_1>pelvis");
+    CHECK(t && import_text(t, "d3off", m, err, nt) == 0);
+    CHECK_MSG(t && m->nbush == 2 && strstr(nt->text, "<BushingForce name=\"BackBushing\"> skipped: the file disables it "
+                                                     "(isDisabled true)"), "%d bushings: %s", m->nbush, nt->text);
+    free(t);
+    import_bad(text, "<body_2>torso</body_2>", "<body_2>torsoo</body_2>", "<body_2>torsoo",
+               "<BushingForce name=\"BackBushing\">: <body_2>: no body 'torsoo' in the BodySet");
+    import_bad(text, "<location_body_1>-0.1007 0.0815 0</location_body_1>", "<location_body_1>-0.1007 0.0815</location_body_1>",
+               "<location_body_1>-0.1007 0.0815<", "<location_body_1>: expected 3 numbers, got 2");
+    import_bad(text, "<My_expression>3.61796125*theta_y-10.1612135", "<My_expression>3.61796125*theta_y-10.1612135*thetay+",
+               "<My_expression>3.61796125*theta_y-10.1612135*thetay", "character 31 of '3.61796125*theta_y-10.1612135*thetay+");
+    import_bad(text, "<My_expression>3.61796125*theta_y-10.1612135", "<My_expression>3.61796125*theta_y-10.1612135*thetay+",
+               "<My_expression>3.61796125*theta_y-10.1612135*thetay",
+               "unknown variable 'thetay' (expected theta_x, theta_y, theta_z, delta_x, delta_y, delta_z)");
+    free(m);
+    free(nt);
+}
+
 /* export (OpenSim 4.0 syntax: socket_frame1/2 and the force's own frames) then import:
  * the same bushings, bit for bit; then the same file with an error in it */
 static void test_export(void)
@@ -575,6 +723,7 @@ static void test_export(void)
         } else
             CHECK(p && q);
     }
+    if (text) test_import4(text);
     free(text);
     free(m);
     free(r);
@@ -592,6 +741,7 @@ static void test_demers(void)
         printf("test_bushing: %s absent, skipped\n", path);
         return;
     }
+    test_import3(t);
     free(t);
     m = calloc(1, sizeof *m);
     d = calloc(1, sizeof *d);
