@@ -9,11 +9,14 @@
  *    polynomials (expression);
  *  - the damping's power against -sum c qdot^2 with qdot by central differences of the
  *    deflection along the velocity; energy conserved over an RK4 run without damping;
+ *  - simulate's derivative on the 70-muscle world with a bushing added against ABA on
+ *    the run's own forces plus the bushing's;
  *  - bushings.txt round trip bit for bit, PATH:LINE errors; export then import bit for
  *    bit; OpenSim 3 and 4 syntax; DeMers 2017 as shipped (three bushings). */
 #include "check.h"
 #include "files.h"
 #include "fixture.h"
+#include "world70.h"
 #include "stance/dynamics/bushing.h"
 #include "stance/dynamics/dynamics.h"
 #include "stance/import/osim.h"
@@ -434,6 +437,67 @@ static void test_energy(void)
     free(d);
 }
 
+/* simulate's derivative (and so stability's linearisation) sees the bushings: on the
+ * shipped 70-muscle world, a pelvis-torso bushing added, stance_sim_deriv's
+ * accelerations are those of ABA on the run's own forces (muscles, limits, contact)
+ * with the bushing's added to them */
+static void test_sim_deriv(void)
+{
+    world70 f;
+    char err[STANCE_ERR_MAX];
+    static double y[2 * STANCE_MAX_COORD + 2 * STANCE_MAX_MTU], dy0[2 * STANCE_MAX_COORD + 2 * STANCE_MAX_MTU],
+        dy1[2 * STANCE_MAX_COORD + 2 * STANCE_MAX_MTU];
+    stance_data *d = calloc(1, sizeof *d);
+    stance_run *r = NULL;
+    stance_model *m;
+    double worst = 0, moved = 0;
+    int i, nq;
+    if (!d || world70_load(&f, "params/controller/zero-delay-p2d2.txt", err)) {
+        CHECK_MSG(0, "world: %s", err);
+        world70_free(&f);
+        free(d);
+        return;
+    }
+    m = f.m;
+    nq = m->nq;
+    CHECK(stance_sim_prepare(f.s, err, sizeof err) == 0);
+    r = stance_run_create(f.s);
+    if (!r) { CHECK(r); world70_free(&f); free(d); return; }
+    stance_run_reset(r);
+    memcpy(y, r->y, (size_t)f.s->ny * sizeof *y);
+    for (i = 0; i < nq; i++) y[nq + i] = 0.2 * sin(i + 1.0);   /* moving, so the damping acts */
+    CHECK(stance_sim_deriv(r, 0.0, y, dy0) == 0);
+    memcpy(d, r->d, sizeof *d);                                  /* its forces, without bushings */
+    /* the bushing: frames offset from the lumbar joint, so it is deflected at rest */
+    m->nbush = 1;
+    strcpy(m->bush_name[0], "back");
+    m->bush_type[0] = STANCE_BUSH_LINEAR;
+    m->bush_body[0][0] = stance_body_index(m, "pelvis");
+    m->bush_body[0][1] = stance_body_index(m, "torso");
+    m->bush_pos[0][0][0] = -0.09; m->bush_pos[0][0][1] = 0.09;
+    m->bush_ori[0][1][0] = 0.05; m->bush_ori[0][1][2] = -0.1;
+    for (i = 0; i < 6; i++) { m->bush_k[0][i] = i < 3 ? 80 : 4000; m->bush_c[0][i] = i < 3 ? 3 : 50; }
+    CHECK_MSG(stance_model_finalize(m, err, sizeof err) == 0, "%s", err);
+    stance_run_reset(r);
+    CHECK(stance_sim_deriv(r, 0.0, y, dy1) == 0);
+    /* the expected: the same forces plus the bushing's, through ABA */
+    stance_bushings_apply(m, d);
+    CHECK(stance_aba_current(m, d) == 0);
+    for (i = 0; i < nq; i++) {
+        double e = fabs(dy1[nq + i] - d->qdd[i]);
+        if (e > worst) worst = e;
+        if (fabs(dy1[nq + i] - dy0[nq + i]) > moved) moved = fabs(dy1[nq + i] - dy0[nq + i]);
+        CHECK_MSG(e <= 1e-9 * (1 + fabs(d->qdd[i])), "dof %d: deriv %.15g, ABA %.15g", i, dy1[nq + i], d->qdd[i]);
+    }
+    CHECK_MSG(moved > 0.1, "the bushing moved the accelerations by %.3g only", moved);
+    printf("test_bushing: simulate's derivative with a back bushing: |qdd - ABA| <= %.3g, the bushing changed qdd by "
+           "up to %.4g\n", worst, moved);
+    m->nbush = 0;
+    stance_run_free(r);
+    world70_free(&f);
+    free(d);
+}
+
 /* ------------------------------------------------------------- files */
 
 static int same_bushings(const stance_model *a, const stance_model *b)
@@ -800,6 +864,7 @@ int main(void)
     test_expression_values();
     test_damping();
     test_energy();
+    test_sim_deriv();
     test_folder();
     test_export();
     test_demers();
