@@ -4,7 +4,8 @@
  * the equilibrium equation recomputed from its outputs, integration of dl_M/dt with a
  * prescribed path length (residual, tendon-velocity consistency, quasi-static tracking),
  * rigid-tendon mode, clamping, bad input, activation dynamics against the closed form
- * and an independent RK4, and building all muscles of the gait2392_70 model. */
+ * and an independent RK4, the partial derivatives (stance_muscle_partials_eval) against
+ * central differences, and building all muscles of the gait2392_70 model. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -291,6 +292,64 @@ static void test_integration(const stance_muscle_params *p, const char *name, do
     CHECK(worst_track < track_tol);
 }
 
+/* the partials (stance_muscle_partials_eval) against central differences of
+ * stance_muscle_eval at random states: tendon force and fiber velocity in l_MT, l_M and
+ * v_MT. Relative to the largest |partial| of its kind over the states, as differences of
+ * the velocity solve (converged to 1e-12 of the force) carry its error / step. */
+static void test_partials(stance_muscle_params *p, const char *name, int rigid)
+{
+    unsigned long long seed = 99;
+    double err[5] = { 0 }, mx[5] = { 0 };
+    int k, i, nclamp = 0;
+    p->rigid = rigid;
+    for (k = 0; k < 200; k++) {
+        double a = rnd(&seed, 0.05, 1.0), lm = p->lopt * rnd(&seed, 0.6, 1.4);
+        double lmt = rigid ? p->lts + p->lopt * rnd(&seed, 0.6, 1.3)
+                           : p->lts * rnd(&seed, 1.0, 1.05) + lm * cos(p->alpha0);
+        double vmt = rigid ? p->vmax_mps * rnd(&seed, -0.5, 0.5) : 0.0;
+        double hl = 1e-7 * p->lopt, hv = 1e-6 * p->vmax_mps, fd[5], an[5];
+        stance_muscle_out o, op, om;
+        stance_muscle_partials d;
+        if (stance_muscle_eval(p, lmt, vmt, a, lm, &o) & (STANCE_MUSCLE_CLAMPED | STANCE_MUSCLE_NOCONV)) {
+            nclamp++;
+            continue;
+        }
+        stance_muscle_partials_eval(p, &o, lmt, vmt, &d);
+        an[0] = d.dF_dlmt; an[1] = d.dF_dlm; an[2] = d.dF_dvmt; an[3] = d.dv_dlmt; an[4] = d.dv_dlm;
+        stance_muscle_eval(p, lmt + hl, vmt, a, lm, &op);
+        stance_muscle_eval(p, lmt - hl, vmt, a, lm, &om);
+        fd[0] = (op.tendon_force - om.tendon_force) / (2 * hl);
+        fd[3] = rigid ? 0.0 : (op.fiber_velocity - om.fiber_velocity) / (2 * hl);
+        stance_muscle_eval(p, lmt, vmt, a, lm + hl, &op);
+        stance_muscle_eval(p, lmt, vmt, a, lm - hl, &om);
+        fd[1] = (op.tendon_force - om.tendon_force) / (2 * hl);
+        fd[4] = rigid ? 0.0 : (op.fiber_velocity - om.fiber_velocity) / (2 * hl);
+        stance_muscle_eval(p, lmt, vmt + hv, a, lm, &op);
+        stance_muscle_eval(p, lmt, vmt - hv, a, lm, &om);
+        fd[2] = (op.tendon_force - om.tendon_force) / (2 * hv);
+        for (i = 0; i < 5; i++) {
+            if (fabs(an[i] - fd[i]) > err[i]) err[i] = fabs(an[i] - fd[i]);
+            if (fabs(fd[i]) > mx[i]) mx[i] = fabs(fd[i]);
+        }
+    }
+    printf("  %s %s: max |partial| dF/dlmt %.3g, dF/dlm %.3g, dF/dvmt %.3g, dv/dlmt %.3g, dv/dlm %.3g; "
+           "errors %.2g %.2g %.2g %.2g %.2g (%d clamped states skipped)\n", name,
+           rigid ? "rigid" : "elastic", mx[0], mx[1], mx[2], mx[3], mx[4], err[0], err[1], err[2],
+           err[3], err[4], nclamp);
+    CHECK(nclamp < 100);
+    CHECK_MSG(mx[0] > 0 && err[0] < 1e-5 * mx[0], "%s dF/dl_MT: %.3g of %.3g", name, err[0], mx[0]);
+    if (rigid) {
+        CHECK_MSG(mx[2] > 0 && err[2] < 1e-5 * mx[2], "%s dF/dv_MT: %.3g of %.3g", name, err[2], mx[2]);
+        CHECK(mx[1] == 0.0 && err[1] == 0.0);
+    } else {
+        CHECK_MSG(mx[1] > 0 && err[1] < 1e-5 * mx[1], "%s dF/dl_M: %.3g of %.3g", name, err[1], mx[1]);
+        CHECK_MSG(mx[3] > 0 && err[3] < 1e-5 * mx[3], "%s dv/dl_MT: %.3g of %.3g", name, err[3], mx[3]);
+        CHECK_MSG(mx[4] > 0 && err[4] < 1e-5 * mx[4], "%s dv/dl_M: %.3g of %.3g", name, err[4], mx[4]);
+        CHECK(mx[2] == 0.0 && err[2] == 0.0);
+    }
+    p->rigid = 0;
+}
+
 int main(void)
 {
     stance_muscle_params *p = calloc(1, sizeof *p), *q = calloc(1, sizeof *q);
@@ -403,6 +462,13 @@ int main(void)
     CHECK(stance_muscle_eval(p, 0.3, 0.0, 0.5, NAN, &o) == STANCE_MUSCLE_BADINPUT);
     CHECK(stance_muscle_equilibrium(p, NAN, 0.5, &lm, &o) == STANCE_MUSCLE_BADINPUT);
     CHECK(isnan(lm));
+
+    /* --- partial derivatives --- */
+    printf("partial derivatives\n");
+    test_partials(p, "soleus", 0);
+    test_partials(q, "rect_fem", 0);
+    test_partials(p, "soleus", 1);
+    test_partials(q, "rect_fem", 1);
 
     /* --- integration with a prescribed path --- */
     printf("integration along a prescribed path length\n");

@@ -10,14 +10,26 @@
 #include "stance/sim/perturb.h"
 #include "stance/math/linalg.h"
 #include "stance/math/spatial.h"
+#include "stance/muscle/muscle.h"
+#include "stance/muscle/path.h"
 
 struct stance_stiff {
-    int     nq;
+    int     nq, nmtu, nbody;
     double *M, *K, *D;      /* nq x nq: mass matrix, floor stiffness and damping      */
-    double *W;              /* nq x nq: LU of M - g D - g^2 K                         */
+    double *Km, *Dm;        /* nq x nq: the muscles' stiffness and damping through
+                               their paths: -R^T diag(dF/dl_MT) R, -R^T diag(dF/dv_MT) R */
+    double *Ke;             /* nq x nq: K + Km - g R_c^T diag(b c lam) R_c (this g)    */
+    double *W;              /* nq x nq: LU of M - g (D + Dm) - g^2 Ke                  */
     int    *piv;            /* nq: row swaps of the LU                                */
     double *Jg, *Jo;        /* 6 x nq: a mesh body's twist, and about the ground origin */
     double *tmp;            /* 6 x nq                                                  */
+    double *Jb;             /* nbody x 6 x nq: every body's twist about the origin      */
+    /* moment arms R = -dL^MT/dq, row i sparse: Rn[i] entries Rval[i nq + k] at the dofs
+     * Ridx[i nq + k] */
+    int    *Rn, *Ridx;
+    double *Rval;
+    stance_muscle_partials *mp;   /* nmtu: the muscles' partials                      */
+    double *lam;            /* nmtu: 1 / (1 - g dv/dl_M) of each elastic fiber (this g) */
     double  g;
     int     age;            /* W prepares since M, K, D were computed (-1: never)      */
     double  tj;             /* the time of the last prepare                            */
@@ -26,24 +38,36 @@ struct stance_stiff {
 
 stance_stiff *stance_stiff_create(const stance_sim *s)
 {
-    const size_t nq = (size_t)s->m->nq;
+    const size_t nq = (size_t)s->m->nq, na = (size_t)s->m->nmtu, nb = (size_t)s->m->nbody;
     stance_stiff *w = calloc(1, sizeof *w);
     if (!w) return NULL;
     w->nq = (int)nq;
+    w->nmtu = (int)na;
+    w->nbody = (int)nb;
     w->age = -1;
-    /* one block: M, K, D, W (nq x nq each), then Jg, Jo, tmp (6 x nq each) */
-    w->M = calloc(4 * nq * nq + 18 * nq, sizeof *w->M);
+    /* one block: M, K, D, Km, Dm, Ke, W (nq x nq each), Jg, Jo, tmp (6 x nq each), Jb
+     * (nbody x 6 x nq), Rval (nmtu x nq), lam (nmtu) */
+    w->M = calloc(7 * nq * nq + 18 * nq + 6 * nb * nq + na * nq + na, sizeof *w->M);
     w->piv = calloc(nq, sizeof *w->piv);
-    if (!w->M || !w->piv) {
+    w->Rn = calloc(na + na * nq, sizeof *w->Rn);
+    w->mp = calloc(na, sizeof *w->mp);
+    if (!w->M || !w->piv || !w->Rn || !w->mp) {
         stance_stiff_free(w);
         return NULL;
     }
     w->K = w->M + nq * nq;
     w->D = w->K + nq * nq;
-    w->W = w->D + nq * nq;
+    w->Km = w->D + nq * nq;
+    w->Dm = w->Km + nq * nq;
+    w->Ke = w->Dm + nq * nq;
+    w->W = w->Ke + nq * nq;
     w->Jg = w->W + nq * nq;
     w->Jo = w->Jg + 6 * nq;
     w->tmp = w->Jo + 6 * nq;
+    w->Jb = w->tmp + 6 * nq;
+    w->Rval = w->Jb + 6 * nb * nq;
+    w->lam = w->Rval + na * nq;
+    w->Ridx = w->Rn + na;
     return w;
 }
 
@@ -52,6 +76,8 @@ void stance_stiff_free(stance_stiff *w)
     if (!w) return;
     free(w->M);                 /* the block of every matrix */
     free(w->piv);
+    free(w->Rn);
+    free(w->mp);
     free(w);
 }
 
@@ -159,6 +185,83 @@ static void floor_terms(const stance_run *r, stance_stiff *w, double t, double *
     }
 }
 
+/* the moment arms R = -dL^MT/dq of every muscle at the run's path geometry (r->geom,
+ * the kinematics of r->d): the generalized force of a unit tension, J_o^T of each path
+ * point's pull (the point's twist about the ground origin, as the path forces are
+ * applied) plus the moving points' own terms. Kept sparse: a dof moves the length of a
+ * muscle only between its first and last body; what the sum leaves there is rounding. */
+static void moment_arms(const stance_run *r, stance_stiff *w)
+{
+    const stance_model *m = r->s->m;
+    const stance_path_geom *g = r->geom;
+    const int nq = w->nq;
+    double row[STANCE_MAX_COORD];
+    int b, i, k, a, j;
+    for (b = 1; b < m->nbody; b++)
+        body_jacobian(m, r->d, b, nq, w->tmp, w->Jb + (size_t)b * 6 * nq);
+    for (i = 0; i < m->nmtu; i++) {
+        double mx = 0.0;
+        memset(row, 0, (size_t)nq * sizeof *row);
+        for (k = g->adr[i]; k < g->adr[i] + g->npt[i]; k++) {
+            const double *f = g->pt_pull[k], *Jo = w->Jb + (size_t)g->pt_body[k] * 6 * nq;
+            double sf[6];
+            if (g->pt_body[k] == 0) continue;            /* ground */
+            stm_v3_cross(g->pt_pos[k], f, sf);
+            memcpy(sf + 3, f, 3 * sizeof *f);
+            for (j = 0; j < nq; j++) {
+                double sum = 0.0;
+                for (a = 0; a < 6; a++) sum += Jo[(size_t)a * nq + j] * sf[a];
+                row[j] += sum;
+            }
+            for (a = 0; a < 3; a++)
+                if (g->pt_mdof[k][a] >= 0) row[g->pt_mdof[k][a]] += stm_v3_dot(f, g->pt_mdir[k][a]);
+        }
+        for (j = 0; j < nq; j++) if (fabs(row[j]) > mx) mx = fabs(row[j]);
+        w->Rn[i] = 0;
+        for (j = 0; j < nq; j++)
+            if (fabs(row[j]) > 1e-9 * mx) {
+                w->Ridx[(size_t)i * nq + w->Rn[i]] = j;
+                w->Rval[(size_t)i * nq + w->Rn[i]++] = row[j];
+            }
+    }
+}
+
+/* out (nq x nq) += c R_i^T R_i */
+static void add_outer(const stance_stiff *w, int i, double c, double *out)
+{
+    const int nq = w->nq, n = w->Rn[i];
+    const int *idx = w->Ridx + (size_t)i * nq;
+    const double *v = w->Rval + (size_t)i * nq;
+    int a, b;
+    for (a = 0; a < n; a++) {
+        double ca = c * v[a];
+        double *o = out + (size_t)idx[a] * nq;
+        for (b = 0; b < n; b++) o[idx[b]] += ca * v[b];
+    }
+}
+
+/* the muscles at (y, the run's paths): their partials, the moment arms, and the
+ * generalized stiffness and damping of their forces through the paths, Km and Dm
+ * (the activations held; the moment arms' own change with q at a fixed tension left
+ * out) */
+static void muscle_terms(const stance_run *r, stance_stiff *w, const double *y)
+{
+    const stance_sim *s = r->s;
+    const int nq = w->nq;
+    int i;
+    moment_arms(r, w);
+    memset(w->Km, 0, (size_t)nq * nq * sizeof *w->Km);
+    memset(w->Dm, 0, (size_t)nq * nq * sizeof *w->Dm);
+    for (i = 0; i < w->nmtu; i++) {
+        stance_muscle_out o;
+        double a = y[2 * nq + i], lm = s->lmadr[i] >= 0 ? y[s->lmadr[i]] : 0.0;
+        stance_muscle_eval(&s->mus[i], r->lmt[i], r->vmt[i], a, lm, &o);
+        stance_muscle_partials_eval(&s->mus[i], &o, r->lmt[i], r->vmt[i], &w->mp[i]);
+        if (w->mp[i].dF_dlmt != 0.0) add_outer(w, i, -w->mp[i].dF_dlmt, w->Km);
+        if (w->mp[i].dF_dvmt != 0.0) add_outer(w, i, -w->mp[i].dF_dvmt, w->Dm);
+    }
+}
+
 /* must M, K, D be computed afresh at (t, y)? Yes for the first step, after
  * STANCE_STIFF_REUSE steps, once a coordinate has moved by more than STANCE_STIFF_REUSE_DQ
  * (rad or m) since they were, while the floor accelerates (df/dt needs them), and when
@@ -181,14 +284,17 @@ int stance_stiff_prepare(void *ctx, double t, const double *y, double g, double 
 {
     stance_run *r = ctx;
     stance_stiff *w = r->stiff;
-    const stance_model *m = r->s->m;
+    const stance_sim *s = r->s;
+    const stance_model *m = s->m;
     const int nq = w->nq;
     double Qt[STANCE_MAX_COORD];
     int i;
-    /* the kinematics of (q, qd), computed by the CRBA into r->d, move r->d's kin_epoch
-     * on: the run's stage (its paths at kin_y) lapses by itself (stance_run_stage) */
+    /* the kinematics and paths of (q, qd), and the kinematics the CRBA computes into
+     * r->d, move r->d's kin_epoch on: the run's stage (its paths at kin_y) stays that of
+     * y, or lapses by itself (stance_run_stage) */
     if (jacobian_stale(r, w, t, y)) {
-        stance_data_set_state(m, r->d, y, y + nq);
+        stance_sim_velocity(r, y);
+        muscle_terms(r, w, y);
         stance_crba(m, r->d, w->M);
         floor_terms(r, w, t, Qt);
         memcpy(w->qj, y, (size_t)nq * sizeof *y);
@@ -208,7 +314,20 @@ int stance_stiff_prepare(void *ctx, double t, const double *y, double g, double 
         stance_lu_solve(nq, w->W, w->piv, Qt);
         for (i = 0; i < nq; i++) ft[nq + i] = Qt[i];
     }
-    for (i = 0; i < nq * nq; i++) w->W[i] = w->M[i] - g * w->D[i] - g * g * w->K[i];
+    /* the elastic fibers eliminated: Ke = K + Km - g R_c^T diag(b c lam) R_c */
+    for (i = 0; i < nq * nq; i++) w->Ke[i] = w->K[i] + w->Km[i];
+    for (i = 0; i < w->nmtu; i++) {
+        const stance_muscle_partials *p = &w->mp[i];
+        double den;
+        if (s->lmadr[i] < 0) continue;
+        den = 1.0 - g * p->dv_dlm;
+        if (!(fabs(den) > 1e-12)) return 1;
+        w->lam[i] = 1.0 / den;
+        if (p->dF_dlm != 0.0 && p->dv_dlmt != 0.0)
+            add_outer(w, i, -g * p->dF_dlm * p->dv_dlmt * w->lam[i], w->Ke);
+    }
+    for (i = 0; i < nq * nq; i++)
+        w->W[i] = w->M[i] - g * (w->D[i] + w->Dm[i]) - g * g * w->Ke[i];
     return stance_lu_factor(nq, w->W, w->piv);
 }
 
@@ -216,20 +335,39 @@ int stance_stiff_solve(void *ctx, double *v)
 {
     stance_run *r = ctx;
     const stance_stiff *w = r->stiff;
+    const stance_sim *s = r->s;
     const int nq = w->nq;
     const double g = w->g;
     double rhs[STANCE_MAX_COORD];
-    int i, j;
+    int i, j, k;
     for (i = 0; i < nq; i++) {
         double sum = 0.0;
         for (j = 0; j < nq; j++)
-            sum += w->M[(size_t)i * nq + j] * v[nq + j] + g * w->K[(size_t)i * nq + j] * v[j];
+            sum += w->M[(size_t)i * nq + j] * v[nq + j] + g * w->Ke[(size_t)i * nq + j] * v[j];
         rhs[i] = sum;
+    }
+    /* + g R_c^T diag(b lam) r_l */
+    for (i = 0; i < w->nmtu; i++) {
+        const int *idx = w->Ridx + (size_t)i * nq;
+        const double *rv = w->Rval + (size_t)i * nq;
+        double c;
+        if (s->lmadr[i] < 0 || w->mp[i].dF_dlm == 0.0) continue;
+        c = g * w->mp[i].dF_dlm * w->lam[i] * v[s->lmadr[i]];
+        for (k = 0; k < w->Rn[i]; k++) rhs[idx[k]] += c * rv[k];
     }
     stance_lu_solve(nq, w->W, w->piv, rhs);
     for (i = 0; i < nq; i++) {
         v[nq + i] = rhs[i];
         v[i] += g * rhs[i];
+    }
+    /* the fibers: k_l = lam (r_l - g c R k_q) */
+    for (i = 0; i < w->nmtu; i++) {
+        const int *idx = w->Ridx + (size_t)i * nq;
+        const double *rv = w->Rval + (size_t)i * nq;
+        double dot = 0.0;
+        if (s->lmadr[i] < 0) continue;
+        for (k = 0; k < w->Rn[i]; k++) dot += rv[k] * v[idx[k]];
+        v[s->lmadr[i]] = w->lam[i] * (v[s->lmadr[i]] - g * w->mp[i].dv_dlmt * dot);
     }
     return 0;
 }

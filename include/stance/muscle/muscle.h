@@ -320,6 +320,30 @@ int stance_muscle_eval(const stance_muscle_params *p, double lmt, double vmt, do
 int stance_muscle_equilibrium(const stance_muscle_params *p, double lmt, double a,
                               double *lm, stance_muscle_out *out);
 
+/* The partial derivatives of a muscle's outputs in its inputs, at the point of a
+ * stance_muscle_eval (src/muscle/muscle_partials.c), analytic from the curves' slopes
+ * (for the stiff integrator's Jacobian, include/stance/sim/stiff.h). Activation held
+ * fixed. Elastic mode: F_T = F0 fT((l_MT - l_M cos alpha) / l_ts) depends on l_MT and
+ * l_M, and dl_M/dt = l_opt v_max v on both through the equilibrium
+ *   R(v, l_MT, l_M) = a fL fV(v) + fPE + beta v - fT / cos alpha = 0,
+ *   dv/dx = -(dR/dx) / (dR/dv),  dR/dv = a fL fV' + beta;
+ * dl_M/dt does not depend on v_MT. Rigid mode: F_T = F_M cos alpha on l_MT and v_MT, no
+ * fiber state. Where the output is held (clamped fiber: v = 0; slack rigid tendon;
+ * a rigid tendon whose damping is saturated: F_T = 0) the held output's partials are
+ * 0, and so are dl_M/dt's where dR/dv = 0. */
+typedef struct stance_muscle_partials {
+    double dF_dlmt;         /* dF_T / dl_MT (N/m)                                     */
+    double dF_dvmt;         /* dF_T / dv_MT (N s/m), rigid mode only                  */
+    double dF_dlm;          /* dF_T / dl_M (N/m), elastic mode only                   */
+    double dv_dlmt;         /* d(dl_M/dt) / dl_MT (1/s), elastic mode only            */
+    double dv_dlm;          /* d(dl_M/dt) / dl_M (1/s), elastic mode only             */
+} stance_muscle_partials;
+
+/* the partials at (l_MT, v_MT) of o, the output of stance_muscle_eval there (with the
+ * same p) */
+void stance_muscle_partials_eval(const stance_muscle_params *p, const stance_muscle_out *o,
+                                 double lmt, double vmt, stance_muscle_partials *d);
+
 /* Activation dynamics, Kaminishi 2019 Eqs 4-5 (= OpenSim 4.0 Millard2012):
  *   da/dt = (u' - a) / tau,   tau = t_act (0.5 + 1.5 a')    if u' > a'
  *                             tau = t_deact / (0.5 + 1.5 a') otherwise,
