@@ -26,6 +26,8 @@
 #include "stance/sim/posture.h"
 #include "stance/sim/sim.h"
 #include "stance/sim/stiff.h"
+#include "stance/sim/world.h"
+#include "stance/muscle/path.h"
 
 typedef world70 fixture;
 
@@ -78,6 +80,93 @@ static double max_abs(int n, const double *A)
     int i;
     for (i = 0; i < n * n; i++) if (fabs(A[i]) > mx) mx = fabs(A[i]);
     return mx;
+}
+
+/* W k = r (W = I - g J) solved by stance_stiff_solve, checked as the residual of the
+ * block system, not the Schur form: J from the blocks M, K, D, the moment arms R and the
+ * muscles' partials,
+ *   q:   k_q - g k_qd = r_q
+ *   qd:  M (k_qd - r_qd) - g (K - R^T F_l R) k_q - g (D - R^T F_v R) k_qd
+ *                        - g R^T diag(dF/dl_M) k_l = 0
+ *   l_M: k_l - g (-diag(dv/dl_MT) R k_q + diag(dv/dl_M) k_l) = r_l
+ *   a:   k_a = r_a */
+static void solve_residuals(const stance_sim *s, stance_run *r, stance_stiff *w, double t,
+                            const double *y, double g)
+{
+    const int nq = s->m->nq, na = s->m->nmtu, ny = s->ny;
+    double *v = calloc((size_t)ny, sizeof *v), *rr = calloc((size_t)ny, sizeof *rr),
+           *ft = calloc((size_t)ny, sizeof *ft), *R = calloc((size_t)na * nq, sizeof *R);
+    double res_q = 0, res_v = 0, res_l = 0, res_a = 0, scale = 0, scale_l = 0, Rk[STANCE_MAX_MTU],
+           Rkd[STANCE_MAX_MTU];
+    const double *M, *K, *D;
+    const stance_muscle_partials *mp;
+    unsigned seed = 12345u;
+    int i, j, nl = 0;
+    if (!v || !rr || !ft || !R) { CHECK(0); goto out; }
+    CHECK(stance_stiff_prepare(r, t, y, g, ft) == 0);
+    M = stance_stiff_mass(w);
+    K = stance_stiff_K(w);
+    D = stance_stiff_D(w);
+    mp = stance_stiff_partials(w);
+    stance_stiff_moment_arms(w, R);
+    for (i = 0; i < ny; i++) {
+        seed = seed * 1103515245u + 12345u;
+        rr[i] = v[i] = (double)(seed >> 8) / 16777216.0 - 0.5;
+    }
+    for (i = 2 * nq + na; i < ny; i++) rr[i] = v[i] *= 1e-3;      /* fiber lengths ~ mm */
+    CHECK(stance_stiff_solve(r, v) == 0);
+    for (i = 0; i < na; i++) {
+        Rk[i] = Rkd[i] = 0.0;
+        for (j = 0; j < nq; j++) {
+            Rk[i] += R[(size_t)i * nq + j] * v[j];
+            Rkd[i] += R[(size_t)i * nq + j] * v[nq + j];
+        }
+    }
+    for (i = 0; i < nq; i++) {     /* k_q - g k_qd = r_q */
+        double e = fabs(v[i] - g * v[nq + i] - rr[i]);
+        if (e > res_q) res_q = e;
+    }
+    for (i = 0; i < nq; i++) {
+        double sum = 0, sc = 0;
+        for (j = 0; j < nq; j++) {
+            double a = M[nq * i + j] * (v[nq + j] - rr[nq + j]),
+                   b = g * (K[nq * i + j] * v[j] + D[nq * i + j] * v[nq + j]);
+            sum += a - b;
+            sc += fabs(M[nq * i + j] * rr[nq + j]) + fabs(b);
+        }
+        for (j = 0; j < na; j++) {
+            double Rji = R[(size_t)j * nq + i], b = 0.0;
+            if (Rji == 0.0) continue;
+            b -= g * Rji * mp[j].dF_dlmt * Rk[j] + g * Rji * mp[j].dF_dvmt * Rkd[j];
+            if (s->lmadr[j] >= 0) b += g * Rji * mp[j].dF_dlm * v[s->lmadr[j]];
+            sum -= b;
+            sc += fabs(b);
+        }
+        if (fabs(sum) > res_v) res_v = fabs(sum);
+        if (sc > scale) scale = sc;
+    }
+    for (i = 0; i < na; i++) {
+        const int l = s->lmadr[i];
+        if (fabs(v[2 * nq + i] - rr[2 * nq + i]) > res_a) res_a = fabs(v[2 * nq + i] - rr[2 * nq + i]);
+        if (l < 0) continue;
+        nl++;
+        {
+            double a = v[l] - g * (-mp[i].dv_dlmt * Rk[i] + mp[i].dv_dlm * v[l]) - rr[l];
+            double sc = fabs(v[l]) + g * (fabs(mp[i].dv_dlmt * Rk[i]) + fabs(mp[i].dv_dlm * v[l]));
+            if (fabs(a) > res_l) res_l = fabs(a);
+            if (sc > scale_l) scale_l = sc;
+        }
+    }
+    printf("W k = r at g = %.3g, %d fibers: residuals q %.3g, qd %.3g (scale %.3g), l_M %.3g (scale %.3g), a %.3g\n",
+           g, nl, res_q, res_v, scale, res_l, scale_l, res_a);
+    CHECK_MSG(res_q < 1e-12 && res_v < 1e-10 * scale && res_l < 1e-12 * scale_l && res_a == 0.0,
+              "W k = r residuals: q %.3g, qd %.3g (scale %.3g), l_M %.3g (scale %.3g), a %.3g", res_q,
+              res_v, scale, res_l, scale_l, res_a);
+out:
+    free(v);
+    free(rr);
+    free(ft);
+    free(R);
 }
 
 static void test_blocks(fixture *f)
@@ -153,6 +242,7 @@ static void test_blocks(fixture *f)
         double *y0 = calloc((size_t)f->s->ny, sizeof *y0);
         if (!y0) { CHECK(0); goto out; }
         memcpy(y0, y, (size_t)nq * sizeof *y);
+        stance_stiff_reset(w);
         CHECK(stance_stiff_prepare(r, t, y0, 1e-3, ft) == 0);
         free(y0);
     }
@@ -189,6 +279,7 @@ static void test_blocks(fixture *f)
         }
     }
     CHECK_MSG(maxK > 1e4 && errK < 1e-4 * maxK, "K vs differences: %.3g (max |K| %.3g)", errK, maxK);
+    stance_stiff_reset(w);
     CHECK(stance_stiff_prepare(r, t, y, 1e-3, ft) == 0);       /* back to the moving state */
 
     /* df/dt: M ft = dQ/dt at fixed (q, qd) */
@@ -214,41 +305,8 @@ static void test_blocks(fixture *f)
            t, max_abs(nq, M), maxD, maxK, maxT, errM, errD, errK, errT);
 
     /* the solve against the block system W k = r, W = I - g J */
-    {
-        const double g = 1.7e-3;
-        double *v = calloc((size_t)f->s->ny, sizeof *v), *rr = calloc((size_t)f->s->ny, sizeof *rr);
-        double res_q = 0, res_v = 0, res_o = 0, scale = 0;
-        unsigned seed = 12345u;
-        if (!v || !rr) { free(v); free(rr); CHECK(0); goto out; }
-        CHECK(stance_stiff_prepare(r, t, y, g, ft) == 0);
-        for (i = 0; i < f->s->ny; i++) {
-            seed = seed * 1103515245u + 12345u;
-            rr[i] = v[i] = (double)(seed >> 8) / 16777216.0 - 0.5;
-        }
-        CHECK(stance_stiff_solve(r, v) == 0);
-        for (i = 0; i < nq; i++) {     /* k_q - g k_qd = r_q */
-            double e = fabs(v[i] - g * v[nq + i] - rr[i]);
-            if (e > res_q) res_q = e;
-        }
-        for (i = 0; i < nq; i++) {     /* M (k_qd - r_qd) - g K k_q - g D k_qd = 0 */
-            double s = 0, sc = 0;
-            for (j = 0; j < nq; j++) {
-                double a = M[nq * i + j] * (v[nq + j] - rr[nq + j]),
-                       b = g * (K[nq * i + j] * v[j] + D[nq * i + j] * v[nq + j]);
-                s += a - b;
-                sc += fabs(M[nq * i + j] * rr[nq + j]) + fabs(b);
-            }
-            if (fabs(s) > res_v) res_v = fabs(s);
-            if (sc > scale) scale = sc;
-        }
-        for (i = 2 * nq; i < f->s->ny; i++)
-            if (fabs(v[i] - rr[i]) > res_o) res_o = fabs(v[i] - rr[i]);
-        CHECK_MSG(res_q < 1e-12 && res_v < 1e-10 * scale && res_o == 0.0,
-                  "W k = r residuals: q %.3g, qd %.3g (scale %.3g), others %.3g", res_q, res_v,
-                  scale, res_o);
-        free(v);
-        free(rr);
-    }
+    stance_stiff_reset(w);
+    solve_residuals(f->s, r, w, t, y, 1.7e-3);
     free(ft);
 out:
     if (r) r->stiff = NULL;
@@ -437,6 +495,157 @@ out:
     free(t3);
 }
 
+/* ---- the muscles' terms of J, on the model with every tendon compliant ------------- */
+
+/* the columns of dy'/dy by central differences of the whole derivative at (t, y) */
+static void fd_column(stance_run *r, double t, const double *y, int j, double h, double *col,
+                      double *yp, double *fp, double *fm)
+{
+    const int ny = r->s->ny;
+    int i;
+    memcpy(yp, y, (size_t)ny * sizeof *yp);
+    yp[j] = y[j] + h;
+    stance_sim_deriv(r, t, yp, fp);
+    yp[j] = y[j] - h;
+    stance_sim_deriv(r, t, yp, fm);
+    for (i = 0; i < ny; i++) col[i] = (fp[i] - fm[i]) / (2 * h);
+}
+
+/* J's muscle blocks against central differences of stance_sim_deriv (the whole
+ * right-hand side) at a state during the translation, on params/model/gait2392_70:
+ *   dl_M'/dl_M = diag(dv/dl_M) (and no fiber on another's length),
+ *   dl_M'/dq = -diag(dv/dl_MT) R,  dl_M'/dqd = 0,
+ *   M dqd'/dl_M = R^T diag(dF/dl_M);
+ * the moment arms R against stance_path_moment_arm; the solve W k = r against the
+ * block system with every fiber in it. */
+static void test_muscle_blocks(void)
+{
+    const char *model = "params/model/gait2392_70";
+    char err[STANCE_ERR_MAX];
+    stance_world *wd = stance_world_load(model, NULL, "params/contact",
+                                         "params/posture/quiet_stance.txt", err, sizeof err);
+    stance_controller *ctl = malloc(sizeof *ctl);
+    stance_sim_settings st;
+    stance_sim *s = NULL;
+    stance_run *r = NULL;
+    stance_stiff *w = NULL;
+    stance_result res;
+    double *y = NULL, *col = NULL, *yp = NULL, *fp = NULL, *fm = NULL, *R = NULL, *ft = NULL;
+    double e_ll = 0, m_ll = 0, off_ll = 0, e_lq = 0, m_lq = 0, e_qdl = 0, m_qdl = 0, z_lqd = 0,
+           e_R = 0, m_R = 0;
+    const stance_muscle_partials *mp;
+    const double *M;
+    int nq, na, ny, i, j, k, nl = 0;
+    if (!wd || !ctl || stance_controller_load("params/controller/default.txt", wd->m, ctl, err, sizeof err)) {
+        printf("(%s not loadable, skipped: %s)\n", model, err);
+        goto out;
+    }
+    stance_sim_settings_default(&st);
+    st.direction_deg = 270.0;
+    s = stance_world_sim(wd, ctl, &st, err, sizeof err);
+    if (!s) { CHECK(0); goto out; }
+    s->method = STANCE_INT_ROS3;         /* the workspace with the muscles' terms */
+    s->rtol = 1e-4;
+    s->atol = 1e-5;
+    s->duration = 0.55;
+    if (stance_sim_prepare(s, err, sizeof err)) { CHECK(0); goto out; }
+    nq = s->m->nq;
+    na = s->m->nmtu;
+    ny = s->ny;
+    r = stance_run_create(s);
+    w = stance_stiff_create(s);
+    y = calloc((size_t)ny, sizeof *y);
+    col = calloc((size_t)ny, sizeof *col);
+    yp = calloc((size_t)ny, sizeof *yp);
+    fp = calloc((size_t)ny, sizeof *fp);
+    fm = calloc((size_t)ny, sizeof *fm);
+    ft = calloc((size_t)ny, sizeof *ft);
+    R = calloc((size_t)na * nq, sizeof *R);
+    if (!r || !w || !y || !col || !yp || !fp || !fm || !ft || !R) { CHECK(0); goto out; }
+    stance_run_reset(r);
+    CHECK(stance_run_simulate(r, &res) == 0);
+    memcpy(y, r->y, (size_t)ny * sizeof *y);
+    stance_stiff_free(r->stiff);         /* the run's own, replaced by the test's */
+    r->stiff = w;
+    CHECK(stance_stiff_prepare(r, r->t, y, 1e-3, ft) == 0);
+    mp = stance_stiff_partials(w);
+    M = stance_stiff_mass(w);
+    stance_stiff_moment_arms(w, R);
+    /* R against the paths' own moment arms (stance_sim_prepare's kinematics at y) */
+    stance_data_set_state(s->m, r->d, y, y + nq);
+    stance_kinematics(s->m, r->d);
+    for (i = 0; i < na; i++)
+        for (k = 0; k < nq; k++) {
+            double ref = stance_path_moment_arm(s->m, r->d, i, s->m->dof_coord[k]);
+            if (fabs(ref - R[(size_t)i * nq + k]) > e_R) e_R = fabs(ref - R[(size_t)i * nq + k]);
+            if (fabs(ref) > m_R) m_R = fabs(ref);
+        }
+    /* the fiber columns */
+    for (i = 0; i < na; i++) {
+        const int l = s->lmadr[i];
+        if (l < 0) continue;
+        nl++;
+        fd_column(r, r->t, y, l, 1e-8, col, yp, fp, fm);
+        for (j = 0; j < na; j++) {
+            const int lj = s->lmadr[j];
+            if (lj < 0) continue;
+            if (j == i) {
+                if (fabs(col[l] - mp[i].dv_dlm) > e_ll) e_ll = fabs(col[l] - mp[i].dv_dlm);
+                if (fabs(col[l]) > m_ll) m_ll = fabs(col[l]);
+            } else if (fabs(col[lj]) > off_ll) {
+                off_ll = fabs(col[lj]);
+            }
+        }
+        for (k = 0; k < nq; k++) {       /* M dqd'/dl_M = R^T dF/dl_M */
+            double Mc = 0.0, ref = R[(size_t)i * nq + k] * mp[i].dF_dlm;
+            for (j = 0; j < nq; j++) Mc += M[(size_t)k * nq + j] * col[nq + j];
+            if (fabs(Mc - ref) > e_qdl) e_qdl = fabs(Mc - ref);
+            if (fabs(ref) > m_qdl) m_qdl = fabs(ref);
+        }
+    }
+    /* the q and qd columns, fiber rows */
+    for (k = 0; k < 2 * nq; k++) {
+        fd_column(r, r->t, y, k, 1e-8, col, yp, fp, fm);
+        for (i = 0; i < na; i++) {
+            const int l = s->lmadr[i];
+            if (l < 0) continue;
+            if (k >= nq) {
+                if (fabs(col[l]) > z_lqd) z_lqd = fabs(col[l]);
+            } else {
+                double ref = -mp[i].dv_dlmt * R[(size_t)i * nq + k];
+                if (fabs(col[l] - ref) > e_lq) e_lq = fabs(col[l] - ref);
+                if (fabs(ref) > m_lq) m_lq = fabs(ref);
+            }
+        }
+    }
+    printf("muscle blocks at t = %.2f s, %d fibers (largest |entry|, error against differences of the "
+           "derivative): R %.3g m, %.2g; dl_M'/dl_M %.3g /s, %.2g (other fibers %.2g); dl_M'/dq %.3g, %.2g; "
+           "dl_M'/dqd 0, %.2g; M dqd'/dl_M %.3g, %.2g\n", r->t, nl, m_R, e_R, m_ll, e_ll, off_ll, m_lq,
+           e_lq, z_lqd, m_qdl, e_qdl);
+    CHECK(nl == 70);
+    CHECK_MSG(m_R > 0.01 && e_R < 1e-12, "R vs stance_path_moment_arm: %.3g of %.3g", e_R, m_R);
+    CHECK_MSG(m_ll > 100 && e_ll < 1e-4 * m_ll && off_ll == 0.0,
+              "dl_M'/dl_M: %.3g of %.3g, off the diagonal %.3g", e_ll, m_ll, off_ll);
+    CHECK_MSG(m_lq > 1 && e_lq < 1e-4 * m_lq, "dl_M'/dq: %.3g of %.3g", e_lq, m_lq);
+    CHECK_MSG(z_lqd == 0.0, "dl_M'/dqd: %.3g", z_lqd);
+    CHECK_MSG(m_qdl > 1e3 && e_qdl < 1e-4 * m_qdl, "M dqd'/dl_M: %.3g of %.3g", e_qdl, m_qdl);
+    stance_stiff_reset(w);
+    solve_residuals(s, r, w, r->t, y, 1.7e-3);
+out:
+    if (r && r->stiff != w) stance_stiff_free(w);
+    stance_run_free(r);
+    free(y);
+    free(col);
+    free(yp);
+    free(fp);
+    free(fm);
+    free(ft);
+    free(R);
+    free(s);
+    free(ctl);
+    stance_world_free(wd);
+}
+
 int main(void)
 {
     char err[STANCE_ERR_MAX];
@@ -446,6 +655,7 @@ int main(void)
         return 1;
     }
     test_blocks(&f);
+    test_muscle_blocks();
     test_runs(&f);
     test_ros3_runs(&f);
     teardown(&f);

@@ -420,6 +420,7 @@ void stance_run_reset(stance_run *r)
     }
     stance_integrator_reset(r->it);
     stance_integrator_reset_stats(r->it);
+    if (r->stiff) stance_stiff_reset(r->stiff);
     r->muscle_faults = 0;
     r->jpos = 0.0;
     r->jpos_prev_integrand = 0.0;

@@ -15,6 +15,8 @@
 
 struct stance_stiff {
     int     nq, nmtu, nbody;
+    int     muscles;        /* 1: J has the muscles' terms and is reused by the ROS3
+                               rule, 0: the floor's terms only, the ROS2 rule (stiff.h) */
     double *M, *K, *D;      /* nq x nq: mass matrix, floor stiffness and damping      */
     double *Km, *Dm;        /* nq x nq: the muscles' stiffness and damping through
                                their paths: -R^T diag(dF/dl_MT) R, -R^T diag(dF/dv_MT) R */
@@ -33,7 +35,10 @@ struct stance_stiff {
     double  g;
     int     age;            /* W prepares since M, K, D were computed (-1: never)      */
     double  tj;             /* the time of the last prepare                            */
+    int     retry;          /* prepares at the same t in a row (retried steps)         */
     double  qj[STANCE_MAX_COORD];  /* the q M, K, D were computed at                  */
+    int     has_ft;         /* the floor accelerated then: df/dt = (0, ft, 0)          */
+    double  ft[STANCE_MAX_COORD];  /* M^-1 (the floor's force rate) then              */
 };
 
 stance_stiff *stance_stiff_create(const stance_sim *s)
@@ -44,6 +49,7 @@ stance_stiff *stance_stiff_create(const stance_sim *s)
     w->nq = (int)nq;
     w->nmtu = (int)na;
     w->nbody = (int)nb;
+    w->muscles = s->method == STANCE_INT_ROS3;
     w->age = -1;
     /* one block: M, K, D, Km, Dm, Ke, W (nq x nq each), Jg, Jo, tmp (6 x nq each), Jb
      * (nbody x 6 x nq), Rval (nmtu x nq), lam (nmtu) */
@@ -84,6 +90,24 @@ void stance_stiff_free(stance_stiff *w)
 const double *stance_stiff_mass(const stance_stiff *w) { return w->M; }
 const double *stance_stiff_K(const stance_stiff *w) { return w->K; }
 const double *stance_stiff_D(const stance_stiff *w) { return w->D; }
+const stance_muscle_partials *stance_stiff_partials(const stance_stiff *w) { return w->mp; }
+
+void stance_stiff_moment_arms(const stance_stiff *w, double *R)
+{
+    const int nq = w->nq;
+    int i, k;
+    memset(R, 0, (size_t)w->nmtu * nq * sizeof *R);
+    for (i = 0; i < w->nmtu; i++)
+        for (k = 0; k < w->Rn[i]; k++)
+            R[(size_t)i * nq + w->Ridx[(size_t)i * nq + k]] = w->Rval[(size_t)i * nq + k];
+}
+
+void stance_stiff_reset(stance_stiff *w)
+{
+    w->age = -1;
+    w->retry = 0;
+    w->has_ft = 0;
+}
 
 /* Jg (6 x nq, rows w then v_origin, ground coordinates): the twist of body b per unit
  * speed of each dof. A dof of ancestor a moves b by its motion subspace column carried
@@ -262,21 +286,29 @@ static void muscle_terms(const stance_run *r, stance_stiff *w, const double *y)
     }
 }
 
-/* must M, K, D be computed afresh at (t, y)? Yes for the first step, after
- * STANCE_STIFF_REUSE steps, once a coordinate has moved by more than STANCE_STIFF_REUSE_DQ
- * (rad or m) since they were, while the floor accelerates (df/dt needs them), and when
- * the integrator retries a step from the same t (the last trial was rejected: the old J
- * may be what failed). Otherwise the last ones are used again: a W-method keeps its order
- * with any J, and a J only needs to hold the stiff terms for stability. */
-static int jacobian_stale(const stance_run *r, const stance_stiff *w, double t, const double *y)
+/* must J be computed afresh at (t, y)? Yes for the first step and after
+ * STANCE_STIFF_REUSE steps. With the muscles' terms (ROS3), also once a coordinate has
+ * moved by more than STANCE_STIFF_REUSE_DQ (rad or m) since, and when the integrator
+ * retries a step from the same t a second time (two rejections in a row: the old J may
+ * be what fails); df/dt is reused with the rest (a W-method keeps its order with any J
+ * and any df/dt: the J of the system with t as a state). The floor's terms alone
+ * (ROS2), as they were measured: also while the floor accelerates, on every retry and
+ * beyond STANCE_ROS2_REUSE_DQ. Otherwise the last J is used again: a W-method keeps its
+ * order with any J, and a J only needs to hold the stiff terms for stability. */
+static int jacobian_stale(const stance_run *r, stance_stiff *w, double t, const double *y)
 {
-    double pos[3], vel[3], acc[3];
+    const double dq = w->muscles ? STANCE_STIFF_REUSE_DQ : STANCE_ROS2_REUSE_DQ;
+    const int reuse = w->muscles ? STANCE_STIFF_REUSE : STANCE_ROS2_REUSE;
     int i;
-    if (w->age < 0 || w->age + 1 >= STANCE_STIFF_REUSE || t == w->tj) return 1;
-    stance_perturb_eval(&r->s->pert, t, pos, vel, acc);
-    if (acc[0] != 0.0 || acc[1] != 0.0 || acc[2] != 0.0) return 1;
+    w->retry = t == w->tj ? w->retry + 1 : 0;
+    if (w->age < 0 || w->age + 1 >= reuse || w->retry >= (w->muscles ? 2 : 1)) return 1;
+    if (!w->muscles) {
+        double pos[3], vel[3], acc[3];
+        stance_perturb_eval(&r->s->pert, t, pos, vel, acc);
+        if (acc[0] != 0.0 || acc[1] != 0.0 || acc[2] != 0.0) return 1;
+    }
     for (i = 0; i < w->nq; i++)
-        if (fabs(y[i] - w->qj[i]) > STANCE_STIFF_REUSE_DQ) return 1;
+        if (fabs(y[i] - w->qj[i]) > dq) return 1;
     return 0;
 }
 
@@ -293,27 +325,34 @@ int stance_stiff_prepare(void *ctx, double t, const double *y, double g, double 
      * r->d, move r->d's kin_epoch on: the run's stage (its paths at kin_y) stays that of
      * y, or lapses by itself (stance_run_stage) */
     if (jacobian_stale(r, w, t, y)) {
-        stance_sim_velocity(r, y);
-        muscle_terms(r, w, y);
+        if (w->muscles) {
+            stance_sim_velocity(r, y);
+            muscle_terms(r, w, y);
+        } else {
+            stance_data_set_state(m, r->d, y, y + nq);
+        }
         stance_crba(m, r->d, w->M);
         floor_terms(r, w, t, Qt);
         memcpy(w->qj, y, (size_t)nq * sizeof *y);
         w->age = 0;
+        /* df/dt: M^-1 Qt, through the LU of M; none while the floor does not
+         * accelerate (then ft stays the caller's zeros: the same bits as M^-1 0) */
+        for (i = 0; i < nq && Qt[i] == 0.0; i++) {}
+        w->has_ft = i < nq;
+        if (w->has_ft) {
+            memcpy(w->W, w->M, (size_t)nq * nq * sizeof *w->W);
+            if (stance_lu_factor(nq, w->W, w->piv)) return 1;
+            stance_lu_solve(nq, w->W, w->piv, Qt);
+            memcpy(w->ft, Qt, (size_t)nq * sizeof *Qt);
+        }
+        if (w->has_ft) memcpy(ft + nq, w->ft, (size_t)nq * sizeof *ft);
     } else {
         w->age++;
-        memset(Qt, 0, sizeof Qt);     /* stale only while the floor does not accelerate */
+        /* (without the muscles' terms J is reused only while the floor is still) */
+        if (w->has_ft && w->muscles) memcpy(ft + nq, w->ft, (size_t)nq * sizeof *ft);
     }
     w->tj = t;
     w->g = g;
-    /* df/dt: M^-1 Qt, through the LU of M; none while the floor does not accelerate
-     * (ft stays the caller's zeros: the same bits as M^-1 0 would give) */
-    for (i = 0; i < nq && Qt[i] == 0.0; i++) {}
-    if (i < nq) {
-        memcpy(w->W, w->M, (size_t)nq * nq * sizeof *w->W);
-        if (stance_lu_factor(nq, w->W, w->piv)) return 1;
-        stance_lu_solve(nq, w->W, w->piv, Qt);
-        for (i = 0; i < nq; i++) ft[nq + i] = Qt[i];
-    }
     /* the elastic fibers eliminated: Ke = K + Km - g R_c^T diag(b c lam) R_c */
     for (i = 0; i < nq * nq; i++) w->Ke[i] = w->K[i] + w->Km[i];
     for (i = 0; i < w->nmtu; i++) {

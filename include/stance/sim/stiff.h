@@ -47,14 +47,20 @@ extern "C" {
  * factored again (g changes with h). Measured on the 5 s default run with ros34pw2 at
  * rtol 1e-3: 15 % fewer instructions, the same steps, errors within 5 % of a fresh J
  * every step (tests/test_stiff.c checks the accuracy). */
-#define STANCE_STIFF_REUSE    8
-#define STANCE_STIFF_REUSE_DQ 1e-3
+#define STANCE_STIFF_REUSE    16
+#define STANCE_STIFF_REUSE_DQ 3e-2
+#define STANCE_ROS2_REUSE     8
+#define STANCE_ROS2_REUSE_DQ  1e-3
 
 typedef struct stance_stiff stance_stiff;
 
 /* workspace for runs of s (NULL if out of memory); free with stance_stiff_free */
 stance_stiff *stance_stiff_create(const stance_sim *s);
 void stance_stiff_free(stance_stiff *w);
+
+/* forget the reused J: the next prepare computes it afresh (stance_run_reset calls it,
+ * so that a run never depends on the run before it) */
+void stance_stiff_reset(stance_stiff *w);
 
 /* The integrator's callbacks (ctx = the run, whose r->stiff is the workspace):
  * w_prepare forms and factors W at (t, y) with g = gamma h and writes df/dt into ft;
@@ -67,6 +73,10 @@ int stance_stiff_solve(void *ctx, double *v);
 const double *stance_stiff_mass(const stance_stiff *w);
 const double *stance_stiff_K(const stance_stiff *w);
 const double *stance_stiff_D(const stance_stiff *w);
+/* the moment arms R = -dL^MT/dq into R (nmtu x nq, row-major) and the muscles'
+ * partials (nmtu) of the last prepare that computed J afresh */
+void stance_stiff_moment_arms(const stance_stiff *w, double *R);
+const stance_muscle_partials *stance_stiff_partials(const stance_stiff *w);
 
 #ifdef __cplusplus
 }
