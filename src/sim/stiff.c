@@ -1,4 +1,4 @@
-/* The stiff terms of the simulation for ROS2 (see include/stance/sim/stiff.h). */
+/* The stiff terms of the simulation for ROS34PW2 and ROS2 (see include/stance/sim/stiff.h). */
 #include "stance/sim/stiff.h"
 
 #include <math.h>

@@ -118,7 +118,7 @@ typedef struct stance_run {
     stance_path_geom *geom;
     stance_integrator *it;
     stance_delay *delay;                    /* (L, dL) of every muscle, NULL if τ = 0 */
-    struct stance_stiff *stiff;             /* ROS2's stiff terms (stiff.h), NULL for
+    struct stance_stiff *stiff;             /* the Rosenbrock methods' J (stiff.h), NULL for
                                                the other methods                     */
     double t;
     double *y;                              /* ny                                    */

@@ -1,33 +1,52 @@
 /* stance — the stiff terms of the simulation, for the linearly implicit Rosenbrock
- * method ROS2 (stance/integrate/integrator.h, STANCE_INT_ROS2).
+ * methods ROS34PW2 and ROS2 (stance/integrate/integrator.h, STANCE_INT_ROS3, _ROS2).
  *
  * Why: what holds the explicit methods at ~1 ms steps is not accuracy but a few stiff
- * terms — above all the friction law's steep viscous branch (about 2400/s for half the
- * body weight on a 1.5 kg foot) and the elastic foundation under the feet. ROS2 is of
- * order 2 for any matrix J, so J only has to contain those terms; the rest of the
- * dynamics stays explicit.
+ * terms: the friction law's steep viscous branch (about 2400/s for half the body weight
+ * on a 1.5 kg foot), the elastic foundation under the feet and, with compliant tendons,
+ * the fibers of short tendons (dl_M'/dl_M down to -2600/s on the all-compliant model).
+ * Both methods keep their order for any matrix J (W-methods), so J only has to contain
+ * the stiff terms; the rest of the dynamics stays explicit.
  *
- * J, at the step's start (t, y), y = (q, qd, a, l_M) as in sim.h:
- *   dq'/dqd  = I                       (q' = qd)
- *   dqd'/dq  = M^-1 K,  dqd'/dqd = M^-1 D
- *            K, D: the floor's generalized stiffness and damping, J_o^T (dwrench/dpose)
- *            J_b and J_o^T (dwrench/dtwist) J_b over the contact meshes (J_b: the mesh
- *            body's twist (w, v_origin) per unit qd; J_o: the twist about the ground
- *            origin, which the wrench's moment refers to); M the mass matrix (CRBA)
- *   every other entry 0: activations, fiber lengths, the muscles' and limits' forces on
- *   the skeleton, the delayed feedback are explicit.
- * Measured: a diagonal of dl_M'/dl_M (each compliant fiber against its own
- * length, |.| <= 180/s) made the method first order in practice — J_pos of 2 s at 270°
- * off by 14 %, 5 %, 1.5 % at 1, 0.5, 0.25 ms against 0.08 %, 0.03 %, 0.002 % without
- * it: the fiber velocity is tied as strongly to the path length as to l_M, and a J
- * with one and not the other is worse than none. Those terms are not stiff here.
+ * J, at (t, y), y = (q, qd, a, l_M) as in sim.h:
+ *   dq'/dqd   = I                                  (q' = qd)
+ *   dqd'/dq   = M^-1 (K - R^T diag(dF/dl_MT) R)
+ *   dqd'/dqd  = M^-1 (D - R^T diag(dF/dv_MT) R)
+ *   dqd'/dl_M = M^-1 R^T diag(dF/dl_M)
+ *   dl_M'/dq  = -diag(dv/dl_MT) R,   dl_M'/dl_M = diag(dv/dl_M),   dl_M'/dqd = 0
+ *     K, D: the floor's generalized stiffness and damping, J_o^T (dwrench/dpose) J_b
+ *     and J_o^T (dwrench/dtwist) J_b over the contact meshes (J_b: the mesh body's
+ *     twist (w, v_origin) per unit qd; J_o: the twist about the ground origin, which the
+ *     wrench's moment refers to); M the mass matrix (CRBA); R = -dL^MT/dq the moment
+ *     arms (nmtu x nq, each row nonzero only between the muscle's first and last body);
+ *     F the tendon forces and v = dl_M/dt, their partials analytic from the curves
+ *     (stance_muscle_partials: dF/dv_MT of the rigid tendons, the rest of the elastic
+ *     ones). Left out: the moment arms' own change with q at a fixed tension, the
+ *     limits, Coriolis and gravity terms; every entry of the activations (explicit, and
+ *     so is the feedback).
+ *   Measured (tests/test_stiff.c, all-compliant model at 0.55 s of the 270 deg run):
+ *   the blocks with the muscles agree with central differences of the whole derivative
+ *   to 1e-8 of their largest entry.
+ *   ROS2 (fixed step) takes the floor's terms only: with the muscles' terms its error
+ *   stops converging (1.5 s at 270 deg, rigid22: joint errors 1.1e-3, 1.7e-3, 2.2e-3
+ *   rad at 2, 1, 0.5 ms against 2.7e-3, 6.6e-4, 7.5e-4 without them). ROS34PW2 takes
+ *   them all: on the all-compliant model, 5 s at 270 deg, rtol 1e-3, 1 995 steps instead
+ *   of 5 243 (J 2.9 % off the reference instead of 29 %); rigid22: 1 342 instead of
+ *   1 643. Activation blocks (da'/da, and the undelayed controller's slopes da'/dq,
+ *   da'/dqd, with dF/da and dv/da) are left out: 1 912-2 160 steps, no
+ *   fewer; the steps are held by accuracy, not stability (see src/sim/README.md).
  * df/dt: the floor's acceleration through the friction law (dqd'/dt = -M^-1 J_o^T
  * (dwrench/dv_origin) a_floor); a horizontal shift of the unbounded floor changes nothing.
  *
- * The solve W k = r (W = I - g J) reduces to one nq x nq system:
- *   (M - g D - g^2 K) k_qd = M r_qd + g K r_q,   k_q = r_q + g k_qd,
- *   and the other components k = r,
- * factored once per step by LU with partial pivoting (D and K are not symmetric). */
+ * The solve W k = r (W = I - g J): each fiber eliminated through its own row,
+ *   k_l = lam (r_l - g (dv/dl_MT) R k_q),   lam = 1 / (1 - g dv/dl_M),
+ * leaves one nq x nq system,
+ *   (M - g D' - g^2 Ke) k_qd = M r_qd + g Ke r_q + g R^T diag(lam dF/dl_M) r_l,
+ *   k_q = r_q + g k_qd,   k_a = r_a,
+ *   D' = D - R^T diag(dF/dv_MT) R,
+ *   Ke = K - R^T diag(dF/dl_MT) R - g R^T diag(lam (dF/dl_M) (dv/dl_MT)) R,
+ * factored once per step by LU with partial pivoting (D and K are not symmetric); the
+ * R^T diag R sums run over each muscle's nonzero moment arms only. */
 #ifndef STANCE_STIFF_H
 #define STANCE_STIFF_H
 
@@ -41,12 +60,14 @@ extern "C" {
  * costs in accuracy */
 #define STANCE_ROS2_STEP 1e-3
 
-/* Reuse of J. M, K, D are computed afresh at most every STANCE_STIFF_REUSE steps, and
- * as soon as a coordinate moved by more than STANCE_STIFF_REUSE_DQ since, the floor
- * accelerates, or a step is retried; in between only W = M - g D - g^2 K is formed and
- * factored again (g changes with h). Measured on the 5 s default run with ros34pw2 at
- * rtol 1e-3: 15 % fewer instructions, the same steps, errors within 5 % of a fresh J
- * every step (tests/test_stiff.c checks the accuracy). */
+/* Reuse of J. ROS34PW2: J (df/dt with it) is computed afresh at most every
+ * STANCE_STIFF_REUSE steps, as soon as a coordinate moved by more than
+ * STANCE_STIFF_REUSE_DQ since, or when a step is retried a second time from the same t;
+ * in between only W is formed and factored again (g changes with h). Measured, 5 s at
+ * 270 deg, rtol 1e-3, user CPU: all-compliant 0.30 s, against 0.41 s with the ROS2
+ * rule below and 0.48 s with a fresh J every step, the same steps within 1 %.
+ * ROS2: J afresh every STANCE_ROS2_REUSE steps, beyond STANCE_ROS2_REUSE_DQ, while the
+ * floor accelerates and on every retry. */
 #define STANCE_STIFF_REUSE    16
 #define STANCE_STIFF_REUSE_DQ 3e-2
 #define STANCE_ROS2_REUSE     8
