@@ -109,11 +109,6 @@ double stance_expr_eval(const int *code, const double *val, int n, const double 
     return sp > 0 ? st[0] : 0.0;
 }
 
-int stance_expr_is_zero(const int *code, const double *val, int n)
-{
-    return n == 1 && code[0] == OP_CONST && val[0] == 0.0;
-}
-
 /* ------------------------------------------------------------------ compiler */
 
 typedef struct {

@@ -1,5 +1,6 @@
 /* fuzz target: a model folder (stance_model_load, src/model/model_read.c). Sections, in order:
- * model.txt, bodies.txt, functions.txt, joints.txt, muscles.txt, wraps.txt (see fuzz.h).
+ * model.txt, bodies.txt, functions.txt, joints.txt, muscles.txt, wraps.txt, bushings.txt
+ * (see fuzz.h).
  * An accepted model must also survive the writer: stance_model_write to a second
  * folder, loaded again, gives the same counts and the same numbers, bit for bit (the
  * writer prints the shortest exact form) — a model the reader accepts but its own
@@ -7,7 +8,8 @@
 #include "fuzz.h"
 
 static const char *const names[] = { "model.txt", "bodies.txt", "functions.txt",
-                                      "joints.txt", "muscles.txt", "wraps.txt" };
+                                      "joints.txt", "muscles.txt", "wraps.txt", "bushings.txt" };
+#define NNAMES 7
 
 static int same(const double *a, const double *b, size_t n)
 {
@@ -32,7 +34,16 @@ static void round_trip(const char *dir, const stance_model *m)
     }
     if (l->nbody != m->nbody || l->ncoord != m->ncoord || l->nq != m->nq || l->nmtu != m->nmtu
         || l->npath != m->npath || !same(l->gravity, m->gravity, 3) || l->nwrap != m->nwrap
-        || l->npwrap != m->npwrap || l->ncoupled != m->ncoupled) abort();
+        || l->npwrap != m->npwrap || l->ncoupled != m->ncoupled || l->nbush != m->nbush
+        || l->nexop != m->nexop) abort();
+    for (i = 0; i < m->nbush; i++)
+        if (strcmp(l->bush_name[i], m->bush_name[i]) || l->bush_type[i] != m->bush_type[i]
+            || memcmp(l->bush_body[i], m->bush_body[i], sizeof m->bush_body[i])
+            || !same(l->bush_pos[i][0], m->bush_pos[i][0], 6) || !same(l->bush_ori[i][0], m->bush_ori[i][0], 6)
+            || !same(l->bush_k[i], m->bush_k[i], 6) || !same(l->bush_c[i], m->bush_c[i], 6)
+            || memcmp(l->bush_expr[i], m->bush_expr[i], sizeof m->bush_expr[i])) abort();
+    if (memcmp(l->exop_code, m->exop_code, (size_t)m->nexop * sizeof m->exop_code[0])
+        || !same(l->exop_val, m->exop_val, (size_t)m->nexop)) abort();
     for (i = 0; i < m->nwrap; i++)
         if (!same(l->wrap_pos[i], m->wrap_pos[i], 3) || !same(l->wrap_ori[i], m->wrap_ori[i], 3)
             || !same(&l->wrap_radius[i], &m->wrap_radius[i], 1) || l->wrap_sign[i] != m->wrap_sign[i])
@@ -54,7 +65,7 @@ static void round_trip(const char *dir, const stance_model *m)
         if (!same(&l->mtu_fmax[i], &m->mtu_fmax[i], 1) || !same(&l->mtu_lts[i], &m->mtu_lts[i], 1))
             abort();
     stance_model_free(l);
-    for (i = 0; i < 6; i++) {
+    for (i = 0; i < NNAMES; i++) {
         snprintf(p, sizeof p, "%s/%s", dir2, names[i]);
         unlink(p);
     }
@@ -64,9 +75,9 @@ static void round_trip(const char *dir, const stance_model *m)
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     char err[STANCE_ERR_MAX];
-    const char *dir = fuzz_dir(names, 6);
+    const char *dir = fuzz_dir(names, NNAMES);
     stance_model *m;
-    fuzz_write_sections(data, size, names, 6);
+    fuzz_write_sections(data, size, names, NNAMES);
     err[0] = '\0';
     m = stance_model_load(dir, err, sizeof err);
     if (!m) fuzz_check_msg(err);

@@ -32,7 +32,6 @@ extern "C" {
 
 #define STANCE_EXPR_STACK 32    /* the deepest evaluation stack a program may need */
 #define STANCE_EXPR_NEST  32    /* the deepest nesting of parentheses and operands */
-#define STANCE_EXPR_NVAR  8     /* the most variables an expression may know       */
 
 /* Compile text (its first len bytes, or up to its NUL if len < 0) with variables
  * var[0..nvar) into code[0..*n) and val[0..*n) (at most cap instructions). Returns 0,
@@ -44,9 +43,6 @@ int stance_expr_compile(const char *text, int len, const char *const *var, int n
 
 /* the value of the program code/val[0..n) at the variables' values x[0..nvar) */
 double stance_expr_eval(const int *code, const double *val, int n, const double *x);
-
-/* 1 if the program is the constant 0 (what OpenSim writes for an absent expression) */
-int stance_expr_is_zero(const int *code, const double *val, int n);
 
 #ifdef __cplusplus
 }
