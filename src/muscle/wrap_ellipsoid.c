@@ -129,11 +129,30 @@ typedef struct {
     int axis, sign, method;
     int nroot, iroot;       /* secular roots found (first pass), reused (later ones) */
     double root[NCACHE];
+    double hint;            /* a start for the next root (the fan's previous), or NaN */
 } ell;
 
-/* the root t > -min a2 of sum a2 u^2 / (t + a2)^2 = 1 over n axes: Newton from the
- * left, where the sum is convex and decreasing, climbs monotonically onto it */
-static double secular_root(const double *a2, const double *u, int n)
+/* sum a2 u^2 / (t + a2)^2 over n axes, and (if D) sum a2 u^2 / (t + a2)^3 */
+static double secular_sum(const double *a2, const double *u, int n, double t, double *D)
+{
+    double S = 0.0, Ds = 0.0;
+    int i;
+    for (i = 0; i < n; i++) {
+        double d = t + a2[i], q = a2[i] * u[i] * u[i] / (d * d);
+        S += q;
+        Ds += q / d;
+    }
+    if (D) *D = Ds;
+    return S;
+}
+
+/* the root t > -min a2 of S(t) = sum a2 u^2 / (t + a2)^2 = 1 over n axes: Newton on
+ * S^(-1/2) - 1, concave and increasing there (a power mean of exponent -2 of the
+ * t + a2), so that from the left it climbs monotonically onto the root; it is exactly
+ * linear near a pole, where Newton on S itself crawls. The start is the largest of the
+ * one-axis roots a |u| - a2 (S >= 1 there), or `hint` if that is nearer and still left
+ * of the root (the previous root of the fan) */
+static double secular_root(const double *a2, const double *u, int n, double hint)
 {
     double t = -INFINITY, top = 0.0;
     int i, it;
@@ -142,15 +161,11 @@ static double secular_root(const double *a2, const double *u, int n)
         if (c > t) t = c;
         if (a2[i] > top) top = a2[i];
     }
-    for (it = 0; it < 300; it++) {
-        double F = -1.0, dF = 0.0, step;
-        for (i = 0; i < n; i++) {
-            double d = t + a2[i], q = a2[i] * u[i] * u[i] / (d * d);
-            F += q;
-            dF -= 2.0 * q / d;
-        }
-        if (!(dF < 0.0)) break;
-        step = -F / dF;
+    if (hint > t && secular_sum(a2, u, n, hint, NULL) >= 1.0) t = hint;
+    for (it = 0; it < 200; it++) {
+        double D, S = secular_sum(a2, u, n, t, &D), step;
+        if (!(D > 0.0)) break;
+        step = (S * sqrt(S) - S) / D;
         if (!(step > 0.0)) break;
         t += step;
         if (step <= 1e-16 * (fabs(t) + top)) break;
@@ -173,7 +188,8 @@ static void closest_secular(ell *E, const int *ax, int n, const cx u[3], cx x[3]
     if (E->iroot < E->nroot) {
         t = E->root[E->iroot++];
     } else {
-        t = secular_root(a2, ur, n);
+        t = secular_root(a2, ur, n, n == 3 ? E->hint : NAN);
+        if (n == 3 && !isnan(E->hint)) E->hint = t;
         if (E->nroot < NCACHE) E->root[E->nroot++] = t;
         E->iroot = E->nroot;
     }
@@ -297,6 +313,7 @@ static int plane_point(ell *E, const cx P[3], const cx S[3], const cx r1[3], con
         /* the fan: the mean direction from the chord's points to their closest points */
         cx sum[3] = { 0, 0, 0 }, x[3], v[3], tip[3], c[3];
         int i;
+        E->hint = -INFINITY;
         for (i = 1; i < FAN_SAMPLES - 1; i++) {
             lerp3(r1, (double)i / FAN_SAMPLES, d, sv);
             closest(E, sv, -1, x);
@@ -304,6 +321,7 @@ static int plane_point(ell *E, const cx P[3], const cx S[3], const cx r1[3], con
             unit3(v, v);
             for (k = 0; k < 3; k++) sum[k] += v[k];
         }
+        E->hint = NAN;
         unit3(sum, sum);
         for (k = 0; k < 3; k++) tip[k] = mid[k] + sum[k];
         *has_fan = 1;
@@ -610,6 +628,7 @@ int stance_wrap_ellipsoid(const double dim[3], int axis, int sign, int method, c
     E.sign = sign;
     E.method = method;
     E.nroot = 0;
+    E.hint = NAN;
     for (pass = 0; pass < npass; pass++) {
         double L;
         for (k = 0; k < 3; k++) {
