@@ -5,7 +5,9 @@
  *    section (rays from a point inside it) and its tangents found as the samples of
  *    largest angle seen from each end: on the plane the code reports (P, S, T1), and on
  *    planes built here for the midpoint method (c1 = the closest point to the chord's
- *    midpoint, by a compass search over the surface; mirrored for a quadrant), with
+ *    midpoint, by a compass search over the surface; mirrored for a quadrant) and the
+ *    axial method (the closest point of the ellipse where the coordinate most parallel
+ *    to the chord is 0, to the chord's crossing of that plane), with
  *    OpenSim's choice of the arc (the shorter turn about a0, the wrong-way test)
  *    written here a second time;
  *  - OpenSim's polyline of ~1 mm chords as a second length (the difference printed);
@@ -14,7 +16,8 @@
  *  - dL/dp, dL/ds vs central differences, for the three methods and the quadrants;
  *  - a model folder with muscles over ellipsoids: moment arms vs -dL/dq by central
  *    differences, dL/dt vs a difference along a motion, the path power vs -T dL/dt, an
- *    ellipsoid of equal semi-axes vs the sphere, write -> load -> write byte for byte,
+ *    ellipsoid of equal semi-axes vs the sphere, a path over an ellipsoid and a cylinder
+ *    (its moment arms' error measured), write -> load -> write byte for byte,
  *    export -> import the same folder, a 4.0 and a 3.3 file written here importing to
  *    the same folder, bad input refused with FILE:LINE. */
 #define _POSIX_C_SOURCE 200809L
@@ -221,7 +224,9 @@ static void taut_path(const plane2 *pl, int sg, taut *t)
  * normal to the plane meets it) turn the shorter way from t1 to t2; with a quadrant, the
  * other way if the first or last of the polyline's chords turns back toward its end.
  * Returns 1 if that way stays on the taut side (the sample half-way along the turn
- * lies on side sg), else 0; *nseg the polyline's chords, *poly its length */
+ * lies on side sg), else 0; *nseg the polyline's chords, *poly its length. With a0
+ * outside the section (OpenSim's rays cross it twice, its polyline of the far
+ * crossings is no path on the surface) the code keeps the taut side: 1, *poly NaN. */
 static int opensim_arc(const double A[3], const plane2 *pl, const double t1[3], const double t2[3],
                        int quadrant, int sg, int *nseg, double *poly)
 {
@@ -231,6 +236,11 @@ static int opensim_arc(const double A[3], const plane2 *pl, const double t1[3], 
     for (k = 1; k < 3; k++)
         if (fabs(pl->n[k]) > fabs(pl->n[imax])) imax = k;
     a0[imax] = -off / pl->n[imax];
+    if (efun(A, a0) >= 0) {
+        *nseg = 0;
+        *poly = NAN;
+        return 1;
+    }
     for (k = 0; k < 3; k++) { r1[k] = t1[k] - a0[k]; r2[k] = t2[k] - a0[k]; }
     unit(r1);
     unit(r2);
@@ -346,8 +356,8 @@ static void random_dims(double A[3])
 static void test_reference_plane(void)
 {
     double worst = 0, worst_tp = 0, worst_poly = 0, worst_rel = 0;
-    int n = 0, c, nk = 0;
-    for (c = 0; c < 400 && n < 24; c++) {
+    int n = 0, c, nk = 0, nout = 0;
+    for (c = 0; c < 2000 && n < 60; c++) {
         double A[3], p[3], s[3], ref, pe;
         int method = c % 3, axis = (c / 3) % 3, sign = (c / 9) % 3 - 1, kinked, sg;
         stance_wrap_result w;
@@ -355,8 +365,10 @@ static void test_reference_plane(void)
         taut t;
         double t12[2];
         random_dims(A);
-        random_outside(A, 1.1, 3, p);
-        random_outside(A, 1.1, 3, s);
+        /* every other case with its ends near the surface: long runs, some of which
+         * OpenSim takes the short turn about a0 against the side for */
+        random_outside(A, 1.1, c % 2 ? 1.3 : 3, p);
+        random_outside(A, 1.1, c % 2 ? 1.3 : 3, s);
         if (stance_wrap_ellipsoid(A, axis, sign, method, p, s, &w, NULL) != STANCE_WRAP_MANDATORY) continue;
         if (efun(A, p) < 1e-3 || efun(A, s) < 1e-3) continue;
         n++;
@@ -367,17 +379,18 @@ static void test_reference_plane(void)
         nk += kinked;
         if (fabs(w.length - ref) > worst) worst = fabs(w.length - ref);
         if (fmax(dist(w.t1, t.t1), dist(w.t2, t.t2)) > worst_tp) worst_tp = fmax(dist(w.t1, t.t1), dist(w.t2, t.t2));
+        if (isnan(pe)) { nout++; continue; }
         CHECK_MSG(pe <= 1e-12, "OpenSim's polyline longer than the arc by %.3g m", pe);
         if (fabs(pe) > worst_poly) worst_poly = fabs(pe);
         if (fabs(pe) / w.arc > worst_rel) worst_rel = fabs(pe) / w.arc;
     }
-    CHECK_MSG(n == 24, "%d wrapped cases", n);
+    CHECK_MSG(n == 60, "%d wrapped cases", n);
     CHECK_MSG(worst < 1e-9, "length vs the shortest path round the section of the code's plane: %.3g m", worst);
     CHECK_MSG(worst_tp < 2e-5, "tangent points vs the sampled ones: %.3g m", worst_tp);
     printf("  the code's planes, %d cases (3 methods, quadrants; %d take OpenSim's short turn about a0 "
-           "against the side): length vs the sampled shortest path %.1e m, tangent points %.1e m; "
-           "OpenSim's polyline shorter by up to %.2e m (%.1e of the arc)\n", n, nk, worst, worst_tp,
-           worst_poly, worst_rel);
+           "against the side, %d have a0 outside the section): length vs the sampled shortest path %.1e m, "
+           "tangent points %.1e m; OpenSim's polyline shorter by up to %.2e m (%.1e of the arc)\n", n, nk,
+           nout, worst, worst_tp, worst_poly, worst_rel);
 }
 
 /* the closest point on the ellipsoid to x, by a compass search over (theta, phi) */
@@ -406,6 +419,28 @@ static void closest_brute(const double A[3], const double x[3], double c[3])
             if (dd < best) { best = dd; bt = th; bp = ph; improved = 1; }
         }
         if (!improved) h *= 0.5;
+    }
+    /* the minimum's location is only good to the square root of the rounding: polish
+     * it by Newton on the stationarity (X - x) . dX/dtheta = (X - x) . dX/dphi = 0 */
+    for (k = 0; k < 8; k++) {
+        double g[2], J[2][2], det, e = 1e-7;
+        int a, q;
+        for (a = 0; a < 3; a++) {
+            double th = bt + (a == 1 ? e : 0), ph = bp + (a == 2 ? e : 0), X[3], Xt[3], Xp[3], r[3], gg[2];
+            int m;
+            surf_dist(A, x, th, ph, X);
+            Xt[0] = A[0] * cos(th) * cos(ph); Xt[1] = A[1] * cos(th) * sin(ph); Xt[2] = -A[2] * sin(th);
+            Xp[0] = -A[0] * sin(th) * sin(ph); Xp[1] = A[1] * sin(th) * cos(ph); Xp[2] = 0;
+            for (m = 0; m < 3; m++) r[m] = X[m] - x[m];
+            gg[0] = dot(r, Xt);
+            gg[1] = dot(r, Xp);
+            if (a == 0) { g[0] = gg[0]; g[1] = gg[1]; }
+            else for (q = 0; q < 2; q++) J[q][a - 1] = (gg[q] - g[q]) / e;
+        }
+        det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
+        if (det == 0) break;
+        bt -= (J[1][1] * g[0] - J[0][1] * g[1]) / det;
+        bp -= (-J[1][0] * g[0] + J[0][0] * g[1]) / det;
     }
     surf_dist(A, x, bt, bp, c);
 }
@@ -449,6 +484,72 @@ static void test_midpoint_planes(void)
     CHECK_MSG(worst < 1e-9, "midpoint method vs the path on the plane built here: %.3g m", worst);
     printf("  midpoint method, planes built here, %d cases (%d with c1 mirrored by a quadrant, %d on "
            "OpenSim's short turn against the side): length within %.1e m\n", n, nflip, nk, worst);
+}
+
+/* the axial method from scratch: c1 the closest point of the ellipse where the
+ * coordinate most parallel to the chord is 0, to where the chord's line crosses that
+ * plane (a compass search over the ellipse's angle); cases where that crossing is on
+ * the chord (OpenSim then starts its tangent search from c1) */
+static void test_axial_planes(void)
+{
+    double worst = 0;
+    int n = 0, c, nk = 0, nflip = 0;
+    for (c = 0; c < 2000 && n < 18; c++) {
+        double A[3], p[3], s[3], d[3], t1, t2, r1[3], r2[3], sv[3], c1[3], ref, pe, c12[2], tb, best = INFINITY;
+        double ang = 0, hh;
+        int axis = c % 3, sign = (c / 3) % 3 - 1, k, kinked, b = 0, i, j;
+        stance_wrap_result w;
+        plane2 pl;
+        taut t;
+        random_dims(A);
+        random_outside(A, 1.1, 3, p);
+        random_outside(A, 1.1, 3, s);
+        if (stance_wrap_ellipsoid(A, axis, sign, STANCE_WRAP_AXIAL, p, s, &w, NULL) != STANCE_WRAP_MANDATORY)
+            continue;
+        if (efun(A, p) < 1e-3 || efun(A, s) < 1e-3) continue;
+        for (k = 0; k < 3; k++) d[k] = p[k] - s[k];
+        for (k = 1; k < 3; k++)
+            if (fabs(d[k]) > fabs(d[b])) b = k;
+        line_roots(A, s, d, &t1, &t2);
+        for (k = 0; k < 3; k++) {
+            r1[k] = s[k] + t2 * d[k];   /* the chord's end nearer P */
+            r2[k] = s[k] + t1 * d[k];
+        }
+        tb = -r1[b] / (r2[b] - r1[b]);
+        if (!(tb > 0 && tb < 1)) continue;
+        n++;
+        for (k = 0; k < 3; k++) sv[k] = r1[k] + tb * (r2[k] - r1[k]);
+        i = (b + 1) % 3;
+        j = (b + 2) % 3;
+        for (k = 0; k < 720; k++) {
+            double a = 2 * PI * k / 720, dd = hypot(A[i] * cos(a) - sv[i], A[j] * sin(a) - sv[j]);
+            if (dd < best) { best = dd; ang = a; }
+        }
+        for (hh = 0.01; hh > 1e-16; ) {
+            int improved = 0, sg;
+            for (sg = -1; sg <= 1; sg += 2) {
+                double a = ang + sg * hh, dd = hypot(A[i] * cos(a) - sv[i], A[j] * sin(a) - sv[j]);
+                if (dd < best) { best = dd; ang = a; improved = 1; }
+            }
+            if (!improved) hh *= 0.5;
+        }
+        c1[b] = sv[b];
+        c1[i] = A[i] * cos(ang);
+        c1[j] = A[j] * sin(ang);
+        if (sign != 0 && (c1[axis] >= 0 ? 1 : -1) != sign) {
+            c1[axis] = -c1[axis];
+            nflip++;
+        }
+        plane_make(p, s, c1, &pl);
+        to2(&pl, c1, c12);
+        ref = reference_length(A, &pl, c12[1] >= 0 ? 1 : -1, sign != 0, &t, &pe, &kinked);
+        nk += kinked;
+        if (fabs(w.length - ref) > worst) worst = fabs(w.length - ref);
+    }
+    CHECK_MSG(n == 18, "%d wrapped cases", n);
+    CHECK_MSG(worst < 1e-9, "axial method vs the path on the plane built here: %.3g m", worst);
+    printf("  axial method, planes built here, %d cases (%d with c1 mirrored by a quadrant, %d on OpenSim's "
+           "short turn against the side): length within %.1e m\n", n, nflip, nk, worst);
 }
 
 /* --------------------------------------------------------- decisions, derivatives */
@@ -622,6 +723,13 @@ static stance_model *ell_model(const char *dir)
     return m;
 }
 
+static int mkdir_p(const char *path)
+{
+    char cmd[700];
+    snprintf(cmd, sizeof cmd, "mkdir -p '%s'", path);
+    return system(cmd) != 0;
+}
+
 static double length_at(const stance_model *m, stance_data *d, int i)
 {
     stance_kinematics(m, d);
@@ -724,6 +832,63 @@ static void test_model_paths(const stance_model *m)
     free(g);
     free(d);
     free(e);
+}
+
+/* an ellipsoid and a cylinder on one path: the plane's effect on the cylinder's sliding
+ * tangent point is left out of the pulls (include/stance/muscle/path.h); measured here */
+static void test_two_wraps(const char *dir)
+{
+    static const char *const wraps =
+        "ellipsoid chestell thorax 0 0.15 0.05 0.1 -0.2 0.3 all 0.09 0.2 0.12\n"
+        "cylinder hcyl arm 0 -0.09 0.005 1.5708 0 0 all 0.012 0.2\n";
+    static const char *const muscles =
+        "muscle pec millard2012\n" MUSCLE_CORE
+        "point thorax 0.02 -0.05 -0.2\npoint arm 0.015 -0.1 0.005\n"
+        "wrap chestell -1 -1\nwrap hcyl -1 -1\n";
+    char sub[600], err[STANCE_ERR_MAX];
+    stance_model *m;
+    stance_data *d = calloc(1, sizeof *d), *e = calloc(1, sizeof *e);
+    stance_path_geom *g = malloc(sizeof *g);
+    double w1 = 0, w2 = 0, h = 1e-7;
+    int t, k, n1 = 0, n2 = 0;
+    snprintf(sub, sizeof sub, "%s/two", dir);
+    if (mkdir_p(sub)) { CHECK_MSG(0, "mkdir %s", sub); free(d); free(e); free(g); return; }
+    write_file(sub, "model.txt", MODEL_TXT);
+    write_file(sub, "bodies.txt", BODIES_TXT);
+    write_file(sub, "joints.txt", JOINTS_TXT);
+    write_file(sub, "wraps.txt", wraps);
+    write_file(sub, "muscles.txt", muscles);
+    m = stance_model_load(sub, err, sizeof err);
+    CHECK_MSG(m != NULL, "%s", err);
+    for (t = 0; m && t < 200; t++) {
+        double lmt[STANCE_MAX_MTU], vmt[STANCE_MAX_MTU], gen[STANCE_MAX_COORD] = { 0 }, ea = 0;
+        random_pose(m, d);
+        stance_kinematics(m, d);
+        stance_paths_eval(m, d, g, lmt, vmt);
+        stance_path_length(m, d, 0, NULL, gen);
+        for (k = 0; k < m->nq; k++) {
+            double lp, lm;
+            memcpy(e, d, sizeof *e);
+            e->q[k] += h;
+            lp = length_at(m, e, 0);
+            e->q[k] -= 2 * h;
+            lm = length_at(m, e, 0);
+            ea = fmax(ea, fabs(-(lp - lm) / (2 * h) - gen[k]));
+        }
+        if (ea > 1e-2) continue;   /* a decision within the difference */
+        if (g->npt[0] == 4) { n1++; w1 = fmax(w1, ea); }
+        if (g->npt[0] == 6) { n2++; w2 = fmax(w2, ea); }
+    }
+    CHECK_MSG(n1 > 50 && n2 > 5, "%d poses with the ellipsoid alone, %d with both", n1, n2);
+    CHECK_MSG(w1 < 1e-7, "the ellipsoid alone: moment arms within %.3g m", w1);
+    CHECK_MSG(w2 < 2e-3, "ellipsoid and cylinder: moment arms within %.3g m", w2);
+    printf("  a path over an ellipsoid and a cylinder: moment arms vs -dL/dq within %.1e m in %d poses with the "
+           "ellipsoid alone, %.1e m in %d poses with both (the plane's pull on the cylinder's sliding tangent "
+           "point left out)\n", w1, n1, w2, n2);
+    stance_model_free(m);
+    free(d);
+    free(e);
+    free(g);
 }
 
 static const char *const FOLDER_FILES[5] = { "model.txt", "bodies.txt", "joints.txt", "wraps.txt", "muscles.txt" };
@@ -994,6 +1159,7 @@ int main(void)
     test_sphere_equal();
     test_reference_plane();
     test_midpoint_planes();
+    test_axial_planes();
     test_decisions();
     test_gradient();
     test_timing();
@@ -1002,6 +1168,7 @@ int main(void)
     if (m) {
         test_model_paths(m);
         test_round_trips(m, dir);
+        test_two_wraps(dir);
         stance_model_free(m);
     }
     test_osim_files(dir);

@@ -412,15 +412,18 @@ static void ray_point(const ell *E, const double a0[3], const double ar1[3], con
 /* OpenSim's way round from r1 to r2 (+1: counter-clockwise about the plane normal n):
  * the shorter turn seen from a0, the point where the coordinate axis most normal to the
  * plane meets it; with a quadrant, the other way if the polyline's first or last
- * segment turns back toward its end point (the wrong-way test) */
+ * segment turns back toward its end point (the wrong-way test). When a0 is not inside
+ * the section, OpenSim's rays from it cross the section twice and its polyline (of the
+ * far crossings) is no path on the surface: then the way of the tangent points, dir. */
 static int opensim_way(const ell *E, const double n[3], double n4, const double r1[3],
-                       const double r2[3], const double p1[3], const double p2[3])
+                       const double r2[3], const double p1[3], const double p2[3], int dir)
 {
     double a0[3] = { 0, 0, 0 }, ar1[3], ar2[3], vsz[3], vsy[3], phi0, len, c;
     int k, imax = 0, way, nseg;
     for (k = 1; k < 3; k++)
         if (fabs(n[k]) > fabs(n[imax])) imax = k;
     a0[imax] = -n4 / n[imax];
+    if ((a0[imax] / E->a[imax]) * (a0[imax] / E->a[imax]) >= 1.0) return dir;
     for (k = 0; k < 3; k++) {
         ar1[k] = r1[k] - a0[k];
         ar2[k] = r2[k] - a0[k];
@@ -591,14 +594,15 @@ static int ell_eval(ell *E, const cx P[3], const cx S[3], ell_path *o)
         cx *t = j ? o->t2 : o->t1;
         for (k = 0; k < 3; k++) t[k] = P[k] + wx * e1[k] + wy * e2[k];
     }
+    /* OpenSim's r1, r2 for its choice of the way: an end on the surface is its own */
     for (k = 0; k < 3; k++) {
-        t1r[k] = creal(o->t1[k]);
-        t2r[k] = creal(o->t2[k]);
         pr[k] = creal(P[k]);
         sr[k] = creal(S[k]);
+        t1r[k] = fabs(creal(p1e)) < END_TOL ? pr[k] : creal(o->t1[k]);
+        t2r[k] = fabs(creal(p2e)) < END_TOL ? sr[k] : creal(o->t2[k]);
         nr[k] = creal(n[k]);
     }
-    way = opensim_way(E, nr, -creal(dot3(n, c1)), t1r, t2r, pr, sr);
+    way = opensim_way(E, nr, -creal(dot3(n, c1)), t1r, t2r, pr, sr, dir);
     /* the semi-axis ratio of the section: sqrt of M's eigenvalue ratio */
     dis = sqrt((creal(M11) - creal(M22)) * (creal(M11) - creal(M22)) + 4.0 * creal(M12) * creal(M12));
     lam = 0.5 * (creal(M11) + creal(M22));

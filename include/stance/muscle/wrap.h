@@ -65,7 +65,10 @@
  *  - the run turns from T1 to T2 the shorter way as seen from a0, where the coordinate
  *    axis most normal to the plane meets it; with a quadrant, the other way if the
  *    first or last chord of OpenSim's ~1 mm polyline (at least two chords) turns back
- *    toward its end point.
+ *    toward its end point (an end on the surface, its own tangent point, never does).
+ *    When a0 lies outside the section, OpenSim's rays from it cross the section twice
+ *    and its polyline of the far crossings is no path on the surface (up to 0.9 m too
+ *    long in the tests); the run then goes the tangent points' way.
  * The run's length is the exact arc length of the section (Gauss-Legendre panels over
  * its parametrisation), where OpenSim sums at most 499 chords of about 1 mm (shorter by
  * about 1e-3 of the arc); OpenSim's tangent points solve tangency to residuals of 1e-4,
