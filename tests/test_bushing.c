@@ -10,13 +10,15 @@
  *  - the damping's power against -sum c qdot^2 with qdot by central differences of the
  *    deflection along the velocity; energy conserved over an RK4 run without damping;
  *  - simulate's derivative on the 70-muscle world with a bushing added against ABA on
- *    the run's own forces plus the bushing's;
+ *    the run's own forces plus the bushing's, and the static balance's required torque
+ *    less the bushing's generalised force;
  *  - bushings.txt round trip bit for bit, PATH:LINE errors; export then import bit for
  *    bit; OpenSim 3 and 4 syntax; DeMers 2017 as shipped (three bushings). */
 #include "check.h"
 #include "files.h"
 #include "fixture.h"
 #include "world70.h"
+#include "stance/analysis/balance.h"
 #include "stance/dynamics/bushing.h"
 #include "stance/dynamics/dynamics.h"
 #include "stance/import/osim.h"
@@ -492,6 +494,23 @@ static void test_sim_deriv(void)
     CHECK_MSG(moved > 0.1, "the bushing moved the accelerations by %.3g only", moved);
     printf("test_bushing: simulate's derivative with a back bushing: |qdd - ABA| <= %.3g, the bushing changed qdd by "
            "up to %.4g\n", worst, moved);
+    /* the static balance (uff-static) takes the bushing too: the torque the muscles must
+     * supply falls by the bushing's generalised force at rest */
+    {
+        double q[STANCE_MAX_COORD], zero[STANCE_MAX_COORD] = { 0 }, t1[STANCE_MAX_COORD], t0[STANCE_MAX_COORD];
+        double Q[STANCE_MAX_COORD], big = 0;
+        memcpy(q, y, (size_t)nq * sizeof *q);
+        stance_balance_required(m, f.c, q, f.w->floor_y, d, t1);
+        gen_forces(m, d, q, zero, Q);
+        m->nbush = 0;
+        stance_balance_required(m, f.c, q, f.w->floor_y, d, t0);
+        for (i = 0; i < nq; i++) {
+            CHECK_MSG(fabs(t1[i] - (t0[i] - Q[i])) <= 1e-9 * (1 + fabs(t0[i])), "dof %d: %.15g vs %.15g - %.15g", i,
+                      t1[i], t0[i], Q[i]);
+            if (fabs(Q[i]) > big) big = fabs(Q[i]);
+        }
+        CHECK(big > 1.0);
+    }
     m->nbush = 0;
     stance_run_free(r);
     world70_free(&f);

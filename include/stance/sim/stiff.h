@@ -22,7 +22,7 @@
  *     F the tendon forces and v = dl_M/dt, their partials analytic from the curves
  *     (stance_muscle_partials: dF/dv_MT of the rigid tendons, the rest of the elastic
  *     ones). Left out: the moment arms' own change with q at a fixed tension, the
- *     limits, Coriolis and gravity terms; every entry of the activations (explicit, and
+ *     limits, the bushings, Coriolis and gravity terms; every entry of the activations (explicit, and
  *     so is the feedback).
  *   Measured (tests/test_stiff.c, all-compliant model at 0.55 s of the 270 deg run):
  *   the blocks with the muscles agree with central differences of the whole derivative
