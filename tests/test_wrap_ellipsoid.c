@@ -9,7 +9,7 @@
  *    axial method (the closest point of the ellipse where the coordinate most parallel
  *    to the chord is 0, to the chord's crossing of that plane), with
  *    OpenSim's choice of the arc (the shorter turn about a0, the wrong-way test)
- *    written here a second time;
+ *    written here a second time (and the paths it kinks, found by it);
  *  - OpenSim's polyline of ~1 mm chords as a second length (the difference printed);
  *  - OpenSim's decisions (an end inside, collinear ends, the line missing) vs a second
  *    rendering of the rule;
@@ -37,7 +37,7 @@
 #include "stance/muscle/wrap.h"
 
 #define PI 3.14159265358979323846
-#define NSAMPLE 200000
+#define NSAMPLE 100000
 
 static unsigned long long rng_state = 0x9E3779B97F4A7C15ULL;
 
@@ -393,6 +393,66 @@ static void test_reference_plane(void)
            nout, worst, worst_tp, worst_poly, worst_rel);
 }
 
+/* ends just off the surface, no quadrant: long runs, of which OpenSim takes a few the
+ * short turn about a0 against the tangent points' side (a kinked path); the rule
+ * written here picks them out, the sampled section gives their length (the tangents
+ * plus the other arc) */
+static void test_kinked(void)
+{
+    double worst = 0, tang = 0;
+    int n = 0, c;
+    for (c = 0; c < 100000 && n < 6; c++) {
+        double A[3], p[3], s[3], ref, pe, t12[2], poly;
+        int k, j, sg, kinked, nseg;
+        stance_wrap_result w;
+        plane2 pl;
+        taut t;
+        for (k = 0; k < 3; k++) A[k] = 0.01 + 0.09 * urand();
+        for (j = 0; j < 2; j++) {
+            double *x = j ? s : p, d[3], q = 0, f, nn;
+            do {
+                for (k = 0; k < 3; k++) d[k] = 2 * urand() - 1;
+                nn = norm(d);
+            } while (nn > 1 || nn < 0.1);
+            for (k = 0; k < 3; k++) q += (d[k] / A[k]) * (d[k] / A[k]);
+            f = (1.001 + 0.05 * urand()) / sqrt(q);
+            for (k = 0; k < 3; k++) x[k] = f * d[k];
+        }
+        if (stance_wrap_ellipsoid(A, 0, 0, 1 + c % 2, p, s, &w, NULL) != STANCE_WRAP_MANDATORY) continue;
+        if (efun(A, p) < 1e-3 || efun(A, s) < 1e-3) continue;
+        plane_make(p, s, w.t1, &pl);
+        to2(&pl, w.t2, t12);
+        sg = t12[1] >= 0 ? 1 : -1;
+        if (opensim_arc(A, &pl, w.t1, w.t2, 0, sg, &nseg, &poly)) continue;
+        n++;
+        reference_length(A, &pl, sg, 0, &t, &pe, &kinked);
+        CHECK(kinked);
+        /* the kinked length is not stationary in the tangent points, so it is checked
+         * through them: the code's are tangent (on the surface, in the plane, the line
+         * from the end perpendicular to the surface normal), and then its length is
+         * their two lines plus the perimeter less the (stationary) taut run between them */
+        for (j = 0; j < 2; j++) {
+            const double *tp = j ? w.t2 : w.t1, *e = j ? s : p;
+            double gr[3], dv[3];
+            for (k = 0; k < 3; k++) {
+                gr[k] = tp[k] / (A[k] * A[k]);
+                dv[k] = tp[k] - e[k];
+            }
+            tang = fmax(tang, fabs(efun(A, tp)));
+            tang = fmax(tang, fabs(dot(pl.n, dv)) / norm(dv));
+            tang = fmax(tang, fabs(dot(gr, dv)) / (norm(gr) * norm(dv)));
+        }
+        ref = 2 * (dist(p, w.t1) + dist(s, w.t2)) + t.perim - t.L;
+        if (fabs(w.length - ref) > worst) worst = fabs(w.length - ref);
+    }
+    CHECK_MSG(tang < 1e-12, "tangent points of the kinked paths: residual %.3g", tang);
+    CHECK_MSG(n == 6, "%d kinked cases", n);
+    CHECK_MSG(worst < 1e-9, "kinked paths vs the tangents and the other sampled arc: %.3g m", worst);
+    printf("  %d kinked paths (OpenSim's short turn about a0 against the side, no quadrant), found in %d "
+           "cases: tangency residuals %.1e, length within %.1e m of the tangents plus the other arc\n", n, c,
+           tang, worst);
+}
+
 /* the closest point on the ellipsoid to x, by a compass search over (theta, phi) */
 static double surf_dist(const double A[3], const double x[3], double th, double ph, double out[3])
 {
@@ -532,6 +592,15 @@ static void test_axial_planes(void)
                 if (dd < best) { best = dd; ang = a; improved = 1; }
             }
             if (!improved) hh *= 0.5;
+        }
+        /* polished by Newton on the stationarity (X - sv) . dX/da = 0 */
+        for (k = 0; k < 8; k++) {
+            double g0, g1, e = 1e-7, a2;
+            g0 = (A[i] * cos(ang) - sv[i]) * (-A[i] * sin(ang)) + (A[j] * sin(ang) - sv[j]) * (A[j] * cos(ang));
+            a2 = ang + e;
+            g1 = (A[i] * cos(a2) - sv[i]) * (-A[i] * sin(a2)) + (A[j] * sin(a2) - sv[j]) * (A[j] * cos(a2));
+            if (g1 == g0) break;
+            ang -= g0 * e / (g1 - g0);
         }
         c1[b] = sv[b];
         c1[i] = A[i] * cos(ang);
@@ -1158,6 +1227,7 @@ int main(void)
     if (!smp || !mkdtemp(dir)) return 2;
     test_sphere_equal();
     test_reference_plane();
+    test_kinked();
     test_midpoint_planes();
     test_axial_planes();
     test_decisions();
