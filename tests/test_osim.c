@@ -510,6 +510,15 @@ static void test_notes(const char *tiny)
     CHECK_MSG(rc != 0 && strstr(err, "model name 'a tiny/model': only letters") && strstr(err, "--name NAME")
               && nt.n == 0, "%s", err);
     free(t);
+    /* an empty name given by the caller (the library's opt->name; the CLI refuses it
+     * earlier) is an error naming the option */
+    {
+        stance_osim_options o;
+        memset(&o, 0, sizeof o);
+        o.name = "";
+        rc = import_text(tiny, &o, m, err);
+        CHECK_MSG(rc != 0 && strstr(err, "--name: the model name is empty"), "%s", err);
+    }
     free(m0);
     free(m);
 }
