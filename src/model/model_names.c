@@ -126,6 +126,11 @@ int stance_wrap_index(const stance_model *m, const char *name)
     return name_find(m->wrap_name, 0, m->nwrap, name);
 }
 
+int stance_bush_index(const stance_model *m, const char *name)
+{
+    return name_find(m->bush_name, 0, m->nbush, name);
+}
+
 int stance_wrap_quadrant_parse(const char *s, int *axis, int *sign)
 {
     const char *c = s;
@@ -150,6 +155,27 @@ const char *stance_wrap_quadrant_name(int axis, int sign)
     static const char *const pos[3] = { "+x", "+y", "+z" }, *const neg[3] = { "-x", "-y", "-z" };
     if (sign == 0 || axis < 0 || axis > 2) return "all";
     return sign > 0 ? pos[axis] : neg[axis];
+}
+
+int stance_wrap_method_parse(const char *s, int *method)
+{
+    static const char *const names[3][3] = { { "hybrid", "Hybrid", "HYBRID" },
+                                             { "midpoint", "Midpoint", "MIDPOINT" },
+                                             { "axial", "Axial", "AXIAL" } };
+    int k, j;
+    for (k = 0; k < 3; k++)
+        for (j = 0; j < 3; j++)
+            if (!strcmp(s, names[k][j])) {
+                *method = k;
+                return 0;
+            }
+    return -1;
+}
+
+const char *stance_wrap_method_name(int method)
+{
+    static const char *const names[3] = { "hybrid", "midpoint", "axial" };
+    return method >= 0 && method < 3 ? names[method] : "hybrid";
 }
 
 int stance_joint_index(const stance_model *m, int upto, const char *name)
