@@ -187,4 +187,17 @@ expect 0 "" "$S" muscles "$T/d"
 awk '/^endheader/ { h = NR; next } h && NR == h + 1 { nc = NF - 1; next }
      h && NF > 1 { for (i = 2; i <= NF; i++) if (!($i > 0.05 && $i < 1)) bad = 1; n++ }
      END { exit bad || n != 1 || nc != '"$xm"' }' "$T/out" && ok || bad "muscles: not $xm lengths in (0.05, 1) m: $(tail -c 300 "$T/out")"
+# export-osim and back: its own body `platform` (a landing platform on rotational and
+# translational coordinates) is kept, the floor refused by name, and the folder comes
+# back byte for byte (the source line aside), its once-normalised axes included
+expect 1 "body named platform" "$S" export-osim "$T/d" -o "$T/x.osim" --no-contact
+expect 0 "" "$S" export-osim "$T/d" -o "$T/x.osim" --no-floor --no-contact
+expect 0 "" "$S" import "$T/x.osim" -o "$T/dx"
+same=1
+for f in "$T"/d/*.txt; do
+    tail -n +2 "$f" >"$T/a"; tail -n +2 "$T/dx/$(basename "$f")" >"$T/b" 2>/dev/null || same=0
+    cmp -s "$T/a" "$T/b" || same=0
+done
+[ "$same" -eq 1 ] && [ "$(ls "$T/d" | wc -l)" -eq "$(ls "$T/dx" | wc -l)" ] && ok || bad "import(export-osim(DeMers)) differs from the folder"
+grep -q "^body platform " "$T/dx/bodies.txt" && ok || bad "the model's own platform body was left out"
 cli_end

@@ -1,8 +1,10 @@
 /* stance tests — whole files, read through base/file.c's stance_file_read: a file as a
- * NUL-terminated string, and whether two files hold the same bytes. */
+ * NUL-terminated string, whether two files hold the same bytes, and a file's text with
+ * one part replaced (to write a variant of a template). */
 #ifndef STANCE_TEST_FILES_H
 #define STANCE_TEST_FILES_H
 
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -37,6 +39,25 @@ static inline int tf_same_file(const char *a, const char *b)
     free(ba);
     free(bb);
     return same;
+}
+
+/* a malloc'd copy of s with the first `old` replaced by `new_` (exits 2 if `old` is
+ * absent: a fault of the test, not of the code under test) */
+static inline char *tf_replace(const char *s, const char *old, const char *new_)
+{
+    const char *p = strstr(s, old);
+    size_t a, b, c;
+    char *r;
+    if (!p) { fprintf(stderr, "test bug: '%s' not in the template\n", old); exit(2); }
+    a = (size_t)(p - s);
+    b = strlen(new_);
+    c = strlen(p + strlen(old));
+    r = malloc(a + b + c + 1);
+    if (!r) exit(2);
+    memcpy(r, s, a);
+    memcpy(r + a, new_, b);
+    memcpy(r + a + b, p + strlen(old), c + 1);
+    return r;
 }
 
 #endif

@@ -34,24 +34,6 @@ static void write_text(const char *path, const char *text)
     fclose(f);
 }
 
-/* a malloc'd copy of s with the first `old` replaced by `new_` (aborts if absent) */
-static char *replace(const char *s, const char *old, const char *new_)
-{
-    const char *p = strstr(s, old);
-    size_t a, b, c;
-    char *r;
-    if (!p) { fprintf(stderr, "test bug: '%s' not in the template\n", old); exit(2); }
-    a = (size_t)(p - s);
-    b = strlen(new_);
-    c = strlen(p + strlen(old));
-    r = malloc(a + b + c + 1);
-    if (!r) exit(2);
-    memcpy(r, s, a);
-    memcpy(r + a, new_, b);
-    memcpy(r + a + b, p + strlen(old), c + 1);
-    return r;
-}
-
 /* 1-based line of the first occurrence of sub in s */
 static int line_of(const char *s, const char *sub)
 {
@@ -368,7 +350,7 @@ static void import_bad_insert(const char *tiny, const char *at, const char *ins,
     char *t;
     strcpy(both, ins);
     strcat(both, at);
-    t = replace(tiny, at, both);
+    t = tf_replace(tiny, at, both);
     import_bad(t, line_of(t, ins), what);
     free(t);
     free(both);
@@ -376,7 +358,7 @@ static void import_bad_insert(const char *tiny, const char *at, const char *ins,
 
 static void import_bad_replace(const char *tiny, const char *old, const char *new_, const char *what)
 {
-    char *t = replace(tiny, old, new_);
+    char *t = tf_replace(tiny, old, new_);
     import_bad(t, line_of(t, new_), what);
     free(t);
 }
@@ -421,7 +403,7 @@ static void test_notes(const char *tiny)
     rc = import_noted(tiny, 0, m0, err, &nt);
     CHECK_MSG(rc == 0 && nt.n == 0, "%s %s", err, nt.text);
 
-    t = replace(tiny, "<ControllerSet name=\"controllerset\"><objects />",
+    t = tf_replace(tiny, "<ControllerSet name=\"controllerset\"><objects />",
                 "<ControllerSet name=\"controllerset\"><objects><PrescribedController name=\"pc\" />"
                 "<MuscleFiberStretchController name=\"sc\"><gain_length>1</gain_length></MuscleFiberStretchController>"
                 "</objects>");
@@ -434,7 +416,7 @@ static void test_notes(const char *tiny)
     CHECK(rc == 0 && !memcmp(m, m0, sizeof *m));
     free(t);
 
-    t = replace(tiny, "  </objects><groups /></ForceSet>",
+    t = tf_replace(tiny, "  </objects><groups /></ForceSet>",
                 "    <HuntCrossleyForce name=\"hc\"><stiffness>1e6</stiffness></HuntCrossleyForce>\n"
                 "    <PathSpring name=\"spring\"><stiffness>10</stiffness></PathSpring>\n"
                 "  </objects><groups /></ForceSet>\n"
@@ -458,7 +440,7 @@ static void test_notes(const char *tiny)
     free(t);
 
     /* a force the file disables is skipped with a note, --skip-forces or not */
-    t = replace(tiny, "  </objects><groups /></ForceSet>",
+    t = tf_replace(tiny, "  </objects><groups /></ForceSet>",
                 "    <BushingForce name=\"off\"><appliesForce>false</appliesForce></BushingForce>\n"
                 "  </objects><groups /></ForceSet>");
     rc = import_noted(t, 0, m, err, &nt);
@@ -468,15 +450,15 @@ static void test_notes(const char *tiny)
              "(appliesForce false)\n", tmpdir, line_of(t, "<BushingForce"));
     CHECK_MSG(nt.n == 1 && !strcmp(nt.text, want), "got '%s', expected '%s'", nt.text, want);
     free(t);
-    t = replace(tiny, "  </objects><groups /></ForceSet>",
+    t = tf_replace(tiny, "  </objects><groups /></ForceSet>",
                 "    <BushingForce name=\"off\"><appliesForce>no</appliesForce></BushingForce>\n"
                 "  </objects><groups /></ForceSet>");
     import_bad(t, line_of(t, "<BushingForce") , "<appliesForce>: expected true or false, got 'no'");
     free(t);
 
     /* a muscle of a type the import does not read is refused even with --skip-forces */
-    t = replace(tiny, "<Thelen2003Muscle name=\"m2\">", "<DeGrooteFregly2016Muscle name=\"m2\">");
-    t2 = replace(t, "</Thelen2003Muscle>", "</DeGrooteFregly2016Muscle>");
+    t = tf_replace(tiny, "<Thelen2003Muscle name=\"m2\">", "<DeGrooteFregly2016Muscle name=\"m2\">");
+    t2 = tf_replace(t, "</Thelen2003Muscle>", "</DeGrooteFregly2016Muscle>");
     rc = import_noted(t2, 1, m, err, &nt);
     CHECK_MSG(rc != 0 && strstr(err, "unsupported element <DeGrooteFregly2016Muscle name=\"m2\">")
               && !strstr(err, "--skip-forces"), "%s", err);
@@ -484,7 +466,7 @@ static void test_notes(const char *tiny)
     free(t2);
 
     /* Ixx + Iyy < Izz: kept as written */
-    t = replace(tiny, "<inertia>0.13 0.035 0.14 0 0 0</inertia>", "<inertia>0.013 0.035 0.14 0 0 0</inertia>");
+    t = tf_replace(tiny, "<inertia>0.13 0.035 0.14 0 0 0</inertia>", "<inertia>0.013 0.035 0.14 0 0 0</inertia>");
     rc = import_noted(t, 0, m, err, &nt);
     CHECK_MSG(rc == 0, "%s", err);
     snprintf(want, sizeof want, "%s/t.osim:%d: body 'thigh': inertia 0.013 0.035 0.14 0 0 0 (xx yy zz xy xz yz): "
@@ -498,14 +480,14 @@ static void test_notes(const char *tiny)
     free(t);
 
     /* a model name with spaces: '_' for each, with a note; another bad character stays an error */
-    t = replace(tiny, "<Model name=\"tiny\">", "<Model name=\"a tiny  model\">");
+    t = tf_replace(tiny, "<Model name=\"tiny\">", "<Model name=\"a tiny  model\">");
     rc = import_noted(t, 0, m, err, &nt);
     CHECK_MSG(rc == 0 && !strcmp(m->name, "a_tiny__model"), "%s", err);
     snprintf(want, sizeof want, "%s/t.osim:%d: model name 'a tiny  model' imported as 'a_tiny__model' (spaces become _; "
              "--name NAME gives another)\n", tmpdir, line_of(t, "<Model"));
     CHECK_MSG(nt.n == 1 && !strcmp(nt.text, want), "got '%s', expected '%s'", nt.text, want);
     free(t);
-    t = replace(tiny, "<Model name=\"tiny\">", "<Model name=\"a tiny/model\">");
+    t = tf_replace(tiny, "<Model name=\"tiny\">", "<Model name=\"a tiny/model\">");
     rc = import_noted(t, 0, m, err, &nt);
     CHECK_MSG(rc != 0 && strstr(err, "model name 'a tiny/model': only letters") && strstr(err, "--name NAME")
               && nt.n == 0, "%s", err);
@@ -700,23 +682,23 @@ static void test_tiny(const char *tiny)
         CHECK_MSG(rc == 0, "%s", err);
         CHECK(m->mtu_tendon[0] == STANCE_TENDON_COMPLIANT && m->mtu_tendon[1] == STANCE_TENDON_COMPLIANT);
         {
-            char *t = replace(tiny, "<fiber_damping>0.01</fiber_damping>",
+            char *t = tf_replace(tiny, "<fiber_damping>0.01</fiber_damping>",
                               "<fiber_damping>0.01</fiber_damping><ignore_tendon_compliance>true</ignore_tendon_compliance>");
             rc = import_text(t, &o, m, err);
             CHECK_MSG(rc == 0, "%s", err);
             CHECK(m->mtu_tendon[0] == STANCE_TENDON_RIGID && m->mtu_tendon[1] == STANCE_TENDON_COMPLIANT);
             free(t);
-            t = replace(tiny, "<fiber_damping>0.01</fiber_damping>",
+            t = tf_replace(tiny, "<fiber_damping>0.01</fiber_damping>",
                         "<fiber_damping>0.01</fiber_damping><ignore_tendon_compliance>false</ignore_tendon_compliance>");
             rc = import_text(t, &o, m, err);
             CHECK(rc == 0 && m->mtu_tendon[0] == STANCE_TENDON_COMPLIANT);
             free(t);
-            t = replace(tiny, "<fiber_damping>0.01</fiber_damping>",
+            t = tf_replace(tiny, "<fiber_damping>0.01</fiber_damping>",
                         "<fiber_damping>0.01</fiber_damping><ignore_tendon_compliance>maybe</ignore_tendon_compliance>");
             rc = import_text(t, &o, m, err);
             CHECK_MSG(rc != 0 && strstr(err, "ignore_tendon_compliance") != NULL, "%s", err);
             free(t);
-            t = replace(tiny, "<fiber_damping>0.01</fiber_damping>",
+            t = tf_replace(tiny, "<fiber_damping>0.01</fiber_damping>",
                         "<fiber_damping>0.01</fiber_damping><ignore_activation_dynamics>true</ignore_activation_dynamics>");
             rc = import_text(t, &o, m, err);
             CHECK_MSG(rc != 0 && strstr(err, "<ignore_activation_dynamics> true is not supported") != NULL, "%s", err);
@@ -796,8 +778,8 @@ static void test_tiny_errors(const char *tiny)
                        "<StepFunction>\n<transition_start_time>0</transition_start_time></StepFunction>",
                        "unsupported function type <StepFunction>");
     {
-        char *t1 = replace(tiny, "<Thelen2003Muscle name=\"m2\">", "<DeGrooteFregly2016Muscle name=\"m2\">");
-        char *t2 = replace(t1, "</Thelen2003Muscle>", "</DeGrooteFregly2016Muscle>");
+        char *t1 = tf_replace(tiny, "<Thelen2003Muscle name=\"m2\">", "<DeGrooteFregly2016Muscle name=\"m2\">");
+        char *t2 = tf_replace(t1, "</Thelen2003Muscle>", "</DeGrooteFregly2016Muscle>");
         import_bad(t2, line_of(t2, "<DeGrooteFregly2016Muscle"),
                    "unsupported element <DeGrooteFregly2016Muscle name=\"m2\"> in <ForceSet");
         free(t1);
@@ -836,7 +818,7 @@ static void test_tiny_errors(const char *tiny)
                        "must be meters");
     import_bad_replace(tiny, "Version=\"40000\"", "Version=\"20303\"", "OpenSim 3 or 4 format");
     {
-        char *t3 = replace(tiny, "Version=\"40000\"", "Version=\"30000\"");
+        char *t3 = tf_replace(tiny, "Version=\"40000\"", "Version=\"30000\"");
         import_bad(t3, line_of(t3, "<JointSet"), "an OpenSim 3 model keeps its joints in its bodies");
         free(t3);
     }
@@ -847,14 +829,14 @@ static void test_tiny_errors(const char *tiny)
                       "<inertia>1 1 1 0 0 0</inertia></Body>\n",
                       "body 'loose' is not the child of any joint");
     /* malformed XML is an error with its line */
-    t = replace(tiny, "</TendonForceLengthCurve>\n", "</TendonForceLengthCurv>\n");
+    t = tf_replace(tiny, "</TendonForceLengthCurve>\n", "</TendonForceLengthCurv>\n");
     import_bad(t, line_of(t, "</TendonForceLengthCurv>"), "expected </TendonForceLengthCurve>");
     free(t);
     /* a bad knot sequence is caught by finalize, with the file named */
     {
         stance_model *m = calloc(1, sizeof *m);
         char err[STANCE_ERR_MAX];
-        t = replace(tiny, "<x> -2 -1 0 0.2</x>", "<x> -2 -1 -1 0.2</x>");
+        t = tf_replace(tiny, "<x> -2 -1 0 0.2</x>", "<x> -2 -1 -1 0.2</x>");
         CHECK(import_text(t, NULL, m, err) != 0);
         CHECK_MSG(strstr(err, "t.osim:") != NULL && strstr(err, "knee.translation1") != NULL, "%s", err);
         free(t);
@@ -906,7 +888,7 @@ static char *with_forces(const char *tiny, const char *ins)
     if (!both) exit(2);
     strcpy(both, ins);
     strcat(both, limit_at);
-    t = replace(tiny, limit_at, both);
+    t = tf_replace(tiny, limit_at, both);
     free(both);
     return t;
 }
@@ -1042,7 +1024,7 @@ static void limit_bad(const char *tiny, const char *ins, const char *mark, const
 /* a copy of the knee stop with `old` replaced by `new_` (malloc'd) */
 static char *knee_with(const char *old, const char *new_)
 {
-    char *l = limit_xml("knee_stop", "knee_angle", knee_v, ""), *r = replace(l, old, new_);
+    char *l = limit_xml("knee_stop", "knee_angle", knee_v, ""), *r = tf_replace(l, old, new_);
     free(l);
     return r;
 }

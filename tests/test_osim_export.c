@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "files.h"
 #include "io/xml.h"
 #include "io/xml_write.h"
 #include "import/osim_internal.h"
@@ -399,6 +400,31 @@ static void test_exact_numbers(const stance_model *m0)
     }
     CHECK(ok);
     CHECK_MSG(moved > 0, "%d of 60 axes needed a neighbour", moved);
+    /* axes as a file gives them, in 6 decimals, normalised once (DeMers 2017's
+     * radioulnar axes are such): most have no preimage within a few units in the last
+     * place; the file's own numbers are found; and axes of full precision normalised
+     * once (no short preimage) through a scaled neighbour */
+    moved = 0;
+    for (j = 0; j < 120; j++) {
+        double v[3], w[3];
+        char num[32];
+        int b2 = stance_body_index(m, j % 2 ? "femur_l" : "femur_r");
+        for (i = 0; i < 3; i++) {
+            v[i] = stance_rng_uniform(&rng) - 0.5;
+            if (j < 60) {
+                snprintf(num, sizeof num, "%.6f", v[i]);
+                v[i] = strtod(num, NULL);
+            }
+        }
+        stance_osim_unit_axis(v, m->jnt_axis[b2][0]);
+        stance_osim_unit_axis(m->jnt_axis[b2][0], w);
+        if (memcmp(w, m->jnt_axis[b2][0], sizeof w)) moved++;
+        CHECK_MSG(export_to(m, NULL, "e.osim", path, sizeof path, err, sizeof err) == 0, "axis %d: %s", j, err);
+        CHECK_MSG(stance_osim_import(path, NULL, b, err, sizeof err) == 0, "%s", err);
+        ok &= same_model(m, b);
+    }
+    CHECK(ok);
+    CHECK_MSG(moved > 0, "%d of 120 axes are not their own normalisation", moved);
     CHECK(b->nlimit == 40);
     free(m);
     free(b);
@@ -531,6 +557,21 @@ static void test_floor_rule(void)
     /* on the rod: an ordinary body with its coordinate */
     CHECK_MSG(import_floor("/bodyset/rod", "", b, err, sizeof err) == 0, "%s", err);
     CHECK(b->nbody == 3 && stance_body_index(b, "platform") == 2 && stance_coord_index(b, "platform_y") == 1);
+    /* a model's own platform on ground, on a coordinate that is not the floor's (as
+     * DeMers 2017's landing platform): an ordinary body */
+    {
+        char *t1 = tf_replace(floor_xml, "<Coordinate name=\"platform_y\">", "<Coordinate name=\"platform_ry\">");
+        char *t2 = tf_replace(t1, "<coordinates>platform_y</coordinates>", "<coordinates>platform_ry</coordinates>");
+        char *t3 = tf_replace(t2, "PARENT", "p"), *t4 = tf_replace(t3, "FORCES", "");
+        char path[128];
+        FILE *f;
+        snprintf(path, sizeof path, "%s/own.osim", tmpdir);
+        f = fopen(path, "wb");
+        if (f) { fputs(t4, f); fclose(f); }
+        CHECK_MSG(stance_osim_import(path, NULL, b, err, sizeof err) == 0 && b->nbody == 3
+                  && stance_body_index(b, "platform") == 2 && stance_coord_index(b, "platform_ry") == 1, "%s", err);
+        free(t1); free(t2); free(t3); free(t4);
+    }
     /* a muscle on the left-out floor: an error naming it, with its line */
     CHECK(import_floor("p", floor_muscle, b, err, sizeof err) == -1);
     CHECK_MSG(strstr(err, "floor.osim:23:") && strstr(err, "'platform' is the floor"), "%s", err);

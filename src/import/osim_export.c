@@ -10,9 +10,11 @@
  *
  * Where the import would not give back the same doubles by itself, the export chooses
  * the number it writes:
- *   - axes: the import divides an axis by its norm; the export writes the model's unit
- *     axis, or a neighbour a few units in the last place away, whose normalisation is
- *     the model's axis (checked with the import's own stance_osim_unit_axis);
+ *   - axes: the import divides an axis by its norm; the export writes an axis whose
+ *     normalisation is the model's (checked with the import's own
+ *     stance_osim_unit_axis): the model's unit axis or a neighbour a few units in the
+ *     last place away, else the axis in the fewest digits, else a scaled neighbour
+ *     (exact_axis);
  *   - limits: the import converts degrees to radians; the export writes the double
  *     nearest to value / (pi/180) (or * for stiffness and damping) whose conversion is
  *     the model's value.
@@ -35,29 +37,59 @@ static const char *const axis_names[6] = { "rotation1", "rotation2", "rotation3"
 
 /* -------------------------------------------------------------- exact numbers */
 
-/* an axis whose import normalisation is the unit axis u: u itself or a neighbour of
- * it within 3 units in the last place of each component; 0 found, -1 none */
+/* whether v, scaled by lam and moved by s[i] units in the last place of each
+ * component, normalises to u on import; the moved vector in out */
+static int axis_try(const double u[3], double lam, const int s[3], double out[3])
+{
+    double v[3], n[3];
+    int i, k;
+    for (i = 0; i < 3; i++) {
+        v[i] = u[i] * lam;
+        for (k = 0; k < abs(s[i]); k++) v[i] = nextafter(v[i], s[i] > 0 ? INFINITY : -INFINITY);
+    }
+    if (!(stance_osim_unit_axis(v, n) > 0.0)) return 0;
+    if (n[0] != u[0] || n[1] != u[1] || n[2] != u[2]) return 0;
+    for (i = 0; i < 3; i++) out[i] = v[i];
+    return 1;
+}
+
+/* an axis whose import normalisation is the unit axis u (0 found, -1 none), tried in
+ * this order:
+ *   1. u itself or a neighbour within 3 units in the last place of each component
+ *      (an axis normalised again);
+ *   2. u rounded to 1 ... 17 significant digits (an axis a file gave in a few digits,
+ *      normalised once: the file's own numbers come back);
+ *   3. u scaled by 1 - k/2048 (k = 1 ... 1023: the rounding of the norm differs from
+ *      scale to scale) and moved within 4 units in the last place. */
 static int exact_axis(const double u[3], double out[3])
 {
-    static const int step[7] = { 0, 1, -1, 2, -2, 3, -3 };
-    int a, b, c, i;
+    static const int step[9] = { 0, 1, -1, 2, -2, 3, -3, 4, -4 };
+    int a, b, c, d, k, i;
     for (a = 0; a < 7; a++)
         for (b = 0; b < 7; b++)
             for (c = 0; c < 7; c++) {
                 const int s[3] = { step[a], step[b], step[c] };
-                double v[3], n[3];
-                for (i = 0; i < 3; i++) {
-                    int k;
-                    v[i] = u[i];
-                    for (k = 0; k < abs(s[i]); k++)
-                        v[i] = nextafter(v[i], s[i] > 0 ? INFINITY : -INFINITY);
-                }
-                if (!(stance_osim_unit_axis(v, n) > 0.0)) continue;
-                if (n[0] == u[0] && n[1] == u[1] && n[2] == u[2]) {
-                    for (i = 0; i < 3; i++) out[i] = v[i];
-                    return 0;
-                }
+                if (axis_try(u, 1.0, s, out)) return 0;
             }
+    for (d = 1; d <= 17; d++) {
+        double r[3], n[3];
+        char buf[40];
+        for (i = 0; i < 3; i++) {
+            snprintf(buf, sizeof buf, "%.*g", d, u[i]);
+            r[i] = strtod(buf, NULL);
+        }
+        if (stance_osim_unit_axis(r, n) > 0.0 && n[0] == u[0] && n[1] == u[1] && n[2] == u[2]) {
+            for (i = 0; i < 3; i++) out[i] = r[i];
+            return 0;
+        }
+    }
+    for (k = 1; k < 1024; k++)
+        for (a = 0; a < 9; a++)
+            for (b = 0; b < 9; b++)
+                for (c = 0; c < 9; c++) {
+                    const int s[3] = { step[a], step[b], step[c] };
+                    if (axis_try(u, 1.0 - k / 2048.0, s, out)) return 0;
+                }
     return -1;
 }
 

@@ -561,9 +561,28 @@ static int socket_on(const stance_xml_node *jn, const char *sock, const char *pa
     return 0;
 }
 
-/* The floor: a body named `platform` that a joint attaches to ground is the moving
- * floor (as `stance export-osim` writes it), which the engine models itself (the
- * perturbation moves it, params/contact touches it). It and its joint are left out. */
+/* whether joint jn has coordinates and each is one of platform_x, platform_y,
+ * platform_z (the floor's, as export-osim writes them), each once */
+static int floor_coordinates(const stance_xml_node *jn)
+{
+    static const char *const floor_coord[3] = { "platform_x", "platform_y", "platform_z" };
+    const stance_xml_node *cs = stance_xml_child(jn, "coordinates"), *c;
+    int seen[3] = { 0, 0, 0 }, n = 0, i;
+    for (c = cs ? cs->child : NULL; c; c = c->next) {
+        const char *nm = stance_xml_attr_get(c, "name");
+        if (strcmp(c->name, "Coordinate") || !nm) return 0;
+        for (i = 0; i < 3 && strcmp(nm, floor_coord[i]); i++) continue;
+        if (i == 3 || seen[i]++) return 0;
+        n++;
+    }
+    return n > 0;
+}
+
+/* The floor: a body named `platform` that a joint with coordinates among platform_x,
+ * platform_y, platform_z (and no other) attaches to ground is the moving floor (as `stance
+ * export-osim` writes it), which the engine models itself (the perturbation moves it,
+ * params/contact touches it). It and its joint are left out. A model's own `platform`
+ * on other coordinates (DeMers 2017's landing platform) is a body like any other. */
 static void find_floor(ctx *x, const stance_xml_node *bodyset, const stance_xml_node *jointset)
 {
     const stance_xml_node *k, *o, *body = NULL;
@@ -576,7 +595,7 @@ static void find_floor(ctx *x, const stance_xml_node *bodyset, const stance_xml_
     for (k = jointset->child; k; k = k->next)
         for (o = !strcmp(k->name, "objects") ? k->child : NULL; o; o = o->next)
             if (socket_on(o, "socket_child_frame", "/bodyset/platform")) {
-                if (socket_on(o, "socket_parent_frame", "/ground")) {
+                if (socket_on(o, "socket_parent_frame", "/ground") && floor_coordinates(o)) {
                     x->floor_body = body;
                     x->floor_joint = o;
                 }
