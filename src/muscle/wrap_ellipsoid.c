@@ -129,11 +129,30 @@ typedef struct {
     int axis, sign, method;
     int nroot, iroot;       /* secular roots found (first pass), reused (later ones) */
     double root[NCACHE];
+    double hint;            /* a start for the next root (the fan's previous), or NaN */
 } ell;
 
-/* the root t > -min a2 of sum a2 u^2 / (t + a2)^2 = 1 over n axes: Newton from the
- * left, where the sum is convex and decreasing, climbs monotonically onto it */
-static double secular_root(const double *a2, const double *u, int n)
+/* sum a2 u^2 / (t + a2)^2 over n axes, and (if D) sum a2 u^2 / (t + a2)^3 */
+static double secular_sum(const double *a2, const double *u, int n, double t, double *D)
+{
+    double S = 0.0, Ds = 0.0;
+    int i;
+    for (i = 0; i < n; i++) {
+        double d = t + a2[i], q = a2[i] * u[i] * u[i] / (d * d);
+        S += q;
+        Ds += q / d;
+    }
+    if (D) *D = Ds;
+    return S;
+}
+
+/* the root t > -min a2 of S(t) = sum a2 u^2 / (t + a2)^2 = 1 over n axes: Newton on
+ * S^(-1/2) - 1, concave and increasing there (a power mean of exponent -2 of the
+ * t + a2), so that from the left it climbs monotonically onto the root; it is exactly
+ * linear near a pole, where Newton on S itself crawls. The start is the largest of the
+ * one-axis roots a |u| - a2 (S >= 1 there), or `hint` if that is nearer and still left
+ * of the root (the previous root of the fan) */
+static double secular_root(const double *a2, const double *u, int n, double hint)
 {
     double t = -INFINITY, top = 0.0;
     int i, it;
@@ -142,15 +161,11 @@ static double secular_root(const double *a2, const double *u, int n)
         if (c > t) t = c;
         if (a2[i] > top) top = a2[i];
     }
-    for (it = 0; it < 300; it++) {
-        double F = -1.0, dF = 0.0, step;
-        for (i = 0; i < n; i++) {
-            double d = t + a2[i], q = a2[i] * u[i] * u[i] / (d * d);
-            F += q;
-            dF -= 2.0 * q / d;
-        }
-        if (!(dF < 0.0)) break;
-        step = -F / dF;
+    if (hint > t && secular_sum(a2, u, n, hint, NULL) >= 1.0) t = hint;
+    for (it = 0; it < 200; it++) {
+        double D, S = secular_sum(a2, u, n, t, &D), step;
+        if (!(D > 0.0)) break;
+        step = (S * sqrt(S) - S) / D;
         if (!(step > 0.0)) break;
         t += step;
         if (step <= 1e-16 * (fabs(t) + top)) break;
@@ -173,7 +188,8 @@ static void closest_secular(ell *E, const int *ax, int n, const cx u[3], cx x[3]
     if (E->iroot < E->nroot) {
         t = E->root[E->iroot++];
     } else {
-        t = secular_root(a2, ur, n);
+        t = secular_root(a2, ur, n, n == 3 ? E->hint : NAN);
+        if (n == 3 && !isnan(E->hint)) E->hint = t;
         if (E->nroot < NCACHE) E->root[E->nroot++] = t;
         E->iroot = E->nroot;
     }
@@ -297,6 +313,7 @@ static int plane_point(ell *E, const cx P[3], const cx S[3], const cx r1[3], con
         /* the fan: the mean direction from the chord's points to their closest points */
         cx sum[3] = { 0, 0, 0 }, x[3], v[3], tip[3], c[3];
         int i;
+        E->hint = -INFINITY;
         for (i = 1; i < FAN_SAMPLES - 1; i++) {
             lerp3(r1, (double)i / FAN_SAMPLES, d, sv);
             closest(E, sv, -1, x);
@@ -304,6 +321,7 @@ static int plane_point(ell *E, const cx P[3], const cx S[3], const cx r1[3], con
             unit3(v, v);
             for (k = 0; k < 3; k++) sum[k] += v[k];
         }
+        E->hint = NAN;
         unit3(sum, sum);
         for (k = 0; k < 3; k++) tip[k] = mid[k] + sum[k];
         *has_fan = 1;
@@ -394,15 +412,18 @@ static void ray_point(const ell *E, const double a0[3], const double ar1[3], con
 /* OpenSim's way round from r1 to r2 (+1: counter-clockwise about the plane normal n):
  * the shorter turn seen from a0, the point where the coordinate axis most normal to the
  * plane meets it; with a quadrant, the other way if the polyline's first or last
- * segment turns back toward its end point (the wrong-way test) */
+ * segment turns back toward its end point (the wrong-way test). When a0 is not inside
+ * the section, OpenSim's rays from it cross the section twice and its polyline (of the
+ * far crossings) is no path on the surface: then the way of the tangent points, dir. */
 static int opensim_way(const ell *E, const double n[3], double n4, const double r1[3],
-                       const double r2[3], const double p1[3], const double p2[3])
+                       const double r2[3], const double p1[3], const double p2[3], int dir)
 {
     double a0[3] = { 0, 0, 0 }, ar1[3], ar2[3], vsz[3], vsy[3], phi0, len, c;
     int k, imax = 0, way, nseg;
     for (k = 1; k < 3; k++)
         if (fabs(n[k]) > fabs(n[imax])) imax = k;
     a0[imax] = -n4 / n[imax];
+    if ((a0[imax] / E->a[imax]) * (a0[imax] / E->a[imax]) >= 1.0) return dir;
     for (k = 0; k < 3; k++) {
         ar1[k] = r1[k] - a0[k];
         ar2[k] = r2[k] - a0[k];
@@ -573,14 +594,15 @@ static int ell_eval(ell *E, const cx P[3], const cx S[3], ell_path *o)
         cx *t = j ? o->t2 : o->t1;
         for (k = 0; k < 3; k++) t[k] = P[k] + wx * e1[k] + wy * e2[k];
     }
+    /* OpenSim's r1, r2 for its choice of the way: an end on the surface is its own */
     for (k = 0; k < 3; k++) {
-        t1r[k] = creal(o->t1[k]);
-        t2r[k] = creal(o->t2[k]);
         pr[k] = creal(P[k]);
         sr[k] = creal(S[k]);
+        t1r[k] = fabs(creal(p1e)) < END_TOL ? pr[k] : creal(o->t1[k]);
+        t2r[k] = fabs(creal(p2e)) < END_TOL ? sr[k] : creal(o->t2[k]);
         nr[k] = creal(n[k]);
     }
-    way = opensim_way(E, nr, -creal(dot3(n, c1)), t1r, t2r, pr, sr);
+    way = opensim_way(E, nr, -creal(dot3(n, c1)), t1r, t2r, pr, sr, dir);
     /* the semi-axis ratio of the section: sqrt of M's eigenvalue ratio */
     dis = sqrt((creal(M11) - creal(M22)) * (creal(M11) - creal(M22)) + 4.0 * creal(M12) * creal(M12));
     lam = 0.5 * (creal(M11) + creal(M22));
@@ -610,6 +632,7 @@ int stance_wrap_ellipsoid(const double dim[3], int axis, int sign, int method, c
     E.sign = sign;
     E.method = method;
     E.nroot = 0;
+    E.hint = NAN;
     for (pass = 0; pass < npass; pass++) {
         double L;
         for (k = 0; k < 3; k++) {
