@@ -77,7 +77,7 @@ static int active_points(const stance_model *m, const stance_data *d, int i, pat
 
 /* the same with the tangent points of the muscle's wraps; ln says what each point is */
 static int wrapped_points(const stance_model *m, const stance_data *d, int i, path_point *pts,
-                          path_link *ln)
+                          path_link *ln, int need_grad)
 {
     int k, n = 0, a = m->mtu_pathadr[i], np = m->mtu_npath[i];
     for (k = a; k < a + np && n < STANCE_PATH_MAX_POINTS; k++)
@@ -89,7 +89,7 @@ static int wrapped_points(const stance_model *m, const stance_data *d, int i, pa
             ln[n].exact = 0;
             point_eval(m, d, k, &pts[n++]);
         }
-    stance_path_wrap(m, d, i, pts, ln, &n, STANCE_PATH_MAX_POINTS);
+    stance_path_wrap(m, d, i, pts, ln, &n, STANCE_PATH_MAX_POINTS, need_grad);
     return n;
 }
 
@@ -169,18 +169,19 @@ static void exact_runs(const stance_model *m, const stance_data *d, path_point *
     }
 }
 
-/* the current path of muscle i into pts (and ln), its length; *n its number of points */
+/* the current path of muscle i into pts (and ln), its length; *n its number of points;
+ * need_grad 0: the length alone is wanted (pulls and anchors not exact over ellipsoids) */
 static double current_path(const stance_model *m, const stance_data *d, int i, path_point *pts,
-                           path_link *ln, double (*e)[3], int *n)
+                           path_link *ln, double (*e)[3], int *n, int need_grad)
 {
     double L;
     if (!m->mtu_nwrap[i]) {
         *n = active_points(m, d, i, pts);
         return segments(*n, pts, e);
     }
-    *n = wrapped_points(m, d, i, pts, ln);
+    *n = wrapped_points(m, d, i, pts, ln, need_grad);
     L = wrapped_segments(*n, pts, ln, e);
-    exact_runs(m, d, pts, ln, e, *n);
+    if (need_grad) exact_runs(m, d, pts, ln, e, *n);
     return L;
 }
 
@@ -217,7 +218,7 @@ double stance_path_length(const stance_model *m, const stance_data *d, int i,
     path_link ln[STANCE_PATH_MAX_POINTS];
     double e[STANCE_PATH_MAX_POINTS][3], L;
     int n, s;
-    L = current_path(m, d, i, pts, ln, e, &n);
+    L = current_path(m, d, i, pts, ln, e, &n, speed || gen);
     if (speed) {
         double v = 0.0, dv[3];
         int a;
@@ -244,7 +245,7 @@ void stance_path_apply(const stance_model *m, const stance_data *d, int i, doubl
     path_link ln[STANCE_PATH_MAX_POINTS];
     double e[STANCE_PATH_MAX_POINTS][3];
     int n, s, a;
-    current_path(m, d, i, pts, ln, e, &n);
+    current_path(m, d, i, pts, ln, e, &n, 1);
     for (s = 0; s < n; s++) {
         double f[3], mom[3];
         point_pull(n, s, (const double (*)[3])e, f);
@@ -279,7 +280,7 @@ int stance_paths_eval(const stance_model *m, const stance_data *d, stance_path_g
     if (d->stage < STANCE_STAGE_VELOCITY) return STANCE_STAGE_ERR;
     for (i = 0; i < m->nmtu; i++) {
         double v = 0.0, dv[3];
-        lmt[i] = current_path(m, d, i, pts, ln, e, &n);
+        lmt[i] = current_path(m, d, i, pts, ln, e, &n, 1);
         for (s = 0; s + 1 < n; s++) {
             for (a = 0; a < 3; a++) dv[a] = pts[s + 1].vel[a] - pts[s].vel[a];
             v += stm_v3_dot(e[s], dv);

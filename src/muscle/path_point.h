@@ -35,8 +35,10 @@ typedef struct {
  * segment within its range that crosses its surface (the first), or else the one a
  * quadrant makes wrap with the least lengthening, and puts its two tangent points into
  * the path; with several wraps this repeats until the length settles. *n grows by two
- * per wrap that acts (at most cap points in all). */
+ * per wrap that acts (at most cap points in all). need_grad: the runs over ellipsoids
+ * get their exact gradient (path_link.grad, exact = 1); 0 when only the length is
+ * wanted. */
 void stance_path_wrap(const stance_model *m, const stance_data *d, int i, path_point *pts,
-                      path_link *ln, int *n, int cap);
+                      path_link *ln, int *n, int cap, int need_grad);
 
 #endif

@@ -115,13 +115,14 @@ static int range_end(const path_link *ln, int n, int adr, int lo, int hi, int di
  * one taken, if it crossed the surface); 0 with nothing done if its range has no
  * active point (OpenSim then stops wrapping the path: -1) */
 static int apply_one(const stance_model *m, const stance_data *d, int i, int e, path_point *pts,
-                     path_link *ln, int *n, int cap)
+                     path_link *ln, int *n, int cap, int need_grad)
 {
     int w = m->pwrap_wrap[e], np = m->mtu_npath[i], adr = m->mtu_pathadr[i];
     int lo = m->pwrap_range[e][0] < 1 ? 0 : m->pwrap_range[e][0] - 1;
     int hi = m->pwrap_range[e][1] < 1 ? np - 1 : m->pwrap_range[e][1] - 1;
     int start, end, s, best = -1, status = STANCE_WRAP_NONE;
-    double min_change = INFINITY;
+    double min_change = INFINITY, g[2][3], gb[2][3];
+    int ell = need_grad && m->wrap_type[w] == STANCE_WRAP_ELLIPSOID;
     stance_wrap_result r, rb;
     remove_wrap(pts, ln, n, e);
     start = range_end(ln, *n, adr, lo, hi, 1);
@@ -129,10 +130,12 @@ static int apply_one(const stance_model *m, const stance_data *d, int i, int e, 
     if (start < 0 || end < 0) return -1;
     for (s = start; s < end; s++) {
         if (ln[s].wrap >= 0 && ln[s].wrap == ln[s + 1].wrap) continue;  /* another wrap's arc */
-        status = wrap_segment(m, d, e, pts[s].pos, pts[s + 1].pos, &r, NULL);
+        /* an ellipsoid's gradient with it (a segment that misses costs no more) */
+        status = wrap_segment(m, d, e, pts[s].pos, pts[s + 1].pos, &r, ell ? g : NULL);
         if (status == STANCE_WRAP_MANDATORY) {
             best = s;
             rb = r;
+            if (ell) memcpy(gb, g, sizeof gb);
             break;
         }
         if (status == STANCE_WRAP_WRAPPED) {
@@ -155,9 +158,10 @@ static int apply_one(const stance_model *m, const stance_data *d, int i, int e, 
         tangent_point(m, d, e, rb.t2, &pts[best + 2], &ln[best + 2]);
         ln[best + 1].on_arc = 1;
         ln[best + 1].arc = rb.arc;
-        if (m->wrap_type[w] == STANCE_WRAP_ELLIPSOID) {
-            /* the length through the plane as well as the tangent points: its gradient */
-            wrap_segment(m, d, e, pts[best].pos, pts[best + 3].pos, &r, ln[best + 1].grad);
+        if (ell) {
+            /* the length through the plane as well as the tangent points: its gradient
+             * (an ellipsoid wraps only a segment it is MANDATORY for) */
+            memcpy(ln[best + 1].grad, gb, sizeof gb);
             ln[best + 1].exact = 1;
         }
         *n += 2;
@@ -166,7 +170,7 @@ static int apply_one(const stance_model *m, const stance_data *d, int i, int e, 
 }
 
 void stance_path_wrap(const stance_model *m, const stance_data *d, int i, path_point *pts,
-                      path_link *ln, int *n, int cap)
+                      path_link *ln, int *n, int cap, int need_grad)
 {
     int nw = m->mtu_nwrap[i], a = m->mtu_wrapadr[i], order[STANCE_MAX_PWRAP], result[2] = { 0, 0 };
     int rounds = nw < 2 ? 1 : WRAP_ROUNDS, kk, j;
@@ -175,7 +179,7 @@ void stance_path_wrap(const stance_model *m, const stance_data *d, int i, path_p
     for (kk = 0; kk < rounds; kk++) {
         double L;
         for (j = 0; j < nw; j++) {
-            int st = apply_one(m, d, i, a + order[j], pts, ln, n, cap);
+            int st = apply_one(m, d, i, a + order[j], pts, ln, n, cap, need_grad);
             if (st < 0) return;
             if (j < 2) result[j] = st;
         }

@@ -364,11 +364,12 @@ static cx angle_mod(cx x)
  * each is exact to rounding */
 static cx section_arc(cx a1, cx delta, int dir, cx L11, cx L22, cx rho, cx sqk, double ratio)
 {
-    double dmin = ratio < 1.0 - 1e-12 ? 1.6 * atanh(ratio) : INFINITY;
-    int np = (int)ceil(creal(delta) / dmin), k, j, sgn;
+    double dmin = ratio < 1.0 - 1e-12 ? 1.6 * atanh(ratio) : INFINITY, panels;
+    int np, k, j, sgn;
     cx h, sum = 0.0;
-    if (np < 1) np = 1;
-    if (np > 4096) np = 4096;
+    if (!(dmin > 1e-3)) dmin = 1e-3;   /* a section 1e-3 as wide as long, or worse */
+    panels = ceil(creal(delta) / dmin);
+    np = panels > 4096.0 ? 4096 : panels < 1.0 ? 1 : (int)panels;
     h = delta / np;
     for (k = 0; k < np; k++) {
         cx c = a1 + dir * h * (k + 0.5);
@@ -606,7 +607,7 @@ static int ell_eval(ell *E, const cx P[3], const cx S[3], ell_path *o)
     /* the semi-axis ratio of the section: sqrt of M's eigenvalue ratio */
     dis = sqrt((creal(M11) - creal(M22)) * (creal(M11) - creal(M22)) + 4.0 * creal(M12) * creal(M12));
     lam = 0.5 * (creal(M11) + creal(M22));
-    ratio = sqrt((lam - 0.5 * dis) / (lam + 0.5 * dis));
+    ratio = sqrt(fmax(0.0, lam - 0.5 * dis) / (lam + 0.5 * dis));
     o->arc = section_arc(ang[0], angle_mod(way > 0 ? ang[1] - ang[0] : ang[0] - ang[1]), way, L11, L22,
                          rho, sqk, ratio);
     for (k = 0; k < 3; k++) {
