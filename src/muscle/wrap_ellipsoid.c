@@ -12,7 +12,9 @@
  * alike. The closest points on the ellipsoid that choose the plane are roots of
  * OpenSim's secular equation: found once by Newton in real arithmetic, their
  * imaginary parts follow from the implicit function theorem, so the six derivative
- * passes reuse the roots of the first.
+ * passes reuse the roots of the first. The hybrid method's fan (298 closest points) is
+ * summed once, in real arithmetic, with its Jacobians with respect to the chord's ends;
+ * the passes take its imaginary part from those.
  *
  * Everything is done, as OpenSim does, in coordinates scaled by 3 / (a + b + c), where
  * its thresholds apply. */
@@ -121,6 +123,11 @@ static cx unit3(const cx a[3], cx u[3])
     return n;
 }
 
+static double rdot(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
 /* ---- the ellipsoid and the closest points on it */
 
 typedef struct {
@@ -129,7 +136,10 @@ typedef struct {
     int axis, sign, method;
     int nroot, iroot;       /* secular roots found (first pass), reused (later ones) */
     double root[NCACHE];
-    double hint;            /* a start for the next root (the fan's previous), or NaN */
+    int nocache;            /* 1: closest points solved afresh, not cached           */
+    int fan_done;           /* the fan's sum and its Jacobians are computed          */
+    int want_grad;          /* the Jacobians are wanted (derivative passes follow)   */
+    double fan_sum[3], fan_k1[3][3], fan_k2[3][3];
 } ell;
 
 /* sum a2 u^2 / (t + a2)^2 over n axes, and (if D) sum a2 u^2 / (t + a2)^3 */
@@ -185,13 +195,12 @@ static void closest_secular(ell *E, const int *ax, int n, const cx u[3], cx x[3]
         a2[i] = E->a[ax[i]] * E->a[ax[i]];
         ur[i] = creal(u[ax[i]]);
     }
-    if (E->iroot < E->nroot) {
+    if (!E->nocache && E->iroot < E->nroot) {
         t = E->root[E->iroot++];
     } else {
-        t = secular_root(a2, ur, n, n == 3 ? E->hint : NAN);
-        if (n == 3 && !isnan(E->hint)) E->hint = t;
-        if (E->nroot < NCACHE) E->root[E->nroot++] = t;
-        E->iroot = E->nroot;
+        t = secular_root(a2, ur, n, NAN);
+        if (!E->nocache && E->nroot < NCACHE) E->root[E->nroot++] = t;
+        if (!E->nocache) E->iroot = E->nroot;
     }
     for (i = 0; i < n; i++) {
         double d = t + a2[i];
@@ -264,6 +273,73 @@ static void closest(ell *E, const cx u[3], int special, cx x[3])
 
 /* ---- the plane's point c1, OpenSim's three methods */
 
+/* The fan: the sum of the unit vectors from the chord's points r1 + tau (r2 - r1), tau =
+ * 1/300 ... 298/300, to their closest points, with its Jacobians k1, k2 with respect to
+ * r1 and r2, in real arithmetic (the derivative passes then need only these: the
+ * fan's imaginary part is k1 Im r1 + k2 Im r2). A closest point's Jacobian is the
+ * implicit function theorem's; for one of OpenSim's special cases (a point within
+ * ROUNDOFF_ERROR of a coordinate plane) it comes from complex steps of closest(). */
+static void fan_sums(ell *E, const double r1[3], const double r2[3])
+{
+    double hint = -INFINITY, a2[3];
+    int i, j, k, l;
+    memset(E->fan_sum, 0, sizeof E->fan_sum);
+    memset(E->fan_k1, 0, sizeof E->fan_k1);
+    memset(E->fan_k2, 0, sizeof E->fan_k2);
+    for (k = 0; k < 3; k++) a2[k] = E->a[k] * E->a[k];
+    for (i = 1; i < FAN_SAMPLES - 1; i++) {
+        double tau = (double)i / FAN_SAMPLES, u[3], x[3], jx[3][3], w[3], nw, v[3], jv[3][3];
+        int special = 0;
+        for (k = 0; k < 3; k++) {
+            u[k] = r1[k] + tau * (r2[k] - r1[k]);
+            if (fabs(u[k]) <= ZERO_TOL) special = 1;
+        }
+        if (special) {
+            cx uc[3], xc[3];
+            E->nocache = 1;
+            for (j = 0; j < (E->want_grad ? 3 : 1); j++) {
+                for (k = 0; k < 3; k++) uc[k] = mk(u[k], k == j ? HSTEP : 0.0);
+                closest(E, uc, -1, xc);
+                for (k = 0; k < 3; k++) {
+                    x[k] = creal(xc[k]);
+                    jx[k][j] = cimag(xc[k]) / HSTEP;
+                }
+            }
+            E->nocache = 0;
+        } else {
+            double d[3], den = 0.0, t = secular_root(a2, u, 3, hint);
+            hint = t;
+            for (k = 0; k < 3; k++) {
+                d[k] = t + a2[k];
+                x[k] = a2[k] * u[k] / d[k];
+                den += a2[k] * u[k] * u[k] / (d[k] * d[k] * d[k]);
+            }
+            for (k = 0; k < 3 && E->want_grad; k++)
+                for (j = 0; j < 3; j++)
+                    jx[k][j] = (k == j ? a2[k] / d[k] : 0.0) - x[k] / d[k] * (a2[j] * u[j] / (d[j] * d[j])) / den;
+        }
+        for (k = 0; k < 3; k++) w[k] = x[k] - u[k];
+        nw = sqrt(rdot(w, w));
+        if (!(nw >= 2.220446049250313e-16)) continue;   /* OpenSim's NormalizeOrZero: 0 */
+        for (k = 0; k < 3; k++) v[k] = w[k] / nw;
+        for (k = 0; k < 3; k++) E->fan_sum[k] += v[k];
+        if (!E->want_grad) continue;
+        /* d v = (I - v v^T) (dx - du) / |w| */
+        for (k = 0; k < 3; k++)
+            for (j = 0; j < 3; j++) {
+                double acc = 0.0;
+                for (l = 0; l < 3; l++) acc += ((k == l) - v[k] * v[l]) * (jx[l][j] - (l == j));
+                jv[k][j] = acc / nw;
+            }
+        for (k = 0; k < 3; k++) {
+            for (j = 0; j < 3; j++) {
+                E->fan_k1[k][j] += (1.0 - tau) * jv[k][j];
+                E->fan_k2[k][j] += tau * jv[k][j];
+            }
+        }
+    }
+}
+
 static void lerp3(const cx a[3], cx t, const cx d[3], cx out[3])
 {
     int k;
@@ -311,17 +387,22 @@ static int plane_point(ell *E, const cx P[3], const cx S[3], const cx r1[3], con
     if (E->method == STANCE_WRAP_AXIAL || creal(*mub) > MU_BLEND_MIN) memcpy(c1, tc1, sizeof tc1);
     if (E->method == STANCE_WRAP_HYBRID && creal(*mub) < MU_BLEND_MAX) {
         /* the fan: the mean direction from the chord's points to their closest points */
-        cx sum[3] = { 0, 0, 0 }, x[3], v[3], tip[3], c[3];
-        int i;
-        E->hint = -INFINITY;
-        for (i = 1; i < FAN_SAMPLES - 1; i++) {
-            lerp3(r1, (double)i / FAN_SAMPLES, d, sv);
-            closest(E, sv, -1, x);
-            for (k = 0; k < 3; k++) v[k] = x[k] - sv[k];
-            unit3(v, v);
-            for (k = 0; k < 3; k++) sum[k] += v[k];
+        cx sum[3], tip[3], c[3];
+        int j;
+        if (!E->fan_done) {
+            double q1[3], q2[3];
+            for (k = 0; k < 3; k++) {
+                q1[k] = creal(r1[k]);
+                q2[k] = creal(r2[k]);
+            }
+            fan_sums(E, q1, q2);
+            E->fan_done = 1;
         }
-        E->hint = NAN;
+        for (k = 0; k < 3; k++) {
+            double im = 0.0;
+            for (j = 0; j < 3; j++) im += E->fan_k1[k][j] * cimag(r1[j]) + E->fan_k2[k][j] * cimag(r2[j]);
+            sum[k] = mk(E->fan_sum[k], im);
+        }
         unit3(sum, sum);
         for (k = 0; k < 3; k++) tip[k] = mid[k] + sum[k];
         *has_fan = 1;
@@ -380,11 +461,6 @@ static cx section_arc(cx a1, cx delta, int dir, cx L11, cx L22, cx rho, cx sqk, 
             }
     }
     return sqk * sum * h * 0.5;
-}
-
-static double rdot(const double a[3], const double b[3])
-{
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
 static void runit(double a[3])
@@ -633,7 +709,9 @@ int stance_wrap_ellipsoid(const double dim[3], int axis, int sign, int method, c
     E.sign = sign;
     E.method = method;
     E.nroot = 0;
-    E.hint = NAN;
+    E.nocache = 0;
+    E.fan_done = 0;
+    E.want_grad = grad != NULL;
     for (pass = 0; pass < npass; pass++) {
         double L;
         for (k = 0; k < 3; k++) {
