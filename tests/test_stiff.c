@@ -13,6 +13,7 @@
  *    angles within 1e-3 rad at 1 ms, stable at 2 ms steps where DOPRI5 is held near
  *    1 ms, and deterministic.
  * Prints "test_stiff: N passed, N failed". */
+#include <complex.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -28,6 +29,7 @@
 #include "stance/sim/stiff.h"
 #include "stance/sim/world.h"
 #include "stance/muscle/path.h"
+#include "stance/math/linalg.h"
 
 typedef world70 fixture;
 
@@ -495,7 +497,144 @@ out:
     free(t3);
 }
 
+/* ---- eigenvalues (for the fastest modes of J) --------------------------------------- */
+
+/* the eigenvalues ev[n] of the real n x n matrix A (row-major): reduced to Hessenberg
+ * form by Householder reflections, then the complex QR iteration with Wilkinson shifts
+ * and deflation. Returns 0, or -1 if it did not converge in 200 n sweeps. */
+static int eigenvalues(int n, const double *A, double complex *ev)
+{
+    double complex *H = malloc(sizeof *H * (size_t)n * (size_t)n),
+                   *v = malloc(sizeof *v * (size_t)n), *cs = malloc(sizeof *cs * (size_t)n),
+                   *sn = malloc(sizeof *sn * (size_t)n);
+    double nrm = 0.0;
+    long sweeps = 0;
+    int i, j, k, hi = n - 1, rc = 0;
+    if (!H || !v || !cs || !sn) { rc = -1; goto out; }
+    for (i = 0; i < n * n; i++) {
+        H[i] = A[i];
+        nrm += A[i] * A[i];
+    }
+    nrm = sqrt(nrm);
+    for (k = 0; k < n - 2; k++) {              /* Householder: zero column k below k+1 */
+        double al = 0.0, vn = 0.0;
+        for (i = k + 1; i < n; i++) al += creal(H[i * n + k] * conj(H[i * n + k]));
+        if (al == 0.0) continue;
+        al = sqrt(al);
+        for (i = 0; i < n; i++) v[i] = i > k ? H[i * n + k] : 0.0;
+        v[k + 1] += (cabs(v[k + 1]) > 0 ? v[k + 1] / cabs(v[k + 1]) : 1.0) * al;
+        for (i = k + 1; i < n; i++) vn += creal(v[i] * conj(v[i]));
+        for (j = 0; j < n; j++) {
+            double complex t = 0.0;
+            for (i = k + 1; i < n; i++) t += conj(v[i]) * H[i * n + j];
+            t *= 2.0 / vn;
+            for (i = k + 1; i < n; i++) H[i * n + j] -= v[i] * t;
+        }
+        for (i = 0; i < n; i++) {
+            double complex t = 0.0;
+            for (j = k + 1; j < n; j++) t += H[i * n + j] * v[j];
+            t *= 2.0 / vn;
+            for (j = k + 1; j < n; j++) H[i * n + j] -= t * conj(v[j]);
+        }
+    }
+    while (hi >= 0) {
+        double complex a, b, c, d, disc, l1, l2, mu;
+        int lo;
+        for (lo = hi; lo > 0; lo--)
+            if (cabs(H[lo * n + lo - 1]) < 1e-14 * (cabs(H[lo * n + lo]) + cabs(H[(lo - 1) * n + lo - 1]))
+                                           + 1e-15 * nrm)
+                break;
+        if (lo == hi) {
+            ev[hi] = H[hi * n + hi];
+            hi--;
+            continue;
+        }
+        if (++sweeps > 200L * n) { rc = -1; goto out; }
+        a = H[(hi - 1) * n + hi - 1];
+        b = H[(hi - 1) * n + hi];
+        c = H[hi * n + hi - 1];
+        d = H[hi * n + hi];
+        disc = csqrt((a - d) * (a - d) / 4.0 + b * c);
+        l1 = (a + d) / 2.0 + disc;
+        l2 = (a + d) / 2.0 - disc;
+        mu = cabs(l1 - d) < cabs(l2 - d) ? l1 : l2;
+        if (sweeps % 11 == 0) mu += cabs(H[hi * n + hi - 1]);      /* an exceptional shift */
+        for (i = lo; i <= hi; i++) H[i * n + i] -= mu;
+        for (k = lo; k < hi; k++) {            /* H - mu = QR by Givens rotations ... */
+            double complex x = H[k * n + k], y = H[(k + 1) * n + k];
+            double rr = sqrt(creal(x * conj(x)) + creal(y * conj(y)));
+            cs[k] = rr > 0 ? x / rr : 1.0;
+            sn[k] = rr > 0 ? y / rr : 0.0;
+            for (j = k; j < n; j++) {
+                double complex p = H[k * n + j], q = H[(k + 1) * n + j];
+                H[k * n + j] = conj(cs[k]) * p + conj(sn[k]) * q;
+                H[(k + 1) * n + j] = -sn[k] * p + cs[k] * q;
+            }
+        }
+        for (k = lo; k < hi; k++)              /* ... then RQ + mu */
+            for (i = 0; i <= (k + 2 < hi ? k + 2 : hi); i++) {
+                double complex p = H[i * n + k], q = H[i * n + k + 1];
+                H[i * n + k] = p * cs[k] + q * sn[k];
+                H[i * n + k + 1] = -p * conj(sn[k]) + q * conj(cs[k]);
+            }
+        for (i = lo; i <= hi; i++) H[i * n + i] += mu;
+    }
+out:
+    free(H);
+    free(v);
+    free(cs);
+    free(sn);
+    return rc;
+}
+
+static int by_real_part(const void *a, const void *b)
+{
+    double x = creal(*(const double complex *)a), y = creal(*(const double complex *)b);
+    return x < y ? -1 : x > y;
+}
+
 /* ---- the muscles' terms of J, on the model with every tendon compliant ------------- */
+
+#define NFAST 12
+
+/* J of stiff.h as a dense ny x ny matrix from the workspace's blocks (muscles = 0: the
+ * floor's terms alone) */
+static void stiff_dense(const stance_sim *s, const stance_stiff *w, const double *R, int muscles,
+                        double *J)
+{
+    const int nq = s->m->nq, na = s->m->nmtu, ny = s->ny;
+    const double *M = stance_stiff_mass(w), *K = stance_stiff_K(w), *D = stance_stiff_D(w);
+    const stance_muscle_partials *mp = stance_stiff_partials(w);
+    double LU[STANCE_MAX_COORD * STANCE_MAX_COORD], Kt[STANCE_MAX_COORD * STANCE_MAX_COORD],
+           Dt[STANCE_MAX_COORD * STANCE_MAX_COORD], x[STANCE_MAX_COORD];
+    int piv[STANCE_MAX_COORD], i, j, k;
+    memset(J, 0, (size_t)ny * ny * sizeof *J);
+    memcpy(LU, M, (size_t)nq * nq * sizeof *LU);
+    memcpy(Kt, K, (size_t)nq * nq * sizeof *Kt);
+    memcpy(Dt, D, (size_t)nq * nq * sizeof *Dt);
+    stance_lu_factor(nq, LU, piv);
+    for (k = 0; muscles && k < na; k++)
+        for (i = 0; i < nq; i++)
+            for (j = 0; j < nq; j++) {
+                Kt[i * nq + j] -= R[(size_t)k * nq + i] * mp[k].dF_dlmt * R[(size_t)k * nq + j];
+                Dt[i * nq + j] -= R[(size_t)k * nq + i] * mp[k].dF_dvmt * R[(size_t)k * nq + j];
+            }
+    for (i = 0; i < nq; i++) J[(size_t)i * ny + nq + i] = 1.0;
+    for (j = 0; j < 2 * nq; j++) {       /* M^-1 of the columns of Kt, Dt */
+        for (i = 0; i < nq; i++) x[i] = j < nq ? Kt[i * nq + j] : Dt[i * nq + j - nq];
+        stance_lu_solve(nq, LU, piv, x);
+        for (i = 0; i < nq; i++) J[(size_t)(nq + i) * ny + j] = x[i];
+    }
+    for (k = 0; muscles && k < na; k++) {
+        const int l = s->lmadr[k];
+        if (l < 0) continue;
+        for (i = 0; i < nq; i++) x[i] = R[(size_t)k * nq + i] * mp[k].dF_dlm;
+        stance_lu_solve(nq, LU, piv, x);
+        for (i = 0; i < nq; i++) J[(size_t)(nq + i) * ny + l] = x[i];
+        for (j = 0; j < nq; j++) J[(size_t)l * ny + j] = -mp[k].dv_dlmt * R[(size_t)k * nq + j];
+        J[(size_t)l * ny + l] = mp[k].dv_dlm;
+    }
+}
 
 /* the columns of dy'/dy by central differences of the whole derivative at (t, y) */
 static void fd_column(stance_run *r, double t, const double *y, int j, double h, double *col,
@@ -516,8 +655,9 @@ static void fd_column(stance_run *r, double t, const double *y, int j, double h,
  *   dl_M'/dl_M = diag(dv/dl_M) (and no fiber on another's length),
  *   dl_M'/dq = -diag(dv/dl_MT) R,  dl_M'/dqd = 0,
  *   M dqd'/dl_M = R^T diag(dF/dl_M);
- * the moment arms R against stance_path_moment_arm; the solve W k = r against the
- * block system with every fiber in it. */
+ * the moment arms R against stance_path_moment_arm; the 12 fastest eigenvalues of J
+ * against those of the whole Jacobian (and the floor's terms alone missing them); the
+ * solve W k = r against the block system with every fiber in it. */
 static void test_muscle_blocks(void)
 {
     const char *model = "params/model/gait2392_70";
@@ -530,7 +670,10 @@ static void test_muscle_blocks(void)
     stance_run *r = NULL;
     stance_stiff *w = NULL;
     stance_result res;
-    double *y = NULL, *col = NULL, *yp = NULL, *fp = NULL, *fm = NULL, *R = NULL, *ft = NULL;
+    double *y = NULL, *col = NULL, *yp = NULL, *fp = NULL, *fm = NULL, *R = NULL, *ft = NULL,
+           *Jfd = NULL, *Jw = NULL, e_ev = 0;
+    double complex *ev_fd = NULL, *ev_j = NULL, *ev_f = NULL;
+    int nfast_fd = 0, nfast_f = 0;
     double e_ll = 0, m_ll = 0, off_ll = 0, e_lq = 0, m_lq = 0, e_qdl = 0, m_qdl = 0, z_lqd = 0,
            e_R = 0, m_R = 0;
     const stance_muscle_partials *mp;
@@ -561,7 +704,13 @@ static void test_muscle_blocks(void)
     fm = calloc((size_t)ny, sizeof *fm);
     ft = calloc((size_t)ny, sizeof *ft);
     R = calloc((size_t)na * nq, sizeof *R);
-    if (!r || !w || !y || !col || !yp || !fp || !fm || !ft || !R) { CHECK(0); goto out; }
+    Jfd = calloc((size_t)ny * ny, sizeof *Jfd);
+    Jw = calloc((size_t)ny * ny, sizeof *Jw);
+    ev_fd = calloc((size_t)ny, sizeof *ev_fd);
+    ev_j = calloc((size_t)ny, sizeof *ev_j);
+    ev_f = calloc((size_t)ny, sizeof *ev_f);
+    if (!r || !w || !y || !col || !yp || !fp || !fm || !ft || !R || !Jfd || !Jw || !ev_fd || !ev_j
+        || !ev_f) { CHECK(0); goto out; }
     stance_run_reset(r);
     CHECK(stance_run_simulate(r, &res) == 0);
     memcpy(y, r->y, (size_t)ny * sizeof *y);
@@ -580,44 +729,48 @@ static void test_muscle_blocks(void)
             if (fabs(ref - R[(size_t)i * nq + k]) > e_R) e_R = fabs(ref - R[(size_t)i * nq + k]);
             if (fabs(ref) > m_R) m_R = fabs(ref);
         }
+    /* the whole Jacobian by central differences, column by column */
+    for (k = 0; k < ny; k++) {
+        fd_column(r, r->t, y, k, 1e-8, col, yp, fp, fm);
+        for (i = 0; i < ny; i++) Jfd[(size_t)i * ny + k] = col[i];
+    }
     /* the fiber columns */
     for (i = 0; i < na; i++) {
         const int l = s->lmadr[i];
         if (l < 0) continue;
         nl++;
-        fd_column(r, r->t, y, l, 1e-8, col, yp, fp, fm);
         for (j = 0; j < na; j++) {
             const int lj = s->lmadr[j];
+            const double v = Jfd[(size_t)lj * ny + l];
             if (lj < 0) continue;
             if (j == i) {
-                if (fabs(col[l] - mp[i].dv_dlm) > e_ll) e_ll = fabs(col[l] - mp[i].dv_dlm);
-                if (fabs(col[l]) > m_ll) m_ll = fabs(col[l]);
-            } else if (fabs(col[lj]) > off_ll) {
-                off_ll = fabs(col[lj]);
+                if (fabs(v - mp[i].dv_dlm) > e_ll) e_ll = fabs(v - mp[i].dv_dlm);
+                if (fabs(v) > m_ll) m_ll = fabs(v);
+            } else if (fabs(v) > off_ll) {
+                off_ll = fabs(v);
             }
         }
         for (k = 0; k < nq; k++) {       /* M dqd'/dl_M = R^T dF/dl_M */
             double Mc = 0.0, ref = R[(size_t)i * nq + k] * mp[i].dF_dlm;
-            for (j = 0; j < nq; j++) Mc += M[(size_t)k * nq + j] * col[nq + j];
+            for (j = 0; j < nq; j++) Mc += M[(size_t)k * nq + j] * Jfd[(size_t)(nq + j) * ny + l];
             if (fabs(Mc - ref) > e_qdl) e_qdl = fabs(Mc - ref);
             if (fabs(ref) > m_qdl) m_qdl = fabs(ref);
         }
     }
     /* the q and qd columns, fiber rows */
-    for (k = 0; k < 2 * nq; k++) {
-        fd_column(r, r->t, y, k, 1e-8, col, yp, fp, fm);
+    for (k = 0; k < 2 * nq; k++)
         for (i = 0; i < na; i++) {
             const int l = s->lmadr[i];
+            const double v = Jfd[(size_t)l * ny + k];
             if (l < 0) continue;
             if (k >= nq) {
-                if (fabs(col[l]) > z_lqd) z_lqd = fabs(col[l]);
+                if (fabs(v) > z_lqd) z_lqd = fabs(v);
             } else {
                 double ref = -mp[i].dv_dlmt * R[(size_t)i * nq + k];
-                if (fabs(col[l] - ref) > e_lq) e_lq = fabs(col[l] - ref);
+                if (fabs(v - ref) > e_lq) e_lq = fabs(v - ref);
                 if (fabs(ref) > m_lq) m_lq = fabs(ref);
             }
         }
-    }
     printf("muscle blocks at t = %.2f s, %d fibers (largest |entry|, error against differences of the "
            "derivative): R %.3g m, %.2g; dl_M'/dl_M %.3g /s, %.2g (other fibers %.2g); dl_M'/dq %.3g, %.2g; "
            "dl_M'/dqd 0, %.2g; M dqd'/dl_M %.3g, %.2g\n", r->t, nl, m_R, e_R, m_ll, e_ll, off_ll, m_lq,
@@ -629,6 +782,33 @@ static void test_muscle_blocks(void)
     CHECK_MSG(m_lq > 1 && e_lq < 1e-4 * m_lq, "dl_M'/dq: %.3g of %.3g", e_lq, m_lq);
     CHECK_MSG(z_lqd == 0.0, "dl_M'/dqd: %.3g", z_lqd);
     CHECK_MSG(m_qdl > 1e3 && e_qdl < 1e-4 * m_qdl, "M dqd'/dl_M: %.3g of %.3g", e_qdl, m_qdl);
+    /* the fastest modes: J's eigenvalues against those of the whole Jacobian, and of
+     * the floor's terms alone */
+    for (k = 0; k < 2; k++) {
+        stiff_dense(s, w, R, k == 0, Jw);
+        if (eigenvalues(ny, Jw, k == 0 ? ev_j : ev_f)) { CHECK(0); goto out; }
+    }
+    if (eigenvalues(ny, Jfd, ev_fd)) { CHECK(0); goto out; }
+    qsort(ev_fd, (size_t)ny, sizeof *ev_fd, by_real_part);
+    qsort(ev_j, (size_t)ny, sizeof *ev_j, by_real_part);
+    qsort(ev_f, (size_t)ny, sizeof *ev_f, by_real_part);
+    for (k = 0; k < NFAST; k++) {
+        double e = cabs(ev_j[k] - ev_fd[k]) / cabs(ev_fd[k]);
+        if (e > e_ev) e_ev = e;
+    }
+    for (k = 0; k < ny; k++) {
+        nfast_fd += creal(ev_fd[k]) < -1000.0;
+        nfast_f += creal(ev_f[k]) < -1000.0;
+    }
+    printf("fastest eigenvalues (1/s), whole Jacobian / J / the floor's terms alone:");
+    for (k = 0; k < NFAST; k += 2)
+        printf(" %.0f/%.0f/%.0f", creal(ev_fd[k]), creal(ev_j[k]), creal(ev_f[k]));
+    printf("; below -1000/s: %d / %d\n", nfast_fd, nfast_f);
+    CHECK_MSG(e_ev < 0.01 && creal(ev_fd[0]) < -2000.0,
+              "the %d fastest eigenvalues of J within %.3g of the whole Jacobian's (limit 1 %%)",
+              NFAST, e_ev);
+    CHECK_MSG(nfast_fd > nfast_f + 4, "the floor's terms alone miss the fiber modes: %d vs %d below -1000/s",
+              nfast_fd, nfast_f);
     stance_stiff_reset(w);
     solve_residuals(s, r, w, r->t, y, 1.7e-3);
 out:
@@ -641,6 +821,11 @@ out:
     free(fm);
     free(ft);
     free(R);
+    free(Jfd);
+    free(Jw);
+    free(ev_fd);
+    free(ev_j);
+    free(ev_f);
     free(s);
     free(ctl);
     stance_world_free(wd);
