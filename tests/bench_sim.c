@@ -26,11 +26,11 @@
 #define MIN_RUN_S 0.02     /* each timed run lasts at least this long */
 
 enum { ST_KIN, ST_PATHS, ST_CTL, ST_MUSCLES, ST_APPLY, ST_CONTACT, ST_ABA, ST_DERIV,
-       ST_WPREP, ST_WSOLVE, NST };
+       ST_WPREP, ST_WREUSE, ST_WSOLVE, NST };
 static const char *const stage_name[NST] = {
     "kinematics", "paths (L, dL/dt)", "controller", "muscles (+ activation)",
     "path forces", "contact", "ABA (incl. its kinematics)", "whole derivative",
-    "W prepare (ros2, ros34pw2)", "W solve"
+    "W prepare, J afresh", "W prepare, J reused", "W solve"
 };
 
 /* one repetition of a stage at the run's current state */
@@ -80,10 +80,16 @@ static void stage(stance_run *r, int st, double *sink)
         stance_aba(m, d);
         *sink += d->qdd[0];
         break;
-    case ST_WPREP: {
+    case ST_WPREP:
+    case ST_WREUSE: {
+        /* afresh: the reuse forgotten; reused: at a new t each time, so that J is
+         * computed afresh once in STANCE_STIFF_REUSE prepares */
+        static double dt = 0.0;
         double ft[2 * STANCE_MAX_COORD + 2 * STANCE_MAX_MTU];
         memset(ft, 0, (size_t)s->ny * sizeof *ft);
-        stance_stiff_prepare(r, r->t, r->y, 1e-3, ft);
+        if (st == ST_WPREP) stance_stiff_reset(r->stiff);
+        dt += 1e-12;
+        stance_stiff_prepare(r, r->t + dt, r->y, 1e-3, ft);
         *sink += ft[m->nq];
         break;
     }
@@ -235,7 +241,9 @@ int main(void)
 
     /* the stages at the standing state; the linearly implicit methods' W with a
      * workspace of their own */
+    s->method = STANCE_INT_ROS3;            /* the workspace of ros34pw2: J with the muscles */
     r->stiff = stance_stiff_create(s);
+    s->method = STANCE_INT_DOPRI5;
     if (!r->stiff) { fprintf(stderr, "bench_sim: out of memory\n"); goto done; }
     stance_run_reset(r);
     stance_run_sync(r);
@@ -246,7 +254,7 @@ int main(void)
     }
     printf("  one derivative evaluation at the initial standing state, us (median of %d):\n", RUNS);
     for (i = 0; i < NST; i++) {
-        if (i == ST_WPREP) printf("  once per step of ros2 and ros34pw2 (the floor's Jacobian, M, LU):\n");
+        if (i == ST_WPREP) printf("  once per step of ros34pw2 (J: the floor, the muscles, M; the LU of W):\n");
         printf("    %-28s %9.2f\n", stage_name[i], us[i]);
         if (i < ST_DERIV) sum += us[i];
     }
