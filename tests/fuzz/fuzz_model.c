@@ -46,11 +46,12 @@ static void round_trip(const char *dir, const stance_model *m)
         || !same(l->exop_val, m->exop_val, (size_t)m->nexop)) abort();
     for (i = 0; i < m->nwrap; i++)
         if (!same(l->wrap_pos[i], m->wrap_pos[i], 3) || !same(l->wrap_ori[i], m->wrap_ori[i], 3)
-            || !same(&l->wrap_radius[i], &m->wrap_radius[i], 1) || l->wrap_sign[i] != m->wrap_sign[i])
+            || !same(&l->wrap_radius[i], &m->wrap_radius[i], 1) || l->wrap_sign[i] != m->wrap_sign[i]
+            || l->wrap_type[i] != m->wrap_type[i] || !same(l->wrap_dim[i], m->wrap_dim[i], 3))
             abort();
     for (i = 0; i < m->npwrap; i++)
         if (l->pwrap_wrap[i] != m->pwrap_wrap[i] || l->pwrap_range[i][0] != m->pwrap_range[i][0]
-            || l->pwrap_range[i][1] != m->pwrap_range[i][1]) abort();
+            || l->pwrap_range[i][1] != m->pwrap_range[i][1] || l->pwrap_method[i] != m->pwrap_method[i]) abort();
     for (b = 0; b < m->nbody; b++)
         if (!same(&l->body_mass[b], &m->body_mass[b], 1) || !same(l->body_com[b], m->body_com[b], 3)
             || !same(l->body_inertia[b], m->body_inertia[b], 6)
