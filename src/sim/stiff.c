@@ -55,8 +55,8 @@ stance_stiff *stance_stiff_create(const stance_sim *s)
      * (nbody x 6 x nq), Rval (nmtu x nq), lam (nmtu) */
     w->M = calloc(7 * nq * nq + 18 * nq + 6 * nb * nq + na * nq + na, sizeof *w->M);
     w->piv = calloc(nq, sizeof *w->piv);
-    w->Rn = calloc(na + na * nq, sizeof *w->Rn);
-    w->mp = calloc(na, sizeof *w->mp);
+    w->Rn = calloc(na + na * nq + 1, sizeof *w->Rn);         /* (+ 1: a model without muscles) */
+    w->mp = calloc(na + 1, sizeof *w->mp);
     if (!w->M || !w->piv || !w->Rn || !w->mp) {
         stance_stiff_free(w);
         return NULL;
