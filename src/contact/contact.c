@@ -243,17 +243,21 @@ static void face_deriv(const ct_call *c, double kA, double d, double a, double v
     }
 }
 
-/* one face: centroid cb (body coords), area A */
-static void face_force(ct_call *c, const double cb[3], double A)
+/* one face's force, centroid cb (body coords), area A: 0 if the centroid is not below
+ * the floor, 1 if it is but the force is not positive, 2 if the face pushes; then Fv
+ * is its force at the contact point q = p + u (u = the centroid projected on the
+ * floor, minus p), r the centroid relative to p, vrel the floor's velocity relative to
+ * the body's at q, vs the slip speed, kA and d the spring's k A and depth */
+static inline int face_kernel(const ct_call *c, const double cb[3], double A, double r[3],
+                              double u[3], double vrel[3], double *d_out, double *vs_out,
+                              double *kA_out, double Fv[3])
 {
     const double *R = c->R, *p = c->p, *w = c->w;
     const stance_contact_params *par = c->par;
-    double r[3], u[3], wu[3], vrel[3], d, vn, f, vs, Fv[3], m[3], kA;
-    c->st.tested++;
+    double wu[3], d, vn, f, vs, kA;
     r[1] = R[3] * cb[0] + R[4] * cb[1] + R[5] * cb[2];
     d = c->h - (r[1] + p[1]);
-    if (!(d > 0.0)) return;
-    c->st.contact++;
+    if (!(d > 0.0)) return 0;
     r[0] = R[0] * cb[0] + R[1] * cb[1] + R[2] * cb[2];
     r[2] = R[6] * cb[0] + R[7] * cb[1] + R[8] * cb[2];
     /* contact point q = centroid projected on the floor; u = q - p */
@@ -267,8 +271,7 @@ static void face_force(ct_call *c, const double cb[3], double A)
     vn = vrel[1];
     kA = par->stiffness * A;
     f = kA * d * (1.0 + par->dissipation * vn);
-    if (!(f > 0.0)) return;
-    c->st.active++;
+    if (!(f > 0.0)) return 1;
     Fv[0] = 0.0;
     Fv[1] = f;
     Fv[2] = 0.0;
@@ -282,6 +285,16 @@ static void face_force(ct_call *c, const double cb[3], double A)
         Fv[0] = ff * vrel[0];
         Fv[2] = ff * vrel[2];
     }
+    *d_out = d;
+    *vs_out = vs;
+    *kA_out = kA;
+    return 2;
+}
+
+/* a pushing face's force Fv at p + u into the sums */
+static inline void face_add(ct_call *c, const double u[3], const double Fv[3])
+{
+    double m[3];
     c->F[0] += Fv[0];
     c->F[1] += Fv[1];
     c->F[2] += Fv[2];
@@ -289,43 +302,80 @@ static void face_force(ct_call *c, const double cb[3], double A)
     c->M[0] += m[0];
     c->M[1] += m[1];
     c->M[2] += m[2];
+}
 
-    if (c->dvel || c->dpose) {
-        double q[3] = { p[0] + r[0], c->h, p[2] + r[2] }, a = 1.0 + par->dissipation * vn;
-        double Jv[18], Dd[6], Dq[18], S[9];
-        int i, j;
-        if (c->dvel) {
-            /* vrel = vp - v0 - w × u: d/dw = [u]×, d/dv0 = -I; depth and q fixed */
-            skew(u, S);
-            for (i = 0; i < 3; i++)
-                for (j = 0; j < 3; j++) {
-                    Jv[6 * i + j] = S[3 * i + j];
-                    Jv[6 * i + 3 + j] = (i == j) ? -1.0 : 0.0;
-                }
-            for (j = 0; j < 6; j++) Dd[j] = 0.0;
-            face_deriv(c, kA, d, a, vs, vrel, q, Fv, Jv, Dd, NULL, c->dvel);
-        }
-        if (c->dpose) {
-            /* dr = theta × r = -[r]× theta; dx = dr + dp; d = h - x_y;
-             * q = (x_x, h, x_z); u = q - p: du = (dr_x, -dp_y, dr_z); dvrel = -w × du */
-            double Du[18], W[9];
-            skew(r, S);
-            for (j = 0; j < 18; j++) Du[j] = Dq[j] = 0.0;
+/* the derivatives of a pushing face's force (face_kernel's outputs) */
+static void face_derivs(ct_call *c, const double r[3], const double u[3], const double vrel[3],
+                        double d, double vs, double kA, const double Fv[3])
+{
+    const double *p = c->p, *w = c->w;
+    const stance_contact_params *par = c->par;
+    double q[3], a = 1.0 + par->dissipation * vrel[1];
+    double Jv[18], Dd[6], Dq[18], S[9];
+    int i, j;
+    q[0] = p[0] + r[0];
+    q[1] = c->h;
+    q[2] = p[2] + r[2];
+    if (c->dvel) {
+        /* vrel = vp - v0 - w × u: d/dw = [u]×, d/dv0 = -I; depth and q fixed */
+        skew(u, S);
+        for (i = 0; i < 3; i++)
             for (j = 0; j < 3; j++) {
-                Dq[j] = -S[j];            Dq[3 + j] = (j == 0) ? 1.0 : 0.0;
-                Dq[12 + j] = -S[6 + j];   Dq[15 + j] = (j == 2) ? 1.0 : 0.0;
-                Du[j] = -S[j];
-                Du[12 + j] = -S[6 + j];
-                Dd[j] = S[3 + j];
-                Dd[3 + j] = (j == 1) ? -1.0 : 0.0;
+                Jv[6 * i + j] = S[3 * i + j];
+                Jv[6 * i + 3 + j] = (i == j) ? -1.0 : 0.0;
             }
-            Du[6 + 4] = -1.0;
-            skew(w, W);
-            for (i = 0; i < 3; i++)
-                for (j = 0; j < 6; j++)
-                    Jv[6 * i + j] = -(W[3 * i] * Du[j] + W[3 * i + 1] * Du[6 + j] + W[3 * i + 2] * Du[12 + j]);
-            face_deriv(c, kA, d, a, vs, vrel, q, Fv, Jv, Dd, Dq, c->dpose);
+        for (j = 0; j < 6; j++) Dd[j] = 0.0;
+        face_deriv(c, kA, d, a, vs, vrel, q, Fv, Jv, Dd, NULL, c->dvel);
+    }
+    if (c->dpose) {
+        /* dr = theta × r = -[r]× theta; dx = dr + dp; d = h - x_y;
+         * q = (x_x, h, x_z); u = q - p: du = (dr_x, -dp_y, dr_z); dvrel = -w × du */
+        double Du[18], W[9];
+        skew(r, S);
+        for (j = 0; j < 18; j++) Du[j] = Dq[j] = 0.0;
+        for (j = 0; j < 3; j++) {
+            Dq[j] = -S[j];            Dq[3 + j] = (j == 0) ? 1.0 : 0.0;
+            Dq[12 + j] = -S[6 + j];   Dq[15 + j] = (j == 2) ? 1.0 : 0.0;
+            Du[j] = -S[j];
+            Du[12 + j] = -S[6 + j];
+            Dd[j] = S[3 + j];
+            Dd[3 + j] = (j == 1) ? -1.0 : 0.0;
         }
+        Du[6 + 4] = -1.0;
+        skew(w, W);
+        for (i = 0; i < 3; i++)
+            for (j = 0; j < 6; j++)
+                Jv[6 * i + j] = -(W[3 * i] * Du[j] + W[3 * i + 1] * Du[6 + j] + W[3 * i + 2] * Du[12 + j]);
+        face_deriv(c, kA, d, a, vs, vrel, q, Fv, Jv, Dd, Dq, c->dpose);
+    }
+}
+
+/* faces [f0, f1) of the mesh (tree order) into the sums; the loop without derivatives
+ * is kept apart so that the kernel is inlined into it */
+static void faces(ct_call *c, const stance_mesh *mesh, int f0, int f1)
+{
+    double r[3], u[3], vrel[3], d, vs, kA, Fv[3];
+    int k, z;
+    c->st.tested += f1 - f0;
+    if (!c->dvel && !c->dpose) {
+        for (k = f0; k < f1; k++) {
+            z = face_kernel(c, mesh->ord_cen[k], mesh->ord_area[k], r, u, vrel, &d, &vs, &kA, Fv);
+            if (z == 0) continue;
+            c->st.contact++;
+            if (z == 1) continue;
+            c->st.active++;
+            face_add(c, u, Fv);
+        }
+        return;
+    }
+    for (k = f0; k < f1; k++) {
+        z = face_kernel(c, mesh->ord_cen[k], mesh->ord_area[k], r, u, vrel, &d, &vs, &kA, Fv);
+        if (z == 0) continue;
+        c->st.contact++;
+        if (z == 1) continue;
+        c->st.active++;
+        face_add(c, u, Fv);
+        face_derivs(c, r, u, vrel, d, vs, kA, Fv);
     }
 }
 
@@ -361,7 +411,7 @@ static void run(const stance_mesh *mesh, const stance_contact_params *par,
         return;
     }
     if (!cull) {
-        for (k = 0; k < mesh->nface; k++) face_force(&c, mesh->ord_cen[k], mesh->ord_area[k]);
+        faces(&c, mesh, 0, mesh->nface);
     } else {
         /* heights in ground of body points x: y = n . x + p_y, n = row 1 of R */
         const double *R = b->R;
@@ -383,8 +433,8 @@ static void run(const stance_mesh *mesh, const stance_contact_params *par,
             if (y - rr >= c.h) {                     /* wholly on or above the floor */
                 i = mesh->node_skip[i];
             } else if (mesh->node_leaf[i] || y + rr < c.h) {
-                int f0 = mesh->node_first[i], f1 = f0 + mesh->node_nface[i];
-                for (k = f0; k < f1; k++) face_force(&c, mesh->ord_cen[k], mesh->ord_area[k]);
+                int f0 = mesh->node_first[i];
+                faces(&c, mesh, f0, f0 + mesh->node_nface[i]);
                 i = mesh->node_skip[i];
             } else {
                 i++;
