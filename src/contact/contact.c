@@ -291,19 +291,6 @@ static inline int face_kernel(const ct_call *c, const double cb[3], double A, do
     return 2;
 }
 
-/* a pushing face's force Fv at p + u into the sums */
-static inline void face_add(ct_call *c, const double u[3], const double Fv[3])
-{
-    double m[3];
-    c->F[0] += Fv[0];
-    c->F[1] += Fv[1];
-    c->F[2] += Fv[2];
-    stm_v3_cross(u, Fv, m);
-    c->M[0] += m[0];
-    c->M[1] += m[1];
-    c->M[2] += m[2];
-}
-
 /* the derivatives of a pushing face's force (face_kernel's outputs) */
 static void face_derivs(ct_call *c, const double r[3], const double u[3], const double vrel[3],
                         double d, double vs, double kA, const double Fv[3])
@@ -350,33 +337,35 @@ static void face_derivs(ct_call *c, const double r[3], const double u[3], const 
     }
 }
 
-/* faces [f0, f1) of the mesh (tree order) into the sums; the loop without derivatives
- * is kept apart so that the kernel is inlined into it */
+/* faces [f0, f1) of the mesh (tree order) into the sums (kept in locals over the loop,
+ * the kernel inlined: its one call) */
 static void faces(ct_call *c, const stance_mesh *mesh, int f0, int f1)
 {
-    double r[3], u[3], vrel[3], d, vs, kA, Fv[3];
+    const int deriv = c->dvel || c->dpose;
+    double r[3], u[3], vrel[3], d, vs, kA, Fv[3], m[3];
+    double F0 = c->F[0], F1 = c->F[1], F2 = c->F[2], M0 = c->M[0], M1 = c->M[1], M2 = c->M[2];
+    int ncontact = 0, nactive = 0;
     int k, z;
-    c->st.tested += f1 - f0;
-    if (!c->dvel && !c->dpose) {
-        for (k = f0; k < f1; k++) {
-            z = face_kernel(c, mesh->ord_cen[k], mesh->ord_area[k], r, u, vrel, &d, &vs, &kA, Fv);
-            if (z == 0) continue;
-            c->st.contact++;
-            if (z == 1) continue;
-            c->st.active++;
-            face_add(c, u, Fv);
-        }
-        return;
-    }
     for (k = f0; k < f1; k++) {
         z = face_kernel(c, mesh->ord_cen[k], mesh->ord_area[k], r, u, vrel, &d, &vs, &kA, Fv);
         if (z == 0) continue;
-        c->st.contact++;
+        ncontact++;
         if (z == 1) continue;
-        c->st.active++;
-        face_add(c, u, Fv);
-        face_derivs(c, r, u, vrel, d, vs, kA, Fv);
+        nactive++;
+        F0 += Fv[0];
+        F1 += Fv[1];
+        F2 += Fv[2];
+        stm_v3_cross(u, Fv, m);
+        M0 += m[0];
+        M1 += m[1];
+        M2 += m[2];
+        if (deriv) face_derivs(c, r, u, vrel, d, vs, kA, Fv);
     }
+    c->F[0] = F0; c->F[1] = F1; c->F[2] = F2;
+    c->M[0] = M0; c->M[1] = M1; c->M[2] = M2;
+    c->st.tested += f1 - f0;
+    c->st.contact += ncontact;
+    c->st.active += nactive;
 }
 
 static int state_finite(const stance_body_state *b, const stance_plane *pl)
