@@ -349,8 +349,9 @@ static void put_shape(stance_muscle_out *o, double pennation, double cosa, doubl
     o->fpe = fpe;
 }
 
+/* penn: whether to compute the pennation angle (else NaN) */
 static int eval_rigid(const stance_muscle_params *p, double lmt, double vmt, double a,
-                      stance_muscle_out *o)
+                      stance_muscle_out *o, int penn)
 {
     int flags = 0;
     double x = lmt - p->lts, wmin = sqrt(p->lmin * p->lmin - p->h * p->h);
@@ -387,7 +388,7 @@ static int eval_rigid(const stance_muscle_params *p, double lmt, double vmt, dou
     o->tendon_length = lmt - w;
     o->norm_tendon_length = (lmt - w) / p->lts;
     o->tendon_velocity = (flags & STANCE_MUSCLE_SLACK) ? vmt : 0.0;
-    put_shape(o, atan2(p->h, w), cosa, a, fl, fv, fpe);
+    put_shape(o, penn ? atan2(p->h, w) : NAN, cosa, a, fl, fv, fpe);
     o->ft = o->tendon_force / p->fmax;
     o->residual = 0.0;
     o->iterations = 0;
@@ -395,8 +396,8 @@ static int eval_rigid(const stance_muscle_params *p, double lmt, double vmt, dou
     return flags;
 }
 
-int stance_muscle_eval(const stance_muscle_params *p, double lmt, double vmt, double a,
-                       double lm, stance_muscle_out *o)
+static int muscle_eval(const stance_muscle_params *p, double lmt, double vmt, double a,
+                       double lm, stance_muscle_out *o, int penn)
 {
     int flags = 0, clamped = 0, iters = 0;
     double w, cosa, ln, lt, ltn, fl, fpe, ft, dfl, dfpe, dft, afl, T, tol, v, fv, r;
@@ -407,7 +408,7 @@ int stance_muscle_eval(const stance_muscle_params *p, double lmt, double vmt, do
         return STANCE_MUSCLE_BADINPUT;
     }
     a = clampd(a, p->a_min, 1.0);
-    if (p->rigid) return eval_rigid(p, lmt, vmt, a, o);
+    if (p->rigid) return eval_rigid(p, lmt, vmt, a, o, penn);
 
     if (!(lm > p->lmin)) {
         clamped = lm < p->lmin ? 2 : 1;       /* 2: below the minimum, 1: at it */
@@ -448,12 +449,24 @@ int stance_muscle_eval(const stance_muscle_params *p, double lmt, double vmt, do
     o->tendon_length = lt;
     o->norm_tendon_length = ltn;
     o->tendon_velocity = vmt - o->fiber_velocity / cosa;
-    put_shape(o, atan2(p->h, w), cosa, a, fl, fv, fpe);
+    put_shape(o, penn ? atan2(p->h, w) : NAN, cosa, a, fl, fv, fpe);
     o->ft = ft;
     o->residual = fm * cosa - o->tendon_force;
     o->iterations = iters;
     o->flags = flags;
     return flags;
+}
+
+int stance_muscle_eval(const stance_muscle_params *p, double lmt, double vmt, double a,
+                       double lm, stance_muscle_out *o)
+{
+    return muscle_eval(p, lmt, vmt, a, lm, o, 1);
+}
+
+int stance_muscle_eval_forces(const stance_muscle_params *p, double lmt, double vmt, double a,
+                              double lm, stance_muscle_out *o)
+{
+    return muscle_eval(p, lmt, vmt, a, lm, o, 0);
 }
 
 /* ---------------------------------------------------------------------------- */
@@ -493,7 +506,7 @@ int stance_muscle_equilibrium(const stance_muscle_params *p, double lmt, double 
     }
     a = clampd(a, p->a_min, 1.0);
     if (p->rigid) {
-        flags = eval_rigid(p, lmt, 0.0, a, out ? out : &tmp);
+        flags = eval_rigid(p, lmt, 0.0, a, out ? out : &tmp, 1);
         *lm_out = (out ? out : &tmp)->fiber_length;
         return flags;
     }

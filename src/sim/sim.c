@@ -304,7 +304,7 @@ static int forces_at(stance_run *r, double t, const double *y, double *dydt)
     /* muscles: activation dynamics and the fiber-tendon equilibrium */
     for (i = 0; i < na; i++) {
         double a = y[2 * nq + i], lm = s->lmadr[i] >= 0 ? y[s->lmadr[i]] : 0.0;
-        int fl = stance_muscle_eval(&s->mus[i], r->lmt[i], r->vmt[i], a, lm, &r->mo[i]);
+        int fl = stance_muscle_eval_forces(&s->mus[i], r->lmt[i], r->vmt[i], a, lm, &r->mo[i]);
         if (fl & STANCE_MUSCLE_BADINPUT) bad = 1;
         if (fl & STANCE_MUSCLE_NOCONV) r->muscle_faults++;
         F[i] = r->mo[i].tendon_force;

@@ -307,6 +307,13 @@ typedef struct stance_muscle_out {
 int stance_muscle_eval(const stance_muscle_params *p, double lmt, double vmt, double a,
                        double lm, stance_muscle_out *out);
 
+/* The same but for out->pennation, which is NaN (the one output needing a
+ * trigonometric function; out->cos_pennation is set): the simulation's derivative,
+ * which does not read the angle. Every other output is bit for bit that of
+ * stance_muscle_eval. */
+int stance_muscle_eval_forces(const stance_muscle_params *p, double lmt, double vmt, double a,
+                              double lm, stance_muscle_out *out);
+
 /* Static equilibrium: the fiber length l_M that balances fiber (a fL + fPE, zero fiber
  * velocity) and tendon along the tendon at activation a and path length l_MT. Bracketed
  * between the minimum fiber length and the length at which the tendon is slack;

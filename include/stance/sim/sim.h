@@ -126,7 +126,7 @@ typedef struct stance_run {
     /* the last derivative evaluation (consistent with (t, y) after stance_run_sync) */
     double lmt[STANCE_MAX_MTU], vmt[STANCE_MAX_MTU];
     double u[STANCE_MAX_MTU];
-    stance_muscle_out mo[STANCE_MAX_MTU];
+    stance_muscle_out mo[STANCE_MAX_MTU];   /* stance_muscle_eval_forces: no pennation */
     double wrench[STANCE_CONTACT_MAX_MESH][6];
     stance_contact_stats cstats;
     double floor_pos[3], floor_vel[3];
