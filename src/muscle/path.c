@@ -32,6 +32,22 @@ static void coupled_moving(const stance_model *m, const stance_data *d, path_poi
     }
 }
 
+/* the position and velocity (ground) of the point at local in body b: the arithmetic
+ * of stance_point_pos and stance_point_vel, inlined here */
+static inline void point_motion(const stance_data *d, int b, const double local[3],
+                                double pos[3], double vel[3])
+{
+    const double *R = d->xmat[b], *v = d->v[b];
+    double t[3];
+    stm_m3_mulv(R, local, t);
+    pos[0] = d->xpos[b][0] + t[0];
+    pos[1] = d->xpos[b][1] + t[1];
+    pos[2] = d->xpos[b][2] + t[2];
+    stm_v3_cross(v, local, t);
+    t[0] += v[3]; t[1] += v[4]; t[2] += v[5];
+    stm_m3_mulv(R, t, vel);
+}
+
 static void point_eval(const stance_model *m, const stance_data *d, int k, path_point *p)
 {
     double rel[3] = { 0, 0, 0 }, t[3];
@@ -57,8 +73,7 @@ static void point_eval(const stance_model *m, const stance_data *d, int k, path_
     } else {
         memcpy(p->local, m->path_pos[k], sizeof p->local);
     }
-    stance_point_pos(m, d, p->body, p->local, p->pos);
-    stance_point_vel(m, d, p->body, p->local, p->vel);
+    point_motion(d, p->body, p->local, p->pos, p->vel);
     if (m->path_type[k] == STANCE_PATH_MOVING) {
         stm_m3_mulv(d->xmat[p->body], rel, t);
         for (a = 0; a < 3; a++) p->vel[a] += t[a];
@@ -186,7 +201,7 @@ static double current_path(const stance_model *m, const stance_data *d, int i, p
 }
 
 /* net pull on point s per unit tension: toward the next point and toward the previous */
-static void point_pull(int n, int s, const double (*e)[3], double f[3])
+static inline void point_pull(int n, int s, const double (*e)[3], double f[3])
 {
     int a;
     for (a = 0; a < 3; a++) {
