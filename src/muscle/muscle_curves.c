@@ -315,7 +315,7 @@ static int curve_finish(stance_curve *c, char *err, size_t errlen)
     for (b = 0, k = 0; b < STANCE_CURVE_NBUCKET; b++) {
         double xb = c->x_lo + b / c->bucket_scale;
         while (k + 1 < used && c->cell[k + 1].x0 <= xb) k++;
-        c->bucket[b] = (unsigned short)(k > 0 ? k - 1 : 0);   /* one cell of slack */
+        c->bucket[b] = (unsigned short)k;   /* the evaluator walks either way from it */
     }
     return 0;
 }

@@ -66,7 +66,7 @@ extern "C" {
 
 #define STANCE_CURVE_MAX_SEG    5      /* Bezier segments per curve (fL has 5)       */
 #define STANCE_CURVE_MAX_CELLS  512    /* Hermite cells per curve (all segments)     */
-#define STANCE_CURVE_NBUCKET    512    /* uniform lookup buckets per curve           */
+#define STANCE_CURVE_NBUCKET    2048   /* uniform lookup buckets per curve           */
 #define STANCE_CURVE_TABLE_TOL  1e-11  /* refinement target at build (value)         */
 #define STANCE_CURVE_TABLE_DTOL 1e-8   /* refinement target (slope / max(1,|y'|max)) */
 #define STANCE_CURVE_ERR_BOUND  1e-10  /* stated max |table - exact| (value)         */
