@@ -204,11 +204,14 @@ static double current_path(const stance_model *m, const stance_data *d, int i, p
 static inline void point_pull(int n, int s, const double (*e)[3], double f[3])
 {
     int a;
-    for (a = 0; a < 3; a++) {
-        f[a] = 0.0;
-        if (s + 1 < n) f[a] += e[s][a];
-        if (s > 0) f[a] -= e[s - 1][a];
-    }
+    if (s + 1 < n && s > 0)
+        for (a = 0; a < 3; a++) f[a] = (0.0 + e[s][a]) - e[s - 1][a];
+    else if (s + 1 < n)
+        for (a = 0; a < 3; a++) f[a] = 0.0 + e[s][a];
+    else if (s > 0)
+        for (a = 0; a < 3; a++) f[a] = 0.0 - e[s - 1][a];
+    else
+        for (a = 0; a < 3; a++) f[a] = 0.0;
 }
 
 /* generalized force of the moving points' own q-dependence: f . R dlocal/dq */
@@ -308,6 +311,11 @@ int stance_paths_eval(const stance_model *m, const stance_data *d, stance_path_g
             g->pt_body[top] = p->body;
             memcpy(g->pt_pos[top], p->pos, sizeof p->pos);
             point_pull(n, s, (const double (*)[3])e, g->pt_pull[top]);
+            g->pt_moving[top] = p->dcoord[0] >= 0 || p->dcoord[1] >= 0 || p->dcoord[2] >= 0;
+            if (!g->pt_moving[top]) {
+                g->pt_mdof[top][0] = g->pt_mdof[top][1] = g->pt_mdof[top][2] = -1;
+                continue;
+            }
             for (a = 0; a < 3; a++) {
                 int c = p->dcoord[a];
                 g->pt_mdof[top][a] = c >= 0 ? m->coord_dof[c] : -1;
@@ -333,6 +341,7 @@ void stance_paths_apply(const stance_model *m, const stance_path_geom *g, const 
             stm_v3_cross(g->pt_pos[s], f, mom);
             fb[0] += mom[0]; fb[1] += mom[1]; fb[2] += mom[2];
             fb[3] += f[0]; fb[4] += f[1]; fb[5] += f[2];
+            if (!g->pt_moving[s]) continue;
             for (a = 0; a < 3; a++)
                 if (g->pt_mdof[s][a] >= 0) gen[g->pt_mdof[s][a]] += stm_v3_dot(f, g->pt_mdir[s][a]);
         }

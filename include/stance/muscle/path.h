@@ -54,6 +54,7 @@ typedef struct stance_path_geom {
     int    pt_body[STANCE_MAX_PATH];        /* body of each active point                */
     double pt_pos[STANCE_MAX_PATH][3];      /* position in ground                       */
     double pt_pull[STANCE_MAX_PATH][3];     /* net pull per unit tension (ground)       */
+    int    pt_moving[STANCE_MAX_PATH];      /* 1 if any of pt_mdof is >= 0              */
     int    pt_mdof[STANCE_MAX_PATH][3];     /* moving points: dof of x, y, z (-1 none)  */
     double pt_mdir[STANCE_MAX_PATH][3][3];  /* and d(position)/d(that dof), ground      */
 } stance_path_geom;
