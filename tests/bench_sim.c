@@ -58,7 +58,9 @@ static void stage(stance_run *r, int st, double *sink)
     case ST_MUSCLES:
         for (i = 0; i < m->nmtu; i++) {
             double a = r->y[2 * m->nq + i], lm = s->lmadr[i] >= 0 ? r->y[s->lmadr[i]] : 0.0;
-            stance_muscle_eval(&s->mus[i], r->lmt[i], r->vmt[i], a, lm, &r->mo[i]);
+            stance_muscle_curves c;
+            stance_sim_curves(s, i, &c);
+            stance_muscle_eval_forces(&s->mus[i], &c, r->lmt[i], r->vmt[i], a, lm, &r->mo[i]);
             act[i] = stance_activation_deriv(&s->mus[i], a, r->u[i]);
         }
         *sink += r->mo[0].tendon_force + act[0];

@@ -350,6 +350,85 @@ static void test_partials(stance_muscle_params *p, const char *name, int rigid)
     p->rigid = 0;
 }
 
+/* the outputs of two evaluations, bit for bit, but the pennation angle */
+static int same_but_pennation(stance_muscle_out a, stance_muscle_out b)
+{
+    a.pennation = b.pennation = 0.0;
+    return memcmp(&a, &b, sizeof a) == 0;
+}
+
+/* curves shared between the muscles of the rigid22 model (elastic and rigid tendons):
+ * a muscle reads another's curve only where the two tables give the same bits at 400
+ * points each (across the table and its extensions), and the evaluation with the
+ * shared curves equals the one with the muscle's own, bit for bit, on random states */
+static void test_shared_curves(void)
+{
+    char err[STANCE_ERR_MAX];
+    stance_model *m = stance_model_load(MODEL70 "_rigid22", err, sizeof err);
+    stance_muscle_params *mp;
+    static int src[STANCE_MAX_MTU][4];
+    unsigned long long seed = 11;
+    int i, k, j, nshared = 0, nbad_src = 0, nbad_val = 0, nbad_eval = 0, nnan = 0;
+    if (!m) {
+        printf("(%s not loadable, shared curves skipped: %s)\n", MODEL70 "_rigid22", err);
+        return;
+    }
+    printf("curves shared between muscles\n");
+    mp = calloc((size_t)m->nmtu, sizeof *mp);
+    CHECK(mp != NULL);
+    if (!mp) { stance_model_free(m); return; }
+    CHECK(stance_muscle_params_build_all(m, mp, err, sizeof err) == 0);
+    stance_muscle_curves_share(mp, m->nmtu, src);
+    for (i = 0; i < m->nmtu; i++)
+        for (k = 0; k < 4; k++) {
+            const stance_curve *a, *b;
+            if (src[i][k] < 0 || src[i][k] > i) { nbad_src++; continue; }
+            if (src[i][k] == i) continue;
+            nshared++;
+            a = k == 0 ? &mp[i].fl : k == 1 ? &mp[i].fv : k == 2 ? &mp[i].fpe : &mp[i].ft;
+            j = src[i][k];
+            b = k == 0 ? &mp[j].fl : k == 1 ? &mp[j].fv : k == 2 ? &mp[j].fpe : &mp[j].ft;
+            for (j = 0; j < 400; j++) {
+                double x = a->x_lo + (a->x_hi - a->x_lo) * (j / 399.0 * 1.2 - 0.1), da, db;
+                double ya = stance_curve_eval(a, x, &da), yb = stance_curve_eval(b, x, &db);
+                if (memcmp(&ya, &yb, sizeof ya) || memcmp(&da, &db, sizeof da)) nbad_val++;
+            }
+        }
+    printf("  %d of %d curves read from another muscle\n", nshared, 4 * m->nmtu);
+    CHECK(nbad_src == 0);
+    CHECK(nbad_val == 0);
+    CHECK(nshared >= 3 * (m->nmtu - 1));     /* fL, fV, fPE: the same for every muscle */
+    for (j = 0; j < 50; j++)
+        for (i = 0; i < m->nmtu; i++) {
+            const stance_muscle_params *p = &mp[i];
+            stance_muscle_curves c;
+            stance_muscle_out o1, o2;
+            double lmt = p->lts * rnd(&seed, 0.95, 1.06) + p->lopt * rnd(&seed, 0.5, 1.5);
+            double vmt = rnd(&seed, -0.5, 0.5), a = rnd(&seed, 0.0, 1.0);
+            double lm = p->lopt * rnd(&seed, 0.4, 1.6);
+            c.fl = &mp[src[i][0]].fl;
+            c.fv = &mp[src[i][1]].fv;
+            c.fpe = &mp[src[i][2]].fpe;
+            c.ft = &mp[src[i][3]].ft;
+            stance_muscle_eval(p, lmt, vmt, a, lm, &o1);
+            stance_muscle_eval_forces(p, &c, lmt, vmt, a, lm, &o2);
+            if (!same_but_pennation(o1, o2)) nbad_eval++;
+            nnan += isnan(o2.pennation);
+            stance_muscle_eval_forces(p, NULL, lmt, vmt, a, lm, &o2);
+            if (!same_but_pennation(o1, o2)) nbad_eval++;
+        }
+    CHECK(nbad_eval == 0);
+    CHECK(nnan == 50 * m->nmtu);
+    /* a table differing in one coefficient is not shared */
+    mp[5].ft.cell[mp[5].ft.ncell / 2].q[0] += 1e-9;
+    stance_muscle_curves_share(mp, m->nmtu, src);
+    CHECK(src[5][3] == 5);
+    for (i = 6, j = 0; i < m->nmtu; i++) j += src[i][3] == 5;
+    CHECK(j == 0);
+    free(mp);
+    stance_model_free(m);
+}
+
 int main(void)
 {
     stance_muscle_params *p = calloc(1, sizeof *p), *q = calloc(1, sizeof *q);
@@ -521,6 +600,7 @@ int main(void)
         }
     }
 
+    test_shared_curves();
     free(p);
     free(q);
     return check_report("test_muscle");

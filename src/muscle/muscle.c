@@ -5,6 +5,7 @@
 #include "stance/muscle/muscle.h"
 
 #include <float.h>
+#include <stddef.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -349,9 +350,9 @@ static void put_shape(stance_muscle_out *o, double pennation, double cosa, doubl
     o->fpe = fpe;
 }
 
-/* penn: whether to compute the pennation angle (else NaN) */
-static int eval_rigid(const stance_muscle_params *p, double lmt, double vmt, double a,
-                      stance_muscle_out *o, int penn)
+/* c: the curves; penn: whether to compute the pennation angle (else NaN) */
+static int eval_rigid(const stance_muscle_params *p, const stance_muscle_curves *c,
+                      double lmt, double vmt, double a, stance_muscle_out *o, int penn)
 {
     int flags = 0;
     double x = lmt - p->lts, wmin = sqrt(p->lmin * p->lmin - p->h * p->h);
@@ -369,9 +370,9 @@ static int eval_rigid(const stance_muscle_params *p, double lmt, double vmt, dou
     cosa = w / lm;
     ln = lm / p->lopt;
     vn = v / p->vmax_mps;
-    fl = stance_curve_eval(&p->fl, ln, &dfl);
-    fpe = stance_curve_eval(&p->fpe, ln, &dfpe);
-    fv = stance_curve_eval(&p->fv, vn, &dfv);
+    fl = stance_curve_eval(c->fl, ln, &dfl);
+    fpe = stance_curve_eval(c->fpe, ln, &dfpe);
+    fv = stance_curve_eval(c->fv, vn, &dfv);
     fa = p->fmax * a * fl * fv;
     fp = p->fmax * fpe;
     fd = p->fmax * p->beta * vn;
@@ -396,8 +397,9 @@ static int eval_rigid(const stance_muscle_params *p, double lmt, double vmt, dou
     return flags;
 }
 
-static int muscle_eval(const stance_muscle_params *p, double lmt, double vmt, double a,
-                       double lm, stance_muscle_out *o, int penn)
+static int muscle_eval(const stance_muscle_params *p, const stance_muscle_curves *c,
+                       double lmt, double vmt, double a, double lm, stance_muscle_out *o,
+                       int penn)
 {
     int flags = 0, clamped = 0, iters = 0;
     double w, cosa, ln, lt, ltn, fl, fpe, ft, dfl, dfpe, dft, afl, T, tol, v, fv, r;
@@ -408,7 +410,7 @@ static int muscle_eval(const stance_muscle_params *p, double lmt, double vmt, do
         return STANCE_MUSCLE_BADINPUT;
     }
     a = clampd(a, p->a_min, 1.0);
-    if (p->rigid) return eval_rigid(p, lmt, vmt, a, o, penn);
+    if (p->rigid) return eval_rigid(p, c, lmt, vmt, a, o, penn);
 
     if (!(lm > p->lmin)) {
         clamped = lm < p->lmin ? 2 : 1;       /* 2: below the minimum, 1: at it */
@@ -417,11 +419,11 @@ static int muscle_eval(const stance_muscle_params *p, double lmt, double vmt, do
     w = sqrt(lm * lm - p->h * p->h);          /* fiber length along the tendon */
     cosa = w / lm;
     ln = lm / p->lopt;
-    fl = stance_curve_eval(&p->fl, ln, &dfl);
-    fpe = stance_curve_eval(&p->fpe, ln, &dfpe);
+    fl = stance_curve_eval(c->fl, ln, &dfl);
+    fpe = stance_curve_eval(c->fpe, ln, &dfpe);
     lt = lmt - w;
     ltn = lt / p->lts;
-    ft = stance_curve_eval(&p->ft, ltn, &dft);
+    ft = stance_curve_eval(c->ft, ltn, &dft);
     if (ltn < 1.0) flags |= STANCE_MUSCLE_SLACK;
 
     /* equilibrium along the fiber: a fL fV(v) + fPE + beta v = fT / cos(alpha) */
@@ -429,7 +431,7 @@ static int muscle_eval(const stance_muscle_params *p, double lmt, double vmt, do
     T = ft / cosa - fpe;
     tol = 1e-13 + 1e-12 * (ft / cosa);
     v = (T - afl) / (afl * p->shape.fv_iso_slope + p->beta + 1e-300);   /* linearised */
-    if (solve_velocity(&p->fv, afl, p->beta, T, tol, &v, &fv, &r, &iters))
+    if (solve_velocity(c->fv, afl, p->beta, T, tol, &v, &fv, &r, &iters))
         flags |= STANCE_MUSCLE_NOCONV;
     if (clamped == 2 || (clamped == 1 && v <= 0.0)) {
         v = 0.0;                                 /* OpenSim's clamped fiber state */
@@ -457,16 +459,66 @@ static int muscle_eval(const stance_muscle_params *p, double lmt, double vmt, do
     return flags;
 }
 
+/* p's own curves */
+static stance_muscle_curves own_curves(const stance_muscle_params *p)
+{
+    stance_muscle_curves c;
+    c.fl = &p->fl;
+    c.fv = &p->fv;
+    c.fpe = &p->fpe;
+    c.ft = &p->ft;
+    return c;
+}
+
+/* curve k (0 fl, 1 fv, 2 fpe, 3 ft) of p */
+static const stance_curve *curve_k(const stance_muscle_params *p, int k)
+{
+    return k == 0 ? &p->fl : k == 1 ? &p->fv : k == 2 ? &p->fpe : &p->ft;
+}
+
+/* the same table: the fields before the cells and the cells in use (with the
+ * sentinel), byte for byte */
+static int same_table(const stance_curve *a, const stance_curve *b)
+{
+    const size_t head = offsetof(stance_curve, cell);
+    if (a->ncell != b->ncell || a->exact != b->exact) return 0;
+    return memcmp(a, b, head) == 0
+           && memcmp(a->cell, b->cell, (size_t)(a->ncell + 1) * sizeof a->cell[0]) == 0;
+}
+
+void stance_muscle_curves_share(const stance_muscle_params *p, int n, int (*src)[4])
+{
+    int i, j, k;
+    for (k = 0; k < 4; k++)
+        for (i = 0; i < n; i++) {
+            const stance_curve *c = curve_k(&p[i], k);
+            src[i][k] = i;
+            /* compare with the first muscle of each table met so far */
+            for (j = 0; j < i; j++)
+                if (src[j][k] == j && same_table(curve_k(&p[j], k), c)) {
+                    src[i][k] = j;
+                    break;
+                }
+        }
+}
+
 int stance_muscle_eval(const stance_muscle_params *p, double lmt, double vmt, double a,
                        double lm, stance_muscle_out *o)
 {
-    return muscle_eval(p, lmt, vmt, a, lm, o, 1);
+    stance_muscle_curves c = own_curves(p);
+    return muscle_eval(p, &c, lmt, vmt, a, lm, o, 1);
 }
 
-int stance_muscle_eval_forces(const stance_muscle_params *p, double lmt, double vmt, double a,
-                              double lm, stance_muscle_out *o)
+int stance_muscle_eval_forces(const stance_muscle_params *p, const stance_muscle_curves *c,
+                              double lmt, double vmt, double a, double lm,
+                              stance_muscle_out *o)
 {
-    return muscle_eval(p, lmt, vmt, a, lm, o, 0);
+    stance_muscle_curves own;
+    if (!c) {
+        own = own_curves(p);
+        c = &own;
+    }
+    return muscle_eval(p, c, lmt, vmt, a, lm, o, 0);
 }
 
 /* ---------------------------------------------------------------------------- */
@@ -506,7 +558,8 @@ int stance_muscle_equilibrium(const stance_muscle_params *p, double lmt, double 
     }
     a = clampd(a, p->a_min, 1.0);
     if (p->rigid) {
-        flags = eval_rigid(p, lmt, 0.0, a, out ? out : &tmp, 1);
+        stance_muscle_curves c = own_curves(p);
+        flags = eval_rigid(p, &c, lmt, 0.0, a, out ? out : &tmp, 1);
         *lm_out = (out ? out : &tmp)->fiber_length;
         return flags;
     }

@@ -44,6 +44,7 @@ int stance_sim_prepare(stance_sim *s, char *err, size_t errlen)
     for (i = 0; i < m->nmtu; i++)
         s->lmadr[i] = s->mus[i].rigid ? -1 : 2 * m->nq + m->nmtu + s->nlm++;
     s->ny = 2 * m->nq + m->nmtu + s->nlm;
+    stance_muscle_curves_share(s->mus, m->nmtu, s->curve_src);
     for (i = 0; i < s->contact->nmesh; i++) {
         s->mesh_body[i] = stance_body_index(m, s->contact->mesh[i].body);
         if (s->mesh_body[i] < 0) {
@@ -283,6 +284,15 @@ static int control_eval(stance_run *r, double t, const double *L, const double *
 }
 
 /* the force stage at the run's velocity stage for y (checked by the caller) */
+void stance_sim_curves(const stance_sim *s, int i, stance_muscle_curves *c)
+{
+    const int *src = s->curve_src[i];
+    c->fl = &s->mus[src[0]].fl;
+    c->fv = &s->mus[src[1]].fv;
+    c->fpe = &s->mus[src[2]].fpe;
+    c->ft = &s->mus[src[3]].ft;
+}
+
 static int forces_at(stance_run *r, double t, const double *y, double *dydt)
 {
     const stance_sim *s = r->s;
@@ -304,7 +314,10 @@ static int forces_at(stance_run *r, double t, const double *y, double *dydt)
     /* muscles: activation dynamics and the fiber-tendon equilibrium */
     for (i = 0; i < na; i++) {
         double a = y[2 * nq + i], lm = s->lmadr[i] >= 0 ? y[s->lmadr[i]] : 0.0;
-        int fl = stance_muscle_eval_forces(&s->mus[i], r->lmt[i], r->vmt[i], a, lm, &r->mo[i]);
+        stance_muscle_curves c;
+        int fl;
+        stance_sim_curves(s, i, &c);
+        fl = stance_muscle_eval_forces(&s->mus[i], &c, r->lmt[i], r->vmt[i], a, lm, &r->mo[i]);
         if (fl & STANCE_MUSCLE_BADINPUT) bad = 1;
         if (fl & STANCE_MUSCLE_NOCONV) r->muscle_faults++;
         F[i] = r->mo[i].tendon_force;

@@ -307,12 +307,26 @@ typedef struct stance_muscle_out {
 int stance_muscle_eval(const stance_muscle_params *p, double lmt, double vmt, double a,
                        double lm, stance_muscle_out *out);
 
-/* The same but for out->pennation, which is NaN (the one output needing a
- * trigonometric function; out->cos_pennation is set): the simulation's derivative,
- * which does not read the angle. Every other output is bit for bit that of
- * stance_muscle_eval. */
-int stance_muscle_eval_forces(const stance_muscle_params *p, double lmt, double vmt, double a,
-                              double lm, stance_muscle_out *out);
+/* The four curves a muscle is evaluated with: its own (p->fl, ...) or another
+ * muscle's bit-identical copies, so that muscles sharing curves read one table
+ * (stance_sim_prepare finds them: a table is about 37 kB, 70 muscles' own copies do
+ * not stay in cache). */
+typedef struct stance_muscle_curves {
+    const stance_curve *fl, *fv, *fpe, *ft;
+} stance_muscle_curves;
+
+/* For each muscle i of p[0..n) and each of its curves k (0 fl, 1 fv, 2 fpe, 3 ft), the
+ * first muscle j <= i whose curve k is bit-identical (the same table: what
+ * stance_curve_eval reads), into src[i][k]. */
+void stance_muscle_curves_share(const stance_muscle_params *p, int n, int (*src)[4]);
+
+/* stance_muscle_eval with the curves c (NULL: p's own) and without out->pennation,
+ * which is NaN (the one output needing a trigonometric function; out->cos_pennation
+ * is set): the simulation's derivative, which does not read the angle. With curves
+ * bit-identical to p's, every other output is bit for bit that of stance_muscle_eval. */
+int stance_muscle_eval_forces(const stance_muscle_params *p, const stance_muscle_curves *c,
+                              double lmt, double vmt, double a, double lm,
+                              stance_muscle_out *out);
 
 /* Static equilibrium: the fiber length l_M that balances fiber (a fL + fPE, zero fiber
  * velocity) and tendon along the tendon at activation a and path length l_MT. Bracketed

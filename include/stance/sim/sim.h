@@ -81,6 +81,9 @@ typedef struct stance_sim {
     int    ny;                              /* state size                            */
     int    nlm;                             /* elastic-tendon muscles                */
     int    lmadr[STANCE_MAX_MTU];           /* index of l_M in y, -1 = rigid tendon  */
+    int    curve_src[STANCE_MAX_MTU][4];    /* the muscle whose bit-identical curves
+                                               each muscle reads (its fl, fv, fpe, ft;
+                                               stance_muscle_curves_share)           */
     double L0[STANCE_MAX_MTU];              /* L^MT in the initial posture          */
     double tau;                             /* τ_fb + τ_trans                        */
     int    mesh_body[STANCE_CONTACT_MAX_MESH]; /* body of each contact mesh          */
@@ -218,6 +221,10 @@ int stance_sim_deriv(void *ctx, double t, const double *y, double *dydt);
 int stance_sim_velocity(stance_run *r, const double *y);
 int stance_sim_forces(stance_run *r, double t, const double *y, double *dydt);
 int stance_sim_acceleration(stance_run *r, const double *y, double *dydt);
+
+/* the curves muscle i is evaluated with in the forces stage: those of the muscles
+ * s->curve_src[i] names (bit-identical to its own; set by stance_sim_prepare) */
+void stance_sim_curves(const stance_sim *s, int i, stance_muscle_curves *c);
 
 /* the run's stage (stance_stage) at kin_y: NONE if r->d's kinematics have been computed
  * again since the run's stage was reached */
