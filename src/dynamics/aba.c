@@ -15,6 +15,14 @@
 static int spd_inverse(int n, const double *D, double *Dinv)
 {
     double L[36];
+    if (n == 1) {
+        /* the operations of the general path for one dof, inline */
+        double scale = D[0] > 0.0 ? D[0] : 0.0, l;
+        if (!(D[0] > 1e-12 * scale)) return -1;
+        l = sqrt(D[0]);
+        Dinv[0] = (1.0 / l) / l;
+        return 0;
+    }
     if (stance_cholesky_factor(n, D, L)) return -1;
     stance_cholesky_inverse(n, L, Dinv);
     return 0;

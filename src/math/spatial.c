@@ -58,14 +58,14 @@ void stm_sp_inertia(double mass, const double c[3], const double Ic[9], double I
 }
 
 /* 3x3 block (bi, bj) of a row-major 6x6 matrix */
-static void block_get(const double *M, int bi, int bj, double B[9])
+static inline void block_get(const double *M, int bi, int bj, double B[9])
 {
     int i, j;
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++) B[3 * i + j] = M[6 * (3 * bi + i) + 3 * bj + j];
 }
 
-static void block_add(double *M, int bi, int bj, const double B[9])
+static inline void block_add(double *M, int bi, int bj, const double B[9])
 {
     int i, j;
     for (i = 0; i < 3; i++)
@@ -73,7 +73,7 @@ static void block_add(double *M, int bi, int bj, const double B[9])
 }
 
 /* P = rx Q (rx = r×), column by column: r × q_j */
-static void cross_cols(const double r[3], const double Q[9], double P[9])
+static inline void cross_cols(const double r[3], const double Q[9], double P[9])
 {
     int j;
     for (j = 0; j < 3; j++) {
