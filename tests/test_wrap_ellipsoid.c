@@ -483,7 +483,7 @@ static void closest_brute(const double A[3], const double x[3], double c[3])
     /* the minimum's location is only good to the square root of the rounding: polish
      * it by Newton on the stationarity (X - x) . dX/dtheta = (X - x) . dX/dphi = 0 */
     for (k = 0; k < 8; k++) {
-        double g[2], J[2][2], det, e = 1e-7;
+        double g[2] = { 0, 0 }, J[2][2], det, e = 1e-7;
         int a, q;
         for (a = 0; a < 3; a++) {
             double th = bt + (a == 1 ? e : 0), ph = bp + (a == 2 ? e : 0), X[3], Xt[3], Xp[3], r[3], gg[2];
@@ -660,7 +660,7 @@ static void test_gradient(void)
     double worst = 0;
     int n = 0, c;
     for (c = 0; c < 2000 && n < 300; c++) {
-        double A[3], p[3], s[3], g[6], h = 1e-6;
+        double A[3], p[3], s[3], g[6] = { 0, 0, 0, 0, 0, 0 }, h = 1e-6;
         int k, j, method = c % 3, axis = (c / 3) % 3, sign = (c / 9) % 3 - 1, ok = 1;
         stance_wrap_result w, wp, wm;
         double fd[6];
@@ -832,7 +832,7 @@ static void test_model_paths(const stance_model *m)
 {
     stance_data *d = calloc(1, sizeof *d), *e = calloc(1, sizeof *e);
     stance_path_geom *g = malloc(sizeof *g);
-    double worst_a = 0, worst_v = 0, worst_p = 0, worst_c = 0, worst_s = 0, h = 1e-7;
+    double worst_a = 0, worst_v = 0, worst_p = 0, worst_c = 0, worst_s = 0, worst_d = 0, h = 1e-7;
     int t, i, k, nwrapped[5] = { 0, 0, 0, 0, 0 }, ntested = 0;
     for (t = 0; t < 60; t++) {
         double lmt[STANCE_MAX_MTU], vmt[STANCE_MAX_MTU];
@@ -844,6 +844,38 @@ static void test_model_paths(const stance_model *m)
             double fb[STANCE_MAX_BODY][6], gm[STANCE_MAX_COORD] = { 0 }, power = 0, T = 250.0;
             int b;
             if (g->npt[i] != 4) continue;   /* the wrap acts */
+            if (m->wrap_type[m->pwrap_wrap[m->mtu_wrapadr[i]]] == STANCE_WRAP_ELLIPSOID) {
+                /* the points the path shows for its tangent points vs the tangent
+                 * points themselves, from the ends in the surface frame */
+                int w = m->pwrap_wrap[m->mtu_wrapadr[i]], wb = m->wrap_body[w], j2, a, c2;
+                double loc[2][3], gt[2][3], dimw[3];
+                stance_wrap_result wr;
+                for (j2 = 0; j2 < 2; j2++) {
+                    const double *x = g->pt_pos[g->adr[i] + 3 * j2];
+                    double u[3], v2[3];
+                    for (a = 0; a < 3; a++) u[a] = x[a] - d->xpos[wb][a];
+                    for (a = 0; a < 3; a++)
+                        v2[a] = d->xmat[wb][a] * u[0] + d->xmat[wb][3 + a] * u[1] + d->xmat[wb][6 + a] * u[2]
+                                - m->wrap_pos[w][a];
+                    for (a = 0; a < 3; a++)
+                        loc[j2][a] = m->wrap_rot[w][a] * v2[0] + m->wrap_rot[w][3 + a] * v2[1] + m->wrap_rot[w][6 + a] * v2[2];
+                }
+                memcpy(dimw, m->wrap_dim[w], sizeof dimw);
+                stance_wrap_ellipsoid(dimw, m->wrap_axis[w], m->wrap_sign[w], m->pwrap_method[m->mtu_wrapadr[i]],
+                                      loc[0], loc[1], &wr, NULL);
+                for (j2 = 0; j2 < 2; j2++) {
+                    const double *t = j2 ? wr.t2 : wr.t1;
+                    double v2[3];
+                    for (a = 0; a < 3; a++)
+                        v2[a] = m->wrap_pos[w][a] + m->wrap_rot[w][3 * a] * t[0] + m->wrap_rot[w][3 * a + 1] * t[1]
+                                + m->wrap_rot[w][3 * a + 2] * t[2];
+                    for (a = 0; a < 3; a++) {
+                        gt[j2][a] = d->xpos[wb][a];
+                        for (c2 = 0; c2 < 3; c2++) gt[j2][a] += d->xmat[wb][3 * a + c2] * v2[c2];
+                    }
+                    worst_d = fmax(worst_d, dist(gt[j2], g->pt_show[g->adr[i] + 1 + j2]));
+                }
+            }
             L = stance_path_length(m, d, i, &v, gen);
             worst_c = fmax(worst_c, fmax(fabs(L - lmt[i]), fabs(v - vmt[i])));
             for (k = 0; k < m->nq; k++) {
@@ -894,10 +926,11 @@ static void test_model_paths(const stance_model *m)
     CHECK_MSG(worst_p < 1e-7, "power of the path forces vs -T dL/dt: %.3g W", worst_p);
     CHECK_MSG(worst_c < 1e-12, "all-muscle pass vs per-muscle path: %.3g", worst_c);
     CHECK_MSG(worst_s < 1e-12, "ellipsoid of equal semi-axes vs sphere: %.3g", worst_s);
+    CHECK_MSG(worst_d < 1e-12, "the path's shown tangent points vs the tangent points: %.3g m", worst_d);
     printf("  model with 4 ellipsoids (3 methods, a quadrant) and a sphere: wrapped poses %d %d %d %d %d; "
            "moment arms %.1e m, dL/dt %.1e m/s, power %.1e W (max errors); equal-axes ellipsoid vs "
-           "sphere %.1e\n", nwrapped[0], nwrapped[1], nwrapped[2], nwrapped[3], nwrapped[4], worst_a,
-           worst_v, worst_p, worst_s);
+           "sphere %.1e; the points shown for the tangent points within %.1e m of them\n", nwrapped[0],
+           nwrapped[1], nwrapped[2], nwrapped[3], nwrapped[4], worst_a, worst_v, worst_p, worst_s, worst_d);
     free(g);
     free(d);
     free(e);

@@ -58,6 +58,7 @@ static void point_eval(const stance_model *m, const stance_data *d, int k, path_
         memcpy(p->local, m->path_pos[k], sizeof p->local);
     }
     stance_point_pos(m, d, p->body, p->local, p->pos);
+    memcpy(p->show, p->pos, sizeof p->show);
     stance_point_vel(m, d, p->body, p->local, p->vel);
     if (m->path_type[k] == STANCE_PATH_MOVING) {
         stm_m3_mulv(d->xmat[p->body], rel, t);
@@ -142,9 +143,10 @@ static int exact_run(const path_link *ln, int n, int j)
  * dL/dS on T2 -> S. The reaction on the ellipsoid's body, dL/dP + dL/dS, must act on
  * the lines of those gradients through P and S (the length is unchanged by a rigid
  * motion of the three together, so its moment about any point is that of the two
- * pulls): T1 and T2 become the surface body's points at P and at S, moving with that
- * body. Two such runs meeting on one straight segment keep the tangent-point form
- * (the envelope theorem's pulls) there. */
+ * pulls): T1 and T2 become the surface body's points on those lines nearest to where
+ * they are, moving with that body (their `show` stays at the tangent points). Two such
+ * runs meeting on one straight segment keep the tangent-point form (the envelope
+ * theorem's pulls) there. */
 static void exact_runs(const stance_model *m, const stance_data *d, path_point *pts,
                        const path_link *ln, double (*e)[3], int n)
 {
@@ -156,14 +158,18 @@ static void exact_runs(const stance_model *m, const stance_data *d, path_point *
         if (!exact_run(ln, n, j) || exact_run(ln, n, j - 2) || exact_run(ln, n, j + 2)) continue;
         for (k = 0; k < 2; k++) {
             path_point *t = &pts[j + k];
-            const double *x = at[k ? j + 2 : j - 1];
-            double r[3];
+            const double *x = at[k ? j + 2 : j - 1], *g = ln[j].grad[k];
+            double r[3], y[3], gg = stm_v3_dot(g, g), lam = 0.0;
+            /* y: the point of the line x + lam g nearest to the tangent point */
+            if (gg > 0.0)
+                for (a = 0; a < 3; a++) lam += (at[j + k][a] - x[a]) * g[a] / gg;
             for (a = 0; a < 3; a++) {
-                e[k ? j + 1 : j - 1][a] = k ? ln[j].grad[1][a] : -ln[j].grad[0][a];
-                r[a] = x[a] - d->xpos[b][a];
+                e[k ? j + 1 : j - 1][a] = k ? g[a] : -g[a];
+                y[a] = x[a] + lam * g[a];
+                r[a] = y[a] - d->xpos[b][a];
             }
             stm_m3_tmulv(d->xmat[b], r, t->local);
-            memcpy(t->pos, x, sizeof t->pos);
+            memcpy(t->pos, y, sizeof t->pos);
             stance_point_vel(m, d, b, t->local, t->vel);
         }
     }
@@ -292,6 +298,7 @@ int stance_paths_eval(const stance_model *m, const stance_data *d, stance_path_g
             const path_point *p = &pts[s];
             g->pt_body[top] = p->body;
             memcpy(g->pt_pos[top], p->pos, sizeof p->pos);
+            memcpy(g->pt_show[top], p->show, sizeof p->show);
             point_pull(n, s, (const double (*)[3])e, g->pt_pull[top]);
             for (a = 0; a < 3; a++) {
                 int c = p->dcoord[a];

@@ -11,7 +11,9 @@
 typedef struct {
     int body;
     double local[3];        /* position in body coords                        */
-    double pos[3];          /* position in ground                             */
+    double pos[3];          /* position in ground (where its pull acts)       */
+    double show[3];         /* where the path passes (pos, but for the points of
+                               a run over an ellipsoid: path.c, exact_runs)      */
     double vel[3];          /* velocity in ground                             */
     int dcoord[3];          /* moving: coordinate of x, y, z (-1 if clamped/none) */
     double dlocal[3];       /* moving: d local[axis] / d coord                */

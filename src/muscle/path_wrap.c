@@ -69,6 +69,7 @@ static void tangent_point(const stance_model *m, const stance_data *d, int e, co
         p->dcoord[k] = -1;
     }
     stance_point_pos(m, d, p->body, p->local, p->pos);
+    memcpy(p->show, p->pos, sizeof p->show);
     stance_point_vel(m, d, p->body, p->local, p->vel);
     l->src = -1;
     l->wrap = e;

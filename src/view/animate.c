@@ -187,7 +187,7 @@ static void frame_bounds(const stance_view_run *r, scratch *s, const double pc[3
     int k, i, v;
     for (k = 0; k < s->nseg; k++) { grow3(L, s->seg[k][0]); grow3(L, s->seg[k][1]); }
     for (i = 0; i < m->nmtu; i++)
-        for (k = 0; k < s->g.npt[i]; k++) grow3(L, s->g.pt_pos[s->g.adr[i] + k]);
+        for (k = 0; k < s->g.npt[i]; k++) grow3(L, s->g.pt_show[s->g.adr[i] + k]);
     for (v = 0; v < NVIEW; v++)
         for (k = 0; k < r->w->contact->nmesh; k++) {
             int n = mesh_points(r, s, k, v);
@@ -288,7 +288,7 @@ static void write_view(FILE *f, const stance_view_run *r, scratch *s, const doub
                         bin_colour(b, col));
             any = 1;
             for (k = 0; k < s->g.npt[i]; k++)
-                moveto(f, L, v, s->g.pt_pos[s->g.adr[i] + k], k ? 'L' : 'M');
+                moveto(f, L, v, s->g.pt_show[s->g.adr[i] + k], k ? 'L' : 'M');
         }
         if (any) fprintf(f, "\"/>\n");
     }

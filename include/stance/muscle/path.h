@@ -52,7 +52,10 @@ typedef struct stance_path_geom {
     int    adr[STANCE_MAX_MTU];             /* first active point of each muscle        */
     int    npt[STANCE_MAX_MTU];             /* its number of active points              */
     int    pt_body[STANCE_MAX_PATH];        /* body of each active point                */
-    double pt_pos[STANCE_MAX_PATH][3];      /* position in ground                       */
+    double pt_pos[STANCE_MAX_PATH][3];      /* position in ground (where the pull acts) */
+    double pt_show[STANCE_MAX_PATH][3];     /* where the path passes: pt_pos, but for the
+                                               tangent points of a run over an ellipsoid,
+                                               whose pulls act elsewhere on their lines */
     double pt_pull[STANCE_MAX_PATH][3];     /* net pull per unit tension (ground)       */
     int    pt_mdof[STANCE_MAX_PATH][3];     /* moving points: dof of x, y, z (-1 none)  */
     double pt_mdir[STANCE_MAX_PATH][3][3];  /* and d(position)/d(that dof), ground      */
