@@ -158,7 +158,7 @@ static double secular_sum(const double *a2, const double *u, int n, double t, do
 
 /* the root t > -min a2 of S(t) = sum a2 u^2 / (t + a2)^2 = 1 over n axes: Newton on
  * S^(-1/2) - 1, concave and increasing there (a power mean of exponent -2 of the
- * t + a2), so that from the left it climbs monotonically onto the root; it is exactly
+ * t + a2), so that from the left it climbs monotonically onto the root; it is nearly
  * linear near a pole, where Newton on S itself crawls. The start is the largest of the
  * one-axis roots a |u| - a2 (S >= 1 there), or `hint` if that is nearer and still left
  * of the root (the previous root of the fan) */
