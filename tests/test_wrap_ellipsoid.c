@@ -16,8 +16,9 @@
  *  - dL/dp, dL/ds vs central differences, for the three methods and the quadrants;
  *  - a model folder with muscles over ellipsoids: moment arms vs -dL/dq by central
  *    differences, dL/dt vs a difference along a motion, the path power vs -T dL/dt, an
- *    ellipsoid of equal semi-axes vs the sphere, a path over an ellipsoid and a cylinder
- *    (its moment arms' error measured), write -> load -> write byte for byte,
+ *    ellipsoid of equal semi-axes vs the sphere, paths over an ellipsoid and a second
+ *    wrap (a cylinder, a sphere, an ellipsoid) with both acting: moment arms, dL/dt
+ *    and power the same way, write -> load -> write byte for byte,
  *    export -> import the same folder, a 4.0 and a 3.3 file written here importing to
  *    the same folder, bad input refused with FILE:LINE. */
 #define _POSIX_C_SOURCE 200809L
@@ -936,23 +937,63 @@ static void test_model_paths(const stance_model *m)
     free(e);
 }
 
-/* an ellipsoid and a cylinder on one path: the plane's effect on the cylinder's sliding
- * tangent point is left out of the pulls (include/stance/muscle/path.h); measured here */
+/* -dL/dq_k by the fourth-order central difference of the lengths, step h */
+static double length_diff4(const stance_model *m, const stance_data *d, stance_data *e, int i, int k,
+                           double h)
+{
+    double l[4];
+    int j;
+    for (j = 0; j < 4; j++) {
+        memcpy(e, d, sizeof *e);
+        e->q[k] += (j < 2 ? j - 2 : j - 1) * h;
+        l[j] = length_at(m, e, i);
+    }
+    return -(8 * (l[2] - l[1]) - (l[3] - l[0])) / (12 * h);
+}
+
+/* dL/dt by the fourth-order central difference of the lengths along q + t qd */
+static double speed_diff4(const stance_model *m, const stance_data *d, stance_data *e, int i, double h)
+{
+    double l[4];
+    int j, k;
+    for (j = 0; j < 4; j++) {
+        memcpy(e, d, sizeof *e);
+        for (k = 0; k < m->nq; k++) e->q[k] = d->q[k] + (j < 2 ? j - 2 : j - 1) * h * d->qd[k];
+        l[j] = length_at(m, e, i);
+    }
+    return (8 * (l[2] - l[1]) - (l[3] - l[0])) / (12 * h);
+}
+
+/* an ellipsoid and a second wrap on one path (a cylinder, a sphere, a second ellipsoid,
+ * the two ellipsoids' runs sharing their straight segment): where both act, the pulls
+ * come from differences of the wraps' fixed point (src/muscle/path.c); moment arms vs
+ * -dL/dq by fourth-order central differences, dL/dt vs the same along the motion, the
+ * path forces' power vs -T dL/dt, the all-muscle pass (stance_paths_eval / _apply) vs
+ * the per-muscle one; where the ellipsoid acts alone, the path is the one-wrap path */
 static void test_two_wraps(const char *dir)
 {
     static const char *const wraps =
         "ellipsoid chestell thorax 0 0.15 0.05 0.1 -0.2 0.3 all 0.09 0.2 0.12\n"
-        "cylinder hcyl arm 0 -0.09 0.005 1.5708 0 0 all 0.012 0.2\n";
+        "cylinder hcyl arm 0 -0.09 0.005 1.5708 0 0 all 0.012 0.2\n"
+        "sphere asph arm 0 -0.09 -0.01 0 0 0 all 0.018\n"
+        "ellipsoid armell arm 0 -0.09 -0.01 0.3 0 0.2 all 0.016 0.024 0.012\n";
     static const char *const muscles =
         "muscle pec millard2012\n" MUSCLE_CORE
         "point thorax 0.02 -0.05 -0.2\npoint arm 0.015 -0.1 0.005\n"
-        "wrap chestell -1 -1\nwrap hcyl -1 -1\n";
+        "wrap chestell -1 -1\nwrap hcyl -1 -1\n\n"
+        "muscle pecs millard2012\n" MUSCLE_CORE
+        "point thorax 0.02 -0.05 -0.2\npoint arm 0.015 -0.1 0.005\n"
+        "wrap chestell -1 -1\nwrap asph -1 -1\n\n"
+        "muscle pece millard2012\n" MUSCLE_CORE
+        "point thorax 0.02 -0.05 -0.2\npoint arm 0.015 -0.1 0.025\n"
+        "wrap chestell -1 -1 midpoint\nwrap armell -1 -1\n";
+    static const char *const what[3] = { "a cylinder", "a sphere", "a second ellipsoid" };
     char sub[600], err[STANCE_ERR_MAX];
     stance_model *m;
     stance_data *d = calloc(1, sizeof *d), *e = calloc(1, sizeof *e);
     stance_path_geom *g = malloc(sizeof *g);
-    double w1 = 0, w2 = 0, h = 1e-7;
-    int t, k, n1 = 0, n2 = 0;
+    double w1 = 0, w2[3] = { 0, 0, 0 }, wv = 0, wp = 0, wc = 0, cost = 0, T = 250.0;
+    int t, k, i, n1 = 0, n2[3] = { 0, 0, 0 }, ncost = 0;
     snprintf(sub, sizeof sub, "%s/two", dir);
     if (mkdir_p(sub)) { CHECK_MSG(0, "mkdir %s", sub); free(d); free(e); free(g); return; }
     write_file(sub, "model.txt", MODEL_TXT);
@@ -963,30 +1004,69 @@ static void test_two_wraps(const char *dir)
     m = stance_model_load(sub, err, sizeof err);
     CHECK_MSG(m != NULL, "%s", err);
     for (t = 0; m && t < 200; t++) {
-        double lmt[STANCE_MAX_MTU], vmt[STANCE_MAX_MTU], gen[STANCE_MAX_COORD] = { 0 }, ea = 0;
+        double lmt[STANCE_MAX_MTU], vmt[STANCE_MAX_MTU], fa[STANCE_MAX_BODY][6], ga[STANCE_MAX_COORD] = { 0 };
+        double Tv[STANCE_MAX_MTU] = { 0 };
         random_pose(m, d);
         stance_kinematics(m, d);
         stance_paths_eval(m, d, g, lmt, vmt);
-        stance_path_length(m, d, 0, NULL, gen);
-        for (k = 0; k < m->nq; k++) {
-            double lp, lm;
-            memcpy(e, d, sizeof *e);
-            e->q[k] += h;
-            lp = length_at(m, e, 0);
-            e->q[k] -= 2 * h;
-            lm = length_at(m, e, 0);
-            ea = fmax(ea, fabs(-(lp - lm) / (2 * h) - gen[k]));
+        for (i = 0; i < m->nmtu; i++) {
+            double gen[STANCE_MAX_COORD] = { 0 }, gm[STANCE_MAX_COORD] = { 0 }, fb[STANCE_MAX_BODY][6];
+            double ea = 0, ev, v, L, power = 0, t0;
+            int b;
+            if (g->npt[i] == 4 && i == 0) {
+                /* the ellipsoid alone (or the cylinder alone): the one-wrap path */
+                stance_path_length(m, d, i, NULL, gen);
+                for (k = 0; k < m->nq; k++) ea = fmax(ea, fabs(length_diff4(m, d, e, i, k, 1e-4) - gen[k]));
+                if (ea > 1e-4) continue;   /* a decision within the difference */
+                n1++;
+                w1 = fmax(w1, ea);
+                continue;
+            }
+            if (g->npt[i] != 6) continue;
+            t0 = now_s();
+            L = stance_path_length(m, d, i, &v, gen);
+            cost += now_s() - t0;
+            ncost++;
+            wc = fmax(wc, fmax(fabs(L - lmt[i]), fabs(v - vmt[i])));
+            for (k = 0; k < m->nq; k++) ea = fmax(ea, fabs(length_diff4(m, d, e, i, k, 1e-4) - gen[k]));
+            ev = fabs(speed_diff4(m, d, e, i, 1e-4) - v);
+            if (ea > 1e-4 || ev > 1e-4) continue;   /* a decision within the differences */
+            n2[i]++;
+            w2[i] = fmax(w2[i], ea);
+            wv = fmax(wv, ev);
+            memset(fb, 0, sizeof fb);
+            stance_path_apply(m, d, i, T, fb, gm);
+            for (b = 0; b < m->nbody; b++) {
+                double w[3], v0[3];
+                ground_twist(d, b, w, v0);
+                for (k = 0; k < 3; k++) power += fb[b][k] * w[k] + fb[b][3 + k] * v0[k];
+            }
+            for (k = 0; k < m->nq; k++) power += gm[k] * d->qd[k];
+            wp = fmax(wp, fabs(power + T * v));
+            /* the all-muscle force pass carries the same forces */
+            memset(fa, 0, sizeof fa);
+            memset(Tv, 0, sizeof Tv);
+            memset(ga, 0, sizeof ga);
+            Tv[i] = T;
+            stance_paths_apply(m, g, Tv, fa, ga);
+            for (b = 0; b < m->nbody; b++)
+                for (k = 0; k < 6; k++) wc = fmax(wc, fabs(fa[b][k] - fb[b][k]) / T);
         }
-        if (ea > 1e-2) continue;   /* a decision within the difference */
-        if (g->npt[0] == 4) { n1++; w1 = fmax(w1, ea); }
-        if (g->npt[0] == 6) { n2++; w2 = fmax(w2, ea); }
     }
-    CHECK_MSG(n1 > 50 && n2 > 5, "%d poses with the ellipsoid alone, %d with both", n1, n2);
-    CHECK_MSG(w1 < 1e-7, "the ellipsoid alone: moment arms within %.3g m", w1);
-    CHECK_MSG(w2 < 2e-3, "ellipsoid and cylinder: moment arms within %.3g m", w2);
-    printf("  a path over an ellipsoid and a cylinder: moment arms vs -dL/dq within %.1e m in %d poses with the "
-           "ellipsoid alone, %.1e m in %d poses with both (the plane's pull on the cylinder's sliding tangent "
-           "point left out)\n", w1, n1, w2, n2);
+    CHECK_MSG(n1 > 30, "%d poses with one wrap acting", n1);
+    CHECK_MSG(w1 < 1e-8, "one wrap acting: moment arms within %.3g m", w1);
+    for (i = 0; i < 3; i++) {
+        CHECK_MSG(n2[i] >= 5, "ellipsoid and %s: %d poses with both acting", what[i], n2[i]);
+        CHECK_MSG(w2[i] < 1e-8, "ellipsoid and %s: moment arms within %.3g m of -dL/dq", what[i], w2[i]);
+    }
+    CHECK_MSG(wv < 1e-8, "two wraps: dL/dt within %.3g m/s", wv);
+    CHECK_MSG(wp < 1e-10, "two wraps: power of the path forces vs -T dL/dt: %.3g W", wp);
+    CHECK_MSG(wc < 1e-12, "two wraps: all-muscle pass vs per-muscle path: %.3g", wc);
+    printf("  a path over an ellipsoid and a second wrap, both acting (moment arms vs -dL/dq by 4th-order "
+           "differences): %.1e m with a cylinder (%d poses), %.1e m with a sphere (%d), %.1e m with a second "
+           "ellipsoid sharing the straight segment (%d); dL/dt %.1e m/s, power vs -T dL/dt %.1e W, all-muscle "
+           "pass %.1e; %.1f ms a gradient; one wrap acting: %.1e m (%d poses)\n", w2[0], n2[0], w2[1], n2[1],
+           w2[2], n2[2], wv, wp, wc, ncost ? cost / ncost * 1e3 : 0.0, w1, n1);
     stance_model_free(m);
     free(d);
     free(e);

@@ -175,20 +175,194 @@ static void exact_runs(const stance_model *m, const stance_data *d, path_point *
     }
 }
 
+/* does a run over an ellipsoid have another wrap's tangent point for its straight
+ * neighbour (its plane then moves that point on its surface) */
+static int coupled_runs(const path_link *ln, int n)
+{
+    int j;
+    for (j = 1; j + 2 < n; j++)
+        if (exact_run(ln, n, j) && (ln[j - 1].src < 0 || ln[j + 2].src < 0)) return 1;
+    return 0;
+}
+
+/* dL/dx by the fourth-order central difference of the lengths at x -2h, -h, +h, +2h */
+static double diff4(const double l[4], double h)
+{
+    return (8.0 * (l[2] - l[1]) - (l[3] - l[0])) / (12.0 * h);
+}
+
+/* muscle i's length (the wraps' fixed point to rounding) with its active points at
+ * pts0[0..n0) (ln0 says which they are) and one surface moved by fr */
+static double length_moved(const stance_model *m, const stance_data *d, int i,
+                           const path_point *pts0, const path_link *ln0, int n0,
+                           const path_frame *fr)
+{
+    path_point pts[STANCE_PATH_MAX_POINTS];
+    path_link ln[STANCE_PATH_MAX_POINTS];
+    int n = n0;
+    memcpy(pts, pts0, (size_t)n0 * sizeof *pts);
+    memcpy(ln, ln0, (size_t)n0 * sizeof *ln);
+    return stance_path_wrap_length(m, d, i, fr, pts, ln, &n, STANCE_PATH_MAX_POINTS);
+}
+
+/* rotation by angle th about ground axis a, times R */
+static void turn(int a, double th, const double R[9], double out[9])
+{
+    double c = cos(th), s = sin(th), Q[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+    int b = (a + 1) % 3, k = (a + 2) % 3;
+    Q[4 * b] = c;
+    Q[4 * k] = c;
+    Q[3 * b + k] = -s;
+    Q[3 * k + b] = s;
+    stm_m3_mul(Q, R, out);
+}
+
+/* the point of body b at ground position x, with its velocity */
+static void body_point_at(const stance_model *m, const stance_data *d, int b, const double x[3],
+                          path_point *p)
+{
+    double r[3];
+    int a;
+    for (a = 0; a < 3; a++) r[a] = x[a] - d->xpos[b][a];
+    stm_m3_tmulv(d->xmat[b], r, p->local);
+    memcpy(p->pos, x, sizeof p->pos);
+    stance_point_vel(m, d, b, p->local, p->vel);
+}
+
+#define DIFF_H_POS 1e-5   /* m: step of the differences in a point's position   */
+#define DIFF_H_ROT 1e-4   /* rad: step in a surface's orientation              */
+
+/* The pulls of a path whose run over an ellipsoid has another wrap's tangent point
+ * for a neighbour (coupled_runs): the length depends on every active path point and
+ * every acting surface through the wraps' fixed point, so its gradient is taken by
+ * differences of that fixed point (to rounding) in the ground position of each
+ * active path point (pull -dL/dx there) and in the ground pose of each acting
+ * surface: translations give dL/do, turns about the surface origin o the moment
+ * dL/dth. That wrench, -(dL/do, dL/dth about o), is carried by the surface's two
+ * tangent points: T1 takes the force F less f and stays put, T2 moves to T1 + u and
+ * takes f, with u x f the couple F leaves about T1 (their `show` stays at the tangent
+ * points). pull[n]: each point's pull per unit tension; pts' positions and
+ * velocities are where those act. */
+static void fixed_point_pulls(const stance_model *m, const stance_data *d, int i, path_point *pts,
+                              const path_link *ln, int n, double (*pull)[3])
+{
+    path_point pts0[STANCE_PATH_MAX_POINTS];
+    path_link ln0[STANCE_PATH_MAX_POINTS];
+    int n0 = 0, s, k, a, j, e;
+    /* the active path points, unwrapped: each length is the wraps' fixed point anew */
+    for (s = 0; s < n; s++)
+        if (ln[s].src >= 0) {
+            pts0[n0] = pts[s];
+            ln0[n0] = ln[s];
+            ln0[n0].on_arc = 0;
+            ln0[n0].arc = 0.0;
+            ln0[n0].exact = 0;
+            n0++;
+        }
+    /* the path points */
+    for (s = 0, k = 0; s < n; s++) {
+        double l[4];
+        if (ln[s].src < 0) continue;
+        for (a = 0; a < 3; a++) {
+            double x = pts0[k].pos[a];
+            for (j = 0; j < 4; j++) {
+                pts0[k].pos[a] = x + (j < 2 ? j - 2 : j - 1) * DIFF_H_POS;
+                l[j] = length_moved(m, d, i, pts0, ln0, n0, NULL);
+            }
+            pts0[k].pos[a] = x;
+            pull[s][a] = -diff4(l, DIFF_H_POS);
+        }
+        k++;
+    }
+    /* the surfaces that act: their tangent points s, s + 1 */
+    for (s = 0; s + 1 < n; s++) {
+        int w, b;
+        path_frame fr;
+        double R[9], o[3], F[3], M[3], C[3], u[3], f[3], x2[3], l[4], cc;
+        if (ln[s].src >= 0 || !ln[s].on_arc) continue;
+        e = ln[s].wrap;
+        w = m->pwrap_wrap[e];
+        b = m->wrap_body[w];
+        stm_m3_mul(d->xmat[b], m->wrap_rot[w], R);
+        stm_m3_mulv(d->xmat[b], m->wrap_pos[w], o);
+        for (a = 0; a < 3; a++) o[a] += d->xpos[b][a];
+        fr.pwrap = e;
+        for (a = 0; a < 3; a++) {
+            memcpy(fr.rot, R, sizeof R);
+            for (j = 0; j < 4; j++) {
+                memcpy(fr.org, o, sizeof o);
+                fr.org[a] += (j < 2 ? j - 2 : j - 1) * DIFF_H_POS;
+                l[j] = length_moved(m, d, i, pts0, ln0, n0, &fr);
+            }
+            F[a] = -diff4(l, DIFF_H_POS);
+            memcpy(fr.org, o, sizeof o);
+            for (j = 0; j < 4; j++) {
+                turn(a, (j < 2 ? j - 2 : j - 1) * DIFF_H_ROT, R, fr.rot);
+                l[j] = length_moved(m, d, i, pts0, ln0, n0, &fr);
+            }
+            M[a] = -diff4(l, DIFF_H_ROT);
+        }
+        /* the couple about T1: C = M - (T1 - o) x F; u: 0.1 m across it */
+        for (a = 0; a < 3; a++) u[a] = pts[s].show[a] - o[a];
+        stm_v3_cross(u, F, C);
+        for (a = 0; a < 3; a++) C[a] = M[a] - C[a];
+        cc = sqrt(stm_v3_dot(C, C));
+        memset(u, 0, sizeof u);
+        if (cc > 0.0) {
+            double ax[3] = { 0, 0, 0 }, un;
+            int lo = 0;
+            for (a = 1; a < 3; a++) if (fabs(C[a]) < fabs(C[lo])) lo = a;
+            ax[lo] = 1.0;
+            stm_v3_cross(C, ax, u);
+            un = sqrt(stm_v3_dot(u, u));
+            for (a = 0; a < 3; a++) u[a] *= 0.1 / un;
+        }
+        /* u x f = C with f = C x u / |u|^2 (u is across C) */
+        stm_v3_cross(C, u, f);
+        for (a = 0; a < 3; a++) {
+            f[a] = cc > 0.0 ? f[a] / 0.01 : 0.0;
+            pull[s][a] = F[a] - f[a];
+            pull[s + 1][a] = f[a];
+            x2[a] = pts[s].show[a] + u[a];
+        }
+        body_point_at(m, d, b, pts[s].show, &pts[s]);
+        body_point_at(m, d, b, x2, &pts[s + 1]);
+        s++;
+    }
+}
+
 /* the current path of muscle i into pts (and ln), its length; *n its number of points;
- * need_grad 0: the length alone is wanted (pulls and anchors not exact over ellipsoids) */
+ * need_grad 0: the length alone is wanted (pulls and anchors not exact over ellipsoids).
+ * pull (if need_grad) gets each point's pull per unit tension, *direct 1, when those
+ * are not the segments' e (fixed_point_pulls); else *direct is 0. */
 static double current_path(const stance_model *m, const stance_data *d, int i, path_point *pts,
-                           path_link *ln, double (*e)[3], int *n, int need_grad)
+                           path_link *ln, double (*e)[3], int *n, int need_grad,
+                           double (*pull)[3], int *direct)
 {
     double L;
+    *direct = 0;
     if (!m->mtu_nwrap[i]) {
         *n = active_points(m, d, i, pts);
         return segments(*n, pts, e);
     }
     *n = wrapped_points(m, d, i, pts, ln, need_grad);
     L = wrapped_segments(*n, pts, ln, e);
-    if (need_grad) exact_runs(m, d, pts, ln, e, *n);
+    if (need_grad && coupled_runs(ln, *n)) {
+        fixed_point_pulls(m, d, i, pts, ln, *n, pull);
+        *direct = 1;
+    } else if (need_grad) {
+        exact_runs(m, d, pts, ln, e, *n);
+    }
     return L;
+}
+
+/* the rate -sum pull . vel of pulls acting at points moving with vel */
+static double pulls_rate(int n, const path_point *pts, const double (*pull)[3])
+{
+    double v = 0.0;
+    int s;
+    for (s = 0; s < n; s++) v -= stm_v3_dot(pull[s], pts[s].vel);
+    return v;
 }
 
 /* net pull on point s per unit tension: toward the next point and toward the previous */
@@ -222,10 +396,11 @@ double stance_path_length(const stance_model *m, const stance_data *d, int i,
 {
     path_point pts[STANCE_PATH_MAX_POINTS];
     path_link ln[STANCE_PATH_MAX_POINTS];
-    double e[STANCE_PATH_MAX_POINTS][3], L;
-    int n, s;
-    L = current_path(m, d, i, pts, ln, e, &n, speed || gen);
-    if (speed) {
+    double e[STANCE_PATH_MAX_POINTS][3], pull[STANCE_PATH_MAX_POINTS][3], L;
+    int n, s, direct;
+    L = current_path(m, d, i, pts, ln, e, &n, speed || gen, pull, &direct);
+    if (speed && direct) *speed = pulls_rate(n, pts, (const double (*)[3])pull);
+    else if (speed) {
         double v = 0.0, dv[3];
         int a;
         for (s = 0; s + 1 < n; s++) {
@@ -237,7 +412,8 @@ double stance_path_length(const stance_model *m, const stance_data *d, int i,
     if (gen)
         for (s = 0; s < n; s++) {
             double f[3];
-            point_pull(n, s, (const double (*)[3])e, f);
+            if (direct) memcpy(f, pull[s], sizeof f);
+            else point_pull(n, s, (const double (*)[3])e, f);
             stance_point_force_gen(m, d, pts[s].body, pts[s].local, f, gen);
             moving_terms(m, d, &pts[s], f, 1.0, gen);
         }
@@ -249,12 +425,13 @@ void stance_path_apply(const stance_model *m, const stance_data *d, int i, doubl
 {
     path_point pts[STANCE_PATH_MAX_POINTS];
     path_link ln[STANCE_PATH_MAX_POINTS];
-    double e[STANCE_PATH_MAX_POINTS][3];
-    int n, s, a;
-    current_path(m, d, i, pts, ln, e, &n, 1);
+    double e[STANCE_PATH_MAX_POINTS][3], pull[STANCE_PATH_MAX_POINTS][3];
+    int n, s, a, direct;
+    current_path(m, d, i, pts, ln, e, &n, 1, pull, &direct);
     for (s = 0; s < n; s++) {
         double f[3], mom[3];
-        point_pull(n, s, (const double (*)[3])e, f);
+        if (direct) memcpy(f, pull[s], sizeof f);
+        else point_pull(n, s, (const double (*)[3])e, f);
         for (a = 0; a < 3; a++) f[a] *= T;
         /* force at a point: moment about the ground origin is pos × f */
         stm_v3_cross(pts[s].pos, f, mom);
@@ -281,16 +458,18 @@ int stance_paths_eval(const stance_model *m, const stance_data *d, stance_path_g
 {
     path_point pts[STANCE_PATH_MAX_POINTS];
     path_link ln[STANCE_PATH_MAX_POINTS];
-    double e[STANCE_PATH_MAX_POINTS][3];
-    int i, n, s, a, j, top = 0;
+    double e[STANCE_PATH_MAX_POINTS][3], pull[STANCE_PATH_MAX_POINTS][3];
+    int i, n, s, a, j, top = 0, direct;
     if (d->stage < STANCE_STAGE_VELOCITY) return STANCE_STAGE_ERR;
     for (i = 0; i < m->nmtu; i++) {
         double v = 0.0, dv[3];
-        lmt[i] = current_path(m, d, i, pts, ln, e, &n, 1);
-        for (s = 0; s + 1 < n; s++) {
-            for (a = 0; a < 3; a++) dv[a] = pts[s + 1].vel[a] - pts[s].vel[a];
-            v += stm_v3_dot(e[s], dv);
-        }
+        lmt[i] = current_path(m, d, i, pts, ln, e, &n, 1, pull, &direct);
+        if (direct) v = pulls_rate(n, pts, (const double (*)[3])pull);
+        else
+            for (s = 0; s + 1 < n; s++) {
+                for (a = 0; a < 3; a++) dv[a] = pts[s + 1].vel[a] - pts[s].vel[a];
+                v += stm_v3_dot(e[s], dv);
+            }
         vmt[i] = v;
         g->adr[i] = top;
         g->npt[i] = n;
@@ -299,7 +478,8 @@ int stance_paths_eval(const stance_model *m, const stance_data *d, stance_path_g
             g->pt_body[top] = p->body;
             memcpy(g->pt_pos[top], p->pos, sizeof p->pos);
             memcpy(g->pt_show[top], p->show, sizeof p->show);
-            point_pull(n, s, (const double (*)[3])e, g->pt_pull[top]);
+            if (direct) memcpy(g->pt_pull[top], pull[s], sizeof pull[s]);
+            else point_pull(n, s, (const double (*)[3])e, g->pt_pull[top]);
             for (a = 0; a < 3; a++) {
                 int c = p->dcoord[a];
                 g->pt_mdof[top][a] = c >= 0 ? m->coord_dof[c] : -1;

@@ -43,4 +43,19 @@ typedef struct {
 void stance_path_wrap(const stance_model *m, const stance_data *d, int i, path_point *pts,
                       path_link *ln, int *n, int cap, int need_grad);
 
+/* one path wrap's surface frame in ground (rot: surface to ground; org: its origin),
+ * standing in for where its body puts it */
+typedef struct {
+    int pwrap;              /* the path wrap (index in pwrap_*) it moves */
+    double rot[9];
+    double org[3];
+} path_frame;
+
+/* the same, the length alone (the return value): the tangent points get their
+ * positions only, and the wraps repeat until the length changes by less than 1e-15 m
+ * (at most 200 rounds), so that differences of it are smooth; fr (if not NULL) moves
+ * one wrap's surface */
+double stance_path_wrap_length(const stance_model *m, const stance_data *d, int i,
+                               const path_frame *fr, path_point *pts, path_link *ln, int *n, int cap);
+
 #endif

@@ -16,28 +16,42 @@
 
 #define WRAP_TOL    1e-12   /* m */
 #define WRAP_ROUNDS 50
+/* the same for the lengths differenced by path.c (wraps_pulls): to rounding */
+#define WRAP_TOL_FINE    1e-15
+#define WRAP_ROUNDS_FINE 200
 
-/* a point in ground into surface w's frame */
-static void to_surface(const stance_model *m, const stance_data *d, int w, const double pos[3],
-                       double out[3])
+/* a point in ground into surface w's frame; fr (if not NULL) is that frame in ground */
+static void to_surface(const stance_model *m, const stance_data *d, int w, const path_frame *fr,
+                       const double pos[3], double out[3])
 {
     int b = m->wrap_body[w], k;
     double t[3], u[3];
+    if (fr) {
+        for (k = 0; k < 3; k++) t[k] = pos[k] - fr->org[k];
+        stm_m3_tmulv(fr->rot, t, out);
+        return;
+    }
     for (k = 0; k < 3; k++) t[k] = pos[k] - d->xpos[b][k];
     stm_m3_tmulv(d->xmat[b], t, u);
     for (k = 0; k < 3; k++) u[k] -= m->wrap_pos[w][k];
     stm_m3_tmulv(m->wrap_rot[w], u, out);
 }
 
+/* the frame of path wrap e's surface, if fr moves it */
+static const path_frame *frame_of(const path_frame *fr, int e)
+{
+    return fr && fr->pwrap == e ? fr : NULL;
+}
+
 /* segment p -> s over path wrap e's surface w, both in ground; an ellipsoid's exact
- * gradient into grad (ground frame) if grad is not NULL */
-static int wrap_segment(const stance_model *m, const stance_data *d, int e, const double p[3],
-                        const double s[3], stance_wrap_result *r, double grad[2][3])
+ * gradient into grad (ground frame) if grad is not NULL (fr is NULL then) */
+static int wrap_segment(const stance_model *m, const stance_data *d, int e, const path_frame *fr,
+                        const double p[3], const double s[3], stance_wrap_result *r, double grad[2][3])
 {
     int w = m->pwrap_wrap[e], st, j;
     double pl[3], sl[3], g[6], u[3];
-    to_surface(m, d, w, p, pl);
-    to_surface(m, d, w, s, sl);
+    to_surface(m, d, w, frame_of(fr, e), p, pl);
+    to_surface(m, d, w, frame_of(fr, e), s, sl);
     if (m->wrap_type[w] == STANCE_WRAP_CYLINDER)
         return stance_wrap_cylinder(m->wrap_radius[w], m->wrap_length[w], m->wrap_axis[w],
                                     m->wrap_sign[w], pl, sl, r);
@@ -54,15 +68,23 @@ static int wrap_segment(const stance_model *m, const stance_data *d, int e, cons
     return st;
 }
 
-/* tangent point t (surface frame of w) as a point of the surface's body */
-static void tangent_point(const stance_model *m, const stance_data *d, int e, const double t[3],
-                          path_point *p, path_link *l)
+/* tangent point t (surface frame of w) as a point of the surface's body; with the
+ * surface moved by fr, its position alone */
+static void tangent_point(const stance_model *m, const stance_data *d, int e, const path_frame *fr,
+                          const double t[3], path_point *p, path_link *l)
 {
     int w = m->pwrap_wrap[e], k;
     double u[3];
     memset(p, 0, sizeof *p);
     memset(l, 0, sizeof *l);
     p->body = m->wrap_body[w];
+    l->src = -1;
+    l->wrap = e;
+    if (frame_of(fr, e)) {
+        stm_m3_mulv(fr->rot, t, u);
+        for (k = 0; k < 3; k++) p->pos[k] = fr->org[k] + u[k];
+        return;
+    }
     stm_m3_mulv(m->wrap_rot[w], t, u);
     for (k = 0; k < 3; k++) {
         p->local[k] = m->wrap_pos[w][k] + u[k];
@@ -71,8 +93,6 @@ static void tangent_point(const stance_model *m, const stance_data *d, int e, co
     stance_point_pos(m, d, p->body, p->local, p->pos);
     memcpy(p->show, p->pos, sizeof p->show);
     stance_point_vel(m, d, p->body, p->local, p->vel);
-    l->src = -1;
-    l->wrap = e;
 }
 
 /* remove path wrap e's two tangent points from the path, if it has them */
@@ -115,8 +135,8 @@ static int range_end(const path_link *ln, int n, int adr, int lo, int hi, int di
 /* path wrap e over the current path: the status of the last segment tried (or of the
  * one taken, if it crossed the surface); 0 with nothing done if its range has no
  * active point (OpenSim then stops wrapping the path: -1) */
-static int apply_one(const stance_model *m, const stance_data *d, int i, int e, path_point *pts,
-                     path_link *ln, int *n, int cap, int need_grad)
+static int apply_one(const stance_model *m, const stance_data *d, int i, int e, const path_frame *fr,
+                     path_point *pts, path_link *ln, int *n, int cap, int need_grad)
 {
     int w = m->pwrap_wrap[e], np = m->mtu_npath[i], adr = m->mtu_pathadr[i];
     int lo = m->pwrap_range[e][0] < 1 ? 0 : m->pwrap_range[e][0] - 1;
@@ -132,7 +152,7 @@ static int apply_one(const stance_model *m, const stance_data *d, int i, int e, 
     for (s = start; s < end; s++) {
         if (ln[s].wrap >= 0 && ln[s].wrap == ln[s + 1].wrap) continue;  /* another wrap's arc */
         /* an ellipsoid's gradient with it (a segment that misses costs no more) */
-        status = wrap_segment(m, d, e, pts[s].pos, pts[s + 1].pos, &r, ell ? g : NULL);
+        status = wrap_segment(m, d, e, fr, pts[s].pos, pts[s + 1].pos, &r, ell ? g : NULL);
         if (status == STANCE_WRAP_MANDATORY) {
             best = s;
             rb = r;
@@ -155,8 +175,8 @@ static int apply_one(const stance_model *m, const stance_data *d, int i, int e, 
     if (best >= 0 && *n + 2 <= cap) {
         memmove(pts + best + 3, pts + best + 1, (size_t)(*n - best - 1) * sizeof *pts);
         memmove(ln + best + 3, ln + best + 1, (size_t)(*n - best - 1) * sizeof *ln);
-        tangent_point(m, d, e, rb.t1, &pts[best + 1], &ln[best + 1]);
-        tangent_point(m, d, e, rb.t2, &pts[best + 2], &ln[best + 2]);
+        tangent_point(m, d, e, fr, rb.t1, &pts[best + 1], &ln[best + 1]);
+        tangent_point(m, d, e, fr, rb.t2, &pts[best + 2], &ln[best + 2]);
         ln[best + 1].on_arc = 1;
         ln[best + 1].arc = rb.arc;
         if (ell) {
@@ -170,22 +190,25 @@ static int apply_one(const stance_model *m, const stance_data *d, int i, int e, 
     return status;
 }
 
-void stance_path_wrap(const stance_model *m, const stance_data *d, int i, path_point *pts,
-                      path_link *ln, int *n, int cap, int need_grad)
+/* the wraps of muscle i repeated until the length changes by less than tol (at most
+ * max_rounds rounds); returns the length */
+static double wrap_all(const stance_model *m, const stance_data *d, int i, const path_frame *fr,
+                       path_point *pts, path_link *ln, int *n, int cap, int need_grad, double tol,
+                       int max_rounds)
 {
     int nw = m->mtu_nwrap[i], a = m->mtu_wrapadr[i], order[STANCE_MAX_PWRAP], result[2] = { 0, 0 };
-    int rounds = nw < 2 ? 1 : WRAP_ROUNDS, kk, j;
+    int rounds = nw < 2 ? 1 : max_rounds, kk, j;
     double last = INFINITY;
     for (j = 0; j < nw; j++) order[j] = j;
     for (kk = 0; kk < rounds; kk++) {
         double L;
         for (j = 0; j < nw; j++) {
-            int st = apply_one(m, d, i, a + order[j], pts, ln, n, cap, need_grad);
-            if (st < 0) return;
+            int st = apply_one(m, d, i, a + order[j], fr, pts, ln, n, cap, need_grad);
+            if (st < 0) return path_length(pts, ln, *n);
             if (j < 2) result[j] = st;
         }
         L = path_length(pts, ln, *n);
-        if (fabs(L - last) < WRAP_TOL) break;
+        if (fabs(L - last) < tol) break;
         last = L;
         /* the first wrap missed and the second had an end inside its surface: the
          * second goes first from now on (OpenSim's rule) */
@@ -195,4 +218,17 @@ void stance_path_wrap(const stance_model *m, const stance_data *d, int i, path_p
             remove_wrap(pts, ln, n, a);
         }
     }
+    return path_length(pts, ln, *n);
+}
+
+void stance_path_wrap(const stance_model *m, const stance_data *d, int i, path_point *pts,
+                      path_link *ln, int *n, int cap, int need_grad)
+{
+    wrap_all(m, d, i, NULL, pts, ln, n, cap, need_grad, WRAP_TOL, WRAP_ROUNDS);
+}
+
+double stance_path_wrap_length(const stance_model *m, const stance_data *d, int i,
+                               const path_frame *fr, path_point *pts, path_link *ln, int *n, int cap)
+{
+    return wrap_all(m, d, i, fr, pts, ln, n, cap, 0, WRAP_TOL_FINE, WRAP_ROUNDS_FINE);
 }
