@@ -12,8 +12,9 @@ typedef struct {
     int body;
     double local[3];        /* position in body coords                        */
     double pos[3];          /* position in ground (where its pull acts)       */
-    double show[3];         /* where the path passes (pos, but for the points of
-                               a run over an ellipsoid: path.c, exact_runs)      */
+    double show[3];         /* where the path passes (pos, but for tangent points
+                               whose pulls act elsewhere: path.c, exact_runs and
+                               fixed_point_pulls)                                */
     double vel[3];          /* velocity in ground                             */
     int dcoord[3];          /* moving: coordinate of x, y, z (-1 if clamped/none) */
     double dlocal[3];       /* moving: d local[axis] / d coord                */

@@ -5,7 +5,9 @@
  * changes by less than 0.5 mm (at most 8 rounds); here they repeat until it changes by
  * less than WRAP_TOL (at most WRAP_ROUNDS rounds), so that every tangent point is that
  * of its neighbours and the path is stationary in all of them: the length's
- * derivatives through the end points alone are then exact. */
+ * derivatives through the end points alone are then exact (but for a run over an
+ * ellipsoid next to another wrap's tangent point, whose plane moves that point:
+ * path.c differences stance_path_wrap_length, the same fixed point to rounding). */
 #include "muscle/path_point.h"
 
 #include <math.h>

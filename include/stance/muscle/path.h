@@ -12,12 +12,18 @@
  * a coordinate is r = -dL^MT/dq (OpenSim's convention). A run over an ellipsoid is not
  * a geodesic: its length depends on the points before and after it through the
  * wrapping plane too, so those two are pulled by its exact gradient and the ellipsoid's
- * body takes the reaction on the lines of those pulls. That is exact when those two
- * points are path points of the model; when one is another wrap's tangent point, the
- * other wrap's tangent point is held fixed in its body (the plane's effect on it is
- * left out), and two ellipsoid runs sharing one straight segment are pulled as a
- * geodesic's would be on it. A path without wraps costs what it did before there were
- * any. */
+ * body takes the reaction on the lines of those pulls. When one of those two is
+ * another wrap's tangent point (a cylinder's, a sphere's, a second ellipsoid's: two
+ * runs sharing one straight segment), the plane slides that point on its surface, so
+ * the whole path is pulled by the gradient of its wraps' fixed point instead: fourth-
+ * order central differences of that fixed point (converged to 1e-15 m) in the ground
+ * position of each active path point and the ground pose of each acting surface, each
+ * surface's wrench carried by its two tangent points' pulls (src/muscle/path.c,
+ * fixed_point_pulls). Moment arms are then within about 1e-10 m of -dL/dq, dL/dt is
+ * that gradient's rate and the path forces' power is -T dL/dt to rounding; it costs
+ * (3 per active point + 6 per acting surface) x 4 evaluations of the path, about 20 ms
+ * a muscle with the hybrid method. A path without wraps costs what it did before there
+ * were any. */
 #ifndef STANCE_PATH_H
 #define STANCE_PATH_H
 
@@ -54,8 +60,9 @@ typedef struct stance_path_geom {
     int    pt_body[STANCE_MAX_PATH];        /* body of each active point                */
     double pt_pos[STANCE_MAX_PATH][3];      /* position in ground (where the pull acts) */
     double pt_show[STANCE_MAX_PATH][3];     /* where the path passes: pt_pos, but for the
-                                               tangent points of a run over an ellipsoid,
-                                               whose pulls act elsewhere on their lines */
+                                               tangent points whose pulls act elsewhere
+                                               (round an ellipsoid, and every surface of
+                                               a path pulled by its fixed point) */
     double pt_pull[STANCE_MAX_PATH][3];     /* net pull per unit tension (ground)       */
     int    pt_mdof[STANCE_MAX_PATH][3];     /* moving points: dof of x, y, z (-1 none)  */
     double pt_mdir[STANCE_MAX_PATH][3][3];  /* and d(position)/d(that dof), ground      */
