@@ -966,7 +966,8 @@ static double speed_diff4(const stance_model *m, const stance_data *d, stance_da
 
 /* an ellipsoid and a second wrap on one path (a cylinder, a sphere, a second ellipsoid,
  * the two ellipsoids' runs sharing their straight segment): where both act, the pulls
- * come from differences of the wraps' fixed point (src/muscle/path.c); moment arms vs
+ * come from differences of the wraps' fixed point (src/muscle/path.c; a moving point
+ * too); moment arms vs
  * -dL/dq by fourth-order central differences, dL/dt vs the same along the motion, the
  * path forces' power vs -T dL/dt, the all-muscle pass (stance_paths_eval / _apply) vs
  * the per-muscle one; where the ellipsoid acts alone, the path is the one-wrap path */
@@ -986,14 +987,21 @@ static void test_two_wraps(const char *dir)
         "wrap chestell -1 -1\nwrap asph -1 -1\n\n"
         "muscle pece millard2012\n" MUSCLE_CORE
         "point thorax 0.02 -0.05 -0.2\npoint arm 0.015 -0.1 0.025\n"
-        "wrap chestell -1 -1 midpoint\nwrap armell -1 -1\n";
-    static const char *const what[3] = { "a cylinder", "a sphere", "a second ellipsoid" };
+        "wrap chestell -1 -1 midpoint\nwrap armell -1 -1\n\n"
+        "muscle pecm millard2012\n" MUSCLE_CORE
+        "point thorax 0.02 -0.05 -0.2\nmoving_point arm sh_flex mx sh_flex my sh_abd mz\n"
+        "wrap chestell -1 -1\nwrap hcyl -1 -1\n";
+    static const char *const functions =
+        "function mx polynomial\ncoefficient 0.003\ncoefficient 0.005\ncoefficient 0.015\n"
+        "function my linear 0.01 -0.1\nfunction mz linear -0.004 0.005\n";
+    static const char *const what[4] = { "a cylinder", "a sphere", "a second ellipsoid",
+                                          "a cylinder, a moving point" };
     char sub[600], err[STANCE_ERR_MAX];
     stance_model *m;
     stance_data *d = calloc(1, sizeof *d), *e = calloc(1, sizeof *e);
     stance_path_geom *g = malloc(sizeof *g);
-    double w1 = 0, w2[3] = { 0, 0, 0 }, wv = 0, wp = 0, wc = 0, cost = 0, T = 250.0;
-    int t, k, i, n1 = 0, n2[3] = { 0, 0, 0 }, ncost = 0;
+    double w1 = 0, w2[4] = { 0, 0, 0, 0 }, wv = 0, wp = 0, wc = 0, cost[4] = { 0, 0, 0, 0 }, T = 250.0;
+    int t, k, i, n1 = 0, n2[4] = { 0, 0, 0, 0 }, ncost[4] = { 0, 0, 0, 0 };
     snprintf(sub, sizeof sub, "%s/two", dir);
     if (mkdir_p(sub)) { CHECK_MSG(0, "mkdir %s", sub); free(d); free(e); free(g); return; }
     write_file(sub, "model.txt", MODEL_TXT);
@@ -1001,6 +1009,7 @@ static void test_two_wraps(const char *dir)
     write_file(sub, "joints.txt", JOINTS_TXT);
     write_file(sub, "wraps.txt", wraps);
     write_file(sub, "muscles.txt", muscles);
+    write_file(sub, "functions.txt", functions);
     m = stance_model_load(sub, err, sizeof err);
     CHECK_MSG(m != NULL, "%s", err);
     for (t = 0; m && t < 200; t++) {
@@ -1025,8 +1034,8 @@ static void test_two_wraps(const char *dir)
             if (g->npt[i] != 6) continue;
             t0 = now_s();
             L = stance_path_length(m, d, i, &v, gen);
-            cost += now_s() - t0;
-            ncost++;
+            cost[i] += now_s() - t0;
+            ncost[i]++;
             wc = fmax(wc, fmax(fabs(L - lmt[i]), fabs(v - vmt[i])));
             for (k = 0; k < m->nq; k++) ea = fmax(ea, fabs(length_diff4(m, d, e, i, k, 1e-4) - gen[k]));
             ev = fabs(speed_diff4(m, d, e, i, 1e-4) - v);
@@ -1055,18 +1064,20 @@ static void test_two_wraps(const char *dir)
     }
     CHECK_MSG(n1 > 30, "%d poses with one wrap acting", n1);
     CHECK_MSG(w1 < 1e-8, "one wrap acting: moment arms within %.3g m", w1);
-    for (i = 0; i < 3; i++) {
-        CHECK_MSG(n2[i] >= 5, "ellipsoid and %s: %d poses with both acting", what[i], n2[i]);
+    for (i = 0; i < 4; i++) {
+        CHECK_MSG(n2[i] >= (i == 3 ? 3 : 5), "ellipsoid and %s: %d poses with both acting", what[i], n2[i]);
         CHECK_MSG(w2[i] < 1e-8, "ellipsoid and %s: moment arms within %.3g m of -dL/dq", what[i], w2[i]);
     }
     CHECK_MSG(wv < 1e-8, "two wraps: dL/dt within %.3g m/s", wv);
     CHECK_MSG(wp < 1e-10, "two wraps: power of the path forces vs -T dL/dt: %.3g W", wp);
     CHECK_MSG(wc < 1e-12, "two wraps: all-muscle pass vs per-muscle path: %.3g", wc);
-    printf("  a path over an ellipsoid and a second wrap, both acting (moment arms vs -dL/dq by 4th-order "
-           "differences): %.1e m with a cylinder (%d poses), %.1e m with a sphere (%d), %.1e m with a second "
-           "ellipsoid sharing the straight segment (%d); dL/dt %.1e m/s, power vs -T dL/dt %.1e W, all-muscle "
-           "pass %.1e; %.1f ms a gradient; one wrap acting: %.1e m (%d poses)\n", w2[0], n2[0], w2[1], n2[1],
-           w2[2], n2[2], wv, wp, wc, ncost ? cost / ncost * 1e3 : 0.0, w1, n1);
+    printf("  a path over an ellipsoid and a second wrap, both acting: moment arms vs -dL/dq (4th-order "
+           "differences)");
+    for (i = 0; i < 4; i++)
+        printf("%s %.1e m with %s (%d poses, %.1f ms a gradient)", i ? "," : "", w2[i], what[i], n2[i],
+               ncost[i] ? cost[i] / ncost[i] * 1e3 : 0.0);
+    printf("; dL/dt %.1e m/s, power vs -T dL/dt %.1e W, all-muscle pass %.1e; one wrap acting: %.1e m "
+           "(%d poses)\n", wv, wp, wc, w1, n1);
     stance_model_free(m);
     free(d);
     free(e);

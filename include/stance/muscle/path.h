@@ -19,7 +19,7 @@
  * order central differences of that fixed point (converged to 1e-15 m) in the ground
  * position of each active path point and the ground pose of each acting surface, each
  * surface's wrench carried by its two tangent points' pulls (src/muscle/path.c,
- * fixed_point_pulls). Moment arms are then within about 1e-10 m of -dL/dq, dL/dt is
+ * fixed_point_pulls). Moment arms are then within about 1e-11 m of -dL/dq, dL/dt is
  * that gradient's rate and the path forces' power is -T dL/dt to rounding; it costs
  * (3 per active point + 6 per acting surface) x 4 evaluations of the path, about 20 ms
  * a muscle with the hybrid method. A path without wraps costs what it did before there
