@@ -12,8 +12,9 @@ typedef struct {
     int body;
     double local[3];        /* position in body coords                        */
     double pos[3];          /* position in ground (where its pull acts)       */
-    double show[3];         /* where the path passes (pos, but for the points of
-                               a run over an ellipsoid: path.c, exact_runs)      */
+    double show[3];         /* where the path passes (pos, but for tangent points
+                               whose pulls act elsewhere: path.c, exact_runs and
+                               fixed_point_pulls)                                */
     double vel[3];          /* velocity in ground                             */
     int dcoord[3];          /* moving: coordinate of x, y, z (-1 if clamped/none) */
     double dlocal[3];       /* moving: d local[axis] / d coord                */
@@ -42,5 +43,20 @@ typedef struct {
  * wanted. */
 void stance_path_wrap(const stance_model *m, const stance_data *d, int i, path_point *pts,
                       path_link *ln, int *n, int cap, int need_grad);
+
+/* one path wrap's surface frame in ground (rot: surface to ground; org: its origin),
+ * standing in for where its body puts it */
+typedef struct {
+    int pwrap;              /* the path wrap (index in pwrap_*) it moves */
+    double rot[9];
+    double org[3];
+} path_frame;
+
+/* the same, the length alone (the return value): the tangent points get their
+ * positions only, and the wraps repeat until the length changes by less than 1e-15 m
+ * (at most 200 rounds), so that differences of it are smooth; fr (if not NULL) moves
+ * one wrap's surface */
+double stance_path_wrap_length(const stance_model *m, const stance_data *d, int i,
+                               const path_frame *fr, path_point *pts, path_link *ln, int *n, int cap);
 
 #endif
