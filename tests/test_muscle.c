@@ -350,6 +350,45 @@ static void test_partials(stance_muscle_params *p, const char *name, int rigid)
     p->rigid = 0;
 }
 
+/* the table's value at x by a linear search of the cells (the last cell starting at
+ * or before x) and the cell's quintic, as stance_curve_eval writes it */
+static double table_by_search(const stance_curve *c, double x)
+{
+    const stance_curve_cell *q;
+    double t;
+    int k = 0;
+    while (k + 1 < c->ncell && c->cell[k + 1].x0 <= x) k++;
+    q = &c->cell[k];
+    t = (x - q->x0) * q->invh;
+    return q->q[0] + t * (q->q[1] + t * (q->q[2] + t * (q->q[3] + t * (q->q[4] + t * q->q[5]))));
+}
+
+/* the bucket lookup of stance_curve_eval finds the same cell as a linear search, bit
+ * for bit, at random points and on both sides of every bucket and cell boundary */
+static int lookup_mismatches(const stance_curve *c, unsigned long long *seed)
+{
+    int j, bad = 0;
+    double d, x;
+    for (j = 0; j < 4000; j++) {
+        double y;
+        x = rnd(seed, c->x_lo, c->x_hi);
+        y = stance_curve_eval(c, x, &d);
+        if (x > c->x_lo && x < c->x_hi && memcmp(&(double){ table_by_search(c, x) }, &y, sizeof y)) bad++;
+    }
+    for (j = 1; j < STANCE_CURVE_NBUCKET + c->ncell; j++) {
+        int side;
+        x = j < STANCE_CURVE_NBUCKET ? c->x_lo + j / c->bucket_scale
+                                     : c->cell[j - STANCE_CURVE_NBUCKET].x0;
+        for (side = -1; side <= 1; side++) {
+            double xs = side < 0 ? nextafter(x, -HUGE_VAL) : side > 0 ? nextafter(x, HUGE_VAL) : x, y;
+            if (!(xs > c->x_lo && xs < c->x_hi)) continue;
+            y = stance_curve_eval(c, xs, &d);
+            if (memcmp(&(double){ table_by_search(c, xs) }, &y, sizeof y)) bad++;
+        }
+    }
+    return bad;
+}
+
 /* the outputs of two evaluations, bit for bit, but the pennation angle */
 static int same_but_pennation(stance_muscle_out a, stance_muscle_out b)
 {
@@ -395,6 +434,14 @@ static void test_shared_curves(void)
             }
         }
     printf("  %d of %d curves read from another muscle\n", nshared, 4 * m->nmtu);
+    for (k = 0; k < 4; k++) {
+        const stance_curve *c = k == 0 ? &mp[0].fl : k == 1 ? &mp[0].fv : k == 2 ? &mp[0].fpe : &mp[0].ft;
+        int inside = 0;
+        for (j = 0; j < STANCE_CURVE_NBUCKET; j++) inside += (c->bucket[j] & STANCE_CURVE_INSIDE) != 0;
+        printf("  curve %d: %d cells, %d of %d buckets inside one cell\n", k, c->ncell, inside,
+               STANCE_CURVE_NBUCKET);
+        CHECK(c->exact || lookup_mismatches(c, &seed) == 0);
+    }
     CHECK(nbad_src == 0);
     CHECK(nbad_val == 0);
     CHECK(nshared >= 3 * (m->nmtu - 1));     /* fL, fV, fPE: the same for every muscle */

@@ -313,9 +313,13 @@ static int curve_finish(stance_curve *c, char *err, size_t errlen)
         c->exact = 1;                            /* the table cannot guarantee the bound */
     c->bucket_scale = STANCE_CURVE_NBUCKET / (c->x_hi - c->x_lo);
     for (b = 0, k = 0; b < STANCE_CURVE_NBUCKET; b++) {
-        double xb = c->x_lo + b / c->bucket_scale;
+        double xb = c->x_lo + b / c->bucket_scale, xn = c->x_lo + (b + 1) / c->bucket_scale;
+        double margin = 1e-9 / c->bucket_scale;
         while (k + 1 < used && c->cell[k + 1].x0 <= xb) k++;
-        c->bucket[b] = (unsigned short)k;   /* the evaluator walks either way from it */
+        /* the evaluator walks either way from k, unless the widened bucket is inside k */
+        c->bucket[b] = (unsigned short)k;
+        if (c->cell[k].x0 < xb - margin && c->cell[k + 1].x0 > xn + margin)
+            c->bucket[b] |= STANCE_CURVE_INSIDE;
     }
     return 0;
 }

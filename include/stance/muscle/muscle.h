@@ -67,6 +67,7 @@ extern "C" {
 #define STANCE_CURVE_MAX_SEG    5      /* Bezier segments per curve (fL has 5)       */
 #define STANCE_CURVE_MAX_CELLS  512    /* Hermite cells per curve (all segments)     */
 #define STANCE_CURVE_NBUCKET    2048   /* uniform lookup buckets per curve           */
+#define STANCE_CURVE_INSIDE     0x8000 /* bucket flag: the bucket lies inside its cell */
 #define STANCE_CURVE_TABLE_TOL  1e-11  /* refinement target at build (value)         */
 #define STANCE_CURVE_TABLE_DTOL 1e-8   /* refinement target (slope / max(1,|y'|max)) */
 #define STANCE_CURVE_ERR_BOUND  1e-10  /* stated max |table - exact| (value)         */
@@ -88,7 +89,9 @@ typedef struct stance_curve {
     /* Hermite table. Segment s is cut into seg_ncell[s] cells at equal steps of the
      * Bezier parameter u (so cells are short where the curve bends sharply); each cell
      * interpolates the exact value, slope and curvature at its ends. A uniform bucket
-     * array gives the first candidate cell for x. If the refinement cannot meet the
+     * array gives the first candidate cell for x, flagged STANCE_CURVE_INSIDE when the
+     * bucket (widened by 1e-9 of its width, far more than the rounding of the bucket
+     * index) lies inside that cell, which is then x's cell without a search. If the refinement cannot meet the
      * tolerance within the capacity, exact = 1 and stance_curve_eval falls back to the
      * exact (slow) evaluation, so the error bound always holds. */
     int    exact;
@@ -178,8 +181,12 @@ static inline double stance_curve_eval(const stance_curve *c, double x, double *
     b = (int)((x - c->x_lo) * c->bucket_scale);
     if (b >= STANCE_CURVE_NBUCKET) b = STANCE_CURVE_NBUCKET - 1;
     k = c->bucket[b];
-    while (x >= c->cell[k + 1].x0) k++;
-    while (k > 0 && x < c->cell[k].x0) k--;
+    if (k & STANCE_CURVE_INSIDE) {
+        k &= ~STANCE_CURVE_INSIDE;
+    } else {
+        while (x >= c->cell[k + 1].x0) k++;
+        while (k > 0 && x < c->cell[k].x0) k--;
+    }
     q = &c->cell[k];
     t = (x - q->x0) * q->invh;
     *dydx = (q->q[1] + t * (2.0 * q->q[2] + t * (3.0 * q->q[3] + t * (4.0 * q->q[4]
