@@ -39,7 +39,8 @@ static void stage(stance_run *r, int st, double *sink)
     const stance_sim *s = r->s;
     const stance_model *m = s->m;
     stance_data *d = r->d;
-    double F[STANCE_MAX_MTU], act[STANCE_MAX_MTU];
+    double F[STANCE_MAX_MTU], act[STANCE_MAX_MTU], lm[STANCE_MAX_MTU];
+    stance_muscle_curves cv[STANCE_MAX_MTU];
     stance_plane pl;
     int i;
     switch (st) {
@@ -57,12 +58,13 @@ static void stage(stance_run *r, int st, double *sink)
         break;
     case ST_MUSCLES:
         for (i = 0; i < m->nmtu; i++) {
-            double a = r->y[2 * m->nq + i], lm = s->lmadr[i] >= 0 ? r->y[s->lmadr[i]] : 0.0;
-            stance_muscle_curves c;
-            stance_sim_curves(s, i, &c);
-            stance_muscle_eval_forces(&s->mus[i], &c, r->lmt[i], r->vmt[i], a, lm, &r->mo[i]);
-            act[i] = stance_activation_deriv(&s->mus[i], a, r->u[i]);
+            lm[i] = s->lmadr[i] >= 0 ? r->y[s->lmadr[i]] : 0.0;
+            stance_sim_curves(s, i, &cv[i]);
         }
+        stance_muscles_eval_forces(m->nmtu, s->mus, cv, r->lmt, r->vmt, r->y + 2 * m->nq, lm,
+                                   r->mo);
+        for (i = 0; i < m->nmtu; i++)
+            act[i] = stance_activation_deriv(&s->mus[i], r->y[2 * m->nq + i], r->u[i]);
         *sink += r->mo[0].tendon_force + act[0];
         break;
     case ST_APPLY:

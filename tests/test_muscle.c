@@ -466,6 +466,37 @@ static void test_shared_curves(void)
         }
     CHECK(nbad_eval == 0);
     CHECK(nnan == 50 * m->nmtu);
+    /* all muscles at once (two solves side by side) against one at a time, bit for bit,
+     * with a bad input among them and for an odd count */
+    {
+        static stance_muscle_curves cv[STANCE_MAX_MTU];
+        static stance_muscle_out ob[STANCE_MAX_MTU], os[STANCE_MAX_MTU];
+        double lmt[STANCE_MAX_MTU], vmt[STANCE_MAX_MTU], act[STANCE_MAX_MTU], lmv[STANCE_MAX_MTU];
+        int nb = 0, trial, nrun = 0;
+        for (trial = 0; trial < 40; trial++) {
+            int n = trial % 2 ? m->nmtu : 5;
+            for (i = 0; i < n; i++) {
+                const stance_muscle_params *p = &mp[i];
+                lmt[i] = p->lts * rnd(&seed, 0.95, 1.06) + p->lopt * rnd(&seed, 0.5, 1.5);
+                vmt[i] = rnd(&seed, -0.5, 0.5);
+                act[i] = rnd(&seed, -0.1, 1.1);
+                lmv[i] = p->lopt * rnd(&seed, 0.4, 1.6);
+                cv[i].fl = &mp[src[i][0]].fl;
+                cv[i].fv = &mp[src[i][1]].fv;
+                cv[i].fpe = &mp[src[i][2]].fpe;
+                cv[i].ft = &mp[src[i][3]].ft;
+            }
+            if (trial == 3) lmv[2] = NAN;
+            stance_muscles_eval_forces(n, mp, cv, lmt, vmt, act, lmv, ob);
+            for (i = 0; i < n; i++) {
+                stance_muscle_eval_forces(&mp[i], &cv[i], lmt[i], vmt[i], act[i], lmv[i], &os[i]);
+                if (memcmp(&ob[i], &os[i], sizeof ob[i])) nb++;
+                nrun++;
+            }
+        }
+        CHECK(nb == 0);
+        CHECK(nrun == 20 * 5 + 20 * m->nmtu);
+    }
     /* a table differing in one coefficient is not shared */
     mp[5].ft.cell[mp[5].ft.ncell / 2].q[0] += 1e-9;
     stance_muscle_curves_share(mp, m->nmtu, src);

@@ -295,35 +295,55 @@ static void out_nan(stance_muscle_out *o, int flags)
 
 /* Solve a_fl fV(v) + beta v = T for v: safeguarded Newton with bracket tracking.
  * r(v) = a_fl fV(v) + beta v - T is nondecreasing (strictly if beta > 0 or a_fl > 0
- * with positive end slopes). Returns 0 if converged. */
-static int solve_velocity(const stance_curve *fvc, double afl, double beta, double T,
-                          double tol, double *v_io, double *fv_out, double *r_out, int *iters)
+ * with positive end slopes). The solve is kept as a state advanced one iteration at a
+ * time (vsolve_step), so that two muscles' solves can run side by side: each takes
+ * exactly the iterations it takes alone. */
+typedef struct {
+    const stance_curve *fvc;
+    double afl, beta, T, tol;
+    double lo, hi, v, best_v, best_r, best_y;
+    int it, done, ok;
+} vsolve;
+
+static void vsolve_init(vsolve *s, const stance_curve *fvc, double afl, double beta, double T,
+                        double tol, double v0)
 {
-    double lo = -HUGE_VAL, hi = HUGE_VAL, v = *v_io, y, d, r, dr, vn;
-    double best_v = v, best_r = HUGE_VAL, best_y = 1.0;
-    int it, ok = 0;
-    for (it = 1; it <= 100; it++) {
-        y = stance_curve_eval(fvc, v, &d);
-        r = afl * y + beta * v - T;
-        if (fabs(r) < fabs(best_r)) { best_r = r; best_v = v; best_y = y; }
-        if (fabs(r) <= tol) { ok = 1; break; }
-        if (r < 0) lo = v; else hi = v;
-        if (hi - lo <= 4.0 * DBL_EPSILON * (fabs(v) > 1 ? fabs(v) : 1)) { ok = 1; break; }
-        dr = afl * d + beta;
-        vn = dr > 0 ? v - r / dr : NAN;
-        if (!(vn > lo && vn < hi)) {
-            if (isfinite(lo) && isfinite(hi)) vn = 0.5 * (lo + hi);
-            else if (isfinite(lo)) vn = lo + 2.0 * (fabs(lo) > 1 ? fabs(lo) : 1);
-            else vn = hi - 2.0 * (fabs(hi) > 1 ? fabs(hi) : 1);
-        }
-        v = vn;
+    s->fvc = fvc;
+    s->afl = afl;
+    s->beta = beta;
+    s->T = T;
+    s->tol = tol;
+    s->lo = -HUGE_VAL;
+    s->hi = HUGE_VAL;
+    s->v = s->best_v = v0;
+    s->best_r = HUGE_VAL;
+    s->best_y = 1.0;
+    s->it = 0;
+    s->done = s->ok = 0;
+}
+
+/* one iteration (of at most 100); done is set when the solve stops */
+static inline void vsolve_step(vsolve *s)
+{
+    double v = s->v, y, d, r, dr, vn, lo, hi;
+    s->it++;
+    y = stance_curve_eval(s->fvc, v, &d);
+    r = s->afl * y + s->beta * v - s->T;
+    if (fabs(r) < fabs(s->best_r)) { s->best_r = r; s->best_v = v; s->best_y = y; }
+    if (fabs(r) <= s->tol) { s->ok = s->done = 1; return; }
+    if (r < 0) s->lo = v; else s->hi = v;
+    lo = s->lo;
+    hi = s->hi;
+    if (hi - lo <= 4.0 * DBL_EPSILON * (fabs(v) > 1 ? fabs(v) : 1)) { s->ok = s->done = 1; return; }
+    dr = s->afl * d + s->beta;
+    vn = dr > 0 ? v - r / dr : NAN;
+    if (!(vn > lo && vn < hi)) {
+        if (isfinite(lo) && isfinite(hi)) vn = 0.5 * (lo + hi);
+        else if (isfinite(lo)) vn = lo + 2.0 * (fabs(lo) > 1 ? fabs(lo) : 1);
+        else vn = hi - 2.0 * (fabs(hi) > 1 ? fabs(hi) : 1);
     }
-    if (it > 100) it = 100;
-    *iters = it;
-    *v_io = best_v;
-    *fv_out = best_y;
-    *r_out = best_r;
-    return ok ? 0 : -1;
+    s->v = vn;
+    if (s->it == 100) s->done = 1;
 }
 
 /* the fibre's forces (N) and length (m) into o */
@@ -397,66 +417,104 @@ static int eval_rigid(const stance_muscle_params *p, const stance_muscle_curves 
     return flags;
 }
 
-static int muscle_eval(const stance_muscle_params *p, const stance_muscle_curves *c,
-                       double lmt, double vmt, double a, double lm, stance_muscle_out *o,
-                       int penn)
+/* an elastic-tendon evaluation up to its velocity solve: the fibre's geometry, the
+ * three curves of length, the equilibrium's terms and the solve's start */
+typedef struct {
+    int flags, clamped;
+    double a, lm, w, cosa, ln, lt, ltn, fl, fpe, ft, afl;
+} mprep;
+
+static void elastic_prep(const stance_muscle_params *p, const stance_muscle_curves *c,
+                         double lmt, double a, double lm, mprep *e, vsolve *vs)
 {
-    int flags = 0, clamped = 0, iters = 0;
-    double w, cosa, ln, lt, ltn, fl, fpe, ft, dfl, dfpe, dft, afl, T, tol, v, fv, r;
-    double fa, fp, fd, fm;
-
-    if (!(isfinite(lmt) && isfinite(vmt) && isfinite(a) && (p->rigid || isfinite(lm)))) {
-        out_nan(o, STANCE_MUSCLE_BADINPUT);
-        return STANCE_MUSCLE_BADINPUT;
-    }
-    a = clampd(a, p->a_min, 1.0);
-    if (p->rigid) return eval_rigid(p, c, lmt, vmt, a, o, penn);
-
+    double dfl, dfpe, dft, T, tol;
+    e->flags = 0;
+    e->clamped = 0;
+    e->a = a;
     if (!(lm > p->lmin)) {
-        clamped = lm < p->lmin ? 2 : 1;       /* 2: below the minimum, 1: at it */
+        e->clamped = lm < p->lmin ? 2 : 1;    /* 2: below the minimum, 1: at it */
         lm = p->lmin;
     }
-    w = sqrt(lm * lm - p->h * p->h);          /* fiber length along the tendon */
-    cosa = w / lm;
-    ln = lm / p->lopt;
-    fl = stance_curve_eval(c->fl, ln, &dfl);
-    fpe = stance_curve_eval(c->fpe, ln, &dfpe);
-    lt = lmt - w;
-    ltn = lt / p->lts;
-    ft = stance_curve_eval(c->ft, ltn, &dft);
-    if (ltn < 1.0) flags |= STANCE_MUSCLE_SLACK;
+    e->lm = lm;
+    e->w = sqrt(lm * lm - p->h * p->h);       /* fiber length along the tendon */
+    e->cosa = e->w / lm;
+    e->ln = lm / p->lopt;
+    e->fl = stance_curve_eval(c->fl, e->ln, &dfl);
+    e->fpe = stance_curve_eval(c->fpe, e->ln, &dfpe);
+    e->lt = lmt - e->w;
+    e->ltn = e->lt / p->lts;
+    e->ft = stance_curve_eval(c->ft, e->ltn, &dft);
+    if (e->ltn < 1.0) e->flags |= STANCE_MUSCLE_SLACK;
 
     /* equilibrium along the fiber: a fL fV(v) + fPE + beta v = fT / cos(alpha) */
-    afl = a * fl;
-    T = ft / cosa - fpe;
-    tol = 1e-13 + 1e-12 * (ft / cosa);
-    v = (T - afl) / (afl * p->shape.fv_iso_slope + p->beta + 1e-300);   /* linearised */
-    if (solve_velocity(c->fv, afl, p->beta, T, tol, &v, &fv, &r, &iters))
-        flags |= STANCE_MUSCLE_NOCONV;
-    if (clamped == 2 || (clamped == 1 && v <= 0.0)) {
+    e->afl = a * e->fl;
+    T = e->ft / e->cosa - e->fpe;
+    tol = 1e-13 + 1e-12 * (e->ft / e->cosa);
+    vsolve_init(vs, c->fv, e->afl, p->beta, T, tol,
+                (T - e->afl) / (e->afl * p->shape.fv_iso_slope + p->beta + 1e-300));   /* linearised */
+}
+
+/* the rest of the evaluation after the solve vs */
+static int elastic_finish(const stance_muscle_params *p, const mprep *e, const vsolve *vs,
+                          double vmt, stance_muscle_out *o, int penn)
+{
+    int flags = e->flags;
+    double v = vs->best_v, fv = vs->best_y, fa, fp, fd, fm;
+    if (!vs->ok) flags |= STANCE_MUSCLE_NOCONV;
+    if (e->clamped == 2 || (e->clamped == 1 && v <= 0.0)) {
         v = 0.0;                                 /* OpenSim's clamped fiber state */
         fv = 1.0;
         flags |= STANCE_MUSCLE_CLAMPED;
     }
-    fa = p->fmax * afl * fv;
-    fp = p->fmax * fpe;
+    fa = p->fmax * e->afl * fv;
+    fp = p->fmax * e->fpe;
     fd = p->fmax * p->beta * v;
     fm = fa + fp + fd;
 
-    o->tendon_force = p->fmax * ft;
-    put_fiber(o, fa, fp, fd, fm, cosa, lm);
+    o->tendon_force = p->fmax * e->ft;
+    put_fiber(o, fa, fp, fd, fm, e->cosa, e->lm);
     o->fiber_velocity = v * p->vmax_mps;
-    o->norm_fiber_length = ln;
+    o->norm_fiber_length = e->ln;
     o->norm_fiber_velocity = v;
-    o->tendon_length = lt;
-    o->norm_tendon_length = ltn;
-    o->tendon_velocity = vmt - o->fiber_velocity / cosa;
-    put_shape(o, penn ? atan2(p->h, w) : NAN, cosa, a, fl, fv, fpe);
-    o->ft = ft;
-    o->residual = fm * cosa - o->tendon_force;
-    o->iterations = iters;
+    o->tendon_length = e->lt;
+    o->norm_tendon_length = e->ltn;
+    o->tendon_velocity = vmt - o->fiber_velocity / e->cosa;
+    put_shape(o, penn ? atan2(p->h, e->w) : NAN, e->cosa, e->a, e->fl, fv, e->fpe);
+    o->ft = e->ft;
+    o->residual = fm * e->cosa - o->tendon_force;
+    o->iterations = vs->it;
     o->flags = flags;
     return flags;
+}
+
+/* the inputs' check and the activation's clamp; 1 if the evaluation is done here
+ * (bad input, rigid tendon) */
+static int eval_front(const stance_muscle_params *p, const stance_muscle_curves *c,
+                      double lmt, double vmt, double *a, double lm, stance_muscle_out *o,
+                      int penn)
+{
+    if (!(isfinite(lmt) && isfinite(vmt) && isfinite(*a) && (p->rigid || isfinite(lm)))) {
+        out_nan(o, STANCE_MUSCLE_BADINPUT);
+        return 1;
+    }
+    *a = clampd(*a, p->a_min, 1.0);
+    if (p->rigid) {
+        eval_rigid(p, c, lmt, vmt, *a, o, penn);
+        return 1;
+    }
+    return 0;
+}
+
+static int muscle_eval(const stance_muscle_params *p, const stance_muscle_curves *c,
+                       double lmt, double vmt, double a, double lm, stance_muscle_out *o,
+                       int penn)
+{
+    mprep e;
+    vsolve vs;
+    if (eval_front(p, c, lmt, vmt, &a, lm, o, penn)) return o->flags;
+    elastic_prep(p, c, lmt, a, lm, &e, &vs);
+    while (!vs.done) vsolve_step(&vs);
+    return elastic_finish(p, &e, &vs, vmt, o, penn);
 }
 
 /* p's own curves */
@@ -519,6 +577,34 @@ int stance_muscle_eval_forces(const stance_muscle_params *p, const stance_muscle
         c = &own;
     }
     return muscle_eval(p, c, lmt, vmt, a, lm, o, 0);
+}
+
+void stance_muscles_eval_forces(int n, const stance_muscle_params *p,
+                                const stance_muscle_curves *c, const double *lmt,
+                                const double *vmt, const double *a, const double *lm,
+                                stance_muscle_out *o)
+{
+    mprep e[2];
+    vsolve vs[2];
+    int idx[2], np = 0, i, k;
+    for (i = 0; i < n; i++) {
+        double ai = a[i];
+        if (eval_front(&p[i], &c[i], lmt[i], vmt[i], &ai, lm[i], &o[i], 0)) continue;
+        elastic_prep(&p[i], &c[i], lmt[i], ai, lm[i], &e[np], &vs[np]);
+        idx[np++] = i;
+        if (np < 2) continue;
+        /* two independent solves side by side: the processor overlaps their chains */
+        while (!(vs[0].done && vs[1].done)) {
+            if (!vs[0].done) vsolve_step(&vs[0]);
+            if (!vs[1].done) vsolve_step(&vs[1]);
+        }
+        for (k = 0; k < 2; k++) elastic_finish(&p[idx[k]], &e[k], &vs[k], vmt[idx[k]], &o[idx[k]], 0);
+        np = 0;
+    }
+    if (np) {
+        while (!vs[0].done) vsolve_step(&vs[0]);
+        elastic_finish(&p[idx[0]], &e[0], &vs[0], vmt[idx[0]], &o[idx[0]], 0);
+    }
 }
 
 /* ---------------------------------------------------------------------------- */

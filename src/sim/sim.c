@@ -300,7 +300,8 @@ static int forces_at(stance_run *r, double t, const double *y, double *dydt)
     stance_data *d = r->d;
     const int nq = m->nq, na = m->nmtu;
     const double *Ls = r->lmt, *Lds = r->vmt;
-    double delayed[2 * STANCE_MAX_MTU], F[STANCE_MAX_MTU];
+    double delayed[2 * STANCE_MAX_MTU], F[STANCE_MAX_MTU], lm[STANCE_MAX_MTU];
+    stance_muscle_curves cv[STANCE_MAX_MTU];
     int i, bad = 0;
 
     /* the controller reads its inputs as they were τ_fb + τ_trans ago */
@@ -313,15 +314,16 @@ static int forces_at(stance_run *r, double t, const double *y, double *dydt)
 
     /* muscles: activation dynamics and the fiber-tendon equilibrium */
     for (i = 0; i < na; i++) {
-        double a = y[2 * nq + i], lm = s->lmadr[i] >= 0 ? y[s->lmadr[i]] : 0.0;
-        stance_muscle_curves c;
-        int fl;
-        stance_sim_curves(s, i, &c);
-        fl = stance_muscle_eval_forces(&s->mus[i], &c, r->lmt[i], r->vmt[i], a, lm, &r->mo[i]);
+        lm[i] = s->lmadr[i] >= 0 ? y[s->lmadr[i]] : 0.0;
+        stance_sim_curves(s, i, &cv[i]);
+    }
+    stance_muscles_eval_forces(na, s->mus, cv, r->lmt, r->vmt, y + 2 * nq, lm, r->mo);
+    for (i = 0; i < na; i++) {
+        int fl = r->mo[i].flags;
         if (fl & STANCE_MUSCLE_BADINPUT) bad = 1;
         if (fl & STANCE_MUSCLE_NOCONV) r->muscle_faults++;
         F[i] = r->mo[i].tendon_force;
-        dydt[2 * nq + i] = stance_activation_deriv(&s->mus[i], a, r->u[i]);
+        dydt[2 * nq + i] = stance_activation_deriv(&s->mus[i], y[2 * nq + i], r->u[i]);
         if (s->lmadr[i] >= 0) dydt[s->lmadr[i]] = r->mo[i].fiber_velocity;
     }
 
