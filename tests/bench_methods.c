@@ -10,8 +10,11 @@
  *
  * The cases: the default controller (zero delay) at 270 deg on the default world (every
  * tendon compliant) and at 270 and 90 deg on the study's model (22 rigid tendons), and
- * one controller of the shipped 40 + 40 ms study (its setup.txt world).
- * Run from the repository root (make bench). */
+ * one controller of the shipped 40 + 40 ms study (its setup.txt world); then the default
+ * controller in 12 directions on the default world, with dopri5 at rtol 1e-9 beside the
+ * methods as the measure of the reference's own accuracy.
+ * Run from the repository root (make bench); `bench_methods directions` runs the
+ * 12-direction sweep alone. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -95,6 +98,22 @@ static int run_once(stance_sim *s, const method_case *mc, trace *tr, stance_resu
     return 0;
 }
 
+/* the largest distance of the mass centre (m) and the largest joint-angle error (rad)
+ * of tr against ref over the rows both have; returns that number of rows */
+static int trace_error(const trace *tr, const trace *ref, double *dcom, double *dq)
+{
+    int i, j, n = tr->nrow < ref->nrow ? tr->nrow : ref->nrow;
+    *dcom = *dq = 0.0;
+    for (i = 0; i < n; i++) {
+        double d2 = 0.0;
+        for (j = 0; j < 3; j++) d2 += (tr->com[i][j] - ref->com[i][j]) * (tr->com[i][j] - ref->com[i][j]);
+        if (sqrt(d2) > *dcom) *dcom = sqrt(d2);
+        for (j = 0; j < tr->njoint; j++)
+            if (fabs(tr->q[i][j] - ref->q[i][j]) > *dq) *dq = fabs(tr->q[i][j] - ref->q[i][j]);
+    }
+    return n;
+}
+
 static int one_case(const char *label, const char *model, const char *setup_file,
                     const char *ctl_file, double direction)
 {
@@ -140,9 +159,9 @@ static int one_case(const char *label, const char *model, const char *setup_file
     printf("  %-20s %8s %7s %6s %6s %7s %6s %8s %9s %9s\n", "method", "wall s", "x real",
            "ratio", "steps", "evals", "W", "CoM mm", "joint rad", "J rel");
     for (k = 0; k < NMETHOD; k++) {
-        double walls[WALL_RUNS], wall, dcom = 0.0, dq = 0.0;
+        double walls[WALL_RUNS], wall, dcom, dq;
         long nw;
-        int i, j, n;
+        int i, n;
         for (i = 0; i < WALL_RUNS; i++) {
             if (run_once(s, &methods[k], NULL, &res, &nw)) goto done;
             walls[i] = res.wall_s;
@@ -151,14 +170,7 @@ static int one_case(const char *label, const char *model, const char *setup_file
         wall = walls[WALL_RUNS / 2];
         if (k == 0) base_wall = wall;
         if (run_once(s, &methods[k], tr, &res, NULL)) goto done;
-        n = tr->nrow < ref->nrow ? tr->nrow : ref->nrow;
-        for (i = 0; i < n; i++) {
-            double d2 = 0.0;
-            for (j = 0; j < 3; j++) d2 += (tr->com[i][j] - ref->com[i][j]) * (tr->com[i][j] - ref->com[i][j]);
-            if (sqrt(d2) > dcom) dcom = sqrt(d2);
-            for (j = 0; j < tr->njoint; j++)
-                if (fabs(tr->q[i][j] - ref->q[i][j]) > dq) dq = fabs(tr->q[i][j] - ref->q[i][j]);
-        }
+        n = trace_error(tr, ref, &dcom, &dq);
         printf("  %-20s %8.3f %7.1f %6.2f %6ld %7ld %6ld %8.3f %9.2e %9.2e%s\n", methods[k].name,
                wall, res.t_end / wall, base_wall / wall, res.steps, res.evaluations, nw,
                1e3 * dcom, dq, fabs(res.j / rref.j - 1.0),
@@ -174,10 +186,84 @@ done:
     return status;
 }
 
-int main(void)
+/* The default controller in 12 directions on the default world: per direction the
+ * reference (dopri5 rtol 1e-8), how far dopri5 at rtol 1e-9 is from it (the reference's
+ * own accuracy: below it no method can be judged), and each method's errors and wall
+ * time of one run. */
+static const method_case sweep_methods[] = {
+    { "dopri5 rtol 1e-9", STANCE_INT_DOPRI5, 1e-9, 1e-10, 0.0 },
+    { "dopri5 rtol 1e-4", STANCE_INT_DOPRI5, 1e-4, 1e-5, 0.0 },
+    { "ros34pw2 rtol 1e-3", STANCE_INT_ROS3, 1e-3, 1e-4, 0.0 },
+    { "ros34pw2 rtol 1e-4", STANCE_INT_ROS3, 1e-4, 1e-5, 0.0 },
+};
+#define NSWEEP (int)(sizeof sweep_methods / sizeof sweep_methods[0])
+
+static int directions_sweep(const char *model, const char *ctl_file)
+{
+    char err[STANCE_ERR_MAX];
+    stance_world *w = stance_world_load(model, NULL, "params/contact",
+                                        "params/posture/quiet_stance.txt", err, sizeof err);
+    stance_controller *ctl = malloc(sizeof *ctl);
+    trace *ref = malloc(sizeof *ref), *tr = malloc(sizeof *tr);
+    double worst[NSWEEP][3], wall_sum[NSWEEP];
+    int d, k, status = -1;
+    memset(worst, 0, sizeof worst);
+    memset(wall_sum, 0, sizeof wall_sum);
+    if (!w || !ctl || !ref || !tr || stance_controller_load(ctl_file, w->m, ctl, err, sizeof err)) {
+        fprintf(stderr, "bench_methods: %s\n", w ? err : "cannot load the world");
+        goto done;
+    }
+    printf("\n12 directions: %s on %s; errors against dopri5 rtol 1e-8 over the 5 s\n", ctl_file, model);
+    printf("  %5s %-20s %8s %7s %8s %9s %9s\n", "deg", "method", "wall s", "steps", "CoM mm",
+           "joint rad", "J rel");
+    for (d = 0; d < 12; d++) {
+        stance_sim_settings st;
+        stance_sim *s;
+        stance_result rref, res;
+        method_case refm = { "reference", STANCE_INT_DOPRI5, 1e-8, 1e-9, 0.0 };
+        stance_sim_settings_default(&st);
+        st.direction_deg = 30.0 * d;
+        s = stance_world_sim(w, ctl, &st, err, sizeof err);
+        if (!s) { fprintf(stderr, "bench_methods: %s\n", err); goto done; }
+        if (run_once(s, &refm, ref, &rref, NULL)) { free(s); goto done; }
+        printf("  %5.0f %-20s %8s %7ld %8s %9s %9s  %s, J %.6g\n", st.direction_deg, "reference", "",
+               rref.steps, "", "", "", rref.stood ? "stands" : "falls", rref.j);
+        for (k = 0; k < NSWEEP; k++) {
+            double dcom, dq, dj;
+            int n;
+            if (run_once(s, &sweep_methods[k], tr, &res, NULL)) { free(s); goto done; }
+            n = trace_error(tr, ref, &dcom, &dq);
+            dj = fabs(res.j / rref.j - 1.0);
+            if (1e3 * dcom > worst[k][0]) worst[k][0] = 1e3 * dcom;
+            if (dq > worst[k][1]) worst[k][1] = dq;
+            if (dj > worst[k][2]) worst[k][2] = dj;
+            wall_sum[k] += res.wall_s;
+            printf("  %5s %-20s %8.3f %7ld %8.3f %9.2e %9.2e%s\n", "", sweep_methods[k].name,
+                   res.wall_s, res.steps, 1e3 * dcom, dq, dj,
+                   res.stood == rref.stood && n == ref->nrow ? "" : "  (verdict differs)");
+        }
+        free(s);
+    }
+    printf("  worst of 12 (mean wall s): ");
+    for (k = 0; k < NSWEEP; k++)
+        printf("%s%s CoM %.3f mm, joint %.2e rad, J %.2e (%.3f s)", k ? "; " : "",
+               sweep_methods[k].name, worst[k][0], worst[k][1], worst[k][2], wall_sum[k] / 12.0);
+    printf("\n");
+    status = 0;
+done:
+    free(ctl);
+    free(ref);
+    free(tr);
+    stance_world_free(w);
+    return status;
+}
+
+int main(int argc, char **argv)
 {
     const char *study = "params/study/knee_limit/paper_40";
     char setup[512], ctl[512];
+    if (argc > 1 && !strcmp(argv[1], "directions"))   /* the 12-direction sweep alone */
+        return directions_sweep("params/model/gait2392_70", "params/controller/default.txt") ? 1 : 0;
     printf("bench_methods: 5 s runs, one core; ratio = dopri5 wall / method wall (same process)\n");
     if (one_case("default world (every tendon compliant)", "params/model/gait2392_70", NULL,
                  "params/controller/default.txt", 270.0))
@@ -190,5 +276,5 @@ int main(void)
     snprintf(setup, sizeof setup, "%s/setup.txt", study);
     snprintf(ctl, sizeof ctl, "%s/uff_balanced_n4.97/300/best.txt", study);
     if (one_case("study 40 + 40 ms", "params/model/gait2392_70", setup, ctl, 300.0)) return 1;
-    return 0;
+    return directions_sweep("params/model/gait2392_70", "params/controller/default.txt") ? 1 : 0;
 }
