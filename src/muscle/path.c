@@ -32,6 +32,22 @@ static void coupled_moving(const stance_model *m, const stance_data *d, path_poi
     }
 }
 
+/* the position and velocity (ground) of the point at local in body b: the arithmetic
+ * of stance_point_pos and stance_point_vel, inlined here */
+static inline void point_motion(const stance_data *d, int b, const double local[3],
+                                double pos[3], double vel[3])
+{
+    const double *R = d->xmat[b], *v = d->v[b];
+    double t[3];
+    stm_m3_mulv(R, local, t);
+    pos[0] = d->xpos[b][0] + t[0];
+    pos[1] = d->xpos[b][1] + t[1];
+    pos[2] = d->xpos[b][2] + t[2];
+    stm_v3_cross(v, local, t);
+    t[0] += v[3]; t[1] += v[4]; t[2] += v[5];
+    stm_m3_mulv(R, t, vel);
+}
+
 static void point_eval(const stance_model *m, const stance_data *d, int k, path_point *p)
 {
     double rel[3] = { 0, 0, 0 }, t[3];
@@ -57,9 +73,8 @@ static void point_eval(const stance_model *m, const stance_data *d, int k, path_
     } else {
         memcpy(p->local, m->path_pos[k], sizeof p->local);
     }
-    stance_point_pos(m, d, p->body, p->local, p->pos);
+    point_motion(d, p->body, p->local, p->pos, p->vel);
     memcpy(p->show, p->pos, sizeof p->show);
-    stance_point_vel(m, d, p->body, p->local, p->vel);
     if (m->path_type[k] == STANCE_PATH_MOVING) {
         stm_m3_mulv(d->xmat[p->body], rel, t);
         for (a = 0; a < 3; a++) p->vel[a] += t[a];
@@ -366,14 +381,17 @@ static double pulls_rate(int n, const path_point *pts, const double (*pull)[3])
 }
 
 /* net pull on point s per unit tension: toward the next point and toward the previous */
-static void point_pull(int n, int s, const double (*e)[3], double f[3])
+static inline void point_pull(int n, int s, const double (*e)[3], double f[3])
 {
     int a;
-    for (a = 0; a < 3; a++) {
-        f[a] = 0.0;
-        if (s + 1 < n) f[a] += e[s][a];
-        if (s > 0) f[a] -= e[s - 1][a];
-    }
+    if (s + 1 < n && s > 0)
+        for (a = 0; a < 3; a++) f[a] = (0.0 + e[s][a]) - e[s - 1][a];
+    else if (s + 1 < n)
+        for (a = 0; a < 3; a++) f[a] = 0.0 + e[s][a];
+    else if (s > 0)
+        for (a = 0; a < 3; a++) f[a] = 0.0 - e[s - 1][a];
+    else
+        for (a = 0; a < 3; a++) f[a] = 0.0;
 }
 
 /* generalized force of the moving points' own q-dependence: f . R dlocal/dq */
@@ -480,6 +498,11 @@ int stance_paths_eval(const stance_model *m, const stance_data *d, stance_path_g
             memcpy(g->pt_show[top], p->show, sizeof p->show);
             if (direct) memcpy(g->pt_pull[top], pull[s], sizeof pull[s]);
             else point_pull(n, s, (const double (*)[3])e, g->pt_pull[top]);
+            g->pt_moving[top] = p->dcoord[0] >= 0 || p->dcoord[1] >= 0 || p->dcoord[2] >= 0;
+            if (!g->pt_moving[top]) {
+                g->pt_mdof[top][0] = g->pt_mdof[top][1] = g->pt_mdof[top][2] = -1;
+                continue;
+            }
             for (a = 0; a < 3; a++) {
                 int c = p->dcoord[a];
                 g->pt_mdof[top][a] = c >= 0 ? m->coord_dof[c] : -1;
@@ -505,6 +528,7 @@ void stance_paths_apply(const stance_model *m, const stance_path_geom *g, const 
             stm_v3_cross(g->pt_pos[s], f, mom);
             fb[0] += mom[0]; fb[1] += mom[1]; fb[2] += mom[2];
             fb[3] += f[0]; fb[4] += f[1]; fb[5] += f[2];
+            if (!g->pt_moving[s]) continue;
             for (a = 0; a < 3; a++)
                 if (g->pt_mdof[s][a] >= 0) gen[g->pt_mdof[s][a]] += stm_v3_dot(f, g->pt_mdir[s][a]);
         }
