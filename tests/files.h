@@ -1,6 +1,6 @@
 /* stance tests — whole files, read through base/file.c's stance_file_read: a file as a
- * NUL-terminated string, whether two files hold the same bytes, and a file's text with
- * one part replaced (to write a variant of a template). */
+ * NUL-terminated string, whether two files hold the same bytes, a text written to a
+ * file, and a text with one part replaced (to write a variant of a template). */
 #ifndef STANCE_TEST_FILES_H
 #define STANCE_TEST_FILES_H
 
@@ -39,6 +39,15 @@ static inline int tf_same_file(const char *a, const char *b)
     free(ba);
     free(bb);
     return same;
+}
+
+/* text written to path (0, or -1 if it cannot be written) */
+static inline int tf_write(const char *path, const char *text)
+{
+    FILE *f = fopen(path, "w");
+    if (!f) return -1;
+    fputs(text, f);
+    return fclose(f);
 }
 
 /* a malloc'd copy of s with the first `old` replaced by `new_` (exits 2 if `old` is

@@ -15,6 +15,7 @@
  *  - bushings.txt round trip bit for bit, PATH:LINE errors; export then import bit for
  *    bit; OpenSim 3 and 4 syntax; DeMers 2017 as shipped (three bushings). */
 #include "check.h"
+#include "energy.h"
 #include "files.h"
 #include "fixture.h"
 #include "world70.h"
@@ -362,17 +363,6 @@ static void test_damping(void)
     free(d);
 }
 
-static double kinetic(const stance_model *m, stance_data *d)
-{
-    static double M[STANCE_MAX_COORD * STANCE_MAX_COORD];
-    double e = 0;
-    int i, j, n = m->nq;
-    stance_crba(m, d, M);
-    for (i = 0; i < n; i++)
-        for (j = 0; j < n; j++) e += 0.5 * d->qd[i] * M[n * i + j] * d->qd[j];
-    return e;
-}
-
 /* forward dynamics with the bushings as the only force */
 static void accel(const stance_model *m, stance_data *d)
 {
@@ -382,28 +372,6 @@ static void accel(const stance_model *m, stance_data *d)
     stance_kinematics(m, d);
     stance_bushings_apply(m, d);
     stance_aba(m, d);
-}
-
-static void rk4_step(const stance_model *m, stance_data *d, double h)
-{
-    int n = m->nq, k, st;
-    double q0[STANCE_MAX_COORD], v0[STANCE_MAX_COORD], kq[4][STANCE_MAX_COORD], kv[4][STANCE_MAX_COORD];
-    static const double cw[4] = { 0, 0.5, 0.5, 1 };
-    memcpy(q0, d->q, sizeof q0);
-    memcpy(v0, d->qd, sizeof v0);
-    for (st = 0; st < 4; st++) {
-        if (st > 0)
-            for (k = 0; k < n; k++) {
-                d->q[k] = q0[k] + cw[st] * h * kq[st - 1][k];
-                d->qd[k] = v0[k] + cw[st] * h * kv[st - 1][k];
-            }
-        accel(m, d);
-        for (k = 0; k < n; k++) { kq[st][k] = d->qd[k]; kv[st][k] = d->qdd[k]; }
-    }
-    for (k = 0; k < n; k++) {
-        d->q[k] = q0[k] + h / 6 * (kq[0][k] + 2 * kq[1][k] + 2 * kq[2][k] + kq[3][k]);
-        d->qd[k] = v0[k] + h / 6 * (kv[0][k] + 2 * kv[1][k] + 2 * kv[2][k] + kv[3][k]);
-    }
 }
 
 /* weightless, undamped: kinetic + bushing energy is conserved over 0.3 s */
@@ -421,14 +389,14 @@ static void test_energy(void)
     stance_data_invalidate(d);
     stance_kinematics(m, d);
     v0 = my_energy(m, d);
-    e0 = kinetic(m, d) + v0;
+    e0 = te_kinetic(m, d) + v0;
     for (step = 0; step < 3000; step++) {
         double e, v;
-        rk4_step(m, d, 1e-4);
+        te_rk4_step(m, d, 1e-4, accel);
         stance_data_invalidate(d);
         stance_kinematics(m, d);
         v = my_energy(m, d);
-        e = kinetic(m, d) + v;
+        e = te_kinetic(m, d) + v;
         if (fabs(e - e0) > drift) drift = fabs(e - e0);
         if (fabs(v - v0) > swing) swing = fabs(v - v0);
     }

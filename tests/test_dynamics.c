@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "energy.h"
 #include "fixture.h"
 #include "stance/dynamics/dynamics.h"
 #include "stance/math/spatial.h"
@@ -282,27 +283,10 @@ static void test_mass_matrix_energy(const stance_model *m, const char *label)
     free(d);
 }
 
-/* RK4 on (q, qd) with qdd from ABA, no forces */
-static void rk4_step(const stance_model *m, stance_data *d, double h)
+/* qdd from ABA, no forces */
+static void aba_accel(const stance_model *m, stance_data *d)
 {
-    int n = m->nq, k, st;
-    double q0[STANCE_MAX_COORD], v0[STANCE_MAX_COORD], kq[4][STANCE_MAX_COORD], kv[4][STANCE_MAX_COORD];
-    static const double cw[4] = { 0, 0.5, 0.5, 1 };
-    memcpy(q0, d->q, sizeof q0);
-    memcpy(v0, d->qd, sizeof v0);
-    for (st = 0; st < 4; st++) {
-        if (st > 0)
-            for (k = 0; k < n; k++) {
-                d->q[k] = q0[k] + cw[st] * h * kq[st - 1][k];
-                d->qd[k] = v0[k] + cw[st] * h * kv[st - 1][k];
-            }
-        stance_aba(m, d);
-        for (k = 0; k < n; k++) { kq[st][k] = d->qd[k]; kv[st][k] = d->qdd[k]; }
-    }
-    for (k = 0; k < n; k++) {
-        d->q[k] = q0[k] + h / 6 * (kq[0][k] + 2 * kq[1][k] + 2 * kq[2][k] + kq[3][k]);
-        d->qd[k] = v0[k] + h / 6 * (kv[0][k] + 2 * kv[1][k] + 2 * kv[2][k] + kv[3][k]);
-    }
+    stance_aba(m, d);
 }
 
 /* the unactuated, undamped model tumbling under gravity conserves energy */
@@ -320,7 +304,7 @@ static void test_energy(const stance_model *m, const char *label)
     ke0 = kinetic_energy(m, d);
     e0 = ke0 + potential_energy(m, d);
     for (step = 0; step < 5000; step++) {         /* 0.5 s */
-        rk4_step(m, d, h);
+        te_rk4_step(m, d, h, aba_accel);
         stance_kinematics(m, d);
         e1 = kinetic_energy(m, d) + potential_energy(m, d);
         if (fabs(e1 - e0) > drift) drift = fabs(e1 - e0);

@@ -5,6 +5,8 @@
  * RK4 run of the fixture skeleton, OpenSim's units in the file, clear errors for bad
  * lines, and a write/read round trip of a model folder. */
 #include "check.h"
+#include "files.h"
+#include "energy.h"
 #include "fixture.h"
 #include "stance/dynamics/dynamics.h"
 #include "stance/model/limit.h"
@@ -116,17 +118,6 @@ static void test_smooth(const stance_model *m)
     }
 }
 
-/* kinetic energy qd^T M qd / 2 */
-static double kinetic(const stance_model *m, stance_data *d)
-{
-    static double M[STANCE_MAX_COORD * STANCE_MAX_COORD];
-    double e = 0;
-    int i, j, n = m->nq;
-    stance_crba(m, d, M);
-    for (i = 0; i < n; i++)
-        for (j = 0; j < n; j++) e += 0.5 * d->qd[i] * M[n * i + j] * d->qd[j];
-    return e;
-}
 
 /* one RK4 step of (q, qd, dissipated energy) with the limits as the only force */
 static void rk4_step(const stance_model *m, stance_data *d, double h, double *lost)
@@ -183,13 +174,13 @@ static void test_energy(double damping)
     d->qd[ty] = -1.0;                     /* down into the lower height stop */
     d->qd[m->coord_dof[stance_coord_index(m, "hip_flexion")]] = 1.5;
     stance_kinematics(m, d);
-    ke0 = kinetic(m, d);
+    ke0 = te_kinetic(m, d);
     e0 = ke0 + stance_limits_energy(m, d->q);
     for (step = 0; step < 20000; step++) {         /* 0.4 s */
         double e, x;
         rk4_step(m, d, h, &lost);
         stance_kinematics(m, d);
-        e = kinetic(m, d) + stance_limits_energy(m, d->q) + lost;
+        e = te_kinetic(m, d) + stance_limits_energy(m, d->q) + lost;
         if (fabs(e - e0) > drift) drift = fabs(e - e0);
         x = d->q[knee] - m->lim_upper[0];
         if (x > deepest) deepest = x;
@@ -205,14 +196,6 @@ static void test_energy(double damping)
            damping, deepest, lost, drift, ke0);
     free(m);
     free(d);
-}
-
-static int write_file(const char *path, const char *text)
-{
-    FILE *f = fopen(path, "w");
-    if (!f) return -1;
-    fputs(text, f);
-    return fclose(f);
 }
 
 /* a limits file in OpenSim's units, and errors that name the file and line */
@@ -236,7 +219,7 @@ static void test_file(const char *dir)
     };
     if (!m) { CHECK(m); return; }
     snprintf(path, sizeof path, "%s/limits.txt", dir);
-    CHECK(write_file(path, "# knee as DeMers 2017; pelvis height in metres\n"
+    CHECK(tf_write(path, "# knee as DeMers 2017; pelvis height in metres\n"
                            "limit knee_stop knee_angle -120 -5 10 20 0.25 10\n"
                            "limit height pelvis_ty 0.5 1.5 20000 5000 30 0.02\n") == 0);
     CHECK_MSG(stance_model_load_limits(m, path, err, sizeof err) == 0, "%s", err);
@@ -252,7 +235,7 @@ static void test_file(const char *dir)
     for (i = 0; i < (int)(sizeof bad / sizeof bad[0]); i++) {
         double keep = m->lim_upper[0];
         int rc;
-        CHECK(write_file(path, bad[i].text) == 0);
+        CHECK(tf_write(path, bad[i].text) == 0);
         err[0] = 0;
         rc = stance_model_load_limits(m, path, err, sizeof err);
         CHECK_MSG(rc != 0 && strstr(err, path) && strstr(err, bad[i].expect),
@@ -260,7 +243,7 @@ static void test_file(const char *dir)
         CHECK(m->nlimit == 2 && m->lim_upper[0] == keep);   /* unchanged on error */
     }
     /* an empty file removes the limits */
-    CHECK(write_file(path, "# none\n") == 0);
+    CHECK(tf_write(path, "# none\n") == 0);
     CHECK(stance_model_load_limits(m, path, err, sizeof err) == 0 && m->nlimit == 0);
     remove(path);
     free(m);

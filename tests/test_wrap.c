@@ -359,12 +359,8 @@ static void test_quadrant_side(void)
 static int write_file(const char *dir, const char *name, const char *text)
 {
     char path[512];
-    FILE *f;
     snprintf(path, sizeof path, "%s/%s", dir, name);
-    f = fopen(path, "w");
-    if (!f) return -1;
-    fputs(text, f);
-    return fclose(f);
+    return tf_write(path, text);
 }
 
 /* hip (ground -> thigh, flexion and a translation), knee (thigh -> shank), patella

@@ -730,12 +730,8 @@ static void test_timing(void)
 static int write_file(const char *dir, const char *name, const char *text)
 {
     char path[512];
-    FILE *f;
     snprintf(path, sizeof path, "%s/%s", dir, name);
-    f = fopen(path, "w");
-    if (!f) return -1;
-    fputs(text, f);
-    return fclose(f);
+    return tf_write(path, text);
 }
 
 static const char *const MODEL_TXT = "name elltest\ngravity 0 -9.80665 0\n";
