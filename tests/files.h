@@ -1,6 +1,6 @@
 /* stance tests — whole files, read through base/file.c's stance_file_read: a file as a
  * NUL-terminated string, whether two files hold the same bytes, a text written to a
- * file, and a text with one part replaced (to write a variant of a template). */
+ * file, and a text with one part or one line replaced (to write a variant of a template). */
 #ifndef STANCE_TEST_FILES_H
 #define STANCE_TEST_FILES_H
 
@@ -67,6 +67,28 @@ static inline char *tf_replace(const char *s, const char *old, const char *new_)
     memcpy(r + a, new_, b);
     memcpy(r + a + b, p + strlen(old), c + 1);
     return r;
+}
+
+/* text with line `line` (1-based) replaced by `repl`, into out (cap bytes) */
+static inline void tf_replace_line(const char *text, int line, const char *repl, char *out, size_t cap)
+{
+    const char *s = text;
+    size_t o = 0;
+    int ln = 1;
+    while (*s && o + 1 < cap) {
+        const char *e = strchr(s, '\n');
+        size_t n = e ? (size_t)(e - s) + 1 : strlen(s);
+        if (ln == line) {
+            o += (size_t)snprintf(out + o, cap - o, "%s\n", repl);
+        } else {
+            if (o + n >= cap) break;
+            memcpy(out + o, s, n);
+            o += n;
+        }
+        s += n;
+        ln++;
+    }
+    out[o < cap ? o : cap - 1] = '\0';
 }
 
 #endif

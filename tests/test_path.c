@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "paths.h"
 #include "stance/muscle/path.h"
 
 #define MODEL70 "params/model/gait2392_70"
@@ -37,12 +38,6 @@ static void random_pose(const stance_model *m, stance_data *d, unsigned long lon
     }
 }
 
-static double length_at(const stance_model *m, stance_data *d, int i)
-{
-    stance_kinematics(m, d);
-    return stance_path_length(m, d, i, NULL, NULL);
-}
-
 /* the largest |moment arm - (-dL/dq)| over all muscles and free coordinates */
 static double moment_arm_error(const stance_model *m, stance_data *d)
 {
@@ -58,9 +53,9 @@ static double moment_arm_error(const stance_model *m, stance_data *d)
             double lp, lm, fd;
             memcpy(e->q, d->q, sizeof e->q);
             e->q[k] += h;
-            lp = length_at(m, e, i);
+            lp = tp_length_at(m, e, i);
             e->q[k] -= 2 * h;
-            lm = length_at(m, e, i);
+            lm = tp_length_at(m, e, i);
             fd = -(lp - lm) / (2 * h);
             if (fabs(fd - gen[k]) > worst) worst = fabs(fd - gen[k]);
         }
@@ -124,9 +119,9 @@ static void test_speed_and_forces(const stance_model *m)
             /* dL/dt vs difference along q(t) = q + t qd */
             memcpy(e, d, sizeof *e);
             for (k = 0; k < m->nq; k++) e->q[k] = d->q[k] + h * d->qd[k];
-            lp = length_at(m, e, i);
+            lp = tp_length_at(m, e, i);
             for (k = 0; k < m->nq; k++) e->q[k] = d->q[k] - h * d->qd[k];
-            lm = length_at(m, e, i);
+            lm = tp_length_at(m, e, i);
             if (fabs((lp - lm) / (2 * h) - v) > worst_v) worst_v = fabs((lp - lm) / (2 * h) - v);
             /* generalized force of tension T: J^T fbody (RNEA difference) + moving terms */
             memcpy(e, d, sizeof *e);
@@ -171,9 +166,9 @@ static void test_switch_jump(const stance_model *m)
             if (edge <= m->coord_range[c][0] || edge >= m->coord_range[c][1]) continue;
             stance_data_init(m, d);
             d->q[m->coord_dof[c]] = side ? edge - eps : edge + eps;   /* inside */
-            lin = length_at(m, d, i);
+            lin = tp_length_at(m, d, i);
             d->q[m->coord_dof[c]] = side ? edge + eps : edge - eps;   /* outside */
-            lout = length_at(m, d, i);
+            lout = tp_length_at(m, d, i);
             /* neighbours active at the edge (the point itself is inactive outside) */
             for (j = k - 1; j >= m->mtu_pathadr[i]; j--)
                 if (stance_path_point_active(m, d, j)) { prev = j; break; }

@@ -26,6 +26,7 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "paths.h"
 #include "files.h"
 #include "stance/import/osim.h"
 #include "stance/import/osim_export.h"
@@ -217,12 +218,6 @@ static void test_reference_lengths(const stance_model *m)
     free(d);
 }
 
-static double length_at(const stance_model *m, stance_data *d, int i)
-{
-    stance_kinematics(m, d);
-    return stance_path_length(m, d, i, NULL, NULL);
-}
-
 static void test_moment_arms(const stance_model *m)
 {
     stance_data *d = calloc(1, sizeof *d), *e = calloc(1, sizeof *e);
@@ -237,11 +232,11 @@ static void test_moment_arms(const stance_model *m)
             stance_path_length(m, d, i, &v, gen);
             for (k = 0; k < m->nq; k++) {
                 memcpy(e, d, sizeof *e);
-                e->q[k] += h; lp = length_at(m, e, i);
-                e->q[k] -= 2 * h; lm = length_at(m, e, i);
+                e->q[k] += h; lp = tp_length_at(m, e, i);
+                e->q[k] -= 2 * h; lm = tp_length_at(m, e, i);
                 f1 = -(lp - lm) / (2 * h);
-                e->q[k] += 1.5 * h; lp = length_at(m, e, i);
-                e->q[k] -= h; lm = length_at(m, e, i);
+                e->q[k] += 1.5 * h; lp = tp_length_at(m, e, i);
+                e->q[k] -= h; lm = tp_length_at(m, e, i);
                 f2 = -(lp - lm) / h;
                 /* a wrap switching on or off inside the step: not a smooth point */
                 if (fabs(f1 - f2) > 1e-6) { nkink++; continue; }
@@ -250,9 +245,9 @@ static void test_moment_arms(const stance_model *m)
             }
             memcpy(e, d, sizeof *e);
             for (k = 0; k < m->nq; k++) e->q[k] = d->q[k] + h * d->qd[k];
-            lp = length_at(m, e, i);
+            lp = tp_length_at(m, e, i);
             for (k = 0; k < m->nq; k++) e->q[k] = d->q[k] - h * d->qd[k];
-            lm = length_at(m, e, i);
+            lm = tp_length_at(m, e, i);
             if (fabs((lp - lm) / (2 * h) - v) > worst_v) worst_v = fabs((lp - lm) / (2 * h) - v);
         }
     }

@@ -20,6 +20,7 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "paths.h"
 #include "files.h"
 #include "stance/muscle/path.h"
 #include "stance/math/linalg.h"
@@ -431,12 +432,6 @@ static stance_model *wrap_model(char *dir)
     return m;
 }
 
-static double length_at(const stance_model *m, stance_data *d, int i)
-{
-    stance_kinematics(m, d);
-    return stance_path_length(m, d, i, NULL, NULL);
-}
-
 /* pose t of a scan over hip flexion and knee angle (away from the spline's end knots) */
 static void pose(const stance_model *m, stance_data *d, int t)
 {
@@ -447,25 +442,6 @@ static void pose(const stance_model *m, stance_data *d, int t)
     d->q[3] = -1.85 + 0.13 * (t / 10);
     d->q[4] = 0.2;
     d->qd[0] = 0.7; d->qd[1] = -0.3; d->qd[2] = 0.2; d->qd[3] = -1.1; d->qd[4] = 0.5;
-}
-
-/* the spatial velocity of body b in ground, about the ground origin */
-static void ground_twist(const stance_data *d, int b, double w[3], double v0[3])
-{
-    double t[3];
-    int k;
-    for (k = 0; k < 3; k++) t[k] = d->v[b][k];
-    w[0] = d->xmat[b][0] * t[0] + d->xmat[b][1] * t[1] + d->xmat[b][2] * t[2];
-    w[1] = d->xmat[b][3] * t[0] + d->xmat[b][4] * t[1] + d->xmat[b][5] * t[2];
-    w[2] = d->xmat[b][6] * t[0] + d->xmat[b][7] * t[1] + d->xmat[b][8] * t[2];
-    {
-        double zero[3] = { 0, 0, 0 }, vo[3];
-        stance_point_vel(NULL, d, b, zero, vo);
-        /* v(ground origin) = v(body origin) - w x xpos */
-        v0[0] = vo[0] - (w[1] * d->xpos[b][2] - w[2] * d->xpos[b][1]);
-        v0[1] = vo[1] - (w[2] * d->xpos[b][0] - w[0] * d->xpos[b][2]);
-        v0[2] = vo[2] - (w[0] * d->xpos[b][1] - w[1] * d->xpos[b][0]);
-    }
 }
 
 static void test_model_paths(const stance_model *m)
@@ -496,23 +472,23 @@ static void test_model_paths(const stance_model *m)
             for (k = 0; k < m->nq; k++) {
                 memcpy(e, d, sizeof *e);
                 e->q[k] += h;
-                lp = length_at(m, e, i);
+                lp = tp_length_at(m, e, i);
                 e->q[k] -= 2 * h;
-                lm = length_at(m, e, i);
+                lm = tp_length_at(m, e, i);
                 if (fabs(-(lp - lm) / (2 * h) - gen[k]) > worst_a) worst_a = fabs(-(lp - lm) / (2 * h) - gen[k]);
             }
             memcpy(e, d, sizeof *e);
             for (k = 0; k < m->nq; k++) e->q[k] = d->q[k] + 1e-6 * d->qd[k];
-            lp = length_at(m, e, i);
+            lp = tp_length_at(m, e, i);
             for (k = 0; k < m->nq; k++) e->q[k] = d->q[k] - 1e-6 * d->qd[k];
-            lm = length_at(m, e, i);
+            lm = tp_length_at(m, e, i);
             if (fabs((lp - lm) / 2e-6 - v) > worst_v) worst_v = fabs((lp - lm) / 2e-6 - v);
             /* the power of the path's body forces and moving-point terms is -T dL/dt */
             memset(fb, 0, sizeof fb);
             stance_path_apply(m, d, i, T, fb, gm);
             for (b = 0; b < m->nbody; b++) {
                 double w[3], v0[3];
-                ground_twist(d, b, w, v0);
+                tp_ground_twist(d, b, w, v0);
                 for (k = 0; k < 3; k++) power += fb[b][k] * w[k] + fb[b][3 + k] * v0[k];
             }
             for (k = 0; k < m->nq; k++) power += gm[k] * d->qd[k];
@@ -672,28 +648,6 @@ static void test_round_trip(const stance_model *m, const char *dir)
     stance_model_free(m2);
 }
 
-/* text with line `line` (1-based) replaced by `repl` */
-static void replace_line(const char *text, int line, const char *repl, char *out, size_t cap)
-{
-    const char *s = text;
-    size_t o = 0;
-    int ln = 1;
-    while (*s && o + 1 < cap) {
-        const char *e = strchr(s, '\n');
-        size_t n = e ? (size_t)(e - s) + 1 : strlen(s);
-        if (ln == line) {
-            o += (size_t)snprintf(out + o, cap - o, "%s\n", repl);
-        } else {
-            if (o + n >= cap) break;
-            memcpy(out + o, s, n);
-            o += n;
-        }
-        s += n;
-        ln++;
-    }
-    out[o < cap ? o : cap - 1] = '\0';
-}
-
 typedef struct {
     int file;              /* 0 wraps.txt, 1 muscles.txt, 2 joints.txt */
     int line;
@@ -741,7 +695,7 @@ static void test_broken(void)
         write_file(dir, "functions.txt", FUNCTIONS_TXT);
         for (f = 0; f < 3; f++) {
             if (f == c->file) {
-                replace_line(texts[f], c->line, c->text, buf, sizeof buf);
+                tf_replace_line(texts[f], c->line, c->text, buf, sizeof buf);
                 write_file(dir, names[f], buf);
             } else {
                 write_file(dir, names[f], texts[f]);

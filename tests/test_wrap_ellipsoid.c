@@ -30,6 +30,7 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "paths.h"
 #include "files.h"
 #include "stance/import/osim.h"
 #include "stance/import/osim_export.h"
@@ -796,12 +797,6 @@ static int mkdir_p(const char *path)
     return system(cmd) != 0;
 }
 
-static double length_at(const stance_model *m, stance_data *d, int i)
-{
-    stance_kinematics(m, d);
-    return stance_path_length(m, d, i, NULL, NULL);
-}
-
 static void random_pose(const stance_model *m, stance_data *d)
 {
     int k;
@@ -810,19 +805,6 @@ static void random_pose(const stance_model *m, stance_data *d)
         d->q[k] = 1.2 * urand() - 0.6;
         d->qd[k] = 2 * urand() - 1;
     }
-}
-
-/* the spatial velocity of body b in ground, about the ground origin */
-static void ground_twist(const stance_data *d, int b, double w[3], double v0[3])
-{
-    double zero[3] = { 0, 0, 0 }, vo[3];
-    int k;
-    for (k = 0; k < 3; k++)
-        w[k] = d->xmat[b][3 * k] * d->v[b][0] + d->xmat[b][3 * k + 1] * d->v[b][1] + d->xmat[b][3 * k + 2] * d->v[b][2];
-    stance_point_vel(NULL, d, b, zero, vo);
-    v0[0] = vo[0] - (w[1] * d->xpos[b][2] - w[2] * d->xpos[b][1]);
-    v0[1] = vo[1] - (w[2] * d->xpos[b][0] - w[0] * d->xpos[b][2]);
-    v0[2] = vo[2] - (w[0] * d->xpos[b][1] - w[1] * d->xpos[b][0]);
 }
 
 static void test_model_paths(const stance_model *m)
@@ -878,17 +860,17 @@ static void test_model_paths(const stance_model *m)
             for (k = 0; k < m->nq; k++) {
                 memcpy(e, d, sizeof *e);
                 e->q[k] += h;
-                lp = length_at(m, e, i);
+                lp = tp_length_at(m, e, i);
                 e->q[k] -= 2 * h;
-                lm = length_at(m, e, i);
+                lm = tp_length_at(m, e, i);
                 fd[k] = -(lp - lm) / (2 * h);
                 ea = fmax(ea, fabs(fd[k] - gen[k]));
             }
             memcpy(e, d, sizeof *e);
             for (k = 0; k < m->nq; k++) e->q[k] = d->q[k] + 1e-6 * d->qd[k];
-            lp = length_at(m, e, i);
+            lp = tp_length_at(m, e, i);
             for (k = 0; k < m->nq; k++) e->q[k] = d->q[k] - 1e-6 * d->qd[k];
-            lm = length_at(m, e, i);
+            lm = tp_length_at(m, e, i);
             ev = fabs((lp - lm) / 2e-6 - v);
             /* a pose straddling one of OpenSim's decisions makes L jump within the
              * differences: such poses are skipped */
@@ -900,7 +882,7 @@ static void test_model_paths(const stance_model *m)
             stance_path_apply(m, d, i, T, fb, gm);
             for (b = 0; b < m->nbody; b++) {
                 double w[3], v0[3];
-                ground_twist(d, b, w, v0);
+                tp_ground_twist(d, b, w, v0);
                 for (k = 0; k < 3; k++) power += fb[b][k] * w[k] + fb[b][3 + k] * v0[k];
             }
             for (k = 0; k < m->nq; k++) power += gm[k] * d->qd[k];
@@ -942,7 +924,7 @@ static double length_diff4(const stance_model *m, const stance_data *d, stance_d
     for (j = 0; j < 4; j++) {
         memcpy(e, d, sizeof *e);
         e->q[k] += (j < 2 ? j - 2 : j - 1) * h;
-        l[j] = length_at(m, e, i);
+        l[j] = tp_length_at(m, e, i);
     }
     return -(8 * (l[2] - l[1]) - (l[3] - l[0])) / (12 * h);
 }
@@ -955,7 +937,7 @@ static double speed_diff4(const stance_model *m, const stance_data *d, stance_da
     for (j = 0; j < 4; j++) {
         memcpy(e, d, sizeof *e);
         for (k = 0; k < m->nq; k++) e->q[k] = d->q[k] + (j < 2 ? j - 2 : j - 1) * h * d->qd[k];
-        l[j] = length_at(m, e, i);
+        l[j] = tp_length_at(m, e, i);
     }
     return (8 * (l[2] - l[1]) - (l[3] - l[0])) / (12 * h);
 }
@@ -1043,7 +1025,7 @@ static void test_two_wraps(const char *dir)
             stance_path_apply(m, d, i, T, fb, gm);
             for (b = 0; b < m->nbody; b++) {
                 double w[3], v0[3];
-                ground_twist(d, b, w, v0);
+                tp_ground_twist(d, b, w, v0);
                 for (k = 0; k < 3; k++) power += fb[b][k] * w[k] + fb[b][3 + k] * v0[k];
             }
             for (k = 0; k < m->nq; k++) power += gm[k] * d->qd[k];
@@ -1283,27 +1265,6 @@ static void test_osim_files(const char *dir)
     free(m3);
 }
 
-/* text with line `line` (1-based) replaced by `repl` */
-static void replace_line(const char *text, int line, const char *repl, char *out, size_t cap)
-{
-    const char *s = text;
-    size_t o = 0;
-    int ln = 1;
-    while (*s && o + 1 < cap) {
-        const char *e = strchr(s, '\n');
-        size_t n = e ? (size_t)(e - s) + 1 : strlen(s);
-        if (ln == line) o += (size_t)snprintf(out + o, cap - o, "%s\n", repl);
-        else {
-            if (o + n >= cap) break;
-            memcpy(out + o, s, n);
-            o += n;
-        }
-        s += n;
-        ln++;
-    }
-    out[o < cap ? o : cap - 1] = '\0';
-}
-
 static void test_broken_folder(void)
 {
     static const struct { int file, line; const char *text, *word; } cases[] = {
@@ -1324,7 +1285,7 @@ static void test_broken_folder(void)
         write_file(dir, "model.txt", MODEL_TXT);
         write_file(dir, "bodies.txt", BODIES_TXT);
         write_file(dir, "joints.txt", JOINTS_TXT);
-        replace_line(cases[k].file ? MUSCLES_TXT : WRAPS_TXT, cases[k].line, cases[k].text, buf, sizeof buf);
+        tf_replace_line(cases[k].file ? MUSCLES_TXT : WRAPS_TXT, cases[k].line, cases[k].text, buf, sizeof buf);
         write_file(dir, "wraps.txt", cases[k].file ? WRAPS_TXT : buf);
         write_file(dir, "muscles.txt", cases[k].file ? buf : MUSCLES_TXT);
         err[0] = '\0';
