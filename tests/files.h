@@ -50,6 +50,14 @@ static inline int tf_write(const char *path, const char *text)
     return fclose(f);
 }
 
+/* text written to the file name in folder dir (0, or -1 if it cannot be written) */
+static inline int tf_write_in(const char *dir, const char *name, const char *text)
+{
+    char path[1024];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    return tf_write(path, text);
+}
+
 /* a malloc'd copy of s with the first `old` replaced by `new_` (exits 2 if `old` is
  * absent: a fault of the test, not of the code under test) */
 static inline char *tf_replace(const char *s, const char *old, const char *new_)

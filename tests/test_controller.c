@@ -13,18 +13,13 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "rand.h"
 #include "stance/control/controller.h"
 #include "stance/muscle/path.h"
 
 #define MODEL70  "params/model/gait2392_70"
 #define GROUPS   "params/controller/groups.txt"
 #define P2D2     "params/controller/zero-delay-p2d2-paper.txt"
-
-static double rnd(unsigned long long *s, double lo, double hi)
-{
-    *s = *s * 6364136223846793005ULL + 1442695040888963407ULL;
-    return lo + (hi - lo) * (double)(*s >> 11) / 9007199254740992.0;
-}
 
 /* Eq 8 of Kaminishi et al. (2019): [kp, kd] = [rp P, rd D] per group, typed from the paper */
 static const struct { const char *group; double rp, rd; } eq8[11] = {
@@ -66,15 +61,15 @@ static void test_eval_random(const stance_model *m)
         CHECK_NEAR(c.vmax[i], m->mtu_vmax[i] * m->mtu_lopt[i], 0.0);
     for (trial = 0; trial < 200; trial++) {
         for (g = 0; g < STANCE_NGROUP; g++) {
-            c.kp[g] = rnd(&s, 0, 8);
-            c.kd[g] = rnd(&s, 0, 3);
+            c.kp[g] = tr_uniform(&s, 0, 8);
+            c.kd[g] = tr_uniform(&s, 0, 3);
         }
         for (i = 0; i < m->nmtu; i++) {
-            c.group[i] = (int)rnd(&s, 0, STANCE_NGROUP - 1e-9);
-            c.uff[i] = rnd(&s, 0, 1);
-            L0[i] = rnd(&s, 0.05, 0.6);
-            L[i] = L0[i] * (1 + rnd(&s, -0.15, 0.15));
-            Ld[i] = rnd(&s, -0.4, 0.4);
+            c.group[i] = (int)tr_uniform(&s, 0, STANCE_NGROUP - 1e-9);
+            c.uff[i] = tr_uniform(&s, 0, 1);
+            L0[i] = tr_uniform(&s, 0.05, 0.6);
+            L[i] = L0[i] * (1 + tr_uniform(&s, -0.15, 0.15));
+            Ld[i] = tr_uniform(&s, -0.4, 0.4);
         }
         CHECK(stance_controller_eval(&c, L, Ld, L0, u) == 0);
         for (i = 0; i < m->nmtu; i++) {
@@ -140,8 +135,8 @@ static void test_eval_recorded(const stance_model *m, const stance_controller *c
     for (pass = 0; pass < 5; pass++) {
         stance_data_init(m, d);
         for (k = 6; k < m->nq; k++) {                /* joints only, pelvis at default */
-            d->q[k] += rnd(&s, -0.15, 0.15);
-            d->qd[k] = rnd(&s, -1.5, 1.5);
+            d->q[k] += tr_uniform(&s, -0.15, 0.15);
+            d->qd[k] = tr_uniform(&s, -1.5, 1.5);
         }
         stance_kinematics(m, d);
         stance_controller_sense(m, d, L, Ld);

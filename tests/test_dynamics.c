@@ -9,19 +9,13 @@
 #include <string.h>
 
 #include "check.h"
+#include "rand.h"
 #include "energy.h"
 #include "fixture.h"
 #include "stance/dynamics/dynamics.h"
 #include "stance/math/spatial.h"
 
 #define MODEL70 "params/model/gait2392_70"
-
-/* deterministic uniform numbers in [lo, hi) */
-static double rnd(unsigned long long *s, double lo, double hi)
-{
-    *s = *s * 6364136223846793005ULL + 1442695040888963407ULL;
-    return lo + (hi - lo) * (double)(*s >> 11) / 9007199254740992.0;
-}
 
 /* a random state within the coordinates' ranges, speeds and forces */
 static void random_state(const stance_model *m, stance_data *d, unsigned long long *s)
@@ -32,16 +26,16 @@ static void random_state(const stance_model *m, stance_data *d, unsigned long lo
         int c = m->dof_coord[k];
         double lo = m->coord_range[c][0], hi = m->coord_range[c][1], mid = 0.5 * (lo + hi), w = hi - lo;
         if (m->coord_type[c] == STANCE_COORD_TRANSLATIONAL) {
-            d->q[k] = m->coord_default[c] + rnd(s, -0.1, 0.1);
-            d->qd[k] = rnd(s, -1, 1);
+            d->q[k] = m->coord_default[c] + tr_uniform(s, -0.1, 0.1);
+            d->qd[k] = tr_uniform(s, -1, 1);
         } else {
-            d->q[k] = mid + rnd(s, -0.4, 0.4) * w;
-            d->qd[k] = rnd(s, -3, 3);
+            d->q[k] = mid + tr_uniform(s, -0.4, 0.4) * w;
+            d->qd[k] = tr_uniform(s, -3, 3);
         }
-        d->tau[k] = rnd(s, -40, 40);
+        d->tau[k] = tr_uniform(s, -40, 40);
     }
     for (b = 1; b < m->nbody; b++)
-        for (i = 0; i < 6; i++) d->fext[b][i] = (b % 3 == 0) ? rnd(s, -20, 20) : 0.0;
+        for (i = 0; i < 6; i++) d->fext[b][i] = (b % 3 == 0) ? tr_uniform(s, -20, 20) : 0.0;
 }
 
 /* solve M x = r (n x n SPD) by the test's own Cholesky */
@@ -167,7 +161,7 @@ static void test_finite_differences(const stance_model *m0, const char *label)
         memset(dm->fext, 0, sizeof dm->fext);
         memcpy(q0, d->q, sizeof q0);
         memcpy(qd0, d->qd, sizeof qd0);
-        for (k = 0; k < m->nq; k++) qdd0[k] = rnd(&s, -5, 5);
+        for (k = 0; k < m->nq; k++) qdd0[k] = tr_uniform(&s, -5, 5);
         stance_rnea(m, d, qdd0, tau);           /* fills d->a for these accelerations */
         for (b = 1; b < m->nbody; b++) {
             const double h1 = 1e-6, h2 = 1e-5;
@@ -205,7 +199,7 @@ static void test_finite_differences(const stance_model *m0, const char *label)
         }
         /* J^T f of a point force equals the virtual work f . dp/dq_k */
         for (b = 1; b < m->nbody; b++) {
-            double f[3] = { rnd(&s, -10, 10), rnd(&s, -10, 10), rnd(&s, -10, 10) };
+            double f[3] = { tr_uniform(&s, -10, 10), tr_uniform(&s, -10, 10), tr_uniform(&s, -10, 10) };
             double p[3] = { 0.05, -0.1, 0.02 }, gen[STANCE_MAX_COORD] = { 0 };
             stance_kinematics(m, d);
             stance_point_force_gen(m, d, b, p, f, gen);
@@ -389,7 +383,7 @@ static void test_euler(void)
     double worst = 0;
     int t, i;
     for (t = 0; t < 200; t++) {
-        double a[3] = { rnd(&s, -3, 3), rnd(&s, -1.5, 1.5), rnd(&s, -3, 3) }, R[9], b[3];
+        double a[3] = { tr_uniform(&s, -3, 3), tr_uniform(&s, -1.5, 1.5), tr_uniform(&s, -3, 3) }, R[9], b[3];
         stance_rot_xyz(a, R);
         stance_rot_to_xyz(R, b);
         for (i = 0; i < 3; i++) if (fabs(a[i] - b[i]) > worst) worst = fabs(a[i] - b[i]);

@@ -12,15 +12,10 @@
 #include <string.h>
 
 #include "check.h"
+#include "rand.h"
 #include "stance/muscle/muscle.h"
 
 #define MODEL70 "params/model/gait2392_70"
-
-static double rnd(unsigned long long *s, double lo, double hi)
-{
-    *s = *s * 6364136223846793005ULL + 1442695040888963407ULL;
-    return lo + (hi - lo) * (double)(*s >> 11) / 9007199254740992.0;
-}
 
 /* static (zero-velocity) balance recomputed from the definition */
 static void static_balance(const stance_muscle_params *p, double lmt, double a, double lm,
@@ -224,11 +219,11 @@ static void test_velocity(const stance_muscle_params *p, const char *name)
     double worst = 0;
     stance_muscle_out o;
     for (i = 0; i < 20000; i++) {
-        double lm = rnd(&s, p->lmin * 1.0001, 1.8 * p->lopt), w = sqrt(lm * lm - p->h * p->h);
-        double lt = p->lts * rnd(&s, 0.97, 1.09), lmt = w + lt, a = rnd(&s, -0.1, 1.1), r, scale;
+        double lm = tr_uniform(&s, p->lmin * 1.0001, 1.8 * p->lopt), w = sqrt(lm * lm - p->h * p->h);
+        double lt = p->lts * tr_uniform(&s, 0.97, 1.09), lmt = w + lt, a = tr_uniform(&s, -0.1, 1.1), r, scale;
         int f;
         if (i % 7 == 0) a = 0.0;
-        f = stance_muscle_eval(p, lmt, rnd(&s, -1, 1), a, lm, &o);
+        f = stance_muscle_eval(p, lmt, tr_uniform(&s, -1, 1), a, lm, &o);
         if (f & (STANCE_MUSCLE_NOCONV | STANCE_MUSCLE_BADINPUT)) nbad++;
         if (f & STANCE_MUSCLE_CLAMPED) continue;
         r = eq_residual(p, lmt, &o);
@@ -303,10 +298,10 @@ static void test_partials(stance_muscle_params *p, const char *name, int rigid)
     int k, i, nclamp = 0;
     p->rigid = rigid;
     for (k = 0; k < 200; k++) {
-        double a = rnd(&seed, 0.05, 1.0), lm = p->lopt * rnd(&seed, 0.6, 1.4);
-        double lmt = rigid ? p->lts + p->lopt * rnd(&seed, 0.6, 1.3)
-                           : p->lts * rnd(&seed, 1.0, 1.05) + lm * cos(p->alpha0);
-        double vmt = rigid ? p->vmax_mps * rnd(&seed, -0.5, 0.5) : 0.0;
+        double a = tr_uniform(&seed, 0.05, 1.0), lm = p->lopt * tr_uniform(&seed, 0.6, 1.4);
+        double lmt = rigid ? p->lts + p->lopt * tr_uniform(&seed, 0.6, 1.3)
+                           : p->lts * tr_uniform(&seed, 1.0, 1.05) + lm * cos(p->alpha0);
+        double vmt = rigid ? p->vmax_mps * tr_uniform(&seed, -0.5, 0.5) : 0.0;
         double hl = 1e-7 * p->lopt, hv = 1e-6 * p->vmax_mps, fd[5], an[5];
         stance_muscle_out o, op, om;
         stance_muscle_partials d;
@@ -371,7 +366,7 @@ static int lookup_mismatches(const stance_curve *c, unsigned long long *seed)
     double d, x;
     for (j = 0; j < 4000; j++) {
         double y;
-        x = rnd(seed, c->x_lo, c->x_hi);
+        x = tr_uniform(seed, c->x_lo, c->x_hi);
         y = stance_curve_eval(c, x, &d);
         if (x > c->x_lo && x < c->x_hi && memcmp(&(double){ table_by_search(c, x) }, &y, sizeof y)) bad++;
     }
@@ -450,9 +445,9 @@ static void test_shared_curves(void)
             const stance_muscle_params *p = &mp[i];
             stance_muscle_curves c;
             stance_muscle_out o1, o2;
-            double lmt = p->lts * rnd(&seed, 0.95, 1.06) + p->lopt * rnd(&seed, 0.5, 1.5);
-            double vmt = rnd(&seed, -0.5, 0.5), a = rnd(&seed, 0.0, 1.0);
-            double lm = p->lopt * rnd(&seed, 0.4, 1.6);
+            double lmt = p->lts * tr_uniform(&seed, 0.95, 1.06) + p->lopt * tr_uniform(&seed, 0.5, 1.5);
+            double vmt = tr_uniform(&seed, -0.5, 0.5), a = tr_uniform(&seed, 0.0, 1.0);
+            double lm = p->lopt * tr_uniform(&seed, 0.4, 1.6);
             c.fl = &mp[src[i][0]].fl;
             c.fv = &mp[src[i][1]].fv;
             c.fpe = &mp[src[i][2]].fpe;
@@ -477,10 +472,10 @@ static void test_shared_curves(void)
             int n = trial % 2 ? m->nmtu : 5;
             for (i = 0; i < n; i++) {
                 const stance_muscle_params *p = &mp[i];
-                lmt[i] = p->lts * rnd(&seed, 0.95, 1.06) + p->lopt * rnd(&seed, 0.5, 1.5);
-                vmt[i] = rnd(&seed, -0.5, 0.5);
-                act[i] = rnd(&seed, -0.1, 1.1);
-                lmv[i] = p->lopt * rnd(&seed, 0.4, 1.6);
+                lmt[i] = p->lts * tr_uniform(&seed, 0.95, 1.06) + p->lopt * tr_uniform(&seed, 0.5, 1.5);
+                vmt[i] = tr_uniform(&seed, -0.5, 0.5);
+                act[i] = tr_uniform(&seed, -0.1, 1.1);
+                lmv[i] = p->lopt * tr_uniform(&seed, 0.4, 1.6);
                 cv[i].fl = &mp[src[i][0]].fl;
                 cv[i].fv = &mp[src[i][1]].fv;
                 cv[i].fpe = &mp[src[i][2]].fpe;

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "notes.h"
 #include "files.h"
 #include "io/xml.h"
 #include "stance/model/model.h"
@@ -361,20 +362,6 @@ static void import_bad_replace(const char *tiny, const char *old, const char *ne
     char *t = tf_replace(tiny, old, new_);
     import_bad(t, line_of(t, new_), what);
     free(t);
-}
-
-/* the notes of one import, one per line */
-typedef struct {
-    char text[8192];
-    int n;
-} notes;
-
-static void take_note(void *arg, const char *msg)
-{
-    notes *nt = arg;
-    size_t k = strlen(nt->text);
-    snprintf(nt->text + k, sizeof nt->text - k, "%s\n", msg);
-    nt->n++;
 }
 
 /* import text with notes (and --skip-forces if skip) into m: 0 or -1, the notes in *nt */

@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "notes.h"
 #include "files.h"
 #include "io/xml.h"
 #include "stance/import/osim.h"
@@ -559,20 +560,6 @@ static void test_reference(const char *name, int refused_ok)
     }
     same_folder_or_refused(name, text, refused_ok);
     free(text);
-}
-
-/* the notes of an import, counted and kept */
-typedef struct {
-    char text[16384];
-    int n;
-} notes;
-
-static void take_note(void *arg, const char *msg)
-{
-    notes *nt = arg;
-    size_t k = strlen(nt->text);
-    snprintf(nt->text + k, sizeof nt->text - k, "%s\n", msg);
-    nt->n++;
 }
 
 /* DeMers, Hicks and Delp 2017 (a real OpenSim 3 file: a platform body, patellae

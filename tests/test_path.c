@@ -10,16 +10,11 @@
 #include <string.h>
 
 #include "check.h"
+#include "rand.h"
 #include "paths.h"
 #include "stance/muscle/path.h"
 
 #define MODEL70 "params/model/gait2392_70"
-
-static double rnd(unsigned long long *s, double lo, double hi)
-{
-    *s = *s * 6364136223846793005ULL + 1442695040888963407ULL;
-    return lo + (hi - lo) * (double)(*s >> 11) / 9007199254740992.0;
-}
 
 /* a standing-range pose: joints within ±0.4 rad of default (clipped to range) */
 static void random_pose(const stance_model *m, stance_data *d, unsigned long long *s)
@@ -29,12 +24,12 @@ static void random_pose(const stance_model *m, stance_data *d, unsigned long lon
     for (k = 0; k < m->nq; k++) {
         int c = m->dof_coord[k];
         if (m->coord_type[c] == STANCE_COORD_ROTATIONAL) {
-            double v = m->coord_default[c] + rnd(s, -0.6, 0.6);
+            double v = m->coord_default[c] + tr_uniform(s, -0.6, 0.6);
             if (v < m->coord_range[c][0]) v = m->coord_range[c][0] + 0.01;
             if (v > m->coord_range[c][1]) v = m->coord_range[c][1] - 0.01;
             d->q[k] = v;
         }
-        d->qd[k] = rnd(s, -2, 2);
+        d->qd[k] = tr_uniform(s, -2, 2);
     }
 }
 
@@ -215,7 +210,7 @@ static void test_cached_geometry(const stance_model *m)
             double v, L = stance_path_length(m, d, i, &v, NULL);
             if (fabs(L - lmt[i]) > worst) worst = fabs(L - lmt[i]);
             if (fabs(v - vmt[i]) > worst) worst = fabs(v - vmt[i]);
-            T[i] = rnd(&s, 0, 2000);
+            T[i] = tr_uniform(&s, 0, 2000);
             stance_path_apply(m, d, i, T[i], f1, g1);
         }
         stance_paths_apply(m, g, T, f2, g2);

@@ -26,6 +26,7 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "rand.h"
 #include "paths.h"
 #include "files.h"
 #include "stance/import/osim.h"
@@ -36,12 +37,6 @@
 #define RAJ "../shared/ref/opensim-models/Rajagopal2016.osim"
 #define PI 3.14159265358979323846
 
-static double rnd(unsigned long long *s, double lo, double hi)
-{
-    *s = *s * 6364136223846793005ULL + 1442695040888963407ULL;
-    return lo + (hi - lo) * (double)(*s >> 11) / 9007199254740992.0;
-}
-
 static void random_pose(const stance_model *m, stance_data *d, unsigned long long *s)
 {
     int k;
@@ -50,12 +45,12 @@ static void random_pose(const stance_model *m, stance_data *d, unsigned long lon
         int c = m->dof_coord[k];
         double lo = m->coord_range[c][0], hi = m->coord_range[c][1];
         if (m->coord_type[c] == STANCE_COORD_ROTATIONAL) {
-            double v = m->coord_default[c] + rnd(s, -0.5, 0.5);
+            double v = m->coord_default[c] + tr_uniform(s, -0.5, 0.5);
             if (v < lo + 0.01) v = lo + 0.01;
             if (v > hi - 0.01) v = hi - 0.01;
             d->q[k] = v;
         }
-        d->qd[k] = rnd(s, -1, 1);
+        d->qd[k] = tr_uniform(s, -1, 1);
     }
 }
 

@@ -27,6 +27,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "rand.h"
 #include "stance/model/model.h"
 #include "stance/muscle/muscle.h"
 #include "stance/muscle/path.h"
@@ -204,12 +205,6 @@ static double ref_equilibrium(const ref_muscle *r, double lmt, double a, double 
 
 /* ------------------------------------------------------------ the test */
 
-static double rnd(unsigned long long *s, double lo, double hi)
-{
-    *s = *s * 6364136223846793005ULL + 1442695040888963407ULL;
-    return lo + (hi - lo) * (double)(*s >> 11) / 9007199254740992.0;
-}
-
 /* a standing-range pose: every joint angle within 0.7 rad of its default, in range */
 static void random_pose(const stance_model *m, stance_data *d, unsigned long long *s)
 {
@@ -219,7 +214,7 @@ static void random_pose(const stance_model *m, stance_data *d, unsigned long lon
         int c = m->dof_coord[k];
         double lo = m->coord_range[c][0], hi = m->coord_range[c][1];
         if (m->coord_type[c] == STANCE_COORD_ROTATIONAL)
-            d->q[k] = fmin(hi, fmax(lo, m->coord_default[c] + rnd(s, -0.7, 0.7)));
+            d->q[k] = fmin(hi, fmax(lo, m->coord_default[c] + tr_uniform(s, -0.7, 0.7)));
     }
     stance_kinematics(m, d);
 }

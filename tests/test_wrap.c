@@ -357,13 +357,6 @@ static void test_quadrant_side(void)
 
 /* ---------------------------------------------------------- a model with wraps */
 
-static int write_file(const char *dir, const char *name, const char *text)
-{
-    char path[512];
-    snprintf(path, sizeof path, "%s/%s", dir, name);
-    return tf_write(path, text);
-}
-
 /* hip (ground -> thigh, flexion and a translation), knee (thigh -> shank), patella
  * (thigh -> patella) coupled to the knee by a spline, a twin of the patella driven by a
  * free coordinate; a knee cylinder on the thigh, a constrained cylinder on the shank, a
@@ -423,9 +416,9 @@ static stance_model *wrap_model(char *dir)
     char err[STANCE_ERR_MAX];
     stance_model *m;
     if (!mkdtemp(dir)) return NULL;
-    if (write_file(dir, "model.txt", MODEL_TXT) || write_file(dir, "bodies.txt", BODIES_TXT)
-        || write_file(dir, "functions.txt", FUNCTIONS_TXT) || write_file(dir, "joints.txt", JOINTS_TXT)
-        || write_file(dir, "wraps.txt", WRAPS_TXT) || write_file(dir, "muscles.txt", MUSCLES_TXT))
+    if (tf_write_in(dir, "model.txt", MODEL_TXT) || tf_write_in(dir, "bodies.txt", BODIES_TXT)
+        || tf_write_in(dir, "functions.txt", FUNCTIONS_TXT) || tf_write_in(dir, "joints.txt", JOINTS_TXT)
+        || tf_write_in(dir, "wraps.txt", WRAPS_TXT) || tf_write_in(dir, "muscles.txt", MUSCLES_TXT))
         return NULL;
     m = stance_model_load(dir, err, sizeof err);
     CHECK_MSG(m != NULL, "%s", err);
@@ -690,15 +683,15 @@ static void test_broken(void)
         stance_model *m;
         int f;
         if (!mkdtemp(dir)) { CHECK_MSG(0, "mkdtemp"); return; }
-        write_file(dir, "model.txt", MODEL_TXT);
-        write_file(dir, "bodies.txt", BODIES_TXT);
-        write_file(dir, "functions.txt", FUNCTIONS_TXT);
+        tf_write_in(dir, "model.txt", MODEL_TXT);
+        tf_write_in(dir, "bodies.txt", BODIES_TXT);
+        tf_write_in(dir, "functions.txt", FUNCTIONS_TXT);
         for (f = 0; f < 3; f++) {
             if (f == c->file) {
                 tf_replace_line(texts[f], c->line, c->text, buf, sizeof buf);
-                write_file(dir, names[f], buf);
+                tf_write_in(dir, names[f], buf);
             } else {
-                write_file(dir, names[f], texts[f]);
+                tf_write_in(dir, names[f], texts[f]);
             }
         }
         err[0] = '\0';

@@ -728,13 +728,6 @@ static void test_timing(void)
 
 /* --------------------------------------------------------------- a model */
 
-static int write_file(const char *dir, const char *name, const char *text)
-{
-    char path[512];
-    snprintf(path, sizeof path, "%s/%s", dir, name);
-    return tf_write(path, text);
-}
-
 static const char *const MODEL_TXT = "name elltest\ngravity 0 -9.80665 0\n";
 static const char *const BODIES_TXT =
     "body thorax 20 0 0.2 0 0.5 0.3 0.5 0 0 0\n"
@@ -781,9 +774,9 @@ static stance_model *ell_model(const char *dir)
 {
     char err[STANCE_ERR_MAX];
     stance_model *m;
-    if (write_file(dir, "model.txt", MODEL_TXT) || write_file(dir, "bodies.txt", BODIES_TXT)
-        || write_file(dir, "joints.txt", JOINTS_TXT) || write_file(dir, "wraps.txt", WRAPS_TXT)
-        || write_file(dir, "muscles.txt", MUSCLES_TXT))
+    if (tf_write_in(dir, "model.txt", MODEL_TXT) || tf_write_in(dir, "bodies.txt", BODIES_TXT)
+        || tf_write_in(dir, "joints.txt", JOINTS_TXT) || tf_write_in(dir, "wraps.txt", WRAPS_TXT)
+        || tf_write_in(dir, "muscles.txt", MUSCLES_TXT))
         return NULL;
     m = stance_model_load(dir, err, sizeof err);
     CHECK_MSG(m != NULL, "%s", err);
@@ -982,12 +975,12 @@ static void test_two_wraps(const char *dir)
     int t, k, i, n1 = 0, n2[4] = { 0, 0, 0, 0 }, ncost[4] = { 0, 0, 0, 0 };
     snprintf(sub, sizeof sub, "%s/two", dir);
     if (mkdir_p(sub)) { CHECK_MSG(0, "mkdir %s", sub); free(d); free(e); free(g); return; }
-    write_file(sub, "model.txt", MODEL_TXT);
-    write_file(sub, "bodies.txt", BODIES_TXT);
-    write_file(sub, "joints.txt", JOINTS_TXT);
-    write_file(sub, "wraps.txt", wraps);
-    write_file(sub, "muscles.txt", muscles);
-    write_file(sub, "functions.txt", functions);
+    tf_write_in(sub, "model.txt", MODEL_TXT);
+    tf_write_in(sub, "bodies.txt", BODIES_TXT);
+    tf_write_in(sub, "joints.txt", JOINTS_TXT);
+    tf_write_in(sub, "wraps.txt", wraps);
+    tf_write_in(sub, "muscles.txt", muscles);
+    tf_write_in(sub, "functions.txt", functions);
     m = stance_model_load(sub, err, sizeof err);
     CHECK_MSG(m != NULL, "%s", err);
     for (t = 0; m && t < 200; t++) {
@@ -1186,7 +1179,7 @@ static int import_text(const char *dir, const char *name, const char *text, stan
 {
     char p[600];
     snprintf(p, sizeof p, "%s/%s", dir, name);
-    if (write_file(dir, name, text)) return -1;
+    if (tf_write_in(dir, name, text)) return -1;
     return stance_osim_import(p, NULL, m, err, STANCE_ERR_MAX);
 }
 
@@ -1282,12 +1275,12 @@ static void test_broken_folder(void)
         char dir[] = "/tmp/stance_ellbad_XXXXXX", cmd[700];
         stance_model *m;
         if (!mkdtemp(dir)) { CHECK_MSG(0, "mkdtemp"); return; }
-        write_file(dir, "model.txt", MODEL_TXT);
-        write_file(dir, "bodies.txt", BODIES_TXT);
-        write_file(dir, "joints.txt", JOINTS_TXT);
+        tf_write_in(dir, "model.txt", MODEL_TXT);
+        tf_write_in(dir, "bodies.txt", BODIES_TXT);
+        tf_write_in(dir, "joints.txt", JOINTS_TXT);
         tf_replace_line(cases[k].file ? MUSCLES_TXT : WRAPS_TXT, cases[k].line, cases[k].text, buf, sizeof buf);
-        write_file(dir, "wraps.txt", cases[k].file ? WRAPS_TXT : buf);
-        write_file(dir, "muscles.txt", cases[k].file ? buf : MUSCLES_TXT);
+        tf_write_in(dir, "wraps.txt", cases[k].file ? WRAPS_TXT : buf);
+        tf_write_in(dir, "muscles.txt", cases[k].file ? buf : MUSCLES_TXT);
         err[0] = '\0';
         m = stance_model_load(dir, err, sizeof err);
         CHECK_MSG(m == NULL, "case %d: loaded, expected an error", k);
