@@ -26,6 +26,7 @@
 #include "stance/sim/perturb.h"
 #include "stance/sim/posture.h"
 #include "stance/sim/sim.h"
+#include "stance/sim/setup.h"
 #include "stance/sim/stiff.h"
 #include "stance/sim/world.h"
 #include "stance/muscle/path.h"
@@ -445,7 +446,7 @@ static int traced_run(fixture *f, int method, double rtol, trace *tr, stance_res
 }
 
 /* the largest CoM distance (m) and joint-angle difference (rad) of two traces */
-static void trace_diff(const fixture *f, const trace *a, const trace *b, double *dcom, double *dq)
+static void trace_diff(int njoint, const trace *a, const trace *b, double *dcom, double *dq)
 {
     int i, j;
     *dcom = *dq = 0.0;
@@ -453,7 +454,7 @@ static void trace_diff(const fixture *f, const trace *a, const trace *b, double 
         double d2 = 0.0;
         for (j = 0; j < 3; j++) d2 += (a->com[i][j] - b->com[i][j]) * (a->com[i][j] - b->com[i][j]);
         if (sqrt(d2) > *dcom) *dcom = sqrt(d2);
-        for (j = 0; j < f->s->njoint; j++)
+        for (j = 0; j < njoint; j++)
             if (fabs(a->q[i][j] - b->q[i][j]) > *dq) *dq = fabs(a->q[i][j] - b->q[i][j]);
     }
 }
@@ -469,8 +470,8 @@ static void test_ros3_runs(fixture *f)
     CHECK(traced_run(f, STANCE_INT_ROS3, 1e-4, t4, &r4) == 0);
     CHECK(traced_run(f, STANCE_INT_ROS3, 1e-3, t3, &r3) == 0);
     CHECK(traced_run(f, STANCE_INT_ROS3, 1e-4, NULL, &r4u) == 0);
-    trace_diff(f, t4, ref, &c4, &q4);
-    trace_diff(f, t3, ref, &c3, &q3);
+    trace_diff(f->s->njoint, t4, ref, &c4, &q4);
+    trace_diff(f->s->njoint, t3, ref, &c3, &q3);
     printf("ros34pw2 over 1.5 s at 270 deg against dopri5 rtol 1e-8, rtol 1e-3 / 1e-4: CoM %.3g / %.3g mm, "
            "joint angles %.3g / %.3g rad, J %.3g / %.3g relative; %ld / %ld steps, %ld / %ld "
            "evaluations (dopri5 rtol 1e-4: %ld steps, %ld evaluations)\n",
@@ -495,6 +496,91 @@ out:
     free(ref);
     free(t4);
     free(t3);
+}
+
+/* ---- ros34pw2 under a delayed controller: the delay line's resolution ---------------- */
+
+/* one run of s (method, rtol, atol = rtol / 10; hmax: 0 as prepared, else set after
+ * stance_sim_prepare) for duration, rows every 10 ms into tr */
+static int delayed_run(stance_sim *s, int method, double rtol, double hmax, trace *tr,
+                       stance_result *res)
+{
+    char err[STANCE_ERR_MAX];
+    stance_run *r;
+    int rc;
+    s->method = method;
+    s->rtol = rtol;
+    s->atol = 0.1 * rtol;
+    s->h = 0.0;
+    s->hmax = 0.0;
+    s->output_dt = 0.01;
+    if (stance_sim_prepare(s, err, sizeof err)) return -1;
+    if (hmax > 0) s->hmax = hmax;
+    r = stance_run_create(s);
+    if (!r) return -1;
+    stance_run_reset(r);
+    tr->n = 0;
+    r->record = trace_row;
+    r->record_ctx = tr;
+    rc = stance_run_simulate(r, res);
+    stance_run_free(r);
+    return rc;
+}
+
+/* A controller of the shipped 40 + 40 ms study (u_ff 4.97, 300 deg) on the study's world
+ * (its setup.txt), 1.5 s: ros34pw2 rtol 1e-3 with its steps capped at tau /
+ * STANCE_DELAY_STEPS against dopri5 rtol 1e-8, and the same run with the cap lifted to
+ * tau (what the sim allows any method): the capped run must meet the accuracy target
+ * (1 mm, 1e-3 rad, J 1 %) with room, and lifting the cap must cost accuracy. */
+static void test_delay_resolution(void)
+{
+    const char *study = "params/study/knee_limit/paper_40";
+    char err[STANCE_ERR_MAX], path[512];
+    stance_setup su;
+    stance_world *w = NULL;
+    stance_controller *ctl = malloc(sizeof *ctl);
+    stance_sim_settings st;
+    stance_sim *s = NULL;
+    trace *ref = malloc(sizeof *ref), *tc = malloc(sizeof *tc), *tu = malloc(sizeof *tu);
+    stance_result rref, rc, ru;
+    double cc, qc, cu, qu, hcap;
+    if (!ctl || !ref || !tc || !tu) { CHECK(0); goto out; }
+    snprintf(path, sizeof path, "%s/setup.txt", study);
+    if (stance_setup_read(path, &su, err, sizeof err) < 0) { CHECK_MSG(0, "%s", err); goto out; }
+    w = stance_world_load(su.path[STANCE_SETUP_MODEL], su.path[STANCE_SETUP_LIMITS], "params/contact",
+                          su.path[STANCE_SETUP_POSTURE], err, sizeof err);
+    snprintf(path, sizeof path, "%s/uff_balanced_n4.97/300/best.txt", study);
+    if (!w || stance_controller_load(path, w->m, ctl, err, sizeof err)) { CHECK_MSG(0, "%s", err); goto out; }
+    stance_sim_settings_default(&st);
+    st.direction_deg = 300.0;
+    st.duration = 1.5;
+    s = stance_world_sim(w, ctl, &st, err, sizeof err);
+    if (!s) { CHECK_MSG(0, "%s", err); goto out; }
+    CHECK(delayed_run(s, STANCE_INT_DOPRI5, 1e-8, 0.0, ref, &rref) == 0);
+    CHECK_MSG(s->hmax == s->tau, "dopri5: hmax %g, the delay %g", s->hmax, s->tau);
+    CHECK(delayed_run(s, STANCE_INT_ROS3, 1e-3, 0.0, tc, &rc) == 0);
+    hcap = s->hmax;
+    CHECK_MSG(s->tau > 0.05 && hcap == s->tau / STANCE_DELAY_STEPS, "ros34pw2: hmax %g, tau %g",
+              hcap, s->tau);
+    CHECK(delayed_run(s, STANCE_INT_ROS3, 1e-3, s->tau, tu, &ru) == 0);
+    trace_diff(s->njoint, tc, ref, &cc, &qc);
+    trace_diff(s->njoint, tu, ref, &cu, &qu);
+    printf("ros34pw2 rtol 1e-3 under the 40 + 40 ms study controller (4.97, 300 deg), 1.5 s, against dopri5 "
+           "rtol 1e-8: steps up to tau/%d: CoM %.3g mm, joints %.3g rad, J %.3g, %ld steps; up to tau: %.3g mm, "
+           "%.3g rad, J %.3g, %ld steps\n", STANCE_DELAY_STEPS, 1e3 * cc, qc, fabs(rc.j / rref.j - 1), rc.steps,
+           1e3 * cu, qu, fabs(ru.j / rref.j - 1), ru.steps);
+    CHECK(ref->n == 151 && tc->n == 151 && tu->n == 151);
+    CHECK_MSG(rref.stood && rc.stood && cc < 0.1e-3 && qc < 1e-4 && fabs(rc.j / rref.j - 1) < 1e-3,
+              "capped: CoM %.3g mm, joints %.3g rad, J %.3g (limits 0.1 mm, 1e-4 rad, 0.1 %%)", 1e3 * cc,
+              qc, fabs(rc.j / rref.j - 1));
+    CHECK_MSG(qu > 3.0 * qc, "lifting the cap costs accuracy: joints %.3g rad uncapped, %.3g capped", qu, qc);
+out:
+    free(ref);
+    free(tc);
+    free(tu);
+    free(s);
+    stance_world_free(w);
+    free(ctl);
 }
 
 /* ---- eigenvalues (for the fastest modes of J) --------------------------------------- */
@@ -843,6 +929,7 @@ int main(void)
     test_muscle_blocks();
     test_runs(&f);
     test_ros3_runs(&f);
+    test_delay_resolution();
     teardown(&f);
     return check_report("test_stiff");
 }
