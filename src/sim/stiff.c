@@ -36,6 +36,7 @@ struct stance_stiff {
     int     age;            /* W prepares since M, K, D were computed (-1: never)      */
     double  tj;             /* the time of the last prepare                            */
     int     retry;          /* prepares at the same t in a row (retried steps)         */
+    int     w_valid;        /* W, Ke and lam hold the factorisation for (this J, g)    */
     double  qj[STANCE_MAX_COORD];  /* the q M, K, D were computed at                  */
     int     has_ft;         /* the floor accelerated then: df/dt = (0, ft, 0)          */
     double  ft[STANCE_MAX_COORD];  /* M^-1 (the floor's force rate) then              */
@@ -107,6 +108,7 @@ void stance_stiff_reset(stance_stiff *w)
     w->age = -1;
     w->retry = 0;
     w->has_ft = 0;
+    w->w_valid = 0;
 }
 
 /* Jg (6 x nq, rows w then v_origin, ground coordinates): the twist of body b per unit
@@ -325,6 +327,7 @@ int stance_stiff_prepare(void *ctx, double t, const double *y, double g, double 
      * r->d, move r->d's kin_epoch on: the run's stage (its paths at kin_y) stays that of
      * y, or lapses by itself (stance_run_stage) */
     if (jacobian_stale(r, w, t, y)) {
+        w->w_valid = 0;
         if (w->muscles) {
             stance_sim_velocity(r, y);
             muscle_terms(r, w, y);
@@ -350,9 +353,15 @@ int stance_stiff_prepare(void *ctx, double t, const double *y, double g, double 
         w->age++;
         /* (without the muscles' terms J is reused only while the floor is still) */
         if (w->has_ft && w->muscles) memcpy(ft + nq, w->ft, (size_t)nq * sizeof *ft);
+        /* the same J and the same g (steps held at hmax): the same W, factorised */
+        if (w->w_valid && g == w->g) {
+            w->tj = t;
+            return 0;
+        }
     }
     w->tj = t;
     w->g = g;
+    w->w_valid = 0;
     /* the elastic fibers eliminated: Ke = K + Km - g R_c^T diag(b c lam) R_c */
     for (i = 0; i < nq * nq; i++) w->Ke[i] = w->K[i] + w->Km[i];
     for (i = 0; i < w->nmtu; i++) {
@@ -367,7 +376,9 @@ int stance_stiff_prepare(void *ctx, double t, const double *y, double g, double 
     }
     for (i = 0; i < nq * nq; i++)
         w->W[i] = w->M[i] - g * (w->D[i] + w->Dm[i]) - g * g * w->Ke[i];
-    return stance_lu_factor(nq, w->W, w->piv);
+    if (stance_lu_factor(nq, w->W, w->piv)) return 1;
+    w->w_valid = 1;
+    return 0;
 }
 
 int stance_stiff_solve(void *ctx, double *v)
