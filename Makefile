@@ -1,6 +1,6 @@
 # stance — build, test, benchmark.  C99, libc + libm (+ pthreads), one static binary.
 CC      ?= gcc
-CFLAGS  ?= -O2
+CFLAGS  ?= -O3 -fno-math-errno
 WARN     = -std=c99 -Wall -Wextra -pedantic -Werror -D_POSIX_C_SOURCE=200809L
 INC      = -Iinclude -Isrc
 LDLIBS   = -lm -lpthread

@@ -51,7 +51,10 @@ static const char *put_n(const char *name, const char *text, size_t n)
 {
     static char path[512];
     FILE *f;
-    snprintf(path, sizeof path, "%s/%s", root, name);
+    if (snprintf(path, sizeof path, "%s/%s", root, name) >= (int)sizeof path) {
+        fprintf(stderr, "%s/%s: path too long\n", root, name);
+        exit(2);
+    }
     f = fopen(path, "wb");
     if (!f) { perror(path); exit(2); }
     if (fwrite(text, 1, n, f) != n || fclose(f)) { perror(path); exit(2); }

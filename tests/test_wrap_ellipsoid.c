@@ -85,7 +85,7 @@ static double efun(const double A[3], const double x[3])
     return (x[0] / A[0]) * (x[0] / A[0]) + (x[1] / A[1]) * (x[1] / A[1]) + (x[2] / A[2]) * (x[2] / A[2]) - 1.0;
 }
 
-/* the roots t1 < t2 of efun(q + t d) = 0; 0 if none */
+/* the roots t1 < t2 of efun(q + t d) = 0; 0 if none (both NaN) */
 static int line_roots(const double A[3], const double q[3], const double d[3], double *t1, double *t2)
 {
     double a = 0, b = 0, c = -1, disc;
@@ -96,7 +96,10 @@ static int line_roots(const double A[3], const double q[3], const double d[3], d
         c += (q[k] / A[k]) * (q[k] / A[k]);
     }
     disc = b * b - 4 * a * c;
-    if (disc < 0) return 0;
+    if (disc < 0) {
+        *t1 = *t2 = NAN;
+        return 0;
+    }
     *t1 = (-b - sqrt(disc)) / (2 * a);
     *t2 = (-b + sqrt(disc)) / (2 * a);
     return 1;

@@ -50,8 +50,11 @@ static void collect_runs(const stance_study_runs *E, stance_eval_results *R, dou
                 R->rob_stood[u][k][j] = J->rob_ran ? J->rob[j].stood : 0;
                 R->rob_t_fall[u][k][j] = J->rob_ran ? J->rob[j].t_fall : NAN;
             }
-            for (j = 0; j < NGAIN; j++)
-                R->gains[u][k][j] = J->ctl ? (j < STANCE_NGROUP ? J->ctl->kp[j] : J->ctl->kd[j - STANCE_NGROUP]) : NAN;
+            /* the gains: kp of every group, then kd of every group */
+            for (j = 0; j < STANCE_NGROUP; j++)
+                R->gains[u][k][j] = J->ctl ? J->ctl->kp[j] : NAN;
+            for (j = 0; j < STANCE_NGROUP; j++)
+                R->gains[u][k][STANCE_NGROUP + j] = J->ctl ? J->ctl->kd[j] : NAN;
             for (mi = 0; mi < NMUS; mi++) {
                 int i;
                 R->ia[u][k][mi] = R->base[u][k][mi] = NAN;
