@@ -528,10 +528,11 @@ static int delayed_run(stance_sim *s, int method, double rtol, double hmax, trac
 }
 
 /* A controller of the shipped 40 + 40 ms study (u_ff 4.97, 300 deg) on the study's world
- * (its setup.txt), 1.5 s: ros34pw2 rtol 1e-3 with its steps capped at tau /
- * STANCE_DELAY_STEPS against dopri5 rtol 1e-8, and the same run with the cap lifted to
- * tau (what the sim allows any method): the capped run must meet the accuracy target
- * (1 mm, 1e-3 rad, J 1 %) with room, and lifting the cap must cost accuracy. */
+ * (its setup.txt), 1.5 s: ros34pw2 rtol 1e-3 with its steps capped at tau / 40 against
+ * dopri5 rtol 1e-8, and the same run with steps up to tau (the sim's own cap): the delay
+ * line samples the accepted steps and reads t - tau by cubic interpolation, an error the
+ * method's estimate does not see. The capped run must meet the accuracy target (1 mm,
+ * 1e-3 rad, J 1 %) with room, and the longer steps must cost accuracy. */
 static void test_delay_resolution(void)
 {
     const char *study = "params/study/knee_limit/paper_40";
@@ -558,16 +559,16 @@ static void test_delay_resolution(void)
     if (!s) { CHECK_MSG(0, "%s", err); goto out; }
     CHECK(delayed_run(s, STANCE_INT_DOPRI5, 1e-8, 0.0, ref, &rref) == 0);
     CHECK_MSG(s->hmax == s->tau, "dopri5: hmax %g, the delay %g", s->hmax, s->tau);
-    CHECK(delayed_run(s, STANCE_INT_ROS3, 1e-3, 0.0, tc, &rc) == 0);
-    hcap = s->hmax;
-    CHECK_MSG(s->tau > 0.05 && hcap == s->tau / STANCE_DELAY_STEPS, "ros34pw2: hmax %g, tau %g",
-              hcap, s->tau);
-    CHECK(delayed_run(s, STANCE_INT_ROS3, 1e-3, s->tau, tu, &ru) == 0);
+    hcap = s->tau / 40.0;
+    CHECK(delayed_run(s, STANCE_INT_ROS3, 1e-3, hcap, tc, &rc) == 0);
+    CHECK_MSG(s->tau > 0.05 && s->hmax == hcap, "ros34pw2: hmax %g, tau %g", s->hmax, s->tau);
+    CHECK(delayed_run(s, STANCE_INT_ROS3, 1e-3, 0.0, tu, &ru) == 0);
+    CHECK_MSG(s->hmax == s->tau, "ros34pw2 as prepared: hmax %g, the delay %g", s->hmax, s->tau);
     trace_diff(s->njoint, tc, ref, &cc, &qc);
     trace_diff(s->njoint, tu, ref, &cu, &qu);
     printf("ros34pw2 rtol 1e-3 under the 40 + 40 ms study controller (4.97, 300 deg), 1.5 s, against dopri5 "
-           "rtol 1e-8: steps up to tau/%d: CoM %.3g mm, joints %.3g rad, J %.3g, %ld steps; up to tau: %.3g mm, "
-           "%.3g rad, J %.3g, %ld steps\n", STANCE_DELAY_STEPS, 1e3 * cc, qc, fabs(rc.j / rref.j - 1), rc.steps,
+           "rtol 1e-8: steps up to tau/40: CoM %.3g mm, joints %.3g rad, J %.3g, %ld steps; up to tau: %.3g mm, "
+           "%.3g rad, J %.3g, %ld steps\n", 1e3 * cc, qc, fabs(rc.j / rref.j - 1), rc.steps,
            1e3 * cu, qu, fabs(ru.j / rref.j - 1), ru.steps);
     CHECK(ref->n == 151 && tc->n == 151 && tu->n == 151);
     CHECK_MSG(rref.stood && rc.stood && cc < 0.1e-3 && qc < 1e-4 && fabs(rc.j / rref.j - 1) < 1e-3,
