@@ -498,6 +498,70 @@ out:
     free(t3);
 }
 
+/* ---- the Jacobian's reuse rule starts afresh with every run ---------------------------- */
+
+/* Two workspaces of the same sim: one fresh, one used (prepares at later times) and then
+ * reset. The same sequence of prepares, at t = 0 twice (a retried first step) and then
+ * at later times at states that drift, must give the same W solves bit for bit: whether
+ * J is computed afresh or reused may depend on nothing from a run before. */
+static void test_stiff_reset(fixture *f)
+{
+    char err[STANCE_ERR_MAX];
+    stance_sim *s = f->s;
+    stance_run *r = NULL;
+    stance_stiff *wa = NULL, *wb = NULL;
+    double *y = NULL, *ft = NULL, *va = NULL, *vb = NULL;
+    int ny, k, i, same = 1;
+    s->method = STANCE_INT_ROS3;
+    s->rtol = 1e-3;
+    s->atol = 1e-4;
+    if (stance_sim_prepare(s, err, sizeof err)) { CHECK_MSG(0, "%s", err); goto out; }
+    ny = s->ny;
+    r = stance_run_create(s);
+    wa = stance_stiff_create(s);
+    wb = stance_stiff_create(s);
+    y = calloc((size_t)ny, sizeof *y);
+    ft = calloc((size_t)ny, sizeof *ft);
+    va = calloc((size_t)ny, sizeof *va);
+    vb = calloc((size_t)ny, sizeof *vb);
+    if (!r || !wa || !wb || !y || !ft || !va || !vb) { CHECK(0); goto out; }
+    stance_run_reset(r);
+    /* wb used first: prepares at 0.7 s and 0.9 s */
+    stance_stiff_free(r->stiff);
+    r->stiff = wb;
+    memcpy(y, r->y, (size_t)ny * sizeof *y);
+    CHECK(stance_stiff_prepare(r, 0.7, y, 1e-3, ft) == 0);
+    CHECK(stance_stiff_prepare(r, 0.9, y, 1e-3, ft) == 0);
+    stance_stiff_reset(wb);
+    for (k = 0; k < 20; k++) {
+        const double t = k < 2 ? 0.0 : 1e-3 * (k - 1);
+        for (i = 0; i < ny; i++) y[i] = r->y[i] + 1e-4 * k * (i < s->m->nq ? 1.0 : 0.0);
+        for (i = 0; i < ny; i++) va[i] = vb[i] = 1.0 + 0.01 * i;
+        memset(ft, 0, (size_t)ny * sizeof *ft);
+        r->stiff = wa;
+        CHECK(stance_stiff_prepare(r, t, y, 1e-3, ft) == 0 && stance_stiff_solve(r, va) == 0);
+        memset(ft, 0, (size_t)ny * sizeof *ft);
+        r->stiff = wb;
+        CHECK(stance_stiff_prepare(r, t, y, 1e-3, ft) == 0 && stance_stiff_solve(r, vb) == 0);
+        if (memcmp(va, vb, (size_t)ny * sizeof *va)) same = 0;
+    }
+    CHECK_MSG(same, "a reset workspace's W solves differ from a fresh one's");
+    r->stiff = NULL;
+out:
+    if (r) r->stiff = NULL;
+    stance_run_free(r);
+    stance_stiff_free(wa);
+    stance_stiff_free(wb);
+    free(y);
+    free(ft);
+    free(va);
+    free(vb);
+    s->method = STANCE_INT_DOPRI5;
+    s->rtol = 1e-4;
+    s->atol = 1e-5;
+    stance_sim_prepare(s, err, sizeof err);
+}
+
 /* ---- ros34pw2 under a delayed controller: the delay line's resolution ---------------- */
 
 /* one run of s (method, rtol, atol = rtol / 10; hmax: 0 as prepared, else set after
@@ -528,11 +592,14 @@ static int delayed_run(stance_sim *s, int method, double rtol, double hmax, trac
 }
 
 /* A controller of the shipped 40 + 40 ms study (u_ff 4.97, 300 deg) on the study's world
- * (its setup.txt), 1.5 s: ros34pw2 rtol 1e-3 with its steps capped at tau / 40 against
- * dopri5 rtol 1e-8, and the same run with steps up to tau (the sim's own cap): the delay
- * line samples the accepted steps and reads t - tau by cubic interpolation, an error the
+ * (its setup.txt), 1.5 s: ros34pw2 rtol 1e-3 with its steps capped at tau /
+ * STANCE_DELAY_STEPS (as stance_sim_prepare sets it) against dopri5 rtol 1e-8, and the
+ * same run with the cap lifted to tau (the cap of every other method): the delay line
+ * samples the accepted steps and reads t - tau by cubic interpolation, an error the
  * method's estimate does not see. The capped run must meet the accuracy target (1 mm,
- * 1e-3 rad, J 1 %) with room, and the longer steps must cost accuracy. */
+ * 1e-3 rad, J 1 %) with room, and lifting the cap must cost accuracy. Then a run object
+ * used a second time (stance_run_reset) must give the first run's bits: nothing of the
+ * Jacobian's reuse rule may carry over (the optimizer reuses its runs). */
 static void test_delay_resolution(void)
 {
     const char *study = "params/study/knee_limit/paper_40";
@@ -542,8 +609,9 @@ static void test_delay_resolution(void)
     stance_controller *ctl = malloc(sizeof *ctl);
     stance_sim_settings st;
     stance_sim *s = NULL;
+    stance_run *r = NULL;
     trace *ref = malloc(sizeof *ref), *tc = malloc(sizeof *tc), *tu = malloc(sizeof *tu);
-    stance_result rref, rc, ru;
+    stance_result rref, rc, ru, ra, rb;
     double cc, qc, cu, qu, hcap;
     if (!ctl || !ref || !tc || !tu) { CHECK(0); goto out; }
     snprintf(path, sizeof path, "%s/setup.txt", study);
@@ -559,23 +627,35 @@ static void test_delay_resolution(void)
     if (!s) { CHECK_MSG(0, "%s", err); goto out; }
     CHECK(delayed_run(s, STANCE_INT_DOPRI5, 1e-8, 0.0, ref, &rref) == 0);
     CHECK_MSG(s->hmax == s->tau, "dopri5: hmax %g, the delay %g", s->hmax, s->tau);
-    hcap = s->tau / 40.0;
-    CHECK(delayed_run(s, STANCE_INT_ROS3, 1e-3, hcap, tc, &rc) == 0);
-    CHECK_MSG(s->tau > 0.05 && s->hmax == hcap, "ros34pw2: hmax %g, tau %g", s->hmax, s->tau);
-    CHECK(delayed_run(s, STANCE_INT_ROS3, 1e-3, 0.0, tu, &ru) == 0);
-    CHECK_MSG(s->hmax == s->tau, "ros34pw2 as prepared: hmax %g, the delay %g", s->hmax, s->tau);
+    CHECK(delayed_run(s, STANCE_INT_ROS3, 1e-3, 0.0, tc, &rc) == 0);
+    hcap = s->hmax;
+    CHECK_MSG(s->tau > 0.05 && hcap == s->tau / STANCE_DELAY_STEPS, "ros34pw2: hmax %g, tau %g",
+              hcap, s->tau);
+    CHECK(delayed_run(s, STANCE_INT_ROS3, 1e-3, s->tau, tu, &ru) == 0);
     trace_diff(s->njoint, tc, ref, &cc, &qc);
     trace_diff(s->njoint, tu, ref, &cu, &qu);
     printf("ros34pw2 rtol 1e-3 under the 40 + 40 ms study controller (4.97, 300 deg), 1.5 s, against dopri5 "
-           "rtol 1e-8: steps up to tau/40: CoM %.3g mm, joints %.3g rad, J %.3g, %ld steps; up to tau: %.3g mm, "
-           "%.3g rad, J %.3g, %ld steps\n", 1e3 * cc, qc, fabs(rc.j / rref.j - 1), rc.steps,
+           "rtol 1e-8: steps up to tau/%d: CoM %.3g mm, joints %.3g rad, J %.3g, %ld steps; up to tau: %.3g mm, "
+           "%.3g rad, J %.3g, %ld steps\n", STANCE_DELAY_STEPS, 1e3 * cc, qc, fabs(rc.j / rref.j - 1), rc.steps,
            1e3 * cu, qu, fabs(ru.j / rref.j - 1), ru.steps);
     CHECK(ref->n == 151 && tc->n == 151 && tu->n == 151);
     CHECK_MSG(rref.stood && rc.stood && cc < 0.1e-3 && qc < 1e-4 && fabs(rc.j / rref.j - 1) < 1e-3,
               "capped: CoM %.3g mm, joints %.3g rad, J %.3g (limits 0.1 mm, 1e-4 rad, 0.1 %%)", 1e3 * cc,
               qc, fabs(rc.j / rref.j - 1));
     CHECK_MSG(qu > 3.0 * qc, "lifting the cap costs accuracy: joints %.3g rad uncapped, %.3g capped", qu, qc);
+    /* one run object, twice */
+    s->output_dt = 0.0;
+    if (stance_sim_prepare(s, err, sizeof err) || !(r = stance_run_create(s))) { CHECK(0); goto out; }
+    stance_run_reset(r);
+    CHECK(stance_run_simulate(r, &ra) == 0);
+    stance_run_reset(r);
+    CHECK(stance_run_simulate(r, &rb) == 0);
+    CHECK_MSG(ra.j == rb.j && ra.steps == rb.steps && ra.evaluations == rb.evaluations
+,
+              "a run object's second run: J %.17g, %ld steps; its first %.17g, %ld steps",
+              rb.j, rb.steps, ra.j, ra.steps);
 out:
+    stance_run_free(r);
     free(ref);
     free(tc);
     free(tu);
@@ -931,6 +1011,7 @@ int main(void)
     test_runs(&f);
     test_ros3_runs(&f);
     test_delay_resolution();
+    test_stiff_reset(&f);
     teardown(&f);
     return check_report("test_stiff");
 }

@@ -69,6 +69,11 @@ int stance_sim_prepare(stance_sim *s, char *err, size_t errlen)
     }
     s->tau = s->ctl.tau_fb + s->ctl.tau_trans;
     if (s->tau > 0 && (s->hmax <= 0 || s->hmax > s->tau)) s->hmax = s->tau;
+    /* ros34pw2 steps as far as its error estimate allows, and that estimate does not see
+     * the delay line's error: the history the steps leave behind (a sample at every
+     * accepted step, read back by cubic interpolation) must be fine enough by itself */
+    if (s->tau > 0 && s->method == STANCE_INT_ROS3 && s->hmax > s->tau / STANCE_DELAY_STEPS)
+        s->hmax = s->tau / STANCE_DELAY_STEPS;
     /* J_pos runs over the joint coordinates */
     s->njoint = stance_joint_dofs(m, s->joint_dof);
     /* L0: the muscle-tendon lengths in the initial posture */

@@ -52,6 +52,7 @@ stance_stiff *stance_stiff_create(const stance_sim *s)
     w->nbody = (int)nb;
     w->muscles = s->method == STANCE_INT_ROS3;
     w->age = -1;
+    w->tj = NAN;
     /* one block: M, K, D, Km, Dm, Ke, W (nq x nq each), Jg, Jo, tmp (6 x nq each), Jb
      * (nbody x 6 x nq), Rval (nmtu x nq), lam (nmtu) */
     w->M = calloc(7 * nq * nq + 18 * nq + 6 * nb * nq + na * nq + na, sizeof *w->M);
@@ -107,6 +108,7 @@ void stance_stiff_reset(stance_stiff *w)
 {
     w->age = -1;
     w->retry = 0;
+    w->tj = NAN;            /* no prepare yet: a run's first is never a retry */
     w->has_ft = 0;
     w->w_valid = 0;
 }

@@ -36,6 +36,15 @@ extern "C" {
 /* What a user-written controller sees at time t (stance_control_fn): the controller's
  * inputs as the paper's controller reads them, i.e. delayed by tau = tau_fb + tau_trans
  * (controller.h: the two delays in series are one delay on the inputs). */
+/* With a delayed controller ros34pw2 steps at most tau / STANCE_DELAY_STEPS: the delay
+ * line keeps a sample at every accepted step and reads t - tau back by cubic
+ * interpolation, an error the method's estimate does not see. Measured on a shipped
+ * 40 + 40 ms study controller (u_ff 4.97, 300 deg, 5 s, rtol 1e-3, against dopri5 rtol
+ * 1e-8; make bench): steps up to tau / 10 (8 ms) end 9.4 mm and 2.3e-2 rad off, tau / 20
+ * 2.3 mm and 6.0e-3 rad, tau / 40 (2 ms) 0.04 mm and 1.8e-4 rad. DOPRI5's steps are held
+ * near 1 ms by its stability and are left alone. */
+#define STANCE_DELAY_STEPS 40
+
 typedef struct stance_control_input {
     double t;               /* time (s)                                                */
     int    nmtu;            /* muscles                                                 */
@@ -69,7 +78,9 @@ typedef struct stance_sim {
                                                h, its stiff terms from stiff.h       */
     double rtol, atol;                      /* error control (adaptive methods)      */
     double h;                               /* fixed step (fixed methods), first step */
-    double hmax;                            /* largest step (s), capped at the delay */
+    double hmax;                            /* largest step (s), capped at the delay;
+                                               ros34pw2 with a delay: at
+                                               tau / STANCE_DELAY_STEPS              */
     double output_dt;                       /* recording interval (s), 0 = none      */
     int    implicit_contact;                /* 1: fixed-step semi-implicit Euler (step h)
                                                with the contact's velocity dependence
