@@ -631,6 +631,8 @@ static void test_delay_resolution(void)
     hcap = s->hmax;
     CHECK_MSG(s->tau > 0.05 && hcap == s->tau / STANCE_DELAY_STEPS, "ros34pw2: hmax %g, tau %g",
               hcap, s->tau);
+    CHECK_MSG(fabs(stance_sim_delay_hmax(s->tau, 1e-4) - s->tau / STANCE_DELAY_STEPS * pow(0.1, 1.0 / 3.0))
+              < 1e-15, "the cap at rtol 1e-4: %.17g", stance_sim_delay_hmax(s->tau, 1e-4));
     CHECK(delayed_run(s, STANCE_INT_ROS3, 1e-3, s->tau, tu, &ru) == 0);
     trace_diff(s->njoint, tc, ref, &cc, &qc);
     trace_diff(s->njoint, tu, ref, &cu, &qu);

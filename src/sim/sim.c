@@ -26,6 +26,11 @@ int stance_joint_dofs(const stance_model *m, int *dof)
     return n;
 }
 
+double stance_sim_delay_hmax(double tau, double rtol)
+{
+    return tau / STANCE_DELAY_STEPS * cbrt(rtol / 1e-3);
+}
+
 int stance_sim_prepare(stance_sim *s, char *err, size_t errlen)
 {
     const stance_model *m = s->m;
@@ -72,8 +77,8 @@ int stance_sim_prepare(stance_sim *s, char *err, size_t errlen)
     /* ros34pw2 steps as far as its error estimate allows, and that estimate does not see
      * the delay line's error: the history the steps leave behind (a sample at every
      * accepted step, read back by cubic interpolation) must be fine enough by itself */
-    if (s->tau > 0 && s->method == STANCE_INT_ROS3 && s->hmax > s->tau / STANCE_DELAY_STEPS)
-        s->hmax = s->tau / STANCE_DELAY_STEPS;
+    if (s->tau > 0 && s->method == STANCE_INT_ROS3 && s->hmax > stance_sim_delay_hmax(s->tau, s->rtol))
+        s->hmax = stance_sim_delay_hmax(s->tau, s->rtol);
     /* J_pos runs over the joint coordinates */
     s->njoint = stance_joint_dofs(m, s->joint_dof);
     /* L0: the muscle-tendon lengths in the initial posture */

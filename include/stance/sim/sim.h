@@ -36,14 +36,18 @@ extern "C" {
 /* What a user-written controller sees at time t (stance_control_fn): the controller's
  * inputs as the paper's controller reads them, i.e. delayed by tau = tau_fb + tau_trans
  * (controller.h: the two delays in series are one delay on the inputs). */
-/* With a delayed controller ros34pw2 steps at most tau / STANCE_DELAY_STEPS: the delay
- * line keeps a sample at every accepted step and reads t - tau back by cubic
- * interpolation, an error the method's estimate does not see. Measured on a shipped
- * 40 + 40 ms study controller (u_ff 4.97, 300 deg, 5 s, rtol 1e-3, against dopri5 rtol
- * 1e-8; make bench): steps up to tau / 10 (8 ms) end 9.4 mm and 2.3e-2 rad off, tau / 20
- * 2.3 mm and 6.0e-3 rad, tau / 40 (2 ms) 0.04 mm and 1.8e-4 rad. DOPRI5's steps are held
- * near 1 ms by its stability and are left alone. */
+/* With a delayed controller ros34pw2 steps at most stance_sim_delay_hmax(tau, rtol) =
+ * tau / STANCE_DELAY_STEPS at rtol 1e-3, scaled by (rtol / 1e-3)^(1/3) as the method's
+ * own step scales with its tolerance: the delay line keeps a sample at every accepted
+ * step and reads t - tau back by interpolation, and an error made in one step returns
+ * through the delayed high-gain loop, neither of which the method's estimate sees.
+ * Measured on shipped 40 + 40 ms study controllers (5 s, rtol 1e-3, against dopri5
+ * rtol 1e-8; make bench): u_ff 4.97 at 300 deg, steps up to tau / 10 (8 ms) end 9.4 mm
+ * and 2.3e-2 rad off, tau / 20 2.3 mm and 6.0e-3 rad, tau / 40 (2 ms) 0.04 mm and
+ * 1.8e-4 rad; at 270 deg 2 / 1.5 / 1 ms end 3.4e-3 / 1.4e-3 / 2.9e-4 rad off. DOPRI5's
+ * steps are held near 1 ms by its stability and are left alone. */
 #define STANCE_DELAY_STEPS 40
+double stance_sim_delay_hmax(double tau, double rtol);
 
 typedef struct stance_control_input {
     double t;               /* time (s)                                                */
@@ -80,7 +84,7 @@ typedef struct stance_sim {
     double h;                               /* fixed step (fixed methods), first step */
     double hmax;                            /* largest step (s), capped at the delay;
                                                ros34pw2 with a delay: at
-                                               tau / STANCE_DELAY_STEPS              */
+                                               stance_sim_delay_hmax(tau, rtol)     */
     double output_dt;                       /* recording interval (s), 0 = none      */
     int    implicit_contact;                /* 1: fixed-step semi-implicit Euler (step h)
                                                with the contact's velocity dependence
