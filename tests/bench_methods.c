@@ -12,9 +12,10 @@
  * tendon compliant) and at 270 and 90 deg on the study's model (22 rigid tendons), and
  * one controller of the shipped 40 + 40 ms study (its setup.txt world); then the default
  * controller in 12 directions on the default world, with dopri5 at rtol 1e-9 beside the
- * methods as the measure of the reference's own accuracy.
+ * methods as the measure of the reference's own accuracy; then 24 controllers of the
+ * study (u_ff 4.97 and 6.39) the same way.
  * Run from the repository root (make bench); `bench_methods directions` runs the
- * 12-direction sweep alone. */
+ * 12-direction sweep alone, `bench_methods study` the study controllers alone. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -258,12 +259,119 @@ done:
     return status;
 }
 
+/* Controllers of the shipped 40 + 40 ms study (u_ff 4.97 and 6.39, 12 directions each)
+ * on its world: per controller the reference (dopri5 rtol 1e-8), dopri5 at rtol 1e-9 (the
+ * reference's own spread: a controller is "resolved" when that is below 1e-4 rad and
+ * 0.01 mm), and each method's errors, evaluations and wall time. Summary per method: the
+ * verdicts it shares with the reference, and the worst errors over the resolved ones. */
+static const method_case study_methods[] = {
+    { "dopri5 rtol 1e-9", STANCE_INT_DOPRI5, 1e-9, 1e-10, 0.0 },
+    { "dopri5 rtol 1e-4", STANCE_INT_DOPRI5, 1e-4, 1e-5, 0.0 },
+    { "ros34pw2 rtol 1e-3", STANCE_INT_ROS3, 1e-3, 1e-4, 0.0 },
+    { "ros34pw2 rtol 3e-4", STANCE_INT_ROS3, 3e-4, 3e-5, 0.0 },
+    { "ros34pw2 rtol 1e-4", STANCE_INT_ROS3, 1e-4, 1e-5, 0.0 },
+};
+#define NSTUDY (int)(sizeof study_methods / sizeof study_methods[0])
+
+static int study_sweep(const char *study)
+{
+    static const char *const uffs[] = { "4.97", "6.39" };
+    char err[STANCE_ERR_MAX], path[512];
+    stance_setup su;
+    stance_world *w = NULL;
+    stance_controller *ctl = malloc(sizeof *ctl);
+    trace *ref = malloc(sizeof *ref), *tr = malloc(sizeof *tr);
+    double worst[NSTUDY][3], wall_sum[NSTUDY];
+    long evals[NSTUDY];
+    int same[NSTUDY], u, d, k, nres = 0, status = -1;
+    memset(worst, 0, sizeof worst);
+    memset(wall_sum, 0, sizeof wall_sum);
+    memset(evals, 0, sizeof evals);
+    memset(same, 0, sizeof same);
+    snprintf(path, sizeof path, "%s/setup.txt", study);
+    if (!ctl || !ref || !tr || stance_setup_read(path, &su, err, sizeof err) < 0
+        || !(w = stance_world_load(su.path[STANCE_SETUP_MODEL], su.path[STANCE_SETUP_LIMITS],
+                                   su.has[STANCE_SETUP_CONTACT] ? su.path[STANCE_SETUP_CONTACT]
+                                                                : "params/contact",
+                                   su.path[STANCE_SETUP_POSTURE], err, sizeof err))) {
+        fprintf(stderr, "bench_methods: %s\n", err);
+        goto done;
+    }
+    printf("\n24 study controllers (%s, u_ff 4.97 and 6.39, 12 directions); errors against dopri5 "
+           "rtol 1e-8 over the 5 s\n", study);
+    printf("  %4s %4s %-20s %8s %7s %8s %9s %9s\n", "uff", "deg", "method", "wall s", "evals",
+           "CoM mm", "joint rad", "J rel");
+    for (u = 0; u < 2; u++)
+        for (d = 0; d < 12; d++) {
+            stance_sim_settings st;
+            stance_sim *s;
+            stance_result rref, res;
+            method_case refm = { "reference", STANCE_INT_DOPRI5, 1e-8, 1e-9, 0.0 };
+            double e[NSTUDY][3];
+            int v[NSTUDY], resolved = 0;
+            snprintf(path, sizeof path, "%s/uff_balanced_n%s/%d/best.txt", study, uffs[u], 30 * d);
+            if (stance_controller_load(path, w->m, ctl, err, sizeof err)) {
+                fprintf(stderr, "bench_methods: %s\n", err);
+                goto done;
+            }
+            stance_sim_settings_default(&st);
+            st.direction_deg = 30.0 * d;
+            s = stance_world_sim(w, ctl, &st, err, sizeof err);
+            if (!s) { fprintf(stderr, "bench_methods: %s\n", err); goto done; }
+            if (run_once(s, &refm, ref, &rref, NULL)) { free(s); goto done; }
+            printf("  %4s %4d %-20s %8s %7ld %8s %9s %9s  %s, J %.6g\n", uffs[u], 30 * d, "reference",
+                   "", rref.evaluations, "", "", "", rref.stood ? "stands" : "falls", rref.j);
+            for (k = 0; k < NSTUDY; k++) {
+                double dcom, dq;
+                int n;
+                if (run_once(s, &study_methods[k], tr, &res, NULL)) { free(s); goto done; }
+                n = trace_error(tr, ref, &dcom, &dq);
+                e[k][0] = 1e3 * dcom;
+                e[k][1] = dq;
+                e[k][2] = fabs(res.j / rref.j - 1.0);
+                v[k] = res.stood == rref.stood && n == ref->nrow;
+                same[k] += v[k];
+                if (k == 0) resolved = e[0][1] < 1e-4 && e[0][0] < 0.01;
+                if (k > 0) {
+                    evals[k] += res.evaluations;
+                    wall_sum[k] += res.wall_s;
+                }
+                printf("  %4s %4s %-20s %8.3f %7ld %8.3f %9.2e %9.2e%s\n", "", "", study_methods[k].name,
+                       res.wall_s, res.evaluations, e[k][0], e[k][1], e[k][2],
+                       v[k] ? "" : "  (verdict differs)");
+            }
+            if (resolved) {
+                nres++;
+                for (k = 1; k < NSTUDY; k++) {
+                    int j;
+                    for (j = 0; j < 3; j++)
+                        if (e[k][j] > worst[k][j]) worst[k][j] = e[k][j];
+                }
+            }
+            free(s);
+        }
+    printf("  resolved (dopri5 rtol 1e-9 within 1e-4 rad and 0.01 mm of the reference): %d of 24\n", nres);
+    for (k = 1; k < NSTUDY; k++)
+        printf("  %-20s verdicts as the reference's %2d of 24; over the resolved: CoM %.3f mm, joint "
+               "%.2e rad, J %.2e; mean %ld evaluations, %.3f s\n", study_methods[k].name, same[k],
+               worst[k][0], worst[k][1], worst[k][2], evals[k] / 24, wall_sum[k] / 24.0);
+    status = 0;
+done:
+    free(ctl);
+    free(ref);
+    free(tr);
+    stance_world_free(w);
+    return status;
+}
+
 int main(int argc, char **argv)
 {
     const char *study = "params/study/knee_limit/paper_40";
     char setup[512], ctl[512];
     if (argc > 1 && !strcmp(argv[1], "directions"))   /* the 12-direction sweep alone */
         return directions_sweep("params/model/gait2392_70", "params/controller/default.txt") ? 1 : 0;
+    if (argc > 1 && !strcmp(argv[1], "study"))        /* the study controllers alone */
+        return study_sweep(study) ? 1 : 0;
     printf("bench_methods: 5 s runs, one core; ratio = dopri5 wall / method wall (same process)\n");
     if (one_case("default world (every tendon compliant)", "params/model/gait2392_70", NULL,
                  "params/controller/default.txt", 270.0))
@@ -276,5 +384,6 @@ int main(int argc, char **argv)
     snprintf(setup, sizeof setup, "%s/setup.txt", study);
     snprintf(ctl, sizeof ctl, "%s/uff_balanced_n4.97/300/best.txt", study);
     if (one_case("study 40 + 40 ms", "params/model/gait2392_70", setup, ctl, 300.0)) return 1;
+    if (study_sweep(study)) return 1;
     return directions_sweep("params/model/gait2392_70", "params/controller/default.txt") ? 1 : 0;
 }

@@ -628,12 +628,16 @@ static void test_delay_resolution(void)
     CHECK(delayed_run(s, STANCE_INT_DOPRI5, 1e-8, 0.0, ref, &rref) == 0);
     CHECK_MSG(s->hmax == s->tau, "dopri5: hmax %g, the delay %g", s->hmax, s->tau);
     CHECK(delayed_run(s, STANCE_INT_ROS3, 1e-3, 0.0, tc, &rc) == 0);
-    hcap = s->hmax;
-    CHECK_MSG(s->tau > 0.05 && hcap == s->tau / STANCE_DELAY_STEPS, "ros34pw2: hmax %g, tau %g",
-              hcap, s->tau);
+    hcap = stance_sim_delay_hmax(s->tau, 1e-3);
+    CHECK_MSG(s->tau > 0.05 && s->hmax == s->tau && hcap == s->tau / STANCE_DELAY_STEPS,
+              "ros34pw2: hmax %g (the sim's), cap %g, tau %g", s->hmax, hcap, s->tau);
+    CHECK_MSG(rc.steps >= (long)(1.5 / hcap) && rc.steps <= (long)(1.5 / hcap) + 20,
+              "ros34pw2 rtol 1e-3 under the delay: %ld steps in 1.5 s, at most %g s each", rc.steps, hcap);
     CHECK_MSG(fabs(stance_sim_delay_hmax(s->tau, 1e-4) - s->tau / STANCE_DELAY_STEPS * pow(0.1, 1.0 / 3.0))
               < 1e-15, "the cap at rtol 1e-4: %.17g", stance_sim_delay_hmax(s->tau, 1e-4));
-    CHECK(delayed_run(s, STANCE_INT_ROS3, 1e-3, s->tau, tu, &ru) == 0);
+    s->delay_cap_off = 1;
+    CHECK(delayed_run(s, STANCE_INT_ROS3, 1e-3, 0.0, tu, &ru) == 0);
+    s->delay_cap_off = 0;
     trace_diff(s->njoint, tc, ref, &cc, &qc);
     trace_diff(s->njoint, tu, ref, &cu, &qu);
     printf("ros34pw2 rtol 1e-3 under the 40 + 40 ms study controller (4.97, 300 deg), 1.5 s, against dopri5 "

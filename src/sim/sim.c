@@ -74,11 +74,6 @@ int stance_sim_prepare(stance_sim *s, char *err, size_t errlen)
     }
     s->tau = s->ctl.tau_fb + s->ctl.tau_trans;
     if (s->tau > 0 && (s->hmax <= 0 || s->hmax > s->tau)) s->hmax = s->tau;
-    /* ros34pw2 steps as far as its error estimate allows, and that estimate does not see
-     * the delay line's error: the history the steps leave behind (a sample at every
-     * accepted step, read back by cubic interpolation) must be fine enough by itself */
-    if (s->tau > 0 && s->method == STANCE_INT_ROS3 && s->hmax > stance_sim_delay_hmax(s->tau, s->rtol))
-        s->hmax = stance_sim_delay_hmax(s->tau, s->rtol);
     /* J_pos runs over the joint coordinates */
     s->njoint = stance_joint_dofs(m, s->joint_dof);
     /* L0: the muscle-tendon lengths in the initial posture */
@@ -573,6 +568,11 @@ static int run_begin(stance_run *r)
     it->atol = s->atol;
     it->h = s->h;
     it->hmax = s->hmax > 0 ? s->hmax : INFINITY;
+    /* ros34pw2 steps as far as its error estimate allows, and that estimate sees neither
+     * the delay line's interpolation nor an error's return through the delayed loop */
+    if (s->tau > 0 && s->method == STANCE_INT_ROS3 && !s->delay_cap_off
+        && it->hmax > stance_sim_delay_hmax(s->tau, s->rtol))
+        it->hmax = stance_sim_delay_hmax(s->tau, s->rtol);
     it->npos = s->m->nq;
     it->pos_rate_is_vel = 1;
     /* PI step-size control (Hairer's DOPRI5 setting): where stability, not accuracy,

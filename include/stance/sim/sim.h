@@ -83,8 +83,11 @@ typedef struct stance_sim {
     double rtol, atol;                      /* error control (adaptive methods)      */
     double h;                               /* fixed step (fixed methods), first step */
     double hmax;                            /* largest step (s), capped at the delay;
-                                               ros34pw2 with a delay: at
-                                               stance_sim_delay_hmax(tau, rtol)     */
+                                               a run of ros34pw2 with a delay steps at
+                                               most stance_sim_delay_hmax(tau, rtol) */
+    int    delay_cap_off;                   /* 1: ros34pw2 steps up to hmax under a
+                                               delay too (its error then goes unseen:
+                                               stance_sim_delay_hmax) [0]             */
     double output_dt;                       /* recording interval (s), 0 = none      */
     int    implicit_contact;                /* 1: fixed-step semi-implicit Euler (step h)
                                                with the contact's velocity dependence
