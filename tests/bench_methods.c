@@ -261,9 +261,11 @@ done:
 
 /* Controllers of the shipped 40 + 40 ms study (u_ff 4.97 and 6.39, 12 directions each)
  * on its world: per controller the reference (dopri5 rtol 1e-8), dopri5 at rtol 1e-9 (the
- * reference's own spread: a controller is "resolved" when that is below 1e-4 rad and
- * 0.01 mm), and each method's errors, evaluations and wall time. Summary per method: the
- * verdicts it shares with the reference, and the worst errors over the resolved ones. */
+ * reference's own spread), and each method's errors, evaluations and wall time. Summary
+ * per method: the verdicts it shares with the reference, and the worst errors apart for
+ * the backward and sideways translations (0 and 180-330 deg) and the forward ones
+ * (30-150 deg), where a small error grows the most (the study's own method, dopri5 at
+ * rtol 1e-4, ends up to 58 mm from the reference there). */
 static const method_case study_methods[] = {
     { "dopri5 rtol 1e-9", STANCE_INT_DOPRI5, 1e-9, 1e-10, 0.0 },
     { "dopri5 rtol 1e-4", STANCE_INT_DOPRI5, 1e-4, 1e-5, 0.0 },
@@ -281,9 +283,9 @@ static int study_sweep(const char *study)
     stance_world *w = NULL;
     stance_controller *ctl = malloc(sizeof *ctl);
     trace *ref = malloc(sizeof *ref), *tr = malloc(sizeof *tr);
-    double worst[NSTUDY][3], wall_sum[NSTUDY];
+    double worst[2][NSTUDY][3], wall_sum[NSTUDY];
     long evals[NSTUDY];
-    int same[NSTUDY], u, d, k, nres = 0, status = -1;
+    int same[NSTUDY], u, d, k, status = -1;
     memset(worst, 0, sizeof worst);
     memset(wall_sum, 0, sizeof wall_sum);
     memset(evals, 0, sizeof evals);
@@ -308,7 +310,7 @@ static int study_sweep(const char *study)
             stance_result rref, res;
             method_case refm = { "reference", STANCE_INT_DOPRI5, 1e-8, 1e-9, 0.0 };
             double e[NSTUDY][3];
-            int v[NSTUDY], resolved = 0;
+            int v[NSTUDY], fwd = d >= 1 && d <= 5, j;
             snprintf(path, sizeof path, "%s/uff_balanced_n%s/%d/best.txt", study, uffs[u], 30 * d);
             if (stance_controller_load(path, w->m, ctl, err, sizeof err)) {
                 fprintf(stderr, "bench_methods: %s\n", err);
@@ -331,30 +333,21 @@ static int study_sweep(const char *study)
                 e[k][2] = fabs(res.j / rref.j - 1.0);
                 v[k] = res.stood == rref.stood && n == ref->nrow;
                 same[k] += v[k];
-                if (k == 0) resolved = e[0][1] < 1e-4 && e[0][0] < 0.01;
-                if (k > 0) {
-                    evals[k] += res.evaluations;
-                    wall_sum[k] += res.wall_s;
-                }
+                for (j = 0; j < 3; j++)
+                    if (e[k][j] > worst[fwd][k][j]) worst[fwd][k][j] = e[k][j];
+                evals[k] += res.evaluations;
+                wall_sum[k] += res.wall_s;
                 printf("  %4s %4s %-20s %8.3f %7ld %8.3f %9.2e %9.2e%s\n", "", "", study_methods[k].name,
                        res.wall_s, res.evaluations, e[k][0], e[k][1], e[k][2],
                        v[k] ? "" : "  (verdict differs)");
             }
-            if (resolved) {
-                nres++;
-                for (k = 1; k < NSTUDY; k++) {
-                    int j;
-                    for (j = 0; j < 3; j++)
-                        if (e[k][j] > worst[k][j]) worst[k][j] = e[k][j];
-                }
-            }
             free(s);
         }
-    printf("  resolved (dopri5 rtol 1e-9 within 1e-4 rad and 0.01 mm of the reference): %d of 24\n", nres);
-    for (k = 1; k < NSTUDY; k++)
-        printf("  %-20s verdicts as the reference's %2d of 24; over the resolved: CoM %.3f mm, joint "
-               "%.2e rad, J %.2e; mean %ld evaluations, %.3f s\n", study_methods[k].name, same[k],
-               worst[k][0], worst[k][1], worst[k][2], evals[k] / 24, wall_sum[k] / 24.0);
+    for (k = 0; k < NSTUDY; k++)
+        printf("  %-20s verdicts as the reference's %2d of 24; 0, 180-330 deg: CoM %.3f mm, joint %.2e rad, "
+               "J %.2e; 30-150 deg: CoM %.3f mm, joint %.2e rad, J %.2e; mean %ld evaluations, %.3f s\n",
+               study_methods[k].name, same[k], worst[0][k][0], worst[0][k][1], worst[0][k][2],
+               worst[1][k][0], worst[1][k][1], worst[1][k][2], evals[k] / 24, wall_sum[k] / 24.0);
     status = 0;
 done:
     free(ctl);
