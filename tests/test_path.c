@@ -3,7 +3,8 @@
  * several poses (both sides of conditional-point switches included), dL/dt vs the
  * difference quotient along a trajectory, the generalized force of a tension (body
  * forces through RNEA + moving-point terms) vs tension x moment arm, virtual power
- * -T dL/dt, and the length jump at a conditional point's switch vs the geometry. */
+ * -T dL/dt, the length jump at a conditional point's switch vs the geometry, and the
+ * lengths vs a straightforward sum of segment lengths, bit for bit. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -12,6 +13,7 @@
 #include "check.h"
 #include "rand.h"
 #include "paths.h"
+#include "stance/model/function.h"
 #include "stance/muscle/path.h"
 
 #define MODEL70 "params/model/gait2392_70"
@@ -225,6 +227,70 @@ static void test_cached_geometry(const stance_model *m)
     free(d);
 }
 
+/* the length of muscle i's straight path written out here: its active points (a moving
+ * point's location from its functions at the coordinate clamped to its range), each
+ * placed by stance_point_pos, the segments' Euclidean lengths added in path order */
+static double ref_plain_length(const stance_model *m, const stance_data *d, int i)
+{
+    double prev[3] = { 0, 0, 0 }, L = 0;
+    int k, n = 0;
+    for (k = m->mtu_pathadr[i]; k < m->mtu_pathadr[i] + m->mtu_npath[i]; k++) {
+        double local[3], pos[3], dx, dy, dz;
+        int a;
+        if (!stance_path_point_active(m, d, k)) continue;
+        for (a = 0; a < 3; a++) {
+            if (m->path_type[k] != STANCE_PATH_MOVING) {
+                local[a] = m->path_pos[k][a];
+            } else {
+                int c = m->path_mcoord[k][a];
+                double q = d->coord_q[c];
+                if (q < m->coord_range[c][0]) q = m->coord_range[c][0];
+                if (q > m->coord_range[c][1]) q = m->coord_range[c][1];
+                local[a] = stance_fn_eval(m, m->path_mfunc[k][a], q, NULL, NULL);
+            }
+        }
+        stance_point_pos(m, d, m->path_body[k], local, pos);
+        if (n++ > 0) {
+            dx = pos[0] - prev[0];
+            dy = pos[1] - prev[1];
+            dz = pos[2] - prev[2];
+            L += sqrt(dx * dx + dy * dy + dz * dz);
+        }
+        memcpy(prev, pos, sizeof prev);
+    }
+    return L;
+}
+
+/* the paths' lengths (one muscle's, and all of them as the simulation takes them) are
+ * the straightforward computation above, bit for bit, at random poses */
+static void test_plain_length(const stance_model *m)
+{
+    stance_data *d = calloc(1, sizeof *d);
+    stance_path_geom *g = malloc(sizeof *g);
+    double lmt[STANCE_MAX_MTU], vmt[STANCE_MAX_MTU];
+    unsigned long long s = 7301;
+    int t, i, same = 1, compared = 0, moving = 0, k;
+    for (k = 0; k < m->npath; k++) moving += m->path_type[k] == STANCE_PATH_MOVING;
+    for (t = 0; t < 20; t++) {
+        random_pose(m, d, &s);
+        stance_kinematics(m, d);
+        stance_paths_eval(m, d, g, lmt, vmt);
+        for (i = 0; i < m->nmtu; i++) {
+            double ref, L;
+            if (m->mtu_nwrap[i]) continue;
+            ref = ref_plain_length(m, d, i);
+            L = stance_path_length(m, d, i, NULL, NULL);
+            same &= memcmp(&ref, &L, sizeof L) == 0 && memcmp(&ref, &lmt[i], sizeof L) == 0;
+            compared++;
+        }
+    }
+    CHECK_MSG(same, "path lengths differ from the straightforward sum in their bits");
+    CHECK_MSG(compared == 20 * m->nmtu && moving > 0, "%d lengths compared, %d moving points",
+              compared, moving);
+    free(g);
+    free(d);
+}
+
 int main(void)
 {
     char err[STANCE_ERR_MAX];
@@ -236,6 +302,7 @@ int main(void)
         test_speed_and_forces(m);
         test_switch_jump(m);
         test_cached_geometry(m);
+        test_plain_length(m);
         stance_model_free(m);
     }
     return check_report("test_path");

@@ -32,23 +32,28 @@ static void coupled_moving(const stance_model *m, const stance_data *d, path_poi
     }
 }
 
-/* the position and velocity (ground) of the point at local in body b: the arithmetic
- * of stance_point_pos and stance_point_vel, inlined here */
+/* the position (into pos and show) and velocity (ground) of the point at local in body
+ * b: the arithmetic of stance_point_pos and stance_point_vel, inlined here; show is
+ * stored from the same values, not copied from pos (a wide load of the fresh narrow
+ * stores would wait for them) */
 static inline void point_motion(const stance_data *d, int b, const double local[3],
-                                double pos[3], double vel[3])
+                                double pos[3], double show[3], double vel[3])
 {
     const double *R = d->xmat[b], *v = d->v[b];
-    double t[3];
+    double t[3], x, y, z;
     stm_m3_mulv(R, local, t);
-    pos[0] = d->xpos[b][0] + t[0];
-    pos[1] = d->xpos[b][1] + t[1];
-    pos[2] = d->xpos[b][2] + t[2];
+    x = d->xpos[b][0] + t[0];
+    y = d->xpos[b][1] + t[1];
+    z = d->xpos[b][2] + t[2];
+    pos[0] = show[0] = x;
+    pos[1] = show[1] = y;
+    pos[2] = show[2] = z;
     stm_v3_cross(v, local, t);
     t[0] += v[3]; t[1] += v[4]; t[2] += v[5];
     stm_m3_mulv(R, t, vel);
 }
 
-static void point_eval(const stance_model *m, const stance_data *d, int k, path_point *p)
+static inline void point_eval(const stance_model *m, const stance_data *d, int k, path_point *p)
 {
     double rel[3] = { 0, 0, 0 }, t[3];
     int a;
@@ -73,8 +78,7 @@ static void point_eval(const stance_model *m, const stance_data *d, int k, path_
     } else {
         memcpy(p->local, m->path_pos[k], sizeof p->local);
     }
-    point_motion(d, p->body, p->local, p->pos, p->vel);
-    memcpy(p->show, p->pos, sizeof p->show);
+    point_motion(d, p->body, p->local, p->pos, p->show, p->vel);
     if (m->path_type[k] == STANCE_PATH_MOVING) {
         stm_m3_mulv(d->xmat[p->body], rel, t);
         for (a = 0; a < 3; a++) p->vel[a] += t[a];
@@ -82,13 +86,32 @@ static void point_eval(const stance_model *m, const stance_data *d, int k, path_
     }
 }
 
-/* the active points of muscle i, in order; returns their number */
-static int active_points(const stance_model *m, const stance_data *d, int i, path_point *pts)
+/* the active points of muscle i, in order (*n of them), the unit vectors e of its
+ * segments and its length: each segment as soon as its end point is there, from the
+ * values just computed */
+static double plain_path(const stance_model *m, const stance_data *d, int i, path_point *pts,
+                         double (*e)[3], int *n_out)
 {
+    double L = 0.0, prev[3] = { 0.0, 0.0, 0.0 };
     int k, n = 0, a = m->mtu_pathadr[i], np = m->mtu_npath[i];
-    for (k = a; k < a + np && n < STANCE_PATH_MAX_POINTS; k++)
-        if (stance_path_point_active(m, d, k)) point_eval(m, d, k, &pts[n++]);
-    return n;
+    for (k = a; k < a + np && n < STANCE_PATH_MAX_POINTS; k++) {
+        double cur[3];
+        int c;
+        if (!stance_path_point_active(m, d, k)) continue;
+        point_eval(m, d, k, &pts[n]);
+        for (c = 0; c < 3; c++) cur[c] = pts[n].pos[c];
+        if (n > 0) {
+            double *es = e[n - 1], len;
+            for (c = 0; c < 3; c++) es[c] = cur[c] - prev[c];
+            len = sqrt(stm_v3_dot(es, es));
+            L += len;
+            for (c = 0; c < 3; c++) es[c] = len > 0 ? es[c] / len : 0.0;
+        }
+        for (c = 0; c < 3; c++) prev[c] = cur[c];
+        n++;
+    }
+    *n_out = n;
+    return L;
 }
 
 /* the same with the tangent points of the muscle's wraps; ln says what each point is */
@@ -109,24 +132,10 @@ static int wrapped_points(const stance_model *m, const stance_data *d, int i, pa
     return n;
 }
 
-/* unit vectors of the segments and the length */
-static double segments(int n, const path_point *pts, double (*e)[3])
-{
-    double L = 0.0;
-    int s, a;
-    for (s = 0; s + 1 < n; s++) {
-        double len;
-        for (a = 0; a < 3; a++) e[s][a] = pts[s + 1].pos[a] - pts[s].pos[a];
-        len = sqrt(stm_v3_dot(e[s], e[s]));
-        L += len;
-        for (a = 0; a < 3; a++) e[s][a] = len > 0 ? e[s][a] / len : 0.0;
-    }
-    return L;
-}
-
-/* the same for a path with wraps: a run on a wrap surface adds its length and no pull
- * (e = 0), so its tangent points are pulled only by their straight neighbours, which is
- * the surface's reaction (include/stance/muscle/wrap.h) */
+/* the unit vectors of the segments of a path with wraps and its length (a straight
+ * segment: the arithmetic of plain_path): a run on a wrap surface adds its length and
+ * no pull (e = 0), so its tangent points are pulled only by their straight neighbours,
+ * which is the surface's reaction (include/stance/muscle/wrap.h) */
 static double wrapped_segments(int n, const path_point *pts, const path_link *ln, double (*e)[3])
 {
     double L = 0.0;
@@ -356,10 +365,7 @@ static double current_path(const stance_model *m, const stance_data *d, int i, p
 {
     double L;
     *direct = 0;
-    if (!m->mtu_nwrap[i]) {
-        *n = active_points(m, d, i, pts);
-        return segments(*n, pts, e);
-    }
+    if (!m->mtu_nwrap[i]) return plain_path(m, d, i, pts, e, n);
     *n = wrapped_points(m, d, i, pts, ln, need_grad);
     L = wrapped_segments(*n, pts, ln, e);
     if (need_grad && coupled_runs(ln, *n)) {
