@@ -461,8 +461,8 @@ static void test_shared_curves(void)
         }
     CHECK(nbad_eval == 0);
     CHECK(nnan == 50 * m->nmtu);
-    /* all muscles at once (two solves side by side) against one at a time, bit for bit,
-     * with a bad input among them and for an odd count */
+    /* all muscles at once (four solves side by side) against one at a time, bit for
+     * bit, with a bad input among them or last, and for counts not a multiple of four */
     {
         static stance_muscle_curves cv[STANCE_MAX_MTU];
         static stance_muscle_out ob[STANCE_MAX_MTU], os[STANCE_MAX_MTU];
@@ -482,6 +482,7 @@ static void test_shared_curves(void)
                 cv[i].ft = &mp[src[i][3]].ft;
             }
             if (trial == 3) lmv[2] = NAN;
+            if (trial == 4) lmv[4] = NAN;
             stance_muscles_eval_forces(n, mp, cv, lmt, vmt, act, lmv, ob);
             for (i = 0; i < n; i++) {
                 stance_muscle_eval_forces(&mp[i], &cv[i], lmt[i], vmt[i], act[i], lmv[i], &os[i]);

@@ -293,6 +293,9 @@ static void out_nan(stance_muscle_out *o, int flags)
     o->flags = flags;
 }
 
+/* muscles whose velocity solves run side by side */
+#define MUSCLE_GROUP 4
+
 /* Solve a_fl fV(v) + beta v = T for v: safeguarded Newton with bracket tracking.
  * r(v) = a_fl fV(v) + beta v - T is nondecreasing (strictly if beta > 0 or a_fl > 0
  * with positive end slopes). The solve is kept as a state advanced one iteration at a
@@ -584,26 +587,30 @@ void stance_muscles_eval_forces(int n, const stance_muscle_params *p,
                                 const double *vmt, const double *a, const double *lm,
                                 stance_muscle_out *o)
 {
-    mprep e[2];
-    vsolve vs[2];
-    int idx[2], np = 0, i, k;
+    mprep e[MUSCLE_GROUP];
+    vsolve vs[MUSCLE_GROUP];
+    int idx[MUSCLE_GROUP], np = 0, i, k;
     for (i = 0; i < n; i++) {
         double ai = a[i];
-        if (eval_front(&p[i], &c[i], lmt[i], vmt[i], &ai, lm[i], &o[i], 0)) continue;
-        elastic_prep(&p[i], &c[i], lmt[i], ai, lm[i], &e[np], &vs[np]);
-        idx[np++] = i;
-        if (np < 2) continue;
-        /* two independent solves side by side: the processor overlaps their chains */
-        while (!(vs[0].done && vs[1].done)) {
-            if (!vs[0].done) vsolve_step(&vs[0]);
-            if (!vs[1].done) vsolve_step(&vs[1]);
+        int left;
+        if (eval_front(&p[i], &c[i], lmt[i], vmt[i], &ai, lm[i], &o[i], 0)) {
+            if (i + 1 < n || np == 0) continue;
+        } else {
+            elastic_prep(&p[i], &c[i], lmt[i], ai, lm[i], &e[np], &vs[np]);
+            idx[np++] = i;
+            if (np < MUSCLE_GROUP && i + 1 < n) continue;
         }
-        for (k = 0; k < 2; k++) elastic_finish(&p[idx[k]], &e[k], &vs[k], vmt[idx[k]], &o[idx[k]], 0);
+        /* independent solves side by side: the processor overlaps their chains */
+        do {
+            left = 0;
+            for (k = 0; k < np; k++)
+                if (!vs[k].done) {
+                    vsolve_step(&vs[k]);
+                    left |= !vs[k].done;
+                }
+        } while (left);
+        for (k = 0; k < np; k++) elastic_finish(&p[idx[k]], &e[k], &vs[k], vmt[idx[k]], &o[idx[k]], 0);
         np = 0;
-    }
-    if (np) {
-        while (!vs[0].done) vsolve_step(&vs[0]);
-        elastic_finish(&p[idx[0]], &e[0], &vs[0], vmt[idx[0]], &o[idx[0]], 0);
     }
 }
 

@@ -337,8 +337,8 @@ int stance_muscle_eval_forces(const stance_muscle_params *p, const stance_muscle
 
 /* stance_muscle_eval_forces of muscles 0..n-1 (p[i] with the curves c[i] at lmt[i],
  * vmt[i], a[i], lm[i], into out[i]; the flags in out[i].flags), bit for bit the same,
- * with the velocity solves of two elastic-tendon muscles at a time run side by side
- * (each solve is a chain of dependent curve evaluations; two chains overlap). */
+ * with the velocity solves of four elastic-tendon muscles at a time run side by side
+ * (each solve is a chain of dependent curve evaluations; the chains overlap). */
 void stance_muscles_eval_forces(int n, const stance_muscle_params *p,
                                 const stance_muscle_curves *c, const double *lmt,
                                 const double *vmt, const double *a, const double *lm,
