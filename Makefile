@@ -36,6 +36,10 @@ HDR      = $(wildcard include/stance/*.h include/stance/*/*.h src/*/*.h) $(wildc
 
 REF     ?= ../shared/ref/opensim-models/gait2392_millard2012muscle.osim
 
+# the compiler and flags of the last build: what they compile is rebuilt when they change
+FLAGS    = build/flags.txt
+$(shell mkdir -p build && (echo '$(CC) $(CFLAGS)' | cmp -s - $(FLAGS) || echo '$(CC) $(CFLAGS)' > $(FLAGS)))
+
 .PHONY: all check test bench models clean fuzz check-valgrind check-cluster lib examples \
         install uninstall
 # keep the sanitizer objects between runs
@@ -50,7 +54,7 @@ build/libstance.a: $(ENGINE_OBJ)
 
 examples: $(EXAMPLES:%=build/examples/%)
 
-build/examples/%: examples/%.c build/libstance.a $(HEADERS)
+build/examples/%: examples/%.c build/libstance.a $(HEADERS) $(FLAGS)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) -std=c99 -Wall -Wextra -pedantic -Werror -Iinclude -o $@ $< build/libstance.a $(LDLIBS)
 
@@ -58,7 +62,7 @@ bin/stance: build/rel/cli/main.o $(LIB_OBJ)
 	@mkdir -p bin
 	$(CC) $(CFLAGS) -static -o $@ $^ $(LDLIBS)
 
-build/rel/%.o: src/%.c $(HDR)
+build/rel/%.o: src/%.c $(HDR) $(FLAGS)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $(WARN) $(INC) -c -o $@ $<
 
@@ -66,13 +70,13 @@ build/san/%.o: src/%.c $(HDR)
 	@mkdir -p $(@D)
 	$(CC) -O1 -g $(SAN) $(WARN) $(INC) -c -o $@ $<
 
-build/rel/test_%: tests/test_%.c $(LIB_OBJ) $(HDR)
+build/rel/test_%: tests/test_%.c $(LIB_OBJ) $(HDR) $(FLAGS)
 	$(CC) $(CFLAGS) $(WARN) $(INC) -o $@ $< $(LIB_OBJ) $(LDLIBS)
 
 build/san/test_%: tests/test_%.c $(SAN_OBJ) $(HDR)
 	$(CC) -O1 -g $(SAN) $(WARN) $(INC) -o $@ $< $(SAN_OBJ) $(LDLIBS)
 
-build/rel/bench_%: tests/bench_%.c $(LIB_OBJ) $(HDR)
+build/rel/bench_%: tests/bench_%.c $(LIB_OBJ) $(HDR) $(FLAGS)
 	$(CC) $(CFLAGS) $(WARN) $(INC) -o $@ $< $(LIB_OBJ) $(LDLIBS)
 
 # make check: unit tests as shipped, again under ASan/UBSan, then the CLI tests (the
