@@ -155,6 +155,54 @@ static void test_lu(void)
     }
 }
 
+/* A^-1 from the factor L written out column by column: L y = e_k forward, then
+ * L^T x = y backward, each element's sum in a local */
+static void ref_cholesky_inverse(int n, const double *L, double *Ai)
+{
+    double x[NMAX];
+    int i, j, k;
+    for (k = 0; k < n; k++) {
+        for (i = 0; i < n; i++) {
+            double t = i == k ? 1.0 : 0.0;
+            for (j = 0; j < i; j++) t -= L[n * i + j] * x[j];
+            x[i] = t / L[n * i + i];
+        }
+        for (i = n - 1; i >= 0; i--) {
+            double t = x[i];
+            for (j = i + 1; j < n; j++) t -= L[n * j + i] * x[j];
+            x[i] = t / L[n * i + i];
+        }
+        for (i = 0; i < n; i++) Ai[n * i + k] = x[i];
+    }
+}
+
+/* the inverse from the factor is the column-by-column substitution, bit for bit, for
+ * every size 1..6 (the ABA's joint inverses) and for NMAX, at random SPD matrices */
+static void test_cholesky_inverse_bits(void)
+{
+    stance_rng g;
+    double B[NMAX * NMAX], A[NMAX * NMAX], L[NMAX * NMAX], Ai[NMAX * NMAX], Ar[NMAX * NMAX];
+    int n, i, j, k, trial, same = 1, ntried = 0;
+    stance_rng_seed(&g, 11);
+    for (trial = 0; trial < 200; trial++) {
+        n = trial < 190 ? 1 + trial % 6 : NMAX;
+        for (i = 0; i < n * n; i++) B[i] = 2.0 * stance_rng_uniform(&g) - 1.0;
+        for (i = 0; i < n; i++)
+            for (j = 0; j < n; j++) {
+                double s = i == j ? 0.01 * (trial % 7) : 0.0;
+                for (k = 0; k < n; k++) s += B[i * n + k] * B[j * n + k];
+                A[i * n + j] = s;
+            }
+        if (stance_cholesky_factor(n, A, L)) continue;
+        stance_cholesky_inverse(n, L, Ai);
+        ref_cholesky_inverse(n, L, Ar);
+        same &= memcmp(Ai, Ar, (size_t)(n * n) * sizeof *Ai) == 0;
+        ntried++;
+    }
+    CHECK_MSG(same, "cholesky inverse differs from the column-by-column substitution in its bits");
+    CHECK_MSG(ntried > 180, "%d matrices inverted", ntried);
+}
+
 /* SPD A = B B^T + n I from a fixed seed: L L^T = A, A x = b, A A^-1 = I */
 static void test_cholesky(void)
 {
@@ -232,5 +280,6 @@ int main(void)
     test_eigen_random();
     test_lu();
     test_cholesky();
+    test_cholesky_inverse_bits();
     return check_report("test_linalg");
 }

@@ -252,31 +252,61 @@ int stance_cholesky_factor(int n, const double *A, double *L)
     return 0;
 }
 
-/* L y = b forward, then L^T x = y backward, in place in x (element i at x[stride i]);
- * b NULL: the unit vector e_k */
-static void cholesky_subst(int n, const double *L, const double *b, int k, double *x,
-                           int stride)
+/* L y = b forward, then L^T x = y backward, in place in x */
+static void cholesky_subst(int n, const double *L, const double *b, double *x)
 {
     int i, j;
     for (i = 0; i < n; i++) {
-        double t = b ? b[i] : ((i == k) ? 1.0 : 0.0);
-        for (j = 0; j < i; j++) t -= L[n * i + j] * x[stride * j];
-        x[stride * i] = t / L[n * i + i];
+        double t = b[i];
+        for (j = 0; j < i; j++) t -= L[n * i + j] * x[j];
+        x[i] = t / L[n * i + i];
     }
     for (i = n - 1; i >= 0; i--) {
-        double t = x[stride * i];
-        for (j = i + 1; j < n; j++) t -= L[n * j + i] * x[stride * j];
-        x[stride * i] = t / L[n * i + i];
+        double t = x[i];
+        for (j = i + 1; j < n; j++) t -= L[n * j + i] * x[j];
+        x[i] = t / L[n * i + i];
     }
 }
 
 void stance_cholesky_solve(int n, const double *L, const double *b, double *x)
 {
-    cholesky_subst(n, L, b, 0, x, 1);
+    cholesky_subst(n, L, b, x);
 }
 
+/* column k of Ainv solves L L^T x = e_k: the forward then the backward substitution of
+ * cholesky_subst, each column's operations in their order; three columns at a time
+ * (their chains of divisions are independent and overlap), the last group repeating its
+ * last column when fewer are left (the same operations on the same values) */
 void stance_cholesky_inverse(int n, const double *L, double *Ainv)
 {
-    int k;
-    for (k = 0; k < n; k++) cholesky_subst(n, L, NULL, k, Ainv + k, n);
+    int k, i, j;
+    for (k = 0; k < n; k += 3) {
+        const int k0 = k, k1 = k + 1 < n ? k + 1 : n - 1, k2 = k + 2 < n ? k + 2 : n - 1;
+        for (i = 0; i < n; i++) {
+            double t0 = (i == k0) ? 1.0 : 0.0, t1 = (i == k1) ? 1.0 : 0.0;
+            double t2 = (i == k2) ? 1.0 : 0.0, d = L[n * i + i];
+            for (j = 0; j < i; j++) {
+                double l = L[n * i + j];
+                t0 -= l * Ainv[n * j + k0];
+                t1 -= l * Ainv[n * j + k1];
+                t2 -= l * Ainv[n * j + k2];
+            }
+            Ainv[n * i + k0] = t0 / d;
+            Ainv[n * i + k1] = t1 / d;
+            Ainv[n * i + k2] = t2 / d;
+        }
+        for (i = n - 1; i >= 0; i--) {
+            double t0 = Ainv[n * i + k0], t1 = Ainv[n * i + k1], t2 = Ainv[n * i + k2];
+            double d = L[n * i + i];
+            for (j = i + 1; j < n; j++) {
+                double l = L[n * j + i];
+                t0 -= l * Ainv[n * j + k0];
+                t1 -= l * Ainv[n * j + k1];
+                t2 -= l * Ainv[n * j + k2];
+            }
+            Ainv[n * i + k0] = t0 / d;
+            Ainv[n * i + k1] = t1 / d;
+            Ainv[n * i + k2] = t2 / d;
+        }
+    }
 }
