@@ -28,6 +28,19 @@ static int spd_inverse(int n, const double *D, double *Dinv)
     return 0;
 }
 
+/* dst = src, 36 doubles, as plain moves (a memcpy of this size becomes a string
+ * instruction, slow to start, on the hot path) */
+static inline void copy36(double *dst, const double *src)
+{
+    int r;
+    for (r = 0; r < 36; r += 6) {
+        double x0 = src[r], x1 = src[r + 1], x2 = src[r + 2];
+        double x3 = src[r + 3], x4 = src[r + 4], x5 = src[r + 5];
+        dst[r] = x0; dst[r + 1] = x1; dst[r + 2] = x2;
+        dst[r + 3] = x3; dst[r + 4] = x4; dst[r + 5] = x5;
+    }
+}
+
 int stance_aba(const stance_model *m, stance_data *d)
 {
     stance_kinematics(m, d);
@@ -57,7 +70,7 @@ int stance_aba_current(const stance_model *m, stance_data *d)
         for (k = b + 1; k < m->nbody; k++)
             if (m->body_welded_leaf[k] && m->body_parent[k] == b)
                 for (i = 0; i < 6; i++) fx[i] += d->fext[k][i];
-        memcpy(d->IA[b], m->body_spI_comp[b], sizeof d->IA[b]);
+        copy36(d->IA[b], m->body_spI_comp[b]);
         stm_sp_mulv(d->IA[b], d->v[b], Iv);
         stm_sp_crossf(d->v[b], Iv, d->pA[b]);
         stance_fext_body(d->xmat[b], d->xpos[b], fx, fb);
@@ -93,7 +106,7 @@ int stance_aba_current(const stance_model *m, stance_data *d)
         }
         if (par == 0) continue;
         /* Ia = IA - U D^-1 U^T,  pa = pA + Ia c + U D^-1 u */
-        memcpy(Ia, IA, sizeof Ia);
+        copy36(Ia, IA);
         {
             double UD[6][6], Dinvu[6], Iac[6];
             for (j = 0; j < nd; j++)
