@@ -40,24 +40,24 @@ static void axis_values(const stance_model *m, int b, const double *coord_q,
  * the trigonometry, most axes are constant 0) */
 static void joint_rotation(const double (*ax)[3], axis_state *A)
 {
+    /* each product goes where it is wanted, the last one into RJ: no copy of a matrix
+     * just stored (the copy's wide loads would wait for the narrow stores) */
     double R1[9], R2[9], R3[9], R12[9];
+    double *P1 = (A->val[1] != 0.0 || A->val[2] != 0.0) ? R1 : A->RJ, *P12 = P1;
     int i;
     for (i = 0; i < 3; i++) A->bax[0][i] = ax[0][i];
-    if (A->val[0] != 0.0) stance_rot_axis_angle(ax[0], A->val[0], R1); else stm_m3_identity(R1);
+    if (A->val[0] != 0.0) stance_rot_axis_angle(ax[0], A->val[0], P1); else stm_m3_identity(P1);
     if (A->val[1] != 0.0) {
+        P12 = A->val[2] != 0.0 ? R12 : A->RJ;
         stance_rot_axis_angle(ax[1], A->val[1], R2);
-        stm_m3_mul(R1, R2, R12);
-    } else {
-        memcpy(R12, R1, sizeof R12);
+        stm_m3_mul(P1, R2, P12);
     }
     if (A->val[2] != 0.0) {
         stance_rot_axis_angle(ax[2], A->val[2], R3);
-        stm_m3_mul(R12, R3, A->RJ);
-    } else {
-        memcpy(A->RJ, R12, sizeof A->RJ);
+        stm_m3_mul(P12, R3, A->RJ);
     }
-    stm_m3_mulv(R1, ax[1], A->bax[1]);
-    stm_m3_mulv(R12, ax[2], A->bax[2]);
+    stm_m3_mulv(P1, ax[1], A->bax[1]);
+    stm_m3_mulv(P12, ax[2], A->bax[2]);
 }
 
 /* angular velocity (parent joint frame) and its q̈ = 0 derivative:
@@ -100,9 +100,12 @@ static void child_in_parent(const stance_model *m, int b, const double RJ[9],
         stm_m3_mulv(RJ, t, u);
         for (i = 0; i < 3; i++) u[i] = pJ[i] - u[i];
     }
-    if (m->jnt_parent_trivial[b]) memcpy(t, u, sizeof t);
-    else stm_m3_mulv(RP, u, t);
-    for (i = 0; i < 3; i++) p[i] = m->jnt_parent_pos[b][i] + t[i];
+    if (m->jnt_parent_trivial[b]) {
+        for (i = 0; i < 3; i++) p[i] = m->jnt_parent_pos[b][i] + u[i];
+    } else {
+        stm_m3_mulv(RP, u, t);
+        for (i = 0; i < 3; i++) p[i] = m->jnt_parent_pos[b][i] + t[i];
+    }
 }
 
 /* the child joint frame in the child body: E = R_C, r = -R_C^T p_C (computed once per
@@ -143,6 +146,11 @@ static void motion_column(const stance_model *m, int b, int c, const axis_state 
     for (k = 3; k < 6; k++)
         if (m->jnt_axis_coord[b][k] == c)
             for (i = 0; i < 3; i++) v[i] += A->d1[k] * ax[k][i];
+    if (F->trivial) {                  /* straight into S (to_child_body, no copy) */
+        stm_m3_tmulv(A->RJ, w, S);
+        stm_m3_tmulv(A->RJ, v, S + 3);
+        return;
+    }
     stm_m3_tmulv(A->RJ, w, col);
     stm_m3_tmulv(A->RJ, v, col + 3);
     to_child_body(F, col, S);
