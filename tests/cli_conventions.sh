@@ -117,9 +117,11 @@ expect 1 "held_u: the folder already holds candidates (candidates.tsv); give --f
     "$S" uff-candidates --out "$T/held_u" --pmin 2 --pmax 2 --duration 0.1 --t1 0.05 --quiet
 expect 2 "give one" "$S" optimize --uff params/uff/uff_p2.70_d2.70.txt --direction 270 --resume --force --out "$T/o"
 
-# a long run without --out is not blamed on --output-dt: it runs (stopped here after 1 s)
+# a long run without --out is not blamed on --output-dt: it runs (stopped here after 1 s,
+# or ended by itself before: the study's controller falls after about 7 s)
 timeout 1 "$S" simulate --duration 1e9 > /dev/null 2> "$T/long"; rc=$?
-[ $rc -eq 124 ] && ! grep -q "output-dt" "$T/long" && ok || bad "--duration 1e9 without --out: exit $rc, $(cat "$T/long")"
+{ [ $rc -eq 124 ] || { [ $rc -eq 0 ] && grep -q "fell at t = " "$T/long"; }; } && ! grep -q "output-dt" "$T/long" \
+    && ok || bad "--duration 1e9 without --out: exit $rc, $(cat "$T/long")"
 
 # the progress line: on a terminal after 2 s, with the time left; never on a pipe
 "$S" simulate --zero-delay --duration 0.3 2> "$T/pipe" > /dev/null
