@@ -123,11 +123,12 @@ timeout 1 "$S" simulate --duration 1e9 > /dev/null 2> "$T/long"; rc=$?
 { [ $rc -eq 124 ] || { [ $rc -eq 0 ] && grep -q "fell at t = " "$T/long"; }; } && ! grep -q "output-dt" "$T/long" \
     && ok || bad "--duration 1e9 without --out: exit $rc, $(cat "$T/long")"
 
-# the progress line: on a terminal after 2 s, with the time left; never on a pipe
+# the progress line: on a terminal after 2 s, with the time left; never on a pipe (the
+# terminal run is 300 000 evaluations, about 4 s at 13 us each, so that it outlasts 2 s)
 "$S" simulate --zero-delay --duration 0.3 2> "$T/pipe" > /dev/null
 grep -q "left" "$T/pipe" && bad "a progress line on a pipe: $(cat "$T/pipe")" || ok
 if command -v script > /dev/null 2>&1; then
-    script -qc "$SA simulate --zero-delay --method rk4 --step 5e-5 --duration 1.5" "$T/tty" > /dev/null 2>&1
+    script -qc "$SA simulate --zero-delay --method rk4 --step 2e-5 --duration 1.5" "$T/tty" > /dev/null 2>&1
     grep -q "stance simulate: t = [0-9.]* of 1.5 s, [0-9]* s elapsed, ~[0-9]* s left" "$T/tty" && ok \
         || bad "no progress line on a terminal: $(tr '\r' '\n' < "$T/tty" | tail -n 3)"
 else
