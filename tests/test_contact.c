@@ -1,8 +1,8 @@
 /* stance tests — foot–floor contact (src/contact/contact.c) against independent computations:
  * closed-form single faces, a box settling under gravity with our own integrator,
  * friction below/above its limit, a moving floor, mirror symmetry of the two feet,
- * culling against brute force, derivatives against finite differences, the file
- * formats and their errors. */
+ * culling against brute force, the face kernel against a face-by-face sum (bit for bit),
+ * derivatives against finite differences, the file formats and their errors. */
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -569,6 +569,88 @@ static void rnd_foot_state(rng_t *g, const stance_mesh *m, int any, stance_body_
     }
 }
 
+/* the wrench written out face after face in tree order with the law's own arithmetic
+ * (each face's force and its moment about p added as it comes), the counts of faces
+ * in contact and pushing: what the block kernel must give bit for bit */
+static void ref_wrench_tree(const stance_mesh *m, const stance_contact_params *par,
+                            const stance_body_state *b, const stance_plane *pl, double W[6],
+                            int *ncontact, int *nactive)
+{
+    const double *R = b->R, *p = b->p, *w = b->w, h = pl->pos[1];
+    double F[3] = { 0, 0, 0 }, M[3] = { 0, 0, 0 }, pf[3];
+    int k, j;
+    *ncontact = *nactive = 0;
+    for (k = 0; k < m->nface; k++) {
+        double cb[3] = { m->ord_cx[k], m->ord_cy[k], m->ord_cz[k] }, r[3], u[3], wu[3];
+        double vrel[3], Fv[3], mo[3], d, kA, f, vs;
+        r[1] = R[3] * cb[0] + R[4] * cb[1] + R[5] * cb[2];
+        d = h - (r[1] + p[1]);
+        if (!(d > 0.0)) continue;
+        (*ncontact)++;
+        r[0] = R[0] * cb[0] + R[1] * cb[1] + R[2] * cb[2];
+        r[2] = R[6] * cb[0] + R[7] * cb[1] + R[8] * cb[2];
+        u[0] = r[0];
+        u[1] = h - p[1];
+        u[2] = r[2];
+        stm_v3_cross(w, u, wu);
+        for (j = 0; j < 3; j++) vrel[j] = pl->vel[j] - (b->v[j] + wu[j]);
+        kA = par->stiffness * m->ord_area[k];
+        f = kA * d * (1.0 + par->dissipation * vrel[1]);
+        if (!(f > 0.0)) continue;
+        (*nactive)++;
+        Fv[0] = Fv[2] = 0.0;
+        Fv[1] = f;
+        vs = sqrt(vrel[0] * vrel[0] + vrel[2] * vrel[2]);
+        if (vs != 0.0) {
+            double vr = vs * (1.0 / par->transition_velocity);
+            double g = (vr < 1.0 ? vr : 1.0)
+                       * (par->dynamic_friction
+                          + 2.0 * (par->static_friction - par->dynamic_friction) / (1.0 + vr * vr));
+            double ff = f * (g + par->viscous_friction * vs) / vs;
+            Fv[0] = ff * vrel[0];
+            Fv[2] = ff * vrel[2];
+        }
+        stm_v3_cross(u, Fv, mo);
+        for (j = 0; j < 3; j++) { F[j] += Fv[j]; M[j] += mo[j]; }
+    }
+    stm_v3_cross(p, F, pf);
+    for (j = 0; j < 3; j++) { W[j] = M[j] + pf[j]; W[3 + j] = F[j]; }
+}
+
+/* the culled, the brute-force and the derivative evaluations' wrenches are the
+ * straightforward sum above, bit for bit, at random foot states (sliding and still) */
+static void test_kernel_bits(stance_contact *c)
+{
+    rng_t g = { 0x2545f4914f6cdd1dULL };
+    int it, same = 1, counts = 1, incontact = 0, still = 0;
+    for (it = 0; it < 400; it++) {
+        const stance_mesh *m = &c->mesh[it % 2];
+        stance_body_state b;
+        stance_plane pl;
+        stance_contact_stats s1, s2, s3;
+        double W1[6], W2[6], W3[6], Wr[6], dv[36], dp[36];
+        int nc, na;
+        rnd_foot_state(&g, m, it % 5 == 0, &b, &pl);
+        if (it % 4 == 1) {                       /* at rest on a still floor: no slip */
+            int j;
+            for (j = 0; j < 3; j++) b.w[j] = b.v[j] = pl.vel[j] = 0.0;
+            still++;
+        }
+        stance_contact_wrench(m, &c->par, &b, &pl, W1, &s1);
+        stance_contact_wrench_brute(m, &c->par, &b, &pl, W2, &s2);
+        stance_contact_wrench_deriv(m, &c->par, &b, &pl, W3, dv, dp, &s3);
+        ref_wrench_tree(m, &c->par, &b, &pl, Wr, &nc, &na);
+        same &= memcmp(W1, Wr, sizeof Wr) == 0 && memcmp(W2, Wr, sizeof Wr) == 0
+                && memcmp(W3, Wr, sizeof Wr) == 0;
+        counts &= s1.contact == nc && s2.contact == nc && s3.contact == nc && s1.active == na
+                  && s2.active == na && s3.active == na;
+        incontact += na > 0;
+    }
+    CHECK_MSG(same, "contact wrenches differ from the face-by-face sum in their bits");
+    CHECK(counts);
+    CHECK_MSG(incontact > 200 && still == 100, "%d of 400 states pushing, %d still", incontact, still);
+}
+
 static void test_cull(stance_contact *c)
 {
     rng_t g = { 0x9e3779b97f4a7c15ULL };
@@ -953,6 +1035,7 @@ int main(void)
     if (c) {
         test_shipped(c);
         test_cull(c);
+        test_kernel_bits(c);
         test_mirror(c);
         test_deriv(c);
         test_apply(c);

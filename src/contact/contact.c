@@ -37,7 +37,13 @@
  * point error of the depth computation, so the skip is exact) drops its whole subtree;
  * a node wholly below the floor sends its faces to the kernel without further tests.
  * The faces are stored in tree order, so the culled and the brute-force sums add the
- * same non-zero terms in the same order and agree bit for bit. */
+ * same non-zero terms in the same order and agree bit for bit.
+ *
+ * The kernel: the faces whose centroid is below the floor are gathered, in tree order,
+ * into blocks of CT_BLOCK; each face of a block gets its force and moment on its own,
+ * without a branch (a loop the compiler runs on two faces at once: the slip speed's
+ * square root and the friction's divisions are the cost), then the block's forces are
+ * added face after face in tree order, as a face-by-face loop adds them. */
 #include "stance/base/error.h"
 #include "stance/contact/contact.h"
 #include "stance/math/spatial.h"
@@ -243,55 +249,7 @@ static void face_deriv(const ct_call *c, double kA, double d, double a, double v
     }
 }
 
-/* one face's force, centroid cb (body coords), area A: 0 if the centroid is not below
- * the floor, 1 if it is but the force is not positive, 2 if the face pushes; then Fv
- * is its force at the contact point q = p + u (u = the centroid projected on the
- * floor, minus p), r the centroid relative to p, vrel the floor's velocity relative to
- * the body's at q, vs the slip speed, kA and d the spring's k A and depth */
-static inline int face_kernel(const ct_call *c, const double cb[3], double A, double r[3],
-                              double u[3], double vrel[3], double *d_out, double *vs_out,
-                              double *kA_out, double Fv[3])
-{
-    const double *R = c->R, *p = c->p, *w = c->w;
-    const stance_contact_params *par = c->par;
-    double wu[3], d, vn, f, vs, kA;
-    r[1] = R[3] * cb[0] + R[4] * cb[1] + R[5] * cb[2];
-    d = c->h - (r[1] + p[1]);
-    if (!(d > 0.0)) return 0;
-    r[0] = R[0] * cb[0] + R[1] * cb[1] + R[2] * cb[2];
-    r[2] = R[6] * cb[0] + R[7] * cb[1] + R[8] * cb[2];
-    /* contact point q = centroid projected on the floor; u = q - p */
-    u[0] = r[0];
-    u[1] = c->h - p[1];
-    u[2] = r[2];
-    stm_v3_cross(w, u, wu);
-    vrel[0] = c->vp[0] - (c->v[0] + wu[0]);
-    vrel[1] = c->vp[1] - (c->v[1] + wu[1]);
-    vrel[2] = c->vp[2] - (c->v[2] + wu[2]);
-    vn = vrel[1];
-    kA = par->stiffness * A;
-    f = kA * d * (1.0 + par->dissipation * vn);
-    if (!(f > 0.0)) return 1;
-    Fv[0] = 0.0;
-    Fv[1] = f;
-    Fv[2] = 0.0;
-    vs = sqrt(vrel[0] * vrel[0] + vrel[2] * vrel[2]);
-    if (vs != 0.0) {
-        double vr = vs * c->inv_vt;
-        double g = (vr < 1.0 ? vr : 1.0)
-                   * (par->dynamic_friction
-                      + 2.0 * (par->static_friction - par->dynamic_friction) / (1.0 + vr * vr));
-        double ff = f * (g + par->viscous_friction * vs) / vs;
-        Fv[0] = ff * vrel[0];
-        Fv[2] = ff * vrel[2];
-    }
-    *d_out = d;
-    *vs_out = vs;
-    *kA_out = kA;
-    return 2;
-}
-
-/* the derivatives of a pushing face's force (face_kernel's outputs) */
+/* the derivatives of a pushing face's force (face_block's values of the face) */
 static void face_derivs(ct_call *c, const double r[3], const double u[3], const double vrel[3],
                         double d, double vs, double kA, const double Fv[3])
 {
@@ -337,35 +295,151 @@ static void face_derivs(ct_call *c, const double r[3], const double u[3], const 
     }
 }
 
-/* faces [f0, f1) of the mesh (tree order) into the sums (kept in locals over the loop,
- * the kernel inlined: its one call) */
-static void faces(ct_call *c, const stance_mesh *mesh, int f0, int f1)
+/* faces per block of the face kernel */
+#define CT_BLOCK 64
+
+/* the faces in contact, gathered in tree order, a block at a time: their centroids and
+ * areas, then the face kernel's values, face j of the block in slot j */
+typedef struct {
+    int n;                        /* faces in the block                                  */
+    double cx[CT_BLOCK], cy[CT_BLOCK], cz[CT_BLOCK];   /* centroid, body coordinates     */
+    double area[CT_BLOCK];
+    double r[3][CT_BLOCK];        /* centroid relative to p (ground axes)                */
+    double vrel[3][CT_BLOCK];     /* floor velocity relative to the body's at q          */
+    double d[CT_BLOCK];           /* depth                                               */
+    double kA[CT_BLOCK];          /* the spring's k A                                    */
+    double vs[CT_BLOCK];          /* slip speed                                          */
+    double Fv[3][CT_BLOCK];       /* force at q (the face pushes if Fv[1] > 0); x and z
+                                     are the friction's, to be taken only if vs != 0 (else
+                                     0: see face_block)                                  */
+    double mom[3][CT_BLOCK];      /* its moment about p: u × Fv                         */
+} ct_block;
+
+/* the forces of the block's faces, each on its own (a loop the compiler may run on
+ * several faces at once; nothing is summed here). A face: centroid in ground relative
+ * to p, r = R cb; depth d = h - (r_y + p_y); contact point q = the centroid projected on
+ * the floor, u = q - p = (r_x, h - p_y, r_z); vrel = v_floor - (v + w × u); the normal
+ * force f = k A d (1 + c_d vrel_y); friction along the slip (vrel_x, vrel_z) if the slip
+ * speed vs is not 0. A face that does not push (f not > 0) gets values that
+ * block_sums never reads. */
+static inline void face_block(const ct_call *c, ct_block *b, const int keep)
 {
-    const int deriv = c->dvel || c->dpose;
-    double r[3], u[3], vrel[3], d, vs, kA, Fv[3], m[3];
+    const stance_contact_params *par = c->par;
+    const double *R = c->R, *w = c->w;
+    const double R0 = R[0], R1 = R[1], R2 = R[2], R3 = R[3], R4 = R[4], R5 = R[5];
+    const double R6 = R[6], R7 = R[7], R8 = R[8];
+    const double h = c->h, p1 = c->p[1], u1 = h - p1, w0 = w[0], w1 = w[1], w2 = w[2];
+    const double v0 = c->v[0], v1 = c->v[1], v2 = c->v[2];
+    const double vp0 = c->vp[0], vp1 = c->vp[1], vp2 = c->vp[2], inv_vt = c->inv_vt;
+    const double stiff = par->stiffness, diss = par->dissipation, mud = par->dynamic_friction;
+    const double dmu2 = 2.0 * (par->static_friction - par->dynamic_friction);
+    const double muv = par->viscous_friction;
+    const int nf = b->n;
+    int j;
+    for (j = 0; j < nf; j++) {
+        double x = b->cx[j], y = b->cy[j], z = b->cz[j];
+        double r0 = R0 * x + R1 * y + R2 * z;
+        double r1 = R3 * x + R4 * y + R5 * z;
+        double r2 = R6 * x + R7 * y + R8 * z;
+        double d = h - (r1 + p1);
+        /* w × u, u = (r0, u1, r2) */
+        double wu0 = w1 * r2 - w2 * u1, wu1 = w2 * r0 - w0 * r2, wu2 = w0 * u1 - w1 * r0;
+        double e0 = vp0 - (v0 + wu0), e1 = vp1 - (v1 + wu1), e2 = vp2 - (v2 + wu2);
+        double kA = stiff * b->area[j];
+        double f = kA * d * (1.0 + diss * e1);
+        double vs = sqrt(e0 * e0 + e2 * e2);
+        double vr = vs * inv_vt;
+        double g = (vr < 1.0 ? vr : 1.0) * (mud + dmu2 / (1.0 + vr * vr));
+        double ff = f * (g + muv * vs) / vs, t0 = ff * e0, t2 = ff * e2;
+        /* the friction kept in Fv whatever vs (the reader chooses it or 0): so it is
+         * computed for every face, and the choice below is a choice of values, which
+         * the compiler can make on several faces at once */
+        double F0 = vs != 0.0 ? t0 : 0.0, F2 = vs != 0.0 ? t2 : 0.0;
+        if (keep) {
+            b->r[0][j] = r0; b->r[1][j] = r1; b->r[2][j] = r2;
+            b->vrel[0][j] = e0; b->vrel[1][j] = e1; b->vrel[2][j] = e2;
+            b->d[j] = d;
+            b->kA[j] = kA;
+        }
+        b->vs[j] = vs;
+        b->Fv[0][j] = t0; b->Fv[1][j] = f; b->Fv[2][j] = t2;
+        /* u × Fv */
+        b->mom[0][j] = u1 * F2 - r2 * f;
+        b->mom[1][j] = r2 * F0 - r0 * F2;
+        b->mom[2][j] = r0 * f - u1 * F0;
+    }
+}
+
+/* the block's faces into the sums, face after face in tree order (the sums kept in
+ * locals over the loop), then their derivatives if wanted (in the same order, into
+ * their own sums); the block is emptied */
+static void block_sums(ct_call *c, ct_block *b)
+{
     double F0 = c->F[0], F1 = c->F[1], F2 = c->F[2], M0 = c->M[0], M1 = c->M[1], M2 = c->M[2];
-    int ncontact = 0, nactive = 0;
-    int k, z;
-    for (k = f0; k < f1; k++) {
-        z = face_kernel(c, mesh->ord_cen[k], mesh->ord_area[k], r, u, vrel, &d, &vs, &kA, Fv);
-        if (z == 0) continue;
-        ncontact++;
-        if (z == 1) continue;
+    int nactive = 0, j;
+    if (c->dvel || c->dpose) face_block(c, b, 1);
+    else face_block(c, b, 0);
+    for (j = 0; j < b->n; j++) {
+        double vs = b->vs[j];
+        if (!(b->Fv[1][j] > 0.0)) continue;
         nactive++;
-        F0 += Fv[0];
-        F1 += Fv[1];
-        F2 += Fv[2];
-        stm_v3_cross(u, Fv, m);
-        M0 += m[0];
-        M1 += m[1];
-        M2 += m[2];
-        if (deriv) face_derivs(c, r, u, vrel, d, vs, kA, Fv);
+        F0 += vs != 0.0 ? b->Fv[0][j] : 0.0;
+        F1 += b->Fv[1][j];
+        F2 += vs != 0.0 ? b->Fv[2][j] : 0.0;
+        M0 += b->mom[0][j];
+        M1 += b->mom[1][j];
+        M2 += b->mom[2][j];
     }
     c->F[0] = F0; c->F[1] = F1; c->F[2] = F2;
     c->M[0] = M0; c->M[1] = M1; c->M[2] = M2;
-    c->st.tested += f1 - f0;
-    c->st.contact += ncontact;
+    c->st.contact += b->n;
     c->st.active += nactive;
+    if (c->dvel || c->dpose)
+        for (j = 0; j < b->n; j++) {
+            double r[3], u[3], vrel[3], Fv[3], vs = b->vs[j];
+            if (!(b->Fv[1][j] > 0.0)) continue;
+            r[0] = u[0] = b->r[0][j]; r[1] = b->r[1][j]; r[2] = u[2] = b->r[2][j];
+            u[1] = c->h - c->p[1];
+            vrel[0] = b->vrel[0][j]; vrel[1] = b->vrel[1][j]; vrel[2] = b->vrel[2][j];
+            Fv[0] = vs != 0.0 ? b->Fv[0][j] : 0.0;
+            Fv[1] = b->Fv[1][j];
+            Fv[2] = vs != 0.0 ? b->Fv[2][j] : 0.0;
+            face_derivs(c, r, u, vrel, b->d[j], vs, b->kA[j], Fv);
+        }
+    b->n = 0;
+}
+
+/* from face k of the mesh (tree order) up to f1, while the block has room: the faces
+ * whose centroid is below the floor (depth h - (r_y + p_y) > 0, r_y as face_block
+ * computes it) into the block. Every face is written to the block's next slot, which
+ * only a face in contact keeps. Returns the face it stopped at. */
+static int gather(const ct_call *c, const stance_mesh *mesh, int k, int f1, ct_block *b)
+{
+    const double R3 = c->R[3], R4 = c->R[4], R5 = c->R[5], h = c->h, p1 = c->p[1];
+    int n = b->n;
+    for (; k < f1 && n < CT_BLOCK; k++) {
+        double x = mesh->ord_cx[k], y = mesh->ord_cy[k], z = mesh->ord_cz[k];
+        double d = h - ((R3 * x + R4 * y + R5 * z) + p1);
+        b->cx[n] = x;
+        b->cy[n] = y;
+        b->cz[n] = z;
+        b->area[n] = mesh->ord_area[k];
+        n += d > 0.0;
+    }
+    b->n = n;
+    return k;
+}
+
+/* faces [f0, f1) of the mesh (tree order) into the block, the block summed whenever
+ * it is full */
+static void faces(ct_call *c, const stance_mesh *mesh, int f0, int f1, ct_block *b)
+{
+    int k = f0;
+    while (k < f1) {
+        k = gather(c, mesh, k, f1, b);
+        if (b->n == CT_BLOCK) block_sums(c, b);
+    }
+    c->st.tested += f1 - f0;
 }
 
 static int state_finite(const stance_body_state *b, const stance_plane *pl)
@@ -383,8 +457,10 @@ static void run(const stance_mesh *mesh, const stance_contact_params *par,
                 double wrench[6], double *dvel, double *dpose, stance_contact_stats *st)
 {
     ct_call c;
+    ct_block blk;
     int i, k;
     memset(&c, 0, sizeof c);
+    blk.n = 0;
     c.par = par;
     c.R = b->R; c.p = b->p; c.w = b->w; c.v = b->v;
     c.h = pl->pos[1];
@@ -400,7 +476,7 @@ static void run(const stance_mesh *mesh, const stance_contact_params *par,
         return;
     }
     if (!cull) {
-        faces(&c, mesh, 0, mesh->nface);
+        faces(&c, mesh, 0, mesh->nface, &blk);
     } else {
         /* heights in ground of body points x: y = n . x + p_y, n = row 1 of R */
         const double *R = b->R;
@@ -423,13 +499,14 @@ static void run(const stance_mesh *mesh, const stance_contact_params *par,
                 i = mesh->node_skip[i];
             } else if (mesh->node_leaf[i] || y + rr < c.h) {
                 int f0 = mesh->node_first[i];
-                faces(&c, mesh, f0, f0 + mesh->node_nface[i]);
+                faces(&c, mesh, f0, f0 + mesh->node_nface[i], &blk);
                 i = mesh->node_skip[i];
             } else {
                 i++;
             }
         }
     }
+    if (blk.n) block_sums(&c, &blk);
     {
         /* moment about the ground origin: M_p + p × F */
         double pf[3];

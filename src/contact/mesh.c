@@ -206,7 +206,9 @@ int stance_mesh_finalize(stance_mesh *m, char *err, size_t errlen)
     for (f = 0; f < m->nface; f++) {
         int g = m->ord_face[f];
         m->ord_area[f] = m->face_area[g];
-        for (j = 0; j < 3; j++) m->ord_cen[f][j] = m->face_cen[g][j];
+        m->ord_cx[f] = m->face_cen[g][0];
+        m->ord_cy[f] = m->face_cen[g][1];
+        m->ord_cz[f] = m->face_cen[g][2];
     }
     return 0;
 }

@@ -38,7 +38,8 @@ typedef struct stance_mesh {
     double extent;                                  /* max over vertices of |x|+|y|+|z| (rounding bound) */
     /* bounding-volume tree (a sphere and a box around the face centroids, same center),
      * nodes in pre-order: node i's subtree is [i, node_skip[i]);
-     * its faces are ord_* [node_first[i], node_first[i] + node_nface[i]) */
+     * its faces are ord_* [node_first[i], node_first[i] + node_nface[i]), one array per
+     * coordinate for the contact law's face loop */
     int    nnode;
     double node_cen[STANCE_MESH_MAX_NODE][3];       /* sphere center, body coordinates  */
     double node_rad[STANCE_MESH_MAX_NODE];          /* radius: contains every face centroid of the subtree */
@@ -48,7 +49,9 @@ typedef struct stance_mesh {
     int    node_skip[STANCE_MESH_MAX_NODE];         /* next node after the subtree      */
     int    node_leaf[STANCE_MESH_MAX_NODE];         /* 1 = leaf                         */
     int    ord_face[STANCE_MESH_MAX_FACE];          /* face index of each tree-order slot */
-    double ord_cen[STANCE_MESH_MAX_FACE][3];        /* face_cen in tree order           */
+    double ord_cx[STANCE_MESH_MAX_FACE];            /* face_cen in tree order, x        */
+    double ord_cy[STANCE_MESH_MAX_FACE];            /* ... y                            */
+    double ord_cz[STANCE_MESH_MAX_FACE];            /* ... z                            */
     double ord_area[STANCE_MESH_MAX_FACE];          /* face_area in tree order          */
 } stance_mesh;
 
