@@ -79,8 +79,10 @@ typedef struct stance_stiff stance_stiff;
 stance_stiff *stance_stiff_create(const stance_sim *s);
 void stance_stiff_free(stance_stiff *w);
 
-/* forget the reused J: the next prepare computes it afresh (stance_run_reset calls it,
- * so that a run never depends on the run before it) */
+/* forget the reused J and everything its reuse rule counts (the prepares since, the
+ * last prepare's time: no retry is counted across runs): the next prepare computes it
+ * afresh, as on a fresh workspace (stance_run_reset calls it, so that a run never
+ * depends on the run before it) */
 void stance_stiff_reset(stance_stiff *w);
 
 /* The integrator's callbacks (ctx = the run, whose r->stiff is the workspace):
