@@ -115,13 +115,50 @@ static int trace_error(const trace *tr, const trace *ref, double *dcom, double *
     return n;
 }
 
-static int one_case(const char *label, const char *model, const char *setup_file,
-                    const char *ctl_file, double direction)
+/* the world of model on the shipped contact and posture, or of a study's setup.txt where
+ * it names them; NULL with a message */
+static stance_world *world_load(const char *model, const char *setup_file)
 {
     const char *limits = NULL, *contact = "params/contact";
     const char *posture = "params/posture/quiet_stance.txt";
     char err[STANCE_ERR_MAX];
     stance_setup su;
+    stance_world *w;
+    if (setup_file) {
+        if (stance_setup_read(setup_file, &su, err, sizeof err) < 0) {
+            fprintf(stderr, "bench_methods: %s\n", err);
+            return NULL;
+        }
+        if (su.has[STANCE_SETUP_MODEL]) model = su.path[STANCE_SETUP_MODEL];
+        if (su.has[STANCE_SETUP_LIMITS]) limits = su.path[STANCE_SETUP_LIMITS];
+        if (su.has[STANCE_SETUP_CONTACT]) contact = su.path[STANCE_SETUP_CONTACT];
+        if (su.has[STANCE_SETUP_POSTURE]) posture = su.path[STANCE_SETUP_POSTURE];
+    }
+    w = stance_world_load(model, limits, contact, posture, err, sizeof err);
+    if (!w) fprintf(stderr, "bench_methods: %s\n", err);
+    return w;
+}
+
+/* one recorded run of s with mc against the reference (ref, rref): the errors e = CoM
+ * (mm), joint angle (rad), J (relative); 1 if its verdict is the reference's, 0 if not,
+ * -1 if it could not run */
+static int compare_run(stance_sim *s, const method_case *mc, const trace *ref,
+                       const stance_result *rref, trace *tr, stance_result *res, double e[3])
+{
+    double dcom, dq;
+    int n;
+    if (run_once(s, mc, tr, res, NULL)) return -1;
+    n = trace_error(tr, ref, &dcom, &dq);
+    e[0] = 1e3 * dcom;
+    e[1] = dq;
+    e[2] = fabs(res->j / rref->j - 1.0);
+    return res->stood == rref->stood && n == ref->nrow;
+}
+
+static int one_case(const char *label, const char *model, const char *setup_file,
+                    const char *ctl_file, double direction)
+{
+    char err[STANCE_ERR_MAX];
     stance_world *w = NULL;
     stance_controller *ctl = malloc(sizeof *ctl);
     stance_sim_settings st;
@@ -130,19 +167,8 @@ static int one_case(const char *label, const char *model, const char *setup_file
     stance_result rref, res;
     double base_wall = 0.0;
     int k, status = -1;
-    if (!ctl || !ref || !tr) goto done;
-    if (setup_file) {
-        if (stance_setup_read(setup_file, &su, err, sizeof err) < 0) {
-            fprintf(stderr, "bench_methods: %s\n", err);
-            goto done;
-        }
-        if (su.has[STANCE_SETUP_MODEL]) model = su.path[STANCE_SETUP_MODEL];
-        if (su.has[STANCE_SETUP_LIMITS]) limits = su.path[STANCE_SETUP_LIMITS];
-        if (su.has[STANCE_SETUP_CONTACT]) contact = su.path[STANCE_SETUP_CONTACT];
-        if (su.has[STANCE_SETUP_POSTURE]) posture = su.path[STANCE_SETUP_POSTURE];
-    }
-    w = stance_world_load(model, limits, contact, posture, err, sizeof err);
-    if (!w || stance_controller_load(ctl_file, w->m, ctl, err, sizeof err)) {
+    if (!ctl || !ref || !tr || !(w = world_load(model, setup_file))) goto done;
+    if (stance_controller_load(ctl_file, w->m, ctl, err, sizeof err)) {
         fprintf(stderr, "bench_methods: %s\n", err);
         goto done;
     }
@@ -160,9 +186,9 @@ static int one_case(const char *label, const char *model, const char *setup_file
     printf("  %-20s %8s %7s %6s %6s %7s %6s %8s %9s %9s\n", "method", "wall s", "x real",
            "ratio", "steps", "evals", "W", "CoM mm", "joint rad", "J rel");
     for (k = 0; k < NMETHOD; k++) {
-        double walls[WALL_RUNS], wall, dcom, dq;
+        double walls[WALL_RUNS], wall, e[3];
         long nw;
-        int i, n;
+        int i, v;
         for (i = 0; i < WALL_RUNS; i++) {
             if (run_once(s, &methods[k], NULL, &res, &nw)) goto done;
             walls[i] = res.wall_s;
@@ -170,12 +196,10 @@ static int one_case(const char *label, const char *model, const char *setup_file
         qsort(walls, WALL_RUNS, sizeof walls[0], bench_cmp);
         wall = walls[WALL_RUNS / 2];
         if (k == 0) base_wall = wall;
-        if (run_once(s, &methods[k], tr, &res, NULL)) goto done;
-        n = trace_error(tr, ref, &dcom, &dq);
+        if ((v = compare_run(s, &methods[k], ref, &rref, tr, &res, e)) < 0) goto done;
         printf("  %-20s %8.3f %7.1f %6.2f %6ld %7ld %6ld %8.3f %9.2e %9.2e%s\n", methods[k].name,
                wall, res.t_end / wall, base_wall / wall, res.steps, res.evaluations, nw,
-               1e3 * dcom, dq, fabs(res.j / rref.j - 1.0),
-               res.stood == rref.stood && n == ref->nrow ? "" : "  (verdict differs)");
+               e[0], e[1], e[2], v ? "" : "  (verdict differs)");
     }
     status = 0;
 done:
@@ -202,16 +226,16 @@ static const method_case sweep_methods[] = {
 static int directions_sweep(const char *model, const char *ctl_file)
 {
     char err[STANCE_ERR_MAX];
-    stance_world *w = stance_world_load(model, NULL, "params/contact",
-                                        "params/posture/quiet_stance.txt", err, sizeof err);
+    stance_world *w = world_load(model, NULL);
     stance_controller *ctl = malloc(sizeof *ctl);
     trace *ref = malloc(sizeof *ref), *tr = malloc(sizeof *tr);
     double worst[NSWEEP][3], wall_sum[NSWEEP];
     int d, k, status = -1;
     memset(worst, 0, sizeof worst);
     memset(wall_sum, 0, sizeof wall_sum);
-    if (!w || !ctl || !ref || !tr || stance_controller_load(ctl_file, w->m, ctl, err, sizeof err)) {
-        fprintf(stderr, "bench_methods: %s\n", w ? err : "cannot load the world");
+    if (!w || !ctl || !ref || !tr) goto done;
+    if (stance_controller_load(ctl_file, w->m, ctl, err, sizeof err)) {
+        fprintf(stderr, "bench_methods: %s\n", err);
         goto done;
     }
     printf("\n12 directions: %s on %s; errors against dopri5 rtol 1e-8 over the 5 s\n", ctl_file, model);
@@ -230,18 +254,14 @@ static int directions_sweep(const char *model, const char *ctl_file)
         printf("  %5.0f %-20s %8s %7ld %8s %9s %9s  %s, J %.6g\n", st.direction_deg, "reference", "",
                rref.steps, "", "", "", rref.stood ? "stands" : "falls", rref.j);
         for (k = 0; k < NSWEEP; k++) {
-            double dcom, dq, dj;
-            int n;
-            if (run_once(s, &sweep_methods[k], tr, &res, NULL)) { free(s); goto done; }
-            n = trace_error(tr, ref, &dcom, &dq);
-            dj = fabs(res.j / rref.j - 1.0);
-            if (1e3 * dcom > worst[k][0]) worst[k][0] = 1e3 * dcom;
-            if (dq > worst[k][1]) worst[k][1] = dq;
-            if (dj > worst[k][2]) worst[k][2] = dj;
+            double e[3];
+            int v, j;
+            if ((v = compare_run(s, &sweep_methods[k], ref, &rref, tr, &res, e)) < 0) { free(s); goto done; }
+            for (j = 0; j < 3; j++)
+                if (e[j] > worst[k][j]) worst[k][j] = e[j];
             wall_sum[k] += res.wall_s;
             printf("  %5s %-20s %8.3f %7ld %8.3f %9.2e %9.2e%s\n", "", sweep_methods[k].name,
-                   res.wall_s, res.steps, 1e3 * dcom, dq, dj,
-                   res.stood == rref.stood && n == ref->nrow ? "" : "  (verdict differs)");
+                   res.wall_s, res.steps, e[0], e[1], e[2], v ? "" : "  (verdict differs)");
         }
         free(s);
     }
@@ -279,7 +299,6 @@ static int study_sweep(const char *study)
 {
     static const char *const uffs[] = { "4.97", "6.39" };
     char err[STANCE_ERR_MAX], path[512];
-    stance_setup su;
     stance_world *w = NULL;
     stance_controller *ctl = malloc(sizeof *ctl);
     trace *ref = malloc(sizeof *ref), *tr = malloc(sizeof *tr);
@@ -291,14 +310,7 @@ static int study_sweep(const char *study)
     memset(evals, 0, sizeof evals);
     memset(same, 0, sizeof same);
     snprintf(path, sizeof path, "%s/setup.txt", study);
-    if (!ctl || !ref || !tr || stance_setup_read(path, &su, err, sizeof err) < 0
-        || !(w = stance_world_load(su.path[STANCE_SETUP_MODEL], su.path[STANCE_SETUP_LIMITS],
-                                   su.has[STANCE_SETUP_CONTACT] ? su.path[STANCE_SETUP_CONTACT]
-                                                                : "params/contact",
-                                   su.path[STANCE_SETUP_POSTURE], err, sizeof err))) {
-        fprintf(stderr, "bench_methods: %s\n", err);
-        goto done;
-    }
+    if (!ctl || !ref || !tr || !(w = world_load("params/model/gait2392_70", path))) goto done;
     printf("\n24 study controllers (%s, u_ff 4.97 and 6.39, 12 directions); errors against dopri5 "
            "rtol 1e-8 over the 5 s\n", study);
     printf("  %4s %4s %-20s %8s %7s %8s %9s %9s\n", "uff", "deg", "method", "wall s", "evals",
@@ -324,14 +336,10 @@ static int study_sweep(const char *study)
             printf("  %4s %4d %-20s %8s %7ld %8s %9s %9s  %s, J %.6g\n", uffs[u], 30 * d, "reference",
                    "", rref.evaluations, "", "", "", rref.stood ? "stands" : "falls", rref.j);
             for (k = 0; k < NSTUDY; k++) {
-                double dcom, dq;
-                int n;
-                if (run_once(s, &study_methods[k], tr, &res, NULL)) { free(s); goto done; }
-                n = trace_error(tr, ref, &dcom, &dq);
-                e[k][0] = 1e3 * dcom;
-                e[k][1] = dq;
-                e[k][2] = fabs(res.j / rref.j - 1.0);
-                v[k] = res.stood == rref.stood && n == ref->nrow;
+                if ((v[k] = compare_run(s, &study_methods[k], ref, &rref, tr, &res, e[k])) < 0) {
+                    free(s);
+                    goto done;
+                }
                 same[k] += v[k];
                 for (j = 0; j < 3; j++)
                     if (e[k][j] > worst[fwd][k][j]) worst[fwd][k][j] = e[k][j];

@@ -457,8 +457,7 @@ static void test_model_paths(const stance_model *m)
         ntested++;
         for (i = 0; i < m->nmtu; i++) {
             double gen[STANCE_MAX_COORD] = { 0 }, v, L, lp, lm;
-            double fb[STANCE_MAX_BODY][6], gm[STANCE_MAX_COORD] = { 0 }, power = 0, T = 250.0;
-            int b;
+            double fb[STANCE_MAX_BODY][6], gm[STANCE_MAX_COORD], power, T = 250.0;
             L = stance_path_length(m, d, i, &v, gen);
             if (fabs(L - lmt[i]) > worst_c) worst_c = fabs(L - lmt[i]);
             if (fabs(v - vmt[i]) > worst_c) worst_c = fabs(v - vmt[i]);
@@ -477,14 +476,7 @@ static void test_model_paths(const stance_model *m)
             lm = tp_length_at(m, e, i);
             if (fabs((lp - lm) / 2e-6 - v) > worst_v) worst_v = fabs((lp - lm) / 2e-6 - v);
             /* the power of the path's body forces and moving-point terms is -T dL/dt */
-            memset(fb, 0, sizeof fb);
-            stance_path_apply(m, d, i, T, fb, gm);
-            for (b = 0; b < m->nbody; b++) {
-                double w[3], v0[3];
-                tp_ground_twist(d, b, w, v0);
-                for (k = 0; k < 3; k++) power += fb[b][k] * w[k] + fb[b][3 + k] * v0[k];
-            }
-            for (k = 0; k < m->nq; k++) power += gm[k] * d->qd[k];
+            power = tp_path_power(m, d, i, T, fb, gm);
             if (fabs(power + T * v) > worst_p) worst_p = fabs(power + T * v);
         }
     }

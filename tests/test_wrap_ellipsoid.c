@@ -510,6 +510,28 @@ static void closest_brute(const double A[3], const double x[3], double c[3])
     surf_dist(A, x, bt, bp, c);
 }
 
+/* a plane built in the test: c1 mirrored to the active side of coordinate axis when a
+ * quadrant (sign) is set (counted in *nflip), the plane through p, s and c1, and how far
+ * len is from the reference path on c1's side of it (OpenSim's short turn against the
+ * side counted in *nk) */
+static double plane_case_error(const double A[3], const double p[3], const double s[3], double c1[3],
+                               int axis, int sign, double len, int *nflip, int *nk)
+{
+    double c12[2], pe;
+    plane2 pl;
+    taut t;
+    int kinked;
+    if (sign != 0 && (c1[axis] >= 0 ? 1 : -1) != sign) {
+        c1[axis] = -c1[axis];
+        (*nflip)++;
+    }
+    plane_make(p, s, c1, &pl);
+    to2(&pl, c1, c12);
+    len = fabs(len - reference_length(A, &pl, c12[1] >= 0 ? 1 : -1, sign != 0, &t, &pe, &kinked));
+    *nk += kinked;
+    return len;
+}
+
 /* the midpoint method from scratch: c1 the closest point to the chord's midpoint (its
  * coordinate `axis` negated when on the inactive side), the plane through P, S and c1,
  * the path on c1's side with OpenSim's arc */
@@ -518,11 +540,9 @@ static void test_midpoint_planes(void)
     double worst = 0;
     int n = 0, c, nk = 0, nflip = 0;
     for (c = 0; c < 400 && n < 18; c++) {
-        double A[3], p[3], s[3], d[3], t1, t2, mid[3], c1[3], ref, pe, c12[2];
-        int axis = c % 3, sign = (c / 3) % 3 - 1, k, kinked;
+        double A[3], p[3], s[3], d[3], t1, t2, mid[3], c1[3];
+        int axis = c % 3, sign = (c / 3) % 3 - 1, k;
         stance_wrap_result w;
-        plane2 pl;
-        taut t;
         random_dims(A);
         random_outside(A, 1.1, 3, p);
         random_outside(A, 1.1, 3, s);
@@ -534,15 +554,7 @@ static void test_midpoint_planes(void)
         line_roots(A, s, d, &t1, &t2);
         for (k = 0; k < 3; k++) mid[k] = s[k] + 0.5 * (t1 + t2) * d[k];
         closest_brute(A, mid, c1);
-        if (sign != 0 && (c1[axis] >= 0 ? 1 : -1) != sign) {
-            c1[axis] = -c1[axis];
-            nflip++;
-        }
-        plane_make(p, s, c1, &pl);
-        to2(&pl, c1, c12);
-        ref = reference_length(A, &pl, c12[1] >= 0 ? 1 : -1, sign != 0, &t, &pe, &kinked);
-        nk += kinked;
-        if (fabs(w.length - ref) > worst) worst = fabs(w.length - ref);
+        worst = fmax(worst, plane_case_error(A, p, s, c1, axis, sign, w.length, &nflip, &nk));
     }
     CHECK_MSG(n == 18, "%d wrapped cases", n);
     CHECK_MSG(nflip > 0, "no case flipped c1");
@@ -560,12 +572,10 @@ static void test_axial_planes(void)
     double worst = 0;
     int n = 0, c, nk = 0, nflip = 0;
     for (c = 0; c < 2000 && n < 18; c++) {
-        double A[3], p[3], s[3], d[3], t1, t2, r1[3], r2[3], sv[3], c1[3], ref, pe, c12[2], tb, best = INFINITY;
+        double A[3], p[3], s[3], d[3], t1, t2, r1[3], r2[3], sv[3], c1[3], tb, best = INFINITY;
         double ang = 0, hh;
-        int axis = c % 3, sign = (c / 3) % 3 - 1, k, kinked, b = 0, i, j;
+        int axis = c % 3, sign = (c / 3) % 3 - 1, k, b = 0, i, j;
         stance_wrap_result w;
-        plane2 pl;
-        taut t;
         random_dims(A);
         random_outside(A, 1.1, 3, p);
         random_outside(A, 1.1, 3, s);
@@ -610,15 +620,7 @@ static void test_axial_planes(void)
         c1[b] = sv[b];
         c1[i] = A[i] * cos(ang);
         c1[j] = A[j] * sin(ang);
-        if (sign != 0 && (c1[axis] >= 0 ? 1 : -1) != sign) {
-            c1[axis] = -c1[axis];
-            nflip++;
-        }
-        plane_make(p, s, c1, &pl);
-        to2(&pl, c1, c12);
-        ref = reference_length(A, &pl, c12[1] >= 0 ? 1 : -1, sign != 0, &t, &pe, &kinked);
-        nk += kinked;
-        if (fabs(w.length - ref) > worst) worst = fabs(w.length - ref);
+        worst = fmax(worst, plane_case_error(A, p, s, c1, axis, sign, w.length, &nflip, &nk));
     }
     CHECK_MSG(n == 18, "%d wrapped cases", n);
     CHECK_MSG(worst < 1e-9, "axial method vs the path on the plane built here: %.3g m", worst);
@@ -816,8 +818,7 @@ static void test_model_paths(const stance_model *m)
         stance_paths_eval(m, d, g, lmt, vmt);
         for (i = 0; i < m->nmtu; i++) {
             double gen[STANCE_MAX_COORD] = { 0 }, v, L, lp, lm, fd[STANCE_MAX_COORD], ea = 0, ev;
-            double fb[STANCE_MAX_BODY][6], gm[STANCE_MAX_COORD] = { 0 }, power = 0, T = 250.0;
-            int b;
+            double fb[STANCE_MAX_BODY][6], gm[STANCE_MAX_COORD], power, T = 250.0;
             if (g->npt[i] != 4) continue;   /* the wrap acts */
             if (m->wrap_type[m->pwrap_wrap[m->mtu_wrapadr[i]]] == STANCE_WRAP_ELLIPSOID) {
                 /* the points the path shows for its tangent points vs the tangent
@@ -874,14 +875,7 @@ static void test_model_paths(const stance_model *m)
             nwrapped[i]++;
             worst_a = fmax(worst_a, ea);
             worst_v = fmax(worst_v, ev);
-            memset(fb, 0, sizeof fb);
-            stance_path_apply(m, d, i, T, fb, gm);
-            for (b = 0; b < m->nbody; b++) {
-                double w[3], v0[3];
-                tp_ground_twist(d, b, w, v0);
-                for (k = 0; k < 3; k++) power += fb[b][k] * w[k] + fb[b][3 + k] * v0[k];
-            }
-            for (k = 0; k < m->nq; k++) power += gm[k] * d->qd[k];
+            power = tp_path_power(m, d, i, T, fb, gm);
             worst_p = fmax(worst_p, fabs(power + T * v));
         }
         /* the sphere and its equal-axes ellipsoid give the same path */
@@ -1017,14 +1011,7 @@ static void test_two_wraps(const char *dir)
             n2[i]++;
             w2[i] = fmax(w2[i], ea);
             wv = fmax(wv, ev);
-            memset(fb, 0, sizeof fb);
-            stance_path_apply(m, d, i, T, fb, gm);
-            for (b = 0; b < m->nbody; b++) {
-                double w[3], v0[3];
-                tp_ground_twist(d, b, w, v0);
-                for (k = 0; k < 3; k++) power += fb[b][k] * w[k] + fb[b][3 + k] * v0[k];
-            }
-            for (k = 0; k < m->nq; k++) power += gm[k] * d->qd[k];
+            power = tp_path_power(m, d, i, T, fb, gm);
             wp = fmax(wp, fabs(power + T * v));
             /* the all-muscle force pass carries the same forces */
             memset(fa, 0, sizeof fa);
